@@ -1,0 +1,40 @@
+cmake_minimum_required(VERSION 3.20)
+project(tendril VERSION 0.1.0 LANGUAGES C CXX)
+
+# Release by default; Debian-package dependencies only (DESIGN.md section 1).
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(TENDRIL_WERROR "Treat warnings as errors" OFF)
+option(TENDRIL_CORE_ONLY "Build only tendril_core and its tests (no GL needed)" OFF)
+option(TENDRIL_BENCHMARKS "Build the Google Benchmark suite" ON)
+set(TENDRIL_SANITIZE "" CACHE STRING "Sanitizers: '', 'address,undefined' or 'thread'")
+
+add_compile_options(-Wall -Wextra)
+if(TENDRIL_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(TENDRIL_SANITIZE)
+  add_compile_options(-fsanitize=${TENDRIL_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${TENDRIL_SANITIZE})
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(Threads REQUIRED)
+
+enable_testing()
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_subdirectory(core)
+if(NOT TENDRIL_CORE_ONLY)
+  add_subdirectory(render)
+  add_subdirectory(app)
+endif()
+add_subdirectory(tests)

@@ -1,0 +1,115 @@
+// `tendril fk --robot NAME|FILE --q v,v,...`: forward kinematics and tip Jacobian as JSON.
+#include <cmath>
+#include <iostream>
+#include <sstream>
+
+#include "app/commands.h"
+#include "core/config_error.h"
+#include "core/json_writer.h"
+#include "core/kinematics.h"
+
+namespace tendril::app {
+namespace {
+
+struct FkOptions {
+  std::string robot = "paper-sim";
+  std::string q;
+};
+
+// Parses "v,v,..." into q; an empty string means the robot's neutral q.
+bool ParseQ(const RobotModel& model, const std::string& text, VecQ* q, std::string* error) {
+  *q = model.NeutralQ();
+  if (text.empty()) return true;
+  std::vector<double> values;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    char* end = nullptr;
+    const double v = std::strtod(item.c_str(), &end);
+    if (item.empty() || end == item.c_str() || *end != '\0' || !std::isfinite(v)) {
+      *error = "--q: entry " + std::to_string(values.size() + 1) + " '" + item +
+               "' is not a finite number";
+      return false;
+    }
+    values.push_back(v);
+  }
+  if (static_cast<int>(values.size()) != model.dof()) {
+    *error = "--q: robot '" + model.name + "' has " + std::to_string(model.dof()) +
+             " actuators (x, y, z, roll, pitch, yaw, then 3 tendon lengths per segment), got " +
+             std::to_string(values.size());
+    return false;
+  }
+  for (int i = 0; i < model.dof(); ++i) (*q)[i] = values[i];
+  for (int s = 0; s < model.num_segments(); ++s) {
+    for (int j = 0; j < 3; ++j) {
+      if (!((*q)[TendonIndex(s, j)] > 0)) {
+        *error = "--q: tendon length l" + std::to_string(s + 1) + std::to_string(j + 1) +
+                 " must be > 0";
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
+int RunFk(const FkOptions& opt) {
+  RobotModel model;
+  try {
+    model = LoadRobotModel(opt.robot);
+  } catch (const ConfigError& e) {
+    std::cerr << "tendril fk: " << e.what() << "\n";
+    return kExitUsage;
+  }
+  VecQ q;
+  std::string error;
+  if (!ParseQ(model, opt.q, &q, &error)) {
+    std::cerr << "tendril fk: " << error << "\n";
+    return kExitUsage;
+  }
+  KinematicsWorkspace ws;
+  UpdateKinematics(model, q, &ws);
+  const int n = model.num_segments();
+  Vec3 tip;
+  Jac3 J;
+  PointJacobian(model, ws, n - 1, 1.0, &tip, &J);
+
+  JsonWriter w(std::cout);
+  w.BeginObject();
+  w.Key("robot").BeginObject();
+  w.Field("name", model.name).Field("segments", n);
+  w.Field("tendon_radius_m", model.segments[0].tendon_radius);
+  w.EndObject();
+  w.Key("q").Vector(q, model.dof());
+  w.Key("segments").BeginArray();
+  for (int i = 0; i < n; ++i) {
+    w.BeginObject();
+    w.Field("kappa", ws.shape[i].kappa()).Field("phi", ws.shape[i].phi());
+    w.Field("s", ws.shape[i].s);
+    w.EndObject();
+  }
+  w.EndArray();
+  w.Key("tip").Vector(tip, 3);
+  w.Key("segment_ends").BeginArray();
+  for (int i = 1; i <= n; ++i) w.Vector(ws.frame_o[i], 3);
+  w.EndArray();
+  w.Key("jacobian_tip").BeginArray();
+  for (int r = 0; r < 3; ++r) w.Vector(J.row(r), model.dof());
+  w.EndArray();
+  w.EndObject();
+  return kExitOk;
+}
+
+}  // namespace
+
+void AddFkCommand(CLI::App& app, int* exit_code) {
+  auto opt = std::make_shared<FkOptions>();
+  CLI::App* cmd = app.add_subcommand("fk", "Forward kinematics and tip Jacobian of a robot as JSON");
+  cmd->add_option("--robot", opt->robot, "Robot name in config/robots, or a YAML file")
+      ->capture_default_str();
+  cmd->add_option("--q", opt->q,
+                  "Actuator vector x,y,z,roll,pitch,yaw,l11,l12,l13,... [m, rad]; "
+                  "default: the straight arm");
+  cmd->callback([opt, exit_code] { *exit_code = RunFk(*opt); });
+}
+
+}  // namespace tendril::app

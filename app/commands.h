@@ -1,0 +1,16 @@
+// Subcommands of the `tendril` executable (DESIGN.md 5). Each Add* registers one subcommand on
+// `app`; when it runs, its callback stores the process exit code in *exit_code
+// (0 success, 2 bad usage or bad input file, 3 runtime fault).
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace tendril::app {
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitUsage = 2;
+inline constexpr int kExitFault = 3;
+
+void AddFkCommand(CLI::App& app, int* exit_code);
+
+}  // namespace tendril::app
