@@ -7,6 +7,67 @@
 #include "core/yaml_reader.h"
 
 namespace tendril {
+namespace {
+
+void ParseDrives(const YamlReader& r, const YAML::Node& n, DriveConfig* d) {
+  r.CheckKeys(n, "drives", {"gear_ratio", "pulley_radius", "counts_per_turn", "node_ids", "baud",
+                            "max_accel", "reply_timeout"});
+  d->gear_ratio = r.PositiveNumber(n, "gear_ratio", d->gear_ratio);
+  d->pulley_radius = r.PositiveNumber(n, "pulley_radius", d->pulley_radius);
+  d->counts_per_turn = r.Integer(n, "counts_per_turn", d->counts_per_turn);
+  if (d->counts_per_turn <= 0) r.Fail(n["counts_per_turn"], "'counts_per_turn' must be > 0");
+  if (n["node_ids"]) {
+    const auto ids = r.Numbers(n["node_ids"], "node_ids", 3);
+    for (int j = 0; j < 3; ++j) {
+      if (ids[j] != static_cast<int>(ids[j]) || ids[j] < 1 || ids[j] > 127) {
+        r.Fail(n["node_ids"], "'node_ids' must be 3 integers in 1..127");
+      }
+      d->node_ids[j] = static_cast<int>(ids[j]);
+    }
+    if (d->node_ids[0] == d->node_ids[1] || d->node_ids[0] == d->node_ids[2] ||
+        d->node_ids[1] == d->node_ids[2]) {
+      r.Fail(n["node_ids"], "'node_ids' must be distinct");
+    }
+  }
+  d->baud = r.Integer(n, "baud", d->baud);
+  d->max_accel = r.PositiveNumber(n, "max_accel", d->max_accel);
+  d->reply_timeout = r.PositiveNumber(n, "reply_timeout", d->reply_timeout);
+}
+
+void ParseTracker(const YamlReader& r, const YAML::Node& n, TrackerConfig* t) {
+  r.CheckKeys(n, "tracker", {"baud", "to_base", "tip_tool", "obstacle_tool", "obstacle_radius",
+                             "max_frame_age", "max_rms_mm", "max_jump"});
+  t->baud = r.Integer(n, "baud", t->baud);
+  if (const YAML::Node tb = n["to_base"]) {
+    // Tracker frame -> robot world frame: p_world = R * p_tracker + translation.
+    r.CheckKeys(tb, "to_base", {"translation", "rpy"});
+    const auto p = r.Vec3(tb, "translation", {0, 0, 0});
+    const auto a = r.Vec3(tb, "rpy", {0, 0, 0});
+    t->tracker_to_base.setIdentity();
+    t->tracker_to_base.linear() = (Eigen::AngleAxisd(a[2], Vec3::UnitZ()) *
+                                   Eigen::AngleAxisd(a[1], Vec3::UnitY()) *
+                                   Eigen::AngleAxisd(a[0], Vec3::UnitX()))
+                                      .toRotationMatrix();
+    t->tracker_to_base.translation() = Vec3(p[0], p[1], p[2]);
+  }
+  t->tip_tool = r.Integer(n, "tip_tool", t->tip_tool);
+  t->obstacle_tool = r.Integer(n, "obstacle_tool", t->obstacle_tool);
+  if (t->tip_tool < 0 || t->tip_tool >= 8 || t->obstacle_tool < -1 || t->obstacle_tool >= 8 ||
+      t->tip_tool == t->obstacle_tool) {
+    r.Fail(n, "'tip_tool' must be in 0..7 and 'obstacle_tool' in -1..7, different from it");
+  }
+  t->obstacle_radius = r.PositiveNumber(n, "obstacle_radius", t->obstacle_radius);
+  t->max_frame_age = r.PositiveNumber(n, "max_frame_age", t->max_frame_age);
+  t->max_rms_mm = r.PositiveNumber(n, "max_rms_mm", t->max_rms_mm);
+  t->max_jump = r.PositiveNumber(n, "max_jump", t->max_jump);
+}
+
+bool IsBaud(int b) {
+  return b == 9600 || b == 19200 || b == 38400 || b == 57600 || b == 115200 || b == 230400 ||
+         b == 921600;
+}
+
+}  // namespace
 
 double RobotModel::NominalLength() const {
   double sum = 0;
@@ -117,6 +178,14 @@ RobotModel LoadRobotModel(const std::string& name_or_path) {
         r.PositiveNumber(lim, "base_linear_speed", m.limits.base_linear_speed);
     m.limits.base_angular_speed =
         r.PositiveNumber(lim, "base_angular_speed", m.limits.base_angular_speed);
+  }
+  if (const YAML::Node d = root["drives"]) {
+    ParseDrives(r, d, &m.drives);
+    if (!IsBaud(m.drives.baud)) r.Fail(d, "drives: unsupported 'baud' " + std::to_string(m.drives.baud));
+  }
+  if (const YAML::Node t = root["tracker"]) {
+    ParseTracker(r, t, &m.tracker);
+    if (!IsBaud(m.tracker.baud)) r.Fail(t, "tracker: unsupported 'baud' " + std::to_string(m.tracker.baud));
   }
   try {
     m.Validate();

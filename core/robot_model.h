@@ -28,6 +28,30 @@ struct ActuatorLimits {
   double base_angular_speed = 0.5;   // [rad/s]
 };
 
+// The prototype's three EPOS4 drives on one serial line (robot file key `drives`). Tendon j of
+// segment 1 is driven by node_ids[j]; a positive motor turn lengthens (releases) the tendon.
+struct DriveConfig {
+  double gear_ratio = 128;             // motor turns per pulley turn
+  double pulley_radius = 0.005;        // tendon pulley radius [m]
+  int counts_per_turn = 2048;          // encoder counts per motor turn (quadcounts)
+  std::array<int, 3> node_ids = {1, 2, 3};
+  int baud = 115200;
+  double max_accel = 0.2;              // tendon acceleration limit: slew and HOLD ramp [m/s^2]
+  double reply_timeout = 0.02;         // a drive that does not answer within this is lost [s]
+};
+
+// The NDI Aurora (robot file key `tracker`): tip coil and obstacle coil, both 5-DOF.
+struct TrackerConfig {
+  int baud = 115200;
+  Iso3 tracker_to_base = Iso3::Identity();  // maps tracker-frame points [m] into world [m]
+  int tip_tool = 0;                          // index of the tip coil among enabled handles
+  int obstacle_tool = 1;                     // index of the obstacle coil (-1: none)
+  double obstacle_radius = 0.01;             // radius of the obstacle marked by the coil [m]
+  double max_frame_age = 0.09;               // frame older than this -> fault [s]
+  double max_rms_mm = 2.0;                   // higher RMS error -> implausible pose [mm]
+  double max_jump = 0.03;                    // tip moving more than this between frames [m]
+};
+
 inline constexpr std::array<const char*, 6> kBaseDofNames = {"x",    "y",     "z",
                                                              "roll", "pitch", "yaw"};
 
@@ -37,6 +61,8 @@ struct RobotModel {
   std::array<double, 6> base_pose{};     // initial [x, y, z, roll, pitch, yaw] (m, rad)
   std::array<bool, 6> base_locked{};     // locked DOFs keep their value, no Jacobian column
   ActuatorLimits limits;
+  DriveConfig drives;
+  TrackerConfig tracker;
 
   int num_segments() const { return static_cast<int>(segments.size()); }
   int dof() const { return 3 * num_segments() + kBaseDof; }
