@@ -2,7 +2,12 @@
 file(GLOB TENDRIL_CORE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cc)
 add_executable(tendril_core_tests ${TENDRIL_CORE_TEST_SOURCES})
 target_link_libraries(tendril_core_tests PRIVATE tendril_core GTest::gtest_main)
-gtest_discover_tests(tendril_core_tests PROPERTIES LABELS "unit;core" DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(tendril_core_tests TEST_FILTER "-*Threaded*"
+  PROPERTIES LABELS "unit;core" DISCOVERY_TIMEOUT 60)
+# Suites named *Threaded* run emulator and plant threads: one ctest entry, labelled for the
+# TSan pass (gtest_discover_tests in CMake 3.25 flattens a LABELS list).
+add_test(NAME tendril_core_threaded COMMAND tendril_core_tests --gtest_filter=*Threaded*)
+set_tests_properties(tendril_core_threaded PROPERTIES LABELS "unit;core;threaded" TIMEOUT 120)
 
 if(NOT TENDRIL_CORE_ONLY)
   file(GLOB TENDRIL_RENDER_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/render/*.cc)
