@@ -11,7 +11,7 @@ enum class EmulatorFault {
   kStaleFrames,          // frame counter and pose stop changing
   kTrackerErrorReply,    // BX answered with ERROR0C; the tracker leaves tracking mode
   kObstacleCoilMissing,  // obstacle coil reported MISSING
-  kMotorTimeout,         // the drive line goes silent
+  kMotorTimeout,         // drives act on requests but their replies are lost
   kDriveFault,           // drive 2 latches a fault (following error 0x8611) and stops
   kCount,
 };

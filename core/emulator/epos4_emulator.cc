@@ -131,7 +131,7 @@ void Epos4Emulator::OnFrame(uint8_t opcode, const std::vector<uint8_t>& data) {
   d->last_request_s = arm_->Now();
   const uint16_t index = static_cast<uint16_t>(data[1] | data[2] << 8);
   const uint8_t sub = data[3];
-  if (silent_) return;
+  // Silent: requests still reach the drive (it acts on them) but no reply comes back.
   if (opcode == 0x60 && data.size() == 4) {
     uint32_t value = 0;
     const uint32_t abort_code = ReadObject(d, index, sub, &value);
@@ -148,6 +148,7 @@ void Epos4Emulator::OnFrame(uint8_t opcode, const std::vector<uint8_t>& data) {
 }
 
 void Epos4Emulator::Respond(const std::vector<uint8_t>& data) {
+  if (silent_) return;
   const uint8_t opcode = 0x00;
   const uint16_t crc = Crc(opcode, data);
   std::vector<uint8_t> body = {opcode, static_cast<uint8_t>(data.size() / 2)};
