@@ -43,8 +43,8 @@ bool ParseQ(const RobotModel& model, const std::string& text, VecQ* q, std::stri
   for (int s = 0; s < model.num_segments(); ++s) {
     for (int j = 0; j < 3; ++j) {
       if (!((*q)[TendonIndex(s, j)] > 0)) {
-        *error = "--q: tendon length l" + std::to_string(s + 1) + std::to_string(j + 1) +
-                 " must be > 0";
+        *error =
+            "--q: tendon length l" + std::to_string(s + 1) + std::to_string(j + 1) + " must be > 0";
         return false;
       }
     }
@@ -103,7 +103,8 @@ int RunFk(const FkOptions& opt) {
 
 void AddFkCommand(CLI::App& app, int* exit_code) {
   auto opt = std::make_shared<FkOptions>();
-  CLI::App* cmd = app.add_subcommand("fk", "Forward kinematics and tip Jacobian of a robot as JSON");
+  CLI::App* cmd =
+      app.add_subcommand("fk", "Forward kinematics and tip Jacobian of a robot as JSON");
   cmd->add_option("--robot", opt->robot, "Robot name in config/robots, or a YAML file")
       ->capture_default_str();
   cmd->add_option("--q", opt->q,

@@ -29,13 +29,13 @@ struct PlantReading {
 
 enum class PlantFault {
   kNone = 0,
-  kTrackerLost,      // no frames for too long, link closed
-  kTrackerInvalid,   // CRC errors, implausible pose, missing tool, ERRORxx
-  kTrackerStale,     // frame counter stopped or went back
-  kDriveTimeout,     // no reply from a drive
-  kDriveFault,       // drive reported a fault / EMCY
-  kBadCommand,       // non-finite or out-of-range command refused
-  kLimit,            // hard tendon limit breached
+  kTrackerLost,     // no frames for too long, link closed
+  kTrackerInvalid,  // CRC errors, implausible pose, missing tool, ERRORxx
+  kTrackerStale,    // frame counter stopped or went back
+  kDriveTimeout,    // no reply from a drive
+  kDriveFault,      // drive reported a fault / EMCY
+  kBadCommand,      // non-finite or out-of-range command refused
+  kLimit,           // hard tendon limit breached
 };
 
 const char* PlantFaultName(PlantFault f);

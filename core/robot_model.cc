@@ -42,8 +42,7 @@ void RobotModel::Validate() const {
     }
     if (!(s.body_radius >= 0)) throw std::invalid_argument(where + "body_radius must be >= 0");
   }
-  if (!(limits.tendon_speed > 0 && limits.base_linear_speed > 0 &&
-        limits.base_angular_speed > 0)) {
+  if (!(limits.tendon_speed > 0 && limits.base_linear_speed > 0 && limits.base_angular_speed > 0)) {
     throw std::invalid_argument("limits must be > 0");
   }
 }
@@ -54,9 +53,9 @@ std::string ConfigDir() {
 }
 
 std::string RobotPath(const std::string& name_or_path) {
-  const bool is_path = name_or_path.find('/') != std::string::npos ||
-                       (name_or_path.size() > 5 &&
-                        name_or_path.compare(name_or_path.size() - 5, 5, ".yaml") == 0);
+  const bool is_path =
+      name_or_path.find('/') != std::string::npos ||
+      (name_or_path.size() > 5 && name_or_path.compare(name_or_path.size() - 5, 5, ".yaml") == 0);
   return is_path ? name_or_path : ConfigDir() + "/robots/" + name_or_path + ".yaml";
 }
 

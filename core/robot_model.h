@@ -23,19 +23,18 @@ struct SegmentSpec {
 
 // Actuator speed limits of the simulated plant (and of the drives' velocity clamp).
 struct ActuatorLimits {
-  double tendon_speed = 0.02;        // [m/s]
-  double base_linear_speed = 0.05;   // [m/s]
-  double base_angular_speed = 0.5;   // [rad/s]
+  double tendon_speed = 0.02;       // [m/s]
+  double base_linear_speed = 0.05;  // [m/s]
+  double base_angular_speed = 0.5;  // [rad/s]
 };
 
-inline constexpr std::array<const char*, 6> kBaseDofNames = {"x",    "y",     "z",
-                                                             "roll", "pitch", "yaw"};
+inline constexpr std::array<const char*, 6> kBaseDofNames = {"x", "y", "z", "roll", "pitch", "yaw"};
 
 struct RobotModel {
   std::string name;
   std::vector<SegmentSpec> segments;
-  std::array<double, 6> base_pose{};     // initial [x, y, z, roll, pitch, yaw] (m, rad)
-  std::array<bool, 6> base_locked{};     // locked DOFs keep their value, no Jacobian column
+  std::array<double, 6> base_pose{};  // initial [x, y, z, roll, pitch, yaw] (m, rad)
+  std::array<bool, 6> base_locked{};  // locked DOFs keep their value, no Jacobian column
   ActuatorLimits limits;
 
   int num_segments() const { return static_cast<int>(segments.size()); }

@@ -21,6 +21,8 @@ using VecQ = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxDof, 
 using Jac3 = Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::ColMajor, 3, kMaxDof>;
 
 // Index of tendon j (0-based) of segment i (0-based) in q.
-inline constexpr int TendonIndex(int segment, int tendon) { return kBaseDof + 3 * segment + tendon; }
+inline constexpr int TendonIndex(int segment, int tendon) {
+  return kBaseDof + 3 * segment + tendon;
+}
 
 }  // namespace tendril

@@ -115,8 +115,8 @@ std::string YamlReader::String(const YAML::Node& map, const std::string& key,
 
 std::vector<double> YamlReader::Numbers(const YAML::Node& node, const std::string& what,
                                         size_t n) const {
-  if (!node.IsSequence()) Fail(node, "'" + what + "' must be a list of " + std::to_string(n) +
-                                         " numbers");
+  if (!node.IsSequence())
+    Fail(node, "'" + what + "' must be a list of " + std::to_string(n) + " numbers");
   if (node.size() != n) {
     Fail(node, "'" + what + "' must have " + std::to_string(n) + " entries, got " +
                    std::to_string(node.size()));

@@ -96,10 +96,10 @@ TEST(Kinematics, SingleArcMatchesWebsterJonesClosedForm) {
   // Tip frame equals Rz(phi) Ry(kappa s) Rz(-phi).
   KinematicsWorkspace ws;
   UpdateKinematics(m, q, &ws);
-  const Mat3 R = (Eigen::AngleAxisd(phi, Vec3::UnitZ()) *
-                  Eigen::AngleAxisd(kappa * s, Vec3::UnitY()) *
-                  Eigen::AngleAxisd(-phi, Vec3::UnitZ()))
-                     .toRotationMatrix();
+  const Mat3 R =
+      (Eigen::AngleAxisd(phi, Vec3::UnitZ()) * Eigen::AngleAxisd(kappa * s, Vec3::UnitY()) *
+       Eigen::AngleAxisd(-phi, Vec3::UnitZ()))
+          .toRotationMatrix();
   EXPECT_LT((ws.frame_R[1] - R).norm(), 1e-13);
 }
 
@@ -158,7 +158,9 @@ void ExpectJacobianMatches(const RobotModel& m, const VecQ& q) {
       EXPECT_LT((x - PointPosition(ws, seg, xi)).norm(), 1e-15);
       ASSERT_TRUE(J.allFinite());
       EXPECT_LT((J - Jn).cwiseAbs().maxCoeff(), 1e-7)
-          << "segment " << seg << " xi " << xi << "\nanalytic\n" << J << "\nnumeric\n" << Jn;
+          << "segment " << seg << " xi " << xi << "\nanalytic\n"
+          << J << "\nnumeric\n"
+          << Jn;
     }
   }
 }

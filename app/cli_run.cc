@@ -1,0 +1,142 @@
+// `tendril run`: a scenario headless, with a JSON summary, an optional per-cycle CSV and a
+// progress bar on a terminal (DESIGN.md 5).
+#include <unistd.h>
+
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include "app/commands.h"
+#include "app/run_summary.h"
+#include "core/config_error.h"
+#include "core/simulation.h"
+
+namespace tendril::app {
+namespace {
+
+struct RunOptions {
+  std::string scenario;
+  std::string planner;
+  double duration = 0;
+  std::string csv;
+  std::string screenshots;
+  double every = 1.0;
+  std::string size = "1280x720";
+  std::string plant = "sim";
+};
+
+void WriteCsvHeader(std::ostream& os, const Simulation& sim) {
+  os << "time";
+  const int n = sim.robot().dof();
+  static const char* base[] = {"x", "y", "z", "roll", "pitch", "yaw"};
+  for (int i = 0; i < n; ++i) {
+    if (i < kBaseDof)
+      os << ",base_" << base[i];
+    else
+      os << ",l" << (i - kBaseDof) / 3 + 1 << (i - kBaseDof) % 3 + 1;
+  }
+  os << ",tip_x,tip_y,tip_z,target_x,target_y,target_z,tip_error";
+  for (size_t b = 0; b < sim.obstacles().size(); ++b) {
+    os << ",obs" << b + 1 << "_body_m,obs" << b + 1 << "_target_m";
+  }
+  os << ",w,hold\n";
+}
+
+void WriteCsvRow(std::ostream& os, const Simulation& sim) {
+  // The state the planner saw this cycle (reading_) and the world it planned in.
+  const PlantReading& r = sim.reading();
+  char buf[64];
+  auto num = [&](double v) {
+    std::snprintf(buf, sizeof buf, ",%.9g", v);
+    os << buf;
+  };
+  std::snprintf(buf, sizeof buf, "%.6f", r.time_s);
+  os << buf;
+  for (int i = 0; i < r.q.size(); ++i) num(r.q[i]);
+  for (int i = 0; i < 3; ++i) num(r.tip[i]);
+  for (int i = 0; i < 3; ++i) num(sim.target()[i]);
+  num((r.tip - sim.target()).norm());
+  for (const Obstacle& ob : sim.obstacles()) {
+    num(BodyObstacleDistance(sim.robot(), sim.kinematics(), ob).surface);
+    num((ob.center - sim.target()).norm() - ob.radius);
+  }
+  num(sim.planner_output().w);
+  os << "," << (sim.holding() ? 1 : 0) << "\n";
+}
+
+void Progress(long long done, long long total, int* last_percent) {
+  const int pct = static_cast<int>(100 * done / std::max(1LL, total));
+  if (pct == *last_percent) return;
+  *last_percent = pct;
+  const int width = 40, fill = pct * width / 100;
+  std::cerr << "\r[" << std::string(fill, '#') << std::string(width - fill, '.') << "] " << pct
+            << "% " << std::flush;
+  if (pct == 100) std::cerr << "\n";
+}
+
+int RunScenario(const RunOptions& opt) {
+  Scenario sc;
+  try {
+    sc = LoadScenario(opt.scenario);
+  } catch (const ConfigError& e) {
+    std::cerr << "tendril run: " << e.what() << "\n";
+    return kExitUsage;
+  }
+  if (!opt.planner.empty() && !ParsePlannerMethod(opt.planner, &sc.planner.method)) {
+    std::cerr << "tendril run: --planner: unknown method '" << opt.planner
+              << "' (pf, hardlimit, nullspace)\n";
+    return kExitUsage;
+  }
+  if (opt.duration < 0 || !std::isfinite(opt.duration)) {
+    std::cerr << "tendril run: --duration must be > 0\n";
+    return kExitUsage;
+  }
+  if (opt.duration > 0) sc.sim.duration = opt.duration;
+
+  std::ofstream csv;
+  if (!opt.csv.empty()) {
+    csv.open(opt.csv);
+    if (!csv) {
+      std::cerr << "tendril run: --csv: cannot write '" << opt.csv << "'\n";
+      return kExitUsage;
+    }
+  }
+  Simulation sim(sc);
+  std::string error;
+  if (!sim.Start(&error)) {
+    std::cerr << "tendril run: plant failed to start: " << error << "\n";
+    return kExitFault;
+  }
+  if (csv.is_open()) WriteCsvHeader(csv, sim);
+  const long long total = sim.TotalCycles();
+  const bool tty = isatty(STDERR_FILENO);
+  int last_pct = -1;
+  for (long long c = 0; c < total; ++c) {
+    sim.Step();
+    if (csv.is_open()) WriteCsvRow(csv, sim);
+    if (tty && (c % 256 == 0 || c + 1 == total)) Progress(c + 1, total, &last_pct);
+  }
+  sim.Stop();
+  WriteRunSummary(std::cout, sim);
+  return kExitOk;
+}
+
+}  // namespace
+
+void AddRunCommand(CLI::App& app, int* exit_code) {
+  auto opt = std::make_shared<RunOptions>();
+  CLI::App* cmd = app.add_subcommand("run", "Run a scenario headless and print a JSON summary");
+  cmd->add_option("--scenario", opt->scenario, "Scenario name in config/scenarios, or a file")
+      ->required();
+  cmd->add_option("--planner", opt->planner, "pf | hardlimit | nullspace (default: the file's)");
+  cmd->add_option("--duration", opt->duration, "Simulated duration [s] (default: the file's)");
+  cmd->add_option("--csv", opt->csv, "Write the per-cycle series to this CSV file");
+  cmd->add_option("--screenshots", opt->screenshots, "Write PNG frames into this folder");
+  cmd->add_option("--every", opt->every, "Seconds between screenshots")->capture_default_str();
+  cmd->add_option("--size", opt->size, "Screenshot size WxH")->capture_default_str();
+  cmd->add_option("--plant", opt->plant, "sim | emulator | prototype")->capture_default_str();
+  cmd->callback([opt, exit_code] { *exit_code = RunScenario(*opt); });
+}
+
+}  // namespace tendril::app
