@@ -10,6 +10,7 @@
 #include "app/commands.h"
 #include "app/run_summary.h"
 #include "core/config_error.h"
+#include "core/recording.h"
 #include "core/simulation.h"
 
 namespace tendril::app {
@@ -24,6 +25,7 @@ struct RunOptions {
   double every = 1.0;
   std::string size = "1280x720";
   std::string plant = "sim";
+  std::string record;
 };
 
 void WriteCsvHeader(std::ostream& os, const Simulation& sim) {
@@ -109,15 +111,22 @@ int RunScenario(const RunOptions& opt) {
     return kExitFault;
   }
   if (csv.is_open()) WriteCsvHeader(csv, sim);
+  RecordingWriter recorder;
+  if (!opt.record.empty() && !recorder.Open(opt.record, sim, &error)) {
+    std::cerr << "tendril run: --record: " << error << "\n";
+    return kExitUsage;
+  }
   const long long total = sim.TotalCycles();
   const bool tty = isatty(STDERR_FILENO);
   int last_pct = -1;
   for (long long c = 0; c < total; ++c) {
     sim.Step();
     if (csv.is_open()) WriteCsvRow(csv, sim);
+    recorder.WriteCycle(sim);
     if (tty && (c % 256 == 0 || c + 1 == total)) Progress(c + 1, total, &last_pct);
   }
   sim.Stop();
+  recorder.Close();
   WriteRunSummary(std::cout, sim);
   return kExitOk;
 }
@@ -135,6 +144,7 @@ void AddRunCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--screenshots", opt->screenshots, "Write PNG frames into this folder");
   cmd->add_option("--every", opt->every, "Seconds between screenshots")->capture_default_str();
   cmd->add_option("--size", opt->size, "Screenshot size WxH")->capture_default_str();
+  cmd->add_option("--record", opt->record, "Record every cycle and event to this file");
   cmd->add_option("--plant", opt->plant, "sim | emulator | prototype")->capture_default_str();
   cmd->callback([opt, exit_code] { *exit_code = RunScenario(*opt); });
 }

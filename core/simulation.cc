@@ -84,7 +84,11 @@ void Simulation::Step() {
   if (!ws_.out.valid) Hold("planner-nan", "planner produced a non-finite velocity; zeroed");
 
   if (holding_) {
-    // Ramp every velocity toward zero at the hold deceleration.
+    // Ramp every velocity toward zero at the hold deceleration, from no more than the tendon
+    // speed limit (a huge last command would otherwise take long to ramp down).
+    const double cap = scenario_.robot.limits.tendon_speed;
+    const double top = command_.cwiseAbs().maxCoeff();
+    if (top > cap) command_ *= cap / top;
     const double dv = kHoldDeceleration * dt;
     for (int i = 0; i < command_.size(); ++i) {
       const double v = command_[i];

@@ -1,0 +1,273 @@
+#include "core/recording.h"
+
+#include <array>
+#include <cerrno>
+#include <cstring>
+#include <sstream>
+
+#include "core/config_error.h"
+#include "core/yaml_reader.h"
+
+namespace tendril {
+namespace {
+
+constexpr char kMagic[8] = {'T', 'E', 'N', 'D', 'R', 'I', 'L', 'R'};
+constexpr unsigned char kCycleRecord = 1;
+constexpr unsigned char kEventRecord = 2;
+constexpr unsigned kMaxRecordBytes = 1u << 24;
+
+template <typename T>
+void Put(std::vector<unsigned char>* b, T v) {
+  const size_t at = b->size();
+  b->resize(at + sizeof(T));
+  std::memcpy(b->data() + at, &v, sizeof(T));
+}
+
+void PutString(std::vector<unsigned char>* b, const std::string& s) {
+  Put<unsigned>(b, static_cast<unsigned>(s.size()));
+  const size_t at = b->size();
+  b->resize(at + s.size());
+  if (!s.empty()) std::memcpy(b->data() + at, s.data(), s.size());
+}
+
+// Bounds-checked reader over one record's payload.
+class Cursor {
+ public:
+  Cursor(const unsigned char* p, size_t n) : p_(p), n_(n) {}
+  template <typename T>
+  bool Get(T* v) {
+    if (n_ - i_ < sizeof(T) || i_ > n_) return false;
+    std::memcpy(v, p_ + i_, sizeof(T));
+    i_ += sizeof(T);
+    return true;
+  }
+  bool GetString(std::string* s) {
+    unsigned len = 0;
+    if (!Get(&len) || len > n_ - i_) return false;
+    s->assign(reinterpret_cast<const char*>(p_ + i_), len);
+    i_ += len;
+    return true;
+  }
+  bool done() const { return i_ == n_; }
+
+ private:
+  const unsigned char* p_;
+  size_t n_;
+  size_t i_ = 0;
+};
+
+}  // namespace
+
+unsigned Crc32(const unsigned char* data, size_t n) {
+  static const auto table = [] {
+    std::array<unsigned, 256> t{};
+    for (unsigned i = 0; i < 256; ++i) {
+      unsigned c = i;
+      for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+      t[i] = c;
+    }
+    return t;
+  }();
+  unsigned crc = 0xFFFFFFFFu;
+  for (size_t i = 0; i < n; ++i) crc = table[(crc ^ data[i]) & 0xFF] ^ (crc >> 8);
+  return crc ^ 0xFFFFFFFFu;
+}
+
+bool RecordingWriter::Open(const std::string& path, const Simulation& sim, std::string* error) {
+  Close();
+  file_ = std::fopen(path.c_str(), "wb");
+  if (!file_) {
+    if (error) *error = path + ": cannot create recording: " + std::strerror(errno);
+    return false;
+  }
+  const Scenario& sc = sim.scenario();
+  std::ostringstream h;
+  h.precision(17);
+  h << "robot: " << sc.robot.name << "\nscenario: " << sc.name
+    << "\nplanner: " << PlannerMethodName(sc.planner.method) << "\nbuild: tendril "
+    << TENDRIL_VERSION << "\ndof: " << sc.robot.dof() << "\ndt: " << sc.sim.dt
+    << "\nscenario_yaml: |\n";
+  std::istringstream yaml(ScenarioToYaml(sc));
+  for (std::string line; std::getline(yaml, line);) h << "  " << line << "\n";
+  const std::string header = h.str();
+  std::fwrite(kMagic, 1, sizeof kMagic, file_);
+  const unsigned version = kRecordingVersion, len = static_cast<unsigned>(header.size());
+  std::fwrite(&version, sizeof version, 1, file_);
+  std::fwrite(&len, sizeof len, 1, file_);
+  std::fwrite(header.data(), 1, header.size(), file_);
+  buf_.reserve(4096);
+  faults_seen_ = sim.faults().size();
+  cycles_ = 0;
+  return !std::ferror(file_);
+}
+
+void RecordingWriter::WriteRecord(unsigned char type) {
+  const unsigned len = static_cast<unsigned>(buf_.size());
+  const unsigned crc = Crc32(buf_.data(), buf_.size());
+  std::fputc(type, file_);
+  std::fwrite(&len, sizeof len, 1, file_);
+  std::fwrite(buf_.data(), 1, buf_.size(), file_);
+  std::fwrite(&crc, sizeof crc, 1, file_);
+}
+
+void RecordingWriter::WriteCycle(const Simulation& sim) {
+  if (!file_) return;
+  const auto& faults = sim.faults();
+  for (; faults_seen_ < faults.size(); ++faults_seen_) {
+    const FaultEvent& f = faults[faults_seen_];
+    WriteEvent(f.time_s, "fault", f.name + ": " + f.detail);
+  }
+  const PlantReading& r = sim.reading();
+  const PlannerOutput& out = sim.planner_output();
+  buf_.clear();
+  Put<double>(&buf_, r.time_s);
+  Put<unsigned short>(&buf_, static_cast<unsigned short>(r.q.size()));
+  for (int i = 0; i < r.q.size(); ++i) Put<double>(&buf_, r.q[i]);
+  const VecQ& qdot = sim.commanded_qdot();
+  for (int i = 0; i < r.q.size(); ++i) Put<double>(&buf_, qdot[i]);
+  for (int i = 0; i < 3; ++i) Put<double>(&buf_, r.tip[i]);
+  for (int i = 0; i < 3; ++i) Put<double>(&buf_, sim.target()[i]);
+  Put<unsigned short>(&buf_, static_cast<unsigned short>(sim.obstacles().size()));
+  for (const Obstacle& o : sim.obstacles()) {
+    for (int i = 0; i < 3; ++i) Put<double>(&buf_, o.center[i]);
+    Put<double>(&buf_, o.radius);
+  }
+  Put<double>(&buf_, out.w);
+  Put<double>(&buf_, out.min_rho);
+  Put<int>(&buf_, out.active_repulsions);
+  Put<unsigned char>(&buf_, sim.holding() ? 1 : 0);
+  WriteRecord(kCycleRecord);
+  if (++cycles_ % 100 == 0) Flush();
+}
+
+void RecordingWriter::WriteEvent(double time, const std::string& kind, const std::string& detail) {
+  if (!file_) return;
+  buf_.clear();
+  Put<double>(&buf_, time);
+  PutString(&buf_, kind);
+  PutString(&buf_, detail);
+  WriteRecord(kEventRecord);
+}
+
+void RecordingWriter::Flush() {
+  if (file_) std::fflush(file_);
+}
+
+void RecordingWriter::Close() {
+  if (!file_) return;
+  std::fclose(file_);
+  file_ = nullptr;
+}
+
+Recording LoadRecording(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) throw ConfigError(path + ": cannot open recording: " + std::strerror(errno));
+  std::vector<unsigned char> data;
+  unsigned char chunk[65536];
+  for (size_t n; (n = std::fread(chunk, 1, sizeof chunk, f)) > 0;) {
+    data.insert(data.end(), chunk, chunk + n);
+  }
+  std::fclose(f);
+
+  Recording rec;
+  const size_t fixed = sizeof kMagic + 8;
+  if (data.size() < fixed || std::memcmp(data.data(), kMagic, sizeof kMagic) != 0) {
+    throw ConfigError(path + ": not a Tendril recording (bad magic)");
+  }
+  unsigned version = 0, hlen = 0;
+  std::memcpy(&version, data.data() + 8, 4);
+  std::memcpy(&hlen, data.data() + 12, 4);
+  if (version != kRecordingVersion) {
+    throw ConfigError(path + ": recording version " + std::to_string(version) +
+                      " is not supported (this build reads version " +
+                      std::to_string(kRecordingVersion) + ")");
+  }
+  if (hlen > data.size() - fixed) throw ConfigError(path + ": header is truncated");
+  const std::string header(reinterpret_cast<const char*>(data.data() + fixed), hlen);
+  try {
+    const YAML::Node h = YAML::Load(header);
+    rec.header.version = version;
+    rec.header.robot = h["robot"].as<std::string>();
+    rec.header.scenario = h["scenario"].as<std::string>();
+    rec.header.planner = h["planner"].as<std::string>();
+    rec.header.build = h["build"].as<std::string>();
+    rec.header.dof = h["dof"].as<int>();
+    rec.header.dt = h["dt"].as<double>();
+    rec.header.scenario_yaml = h["scenario_yaml"].as<std::string>();
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(path + ": corrupt header: " + e.what());
+  }
+  if (rec.header.dof < kBaseDof + 3 || rec.header.dof > kMaxDof) {
+    throw ConfigError(path + ": header has an impossible dof " + std::to_string(rec.header.dof));
+  }
+
+  size_t i = fixed + hlen;
+  long long index = 0;
+  while (i < data.size()) {
+    if (data.size() - i < 5) {
+      rec.truncated = true;
+      break;
+    }
+    const unsigned char type = data[i];
+    unsigned len = 0;
+    std::memcpy(&len, data.data() + i + 1, 4);
+    if (len > kMaxRecordBytes) {
+      throw ConfigError(path + ": record " + std::to_string(index) + " at byte " +
+                        std::to_string(i) + " has an impossible length");
+    }
+    if (data.size() - i - 5 < static_cast<size_t>(len) + 4) {
+      rec.truncated = true;
+      break;
+    }
+    const unsigned char* payload = data.data() + i + 5;
+    unsigned crc = 0;
+    std::memcpy(&crc, payload + len, 4);
+    if (crc != Crc32(payload, len)) {
+      throw ConfigError(path + ": record " + std::to_string(index) + " at byte " +
+                        std::to_string(i) + " fails its CRC");
+    }
+    Cursor c(payload, len);
+    bool ok = true;
+    if (type == kCycleRecord) {
+      RecordedCycle cy;
+      unsigned short n = 0, nobs = 0;
+      ok = c.Get(&cy.time) && c.Get(&n) && n == rec.header.dof;
+      cy.q.resize(n);
+      cy.qdot.resize(n);
+      for (int k = 0; ok && k < n; ++k) ok = c.Get(&cy.q[k]);
+      for (int k = 0; ok && k < n; ++k) ok = c.Get(&cy.qdot[k]);
+      for (int k = 0; ok && k < 3; ++k) ok = c.Get(&cy.tip[k]);
+      for (int k = 0; ok && k < 3; ++k) ok = c.Get(&cy.target[k]);
+      ok = ok && c.Get(&nobs);
+      cy.obstacles.resize(ok ? nobs : 0);
+      for (Obstacle& o : cy.obstacles) {
+        for (int k = 0; ok && k < 3; ++k) ok = c.Get(&o.center[k]);
+        ok = ok && c.Get(&o.radius);
+      }
+      unsigned char hold = 0;
+      ok = ok && c.Get(&cy.w) && c.Get(&cy.min_rho) && c.Get(&cy.active_repulsions) &&
+           c.Get(&hold) && c.done();
+      cy.hold = hold != 0;
+      if (ok) rec.cycles.push_back(std::move(cy));
+    } else if (type == kEventRecord) {
+      RecordedEvent ev;
+      ok = c.Get(&ev.time) && c.GetString(&ev.kind) && c.GetString(&ev.detail) && c.done();
+      if (ok) rec.events.push_back(std::move(ev));
+    } else {
+      ok = false;
+    }
+    if (!ok) {
+      throw ConfigError(path + ": record " + std::to_string(index) + " at byte " +
+                        std::to_string(i) + " is malformed (type " + std::to_string(type) + ")");
+    }
+    i += 5 + len + 4;
+    ++index;
+  }
+  if (rec.truncated) {
+    rec.warning = path + ": recording ends inside a record (cut short?); read " +
+                  std::to_string(rec.cycles.size()) + " whole cycles";
+  }
+  return rec;
+}
+
+}  // namespace tendril
