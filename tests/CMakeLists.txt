@@ -7,7 +7,8 @@ gtest_discover_tests(tendril_core_tests TEST_FILTER "-*Threaded*"
 # Suites named *Threaded* run emulator and plant threads: one ctest entry, labelled for the
 # TSan pass (gtest_discover_tests in CMake 3.25 flattens a LABELS list).
 add_test(NAME tendril_core_threaded COMMAND tendril_core_tests --gtest_filter=*Threaded*)
-set_tests_properties(tendril_core_threaded PROPERTIES LABELS "unit;core;threaded" TIMEOUT 120)
+set_tests_properties(tendril_core_threaded PROPERTIES LABELS "unit;core;threaded" TIMEOUT 120
+  RUN_SERIAL TRUE)
 
 if(NOT TENDRIL_CORE_ONLY)
   file(GLOB TENDRIL_RENDER_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/render/*.cc)

@@ -203,11 +203,15 @@ bool DriveLink::Cycle(double now, double dt) {
 
   // Quick stop (timeout, fault, e-stop, hard limit): every axis, latched until re-arm.
   if (quick_stop_request_.exchange(false)) {
-    for (int j = 0; j < 3; ++j) bus_.QuickStop(static_cast<uint8_t>(ids[j]), &error);
     applied.setZero();
-    std::lock_guard<std::mutex> lock(mu_);
-    snap_.quick_stopped = true;
-    snap_.all_enabled = false;
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      snap_.applied.setZero();
+      snap_.quick_stopped = true;
+      snap_.all_enabled = false;
+      if (snap_.zero_since_s < 0) snap_.zero_since_s = Now();
+    }
+    for (int j = 0; j < 3; ++j) bus_.QuickStop(static_cast<uint8_t>(ids[j]), &error);
   }
 
   // Setpoints out, encoders and statuswords in.

@@ -112,7 +112,7 @@ TEST(DevicesLinkThreaded, Epos4EnableVelocityModeMovesTheMotor) {
   emulator::PrototypeEmulator emu(model);
   std::string error;
   ASSERT_TRUE(emu.Start(&error)) << error;
-  devices::Epos4Bus bus;
+  devices::Epos4Bus bus(0.05);  // generous for loaded CI machines
   ASSERT_TRUE(bus.Open(emu.motors_path(), 115200, &error)) << error;
   for (int node : model.drives.node_ids) {
     ASSERT_TRUE(bus.EnableVelocityMode(static_cast<uint8_t>(node), 6000, 20000, &error)) << error;

@@ -19,9 +19,16 @@ using devices::PlantEvent;
 using devices::PrototypePlant;
 using emulator::EmulatorFault;
 
+// The emulators share two CI cores with everything else: allow 50 ms drive replies (a real
+// EPOS4 answers in about 1 ms; the robot file's 20 ms is meant for it).
+RobotModel TestModel(RobotModel m) {
+  m.drives.reply_timeout = 0.05;
+  return m;
+}
+
 class Rig {
  public:
-  explicit Rig(RobotModel model) : model_(std::move(model)) {}
+  explicit Rig(RobotModel model) : model_(TestModel(std::move(model))) {}
   void Start() {
     emu_ = std::make_unique<emulator::PrototypeEmulator>(model_);
     std::string error;
@@ -60,6 +67,13 @@ class Rig {
     return nullptr;
   }
   PrototypePlant& plant() { return *plant_; }
+  // What held the plant, for failure messages.
+  std::string Why() {
+    std::string out;
+    for (const auto& e : plant_->events())
+      out += std::string(PlantFaultName(e.fault)) + ": " + e.detail + "; ";
+    return out;
+  }
   emulator::PrototypeEmulator& emu() { return *emu_; }
   const RobotModel& model() const { return model_; }
 
@@ -92,7 +106,8 @@ TEST_P(DevicesPlantThreaded, FaultHoldsAndOnlyRearmResumes) {
   const double injected = rig.plant().Now();
   rig.emu().SetFault(fc.fault, true);
   const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(500);
-  while (!rig.plant().held() && std::chrono::steady_clock::now() < until) rig.Loop(0.002, rig.Motion());
+  while (!rig.plant().held() && std::chrono::steady_clock::now() < until)
+    rig.Loop(0.002, rig.Motion());
   ASSERT_TRUE(rig.plant().held()) << "no HOLD for " << EmulatorFaultName(fc.fault);
   rig.Loop(0.12, rig.Motion());  // the HOLD ramp (10 mm/s at 0.2 m/s^2 = 50 ms)
   const PlantEvent* e = rig.HoldEvent();
@@ -125,12 +140,13 @@ TEST_P(DevicesPlantThreaded, FaultHoldsAndOnlyRearmResumes) {
   ASSERT_TRUE(rearmed) << error;
   const Vec3 before = rig.Tendons();
   rig.Loop(0.15, rig.Motion());
-  EXPECT_FALSE(rig.plant().held());
+  EXPECT_FALSE(rig.plant().held()) << rig.Why();
   EXPECT_GT(rig.Tendons()[0] - before[0], 0.0003);
-  std::printf("[ fault    ] %-22s -> %-15s detected %5.1f ms after injection, HOLD %5.1f ms "
-              "later, motion after HOLD %.1e m: %s\n",
-              EmulatorFaultName(fc.fault), PlantFaultName(e->fault), detect_ms, hold_ms,
-              after_hold, e->detail.c_str());
+  std::printf(
+      "[ fault    ] %-22s -> %-15s detected %5.1f ms after injection, HOLD %5.1f ms "
+      "later, motion after HOLD %.1e m: %s\n",
+      EmulatorFaultName(fc.fault), PlantFaultName(e->fault), detect_ms, hold_ms, after_hold,
+      e->detail.c_str());
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -174,7 +190,7 @@ TEST(DevicesPlantSafetyThreaded, TenfoldVelocityIsClampedAndSlewLimited) {
   EXPECT_LT(l1[0] - l0[0], 0.2 * 0.02 * 0.02);
   EXPECT_LE((l2[0] - l1[0]) / 0.3, vmax * 1.05);
   EXPECT_GT((l2[0] - l1[0]) / 0.3, vmax * 0.6);
-  EXPECT_FALSE(rig.plant().held());
+  EXPECT_FALSE(rig.plant().held()) << rig.Why();
 }
 
 TEST(DevicesPlantSafetyThreaded, TendonLimitBlocksMotionIntoItAllowsAway) {
@@ -192,7 +208,7 @@ TEST(DevicesPlantSafetyThreaded, TendonLimitBlocksMotionIntoItAllowsAway) {
   EXPECT_NEAR(rig.Tendons()[0], stopped, 1e-4);  // still blocked
   rig.Loop(0.2, rig.Qdot(0.01, 0.0, 0.0));
   EXPECT_GT(rig.Tendons()[0], stopped + 0.0008);  // away from the limit is allowed
-  EXPECT_FALSE(rig.plant().held());
+  EXPECT_FALSE(rig.plant().held()) << rig.Why();
 }
 
 TEST(DevicesPlantSafetyThreaded, PlannerStallRampsToZero) {
