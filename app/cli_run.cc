@@ -2,12 +2,15 @@
 // progress bar on a terminal (DESIGN.md 5).
 #include <unistd.h>
 
+#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <thread>
 
 #include "app/commands.h"
+#include "app/plant_session.h"
 #include "app/run_summary.h"
 #include "core/config_error.h"
 #include "core/recording.h"
@@ -26,6 +29,7 @@ struct RunOptions {
   std::string size = "1280x720";
   std::string plant = "sim";
   std::string record;
+  PlantSessionOptions devices;  // --plant, --tracker, --motors, --fault, --rearm-after
 };
 
 void WriteCsvHeader(std::ostream& os, const Simulation& sim) {
@@ -104,8 +108,16 @@ int RunScenario(const RunOptions& opt) {
       return kExitUsage;
     }
   }
-  Simulation sim(sc);
+  PlantSession session;
   std::string error;
+  bool usage = false;
+  PlantSessionOptions devices = opt.devices;
+  devices.plant = opt.plant;
+  if (!session.Open(devices, sc, &error, &usage)) {
+    std::cerr << "tendril run: " << error << "\n";
+    return usage ? kExitUsage : kExitFault;
+  }
+  Simulation sim(sc, session.TakePlant());
   if (!sim.Start(&error)) {
     std::cerr << "tendril run: plant failed to start: " << error << "\n";
     return kExitFault;
@@ -119,15 +131,27 @@ int RunScenario(const RunOptions& opt) {
   const long long total = sim.TotalCycles();
   const bool tty = isatty(STDERR_FILENO);
   int last_pct = -1;
+  // Device plants run in real time, one cycle per dt.
+  const auto wall0 = std::chrono::steady_clock::now();
   for (long long c = 0; c < total; ++c) {
+    if (session.realtime()) {
+      std::this_thread::sleep_until(wall0 + std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                                std::chrono::duration<double>(c * sc.sim.dt)));
+    }
+    session.BeforeStep(sim);
     sim.Step();
+    session.AfterStep(sim);
     if (csv.is_open()) WriteCsvRow(csv, sim);
     recorder.WriteCycle(sim);
     if (tty && (c % 256 == 0 || c + 1 == total)) Progress(c + 1, total, &last_pct);
   }
   sim.Stop();
+  session.Close();
   recorder.Close();
-  WriteRunSummary(std::cout, sim);
+  RunSummaryExtras extras;
+  extras.faults = [&](JsonWriter& w) { session.WriteFaults(w, sim); };
+  extras.fields = [&](JsonWriter& w) { session.WriteFields(w); };
+  WriteRunSummary(std::cout, sim, &extras);
   return kExitOk;
 }
 
@@ -146,6 +170,14 @@ void AddRunCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--size", opt->size, "Screenshot size WxH")->capture_default_str();
   cmd->add_option("--record", opt->record, "Record every cycle and event to this file");
   cmd->add_option("--plant", opt->plant, "sim | emulator | prototype")->capture_default_str();
+  cmd->add_option("--tracker", opt->devices.tracker, "--plant prototype: the Aurora's serial device");
+  cmd->add_option("--motors", opt->devices.motors, "--plant prototype: the EPOS4 line's serial device");
+  cmd->add_option("--fault", opt->devices.faults,
+                  "Inject NAME@T[+D] (repeatable): tracker-unplug, crc-errors, stale-frames, "
+                  "tracker-error-reply, obstacle-coil-missing, motor-timeout, drive-fault, "
+                  "planner-nan, planner-stall");
+  cmd->add_option("--rearm-after", opt->devices.rearm_after,
+                  "Re-arm (as the operator) this many seconds after the last fault cleared");
   cmd->callback([opt, exit_code] { *exit_code = RunScenario(*opt); });
 }
 

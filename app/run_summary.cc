@@ -4,7 +4,7 @@
 
 namespace tendril::app {
 
-void WriteRunSummary(std::ostream& os, const Simulation& sim) {
+void WriteRunSummary(std::ostream& os, const Simulation& sim, const RunSummaryExtras* extras) {
   const RunMetrics& m = sim.metrics();
   const CycleTimeStats ct = m.CycleTimes();
   JsonWriter w(os);
@@ -32,12 +32,17 @@ void WriteRunSummary(std::ostream& os, const Simulation& sim) {
   w.Key("cycle_time_us").BeginObject();
   w.Field("median", ct.median_us).Field("p99", ct.p99_us).Field("max", ct.max_us);
   w.EndObject();
-  w.Key("faults").BeginArray();
-  for (const FaultEvent& f : sim.faults()) {
-    w.BeginObject().Field("name", f.name).Field("detail", f.detail).Field("at_s", f.time_s);
-    w.EndObject();
+  if (extras && extras->faults) {
+    extras->faults(w);
+  } else {
+    w.Key("faults").BeginArray();
+    for (const FaultEvent& f : sim.faults()) {
+      w.BeginObject().Field("name", f.name).Field("detail", f.detail).Field("at_s", f.time_s);
+      w.EndObject();
+    }
+    w.EndArray();
   }
-  w.EndArray();
+  if (extras && extras->fields) extras->fields(w);
   w.EndObject();
 }
 

@@ -41,11 +41,16 @@ bool DriveLink::Start(const std::string& path, std::string* error) {
   }
   {
     std::lock_guard<std::mutex> lock(mu_);
-    if (!homed_) home_counts_ = counts;
+    if (!homed_) {
+      home_counts_ = counts;
+      const double L = model_.segments[0].normal_length;
+      home_lengths_ = options_.home_lengths.isZero(0.0) ? Vec3(L, L, L) : options_.home_lengths;
+    }
     homed_ = true;
     const double mpc = TendonMetersPerCount(model_.drives);
-    const double L = model_.segments[0].normal_length;
-    for (int j = 0; j < 3; ++j) snap_.lengths[j] = L + (counts[j] - home_counts_[j]) * mpc;
+    for (int j = 0; j < 3; ++j) {
+      snap_.lengths[j] = home_lengths_[j] + (counts[j] - home_counts_[j]) * mpc;
+    }
     snap_.measured_at_s = Now();
     snap_.all_enabled = true;
     requested_.setZero();
@@ -250,7 +255,7 @@ bool DriveLink::Cycle(double now, double dt) {
   if (ok) {
     const double mpc = TendonMetersPerCount(cfg);
     for (int j = 0; j < 3; ++j) {
-      snap_.lengths[j] = seg.normal_length + (counts[j] - home_counts_[j]) * mpc;
+      snap_.lengths[j] = home_lengths_[j] + (counts[j] - home_counts_[j]) * mpc;
     }
     snap_.measured_at_s = now;
   }

@@ -23,6 +23,9 @@ struct DriveLinkOptions {
   double period = 0.005;         // control period of the drive thread [s]
   double stall_timeout = 0.1;    // no Command for this long -> ramp to zero [s]
   double limit_margin = 0.002;   // beyond the tendon limit by this much -> quick stop [m]
+  // Tendon lengths at the encoder positions found by the first Start (homing) [m]; zero means
+  // the straight arm (every tendon at its normal length).
+  Vec3 home_lengths = Vec3::Zero();
 };
 
 class DriveLink {
@@ -83,6 +86,7 @@ class DriveLink {
   std::string rearm_error_;
   bool homed_ = false;
   Vec3 home_counts_ = Vec3::Zero();
+  Vec3 home_lengths_ = Vec3::Zero();
 };
 
 }  // namespace tendril::devices

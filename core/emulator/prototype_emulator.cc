@@ -4,7 +4,9 @@ namespace tendril::emulator {
 
 PrototypeEmulator::PrototypeEmulator(const RobotModel& model, PrototypeEmulatorOptions options) {
   const double L = model.segments.at(0).normal_length;
-  arm_ = std::make_unique<PhysicalArm>(model, Vec3(L, L, L));
+  const Vec3 initial =
+      options.initial_tendons.isZero(0.0) ? Vec3(L, L, L) : options.initial_tendons;
+  arm_ = std::make_unique<PhysicalArm>(model, initial);
   arm_->SetObstacle(options.obstacle);
   options.epos.node_ids = model.drives.node_ids;
   aurora_ = std::make_unique<AuroraEmulator>(arm_.get(), options.aurora);

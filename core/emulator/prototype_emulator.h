@@ -17,11 +17,12 @@ struct PrototypeEmulatorOptions {
   AuroraOptions aurora;
   Epos4Options epos;
   Vec3 obstacle = Vec3(0.04, 0.0, 0.10);  // obstacle coil, world [m]
+  Vec3 initial_tendons = Vec3::Zero();     // tendon lengths at power-on [m]; zero: straight
 };
 
 class PrototypeEmulator {
  public:
-  // Tendons start at their normal lengths (straight arm), encoders at zero.
+  // Tendons start at options.initial_tendons (default: straight), encoders at zero.
   explicit PrototypeEmulator(const RobotModel& model, PrototypeEmulatorOptions options = {});
   ~PrototypeEmulator();
   bool Start(std::string* error);
