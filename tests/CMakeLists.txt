@@ -34,3 +34,9 @@ if(TENDRIL_BENCHMARKS)
   add_executable(tendril_benchmarks ${TENDRIL_BENCH_SOURCES})
   target_link_libraries(tendril_benchmarks PRIVATE tendril_core benchmark::benchmark)
 endif()
+
+# libFuzzer targets (clang only): scripts/fuzz.sh.
+option(TENDRIL_FUZZ "Build the libFuzzer targets in tests/fuzz (clang)" OFF)
+if(TENDRIL_FUZZ)
+  add_subdirectory(fuzz)
+endif()
