@@ -19,7 +19,8 @@ void OnSignal(int) { g_stop = 1; }
 struct EmulateOptions {
   std::string what;
   std::string robot = "prototype";
-  std::string scenario;  // start the arm in this scenario's initial shape, obstacle coil on its first obstacle
+  std::string scenario;  // start the arm in this scenario's initial shape, obstacle coil on its
+                         // first obstacle
   std::vector<std::string> faults;  // NAME@T: switched on T seconds after start
   double duration = 0;              // 0: until Ctrl+C
 };
@@ -37,7 +38,8 @@ int RunEmulate(const EmulateOptions& opt) {
       const Scenario sc = LoadScenario(opt.scenario);
       model = sc.robot;
       if (model.num_segments() != 1) {
-        std::cerr << "tendril emulate: scenario '" << sc.name << "' is not for the 1-segment prototype\n";
+        std::cerr << "tendril emulate: scenario '" << sc.name
+                  << "' is not for the 1-segment prototype\n";
         return kExitUsage;
       }
       for (int j = 0; j < 3; ++j) eo.initial_tendons[j] = sc.initial_q[TendonIndex(0, j)];
@@ -68,8 +70,8 @@ int RunEmulate(const EmulateOptions& opt) {
     std::cerr << "tendril emulate: " << error << "\n";
     return kExitFault;
   }
-  std::cout << "{\"tracker\": \"" << emu.tracker_path() << "\", \"motors\": \""
-            << emu.motors_path() << "\"}\n"
+  std::cout << "{\"tracker\": \"" << emu.tracker_path() << "\", \"motors\": \"" << emu.motors_path()
+            << "\"}\n"
             << std::flush;
   std::cerr << "Aurora emulator on " << emu.tracker_path() << " (9600 baud until COMM), "
             << "3 x EPOS4 (nodes " << model.drives.node_ids[0] << ", " << model.drives.node_ids[1]

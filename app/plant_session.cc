@@ -68,8 +68,8 @@ std::vector<std::string> FaultNames() {
 PlantSession::PlantSession() = default;
 PlantSession::~PlantSession() { Close(); }
 
-bool PlantSession::Open(const PlantSessionOptions& options, const Scenario& sc,
-                        std::string* error, bool* usage) {
+bool PlantSession::Open(const PlantSessionOptions& options, const Scenario& sc, std::string* error,
+                        bool* usage) {
   options_ = options;
   *usage = true;
   if (options.plant == "sim") {
@@ -137,8 +137,8 @@ bool PlantSession::Open(const PlantSessionOptions& options, const Scenario& sc,
   std::unique_ptr<Plant> inner;
   if (kind_ == Kind::kSim) {
     if (injections_.empty()) return true;  // Simulation builds its own simulated plant
-    inner = std::make_unique<SimulatedPlant>(sc.robot, sc.initial_q, sc.sim.tracker_noise,
-                                             sc.sim.seed);
+    inner =
+        std::make_unique<SimulatedPlant>(sc.robot, sc.initial_q, sc.sim.tracker_noise, sc.sim.seed);
   } else {
     devices::PrototypePlantOptions po;
     po.drives.home_lengths = Vec3(sc.initial_q[TendonIndex(0, 0)], sc.initial_q[TendonIndex(0, 1)],
@@ -155,7 +155,12 @@ bool PlantSession::Open(const PlantSessionOptions& options, const Scenario& sc,
       po.tracker_path = options.tracker;
       po.motors_path = options.motors;
     }
-    auto device = std::make_unique<devices::PrototypePlant>(sc.robot, po);
+    RobotModel robot = sc.robot;
+    // The in-process emulators share the CPU with the planner: allow 50 ms drive replies
+    // (a real EPOS4 answers in about 1 ms; the robot file's 20 ms is meant for it).
+    if (kind_ == Kind::kEmulator)
+      robot.drives.reply_timeout = std::max(robot.drives.reply_timeout, 0.05);
+    auto device = std::make_unique<devices::PrototypePlant>(robot, po);
     device_ = device.get();
     inner = std::move(device);
   }
@@ -240,8 +245,9 @@ void PlantSession::AfterStep(Simulation& sim) {
   if (sim.holding()) {
     double hold_at = -1;
     if (device_) {
+      // The current HOLD is the last event that caused one.
       for (const auto& e : device_events) {
-        if (e.caused_hold && e.hold_at_s >= 0) hold_at = e.hold_at_s - plant_offset_;
+        if (e.caused_hold) hold_at = e.hold_at_s >= 0 ? e.hold_at_s - plant_offset_ : -1;
       }
       if (!device_->held()) hold_at = -1;
     } else if (sim.commanded_qdot().isZero(0.0)) {

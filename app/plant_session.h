@@ -16,11 +16,11 @@
 namespace tendril::app {
 
 struct PlantSessionOptions {
-  std::string plant = "sim";  // sim | emulator | prototype
-  std::string tracker;        // prototype: the Aurora's serial device
-  std::string motors;         // prototype: the EPOS4 line's serial device
+  std::string plant = "sim";        // sim | emulator | prototype
+  std::string tracker;              // prototype: the Aurora's serial device
+  std::string motors;               // prototype: the EPOS4 line's serial device
   std::vector<std::string> faults;  // NAME@T or NAME@T+D (D: how long it lasts, default 0.5 s)
-  double rearm_after = 0;     // re-arm this long after the last fault cleared; 0: never
+  double rearm_after = 0;           // re-arm this long after the last fault cleared; 0: never
 };
 
 // Names accepted by --fault.
@@ -58,10 +58,10 @@ class PlantSession {
   PlantSessionOptions options_;
   std::unique_ptr<emulator::PrototypeEmulator> emulator_;
   std::unique_ptr<Plant> plant_;
-  InjectingPlant* injector_ = nullptr;     // owned by the Simulation once taken
+  InjectingPlant* injector_ = nullptr;         // owned by the Simulation once taken
   devices::PrototypePlant* device_ = nullptr;  // idem
   std::vector<Injection> injections_;
-  double plant_offset_ = 0;   // plant clock - run time
+  double plant_offset_ = 0;  // plant clock - run time
   bool offset_known_ = false;
   // HOLD bookkeeping for motion_after_hold_m.
   double hold_reached_at_ = -1;

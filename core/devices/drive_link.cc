@@ -11,9 +11,7 @@ DriveLink::DriveLink(const RobotModel& model, DriveLinkOptions options, Clock::t
 
 DriveLink::~DriveLink() { Stop(); }
 
-double DriveLink::Now() const {
-  return std::chrono::duration<double>(Clock::now() - t0_).count();
-}
+double DriveLink::Now() const { return std::chrono::duration<double>(Clock::now() - t0_).count(); }
 
 namespace {
 
@@ -126,7 +124,8 @@ void DriveLink::Run() {
   double last = Now();
   auto next = Clock::now();
   while (running_) {
-    next += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.period));
+    next +=
+        std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.period));
     const double now = Now();
     Cycle(now, now - last);
     last = now;
@@ -176,9 +175,10 @@ bool DriveLink::Cycle(double now, double dt) {
     lengths = snap_.lengths;
   }
   if (stall_event) {
-    Event(PlantFault::kBadCommand, "planner stall: no command for " +
-                                       std::to_string(static_cast<int>(options_.stall_timeout * 1000)) +
-                                       " ms, ramping to zero",
+    Event(PlantFault::kBadCommand,
+          "planner stall: no command for " +
+              std::to_string(static_cast<int>(options_.stall_timeout * 1000)) +
+              " ms, ramping to zero",
           now);
   }
   const double vmax = model_.limits.tendon_speed;
@@ -199,9 +199,10 @@ bool DriveLink::Cycle(double now, double dt) {
     }
   }
   if (breach) {
-    Event(PlantFault::kLimit, "drives: tendon lengths " + std::to_string(lengths[0]) + ", " +
-                                  std::to_string(lengths[1]) + ", " + std::to_string(lengths[2]) +
-                                  " m outside the hard limits",
+    Event(PlantFault::kLimit,
+          "drives: tendon lengths " + std::to_string(lengths[0]) + ", " +
+              std::to_string(lengths[1]) + ", " + std::to_string(lengths[2]) +
+              " m outside the hard limits",
           now);
     quick_stop_request_ = true;
   }

@@ -20,9 +20,9 @@
 namespace tendril::devices {
 
 struct DriveLinkOptions {
-  double period = 0.005;         // control period of the drive thread [s]
-  double stall_timeout = 0.1;    // no Command for this long -> ramp to zero [s]
-  double limit_margin = 0.002;   // beyond the tendon limit by this much -> quick stop [m]
+  double period = 0.005;        // control period of the drive thread [s]
+  double stall_timeout = 0.1;   // no Command for this long -> ramp to zero [s]
+  double limit_margin = 0.002;  // beyond the tendon limit by this much -> quick stop [m]
   // Tendon lengths at the encoder positions found by the first Start (homing) [m]; zero means
   // the straight arm (every tendon at its normal length).
   Vec3 home_lengths = Vec3::Zero();
@@ -32,12 +32,12 @@ class DriveLink {
  public:
   using Clock = std::chrono::steady_clock;
   struct Snapshot {
-    Vec3 lengths = Vec3::Zero();   // measured tendon lengths [m]
-    Vec3 applied = Vec3::Zero();   // tendon velocities last sent [m/s]
+    Vec3 lengths = Vec3::Zero();  // measured tendon lengths [m]
+    Vec3 applied = Vec3::Zero();  // tendon velocities last sent [m/s]
     double measured_at_s = -1;
     bool all_enabled = false;
     bool quick_stopped = false;
-    double zero_since_s = -1;      // applied velocities have been zero since then (-1: moving)
+    double zero_since_s = -1;  // applied velocities have been zero since then (-1: moving)
     uint64_t motor_commands = 0;
     double last_event_s = -1;
   };

@@ -36,8 +36,7 @@ bool Epos4Bus::Open(const std::string& path, int baud, std::string* error) {
 }
 
 std::string Epos4Bus::Name(uint8_t node, uint16_t index) const {
-  return "EPOS4 node " + std::to_string(node) + " on " + port_.path() + ", object " +
-         Hex(index, 4);
+  return "EPOS4 node " + std::to_string(node) + " on " + port_.path() + ", object " + Hex(index, 4);
 }
 
 bool Epos4Bus::Transact(uint8_t opcode, const std::vector<uint8_t>& data, Msv2Frame* reply,
@@ -147,17 +146,16 @@ bool Epos4Bus::EnableVelocityMode(uint8_t node, uint32_t max_rpm, uint32_t accel
       return false;
     }
   }
-  const bool ok = Write(node, kModesOfOperation, 0, static_cast<uint8_t>(kProfileVelocityMode),
-                        error) &&
-                  Write(node, kMaxProfileVelocity, 0, max_rpm, error) &&
-                  Write(node, kProfileAcceleration, 0, accel_rpm_s, error) &&
-                  Write(node, kProfileDeceleration, 0, accel_rpm_s, error) &&
-                  Write(node, kQuickStopDeceleration, 0, 4 * accel_rpm_s, error) &&
-                  Write(node, kAbortConnectionOption, 0, 3, error) &&  // quick stop on host loss
-                  Write(node, kTargetVelocity, 0, 0, error) &&
-                  Write(node, kControlword, 0, 0x06, error) &&
-                  Write(node, kControlword, 0, 0x07, error) &&
-                  Write(node, kControlword, 0, 0x0F, error) && Statusword(node, &sw, error);
+  const bool ok =
+      Write(node, kModesOfOperation, 0, static_cast<uint8_t>(kProfileVelocityMode), error) &&
+      Write(node, kMaxProfileVelocity, 0, max_rpm, error) &&
+      Write(node, kProfileAcceleration, 0, accel_rpm_s, error) &&
+      Write(node, kProfileDeceleration, 0, accel_rpm_s, error) &&
+      Write(node, kQuickStopDeceleration, 0, 4 * accel_rpm_s, error) &&
+      Write(node, kAbortConnectionOption, 0, 3, error) &&  // quick stop on host loss
+      Write(node, kTargetVelocity, 0, 0, error) && Write(node, kControlword, 0, 0x06, error) &&
+      Write(node, kControlword, 0, 0x07, error) && Write(node, kControlword, 0, 0x0F, error) &&
+      Statusword(node, &sw, error);
   if (!ok) return false;
   if (!StatusEnabled(sw)) {
     char buf[8];

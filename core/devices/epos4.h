@@ -55,8 +55,7 @@ class Epos4Bus {
 
   // Profile velocity mode with the given limits, target 0, quick stop on host loss, then
   // shutdown -> switch on -> enable; a faulted drive gets a fault reset first.
-  bool EnableVelocityMode(uint8_t node, uint32_t max_rpm, uint32_t accel_rpm_s,
-                          std::string* error);
+  bool EnableVelocityMode(uint8_t node, uint32_t max_rpm, uint32_t accel_rpm_s, std::string* error);
   // Controlword quick stop (0x02): the drive decelerates on its quick stop ramp.
   bool QuickStop(uint8_t node, std::string* error);
   // Rising edge of controlword bit 7.

@@ -147,8 +147,8 @@ Msv2Decoder::Result Msv2Decoder::Feed(const uint8_t* data, size_t size, size_t* 
         *consumed = i + 1;
         if (expected != crc_) {
           ++corrupt_frames_;
-          *error = "frame CRC " + Hex(crc_, 4) + " != computed " + Hex(expected, 4) +
-                   " (opcode " + Hex(opcode_, 2) + ", " + std::to_string(len_) + " words)";
+          *error = "frame CRC " + Hex(crc_, 4) + " != computed " + Hex(expected, 4) + " (opcode " +
+                   Hex(opcode_, 2) + ", " + std::to_string(len_) + " words)";
           Reset();
           return Result::kCorrupt;
         }

@@ -113,28 +113,50 @@ int NdiErrorCode(std::string_view body) {
 
 const char* NdiErrorText(int code) {
   switch (code) {
-    case 0x01: return "invalid command";
-    case 0x02: return "command too long";
-    case 0x03: return "command too short";
-    case 0x04: return "bad CRC in command";
-    case 0x05: return "command timed out";
-    case 0x06: return "COMM setup failed";
-    case 0x07: return "wrong parameter count";
-    case 0x08: return "invalid port handle";
-    case 0x0C: return "invalid in current mode";
-    case 0x0D: return "no tool";
-    case 0x0E: return "port handle not initialized";
-    case 0x0F: return "port handle not enabled";
-    case 0x10: return "system not initialized";
-    case 0x11: return "TSTOP failed";
-    case 0x12: return "TSTART failed";
-    case 0x13: return "PINIT failed";
-    case 0x23: return "parameter out of range";
-    case 0x2B: return "port handle not allocated";
-    case 0x2C: return "port unoccupied";
-    case 0x2D: return "all port handles allocated";
-    case 0x42: return "device not present";
-    default: return "unknown error";
+    case 0x01:
+      return "invalid command";
+    case 0x02:
+      return "command too long";
+    case 0x03:
+      return "command too short";
+    case 0x04:
+      return "bad CRC in command";
+    case 0x05:
+      return "command timed out";
+    case 0x06:
+      return "COMM setup failed";
+    case 0x07:
+      return "wrong parameter count";
+    case 0x08:
+      return "invalid port handle";
+    case 0x0C:
+      return "invalid in current mode";
+    case 0x0D:
+      return "no tool";
+    case 0x0E:
+      return "port handle not initialized";
+    case 0x0F:
+      return "port handle not enabled";
+    case 0x10:
+      return "system not initialized";
+    case 0x11:
+      return "TSTOP failed";
+    case 0x12:
+      return "TSTART failed";
+    case 0x13:
+      return "PINIT failed";
+    case 0x23:
+      return "parameter out of range";
+    case 0x2B:
+      return "port handle not allocated";
+    case 0x2C:
+      return "port unoccupied";
+    case 0x2D:
+      return "all port handles allocated";
+    case 0x42:
+      return "device not present";
+    default:
+      return "unknown error";
   }
 }
 
@@ -156,8 +178,8 @@ bool NdiParseBxBody(const uint8_t* body, size_t size, NdiFrame* frame, std::stri
   if (!need(1, "the handle count")) return false;
   const int count = body[pos++];
   if (count > kNdiMaxTools) {
-    *error = "BX reports " + std::to_string(count) + " handles; at most " +
-             std::to_string(kNdiMaxTools);
+    *error =
+        "BX reports " + std::to_string(count) + " handles; at most " + std::to_string(kNdiMaxTools);
     return false;
   }
   for (int i = 0; i < count; ++i) {

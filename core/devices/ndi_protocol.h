@@ -44,9 +44,9 @@ const char* NdiErrorText(int code);
 
 struct NdiTool {
   uint8_t handle = 0;
-  bool valid = false;     // transform present
-  bool missing = false;   // tool not seen (or out of volume)
-  bool disabled = false;  // no data at all
+  bool valid = false;          // transform present
+  bool missing = false;        // tool not seen (or out of volume)
+  bool disabled = false;       // no data at all
   double q[4] = {1, 0, 0, 0};  // unit quaternion q0 qx qy qz (tracker frame)
   Vec3 position_mm = Vec3::Zero();
   double rms_mm = 0;
@@ -77,8 +77,8 @@ class NdiStreamAssembler {
   enum class Kind { kAscii, kBinary, kCorrupt };
   struct Item {
     Kind kind = Kind::kCorrupt;
-    std::string text;          // kAscii: body without CRC; kCorrupt: what was wrong
-    std::vector<uint8_t> bx;   // kBinary: body without header and body CRC
+    std::string text;         // kAscii: body without CRC; kCorrupt: what was wrong
+    std::vector<uint8_t> bx;  // kBinary: body without header and body CRC
   };
 
   void Feed(const uint8_t* data, size_t size);

@@ -16,14 +16,22 @@ double Since(Clock::time_point t0) {
 // COMM baud code of a rate (DEVICES.md).
 char BaudCode(int baud) {
   switch (baud) {
-    case 9600: return '0';
-    case 19200: return '2';
-    case 38400: return '3';
-    case 57600: return '4';
-    case 115200: return '5';
-    case 921600: return '6';
-    case 230400: return 'A';
-    default: return 0;
+    case 9600:
+      return '0';
+    case 19200:
+      return '2';
+    case 38400:
+      return '3';
+    case 57600:
+      return '4';
+    case 115200:
+      return '5';
+    case 921600:
+      return '6';
+    case 230400:
+      return 'A';
+    default:
+      return 0;
   }
 }
 
@@ -37,8 +45,8 @@ bool NdiTracker::NextItem(double timeout, NdiStreamAssembler::Item* item, std::s
   while (!assembler_.Next(item)) {
     const double left = timeout - Since(t0);
     if (left <= 0) {
-      *error = Where() + ": no reply within " + std::to_string(static_cast<int>(timeout * 1000)) +
-               " ms";
+      *error =
+          Where() + ": no reply within " + std::to_string(static_cast<int>(timeout * 1000)) + " ms";
       return false;
     }
     const int n = port_.Read(buf, sizeof buf, std::max(1, static_cast<int>(left * 1000)), error);
@@ -62,9 +70,9 @@ bool NdiTracker::Command(const std::string& command, double timeout, std::string
     return false;
   }
   if (item.kind != NdiStreamAssembler::Kind::kAscii) {
-    *error = Where() + ": " + command + ": " +
-             (item.kind == NdiStreamAssembler::Kind::kBinary ? "unexpected binary reply"
-                                                             : item.text);
+    *error =
+        Where() + ": " + command + ": " +
+        (item.kind == NdiStreamAssembler::Kind::kBinary ? "unexpected binary reply" : item.text);
     log_.push_back(command + " -> (" + *error + ")");
     return false;
   }
@@ -190,8 +198,7 @@ bool NdiTracker::RestartTracking(std::string* error) {
   return ExpectOkay("TSTART:", error);
 }
 
-NdiTracker::PollResult NdiTracker::Poll(NdiFrame* frame, std::string* detail,
-                                        int* device_error) {
+NdiTracker::PollResult NdiTracker::Poll(NdiFrame* frame, std::string* detail, int* device_error) {
   *device_error = -1;
   if (!port_.is_open()) {
     *detail = "tracker: not connected";
@@ -219,8 +226,8 @@ NdiTracker::PollResult NdiTracker::Poll(NdiFrame* frame, std::string* detail,
     const int code = NdiErrorCode(item.text);
     if (code >= 0) {
       *device_error = code;
-      *detail = Where() + ": " + command + " answered " + item.text + " (" + NdiErrorText(code) +
-                ")";
+      *detail =
+          Where() + ": " + command + " answered " + item.text + " (" + NdiErrorText(code) + ")";
       return PollResult::kDeviceError;
     }
     if (options_.use_tx) {

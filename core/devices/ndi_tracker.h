@@ -13,12 +13,12 @@
 namespace tendril::devices {
 
 struct NdiTrackerOptions {
-  int baud = 115200;            // rate after COMM
-  double init_timeout = 5.0;    // first INIT may take this long [s]
-  double reset_timeout = 7.0;   // wait for RESET after a serial break [s]
-  double reply_timeout = 0.1;   // any other reply [s]
-  double comm_settle = 0.15;    // wait between OKAY to COMM and switching the host's rate [s]
-  bool use_tx = false;          // poll TX:0801 instead of BX:0801
+  int baud = 115200;           // rate after COMM
+  double init_timeout = 5.0;   // first INIT may take this long [s]
+  double reset_timeout = 7.0;  // wait for RESET after a serial break [s]
+  double reply_timeout = 0.1;  // any other reply [s]
+  double comm_settle = 0.15;   // wait between OKAY to COMM and switching the host's rate [s]
+  bool use_tx = false;         // poll TX:0801 instead of BX:0801
 };
 
 class NdiTracker {

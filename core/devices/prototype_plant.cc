@@ -173,7 +173,8 @@ bool PrototypePlant::Rearm(std::string* error) {
     std::lock_guard<std::mutex> lock(mu_);
     cleared_after = fault_cleared_after_s_;
   }
-  if (!t.valid || t.pose_at_s <= cleared_after || Now() - t.pose_at_s > model_.tracker.max_frame_age) {
+  if (!t.valid || t.pose_at_s <= cleared_after ||
+      Now() - t.pose_at_s > model_.tracker.max_frame_age) {
     *error = std::string("tracker: no valid frame since the last fault") +
              (t.connected ? "" : " (reconnecting)");
     return false;

@@ -77,7 +77,7 @@ class PrototypePlant : public Plant {
   bool held_ = false;
   PlantStatus hold_status_;
   std::vector<PlantEvent> events_;
-  int hold_event_ = -1;  // index of the event that caused the current HOLD
+  int hold_event_ = -1;               // index of the event that caused the current HOLD
   double fault_cleared_after_s_ = 0;  // re-arm needs a frame newer than this
 };
 

@@ -13,14 +13,29 @@ namespace tendril::devices {
 
 bool BaudConstant(int baud, unsigned* speed) {
   switch (baud) {
-    case 9600: *speed = B9600; return true;
-    case 19200: *speed = B19200; return true;
-    case 38400: *speed = B38400; return true;
-    case 57600: *speed = B57600; return true;
-    case 115200: *speed = B115200; return true;
-    case 230400: *speed = B230400; return true;
-    case 921600: *speed = B921600; return true;
-    default: return false;
+    case 9600:
+      *speed = B9600;
+      return true;
+    case 19200:
+      *speed = B19200;
+      return true;
+    case 38400:
+      *speed = B38400;
+      return true;
+    case 57600:
+      *speed = B57600;
+      return true;
+    case 115200:
+      *speed = B115200;
+      return true;
+    case 230400:
+      *speed = B230400;
+      return true;
+    case 921600:
+      *speed = B921600;
+      return true;
+    default:
+      return false;
   }
 }
 

@@ -23,8 +23,7 @@ std::string ToolProblem(const NdiTool* t, const char* name) {
 
 }  // namespace
 
-TrackerLink::TrackerLink(const RobotModel& model, NdiTrackerOptions options,
-                         Clock::time_point t0)
+TrackerLink::TrackerLink(const RobotModel& model, NdiTrackerOptions options, Clock::time_point t0)
     : model_(model), options_(options), t0_(t0), tracker_(options) {}
 
 TrackerLink::~TrackerLink() { Stop(); }
@@ -105,7 +104,8 @@ void TrackerLink::Run() {
     bool restart = false, drop = false;
     {
       std::lock_guard<std::mutex> lock(mu_);
-      if (result != NdiTracker::PollResult::kTimeout && result != NdiTracker::PollResult::kLinkDown) {
+      if (result != NdiTracker::PollResult::kTimeout &&
+          result != NdiTracker::PollResult::kLinkDown) {
         snap_.reply_at_s = now;
         timeouts = 0;
       }
@@ -117,10 +117,10 @@ void TrackerLink::Run() {
         case NdiTracker::PollResult::kCorrupt:
           ++snap_.corrupt;
           if (++consecutive_corrupt_ >= 2) {
-            Event(PlantFault::kTrackerInvalid,
-                  std::to_string(consecutive_corrupt_) + " corrupt replies in a row, last: " +
-                      detail,
-                  now);
+            Event(
+                PlantFault::kTrackerInvalid,
+                std::to_string(consecutive_corrupt_) + " corrupt replies in a row, last: " + detail,
+                now);
           }
           break;
         case NdiTracker::PollResult::kDeviceError:
@@ -158,16 +158,17 @@ void TrackerLink::OnFrame(const NdiFrame& f, double now) {
   const auto& handles = tracker_.enabled_handles();
   const TrackerConfig& cfg = model_.tracker;
   if (cfg.tip_tool >= static_cast<int>(handles.size())) {
-    Event(PlantFault::kTrackerInvalid, "tracker: only " + std::to_string(handles.size()) +
-                                           " tools enabled, tip is tool " +
-                                           std::to_string(cfg.tip_tool),
+    Event(PlantFault::kTrackerInvalid,
+          "tracker: only " + std::to_string(handles.size()) + " tools enabled, tip is tool " +
+              std::to_string(cfg.tip_tool),
           now);
     return;
   }
   const NdiTool* tip = f.Find(handles[cfg.tip_tool]);
-  const NdiTool* obstacle = cfg.obstacle_tool >= 0 && cfg.obstacle_tool < static_cast<int>(handles.size())
-                                ? f.Find(handles[cfg.obstacle_tool])
-                                : nullptr;
+  const NdiTool* obstacle =
+      cfg.obstacle_tool >= 0 && cfg.obstacle_tool < static_cast<int>(handles.size())
+          ? f.Find(handles[cfg.obstacle_tool])
+          : nullptr;
   // Frame counter: repeats are normal when polling faster than 40 Hz; going back is not.
   const uint32_t number = tip != nullptr ? tip->frame : 0;
   if (have_frame_ && number < last_frame_) {
@@ -208,8 +209,8 @@ void TrackerLink::OnFrame(const NdiFrame& f, double now) {
     snap_.valid = false;
     if (++consecutive_implausible_ >= 2) {
       Event(PlantFault::kTrackerInvalid,
-            "tracker frame " + std::to_string(number) + ": implausible tip pose twice: " +
-                implausible,
+            "tracker frame " + std::to_string(number) +
+                ": implausible tip pose twice: " + implausible,
             now);
     }
     return;

@@ -27,9 +27,9 @@ class TrackerLink {
   using Clock = std::chrono::steady_clock;
   struct Snapshot {
     bool connected = false;
-    bool valid = false;       // latest accepted pose is usable
-    double pose_at_s = -1;    // arrival of the newest accepted frame
-    double reply_at_s = -1;   // arrival of the newest reply of any kind
+    bool valid = false;      // latest accepted pose is usable
+    double pose_at_s = -1;   // arrival of the newest accepted frame
+    double reply_at_s = -1;  // arrival of the newest reply of any kind
     double last_event_s = -1;
     uint32_t frame = 0;
     Vec3 tip = Vec3::Zero();  // world [m]

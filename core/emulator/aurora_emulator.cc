@@ -16,7 +16,9 @@ uint16_t Crc(const uint8_t* p, size_t n) {
   }
   return crc;
 }
-uint16_t Crc(const std::string& s) { return Crc(reinterpret_cast<const uint8_t*>(s.data()), s.size()); }
+uint16_t Crc(const std::string& s) {
+  return Crc(reinterpret_cast<const uint8_t*>(s.data()), s.size());
+}
 
 std::string Hex(uint32_t v, int digits) {
   char buf[16];
@@ -51,14 +53,22 @@ void PutF32(std::vector<uint8_t>* b, double v) {
 
 int BaudFromCode(char c) {
   switch (c) {
-    case '0': return 9600;
-    case '2': return 19200;
-    case '3': return 38400;
-    case '4': return 57600;
-    case '5': return 115200;
-    case '6': return 921600;
-    case 'A': return 230400;
-    default: return 0;  // 14400 and 1228739 have no termios rate here
+    case '0':
+      return 9600;
+    case '2':
+      return 19200;
+    case '3':
+      return 38400;
+    case '4':
+      return 57600;
+    case '5':
+      return 115200;
+    case '6':
+      return 921600;
+    case 'A':
+      return 230400;
+    default:
+      return 0;  // 14400 and 1228739 have no termios rate here
   }
 }
 

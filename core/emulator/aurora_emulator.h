@@ -19,8 +19,8 @@ namespace tendril::emulator {
 
 struct AuroraOptions {
   double frame_rate_hz = 40;
-  double latency_s = 0.008;      // pose in a frame is this old when the frame appears
-  double noise_mm = 0.05;        // position noise (1 sigma)
+  double latency_s = 0.008;        // pose in a frame is this old when the frame appears
+  double noise_mm = 0.05;          // position noise (1 sigma)
   bool ignore_first_init = false;  // models a device that needs a serial break (see .cc)
   uint32_t seed = 7;
 };

@@ -4,14 +4,22 @@ namespace tendril::emulator {
 
 const char* EmulatorFaultName(EmulatorFault f) {
   switch (f) {
-    case EmulatorFault::kTrackerUnplug: return "tracker-unplug";
-    case EmulatorFault::kCrcErrors: return "crc-errors";
-    case EmulatorFault::kStaleFrames: return "stale-frames";
-    case EmulatorFault::kTrackerErrorReply: return "tracker-error-reply";
-    case EmulatorFault::kObstacleCoilMissing: return "obstacle-coil-missing";
-    case EmulatorFault::kMotorTimeout: return "motor-timeout";
-    case EmulatorFault::kDriveFault: return "drive-fault";
-    case EmulatorFault::kCount: break;
+    case EmulatorFault::kTrackerUnplug:
+      return "tracker-unplug";
+    case EmulatorFault::kCrcErrors:
+      return "crc-errors";
+    case EmulatorFault::kStaleFrames:
+      return "stale-frames";
+    case EmulatorFault::kTrackerErrorReply:
+      return "tracker-error-reply";
+    case EmulatorFault::kObstacleCoilMissing:
+      return "obstacle-coil-missing";
+    case EmulatorFault::kMotorTimeout:
+      return "motor-timeout";
+    case EmulatorFault::kDriveFault:
+      return "drive-fault";
+    case EmulatorFault::kCount:
+      break;
   }
   return "unknown";
 }

@@ -7,10 +7,10 @@ namespace tendril::emulator {
 namespace {
 
 constexpr uint8_t kDle = 0x90, kStx = 0x02;
-constexpr uint32_t kNoObject = 0x06020000;   // object does not exist
-constexpr uint32_t kReadOnly = 0x06010002;   // attempt to write a read-only object
-constexpr uint32_t kBadValue = 0x06090030;   // value range exceeded
-constexpr uint32_t kBadState = 0x08000022;   // not possible in the present device state
+constexpr uint32_t kNoObject = 0x06020000;  // object does not exist
+constexpr uint32_t kReadOnly = 0x06010002;  // attempt to write a read-only object
+constexpr uint32_t kBadValue = 0x06090030;  // value range exceeded
+constexpr uint32_t kBadState = 0x08000022;  // not possible in the present device state
 
 // CRC-CCITT as CRC-16/XMODEM over the bytes in transmission order of maxon's words: len,
 // opcode, then each data word high byte first. Equivalent to maxon's augmented word algorithm
@@ -165,12 +165,18 @@ void Epos4Emulator::Respond(const std::vector<uint8_t>& data) {
 
 uint16_t Epos4Emulator::Statusword(const Drive& d) const {
   switch (d.state) {
-    case State::kSwitchOnDisabled: return 0x0250;
-    case State::kReadyToSwitchOn: return 0x0231;
-    case State::kSwitchedOn: return 0x0233;
-    case State::kEnabled: return 0x0237;
-    case State::kQuickStop: return 0x0217;
-    case State::kFault: return 0x0218;
+    case State::kSwitchOnDisabled:
+      return 0x0250;
+    case State::kReadyToSwitchOn:
+      return 0x0231;
+    case State::kSwitchedOn:
+      return 0x0233;
+    case State::kEnabled:
+      return 0x0237;
+    case State::kQuickStop:
+      return 0x0217;
+    case State::kFault:
+      return 0x0218;
   }
   return 0;
 }
@@ -207,19 +213,45 @@ uint32_t Epos4Emulator::ReadObject(Drive* d, uint16_t index, uint8_t sub, uint32
   const int i = static_cast<int>(d - drives_.data());
   if (sub != 0 && index != 0x1018) return kNoObject;
   switch (index) {
-    case 0x1000: *value = 0x00020192; return 0;  // CiA 402 servo drive
-    case 0x1001: *value = d->state == State::kFault ? 0x01 : 0x00; return 0;
-    case 0x603F: *value = d->error_code; return 0;
-    case 0x6040: *value = d->controlword; return 0;
-    case 0x6041: *value = Statusword(*d); return 0;
-    case 0x6060: *value = static_cast<uint8_t>(d->mode); return 0;
-    case 0x6061: *value = static_cast<uint8_t>(d->mode); return 0;
-    case 0x60FF: *value = static_cast<uint32_t>(d->target_rpm); return 0;
-    case 0x607F: *value = d->max_rpm; return 0;
-    case 0x6083: *value = d->accel; return 0;
-    case 0x6084: *value = d->decel; return 0;
-    case 0x6085: *value = d->quick_stop_decel; return 0;
-    case 0x6007: *value = d->abort_option; return 0;
+    case 0x1000:
+      *value = 0x00020192;
+      return 0;  // CiA 402 servo drive
+    case 0x1001:
+      *value = d->state == State::kFault ? 0x01 : 0x00;
+      return 0;
+    case 0x603F:
+      *value = d->error_code;
+      return 0;
+    case 0x6040:
+      *value = d->controlword;
+      return 0;
+    case 0x6041:
+      *value = Statusword(*d);
+      return 0;
+    case 0x6060:
+      *value = static_cast<uint8_t>(d->mode);
+      return 0;
+    case 0x6061:
+      *value = static_cast<uint8_t>(d->mode);
+      return 0;
+    case 0x60FF:
+      *value = static_cast<uint32_t>(d->target_rpm);
+      return 0;
+    case 0x607F:
+      *value = d->max_rpm;
+      return 0;
+    case 0x6083:
+      *value = d->accel;
+      return 0;
+    case 0x6084:
+      *value = d->decel;
+      return 0;
+    case 0x6085:
+      *value = d->quick_stop_decel;
+      return 0;
+    case 0x6007:
+      *value = d->abort_option;
+      return 0;
     case 0x6064: {
       const ArmTruth t = arm_->Sample();
       *value = static_cast<uint32_t>(static_cast<int32_t>(std::lround(t.counts[i])));
@@ -230,30 +262,50 @@ uint32_t Epos4Emulator::ReadObject(Drive* d, uint16_t index, uint8_t sub, uint32
       *value = static_cast<uint32_t>(static_cast<int32_t>(std::lround(t.velocity_rpm[i])));
       return 0;
     }
-    default: return kNoObject;
+    default:
+      return kNoObject;
   }
 }
 
 uint32_t Epos4Emulator::WriteObject(Drive* d, uint16_t index, uint8_t sub, uint32_t value) {
   if (sub != 0) return kNoObject;
   switch (index) {
-    case 0x6040: Controlword(d, static_cast<uint16_t>(value)); return 0;
+    case 0x6040:
+      Controlword(d, static_cast<uint16_t>(value));
+      return 0;
     case 0x6060:
       if (d->state == State::kEnabled) return kBadState;
       d->mode = static_cast<int8_t>(value);
       return 0;
-    case 0x60FF: d->target_rpm = static_cast<int32_t>(value); return 0;
+    case 0x60FF:
+      d->target_rpm = static_cast<int32_t>(value);
+      return 0;
     case 0x607F:
       if (value == 0 || value > 50000) return kBadValue;
       d->max_rpm = value;
       return 0;
-    case 0x6083: d->accel = value; return 0;
-    case 0x6084: d->decel = value; return 0;
-    case 0x6085: d->quick_stop_decel = value; return 0;
-    case 0x6007: d->abort_option = static_cast<uint16_t>(value); return 0;
-    case 0x1000: case 0x1001: case 0x603F: case 0x6041: case 0x6061: case 0x6064: case 0x606C:
+    case 0x6083:
+      d->accel = value;
+      return 0;
+    case 0x6084:
+      d->decel = value;
+      return 0;
+    case 0x6085:
+      d->quick_stop_decel = value;
+      return 0;
+    case 0x6007:
+      d->abort_option = static_cast<uint16_t>(value);
+      return 0;
+    case 0x1000:
+    case 0x1001:
+    case 0x603F:
+    case 0x6041:
+    case 0x6061:
+    case 0x6064:
+    case 0x606C:
       return kReadOnly;
-    default: return kNoObject;
+    default:
+      return kNoObject;
   }
 }
 

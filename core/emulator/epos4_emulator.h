@@ -37,7 +37,14 @@ class Epos4Emulator {
   uint64_t bad_frames() const { return bad_frames_; }
 
  private:
-  enum class State { kSwitchOnDisabled, kReadyToSwitchOn, kSwitchedOn, kEnabled, kQuickStop, kFault };
+  enum class State {
+    kSwitchOnDisabled,
+    kReadyToSwitchOn,
+    kSwitchedOn,
+    kEnabled,
+    kQuickStop,
+    kFault
+  };
   struct Drive {
     uint8_t node = 0;
     State state = State::kSwitchOnDisabled;

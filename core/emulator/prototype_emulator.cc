@@ -26,16 +26,29 @@ void PrototypeEmulator::Stop() {
 
 void PrototypeEmulator::SetFault(EmulatorFault fault, bool on) {
   switch (fault) {
-    case EmulatorFault::kTrackerUnplug: aurora_->SetUnplugged(on); break;
-    case EmulatorFault::kCrcErrors: aurora_->SetCrcErrors(on); break;
-    case EmulatorFault::kStaleFrames: aurora_->SetStaleFrames(on); break;
-    case EmulatorFault::kTrackerErrorReply: aurora_->SetErrorReply(on); break;
-    case EmulatorFault::kObstacleCoilMissing: aurora_->SetObstacleMissing(on); break;
-    case EmulatorFault::kMotorTimeout: epos_->SetSilent(on); break;
+    case EmulatorFault::kTrackerUnplug:
+      aurora_->SetUnplugged(on);
+      break;
+    case EmulatorFault::kCrcErrors:
+      aurora_->SetCrcErrors(on);
+      break;
+    case EmulatorFault::kStaleFrames:
+      aurora_->SetStaleFrames(on);
+      break;
+    case EmulatorFault::kTrackerErrorReply:
+      aurora_->SetErrorReply(on);
+      break;
+    case EmulatorFault::kObstacleCoilMissing:
+      aurora_->SetObstacleMissing(on);
+      break;
+    case EmulatorFault::kMotorTimeout:
+      epos_->SetSilent(on);
+      break;
     case EmulatorFault::kDriveFault:
       if (on) epos_->InjectFault(1, 0x8611);
       break;
-    case EmulatorFault::kCount: break;
+    case EmulatorFault::kCount:
+      break;
   }
 }
 

@@ -17,7 +17,7 @@ struct PrototypeEmulatorOptions {
   AuroraOptions aurora;
   Epos4Options epos;
   Vec3 obstacle = Vec3(0.04, 0.0, 0.10);  // obstacle coil, world [m]
-  Vec3 initial_tendons = Vec3::Zero();     // tendon lengths at power-on [m]; zero: straight
+  Vec3 initial_tendons = Vec3::Zero();    // tendon lengths at power-on [m]; zero: straight
 };
 
 class PrototypeEmulator {

@@ -84,14 +84,22 @@ int Pty::ClientBaud() const {
   termios tio{};
   if (slave_ < 0 || tcgetattr(slave_, &tio) != 0) return 0;
   switch (cfgetospeed(&tio)) {
-    case B9600: return 9600;
-    case B19200: return 19200;
-    case B38400: return 38400;
-    case B57600: return 57600;
-    case B115200: return 115200;
-    case B230400: return 230400;
-    case B921600: return 921600;
-    default: return 0;
+    case B9600:
+      return 9600;
+    case B19200:
+      return 19200;
+    case B38400:
+      return 38400;
+    case B57600:
+      return 57600;
+    case B115200:
+      return 115200;
+    case B230400:
+      return 230400;
+    case B921600:
+      return 921600;
+    default:
+      return 0;
   }
 }
 

@@ -161,7 +161,7 @@ TEST(DevicesNdi, AssemblesFragmentedAndConcatenatedInput) {
 TEST(DevicesNdi, ResyncsAfterGarbageAndCorruptFrames) {
   auto bx = HandBuiltBx();
   auto bad = bx;
-  bad[20] ^= 0x55;  // body CRC now wrong
+  bad[20] ^= 0x55;                                               // body CRC now wrong
   std::vector<uint8_t> stream = {0x00, 0xFF, 0xC4, 0x13, 0x0D};  // noise, a false magic
   stream.insert(stream.end(), bad.begin(), bad.end());
   stream.insert(stream.end(), bx.begin(), bx.end());

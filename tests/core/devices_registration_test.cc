@@ -37,8 +37,8 @@ TEST(DevicesRegistration, RecoversAKnownTransformFromNoisyPairs) {
 TEST(DevicesRegistration, RejectsDegenerateInput) {
   RigidFit fit;
   std::string error;
-  EXPECT_FALSE(FitRigidTransform({Vec3::Zero(), Vec3::UnitX()}, {Vec3::Zero(), Vec3::UnitX()},
-                                 &fit, &error));
+  EXPECT_FALSE(FitRigidTransform({Vec3::Zero(), Vec3::UnitX()}, {Vec3::Zero(), Vec3::UnitX()}, &fit,
+                                 &error));
   std::vector<Vec3> line = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(2, 0, 0), Vec3(3, 0, 0)};
   EXPECT_FALSE(FitRigidTransform(line, line, &fit, &error));
   EXPECT_NE(error.find("collinear"), std::string::npos);
