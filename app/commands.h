@@ -12,5 +12,6 @@ inline constexpr int kExitUsage = 2;
 inline constexpr int kExitFault = 3;
 
 void AddFkCommand(CLI::App& app, int* exit_code);
+void AddScreenshotCommand(CLI::App& app, int* exit_code);
 
 }  // namespace tendril::app

@@ -1,0 +1,105 @@
+// A context-agnostic, plain-data description of one frame: everything the renderer draws, in
+// world coordinates (z up) and SI units. Built by app/scene_builder from a planner snapshot.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "core/types.h"
+
+namespace tendril::render {
+
+using Color = Eigen::Vector4f;  // linear RGBA in [0, 1]
+
+// One arm segment: a shaded tube along its sampled backbone.
+struct SceneSegment {
+  std::vector<Vec3> backbone;   // sample points, segment base first [m, world]
+  double body_radius = 0.0134;  // tube radius [m]
+  Color color{0.85f, 0.45f, 0.15f, 1.0f};
+};
+
+// A ring around the backbone (segment ends); z of `pose` is the backbone tangent.
+struct SceneRing {
+  Iso3 pose = Iso3::Identity();
+  double radius = 0.015;  // outer radius [m]
+  Color color{0.2f, 0.2f, 0.22f, 1.0f};
+};
+
+struct ScenePolyline {
+  std::vector<Vec3> points;  // [m, world]
+  Color color{0.1f, 0.1f, 0.1f, 1.0f};
+};
+
+// An arrow from `origin` to `origin + vector` (both world [m]; builders scale velocities).
+struct SceneArrow {
+  Vec3 origin = Vec3::Zero();
+  Vec3 vector = Vec3::Zero();
+  Color color{0.1f, 0.1f, 0.1f, 1.0f};
+};
+
+// A spherical obstacle (the planning proxy), optionally drawn as a mesh scaled to the sphere.
+struct SceneObstacle {
+  Vec3 center = Vec3::Zero();   // [m, world]
+  double radius = 0.01;         // [m]
+  std::string mesh_path;        // empty: draw the sphere
+  double influence_radius = 0;  // rho0: translucent shell at radius + rho0; 0 hides it [m]
+  Color color{0.75f, 0.12f, 0.12f, 1.0f};
+  Color shell_color{0.9f, 0.4f, 0.3f, 0.18f};
+};
+
+// A mesh from assets/ placed in the world (base plate, motor housing, environment).
+struct SceneMesh {
+  std::string path;  // OBJ or any format assimp reads
+  Iso3 pose = Iso3::Identity();
+  Color color{0.6f, 0.62f, 0.65f, 1.0f};
+  // Drawn when the mesh is missing or corrupt: a box of this size centred at pose [m].
+  Vec3 fallback_box{0.1, 0.1, 0.02};
+};
+
+// A backbone point that feels the obstacles, and its repulsive velocity (drawn as an arrow).
+struct ScenePsp {
+  Vec3 position = Vec3::Zero();
+  SceneArrow repulsion;  // zero vector: no arrow
+};
+
+// A planar slice of the potential field: U sampled on an nu x nv grid and velocity arrows.
+struct FieldSlice {
+  bool visible = false;
+  Iso3 pose = Iso3::Identity();  // plane frame: centre at origin, plane spanned by x and y
+  double half_u = 0.2;           // half extent along the plane's x [m]
+  double half_v = 0.2;           // half extent along the plane's y [m]
+  int nu = 0;                    // grid nodes along x
+  int nv = 0;                    // grid nodes along y
+  std::vector<float> value;      // nu*nv scalars, index iv*nu + iu (e.g. log10 U)
+  float value_min = 0;           // value at the bottom of the colour legend
+  float value_max = 1;           // value at the top of the colour legend
+  float alpha = 0.6f;
+  std::vector<SceneArrow> arrows;  // commanded workspace velocity on a coarser grid
+};
+
+struct Scene {
+  Iso3 base_pose = Iso3::Identity();  // arm base frame in world
+  std::vector<SceneMesh> meshes;      // base plate, motor housing, environment
+  std::vector<SceneSegment> segments;
+  std::vector<SceneRing> rings;
+  std::vector<ScenePolyline> tendons;  // optional tendon paths
+  std::vector<SceneObstacle> obstacles;
+  bool has_target = false;
+  Vec3 target = Vec3::Zero();
+  double target_radius = 0.006;
+  Color target_color{0.1f, 0.75f, 0.2f, 1.0f};
+  ScenePolyline target_path;
+  std::vector<ScenePsp> psps;
+  double psp_radius = 0.004;
+  FieldSlice slice;
+  bool show_ground = true;
+  double ground_height = -0.1;      // world z of the ground grid [m]
+  double ground_half_extent = 0.5;  // [m]
+  double ground_spacing = 0.05;     // [m]
+  bool show_axes = true;
+  double axes_length = 0.08;  // [m]
+  Color background{0.93f, 0.94f, 0.96f, 1.0f};
+};
+
+}  // namespace tendril::render
