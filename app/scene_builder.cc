@@ -168,9 +168,14 @@ render::Scene BuildScene(const RobotModel& model, const VecQ& q, const SceneInpu
       for (int a = 1; a <= p; ++a) {
         render::ScenePsp psp;
         psp.position = PointPosition(ws, i, double(a) / p);
-        Vec3 v = Repulsion(in, psp.position) * style.psp_arrow_seconds;
-        if (v.norm() > 0.08) v *= 0.08 / v.norm();
-        psp.repulsion = {psp.position, v, {0.85f, 0.15f, 0.55f, 1}};
+        psp.radius = 1.1 * model.segments[i].body_radius;
+        const Vec3 v = Repulsion(in, psp.position);
+        const double speed = v.norm();
+        if (speed > 1e-9) {
+          const Vec3 dir = v / speed;
+          const double length = 0.01 + 0.05 * speed / (speed + style.psp_arrow_speed);
+          psp.repulsion = {psp.position + psp.radius * dir, length * dir, {0.85f, 0.15f, 0.55f, 1}};
+        }
         scene.psps.push_back(psp);
       }
     }
@@ -202,7 +207,7 @@ render::Camera FrameCamera(const RobotModel& model, const VecQ& q, const SceneIn
   render::Camera cam;
   cam.target = box.center();
   const double radius = 0.5 * box.diagonal().norm();
-  cam.distance = 1.15 * radius / std::sin(0.5 * cam.fov_y);
+  cam.distance = 1.0 * radius / std::sin(0.5 * cam.fov_y);
   return cam;
 }
 

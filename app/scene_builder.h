@@ -45,9 +45,11 @@ struct SceneStyle {
   double slice_half_size = 0.22;       // [m]
   int slice_resolution = 72;           // grid nodes per side
   int slice_arrows = 13;               // arrows per side
-  double psp_arrow_seconds = 0.2;      // arrow length = repulsive velocity x this [s]
-  bool base_meshes = true;             // base plate and motor housing from assets/
-  bool environment = false;            // the example environment mesh from assets/
+  // PSP arrows start at the body surface; length 0.01 + 0.05 |v| / (|v| + psp_arrow_speed) [m],
+  // so that both faint and strong repulsion stay readable.
+  double psp_arrow_speed = 0.02;  // [m/s]
+  bool base_meshes = true;        // base plate and motor housing from assets/
+  bool environment = false;       // the example environment mesh from assets/
 };
 
 // Potential U(x) = 0.5 k |x - x_d|^2 + sum_b 0.5 eta (1/rho - 1/rho0)^2 (rho < rho0) and the

@@ -234,7 +234,7 @@ struct Renderer::Impl {
       DrawLit(sphere, SphereAt(scene.target, scene.target_radius), scene.target_color);
     }
     for (const ScenePsp& psp : scene.psps) {
-      DrawLit(sphere, SphereAt(psp.position, scene.psp_radius), {0.95f, 0.8f, 0.1f, 1});
+      DrawLit(sphere, SphereAt(psp.position, psp.radius), {0.95f, 0.8f, 0.1f, 1});
       DrawArrow(psp.repulsion);
     }
     if (scene.slice.visible) {

@@ -59,8 +59,9 @@ struct SceneMesh {
 
 // A backbone point that feels the obstacles, and its repulsive velocity (drawn as an arrow).
 struct ScenePsp {
-  Vec3 position = Vec3::Zero();
-  SceneArrow repulsion;  // zero vector: no arrow
+  Vec3 position = Vec3::Zero();  // on the backbone [m, world]
+  double radius = 0.015;         // marker bead, a little wider than the body [m]
+  SceneArrow repulsion;          // zero vector: no arrow
 };
 
 // A planar slice of the potential field: U sampled on an nu x nv grid and velocity arrows.
@@ -91,7 +92,6 @@ struct Scene {
   Color target_color{0.1f, 0.75f, 0.2f, 1.0f};
   ScenePolyline target_path;
   std::vector<ScenePsp> psps;
-  double psp_radius = 0.004;
   FieldSlice slice;
   bool show_ground = true;
   double ground_height = -0.1;      // world z of the ground grid [m]
