@@ -3,11 +3,14 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
 
+#include "app/cli_parse.h"
 #include "app/commands.h"
+#include "app/sim_frames.h"
 #include "app/run_summary.h"
 #include "core/config_error.h"
 #include "core/simulation.h"
@@ -102,6 +105,32 @@ int RunScenario(const RunOptions& opt) {
       return kExitUsage;
     }
   }
+  // --screenshots DIR --every S: headless frames of the run (OSMesa).
+  std::unique_ptr<SimFrameRecorder> frames;
+  if (!opt.screenshots.empty()) {
+    ScreenshotOptions shot;
+    std::string size_error;
+    if (!ParseSize(opt.size, &shot.width, &shot.height, &size_error)) {
+      std::cerr << "tendril run: " << size_error << "\n";
+      return kExitUsage;
+    }
+    if (!(opt.every > 0)) {
+      std::cerr << "tendril run: --every must be > 0 seconds\n";
+      return kExitUsage;
+    }
+    std::error_code ec;
+    std::filesystem::create_directories(opt.screenshots, ec);
+    if (ec) {
+      std::cerr << "tendril run: --screenshots: cannot create '" << opt.screenshots
+                << "': " << ec.message() << "\n";
+      return kExitUsage;
+    }
+    frames = SimFrameRecorder::Create(shot, SceneStyle(), &size_error);
+    if (!frames) {
+      std::cerr << "tendril run: --screenshots: " << size_error << "\n";
+      return kExitFault;
+    }
+  }
   Simulation sim(sc);
   std::string error;
   if (!sim.Start(&error)) {
@@ -112,9 +141,23 @@ int RunScenario(const RunOptions& opt) {
   const long long total = sim.TotalCycles();
   const bool tty = isatty(STDERR_FILENO);
   int last_pct = -1;
+  double next_frame = 0;  // the first frame shows the first cycle
+  int frame_index = 0;
   for (long long c = 0; c < total; ++c) {
     sim.Step();
     if (csv.is_open()) WriteCsvRow(csv, sim);
+    if (frames) {
+      frames->Observe(sim);
+      if (sim.time() + 1e-9 >= next_frame || c + 1 == total) {
+        char name[64];
+        std::snprintf(name, sizeof name, "/frame_%04d_t%07.3f.png", frame_index++, sim.time());
+        if (!frames->Write(sim, opt.screenshots + name, &error)) {
+          std::cerr << "tendril run: " << error << "\n";
+          return kExitFault;
+        }
+        next_frame += opt.every;
+      }
+    }
     if (tty && (c % 256 == 0 || c + 1 == total)) Progress(c + 1, total, &last_pct);
   }
   sim.Stop();

@@ -1,6 +1,6 @@
 // `tendril screenshot --out F.png [--size WxH] [--time S] --scenario NAME`: one headless frame
-// through OSMesa (DESIGN.md 5). Until scenarios land, the arm comes from --robot/--q and the
-// world from --obstacle/--target.
+// through OSMesa (DESIGN.md 5). With --scenario the simulation runs to --time first; without
+// it the arm comes from --robot/--q and the world from --obstacle/--target.
 #include <iostream>
 #include <memory>
 
@@ -9,8 +9,11 @@
 #include "app/headless_renderer.h"
 #include "app/png_io.h"
 #include "app/scene_builder.h"
+#include "app/sim_frames.h"
 #include "core/config_error.h"
 #include "core/json_writer.h"
+#include "core/scenario.h"
+#include "core/simulation.h"
 
 namespace tendril::app {
 namespace {
@@ -25,7 +28,7 @@ struct ScreenshotCli {
   std::vector<std::string> obstacles;  // "x,y,z,r" each
   std::string obstacle_mesh;
   std::string target;  // "x,y,z"
-  std::string slice = "xz";
+  std::string slice = "xy";
   std::string view;  // "azimuth_deg,elevation_deg[,distance_m]"
   bool no_panels = false;
   bool environment = false;
@@ -36,16 +39,76 @@ int Fail(const std::string& message, int code) {
   return code;
 }
 
+bool ParseSlice(const std::string& text, SlicePlane* plane) {
+  if (text == "none")
+    *plane = SlicePlane::kNone;
+  else if (text == "xy")
+    *plane = SlicePlane::kXY;
+  else if (text == "xz")
+    *plane = SlicePlane::kXZ;
+  else if (text == "yz")
+    *plane = SlicePlane::kYZ;
+  else
+    return false;
+  return true;
+}
+
+void PrintResult(const std::string& out, const render::Image& image, const HeadlessRenderer& r,
+                 double sim_time) {
+  JsonWriter w(std::cout, false);
+  w.BeginObject();
+  w.Field("out", out).Field("width", image.width).Field("height", image.height);
+  if (sim_time >= 0) w.Field("time_s", sim_time);
+  w.Field("frame_ms", r.last_frame_ms()).Field("msaa_samples", r.samples());
+  w.Field("renderer", r.Description());
+  w.EndObject();
+  std::cout << "\n";
+}
+
+// --scenario: runs the simulation to --time, then renders its state.
+int RunScenarioScreenshot(const ScreenshotCli& cli, ScreenshotOptions options,
+                          const SceneStyle& style) {
+  Scenario sc;
+  try {
+    sc = LoadScenario(cli.scenario);
+  } catch (const ConfigError& e) {
+    return Fail(e.what(), kExitUsage);
+  }
+  if (!(cli.time >= 0) || cli.time > sc.sim.duration + 1e-9) {
+    return Fail("--time " + std::to_string(cli.time) +
+                    ": must be within the scenario's duration [0, " +
+                    std::to_string(sc.sim.duration) + "] s",
+                kExitUsage);
+  }
+  Simulation sim(sc);
+  std::string error;
+  if (!sim.Start(&error)) return Fail("plant failed to start: " + error, kExitFault);
+  options.panels = !cli.no_panels;
+  auto recorder = SimFrameRecorder::Create(options, style, &error);
+  if (!recorder) return Fail(error, kExitFault);
+  const long long cycles = std::min(sim.TotalCycles(), std::llround(cli.time / sc.sim.dt));
+  sim.Step();  // the planner's view of the initial state (PSPs, field)
+  recorder->Observe(sim);
+  for (long long c = 1; c < cycles; ++c) {
+    sim.Step();
+    recorder->Observe(sim);
+  }
+  const render::Image image = recorder->Render(sim);
+  if (!WritePng(cli.out, image, &error)) return Fail(error, kExitFault);
+  PrintResult(cli.out, image, recorder->renderer(), sim.time());
+  return kExitOk;
+}
+
 int RunScreenshot(const ScreenshotCli& cli) {
   ScreenshotOptions options;
   std::string error;
   if (!ParseSize(cli.size, &options.width, &options.height, &error)) return Fail(error, kExitUsage);
-  if (!cli.scenario.empty()) {
-    return Fail("--scenario '" + cli.scenario +
-                    "': scenarios are not available in this build yet; use --robot/--q with "
-                    "--obstacle and --target",
-                kExitUsage);
+  SceneStyle style;
+  style.environment = cli.environment;
+  if (!ParseSlice(cli.slice, &style.slice)) {
+    return Fail("--slice '" + cli.slice + "': expected none, xy, xz or yz", kExitUsage);
   }
+  if (!cli.scenario.empty()) return RunScenarioScreenshot(cli, options, style);
   RobotModel model;
   try {
     model = LoadRobotModel(cli.robot);
@@ -73,19 +136,6 @@ int RunScreenshot(const ScreenshotCli& cli) {
     in.has_target = true;
     in.target = Vec3(v[0], v[1], v[2]);
   }
-  SceneStyle style;
-  style.environment = cli.environment;
-  if (cli.slice == "none")
-    style.slice = SlicePlane::kNone;
-  else if (cli.slice == "xy")
-    style.slice = SlicePlane::kXY;
-  else if (cli.slice == "xz")
-    style.slice = SlicePlane::kXZ;
-  else if (cli.slice == "yz")
-    style.slice = SlicePlane::kYZ;
-  else
-    return Fail("--slice '" + cli.slice + "': expected none, xy, xz or yz", kExitUsage);
-
   const render::Scene scene = BuildScene(model, q, in, style);
   render::Camera camera = FrameCamera(model, q, in);
   if (!cli.view.empty()) {
@@ -115,13 +165,7 @@ int RunScreenshot(const ScreenshotCli& cli) {
   const render::Image image = renderer->Render(scene, camera, &panel);
   if (!WritePng(cli.out, image, &error)) return Fail(error, kExitFault);
 
-  JsonWriter w(std::cout, false);
-  w.BeginObject();
-  w.Field("out", cli.out).Field("width", image.width).Field("height", image.height);
-  w.Field("frame_ms", renderer->last_frame_ms()).Field("msaa_samples", renderer->samples());
-  w.Field("renderer", renderer->Description());
-  w.EndObject();
-  std::cout << "\n";
+  PrintResult(cli.out, image, *renderer, -1);
   return kExitOk;
 }
 

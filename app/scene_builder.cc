@@ -3,29 +3,23 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/simulation.h"
+
 namespace tendril::app {
 
 namespace {
-
-constexpr double kRhoFloor = 1e-4;  // keeps the field finite inside obstacles [m]
 
 const render::Color kSegmentColors[] = {{0.92f, 0.52f, 0.16f, 1},
                                         {0.20f, 0.56f, 0.82f, 1},
                                         {0.56f, 0.76f, 0.26f, 1},
                                         {0.72f, 0.40f, 0.75f, 1}};
 
-// Repulsive velocity of point x from all obstacles (paper eq. 8).
-Vec3 Repulsion(const SceneInputs& in, const Vec3& x) {
-  Vec3 v = Vec3::Zero();
-  for (const ObstacleInput& ob : in.obstacles) {
-    const Vec3 d = x - ob.center;
-    const double dist = d.norm();
-    if (dist < 1e-12) continue;
-    const double rho = std::max(dist - ob.radius, kRhoFloor);
-    if (rho >= in.field.rho0) continue;
-    v += in.field.eta * (1 / rho - 1 / in.field.rho0) / (rho * rho) * d / dist;
-  }
-  return v;
+// Repulsive velocity of point x from all obstacles: the planner's field without its attractive
+// part.
+Vec3 Repulsion(const SceneInputs& in, const std::vector<Obstacle>& obstacles, const Vec3& x) {
+  PlannerParams repulsive_only = in.params;
+  repulsive_only.k = 0;
+  return WorkspaceVelocity(repulsive_only, x, x, obstacles.data(), obstacles.size());
 }
 
 // Plane frame of a slice through `center`: the plane is spanned by the frame's x and y.
@@ -39,8 +33,13 @@ Iso3 SlicePose(SlicePlane plane, const Vec3& center) {
   return pose;
 }
 
-void BuildSlice(const SceneInputs& in, const SceneStyle& style, const Vec3& center,
-                render::FieldSlice* fs) {
+void BuildSlice(const SceneInputs& in, const std::vector<Obstacle>& obstacles,
+                const SceneStyle& style, const Vec3& center, render::FieldSlice* fs) {
+  // Without a target only the repulsive field is drawn.
+  PlannerParams params = in.params;
+  if (!in.has_target) params.k = 0;
+  const Vec3 target = in.has_target ? in.target : center;
+  const int n_ob = obstacles.size();
   fs->visible = true;
   fs->pose = SlicePose(style.slice, center);
   fs->half_u = fs->half_v = style.slice_half_size;
@@ -50,8 +49,8 @@ void BuildSlice(const SceneInputs& in, const SceneStyle& style, const Vec3& cent
     for (int iu = 0; iu < fs->nu; ++iu) {
       const Vec3 local(fs->half_u * (2.0 * iu / (fs->nu - 1) - 1),
                        fs->half_v * (2.0 * iv / (fs->nv - 1) - 1), 0);
-      fs->value[iv * fs->nu + iu] =
-          static_cast<float>(std::log10(FieldPotential(in, fs->pose * local) + 1e-6));
+      fs->value[iv * fs->nu + iu] = static_cast<float>(std::log10(
+          WorkspacePotential(params, fs->pose * local, target, obstacles.data(), n_ob) + 1e-6));
     }
   }
   // Legend range: the 2% and 98% quantiles, so one singular obstacle does not wash it out.
@@ -68,7 +67,7 @@ void BuildSlice(const SceneInputs& in, const SceneStyle& style, const Vec3& cent
   for (int iv = 0; iv < n; ++iv) {
     for (int iu = 0; iu < n; ++iu) {
       const Vec3 x = fs->pose * Vec3(-fs->half_u + iu * cell, -fs->half_v + iv * cell, 0);
-      Vec3 v = FieldVelocity(in, x, true);
+      Vec3 v = WorkspaceVelocity(params, x, target, obstacles.data(), n_ob);
       v -= v.dot(fs->pose.linear().col(2)) * fs->pose.linear().col(2);  // in-plane part
       samples.emplace_back(x, v);
       speeds.push_back(v.norm());
@@ -86,22 +85,29 @@ void BuildSlice(const SceneInputs& in, const SceneStyle& style, const Vec3& cent
 
 }  // namespace
 
-double FieldPotential(const SceneInputs& in, const Vec3& x) {
-  double u = in.has_target ? 0.5 * in.field.k * (x - in.target).squaredNorm() : 0.0;
-  for (const ObstacleInput& ob : in.obstacles) {
-    const double rho = std::max((x - ob.center).norm() - ob.radius, kRhoFloor);
-    if (rho < in.field.rho0) {
-      const double a = 1 / rho - 1 / in.field.rho0;
-      u += 0.5 * in.field.eta * a * a;
-    }
-  }
-  return u;
+std::vector<Obstacle> PlanningObstacles(const SceneInputs& in) {
+  std::vector<Obstacle> out;
+  for (const ObstacleInput& ob : in.obstacles) out.push_back({ob.center, ob.radius});
+  return out;
 }
 
-Vec3 FieldVelocity(const SceneInputs& in, const Vec3& x, bool attractive) {
-  Vec3 v = Repulsion(in, x);
-  if (attractive && in.has_target) v += -in.field.k * (x - in.target);
-  return v;
+SceneInputs InputsFromSimulation(const Simulation& sim, const std::vector<Vec3>& target_path) {
+  SceneInputs in;
+  const Scenario& sc = sim.scenario();
+  for (size_t b = 0; b < sim.obstacles().size(); ++b) {
+    const Obstacle& ob = sim.obstacles()[b];
+    in.obstacles.push_back(
+        {ob.center, ob.radius, b < sc.obstacles.size() ? sc.obstacles[b].mesh : ""});
+  }
+  in.has_target = true;
+  in.target = sim.target();
+  in.target_path = target_path;
+  in.params = sc.planner;
+  const PlannerOutput& out = sim.planner_output();
+  for (int a = 0; a < out.num_psps; ++a) {
+    in.psps.push_back({out.psps[a].segment, out.psps[a].position, out.psps[a].v_rep});
+  }
+  return in;
 }
 
 render::Scene BuildScene(const RobotModel& model, const VecQ& q, const SceneInputs& in,
@@ -159,25 +165,33 @@ render::Scene BuildScene(const RobotModel& model, const VecQ& q, const SceneInpu
     so.center = ob.center;
     so.radius = ob.radius;
     so.mesh_path = ob.mesh;
-    so.influence_radius = in.field.rho0;
+    so.influence_radius = in.params.rho0;
     scene.obstacles.push_back(so);
   }
-  if (style.psps && in.field.psp_per_segment > 0) {
-    const int p = in.field.psp_per_segment;
-    for (int i = 0; i < model.num_segments(); ++i) {
-      for (int a = 1; a <= p; ++a) {
-        render::ScenePsp psp;
-        psp.position = PointPosition(ws, i, double(a) / p);
-        psp.radius = 1.1 * model.segments[i].body_radius;
-        const Vec3 v = Repulsion(in, psp.position);
-        const double speed = v.norm();
-        if (speed > 1e-9) {
-          const Vec3 dir = v / speed;
-          const double length = 0.01 + 0.05 * speed / (speed + style.psp_arrow_speed);
-          psp.repulsion = {psp.position + psp.radius * dir, length * dir, {0.85f, 0.15f, 0.55f, 1}};
+  const std::vector<Obstacle> obstacles = PlanningObstacles(in);
+  if (style.psps) {
+    std::vector<PspInput> psps = in.psps;
+    if (psps.empty()) {
+      const int p = in.params.psp_per_segment;
+      for (int i = 0; i < model.num_segments(); ++i) {
+        for (int a = 1; a <= p; ++a) {
+          const Vec3 x = PointPosition(ws, i, double(a) / p);
+          psps.push_back({i, x, Repulsion(in, obstacles, x)});
         }
-        scene.psps.push_back(psp);
       }
+    }
+    for (const PspInput& in_psp : psps) {
+      render::ScenePsp psp;
+      psp.position = in_psp.position;
+      const int seg = std::clamp(in_psp.segment, 0, model.num_segments() - 1);
+      psp.radius = 1.1 * model.segments[seg].body_radius;
+      const double speed = in_psp.v_rep.norm();
+      if (speed > 1e-9) {
+        const Vec3 dir = in_psp.v_rep / speed;
+        const double length = 0.01 + 0.05 * speed / (speed + style.psp_arrow_speed);
+        psp.repulsion = {psp.position + psp.radius * dir, length * dir, {0.85f, 0.15f, 0.55f, 1}};
+      }
+      scene.psps.push_back(psp);
     }
   }
   scene.has_target = in.has_target;
@@ -187,7 +201,7 @@ render::Scene BuildScene(const RobotModel& model, const VecQ& q, const SceneInpu
 
   if (style.slice != SlicePlane::kNone) {
     const Vec3 center = in.has_target ? in.target : ws.frame_o[model.num_segments()];
-    BuildSlice(in, style, center, &scene.slice);
+    BuildSlice(in, obstacles, style, center, &scene.slice);
   }
   return scene;
 }
@@ -207,7 +221,7 @@ render::Camera FrameCamera(const RobotModel& model, const VecQ& q, const SceneIn
   render::Camera cam;
   cam.target = box.center();
   const double radius = 0.5 * box.diagonal().norm();
-  cam.distance = 1.0 * radius / std::sin(0.5 * cam.fov_y);
+  cam.distance = 1.12 * radius / std::sin(0.5 * cam.fov_y);
   return cam;
 }
 

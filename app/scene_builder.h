@@ -6,6 +6,8 @@
 #include <vector>
 
 #include "core/kinematics.h"
+#include "core/planner.h"
+#include "core/planner_params.h"
 #include "core/robot_model.h"
 #include "render/camera.h"
 #include "render/scene.h"
@@ -18,12 +20,11 @@ struct ObstacleInput {
   std::string mesh;            // optional mesh (assets/ relative or absolute), scaled to the sphere
 };
 
-// Gains of the paper's potential field (DESIGN.md 3), for PSP arrows and the field slice.
-struct FieldParams {
-  double k = 5.0;       // attractive gain [1/s]
-  double eta = 3e-7;    // repulsive gain
-  double rho0 = 0.025;  // influence distance [m]
-  int psp_per_segment = 3;
+// A point subjected to potential with its summed repulsive velocity, as the planner saw it.
+struct PspInput {
+  int segment = 0;
+  Vec3 position = Vec3::Zero();  // [m, world]
+  Vec3 v_rep = Vec3::Zero();     // [m/s]
 };
 
 // What a planner snapshot provides besides q.
@@ -32,7 +33,10 @@ struct SceneInputs {
   bool has_target = false;
   Vec3 target = Vec3::Zero();     // [m, world]
   std::vector<Vec3> target_path;  // past (or planned) target positions [m, world]
-  FieldParams field;
+  PlannerParams params;           // gains of the field slice and the PSPs
+  // The planner's PSPs; when empty, PSPs are placed by params.psp_per_segment and their
+  // repulsion is computed here from the obstacles.
+  std::vector<PspInput> psps;
 };
 
 enum class SlicePlane { kNone, kXY, kXZ, kYZ };
@@ -42,9 +46,9 @@ struct SceneStyle {
   bool tendons = true;
   bool psps = true;
   SlicePlane slice = SlicePlane::kXZ;  // through the target (or the tip without a target)
-  double slice_half_size = 0.22;       // [m]
+  double slice_half_size = 0.16;       // [m]
   int slice_resolution = 72;           // grid nodes per side
-  int slice_arrows = 13;               // arrows per side
+  int slice_arrows = 11;               // arrows per side
   // PSP arrows start at the body surface; length 0.01 + 0.05 |v| / (|v| + psp_arrow_speed) [m],
   // so that both faint and strong repulsion stay readable.
   double psp_arrow_speed = 0.02;  // [m/s]
@@ -52,15 +56,25 @@ struct SceneStyle {
   bool environment = false;       // the example environment mesh from assets/
 };
 
-// Potential U(x) = 0.5 k |x - x_d|^2 + sum_b 0.5 eta (1/rho - 1/rho0)^2 (rho < rho0) and the
-// commanded velocity -grad U of a point at x (paper eqs. 7-8).
-double FieldPotential(const SceneInputs& in, const Vec3& x);
-Vec3 FieldVelocity(const SceneInputs& in, const Vec3& x, bool attractive);
-
 render::Scene BuildScene(const RobotModel& model, const VecQ& q, const SceneInputs& in,
                          const SceneStyle& style);
 
 // A camera that frames the arm (at its full length) and the obstacles.
 render::Camera FrameCamera(const RobotModel& model, const VecQ& q, const SceneInputs& in);
+
+// The planner's obstacle list (sphere proxies) of `in`.
+std::vector<Obstacle> PlanningObstacles(const SceneInputs& in);
+
+}  // namespace tendril::app
+
+namespace tendril {
+class Simulation;
+}
+
+namespace tendril::app {
+
+// Inputs of the simulation's current state: world, planner PSPs and parameters; obstacle
+// meshes come from the scenario. `target_path` is the recorded target trail.
+SceneInputs InputsFromSimulation(const Simulation& sim, const std::vector<Vec3>& target_path);
 
 }  // namespace tendril::app
