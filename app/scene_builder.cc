@@ -34,7 +34,8 @@ Iso3 SlicePose(SlicePlane plane, const Vec3& center) {
 }
 
 void BuildSlice(const SceneInputs& in, const std::vector<Obstacle>& obstacles,
-                const SceneStyle& style, const Vec3& center, render::FieldSlice* fs) {
+                const SceneStyle& style, double half_size, const Vec3& center,
+                render::FieldSlice* fs) {
   // Without a target only the repulsive field is drawn.
   PlannerParams params = in.params;
   if (!in.has_target) params.k = 0;
@@ -42,7 +43,7 @@ void BuildSlice(const SceneInputs& in, const std::vector<Obstacle>& obstacles,
   const int n_ob = obstacles.size();
   fs->visible = true;
   fs->pose = SlicePose(style.slice, center);
-  fs->half_u = fs->half_v = style.slice_half_size;
+  fs->half_u = fs->half_v = half_size;
   fs->nu = fs->nv = std::max(2, style.slice_resolution);
   fs->value.resize(fs->nu * fs->nv);
   for (int iv = 0; iv < fs->nv; ++iv) {
@@ -61,7 +62,7 @@ void BuildSlice(const SceneInputs& in, const std::vector<Obstacle>& obstacles,
 
   // Arrows of the commanded velocity, lengths compressed to fit a cell.
   const int n = std::max(2, style.slice_arrows);
-  const double cell = 2 * style.slice_half_size / (n - 1);
+  const double cell = 2 * half_size / (n - 1);
   std::vector<std::pair<Vec3, Vec3>> samples;
   std::vector<double> speeds;
   for (int iv = 0; iv < n; ++iv) {
@@ -119,6 +120,7 @@ render::Scene BuildScene(const RobotModel& model, const VecQ& q, const SceneInpu
   scene.base_pose.linear() = ws.frame_R[0];
   scene.base_pose.translation() = ws.frame_o[0];
   scene.ground_height = -0.1;  // the base stand (plate + housing) is 0.1 m tall
+  scene.axes_length = 0.25 * model.NominalLength();
 
   // Base assembly (assets/ meshes in the base frame) and the example environment.
   if (style.base_meshes) {
@@ -201,7 +203,9 @@ render::Scene BuildScene(const RobotModel& model, const VecQ& q, const SceneInpu
 
   if (style.slice != SlicePlane::kNone) {
     const Vec3 center = in.has_target ? in.target : ws.frame_o[model.num_segments()];
-    BuildSlice(in, obstacles, style, center, &scene.slice);
+    const double half_size =
+        style.slice_half_size > 0 ? style.slice_half_size : 0.45 * model.NominalLength();
+    BuildSlice(in, obstacles, style, half_size, center, &scene.slice);
   }
   return scene;
 }

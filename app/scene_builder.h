@@ -46,7 +46,7 @@ struct SceneStyle {
   bool tendons = true;
   bool psps = true;
   SlicePlane slice = SlicePlane::kXZ;  // through the target (or the tip without a target)
-  double slice_half_size = 0.16;       // [m]
+  double slice_half_size = 0;          // [m]; 0: 0.45 x the arm's nominal length
   int slice_resolution = 72;           // grid nodes per side
   int slice_arrows = 11;               // arrows per side
   // PSP arrows start at the body surface; length 0.01 + 0.05 |v| / (|v| + psp_arrow_speed) [m],

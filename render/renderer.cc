@@ -165,7 +165,7 @@ struct Renderer::Impl {
     const double length = arrow.vector.norm();
     if (!(length > 1e-6)) return;
     const Vec3 dir = arrow.vector / length;
-    const double shaft = std::clamp(0.04 * length, 0.0006, 0.004);
+    const double shaft = std::clamp(0.04 * length, 0.00015, 0.004);
     const double head = std::min(0.35 * length, 6 * shaft);
     DrawLit(cylinder, AlongAxis(arrow.origin, dir, shaft, length - head), arrow.color);
     DrawLit(cone, AlongAxis(arrow.origin + (length - head) * dir, dir, 2.4 * shaft, head),
