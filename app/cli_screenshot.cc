@@ -1,0 +1,197 @@
+// `tendril screenshot --out F.png [--size WxH] [--time S] --scenario NAME`: one headless frame
+// through OSMesa (DESIGN.md 5). With --scenario the simulation runs to --time first; without
+// it the arm comes from --robot/--q and the world from --obstacle/--target.
+#include <iostream>
+#include <memory>
+
+#include "app/cli_parse.h"
+#include "app/commands.h"
+#include "app/headless_renderer.h"
+#include "app/png_io.h"
+#include "app/scene_builder.h"
+#include "app/sim_frames.h"
+#include "core/config_error.h"
+#include "core/json_writer.h"
+#include "core/scenario.h"
+#include "core/simulation.h"
+
+namespace tendril::app {
+namespace {
+
+struct ScreenshotCli {
+  std::string out;
+  std::string size = "1280x720";
+  double time = 0;
+  std::string scenario;
+  std::string robot = "paper-sim";
+  std::string q;
+  std::vector<std::string> obstacles;  // "x,y,z,r" each
+  std::string obstacle_mesh;
+  std::string target;  // "x,y,z"
+  std::string slice = "xy";
+  std::string view;  // "azimuth_deg,elevation_deg[,distance_m]"
+  bool no_panels = false;
+  bool environment = false;
+};
+
+int Fail(const std::string& message, int code) {
+  std::cerr << "tendril screenshot: " << message << "\n";
+  return code;
+}
+
+bool ParseSlice(const std::string& text, SlicePlane* plane) {
+  if (text == "none")
+    *plane = SlicePlane::kNone;
+  else if (text == "xy")
+    *plane = SlicePlane::kXY;
+  else if (text == "xz")
+    *plane = SlicePlane::kXZ;
+  else if (text == "yz")
+    *plane = SlicePlane::kYZ;
+  else
+    return false;
+  return true;
+}
+
+void PrintResult(const std::string& out, const render::Image& image, const HeadlessRenderer& r,
+                 double sim_time) {
+  JsonWriter w(std::cout, false);
+  w.BeginObject();
+  w.Field("out", out).Field("width", image.width).Field("height", image.height);
+  if (sim_time >= 0) w.Field("time_s", sim_time);
+  w.Field("frame_ms", r.last_frame_ms()).Field("msaa_samples", r.samples());
+  w.Field("renderer", r.Description());
+  w.EndObject();
+  std::cout << "\n";
+}
+
+// --scenario: runs the simulation to --time, then renders its state.
+int RunScenarioScreenshot(const ScreenshotCli& cli, ScreenshotOptions options,
+                          const SceneStyle& style) {
+  Scenario sc;
+  try {
+    sc = LoadScenario(cli.scenario);
+  } catch (const ConfigError& e) {
+    return Fail(e.what(), kExitUsage);
+  }
+  if (!(cli.time >= 0) || cli.time > sc.sim.duration + 1e-9) {
+    return Fail("--time " + std::to_string(cli.time) +
+                    ": must be within the scenario's duration [0, " +
+                    std::to_string(sc.sim.duration) + "] s",
+                kExitUsage);
+  }
+  Simulation sim(sc);
+  std::string error;
+  if (!sim.Start(&error)) return Fail("plant failed to start: " + error, kExitFault);
+  options.panels = !cli.no_panels;
+  auto recorder = SimFrameRecorder::Create(options, style, &error);
+  if (!recorder) return Fail(error, kExitFault);
+  const long long cycles = std::min(sim.TotalCycles(), std::llround(cli.time / sc.sim.dt));
+  sim.Step();  // the planner's view of the initial state (PSPs, field)
+  recorder->Observe(sim);
+  for (long long c = 1; c < cycles; ++c) {
+    sim.Step();
+    recorder->Observe(sim);
+  }
+  const render::Image image = recorder->Render(sim);
+  if (!WritePng(cli.out, image, &error)) return Fail(error, kExitFault);
+  PrintResult(cli.out, image, recorder->renderer(), sim.time());
+  return kExitOk;
+}
+
+int RunScreenshot(const ScreenshotCli& cli) {
+  ScreenshotOptions options;
+  std::string error;
+  if (!ParseSize(cli.size, &options.width, &options.height, &error)) return Fail(error, kExitUsage);
+  SceneStyle style;
+  style.environment = cli.environment;
+  if (!ParseSlice(cli.slice, &style.slice)) {
+    return Fail("--slice '" + cli.slice + "': expected none, xy, xz or yz", kExitUsage);
+  }
+  if (!cli.scenario.empty()) return RunScenarioScreenshot(cli, options, style);
+  RobotModel model;
+  try {
+    model = LoadRobotModel(cli.robot);
+  } catch (const ConfigError& e) {
+    return Fail(e.what(), kExitUsage);
+  }
+  VecQ q;
+  if (!ParseActuators(model, cli.q, &q, &error)) return Fail(error, kExitUsage);
+
+  // World: obstacles and target from the command line.
+  SceneInputs in;
+  for (const std::string& text : cli.obstacles) {
+    std::vector<double> v;
+    if (!ParseDoubles("--obstacle", text, &v, &error)) return Fail(error, kExitUsage);
+    if (v.size() != 4 || !(v[3] > 0)) {
+      return Fail("--obstacle '" + text + "': expected x,y,z,radius with radius > 0 [m]",
+                  kExitUsage);
+    }
+    in.obstacles.push_back({Vec3(v[0], v[1], v[2]), v[3], cli.obstacle_mesh});
+  }
+  if (!cli.target.empty()) {
+    std::vector<double> v;
+    if (!ParseDoubles("--target", cli.target, &v, &error)) return Fail(error, kExitUsage);
+    if (v.size() != 3) return Fail("--target '" + cli.target + "': expected x,y,z [m]", kExitUsage);
+    in.has_target = true;
+    in.target = Vec3(v[0], v[1], v[2]);
+  }
+  const render::Scene scene = BuildScene(model, q, in, style);
+  render::Camera camera = FrameCamera(model, q, in);
+  if (!cli.view.empty()) {
+    std::vector<double> v;
+    if (!ParseDoubles("--view", cli.view, &v, &error)) return Fail(error, kExitUsage);
+    if (v.size() < 2 || v.size() > 3 || std::abs(v[1]) >= 89.5 || (v.size() == 3 && v[2] <= 0)) {
+      return Fail("--view '" + cli.view +
+                      "': expected azimuth_deg,elevation_deg[,distance_m] "
+                      "with |elevation| < 89.5",
+                  kExitUsage);
+    }
+    camera.azimuth = v[0] * M_PI / 180;
+    camera.elevation = v[1] * M_PI / 180;
+    if (v.size() == 3) camera.distance = v[2];
+  }
+
+  // Render headless and write the PNG.
+  options.panels = !cli.no_panels;
+  auto renderer = HeadlessRenderer::Create(options, &error);
+  if (!renderer) return Fail(error, kExitFault);
+  MetricsPanelData panel;
+  panel.scenario = "robot " + model.name;
+  panel.time_s = cli.time;
+  panel.has_slice = scene.slice.visible;
+  panel.slice_min = scene.slice.value_min;
+  panel.slice_max = scene.slice.value_max;
+  const render::Image image = renderer->Render(scene, camera, &panel);
+  if (!WritePng(cli.out, image, &error)) return Fail(error, kExitFault);
+
+  PrintResult(cli.out, image, *renderer, -1);
+  return kExitOk;
+}
+
+}  // namespace
+
+void AddScreenshotCommand(CLI::App& app, int* exit_code) {
+  auto cli = std::make_shared<ScreenshotCli>();
+  CLI::App* cmd = app.add_subcommand(
+      "screenshot", "Render one frame headless (OSMesa, no display) into a PNG file");
+  cmd->add_option("--out", cli->out, "PNG file to write")->required();
+  cmd->add_option("--size", cli->size, "Image size WIDTHxHEIGHT")->capture_default_str();
+  cmd->add_option("--time", cli->time, "Scenario time of the frame [s]");
+  cmd->add_option("--scenario", cli->scenario, "Scenario name in config/scenarios, or a file");
+  cmd->add_option("--robot", cli->robot, "Robot name in config/robots, or a YAML file")
+      ->capture_default_str();
+  cmd->add_option("--q", cli->q, "Actuator vector x,y,z,roll,pitch,yaw,l11,... [m, rad]");
+  cmd->add_option("--obstacle", cli->obstacles, "Spherical obstacle x,y,z,radius [m]; repeatable");
+  cmd->add_option("--obstacle-mesh", cli->obstacle_mesh,
+                  "Mesh drawn for every obstacle, scaled onto its sphere (assets/ relative)");
+  cmd->add_option("--target", cli->target, "Target position x,y,z [m]");
+  cmd->add_option("--slice", cli->slice, "Potential-field slice through the target: none|xy|xz|yz")
+      ->capture_default_str();
+  cmd->add_option("--view", cli->view, "Camera azimuth_deg,elevation_deg[,distance_m]");
+  cmd->add_flag("--no-panels", cli->no_panels, "Leave out the ImGui panels");
+  cmd->add_flag("--environment", cli->environment, "Draw the example environment mesh");
+  cmd->callback([cli, exit_code] { *exit_code = RunScreenshot(*cli); });
+}
+
+}  // namespace tendril::app
