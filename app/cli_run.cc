@@ -10,8 +10,8 @@
 
 #include "app/cli_parse.h"
 #include "app/commands.h"
-#include "app/sim_frames.h"
 #include "app/run_summary.h"
+#include "app/sim_frames.h"
 #include "core/config_error.h"
 #include "core/recording.h"
 #include "core/simulation.h"

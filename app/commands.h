@@ -14,5 +14,7 @@ inline constexpr int kExitFault = 3;
 void AddFkCommand(CLI::App& app, int* exit_code);
 void AddRunCommand(CLI::App& app, int* exit_code);
 void AddScreenshotCommand(CLI::App& app, int* exit_code);
+// `replay` and `plot` (recordings).
+void AddReplayCommands(CLI::App& app, int* exit_code);
 
 }  // namespace tendril::app

@@ -57,6 +57,29 @@ render::Image HeadlessRenderer::Render(const render::Scene& scene, const render:
   return image;
 }
 
+render::Image HeadlessRenderer::RenderOverlay(const std::function<void(int, int)>& draw,
+                                              const float* background) {
+  context_->MakeCurrent();
+  const int w = context_->width(), h = context_->height();
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  glViewport(0, 0, w, h);
+  glClearColor(background[0], background[1], background[2], 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  if (imgui_) {
+    for (int pass = imgui_frames_ == 0 ? 0 : 1; pass < 2; ++pass, ++imgui_frames_) {
+      imgui_->BeginFrame(w, h, 1.0 / 60);
+      draw(w, h);
+      if (pass == 0) {
+        imgui_->DiscardFrame();
+      } else {
+        imgui_->EndFrame();
+      }
+    }
+  }
+  glFinish();
+  return render::ReadFramebuffer(w, h);
+}
+
 std::string HeadlessRenderer::Description() const { return context_->Description(); }
 
 }  // namespace tendril::app

@@ -2,6 +2,7 @@
 // image. The same scene and panels as the GUI, without a display (no X, GLFW not initialised).
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -33,6 +34,9 @@ class HeadlessRenderer {
   // Draws one frame (panels from `panel` when options.panels and panel is non-null).
   render::Image Render(const render::Scene& scene, const render::Camera& camera,
                        const MetricsPanelData* panel);
+  // Draws only ImGui content: clears to `background` (RGB in [0,1]) and calls draw(w, h) inside
+  // an ImGui frame (two passes on the first frame so auto-sized items can measure themselves).
+  render::Image RenderOverlay(const std::function<void(int, int)>& draw, const float* background);
   // Wall time of the last Render: drawing, finishing and reading back [ms].
   double last_frame_ms() const { return last_frame_ms_; }
   // "renderer, GL version" of the context.

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   AddFkCommand(app, &exit_code);
   AddRunCommand(app, &exit_code);
   AddScreenshotCommand(app, &exit_code);
+  AddReplayCommands(app, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
