@@ -4,14 +4,17 @@
 
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
 #include <thread>
 
+#include "app/cli_parse.h"
 #include "app/commands.h"
 #include "app/plant_session.h"
 #include "app/run_summary.h"
+#include "app/sim_frames.h"
 #include "core/config_error.h"
 #include "core/recording.h"
 #include "core/simulation.h"
@@ -108,6 +111,32 @@ int RunScenario(const RunOptions& opt) {
       return kExitUsage;
     }
   }
+  // --screenshots DIR --every S: headless frames of the run (OSMesa).
+  std::unique_ptr<SimFrameRecorder> frames;
+  if (!opt.screenshots.empty()) {
+    ScreenshotOptions shot;
+    std::string size_error;
+    if (!ParseSize(opt.size, &shot.width, &shot.height, &size_error)) {
+      std::cerr << "tendril run: " << size_error << "\n";
+      return kExitUsage;
+    }
+    if (!(opt.every > 0)) {
+      std::cerr << "tendril run: --every must be > 0 seconds\n";
+      return kExitUsage;
+    }
+    std::error_code ec;
+    std::filesystem::create_directories(opt.screenshots, ec);
+    if (ec) {
+      std::cerr << "tendril run: --screenshots: cannot create '" << opt.screenshots
+                << "': " << ec.message() << "\n";
+      return kExitUsage;
+    }
+    frames = SimFrameRecorder::Create(shot, SceneStyle(), &size_error);
+    if (!frames) {
+      std::cerr << "tendril run: --screenshots: " << size_error << "\n";
+      return kExitFault;
+    }
+  }
   PlantSession session;
   std::string error;
   bool usage = false;
@@ -133,6 +162,8 @@ int RunScenario(const RunOptions& opt) {
   int last_pct = -1;
   // Device plants run in real time, one cycle per dt.
   const auto wall0 = std::chrono::steady_clock::now();
+  double next_frame = 0;  // the first frame shows the first cycle
+  int frame_index = 0;
   for (long long c = 0; c < total; ++c) {
     if (session.realtime()) {
       std::this_thread::sleep_until(wall0 + std::chrono::duration_cast<std::chrono::nanoseconds>(
@@ -143,6 +174,18 @@ int RunScenario(const RunOptions& opt) {
     session.AfterStep(sim);
     if (csv.is_open()) WriteCsvRow(csv, sim);
     recorder.WriteCycle(sim);
+    if (frames) {
+      frames->Observe(sim);
+      if (sim.time() + 1e-9 >= next_frame || c + 1 == total) {
+        char name[64];
+        std::snprintf(name, sizeof name, "/frame_%04d_t%07.3f.png", frame_index++, sim.time());
+        if (!frames->Write(sim, opt.screenshots + name, &error)) {
+          std::cerr << "tendril run: " << error << "\n";
+          return kExitFault;
+        }
+        next_frame += opt.every;
+      }
+    }
     if (tty && (c % 256 == 0 || c + 1 == total)) Progress(c + 1, total, &last_pct);
   }
   sim.Stop();

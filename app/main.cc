@@ -12,6 +12,8 @@ int main(int argc, char** argv) {
   int exit_code = kExitOk;
   AddFkCommand(app, &exit_code);
   AddRunCommand(app, &exit_code);
+  AddScreenshotCommand(app, &exit_code);
+  AddReplayCommands(app, &exit_code);
   AddEmulateCommand(app, &exit_code);
   try {
     app.parse(argc, argv);
