@@ -32,7 +32,7 @@ std::string Signed(double v, double scale, int digits) {
   const long cap = static_cast<long>(std::pow(10, digits)) - 1;
   if (n > cap) n = cap;
   if (n < -cap) n = -cap;
-  char buf[16];
+  char buf[32];
   std::snprintf(buf, sizeof buf, "%c%0*ld", n < 0 ? '-' : '+', digits, n < 0 ? -n : n);
   return buf;
 }
