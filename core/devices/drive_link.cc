@@ -184,13 +184,16 @@ bool DriveLink::Cycle(double now, double dt) {
   const double vmax = model_.limits.tendon_speed;
   const double dv = cfg.max_accel * std::max(dt, 0.0);
   const SegmentSpec& seg = model_.segments[0];
+  const double lookahead = 2 * std::max(dt, options_.period) + 0.02;
   bool breach = false;
   for (int j = 0; j < 3; ++j) {
     const double t = std::clamp(target[j], -vmax, vmax);
     applied[j] += std::clamp(t - applied[j], -dv, dv);  // slew limit, also the HOLD ramp
-    // Tendon limits, enforced here again: into a limit is zeroed, away from it allowed.
-    if ((lengths[j] <= seg.MinLength() && applied[j] < 0) ||
-        (lengths[j] >= seg.MaxLength() && applied[j] > 0)) {
+    // Tendon limits, enforced here again: into a limit is zeroed, away from it allowed. The
+    // check looks ahead by two periods and the motor's response, so the arm stops at the limit.
+    const double ahead = lengths[j] + applied[j] * lookahead;
+    if ((ahead <= seg.MinLength() && applied[j] < 0) ||
+        (ahead >= seg.MaxLength() && applied[j] > 0)) {
       applied[j] = 0;
     }
     if (lengths[j] < seg.MinLength() - options_.limit_margin ||

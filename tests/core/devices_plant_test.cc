@@ -128,7 +128,7 @@ TEST_P(DevicesPlantThreaded, FaultHoldsAndOnlyRearmResumes) {
   // The fault goes away: still no motion until the operator re-arms.
   rig.emu().SetFault(fc.fault, false);
   rig.Loop(0.15, rig.Motion());
-  EXPECT_TRUE(rig.plant().held());
+  EXPECT_TRUE(rig.plant().held()) << rig.Why();
   EXPECT_LT((rig.Tendons() - held_at).norm(), 4e-5);
 
   std::string error;
@@ -173,7 +173,7 @@ TEST(DevicesPlantSafetyThreaded, NonFiniteCommandNeverReachesADrive) {
   EXPECT_EQ(s.fault, PlantFault::kBadCommand);
   rig.Loop(0.1, rig.Qdot(0.005, std::numeric_limits<double>::infinity(), 0));
   EXPECT_LT((rig.Tendons() - l0).norm(), 1e-6);
-  EXPECT_TRUE(rig.plant().held());
+  EXPECT_TRUE(rig.plant().held()) << rig.Why();
 }
 
 TEST(DevicesPlantSafetyThreaded, TenfoldVelocityIsClampedAndSlewLimited) {
@@ -202,7 +202,7 @@ TEST(DevicesPlantSafetyThreaded, TendonLimitBlocksMotionIntoItAllowsAway) {
   const double lmin = m.segments[0].MinLength();
   rig.Loop(0.6, rig.Qdot(-0.01, 0.005, 0.005));
   const double stopped = rig.Tendons()[0];
-  EXPECT_GT(stopped, lmin - 0.0005);
+  EXPECT_GT(stopped, lmin - 0.0005) << rig.Why();
   EXPECT_LT(stopped, lmin + 0.0005);
   rig.Loop(0.2, rig.Qdot(-0.01, 0.0, 0.0));
   EXPECT_NEAR(rig.Tendons()[0], stopped, 1e-4);  // still blocked
@@ -239,7 +239,7 @@ TEST(DevicesPlantSafetyThreaded, EStopQuickStopsAndLatches) {
   const Vec3 l = rig.Tendons();
   rig.Loop(0.15, rig.Motion());
   EXPECT_LT((rig.Tendons() - l).norm(), 2e-5);
-  EXPECT_TRUE(rig.plant().held());
+  EXPECT_TRUE(rig.plant().held()) << rig.Why();
   std::string error;
   ASSERT_TRUE(rig.plant().Rearm(&error)) << error;
   const Vec3 before = rig.Tendons();
