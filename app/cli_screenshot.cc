@@ -53,6 +53,35 @@ bool ParseSlice(const std::string& text, SlicePlane* plane) {
   return true;
 }
 
+// --view azimuth_deg,elevation_deg[,distance_m] on top of the automatic framing.
+struct ViewOverride {
+  bool set = false;
+  double azimuth = 0, elevation = 0, distance = 0;  // [rad], [m]; distance 0 keeps the framing
+};
+
+bool ParseView(const std::string& text, ViewOverride* view, std::string* error) {
+  if (text.empty()) return true;
+  std::vector<double> v;
+  if (!ParseDoubles("--view", text, &v, error)) return false;
+  if (v.size() < 2 || v.size() > 3 || std::abs(v[1]) >= 89.5 || (v.size() == 3 && v[2] <= 0)) {
+    *error = "--view '" + text +
+             "': expected azimuth_deg,elevation_deg[,distance_m] with |elevation| < 89.5";
+    return false;
+  }
+  view->set = true;
+  view->azimuth = v[0] * M_PI / 180;
+  view->elevation = v[1] * M_PI / 180;
+  view->distance = v.size() == 3 ? v[2] : 0;
+  return true;
+}
+
+void ApplyView(const ViewOverride& view, render::Camera* camera) {
+  if (!view.set) return;
+  camera->azimuth = view.azimuth;
+  camera->elevation = view.elevation;
+  if (view.distance > 0) camera->distance = view.distance;
+}
+
 void PrintResult(const std::string& out, const render::Image& image, const HeadlessRenderer& r,
                  double sim_time) {
   JsonWriter w(std::cout, false);
@@ -67,7 +96,7 @@ void PrintResult(const std::string& out, const render::Image& image, const Headl
 
 // --scenario: runs the simulation to --time, then renders its state.
 int RunScenarioScreenshot(const ScreenshotCli& cli, ScreenshotOptions options,
-                          const SceneStyle& style) {
+                          const SceneStyle& style, const ViewOverride& view) {
   Scenario sc;
   try {
     sc = LoadScenario(cli.scenario);
@@ -89,6 +118,9 @@ int RunScenarioScreenshot(const ScreenshotCli& cli, ScreenshotOptions options,
   const long long cycles = std::min(sim.TotalCycles(), std::llround(cli.time / sc.sim.dt));
   sim.Step();  // the planner's view of the initial state (PSPs, field)
   recorder->Observe(sim);
+  render::Camera camera = recorder->camera();
+  ApplyView(view, &camera);
+  recorder->set_camera(camera);
   for (long long c = 1; c < cycles; ++c) {
     sim.Step();
     recorder->Observe(sim);
@@ -108,7 +140,9 @@ int RunScreenshot(const ScreenshotCli& cli) {
   if (!ParseSlice(cli.slice, &style.slice)) {
     return Fail("--slice '" + cli.slice + "': expected none, xy, xz or yz", kExitUsage);
   }
-  if (!cli.scenario.empty()) return RunScenarioScreenshot(cli, options, style);
+  ViewOverride view;
+  if (!ParseView(cli.view, &view, &error)) return Fail(error, kExitUsage);
+  if (!cli.scenario.empty()) return RunScenarioScreenshot(cli, options, style, view);
   RobotModel model;
   try {
     model = LoadRobotModel(cli.robot);
@@ -138,19 +172,7 @@ int RunScreenshot(const ScreenshotCli& cli) {
   }
   const render::Scene scene = BuildScene(model, q, in, style);
   render::Camera camera = FrameCamera(model, q, in);
-  if (!cli.view.empty()) {
-    std::vector<double> v;
-    if (!ParseDoubles("--view", cli.view, &v, &error)) return Fail(error, kExitUsage);
-    if (v.size() < 2 || v.size() > 3 || std::abs(v[1]) >= 89.5 || (v.size() == 3 && v[2] <= 0)) {
-      return Fail("--view '" + cli.view +
-                      "': expected azimuth_deg,elevation_deg[,distance_m] "
-                      "with |elevation| < 89.5",
-                  kExitUsage);
-    }
-    camera.azimuth = v[0] * M_PI / 180;
-    camera.elevation = v[1] * M_PI / 180;
-    if (v.size() == 3) camera.distance = v[2];
-  }
+  ApplyView(view, &camera);
 
   // Render headless and write the PNG.
   options.panels = !cli.no_panels;

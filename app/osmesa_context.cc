@@ -50,7 +50,9 @@ std::unique_ptr<OsMesaContext> OsMesaContext::Create(int width, int height, std:
 }
 
 OsMesaContext::~OsMesaContext() {
-  if (context_) OSMesaDestroyContext(context_);
+  if (!context_) return;
+  if (OSMesaGetCurrentContext() == context_) OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
+  OSMesaDestroyContext(context_);
 }
 
 bool OsMesaContext::MakeCurrent() {

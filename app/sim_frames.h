@@ -31,6 +31,12 @@ class SimFrameRecorder {
   bool Write(const Simulation& sim, const std::string& path, std::string* error);
   double last_frame_ms() const { return renderer_->last_frame_ms(); }
   const HeadlessRenderer& renderer() const { return *renderer_; }
+  // The camera of the run (valid after the first Observe or Render); set_camera replaces it.
+  const render::Camera& camera() const { return camera_; }
+  void set_camera(const render::Camera& camera) {
+    camera_ = camera;
+    framed_ = true;
+  }
 
  private:
   SimFrameRecorder() = default;

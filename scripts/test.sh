@@ -16,6 +16,7 @@ echo "== AddressSanitizer + UBSan"
 scripts/build.sh build/asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTENDRIL_WERROR=ON \
   -DTENDRIL_SANITIZE=address,undefined -DTENDRIL_BENCHMARKS=OFF
 (cd build/asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+  LSAN_OPTIONS=suppressions=$root/tests/lsan.supp \
   ctest --output-on-failure -j2 -L unit --timeout 900)
 
 if [ -f tests/tsan.list ] || grep -rqs threaded tests/CMakeLists.txt; then

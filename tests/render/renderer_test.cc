@@ -1,5 +1,6 @@
 // The renderer under OSMesa: a fixed 256x256 scene against a checked-in golden image, semantic
-// pixel checks, panels drawn headless, and a 1280x720 frame timing (printed, not asserted).
+// pixel checks, panels drawn headless, and the 1280x720 frame time of scenario A1 (printed,
+// not asserted).
 //
 // Regenerate the golden image after an intended change of the picture (then look at it):
 //   TENDRIL_UPDATE_GOLDEN=1 build/release/tests/tendril_render_tests
@@ -16,7 +17,10 @@
 #include "app/headless_renderer.h"
 #include "app/png_io.h"
 #include "app/scene_builder.h"
+#include "app/sim_frames.h"
 #include "core/kinematics.h"
+#include "core/scenario.h"
+#include "core/simulation.h"
 
 namespace tendril::app {
 namespace {
@@ -222,31 +226,32 @@ TEST(RendererTest, PanelsAreDrawnHeadless) {
   EXPECT_GT(dark, 40 * 90 / 3);
 }
 
-TEST(RendererTest, FrameTime1280x720) {
-  const FixedScene fixed;
-  const render::Scene scene = fixed.Build();
-  auto r = MakeRenderer(1280, 720, true);
-  ASSERT_TRUE(r);
-  MetricsPanelData panel;
-  panel.scenario = "fixed";
-  panel.has_slice = true;
-  panel.slice_min = scene.slice.value_min;
-  panel.slice_max = scene.slice.value_max;
-  r->Render(scene, fixed.camera, &panel);  // first frame: shader JIT, font atlas, MSAA buffer
-  const double first = r->last_frame_ms();
+TEST(RendererTest, FrameTime1280x720OfA1) {
+  // Scenario A1 at t = 12 s (both obstacles near the arm), with panels, as `tendril screenshot`
+  // draws it. Printed for the record; the target (<= 100 ms, issue 5) is not asserted.
+  const Scenario sc = LoadScenario("a1-moving-obstacles");
+  Simulation sim(sc);
+  std::string error;
+  ASSERT_TRUE(sim.Start(&error)) << error;
+  ScreenshotOptions options;  // 1280x720, panels, 4x MSAA
+  auto recorder = SimFrameRecorder::Create(options, SceneStyle(), &error);
+  ASSERT_TRUE(recorder) << error;
+  for (int c = 0; c < 12000; ++c) {
+    sim.Step();
+    recorder->Observe(sim);
+  }
+  recorder->Render(sim);  // first frame: shader JIT, font atlas, MSAA buffer
+  const double first = recorder->last_frame_ms();
   std::vector<double> ms;
   for (int i = 0; i < 7; ++i) {
-    r->Render(scene, fixed.camera, &panel);
-    ms.push_back(r->last_frame_ms());
+    recorder->Render(sim);
+    ms.push_back(recorder->last_frame_ms());
   }
-  const render::Image last = r->Render(scene, fixed.camera, &panel);
-  std::string error;
-  EXPECT_TRUE(WritePng("renderer_fixed_1280x720.png", last, &error)) << error;
+  EXPECT_TRUE(recorder->Write(sim, "renderer_a1_1280x720.png", &error)) << error;
   std::sort(ms.begin(), ms.end());
-  std::cout << "[ timing ] 1280x720 headless frame (" << r->Description() << ", MSAA "
-            << r->samples() << "): first " << first << " ms, median " << ms[ms.size() / 2]
-            << " ms, max " << ms.back() << " ms (target <= 100 ms)\n";
-  SUCCEED();
+  std::cout << "[ timing ] A1 1280x720 headless frame (" << recorder->renderer().Description()
+            << ", MSAA " << recorder->renderer().samples() << "): first " << first << " ms, median "
+            << ms[ms.size() / 2] << " ms, max " << ms.back() << " ms (target <= 100 ms)\n";
 }
 
 }  // namespace

@@ -1,0 +1,78 @@
+// `tendril screenshot` and `tendril run --screenshots` as a user runs them, without a display.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+namespace {
+
+struct Result {
+  int code;
+  std::string out;
+};
+
+// Runs the tendril binary with `args` and no DISPLAY; stderr is folded into the output.
+Result Tendril(const std::string& args) {
+  const std::string cmd =
+      "env -u DISPLAY -u WAYLAND_DISPLAY " + std::string(TENDRIL_BINARY) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf;
+  size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
+  const int status = pclose(p);
+  return {WEXITSTATUS(status), out};
+}
+
+std::string TempPath(const std::string& name) { return testing::TempDir() + name; }
+
+TEST(ScreenshotCli, ScenarioFrameIsWrittenHeadless) {
+  const std::string out = TempPath("tendril_a1.png");
+  std::filesystem::remove(out);
+  const Result r =
+      Tendril("screenshot --scenario a1-moving-obstacles --time 1 --size 320x180 --out " + out);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("\"frame_ms\""), std::string::npos) << r.out;
+  EXPECT_GT(std::filesystem::file_size(out), 1000u);
+}
+
+TEST(ScreenshotCli, ArmFromTheCommandLine) {
+  const std::string out = TempPath("tendril_arm.png");
+  const Result r = Tendril(
+      "screenshot --robot paper-sim --q 0,0,0,0,0,0,0.11,0.125,0.13,0.12,0.12,0.12,0.12,0.12,0.12 "
+      "--obstacle 0.05,0,0.3,0.02 --target 0,0.05,0.3 --size 200x150 --view 30,20 --out " +
+      out);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(std::filesystem::exists(out));
+}
+
+TEST(ScreenshotCli, BadInputsExitWithUsageErrors) {
+  const std::string out = TempPath("tendril_bad.png");
+  EXPECT_EQ(Tendril("screenshot --scenario no-such-scenario --out " + out).code, 2);
+  const Result size = Tendril("screenshot --size 12by3 --out " + out);
+  EXPECT_EQ(size.code, 2);
+  EXPECT_NE(size.out.find("--size"), std::string::npos) << size.out;
+  EXPECT_EQ(Tendril("screenshot --obstacle 1,2,3 --out " + out).code, 2);
+  EXPECT_EQ(Tendril("screenshot --slice diagonal --out " + out).code, 2);
+  EXPECT_EQ(Tendril("screenshot --scenario a1-moving-obstacles --time 99 --out " + out).code, 2);
+  const Result dir = Tendril("screenshot --size 64x64 --out /nonexistent/dir/x.png");
+  EXPECT_EQ(dir.code, 3);
+  EXPECT_NE(dir.out.find("/nonexistent/dir/x.png"), std::string::npos) << dir.out;
+}
+
+TEST(ScreenshotCli, RunWritesFramesEverySoManySeconds) {
+  const std::string dir = TempPath("tendril_run_frames");
+  std::filesystem::remove_all(dir);
+  const Result r = Tendril("run --scenario a1-moving-obstacles --duration 2 --screenshots " + dir +
+                           " --every 1 --size 160x90");
+  ASSERT_EQ(r.code, 0) << r.out;
+  int frames = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    frames += entry.path().extension() == ".png";
+  }
+  EXPECT_EQ(frames, 3);  // t = 0.001, 1, 2
+}
+
+}  // namespace
