@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/devices/realtime.h"
+
 namespace tendril::devices {
 
 DriveLink::DriveLink(const RobotModel& model, DriveLinkOptions options, Clock::time_point t0)
@@ -121,6 +123,7 @@ bool DriveLink::Rearm(std::string* error) {
 }
 
 void DriveLink::Run() {
+  RaiseThreadPriority(20);  // best effort; see realtime.h
   double last = Now();
   auto next = Clock::now();
   while (running_) {

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "core/devices/realtime.h"
+
 namespace tendril::devices {
 namespace {
 
@@ -70,6 +72,7 @@ void TrackerLink::Event(PlantFault fault, const std::string& detail, double now)
 }
 
 void TrackerLink::Run() {
+  RaiseThreadPriority(20);  // best effort; see realtime.h
   double backoff = 0.1;
   double retry_at = 0;
   int timeouts = 0;

@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <cstring>
 
+#include "core/devices/realtime.h"
+
 namespace tendril::emulator {
 namespace {
 
@@ -105,6 +107,8 @@ void AuroraEmulator::Stop() {
 }
 
 void AuroraEmulator::Run() {
+  // A device answers on its own hardware; here it needs the CPU promptly (best effort).
+  devices::RaiseThreadPriority(20);
   uint8_t buf[512];
   bool was_unplugged = false;
   while (running_) {

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/devices/realtime.h"
+
 namespace tendril::emulator {
 namespace {
 
@@ -60,6 +62,8 @@ void Epos4Emulator::Stop() {
 }
 
 void Epos4Emulator::Run() {
+  // A device answers on its own hardware; here it needs the CPU promptly (best effort).
+  devices::RaiseThreadPriority(20);
   uint8_t buf[512];
   while (running_) {
     const int n = pty_.Read(buf, sizeof buf, 2);
