@@ -133,6 +133,14 @@ void ArcTransform(double ux, double uy, double sigma, Vec3* p, Mat3* R) {
   if (R) *R = ArcRotation(Vec3(-sigma * uy, sigma * ux, 0), c);
 }
 
+void ArcPointTangent(double ux, double uy, double sigma, Vec3* p, Vec3* t) {
+  // t = R e_z = (ux sigma f1, uy sigma f1, 1 - theta^2 f2), theta = kappa sigma.
+  const double k2 = ux * ux + uy * uy;
+  const ArcCoefficients c = Coefficients(sigma * sigma * k2);
+  *p = ArcPosition(ux, uy, sigma, c);
+  *t = Vec3(ux * sigma * c.f1, uy * sigma * c.f1, 1 - sigma * sigma * k2 * c.f2);
+}
+
 Mat3 BaseRotation(double roll, double pitch, double yaw) {
   return (Eigen::AngleAxisd(yaw, Vec3::UnitZ()) * Eigen::AngleAxisd(pitch, Vec3::UnitY()) *
           Eigen::AngleAxisd(roll, Vec3::UnitX()))

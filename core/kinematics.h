@@ -33,6 +33,8 @@ Vec3 TendonsFromArc(const SegmentSpec& spec, double kappa, double phi, double s)
 // Transform of an arc of length sigma with bending vector (ux, uy): position p and rotation R of
 // the arc's end in its base frame; R = Rz(phi) Ry(kappa sigma) Rz(-phi).
 void ArcTransform(double ux, double uy, double sigma, Vec3* p, Mat3* R);
+// Position p and unit tangent t of that arc's end in its base frame (cheaper than the rotation).
+void ArcPointTangent(double ux, double uy, double sigma, Vec3* p, Vec3* t);
 
 // Per-caller scratch: the kinematic chain of one q, shared by all points of a planning cycle.
 // Filled by UpdateKinematics, read by the point queries. No heap memory.
