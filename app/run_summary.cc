@@ -28,7 +28,7 @@ void WriteRunSummary(std::ostream& os, const Simulation& sim) {
   w.Field("limit_violations", m.limit_violations);
   w.Field("tendon_jerk_rms", m.TendonJerkRms());
   w.Field("base_travel_m", m.base_travel);
-  w.Field("local_minimum_events", 0);
+  w.Field("local_minimum_events", sim.planner_memory().local_minimum_events);
   w.Key("cycle_time_us").BeginObject();
   w.Field("median", ct.median_us).Field("p99", ct.p99_us).Field("max", ct.max_us);
   w.EndObject();

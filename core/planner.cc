@@ -1,8 +1,12 @@
 #include "core/planner.h"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <limits>
+
+#include "core/closest_point.h"
+#include "core/local_minimum.h"
 
 namespace tendril {
 namespace {
@@ -93,8 +97,35 @@ double PseudoInverseApply(const Jac3& J, const Vec3& v, const PlannerParams& par
   return std::sqrt(lambda2);
 }
 
+namespace {
+
+// Per-cycle accumulators shared by the fixed and the closest-point PSPs.
+struct CycleSums {
+  VecQ q_att;  // J_e^+ v_att
+  VecQ q_rep;  // sum_a J_a^+ v_a
+  VecQ tmp;
+  Jac3 J;
+  double slowdown = 1;  // smallest slowdown factor over (point, obstacle) pairs
+};
+
+// Slowdown factor of one (point, obstacle) pair: the attractive velocity of the point v_a
+// approaching the obstacle (outward normal n) at surface clearance rho. Linear in clearance
+// from min_scale at contact to 1 at `clearance`, weighted by the cosine of the approach angle,
+// so motion tangential to or away from the obstacle is not slowed.
+double SlowdownFactor(const PlannerParams& p, double rho, const Vec3& n, const Vec3& v_a) {
+  const double speed = v_a.norm();
+  if (speed <= 0 || rho >= p.slowdown_clearance) return 1;
+  const double approach = -n.dot(v_a) / speed;
+  if (approach <= 0) return 1;
+  const double lin = std::clamp(rho / p.slowdown_clearance, 0.0, 1.0);
+  const double scale = p.slowdown_min_scale + (1 - p.slowdown_min_scale) * lin;
+  return 1 - (1 - scale) * approach;
+}
+
+}  // namespace
+
 void PlanStep(const RobotModel& model, const PlannerParams& params, const PlannerInput& in,
-              PlannerWorkspace* ws) {
+              PlannerWorkspace* ws, PlannerMemory* memory) {
   const VecQ& q = *in.q;
   const int n = model.dof();
   const int nseg = model.num_segments();
@@ -108,6 +139,12 @@ void PlanStep(const RobotModel& model, const PlannerParams& params, const Planne
   out.active_repulsions = 0;
   out.penetrating = 0;
   out.min_rho = kInf;
+  out.num_closest_psps = 0;
+  out.num_closest_diag = 0;
+  out.slowdown_scale = 1;
+  out.local_minimum = false;
+  out.escaping = false;
+  out.v_escape.setZero();
 
   // 1. Attractive tip velocity through J_e^+ (eq. 7).
   Jac3 Je;
@@ -116,18 +153,22 @@ void PlanStep(const RobotModel& model, const PlannerParams& params, const Planne
   ZeroLockedColumns(model, &Je);
   const Vec3 err = in.tip_measured - in.target;
   out.v_att = -params.k * err;
-  VecQ q_att(n);
-  out.tip_damping = PseudoInverseApply(Je, out.v_att, params, &q_att, &out.tip_condition);
+  CycleSums sums;
+  sums.q_att.resize(n);
+  sums.q_rep.setZero(n);
+  sums.tmp.resize(n);
+  out.tip_damping = PseudoInverseApply(Je, out.v_att, params, &sums.q_att, &out.tip_condition);
 
-  // 2-3. Repulsion at every PSP from every obstacle within rho0 (eqs. 8-9).
-  VecQ q_rep = VecQ::Zero(n);
-  VecQ tmp(n);
-  Jac3 Ja;
+  const bool surface = params.distance_from == DistanceFrom::kSurface;
+  const bool slowdown = params.slowdown_clearance > 0;
+  // Points whose Jacobian is needed: within rho0 (repulsion) or within the slowdown clearance.
+  const double reach = std::max(params.rho0, slowdown ? params.slowdown_clearance : 0.0);
+
+  // 2-3. Repulsion at every fixed PSP from every obstacle within rho0 (eqs. 8-9).
   const int m = std::max(1, params.psp_per_segment);
   out.num_psps = 0;
   for (int s = 0; s < nseg; ++s) {
-    const double body =
-        params.distance_from == DistanceFrom::kSurface ? model.segments[s].body_radius : 0.0;
+    const double body = surface ? model.segments[s].body_radius : 0.0;
     for (int k = 1; k <= m && out.num_psps < kMaxFixedPsps; ++k) {
       PspDiagnostics& d = out.psps[out.num_psps];
       d.segment = s;
@@ -151,18 +192,84 @@ void PlanStep(const RobotModel& model, const PlannerParams& params, const Planne
       }
       out.min_rho = std::min(out.min_rho, d.min_rho);
       ++out.num_psps;
-      if (d.active == 0) continue;  // no obstacle within rho0: skip the Jacobian
+      if (d.min_rho >= reach) continue;  // nothing near: skip the Jacobian
       out.active_repulsions += d.active;
       const bool is_tip = (s == nseg - 1 && k == m);
-      if (is_tip) {
-        d.damping = PseudoInverseApply(Je, d.v_rep, params, &tmp);
-      } else {
-        PointJacobian(model, kin, s, d.xi, nullptr, &Ja);
-        ZeroLockedColumns(model, &Ja);
-        d.damping = PseudoInverseApply(Ja, d.v_rep, params, &tmp);
+      const Jac3* J = &Je;
+      if (!is_tip) {
+        PointJacobian(model, kin, s, d.xi, nullptr, &sums.J);
+        ZeroLockedColumns(model, &sums.J);
+        J = &sums.J;
       }
-      q_rep += tmp;
+      if (d.active > 0) {
+        d.damping = PseudoInverseApply(*J, d.v_rep, params, &sums.tmp);
+        sums.q_rep += sums.tmp;
+      }
+      if (slowdown) {
+        const Vec3 v_a = is_tip ? out.v_att : Vec3(*J * sums.q_att);
+        for (int b = 0; b < in.num_obstacles; ++b) {
+          if (rho_row[b] >= params.slowdown_clearance) continue;
+          Vec3 nrm;
+          ObstacleDistance(d.position, in.obstacles[b], body, &nrm);
+          sums.slowdown = std::min(sums.slowdown, SlowdownFactor(params, rho_row[b], nrm, v_a));
+        }
+      }
     }
+  }
+
+  // Closest-point PSPs (psp_mode: closest): for every segment and every obstacle within reach
+  // (bounding-sphere test first), the arc's closest point to the obstacle repels from it.
+  if (params.psp_mode == PspMode::kClosest) {
+    for (int s = 0; s < nseg; ++s) {
+      const double body = surface ? model.segments[s].body_radius : 0.0;
+      for (int b = 0; b < in.num_obstacles; ++b) {
+        const Obstacle& ob = in.obstacles[b];
+        if (SegmentDistanceBound(kin, s, ob.center) - ob.radius - body >= reach) continue;
+        const ArcClosestPoint cp = ClosestPointOnSegment(kin, s, ob.center);
+        const double rho = cp.distance - ob.radius - body;
+        if (rho >= reach) continue;
+        // Skip points that coincide with a fixed PSP (or the previous segment's tip).
+        const double km = cp.xi * m;
+        if (std::abs(km - std::round(km)) < 1e-6 && (km > 0.5 || s > 0)) continue;
+        Vec3 nrm;
+        ObstacleDistance(cp.position, ob, body, &nrm);
+        const bool repel = rho < params.rho0;
+        const Vec3 v_rep = repel ? Repulsion(params, rho, nrm) : Vec3::Zero();
+        PointJacobian(model, kin, s, cp.xi, nullptr, &sums.J);
+        ZeroLockedColumns(model, &sums.J);
+        double damping = 0;
+        if (repel) {
+          damping = PseudoInverseApply(sums.J, v_rep, params, &sums.tmp);
+          sums.q_rep += sums.tmp;
+        }
+        if (slowdown && rho < params.slowdown_clearance) {
+          const Vec3 v_a = sums.J * sums.q_att;
+          sums.slowdown = std::min(sums.slowdown, SlowdownFactor(params, rho, nrm, v_a));
+        }
+        out.min_rho = std::min(out.min_rho, rho);
+        if (rho <= 0) ++out.penetrating;
+        if (!repel) continue;
+        ++out.active_repulsions;
+        if (out.num_closest_diag < kMaxClosestDiagnostics) {
+          PspDiagnostics& d = out.closest_psps[out.num_closest_diag++];
+          d.segment = s;
+          d.xi = cp.xi;
+          d.position = cp.position;
+          d.min_rho = rho;
+          d.active = 1;
+          d.v_rep = v_rep;
+          d.damping = damping;
+        }
+        ++out.num_closest_psps;
+      }
+    }
+  }
+
+  // Slowdown: the attractive term shrinks as the body closes on an obstacle it moves toward.
+  out.slowdown_scale = sums.slowdown;
+  if (sums.slowdown < 1) {
+    sums.q_att *= sums.slowdown;
+    out.v_att *= sums.slowdown;
   }
 
   // 4. Mechanical-limit field on tendon entries (eq. 12), weighted by w(x) (eq. 13). The field
@@ -180,6 +287,45 @@ void PlanStep(const RobotModel& model, const PlannerParams& params, const Planne
       out.qdot_limit[i] = factor * (q[i] - L);
     }
   }
+
+  // Local minimum: detection on the commanded tip speed; circulation joins the tip task.
+  if (memory) {
+    EscapeInput e;
+    e.tip = in.tip_measured;
+    e.target = in.target;
+    e.tip_speed = (Je * (sums.q_att + sums.q_rep + out.qdot_limit)).norm();
+    e.repulsion_active = out.active_repulsions > 0;
+    e.num_obstacles = in.num_obstacles;
+    e.dt = in.dt;
+    const EscapeState st = UpdateEscape(params, e, memory);
+    if (st.start) {
+      StartEscape(model, kin, in.obstacles, in.num_obstacles, sums.q_att, memory);
+    }
+    int seg = 0;
+    double xi = 0;
+    Vec3 nrm;
+    if (st.escaping &&
+        EscapeVelocity(params, model, kin, in.obstacles, memory, &seg, &xi, &out.v_escape, &nrm)) {
+      // While escaping, the attraction no longer presses into the obstacle (its component
+      // along -n is dropped), so the circulation slides the arm instead of fighting a
+      // balance of two large terms.
+      out.escaping = true;
+      const double press = out.v_att.dot(nrm);
+      if (press < 0) {
+        PseudoInverseApply(Je, press * nrm, params, &sums.tmp);
+        sums.q_att -= sums.tmp;
+        out.v_att -= press * nrm;
+      }
+      PointJacobian(model, kin, seg, xi, nullptr, &sums.J);
+      ZeroLockedColumns(model, &sums.J);
+      PseudoInverseApply(sums.J, out.v_escape, params, &sums.tmp);
+      sums.q_att += sums.tmp;
+    }
+    out.local_minimum = memory->local_minimum;
+  }
+  const VecQ& q_att = sums.q_att;
+  const VecQ& q_rep = sums.q_rep;
+  VecQ& tmp = sums.tmp;
 
   switch (params.method) {
     case PlannerMethod::kPotentialField:  // eq. 15

@@ -29,6 +29,8 @@ struct PlannerInput {
 };
 
 inline constexpr int kMaxFixedPsps = kMaxSegments * 10;
+// Closest-point PSPs (psp_mode: closest) whose diagnostics are kept; all of them act.
+inline constexpr int kMaxClosestDiagnostics = 32;
 
 // Diagnostics of one point subjected to potential.
 struct PspDiagnostics {
@@ -50,9 +52,17 @@ struct PlannerOutput {
   double tip_condition = 0;   // condition number of J_e J_e^T
   int num_psps = 0;
   std::array<PspDiagnostics, kMaxFixedPsps> psps;
-  int active_repulsions = 0;  // (PSP, obstacle) pairs within rho0
-  int penetrating = 0;        // pairs with rho <= 0 (collisions at PSPs)
-  double min_rho = 0;         // over all pairs [m]
+  // psp_mode closest: the closest backbone point of each segment to each obstacle in reach.
+  int num_closest_psps = 0;  // all that acted this cycle
+  int num_closest_diag = 0;  // min(num_closest_psps, kMaxClosestDiagnostics)
+  std::array<PspDiagnostics, kMaxClosestDiagnostics> closest_psps;
+  double slowdown_scale = 1;     // factor applied to the attractive velocity (1 = none)
+  bool local_minimum = false;    // a local minimum is detected (and not yet escaped)
+  bool escaping = false;         // the circulation velocity is active
+  Vec3 v_escape = Vec3::Zero();  // circulation velocity of the blocked point [m/s]
+  int active_repulsions = 0;     // (PSP, obstacle) pairs within rho0
+  int penetrating = 0;           // pairs with rho <= 0 (collisions at PSPs)
+  double min_rho = 0;            // over all pairs [m]
   // rho of every (PSP, obstacle) pair, row-major [psp * num_obstacles + obstacle].
   std::vector<double> rho;
   int num_obstacles = 0;
@@ -76,9 +86,26 @@ class PlannerWorkspace {
   int max_obstacles_;
 };
 
+// State that the local-minimum detection and the escape carry across cycles. The caller owns
+// it (one per planning loop); PlanStep keeps no other state between calls.
+struct PlannerMemory {
+  double window_time = 0;          // time since the progress window started [s]
+  double window_start_error = -1;  // tip error at its start (< 0: not started) [m]
+  bool local_minimum = false;
+  long long local_minimum_events = 0;  // rising edges of local_minimum
+  // Circulation: the obstacle escaped from and the fixed field direction B around it.
+  int escape_obstacle = -1;
+  int escape_segment = -1;
+  Vec3 escape_axis = Vec3::Zero();
+  double escape_time = 0;         // since the escape started [s]
+  double escape_start_error = 0;  // tip error when it started [m]
+  void Reset() { *this = PlannerMemory(); }
+};
+
 // One planning cycle. Requires ws built for `model` and input.num_obstacles <= capacity.
+// `memory` (may be null: no detection, no escape) is read and updated.
 void PlanStep(const RobotModel& model, const PlannerParams& params, const PlannerInput& input,
-              PlannerWorkspace* ws);
+              PlannerWorkspace* ws, PlannerMemory* memory = nullptr);
 
 // Damped least-squares pseudo-inverse times a workspace vector: J^T (J J^T + lambda^2 I)^-1 v.
 // Writes the result (size J.cols()) to *out; returns the damping lambda used.

@@ -34,6 +34,14 @@ struct PlannerParams {
   double slowdown_min_scale = 0.1;
   EscapeMode escape = EscapeMode::kNone;
   double escape_speed = 0.01;  // bound of the circulation velocity [m/s]
+  // Local-minimum detection (escape none reports, circulate also escapes): the tip error fell
+  // by less than escape_progress * escape_window over escape_window while the commanded tip
+  // speed stayed below escape_stall_ratio * k |x_e - x_d| and a repulsion was active.
+  double escape_window = 1.0;            // [s]
+  double escape_progress = 0.002;        // [m/s]
+  double escape_stall_ratio = 0.1;       // commanded / attractive tip speed
+  double escape_goal_tolerance = 0.003;  // errors below this are "at the target" [m]
+  double escape_timeout = 20.0;          // give up circulating after this long [s]
 };
 
 }  // namespace tendril

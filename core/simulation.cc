@@ -78,7 +78,7 @@ void Simulation::Step() {
   in.obstacles = obstacles_.data();
   in.num_obstacles = static_cast<int>(obstacles_.size());
   in.dt = dt;
-  PlanStep(scenario_.robot, scenario_.planner, in, &ws_);
+  PlanStep(scenario_.robot, scenario_.planner, in, &ws_, &memory_);
   const auto t1 = std::chrono::steady_clock::now();
   last_cycle_us_ = std::chrono::duration<double, std::micro>(t1 - t0).count();
   if (!ws_.out.valid) Hold("planner-nan", "planner produced a non-finite velocity; zeroed");

@@ -52,6 +52,8 @@ class Simulation {
   const RobotModel& robot() const { return scenario_.robot; }
   const PlantReading& reading() const { return reading_; }
   const PlannerOutput& planner_output() const { return ws_.out; }
+  // Local-minimum detector and escape state carried across cycles.
+  const PlannerMemory& planner_memory() const { return memory_; }
   const KinematicsWorkspace& kinematics() const { return ws_.kin; }
   const Vec3& target() const { return target_; }
   const std::vector<Obstacle>& obstacles() const { return obstacles_; }
@@ -67,6 +69,7 @@ class Simulation {
   Scenario scenario_;
   std::unique_ptr<Plant> plant_;
   PlannerWorkspace ws_;
+  PlannerMemory memory_;
   RunMetrics metrics_;
   PlantReading reading_;
   std::vector<Obstacle> obstacles_;
