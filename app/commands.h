@@ -13,5 +13,6 @@ inline constexpr int kExitFault = 3;
 
 void AddFkCommand(CLI::App& app, int* exit_code);
 void AddRunCommand(CLI::App& app, int* exit_code);
+void AddBenchCommand(CLI::App& app, int* exit_code);
 
 }  // namespace tendril::app
