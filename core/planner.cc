@@ -78,21 +78,40 @@ void PlannerWorkspace::Reserve(int max_obstacles) {
 
 double PseudoInverseApply(const Jac3& J, const Vec3& v, const PlannerParams& params, VecQ* out,
                           double* condition) {
-  const Mat3 JJt = J * J.transpose();
-  Eigen::SelfAdjointEigenSolver<Mat3> eig;
-  eig.computeDirect(JJt, Eigen::EigenvaluesOnly);
-  const double lmin = std::max(eig.eigenvalues()[0], 0.0);
-  const double lmax = eig.eigenvalues()[2];
-  if (condition) *condition = lmin > 0 ? lmax / lmin : kInf;
-  // Variable damping: zero while the smallest singular value is above the threshold, rising
-  // smoothly to `damping` as it goes to zero.
-  double lambda2 = 0;
-  const double smin = std::sqrt(lmin);
-  if (smin < params.damping_threshold) {
-    const double r = smin / params.damping_threshold;
-    lambda2 = params.damping * params.damping * (1 - r * r);
+  // J J^T by columns: a 3 x 3 symmetric sum of outer products (Eigen's product of a dynamic
+  // inner size would take its general matrix-matrix kernel, several times slower here).
+  double a00 = 0, a01 = 0, a02 = 0, a11 = 0, a12 = 0, a22 = 0;
+  for (int c = 0; c < J.cols(); ++c) {
+    const double x = J(0, c), y = J(1, c), z = J(2, c);
+    a00 += x * x;
+    a01 += x * y;
+    a02 += x * z;
+    a11 += y * y;
+    a12 += y * z;
+    a22 += z * z;
   }
-  const Vec3 y = (JJt + lambda2 * Mat3::Identity()).ldlt().solve(v);
+  Mat3 JJt;
+  JJt << a00, a01, a02, a01, a11, a12, a02, a12, a22;
+  // Variable damping: zero while the smallest singular value is above the threshold, rising
+  // smoothly to `damping` as it goes to zero. The eigenvalues are needed only when asked for
+  // the condition number or when the cheap bound lambda_min >= 4 det / trace^2 (from
+  // lambda_mid lambda_max <= (trace / 2)^2) does not already clear the threshold.
+  const double thr2 = params.damping_threshold * params.damping_threshold;
+  const double trace = a00 + a11 + a22;
+  const double det = JJt.determinant();
+  double lambda2 = 0;
+  if (condition || !(4 * det >= thr2 * trace * trace)) {
+    Eigen::SelfAdjointEigenSolver<Mat3> eig;
+    eig.computeDirect(JJt, Eigen::EigenvaluesOnly);
+    const double lmin = std::max(eig.eigenvalues()[0], 0.0);
+    const double lmax = eig.eigenvalues()[2];
+    if (condition) *condition = lmin > 0 ? lmax / lmin : kInf;
+    if (lmin < thr2) lambda2 = params.damping * params.damping * (1 - lmin / thr2);
+  }
+  // The 3 x 3 system is symmetric positive (semi)definite and, with the damping, well
+  // conditioned: its closed-form inverse is exact enough and several times cheaper than LDLT.
+  JJt.diagonal().array() += lambda2;
+  const Vec3 y = JJt.inverse() * v;
   out->noalias() = J.transpose() * y;
   return std::sqrt(lambda2);
 }
@@ -180,13 +199,15 @@ void PlanStep(const RobotModel& model, const PlannerParams& params, const Planne
       d.damping = 0;
       double* rho_row = out.rho.data() + static_cast<size_t>(out.num_psps) * ws->max_obstacles();
       for (int b = 0; b < in.num_obstacles; ++b) {
-        Vec3 nrm;
-        const double rho = ObstacleDistance(d.position, in.obstacles[b], body, &nrm);
+        // One square root per pair; the direction only for pairs within rho0.
+        const Vec3 diff = d.position - in.obstacles[b].center;
+        const double len = diff.norm();
+        const double rho = len - in.obstacles[b].radius - body;
         rho_row[b] = rho;
         d.min_rho = std::min(d.min_rho, rho);
         if (rho <= 0) ++out.penetrating;
         if (rho < params.rho0) {
-          d.v_rep += Repulsion(params, rho, nrm);
+          d.v_rep += Repulsion(params, rho, len > 0 ? Vec3(diff / len) : Vec3(Vec3::UnitZ()));
           ++d.active;
         }
       }
