@@ -77,11 +77,12 @@ void PlannerWorkspace::Reserve(int max_obstacles) {
 }
 
 double PseudoInverseApply(const Jac3& J, const Vec3& v, const PlannerParams& params, VecQ* out,
-                          double* condition) {
+                          double* condition, int used_cols) {
+  const int cols = used_cols >= 0 ? std::min<int>(used_cols, J.cols()) : J.cols();
   // J J^T by columns: a 3 x 3 symmetric sum of outer products (Eigen's product of a dynamic
   // inner size would take its general matrix-matrix kernel, several times slower here).
   double a00 = 0, a01 = 0, a02 = 0, a11 = 0, a12 = 0, a22 = 0;
-  for (int c = 0; c < J.cols(); ++c) {
+  for (int c = 0; c < cols; ++c) {
     const double x = J(0, c), y = J(1, c), z = J(2, c);
     a00 += x * x;
     a01 += x * y;
@@ -112,7 +113,9 @@ double PseudoInverseApply(const Jac3& J, const Vec3& v, const PlannerParams& par
   // conditioned: its closed-form inverse is exact enough and several times cheaper than LDLT.
   JJt.diagonal().array() += lambda2;
   const Vec3 y = JJt.inverse() * v;
-  out->noalias() = J.transpose() * y;
+  out->resize(J.cols());
+  out->head(cols).noalias() = J.leftCols(cols).transpose() * y;
+  out->tail(J.cols() - cols).setZero();
   return std::sqrt(lambda2);
 }
 
@@ -223,7 +226,8 @@ void PlanStep(const RobotModel& model, const PlannerParams& params, const Planne
         J = &sums.J;
       }
       if (d.active > 0) {
-        d.damping = PseudoInverseApply(*J, d.v_rep, params, &sums.tmp);
+        d.damping =
+            PseudoInverseApply(*J, d.v_rep, params, &sums.tmp, nullptr, kBaseDof + 3 * (s + 1));
         sums.q_rep += sums.tmp;
       }
       if (slowdown) {
@@ -260,7 +264,8 @@ void PlanStep(const RobotModel& model, const PlannerParams& params, const Planne
         ZeroLockedColumns(model, &sums.J);
         double damping = 0;
         if (repel) {
-          damping = PseudoInverseApply(sums.J, v_rep, params, &sums.tmp);
+          damping =
+              PseudoInverseApply(sums.J, v_rep, params, &sums.tmp, nullptr, kBaseDof + 3 * (s + 1));
           sums.q_rep += sums.tmp;
         }
         if (slowdown && rho < params.slowdown_clearance) {

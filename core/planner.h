@@ -108,9 +108,11 @@ void PlanStep(const RobotModel& model, const PlannerParams& params, const Planne
               PlannerWorkspace* ws, PlannerMemory* memory = nullptr);
 
 // Damped least-squares pseudo-inverse times a workspace vector: J^T (J J^T + lambda^2 I)^-1 v.
-// Writes the result (size J.cols()) to *out; returns the damping lambda used.
+// Writes the result (size J.cols()) to *out; returns the damping lambda used. If used_cols >= 0,
+// the columns from used_cols on are known to be zero (a point's Jacobian has no column for the
+// segments beyond its own) and are skipped.
 double PseudoInverseApply(const Jac3& J, const Vec3& v, const PlannerParams& params, VecQ* out,
-                          double* condition = nullptr);
+                          double* condition = nullptr, int used_cols = -1);
 
 // The potential U(x) of the workspace fields at x for the renderer's field slice:
 // attractive 0.5 k |x - x_d|^2 plus repulsive 0.5 eta (1/rho - 1/rho0)^2.
