@@ -40,7 +40,7 @@ void WriteCsvHeader(std::ostream& os, const Simulation& sim) {
   for (size_t b = 0; b < sim.obstacles().size(); ++b) {
     os << ",obs" << b + 1 << "_body_m,obs" << b + 1 << "_target_m";
   }
-  os << ",w,hold\n";
+  os << ",w,slowdown,local_minimum,escaping,hold\n";
 }
 
 void WriteCsvRow(std::ostream& os, const Simulation& sim) {
@@ -61,8 +61,11 @@ void WriteCsvRow(std::ostream& os, const Simulation& sim) {
     num(BodyObstacleDistance(sim.robot(), sim.kinematics(), ob).surface);
     num((ob.center - sim.target()).norm() - ob.radius);
   }
-  num(sim.planner_output().w);
-  os << "," << (sim.holding() ? 1 : 0) << "\n";
+  const PlannerOutput& po = sim.planner_output();
+  num(po.w);
+  num(po.slowdown_scale);
+  os << "," << (po.local_minimum ? 1 : 0) << "," << (po.escaping ? 1 : 0) << ","
+     << (sim.holding() ? 1 : 0) << "\n";
 }
 
 void Progress(long long done, long long total, int* last_percent) {

@@ -39,7 +39,9 @@ EscapeState UpdateEscape(const PlannerParams& p, const EscapeInput& in, PlannerM
     m->window_time += in.dt;
     if (m->window_time >= p.escape_window) {
       const double rate = (m->window_start_error - err) / m->window_time;
-      if (rate < p.escape_progress && !m->local_minimum) {
+      // Stuck: neither approaching the target nor being pushed off it (a moving obstacle
+      // carrying the arm is not a minimum of the field; repulsion handles it).
+      if (std::abs(rate) < p.escape_progress && !m->local_minimum) {
         m->local_minimum = true;
         ++m->local_minimum_events;
         if (p.escape == EscapeMode::kCirculate && in.num_obstacles > 0) {
@@ -90,6 +92,7 @@ void StartEscape(const RobotModel& model, const KinematicsWorkspace& kin, const 
     }
   }
   if (m->escape_obstacle < 0) return;
+  m->escape_center = obstacles[m->escape_obstacle].center;
   // B = n x g, g the attraction's pull on that point. When g is (nearly) along -n, every
   // tangent is as short a way round; take the one sideways to the backbone (normal to both n
   // and the backbone tangent), which no repulsion in the plane of the arm opposes.
@@ -114,9 +117,10 @@ bool EscapeVelocity(const PlannerParams& p, const RobotModel& model, const Kinem
   if (m->escape_obstacle < 0) return false;
   const Obstacle& ob = obstacles[m->escape_obstacle];
   const ArcClosestPoint cp = ClosestPointOnSegment(kin, m->escape_segment, ob.center);
-  // The point has come free of the obstacle's field: the escape is over.
   const double clearance = cp.distance - ob.radius - model.segments[m->escape_segment].body_radius;
-  if (clearance >= p.rho0) {
+  // The point has come free, or the obstacle has moved on since the escape started (the
+  // minimum moved with it; circulating around it would only drag the arm along).
+  if (clearance >= p.rho0 || (ob.center - m->escape_center).norm() > 0.25 * p.rho0) {
     m->escape_obstacle = -1;
     m->local_minimum = false;
     ResetWindow(-1, m);

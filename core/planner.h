@@ -97,8 +97,9 @@ struct PlannerMemory {
   int escape_obstacle = -1;
   int escape_segment = -1;
   Vec3 escape_axis = Vec3::Zero();
-  double escape_time = 0;         // since the escape started [s]
-  double escape_start_error = 0;  // tip error when it started [m]
+  Vec3 escape_center = Vec3::Zero();  // the obstacle's centre when the escape started [m]
+  double escape_time = 0;             // since the escape started [s]
+  double escape_start_error = 0;      // tip error when it started [m]
   void Reset() { *this = PlannerMemory(); }
 };
 

@@ -34,7 +34,7 @@ struct PlannerParams {
   double slowdown_min_scale = 0.1;
   EscapeMode escape = EscapeMode::kNone;
   double escape_speed = 0.01;  // bound of the circulation velocity [m/s]
-  // Local-minimum detection (escape none reports, circulate also escapes): the tip error fell
+  // Local-minimum detection (escape none reports, circulate also escapes): the tip error changed
   // by less than escape_progress * escape_window over escape_window while the commanded tip
   // speed stayed below escape_stall_ratio * k |x_e - x_d| and a repulsion was active.
   double escape_window = 1.0;            // [s]
