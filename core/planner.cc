@@ -144,6 +144,64 @@ double SlowdownFactor(const PlannerParams& p, double rho, const Vec3& n, const V
   return 1 - (1 - scale) * approach;
 }
 
+// Closest-point PSPs (psp_mode: closest): for every segment and every obstacle within reach
+// (bounding-sphere test first), the arc's closest point to the obstacle repels from it and
+// feeds the slowdown.
+void AddClosestPointPsps(const RobotModel& model, const PlannerParams& params,
+                         const PlannerInput& in, const KinematicsWorkspace& kin, double reach,
+                         CycleSums* sums_ptr, PlannerOutput* out_ptr) {
+  CycleSums& sums = *sums_ptr;
+  PlannerOutput& out = *out_ptr;
+  const bool surface = params.distance_from == DistanceFrom::kSurface;
+  const bool slowdown = params.slowdown_clearance > 0;
+  const int m = std::max(1, params.psp_per_segment);
+  const int nseg = model.num_segments();
+  for (int s = 0; s < nseg; ++s) {
+    const double body = surface ? model.segments[s].body_radius : 0.0;
+    for (int b = 0; b < in.num_obstacles; ++b) {
+      const Obstacle& ob = in.obstacles[b];
+      if (SegmentDistanceBound(kin, s, ob.center) - ob.radius - body >= reach) continue;
+      const ArcClosestPoint cp = ClosestPointOnSegment(kin, s, ob.center);
+      const double rho = cp.distance - ob.radius - body;
+      if (rho >= reach) continue;
+      // Skip points that coincide with a fixed PSP (or the previous segment's tip).
+      const double km = cp.xi * m;
+      if (std::abs(km - std::round(km)) < 1e-6 && (km > 0.5 || s > 0)) continue;
+      Vec3 nrm;
+      ObstacleDistance(cp.position, ob, body, &nrm);
+      const bool repel = rho < params.rho0;
+      const Vec3 v_rep = repel ? Repulsion(params, rho, nrm) : Vec3::Zero();
+      PointJacobian(model, kin, s, cp.xi, nullptr, &sums.J);
+      ZeroLockedColumns(model, &sums.J);
+      double damping = 0;
+      if (repel) {
+        damping =
+            PseudoInverseApply(sums.J, v_rep, params, &sums.tmp, nullptr, kBaseDof + 3 * (s + 1));
+        sums.q_rep += sums.tmp;
+      }
+      if (slowdown && rho < params.slowdown_clearance) {
+        const Vec3 v_a = sums.J * sums.q_att;
+        sums.slowdown = std::min(sums.slowdown, SlowdownFactor(params, rho, nrm, v_a));
+      }
+      out.min_rho = std::min(out.min_rho, rho);
+      if (rho <= 0) ++out.penetrating;
+      if (!repel) continue;
+      ++out.active_repulsions;
+      if (out.num_closest_diag < kMaxClosestDiagnostics) {
+        PspDiagnostics& d = out.closest_psps[out.num_closest_diag++];
+        d.segment = s;
+        d.xi = cp.xi;
+        d.position = cp.position;
+        d.min_rho = rho;
+        d.active = 1;
+        d.v_rep = v_rep;
+        d.damping = damping;
+      }
+      ++out.num_closest_psps;
+    }
+  }
+}
+
 }  // namespace
 
 void PlanStep(const RobotModel& model, const PlannerParams& params, const PlannerInput& in,
@@ -242,53 +300,8 @@ void PlanStep(const RobotModel& model, const PlannerParams& params, const Planne
     }
   }
 
-  // Closest-point PSPs (psp_mode: closest): for every segment and every obstacle within reach
-  // (bounding-sphere test first), the arc's closest point to the obstacle repels from it.
   if (params.psp_mode == PspMode::kClosest) {
-    for (int s = 0; s < nseg; ++s) {
-      const double body = surface ? model.segments[s].body_radius : 0.0;
-      for (int b = 0; b < in.num_obstacles; ++b) {
-        const Obstacle& ob = in.obstacles[b];
-        if (SegmentDistanceBound(kin, s, ob.center) - ob.radius - body >= reach) continue;
-        const ArcClosestPoint cp = ClosestPointOnSegment(kin, s, ob.center);
-        const double rho = cp.distance - ob.radius - body;
-        if (rho >= reach) continue;
-        // Skip points that coincide with a fixed PSP (or the previous segment's tip).
-        const double km = cp.xi * m;
-        if (std::abs(km - std::round(km)) < 1e-6 && (km > 0.5 || s > 0)) continue;
-        Vec3 nrm;
-        ObstacleDistance(cp.position, ob, body, &nrm);
-        const bool repel = rho < params.rho0;
-        const Vec3 v_rep = repel ? Repulsion(params, rho, nrm) : Vec3::Zero();
-        PointJacobian(model, kin, s, cp.xi, nullptr, &sums.J);
-        ZeroLockedColumns(model, &sums.J);
-        double damping = 0;
-        if (repel) {
-          damping =
-              PseudoInverseApply(sums.J, v_rep, params, &sums.tmp, nullptr, kBaseDof + 3 * (s + 1));
-          sums.q_rep += sums.tmp;
-        }
-        if (slowdown && rho < params.slowdown_clearance) {
-          const Vec3 v_a = sums.J * sums.q_att;
-          sums.slowdown = std::min(sums.slowdown, SlowdownFactor(params, rho, nrm, v_a));
-        }
-        out.min_rho = std::min(out.min_rho, rho);
-        if (rho <= 0) ++out.penetrating;
-        if (!repel) continue;
-        ++out.active_repulsions;
-        if (out.num_closest_diag < kMaxClosestDiagnostics) {
-          PspDiagnostics& d = out.closest_psps[out.num_closest_diag++];
-          d.segment = s;
-          d.xi = cp.xi;
-          d.position = cp.position;
-          d.min_rho = rho;
-          d.active = 1;
-          d.v_rep = v_rep;
-          d.damping = damping;
-        }
-        ++out.num_closest_psps;
-      }
-    }
+    AddClosestPointPsps(model, params, in, kin, reach, &sums, &out);
   }
 
   // Slowdown: the attractive term shrinks as the body closes on an obstacle it moves toward.

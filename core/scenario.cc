@@ -244,7 +244,8 @@ std::string ScenarioToYaml(const Scenario& sc) {
      << ", psp_per_segment: " << p.psp_per_segment << ", damping: " << p.damping
      << ", distance_from: " << (p.distance_from == DistanceFrom::kSurface ? "surface" : "backbone")
      << ", psp_mode: " << (p.psp_mode == PspMode::kClosest ? "closest" : "fixed")
-     << ", escape: " << (p.escape == EscapeMode::kCirculate ? "circulate" : "none");
+     << ", escape: " << (p.escape == EscapeMode::kCirculate ? "circulate" : "none")
+     << ", escape_speed: " << p.escape_speed;
   if (p.zeta > 0) os << ", zeta: " << p.zeta;
   if (p.slowdown_clearance > 0) {
     os << ", slowdown: {clearance: " << p.slowdown_clearance

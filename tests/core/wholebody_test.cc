@@ -230,5 +230,21 @@ TEST(WholeBody, CirculationEscapesTheTrapWithoutContact) {
   EXPECT_EQ(o.allocations, 0);
 }
 
+TEST(WholeBody, ShippedScenariosStateTheirMode) {
+  const Scenario demo = LoadScenario("wholebody-demo");
+  EXPECT_EQ(demo.planner.distance_from, DistanceFrom::kSurface);
+  EXPECT_EQ(demo.planner.psp_mode, PspMode::kClosest);
+  EXPECT_GT(demo.planner.slowdown_clearance, 0);
+  EXPECT_EQ(demo.planner.escape, EscapeMode::kCirculate);
+  for (const char* name :
+       {"a1-moving-obstacles", "a2-base-obstacle", "b-moving-target", "e-prototype-line"}) {
+    const Scenario sc = LoadScenario(name);
+    EXPECT_EQ(sc.planner.distance_from, DistanceFrom::kBackbone) << name;
+    EXPECT_EQ(sc.planner.psp_mode, PspMode::kFixed) << name;
+    EXPECT_EQ(sc.planner.slowdown_clearance, 0) << name;
+    EXPECT_EQ(sc.planner.escape, EscapeMode::kNone) << name;
+  }
+}
+
 }  // namespace
 }  // namespace tendril
