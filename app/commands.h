@@ -16,5 +16,6 @@ void AddRunCommand(CLI::App& app, int* exit_code);
 void AddScreenshotCommand(CLI::App& app, int* exit_code);
 // `replay` and `plot` (recordings).
 void AddReplayCommands(CLI::App& app, int* exit_code);
+void AddBenchCommand(CLI::App& app, int* exit_code);
 
 }  // namespace tendril::app

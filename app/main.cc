@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   AddRunCommand(app, &exit_code);
   AddScreenshotCommand(app, &exit_code);
   AddReplayCommands(app, &exit_code);
+  AddBenchCommand(app, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

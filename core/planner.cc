@@ -1,8 +1,12 @@
 #include "core/planner.h"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <limits>
+
+#include "core/closest_point.h"
+#include "core/local_minimum.h"
 
 namespace tendril {
 namespace {
@@ -73,28 +77,135 @@ void PlannerWorkspace::Reserve(int max_obstacles) {
 }
 
 double PseudoInverseApply(const Jac3& J, const Vec3& v, const PlannerParams& params, VecQ* out,
-                          double* condition) {
-  const Mat3 JJt = J * J.transpose();
-  Eigen::SelfAdjointEigenSolver<Mat3> eig;
-  eig.computeDirect(JJt, Eigen::EigenvaluesOnly);
-  const double lmin = std::max(eig.eigenvalues()[0], 0.0);
-  const double lmax = eig.eigenvalues()[2];
-  if (condition) *condition = lmin > 0 ? lmax / lmin : kInf;
-  // Variable damping: zero while the smallest singular value is above the threshold, rising
-  // smoothly to `damping` as it goes to zero.
-  double lambda2 = 0;
-  const double smin = std::sqrt(lmin);
-  if (smin < params.damping_threshold) {
-    const double r = smin / params.damping_threshold;
-    lambda2 = params.damping * params.damping * (1 - r * r);
+                          double* condition, int used_cols) {
+  const int cols = used_cols >= 0 ? std::min<int>(used_cols, J.cols()) : J.cols();
+  // J J^T by columns: a 3 x 3 symmetric sum of outer products (Eigen's product of a dynamic
+  // inner size would take its general matrix-matrix kernel, several times slower here).
+  double a00 = 0, a01 = 0, a02 = 0, a11 = 0, a12 = 0, a22 = 0;
+  for (int c = 0; c < cols; ++c) {
+    const double x = J(0, c), y = J(1, c), z = J(2, c);
+    a00 += x * x;
+    a01 += x * y;
+    a02 += x * z;
+    a11 += y * y;
+    a12 += y * z;
+    a22 += z * z;
   }
-  const Vec3 y = (JJt + lambda2 * Mat3::Identity()).ldlt().solve(v);
-  out->noalias() = J.transpose() * y;
+  Mat3 JJt;
+  JJt << a00, a01, a02, a01, a11, a12, a02, a12, a22;
+  // Variable damping: zero while the smallest singular value is above the threshold, rising
+  // smoothly to `damping` as it goes to zero. The eigenvalues are needed only when asked for
+  // the condition number or when the cheap bound lambda_min >= 4 det / trace^2 (from
+  // lambda_mid lambda_max <= (trace / 2)^2) does not already clear the threshold.
+  const double thr2 = params.damping_threshold * params.damping_threshold;
+  const double trace = a00 + a11 + a22;
+  const double det = JJt.determinant();
+  double lambda2 = 0;
+  if (condition || !(4 * det >= thr2 * trace * trace)) {
+    Eigen::SelfAdjointEigenSolver<Mat3> eig;
+    eig.computeDirect(JJt, Eigen::EigenvaluesOnly);
+    const double lmin = std::max(eig.eigenvalues()[0], 0.0);
+    const double lmax = eig.eigenvalues()[2];
+    if (condition) *condition = lmin > 0 ? lmax / lmin : kInf;
+    if (lmin < thr2) lambda2 = params.damping * params.damping * (1 - lmin / thr2);
+  }
+  // The 3 x 3 system is symmetric positive (semi)definite and, with the damping, well
+  // conditioned: its closed-form inverse is exact enough and several times cheaper than LDLT.
+  JJt.diagonal().array() += lambda2;
+  const Vec3 y = JJt.inverse() * v;
+  out->resize(J.cols());
+  out->head(cols).noalias() = J.leftCols(cols).transpose() * y;
+  out->tail(J.cols() - cols).setZero();
   return std::sqrt(lambda2);
 }
 
+namespace {
+
+// Per-cycle accumulators shared by the fixed and the closest-point PSPs.
+struct CycleSums {
+  VecQ q_att;  // J_e^+ v_att
+  VecQ q_rep;  // sum_a J_a^+ v_a
+  VecQ tmp;
+  Jac3 J;
+  double slowdown = 1;  // smallest slowdown factor over (point, obstacle) pairs
+};
+
+// Slowdown factor of one (point, obstacle) pair: the attractive velocity of the point v_a
+// approaching the obstacle (outward normal n) at surface clearance rho. Linear in clearance
+// from min_scale at contact to 1 at `clearance`, weighted by the cosine of the approach angle,
+// so motion tangential to or away from the obstacle is not slowed.
+double SlowdownFactor(const PlannerParams& p, double rho, const Vec3& n, const Vec3& v_a) {
+  const double speed = v_a.norm();
+  if (speed <= 0 || rho >= p.slowdown_clearance) return 1;
+  const double approach = -n.dot(v_a) / speed;
+  if (approach <= 0) return 1;
+  const double lin = std::clamp(rho / p.slowdown_clearance, 0.0, 1.0);
+  const double scale = p.slowdown_min_scale + (1 - p.slowdown_min_scale) * lin;
+  return 1 - (1 - scale) * approach;
+}
+
+// Closest-point PSPs (psp_mode: closest): for every segment and every obstacle within reach
+// (bounding-sphere test first), the arc's closest point to the obstacle repels from it and
+// feeds the slowdown.
+void AddClosestPointPsps(const RobotModel& model, const PlannerParams& params,
+                         const PlannerInput& in, const KinematicsWorkspace& kin, double reach,
+                         CycleSums* sums_ptr, PlannerOutput* out_ptr) {
+  CycleSums& sums = *sums_ptr;
+  PlannerOutput& out = *out_ptr;
+  const bool surface = params.distance_from == DistanceFrom::kSurface;
+  const bool slowdown = params.slowdown_clearance > 0;
+  const int m = std::max(1, params.psp_per_segment);
+  const int nseg = model.num_segments();
+  for (int s = 0; s < nseg; ++s) {
+    const double body = surface ? model.segments[s].body_radius : 0.0;
+    for (int b = 0; b < in.num_obstacles; ++b) {
+      const Obstacle& ob = in.obstacles[b];
+      if (SegmentDistanceBound(kin, s, ob.center) - ob.radius - body >= reach) continue;
+      const ArcClosestPoint cp = ClosestPointOnSegment(kin, s, ob.center);
+      const double rho = cp.distance - ob.radius - body;
+      if (rho >= reach) continue;
+      // Skip points that coincide with a fixed PSP (or the previous segment's tip).
+      const double km = cp.xi * m;
+      if (std::abs(km - std::round(km)) < 1e-6 && (km > 0.5 || s > 0)) continue;
+      Vec3 nrm;
+      ObstacleDistance(cp.position, ob, body, &nrm);
+      const bool repel = rho < params.rho0;
+      const Vec3 v_rep = repel ? Repulsion(params, rho, nrm) : Vec3::Zero();
+      PointJacobian(model, kin, s, cp.xi, nullptr, &sums.J);
+      ZeroLockedColumns(model, &sums.J);
+      double damping = 0;
+      if (repel) {
+        damping =
+            PseudoInverseApply(sums.J, v_rep, params, &sums.tmp, nullptr, kBaseDof + 3 * (s + 1));
+        sums.q_rep += sums.tmp;
+      }
+      if (slowdown && rho < params.slowdown_clearance) {
+        const Vec3 v_a = sums.J * sums.q_att;
+        sums.slowdown = std::min(sums.slowdown, SlowdownFactor(params, rho, nrm, v_a));
+      }
+      out.min_rho = std::min(out.min_rho, rho);
+      if (rho <= 0) ++out.penetrating;
+      if (!repel) continue;
+      ++out.active_repulsions;
+      if (out.num_closest_diag < kMaxClosestDiagnostics) {
+        PspDiagnostics& d = out.closest_psps[out.num_closest_diag++];
+        d.segment = s;
+        d.xi = cp.xi;
+        d.position = cp.position;
+        d.min_rho = rho;
+        d.active = 1;
+        d.v_rep = v_rep;
+        d.damping = damping;
+      }
+      ++out.num_closest_psps;
+    }
+  }
+}
+
+}  // namespace
+
 void PlanStep(const RobotModel& model, const PlannerParams& params, const PlannerInput& in,
-              PlannerWorkspace* ws) {
+              PlannerWorkspace* ws, PlannerMemory* memory) {
   const VecQ& q = *in.q;
   const int n = model.dof();
   const int nseg = model.num_segments();
@@ -108,6 +219,12 @@ void PlanStep(const RobotModel& model, const PlannerParams& params, const Planne
   out.active_repulsions = 0;
   out.penetrating = 0;
   out.min_rho = kInf;
+  out.num_closest_psps = 0;
+  out.num_closest_diag = 0;
+  out.slowdown_scale = 1;
+  out.local_minimum = false;
+  out.escaping = false;
+  out.v_escape.setZero();
 
   // 1. Attractive tip velocity through J_e^+ (eq. 7).
   Jac3 Je;
@@ -116,18 +233,22 @@ void PlanStep(const RobotModel& model, const PlannerParams& params, const Planne
   ZeroLockedColumns(model, &Je);
   const Vec3 err = in.tip_measured - in.target;
   out.v_att = -params.k * err;
-  VecQ q_att(n);
-  out.tip_damping = PseudoInverseApply(Je, out.v_att, params, &q_att, &out.tip_condition);
+  CycleSums sums;
+  sums.q_att.resize(n);
+  sums.q_rep.setZero(n);
+  sums.tmp.resize(n);
+  out.tip_damping = PseudoInverseApply(Je, out.v_att, params, &sums.q_att, &out.tip_condition);
 
-  // 2-3. Repulsion at every PSP from every obstacle within rho0 (eqs. 8-9).
-  VecQ q_rep = VecQ::Zero(n);
-  VecQ tmp(n);
-  Jac3 Ja;
+  const bool surface = params.distance_from == DistanceFrom::kSurface;
+  const bool slowdown = params.slowdown_clearance > 0;
+  // Points whose Jacobian is needed: within rho0 (repulsion) or within the slowdown clearance.
+  const double reach = std::max(params.rho0, slowdown ? params.slowdown_clearance : 0.0);
+
+  // 2-3. Repulsion at every fixed PSP from every obstacle within rho0 (eqs. 8-9).
   const int m = std::max(1, params.psp_per_segment);
   out.num_psps = 0;
   for (int s = 0; s < nseg; ++s) {
-    const double body =
-        params.distance_from == DistanceFrom::kSurface ? model.segments[s].body_radius : 0.0;
+    const double body = surface ? model.segments[s].body_radius : 0.0;
     for (int k = 1; k <= m && out.num_psps < kMaxFixedPsps; ++k) {
       PspDiagnostics& d = out.psps[out.num_psps];
       d.segment = s;
@@ -139,30 +260,55 @@ void PlanStep(const RobotModel& model, const PlannerParams& params, const Planne
       d.damping = 0;
       double* rho_row = out.rho.data() + static_cast<size_t>(out.num_psps) * ws->max_obstacles();
       for (int b = 0; b < in.num_obstacles; ++b) {
-        Vec3 nrm;
-        const double rho = ObstacleDistance(d.position, in.obstacles[b], body, &nrm);
+        // One square root per pair; the direction only for pairs within rho0.
+        const Vec3 diff = d.position - in.obstacles[b].center;
+        const double len = diff.norm();
+        const double rho = len - in.obstacles[b].radius - body;
         rho_row[b] = rho;
         d.min_rho = std::min(d.min_rho, rho);
         if (rho <= 0) ++out.penetrating;
         if (rho < params.rho0) {
-          d.v_rep += Repulsion(params, rho, nrm);
+          d.v_rep += Repulsion(params, rho, len > 0 ? Vec3(diff / len) : Vec3(Vec3::UnitZ()));
           ++d.active;
         }
       }
       out.min_rho = std::min(out.min_rho, d.min_rho);
       ++out.num_psps;
-      if (d.active == 0) continue;  // no obstacle within rho0: skip the Jacobian
+      if (d.min_rho >= reach) continue;  // nothing near: skip the Jacobian
       out.active_repulsions += d.active;
       const bool is_tip = (s == nseg - 1 && k == m);
-      if (is_tip) {
-        d.damping = PseudoInverseApply(Je, d.v_rep, params, &tmp);
-      } else {
-        PointJacobian(model, kin, s, d.xi, nullptr, &Ja);
-        ZeroLockedColumns(model, &Ja);
-        d.damping = PseudoInverseApply(Ja, d.v_rep, params, &tmp);
+      const Jac3* J = &Je;
+      if (!is_tip) {
+        PointJacobian(model, kin, s, d.xi, nullptr, &sums.J);
+        ZeroLockedColumns(model, &sums.J);
+        J = &sums.J;
       }
-      q_rep += tmp;
+      if (d.active > 0) {
+        d.damping =
+            PseudoInverseApply(*J, d.v_rep, params, &sums.tmp, nullptr, kBaseDof + 3 * (s + 1));
+        sums.q_rep += sums.tmp;
+      }
+      if (slowdown) {
+        const Vec3 v_a = is_tip ? out.v_att : Vec3(*J * sums.q_att);
+        for (int b = 0; b < in.num_obstacles; ++b) {
+          if (rho_row[b] >= params.slowdown_clearance) continue;
+          Vec3 nrm;
+          ObstacleDistance(d.position, in.obstacles[b], body, &nrm);
+          sums.slowdown = std::min(sums.slowdown, SlowdownFactor(params, rho_row[b], nrm, v_a));
+        }
+      }
     }
+  }
+
+  if (params.psp_mode == PspMode::kClosest) {
+    AddClosestPointPsps(model, params, in, kin, reach, &sums, &out);
+  }
+
+  // Slowdown: the attractive term shrinks as the body closes on an obstacle it moves toward.
+  out.slowdown_scale = sums.slowdown;
+  if (sums.slowdown < 1) {
+    sums.q_att *= sums.slowdown;
+    out.v_att *= sums.slowdown;
   }
 
   // 4. Mechanical-limit field on tendon entries (eq. 12), weighted by w(x) (eq. 13). The field
@@ -180,6 +326,45 @@ void PlanStep(const RobotModel& model, const PlannerParams& params, const Planne
       out.qdot_limit[i] = factor * (q[i] - L);
     }
   }
+
+  // Local minimum: detection on the commanded tip speed; circulation joins the tip task.
+  if (memory) {
+    EscapeInput e;
+    e.tip = in.tip_measured;
+    e.target = in.target;
+    e.tip_speed = (Je * (sums.q_att + sums.q_rep + out.qdot_limit)).norm();
+    e.repulsion_active = out.active_repulsions > 0;
+    e.num_obstacles = in.num_obstacles;
+    e.dt = in.dt;
+    const EscapeState st = UpdateEscape(params, e, memory);
+    if (st.start) {
+      StartEscape(model, kin, in.obstacles, in.num_obstacles, sums.q_att, memory);
+    }
+    int seg = 0;
+    double xi = 0;
+    Vec3 nrm;
+    if (st.escaping &&
+        EscapeVelocity(params, model, kin, in.obstacles, memory, &seg, &xi, &out.v_escape, &nrm)) {
+      // While escaping, the attraction no longer presses into the obstacle (its component
+      // along -n is dropped), so the circulation slides the arm instead of fighting a
+      // balance of two large terms.
+      out.escaping = true;
+      const double press = out.v_att.dot(nrm);
+      if (press < 0) {
+        PseudoInverseApply(Je, press * nrm, params, &sums.tmp);
+        sums.q_att -= sums.tmp;
+        out.v_att -= press * nrm;
+      }
+      PointJacobian(model, kin, seg, xi, nullptr, &sums.J);
+      ZeroLockedColumns(model, &sums.J);
+      PseudoInverseApply(sums.J, out.v_escape, params, &sums.tmp);
+      sums.q_att += sums.tmp;
+    }
+    out.local_minimum = memory->local_minimum;
+  }
+  const VecQ& q_att = sums.q_att;
+  const VecQ& q_rep = sums.q_rep;
+  VecQ& tmp = sums.tmp;
 
   switch (params.method) {
     case PlannerMethod::kPotentialField:  // eq. 15

@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "alloc_counter.h"
+#include "tests/core/alloc_counter.h"
 #include "core/scenario.h"
 #include "core/simulation.h"
 
