@@ -16,6 +16,7 @@ void AddRunCommand(CLI::App& app, int* exit_code);
 void AddScreenshotCommand(CLI::App& app, int* exit_code);
 // `replay` and `plot` (recordings).
 void AddReplayCommands(CLI::App& app, int* exit_code);
+void AddBenchCommand(CLI::App& app, int* exit_code);
 void AddEmulateCommand(CLI::App& app, int* exit_code);
 
 }  // namespace tendril::app

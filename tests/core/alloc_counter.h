@@ -1,5 +1,6 @@
-// Counts heap allocations made by this thread while a guard is alive (test-only hook; the
-// replacement operator new lives in alloc_counter.cc and is linked into the core tests).
+// Counts heap allocations made by the calling thread (test-only hook: the replacement global
+// operator new lives in alloc_counter.cc, linked into the core tests). Per thread, so that
+// other threads of a test (emulators, workers) do not disturb the count.
 #pragma once
 
 namespace tendril::testing {
@@ -7,3 +8,7 @@ namespace tendril::testing {
 long long AllocationCount();  // allocations made by this thread so far
 
 }  // namespace tendril::testing
+
+namespace tendril::test_alloc {
+using tendril::testing::AllocationCount;
+}  // namespace tendril::test_alloc
