@@ -12,6 +12,12 @@ if(NOT TENDRIL_CORE_ONLY)
     gtest_discover_tests(tendril_render_tests PROPERTIES LABELS "unit;render" DISCOVERY_TIMEOUT 60)
   endif()
   file(GLOB TENDRIL_APP_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cc)
+  # The worker's tests get their own executable, labelled "threaded" so that they also run
+  # under ThreadSanitizer (scripts/test.sh).
+  list(FILTER TENDRIL_APP_TEST_SOURCES EXCLUDE REGEX ".*/worker_test\\.cc$")
+  add_executable(tendril_worker_tests ${CMAKE_CURRENT_SOURCE_DIR}/app/worker_test.cc)
+  target_link_libraries(tendril_worker_tests PRIVATE tendril_worker GTest::gtest_main)
+  gtest_discover_tests(tendril_worker_tests PROPERTIES LABELS "unit;threaded" DISCOVERY_TIMEOUT 60)
   if(TENDRIL_APP_TEST_SOURCES)
     add_executable(tendril_app_tests ${TENDRIL_APP_TEST_SOURCES})
     target_link_libraries(tendril_app_tests PRIVATE tendril_app GTest::gtest_main)

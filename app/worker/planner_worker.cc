@@ -1,0 +1,329 @@
+#include "app/worker/planner_worker.h"
+
+#if defined(__linux__)
+#include <sys/prctl.h>
+#endif
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/run_metrics.h"
+
+namespace tendril::app {
+namespace {
+
+using Clock = LoopStats::Clock;
+
+bool HasWork(const WorkerCommand& c) {
+  return c.target || c.obstacles || c.params || c.paused || c.steps > 0 || c.reset || c.speed ||
+         c.hold || c.rearm || c.load;
+}
+
+}  // namespace
+
+const char* TargetModeName(TargetMode mode) {
+  switch (mode) {
+    case TargetMode::kScenario:
+      return "scenario";
+    case TargetMode::kStatic:
+      return "static";
+    case TargetMode::kLine:
+      return "line";
+    case TargetMode::kCircle:
+      return "circle";
+    case TargetMode::kVelocity:
+      return "gamepad";
+  }
+  return "?";
+}
+
+Vec3 TargetMotion::At(double t) const {
+  switch (mode) {
+    case TargetMode::kLine: {
+      // Back and forth between position and end at `speed`.
+      const Vec3 d = end - position;
+      const double len = d.norm();
+      if (len <= 0 || speed <= 0) return position;
+      const double s = std::fmod(std::max(0.0, t) * speed, 2 * len);
+      return position + (s <= len ? s : 2 * len - s) / len * d;
+    }
+    case TargetMode::kCircle: {
+      if (radius <= 0) return position;
+      // An orthonormal pair (e1, e2) spanning the plane normal to the axis.
+      const Vec3 n = axis.norm() > 0 ? axis.normalized() : Vec3::UnitZ();
+      const Vec3 helper = std::abs(n.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
+      const Vec3 e1 = n.cross(helper).normalized();
+      const Vec3 e2 = n.cross(e1);
+      const double a = std::max(0.0, t) * speed / radius;
+      return position + radius * (std::cos(a) * e1 + std::sin(a) * e2);
+    }
+    case TargetMode::kVelocity:
+      return position + std::max(0.0, t) * velocity;
+    case TargetMode::kScenario:
+    case TargetMode::kStatic:
+      break;
+  }
+  return position;
+}
+
+PlannerWorker::PlannerWorker(const Scenario& scenario, const WorkerOptions& options)
+    : options_(options),
+      sim_(std::make_unique<Simulation>(scenario)),
+      initial_(scenario),
+      paused_(options.paused),
+      stats_(options.rate_hz) {
+  events_.reserve(options_.max_events + 1);
+  Publish();
+}
+
+PlannerWorker::~PlannerWorker() { Stop(); }
+
+bool PlannerWorker::Start(std::string* error) {
+  if (thread_.joinable()) return true;
+  if (!sim_->Start(error)) return false;
+  Publish();
+  stop_.store(false);
+  thread_ = std::thread([this] { Run(); });
+  return true;
+}
+
+void PlannerWorker::Stop() {
+  stop_.store(true);
+  if (thread_.joinable()) thread_.join();
+  if (sim_) sim_->Stop();
+}
+
+uint64_t PlannerWorker::Submit(const std::function<void(WorkerCommand*)>& edit) {
+  std::lock_guard<std::mutex> lock(command_mutex_);
+  edit(&pending_);
+  return ++submitted_;
+}
+
+std::shared_ptr<const Snapshot> PlannerWorker::Latest() const {
+  std::lock_guard<std::mutex> lock(snapshot_mutex_);
+  return latest_;
+}
+
+void PlannerWorker::Run() {
+#if defined(__linux__)
+  // Wake within microseconds of the deadline instead of the default 50 us slack.
+  prctl(PR_SET_TIMERSLACK, 1UL, 0, 0, 0);
+#endif
+  const auto period = std::chrono::duration_cast<Clock::duration>(
+      std::chrono::duration<double>(1.0 / options_.rate_hz));
+  const auto publish_period = std::chrono::duration_cast<Clock::duration>(
+      std::chrono::duration<double>(1.0 / std::max(1.0, options_.publish_hz)));
+  Clock::time_point next = Clock::now();
+  Clock::time_point last_publish = next;
+  WorkerCommand cmd;
+  while (!stop_.load(std::memory_order_acquire)) {
+    next += period;
+    std::this_thread::sleep_until(next);
+    const Clock::time_point wake = Clock::now();
+    const Clock::duration lateness = wake - next;
+    if (lateness > 20 * period) next = wake;  // after a long stall, resume the schedule from now
+    if (options_.overrun_hold_ms > 0 &&
+        std::chrono::duration<double, std::milli>(lateness).count() > options_.overrun_hold_ms) {
+      sim_->Hold("overrun",
+                 "planner cycle woke " +
+                     std::to_string(std::chrono::duration<double, std::milli>(lateness).count()) +
+                     " ms late");
+    }
+
+    // The one sync point UI -> planner: swap the pending command out.
+    uint64_t command_no;
+    {
+      std::lock_guard<std::mutex> lock(command_mutex_);
+      std::swap(cmd, pending_);
+      command_no = submitted_;
+    }
+    const bool changed = HasWork(cmd);
+    if (changed) {
+      ApplyCommand(&cmd);
+      cmd = WorkerCommand();
+    }
+    applied_command_ = command_no;
+
+    const Clock::time_point t0 = Clock::now();
+    StepSimulation();
+    const double cycle_us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
+    stats_.Record(wake, lateness, cycle_us);
+
+    if (changed || wake - last_publish >= publish_period) {
+      Publish();
+      last_publish = wake;
+    }
+  }
+}
+
+void PlannerWorker::ApplyCommand(WorkerCommand* cmd) {
+  if (cmd->load || cmd->reset) {
+    // Restart: a new simulation from the initial state, with the world as loaded or as edited.
+    Scenario next = cmd->load ? *cmd->load : sim_->scenario();
+    if (cmd->load) {
+      initial_ = *cmd->load;
+      target_motion_ = TargetMotion();
+    } else {
+      next.initial_q = initial_.initial_q;
+    }
+    sim_->Stop();
+    sim_ = std::make_unique<Simulation>(next);
+    std::string error;
+    if (!sim_->Start(&error)) sim_->Hold("plant-start", error);
+    target_motion_start_ = 0;
+    step_credit_ = 0;
+    faults_seen_ = 0;
+    events_.clear();
+    stats_.Reset();
+    Event(cmd->load ? "load" : "reset", sim_->scenario().name);
+  }
+  Scenario& sc = sim_->scenario();
+  if (cmd->params) sc.planner = *cmd->params;
+  if (cmd->obstacles) {
+    // Current positions -> specs referenced to t = 0, so that At(now) is where the UI put them.
+    const double t = sim_->time();
+    sc.obstacles.clear();
+    for (const ObstacleState& o : *cmd->obstacles) {
+      ObstacleSpec spec;
+      spec.center = o.center - t * o.velocity;
+      spec.radius = o.radius;
+      spec.velocity = o.velocity;
+      spec.mesh = o.mesh;
+      sc.obstacles.push_back(spec);
+    }
+  }
+  if (cmd->target) {
+    target_motion_ = *cmd->target;
+    target_motion_start_ = sim_->time();
+    if (target_motion_.mode == TargetMode::kScenario) sc.target = initial_.target;
+  }
+  if (cmd->paused && *cmd->paused != paused_) {
+    paused_ = *cmd->paused;
+    Event(paused_ ? "pause" : "resume", "");
+  }
+  pending_steps_ += cmd->steps;
+  if (cmd->speed) speed_ = std::clamp(*cmd->speed, 0.05, 4.0);
+  if (cmd->hold) sim_->Hold("operator-hold", "HOLD / e-stop pressed by the operator");
+  if (cmd->rearm && sim_->holding()) {
+    sim_->Rearm();
+    Event("rearm", "motion re-armed by the operator");
+  }
+  scenario_copy_.reset();
+}
+
+void PlannerWorker::StepSimulation() {
+  int n = 0;
+  if (paused_) {
+    if (pending_steps_ > 0) {
+      n = 1;
+      --pending_steps_;
+    }
+  } else {
+    pending_steps_ = 0;
+    step_credit_ += speed_;
+    n = static_cast<int>(step_credit_);
+    step_credit_ -= n;
+  }
+  for (int i = 0; i < n; ++i) {
+    if (target_motion_.mode != TargetMode::kScenario) {
+      TargetSpec spec;
+      spec.position = target_motion_.At(sim_->time() - target_motion_start_);
+      sim_->scenario().target = spec;
+    }
+    sim_->Step();
+  }
+  // Faults the simulation raised (HOLD causes) become events.
+  const std::vector<FaultEvent>& faults = sim_->faults();
+  for (; faults_seen_ < faults.size(); ++faults_seen_) {
+    events_.push_back(faults[faults_seen_]);
+    if (static_cast<int>(events_.size()) > options_.max_events) events_.erase(events_.begin());
+  }
+}
+
+void PlannerWorker::Event(const std::string& name, const std::string& detail) {
+  events_.push_back({name, detail, sim_->time()});
+  if (static_cast<int>(events_.size()) > options_.max_events) events_.erase(events_.begin());
+}
+
+std::shared_ptr<const Scenario> PlannerWorker::LiveScenario() const {
+  if (!scenario_copy_) scenario_copy_ = std::make_shared<const Scenario>(sim_->scenario());
+  return scenario_copy_;
+}
+
+void PlannerWorker::Publish() {
+  std::shared_ptr<const Snapshot> snap = MakeSnapshot(++publish_seq_);
+  std::lock_guard<std::mutex> lock(snapshot_mutex_);
+  latest_ = std::move(snap);
+}
+
+std::shared_ptr<const Snapshot> PlannerWorker::MakeSnapshot(uint64_t seq) const {
+  auto s = std::make_shared<Snapshot>();
+  const Simulation& sim = *sim_;
+  const RobotModel& robot = sim.robot();
+  const PlannerOutput& out = sim.planner_output();
+  s->seq = seq;
+  s->applied_command = applied_command_;
+  s->time_s = sim.time();
+  s->cycle = sim.cycle();
+  s->scenario = LiveScenario();
+  s->params = sim.scenario().planner;
+
+  // Kinematics of the state the planner saw this cycle.
+  s->q = sim.reading().q;
+  KinematicsWorkspace kin;
+  UpdateKinematics(robot, s->q, &kin);
+  s->tip = sim.reading().tip_measured ? sim.reading().tip
+                                      : PointPosition(kin, kin.num_segments - 1, 1.0);
+  s->target = sim.target();
+  s->target_motion = target_motion_;
+  s->samples_per_segment = options_.samples_per_segment;
+  SampleBackbone(kin, options_.samples_per_segment, &s->backbone);
+  for (int i = 0; i < robot.num_segments(); ++i) s->segment_ends.push_back(PointFrame(kin, i, 1.0));
+  s->psps.assign(out.psps.begin(), out.psps.begin() + out.num_psps);
+
+  // The world now, and the body's clearance to each obstacle (Fig. 6b).
+  s->min_clearance = 1e9;
+  const std::vector<ObstacleSpec>& specs = sim.scenario().obstacles;
+  for (size_t b = 0; b < sim.obstacles().size(); ++b) {
+    const Obstacle& ob = sim.obstacles()[b];
+    ObstacleState st;
+    st.center = ob.center;
+    st.radius = ob.radius;
+    if (b < specs.size()) {
+      st.velocity = specs[b].velocity;
+      st.mesh = specs[b].mesh;
+    }
+    s->obstacles.push_back(st);
+    const double c = BodyObstacleDistance(robot, kin, ob).surface;
+    s->obstacle_clearance.push_back(c);
+    s->min_clearance = std::min(s->min_clearance, c);
+  }
+  for (int seg = 0; seg < robot.num_segments(); ++seg) {
+    const double L = robot.segments[seg].normal_length;
+    const double zeta = StrainLimit(robot, s->params, seg);
+    for (int j = 0; j < 3; ++j) {
+      s->tendon_strain.push_back((s->q[TendonIndex(seg, j)] - L) / (zeta * L));
+    }
+  }
+
+  s->w = out.w;
+  s->v_att = out.v_att;
+  s->tip_error = (s->tip - s->target).norm();
+  s->tip_condition = out.tip_condition;
+  s->tip_damping = out.tip_damping;
+  s->active_repulsions = out.active_repulsions;
+  const RunMetrics& m = sim.metrics();
+  s->run_min_clearance = m.min_clearance;
+  s->collisions = m.collisions;
+  s->max_strain = m.max_strain;
+  s->limit_violations = m.limit_violations;
+
+  s->holding = sim.holding();
+  s->paused = paused_;
+  s->speed = speed_;
+  s->events = events_;
+  s->timing = stats_.Summary();
+  return s;
+}
+
+}  // namespace tendril::app

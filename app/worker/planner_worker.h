@@ -1,0 +1,85 @@
+// The planner in a worker thread at a fixed rate (DESIGN.md 6). It owns the Simulation; the UI
+// talks to it only through Submit() (intents merged into one pending command, swapped out at
+// the top of each cycle) and Latest() (the last immutable snapshot). Neither side ever waits
+// for the other beyond a pointer swap.
+#pragma once
+
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include "app/worker/loop_stats.h"
+#include "app/worker/worker_types.h"
+
+namespace tendril::app {
+
+struct WorkerOptions {
+  double rate_hz = 1000;         // loop rate; each loop runs `speed` simulation steps on average
+  double publish_hz = 250;       // snapshot rate (also after every applied command)
+  bool paused = false;           // start paused
+  int samples_per_segment = 24;  // backbone samples in the snapshot
+  int max_events = 16;           // events kept in the snapshot
+  double overrun_hold_ms = 0;    // HOLD when a cycle wakes this late; 0 = never (simulated plant)
+};
+
+class PlannerWorker {
+ public:
+  PlannerWorker(const Scenario& scenario, const WorkerOptions& options);
+  ~PlannerWorker();  // stops the thread
+  PlannerWorker(const PlannerWorker&) = delete;
+  PlannerWorker& operator=(const PlannerWorker&) = delete;
+
+  // Starts the plant and the thread; false with *error when the plant cannot start.
+  bool Start(std::string* error);
+  // Stops the thread (joins) and the plant. Safe to call twice.
+  void Stop();
+  bool running() const { return thread_.joinable(); }
+
+  // Merges an edit into the pending command; returns its number, which snapshots echo in
+  // applied_command once the worker has applied it. Callable from any thread.
+  uint64_t Submit(const std::function<void(WorkerCommand*)>& edit);
+  // The last published snapshot (never null after construction).
+  std::shared_ptr<const Snapshot> Latest() const;
+
+ private:
+  void Run();
+  void ApplyCommand(WorkerCommand* cmd);
+  void StepSimulation();
+  void Publish();
+  void Event(const std::string& name, const std::string& detail);
+  std::shared_ptr<const Snapshot> MakeSnapshot(uint64_t seq) const;
+  std::shared_ptr<const Scenario> LiveScenario() const;
+
+  WorkerOptions options_;
+
+  // Owned by the worker thread once started (the constructor and Stop touch them otherwise).
+  std::unique_ptr<Simulation> sim_;
+  Scenario initial_;  // the scenario as loaded, for reset
+  TargetMotion target_motion_;
+  double target_motion_start_ = 0;       // simulated time the motion started [s]
+  Vec3 velocity_target_ = Vec3::Zero();  // integrated position in kVelocity mode
+  bool paused_ = false;
+  int pending_steps_ = 0;
+  double speed_ = 1;
+  double step_credit_ = 0;
+  uint64_t applied_command_ = 0;
+  mutable std::shared_ptr<const Scenario> scenario_copy_;  // refreshed when the world changes
+  std::vector<FaultEvent> events_;
+  size_t faults_seen_ = 0;
+  LoopStats stats_;
+  uint64_t publish_seq_ = 0;
+
+  // The sync points.
+  mutable std::mutex command_mutex_;
+  WorkerCommand pending_;
+  uint64_t submitted_ = 0;
+  mutable std::mutex snapshot_mutex_;
+  std::shared_ptr<const Snapshot> latest_;
+
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+}  // namespace tendril::app

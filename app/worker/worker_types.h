@@ -1,0 +1,117 @@
+// What crosses between the UI thread and the planner worker (DESIGN.md 6, STYLE.md "one sync
+// point"): a command struct of operator intents going in, an immutable snapshot coming out.
+// Plain data only; no GL, no GLFW, no ImGui.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/planner.h"
+#include "core/planner_params.h"
+#include "core/scenario.h"
+#include "core/simulation.h"
+
+namespace tendril::app {
+
+// An obstacle as the operator sees it now: current centre, not the t = 0 centre of a spec.
+struct ObstacleState {
+  Vec3 center = Vec3::Zero();    // world frame [m]
+  double radius = 0.01;          // [m]
+  Vec3 velocity = Vec3::Zero();  // [m/s]
+  std::string mesh;
+};
+
+// How the target moves. Positions are world frame [m]; speeds along the path [m/s].
+enum class TargetMode {
+  kScenario,  // as the scenario file says (TargetSpec)
+  kStatic,    // fixed at `position`
+  kLine,      // back and forth between `position` and `end`
+  kCircle,    // around `position` with `radius`, in the plane normal to `axis`
+  kVelocity,  // integrates `velocity` (gamepad), starting from `position`
+};
+const char* TargetModeName(TargetMode mode);
+
+struct TargetMotion {
+  TargetMode mode = TargetMode::kScenario;
+  Vec3 position = Vec3::Zero();
+  Vec3 end = Vec3::Zero();
+  Vec3 axis = Vec3::UnitZ();
+  double radius = 0.03;
+  double speed = 0.01;
+  Vec3 velocity = Vec3::Zero();
+  // Target position `t` seconds after the motion started.
+  Vec3 At(double t) const;
+};
+
+// UI -> planner. Fields left empty change nothing; PlannerWorker::Submit merges edits into one
+// pending command that the worker swaps out at the top of its next cycle.
+struct WorkerCommand {
+  std::optional<TargetMotion> target;
+  std::optional<std::vector<ObstacleState>> obstacles;  // the whole set, replaces the world's
+  std::optional<PlannerParams> params;
+  std::optional<bool> paused;
+  int steps = 0;                // single steps to run while paused
+  bool reset = false;           // restart the run from the initial state with the world as edited
+  std::optional<double> speed;  // simulated seconds per wall second, in [0.05, 4]
+  bool hold = false;            // operator e-stop: HOLD
+  bool rearm = false;           // leave HOLD
+  std::shared_ptr<const Scenario> load;  // replace the scenario and restart
+};
+
+// Timing of the worker loop, measured on the steady clock.
+struct WorkerTiming {
+  double rate_hz = 0;              // nominal loop rate
+  double achieved_hz = 0;          // loop iterations per second over the last second
+  double cycle_us = 0;             // last planning step (plan + plant) [us]
+  double cycle_p99_us = 0;         // since start or reset
+  double period_error_p99_us = 0;  // |actual period - nominal| since start or reset
+  double period_error_max_us = 0;
+  long long overruns = 0;  // iterations that woke later than one full period
+  long long loops = 0;     // loop iterations since start or reset
+};
+
+// Planner -> UI: everything the UI draws, copied out of the simulation at one instant.
+struct Snapshot {
+  uint64_t seq = 0;              // increases with every publication
+  uint64_t applied_command = 0;  // last Submit() number this state reflects
+  double time_s = 0;             // simulated time [s]
+  long long cycle = 0;
+  std::shared_ptr<const Scenario> scenario;  // the live scenario (robot, specs, parameters)
+  PlannerParams params;
+
+  VecQ q;                      // actuator state [m, rad]
+  Vec3 tip = Vec3::Zero();     // measured tip, world [m]
+  Vec3 target = Vec3::Zero();  // x_d, world [m]
+  TargetMotion target_motion;
+  std::vector<Vec3> backbone;  // samples_per_segment * N + 1 points, base first [m]
+  int samples_per_segment = 0;
+  std::vector<Iso3> segment_ends;    // world frame of each segment's end (z along the tangent)
+  std::vector<PspDiagnostics> psps;  // with repulsive velocities v_rep [m/s]
+  std::vector<ObstacleState> obstacles;
+  std::vector<double> obstacle_clearance;  // body surface to obstacle surface, per obstacle [m]
+  std::vector<double> tendon_strain;  // signed (l - L) / (zeta L), 3 per segment; |.| > 1 violates
+
+  double w = 0;               // w(x) (eq. 13)
+  Vec3 v_att = Vec3::Zero();  // attractive tip velocity [m/s]
+  double tip_error = 0;       // |x_e - x_d| [m]
+  double min_clearance = 0;   // now, over all obstacles [m] (large when there are none)
+  double tip_condition = 0;   // condition number of J_e J_e^T
+  double tip_damping = 0;
+  int active_repulsions = 0;
+  // Since the run started.
+  double run_min_clearance = 0;
+  long long collisions = 0;
+  double max_strain = 0;
+  long long limit_violations = 0;
+
+  bool holding = false;
+  bool paused = false;
+  double speed = 1;
+  std::vector<FaultEvent> events;  // most recent last (HOLD causes and operator actions)
+  WorkerTiming timing;
+};
+
+}  // namespace tendril::app

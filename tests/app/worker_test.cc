@@ -1,0 +1,272 @@
+// The planner worker with a scripted producer of commands and consumer of snapshots. Labelled
+// "threaded": scripts/test.sh runs it under ThreadSanitizer as well.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <functional>
+#include <thread>
+
+#include "app/worker/planner_worker.h"
+
+namespace tendril::app {
+namespace {
+
+using namespace std::chrono_literals;
+using SnapPtr = std::shared_ptr<const Snapshot>;
+
+Scenario A1() { return LoadScenario("a1-moving-obstacles"); }
+
+// Polls the latest snapshot until `pred` holds or `timeout` passes; returns the last one seen.
+SnapPtr WaitFor(const PlannerWorker& w, const std::function<bool(const Snapshot&)>& pred,
+                std::chrono::milliseconds timeout = 5000ms) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  SnapPtr s = w.Latest();
+  while (!pred(*s) && std::chrono::steady_clock::now() < end) {
+    std::this_thread::sleep_for(1ms);
+    s = w.Latest();
+  }
+  return s;
+}
+
+// A snapshot is self-consistent: every per-item vector matches the robot and the world.
+void ExpectConsistent(const Snapshot& s) {
+  ASSERT_NE(s.scenario, nullptr);
+  const RobotModel& robot = s.scenario->robot;
+  EXPECT_EQ(s.q.size(), robot.dof());
+  EXPECT_EQ(static_cast<int>(s.backbone.size()), s.samples_per_segment * robot.num_segments() + 1);
+  EXPECT_EQ(static_cast<int>(s.segment_ends.size()), robot.num_segments());
+  EXPECT_EQ(s.obstacles.size(), s.obstacle_clearance.size());
+  EXPECT_EQ(static_cast<int>(s.tendon_strain.size()), 3 * robot.num_segments());
+  EXPECT_NEAR((s.backbone.back() - s.segment_ends.back().translation()).norm(), 0, 1e-9);
+}
+
+TEST(TargetMotionTest, LineGoesBackAndForth) {
+  TargetMotion m;
+  m.mode = TargetMode::kLine;
+  m.position = Vec3(0, 0, 0.3);
+  m.end = Vec3(0.1, 0, 0.3);
+  m.speed = 0.05;
+  EXPECT_NEAR((m.At(1.0) - Vec3(0.05, 0, 0.3)).norm(), 0, 1e-12);
+  EXPECT_NEAR((m.At(2.0) - m.end).norm(), 0, 1e-12);
+  EXPECT_NEAR((m.At(3.0) - Vec3(0.05, 0, 0.3)).norm(), 0, 1e-12);
+  EXPECT_NEAR((m.At(4.0) - m.position).norm(), 0, 1e-12);
+}
+
+TEST(TargetMotionTest, CircleKeepsRadiusInPlane) {
+  TargetMotion m;
+  m.mode = TargetMode::kCircle;
+  m.position = Vec3(0.02, 0.01, 0.3);
+  m.axis = Vec3(0, 0, 2);
+  m.radius = 0.03;
+  m.speed = 0.06;  // 2 rad/s
+  for (double t : {0.0, 0.4, 1.3, 2.9}) {
+    const Vec3 d = m.At(t) - m.position;
+    EXPECT_NEAR(d.norm(), 0.03, 1e-12);
+    EXPECT_NEAR(d.z(), 0, 1e-12);
+  }
+  // Quarter turn after pi/4 s at 2 rad/s.
+  EXPECT_NEAR((m.At(0) - m.position).dot(m.At(M_PI / 4) - m.position), 0, 1e-12);
+}
+
+TEST(PlannerWorkerTest, RunsAtRateAndPublishesConsistentSnapshots) {
+  WorkerOptions opt;
+  opt.rate_hz = 1000;
+  PlannerWorker worker(A1(), opt);
+  std::string error;
+  ASSERT_TRUE(worker.Start(&error)) << error;
+
+  // Consumer: reads as fast as it can; sequence and time never go back.
+  std::atomic<bool> done{false};
+  int snapshots = 0;
+  uint64_t last_seq = 0;
+  double last_time = -1;
+  bool ordered = true;
+  std::thread consumer([&] {
+    while (!done.load()) {
+      const SnapPtr s = worker.Latest();
+      if (s->seq < last_seq || s->time_s < last_time) ordered = false;
+      if (s->seq != last_seq) ++snapshots;
+      last_seq = s->seq;
+      last_time = s->time_s;
+      std::this_thread::sleep_for(200us);
+    }
+  });
+  const SnapPtr s = WaitFor(worker, [](const Snapshot& s) { return s.time_s >= 0.6; });
+  done = true;
+  consumer.join();
+  worker.Stop();
+
+  std::printf(
+      "worker: %.1f Hz achieved, cycle %.1f us (p99 %.0f), period error p99 %.0f us "
+      "max %.0f us, %lld overruns\n",
+      s->timing.achieved_hz, s->timing.cycle_us, s->timing.cycle_p99_us,
+      s->timing.period_error_p99_us, s->timing.period_error_max_us, s->timing.overruns);
+  EXPECT_TRUE(ordered);
+  EXPECT_GT(snapshots, 20);
+  ExpectConsistent(*s);
+  EXPECT_EQ(s->obstacles.size(), 2u);
+  EXPECT_EQ(static_cast<int>(s->psps.size()), 9);
+  EXPECT_GT(s->timing.loops, 500);
+  EXPECT_GT(s->timing.achieved_hz, 300);  // loose: a shared machine, maybe under a sanitizer
+  EXPECT_GT(s->timing.period_error_p99_us, 0);
+  EXPECT_LT(s->tip_error, 0.01);
+  EXPECT_FALSE(s->holding);
+}
+
+TEST(PlannerWorkerTest, DroppedObstacleIsWhereTheUiPutItAndThePlannerReacts) {
+  WorkerOptions opt;
+  PlannerWorker worker(A1(), opt);
+  std::string error;
+  ASSERT_TRUE(worker.Start(&error)) << error;
+  const SnapPtr before = WaitFor(worker, [](const Snapshot& s) { return s.time_s > 0.05; });
+
+  // Producer: drag obstacle 0 in small steps until it sits 8 mm beside the tip, then stop it.
+  const Vec3 drop = before->tip + Vec3(0.0, 0.018, 0.0);
+  const Vec3 start = before->obstacles[0].center;
+  uint64_t last = 0;
+  for (int i = 1; i <= 20; ++i) {
+    std::vector<ObstacleState> obs = before->obstacles;
+    obs[0].center = start + (drop - start) * (i / 20.0);
+    obs[0].velocity = Vec3::Zero();
+    last = worker.Submit([&](WorkerCommand* c) { c->obstacles = obs; });
+    std::this_thread::sleep_for(2ms);
+  }
+  const SnapPtr applied =
+      WaitFor(worker, [&](const Snapshot& s) { return s.applied_command >= last; });
+  ASSERT_GE(applied->applied_command, last);
+  EXPECT_NEAR((applied->obstacles[0].center - drop).norm(), 0, 1e-12);
+  EXPECT_EQ(applied->obstacles[1].center, applied->obstacles[1].center);  // untouched, finite
+
+  // The planner pushes the tip away from the obstacle: repulsions active, clearance grows.
+  const SnapPtr later =
+      WaitFor(worker, [&](const Snapshot& s) { return s.time_s > applied->time_s + 0.5; });
+  worker.Stop();
+  EXPECT_GT(later->active_repulsions, 0);
+  EXPECT_GT(later->obstacle_clearance[0], applied->obstacle_clearance[0]);
+  EXPECT_GT((later->tip - before->tip).norm(), 1e-4);
+  ExpectConsistent(*later);
+}
+
+TEST(PlannerWorkerTest, PauseStepResetAndSpeed) {
+  WorkerOptions opt;
+  opt.paused = true;
+  PlannerWorker worker(A1(), opt);
+  std::string error;
+  ASSERT_TRUE(worker.Start(&error)) << error;
+  std::this_thread::sleep_for(30ms);
+  EXPECT_EQ(worker.Latest()->cycle, 0);
+  EXPECT_TRUE(worker.Latest()->paused);
+
+  worker.Submit([](WorkerCommand* c) { c->steps = 5; });
+  SnapPtr s = WaitFor(worker, [](const Snapshot& s) { return s.cycle >= 5; });
+  std::this_thread::sleep_for(20ms);
+  EXPECT_EQ(worker.Latest()->cycle, 5);
+
+  // Double speed: two simulation steps per loop on average.
+  worker.Submit([](WorkerCommand* c) {
+    c->paused = false;
+    c->speed = 2.0;
+  });
+  s = WaitFor(worker, [](const Snapshot& s) { return s.cycle > 400; });
+  EXPECT_GT(static_cast<double>(s->cycle - 5) / s->timing.loops, 1.5);
+  EXPECT_DOUBLE_EQ(s->speed, 2.0);
+
+  const uint64_t n = worker.Submit([](WorkerCommand* c) {
+    c->reset = true;
+    c->paused = true;
+  });
+  s = WaitFor(worker, [&](const Snapshot& s) { return s.applied_command >= n; });
+  worker.Stop();
+  EXPECT_EQ(s->cycle, 0);
+  EXPECT_TRUE(s->paused);
+  EXPECT_EQ(s->q, s->scenario->initial_q);
+}
+
+TEST(PlannerWorkerTest, HoldStopsMotionUntilRearmed) {
+  PlannerWorker worker(A1(), WorkerOptions());
+  std::string error;
+  ASSERT_TRUE(worker.Start(&error)) << error;
+  // Move the target so that the arm is moving when HOLD comes.
+  const SnapPtr s0 = WaitFor(worker, [](const Snapshot& s) { return s.time_s > 0.02; });
+  TargetMotion t;
+  t.mode = TargetMode::kStatic;
+  t.position = s0->target + Vec3(0.03, 0, 0);
+  worker.Submit([&](WorkerCommand* c) { c->target = t; });
+  WaitFor(worker, [&](const Snapshot& s) { return s.time_s > s0->time_s + 0.2; });
+
+  worker.Submit([](WorkerCommand* c) { c->hold = true; });
+  const SnapPtr held = WaitFor(worker, [](const Snapshot& s) { return s.holding; });
+  ASSERT_TRUE(held->holding);
+  ASSERT_FALSE(held->events.empty());
+  EXPECT_EQ(held->events.back().name, "operator-hold");
+  // Velocities ramp to zero (0.5 m/s^2 from at most 0.02 m/s: 40 ms); then q stays put.
+  const SnapPtr a =
+      WaitFor(worker, [&](const Snapshot& s) { return s.time_s > held->time_s + 0.1; });
+  const SnapPtr b = WaitFor(worker, [&](const Snapshot& s) { return s.time_s > a->time_s + 0.1; });
+  EXPECT_LT((a->q - b->q).norm(), 1e-9);
+
+  worker.Submit([](WorkerCommand* c) { c->rearm = true; });
+  const SnapPtr armed = WaitFor(worker, [](const Snapshot& s) { return !s.holding; });
+  const SnapPtr moving =
+      WaitFor(worker, [&](const Snapshot& s) { return s.time_s > armed->time_s + 0.1; });
+  worker.Stop();
+  EXPECT_FALSE(moving->holding);
+  EXPECT_EQ(moving->events.back().name, "rearm");
+  EXPECT_GT((moving->q - b->q).norm(), 1e-6);
+}
+
+TEST(PlannerWorkerTest, ConcurrentProducersAndConsumersStopCleanly) {
+  PlannerWorker worker(A1(), WorkerOptions());
+  std::string error;
+  ASSERT_TRUE(worker.Start(&error)) << error;
+  std::atomic<bool> done{false};
+  // Two producers edit parameters, the target and the obstacles; two consumers read.
+  auto producer = [&](int id) {
+    int i = 0;
+    while (!done.load()) {
+      const SnapPtr s = worker.Latest();
+      worker.Submit([&](WorkerCommand* c) {
+        PlannerParams p = s->params;
+        p.k = 4.0 + (i % 3);
+        c->params = p;
+        TargetMotion t;
+        t.mode = id == 0 ? TargetMode::kCircle : TargetMode::kLine;
+        t.position = s->target;
+        t.end = s->target + Vec3(0.01, 0, 0);
+        c->target = t;
+        std::vector<ObstacleState> obs = s->obstacles;
+        if (!obs.empty()) obs[0].radius = 0.008 + 0.001 * (i % 4);
+        c->obstacles = obs;
+        c->speed = 0.5 + (i % 3) * 0.5;
+      });
+      ++i;
+      std::this_thread::sleep_for(300us);
+    }
+  };
+  double sum = 0;
+  auto consumer = [&](double* out) {
+    while (!done.load()) {
+      const SnapPtr s = worker.Latest();
+      ExpectConsistent(*s);
+      for (const Vec3& p : s->backbone) *out += p.z();
+      std::this_thread::sleep_for(500us);
+    }
+  };
+  double sum2 = 0;
+  std::thread p0(producer, 0), p1(producer, 1), c0(consumer, &sum), c1(consumer, &sum2);
+  std::this_thread::sleep_for(400ms);
+  worker.Stop();  // stops while the others still run
+  std::this_thread::sleep_for(20ms);
+  done = true;
+  p0.join();
+  p1.join();
+  c0.join();
+  c1.join();
+  EXPECT_GT(sum + sum2, 0);
+  EXPECT_FALSE(worker.running());
+}
+
+}  // namespace
+}  // namespace tendril::app
