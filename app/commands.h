@@ -14,5 +14,8 @@ inline constexpr int kExitFault = 3;
 void AddFkCommand(CLI::App& app, int* exit_code);
 void AddRunCommand(CLI::App& app, int* exit_code);
 void AddScreenshotCommand(CLI::App& app, int* exit_code);
+void AddGuiCommand(CLI::App& app, int* exit_code);
+// The GUI with its defaults (bare `tendril` on a display).
+int RunDefaultGui();
 
 }  // namespace tendril::app

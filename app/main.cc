@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   AddFkCommand(app, &exit_code);
   AddRunCommand(app, &exit_code);
   AddScreenshotCommand(app, &exit_code);
+  AddGuiCommand(app, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -20,11 +21,11 @@ int main(int argc, char** argv) {
     return rc == 0 ? kExitOk : kExitUsage;
   }
   if (app.get_subcommands().empty()) {
+    // Bare `tendril`: the GUI on a display, else help and a headless hint.
+    if (std::getenv("DISPLAY") || std::getenv("WAYLAND_DISPLAY")) return RunDefaultGui();
     std::cout << app.help();
-    if (!std::getenv("DISPLAY") && !std::getenv("WAYLAND_DISPLAY")) {
-      std::cout << "\nNo display found: try a headless run, e.g.\n"
-                   "  tendril run --scenario a1-moving-obstacles\n";
-    }
+    std::cout << "\nNo display found: try a headless run, e.g.\n"
+                 "  tendril run --scenario a1-moving-obstacles\n";
   }
   return exit_code;
 }

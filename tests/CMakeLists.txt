@@ -14,7 +14,7 @@ if(NOT TENDRIL_CORE_ONLY)
   file(GLOB TENDRIL_APP_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cc)
   # The worker's tests get their own executable, labelled "threaded" so that they also run
   # under ThreadSanitizer (scripts/test.sh).
-  list(FILTER TENDRIL_APP_TEST_SOURCES EXCLUDE REGEX ".*/worker_test\\.cc$")
+  list(FILTER TENDRIL_APP_TEST_SOURCES EXCLUDE REGEX ".*/(worker|gui_e2e)_test\\.cc$")
   add_executable(tendril_worker_tests ${CMAKE_CURRENT_SOURCE_DIR}/app/worker_test.cc)
   target_link_libraries(tendril_worker_tests PRIVATE tendril_worker GTest::gtest_main)
   gtest_discover_tests(tendril_worker_tests PROPERTIES LABELS "unit;threaded" DISCOVERY_TIMEOUT 60)
@@ -25,6 +25,12 @@ if(NOT TENDRIL_CORE_ONLY)
       TENDRIL_BINARY="$<TARGET_FILE:tendril>")
     add_dependencies(tendril_app_tests tendril)
     gtest_discover_tests(tendril_app_tests PROPERTIES LABELS "unit;app" DISCOVERY_TIMEOUT 60)
+    # The GUI end to end under Xvfb with xdotool: not "unit" (no sanitizer runs of a GL app).
+    add_executable(tendril_gui_e2e_tests ${CMAKE_CURRENT_SOURCE_DIR}/app/gui_e2e_test.cc)
+    target_link_libraries(tendril_gui_e2e_tests PRIVATE tendril_app GTest::gtest_main)
+    target_compile_definitions(tendril_gui_e2e_tests PRIVATE TENDRIL_BINARY="$<TARGET_FILE:tendril>")
+    add_dependencies(tendril_gui_e2e_tests tendril)
+    gtest_discover_tests(tendril_gui_e2e_tests PROPERTIES LABELS "e2e;app" DISCOVERY_TIMEOUT 60)
   endif()
 endif()
 

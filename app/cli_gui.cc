@@ -1,0 +1,47 @@
+// `tendril gui [--scenario NAME|FILE] [--paused] [--rate HZ] [--dump-state FILE] ...`: the
+// interactive window (DESIGN.md 5, issue 6).
+#include <memory>
+
+#include "app/cli_parse.h"
+#include "app/commands.h"
+#include "app/gui_app.h"
+
+namespace tendril::app {
+
+void AddGuiCommand(CLI::App& app, int* exit_code) {
+  auto opt = std::make_shared<GuiOptions>();
+  auto size = std::make_shared<std::string>("1280x800");
+  auto no_vsync = std::make_shared<bool>(false);
+  CLI::App* cmd = app.add_subcommand("gui", "Open the interactive window (needs a display)");
+  cmd->add_option("--scenario", opt->scenario, "Scenario name in config/scenarios, or a file")
+      ->capture_default_str();
+  cmd->add_flag("--paused", opt->paused, "Start with the simulation paused");
+  cmd->add_option("--rate", opt->rate_hz, "Planner rate [Hz]")
+      ->check(CLI::Range(10.0, 20000.0))
+      ->capture_default_str();
+  cmd->add_option("--dump-state", opt->dump_state,
+                  "Write the session state as JSON to FILE (every 0.5 s and at exit)");
+  cmd->add_option("--size", *size, "Window size WIDTHxHEIGHT")->capture_default_str();
+  cmd->add_flag("--no-vsync", *no_vsync, "Render as fast as possible (for measurements)");
+  cmd->add_option("--quit-after", opt->quit_after_s, "Close the window after S seconds");
+  cmd->add_option("--screenshot-dir", opt->screenshot_dir, "Folder of the screenshot button")
+      ->capture_default_str();
+  cmd->add_option("--screenshot-at", opt->screenshot_at,
+                  "S:FILE - save a screenshot of the window S seconds after start");
+  cmd->add_option("--overrun-hold-ms", opt->overrun_hold_ms,
+                  "HOLD when a planner cycle wakes this many ms late (0 = never)");
+  cmd->callback([opt, size, no_vsync, exit_code] {
+    std::string error;
+    if (!ParseSize(*size, &opt->width, &opt->height, &error)) {
+      std::cerr << "tendril gui: " << error << "\n";
+      *exit_code = kExitUsage;
+      return;
+    }
+    opt->vsync = !*no_vsync;
+    *exit_code = RunGui(*opt);
+  });
+}
+
+int RunDefaultGui() { return RunGui(GuiOptions()); }
+
+}  // namespace tendril::app

@@ -1,0 +1,33 @@
+// `tendril gui`: the interactive application, a composition of parts with one job each — the
+// window (GLFW), the renderer and ImGui layer, the planner worker, the camera, the interaction
+// state machine, the panels, the plots and the session record. The loop is the one place where
+// they meet: snapshot in, intents out.
+#pragma once
+
+#include <memory>
+#include <string>
+
+namespace tendril::app {
+
+struct GuiOptions {
+  std::string scenario = "a1-moving-obstacles";
+  bool paused = false;
+  double rate_hz = 1000;   // planner rate
+  std::string dump_state;  // JSON session record (every 0.5 s and at exit)
+  int width = 1280;
+  int height = 800;
+  bool vsync = true;
+  double quit_after_s = 0;  // close by itself after this many wall seconds (0 = never)
+  std::string screenshot_dir = ".";
+  std::string screenshot_at;   // "S:FILE": save a screenshot S wall seconds after start
+  double overrun_hold_ms = 0;  // HOLD when a planner cycle wakes this late (0 = never)
+};
+
+// Runs the GUI until the window closes or Ctrl+Q; returns the process exit code.
+int RunGui(const GuiOptions& options);
+
+// Where ImGui keeps the window layout: $XDG_CONFIG_HOME/tendril/imgui.ini, else
+// ~/.config/tendril/imgui.ini (the folder is created). Empty when neither is known.
+std::string LayoutIniPath();
+
+}  // namespace tendril::app

@@ -1,0 +1,56 @@
+// The metrics window of the GUI: tip error, clearance, each tendon's strain against its
+// limits, w(x), base pose, planner timing and frame time, events; and time plots of obstacle
+// distances (paper Fig. 6b), strains and cycle time, sampled from snapshots.
+#pragma once
+
+#include <deque>
+#include <string>
+#include <vector>
+
+#include "app/worker/worker_types.h"
+
+namespace tendril::app {
+
+// Fixed-length histories for ImGui::PlotLines.
+class TimePlots {
+ public:
+  static constexpr int kLength = 600;            // samples kept
+  static constexpr double kSamplePeriod = 0.02;  // simulated seconds between samples
+
+  // Takes a sample from `s` when enough simulated time passed (resets when time goes back).
+  void Push(const Snapshot& s, double frame_ms);
+  void Draw() const;
+
+ private:
+  struct Series {
+    std::string label;
+    std::vector<float> values;  // ring buffer of kLength
+  };
+  void Add(std::vector<Series>* set, size_t i, const std::string& label, float v);
+
+  double last_time_ = -1;
+  int head_ = 0;                   // next write position
+  int count_ = 0;                  // valid samples
+  std::vector<Series> clearance_;  // per obstacle [mm]
+  std::vector<Series> strain_;     // max |strain| per segment
+  std::vector<Series> timing_;     // cycle time [us], period error p99 [us], frame [ms]
+};
+
+// Frame-time statistics of the UI loop.
+class FrameStats {
+ public:
+  void Add(double ms);
+  double last_ms() const { return last_; }
+  double mean_ms() const { return n_ ? sum_ / n_ : 0; }
+  double Percentile(double p) const;  // over the last 1000 frames
+  long long frames() const { return n_; }
+
+ private:
+  std::deque<double> recent_;
+  double last_ = 0, sum_ = 0;
+  long long n_ = 0;
+};
+
+void DrawMetricsWindow(const Snapshot& s, const FrameStats& frames, const TimePlots& plots);
+
+}  // namespace tendril::app

@@ -1,0 +1,21 @@
+// Turns the latest snapshot plus the UI-side world into the renderer's Scene (with hover and
+// selection highlights) and draws the 2-D overlay: axis handles of the selection and the hover
+// outline, through ImGui's background draw list.
+#pragma once
+
+#include "app/gui_panels.h"
+#include "app/interaction.h"
+#include "app/picking.h"
+#include "app/scene_builder.h"
+#include "app/worker/worker_types.h"
+#include "render/scene.h"
+
+namespace tendril::app {
+
+SceneInputs GuiSceneInputs(const Snapshot& s, const WorldEdit& world, const VisToggles& vis);
+render::Scene BuildGuiScene(const Snapshot& s, const WorldEdit& world, const VisToggles& vis,
+                            const Interaction& interaction);
+void DrawOverlay(const ViewProjection& vp, const WorldEdit& world, const VisToggles& vis,
+                 const Interaction& interaction);
+
+}  // namespace tendril::app

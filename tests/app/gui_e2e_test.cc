@@ -1,0 +1,247 @@
+// End to end under Xvfb: the real binary, real X events through GLFW (xdotool), and the app's
+// own session record (--dump-state). Drags obstacle 0 of A1 next to the arm, checks that it
+// ended where the drop pixel projects back to, and that the planner reacted.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+#include <chrono>
+#include <cstdlib>
+#include <fstream>
+#include <functional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "app/picking.h"
+
+namespace tendril::app {
+namespace {
+
+using namespace std::chrono_literals;
+
+bool Have(const std::string& tool) {
+  return std::system(("command -v " + tool + " >/dev/null 2>&1").c_str()) == 0;
+}
+
+bool Exists(const std::string& path) {
+  struct stat st;
+  return stat(path.c_str(), &st) == 0;
+}
+
+// fork + exec with extra environment; returns the child's pid.
+pid_t Spawn(const std::vector<std::string>& argv, const std::vector<std::string>& env,
+            const std::string& log) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    for (const std::string& e : env) putenv(const_cast<char*>(e.c_str()));
+    if (!log.empty()) {
+      freopen(log.c_str(), "w", stderr);
+      freopen(log.c_str(), "a", stdout);
+    }
+    std::vector<char*> args;
+    for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    execvp(args[0], args.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+// Waits for `pid` up to `timeout`; returns its exit code, or -1 (killed) on timeout.
+int WaitExit(pid_t pid, std::chrono::milliseconds timeout) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  int status = 0;
+  while (std::chrono::steady_clock::now() < end) {
+    if (waitpid(pid, &status, WNOHANG) == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : -2;
+    std::this_thread::sleep_for(20ms);
+  }
+  kill(pid, SIGKILL);
+  waitpid(pid, &status, 0);
+  return -1;
+}
+
+bool WaitUntil(const std::function<bool()>& pred, std::chrono::milliseconds timeout) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < end) {
+    if (pred()) return true;
+    std::this_thread::sleep_for(50ms);
+  }
+  return pred();
+}
+
+YAML::Node ReadState(const std::string& path) {
+  try {
+    return YAML::LoadFile(path);  // JSON is YAML
+  } catch (const std::exception&) {
+    return YAML::Node();
+  }
+}
+
+Vec3 V3(const YAML::Node& n) {
+  return Vec3(n[0].as<double>(), n[1].as<double>(), n[2].as<double>());
+}
+
+ViewProjection ViewOf(const YAML::Node& state) {
+  ViewProjection vp;
+  const YAML::Node v = state["view"];
+  vp.width = v["width"].as<int>();
+  vp.height = v["height"].as<int>();
+  for (int i = 0; i < 16; ++i) {
+    vp.view(i / 4, i % 4) = v["view"][i].as<double>();
+    vp.projection(i / 4, i % 4) = v["projection"][i].as<double>();
+  }
+  return vp;
+}
+
+class GuiE2eTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!Have("Xvfb")) GTEST_SKIP() << "Xvfb is not installed (Debian package xvfb)";
+    if (!Have("xdotool")) GTEST_SKIP() << "xdotool is not installed (Debian package xdotool)";
+    char tmpl[] = "/tmp/tendril-e2e-XXXXXX";
+    dir_ = mkdtemp(tmpl);
+    // A free display number: no socket and no lock file.
+    for (int n = 91; n < 160; ++n) {
+      if (!Exists("/tmp/.X11-unix/X" + std::to_string(n)) &&
+          !Exists("/tmp/.X" + std::to_string(n) + "-lock")) {
+        display_ = ":" + std::to_string(n);
+        socket_ = "/tmp/.X11-unix/X" + std::to_string(n);
+        break;
+      }
+    }
+    ASSERT_FALSE(display_.empty());
+    xvfb_ = Spawn({"Xvfb", display_, "-screen", "0", "1280x800x24", "-nolisten", "tcp"}, {},
+                  dir_ + "/xvfb.log");
+    ASSERT_TRUE(WaitUntil([&] { return Exists(socket_); }, 10s)) << "Xvfb did not start";
+  }
+  void TearDown() override {
+    if (app_ > 0) WaitExit(app_, 100ms);
+    if (xvfb_ > 0) {
+      kill(xvfb_, SIGTERM);
+      WaitExit(xvfb_, 5s);
+    }
+  }
+  // Runs xdotool on the test's display.
+  int Xdo(const std::string& args) {
+    return std::system(
+        ("export DISPLAY=" + display_ + "; xdotool " + args + " >/dev/null 2>&1").c_str());
+  }
+  // The first output line of xdotool (e.g. a window id).
+  std::string XdoOut(const std::string& args) {
+    FILE* p =
+        popen(("export DISPLAY=" + display_ + "; xdotool " + args + " 2>/dev/null").c_str(), "r");
+    if (!p) return "";
+    char buf[128] = "";
+    if (!fgets(buf, sizeof buf, p)) buf[0] = 0;
+    pclose(p);
+    std::string out = buf;
+    while (!out.empty() && (out.back() == '\n' || out.back() == ' ')) out.pop_back();
+    return out;
+  }
+
+  std::string dir_, display_, socket_;
+  pid_t xvfb_ = -1, app_ = -1;
+};
+
+TEST_F(GuiE2eTest, DragObstacleWithRealXEvents) {
+  const std::string state = dir_ + "/state.json";
+  app_ = Spawn({TENDRIL_BINARY, "gui", "--scenario", "a1-moving-obstacles", "--dump-state", state,
+                "--size", "1280x800"},
+               {"DISPLAY=" + display_, "XDG_CONFIG_HOME=" + dir_, "ASAN_OPTIONS=detect_leaks=0"},
+               dir_ + "/app.log");
+  ASSERT_TRUE(WaitUntil([&] { return Exists(state); }, 30s)) << "no state dump; see " << dir_;
+  const std::string win = XdoOut("search --sync --name Tendril");
+  ASSERT_FALSE(win.empty()) << "no Tendril window on " << display_;
+  Xdo("mousemove 640 780");  // over the window (keyboard focus follows the pointer)
+  Xdo("windowfocus --sync " + win);
+
+  // Front view (key 1) and pause (key p), so the obstacle holds still while we aim.
+  Xdo("key 1");
+  Xdo("key p");
+  YAML::Node s0;
+  ASSERT_TRUE(WaitUntil(
+      [&] {
+        s0 = ReadState(state);
+        return s0 && s0["paused"].as<bool>(false);
+      },
+      10s))
+      << "the app did not pause; log in " << dir_;
+  std::this_thread::sleep_for(700ms);  // a fresh record with the front view
+  s0 = ReadState(state);
+  const ViewProjection vp = ViewOf(s0);
+  const Vec3 c0 = V3(s0["obstacles"][0]["center"]);
+  const Vec3 tip0 = V3(s0["tip"]);
+  const double t0 = s0["time_s"].as<double>();
+
+  // Aim: the point of obstacle 0's view plane nearest the tip, 20 mm to the right on screen.
+  const Vec3 f = ViewForward(vp);
+  const Vec3 right = vp.view.block<1, 3>(0, 0).transpose();
+  const Vec3 aim = tip0 - (tip0 - c0).dot(f) * f + 0.02 * right;
+  const Vec2 press = *ProjectToPixel(vp, c0);
+  const Vec2 drop = *ProjectToPixel(vp, aim);
+  const int px = static_cast<int>(std::lround(press.x())),
+            py = static_cast<int>(std::lround(press.y()));
+  const int dx = static_cast<int>(std::lround(drop.x())),
+            dy = static_cast<int>(std::lround(drop.y()));
+
+  // Real X events: move, press, move in steps, release.
+  Xdo("mousemove --window " + win + " " + std::to_string(px) + " " + std::to_string(py));
+  std::this_thread::sleep_for(300ms);
+  Xdo("mousedown 1");
+  std::this_thread::sleep_for(300ms);
+  for (int i = 1; i <= 8; ++i) {
+    const int x = px + (dx - px) * i / 8, y = py + (dy - py) * i / 8;
+    Xdo("mousemove --window " + win + " " + std::to_string(x) + " " + std::to_string(y));
+    std::this_thread::sleep_for(80ms);
+  }
+  std::this_thread::sleep_for(300ms);
+  Xdo("mouseup 1");
+  std::this_thread::sleep_for(700ms);
+  const YAML::Node s1 = ReadState(state);
+  ASSERT_TRUE(s1["drops"] && s1["drops"].size() >= 1) << "no drop recorded; log in " << dir_;
+
+  // Resume; let the planner react for a while; quit with Ctrl+Q.
+  Xdo("key p");
+  std::this_thread::sleep_for(2000ms);
+  Xdo("key ctrl+q");
+  const int rc = WaitExit(app_, 15s);
+  app_ = -1;
+  EXPECT_EQ(rc, 0) << "log in " << dir_;
+  const YAML::Node s2 = ReadState(state);
+  ASSERT_TRUE(s2);
+
+  // The drop: obstacle 0, at the pixel xdotool released, on the view plane through its start.
+  const YAML::Node d = s1["drops"][0];
+  EXPECT_EQ(d["kind"].as<std::string>(), "obstacle");
+  EXPECT_EQ(d["index"].as<int>(), 0);
+  EXPECT_NEAR(d["drop_pixel"][0].as<double>(), dx, 1.0);
+  EXPECT_NEAR(d["drop_pixel"][1].as<double>(), dy, 1.0);
+  const Ray ray = PixelRay(vp, Vec2(dx, dy));
+  const std::optional<double> t = RayPlane(ray, c0, f);
+  ASSERT_TRUE(t);
+  const Vec3 expected = ray.At(*t);
+  const Vec3 dropped = V3(d["center"]);
+  EXPECT_LT((dropped - expected).norm(), 1.5e-3)
+      << "dropped " << dropped.transpose() << " expected " << expected.transpose();
+  // While paused the planner holds it there (time did not move between press and drop).
+  EXPECT_NEAR(d["time_s"].as<double>(), t0, 1e-9);
+  const Vec3 held = V3(s1["obstacles"][0]["center"]);
+  EXPECT_LT((held - dropped).norm(), 1e-9);
+
+  // After resuming, it moves on from the drop with its velocity, and the arm gets out of the way.
+  const double t2 = s2["time_s"].as<double>();
+  ASSERT_GT(t2, t0 + 0.5);
+  const Vec3 v = V3(s2["obstacles"][0]["velocity"]);
+  EXPECT_LT((V3(s2["obstacles"][0]["center"]) - (dropped + (t2 - t0) * v)).norm(), 1e-6);
+  EXPECT_GT((V3(s2["tip"]) - tip0).norm(), 5e-4) << "the tip did not move away";
+  EXPECT_GT(s2["psp_repulsion_max_mps"].as<double>(), 0.0);
+}
+
+}  // namespace
+}  // namespace tendril::app
