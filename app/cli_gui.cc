@@ -30,6 +30,10 @@ void AddGuiCommand(CLI::App& app, int* exit_code) {
                   "S:FILE - save a screenshot of the window S seconds after start");
   cmd->add_option("--overrun-hold-ms", opt->overrun_hold_ms,
                   "HOLD when a planner cycle wakes this many ms late (0 = never)");
+  cmd->add_option("--realtime-priority", opt->realtime_priority,
+                  "SCHED_FIFO priority of the planner thread, best effort (0 = normal)")
+      ->capture_default_str();
+  cmd->add_option("--msaa", opt->msaa, "MSAA samples (default 4; 0 on software GL)");
   cmd->callback([opt, size, no_vsync, exit_code] {
     std::string error;
     if (!ParseSize(*size, &opt->width, &opt->height, &error)) {

@@ -47,6 +47,8 @@ std::unique_ptr<GlfwWindow> GlfwWindow::Create(const WindowOptions& options, std
     return nullptr;
   }
   glfwMakeContextCurrent(w->window_);
+  // Sticky keys: a press shorter than a frame still reads as pressed once (KeyPressed).
+  glfwSetInputMode(w->window_, GLFW_STICKY_KEYS, GLFW_TRUE);
   glfwSwapInterval(options.vsync ? 1 : 0);
   if (!gladLoadGL(reinterpret_cast<GLADloadfunc>(glfwGetProcAddress))) {
     *error = "glad: cannot load GL 3.3 core through glfwGetProcAddress";

@@ -101,7 +101,14 @@ bool GuiApp::Init() {
     return false;
   }
   renderer_ = std::make_unique<render::Renderer>();
-  if (!renderer_->Init(render::RenderOptions(), &error)) {
+  render::RenderOptions ro;
+  // llvmpipe and friends pay dearly for multisampling at 1280x800; the default skips it there.
+  const std::string gl = window_->Description();
+  const bool software = gl.find("llvmpipe") != std::string::npos ||
+                        gl.find("softpipe") != std::string::npos ||
+                        gl.find("swrast") != std::string::npos;
+  ro.samples = options_.msaa >= 0 ? options_.msaa : software ? 0 : 4;
+  if (!renderer_->Init(ro, &error)) {
     std::cerr << "tendril gui: renderer: " << error << "\n";
     return false;
   }
@@ -118,6 +125,7 @@ bool GuiApp::Init() {
   wopt.rate_hz = options_.rate_hz;
   wopt.paused = options_.paused;
   wopt.overrun_hold_ms = options_.overrun_hold_ms;
+  wopt.realtime_priority = options_.realtime_priority;
   worker_ = std::make_unique<PlannerWorker>(sc, wopt);
   if (!worker_->Start(&error)) {
     std::cerr << "tendril gui: plant: " << error << "\n";

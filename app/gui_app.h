@@ -21,6 +21,8 @@ struct GuiOptions {
   std::string screenshot_dir = ".";
   std::string screenshot_at;   // "S:FILE": save a screenshot S wall seconds after start
   double overrun_hold_ms = 0;  // HOLD when a planner cycle wakes this late (0 = never)
+  int realtime_priority = 10;  // SCHED_FIFO priority of the planner thread (0 = normal)
+  int msaa = -1;               // MSAA samples; -1 = 4, or 0 on a software rasteriser
 };
 
 // Runs the GUI until the window closes or Ctrl+Q; returns the process exit code.

@@ -63,7 +63,7 @@ void TimePlots::Draw() const {
       std::snprintf(overlay, sizeof overlay, "%s: %.2f", s.label.c_str(), last);
       const float a = auto_range ? std::min(lo, mn) : lo;
       const float b = auto_range ? std::max(hi, mx * 1.1f) : hi;
-      ImGui::PlotLines("##plot", s.values.data(), n, offset, overlay, a, b, ImVec2(-1, 48));
+      ImGui::PlotLines("##plot", s.values.data(), n, offset, overlay, a, b, ImVec2(0, 48));
     }
   };
   ImGui::TextDisabled("obstacle to body surface distance (Fig. 6b), last %.0f s",
@@ -98,15 +98,15 @@ double FrameStats::Percentile(double p) const {
 
 void DrawMetricsWindow(const Snapshot& s, const FrameStats& frames, const TimePlots& plots) {
   const ImGuiViewport* vp = ImGui::GetMainViewport();
-  ImGui::SetNextWindowPos(ImVec2(vp->Size.x - 348, 8), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSize(ImVec2(340, 780), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowPos(ImVec2(vp->Size.x - 348, 64), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSize(ImVec2(340, 720), ImGuiCond_FirstUseEver);
   ImGui::Begin("Metrics");
   const WorkerTiming& t = s.timing;
   ImGui::Text("planner %.0f Hz (of %.0f)  cycle %.1f us", t.achieved_hz, t.rate_hz, t.cycle_us);
   ImGui::Text("period error p99 %.0f us  max %.0f us", t.period_error_p99_us,
               t.period_error_max_us);
-  ImGui::Text("overruns %lld   frame %.1f ms (p99 %.1f)", t.overruns, frames.last_ms(),
-              frames.Percentile(0.99));
+  ImGui::Text("overruns %lld  %s  frame %.1f ms (p99 %.1f)", t.overruns,
+              t.realtime ? "SCHED_FIFO" : "normal prio", frames.last_ms(), frames.Percentile(0.99));
   ImGui::Separator();
   ImGui::Text("tip error      %7.2f mm", s.tip_error * 1e3);
   ImGui::Text("min clearance  %7.2f mm  (run %.2f)",

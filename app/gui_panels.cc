@@ -36,8 +36,7 @@ GuiPanels::GuiPanels() { scenarios_ = ListScenarios(); }
 
 void GuiPanels::DrawRunBar(const Snapshot& s, PanelActions* out) {
   const ImGuiViewport* vp = ImGui::GetMainViewport();
-  ImGui::SetNextWindowPos(ImVec2(vp->Pos.x + vp->Size.x * 0.5f, vp->Pos.y + 6), ImGuiCond_Always,
-                          ImVec2(0.5f, 0.0f));
+  ImGui::SetNextWindowPos(ImVec2(vp->Pos.x + 8, vp->Pos.y + 6), ImGuiCond_Always);
   ImGui::SetNextWindowBgAlpha(0.9f);
   const ImGuiWindowFlags flags = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize |
                                  ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoMove;
@@ -82,17 +81,21 @@ void GuiPanels::DrawRunBar(const Snapshot& s, PanelActions* out) {
                                   : ImVec4(0.4f, 1, 0.5f, 1);
   ImGui::TextColored(color, "%s  t = %.2f s", state, s.time_s);
   if (s.holding && !s.events.empty()) {
+    ImGui::SameLine();
     ImGui::TextColored(ImVec4(1, 0.5f, 0.4f, 1), "HOLD: %s %s", s.events.back().name.c_str(),
                        s.events.back().detail.c_str());
   }
-  if (!status_.empty()) ImGui::TextUnformatted(status_.c_str());
+  if (!status_.empty()) {
+    ImGui::SameLine();
+    ImGui::TextDisabled("| %s", status_.c_str());
+  }
   ImGui::End();
 }
 
 void GuiPanels::DrawControls(const Snapshot& s, WorldEdit* world, Interaction* interaction,
                              VisToggles* vis, PanelActions* out) {
-  ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSize(ImVec2(330, 760), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowPos(ImVec2(8, 64), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSize(ImVec2(330, 720), ImGuiCond_FirstUseEver);
   ImGui::Begin("Controls");
   if (ImGui::CollapsingHeader("Scenario", ImGuiTreeNodeFlags_DefaultOpen)) DrawScenario(s, out);
   if (ImGui::CollapsingHeader("Planner", ImGuiTreeNodeFlags_DefaultOpen)) DrawPlanner(s, out);

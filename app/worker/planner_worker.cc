@@ -1,6 +1,8 @@
 #include "app/worker/planner_worker.h"
 
 #if defined(__linux__)
+#include <pthread.h>
+#include <sched.h>
 #include <sys/prctl.h>
 #endif
 
@@ -108,6 +110,16 @@ void PlannerWorker::Run() {
 #if defined(__linux__)
   // Wake within microseconds of the deadline instead of the default 50 us slack.
   prctl(PR_SET_TIMERSLACK, 1UL, 0, 0, 0);
+  // Real-time scheduling when asked and allowed (root or CAP_SYS_NICE); the loop sleeps most
+  // of each period, so it cannot starve the UI.
+  if (options_.realtime_priority > 0) {
+    sched_param sp{};
+    sp.sched_priority = options_.realtime_priority;
+    realtime_ = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) == 0;
+    Event(realtime_ ? "realtime" : "realtime-unavailable",
+          realtime_ ? "SCHED_FIFO priority " + std::to_string(sp.sched_priority)
+                    : "SCHED_FIFO refused; running at normal priority");
+  }
 #endif
   const auto period = std::chrono::duration_cast<Clock::duration>(
       std::chrono::duration<double>(1.0 / options_.rate_hz));
@@ -173,7 +185,6 @@ void PlannerWorker::ApplyCommand(WorkerCommand* cmd) {
     target_motion_start_ = 0;
     step_credit_ = 0;
     faults_seen_ = 0;
-    events_.clear();
     stats_.Reset();
     Event(cmd->load ? "load" : "reset", sim_->scenario().name);
   }
@@ -323,6 +334,7 @@ std::shared_ptr<const Snapshot> PlannerWorker::MakeSnapshot(uint64_t seq) const 
   s->speed = speed_;
   s->events = events_;
   s->timing = stats_.Summary();
+  s->timing.realtime = realtime_;
   return s;
 }
 

@@ -22,6 +22,7 @@ struct WorkerOptions {
   int samples_per_segment = 24;  // backbone samples in the snapshot
   int max_events = 16;           // events kept in the snapshot
   double overrun_hold_ms = 0;    // HOLD when a cycle wakes this late; 0 = never (simulated plant)
+  int realtime_priority = 0;     // SCHED_FIFO priority of the thread (best effort); 0 = normal
 };
 
 class PlannerWorker {
@@ -69,6 +70,7 @@ class PlannerWorker {
   std::vector<FaultEvent> events_;
   size_t faults_seen_ = 0;
   LoopStats stats_;
+  bool realtime_ = false;  // SCHED_FIFO granted
   uint64_t publish_seq_ = 0;
 
   // The sync points.

@@ -71,6 +71,7 @@ struct WorkerTiming {
   double period_error_max_us = 0;
   long long overruns = 0;  // iterations that woke later than one full period
   long long loops = 0;     // loop iterations since start or reset
+  bool realtime = false;   // the thread runs under SCHED_FIFO
 };
 
 // Planner -> UI: everything the UI draws, copied out of the simulation at one instant.
