@@ -36,10 +36,9 @@ SceneInputs GuiSceneInputs(const Snapshot& s, const WorldEdit& world, const VisT
   in.has_target = true;
   in.target = world.target_now;
   if (vis.target_path) in.target_path = TargetPath(world.target);
-  in.field.k = s.params.k;
-  in.field.eta = s.params.eta;
-  in.field.rho0 = s.params.rho0;
-  in.field.psp_per_segment = s.params.psp_per_segment;
+  in.params = s.params;
+  // The planner's own PSPs and repulsive velocities (eq. 8) of this snapshot.
+  for (const PspDiagnostics& p : s.psps) in.psps.push_back({p.segment, p.position, p.v_rep});
   return in;
 }
 

@@ -285,26 +285,34 @@ std::shared_ptr<const Snapshot> PlannerWorker::MakeSnapshot(uint64_t seq) const 
   UpdateKinematics(robot, s->q, &kin);
   s->tip = sim.reading().tip_measured ? sim.reading().tip
                                       : PointPosition(kin, kin.num_segments - 1, 1.0);
-  s->target = sim.target();
+  s->target = target_motion_.mode == TargetMode::kScenario
+                  ? sim.scenario().target.At(sim.time())
+                  : target_motion_.At(sim.time() - target_motion_start_);
   s->target_motion = target_motion_;
   s->samples_per_segment = options_.samples_per_segment;
   SampleBackbone(kin, options_.samples_per_segment, &s->backbone);
   for (int i = 0; i < robot.num_segments(); ++i) s->segment_ends.push_back(PointFrame(kin, i, 1.0));
   s->psps.assign(out.psps.begin(), out.psps.begin() + out.num_psps);
 
-  // The world now, and the body's clearance to each obstacle (Fig. 6b).
+  // The world at the snapshot's time (also while paused, when the simulation does not update
+  // it), and the body's clearance to each obstacle (Fig. 6b). Obstacles the plant tracks itself
+  // are where the planner last saw them.
   s->min_clearance = 1e9;
   const std::vector<ObstacleSpec>& specs = sim.scenario().obstacles;
-  for (size_t b = 0; b < sim.obstacles().size(); ++b) {
-    const Obstacle& ob = sim.obstacles()[b];
+  const int tracked = sim.reading().num_tracked_obstacles;
+  for (size_t b = 0; b < specs.size(); ++b) {
     ObstacleState st;
-    st.center = ob.center;
-    st.radius = ob.radius;
-    if (b < specs.size()) {
-      st.velocity = specs[b].velocity;
-      st.mesh = specs[b].mesh;
+    st.center = specs[b].At(sim.time());
+    if (static_cast<int>(b) < tracked && b < sim.obstacles().size()) {
+      st.center = sim.obstacles()[b].center;
     }
+    st.radius = specs[b].radius;
+    st.velocity = specs[b].velocity;
+    st.mesh = specs[b].mesh;
     s->obstacles.push_back(st);
+    Obstacle ob;
+    ob.center = st.center;
+    ob.radius = st.radius;
     const double c = BodyObstacleDistance(robot, kin, ob).surface;
     s->obstacle_clearance.push_back(c);
     s->min_clearance = std::min(s->min_clearance, c);

@@ -208,7 +208,18 @@ TEST_F(GuiE2eTest, DragObstacleWithRealXEvents) {
 
   // Resume; let the planner react for a while; quit with Ctrl+Q.
   Xdo("key p");
-  std::this_thread::sleep_for(2000ms);
+  // Watch the planner for two seconds: the strongest repulsion any record shows.
+  double max_repulsion = 0;
+  int max_active = 0;
+  const auto watch_end = std::chrono::steady_clock::now() + 2000ms;
+  while (std::chrono::steady_clock::now() < watch_end) {
+    const YAML::Node r = ReadState(state);
+    if (r && r["psp_repulsion_max_mps"]) {
+      max_repulsion = std::max(max_repulsion, r["psp_repulsion_max_mps"].as<double>(0));
+      max_active = std::max(max_active, r["active_repulsions"].as<int>(0));
+    }
+    std::this_thread::sleep_for(100ms);
+  }
   Xdo("key ctrl+q");
   const int rc = WaitExit(app_, 15s);
   app_ = -1;
@@ -240,7 +251,8 @@ TEST_F(GuiE2eTest, DragObstacleWithRealXEvents) {
   const Vec3 v = V3(s2["obstacles"][0]["velocity"]);
   EXPECT_LT((V3(s2["obstacles"][0]["center"]) - (dropped + (t2 - t0) * v)).norm(), 1e-6);
   EXPECT_GT((V3(s2["tip"]) - tip0).norm(), 5e-4) << "the tip did not move away";
-  EXPECT_GT(s2["psp_repulsion_max_mps"].as<double>(), 0.0);
+  EXPECT_GT(max_repulsion, 0.0) << "no PSP felt the dropped obstacle";
+  EXPECT_GT(max_active, 0);
 }
 
 }  // namespace
