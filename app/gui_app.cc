@@ -65,7 +65,9 @@ class GuiApp {
   WorldEdit world_;
   TimePlots plots_;
   FrameStats frames_;
-  FrameStats work_;
+  FrameStats work_;   // frame start to before the swap (CPU side)
+  FrameStats scene_;  // BuildGuiScene
+  FrameStats swap_;   // SwapBuffers (llvmpipe rasterises here)
   std::vector<RecordedDrop> drops_;
   std::vector<std::string> screenshots_;
   uint64_t last_world_command_ = 0;
@@ -387,6 +389,8 @@ void GuiApp::WriteRecord(const Snapshot& s, const ViewProjection& vp) {
   rec.frame_ms_max = frames_.Percentile(1.0);
   rec.work_ms_mean = work_.mean_ms();
   rec.work_ms_p99 = work_.Percentile(0.99);
+  rec.scene_ms_mean = scene_.mean_ms();
+  rec.swap_ms_mean = swap_.mean_ms();
   rec.gl = window_->Description();
   rec.screenshots = screenshots_;
   std::string error;
@@ -423,7 +427,9 @@ void GuiApp::Frame() {
   Apply(actions, s);
 
   // Scene from the snapshot (arm) and the UI-side world (what the operator is editing).
+  const double ts = window_->Time();
   const render::Scene scene = BuildGuiScene(s, world_, vis_, interaction_);
+  scene_.Add((window_->Time() - ts) * 1e3);
   renderer_->Draw(scene, view_.camera(), w, h);
   DrawOverlay(view_.Matrices(w, h), world_, vis_, interaction_);
   imgui_->EndFrame();
@@ -437,8 +443,10 @@ void GuiApp::Frame() {
     want_screenshot_ = false;
     Screenshot(screenshot_path_);
   }
-  work_.Add((window_->Time() - t0) * 1e3);
+  const double tw = window_->Time();
+  work_.Add((tw - t0) * 1e3);
   window_->SwapBuffers();
+  swap_.Add((window_->Time() - tw) * 1e3);
 
   if (!options_.dump_state.empty() && (last_record_ < 0 || t0 - last_record_ >= kRecordPeriod)) {
     last_record_ = t0;

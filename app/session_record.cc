@@ -116,6 +116,7 @@ bool WriteSessionRecord(const std::string& path, const SessionRecord& rec, std::
       .Field("p50_ms", rec.frame_ms_p50);
   w.Field("p99_ms", rec.frame_ms_p99).Field("max_ms", rec.frame_ms_max);
   w.Field("work_mean_ms", rec.work_ms_mean).Field("work_p99_ms", rec.work_ms_p99);
+  w.Field("scene_mean_ms", rec.scene_ms_mean).Field("swap_mean_ms", rec.swap_ms_mean);
   w.EndObject();
   w.Key("events").BeginArray();
   for (const FaultEvent& e : s.events) {

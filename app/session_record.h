@@ -24,6 +24,7 @@ struct SessionRecord {
   std::vector<RecordedDrop> drops;
   double frame_ms_mean = 0, frame_ms_p50 = 0, frame_ms_p99 = 0, frame_ms_max = 0;
   double work_ms_mean = 0, work_ms_p99 = 0;
+  double scene_ms_mean = 0, swap_ms_mean = 0;
   long long frames = 0;
   std::string gl;  // renderer description
   std::vector<std::string> screenshots;

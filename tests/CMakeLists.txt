@@ -17,7 +17,9 @@ if(NOT TENDRIL_CORE_ONLY)
   list(FILTER TENDRIL_APP_TEST_SOURCES EXCLUDE REGEX ".*/(worker|gui_e2e)_test\\.cc$")
   add_executable(tendril_worker_tests ${CMAKE_CURRENT_SOURCE_DIR}/app/worker_test.cc)
   target_link_libraries(tendril_worker_tests PRIVATE tendril_worker GTest::gtest_main)
-  gtest_discover_tests(tendril_worker_tests PROPERTIES LABELS "unit;threaded" DISCOVERY_TIMEOUT 60)
+  # Two labels need LABELS twice: gtest_discover_tests flattens "LABELS;unit;threaded" into
+  # LABELS unit plus a stray property "threaded" (cmake issue 17812).
+  gtest_discover_tests(tendril_worker_tests PROPERTIES "LABELS;unit;LABELS;threaded" DISCOVERY_TIMEOUT 60)
   if(TENDRIL_APP_TEST_SOURCES)
     add_executable(tendril_app_tests ${TENDRIL_APP_TEST_SOURCES})
     target_link_libraries(tendril_app_tests PRIVATE tendril_app GTest::gtest_main)
