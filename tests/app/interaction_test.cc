@@ -1,0 +1,126 @@
+// The interaction state machine on a scripted mouse: hover, click-select, view-plane drag with
+// a drop record, axis handles, the depth modifier, nudges, and stale selections.
+#include "app/interaction.h"
+
+#include <gtest/gtest.h>
+
+namespace tendril::app {
+namespace {
+
+ViewProjection View() {
+  ViewProjection vp;
+  vp.view = LookAt(Vec3(0.0, -0.8, 0.3), Vec3(0, 0, 0.3), Vec3::UnitZ());  // looking along +y
+  vp.width = 1280;
+  vp.height = 800;
+  vp.projection = Perspective(0.7854, 1280.0 / 800.0, 0.01, 20.0);
+  return vp;
+}
+
+WorldEdit World() {
+  WorldEdit w;
+  w.target_now = Vec3(0.0, 0.0, 0.3);
+  w.target.mode = TargetMode::kStatic;
+  w.target.position = w.target_now;
+  ObstacleState o;
+  o.center = Vec3(0.1, 0.0, 0.3);
+  o.radius = 0.02;
+  w.obstacles.push_back(o);
+  return w;
+}
+
+MouseInput At(const Vec2& p, bool pressed = false, bool down = false, bool released = false) {
+  MouseInput in;
+  in.position = p;
+  in.left_pressed = pressed;
+  in.left_down = down || pressed;
+  in.left_released = released;
+  return in;
+}
+
+TEST(InteractionTest, HoverClickDragDrop) {
+  const ViewProjection vp = View();
+  WorldEdit world = World();
+  Interaction ix;
+  bool consumed = false;
+  const Vec2 o_px = *ProjectToPixel(vp, world.obstacles[0].center);
+  EXPECT_FALSE(ix.Update(vp, At(o_px), &world, &consumed));
+  EXPECT_EQ(ix.hover(), (PickId{PickKind::kObstacle, 0}));
+  EXPECT_FALSE(consumed);
+
+  ix.Update(vp, At(o_px, true), &world, &consumed);
+  EXPECT_TRUE(consumed);
+  EXPECT_TRUE(ix.dragging());
+  EXPECT_EQ(ix.selected(), (PickId{PickKind::kObstacle, 0}));
+  const Vec2 to = o_px + Vec2(-60, -40);
+  EXPECT_TRUE(ix.Update(vp, At(to, false, true), &world, &consumed));
+  ix.Update(vp, At(to, false, false, true), &world, &consumed);
+  EXPECT_FALSE(ix.dragging());
+  // Under the cursor, at the same depth (y) as before.
+  EXPECT_NEAR((*ProjectToPixel(vp, world.obstacles[0].center) - to).norm(), 0, 1e-6);
+  EXPECT_NEAR(world.obstacles[0].center.y(), 0.0, 1e-12);
+  const std::vector<DropEvent> drops = ix.TakeDrops();
+  ASSERT_EQ(drops.size(), 1u);
+  EXPECT_EQ(drops[0].what, (PickId{PickKind::kObstacle, 0}));
+  EXPECT_EQ(drops[0].drop_pixel, to);
+  EXPECT_TRUE(ix.TakeDrops().empty());
+
+  // A click on empty space clears the selection.
+  ix.Update(vp, At(Vec2(20, 780), true), &world, &consumed);
+  EXPECT_EQ(ix.selected().kind, PickKind::kNone);
+}
+
+TEST(InteractionTest, AxisHandleAndDepthModifier) {
+  const ViewProjection vp = View();
+  WorldEdit world = World();
+  Interaction ix;
+  ix.Select({PickKind::kTarget, 0});
+  bool consumed = false;
+  // Grab the z handle near its end and drag up: only z changes.
+  const Vec3 c = world.target_now;
+  const double len = ix.HandleLength(vp, c);
+  const Vec2 handle = *ProjectToPixel(vp, c + 0.8 * len * Vec3::UnitZ());
+  ix.Update(vp, At(handle), &world, &consumed);
+  EXPECT_EQ(ix.hot_handle(), 2);
+  ix.Update(vp, At(handle, true), &world, &consumed);
+  ix.Update(vp, At(handle + Vec2(30, -50), false, true), &world, &consumed);
+  ix.Update(vp, At(handle + Vec2(30, -50), false, false, true), &world, &consumed);
+  EXPECT_NEAR(world.target_now.x(), c.x(), 1e-12);
+  EXPECT_NEAR(world.target_now.y(), c.y(), 1e-12);
+  EXPECT_GT(world.target_now.z(), c.z() + 0.01);
+  EXPECT_EQ(world.target.position, world.target_now);  // static target follows
+
+  // Shift-drag of the obstacle moves it in depth (+y, away from this camera) when moving up.
+  const Vec2 o_px = *ProjectToPixel(vp, world.obstacles[0].center);
+  MouseInput in = At(o_px, true);
+  in.depth_modifier = true;
+  ix.Update(vp, in, &world, &consumed);
+  in = At(o_px + Vec2(0, -40), false, true);
+  in.depth_modifier = true;
+  ix.Update(vp, in, &world, &consumed);
+  EXPECT_GT(world.obstacles[0].center.y(), 0.01);
+  EXPECT_NEAR(world.obstacles[0].center.x(), 0.1, 1e-9);
+}
+
+TEST(InteractionTest, NudgeAndStaleSelection) {
+  WorldEdit world = World();
+  Interaction ix;
+  EXPECT_FALSE(ix.Nudge(Vec3(0.002, 0, 0), &world));  // nothing selected
+  ix.Select({PickKind::kObstacle, 0});
+  EXPECT_TRUE(ix.Nudge(Vec3(0.002, 0, 0), &world));
+  EXPECT_NEAR(world.obstacles[0].center.x(), 0.102, 1e-12);
+  world.obstacles.clear();  // deleted elsewhere
+  ix.Validate(world);
+  EXPECT_EQ(ix.selected().kind, PickKind::kNone);
+}
+
+TEST(InteractionTest, DraggingALineTargetMovesItsPath) {
+  WorldEdit world = World();
+  world.target.mode = TargetMode::kLine;
+  world.target.end = Vec3(0.05, 0, 0.3);
+  Interaction::MoveTo(&world, {PickKind::kTarget, 0}, Vec3(0.0, 0.0, 0.32));
+  EXPECT_NEAR((world.target.position - Vec3(0, 0, 0.32)).norm(), 0, 1e-12);
+  EXPECT_NEAR((world.target.end - Vec3(0.05, 0, 0.32)).norm(), 0, 1e-12);
+}
+
+}  // namespace
+}  // namespace tendril::app
