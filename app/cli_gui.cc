@@ -1,5 +1,6 @@
 // `tendril gui [--scenario NAME|FILE] [--paused] [--rate HZ] [--dump-state FILE] ...`: the
 // interactive window (DESIGN.md 5, issue 6).
+#include <iostream>
 #include <memory>
 
 #include "app/cli_parse.h"
@@ -12,6 +13,7 @@ void AddGuiCommand(CLI::App& app, int* exit_code) {
   auto opt = std::make_shared<GuiOptions>();
   auto size = std::make_shared<std::string>("1280x800");
   auto no_vsync = std::make_shared<bool>(false);
+  auto plant = std::make_shared<std::string>("sim");
   CLI::App* cmd = app.add_subcommand("gui", "Open the interactive window (needs a display)");
   cmd->add_option("--scenario", opt->scenario, "Scenario name in config/scenarios, or a file")
       ->capture_default_str();
@@ -21,6 +23,8 @@ void AddGuiCommand(CLI::App& app, int* exit_code) {
       ->capture_default_str();
   cmd->add_option("--dump-state", opt->dump_state,
                   "Write the session state as JSON to FILE (every 0.5 s and at exit)");
+  cmd->add_option("--plant", *plant, "sim | emulator | prototype (only sim in this build)")
+      ->capture_default_str();
   cmd->add_option("--size", *size, "Window size WIDTHxHEIGHT")->capture_default_str();
   cmd->add_flag("--no-vsync", *no_vsync, "Render as fast as possible (for measurements)");
   cmd->add_option("--quit-after", opt->quit_after_s, "Close the window after S seconds");
@@ -34,8 +38,14 @@ void AddGuiCommand(CLI::App& app, int* exit_code) {
                   "SCHED_FIFO priority of the planner thread, best effort (0 = normal)")
       ->capture_default_str();
   cmd->add_option("--msaa", opt->msaa, "MSAA samples (default 4; 0 on software GL)");
-  cmd->callback([opt, size, no_vsync, exit_code] {
+  cmd->callback([opt, size, no_vsync, plant, exit_code] {
     std::string error;
+    if (*plant != "sim") {
+      std::cerr << "tendril gui: --plant " << *plant
+                << ": only the simulated plant is wired into the GUI so far\n";
+      *exit_code = kExitUsage;
+      return;
+    }
     if (!ParseSize(*size, &opt->width, &opt->height, &error)) {
       std::cerr << "tendril gui: " << error << "\n";
       *exit_code = kExitUsage;
