@@ -37,6 +37,9 @@ void AddGuiCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--realtime-priority", opt->realtime_priority,
                   "SCHED_FIFO priority of the planner thread, best effort (0 = normal)")
       ->capture_default_str();
+  cmd->add_option("--slice", opt->slice, "Potential-field slice: none | xy | xz | yz")
+      ->check(CLI::IsMember({"none", "xy", "xz", "yz"}))
+      ->capture_default_str();
   cmd->add_option("--msaa", opt->msaa, "MSAA samples (default 4; 0 on software GL)");
   cmd->callback([opt, size, no_vsync, plant, exit_code] {
     std::string error;

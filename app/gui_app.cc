@@ -119,6 +119,10 @@ bool GuiApp::Init() {
     std::cerr << "tendril gui: " << (error.empty() ? "ImGui GLFW backend failed" : error) << "\n";
     return false;
   }
+  const char* slices[] = {"none", "xy", "xz", "yz"};
+  for (int i = 0; i < 4; ++i) {
+    if (options_.slice == slices[i]) vis_.slice = static_cast<SlicePlane>(i);
+  }
   // Layout persists in the user's config folder.
   ini_path_ = LayoutIniPath();
   ImGui::GetIO().IniFilename = ini_path_.empty() ? nullptr : ini_path_.c_str();

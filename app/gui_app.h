@@ -22,6 +22,7 @@ struct GuiOptions {
   std::string screenshot_at;   // "S:FILE": save a screenshot S wall seconds after start
   double overrun_hold_ms = 0;  // HOLD when a planner cycle wakes this late (0 = never)
   int realtime_priority = 10;  // SCHED_FIFO priority of the planner thread (0 = normal)
+  std::string slice = "xz";    // field slice: none | xy | xz | yz
   int msaa = -1;               // MSAA samples; -1 = 4, or 0 on a software rasteriser
 };
 

@@ -48,6 +48,9 @@ render::Scene BuildGuiScene(const Snapshot& s, const WorldEdit& world, const Vis
   style.tendons = vis.tendons;
   style.psps = vis.psps;
   style.slice = vis.slice;
+  // Rebuilt and uploaded every frame: 40 x 40 nodes keep the colour smooth at a third of the
+  // default's vertices (the slice is the costliest layer on llvmpipe).
+  style.slice_resolution = 40;
   render::Scene scene = BuildScene(s.scenario->robot, s.q, GuiSceneInputs(s, world, vis), style);
   if (!vis.slice_arrows) scene.slice.arrows.clear();
   scene.show_ground = vis.ground;
