@@ -50,6 +50,7 @@ enum class Key {
   k4,
   kEqual,
   kMinus,
+  kF12,
   kCount
 };
 

@@ -239,6 +239,11 @@ void GuiApp::HandleKeys(const Snapshot& s, const ViewProjection& vp) {
     const bool hold = !s.holding;
     worker_->Submit([hold](WorkerCommand* c) { (hold ? c->hold : c->rearm) = true; });
   }
+  if (w.KeyPressed(Key::kF12)) {
+    PanelActions a;
+    a.screenshot = true;
+    Apply(a, s);
+  }
   if (ImGui::GetIO().WantCaptureKeyboard) return;
   if (w.KeyPressed(Key::kP)) {
     const bool p = !s.paused;
