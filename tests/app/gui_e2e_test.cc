@@ -126,6 +126,8 @@ class GuiE2eTest : public ::testing::Test {
       kill(xvfb_, SIGTERM);
       WaitExit(xvfb_, 5s);
     }
+    // Keep the logs and the state dump of a failure; tidy up after a pass.
+    if (!dir_.empty() && !HasFailure()) std::system(("rm -rf " + dir_).c_str());
   }
   // Runs xdotool on the test's display.
   int Xdo(const std::string& args) {
