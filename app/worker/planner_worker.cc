@@ -128,6 +128,7 @@ void PlannerWorker::Run() {
   Clock::time_point next = Clock::now();
   Clock::time_point last_publish = next;
   WorkerCommand cmd;
+  bool publish_due = false;
   while (!stop_.load(std::memory_order_acquire)) {
     next += period;
     std::this_thread::sleep_until(next);
@@ -142,28 +143,32 @@ void PlannerWorker::Run() {
                      " ms late");
     }
 
-    // The one sync point UI -> planner: swap the pending command out.
-    uint64_t command_no;
+    // The one sync point UI -> planner: swap the pending command out. try_lock: should the UI
+    // be descheduled inside Submit, the planner runs this cycle without it and takes it next.
+    bool changed = false;
     {
-      std::lock_guard<std::mutex> lock(command_mutex_);
-      std::swap(cmd, pending_);
-      command_no = submitted_;
+      std::unique_lock<std::mutex> lock(command_mutex_, std::try_to_lock);
+      if (lock.owns_lock()) {
+        std::swap(cmd, pending_);
+        applied_command_ = submitted_;
+      } else {
+        ++lock_misses_;
+      }
     }
-    const bool changed = HasWork(cmd);
-    if (changed) {
+    if (HasWork(cmd)) {
+      changed = true;
       ApplyCommand(&cmd);
       cmd = WorkerCommand();
     }
-    applied_command_ = command_no;
 
     const Clock::time_point t0 = Clock::now();
     StepSimulation();
     const double cycle_us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
     stats_.Record(wake, lateness, cycle_us);
 
-    if (changed || wake - last_publish >= publish_period) {
-      Publish();
-      last_publish = wake;
+    if (changed || publish_due || wake - last_publish >= publish_period) {
+      publish_due = !TryPublish();
+      if (!publish_due) last_publish = wake;
     }
   }
 }
@@ -267,6 +272,20 @@ void PlannerWorker::Publish() {
   latest_ = std::move(snap);
 }
 
+bool PlannerWorker::TryPublish() {
+  // Built before taking the lock; should the UI hold it (descheduled inside Latest()), this
+  // one is dropped and a fresh one goes out next cycle. The planner never waits for the UI.
+  std::shared_ptr<const Snapshot> snap = MakeSnapshot(publish_seq_ + 1);
+  std::unique_lock<std::mutex> lock(snapshot_mutex_, std::try_to_lock);
+  if (!lock.owns_lock()) {
+    ++lock_misses_;
+    return false;
+  }
+  ++publish_seq_;
+  latest_ = std::move(snap);
+  return true;
+}
+
 std::shared_ptr<const Snapshot> PlannerWorker::MakeSnapshot(uint64_t seq) const {
   auto s = std::make_shared<Snapshot>();
   const Simulation& sim = *sim_;
@@ -343,6 +362,7 @@ std::shared_ptr<const Snapshot> PlannerWorker::MakeSnapshot(uint64_t seq) const 
   s->events = events_;
   s->timing = stats_.Summary();
   s->timing.realtime = realtime_;
+  s->timing.lock_misses = lock_misses_;
   return s;
 }
 

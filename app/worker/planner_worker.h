@@ -48,7 +48,8 @@ class PlannerWorker {
   void Run();
   void ApplyCommand(WorkerCommand* cmd);
   void StepSimulation();
-  void Publish();
+  void Publish();     // before the thread runs
+  bool TryPublish();  // in the thread: false (nothing published) when the UI holds the lock
   void Event(const std::string& name, const std::string& detail);
   std::shared_ptr<const Snapshot> MakeSnapshot(uint64_t seq) const;
   std::shared_ptr<const Scenario> LiveScenario() const;
@@ -70,7 +71,8 @@ class PlannerWorker {
   std::vector<FaultEvent> events_;
   size_t faults_seen_ = 0;
   LoopStats stats_;
-  bool realtime_ = false;  // SCHED_FIFO granted
+  bool realtime_ = false;      // SCHED_FIFO granted
+  long long lock_misses_ = 0;  // sync points skipped because the UI held the lock
   uint64_t publish_seq_ = 0;
 
   // The sync points.
