@@ -108,6 +108,7 @@ bool WriteSessionRecord(const std::string& path, const SessionRecord& rec, std::
   w.Field("cycle_us", s.timing.cycle_us).Field("cycle_p99_us", s.timing.cycle_p99_us);
   w.Field("period_error_p99_us", s.timing.period_error_p99_us);
   w.Field("period_error_max_us", s.timing.period_error_max_us);
+  w.Field("period_error_max_loop", s.timing.period_error_max_loop);
   w.Field("overruns", s.timing.overruns).Field("loops", s.timing.loops);
   w.Field("realtime", s.timing.realtime).Field("lock_misses", s.timing.lock_misses);
   w.EndObject();

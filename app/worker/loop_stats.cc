@@ -30,7 +30,10 @@ void LoopStats::Record(Clock::time_point wake, Clock::duration lateness, double 
     const double period = std::chrono::duration<double, std::micro>(wake - last_wake_).count();
     const double err = std::abs(period - period_us_);
     Add(&period_error_, err);
-    max_period_error_us_ = std::max(max_period_error_us_, err);
+    if (err > max_period_error_us_) {
+      max_period_error_us_ = err;
+      max_period_error_loop_ = n_;
+    }
     ++n_periods_;
   } else {
     window_start_ = wake;
@@ -61,6 +64,7 @@ WorkerTiming LoopStats::Summary() const {
   t.cycle_p99_us = Percentile(cycle_, n_, 0.99);
   t.period_error_p99_us = Percentile(period_error_, n_periods_, 0.99);
   t.period_error_max_us = max_period_error_us_;
+  t.period_error_max_loop = max_period_error_loop_;
   t.overruns = overruns_;
   t.loops = n_;
   return t;

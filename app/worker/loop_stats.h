@@ -33,6 +33,7 @@ class LoopStats {
   long long n_ = 0;          // recorded iterations
   long long n_periods_ = 0;  // recorded periods (n_ - 1)
   double max_period_error_us_ = 0;
+  long long max_period_error_loop_ = 0;  // iteration of the largest period error
   double last_cycle_us_ = 0;
   long long overruns_ = 0;
   Clock::time_point last_wake_{};

@@ -69,10 +69,11 @@ struct WorkerTiming {
   double cycle_p99_us = 0;         // since start or reset
   double period_error_p99_us = 0;  // |actual period - nominal| since start or reset
   double period_error_max_us = 0;
-  long long overruns = 0;     // iterations that woke later than one full period
-  long long loops = 0;        // loop iterations since start or reset
-  bool realtime = false;      // the thread runs under SCHED_FIFO
-  long long lock_misses = 0;  // sync points the worker skipped (the UI held the lock)
+  long long period_error_max_loop = 0;  // loop iteration where the largest error happened
+  long long overruns = 0;               // iterations that woke later than one full period
+  long long loops = 0;                  // loop iterations since start or reset
+  bool realtime = false;                // the thread runs under SCHED_FIFO
+  long long lock_misses = 0;            // sync points the worker skipped (the UI held the lock)
 };
 
 // Planner -> UI: everything the UI draws, copied out of the simulation at one instant.
