@@ -17,5 +17,7 @@ void AddScreenshotCommand(CLI::App& app, int* exit_code);
 void AddGuiCommand(CLI::App& app, int* exit_code);
 // The GUI with its defaults (bare `tendril` on a display).
 int RunDefaultGui();
+// `replay` and `plot` (recordings).
+void AddReplayCommands(CLI::App& app, int* exit_code);
 
 }  // namespace tendril::app
