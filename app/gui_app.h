@@ -10,7 +10,7 @@
 namespace tendril::app {
 
 struct GuiOptions {
-  std::string scenario = "a1-moving-obstacles";
+  std::string scenario = "wholebody-demo";  // the whole-body mode (issue 9)
   bool paused = false;
   double rate_hz = 1000;   // planner rate
   std::string dump_state;  // JSON session record (every 0.5 s and at exit)

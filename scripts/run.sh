@@ -12,11 +12,7 @@ bin=build/release/app/tendril
 if [ -n "${DISPLAY:-}" ] && "$bin" gui --help >/dev/null 2>&1; then
   exec "$bin" gui "$@"
 fi
-echo "== no display: headless demo" >&2
-if "$bin" run --help >/dev/null 2>&1; then
-  mkdir -p out/demo
-  "$bin" run --scenario a1-moving-obstacles --screenshots out/demo --every 2 "$@" ||
-    "$bin" run --scenario a1-moving-obstacles "$@"
-else
-  "$bin" fk --robot paper-sim --q 0,0,0,0,0,0,0.11,0.125,0.13,0.12,0.12,0.12,0.12,0.12,0.12
-fi
+echo "== no display: headless demo (a1-moving-obstacles, frames every 2 s in out/demo)" >&2
+mkdir -p out/demo
+"$bin" run --scenario a1-moving-obstacles --screenshots out/demo --every 2 "$@"
+echo "== frames: $(ls out/demo | wc -l) PNGs in $root/out/demo" >&2

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The whole test suite, from a fresh clone: Debian packages, a -Werror Release build with all
 # tests and benchmarks built, the unit tests again under AddressSanitizer + UBSan, and the
-# threaded tests under ThreadSanitizer.
+# threaded tests under ThreadSanitizer, and the protocol parsers under libFuzzer for a bounded time.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
@@ -19,11 +19,14 @@ scripts/build.sh build/asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTENDRIL_WERROR=O
   LSAN_OPTIONS=suppressions=$root/tests/lsan.supp \
   ctest --output-on-failure -j2 -L unit --timeout 900)
 
-if [ -f tests/tsan.list ] || grep -rqs threaded tests/CMakeLists.txt; then
-  echo "== ThreadSanitizer (threaded tests)"
-  scripts/build.sh build/tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTENDRIL_WERROR=ON \
-    -DTENDRIL_SANITIZE=thread -DTENDRIL_BENCHMARKS=OFF
-  (cd build/tsan && TSAN_OPTIONS=halt_on_error=1 ctest --output-on-failure -L threaded \
-    --timeout 900 --no-tests=ignore)
-fi
+echo "== ThreadSanitizer (threaded tests: planner worker, device links and emulators)"
+cmake -S . -B build/tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTENDRIL_WERROR=ON \
+  -DTENDRIL_SANITIZE=thread -DTENDRIL_BENCHMARKS=OFF >build/tsan.configure.log 2>&1 ||
+  { cat build/tsan.configure.log >&2; exit 1; }
+cmake --build build/tsan -j"$(nproc)" --target tendril_core_tests tendril_worker_tests
+(cd build/tsan && TSAN_OPTIONS=halt_on_error=1 ctest --output-on-failure -L threaded \
+  --timeout 900)
+
+echo "== libFuzzer (bounded): NDI BX/TX, MSV2 and robot YAML parsers"
+scripts/fuzz.sh "${TENDRIL_FUZZ_SECONDS:-15}"
 echo "== all tests passed"

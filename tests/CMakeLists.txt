@@ -3,7 +3,7 @@ file(GLOB TENDRIL_CORE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR
 add_executable(tendril_core_tests ${TENDRIL_CORE_TEST_SOURCES})
 target_link_libraries(tendril_core_tests PRIVATE tendril_core GTest::gtest_main)
 gtest_discover_tests(tendril_core_tests TEST_FILTER "-*Threaded*"
-  PROPERTIES LABELS "unit;core" DISCOVERY_TIMEOUT 60)
+  PROPERTIES "LABELS;unit;LABELS;core" DISCOVERY_TIMEOUT 60)
 # Suites named *Threaded* run emulator and plant threads: one ctest entry, labelled for the
 # TSan pass (gtest_discover_tests in CMake 3.25 flattens a LABELS list).
 add_test(NAME tendril_core_threaded COMMAND tendril_core_tests --gtest_filter=*Threaded*)
@@ -15,7 +15,7 @@ if(NOT TENDRIL_CORE_ONLY)
   if(TENDRIL_RENDER_TEST_SOURCES)
     add_executable(tendril_render_tests ${TENDRIL_RENDER_TEST_SOURCES})
     target_link_libraries(tendril_render_tests PRIVATE tendril_app GTest::gtest_main)
-    gtest_discover_tests(tendril_render_tests PROPERTIES LABELS "unit;render" DISCOVERY_TIMEOUT 60)
+    gtest_discover_tests(tendril_render_tests PROPERTIES "LABELS;unit;LABELS;render" DISCOVERY_TIMEOUT 60)
   endif()
   file(GLOB TENDRIL_APP_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cc)
   # The worker's tests get their own executable, labelled "threaded" so that they also run
@@ -32,13 +32,13 @@ if(NOT TENDRIL_CORE_ONLY)
     target_compile_definitions(tendril_app_tests PRIVATE
       TENDRIL_BINARY="$<TARGET_FILE:tendril>")
     add_dependencies(tendril_app_tests tendril)
-    gtest_discover_tests(tendril_app_tests PROPERTIES LABELS "unit;app" DISCOVERY_TIMEOUT 60)
+    gtest_discover_tests(tendril_app_tests PROPERTIES "LABELS;unit;LABELS;app" DISCOVERY_TIMEOUT 60)
     # The GUI end to end under Xvfb with xdotool: not "unit" (no sanitizer runs of a GL app).
     add_executable(tendril_gui_e2e_tests ${CMAKE_CURRENT_SOURCE_DIR}/app/gui_e2e_test.cc)
     target_link_libraries(tendril_gui_e2e_tests PRIVATE tendril_app GTest::gtest_main)
     target_compile_definitions(tendril_gui_e2e_tests PRIVATE TENDRIL_BINARY="$<TARGET_FILE:tendril>")
     add_dependencies(tendril_gui_e2e_tests tendril)
-    gtest_discover_tests(tendril_gui_e2e_tests PROPERTIES LABELS "e2e;app" DISCOVERY_TIMEOUT 60)
+    gtest_discover_tests(tendril_gui_e2e_tests PROPERTIES "LABELS;e2e;LABELS;app" DISCOVERY_TIMEOUT 60)
   endif()
 endif()
 
