@@ -64,6 +64,37 @@ void Simulation::Hold(const std::string& name, const std::string& detail) {
 
 void Simulation::Rearm() { holding_ = false; }
 
+bool Simulation::SwitchPlant(std::unique_ptr<Plant> next, std::string* error) {
+  auto fail = [error](const std::string& why) {
+    if (error) *error = why;
+    return false;
+  };
+  if (!next) return fail("no plant to switch to");
+  if (command_.size() && command_.cwiseAbs().maxCoeff() > 0) {
+    return fail(std::string("switch to '") + next->Name() +
+                "' refused: the arm is moving; HOLD and let it stop first");
+  }
+  std::string start_error;
+  if (!next->Start(&start_error)) {
+    return fail(std::string("plant '") + next->Name() + "' failed to start: " + start_error);
+  }
+  PlantReading r = reading_;
+  const PlantStatus st = next->Read(&r);
+  if (!st.ok() || r.q.size() != scenario_.robot.dof() || !r.q.allFinite()) {
+    next->Stop();
+    return fail(std::string("plant '") + next->Name() + "' gave no valid state: " + st.detail);
+  }
+  const std::string from = plant_->Name();
+  plant_->Stop();
+  plant_ = std::move(next);
+  reading_ = r;
+  ++plant_switches_;
+  // Stopped, with the new state read back; motion waits for the operator.
+  faults_.push_back({"plant-switch", from + " -> " + plant_->Name(), time_});
+  holding_ = true;
+  return true;
+}
+
 void Simulation::Step() {
   const double dt = scenario_.sim.dt;
   const PlantStatus rs = plant_->Read(&reading_);

@@ -44,6 +44,13 @@ class Simulation {
   void Rearm();
   const std::vector<FaultEvent>& faults() const { return faults_; }
 
+  // Replaces the plant between cycles (DESIGN.md 6). Refused unless the arm is at rest (HOLD
+  // ramped to zero, or never moved); the new plant is started and its state read back before
+  // the old one is stopped, and the system stays in HOLD until the operator re-arms. On failure
+  // the old plant keeps running and *error says why.
+  bool SwitchPlant(std::unique_ptr<Plant> next, std::string* error);
+  int plant_switches() const { return plant_switches_; }
+
   // The live world and parameters; change them only between cycles.
   Scenario& scenario() { return scenario_; }
   const Scenario& scenario() const { return scenario_; }
@@ -80,6 +87,7 @@ class Simulation {
   bool holding_ = false;
   std::vector<FaultEvent> faults_;
   double last_cycle_us_ = 0;
+  int plant_switches_ = 0;
 };
 
 // Tendon deceleration used to ramp velocities to zero in HOLD [m/s^2].
