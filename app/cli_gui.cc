@@ -23,6 +23,8 @@ void AddGuiCommand(CLI::App& app, int* exit_code) {
       ->capture_default_str();
   cmd->add_option("--dump-state", opt->dump_state,
                   "Write the session state as JSON to FILE (every 0.5 s and at exit)");
+  cmd->add_option("--record", opt->record,
+                  "Record every cycle and event (drags, parameters, faults) to FILE");
   cmd->add_option("--plant", *plant, "sim | emulator | prototype (only sim in this build)")
       ->capture_default_str();
   cmd->add_option("--size", *size, "Window size WIDTHxHEIGHT")->capture_default_str();

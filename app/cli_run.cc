@@ -216,8 +216,10 @@ void AddRunCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--size", opt->size, "Screenshot size WxH")->capture_default_str();
   cmd->add_option("--record", opt->record, "Record every cycle and event to this file");
   cmd->add_option("--plant", opt->plant, "sim | emulator | prototype")->capture_default_str();
-  cmd->add_option("--tracker", opt->devices.tracker, "--plant prototype: the Aurora's serial device");
-  cmd->add_option("--motors", opt->devices.motors, "--plant prototype: the EPOS4 line's serial device");
+  cmd->add_option("--tracker", opt->devices.tracker,
+                  "--plant prototype: the Aurora's serial device");
+  cmd->add_option("--motors", opt->devices.motors,
+                  "--plant prototype: the EPOS4 line's serial device");
   cmd->add_option("--fault", opt->devices.faults,
                   "Inject NAME@T[+D] (repeatable): tracker-unplug, crc-errors, stale-frames, "
                   "tracker-error-reply, obstacle-coil-missing, motor-timeout, drive-fault, "

@@ -132,6 +132,7 @@ bool GuiApp::Init() {
   wopt.paused = options_.paused;
   wopt.overrun_hold_ms = options_.overrun_hold_ms;
   wopt.realtime_priority = options_.realtime_priority;
+  wopt.record_path = options_.record;
   worker_ = std::make_unique<PlannerWorker>(sc, wopt);
   if (!worker_->Start(&error)) {
     std::cerr << "tendril gui: plant: " << error << "\n";

@@ -14,6 +14,7 @@ struct GuiOptions {
   bool paused = false;
   double rate_hz = 1000;   // planner rate
   std::string dump_state;  // JSON session record (every 0.5 s and at exit)
+  std::string record;      // binary recording of every cycle and event (tendril replay/plot)
   int width = 1280;
   int height = 800;
   bool vsync = true;

@@ -1,5 +1,7 @@
 #include "app/worker/planner_worker.h"
 
+#include <cstdio>
+
 #if defined(__linux__)
 #include <pthread.h>
 #include <sched.h>
@@ -83,6 +85,9 @@ PlannerWorker::~PlannerWorker() { Stop(); }
 bool PlannerWorker::Start(std::string* error) {
   if (thread_.joinable()) return true;
   if (!sim_->Start(error)) return false;
+  if (!options_.record_path.empty() && !recorder_.Open(options_.record_path, *sim_, error)) {
+    return false;
+  }
   Publish();
   stop_.store(false);
   thread_ = std::thread([this] { Run(); });
@@ -93,6 +98,7 @@ void PlannerWorker::Stop() {
   stop_.store(true);
   if (thread_.joinable()) thread_.join();
   if (sim_) sim_->Stop();
+  recorder_.Close();
 }
 
 uint64_t PlannerWorker::Submit(const std::function<void(WorkerCommand*)>& edit) {
@@ -194,7 +200,11 @@ void PlannerWorker::ApplyCommand(WorkerCommand* cmd) {
     Event(cmd->load ? "load" : "reset", sim_->scenario().name);
   }
   Scenario& sc = sim_->scenario();
-  if (cmd->params) sc.planner = *cmd->params;
+  if (cmd->params) {
+    sc.planner = *cmd->params;
+    Event("param", std::string("planner parameters changed (method ") +
+                       PlannerMethodName(sc.planner.method) + ")");
+  }
   if (cmd->obstacles) {
     // Current positions -> specs referenced to t = 0, so that At(now) is where the UI put them.
     const double t = sim_->time();
@@ -207,6 +217,14 @@ void PlannerWorker::ApplyCommand(WorkerCommand* cmd) {
       spec.mesh = o.mesh;
       sc.obstacles.push_back(spec);
     }
+    std::string where;
+    for (const ObstacleState& o : *cmd->obstacles) {
+      char buf[96];
+      std::snprintf(buf, sizeof buf, "%s(%.4f, %.4f, %.4f) r %.4f", where.empty() ? "" : "; ",
+                    o.center.x(), o.center.y(), o.center.z(), o.radius);
+      where += buf;
+    }
+    Event("obstacles", where);
   }
   if (cmd->target) {
     target_motion_ = *cmd->target;
@@ -247,6 +265,7 @@ void PlannerWorker::StepSimulation() {
       sim_->scenario().target = spec;
     }
     sim_->Step();
+    recorder_.WriteCycle(*sim_);
   }
   // Faults the simulation raised (HOLD causes) become events.
   const std::vector<FaultEvent>& faults = sim_->faults();
@@ -259,6 +278,7 @@ void PlannerWorker::StepSimulation() {
 void PlannerWorker::Event(const std::string& name, const std::string& detail) {
   events_.push_back({name, detail, sim_->time()});
   if (static_cast<int>(events_.size()) > options_.max_events) events_.erase(events_.begin());
+  recorder_.WriteEvent(sim_->time(), name, detail);
 }
 
 std::shared_ptr<const Scenario> PlannerWorker::LiveScenario() const {

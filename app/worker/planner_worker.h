@@ -12,6 +12,7 @@
 
 #include "app/worker/loop_stats.h"
 #include "app/worker/worker_types.h"
+#include "core/recording.h"
 
 namespace tendril::app {
 
@@ -23,6 +24,7 @@ struct WorkerOptions {
   int max_events = 16;           // events kept in the snapshot
   double overrun_hold_ms = 0;    // HOLD when a cycle wakes this late; 0 = never (simulated plant)
   int realtime_priority = 0;     // SCHED_FIFO priority of the thread (best effort); 0 = normal
+  std::string record_path;       // record every cycle and event here (empty: no recording)
 };
 
 class PlannerWorker {
@@ -81,6 +83,8 @@ class PlannerWorker {
   uint64_t submitted_ = 0;
   mutable std::mutex snapshot_mutex_;
   std::shared_ptr<const Snapshot> latest_;
+
+  RecordingWriter recorder_;  // worker thread only (opened in Start, closed in Stop)
 
   std::atomic<bool> stop_{false};
   std::thread thread_;

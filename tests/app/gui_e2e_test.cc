@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "app/picking.h"
+#include "core/recording.h"
 
 namespace tendril::app {
 namespace {
@@ -153,8 +154,9 @@ class GuiE2eTest : public ::testing::Test {
 
 TEST_F(GuiE2eTest, DragObstacleWithRealXEvents) {
   const std::string state = dir_ + "/state.json";
+  const std::string record = dir_ + "/session.trec";
   app_ = Spawn({TENDRIL_BINARY, "gui", "--scenario", "a1-moving-obstacles", "--dump-state", state,
-                "--size", "1280x800"},
+                "--record", record, "--size", "1280x800"},
                {"DISPLAY=" + display_, "XDG_CONFIG_HOME=" + dir_, "ASAN_OPTIONS=detect_leaks=0"},
                dir_ + "/app.log");
   ASSERT_TRUE(WaitUntil([&] { return Exists(state); }, 30s)) << "no state dump; see " << dir_;
@@ -255,6 +257,20 @@ TEST_F(GuiE2eTest, DragObstacleWithRealXEvents) {
   EXPECT_GT((V3(s2["tip"]) - tip0).norm(), 5e-4) << "the tip did not move away";
   EXPECT_GT(max_repulsion, 0.0) << "no PSP felt the dropped obstacle";
   EXPECT_GT(max_active, 0);
+
+  // The session's recording holds the drag as an event and the obstacle where it was dropped.
+  const Recording rec = LoadRecording(record);
+  bool drag_event = false;
+  for (const RecordedEvent& e : rec.events) drag_event = drag_event || e.kind == "obstacles";
+  EXPECT_TRUE(drag_event);
+  ASSERT_FALSE(rec.cycles.empty());
+  double best = 1e9;
+  for (const RecordedCycle& c : rec.cycles) {
+    if (std::abs(c.time - t0) < 0.0015 && !c.obstacles.empty()) {
+      best = std::min(best, (c.obstacles[0].center - dropped).norm());
+    }
+  }
+  EXPECT_LT(best, 1e-6) << "the recording does not show the obstacle at its drop";
 }
 
 }  // namespace
