@@ -115,6 +115,11 @@ void DrawMetricsWindow(const Snapshot& s, const FrameStats& frames, const TimePl
   ImGui::Text("w(x) %.3f   repulsions %d   collisions %lld", s.w, s.active_repulsions,
               s.collisions);
   ImGui::Text("max strain (run) %.3f   limit cycles %lld", s.max_strain, s.limit_violations);
+  if (s.local_minimum || s.local_minimum_events > 0) {
+    const ImVec4 amber(1.0f, 0.7f, 0.2f, 1.0f);
+    ImGui::TextColored(amber, "local minimum: %s%s  (events %lld)", s.local_minimum ? "now" : "no",
+                       s.escaping ? ", escaping" : "", s.local_minimum_events);
+  }
   if (s.q.size() >= 6) {
     ImGui::Text("base xyz %.3f %.3f %.3f m", s.q[0], s.q[1], s.q[2]);
     ImGui::Text("base rpy %.1f %.1f %.1f deg", s.q[3] * 180 / M_PI, s.q[4] * 180 / M_PI,

@@ -182,6 +182,38 @@ void GuiPanels::DrawPlanner(const Snapshot& s, PanelActions* out) {
                         "singular J J^T (eqs. 9-10 use the plain pseudo-inverse).");
   ImGui::Text("w(x) = %.3f   cond(J J^T) = %.1f   lambda = %.4f", s.w, s.tip_condition,
               s.tip_damping);
+
+  // Whole-body options (beyond the paper; defaults reproduce it).
+  ImGui::Separator();
+  ImGui::TextDisabled("whole body (beyond the paper)");
+  int from = p.distance_from == DistanceFrom::kSurface ? 1 : 0;
+  const char* froms[] = {"backbone (paper)", "surface"};
+  if (ImGui::Combo("distance from", &from, froms, 2)) {
+    p.distance_from = from ? DistanceFrom::kSurface : DistanceFrom::kBackbone;
+    changed = true;
+  }
+  Tip("rho measured from the backbone (the paper) or from the arm's surface\n"
+      "(backbone distance minus the body radius) to the obstacle's surface.");
+  bool closest = p.psp_mode == PspMode::kClosest;
+  if (ImGui::Checkbox("closest-point PSPs", &closest)) {
+    p.psp_mode = closest ? PspMode::kClosest : PspMode::kFixed;
+    changed = true;
+  }
+  Tip("Adds, per segment and obstacle in reach, the closest point of the segment's arc\n"
+      "as an extra PSP, so obstacles cannot slip between the fixed PSPs.");
+  changed |= DragDouble("slowdown clearance [m]", &p.slowdown_clearance, 0.0005, 0.0, 0.1, "%.4f",
+                        "Below this surface clearance, in the direction of motion, the goal\n"
+                        "velocity is scaled down (never when moving away). 0 = off.");
+  bool circulate = p.escape == EscapeMode::kCirculate;
+  if (ImGui::Checkbox("escape local minima (circulate)", &circulate)) {
+    p.escape = circulate ? EscapeMode::kCirculate : EscapeMode::kNone;
+    changed = true;
+  }
+  Tip("When the tip stalls against an obstacle (a local minimum of the field), slide\n"
+      "around the obstacle's surface instead of waiting.");
+  ImGui::Text("slowdown x%.2f   local minimum: %s%s   events %lld", s.slowdown_scale,
+              s.local_minimum ? "YES" : "no", s.escaping ? " (escaping)" : "",
+              s.local_minimum_events);
   if (changed) {
     params_ = p;
     params_idle_frames_ = 0;

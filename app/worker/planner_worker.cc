@@ -370,6 +370,10 @@ std::shared_ptr<const Snapshot> PlannerWorker::MakeSnapshot(uint64_t seq) const 
   s->tip_condition = out.tip_condition;
   s->tip_damping = out.tip_damping;
   s->active_repulsions = out.active_repulsions;
+  s->slowdown_scale = out.slowdown_scale;
+  s->local_minimum = out.local_minimum;
+  s->escaping = out.escaping;
+  s->local_minimum_events = sim.planner_memory().local_minimum_events;
   const RunMetrics& m = sim.metrics();
   s->run_min_clearance = m.min_clearance;
   s->collisions = m.collisions;

@@ -104,6 +104,10 @@ struct Snapshot {
   double tip_condition = 0;   // condition number of J_e J_e^T
   double tip_damping = 0;
   int active_repulsions = 0;
+  double slowdown_scale = 1;           // whole-body slowdown of the goal velocity (1 = none)
+  bool local_minimum = false;          // a local minimum is detected now
+  bool escaping = false;               // the circulation escape is active
+  long long local_minimum_events = 0;  // since the run started
   // Since the run started.
   double run_min_clearance = 0;
   long long collisions = 0;
