@@ -25,8 +25,11 @@ void AddGuiCommand(CLI::App& app, int* exit_code) {
                   "Write the session state as JSON to FILE (every 0.5 s and at exit)");
   cmd->add_option("--record", opt->record,
                   "Record every cycle and event (drags, parameters, faults) to FILE");
-  cmd->add_option("--plant", *plant, "sim | emulator | prototype (only sim in this build)")
+  cmd->add_option("--plant", *plant, "sim | emulator | prototype (also in the Plant panel)")
+      ->check(CLI::IsMember({"sim", "emulator", "prototype"}))
       ->capture_default_str();
+  cmd->add_option("--tracker", opt->tracker, "prototype: the NDI Aurora's serial device");
+  cmd->add_option("--motors", opt->motors, "prototype: the EPOS4 line's serial device");
   cmd->add_option("--size", *size, "Window size WIDTHxHEIGHT")->capture_default_str();
   cmd->add_flag("--no-vsync", *no_vsync, "Render as fast as possible (for measurements)");
   cmd->add_option("--quit-after", opt->quit_after_s, "Close the window after S seconds");
@@ -45,12 +48,12 @@ void AddGuiCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--msaa", opt->msaa, "MSAA samples (default 4; 0 on software GL)");
   cmd->callback([opt, size, no_vsync, plant, exit_code] {
     std::string error;
-    if (*plant != "sim") {
-      std::cerr << "tendril gui: --plant " << *plant
-                << ": only the simulated plant is wired into the GUI so far\n";
+    if (*plant == "prototype" && (opt->tracker.empty() || opt->motors.empty())) {
+      std::cerr << "tendril gui: --plant prototype needs --tracker DEV and --motors DEV\n";
       *exit_code = kExitUsage;
       return;
     }
+    opt->plant = *plant;
     if (!ParseSize(*size, &opt->width, &opt->height, &error)) {
       std::cerr << "tendril gui: " << error << "\n";
       *exit_code = kExitUsage;

@@ -134,6 +134,14 @@ bool GuiApp::Init() {
   wopt.realtime_priority = options_.realtime_priority;
   wopt.record_path = options_.record;
   worker_ = std::make_unique<PlannerWorker>(sc, wopt);
+  if (options_.plant != "sim") {
+    // Applied at the top of the first cycle, while the arm is still at rest.
+    worker_->Submit([this](WorkerCommand* c) {
+      c->plant = options_.plant;
+      c->plant_tracker = options_.tracker;
+      c->plant_motors = options_.motors;
+    });
+  }
   if (!worker_->Start(&error)) {
     std::cerr << "tendril gui: plant: " << error << "\n";
     return false;
@@ -312,8 +320,13 @@ void GuiApp::HandleJoystick() {
 }
 
 void GuiApp::Apply(const PanelActions& a, const Snapshot& s) {
-  if (a.hold || a.rearm || a.paused || a.step || a.reset || a.speed || a.params) {
+  if (a.hold || a.rearm || a.paused || a.step || a.reset || a.speed || a.params || a.plant) {
     worker_->Submit([&](WorkerCommand* c) {
+      if (a.plant) {
+        c->plant = a.plant;
+        c->plant_tracker = a.plant_tracker;
+        c->plant_motors = a.plant_motors;
+      }
       c->hold |= a.hold;
       c->rearm |= a.rearm;
       if (a.paused) c->paused = a.paused;

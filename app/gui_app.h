@@ -12,9 +12,11 @@ namespace tendril::app {
 struct GuiOptions {
   std::string scenario = "wholebody-demo";  // the whole-body mode (issue 9)
   bool paused = false;
-  double rate_hz = 1000;   // planner rate
-  std::string dump_state;  // JSON session record (every 0.5 s and at exit)
-  std::string record;      // binary recording of every cycle and event (tendril replay/plot)
+  double rate_hz = 1000;        // planner rate
+  std::string dump_state;       // JSON session record (every 0.5 s and at exit)
+  std::string plant = "sim";    // sim | emulator | prototype (switched to before the first cycle)
+  std::string tracker, motors;  // prototype serial devices
+  std::string record;           // binary recording of every cycle and event (tendril replay/plot)
   int width = 1280;
   int height = 800;
   bool vsync = true;

@@ -102,8 +102,36 @@ void GuiPanels::DrawControls(const Snapshot& s, WorldEdit* world, Interaction* i
   if (ImGui::CollapsingHeader("World", ImGuiTreeNodeFlags_DefaultOpen)) {
     DrawWorld(s, world, interaction, out);
   }
+  if (ImGui::CollapsingHeader("Plant")) DrawPlant(s, out);
   if (ImGui::CollapsingHeader("View")) DrawView(vis, out);
   ImGui::End();
+}
+
+void GuiPanels::DrawPlant(const Snapshot& s, PanelActions* out) {
+  ImGui::Text("plant: %s%s%s", s.plant.c_str(), s.plant_devices.empty() ? "" : "  ",
+              s.plant_devices.c_str());
+  ImGui::TextDisabled("Switches only at rest: HOLD, let it stop, switch, re-arm.");
+  if (ImGui::Button("Simulated")) out->plant = "sim";
+  ImGui::SameLine();
+  if (ImGui::Button("Emulated prototype")) out->plant = "emulator";
+  Tip("The built-in NDI Aurora and EPOS4 emulators on pseudo-terminals, behind the same\n"
+      "serial protocols as the real devices (single-segment robots only).");
+  ImGui::SetNextItemWidth(200);
+  ImGui::InputText("tracker", tracker_dev_, sizeof tracker_dev_);
+  ImGui::SetNextItemWidth(200);
+  ImGui::InputText("motors", motors_dev_, sizeof motors_dev_);
+  if (ImGui::Button("Connect prototype")) {
+    out->plant = "prototype";
+    out->plant_tracker = tracker_dev_;
+    out->plant_motors = motors_dev_;
+  }
+  ImGui::Text("%s", s.holding ? "HOLD: re-arm to move" : "armed");
+  for (auto it = s.events.rbegin(); it != s.events.rend(); ++it) {
+    if (it->name == "plant" || it->name == "plant-switch") {
+      ImGui::TextWrapped("%.2f s  %s", it->time_s, it->detail.c_str());
+      break;
+    }
+  }
 }
 
 void GuiPanels::DrawScenario(const Snapshot& s, PanelActions* out) {

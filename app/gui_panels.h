@@ -44,6 +44,8 @@ struct PanelActions {
   bool target_edited = false;
   std::optional<ViewPreset> preset;
   bool reset_view = false;
+  std::optional<std::string> plant;  // sim | emulator | prototype
+  std::string plant_tracker, plant_motors;
 };
 
 class GuiPanels {
@@ -62,11 +64,14 @@ class GuiPanels {
   void DrawPlanner(const Snapshot& s, PanelActions* out);
   void DrawWorld(const Snapshot& s, WorldEdit* world, Interaction* interaction, PanelActions* out);
   void DrawView(VisToggles* vis, PanelActions* out);
+  void DrawPlant(const Snapshot& s, PanelActions* out);
 
   std::vector<std::string> scenarios_;
   int scenario_index_ = 0;
   char load_path_[256] = "";
   char save_path_[256] = "";
+  char tracker_dev_[128] = "/dev/ttyUSB0";
+  char motors_dev_[128] = "/dev/ttyUSB1";
   PlannerParams params_;
   uint64_t params_seen_snapshot_ = 0;
   int params_idle_frames_ = 1000;

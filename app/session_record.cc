@@ -56,6 +56,7 @@ bool WriteSessionRecord(const std::string& path, const SessionRecord& rec, std::
   w.BeginObject();
   w.Field("scenario", s.scenario->name).Field("time_s", s.time_s).Field("cycle", s.cycle);
   w.Field("paused", s.paused).Field("holding", s.holding).Field("gl", rec.gl);
+  w.Field("plant", s.plant).Field("plant_devices", s.plant_devices);
   w.Key("view").BeginObject();
   w.Field("width", rec.view.width).Field("height", rec.view.height);
   Matrix(w, "view", rec.view.view);

@@ -11,7 +11,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/devices/prototype_plant.h"
 #include "core/run_metrics.h"
+#include "core/simulated_plant.h"
 
 namespace tendril::app {
 namespace {
@@ -20,7 +22,7 @@ using Clock = LoopStats::Clock;
 
 bool HasWork(const WorkerCommand& c) {
   return c.target || c.obstacles || c.params || c.paused || c.steps > 0 || c.reset || c.speed ||
-         c.hold || c.rearm || c.load;
+         c.hold || c.rearm || c.load || c.plant;
 }
 
 }  // namespace
@@ -98,6 +100,7 @@ void PlannerWorker::Stop() {
   stop_.store(true);
   if (thread_.joinable()) thread_.join();
   if (sim_) sim_->Stop();
+  emulator_.reset();
   recorder_.Close();
 }
 
@@ -191,6 +194,8 @@ void PlannerWorker::ApplyCommand(WorkerCommand* cmd) {
     }
     sim_->Stop();
     sim_ = std::make_unique<Simulation>(next);
+    emulator_.reset();  // a restart runs on the simulated plant
+    plant_devices_.clear();
     std::string error;
     if (!sim_->Start(&error)) sim_->Hold("plant-start", error);
     target_motion_start_ = 0;
@@ -238,6 +243,7 @@ void PlannerWorker::ApplyCommand(WorkerCommand* cmd) {
   pending_steps_ += cmd->steps;
   if (cmd->speed) speed_ = std::clamp(*cmd->speed, 0.05, 4.0);
   if (cmd->hold) sim_->Hold("operator-hold", "HOLD / e-stop pressed by the operator");
+  if (cmd->plant) SwitchPlant(*cmd);
   if (cmd->rearm && sim_->holding()) {
     sim_->Rearm();
     Event("rearm", "motion re-armed by the operator");
@@ -273,6 +279,62 @@ void PlannerWorker::StepSimulation() {
     events_.push_back(faults[faults_seen_]);
     if (static_cast<int>(events_.size()) > options_.max_events) events_.erase(events_.begin());
   }
+}
+
+void PlannerWorker::SwitchPlant(const WorkerCommand& cmd) {
+  const std::string& to = *cmd.plant;
+  const RobotModel& robot = sim_->robot();
+  std::string error;
+  std::unique_ptr<Plant> next;
+  std::unique_ptr<emulator::PrototypeEmulator> emu;
+  std::string devices;
+  if (to == "sim") {
+    next = std::make_unique<SimulatedPlant>(robot, sim_->reading().q);
+  } else if (to == "emulator" || to == "prototype") {
+    if (robot.num_segments() != 1) {
+      Event("plant", "refused: robot '" + robot.name + "' has " +
+                         std::to_string(robot.num_segments()) + " segments; the prototype has 1");
+      return;
+    }
+    const VecQ& q = sim_->reading().q;
+    devices::PrototypePlantOptions po;
+    po.drives.home_lengths = q.segment<3>(TendonIndex(0, 0));
+    RobotModel model = robot;
+    if (to == "emulator") {
+      emulator::PrototypeEmulatorOptions eo;
+      eo.initial_tendons = po.drives.home_lengths;
+      if (!sim_->obstacles().empty()) eo.obstacle = sim_->obstacles()[0].center;
+      emu = std::make_unique<emulator::PrototypeEmulator>(robot, eo);
+      if (!emu->Start(&error)) {
+        Event("plant", "emulator failed to start: " + error);
+        return;
+      }
+      po.tracker_path = emu->tracker_path();
+      po.motors_path = emu->motors_path();
+      // In-process emulators share the CPU with the planner and the UI.
+      model.drives.reply_timeout = std::max(model.drives.reply_timeout, 0.05);
+    } else {
+      po.tracker_path = cmd.plant_tracker;
+      po.motors_path = cmd.plant_motors;
+      if (po.tracker_path.empty() || po.motors_path.empty()) {
+        Event("plant", "refused: the prototype needs the tracker and motor devices");
+        return;
+      }
+    }
+    devices = po.tracker_path + ", " + po.motors_path;
+    next = std::make_unique<devices::PrototypePlant>(model, po);
+  } else {
+    Event("plant", "refused: unknown plant '" + to + "'");
+    return;
+  }
+  if (!sim_->SwitchPlant(std::move(next), &error)) {
+    Event("plant", error);
+    return;  // the old plant (and emulator) keep running
+  }
+  emulator_ = std::move(emu);  // the old emulator, if any, stops here
+  plant_devices_ = devices;
+  Event("plant",
+        "switched to " + to + (devices.empty() ? "" : " (" + devices + ")") + "; re-arm to move");
 }
 
 void PlannerWorker::Event(const std::string& name, const std::string& detail) {
@@ -370,6 +432,8 @@ std::shared_ptr<const Snapshot> PlannerWorker::MakeSnapshot(uint64_t seq) const 
   s->tip_condition = out.tip_condition;
   s->tip_damping = out.tip_damping;
   s->active_repulsions = out.active_repulsions;
+  s->plant = sim.plant().Name();
+  s->plant_devices = plant_devices_;
   s->slowdown_scale = out.slowdown_scale;
   s->local_minimum = out.local_minimum;
   s->escaping = out.escaping;

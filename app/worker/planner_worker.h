@@ -12,6 +12,7 @@
 
 #include "app/worker/loop_stats.h"
 #include "app/worker/worker_types.h"
+#include "core/emulator/prototype_emulator.h"
 #include "core/recording.h"
 
 namespace tendril::app {
@@ -49,6 +50,7 @@ class PlannerWorker {
  private:
   void Run();
   void ApplyCommand(WorkerCommand* cmd);
+  void SwitchPlant(const WorkerCommand& cmd);
   void StepSimulation();
   void Publish();     // before the thread runs
   bool TryPublish();  // in the thread: false (nothing published) when the UI holds the lock
@@ -84,7 +86,9 @@ class PlannerWorker {
   mutable std::mutex snapshot_mutex_;
   std::shared_ptr<const Snapshot> latest_;
 
-  RecordingWriter recorder_;  // worker thread only (opened in Start, closed in Stop)
+  RecordingWriter recorder_;
+  std::unique_ptr<emulator::PrototypeEmulator> emulator_;  // while the plant is "emulator"
+  std::string plant_devices_;  // worker thread only (opened in Start, closed in Stop)
 
   std::atomic<bool> stop_{false};
   std::thread thread_;

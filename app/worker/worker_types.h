@@ -58,6 +58,10 @@ struct WorkerCommand {
   std::optional<double> speed;  // simulated seconds per wall second, in [0.05, 4]
   bool hold = false;            // operator e-stop: HOLD
   bool rearm = false;           // leave HOLD
+  // Switch the plant (between cycles, only at rest): "sim", "emulator" (the built-in device
+  // emulators over pseudo-terminals) or "prototype" (plant_tracker / plant_motors devices).
+  std::optional<std::string> plant;
+  std::string plant_tracker, plant_motors;
   std::shared_ptr<const Scenario> load;  // replace the scenario and restart
 };
 
@@ -114,6 +118,8 @@ struct Snapshot {
   double max_strain = 0;
   long long limit_violations = 0;
 
+  std::string plant = "sim";  // the plant the planner drives
+  std::string plant_devices;  // its serial devices ("" for the simulator)
   bool holding = false;
   bool paused = false;
   double speed = 1;

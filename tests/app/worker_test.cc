@@ -270,3 +270,52 @@ TEST(PlannerWorkerTest, ConcurrentProducersAndConsumersStopCleanly) {
 
 }  // namespace
 }  // namespace tendril::app
+
+namespace tendril::app {
+namespace {
+
+// The Plant panel's switch: simulated -> emulated prototype (serial links to the built-in
+// emulators) only at rest, HOLD until re-armed, then the planner drives the devices; a
+// three-segment robot is refused and keeps its simulated plant.
+TEST(PlannerWorkerTest, SwitchesToTheEmulatedPrototypeOnlyAtRest) {
+  Scenario sc = LoadScenario("e-prototype-line");
+  sc.robot.drives.reply_timeout = 0.05;  // shared CI cores
+  WorkerOptions o;
+  o.paused = true;
+  PlannerWorker worker(sc, o);
+  std::string error;
+  ASSERT_TRUE(worker.Start(&error)) << error;
+  worker.Submit([](WorkerCommand* c) { c->plant = "emulator"; });
+  const SnapPtr sw = WaitFor(worker, [](const Snapshot& s) { return s.plant != "sim"; });
+  ASSERT_NE(sw->plant, "sim") << (sw->events.empty() ? "" : sw->events.back().detail);
+  EXPECT_TRUE(sw->holding);
+  EXPECT_NE(sw->plant_devices.find("/dev/pts/"), std::string::npos);
+  TargetMotion away;  // 2 cm off the tip, so that k = 0.1 moves the tendons noticeably
+  away.mode = TargetMode::kStatic;
+  away.position = sw->tip + Vec3(0.0, 0.02, 0.0);
+  worker.Submit([&](WorkerCommand* c) {
+    c->paused = false;
+    c->rearm = true;
+    c->target = away;
+  });
+  const SnapPtr armed = WaitFor(worker, [](const Snapshot& s) { return !s.holding; });
+  ASSERT_FALSE(armed->holding);
+  const SnapPtr later = WaitFor(
+      worker, [&](const Snapshot& s) { return s.time_s > armed->time_s + 1.0; }, 8000ms);
+  EXPECT_GT((later->q - armed->q).norm(), 1e-4) << "no motion through the serial links";
+  worker.Stop();
+
+  PlannerWorker three(A1(), o);
+  ASSERT_TRUE(three.Start(&error)) << error;
+  three.Submit([](WorkerCommand* c) { c->plant = "emulator"; });
+  const SnapPtr refused = WaitFor(three, [](const Snapshot& s) {
+    return !s.events.empty() && s.events.back().name == "plant";
+  });
+  EXPECT_EQ(refused->plant, "sim");
+  ASSERT_FALSE(refused->events.empty());
+  EXPECT_NE(refused->events.back().detail.find("refused"), std::string::npos);
+  three.Stop();
+}
+
+}  // namespace
+}  // namespace tendril::app
