@@ -110,6 +110,12 @@ void GuiPanels::DrawControls(const Snapshot& s, WorldEdit* world, Interaction* i
 void GuiPanels::DrawPlant(const Snapshot& s, PanelActions* out) {
   ImGui::Text("plant: %s%s%s", s.plant.c_str(), s.plant_devices.empty() ? "" : "  ",
               s.plant_devices.c_str());
+  if (s.plant != "sim" && s.plant_time_s > 0) {
+    ImGui::Text("tracker %lld frames (%.1f Hz)  CRC errors %lld", s.tracker_frames,
+                s.tracker_frames / s.plant_time_s, s.crc_errors);
+    ImGui::Text("drives %lld commands (%.0f Hz)  reconnects %lld", s.motor_commands,
+                s.motor_commands / s.plant_time_s, s.reconnects);
+  }
   ImGui::TextDisabled("Switches only at rest: HOLD, let it stop, switch, re-arm.");
   if (ImGui::Button("Simulated")) out->plant = "sim";
   ImGui::SameLine();

@@ -244,9 +244,16 @@ void PlannerWorker::ApplyCommand(WorkerCommand* cmd) {
   if (cmd->speed) speed_ = std::clamp(*cmd->speed, 0.05, 4.0);
   if (cmd->hold) sim_->Hold("operator-hold", "HOLD / e-stop pressed by the operator");
   if (cmd->plant) SwitchPlant(*cmd);
-  if (cmd->rearm && sim_->holding()) {
-    sim_->Rearm();
-    Event("rearm", "motion re-armed by the operator");
+  if (cmd->rearm) {
+    // The devices latch their own HOLD; they re-arm only when their links are healthy again.
+    auto* device = dynamic_cast<devices::PrototypePlant*>(&sim_->plant());
+    std::string why;
+    if (device && device->held() && !device->Rearm(&why)) {
+      Event("rearm", "refused by the devices: " + why);
+    } else if (sim_->holding()) {
+      sim_->Rearm();
+      Event("rearm", "motion re-armed by the operator");
+    }
   }
   scenario_copy_.reset();
 }
@@ -434,6 +441,14 @@ std::shared_ptr<const Snapshot> PlannerWorker::MakeSnapshot(uint64_t seq) const 
   s->active_repulsions = out.active_repulsions;
   s->plant = sim.plant().Name();
   s->plant_devices = plant_devices_;
+  if (const auto* device = dynamic_cast<const devices::PrototypePlant*>(&sim.plant())) {
+    const devices::LinkStats st = device->stats();
+    s->tracker_frames = static_cast<long long>(st.tracker_frames);
+    s->crc_errors = static_cast<long long>(st.crc_errors);
+    s->motor_commands = static_cast<long long>(st.motor_commands);
+    s->reconnects = static_cast<long long>(st.reconnects);
+    s->plant_time_s = device->Now();
+  }
   s->slowdown_scale = out.slowdown_scale;
   s->local_minimum = out.local_minimum;
   s->escaping = out.escaping;

@@ -120,6 +120,9 @@ struct Snapshot {
 
   std::string plant = "sim";  // the plant the planner drives
   std::string plant_devices;  // its serial devices ("" for the simulator)
+  // Device links (prototype or emulator): counts since the plant started, on its clock.
+  long long tracker_frames = 0, crc_errors = 0, motor_commands = 0, reconnects = 0;
+  double plant_time_s = 0;
   bool holding = false;
   bool paused = false;
   double speed = 1;

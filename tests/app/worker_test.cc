@@ -303,6 +303,8 @@ TEST(PlannerWorkerTest, SwitchesToTheEmulatedPrototypeOnlyAtRest) {
   const SnapPtr later = WaitFor(
       worker, [&](const Snapshot& s) { return s.time_s > armed->time_s + 1.0; }, 8000ms);
   EXPECT_GT((later->q - armed->q).norm(), 1e-4) << "no motion through the serial links";
+  EXPECT_GT(later->tracker_frames, 20);  // ~40 Hz tracker over more than a second
+  EXPECT_GT(later->motor_commands, later->tracker_frames);
   worker.Stop();
 
   PlannerWorker three(A1(), o);
