@@ -1,8 +1,7 @@
 // `tendril fk --robot NAME|FILE --q v,v,...`: forward kinematics and tip Jacobian as JSON.
-#include <cmath>
 #include <iostream>
-#include <sstream>
 
+#include "app/cli_parse.h"
 #include "app/commands.h"
 #include "core/config_error.h"
 #include "core/json_writer.h"
@@ -16,42 +15,6 @@ struct FkOptions {
   std::string q;
 };
 
-// Parses "v,v,..." into q; an empty string means the robot's neutral q.
-bool ParseQ(const RobotModel& model, const std::string& text, VecQ* q, std::string* error) {
-  *q = model.NeutralQ();
-  if (text.empty()) return true;
-  std::vector<double> values;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    char* end = nullptr;
-    const double v = std::strtod(item.c_str(), &end);
-    if (item.empty() || end == item.c_str() || *end != '\0' || !std::isfinite(v)) {
-      *error = "--q: entry " + std::to_string(values.size() + 1) + " '" + item +
-               "' is not a finite number";
-      return false;
-    }
-    values.push_back(v);
-  }
-  if (static_cast<int>(values.size()) != model.dof()) {
-    *error = "--q: robot '" + model.name + "' has " + std::to_string(model.dof()) +
-             " actuators (x, y, z, roll, pitch, yaw, then 3 tendon lengths per segment), got " +
-             std::to_string(values.size());
-    return false;
-  }
-  for (int i = 0; i < model.dof(); ++i) (*q)[i] = values[i];
-  for (int s = 0; s < model.num_segments(); ++s) {
-    for (int j = 0; j < 3; ++j) {
-      if (!((*q)[TendonIndex(s, j)] > 0)) {
-        *error =
-            "--q: tendon length l" + std::to_string(s + 1) + std::to_string(j + 1) + " must be > 0";
-        return false;
-      }
-    }
-  }
-  return true;
-}
-
 int RunFk(const FkOptions& opt) {
   RobotModel model;
   try {
@@ -62,7 +25,7 @@ int RunFk(const FkOptions& opt) {
   }
   VecQ q;
   std::string error;
-  if (!ParseQ(model, opt.q, &q, &error)) {
+  if (!ParseActuators(model, opt.q, &q, &error)) {
     std::cerr << "tendril fk: " << error << "\n";
     return kExitUsage;
   }

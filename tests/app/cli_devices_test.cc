@@ -6,23 +6,15 @@
 #include <cstdio>
 #include <string>
 
+#include "tests/app/tendril_process.h"
+
+namespace tendril {
 namespace {
 
-struct Result {
-  int code;
-  std::string out;
-};
+using cli_testing::Result;
 
-Result Tendril(const std::string& args) {
-  const std::string cmd = std::string(TENDRIL_BINARY) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
-  const int status = pclose(p);
-  return {WEXITSTATUS(status), out};
-}
+// Runs the tendril binary with `args`; stderr is folded into the output.
+Result Tendril(const std::string& args) { return cli_testing::RunTendril(args); }
 
 bool Has(const std::string& out, const std::string& what) {
   return out.find(what) != std::string::npos;
@@ -86,3 +78,4 @@ TEST(CliDevices, EmulatePrintsBothPtys) {
 }
 
 }  // namespace
+}  // namespace tendril

@@ -6,24 +6,15 @@
 #include <fstream>
 #include <string>
 
+#include "tests/app/tendril_process.h"
+
+namespace tendril {
 namespace {
 
-struct Result {
-  int code;
-  std::string out;
-};
+using cli_testing::Result;
 
 // Runs the tendril binary with `args`; stderr is folded into the output.
-Result Tendril(const std::string& args) {
-  const std::string cmd = std::string(TENDRIL_BINARY) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
-  const int status = pclose(p);
-  return {WEXITSTATUS(status), out};
-}
+Result Tendril(const std::string& args) { return cli_testing::RunTendril(args); }
 
 TEST(Cli, VersionAndHelp) {
   EXPECT_EQ(Tendril("--version").code, 0);
@@ -89,3 +80,4 @@ TEST(Cli, RunRefusesBadInputWithExitCodeTwo) {
 }
 
 }  // namespace
+}  // namespace tendril

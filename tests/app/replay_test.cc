@@ -7,18 +7,14 @@
 #include <string>
 
 #include "app/png_io.h"
+#include "tests/app/tendril_process.h"
 
 namespace {
 
 int Tendril(const std::string& args, std::string* out = nullptr) {
-  const std::string cmd = std::string(TENDRIL_BINARY) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string text;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) text.append(buf.data(), n);
-  if (out) *out = text;
-  return WEXITSTATUS(pclose(p));
+  const tendril::cli_testing::Result r = tendril::cli_testing::RunTendril(args);
+  if (out) *out = r.out;
+  return r.code;
 }
 
 TEST(ReplayCli, RecordThenPlotEveryFigure) {

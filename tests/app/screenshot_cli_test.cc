@@ -6,24 +6,16 @@
 #include <filesystem>
 #include <string>
 
+#include "tests/app/tendril_process.h"
+
+namespace tendril {
 namespace {
 
-struct Result {
-  int code;
-  std::string out;
-};
+using cli_testing::Result;
 
-// Runs the tendril binary with `args` and no DISPLAY; stderr is folded into the output.
+// Runs the tendril binary with `args`; stderr is folded into the output.
 Result Tendril(const std::string& args) {
-  const std::string cmd =
-      "env -u DISPLAY -u WAYLAND_DISPLAY " + std::string(TENDRIL_BINARY) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
-  const int status = pclose(p);
-  return {WEXITSTATUS(status), out};
+  return cli_testing::RunTendril(args, "env -u DISPLAY -u WAYLAND_DISPLAY ");
 }
 
 std::string TempPath(const std::string& name) { return testing::TempDir() + name; }
@@ -76,3 +68,4 @@ TEST(ScreenshotCli, RunWritesFramesEverySoManySeconds) {
 }
 
 }  // namespace
+}  // namespace tendril
