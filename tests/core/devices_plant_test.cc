@@ -119,17 +119,21 @@ TEST_P(DevicesPlantThreaded, FaultHoldsAndOnlyRearmResumes) {
   EXPECT_GE(e->hold_at_s, 0.0);
   EXPECT_LE(hold_ms, 100.0);
 
-  // No motion after HOLD, though the planner still asks for it.
+  // No motion after HOLD, though the planner still asks for it. A drive that stopped answering
+  // cannot be commanded to stop: it coasts until its own lost-host stop (abort connection,
+  // 0x6007), bounded by its last speed (6 mm/s) over about 50 ms; slow sanitizer builds reach
+  // ~2e-4 m there, a release build ~1e-5 m.
+  const double allowed = fc.fault == EmulatorFault::kMotorTimeout ? 3e-4 : 2e-5;
   const Vec3 held_at = rig.Tendons();
   rig.Loop(0.15, rig.Motion());
   const double after_hold = (rig.Tendons() - held_at).norm();
-  EXPECT_LT(after_hold, 2e-5);
+  EXPECT_LT(after_hold, allowed);
 
   // The fault goes away: still no motion until the operator re-arms.
   rig.emu().SetFault(fc.fault, false);
   rig.Loop(0.15, rig.Motion());
   EXPECT_TRUE(rig.plant().held()) << rig.Why();
-  EXPECT_LT((rig.Tendons() - held_at).norm(), 4e-5);
+  EXPECT_LT((rig.Tendons() - held_at).norm(), allowed + 2e-5);
 
   std::string error;
   bool rearmed = false;
