@@ -10,8 +10,9 @@ namespace tendril {
 namespace {
 
 void ParseDrives(const YamlReader& r, const YAML::Node& n, DriveConfig* d) {
-  r.CheckKeys(n, "drives", {"gear_ratio", "pulley_radius", "counts_per_turn", "node_ids", "baud",
-                            "max_accel", "reply_timeout"});
+  r.CheckKeys(n, "drives",
+              {"gear_ratio", "pulley_radius", "counts_per_turn", "node_ids", "baud", "max_accel",
+               "reply_timeout"});
   d->gear_ratio = r.PositiveNumber(n, "gear_ratio", d->gear_ratio);
   d->pulley_radius = r.PositiveNumber(n, "pulley_radius", d->pulley_radius);
   d->counts_per_turn = r.Integer(n, "counts_per_turn", d->counts_per_turn);
@@ -35,8 +36,9 @@ void ParseDrives(const YamlReader& r, const YAML::Node& n, DriveConfig* d) {
 }
 
 void ParseTracker(const YamlReader& r, const YAML::Node& n, TrackerConfig* t) {
-  r.CheckKeys(n, "tracker", {"baud", "to_base", "tip_tool", "obstacle_tool", "obstacle_radius",
-                             "max_frame_age", "max_rms_mm", "max_jump"});
+  r.CheckKeys(n, "tracker",
+              {"baud", "to_base", "tip_tool", "obstacle_tool", "obstacle_radius", "max_frame_age",
+               "max_rms_mm", "max_jump"});
   t->baud = r.Integer(n, "baud", t->baud);
   if (const YAML::Node tb = n["to_base"]) {
     // Tracker frame -> robot world frame: p_world = R * p_tracker + translation.
@@ -44,10 +46,10 @@ void ParseTracker(const YamlReader& r, const YAML::Node& n, TrackerConfig* t) {
     const auto p = r.Vec3(tb, "translation", {0, 0, 0});
     const auto a = r.Vec3(tb, "rpy", {0, 0, 0});
     t->tracker_to_base.setIdentity();
-    t->tracker_to_base.linear() = (Eigen::AngleAxisd(a[2], Vec3::UnitZ()) *
-                                   Eigen::AngleAxisd(a[1], Vec3::UnitY()) *
-                                   Eigen::AngleAxisd(a[0], Vec3::UnitX()))
-                                      .toRotationMatrix();
+    t->tracker_to_base.linear() =
+        (Eigen::AngleAxisd(a[2], Vec3::UnitZ()) * Eigen::AngleAxisd(a[1], Vec3::UnitY()) *
+         Eigen::AngleAxisd(a[0], Vec3::UnitX()))
+            .toRotationMatrix();
     t->tracker_to_base.translation() = Vec3(p[0], p[1], p[2]);
   }
   t->tip_tool = r.Integer(n, "tip_tool", t->tip_tool);
@@ -158,7 +160,9 @@ RobotModel LoadRobotModel(const std::string& name_or_path) {
         m.base_locked.fill(true);
       } else if (locked.IsSequence()) {
         for (const auto& e : locked) {
-          const std::string n = e.as<std::string>();
+          if (!e.IsScalar())
+            r.Fail(e, "'locked' entries must be names (x, y, z, roll, pitch, yaw)");
+          const std::string n = e.Scalar();
           bool found = false;
           for (int i = 0; i < 6; ++i) {
             if (n == kBaseDofNames[i]) m.base_locked[i] = found = true;
@@ -180,11 +184,13 @@ RobotModel LoadRobotModel(const std::string& name_or_path) {
   }
   if (const YAML::Node d = root["drives"]) {
     ParseDrives(r, d, &m.drives);
-    if (!IsBaud(m.drives.baud)) r.Fail(d, "drives: unsupported 'baud' " + std::to_string(m.drives.baud));
+    if (!IsBaud(m.drives.baud))
+      r.Fail(d, "drives: unsupported 'baud' " + std::to_string(m.drives.baud));
   }
   if (const YAML::Node t = root["tracker"]) {
     ParseTracker(r, t, &m.tracker);
-    if (!IsBaud(m.tracker.baud)) r.Fail(t, "tracker: unsupported 'baud' " + std::to_string(m.tracker.baud));
+    if (!IsBaud(m.tracker.baud))
+      r.Fail(t, "tracker: unsupported 'baud' " + std::to_string(m.tracker.baud));
   }
   try {
     m.Validate();

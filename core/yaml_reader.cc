@@ -35,7 +35,8 @@ void YamlReader::CheckKeys(const YAML::Node& map, const std::string& what,
                            const std::vector<std::string>& allowed) const {
   if (!map.IsMap()) Fail(map, "'" + what + "' must be a mapping");
   for (const auto& kv : map) {
-    const std::string key = kv.first.as<std::string>();
+    if (!kv.first.IsScalar()) Fail(kv.first, "keys in " + what + " must be plain names");
+    const std::string key = kv.first.Scalar();
     bool ok = false;
     for (const auto& a : allowed) ok = ok || a == key;
     if (!ok) {

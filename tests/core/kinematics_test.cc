@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <random>
 
 #include "core/config_error.h"
@@ -223,6 +224,16 @@ TEST(RobotModel, LoadsShippedRobots) {
   const RobotModel proto = LoadRobotModel("prototype");
   EXPECT_EQ(proto.num_segments(), 1);
   for (bool locked : proto.base_locked) EXPECT_TRUE(locked);
+}
+
+TEST(RobotModel, RejectsNonScalarKeysAndLockedEntries) {
+  // Found by fuzzing the robot loader: these escaped as uncaught yaml-cpp exceptions.
+  for (const char* body :
+       {"name: r\n[a, b]: 1\n", "name: r\nsegments: [{length: 0.1}]\nbase: {locked: [[x]]}\n"}) {
+    const std::string path = ::testing::TempDir() + "/robot-bad.yaml";
+    std::ofstream(path) << body;
+    EXPECT_THROW(LoadRobotModel(path), ConfigError) << body;
+  }
 }
 
 TEST(RobotModel, RejectsUnknownRobotWithPath) {

@@ -5,9 +5,9 @@
 
 #include <cmath>
 
-#include "tests/core/alloc_counter.h"
 #include "core/scenario.h"
 #include "core/simulation.h"
+#include "tests/core/alloc_counter.h"
 
 namespace tendril {
 namespace {

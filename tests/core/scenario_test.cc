@@ -131,6 +131,9 @@ TEST(ScenarioValidation, RejectsBadFilesWithFileLineAndWhat) {
       {"target: {at_tip: true}", "target: {}", ":5:", "exactly one"},
       {"name: t\n", "name: t\nplanner: {method: magic}\n", ":2:", "unknown planner method"},
       {"name: t\n", "name: t\nplanner: {k: 1, kk: 2}\n", ":2:", "unknown key 'kk'"},
+      // Found by fuzzing: a non-scalar key used to escape as an uncaught yaml-cpp exception.
+      {"name: t\n", "name: t\n[a, b]: 1\n", ":2:", "must be plain names"},
+      {"name: t\n", "name: t\nplanner: {[k]: 1}\n", ":2:", "must be plain names"},
   };
   for (const BadCase& c : cases) {
     std::string body = kGood;
