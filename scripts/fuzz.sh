@@ -19,7 +19,7 @@ for t in ndi msv2 robot_yaml; do
   cp -n tests/fuzz/corpus/$t/* "$corpus"/ 2>/dev/null || true
   echo "== fuzz_$t for ${seconds}s"
   if ! ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
-      build/fuzz/tests/fuzz/fuzz_$t -max_total_time="$seconds" -max_len=4096 -timeout=10 \
+      build/fuzz/tests/fuzz/fuzz_$t -max_total_time="$seconds" -seed="${TENDRIL_FUZZ_SEED:-1}" -max_len=4096 -timeout=10 \
       -artifact_prefix="$crashes/" -print_final_stats=1 "$corpus" 2>build/fuzz/fuzz_$t.log; then
     echo "fuzz_$t FAILED; see build/fuzz/fuzz_$t.log and $crashes" >&2
     tail -40 build/fuzz/fuzz_$t.log >&2
