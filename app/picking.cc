@@ -31,31 +31,6 @@ Vec3 AxisOf(DragMode mode) {
 
 }  // namespace
 
-Mat4 LookAt(const Vec3& eye, const Vec3& target, const Vec3& up) {
-  const Vec3 f = (target - eye).normalized();
-  const Vec3 s = f.cross(up).normalized();
-  const Vec3 u = s.cross(f);
-  Mat4 m = Mat4::Identity();
-  m.block<1, 3>(0, 0) = s.transpose();
-  m.block<1, 3>(1, 0) = u.transpose();
-  m.block<1, 3>(2, 0) = -f.transpose();
-  m(0, 3) = -s.dot(eye);
-  m(1, 3) = -u.dot(eye);
-  m(2, 3) = f.dot(eye);
-  return m;
-}
-
-Mat4 Perspective(double fov_y, double aspect, double near_plane, double far_plane) {
-  const double f = 1.0 / std::tan(fov_y / 2);
-  Mat4 m = Mat4::Zero();
-  m(0, 0) = f / aspect;
-  m(1, 1) = f;
-  m(2, 2) = (far_plane + near_plane) / (near_plane - far_plane);
-  m(2, 3) = 2 * far_plane * near_plane / (near_plane - far_plane);
-  m(3, 2) = -1;
-  return m;
-}
-
 Vec3 EyePosition(const ViewProjection& vp) {
   const Mat3 R = vp.view.block<3, 3>(0, 0);
   return -R.transpose() * vp.view.block<3, 1>(0, 3);

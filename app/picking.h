@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/types.h"
+#include "render/camera.h"
 
 namespace tendril::app {
 
@@ -32,8 +33,9 @@ struct Ray {
 };
 
 // Right-handed look-at and perspective matrices (the conventions of render::Camera).
-Mat4 LookAt(const Vec3& eye, const Vec3& target, const Vec3& up);
-Mat4 Perspective(double fov_y, double aspect, double near_plane, double far_plane);
+// The camera's own view and projection maths (render/camera.h).
+using render::LookAt;
+using render::Perspective;
 
 // The ray from the eye through `pixel` (starting on the near plane).
 Ray PixelRay(const ViewProjection& vp, const Vec2& pixel);

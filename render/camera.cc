@@ -15,12 +15,11 @@ Vec3 Camera::Eye() const {
          distance * Vec3(ce * std::cos(azimuth), ce * std::sin(azimuth), std::sin(elevation));
 }
 
-Eigen::Matrix4d Camera::View() const {
-  // Right-handed look-at with world z as up.
-  const Vec3 eye = Eye();
-  const Vec3 f = (target - eye).normalized();
-  const Vec3 s = f.cross(Vec3::UnitZ()).normalized();
-  const Vec3 u = s.cross(f);
+Eigen::Matrix4d LookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target,
+                       const Eigen::Vector3d& up) {
+  const Eigen::Vector3d f = (target - eye).normalized();
+  const Eigen::Vector3d s = f.cross(up).normalized();
+  const Eigen::Vector3d u = s.cross(f);
   Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
   m.block<1, 3>(0, 0) = s.transpose();
   m.block<1, 3>(1, 0) = u.transpose();
@@ -31,7 +30,7 @@ Eigen::Matrix4d Camera::View() const {
   return m;
 }
 
-Eigen::Matrix4d Camera::Projection(double aspect) const {
+Eigen::Matrix4d Perspective(double fov_y, double aspect, double near_plane, double far_plane) {
   const double t = 1.0 / std::tan(0.5 * fov_y);
   const double n = near_plane, f = far_plane;
   Eigen::Matrix4d p = Eigen::Matrix4d::Zero();
@@ -41,6 +40,13 @@ Eigen::Matrix4d Camera::Projection(double aspect) const {
   p(2, 3) = 2.0 * f * n / (n - f);
   p(3, 2) = -1.0;
   return p;
+}
+
+// World z is up.
+Eigen::Matrix4d Camera::View() const { return LookAt(Eye(), target, Eigen::Vector3d::UnitZ()); }
+
+Eigen::Matrix4d Camera::Projection(double aspect) const {
+  return Perspective(fov_y, aspect, near_plane, far_plane);
 }
 
 bool Camera::Project(const Vec3& world, int width, int height, Eigen::Vector2d* pixel) const {

@@ -7,6 +7,12 @@
 
 namespace tendril::render {
 
+// Right-handed look-at view matrix (OpenGL convention: the camera looks down its -z).
+Eigen::Matrix4d LookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target,
+                       const Eigen::Vector3d& up);
+// OpenGL perspective projection; fov_y in radians, depth mapped to [-1, 1].
+Eigen::Matrix4d Perspective(double fov_y, double aspect, double near_plane, double far_plane);
+
 struct Camera {
   Vec3 target{0.0, 0.0, 0.18};  // point looked at [m, world]
   double distance = 0.9;        // eye to target [m]
