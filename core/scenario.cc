@@ -132,19 +132,14 @@ std::vector<std::string> ListScenarios() {
   return names;
 }
 
-Scenario LoadScenario(const std::string& name_or_path) {
-  const std::string path = ScenarioPath(name_or_path);
-  if (!FileExists(path)) {
-    std::string known;
-    for (const auto& n : ListScenarios()) known += (known.empty() ? "" : ", ") + n;
-    throw ConfigError(path + ": no such scenario file (shipped scenarios: " + known + ")");
-  }
-  const YAML::Node root = YamlReader::LoadFile(path);
+namespace {
+
+// The scenario in `root`, parsed from the file (or text) `path`.
+Scenario ParseScenario(const YAML::Node& root, const std::string& path) {
   const YamlReader r(path);
   r.CheckKeys(root, "scenario",
               {"name", "description", "robot", "planner", "sim", "initial", "target", "obstacles"});
   Scenario sc;
-  sc.file = path;
   sc.name = r.String(root, "name");
   sc.robot_name = r.String(root, "robot");
   try {
@@ -230,6 +225,24 @@ Scenario LoadScenario(const std::string& name_or_path) {
     }
   }
   return sc;
+}
+
+}  // namespace
+
+Scenario LoadScenario(const std::string& name_or_path) {
+  const std::string path = ScenarioPath(name_or_path);
+  if (!FileExists(path)) {
+    std::string known;
+    for (const auto& n : ListScenarios()) known += (known.empty() ? "" : ", ") + n;
+    throw ConfigError(path + ": no such scenario file (shipped scenarios: " + known + ")");
+  }
+  Scenario sc = ParseScenario(YamlReader::LoadFile(path), path);
+  sc.file = path;
+  return sc;
+}
+
+Scenario LoadScenarioFromYaml(const std::string& text, const std::string& origin) {
+  return ParseScenario(YamlReader::LoadString(text, origin), origin);
 }
 
 std::string ScenarioToYaml(const Scenario& sc) {

@@ -39,7 +39,7 @@ struct SimSettings {
 
 struct Scenario {
   std::string name;
-  std::string file;        // where it was loaded from ("" if built in code)
+  std::string file;        // where it was loaded from ("" if built in code or from text)
   std::string robot_name;  // as written in the file
   RobotModel robot;
   PlannerParams planner;
@@ -53,6 +53,10 @@ struct Scenario {
 std::string ScenarioPath(const std::string& name_or_path);
 // Throws ConfigError "file:line: what is wrong".
 Scenario LoadScenario(const std::string& name_or_path);
+// The same from the text of a scenario file (e.g. one carried by a recording). `origin` names
+// the text in errors ("origin:line: what is wrong"); a relative robot path is looked up as for
+// a file at `origin`, then as given. The result's `file` is "".
+Scenario LoadScenarioFromYaml(const std::string& text, const std::string& origin);
 // Writes a scenario file that LoadScenario reads back to the same scenario.
 std::string ScenarioToYaml(const Scenario& scenario);
 // Names of the scenarios shipped in config/scenarios.

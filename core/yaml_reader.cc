@@ -9,13 +9,21 @@ namespace tendril {
 YAML::Node YamlReader::LoadFile(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw ConfigError(path + ": cannot open file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return LoadString(text.str(), path);
+}
+
+YAML::Node YamlReader::LoadString(const std::string& text, const std::string& origin) {
   try {
-    YAML::Node root = YAML::Load(in);
-    if (!root.IsMap()) throw ConfigError(path + ":1: expected a mapping of keys at the top level");
+    YAML::Node root = YAML::Load(text);
+    if (!root.IsMap()) {
+      throw ConfigError(origin + ":1: expected a mapping of keys at the top level");
+    }
     return root;
   } catch (const YAML::Exception& e) {
     std::ostringstream os;
-    os << path << ":" << (e.mark.line + 1) << ": malformed YAML: " << e.msg;
+    os << origin << ":" << (e.mark.line + 1) << ": malformed YAML: " << e.msg;
     throw ConfigError(os.str());
   }
 }

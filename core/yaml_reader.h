@@ -15,6 +15,8 @@ class YamlReader {
  public:
   // Parses `path`; throws ConfigError("path:line: ...") on malformed YAML or missing file.
   static YAML::Node LoadFile(const std::string& path);
+  // Parses `text` as if it were a file named `origin` (errors read "origin:line: ...").
+  static YAML::Node LoadString(const std::string& text, const std::string& origin);
 
   explicit YamlReader(std::string file) : file_(std::move(file)) {}
   const std::string& file() const { return file_; }
