@@ -1,5 +1,6 @@
 #include "core/recording.h"
 
+#include <algorithm>
 #include <array>
 #include <cerrno>
 #include <cstring>
@@ -14,6 +15,7 @@ namespace {
 constexpr char kMagic[8] = {'T', 'E', 'N', 'D', 'R', 'I', 'L', 'R'};
 constexpr unsigned char kCycleRecord = 1;
 constexpr unsigned char kEventRecord = 2;
+constexpr unsigned char kScenarioRecord = 3;  // version 2
 constexpr unsigned kMaxRecordBytes = 1u << 24;
 
 template <typename T>
@@ -56,7 +58,49 @@ class Cursor {
   size_t i_ = 0;
 };
 
+// What the header and each scenario record say about a scenario (YAML; the header adds build).
+std::string ScenarioDescription(const Scenario& sc) {
+  std::ostringstream h;
+  h.precision(17);
+  h << "robot: " << sc.robot.name << "\nscenario: " << sc.name
+    << "\nplanner: " << PlannerMethodName(sc.planner.method) << "\ndof: " << sc.robot.dof()
+    << "\ndt: " << sc.sim.dt << "\nscenario_yaml: |\n";
+  std::istringstream yaml(ScenarioToYaml(sc));
+  for (std::string line; std::getline(yaml, line);) h << "  " << line << "\n";
+  return h.str();
+}
+
+// The inverse of ScenarioDescription, without first_cycle and time. Throws YAML::Exception.
+RecordedScenario ParseDescription(const YAML::Node& d) {
+  RecordedScenario s;
+  s.name = d["scenario"].as<std::string>();
+  s.robot = d["robot"].as<std::string>();
+  s.dof = d["dof"].as<int>();
+  s.yaml = d["scenario_yaml"].as<std::string>();
+  return s;
+}
+
+bool PossibleDof(int dof) { return dof >= kBaseDof + 3 && dof <= kMaxDof; }
+
 }  // namespace
+
+size_t Recording::ScenarioIndexOf(size_t cycle) const {
+  // The last part that starts at or before `cycle` (a part may hold no cycles at all).
+  const auto after =
+      std::upper_bound(scenarios.begin(), scenarios.end(), cycle,
+                       [](size_t c, const RecordedScenario& s) { return c < s.first_cycle; });
+  return after == scenarios.begin() ? 0 : static_cast<size_t>(after - scenarios.begin()) - 1;
+}
+
+Scenario LoadRecordedScenario(const RecordedScenario& s) {
+  Scenario sc = LoadScenarioFromYaml(s.yaml, "recorded scenario '" + s.name + "'");
+  if (sc.robot.dof() != s.dof) {
+    throw ConfigError("recorded scenario '" + s.name + "': robot '" + sc.robot.name + "' has " +
+                      std::to_string(sc.robot.dof()) + " actuators here, the recording " +
+                      std::to_string(s.dof));
+  }
+  return sc;
+}
 
 unsigned Crc32(const unsigned char* data, size_t n) {
   static const auto table = [] {
@@ -80,16 +124,8 @@ bool RecordingWriter::Open(const std::string& path, const Simulation& sim, std::
     if (error) *error = path + ": cannot create recording: " + std::strerror(errno);
     return false;
   }
-  const Scenario& sc = sim.scenario();
-  std::ostringstream h;
-  h.precision(17);
-  h << "robot: " << sc.robot.name << "\nscenario: " << sc.name
-    << "\nplanner: " << PlannerMethodName(sc.planner.method) << "\nbuild: tendril "
-    << TENDRIL_VERSION << "\ndof: " << sc.robot.dof() << "\ndt: " << sc.sim.dt
-    << "\nscenario_yaml: |\n";
-  std::istringstream yaml(ScenarioToYaml(sc));
-  for (std::string line; std::getline(yaml, line);) h << "  " << line << "\n";
-  const std::string header = h.str();
+  const std::string header =
+      std::string("build: tendril ") + TENDRIL_VERSION + "\n" + ScenarioDescription(sim.scenario());
   std::fwrite(kMagic, 1, sizeof kMagic, file_);
   const unsigned version = kRecordingVersion, len = static_cast<unsigned>(header.size());
   std::fwrite(&version, sizeof version, 1, file_);
@@ -110,13 +146,17 @@ void RecordingWriter::WriteRecord(unsigned char type) {
   std::fwrite(&crc, sizeof crc, 1, file_);
 }
 
-void RecordingWriter::WriteCycle(const Simulation& sim) {
-  if (!file_) return;
+void RecordingWriter::WriteFaults(const Simulation& sim) {
   const auto& faults = sim.faults();
   for (; faults_seen_ < faults.size(); ++faults_seen_) {
     const FaultEvent& f = faults[faults_seen_];
     WriteEvent(f.time_s, "fault", f.name + ": " + f.detail);
   }
+}
+
+void RecordingWriter::WriteCycle(const Simulation& sim) {
+  if (!file_) return;
+  WriteFaults(sim);
   const PlantReading& r = sim.reading();
   const PlannerOutput& out = sim.planner_output();
   buf_.clear();
@@ -149,6 +189,16 @@ void RecordingWriter::WriteEvent(double time, const std::string& kind, const std
   WriteRecord(kEventRecord);
 }
 
+void RecordingWriter::WriteScenario(const Simulation& sim) {
+  if (!file_) return;
+  buf_.clear();
+  Put<double>(&buf_, sim.time());
+  PutString(&buf_, ScenarioDescription(sim.scenario()));
+  WriteRecord(kScenarioRecord);
+  faults_seen_ = 0;  // a new simulation: its faults count from its start
+  WriteFaults(sim);
+}
+
 void RecordingWriter::Flush() {
   if (file_) std::fflush(file_);
 }
@@ -177,27 +227,29 @@ Recording LoadRecording(const std::string& path) {
   unsigned version = 0, hlen = 0;
   std::memcpy(&version, data.data() + 8, 4);
   std::memcpy(&hlen, data.data() + 12, 4);
-  if (version != kRecordingVersion) {
+  if (version < 1 || version > kRecordingVersion) {
     throw ConfigError(path + ": recording version " + std::to_string(version) +
-                      " is not supported (this build reads version " +
+                      " is not supported (this build reads versions 1 to " +
                       std::to_string(kRecordingVersion) + ")");
   }
   if (hlen > data.size() - fixed) throw ConfigError(path + ": header is truncated");
   const std::string header(reinterpret_cast<const char*>(data.data() + fixed), hlen);
   try {
     const YAML::Node h = YAML::Load(header);
+    rec.scenarios.push_back(ParseDescription(h));
+    const RecordedScenario& first = rec.scenarios[0];
     rec.header.version = version;
-    rec.header.robot = h["robot"].as<std::string>();
-    rec.header.scenario = h["scenario"].as<std::string>();
+    rec.header.robot = first.robot;
+    rec.header.scenario = first.name;
     rec.header.planner = h["planner"].as<std::string>();
     rec.header.build = h["build"].as<std::string>();
-    rec.header.dof = h["dof"].as<int>();
+    rec.header.dof = first.dof;
     rec.header.dt = h["dt"].as<double>();
-    rec.header.scenario_yaml = h["scenario_yaml"].as<std::string>();
+    rec.header.scenario_yaml = first.yaml;
   } catch (const YAML::Exception& e) {
     throw ConfigError(path + ": corrupt header: " + e.what());
   }
-  if (rec.header.dof < kBaseDof + 3 || rec.header.dof > kMaxDof) {
+  if (!PossibleDof(rec.header.dof)) {
     throw ConfigError(path + ": header has an impossible dof " + std::to_string(rec.header.dof));
   }
 
@@ -226,12 +278,21 @@ Recording LoadRecording(const std::string& path) {
       throw ConfigError(path + ": record " + std::to_string(index) + " at byte " +
                         std::to_string(i) + " fails its CRC");
     }
+    const auto where = [&] {
+      return path + ": record " + std::to_string(index) + " at byte " + std::to_string(i);
+    };
     Cursor c(payload, len);
     bool ok = true;
     if (type == kCycleRecord) {
       RecordedCycle cy;
       unsigned short n = 0, nobs = 0;
-      ok = c.Get(&cy.time) && c.Get(&n) && n == rec.header.dof;
+      ok = c.Get(&cy.time) && c.Get(&n);
+      const RecordedScenario& part = rec.scenarios.back();
+      if (ok && n != part.dof) {
+        throw ConfigError(where() + " is a cycle of " + std::to_string(n) +
+                          " actuators, but its scenario '" + part.name + "' (robot '" + part.robot +
+                          "') has " + std::to_string(part.dof));
+      }
       cy.q.resize(n);
       cy.qdot.resize(n);
       for (int k = 0; ok && k < n; ++k) ok = c.Get(&cy.q[k]);
@@ -252,13 +313,32 @@ Recording LoadRecording(const std::string& path) {
     } else if (type == kEventRecord) {
       RecordedEvent ev;
       ok = c.Get(&ev.time) && c.GetString(&ev.kind) && c.GetString(&ev.detail) && c.done();
+      ev.cycle_index = rec.cycles.size();
       if (ok) rec.events.push_back(std::move(ev));
+    } else if (type == kScenarioRecord && version >= 2) {
+      double time = 0;
+      std::string text;
+      ok = c.Get(&time) && c.GetString(&text) && c.done();
+      if (ok) {
+        RecordedScenario s;
+        try {
+          s = ParseDescription(YAML::Load(text));
+        } catch (const YAML::Exception& e) {
+          throw ConfigError(where() + ": corrupt scenario: " + e.what());
+        }
+        if (!PossibleDof(s.dof)) {
+          throw ConfigError(where() + ": scenario '" + s.name + "' has an impossible dof " +
+                            std::to_string(s.dof));
+        }
+        s.first_cycle = rec.cycles.size();
+        s.time = time;
+        rec.scenarios.push_back(std::move(s));
+      }
     } else {
       ok = false;
     }
     if (!ok) {
-      throw ConfigError(path + ": record " + std::to_string(index) + " at byte " +
-                        std::to_string(i) + " is malformed (type " + std::to_string(type) + ")");
+      throw ConfigError(where() + " is malformed (type " + std::to_string(type) + ")");
     }
     i += 5 + len + 4;
     ++index;
