@@ -203,6 +203,8 @@ void PlannerWorker::ApplyCommand(WorkerCommand* cmd) {
     faults_seen_ = 0;
     stats_.Reset();
     Event(cmd->load ? "load" : "reset", sim_->scenario().name);
+    // The recording names the scenario the next cycles run under (a reset keeps the robot).
+    if (cmd->load) recorder_.WriteScenario(*sim_);
   }
   Scenario& sc = sim_->scenario();
   if (cmd->params) {

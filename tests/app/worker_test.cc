@@ -319,5 +319,44 @@ TEST(PlannerWorkerTest, SwitchesToTheEmulatedPrototypeOnlyAtRest) {
   three.Stop();
 }
 
+// A GUI session that loads a robot of another dof mid-way: the recording names the new scenario
+// before its first cycle, and every cycle reads back with its own robot's dof.
+TEST(PlannerWorkerTest, RecordsTheScenarioItLoads) {
+  WorkerOptions o;
+  o.record_path = ::testing::TempDir() + "/worker_load.trec";
+  PlannerWorker worker(A1(), o);
+  std::string error;
+  ASSERT_TRUE(worker.Start(&error)) << error;
+  WaitFor(worker, [](const Snapshot& s) { return s.cycle >= 50; });
+  auto next = std::make_shared<const Scenario>(LoadScenario("e-prototype-line"));
+  const uint64_t n = worker.Submit([&](WorkerCommand* c) { c->load = next; });
+  WaitFor(worker, [&](const Snapshot& s) { return s.applied_command >= n && s.cycle >= 50; });
+  worker.Stop();
+
+  const Recording rec = LoadRecording(o.record_path);
+  ASSERT_EQ(rec.scenarios.size(), 2u);
+  EXPECT_EQ(rec.scenarios[0].name, "a1-moving-obstacles");
+  EXPECT_EQ(rec.scenarios[1].name, "e-prototype-line");
+  EXPECT_EQ(rec.scenarios[1].dof, 9);
+  const size_t first = rec.scenarios[1].first_cycle;
+  ASSERT_GE(first, 50u);
+  ASSERT_GE(rec.cycles.size(), first + 50);
+  for (size_t i = 0; i < rec.cycles.size(); ++i) {
+    ASSERT_EQ(rec.cycles[i].q.size(), i < first ? 15 : 9) << "cycle " << i;
+  }
+  // The new simulation starts at t = 0; the old one had run on.
+  EXPECT_GT(rec.cycles[first - 1].time, 0.0);
+  EXPECT_EQ(rec.cycles[first].time, 0.0);
+  EXPECT_EQ(rec.scenarios[1].time, 0.0);
+  bool load_event = false;
+  for (const RecordedEvent& e : rec.events) {
+    if (e.kind != "load") continue;
+    load_event = true;
+    EXPECT_EQ(e.cycle_index, first);
+    EXPECT_EQ(e.detail, "e-prototype-line");
+  }
+  EXPECT_TRUE(load_event);
+}
+
 }  // namespace
 }  // namespace tendril::app
