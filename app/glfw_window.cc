@@ -19,7 +19,8 @@ constexpr std::array<int, static_cast<int>(Key::kCount)> kGlfwKeys = {
     GLFW_KEY_ESCAPE, GLFW_KEY_R,       GLFW_KEY_P,         GLFW_KEY_S,     GLFW_KEY_N,
     GLFW_KEY_F,      GLFW_KEY_W,       GLFW_KEY_A,         GLFW_KEY_D,     GLFW_KEY_E,
     GLFW_KEY_X,      GLFW_KEY_Y,       GLFW_KEY_Z,         GLFW_KEY_1,     GLFW_KEY_2,
-    GLFW_KEY_3,      GLFW_KEY_4,       GLFW_KEY_EQUAL,     GLFW_KEY_MINUS, GLFW_KEY_F12};
+    GLFW_KEY_3,      GLFW_KEY_4,       GLFW_KEY_EQUAL,     GLFW_KEY_MINUS, GLFW_KEY_F12,
+    GLFW_KEY_END};
 
 int g_windows = 0;  // glfwInit / glfwTerminate pairing
 

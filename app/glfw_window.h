@@ -51,6 +51,7 @@ enum class Key {
   kEqual,
   kMinus,
   kF12,
+  kEnd,
   kCount
 };
 

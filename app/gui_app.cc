@@ -1,17 +1,16 @@
 #include "app/gui_app.h"
 
 #include <imgui.h>
-#include <sys/stat.h>
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <fstream>
 #include <iostream>
 
 #include "app/commands.h"
 #include "app/glfw_window.h"
+#include "app/gui_context.h"
 #include "app/gui_metrics.h"
 #include "app/gui_panels.h"
 #include "app/gui_scene.h"
@@ -53,10 +52,8 @@ class GuiApp {
   void WriteRecord(const Snapshot& s, const ViewProjection& vp);
 
   GuiOptions options_;
-  std::string ini_path_;
-  std::unique_ptr<GlfwWindow> window_;
-  std::unique_ptr<render::Renderer> renderer_;
-  std::unique_ptr<ImGuiLayer> imgui_;
+  GuiContext ctx_;
+  GlfwWindow* window_ = nullptr;  // ctx_'s
   std::unique_ptr<PlannerWorker> worker_;
   ViewController view_;
   Interaction interaction_;
@@ -97,35 +94,15 @@ bool GuiApp::Init() {
   wo.height = options_.height;
   wo.vsync = options_.vsync;
   wo.title = "Tendril - " + sc.name;
-  window_ = GlfwWindow::Create(wo, &error);
-  if (!window_) {
+  if (!ctx_.Open(wo, options_.msaa, &error)) {
     std::cerr << "tendril gui: " << error << "\n";
     return false;
   }
-  renderer_ = std::make_unique<render::Renderer>();
-  render::RenderOptions ro;
-  // llvmpipe and friends pay dearly for multisampling at 1280x800; the default skips it there.
-  const std::string gl = window_->Description();
-  const bool software = gl.find("llvmpipe") != std::string::npos ||
-                        gl.find("softpipe") != std::string::npos ||
-                        gl.find("swrast") != std::string::npos;
-  ro.samples = options_.msaa >= 0 ? options_.msaa : software ? 0 : 4;
-  if (!renderer_->Init(ro, &error)) {
-    std::cerr << "tendril gui: renderer: " << error << "\n";
-    return false;
-  }
-  imgui_ = std::make_unique<ImGuiLayer>();
-  if (!imgui_->Init(&error) || !window_->InitImGuiBackend()) {
-    std::cerr << "tendril gui: " << (error.empty() ? "ImGui GLFW backend failed" : error) << "\n";
-    return false;
-  }
+  window_ = &ctx_.window();
   const char* slices[] = {"none", "xy", "xz", "yz"};
   for (int i = 0; i < 4; ++i) {
     if (options_.slice == slices[i]) vis_.slice = static_cast<SlicePlane>(i);
   }
-  // Layout persists in the user's config folder.
-  ini_path_ = LayoutIniPath();
-  ImGui::GetIO().IniFilename = ini_path_.empty() ? nullptr : ini_path_.c_str();
 
   WorkerOptions wopt;
   wopt.rate_hz = options_.rate_hz;
@@ -146,11 +123,11 @@ bool GuiApp::Init() {
     std::cerr << "tendril gui: plant: " << error << "\n";
     return false;
   }
-  if (!options_.screenshot_at.empty()) {
-    const size_t colon = options_.screenshot_at.find(':');
-    screenshot_at_s_ = std::atof(options_.screenshot_at.substr(0, colon).c_str());
-    screenshot_path_ =
-        colon == std::string::npos ? "screenshot.png" : options_.screenshot_at.substr(colon + 1);
+  if (!options_.screenshot_at.empty() &&
+      !ParseScreenshotAt(options_.screenshot_at, &screenshot_at_s_, &screenshot_path_)) {
+    std::cerr << "tendril gui: --screenshot-at '" << options_.screenshot_at
+              << "': expected SECONDS:FILE\n";
+    return false;
   }
   std::cerr << "tendril gui: " << sc.name << " on " << window_->Description() << "\n";
   start_time_ = last_frame_start_ = window_->Time();
@@ -166,10 +143,7 @@ int GuiApp::Run() {
     snap_ = worker_->Latest();
     WriteRecord(*snap_, view_.Matrices(window_->width(), window_->height()));
   }
-  window_->ShutdownImGuiBackend();
-  imgui_.reset();
-  renderer_.reset();
-  window_.reset();
+  ctx_.Close();
   return kExitOk;
 }
 
@@ -227,17 +201,7 @@ void GuiApp::HandleMouse(const ViewProjection& vp) {
     if (was_dragging_target) SendWorld(true);
   }
   if (consumed || in.over_ui) return;
-
-  // Camera: left-drag orbits (Shift: pans), right or middle drag pans, the wheel zooms.
-  const Vec2 d(io.MouseDelta.x, io.MouseDelta.y);
-  if (std::isfinite(d.x()) && std::isfinite(d.y()) && d.norm() > 0) {
-    if (io.MouseDown[ImGuiMouseButton_Left] && !io.KeyShift) view_.OrbitPixels(d.x(), d.y());
-    if ((io.MouseDown[ImGuiMouseButton_Left] && io.KeyShift) ||
-        io.MouseDown[ImGuiMouseButton_Right] || io.MouseDown[ImGuiMouseButton_Middle]) {
-      view_.PanPixels(d.x(), d.y(), vp.height);
-    }
-  }
-  if (io.MouseWheel != 0) view_.ZoomSteps(io.MouseWheel);
+  CameraFromMouse(&view_, vp.height);
 }
 
 void GuiApp::HandleKeys(const Snapshot& s, const ViewProjection& vp) {
@@ -437,7 +401,7 @@ void GuiApp::Frame() {
 
   const int w = window_->width(), h = window_->height();
   window_->ImGuiNewFrame();
-  imgui_->BeginFrame(w, h, dt);
+  ctx_.imgui().BeginFrame(w, h, dt);
   const ViewProjection vp = view_.Matrices(w, h);
   HandleMouse(vp);
   HandleKeys(s, vp);
@@ -453,9 +417,9 @@ void GuiApp::Frame() {
   const double ts = window_->Time();
   const render::Scene scene = BuildGuiScene(s, world_, vis_, interaction_);
   scene_.Add((window_->Time() - ts) * 1e3);
-  renderer_->Draw(scene, view_.camera(), w, h);
+  ctx_.renderer().Draw(scene, view_.camera(), w, h);
   DrawOverlay(view_.Matrices(w, h), world_, vis_, interaction_);
-  imgui_->EndFrame();
+  ctx_.imgui().EndFrame();
 
   const double elapsed = t0 - start_time_;
   if (screenshot_at_s_ >= 0 && elapsed >= screenshot_at_s_) {
@@ -479,21 +443,6 @@ void GuiApp::Frame() {
 }
 
 }  // namespace
-
-std::string LayoutIniPath() {
-  std::string base;
-  if (const char* x = std::getenv("XDG_CONFIG_HOME"); x && *x) {
-    base = x;
-  } else if (const char* home = std::getenv("HOME"); home && *home) {
-    base = std::string(home) + "/.config";
-  } else {
-    return "";
-  }
-  mkdir(base.c_str(), 0755);
-  const std::string dir = base + "/tendril";
-  mkdir(dir.c_str(), 0755);
-  return dir + "/imgui.ini";
-}
 
 int RunGui(const GuiOptions& options) {
   GuiApp app(options);

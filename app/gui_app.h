@@ -32,8 +32,4 @@ struct GuiOptions {
 // Runs the GUI until the window closes or Ctrl+Q; returns the process exit code.
 int RunGui(const GuiOptions& options);
 
-// Where ImGui keeps the window layout: $XDG_CONFIG_HOME/tendril/imgui.ini, else
-// ~/.config/tendril/imgui.ini (the folder is created). Empty when neither is known.
-std::string LayoutIniPath();
-
 }  // namespace tendril::app

@@ -103,7 +103,7 @@ void GuiPanels::DrawControls(const Snapshot& s, WorldEdit* world, Interaction* i
     DrawWorld(s, world, interaction, out);
   }
   if (ImGui::CollapsingHeader("Plant")) DrawPlant(s, out);
-  if (ImGui::CollapsingHeader("View")) DrawView(vis, out);
+  if (ImGui::CollapsingHeader("View")) DrawViewPanel(vis, out);
   ImGui::End();
 }
 
@@ -327,7 +327,7 @@ void GuiPanels::DrawWorld(const Snapshot& s, WorldEdit* world, Interaction* inte
       "handles: along x/y/z, arrows/PgUp/PgDn: nudge");
 }
 
-void GuiPanels::DrawView(VisToggles* vis, PanelActions* out) {
+void DrawViewPanel(VisToggles* vis, PanelActions* out) {
   int slice = static_cast<int>(vis->slice);
   const char* slices[] = {"none", "xy", "xz", "yz"};
   ImGui::Combo("field slice", &slice, slices, 4);

@@ -48,6 +48,9 @@ struct PanelActions {
   std::string plant_tracker, plant_motors;
 };
 
+// The view toggles (layers, field slice) and camera presets; also the replay's.
+void DrawViewPanel(VisToggles* vis, PanelActions* out);
+
 class GuiPanels {
  public:
   GuiPanels();
@@ -63,7 +66,6 @@ class GuiPanels {
   void DrawScenario(const Snapshot& s, PanelActions* out);
   void DrawPlanner(const Snapshot& s, PanelActions* out);
   void DrawWorld(const Snapshot& s, WorldEdit* world, Interaction* interaction, PanelActions* out);
-  void DrawView(VisToggles* vis, PanelActions* out);
   void DrawPlant(const Snapshot& s, PanelActions* out);
 
   std::vector<std::string> scenarios_;

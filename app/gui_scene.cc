@@ -29,6 +29,26 @@ const render::Color kSelected(0.98f, 0.8f, 0.1f, 1.0f);
 
 }  // namespace
 
+SceneStyle GuiSceneStyle(const VisToggles& vis) {
+  SceneStyle style;
+  style.tendons = vis.tendons;
+  style.psps = vis.psps;
+  style.slice = vis.slice;
+  // Rebuilt and uploaded every frame: 40 x 40 nodes keep the colour smooth at a third of the
+  // default's vertices (the slice is the costliest layer on llvmpipe).
+  style.slice_resolution = 40;
+  return style;
+}
+
+void ApplyToggles(const VisToggles& vis, render::Scene* scene) {
+  if (!vis.slice_arrows) scene->slice.arrows.clear();
+  scene->show_ground = vis.ground;
+  scene->show_axes = vis.axes;
+  if (!vis.shells) {
+    for (render::SceneObstacle& o : scene->obstacles) o.influence_radius = 0;
+  }
+}
+
 SceneInputs GuiSceneInputs(const Snapshot& s, const WorldEdit& world, const VisToggles& vis) {
   SceneInputs in;
   for (const ObstacleState& o : world.obstacles)
@@ -44,23 +64,14 @@ SceneInputs GuiSceneInputs(const Snapshot& s, const WorldEdit& world, const VisT
 
 render::Scene BuildGuiScene(const Snapshot& s, const WorldEdit& world, const VisToggles& vis,
                             const Interaction& interaction) {
-  SceneStyle style;
-  style.tendons = vis.tendons;
-  style.psps = vis.psps;
-  style.slice = vis.slice;
-  // Rebuilt and uploaded every frame: 40 x 40 nodes keep the colour smooth at a third of the
-  // default's vertices (the slice is the costliest layer on llvmpipe).
-  style.slice_resolution = 40;
-  render::Scene scene = BuildScene(s.scenario->robot, s.q, GuiSceneInputs(s, world, vis), style);
-  if (!vis.slice_arrows) scene.slice.arrows.clear();
-  scene.show_ground = vis.ground;
-  scene.show_axes = vis.axes;
+  render::Scene scene =
+      BuildScene(s.scenario->robot, s.q, GuiSceneInputs(s, world, vis), GuiSceneStyle(vis));
+  ApplyToggles(vis, &scene);
 
   // Highlights: hovered objects lighter, the selection in amber.
   const PickId hover = interaction.hover(), sel = interaction.selected();
   for (int i = 0; i < static_cast<int>(scene.obstacles.size()); ++i) {
     render::SceneObstacle& o = scene.obstacles[i];
-    if (!vis.shells) o.influence_radius = 0;
     const PickId id{PickKind::kObstacle, i};
     if (id == sel) {
       o.color = kSelected;

@@ -12,6 +12,10 @@
 
 namespace tendril::app {
 
+// The scene style and the toggles applied after building, shared by the GUI and its replay.
+SceneStyle GuiSceneStyle(const VisToggles& vis);
+void ApplyToggles(const VisToggles& vis, render::Scene* scene);
+
 SceneInputs GuiSceneInputs(const Snapshot& s, const WorldEdit& world, const VisToggles& vis);
 render::Scene BuildGuiScene(const Snapshot& s, const WorldEdit& world, const VisToggles& vis,
                             const Interaction& interaction);

@@ -60,17 +60,21 @@ JsonWriter& JsonWriter::Key(const std::string& key) {
   return *this;
 }
 
-JsonWriter& JsonWriter::Value(double v) {
+JsonWriter& JsonWriter::Number(double v, int digits) {
   BeforeValue();
   if (!std::isfinite(v)) {
     out_ << "null";
   } else {
     char buf[32];
-    std::snprintf(buf, sizeof buf, "%.9g", v);
+    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
     out_ << buf;
   }
   return *this;
 }
+
+JsonWriter& JsonWriter::Exact(double v) { return Number(v, 17); }
+
+JsonWriter& JsonWriter::Value(double v) { return Number(v, 9); }
 
 JsonWriter& JsonWriter::Value(long long v) {
   BeforeValue();

@@ -16,7 +16,8 @@ class JsonWriter {
   JsonWriter& BeginArray();
   JsonWriter& EndArray();
   JsonWriter& Key(const std::string& key);
-  JsonWriter& Value(double v);  // non-finite values are written as null
+  JsonWriter& Value(double v);  // 9 significant digits; non-finite values are written as null
+  JsonWriter& Exact(double v);  // 17 significant digits: reads back to the same double
   JsonWriter& Value(long long v);
   JsonWriter& Value(int v) { return Value(static_cast<long long>(v)); }
   JsonWriter& Value(size_t v) { return Value(static_cast<long long>(v)); }
@@ -39,6 +40,7 @@ class JsonWriter {
   static std::string Escape(const std::string& s);
 
  private:
+  JsonWriter& Number(double v, int digits);
   void BeforeValue();
   void Newline();
   std::ostream& out_;
