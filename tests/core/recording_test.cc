@@ -1,11 +1,13 @@
-// Recordings: round trip, truncation, foreign files, determinism.
+// Recordings: round trip, truncation, foreign files, determinism, scenario switches, version 1.
 #include "core/recording.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstring>
 #include <fstream>
 #include <iterator>
+#include <memory>
 
 #include "core/config_error.h"
 
@@ -93,6 +95,266 @@ TEST(Recording, SameScenarioAndSeedGiveBitIdenticalFiles) {
   const std::string a = Record(1.0, ::testing::TempDir() + "/d1.trec");
   const std::string b = Record(1.0, ::testing::TempDir() + "/d2.trec");
   EXPECT_EQ(Slurp(a), Slurp(b));
+}
+
+// A GUI session as the worker records it: `n1` cycles of a1-moving-obstacles (paper-sim, 15
+// actuators), then a load of e-prototype-line (prototype, 9 actuators) and `n2` cycles of it.
+// `q` receives every cycle's actuator vector as written.
+constexpr long long kCyclesBefore = 120, kCyclesAfter = 80;
+
+std::string RecordTwoScenarios(const std::string& path, std::vector<VecQ>* q = nullptr) {
+  RecordingWriter w;
+  std::string error;
+  auto sim = std::make_unique<Simulation>(LoadScenario("a1-moving-obstacles"));
+  EXPECT_TRUE(sim->Start(nullptr));
+  EXPECT_TRUE(w.Open(path, *sim, &error)) << error;
+  for (long long c = 0; c < kCyclesBefore + kCyclesAfter; ++c) {
+    if (c == kCyclesBefore) {  // the worker's load: new simulation, event, scenario record
+      sim->Stop();
+      sim = std::make_unique<Simulation>(LoadScenario("e-prototype-line"));
+      EXPECT_TRUE(sim->Start(nullptr));
+      w.WriteEvent(sim->time(), "load", "e-prototype-line");
+      w.WriteScenario(*sim);
+    }
+    sim->Step();
+    w.WriteCycle(*sim);
+    if (q) q->push_back(sim->reading().q);
+    if (c == 10) w.WriteEvent(sim->time(), "drag", "obstacle 1 to (0.1, 0, 0.3)");
+  }
+  w.Close();
+  return path;
+}
+
+struct RecordSpan {
+  unsigned char type;
+  size_t begin, end;  // bytes [begin, end) of the whole record
+};
+
+// The records of a well-formed recording, by walking its layout.
+std::vector<RecordSpan> Records(const std::string& bytes) {
+  unsigned hlen = 0;
+  std::memcpy(&hlen, bytes.data() + 12, 4);
+  std::vector<RecordSpan> spans;
+  for (size_t i = 16 + hlen; i + 5 <= bytes.size();) {
+    unsigned len = 0;
+    std::memcpy(&len, bytes.data() + i + 1, 4);
+    spans.push_back({static_cast<unsigned char>(bytes[i]), i, i + 5 + len + 4});
+    i = spans.back().end;
+  }
+  return spans;
+}
+
+RecordSpan ScenarioRecord(const std::string& bytes) {
+  for (const RecordSpan& r : Records(bytes)) {
+    if (r.type == 3) return r;
+  }
+  ADD_FAILURE() << "no scenario record";
+  return {0, 0, 0};
+}
+
+std::string WriteBytes(const std::string& name, const std::string& bytes) {
+  const std::string path = ::testing::TempDir() + "/" + name;
+  std::ofstream(path, std::ios::binary) << bytes;
+  return path;
+}
+
+std::string WithVersion(std::string bytes, unsigned version) {
+  std::memcpy(&bytes[8], &version, 4);
+  return bytes;
+}
+
+TEST(Recording, ScenarioSwitchToAnotherDofReadsBackEveryCycle) {
+  std::vector<VecQ> written;
+  const std::string path = RecordTwoScenarios(::testing::TempDir() + "/two.trec", &written);
+  const Recording rec = LoadRecording(path);
+  EXPECT_FALSE(rec.truncated);
+  EXPECT_EQ(rec.header.version, kRecordingVersion);
+  EXPECT_EQ(rec.header.scenario, "a1-moving-obstacles");  // the header stays the first part's
+  EXPECT_EQ(rec.header.dof, 15);
+  ASSERT_EQ(rec.scenarios.size(), 2u);
+  EXPECT_EQ(rec.scenarios[0].first_cycle, 0u);
+  EXPECT_EQ(rec.scenarios[0].time, 0.0);
+  EXPECT_EQ(rec.scenarios[0].name, "a1-moving-obstacles");
+  EXPECT_EQ(rec.scenarios[0].robot, "paper-sim");
+  EXPECT_EQ(rec.scenarios[0].dof, 15);
+  EXPECT_EQ(rec.scenarios[0].yaml, rec.header.scenario_yaml);
+  EXPECT_EQ(rec.scenarios[1].first_cycle, static_cast<size_t>(kCyclesBefore));
+  EXPECT_EQ(rec.scenarios[1].time, 0.0);  // the new simulation starts at t = 0
+  EXPECT_EQ(rec.scenarios[1].name, "e-prototype-line");
+  EXPECT_EQ(rec.scenarios[1].robot, "prototype");
+  EXPECT_EQ(rec.scenarios[1].dof, 9);
+  ASSERT_EQ(rec.cycles.size(), written.size());
+  for (size_t i = 0; i < rec.cycles.size(); ++i) {
+    const int dof = i < static_cast<size_t>(kCyclesBefore) ? 15 : 9;
+    ASSERT_EQ(rec.cycles[i].q.size(), dof) << "cycle " << i;
+    ASSERT_EQ(rec.cycles[i].qdot.size(), dof) << "cycle " << i;
+    EXPECT_EQ(rec.cycles[i].q, written[i]) << "cycle " << i;
+  }
+  EXPECT_EQ(rec.cycles[kCyclesBefore - 1].obstacles.size(), 2u);
+  EXPECT_EQ(rec.cycles[kCyclesBefore].obstacles.size(), 1u);
+
+  EXPECT_EQ(rec.ScenarioIndexOf(0), 0u);
+  EXPECT_EQ(rec.ScenarioIndexOf(kCyclesBefore - 1), 0u);
+  EXPECT_EQ(rec.ScenarioIndexOf(kCyclesBefore), 1u);
+  EXPECT_EQ(rec.ScenarioIndexOf(rec.cycles.size() - 1), 1u);
+  EXPECT_EQ(rec.ScenarioIndexOf(rec.cycles.size() + 100), 1u);
+  EXPECT_EQ(Recording().ScenarioIndexOf(5), 0u);
+}
+
+TEST(Recording, ScenarioIndexOfSkipsPartsWithoutCycles) {
+  Recording rec;
+  rec.scenarios.resize(4);
+  rec.scenarios[1].first_cycle = 10;
+  rec.scenarios[2].first_cycle = 10;  // loaded twice while paused: part 1 ran no cycle
+  rec.scenarios[3].first_cycle = 30;
+  EXPECT_EQ(rec.ScenarioIndexOf(9), 0u);
+  EXPECT_EQ(rec.ScenarioIndexOf(10), 2u);
+  EXPECT_EQ(rec.ScenarioIndexOf(29), 2u);
+  EXPECT_EQ(rec.ScenarioIndexOf(30), 3u);
+}
+
+TEST(Recording, EventsKnowHowManyCyclesPrecedeThem) {
+  const Recording rec = LoadRecording(RecordTwoScenarios(::testing::TempDir() + "/ev.trec"));
+  ASSERT_EQ(rec.events.size(), 2u);
+  EXPECT_EQ(rec.events[0].kind, "drag");
+  EXPECT_EQ(rec.events[0].cycle_index, 11u);  // written after the 11th cycle
+  EXPECT_EQ(rec.events[1].kind, "load");
+  EXPECT_EQ(rec.events[1].cycle_index, static_cast<size_t>(kCyclesBefore));
+  EXPECT_EQ(rec.events[1].cycle_index, rec.scenarios[1].first_cycle);
+}
+
+TEST(Recording, CycleOfTheWrongDofIsAClearError) {
+  // Without its scenario record, the prototype's cycles claim to be paper-sim's.
+  const std::string bytes = Slurp(RecordTwoScenarios(::testing::TempDir() + "/nodof.trec"));
+  const RecordSpan sr = ScenarioRecord(bytes);
+  const std::string path =
+      WriteBytes("no-scenario-record.trec", bytes.substr(0, sr.begin) + bytes.substr(sr.end));
+  try {
+    LoadRecording(path);
+    FAIL() << "a 9-actuator cycle accepted under a 15-actuator scenario";
+  } catch (const ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(path), std::string::npos) << what;
+    EXPECT_NE(what.find("record "), std::string::npos) << what;
+    EXPECT_NE(what.find("at byte " + std::to_string(sr.begin)), std::string::npos) << what;
+    EXPECT_NE(what.find("9 actuators"), std::string::npos) << what;
+    EXPECT_NE(what.find("a1-moving-obstacles"), std::string::npos) << what;
+  }
+}
+
+TEST(Recording, TruncatedInsideTheScenarioRecordKeepsTheCyclesBeforeIt) {
+  const std::string bytes = Slurp(RecordTwoScenarios(::testing::TempDir() + "/cutsc.trec"));
+  const RecordSpan sr = ScenarioRecord(bytes);
+  for (size_t cut : {sr.begin + 3, (sr.begin + sr.end) / 2, sr.end - 1}) {
+    const Recording rec = LoadRecording(WriteBytes("cut-scenario.trec", bytes.substr(0, cut)));
+    EXPECT_TRUE(rec.truncated) << cut;
+    EXPECT_EQ(rec.cycles.size(), static_cast<size_t>(kCyclesBefore)) << cut;
+    EXPECT_EQ(rec.scenarios.size(), 1u) << cut;
+    ASSERT_EQ(rec.events.size(), 2u) << cut;  // the drag and the load before it
+    EXPECT_EQ(rec.events[1].kind, "load");
+  }
+  // Cut right after it: the new scenario is known, none of its cycles.
+  const Recording rec = LoadRecording(WriteBytes("cut-after.trec", bytes.substr(0, sr.end + 2)));
+  EXPECT_TRUE(rec.truncated);
+  ASSERT_EQ(rec.scenarios.size(), 2u);
+  EXPECT_EQ(rec.scenarios[1].first_cycle, rec.cycles.size());
+}
+
+TEST(Recording, CorruptScenarioRecordIsRejected) {
+  std::string bytes = Slurp(RecordTwoScenarios(::testing::TempDir() + "/badsc.trec"));
+  const RecordSpan sr = ScenarioRecord(bytes);
+  bytes[(sr.begin + sr.end) / 2] ^= 0x5A;
+  try {
+    LoadRecording(WriteBytes("bad-scenario.trec", bytes));
+    FAIL() << "corrupt scenario record accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("CRC"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Recording, ReadsVersion1Files) {
+  // Version 1 had the same layout without scenario records.
+  const std::string v2 = Slurp(Record(0.2, ::testing::TempDir() + "/v2.trec"));
+  const Recording now = LoadRecording(::testing::TempDir() + "/v2.trec");
+  const Recording old = LoadRecording(WriteBytes("v1.trec", WithVersion(v2, 1)));
+  EXPECT_EQ(old.header.version, 1u);
+  EXPECT_EQ(old.header.scenario, "a1-moving-obstacles");
+  ASSERT_EQ(old.scenarios.size(), 1u);
+  EXPECT_EQ(old.scenarios[0].dof, 15);
+  EXPECT_EQ(old.scenarios[0].yaml, now.header.scenario_yaml);
+  ASSERT_EQ(old.cycles.size(), now.cycles.size());
+  for (size_t i = 0; i < old.cycles.size(); ++i) EXPECT_EQ(old.cycles[i].q, now.cycles[i].q);
+  ASSERT_EQ(old.events.size(), 1u);
+  EXPECT_EQ(old.events[0].cycle_index, 11u);
+
+  // Version 1 knows no scenario records, and later versions are refused by name.
+  const std::string two = Slurp(RecordTwoScenarios(::testing::TempDir() + "/v1two.trec"));
+  EXPECT_THROW(LoadRecording(WriteBytes("v1-with-scenario.trec", WithVersion(two, 1))),
+               ConfigError);
+  try {
+    LoadRecording(WriteBytes("v3.trec", WithVersion(v2, kRecordingVersion + 1)));
+    FAIL() << "a future version accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("version 3"), std::string::npos) << e.what();
+  }
+}
+
+void ExpectSameScenario(const Scenario& got, const Scenario& want) {
+  EXPECT_EQ(got.name, want.name);
+  EXPECT_EQ(got.robot.name, want.robot.name);
+  EXPECT_EQ(got.robot.dof(), want.robot.dof());
+  EXPECT_EQ(got.planner.method, want.planner.method);
+  EXPECT_DOUBLE_EQ(got.planner.k, want.planner.k);
+  EXPECT_DOUBLE_EQ(got.planner.eta, want.planner.eta);
+  EXPECT_DOUBLE_EQ(got.planner.rho0, want.planner.rho0);
+  EXPECT_DOUBLE_EQ(got.planner.sigma, want.planner.sigma);
+  EXPECT_DOUBLE_EQ(got.planner.mu, want.planner.mu);
+  EXPECT_EQ(got.planner.psp_per_segment, want.planner.psp_per_segment);
+  EXPECT_DOUBLE_EQ(got.sim.dt, want.sim.dt);
+  EXPECT_DOUBLE_EQ(got.sim.tracker_noise, want.sim.tracker_noise);
+  EXPECT_LT((got.initial_q - want.initial_q).norm(), 1e-9);
+  EXPECT_LT((got.target.position - want.target.position).norm(), 1e-9);
+  ASSERT_EQ(got.obstacles.size(), want.obstacles.size());
+  for (size_t b = 0; b < got.obstacles.size(); ++b) {
+    EXPECT_LT((got.obstacles[b].center - want.obstacles[b].center).norm(), 1e-12);
+    EXPECT_DOUBLE_EQ(got.obstacles[b].radius, want.obstacles[b].radius);
+    EXPECT_LT((got.obstacles[b].velocity - want.obstacles[b].velocity).norm(), 1e-12);
+    EXPECT_EQ(got.obstacles[b].mesh, want.obstacles[b].mesh);
+  }
+}
+
+TEST(Recording, RecordedScenariosLoadBack) {
+  const Recording rec = LoadRecording(RecordTwoScenarios(::testing::TempDir() + "/load.trec"));
+  ASSERT_EQ(rec.scenarios.size(), 2u);
+  const Scenario a = LoadRecordedScenario(rec.scenarios[0]);
+  const Scenario e = LoadRecordedScenario(rec.scenarios[1]);
+  ExpectSameScenario(a, LoadScenario("a1-moving-obstacles"));
+  ExpectSameScenario(e, LoadScenario("e-prototype-line"));
+  EXPECT_EQ(e.file, "");
+}
+
+TEST(Recording, RecordedScenarioThatDoesNotLoadNamesItself) {
+  RecordedScenario s;
+  s.name = "lost";
+  s.dof = 15;
+  s.yaml = "name: lost\nrobot: no-such-robot\ntarget: {position: [0, 0, 0.3]}\n";
+  try {
+    LoadRecordedScenario(s);
+    FAIL() << "a scenario with a missing robot loaded";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("recorded scenario 'lost'"), std::string::npos)
+        << e.what();
+  }
+  s.yaml = "name: [unclosed\n";
+  EXPECT_THROW(LoadRecordedScenario(s), ConfigError);
+  // A robot whose file changed since the recording: the dof no longer fits its cycles.
+  s.yaml = ScenarioToYaml(LoadScenario("e-prototype-line"));
+  try {
+    LoadRecordedScenario(s);
+    FAIL() << "a 9-actuator robot accepted for a 15-actuator part";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("actuators"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Crc32, CheckValue) {
