@@ -1,13 +1,12 @@
 // `tendril replay FILE` (headless: --info, --screenshots DIR --every S) and
 // `tendril plot FILE --figure distances|strains|tip --out F.png [--csv F]`.
 #include <sys/stat.h>
-#include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
-#include <cstdlib>
-#include <fstream>
 #include <iostream>
 #include <memory>
+#include <vector>
 
 #include "app/cli_parse.h"
 #include "app/commands.h"
@@ -24,27 +23,21 @@
 namespace tendril::app {
 namespace {
 
-// The scenario a recording was made from (its header carries the whole file).
-Scenario ScenarioOf(const Recording& rec) {
-  char path[] = "/tmp/tendril-replay-XXXXXX.yaml";
-  const int fd = mkstemps(path, 5);
-  if (fd < 0) throw ConfigError("cannot create a temporary file for the recorded scenario");
-  { std::ofstream(path) << rec.header.scenario_yaml; }
-  close(fd);
-  try {
-    Scenario sc = LoadScenario(path);
-    unlink(path);
-    return sc;
-  } catch (...) {
-    unlink(path);
-    throw;
-  }
-}
-
-bool LoadFor(const std::string& cmd, const std::string& file, Recording* rec, Scenario* sc) {
+// Loads `file` and the scenario of each of its parts (rec->scenarios[p] -> (*scenarios)[p]),
+// so that every cycle is shown with its own robot and obstacle meshes.
+bool LoadFor(const std::string& cmd, const std::string& file, Recording* rec,
+             std::vector<Scenario>* scenarios) {
   try {
     *rec = LoadRecording(file);
-    *sc = ScenarioOf(*rec);
+    scenarios->clear();
+    for (const RecordedScenario& part : rec->scenarios) {
+      try {
+        scenarios->push_back(LoadRecordedScenario(part));
+      } catch (const ConfigError& e) {
+        throw ConfigError(file + ": the scenario from cycle " + std::to_string(part.first_cycle) +
+                          " does not load: " + e.what());
+      }
+    }
   } catch (const ConfigError& e) {
     std::cerr << "tendril " << cmd << ": " << e.what() << "\n";
     return false;
@@ -54,12 +47,45 @@ bool LoadFor(const std::string& cmd, const std::string& file, Recording* rec, Sc
     std::cerr << "tendril " << cmd << ": " << file << ": the recording holds no cycles\n";
     return false;
   }
-  if (sc->robot.dof() != rec->header.dof) {
-    std::cerr << "tendril " << cmd << ": " << file << ": robot '" << sc->robot.name << "' has "
-              << sc->robot.dof() << " actuators, the recording " << rec->header.dof << "\n";
-    return false;
-  }
   return true;
+}
+
+// Cycles [begin, end) of the part that `rec`'s first cycle belongs to (parts without cycles,
+// e.g. a scenario loaded and replaced while paused, are skipped).
+struct Part {
+  size_t index = 0, begin = 0, end = 0;
+};
+Part FirstPart(const Recording& rec) {
+  Part p;
+  p.index = rec.ScenarioIndexOf(0);
+  p.end = rec.cycles.size();
+  for (size_t k = p.index + 1; k < rec.scenarios.size(); ++k) {
+    if (rec.scenarios[k].first_cycle > 0) {
+      p.end = std::min(p.end, rec.scenarios[k].first_cycle);
+      break;
+    }
+  }
+  return p;
+}
+
+// A recording of the cycles and events of one part only, as if it had been recorded alone.
+Recording Slice(const Recording& rec, const Part& part) {
+  Recording out;
+  out.header = rec.header;
+  RecordedScenario sc = rec.scenarios[part.index];
+  sc.first_cycle = 0;
+  out.scenarios.push_back(sc);
+  out.cycles.assign(rec.cycles.begin() + part.begin, rec.cycles.begin() + part.end);
+  for (RecordedEvent e : rec.events) {
+    // An event between two parts (the "load") belongs to the later one.
+    const bool last = part.end == rec.cycles.size();
+    if (e.cycle_index < part.begin || (e.cycle_index >= part.end && !last)) continue;
+    e.cycle_index -= part.begin;
+    out.events.push_back(e);
+  }
+  out.truncated = rec.truncated && part.end == rec.cycles.size();
+  out.warning = out.truncated ? rec.warning : "";
+  return out;
 }
 
 struct ReplayOptions {
@@ -70,18 +96,35 @@ struct ReplayOptions {
   std::string size = "1280x720";
 };
 
-void PrintInfo(const Recording& rec) {
+void PrintInfo(const Recording& rec, const std::vector<Scenario>& scenarios) {
+  // Simulated time: one step of its scenario's dt per cycle (the clock restarts at a load).
+  double duration = 0;
+  for (size_t p = 0; p < rec.scenarios.size(); ++p) {
+    const size_t begin = std::min(rec.scenarios[p].first_cycle, rec.cycles.size());
+    const size_t end = p + 1 < rec.scenarios.size()
+                           ? std::min(rec.scenarios[p + 1].first_cycle, rec.cycles.size())
+                           : rec.cycles.size();
+    duration += static_cast<double>(end - begin) * scenarios[p].sim.dt;
+  }
   JsonWriter w(std::cout);
   w.BeginObject();
   w.Field("version", static_cast<int>(rec.header.version));
   w.Field("robot", rec.header.robot).Field("scenario", rec.header.scenario);
   w.Field("planner", rec.header.planner).Field("build", rec.header.build);
   w.Field("cycles", rec.cycles.size()).Field("events", rec.events.size());
-  w.Field("duration_s", rec.cycles.back().time - rec.cycles.front().time + rec.header.dt);
+  w.Field("duration_s", duration);
   w.Field("truncated", rec.truncated);
+  w.Key("scenarios").BeginArray();
+  for (const RecordedScenario& s : rec.scenarios) {
+    w.BeginObject().Field("name", s.name).Field("robot", s.robot);
+    w.Field("from_cycle", s.first_cycle).Field("at_s", s.time);
+    w.EndObject();
+  }
+  w.EndArray();
   w.Key("event_list").BeginArray();
   for (const RecordedEvent& e : rec.events) {
-    w.BeginObject().Field("at_s", e.time).Field("kind", e.kind).Field("detail", e.detail);
+    w.BeginObject().Field("at_s", e.time).Field("cycle", e.cycle_index);
+    w.Field("kind", e.kind).Field("detail", e.detail);
     w.EndObject();
   }
   w.EndArray();
@@ -90,10 +133,10 @@ void PrintInfo(const Recording& rec) {
 
 int Replay(const ReplayOptions& opt) {
   Recording rec;
-  Scenario sc;
-  if (!LoadFor("replay", opt.file, &rec, &sc)) return kExitUsage;
+  std::vector<Scenario> scenarios;
+  if (!LoadFor("replay", opt.file, &rec, &scenarios)) return kExitUsage;
   if (opt.info || opt.screenshots.empty()) {
-    PrintInfo(rec);
+    PrintInfo(rec, scenarios);
     if (opt.screenshots.empty() && !opt.info) {
       std::cerr << "tendril replay: headless; add --screenshots DIR to render frames, or open "
                    "the GUI replay with a display\n";
@@ -118,28 +161,41 @@ int Replay(const ReplayOptions& opt) {
   }
   SceneStyle style;
   SceneInputs in;
-  in.params = sc.planner;
   in.has_target = true;
   render::Camera camera;
   bool framed = false;
-  double next = rec.cycles.front().time;
+  double next = 0;
   int index = 0;
+  size_t part = rec.scenarios.size();  // none yet
+  const Scenario* sc = nullptr;
   for (size_t i = 0; i < rec.cycles.size(); ++i) {
     const RecordedCycle& c = rec.cycles[i];
+    // Each cycle is drawn with its part's robot and meshes. A new part (a load) starts its own
+    // target path and camera; its clock, like a reset's, restarts at 0.
+    if (const size_t p = rec.ScenarioIndexOf(i); p != part) {
+      part = p;
+      sc = &scenarios[p];
+      in.params = sc->planner;
+      in.target_path.clear();
+      framed = false;
+      next = c.time;
+    } else if (c.time < rec.cycles[i - 1].time) {
+      next = c.time;
+    }
     if (i % 20 == 0) in.target_path.push_back(c.target);
     if (c.time + 1e-9 < next && i + 1 != rec.cycles.size()) continue;
     in.target = c.target;
     in.obstacles.clear();
     for (size_t b = 0; b < c.obstacles.size(); ++b) {
-      const std::string mesh = b < sc.obstacles.size() ? sc.obstacles[b].mesh : "";
+      const std::string mesh = b < sc->obstacles.size() ? sc->obstacles[b].mesh : "";
       in.obstacles.push_back({c.obstacles[b].center, c.obstacles[b].radius, mesh});
     }
-    if (!framed) camera = FrameCamera(sc.robot, c.q, in), framed = true;
-    const render::Scene scene = BuildScene(sc.robot, c.q, in, style);
+    if (!framed) camera = FrameCamera(sc->robot, c.q, in), framed = true;
+    const render::Scene scene = BuildScene(sc->robot, c.q, in, style);
     MetricsPanelData panel;
     panel.title = "Tendril replay";
-    panel.scenario = rec.header.scenario;
-    panel.planner = rec.header.planner;
+    panel.scenario = sc->name;
+    panel.planner = PlannerMethodName(sc->planner.method);
     panel.time_s = c.time;
     panel.tip_error_m = (c.tip - c.target).norm();
     panel.has_slice = scene.slice.visible;
@@ -185,9 +241,19 @@ int Plot(const PlotOptions& opt) {
     std::cerr << "tendril plot: give --out F.png and/or --csv F.csv\n";
     return kExitUsage;
   }
-  Recording rec;
-  Scenario sc;
-  if (!LoadFor("plot", opt.file, &rec, &sc)) return kExitUsage;
+  Recording all;
+  std::vector<Scenario> scenarios;
+  if (!LoadFor("plot", opt.file, &all, &scenarios)) return kExitUsage;
+  // A figure is of one robot and world: the first part, when the operator loaded others.
+  const Part first = FirstPart(all);
+  if (first.end < all.cycles.size()) {
+    const RecordedScenario& to = all.scenarios[all.ScenarioIndexOf(first.end)];
+    std::cerr << "tendril plot: warning: " << opt.file << ": the recording switches to scenario '"
+              << to.name << "' at cycle " << first.end << "; plotting cycles 0.." << first.end - 1
+              << " of scenario '" << all.scenarios[first.index].name << "'\n";
+  }
+  const Recording rec = Slice(all, first);
+  const Scenario& sc = scenarios[first.index];
   const PlotSpec plot = MakeFigure(rec, sc.robot, figure);
   if (figure == Figure::kDistances && plot.series.empty()) {
     std::cerr << "tendril plot: " << opt.file << ": the recording has no obstacles\n";

@@ -1,12 +1,15 @@
 // Record -> replay -> plot, as a user runs them.
+#include <dirent.h>
 #include <gtest/gtest.h>
 
 #include <array>
 #include <cstdio>
 #include <fstream>
+#include <memory>
 #include <string>
 
 #include "app/png_io.h"
+#include "core/recording.h"
 #include "tests/app/tendril_process.h"
 
 namespace {
@@ -67,6 +70,69 @@ TEST(ReplayCli, RendersFramesHeadless) {
       0)
       << out;
   EXPECT_NE(out.find("\"frames\": 3"), std::string::npos) << out;
+}
+
+// What the worker writes when the operator loads another robot mid-session (0.3 s of
+// a1-moving-obstacles, 15 actuators, then 0.3 s of e-prototype-line, 9).
+std::string RecordSwitch(const std::string& path) {
+  using namespace tendril;
+  RecordingWriter w;
+  std::string error;
+  auto sim = std::make_unique<Simulation>(LoadScenario("a1-moving-obstacles"));
+  EXPECT_TRUE(sim->Start(&error)) << error;
+  EXPECT_TRUE(w.Open(path, *sim, &error)) << error;
+  for (int c = 0; c < 600; ++c) {
+    if (c == 300) {
+      sim->Stop();
+      sim = std::make_unique<Simulation>(LoadScenario("e-prototype-line"));
+      EXPECT_TRUE(sim->Start(&error)) << error;
+      w.WriteEvent(sim->time(), "load", "e-prototype-line");
+      w.WriteScenario(*sim);
+    }
+    sim->Step();
+    w.WriteCycle(*sim);
+  }
+  w.Close();
+  return path;
+}
+
+int CountFiles(const std::string& dir) {
+  int n = 0;
+  if (DIR* d = opendir(dir.c_str())) {
+    while (dirent* e = readdir(d)) n += e->d_name[0] != '.';
+    closedir(d);
+  }
+  return n;
+}
+
+TEST(ReplayCli, RecordingThatSwitchesScenarioReplaysAndPlotsEachPart) {
+  const std::string dir = ::testing::TempDir();
+  const std::string rec = RecordSwitch(dir + "/switch.trec");
+  std::string out;
+  ASSERT_EQ(Tendril("replay " + rec + " --info", &out), 0) << out;
+  EXPECT_NE(out.find("\"cycles\": 600"), std::string::npos) << out;
+  EXPECT_NE(out.find("\"name\": \"e-prototype-line\",\n      \"robot\": \"prototype\",\n      "
+                     "\"from_cycle\": 300"),
+            std::string::npos)
+      << out;
+  EXPECT_NE(out.find("\"duration_s\": 0.6"), std::string::npos) << out;
+
+  // Each part from its own start (the clock restarts at the load): 0, 0.1, 0.2 s of each, and
+  // the last cycle; the prototype's frames with its own one-segment robot.
+  const std::string frames = dir + "/switch_frames";
+  ASSERT_EQ(
+      Tendril("replay " + rec + " --screenshots " + frames + " --every 0.1 --size 160x120", &out),
+      0)
+      << out;
+  EXPECT_NE(out.find("\"frames\": 7"), std::string::npos) << out;
+  EXPECT_EQ(CountFiles(frames), 7);
+
+  // A figure is of one robot: the first part, with a warning that names the switch.
+  const std::string csv = dir + "/switch_strains.csv";
+  ASSERT_EQ(Tendril("plot " + rec + " --figure strains --csv " + csv, &out), 0) << out;
+  EXPECT_NE(out.find("plotting cycles 0..299 of scenario 'a1-moving-obstacles'"), std::string::npos)
+      << out;
+  EXPECT_NE(out.find("\"series\": 9"), std::string::npos) << out;  // 3 segments x 3 tendons
 }
 
 }  // namespace
