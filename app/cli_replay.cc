@@ -1,18 +1,22 @@
-// `tendril replay FILE` (headless: --info, --screenshots DIR --every S) and
+// `tendril replay FILE` (the timeline window with a display; headless: --info, --screenshots
+// DIR --every S) and
 // `tendril plot FILE --figure distances|strains|tip --out F.png [--csv F]`.
 #include <sys/stat.h>
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <memory>
 #include <vector>
 
 #include "app/cli_parse.h"
 #include "app/commands.h"
+#include "app/gui_replay.h"
 #include "app/headless_renderer.h"
 #include "app/plot_render.h"
 #include "app/png_io.h"
+#include "app/replay_timeline.h"
 #include "app/scene_builder.h"
 #include "core/config_error.h"
 #include "core/figures.h"
@@ -94,7 +98,16 @@ struct ReplayOptions {
   std::string screenshots;
   double every = 1.0;
   std::string size = "1280x720";
+  bool headless = false;        // never open the window
+  ReplayGuiOptions gui;         // the window's (with a display)
+  bool no_vsync = false;
 };
+
+bool HaveDisplay() {
+  const char* x = std::getenv("DISPLAY");
+  const char* wl = std::getenv("WAYLAND_DISPLAY");
+  return (x && *x) || (wl && *wl);
+}
 
 void PrintInfo(const Recording& rec, const std::vector<Scenario>& scenarios) {
   // Simulated time: one step of its scenario's dt per cycle (the clock restarts at a load).
@@ -135,11 +148,28 @@ int Replay(const ReplayOptions& opt) {
   Recording rec;
   std::vector<Scenario> scenarios;
   if (!LoadFor("replay", opt.file, &rec, &scenarios)) return kExitUsage;
+  if (!opt.info && opt.screenshots.empty() && !opt.headless && HaveDisplay()) {
+    ReplayGuiOptions g = opt.gui;
+    std::string error;
+    if (!ParseSize(opt.size, &g.width, &g.height, &error)) {
+      std::cerr << "tendril replay: " << error << "\n";
+      return kExitUsage;
+    }
+    const double duration = static_cast<double>(rec.cycles.size()) * rec.header.dt;
+    if (g.at_s > duration) {
+      std::cerr << "tendril replay: warning: --at " << g.at_s << " s is past the recording's end ("
+                << duration << " s); starting at the end\n";
+    }
+    g.file = opt.file;
+    g.vsync = !opt.no_vsync;
+    return RunReplayGui(rec, scenarios, g);
+  }
   if (opt.info || opt.screenshots.empty()) {
     PrintInfo(rec, scenarios);
     if (opt.screenshots.empty() && !opt.info) {
-      std::cerr << "tendril replay: headless; add --screenshots DIR to render frames, or open "
-                   "the GUI replay with a display\n";
+      std::cerr << "tendril replay: no display (or --headless): printed the recording's info; "
+                   "add --screenshots DIR to render frames, or run with a display for the "
+                   "timeline window\n";
     }
     if (opt.screenshots.empty()) return kExitOk;
   }
@@ -282,12 +312,29 @@ int Plot(const PlotOptions& opt) {
 
 void AddReplayCommands(CLI::App& app, int* exit_code) {
   auto r = std::make_shared<ReplayOptions>();
-  CLI::App* replay = app.add_subcommand("replay", "Replay a recording (headless: info, frames)");
+  CLI::App* replay = app.add_subcommand("replay", "Replay a recording: timeline window, or headless info and frames");
   replay->add_option("file", r->file, "Recording made with --record")->required();
   replay->add_flag("--info", r->info, "Print the header and events as JSON");
   replay->add_option("--screenshots", r->screenshots, "Render frames into this folder");
   replay->add_option("--every", r->every, "Seconds between frames")->capture_default_str();
-  replay->add_option("--size", r->size, "Frame size WxH")->capture_default_str();
+  replay->add_option("--size", r->size, "Frame or window size WxH")->capture_default_str();
+  replay->add_flag("--headless", r->headless, "Do not open the window even with a display");
+  replay->add_option("--at", r->gui.at_s, "Window: start at this time on the timeline [s]")
+      ->check(CLI::NonNegativeNumber);
+  replay->add_flag("--paused", r->gui.paused, "Window: start paused (default: playing)");
+  replay->add_option("--speed", r->gui.speed, "Window: playback speed, recorded s per wall s")
+      ->check(CLI::Range(ReplayTimeline::kSpeeds[0], ReplayTimeline::kSpeeds[std::size(ReplayTimeline::kSpeeds) - 1]))
+      ->capture_default_str();
+  replay->add_option("--slice", r->gui.slice, "Window: potential-field slice none|xy|xz|yz")
+      ->check(CLI::IsMember({"none", "xy", "xz", "yz"}))
+      ->capture_default_str();
+  replay->add_option("--msaa", r->gui.msaa, "Window: MSAA samples (default 4; 0 on software GL)");
+  replay->add_flag("--no-vsync", r->no_vsync, "Window: render as fast as possible");
+  replay->add_option("--dump-state", r->gui.dump_state,
+                     "Window: write the playhead and the cycle shown as JSON (every 0.2 s)");
+  replay->add_option("--quit-after", r->gui.quit_after_s, "Window: close after S seconds");
+  replay->add_option("--screenshot-at", r->gui.screenshot_at,
+                     "Window: S:FILE - save a screenshot S seconds after start");
   replay->callback([r, exit_code] { *exit_code = Replay(*r); });
 
   auto p = std::make_shared<PlotOptions>();

@@ -195,7 +195,7 @@ void ReplayApp::HandleKeys() {
 
 void ReplayApp::DrawTimeline() {
   const ImGuiViewport* vp = ImGui::GetMainViewport();
-  const float height = 250;
+  const float height = 215;
   ImGui::SetNextWindowPos(ImVec2(vp->Pos.x + 8, vp->Pos.y + vp->Size.y - height - 8),
                           ImGuiCond_Always);
   ImGui::SetNextWindowSize(ImVec2(vp->Size.x - 16, height), ImGuiCond_Always);
@@ -266,21 +266,21 @@ void ReplayApp::DrawTimeline() {
 
   // Whole-recording plots with the playhead: where things happen at a glance.
   const float plot_w = (ImGui::GetContentRegionAvail().x - 8) * 0.5f;
-  auto plot = [&](const char* label, const std::vector<float>& v) {
+  auto plot = [&](const char* label, const char* id, const std::vector<float>& v) {
     ImGui::BeginGroup();
     ImGui::TextDisabled("%s", label);
-    ImGui::PlotLines(label, v.data(), static_cast<int>(v.size()), 0, nullptr, FLT_MAX, FLT_MAX,
-                     ImVec2(plot_w, 60));
+    ImGui::PlotLines(id, v.data(), static_cast<int>(v.size()), 0, nullptr, FLT_MAX, FLT_MAX,
+                     ImVec2(plot_w, 50));
     const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
-    const float x = a.x + (x_of(timeline_.cycle()) - bar_min.x) / (bar_max.x - bar_min.x) *
-                              (b.x - a.x);
+    const float x =
+        a.x + (x_of(timeline_.cycle()) - bar_min.x) / (bar_max.x - bar_min.x) * (b.x - a.x);
     dl->AddLine(ImVec2(x, a.y), ImVec2(x, b.y), IM_COL32(255, 255, 255, 200), 1.5f);
     ImGui::EndGroup();
   };
   ImGui::PushID("plots");
-  plot("closest obstacle to body, rho [mm]", overview_rho_mm_);
+  plot("closest obstacle to body, rho [mm] (whole recording)", "##rho", overview_rho_mm_);
   ImGui::SameLine();
-  plot("tip error [mm]", overview_tip_mm_);
+  plot("tip error [mm]", "##tip", overview_tip_mm_);
   ImGui::PopID();
 
   // The events: click one to go there.
@@ -299,12 +299,13 @@ void ReplayApp::DrawTimeline() {
 
 void ReplayApp::DrawInfo(const RecordedCycle& c, const Scenario& sc) {
   ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSize(ImVec2(330, 470), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSize(ImVec2(330, 540), ImGuiCond_FirstUseEver);
   ImGui::Begin("Recording");
   ImGui::Text("%s", options_.file.c_str());
   ImGui::TextDisabled("%s, %s", rec_.header.build.c_str(), rec_.header.planner.c_str());
   if (rec_.truncated) ImGui::TextColored(ImVec4(1, 0.6f, 0.3f, 1), "cut short (crash or kill?)");
-  ImGui::Text("scenario %s (robot %s)", sc.name.c_str(), sc.robot.name.c_str());
+  ImGui::Text("scenario %s", sc.name.c_str());
+  ImGui::Text("robot %s, %d segments", sc.robot.name.c_str(), sc.robot.num_segments());
   ImGui::Separator();
   if (c.hold) ImGui::TextColored(ImVec4(1, 0.35f, 0.3f, 1), "HOLD");
   ImGui::Text("tip error   %.2f mm", (c.tip - c.target).norm() * 1e3);
@@ -314,16 +315,23 @@ void ReplayApp::DrawInfo(const RecordedCycle& c, const Scenario& sc) {
   ImGui::Text("tip    (%.4f, %.4f, %.4f) m", c.tip.x(), c.tip.y(), c.tip.z());
   ImGui::Text("target (%.4f, %.4f, %.4f) m", c.target.x(), c.target.y(), c.target.z());
   ImGui::Text("base   (%.4f, %.4f, %.4f) m", c.q[0], c.q[1], c.q[2]);
-  ImGui::TextDisabled("tendon strains against their limits");
+  ImGui::TextDisabled("tendon |strain| against its limit");
   for (int s = 0; s < sc.robot.num_segments(); ++s) {
     const double L = sc.robot.segments[s].normal_length;
     const double limit = StrainLimit(sc.robot, sc.planner, s);
     for (int j = 0; j < 3; ++j) {
       const double strain = (c.q[TendonIndex(s, j)] - L) / L;
-      char overlay[48];
-      std::snprintf(overlay, sizeof overlay, "s%d t%d %+.3f", s + 1, j + 1, strain);
-      const float frac = static_cast<float>(std::clamp(0.5 + 0.5 * strain / limit, 0.0, 1.0));
+      char overlay[64];
+      std::snprintf(overlay, sizeof overlay, "segment %d tendon %d  %+.3f of %.2f", s + 1, j + 1,
+                    strain, limit);
+      const float frac = static_cast<float>(std::clamp(std::abs(strain) / limit, 0.0, 1.0));
+      // Amber past 80 % of the limit, red at it.
+      const ImVec4 color = frac >= 1     ? ImVec4(0.9f, 0.2f, 0.15f, 1)
+                           : frac >= 0.8 ? ImVec4(0.95f, 0.65f, 0.1f, 1)
+                                         : ImVec4(0.25f, 0.6f, 0.35f, 1);
+      ImGui::PushStyleColor(ImGuiCol_PlotHistogram, color);
       ImGui::ProgressBar(frac, ImVec2(-1, 0), overlay);
+      ImGui::PopStyleColor();
     }
   }
   ImGui::Separator();

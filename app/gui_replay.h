@@ -13,10 +13,10 @@
 namespace tendril::app {
 
 struct ReplayGuiOptions {
-  std::string file;      // for the title and the state dump
-  double at_s = 0;       // start position on the timeline [s]
-  bool paused = false;   // start paused (default: playing)
-  double speed = 1;      // recorded seconds per wall second
+  std::string file;     // for the title and the state dump
+  double at_s = 0;      // start position on the timeline [s]
+  bool paused = false;  // start paused (default: playing)
+  double speed = 1;     // recorded seconds per wall second
   int width = 1280;
   int height = 800;
   bool vsync = true;

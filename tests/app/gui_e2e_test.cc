@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "app/picking.h"
+#include "app/png_io.h"
 #include "core/recording.h"
 
 namespace tendril::app {
@@ -271,6 +272,141 @@ TEST_F(GuiE2eTest, DragObstacleWithRealXEvents) {
     }
   }
   EXPECT_LT(best, 1e-6) << "the recording does not show the obstacle at its drop";
+}
+
+
+// A GUI session recorded with --record replays in the window: the playhead shows the recorded
+// cycles bit for bit, steps and jumps to events with real key presses, and plays.
+TEST_F(GuiE2eTest, RecordedGuiSessionReplaysOnATimeline) {
+  const std::string record = dir_ + "/session.trec";
+  const std::string gui_state = dir_ + "/gui.json";
+  const std::vector<std::string> env = {"DISPLAY=" + display_, "XDG_CONFIG_HOME=" + dir_,
+                                        "ASAN_OPTIONS=detect_leaks=0"};
+  // 1. A GUI session with two events from the keyboard: pause (p) and resume (p).
+  app_ = Spawn({TENDRIL_BINARY, "gui", "--scenario", "a1-moving-obstacles", "--record", record,
+                "--dump-state", gui_state, "--size", "1280x800"},
+               env, dir_ + "/gui.log");
+  ASSERT_TRUE(WaitUntil([&] { return Exists(gui_state); }, 30s)) << "no GUI; see " << dir_;
+  std::string win = XdoOut("search --sync --name Tendril");
+  ASSERT_FALSE(win.empty());
+  Xdo("mousemove 640 400");
+  Xdo("windowfocus --sync " + win);
+  std::this_thread::sleep_for(1500ms);
+  Xdo("key p");
+  std::this_thread::sleep_for(500ms);
+  Xdo("key p");
+  std::this_thread::sleep_for(1000ms);
+  Xdo("key ctrl+q");
+  ASSERT_EQ(WaitExit(app_, 20s), 0) << "the GUI did not quit; log in " << dir_;
+  app_ = -1;
+  const Recording rec = LoadRecording(record);
+  ASSERT_GT(rec.cycles.size(), 1200u) << "log in " << dir_;
+  size_t pause_cycle = 0;
+  for (const RecordedEvent& e : rec.events) {
+    if (e.kind == "pause") pause_cycle = e.cycle_index;
+  }
+  ASSERT_GT(pause_cycle, 0u) << "no pause event in the recording";
+
+  // 2. Replay it, paused at 0.5 s.
+  const std::string state = dir_ + "/replay.json";
+  const std::string shot = dir_ + "/replay.png";
+  app_ = Spawn({TENDRIL_BINARY, "replay", record, "--paused", "--at", "0.5", "--dump-state", state,
+                "--size", "1280x800", "--screenshot-at", "1.5:" + shot},
+               env, dir_ + "/replay.log");
+  auto state_at = [&](const std::function<bool(const YAML::Node&)>& pred, YAML::Node* out) {
+    return WaitUntil(
+        [&] {
+          *out = ReadState(state);
+          return *out && (*out)["cycle"] && pred(*out);
+        },
+        15s);
+  };
+  // The cycle under the playhead is the recorded one, bit for bit.
+  auto expect_exact = [&](const YAML::Node& s) {
+    const size_t i = s["cycle"].as<size_t>();
+    ASSERT_LT(i, rec.cycles.size());
+    const RecordedCycle& c = rec.cycles[i];
+    EXPECT_EQ(s["time_s"].as<double>(), c.time);
+    ASSERT_EQ(s["q"].size(), static_cast<size_t>(c.q.size()));
+    for (int k = 0; k < c.q.size(); ++k) EXPECT_EQ(s["q"][k].as<double>(), c.q[k]) << k;
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(s["tip"][k].as<double>(), c.tip[k]);
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(s["target"][k].as<double>(), c.target[k]);
+  };
+  const size_t start = static_cast<size_t>(std::llround(0.5 / rec.header.dt));
+  YAML::Node s;
+  ASSERT_TRUE(state_at([&](const YAML::Node& n) { return n["frames"].as<long long>() > 2; }, &s))
+      << "no replay window; log in " << dir_;
+  EXPECT_EQ(s["cycle"].as<size_t>(), start);
+  EXPECT_FALSE(s["playing"].as<bool>());
+  EXPECT_EQ(s["cycles"].as<size_t>(), rec.cycles.size());
+  expect_exact(s);
+
+  win = XdoOut("search --sync --name 'Tendril replay'");
+  ASSERT_FALSE(win.empty());
+  Xdo("mousemove 640 300");  // over the 3-D view, not a panel
+  Xdo("windowfocus --sync " + win);
+  // Three single steps forward, one back.
+  for (int i = 0; i < 3; ++i) {
+    Xdo("key Right");
+    std::this_thread::sleep_for(150ms);
+  }
+  Xdo("key Left");
+  ASSERT_TRUE(state_at([&](const YAML::Node& n) { return n["cycle"].as<size_t>() == start + 2; },
+                       &s))
+      << "steps did not land on cycle " << start + 2 << "; at " << s["cycle"].as<size_t>(0);
+  expect_exact(s);
+  // The next event after 0.5 s is the pause.
+  size_t next_event = rec.cycles.size() - 1;
+  for (const RecordedEvent& e : rec.events) {
+    if (e.cycle_index > start + 2) next_event = std::min(next_event, e.cycle_index);
+  }
+  Xdo("key Next");
+  ASSERT_TRUE(state_at([&](const YAML::Node& n) { return n["cycle"].as<size_t>() == next_event; },
+                       &s))
+      << "Page Down did not jump to the event at cycle " << next_event;
+  expect_exact(s);
+  // No cycles run while paused: pause and resume share the cycle; the later one is current.
+  EXPECT_EQ(next_event, pause_cycle);
+  EXPECT_EQ(s["event"].as<std::string>(""), "resume") << s["event"];
+  // Play: the playhead moves on, still on recorded cycles; End and Home.
+  Xdo("key space");
+  ASSERT_TRUE(state_at(
+      [&](const YAML::Node& n) {
+        return n["playing"].as<bool>() && n["cycle"].as<size_t>() > next_event + 50;
+      },
+      &s))
+      << "playing did not advance";
+  expect_exact(s);
+  Xdo("key space");
+  Xdo("key End");
+  ASSERT_TRUE(state_at(
+      [&](const YAML::Node& n) {
+        return !n["playing"].as<bool>() && n["cycle"].as<size_t>() == rec.cycles.size() - 1;
+      },
+      &s));
+  expect_exact(s);
+  Xdo("key Home");
+  ASSERT_TRUE(state_at([&](const YAML::Node& n) { return n["cycle"].as<size_t>() == 0; }, &s));
+  expect_exact(s);
+
+  // The screenshot shows the arm over the timeline: not blank, the panel's dark and the
+  // arm's colours both present.
+  ASSERT_TRUE(WaitUntil([&] { return Exists(shot); }, 10s)) << "no screenshot";
+  Xdo("key ctrl+q");
+  EXPECT_EQ(WaitExit(app_, 20s), 0) << "the replay did not quit; log in " << dir_;
+  app_ = -1;
+  render::Image img;
+  std::string error;
+  ASSERT_TRUE(ReadPng(shot, &img, &error)) << error;
+  ASSERT_EQ(img.width, 1280);
+  int distinct = 0;
+  std::vector<bool> seen(1 << 12, false);
+  for (int i = 0; i < img.width * img.height; ++i) {
+    const uint8_t* p = &img.rgba[4 * i];
+    const int key = (p[0] >> 4) << 8 | (p[1] >> 4) << 4 | (p[2] >> 4);
+    if (!seen[key]) seen[key] = true, ++distinct;
+  }
+  EXPECT_GT(distinct, 40) << "the replay screenshot is nearly flat";
 }
 
 }  // namespace
