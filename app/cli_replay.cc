@@ -76,14 +76,14 @@ Recording Slice(const Recording& rec, const Part& part) {
   sc.first_cycle = 0;
   out.scenarios.push_back(sc);
   out.cycles.assign(rec.cycles.begin() + part.begin, rec.cycles.begin() + part.end);
+  // An event between two parts (the "load") belongs to the later one.
+  const bool last = part.end == rec.cycles.size();
   for (RecordedEvent e : rec.events) {
-    // An event between two parts (the "load") belongs to the later one.
-    const bool last = part.end == rec.cycles.size();
     if (e.cycle_index < part.begin || (e.cycle_index >= part.end && !last)) continue;
     e.cycle_index -= part.begin;
     out.events.push_back(e);
   }
-  out.truncated = rec.truncated && part.end == rec.cycles.size();
+  out.truncated = rec.truncated && last;
   out.warning = out.truncated ? rec.warning : "";
   return out;
 }
