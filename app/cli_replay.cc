@@ -98,8 +98,8 @@ struct ReplayOptions {
   std::string screenshots;
   double every = 1.0;
   std::string size = "1280x720";
-  bool headless = false;        // never open the window
-  ReplayGuiOptions gui;         // the window's (with a display)
+  bool headless = false;  // never open the window
+  ReplayGuiOptions gui;   // the window's (with a display)
   bool no_vsync = false;
 };
 
@@ -312,7 +312,8 @@ int Plot(const PlotOptions& opt) {
 
 void AddReplayCommands(CLI::App& app, int* exit_code) {
   auto r = std::make_shared<ReplayOptions>();
-  CLI::App* replay = app.add_subcommand("replay", "Replay a recording: timeline window, or headless info and frames");
+  CLI::App* replay = app.add_subcommand(
+      "replay", "Replay a recording: timeline window, or headless info and frames");
   replay->add_option("file", r->file, "Recording made with --record")->required();
   replay->add_flag("--info", r->info, "Print the header and events as JSON");
   replay->add_option("--screenshots", r->screenshots, "Render frames into this folder");
@@ -323,7 +324,8 @@ void AddReplayCommands(CLI::App& app, int* exit_code) {
       ->check(CLI::NonNegativeNumber);
   replay->add_flag("--paused", r->gui.paused, "Window: start paused (default: playing)");
   replay->add_option("--speed", r->gui.speed, "Window: playback speed, recorded s per wall s")
-      ->check(CLI::Range(ReplayTimeline::kSpeeds[0], ReplayTimeline::kSpeeds[std::size(ReplayTimeline::kSpeeds) - 1]))
+      ->check(CLI::Range(ReplayTimeline::kSpeeds[0],
+                         ReplayTimeline::kSpeeds[std::size(ReplayTimeline::kSpeeds) - 1]))
       ->capture_default_str();
   replay->add_option("--slice", r->gui.slice, "Window: potential-field slice none|xy|xz|yz")
       ->check(CLI::IsMember({"none", "xy", "xz", "yz"}))

@@ -195,6 +195,11 @@ void RecordingWriter::WriteScenario(const Simulation& sim) {
   Put<double>(&buf_, sim.time());
   PutString(&buf_, ScenarioDescription(sim.scenario()));
   WriteRecord(kScenarioRecord);
+  Restarted(sim);
+}
+
+void RecordingWriter::Restarted(const Simulation& sim) {
+  if (!file_) return;
   faults_seen_ = 0;  // a new simulation: its faults count from its start
   WriteFaults(sim);
 }

@@ -93,6 +93,8 @@ class RecordingWriter {
   // "load"): writes its scenario (as the header describes the first) and the faults it raised
   // so far; later faults are taken from `sim` with each WriteCycle.
   void WriteScenario(const Simulation& sim);
+  // `sim` is a new simulation of the same scenario (a reset): its faults count from its start.
+  void Restarted(const Simulation& sim);
   // Pushes buffered records to the OS (done every 100 cycles and on Close).
   void Flush();
   void Close();

@@ -204,7 +204,11 @@ void PlannerWorker::ApplyCommand(WorkerCommand* cmd) {
     stats_.Reset();
     Event(cmd->load ? "load" : "reset", sim_->scenario().name);
     // The recording names the scenario the next cycles run under (a reset keeps the robot).
-    if (cmd->load) recorder_.WriteScenario(*sim_);
+    if (cmd->load) {
+      recorder_.WriteScenario(*sim_);
+    } else {
+      recorder_.Restarted(*sim_);
+    }
   }
   Scenario& sc = sim_->scenario();
   if (cmd->params) {

@@ -274,7 +274,6 @@ TEST_F(GuiE2eTest, DragObstacleWithRealXEvents) {
   EXPECT_LT(best, 1e-6) << "the recording does not show the obstacle at its drop";
 }
 
-
 // A GUI session recorded with --record replays in the window: the playhead shows the recorded
 // cycles bit for bit, steps and jumps to events with real key presses, and plays.
 TEST_F(GuiE2eTest, RecordedGuiSessionReplaysOnATimeline) {
@@ -351,8 +350,8 @@ TEST_F(GuiE2eTest, RecordedGuiSessionReplaysOnATimeline) {
     std::this_thread::sleep_for(150ms);
   }
   Xdo("key Left");
-  ASSERT_TRUE(state_at([&](const YAML::Node& n) { return n["cycle"].as<size_t>() == start + 2; },
-                       &s))
+  ASSERT_TRUE(
+      state_at([&](const YAML::Node& n) { return n["cycle"].as<size_t>() == start + 2; }, &s))
       << "steps did not land on cycle " << start + 2 << "; at " << s["cycle"].as<size_t>(0);
   expect_exact(s);
   // The next event after 0.5 s is the pause.
@@ -361,8 +360,8 @@ TEST_F(GuiE2eTest, RecordedGuiSessionReplaysOnATimeline) {
     if (e.cycle_index > start + 2) next_event = std::min(next_event, e.cycle_index);
   }
   Xdo("key Next");
-  ASSERT_TRUE(state_at([&](const YAML::Node& n) { return n["cycle"].as<size_t>() == next_event; },
-                       &s))
+  ASSERT_TRUE(
+      state_at([&](const YAML::Node& n) { return n["cycle"].as<size_t>() == next_event; }, &s))
       << "Page Down did not jump to the event at cycle " << next_event;
   expect_exact(s);
   // No cycles run while paused: pause and resume share the cycle; the later one is current.

@@ -201,6 +201,34 @@ TEST(Recording, ScenarioSwitchToAnotherDofReadsBackEveryCycle) {
   EXPECT_EQ(Recording().ScenarioIndexOf(5), 0u);
 }
 
+TEST(Recording, FaultsOfARestartedSimulationAreRecorded) {
+  // A GUI reset replaces the simulation with a fresh one of the same scenario: its first fault
+  // must reach the file although the old simulation had raised more.
+  const std::string path = ::testing::TempDir() + "/restart.trec";
+  auto sim = std::make_unique<Simulation>(LoadScenario("a1-moving-obstacles"));
+  ASSERT_TRUE(sim->Start(nullptr));
+  RecordingWriter w;
+  std::string error;
+  ASSERT_TRUE(w.Open(path, *sim, &error)) << error;
+  for (const char* name : {"first", "second"}) {
+    sim->Hold(name, "before the reset");
+    sim->Rearm();
+    sim->Step();
+    w.WriteCycle(*sim);
+  }
+  sim = std::make_unique<Simulation>(LoadScenario("a1-moving-obstacles"));
+  ASSERT_TRUE(sim->Start(nullptr));
+  w.Restarted(*sim);
+  sim->Hold("after", "the reset");
+  sim->Step();
+  w.WriteCycle(*sim);
+  w.Close();
+  const Recording rec = LoadRecording(path);
+  ASSERT_EQ(rec.events.size(), 3u);
+  EXPECT_EQ(rec.events[2].detail, "after: the reset");
+  EXPECT_EQ(rec.events[2].cycle_index, 2u);
+}
+
 TEST(Recording, ScenarioIndexOfSkipsPartsWithoutCycles) {
   Recording rec;
   rec.scenarios.resize(4);
