@@ -2,10 +2,13 @@
 // DIR --every S) and
 // `tendril plot FILE --figure distances|strains|tip --out F.png [--csv F]`.
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <iostream>
 #include <memory>
 #include <vector>
@@ -23,6 +26,7 @@
 #include "core/json_writer.h"
 #include "core/recording.h"
 #include "core/scenario.h"
+#include "core/simulation.h"
 
 namespace tendril::app {
 namespace {
@@ -246,8 +250,71 @@ int Replay(const ReplayOptions& opt) {
   return kExitOk;
 }
 
+// A temporary file, removed when it goes out of scope.
+class TempFile {
+ public:
+  TempFile() = default;
+  TempFile(const TempFile&) = delete;
+  TempFile& operator=(const TempFile&) = delete;
+  ~TempFile() {
+    if (!path_.empty()) unlink(path_.c_str());
+  }
+  // `pattern` ends in XXXXXX and a suffix; empty on failure.
+  std::string Create(const std::string& pattern) {
+    std::vector<char> p(pattern.begin(), pattern.end());
+    p.push_back(0);
+    const int suffix = static_cast<int>(pattern.size() - pattern.rfind("XXXXXX") - 6);
+    const int fd = mkstemps(p.data(), suffix);
+    if (fd < 0) {
+      std::cerr << "tendril plot: cannot create a temporary file: " << std::strerror(errno) << "\n";
+      return "";
+    }
+    close(fd);
+    path_ = p.data();
+    return path_;
+  }
+
+ private:
+  std::string path_;
+};
+
+// Runs `name` on the simulated plant for its duration, recording every cycle to `path`.
+bool RecordScenario(const std::string& name, const std::string& planner, const std::string& path) {
+  Scenario sc;
+  try {
+    sc = LoadScenario(name);
+  } catch (const ConfigError& e) {
+    std::cerr << "tendril plot: " << e.what() << "\n";
+    return false;
+  }
+  if (!planner.empty() && !ParsePlannerMethod(planner, &sc.planner.method)) {
+    std::cerr << "tendril plot: --planner: unknown method '" << planner
+              << "' (pf, hardlimit, nullspace)\n";
+    return false;
+  }
+  Simulation sim(sc);
+  RecordingWriter writer;
+  std::string error;
+  if (!sim.Start(&error) || !writer.Open(path, sim, &error)) {
+    std::cerr << "tendril plot: " << error << "\n";
+    return false;
+  }
+  const long long total = sim.TotalCycles();
+  for (long long c = 0; c < total; ++c) {
+    sim.Step();
+    writer.WriteCycle(sim);
+  }
+  writer.Close();
+  std::cerr << "tendril plot: ran " << sc.name << " (" << PlannerMethodName(sc.planner.method)
+            << ", " << total << " cycles)\n";
+  return true;
+}
+
 struct PlotOptions {
   std::string file;
+  std::string scenario;  // instead of a file: run it (simulated plant) and plot that
+  std::string planner;
+  std::string record;  // with --scenario: keep the run's recording here
   std::string figure = "distances";
   std::string out;
   std::string csv;
@@ -271,14 +338,24 @@ int Plot(const PlotOptions& opt) {
     std::cerr << "tendril plot: give --out F.png and/or --csv F.csv\n";
     return kExitUsage;
   }
+  if (opt.file.empty() == opt.scenario.empty()) {
+    std::cerr << "tendril plot: give a recording FILE or --scenario NAME (one of them)\n";
+    return kExitUsage;
+  }
+  std::string file = opt.file;
+  TempFile temp;
+  if (!opt.scenario.empty()) {
+    file = opt.record.empty() ? temp.Create("/tmp/tendril-plot-XXXXXX.trec") : opt.record;
+    if (file.empty() || !RecordScenario(opt.scenario, opt.planner, file)) return kExitUsage;
+  }
   Recording all;
   std::vector<Scenario> scenarios;
-  if (!LoadFor("plot", opt.file, &all, &scenarios)) return kExitUsage;
+  if (!LoadFor("plot", file, &all, &scenarios)) return kExitUsage;
   // A figure is of one robot and world: the first part, when the operator loaded others.
   const Part first = FirstPart(all);
   if (first.end < all.cycles.size()) {
     const RecordedScenario& to = all.scenarios[all.ScenarioIndexOf(first.end)];
-    std::cerr << "tendril plot: warning: " << opt.file << ": the recording switches to scenario '"
+    std::cerr << "tendril plot: warning: " << file << ": the recording switches to scenario '"
               << to.name << "' at cycle " << first.end << "; plotting cycles 0.." << first.end - 1
               << " of scenario '" << all.scenarios[first.index].name << "'\n";
   }
@@ -286,7 +363,7 @@ int Plot(const PlotOptions& opt) {
   const Scenario& sc = scenarios[first.index];
   const PlotSpec plot = MakeFigure(rec, sc.robot, figure);
   if (figure == Figure::kDistances && plot.series.empty()) {
-    std::cerr << "tendril plot: " << opt.file << ": the recording has no obstacles\n";
+    std::cerr << "tendril plot: " << file << ": the recording has no obstacles\n";
     return kExitUsage;
   }
   PlotSpec shown = plot;
@@ -340,8 +417,13 @@ void AddReplayCommands(CLI::App& app, int* exit_code) {
   replay->callback([r, exit_code] { *exit_code = Replay(*r); });
 
   auto p = std::make_shared<PlotOptions>();
-  CLI::App* plot = app.add_subcommand("plot", "Plot a paper figure from a recording");
-  plot->add_option("file", p->file, "Recording made with --record")->required();
+  CLI::App* plot =
+      app.add_subcommand("plot", "Plot a paper figure from a recording (or a fresh run)");
+  plot->add_option("file", p->file, "Recording made with --record");
+  plot->add_option("--scenario", p->scenario,
+                   "Instead of FILE: run this scenario (simulated) and plot the run");
+  plot->add_option("--planner", p->planner, "With --scenario: pf | hardlimit | nullspace");
+  plot->add_option("--record", p->record, "With --scenario: keep the run's recording as FILE");
   plot->add_option("--figure", p->figure, "distances | strains | tip")->capture_default_str();
   plot->add_option("--out", p->out, "PNG to write");
   plot->add_option("--csv", p->csv, "Also export the plotted series as CSV");

@@ -1,6 +1,7 @@
 // `tendril screenshot --out F.png [--size WxH] [--time S] --scenario NAME`: one headless frame
 // through OSMesa (DESIGN.md 5). With --scenario the simulation runs to --time first; without
 // it the arm comes from --robot/--q and the world from --obstacle/--target.
+#include <algorithm>
 #include <iostream>
 #include <memory>
 
@@ -22,6 +23,7 @@ struct ScreenshotCli {
   std::string out;
   std::string size = "1280x720";
   double time = 0;
+  std::string times;  // "t1,t2,...": a montage of frames, two per row (the paper's Figs. 3-5)
   std::string scenario;
   std::string robot = "paper-sim";
   std::string q;
@@ -94,7 +96,25 @@ void PrintResult(const std::string& out, const render::Image& image, const Headl
   std::cout << "\n";
 }
 
-// --scenario: runs the simulation to --time, then renders its state.
+// Frames side by side, `columns` per row, in reading order; the rest of a last row is white.
+render::Image Montage(const std::vector<render::Image>& frames, int columns) {
+  const int w = frames[0].width, h = frames[0].height;
+  const int rows = static_cast<int>((frames.size() + columns - 1) / columns);
+  render::Image out;
+  out.width = w * columns;
+  out.height = h * rows;
+  out.rgba.assign(static_cast<size_t>(out.width) * out.height * 4, 255);
+  for (size_t k = 0; k < frames.size(); ++k) {
+    const int x0 = static_cast<int>(k % columns) * w, y0 = static_cast<int>(k / columns) * h;
+    for (int y = 0; y < h; ++y) {
+      const uint8_t* src = &frames[k].rgba[static_cast<size_t>(y) * w * 4];
+      std::copy(src, src + w * 4, &out.rgba[(static_cast<size_t>(y0 + y) * out.width + x0) * 4]);
+    }
+  }
+  return out;
+}
+
+// --scenario: runs the simulation to --time (or each of --times), then renders its state.
 int RunScenarioScreenshot(const ScreenshotCli& cli, ScreenshotOptions options,
                           const SceneStyle& style, const ViewOverride& view) {
   Scenario sc;
@@ -103,29 +123,41 @@ int RunScenarioScreenshot(const ScreenshotCli& cli, ScreenshotOptions options,
   } catch (const ConfigError& e) {
     return Fail(e.what(), kExitUsage);
   }
-  if (!(cli.time >= 0) || cli.time > sc.sim.duration + 1e-9) {
-    return Fail("--time " + std::to_string(cli.time) +
-                    ": must be within the scenario's duration [0, " +
-                    std::to_string(sc.sim.duration) + "] s",
-                kExitUsage);
+  std::vector<double> times = {cli.time};
+  std::string error;
+  if (!cli.times.empty() && !ParseDoubles("--times", cli.times, &times, &error)) {
+    return Fail(error, kExitUsage);
+  }
+  for (size_t i = 0; i < times.size(); ++i) {
+    const double t = times[i];
+    if (!(t >= 0) || t > sc.sim.duration + 1e-9) {
+      return Fail("time " + std::to_string(t) + ": must be within the scenario's duration [0, " +
+                      std::to_string(sc.sim.duration) + "] s",
+                  kExitUsage);
+    }
+    if (i > 0 && t < times[i - 1]) return Fail("--times must be in increasing order", kExitUsage);
   }
   Simulation sim(sc);
-  std::string error;
   if (!sim.Start(&error)) return Fail("plant failed to start: " + error, kExitFault);
   options.panels = !cli.no_panels;
   auto recorder = SimFrameRecorder::Create(options, style, &error);
   if (!recorder) return Fail(error, kExitFault);
-  const long long cycles = std::min(sim.TotalCycles(), std::llround(cli.time / sc.sim.dt));
   sim.Step();  // the planner's view of the initial state (PSPs, field)
   recorder->Observe(sim);
   render::Camera camera = recorder->camera();
   ApplyView(view, &camera);
   recorder->set_camera(camera);
-  for (long long c = 1; c < cycles; ++c) {
-    sim.Step();
-    recorder->Observe(sim);
+  long long done = 1;
+  std::vector<render::Image> frames;
+  for (double t : times) {
+    const long long cycles = std::min(sim.TotalCycles(), std::llround(t / sc.sim.dt));
+    for (; done < cycles; ++done) {
+      sim.Step();
+      recorder->Observe(sim);
+    }
+    frames.push_back(recorder->Render(sim));
   }
-  const render::Image image = recorder->Render(sim);
+  const render::Image image = frames.size() == 1 ? frames[0] : Montage(frames, 2);
   if (!WritePng(cli.out, image, &error)) return Fail(error, kExitFault);
   PrintResult(cli.out, image, recorder->renderer(), sim.time());
   return kExitOk;
@@ -200,6 +232,8 @@ void AddScreenshotCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--out", cli->out, "PNG file to write")->required();
   cmd->add_option("--size", cli->size, "Image size WIDTHxHEIGHT")->capture_default_str();
   cmd->add_option("--time", cli->time, "Scenario time of the frame [s]");
+  cmd->add_option("--times", cli->times,
+                  "t1,t2,...: a montage of frames at these times, two per row [s]");
   cmd->add_option("--scenario", cli->scenario, "Scenario name in config/scenarios, or a file");
   cmd->add_option("--robot", cli->robot, "Robot name in config/robots, or a YAML file")
       ->capture_default_str();

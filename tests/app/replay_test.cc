@@ -5,6 +5,7 @@
 #include <array>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <memory>
 #include <string>
 
@@ -15,7 +16,8 @@
 namespace {
 
 int Tendril(const std::string& args, std::string* out = nullptr) {
-  const tendril::cli_testing::Result r = tendril::cli_testing::RunTendril(args);
+  const tendril::cli_testing::Result r =
+      tendril::cli_testing::RunTendril(args, "env -u DISPLAY -u WAYLAND_DISPLAY ");
   if (out) *out = r.out;
   return r.code;
 }
@@ -133,6 +135,49 @@ TEST(ReplayCli, RecordingThatSwitchesScenarioReplaysAndPlotsEachPart) {
   EXPECT_NE(out.find("plotting cycles 0..299 of scenario 'a1-moving-obstacles'"), std::string::npos)
       << out;
   EXPECT_NE(out.find("\"series\": 9"), std::string::npos) << out;  // 3 segments x 3 tendons
+}
+
+// One command per paper figure: `plot --scenario` runs the scenario and records exactly what
+// `run --record` records (same bytes), then plots it.
+TEST(ReplayCli, PlotOfAScenarioRecordsTheSameRunAsRun) {
+  const std::string dir = ::testing::TempDir();
+  const std::string a = dir + "/plot_run.trec", b = dir + "/run_run.trec";
+  std::string out;
+  ASSERT_EQ(Tendril("plot --scenario a1-moving-obstacles --figure distances --record " + a +
+                        " --out " + dir + "/a1_distances.png",
+                    &out),
+            0)
+      << out;
+  EXPECT_NE(out.find("\"series\": 4"), std::string::npos) << out;  // 2 obstacles x body, target
+  ASSERT_EQ(Tendril("run --scenario a1-moving-obstacles --record " + b, &out), 0) << out;
+  std::ifstream fa(a, std::ios::binary), fb(b, std::ios::binary);
+  const std::string da((std::istreambuf_iterator<char>(fa)), {});
+  const std::string db((std::istreambuf_iterator<char>(fb)), {});
+  ASSERT_GT(da.size(), 100000u);
+  EXPECT_TRUE(da == db) << "plot --scenario and run --record differ";
+
+  // A file and a scenario, or neither: a usage error that says so.
+  EXPECT_EQ(Tendril("plot --figure tip --out x.png", &out), 2);
+  EXPECT_NE(out.find("give a recording FILE or --scenario NAME"), std::string::npos) << out;
+  EXPECT_EQ(Tendril("plot " + a + " --scenario a1-moving-obstacles --out x.png", &out), 2);
+  EXPECT_EQ(Tendril("plot --scenario no-such-scenario --out x.png", &out), 2);
+  EXPECT_NE(out.find("no-such-scenario"), std::string::npos) << out;
+  EXPECT_EQ(Tendril("plot --scenario a1-moving-obstacles --planner bogus --out x.png", &out), 2);
+}
+
+// The window's options are checked before any window opens.
+TEST(ReplayCli, RejectsBadWindowOptions) {
+  const std::string rec = ::testing::TempDir() + "/opts.trec";
+  ASSERT_EQ(Tendril("run --scenario a1-moving-obstacles --duration 0.2 --record " + rec), 0);
+  std::string out;
+  EXPECT_NE(Tendril("replay " + rec + " --at -1", &out), 0) << out;
+  EXPECT_NE(Tendril("replay " + rec + " --speed 0", &out), 0) << out;
+  EXPECT_NE(Tendril("replay " + rec + " --speed 100", &out), 0) << out;
+  EXPECT_NE(Tendril("replay " + rec + " --slice diagonal", &out), 0) << out;
+  // Without a display (or with --headless) it says what it did instead of opening the window.
+  ASSERT_EQ(Tendril("replay " + rec + " --headless", &out), 0) << out;
+  EXPECT_NE(out.find("\"cycles\": 200"), std::string::npos) << out;
+  EXPECT_NE(out.find("--screenshots DIR"), std::string::npos) << out;
 }
 
 }  // namespace

@@ -3,9 +3,11 @@
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 
+#include "app/png_io.h"
 #include "tests/app/tendril_process.h"
 
 namespace tendril {
@@ -65,6 +67,41 @@ TEST(ScreenshotCli, RunWritesFramesEverySoManySeconds) {
     frames += entry.path().extension() == ".png";
   }
   EXPECT_EQ(frames, 3);  // t = 0.001, 1, 2
+}
+
+// The paper's Figs. 3-5 are four moments of a run: --times renders them into one montage, two
+// per row, each frame the one --time would give.
+TEST(ScreenshotCli, TimesMakeAMontageOfSingleFrames) {
+  const std::string montage = TempPath("tendril_montage.png"), single = TempPath("tendril_t2.png");
+  Result r = Tendril(
+      "screenshot --scenario a1-moving-obstacles --times 0,1,2 --size 160x100 --no-panels --out " +
+      montage);
+  ASSERT_EQ(r.code, 0) << r.out;
+  r = Tendril(
+      "screenshot --scenario a1-moving-obstacles --time 2 --size 160x100 --no-panels --out " +
+      single);
+  ASSERT_EQ(r.code, 0) << r.out;
+  render::Image m, s;
+  std::string error;
+  ASSERT_TRUE(app::ReadPng(montage, &m, &error)) << error;
+  ASSERT_TRUE(app::ReadPng(single, &s, &error)) << error;
+  ASSERT_EQ(m.width, 320);
+  ASSERT_EQ(m.height, 200);
+  // The third frame (row 2, column 1) is the single frame at t = 2; the fourth tile is blank.
+  long long diff = 0, blank = 0;
+  for (int y = 0; y < 100; ++y) {
+    for (int x = 0; x < 160; ++x) {
+      for (int c = 0; c < 3; ++c) {
+        diff += std::abs(m.rgba[((100 + y) * 320 + x) * 4 + c] - s.rgba[(y * 160 + x) * 4 + c]);
+        blank += m.rgba[((100 + y) * 320 + 160 + x) * 4 + c] != 255;
+      }
+    }
+  }
+  EXPECT_LT(static_cast<double>(diff) / (160 * 100 * 3), 1.0);
+  EXPECT_EQ(blank, 0);
+  EXPECT_EQ(Tendril("screenshot --scenario a1-moving-obstacles --times 2,1 --out x.png").code, 2);
+  EXPECT_EQ(Tendril("screenshot --scenario a1-moving-obstacles --times 0,99 --out x.png").code, 2);
+  EXPECT_EQ(Tendril("screenshot --scenario a1-moving-obstacles --times 0,abc --out x.png").code, 2);
 }
 
 }  // namespace
