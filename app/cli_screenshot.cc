@@ -142,6 +142,7 @@ int RunScenarioScreenshot(const ScreenshotCli& cli, ScreenshotOptions options,
   options.panels = !cli.no_panels;
   auto recorder = SimFrameRecorder::Create(options, style, &error);
   if (!recorder) return Fail(error, kExitFault);
+  recorder->set_show_frame_time(times.size() == 1);  // a montage is a figure: same every time
   sim.Step();  // the planner's view of the initial state (PSPs, field)
   recorder->Observe(sim);
   render::Camera camera = recorder->camera();

@@ -39,12 +39,12 @@ render::Image HeadlessRenderer::Render(const render::Scene& scene, const render:
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   renderer_->Draw(scene, camera, w, h);
   if (imgui_ && panel) {
-    for (int pass = imgui_frames_ == 0 ? 0 : 1; pass < 2; ++pass, ++imgui_frames_) {
+    for (int pass = 0; pass < 2; ++pass, ++imgui_frames_) {
       imgui_->BeginFrame(w, h, 1.0 / 60);
       DrawMetricsPanel(*panel);
       DrawLegendLabels(*panel, w, h);
       if (pass == 0) {
-        imgui_->DiscardFrame();  // layout pass of the first frame
+        imgui_->DiscardFrame();  // layout pass: the panel's rows change between frames
       } else {
         imgui_->EndFrame();
       }

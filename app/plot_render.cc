@@ -116,8 +116,8 @@ void DrawPlot(const PlotSpec& p, const Fonts& fonts, int w, int h) {
     float phase = 0;
     DrawDashed(dl, ImVec2(left, Y(r.y)), ImVec2(right, Y(r.y)), IM_COL32(120, 120, 120, 255), 1.5f,
                &phase);
-    dl->AddText(ImVec2(right - ImGui::CalcTextSize(r.label.c_str()).x - 4, Y(r.y) - 20),
-                IM_COL32(90, 90, 90, 255), r.label.c_str());
+    // At the left end: the legend sits in the top right corner.
+    dl->AddText(ImVec2(left + 6, Y(r.y) - 20), IM_COL32(90, 90, 90, 255), r.label.c_str());
   }
   // Series, clipped to the axes box.
   dl->PushClipRect(ImVec2(left, top), ImVec2(right, bottom), true);

@@ -60,7 +60,8 @@ render::Image SimFrameRecorder::Render(const Simulation& sim) {
   panel.has_slice = scene.slice.visible;
   panel.slice_min = scene.slice.value_min;
   panel.slice_max = scene.slice.value_max;
-  panel.frame_ms = renderer_->last_frame_ms() > 0 ? renderer_->last_frame_ms() : -1;
+  panel.frame_ms =
+      show_frame_time_ && renderer_->last_frame_ms() > 0 ? renderer_->last_frame_ms() : -1;
   return renderer_->Render(scene, camera_, &panel);
 }
 

@@ -38,7 +38,11 @@ class SimFrameRecorder {
     framed_ = true;
   }
 
+  // The panel's render time row (off for figures: it differs from run to run).
+  void set_show_frame_time(bool show) { show_frame_time_ = show; }
+
  private:
+  bool show_frame_time_ = true;
   SimFrameRecorder() = default;
   void FrameOnce(const Simulation& sim);
 
