@@ -6,6 +6,7 @@
 #include "app/cli_parse.h"
 #include "app/commands.h"
 #include "app/gui_app.h"
+#include "app/gui_context.h"
 
 namespace tendril::app {
 
@@ -60,6 +61,14 @@ void AddGuiCommand(CLI::App& app, int* exit_code) {
       return;
     }
     opt->vsync = !*no_vsync;
+    double at = 0;
+    std::string shot;
+    if (!opt->screenshot_at.empty() && !ParseScreenshotAt(opt->screenshot_at, &at, &shot)) {
+      std::cerr << "tendril gui: --screenshot-at '" << opt->screenshot_at
+                << "': expected SECONDS:FILE\n";
+      *exit_code = kExitUsage;
+      return;
+    }
     *exit_code = RunGui(*opt);
   });
 }

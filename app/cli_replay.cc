@@ -15,6 +15,7 @@
 
 #include "app/cli_parse.h"
 #include "app/commands.h"
+#include "app/gui_context.h"
 #include "app/gui_replay.h"
 #include "app/headless_renderer.h"
 #include "app/plot_render.h"
@@ -152,6 +153,14 @@ int Replay(const ReplayOptions& opt) {
   Recording rec;
   std::vector<Scenario> scenarios;
   if (!LoadFor("replay", opt.file, &rec, &scenarios)) return kExitUsage;
+  double shot_at = 0;
+  std::string shot;
+  if (!opt.gui.screenshot_at.empty() &&
+      !ParseScreenshotAt(opt.gui.screenshot_at, &shot_at, &shot)) {
+    std::cerr << "tendril replay: --screenshot-at '" << opt.gui.screenshot_at
+              << "': expected SECONDS:FILE\n";
+    return kExitUsage;
+  }
   if (!opt.info && opt.screenshots.empty() && !opt.headless && HaveDisplay()) {
     ReplayGuiOptions g = opt.gui;
     std::string error;

@@ -174,6 +174,8 @@ TEST(ReplayCli, RejectsBadWindowOptions) {
   EXPECT_NE(Tendril("replay " + rec + " --speed 0", &out), 0) << out;
   EXPECT_NE(Tendril("replay " + rec + " --speed 100", &out), 0) << out;
   EXPECT_NE(Tendril("replay " + rec + " --slice diagonal", &out), 0) << out;
+  EXPECT_EQ(Tendril("replay " + rec + " --screenshot-at soon:x.png", &out), 2) << out;
+  EXPECT_NE(out.find("expected SECONDS:FILE"), std::string::npos) << out;
   // Without a display (or with --headless) it says what it did instead of opening the window.
   ASSERT_EQ(Tendril("replay " + rec + " --headless", &out), 0) << out;
   EXPECT_NE(out.find("\"cycles\": 200"), std::string::npos) << out;
