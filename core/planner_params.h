@@ -44,4 +44,8 @@ struct PlannerParams {
   double escape_timeout = 20.0;          // give up circulating after this long [s]
 };
 
+// "k 5 -> 2.5, psp_mode fixed -> closest": every field that differs from `before` to `after`,
+// or "no change". The GUI's parameter events carry it, so a recording says what changed.
+std::string DescribeParamChanges(const PlannerParams& before, const PlannerParams& after);
+
 }  // namespace tendril

@@ -255,6 +255,7 @@ std::string ScenarioToYaml(const Scenario& sc) {
   os << "planner: {method: " << PlannerMethodName(p.method) << ", k: " << p.k << ", eta: " << p.eta
      << ", rho0: " << p.rho0 << ", sigma: " << p.sigma << ", mu: " << p.mu
      << ", psp_per_segment: " << p.psp_per_segment << ", damping: " << p.damping
+     << ", damping_threshold: " << p.damping_threshold
      << ", distance_from: " << (p.distance_from == DistanceFrom::kSurface ? "surface" : "backbone")
      << ", psp_mode: " << (p.psp_mode == PspMode::kClosest ? "closest" : "fixed")
      << ", escape: " << (p.escape == EscapeMode::kCirculate ? "circulate" : "none")

@@ -212,9 +212,9 @@ void PlannerWorker::ApplyCommand(WorkerCommand* cmd) {
   }
   Scenario& sc = sim_->scenario();
   if (cmd->params) {
+    const std::string change = DescribeParamChanges(sc.planner, *cmd->params);
     sc.planner = *cmd->params;
-    Event("param", std::string("planner parameters changed (method ") +
-                       PlannerMethodName(sc.planner.method) + ")");
+    Event("param", change);
   }
   if (cmd->obstacles) {
     // Current positions -> specs referenced to t = 0, so that At(now) is where the UI put them.

@@ -358,5 +358,25 @@ TEST(PlannerWorkerTest, RecordsTheScenarioItLoads) {
   EXPECT_TRUE(load_event);
 }
 
+TEST(PlannerWorkerTest, RecordsWhatAParameterChangeChanged) {
+  WorkerOptions o;
+  o.record_path = ::testing::TempDir() + "/worker_param.trec";
+  PlannerWorker worker(A1(), o);
+  std::string error;
+  ASSERT_TRUE(worker.Start(&error)) << error;
+  WaitFor(worker, [](const Snapshot& s) { return s.cycle >= 20; });
+  PlannerParams p = worker.Latest()->params;
+  p.rho0 = 0.0375;
+  const uint64_t n = worker.Submit([&](WorkerCommand* c) { c->params = p; });
+  WaitFor(worker, [&](const Snapshot& s) { return s.applied_command >= n; });
+  worker.Stop();
+  const Recording rec = LoadRecording(o.record_path);
+  std::string detail;
+  for (const RecordedEvent& e : rec.events) {
+    if (e.kind == "param") detail = e.detail;
+  }
+  EXPECT_EQ(detail, "rho0 0.025 -> 0.0375");
+}
+
 }  // namespace
 }  // namespace tendril::app

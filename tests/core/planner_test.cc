@@ -31,6 +31,16 @@ struct Fixture {
   }
 };
 
+TEST(PlannerParams, ChangesAreDescribedFieldByField) {
+  PlannerParams a, b;
+  EXPECT_EQ(DescribeParamChanges(a, b), "no change");
+  b.k = 2.5;
+  b.psp_mode = PspMode::kClosest;
+  b.method = PlannerMethod::kHardLimit;
+  EXPECT_EQ(DescribeParamChanges(a, b),
+            "method pf -> hardlimit, k 5 -> 2.5, psp_mode fixed -> closest");
+}
+
 TEST(PseudoInverse, ReproducesTheTaskVelocity) {
   Fixture f;
   f.q.segment<3>(TendonIndex(1, 0)) = Vec3(0.11, 0.125, 0.12);

@@ -90,6 +90,30 @@ TEST(Scenario, SaveAndLoadRoundTrip) {
   EXPECT_EQ(back.planner.mu, sc.planner.mu);
 }
 
+// Every parameter a scenario file can set survives saving (recordings carry scenarios this way).
+TEST(Scenario, SaveKeepsEveryPlannerParameter) {
+  Scenario sc = LoadScenario("a1-moving-obstacles");
+  PlannerParams& p = sc.planner;
+  p.method = PlannerMethod::kNullSpace;
+  p.k = 2.5;
+  p.eta = 4e-7;
+  p.rho0 = 0.03;
+  p.sigma = 0.02;
+  p.mu = 0.25;
+  p.zeta = 0.2;
+  p.psp_per_segment = 5;
+  p.damping = 0.02;
+  p.damping_threshold = 0.07;
+  p.distance_from = DistanceFrom::kSurface;
+  p.psp_mode = PspMode::kClosest;
+  p.slowdown_clearance = 0.004;
+  p.slowdown_min_scale = 0.2;
+  p.escape = EscapeMode::kCirculate;
+  p.escape_speed = 0.02;
+  const Scenario back = LoadScenarioFromYaml(ScenarioToYaml(sc), "saved");
+  EXPECT_EQ(DescribeParamChanges(p, back.planner), "no change");
+}
+
 // Writes `body` to a temporary scenario and returns the ConfigError message ("" if none).
 std::string LoadError(const std::string& body) {
   const std::string path = ::testing::TempDir() + "/bad.yaml";
