@@ -45,7 +45,8 @@ class GuiApp {
   void HandleKeys(const Snapshot& s, const ViewProjection& vp);
   void HandleJoystick();
   void Apply(const PanelActions& a, const Snapshot& s);
-  void SendWorld(bool target);
+  // The world as edited to the worker; `continuous`: one step of an ongoing motion (gamepad).
+  void SendWorld(bool target, bool continuous = false);
   void SaveScenario(const std::string& path, const Snapshot& s);
   void LoadScenarioFile(const std::string& name);
   void Screenshot(const std::string& path);
@@ -172,12 +173,14 @@ void GuiApp::SyncWorld(const Snapshot& s) {
   }
 }
 
-void GuiApp::SendWorld(bool target) {
+void GuiApp::SendWorld(bool target, bool continuous) {
   const std::vector<ObstacleState> obs = world_.obstacles;
   const TargetMotion t = world_.target;
+  const bool drag = continuous || interaction_.dragging();
   last_world_command_ = worker_->Submit([&](WorkerCommand* c) {
     c->obstacles = obs;
     if (target) c->target = t;
+    c->drag = drag;
   });
 }
 
@@ -198,7 +201,7 @@ void GuiApp::HandleMouse(const ViewProjection& vp) {
   }
   for (const DropEvent& d : interaction_.TakeDrops()) {
     drops_.push_back({d, snap_->time_s});
-    if (was_dragging_target) SendWorld(true);
+    SendWorld(was_dragging_target);  // the drop: where it ended, recorded as one event
   }
   if (consumed || in.over_ui) return;
   CameraFromMouse(&view_, vp.height);
@@ -280,7 +283,7 @@ void GuiApp::HandleJoystick() {
   gamepad_velocity_ = v;
   world_.target.position = world_.target_now;
   world_.target.velocity = v;
-  SendWorld(true);
+  SendWorld(true, v.norm() > 0);  // the stick at rest ends the motion: one event
 }
 
 void GuiApp::Apply(const PanelActions& a, const Snapshot& s) {

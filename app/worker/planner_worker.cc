@@ -216,6 +216,11 @@ void PlannerWorker::ApplyCommand(WorkerCommand* cmd) {
     sc.planner = *cmd->params;
     Event("param", change);
   }
+  const bool world_edit = cmd->obstacles || cmd->target;
+  if (world_edit && cmd->drag && !dragging_) {
+    Event("drag", cmd->target ? "the operator drags the target" : "the operator drags an obstacle");
+  }
+  if (world_edit) dragging_ = cmd->drag;
   if (cmd->obstacles) {
     // Current positions -> specs referenced to t = 0, so that At(now) is where the UI put them.
     const double t = sim_->time();
@@ -235,12 +240,20 @@ void PlannerWorker::ApplyCommand(WorkerCommand* cmd) {
                     o.center.x(), o.center.y(), o.center.z(), o.radius);
       where += buf;
     }
-    Event("obstacles", where);
+    if (!cmd->drag) Event("obstacles", where.empty() ? "none" : where);
   }
   if (cmd->target) {
     target_motion_ = *cmd->target;
     target_motion_start_ = sim_->time();
     if (target_motion_.mode == TargetMode::kScenario) sc.target = initial_.target;
+    if (!cmd->drag) {
+      const Vec3 p = target_motion_.mode == TargetMode::kScenario ? sc.target.At(sim_->time())
+                                                                  : target_motion_.position;
+      char buf[96];
+      std::snprintf(buf, sizeof buf, "%s at (%.4f, %.4f, %.4f)",
+                    TargetModeName(target_motion_.mode), p.x(), p.y(), p.z());
+      Event("target", buf);
+    }
   }
   if (cmd->paused && *cmd->paused != paused_) {
     paused_ = *cmd->paused;

@@ -67,6 +67,7 @@ class PlannerWorker {
   double target_motion_start_ = 0;       // simulated time the motion started [s]
   Vec3 velocity_target_ = Vec3::Zero();  // integrated position in kVelocity mode
   bool paused_ = false;
+  bool dragging_ = false;  // the last world edit was a step of a drag
   int pending_steps_ = 0;
   double speed_ = 1;
   double step_credit_ = 0;

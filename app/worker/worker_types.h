@@ -51,6 +51,9 @@ struct TargetMotion {
 struct WorkerCommand {
   std::optional<TargetMotion> target;
   std::optional<std::vector<ObstacleState>> obstacles;  // the whole set, replaces the world's
+  // The target/obstacle edit is a step of a mouse drag: the recording marks the drag's start
+  // and its drop (the next edit without this flag), not each of its frames.
+  bool drag = false;
   std::optional<PlannerParams> params;
   std::optional<bool> paused;
   int steps = 0;                // single steps to run while paused

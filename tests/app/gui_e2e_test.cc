@@ -261,9 +261,14 @@ TEST_F(GuiE2eTest, DragObstacleWithRealXEvents) {
 
   // The session's recording holds the drag as an event and the obstacle where it was dropped.
   const Recording rec = LoadRecording(record);
-  bool drag_event = false;
-  for (const RecordedEvent& e : rec.events) drag_event = drag_event || e.kind == "obstacles";
-  EXPECT_TRUE(drag_event);
+  // One drag, two events: where it started and where it was dropped, not one per frame.
+  int drags = 0, drops = 0;
+  for (const RecordedEvent& e : rec.events) {
+    drags += e.kind == "drag";
+    drops += e.kind == "obstacles";
+  }
+  EXPECT_EQ(drags, 1);
+  EXPECT_EQ(drops, 1);
   ASSERT_FALSE(rec.cycles.empty());
   double best = 1e9;
   for (const RecordedCycle& c : rec.cycles) {
