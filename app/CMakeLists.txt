@@ -22,7 +22,7 @@ add_library(tendril_app STATIC ${TENDRIL_APP_SOURCES})
 target_link_libraries(tendril_app PUBLIC tendril_render tendril_core CLI11::CLI11
                       tendril_imgui_gl3 PkgConfig::OSMESA)
 add_executable(tendril main.cc)
-target_link_libraries(tendril PRIVATE tendril_app)
+target_link_libraries(tendril PRIVATE tendril_app tendril_alloc_counter)
 
 # The planner worker thread and what crosses it (commands in, snapshots out): core only, no GL,
 # so the threaded tests build and run under ThreadSanitizer without a display.

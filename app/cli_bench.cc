@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "app/alloc_counter.h"
+#include "core/alloc_counter.h"
 #include "app/commands.h"
 #include "core/config_error.h"
 #include "core/json_writer.h"

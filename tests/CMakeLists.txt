@@ -1,7 +1,7 @@
 # gtest suites mirror core/, render/, app/. Labels: unit (all), threaded (run under TSan).
 file(GLOB TENDRIL_CORE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cc)
 add_executable(tendril_core_tests ${TENDRIL_CORE_TEST_SOURCES})
-target_link_libraries(tendril_core_tests PRIVATE tendril_core GTest::gtest_main)
+target_link_libraries(tendril_core_tests PRIVATE tendril_core tendril_alloc_counter GTest::gtest_main)
 gtest_discover_tests(tendril_core_tests TEST_FILTER "-*Threaded*"
   PROPERTIES "LABELS;unit;LABELS;core" DISCOVERY_TIMEOUT 60)
 # Suites named *Threaded* run emulator and plant threads: one ctest entry, labelled for the

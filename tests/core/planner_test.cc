@@ -5,9 +5,9 @@
 
 #include <cmath>
 
+#include "core/alloc_counter.h"
 #include "core/scenario.h"
 #include "core/simulation.h"
-#include "tests/core/alloc_counter.h"
 
 namespace tendril {
 namespace {
@@ -138,12 +138,12 @@ TEST(Planner, CycleAllocatesNothing) {
     f.obstacles.push_back({tip + Vec3(0.02, 0, -0.05), 0.01});
     f.obstacles.push_back({tip + Vec3(-0.02, 0.01, -0.2), 0.01});
     f.Plan(tip);  // warm up
-    const long long before = testing::AllocationCount();
+    const long long before = ThreadAllocationCount();
     for (int i = 0; i < 1000; ++i) {
       f.q += 0.001 * f.ws.out.qdot;
       f.Plan(tip + Vec3(0.001 * i, 0, 0));
     }
-    EXPECT_EQ(testing::AllocationCount() - before, 0) << PlannerMethodName(m);
+    EXPECT_EQ(ThreadAllocationCount() - before, 0) << PlannerMethodName(m);
   }
 }
 
@@ -151,9 +151,9 @@ TEST(Simulation, StepAllocatesNothing) {
   Simulation sim(LoadScenario("a1-moving-obstacles"));
   ASSERT_TRUE(sim.Start(nullptr));
   sim.Step();
-  const long long before = testing::AllocationCount();
+  const long long before = ThreadAllocationCount();
   for (int i = 0; i < 2000; ++i) sim.Step();
-  EXPECT_EQ(testing::AllocationCount() - before, 0);
+  EXPECT_EQ(ThreadAllocationCount() - before, 0);
 }
 
 TEST(Planner, StiffLimitFieldNeverOvershootsInOneCycle) {
@@ -202,9 +202,9 @@ TEST(Simulation, TableOneRobotStaysWithinLimits) {
 namespace tendril {
 namespace {
 TEST(AllocationCounter, CountsAllocations) {
-  const long long before = testing::AllocationCount();
+  const long long before = ThreadAllocationCount();
   auto* p = new std::vector<double>(100);
-  EXPECT_GE(testing::AllocationCount() - before, 2);
+  EXPECT_GE(ThreadAllocationCount() - before, 2);
   delete p;
 }
 }  // namespace

@@ -5,10 +5,10 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/alloc_counter.h"
 #include "core/planner.h"
 #include "core/scenario.h"
 #include "core/simulation.h"
-#include "tests/core/alloc_counter.h"
 
 namespace tendril {
 namespace {
@@ -54,9 +54,9 @@ Outcome RunScenario(const Scenario& sc) {
   Outcome o;
   const long long total = sim.TotalCycles();
   for (long long c = 0; c < total; ++c) {
-    const long long before = test_alloc::AllocationCount();
+    const long long before = ThreadAllocationCount();
     sim.Step();
-    o.allocations += test_alloc::AllocationCount() - before;
+    o.allocations += ThreadAllocationCount() - before;
     o.escaped = o.escaped || sim.planner_output().escaping;
   }
   o.min_clearance = sim.metrics().min_clearance;

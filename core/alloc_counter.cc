@@ -1,7 +1,7 @@
 // Counting replacements of the global allocation functions (see alloc_counter.h). The
 // over-aligned forms keep the library's defaults (aligned_alloc / free), which are consistent
 // with each other and not used by the planner's fixed-capacity types.
-#include "app/alloc_counter.h"
+#include "core/alloc_counter.h"
 
 #include <atomic>
 #include <cstdlib>
@@ -10,9 +10,11 @@
 namespace {
 
 std::atomic<long long> g_allocations{0};
+thread_local long long t_allocations = 0;
 
 void* CountedAlloc(std::size_t size) noexcept {
   g_allocations.fetch_add(1, std::memory_order_relaxed);
+  ++t_allocations;
   return std::malloc(size ? size : 1);
 }
 
@@ -23,9 +25,10 @@ void* CountedAllocOrThrow(std::size_t size) {
 
 }  // namespace
 
-namespace tendril::app {
+namespace tendril {
 long long AllocationCount() { return g_allocations.load(std::memory_order_relaxed); }
-}  // namespace tendril::app
+long long ThreadAllocationCount() { return t_allocations; }
+}  // namespace tendril
 
 void* operator new(std::size_t size) { return CountedAllocOrThrow(size); }
 void* operator new[](std::size_t size) { return CountedAllocOrThrow(size); }
