@@ -73,7 +73,8 @@ class ReplayApp {
   bool want_screenshot_ = false;
   double start_time_ = 0, last_frame_ = 0, last_dump_ = -1;
   long long frames_ = 0;
-  size_t shown_ = 0;  // the cycle drawn last
+  size_t shown_ = 0;                   // the cycle drawn last
+  float scrub_bar_[4] = {0, 0, 0, 0};  // its pixel rectangle (x0, y0, x1, y1), for the dump
   int screenshot_count_ = 0;
 };
 
@@ -249,6 +250,8 @@ void ReplayApp::DrawTimeline() {
     timeline_.Seek(pos);
   }
   const ImVec2 bar_min = ImGui::GetItemRectMin(), bar_max = ImGui::GetItemRectMax();
+  scrub_bar_[0] = bar_min.x, scrub_bar_[1] = bar_min.y, scrub_bar_[2] = bar_max.x,
+  scrub_bar_[3] = bar_max.y;
   ImDrawList* dl = ImGui::GetWindowDrawList();
   const float grab = ImGui::GetStyle().GrabMinSize;
   auto x_of = [&](size_t cycle) {
@@ -391,6 +394,7 @@ void ReplayApp::DumpState() {
       w.Value(timeline_.events()[e].label);
     }
     w.Field("frames", frames_);
+    w.Key("scrub_bar").Vector(scrub_bar_, 4);
     w.Key("screenshots").BeginArray();
     for (const std::string& s : screenshots_) w.Value(s);
     w.EndArray();

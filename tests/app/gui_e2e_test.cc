@@ -392,6 +392,25 @@ TEST_F(GuiE2eTest, RecordedGuiSessionReplaysOnATimeline) {
   Xdo("key Home");
   ASSERT_TRUE(state_at([&](const YAML::Node& n) { return n["cycle"].as<size_t>() == 0; }, &s));
   expect_exact(s);
+  // A click on the scrub bar a quarter along goes there (the slider's grab is a few pixels
+  // wide, hence the tolerance).
+  const YAML::Node bar = s["scrub_bar"];
+  const double x0 = bar[0].as<double>(), y0 = bar[1].as<double>(), x1 = bar[2].as<double>(),
+               y1 = bar[3].as<double>();
+  ASSERT_GT(x1 - x0, 200) << "no scrub bar in the dump";
+  const int cx = static_cast<int>(x0 + 0.25 * (x1 - x0)), cy = static_cast<int>((y0 + y1) / 2);
+  Xdo("mousemove --window " + win + " " + std::to_string(cx) + " " + std::to_string(cy));
+  std::this_thread::sleep_for(200ms);
+  Xdo("click 1");
+  const double quarter = 0.25 * static_cast<double>(rec.cycles.size());
+  ASSERT_TRUE(state_at(
+      [&](const YAML::Node& n) {
+        return std::abs(n["cycle"].as<double>() - quarter) < 0.03 * rec.cycles.size();
+      },
+      &s))
+      << "the click did not scrub to a quarter; at cycle " << s["cycle"].as<size_t>(0) << " of "
+      << rec.cycles.size();
+  expect_exact(s);
 
   // The screenshot shows the arm over the timeline: not blank, the panel's dark and the
   // arm's colours both present.
