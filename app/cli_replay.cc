@@ -228,11 +228,7 @@ int Replay(const ReplayOptions& opt) {
     if (i % 20 == 0) in.target_path.push_back(c.target);
     if (c.time + 1e-9 < next && i + 1 != rec.cycles.size()) continue;
     in.target = c.target;
-    in.obstacles.clear();
-    for (size_t b = 0; b < c.obstacles.size(); ++b) {
-      const std::string mesh = b < sc->obstacles.size() ? sc->obstacles[b].mesh : "";
-      in.obstacles.push_back({c.obstacles[b].center, c.obstacles[b].radius, mesh});
-    }
+    in.obstacles = ObstacleInputs(c.obstacles, sc->obstacles);
     if (!framed) camera = FrameCamera(sc->robot, c.q, in), framed = true;
     const render::Scene scene = BuildScene(sc->robot, c.q, in, style);
     MetricsPanelData panel;

@@ -153,10 +153,7 @@ SceneInputs ReplayApp::InputsAt(size_t cycle, const Scenario& sc) const {
   in.params = sc.planner;
   in.has_target = true;
   in.target = c.target;
-  for (size_t b = 0; b < c.obstacles.size(); ++b) {
-    const std::string mesh = b < sc.obstacles.size() ? sc.obstacles[b].mesh : "";
-    in.obstacles.push_back({c.obstacles[b].center, c.obstacles[b].radius, mesh});
-  }
+  in.obstacles = ObstacleInputs(c.obstacles, sc.obstacles);
   if (vis_.target_path) {
     // The target's trail so far, within this cycle's scenario.
     const size_t part_first = rec_.scenarios[rec_.ScenarioIndexOf(cycle)].first_cycle;

@@ -86,6 +86,15 @@ void BuildSlice(const SceneInputs& in, const std::vector<Obstacle>& obstacles,
 
 }  // namespace
 
+std::vector<ObstacleInput> ObstacleInputs(const std::vector<Obstacle>& spheres,
+                                          const std::vector<ObstacleSpec>& specs) {
+  std::vector<ObstacleInput> out;
+  for (size_t b = 0; b < spheres.size(); ++b) {
+    out.push_back({spheres[b].center, spheres[b].radius, b < specs.size() ? specs[b].mesh : ""});
+  }
+  return out;
+}
+
 std::vector<Obstacle> PlanningObstacles(const SceneInputs& in) {
   std::vector<Obstacle> out;
   for (const ObstacleInput& ob : in.obstacles) out.push_back({ob.center, ob.radius});

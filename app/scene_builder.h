@@ -9,6 +9,7 @@
 #include "core/planner.h"
 #include "core/planner_params.h"
 #include "core/robot_model.h"
+#include "core/scenario.h"
 #include "render/camera.h"
 #include "render/scene.h"
 
@@ -61,6 +62,10 @@ render::Scene BuildScene(const RobotModel& model, const VecQ& q, const SceneInpu
 
 // A camera that frames the arm (at its full length) and the obstacles.
 render::Camera FrameCamera(const RobotModel& model, const VecQ& q, const SceneInputs& in);
+
+// Recorded obstacle spheres with the meshes of their scenario's obstacles (by index).
+std::vector<ObstacleInput> ObstacleInputs(const std::vector<Obstacle>& spheres,
+                                          const std::vector<ObstacleSpec>& specs);
 
 // The planner's obstacle list (sphere proxies) of `in`.
 std::vector<Obstacle> PlanningObstacles(const SceneInputs& in);
