@@ -115,6 +115,10 @@ void GuiPanels::DrawPlant(const Snapshot& s, PanelActions* out) {
                 s.tracker_frames / s.plant_time_s, s.crc_errors);
     ImGui::Text("drives %lld commands (%.0f Hz)  reconnects %lld", s.motor_commands,
                 s.motor_commands / s.plant_time_s, s.reconnects);
+    ImGui::Text("latency: drive exchange %.2f ms (max %.2f)  tracker pose age %.1f ms",
+                s.drive_exchange_ms, s.drive_exchange_max_ms, s.tracker_age_ms);
+    Tip("Drive exchange: setpoint, encoder and statusword of all three drives in one control "
+        "period. Pose age: time since the newest tracker frame arrived.");
   }
   ImGui::TextDisabled("Switches only at rest: HOLD, let it stop, switch, re-arm.");
   if (ImGui::Button("Simulated")) out->plant = "sim";

@@ -312,6 +312,9 @@ void PlantSession::WriteFields(JsonWriter& w) const {
     w.Field("crc_errors", static_cast<long long>(last_stats_.crc_errors));
     w.Field("motor_commands", static_cast<long long>(last_stats_.motor_commands));
     w.Field("reconnects", static_cast<long long>(last_stats_.reconnects));
+    w.Field("drive_exchange_ms", last_stats_.drive_exchange_ms);
+    w.Field("drive_exchange_max_ms", last_stats_.drive_exchange_max_ms);
+    w.Field("tracker_age_ms", last_stats_.tracker_age_ms);
     if (emulator_) w.Field("tracker_device", emulator_->tracker_path());
     if (emulator_) w.Field("motors_device", emulator_->motors_path());
     w.EndObject();

@@ -466,6 +466,9 @@ std::shared_ptr<const Snapshot> PlannerWorker::MakeSnapshot(uint64_t seq) const 
     s->crc_errors = static_cast<long long>(st.crc_errors);
     s->motor_commands = static_cast<long long>(st.motor_commands);
     s->reconnects = static_cast<long long>(st.reconnects);
+    s->drive_exchange_ms = st.drive_exchange_ms;
+    s->drive_exchange_max_ms = st.drive_exchange_max_ms;
+    s->tracker_age_ms = st.tracker_age_ms;
     s->plant_time_s = device->Now();
   }
   s->slowdown_scale = out.slowdown_scale;

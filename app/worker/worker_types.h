@@ -125,6 +125,8 @@ struct Snapshot {
   std::string plant_devices;  // its serial devices ("" for the simulator)
   // Device links (prototype or emulator): counts since the plant started, on its clock.
   long long tracker_frames = 0, crc_errors = 0, motor_commands = 0, reconnects = 0;
+  double drive_exchange_ms = 0, drive_exchange_max_ms = 0;  // drive period's bus exchange
+  double tracker_age_ms = -1;                               // newest pose's age (-1: none)
   double plant_time_s = 0;
   bool holding = false;
   bool paused = false;

@@ -227,6 +227,7 @@ bool DriveLink::Cycle(double now, double dt) {
   }
 
   // Setpoints out, encoders and statuswords in.
+  const double exchange_start = Now();
   uint64_t sent = 0;
   bool ok = true;
   Vec3 counts;
@@ -259,6 +260,10 @@ bool DriveLink::Cycle(double now, double dt) {
   std::lock_guard<std::mutex> lock(mu_);
   snap_.applied = applied;
   snap_.motor_commands += sent;
+  if (ok) {
+    snap_.exchange_ms = (Now() - exchange_start) * 1e3;
+    snap_.exchange_max_ms = std::max(snap_.exchange_max_ms, snap_.exchange_ms);
+  }
   if (ok) {
     const double mpc = TendonMetersPerCount(cfg);
     for (int j = 0; j < 3; ++j) {

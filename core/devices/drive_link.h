@@ -40,6 +40,9 @@ class DriveLink {
     double zero_since_s = -1;  // applied velocities have been zero since then (-1: moving)
     uint64_t motor_commands = 0;
     double last_event_s = -1;
+    // The period's bus exchange (setpoint, encoder and statusword of every drive) [ms].
+    double exchange_ms = 0;
+    double exchange_max_ms = 0;  // the slowest complete exchange since Start
   };
 
   DriveLink(const RobotModel& model, DriveLinkOptions options, Clock::time_point t0);

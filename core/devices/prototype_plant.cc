@@ -215,8 +215,14 @@ LinkStats PrototypePlant::stats() const {
     s.tracker_frames = t.frames;
     s.crc_errors = t.corrupt;
     s.reconnects = t.reconnects;
+    if (t.pose_at_s >= 0) s.tracker_age_ms = (Now() - t.pose_at_s) * 1e3;
   }
-  if (drives_) s.motor_commands = drives_->Get().motor_commands;
+  if (drives_) {
+    const auto d = drives_->Get();
+    s.motor_commands = d.motor_commands;
+    s.drive_exchange_ms = d.exchange_ms;
+    s.drive_exchange_max_ms = d.exchange_max_ms;
+  }
   return s;
 }
 

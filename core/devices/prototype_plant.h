@@ -38,6 +38,11 @@ struct LinkStats {
   uint64_t crc_errors = 0;
   uint64_t motor_commands = 0;
   uint64_t reconnects = 0;
+  // Latency: the drive period's bus exchange (last, and slowest since start) and the age of the
+  // newest tracker pose when the stats were taken (-1: none yet) [ms].
+  double drive_exchange_ms = 0;
+  double drive_exchange_max_ms = 0;
+  double tracker_age_ms = -1;
 };
 
 class PrototypePlant : public Plant {

@@ -168,6 +168,25 @@ INSTANTIATE_TEST_SUITE_P(
       return n;
     });
 
+// The link's latency, as the Plant panel shows it: every drive period exchanges setpoints,
+// encoders and statuswords of the three drives, and the newest tracker pose is recent.
+TEST(DevicesPlantLatencyThreaded, ReportsDriveExchangeAndPoseAge) {
+  Rig rig(LoadRobotModel("prototype"));
+  rig.Start();
+  rig.Loop(0.5, rig.Motion());
+  const devices::LinkStats s = rig.plant().stats();
+  EXPECT_GT(s.motor_commands, 0u);
+  EXPECT_GT(s.drive_exchange_ms, 0.0);
+  // Nine transactions, each within the reply timeout.
+  EXPECT_LT(s.drive_exchange_ms, 9 * rig.model().drives.reply_timeout * 1e3);
+  EXPECT_GE(s.drive_exchange_max_ms, s.drive_exchange_ms);
+  ASSERT_GE(s.tracker_age_ms, 0.0) << "no tracker pose after 0.5 s";
+  // Within a few tracker periods (40 Hz) even on a loaded machine.
+  EXPECT_LT(s.tracker_age_ms, 250.0);
+  std::printf("drive exchange %.2f ms (max %.2f), tracker pose age %.1f ms\n", s.drive_exchange_ms,
+              s.drive_exchange_max_ms, s.tracker_age_ms);
+}
+
 TEST(DevicesPlantSafetyThreaded, NonFiniteCommandNeverReachesADrive) {
   Rig rig(LoadRobotModel("prototype"));
   rig.Start();
