@@ -216,14 +216,7 @@ bool DriveLink::Cycle(double now, double dt) {
   // Quick stop (timeout, fault, e-stop, hard limit): every axis, latched until re-arm.
   if (quick_stop_request_.exchange(false)) {
     applied.setZero();
-    {
-      std::lock_guard<std::mutex> lock(mu_);
-      snap_.applied.setZero();
-      snap_.quick_stopped = true;
-      snap_.all_enabled = false;
-      if (snap_.zero_since_s < 0) snap_.zero_since_s = Now();
-    }
-    for (int j = 0; j < 3; ++j) bus_.QuickStop(static_cast<uint8_t>(ids[j]), &error);
+    StopAllDrives();
   }
 
   // Setpoints out, encoders and statuswords in.
@@ -257,27 +250,54 @@ bool DriveLink::Cycle(double now, double dt) {
           error, now);
     quick_stop_request_ = true;
   }
-  std::lock_guard<std::mutex> lock(mu_);
-  snap_.applied = applied;
-  snap_.motor_commands += sent;
-  if (ok) {
-    snap_.exchange_ms = (Now() - exchange_start) * 1e3;
-    snap_.exchange_max_ms = std::max(snap_.exchange_max_ms, snap_.exchange_ms);
-  }
-  if (ok) {
-    const double mpc = TendonMetersPerCount(cfg);
-    for (int j = 0; j < 3; ++j) {
-      snap_.lengths[j] = home_lengths_[j] + (counts[j] - home_counts_[j]) * mpc;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    snap_.applied = applied;
+    snap_.motor_commands += sent;
+    if (ok) {
+      snap_.exchange_ms = (Now() - exchange_start) * 1e3;
+      snap_.exchange_max_ms = std::max(snap_.exchange_max_ms, snap_.exchange_ms);
     }
-    snap_.measured_at_s = now;
+    if (ok) {
+      const double mpc = TendonMetersPerCount(cfg);
+      for (int j = 0; j < 3; ++j) {
+        snap_.lengths[j] = home_lengths_[j] + (counts[j] - home_counts_[j]) * mpc;
+      }
+      snap_.measured_at_s = now;
+    }
+    const bool zero = applied.isZero(0.0);
+    if (!zero) {
+      snap_.zero_since_s = -1;
+    } else if (snap_.zero_since_s < 0) {
+      snap_.zero_since_s = now;
+    }
   }
-  const bool zero = applied.isZero(0.0);
-  if (!zero) {
-    snap_.zero_since_s = -1;
-  } else if (snap_.zero_since_s < 0) {
-    snap_.zero_since_s = now;
-  }
+  // A fault found in this exchange stops the drives now, not a period later.
+  if (quick_stop_request_.exchange(false)) StopAllDrives();
   return ok;
+}
+
+void DriveLink::StopAllDrives() {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    snap_.applied.setZero();
+    snap_.quick_stopped = true;
+    snap_.all_enabled = false;
+    if (snap_.zero_since_s < 0) snap_.zero_since_s = Now();
+  }
+  // Every drive gets its quick stop at once: a drive that does not answer must not hold up
+  // the others' for a full reply timeout each. Replies that come late are discarded before
+  // the next exchange, so that none is taken for another request's.
+  const double wait = std::min(model_.drives.reply_timeout, kQuickStopReplyWait);
+  bool late = false;
+  std::string error;
+  for (int j = 0; j < 3; ++j) {
+    const auto node = static_cast<uint8_t>(model_.drives.node_ids[j]);
+    if (!bus_.QuickStop(node, &error, wait) && bus_.failure() == Epos4Bus::Failure::kTimeout) {
+      late = true;
+    }
+  }
+  if (late) bus_.DiscardLateReplies(model_.drives.reply_timeout);
 }
 
 }  // namespace tendril::devices

@@ -68,6 +68,10 @@ class DriveLink {
  private:
   void Run();
   bool Cycle(double now, double dt);
+  // Quick stop of all three drives, from this thread (latched until re-arm).
+  void StopAllDrives();
+  // How long a quick stop waits for each drive's reply (a real EPOS4 answers in ~1 ms) [s].
+  static constexpr double kQuickStopReplyWait = 0.005;
   void Event(PlantFault fault, const std::string& detail, double now);
   double Now() const;
 

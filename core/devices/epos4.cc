@@ -1,5 +1,6 @@
 #include "core/devices/epos4.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -131,8 +132,24 @@ bool Epos4Bus::FaultReset(uint8_t node, std::string* error) {
   return Write(node, kControlword, 0, 0x00, error) && Write(node, kControlword, 0, 0x80, error);
 }
 
-bool Epos4Bus::QuickStop(uint8_t node, std::string* error) {
-  return Write(node, kControlword, 0, 0x02, error);
+bool Epos4Bus::QuickStop(uint8_t node, std::string* error, double reply_wait_s) {
+  const double timeout = timeout_s_;
+  if (reply_wait_s > 0) timeout_s_ = std::min(timeout_s_, reply_wait_s);
+  const bool ok = Write(node, kControlword, 0, 0x02, error);
+  timeout_s_ = timeout;
+  return ok;
+}
+
+void Epos4Bus::DiscardLateReplies(double seconds) {
+  const auto until = Clock::now() + std::chrono::duration<double>(seconds);
+  uint8_t buf[256];
+  std::string error;
+  for (double left = seconds; left > 0;
+       left = std::chrono::duration<double>(until - Clock::now()).count()) {
+    if (port_.Read(buf, sizeof buf, std::max(1, static_cast<int>(left * 1000)), &error) < 0) break;
+  }
+  decoder_.Reset();
+  port_.Flush();
 }
 
 bool Epos4Bus::EnableVelocityMode(uint8_t node, uint32_t max_rpm, uint32_t accel_rpm_s,

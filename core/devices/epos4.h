@@ -56,8 +56,12 @@ class Epos4Bus {
   // Profile velocity mode with the given limits, target 0, quick stop on host loss, then
   // shutdown -> switch on -> enable; a faulted drive gets a fault reset first.
   bool EnableVelocityMode(uint8_t node, uint32_t max_rpm, uint32_t accel_rpm_s, std::string* error);
-  // Controlword quick stop (0x02): the drive decelerates on its quick stop ramp.
-  bool QuickStop(uint8_t node, std::string* error);
+  // Controlword quick stop (0x02): the drive decelerates on its quick stop ramp. Its reply is
+  // awaited for at most `reply_wait_s` (0: the bus's reply timeout).
+  bool QuickStop(uint8_t node, std::string* error, double reply_wait_s = 0);
+  // Waits `seconds` and discards what arrives meanwhile: the late replies of requests that
+  // timed out, which would otherwise be read as the replies of the next ones.
+  void DiscardLateReplies(double seconds);
   // Rising edge of controlword bit 7.
   bool FaultReset(uint8_t node, std::string* error);
   bool Statusword(uint8_t node, uint16_t* sw, std::string* error);

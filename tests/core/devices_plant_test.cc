@@ -119,11 +119,10 @@ TEST_P(DevicesPlantThreaded, FaultHoldsAndOnlyRearmResumes) {
   EXPECT_GE(e->hold_at_s, 0.0);
   EXPECT_LE(hold_ms, 100.0);
 
-  // No motion after HOLD, though the planner still asks for it. A drive that stopped answering
-  // cannot be commanded to stop: it coasts until its own lost-host stop (abort connection,
-  // 0x6007), bounded by its last speed (6 mm/s) over about 50 ms; slow sanitizer builds reach
-  // ~2e-4 m there, a release build ~1e-5 m.
-  const double allowed = fc.fault == EmulatorFault::kMotorTimeout ? 3e-4 : 2e-5;
+  // No motion after HOLD, though the planner still asks for it. Also when the drives stopped
+  // answering: their quick stops go out at once (each reply awaited 5 ms, not a full timeout),
+  // so none coasts while the host waits for the others.
+  const double allowed = 2e-5;
   const Vec3 held_at = rig.Tendons();
   rig.Loop(0.15, rig.Motion());
   const double after_hold = (rig.Tendons() - held_at).norm();
