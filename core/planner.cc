@@ -249,49 +249,35 @@ void AddClosestPointPsps(const RobotModel& model, const PlannerParams& params,
 
 }  // namespace
 
-void PlanStep(const RobotModel& model, const PlannerParams& params, const PlannerInput& in,
-              PlannerWorkspace* ws, PlannerMemory* memory) {
-  const VecQ& q = *in.q;
-  const int n = model.dof();
-  const int nseg = model.num_segments();
-  PlannerOutput& out = ws->out;
-  KinematicsWorkspace& kin = ws->kin;
-  UpdateKinematics(model, q, &kin);
+namespace {
 
-  out.qdot.setZero(n);
-  out.qdot_limit.setZero(n);
-  out.num_obstacles = in.num_obstacles;
-  out.active_repulsions = 0;
-  out.penetrating = 0;
-  out.min_rho = kInf;
-  out.num_closest_psps = 0;
-  out.num_closest_diag = 0;
-  out.slowdown_scale = 1;
-  out.local_minimum = false;
-  out.escaping = false;
-  out.v_escape.setZero();
+void ResetOutput(int n, int num_obstacles, PlannerOutput* out) {
+  out->qdot.setZero(n);
+  out->qdot_limit.setZero(n);
+  out->num_obstacles = num_obstacles;
+  out->active_repulsions = 0;
+  out->penetrating = 0;
+  out->min_rho = kInf;
+  out->num_psps = 0;
+  out->num_closest_psps = 0;
+  out->num_closest_diag = 0;
+  out->slowdown_scale = 1;
+  out->local_minimum = false;
+  out->escaping = false;
+  out->v_escape.setZero();
+}
 
-  // 1. Attractive tip velocity through J_e^+ (eq. 7).
-  Jac3 Je;
-  Vec3 tip_model;
-  PointJacobian(model, kin, nseg - 1, 1.0, &tip_model, &Je);
-  ZeroLockedColumns(model, &Je);
-  const Vec3 err = in.tip_measured - in.target;
-  out.v_att = -params.k * err;
-  CycleSums sums;
-  sums.q_att.resize(n);
-  sums.q_rep.setZero(n);
-  sums.tmp.resize(n);
-  out.tip_damping = PseudoInverseApply(Je, out.v_att, params, &sums.q_att, &out.tip_condition);
-
+// 2-3. Repulsion at every fixed PSP from every obstacle within rho0 (eqs. 8-9), and the
+// slowdown of the points within the slowdown clearance.
+void AddFixedPsps(const RobotModel& model, const PlannerParams& params, const PlannerInput& in,
+                  const KinematicsWorkspace& kin, const Jac3& Je, double reach, int max_obstacles,
+                  CycleSums* sums_ptr, PlannerOutput* out_ptr) {
+  CycleSums& sums = *sums_ptr;
+  PlannerOutput& out = *out_ptr;
   const bool surface = params.distance_from == DistanceFrom::kSurface;
   const bool slowdown = params.slowdown_clearance > 0;
-  // Points whose Jacobian is needed: within rho0 (repulsion) or within the slowdown clearance.
-  const double reach = std::max(params.rho0, slowdown ? params.slowdown_clearance : 0.0);
-
-  // 2-3. Repulsion at every fixed PSP from every obstacle within rho0 (eqs. 8-9).
   const int m = std::max(1, params.psp_per_segment);
-  out.num_psps = 0;
+  const int nseg = model.num_segments();
   for (int s = 0; s < nseg; ++s) {
     const double body = surface ? model.segments[s].body_radius : 0.0;
     for (int k = 1; k <= m && out.num_psps < kMaxFixedPsps; ++k) {
@@ -303,7 +289,7 @@ void PlanStep(const RobotModel& model, const PlannerParams& params, const Planne
       d.active = 0;
       d.v_rep.setZero();
       d.damping = 0;
-      double* rho_row = out.rho.data() + static_cast<size_t>(out.num_psps) * ws->max_obstacles();
+      double* rho_row = out.rho.data() + static_cast<size_t>(out.num_psps) * max_obstacles;
       for (int b = 0; b < in.num_obstacles; ++b) {
         // One square root per pair; the direction only for pairs within rho0.
         const Vec3 diff = d.position - in.obstacles[b].center;
@@ -344,7 +330,131 @@ void PlanStep(const RobotModel& model, const PlannerParams& params, const Planne
       }
     }
   }
+}
 
+// 4. Mechanical-limit field on tendon entries (eq. 12), weighted by `weight` (w(x), eq. 13).
+// The field is stiff (2 sigma / (zeta L)^2 is about 6,430 1/s for Table I's L), so its velocity
+// is the exact solution of l' = -g (l - L) over one cycle, which equals -g (l - L) when
+// g dt << 1.
+void LimitField(const RobotModel& model, const PlannerParams& params, const VecQ& q, double dt,
+                double weight, VecQ* qdot_limit) {
+  for (int s = 0; s < model.num_segments(); ++s) {
+    const double L = model.segments[s].normal_length;
+    const double zeta = StrainLimit(model, params, s);
+    const double g = weight * 2 * params.sigma / (zeta * zeta * L * L);
+    const double factor = g * dt > 1e-9 ? -(1 - std::exp(-g * dt)) / dt : -g;
+    for (int j = 0; j < 3; ++j) {
+      const int i = TendonIndex(s, j);
+      (*qdot_limit)[i] = factor * (q[i] - L);
+    }
+  }
+}
+
+// Local minimum: detection on the commanded tip speed; circulation joins the tip task.
+void Escape(const RobotModel& model, const PlannerParams& params, const PlannerInput& in,
+            const KinematicsWorkspace& kin, const Jac3& Je, PlannerMemory* memory,
+            CycleSums* sums_ptr, PlannerOutput* out_ptr) {
+  CycleSums& sums = *sums_ptr;
+  PlannerOutput& out = *out_ptr;
+  EscapeInput e;
+  e.tip = in.tip_measured;
+  e.target = in.target;
+  e.tip_speed = (Je * (sums.q_att + sums.q_rep + out.qdot_limit)).norm();
+  e.repulsion_active = out.active_repulsions > 0;
+  e.num_obstacles = in.num_obstacles;
+  e.dt = in.dt;
+  const EscapeState st = UpdateEscape(params, e, memory);
+  if (st.start) {
+    StartEscape(model, kin, in.obstacles, in.num_obstacles, sums.q_att, memory);
+  }
+  int seg = 0;
+  double xi = 0;
+  Vec3 nrm;
+  if (st.escaping &&
+      EscapeVelocity(params, model, kin, in.obstacles, memory, &seg, &xi, &out.v_escape, &nrm)) {
+    // While escaping, the attraction no longer presses into the obstacle (its component along
+    // -n is dropped), so the circulation slides the arm instead of fighting a balance of two
+    // large terms.
+    out.escaping = true;
+    const double press = out.v_att.dot(nrm);
+    if (press < 0) {
+      PseudoInverseApply(Je, press * nrm, params, &sums.tmp);
+      sums.q_att -= sums.tmp;
+      out.v_att -= press * nrm;
+    }
+    PointJacobian(model, kin, seg, xi, nullptr, &sums.J);
+    ZeroLockedColumns(model, &sums.J);
+    PseudoInverseApply(sums.J, out.v_escape, params, &sums.tmp);
+    sums.q_att += sums.tmp;
+  }
+  out.local_minimum = memory->local_minimum;
+}
+
+// The method's combination of the terms into qdot.
+void Combine(const RobotModel& model, const PlannerParams& params, const VecQ& q, double dt,
+             const Jac3& Je, CycleSums* sums, PlannerOutput* out) {
+  const VecQ& q_att = sums->q_att;
+  const VecQ& q_rep = sums->q_rep;
+  switch (params.method) {
+    case PlannerMethod::kPotentialField:  // eq. 15
+      out->qdot = q_att + q_rep + out->qdot_limit;
+      break;
+    case PlannerMethod::kHardLimit: {
+      out->qdot_limit.setZero(model.dof());
+      out->qdot = q_att + q_rep;
+      // Hard clamp: no tendon may pass (1 +- zeta) L within this cycle.
+      for (int s = 0; s < model.num_segments(); ++s) {
+        const double L = model.segments[s].normal_length;
+        const double zeta = StrainLimit(model, params, s);
+        for (int j = 0; j < 3; ++j) {
+          const int i = TendonIndex(s, j);
+          const double next = q[i] + out->qdot[i] * dt;
+          const double clamped = std::min(std::max(next, (1 - zeta) * L), (1 + zeta) * L);
+          out->qdot[i] = (clamped - q[i]) / dt;
+        }
+      }
+      break;
+    }
+    case PlannerMethod::kNullSpace: {
+      // Tip task first; obstacle and limit avoidance in the null space of J_e.
+      const VecQ z = q_rep + out->qdot_limit;
+      const Vec3 Jz = Je * z;
+      PseudoInverseApply(Je, Jz, params, &sums->tmp);
+      out->qdot = q_att + z - sums->tmp;
+      break;
+    }
+  }
+}
+
+}  // namespace
+
+void PlanStep(const RobotModel& model, const PlannerParams& params, const PlannerInput& in,
+              PlannerWorkspace* ws, PlannerMemory* memory) {
+  const VecQ& q = *in.q;
+  const int n = model.dof();
+  PlannerOutput& out = ws->out;
+  KinematicsWorkspace& kin = ws->kin;
+  UpdateKinematics(model, q, &kin);
+  ResetOutput(n, in.num_obstacles, &out);
+
+  // 1. Attractive tip velocity through J_e^+ (eq. 7).
+  Jac3 Je;
+  Vec3 tip_model;
+  PointJacobian(model, kin, model.num_segments() - 1, 1.0, &tip_model, &Je);
+  ZeroLockedColumns(model, &Je);
+  const Vec3 err = in.tip_measured - in.target;
+  out.v_att = -params.k * err;
+  CycleSums sums;
+  sums.q_att.resize(n);
+  sums.q_rep.setZero(n);
+  sums.tmp.resize(n);
+  out.tip_damping = PseudoInverseApply(Je, out.v_att, params, &sums.q_att, &out.tip_condition);
+
+  // 2-3. Repulsion. Points whose Jacobian is needed: within rho0 (repulsion) or within the
+  // slowdown clearance.
+  const bool slowdown = params.slowdown_clearance > 0;
+  const double reach = std::max(params.rho0, slowdown ? params.slowdown_clearance : 0.0);
+  AddFixedPsps(model, params, in, kin, Je, reach, ws->max_obstacles(), &sums, &out);
   if (params.psp_mode == PspMode::kClosest) {
     AddClosestPointPsps(model, params, in, kin, reach, &sums, &out);
   }
@@ -356,90 +466,13 @@ void PlanStep(const RobotModel& model, const PlannerParams& params, const Planne
     out.v_att *= sums.slowdown;
   }
 
-  // 4. Mechanical-limit field on tendon entries (eq. 12), weighted by w(x) (eq. 13). The field
-  // is stiff (2 sigma / (zeta L)^2 is about 6,430 1/s for Table I's L), so its velocity is the
-  // exact solution of l' = -g (l - L) over one cycle, which equals -g (l - L) when g dt << 1.
+  // 4. Mechanical-limit field, weighted by w(x) (eq. 13); the null-space method keeps it whole.
   out.w = 1 - std::exp(-params.mu * err.norm());
   const double limit_weight = params.method == PlannerMethod::kNullSpace ? 1.0 : out.w;
-  for (int s = 0; s < nseg; ++s) {
-    const double L = model.segments[s].normal_length;
-    const double zeta = StrainLimit(model, params, s);
-    const double g = limit_weight * 2 * params.sigma / (zeta * zeta * L * L);
-    const double factor = g * in.dt > 1e-9 ? -(1 - std::exp(-g * in.dt)) / in.dt : -g;
-    for (int j = 0; j < 3; ++j) {
-      const int i = TendonIndex(s, j);
-      out.qdot_limit[i] = factor * (q[i] - L);
-    }
-  }
+  LimitField(model, params, q, in.dt, limit_weight, &out.qdot_limit);
 
-  // Local minimum: detection on the commanded tip speed; circulation joins the tip task.
-  if (memory) {
-    EscapeInput e;
-    e.tip = in.tip_measured;
-    e.target = in.target;
-    e.tip_speed = (Je * (sums.q_att + sums.q_rep + out.qdot_limit)).norm();
-    e.repulsion_active = out.active_repulsions > 0;
-    e.num_obstacles = in.num_obstacles;
-    e.dt = in.dt;
-    const EscapeState st = UpdateEscape(params, e, memory);
-    if (st.start) {
-      StartEscape(model, kin, in.obstacles, in.num_obstacles, sums.q_att, memory);
-    }
-    int seg = 0;
-    double xi = 0;
-    Vec3 nrm;
-    if (st.escaping &&
-        EscapeVelocity(params, model, kin, in.obstacles, memory, &seg, &xi, &out.v_escape, &nrm)) {
-      // While escaping, the attraction no longer presses into the obstacle (its component
-      // along -n is dropped), so the circulation slides the arm instead of fighting a
-      // balance of two large terms.
-      out.escaping = true;
-      const double press = out.v_att.dot(nrm);
-      if (press < 0) {
-        PseudoInverseApply(Je, press * nrm, params, &sums.tmp);
-        sums.q_att -= sums.tmp;
-        out.v_att -= press * nrm;
-      }
-      PointJacobian(model, kin, seg, xi, nullptr, &sums.J);
-      ZeroLockedColumns(model, &sums.J);
-      PseudoInverseApply(sums.J, out.v_escape, params, &sums.tmp);
-      sums.q_att += sums.tmp;
-    }
-    out.local_minimum = memory->local_minimum;
-  }
-  const VecQ& q_att = sums.q_att;
-  const VecQ& q_rep = sums.q_rep;
-  VecQ& tmp = sums.tmp;
-
-  switch (params.method) {
-    case PlannerMethod::kPotentialField:  // eq. 15
-      out.qdot = q_att + q_rep + out.qdot_limit;
-      break;
-    case PlannerMethod::kHardLimit: {
-      out.qdot_limit.setZero(n);
-      out.qdot = q_att + q_rep;
-      // Hard clamp: no tendon may pass (1 +- zeta) L within this cycle.
-      for (int s = 0; s < nseg; ++s) {
-        const double L = model.segments[s].normal_length;
-        const double zeta = StrainLimit(model, params, s);
-        for (int j = 0; j < 3; ++j) {
-          const int i = TendonIndex(s, j);
-          const double next = q[i] + out.qdot[i] * in.dt;
-          const double clamped = std::min(std::max(next, (1 - zeta) * L), (1 + zeta) * L);
-          out.qdot[i] = (clamped - q[i]) / in.dt;
-        }
-      }
-      break;
-    }
-    case PlannerMethod::kNullSpace: {
-      // Tip task first; obstacle and limit avoidance in the null space of J_e.
-      const VecQ z = q_rep + out.qdot_limit;
-      const Vec3 Jz = Je * z;
-      PseudoInverseApply(Je, Jz, params, &tmp);
-      out.qdot = q_att + z - tmp;
-      break;
-    }
-  }
+  if (memory) Escape(model, params, in, kin, Je, memory, &sums, &out);
+  Combine(model, params, q, in.dt, Je, &sums, &out);
 
   out.valid = out.qdot.allFinite();
   if (!out.valid) out.qdot.setZero(n);
