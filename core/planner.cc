@@ -175,6 +175,24 @@ struct CycleSums {
   double slowdown = 1;  // smallest slowdown factor over (point, obstacle) pairs
 };
 
+// What the PSP stages derive from the parameters once per cycle.
+struct PspSetup {
+  explicit PspSetup(const PlannerParams& p)
+      : surface(p.distance_from == DistanceFrom::kSurface),
+        slowdown(p.slowdown_clearance > 0),
+        per_segment(std::max(1, p.psp_per_segment)),
+        // Points whose Jacobian is needed: within rho0 (repulsion) or the slowdown clearance.
+        reach(std::max(p.rho0, slowdown ? p.slowdown_clearance : 0.0)) {}
+  // Distances are from the backbone, or from the body's surface.
+  double BodyRadius(const RobotModel& model, int segment) const {
+    return surface ? model.segments[segment].body_radius : 0.0;
+  }
+  bool surface;
+  bool slowdown;
+  int per_segment;
+  double reach;
+};
+
 // Slowdown factor of one (point, obstacle) pair: the attractive velocity of the point v_a
 // approaching the obstacle (outward normal n) at surface clearance rho. Linear in clearance
 // from min_scale at contact to 1 at `clearance`, weighted by the cosine of the approach angle,
@@ -193,16 +211,15 @@ double SlowdownFactor(const PlannerParams& p, double rho, const Vec3& n, const V
 // (bounding-sphere test first), the arc's closest point to the obstacle repels from it and
 // feeds the slowdown.
 void AddClosestPointPsps(const RobotModel& model, const PlannerParams& params,
-                         const PlannerInput& in, const KinematicsWorkspace& kin, double reach,
-                         CycleSums* sums_ptr, PlannerOutput* out_ptr) {
+                         const PlannerInput& in, const KinematicsWorkspace& kin,
+                         const PspSetup& setup, CycleSums* sums_ptr, PlannerOutput* out_ptr) {
   CycleSums& sums = *sums_ptr;
   PlannerOutput& out = *out_ptr;
-  const bool surface = params.distance_from == DistanceFrom::kSurface;
-  const bool slowdown = params.slowdown_clearance > 0;
-  const int m = std::max(1, params.psp_per_segment);
-  const int nseg = model.num_segments();
-  for (int s = 0; s < nseg; ++s) {
-    const double body = surface ? model.segments[s].body_radius : 0.0;
+  const double reach = setup.reach;
+  const bool slowdown = setup.slowdown;
+  const int m = setup.per_segment;
+  for (int s = 0; s < model.num_segments(); ++s) {
+    const double body = setup.BodyRadius(model, s);
     for (int b = 0; b < in.num_obstacles; ++b) {
       const Obstacle& ob = in.obstacles[b];
       if (SegmentDistanceBound(kin, s, ob.center) - ob.radius - body >= reach) continue;
@@ -270,16 +287,16 @@ void ResetOutput(int n, int num_obstacles, PlannerOutput* out) {
 // 2-3. Repulsion at every fixed PSP from every obstacle within rho0 (eqs. 8-9), and the
 // slowdown of the points within the slowdown clearance.
 void AddFixedPsps(const RobotModel& model, const PlannerParams& params, const PlannerInput& in,
-                  const KinematicsWorkspace& kin, const Jac3& Je, double reach, int max_obstacles,
-                  CycleSums* sums_ptr, PlannerOutput* out_ptr) {
+                  const KinematicsWorkspace& kin, const Jac3& Je, const PspSetup& setup,
+                  int max_obstacles, CycleSums* sums_ptr, PlannerOutput* out_ptr) {
   CycleSums& sums = *sums_ptr;
   PlannerOutput& out = *out_ptr;
-  const bool surface = params.distance_from == DistanceFrom::kSurface;
-  const bool slowdown = params.slowdown_clearance > 0;
-  const int m = std::max(1, params.psp_per_segment);
+  const double reach = setup.reach;
+  const bool slowdown = setup.slowdown;
+  const int m = setup.per_segment;
   const int nseg = model.num_segments();
   for (int s = 0; s < nseg; ++s) {
-    const double body = surface ? model.segments[s].body_radius : 0.0;
+    const double body = setup.BodyRadius(model, s);
     for (int k = 1; k <= m && out.num_psps < kMaxFixedPsps; ++k) {
       PspDiagnostics& d = out.psps[out.num_psps];
       d.segment = s;
@@ -450,13 +467,11 @@ void PlanStep(const RobotModel& model, const PlannerParams& params, const Planne
   sums.tmp.resize(n);
   out.tip_damping = PseudoInverseApply(Je, out.v_att, params, &sums.q_att, &out.tip_condition);
 
-  // 2-3. Repulsion. Points whose Jacobian is needed: within rho0 (repulsion) or within the
-  // slowdown clearance.
-  const bool slowdown = params.slowdown_clearance > 0;
-  const double reach = std::max(params.rho0, slowdown ? params.slowdown_clearance : 0.0);
-  AddFixedPsps(model, params, in, kin, Je, reach, ws->max_obstacles(), &sums, &out);
+  // 2-3. Repulsion, at the fixed PSPs and (psp_mode closest) the closest points.
+  const PspSetup setup(params);
+  AddFixedPsps(model, params, in, kin, Je, setup, ws->max_obstacles(), &sums, &out);
   if (params.psp_mode == PspMode::kClosest) {
-    AddClosestPointPsps(model, params, in, kin, reach, &sums, &out);
+    AddClosestPointPsps(model, params, in, kin, setup, &sums, &out);
   }
 
   // Slowdown: the attractive term shrinks as the body closes on an obstacle it moves toward.
