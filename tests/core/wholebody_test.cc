@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <utility>
 
 #include "core/alloc_counter.h"
 #include "core/planner.h"
@@ -47,6 +48,19 @@ struct Outcome {
   bool escaped = false;       // the circulation was active at some point
 };
 
+Outcome RunScenario(const Scenario& sc);
+
+// `sc` run in the paper's mode and in the whole-body mode, with the clearances printed.
+std::pair<Outcome, Outcome> BothModes(Scenario* sc, const char* what) {
+  PaperMode(&sc->planner);
+  const Outcome paper = RunScenario(*sc);
+  WholeBodyMode(&sc->planner);
+  const Outcome whole = RunScenario(*sc);
+  std::printf("%s: min clearance paper %.4f m, whole-body %.4f m\n", what, paper.min_clearance,
+              whole.min_clearance);
+  return {paper, whole};
+}
+
 Outcome RunScenario(const Scenario& sc) {
   Simulation sim(sc);
   std::string error;
@@ -83,12 +97,7 @@ Scenario CrossingMiddleSegment(double offset) {
 
 TEST(WholeBody, ObstacleBetweenFixedPspsReachesTheSurfaceInPaperMode) {
   Scenario sc = CrossingMiddleSegment(0.016);
-  PaperMode(&sc.planner);
-  const Outcome paper = RunScenario(sc);
-  WholeBodyMode(&sc.planner);
-  const Outcome whole = RunScenario(sc);
-  std::printf("crossing middle segment: min clearance paper %.4f m, whole-body %.4f m\n",
-              paper.min_clearance, whole.min_clearance);
+  const auto [paper, whole] = BothModes(&sc, "crossing middle segment");
   EXPECT_LT(paper.min_clearance, 0);  // the documented limitation of fixed backbone PSPs
   EXPECT_GT(whole.min_clearance, 0);
   EXPECT_EQ(whole.allocations, 0);
@@ -103,12 +112,7 @@ TEST(WholeBody, HeadOnApproachToTheTipMakesNoContact) {
   ob.center = tip + Vec3(0.08, 0, 0);
   ob.velocity = Vec3(-0.01, 0, 0);  // straight at the tip
   sc.obstacles.push_back(ob);
-  PaperMode(&sc.planner);
-  const Outcome paper = RunScenario(sc);
-  WholeBodyMode(&sc.planner);
-  const Outcome whole = RunScenario(sc);
-  std::printf("head-on to the tip: min clearance paper %.4f m, whole-body %.4f m\n",
-              paper.min_clearance, whole.min_clearance);
+  const auto [paper, whole] = BothModes(&sc, "head-on to the tip");
   EXPECT_GT(whole.min_clearance, 0);
   EXPECT_EQ(whole.allocations, 0);
 }
@@ -123,12 +127,7 @@ TEST(WholeBody, ObstacleSweepingTheBaseSegmentMakesNoContact) {
   ob.center = PointPosition(kin, 0, 0.45) + Vec3(0.016, -0.08, 0);
   ob.velocity = Vec3(0, 0.01, 0);
   sc.obstacles.push_back(ob);
-  PaperMode(&sc.planner);
-  const Outcome paper = RunScenario(sc);
-  WholeBodyMode(&sc.planner);
-  const Outcome whole = RunScenario(sc);
-  std::printf("sweeping the base segment: min clearance paper %.4f m, whole-body %.4f m\n",
-              paper.min_clearance, whole.min_clearance);
+  const auto [paper, whole] = BothModes(&sc, "sweeping the base segment");
   EXPECT_GT(whole.min_clearance, 0);
   EXPECT_EQ(whole.allocations, 0);
 }
