@@ -61,24 +61,21 @@ const char* VariantName(int v) {
   return names[v];
 }
 
-// A1 at t = 8 s: obstacle 1 beside the tip (N = 3, 9 PSPs, 2 obstacles).
-void BM_PlanStepA1(benchmark::State& state) {
-  const SceneAt s = PaperScene("a1-moving-obstacles", 8.0);
+// One cycle of a paper scenario at time `t`, planner variant state.range(0).
+void PlanStepOfScene(benchmark::State& state, const char* scenario, double t) {
+  const SceneAt s = PaperScene(scenario, t);
   PlannerParams p = s.sc.planner;
   ApplyVariant(static_cast<int>(state.range(0)), &p);
   state.SetLabel(VariantName(static_cast<int>(state.range(0))));
   RunCycles(state, s.sc.robot, p, s.sc.initial_q, s.target, s.obstacles);
 }
+
+// A1 at t = 8 s: obstacle 1 beside the tip (N = 3, 9 PSPs, 2 obstacles).
+void BM_PlanStepA1(benchmark::State& state) { PlanStepOfScene(state, "a1-moving-obstacles", 8.0); }
 BENCHMARK(BM_PlanStepA1)->DenseRange(0, 3);
 
 // B halfway along the target's path (N = 3, 9 PSPs, 2 static obstacles).
-void BM_PlanStepB(benchmark::State& state) {
-  const SceneAt s = PaperScene("b-moving-target", 100.0);
-  PlannerParams p = s.sc.planner;
-  ApplyVariant(static_cast<int>(state.range(0)), &p);
-  state.SetLabel(VariantName(static_cast<int>(state.range(0))));
-  RunCycles(state, s.sc.robot, p, s.sc.initial_q, s.target, s.obstacles);
-}
+void BM_PlanStepB(benchmark::State& state) { PlanStepOfScene(state, "b-moving-target", 100.0); }
 BENCHMARK(BM_PlanStepB)->DenseRange(0, 3);
 
 // Sweep: N segments (bent, 0.12 m each), m PSPs per segment, `count` obstacles of radius 1 cm
