@@ -96,7 +96,8 @@ bool ReplayApp::Init() {
   wo.title = "Tendril replay - " + options_.file;
   std::string error;
   if (!ctx_.Open(wo, options_.msaa, &error)) {
-    std::cerr << "tendril replay: " << error << "\n";
+    std::cerr << "tendril replay: " << error
+              << "\n  (without a display: --info, --screenshots DIR, or --headless)\n";
     return false;
   }
   window_ = &ctx_.window();
