@@ -168,11 +168,6 @@ int Replay(const ReplayOptions& opt) {
       std::cerr << "tendril replay: " << error << "\n";
       return kExitUsage;
     }
-    const double duration = static_cast<double>(rec.cycles.size()) * rec.header.dt;
-    if (g.at_s > duration) {
-      std::cerr << "tendril replay: warning: --at " << g.at_s << " s is past the recording's end ("
-                << duration << " s); starting at the end\n";
-    }
     g.file = opt.file;
     g.vsync = !opt.no_vsync;
     return RunReplayGui(rec, scenarios, g);

@@ -34,6 +34,15 @@ std::vector<TimelineEvent> TimelineEvents(const Recording& rec) {
   return out;
 }
 
+// The recording's parts with their planner periods.
+std::vector<TimelinePart> TimelineParts(const Recording& rec, const std::vector<Scenario>& parts) {
+  std::vector<TimelinePart> out;
+  for (size_t k = 0; k < rec.scenarios.size() && k < parts.size(); ++k) {
+    out.push_back({rec.scenarios[k].first_cycle, parts[k].sim.dt});
+  }
+  return out;
+}
+
 class ReplayApp {
  public:
   ReplayApp(const Recording& rec, const std::vector<Scenario>& parts,
@@ -41,7 +50,7 @@ class ReplayApp {
       : rec_(rec),
         parts_(parts),
         options_(options),
-        timeline_(rec.cycles.size(), rec.header.dt, TimelineEvents(rec)) {}
+        timeline_(rec.cycles.size(), TimelineParts(rec, parts), TimelineEvents(rec)) {}
   int Run();
 
  private:
@@ -111,6 +120,11 @@ bool ReplayApp::Init() {
   }
   BuildOverview();
   timeline_.SetSpeed(options_.speed);
+  if (options_.at_s > timeline_.last_position()) {
+    std::cerr << "tendril replay: warning: --at " << options_.at_s
+              << " s is past the recording's end (" << timeline_.last_position()
+              << " s); starting at the end\n";
+  }
   timeline_.Seek(options_.at_s);
   if (!options_.paused) timeline_.Play();
   const size_t first = timeline_.cycle();
@@ -242,7 +256,7 @@ void ReplayApp::DrawTimeline() {
 
   // The scrub bar over the whole recording, with a tick per event.
   double pos = timeline_.position();
-  const double lo = 0, hi = std::max(timeline_.duration() - timeline_.dt(), timeline_.dt());
+  const double lo = 0, hi = std::max(timeline_.last_position(), 1e-9);
   ImGui::SetNextItemWidth(-1);
   if (ImGui::SliderScalar("##scrub", ImGuiDataType_Double, &pos, &lo, &hi, "%.3f s")) {
     timeline_.Seek(pos);

@@ -142,5 +142,26 @@ TEST(ReplayTimeline, OneCycleRecording) {
   EXPECT_FALSE(t.playing());
 }
 
+// A GUI session that loaded a scenario of another period: 1000 cycles of 1 ms, then 100 of
+// 10 ms; the timeline is 2 s long and plays each part at its own pace.
+TEST(ReplayTimeline, PartsWithTheirOwnPeriods) {
+  ReplayTimeline t(1100, {{0, 0.001}, {1000, 0.01}}, {});
+  EXPECT_DOUBLE_EQ(t.duration(), 2.0);
+  EXPECT_DOUBLE_EQ(t.last_position(), 1.99);
+  t.Seek(1.5);
+  EXPECT_EQ(t.cycle(), 1050u);
+  EXPECT_DOUBLE_EQ(t.dt(), 0.01);
+  t.Seek(0.5);
+  EXPECT_EQ(t.cycle(), 500u);
+  t.Play();
+  t.Advance(0.75);  // 0.5 s more of the first part, then 0.25 s of the second
+  EXPECT_EQ(t.cycle(), 1025u);
+  t.SeekCycle(1000);
+  EXPECT_DOUBLE_EQ(t.position(), 1.0);
+  // A part without cycles (loaded and replaced while paused) gives way to the next.
+  ReplayTimeline u(20, {{0, 0.001}, {10, 0.5}, {10, 0.002}}, {});
+  EXPECT_DOUBLE_EQ(u.duration(), 0.01 + 10 * 0.002);
+}
+
 }  // namespace
 }  // namespace tendril::app
