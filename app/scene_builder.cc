@@ -14,14 +14,6 @@ const render::Color kSegmentColors[] = {{0.92f, 0.52f, 0.16f, 1},
                                         {0.56f, 0.76f, 0.26f, 1},
                                         {0.72f, 0.40f, 0.75f, 1}};
 
-// Repulsive velocity of point x from all obstacles: the planner's field without its attractive
-// part.
-Vec3 Repulsion(const SceneInputs& in, const std::vector<Obstacle>& obstacles, const Vec3& x) {
-  PlannerParams repulsive_only = in.params;
-  repulsive_only.k = 0;
-  return WorkspaceVelocity(repulsive_only, x, x, obstacles.data(), obstacles.size());
-}
-
 // Plane frame of a slice through `center`: the plane is spanned by the frame's x and y.
 Iso3 SlicePose(SlicePlane plane, const Vec3& center) {
   Iso3 pose = Iso3::Identity();
@@ -98,6 +90,27 @@ std::vector<ObstacleInput> ObstacleInputs(const std::vector<Obstacle>& spheres,
 std::vector<Obstacle> PlanningObstacles(const SceneInputs& in) {
   std::vector<Obstacle> out;
   for (const ObstacleInput& ob : in.obstacles) out.push_back({ob.center, ob.radius});
+  return out;
+}
+
+std::vector<PspInput> PlannerPsps(const RobotModel& model, const VecQ& q,
+                                  const PlannerParams& params,
+                                  const std::vector<Obstacle>& obstacles) {
+  // The fixed PSPs' repulsion depends on q, the obstacles and the parameters only: the tip,
+  // the target and the planner's memory do not enter it.
+  PlannerWorkspace ws(model, static_cast<int>(obstacles.size()));
+  PlannerInput pin;
+  pin.q = &q;
+  pin.obstacles = obstacles.data();
+  pin.num_obstacles = static_cast<int>(obstacles.size());
+  KinematicsWorkspace kin;
+  UpdateKinematics(model, q, &kin);
+  pin.tip_measured = pin.target = PointPosition(kin, model.num_segments() - 1, 1.0);
+  PlanStep(model, params, pin, &ws, nullptr);
+  std::vector<PspInput> out;
+  for (int a = 0; a < ws.out.num_psps; ++a) {
+    out.push_back({ws.out.psps[a].segment, ws.out.psps[a].position, ws.out.psps[a].v_rep});
+  }
   return out;
 }
 
@@ -181,16 +194,8 @@ render::Scene BuildScene(const RobotModel& model, const VecQ& q, const SceneInpu
   }
   const std::vector<Obstacle> obstacles = PlanningObstacles(in);
   if (style.psps) {
-    std::vector<PspInput> psps = in.psps;
-    if (psps.empty()) {
-      const int p = in.params.psp_per_segment;
-      for (int i = 0; i < model.num_segments(); ++i) {
-        for (int a = 1; a <= p; ++a) {
-          const Vec3 x = PointPosition(ws, i, double(a) / p);
-          psps.push_back({i, x, Repulsion(in, obstacles, x)});
-        }
-      }
-    }
+    const std::vector<PspInput> psps =
+        in.psps.empty() ? PlannerPsps(model, q, in.params, obstacles) : in.psps;
     for (const PspInput& in_psp : psps) {
       render::ScenePsp psp;
       psp.position = in_psp.position;

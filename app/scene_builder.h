@@ -35,8 +35,7 @@ struct SceneInputs {
   Vec3 target = Vec3::Zero();     // [m, world]
   std::vector<Vec3> target_path;  // past (or planned) target positions [m, world]
   PlannerParams params;           // gains of the field slice and the PSPs
-  // The planner's PSPs; when empty, PSPs are placed by params.psp_per_segment and their
-  // repulsion is computed here from the obstacles.
+  // The planner's PSPs; when empty, PlannerPsps computes them from q, params and obstacles.
   std::vector<PspInput> psps;
 };
 
@@ -66,6 +65,12 @@ render::Camera FrameCamera(const RobotModel& model, const VecQ& q, const SceneIn
 // Recorded obstacle spheres with the meshes of their scenario's obstacles (by index).
 std::vector<ObstacleInput> ObstacleInputs(const std::vector<Obstacle>& spheres,
                                           const std::vector<ObstacleSpec>& specs);
+
+// The planner's fixed PSPs at state `q` with their repulsive velocities (eq. 8), as PlanStep
+// computes them: what a scene shows when no planner output comes with it (replays, screenshots).
+std::vector<PspInput> PlannerPsps(const RobotModel& model, const VecQ& q,
+                                  const PlannerParams& params,
+                                  const std::vector<Obstacle>& obstacles);
 
 // The planner's obstacle list (sphere proxies) of `in`.
 std::vector<Obstacle> PlanningObstacles(const SceneInputs& in);

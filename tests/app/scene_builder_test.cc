@@ -1,0 +1,77 @@
+// The scene's PSPs without a planner snapshot (replays, screenshots) are the planner's own.
+#include "app/scene_builder.h"
+
+#include <gtest/gtest.h>
+
+#include "core/kinematics.h"
+#include "core/planner.h"
+#include "core/scenario.h"
+
+namespace tendril::app {
+namespace {
+
+// A1's arm with an obstacle 5 mm from the surface of segment 2's middle PSP (xi 2/3).
+struct ArmNearObstacle {
+  Scenario sc = LoadScenario("a1-moving-obstacles");
+  std::vector<Obstacle> obstacles;
+  SceneInputs in;
+  ArmNearObstacle() {
+    KinematicsWorkspace kin;
+    UpdateKinematics(sc.robot, sc.initial_q, &kin);
+    const Vec3 p = PointPosition(kin, 1, 2.0 / 3.0);
+    const double r = 0.01, body = sc.robot.segments[1].body_radius;
+    obstacles.push_back({p + Vec3(r + body + 0.005, 0, 0), r});
+    in.obstacles.push_back({obstacles[0].center, r, ""});
+    in.params = sc.planner;
+  }
+};
+
+// The planner's diagnostics of its fixed PSPs at the arm's initial state.
+PlannerOutput PlannerAt(const ArmNearObstacle& s, const PlannerParams& params) {
+  PlannerWorkspace ws(s.sc.robot, 1);
+  PlannerInput pin;
+  pin.q = &s.sc.initial_q;
+  pin.obstacles = s.obstacles.data();
+  pin.num_obstacles = 1;
+  PlanStep(s.sc.robot, params, pin, &ws, nullptr);
+  return ws.out;
+}
+
+TEST(SceneBuilder, PspArrowsAreThePlannersInEitherDistanceMode) {
+  for (DistanceFrom mode : {DistanceFrom::kBackbone, DistanceFrom::kSurface}) {
+    ArmNearObstacle s;
+    s.in.params.distance_from = mode;
+    SceneStyle style;
+    style.slice = SlicePlane::kNone;
+    const render::Scene scene = BuildScene(s.sc.robot, s.sc.initial_q, s.in, style);
+    const PlannerOutput out = PlannerAt(s, s.in.params);
+    ASSERT_EQ(static_cast<int>(scene.psps.size()), out.num_psps);
+    int arrows = 0;
+    for (int a = 0; a < out.num_psps; ++a) {
+      EXPECT_LT((scene.psps[a].position - out.psps[a].position).norm(), 1e-12);
+      const Vec3 v = out.psps[a].v_rep;
+      const Vec3 arrow = scene.psps[a].repulsion.vector;
+      if (v.norm() < 1e-9) {
+        EXPECT_EQ(arrow.norm(), 0.0) << "PSP " << a;
+        continue;
+      }
+      ++arrows;
+      EXPECT_GT(arrow.normalized().dot(v.normalized()), 1 - 1e-9) << "PSP " << a;
+      // The arrow's length encodes the speed (SceneStyle::psp_arrow_speed).
+      const double speed = v.norm();
+      EXPECT_NEAR(arrow.norm(), 0.01 + 0.05 * speed / (speed + style.psp_arrow_speed), 1e-12);
+    }
+    EXPECT_GE(arrows, 1) << "no PSP within rho0 of the obstacle";
+  }
+  // The two modes differ (surface distances are smaller, so the repulsion is stronger), so the
+  // comparison above tells them apart.
+  ArmNearObstacle s;
+  PlannerParams surface = s.in.params;
+  surface.distance_from = DistanceFrom::kSurface;
+  const double backbone_v = PlannerAt(s, s.in.params).psps[4].v_rep.norm();
+  const double surface_v = PlannerAt(s, surface).psps[4].v_rep.norm();
+  EXPECT_GT(surface_v, 1.5 * backbone_v);
+}
+
+}  // namespace
+}  // namespace tendril::app
