@@ -82,8 +82,10 @@ class ReplayApp {
   bool want_screenshot_ = false;
   double start_time_ = 0, last_frame_ = 0, last_dump_ = -1;
   long long frames_ = 0;
-  size_t shown_ = 0;                   // the cycle drawn last
-  float scrub_bar_[4] = {0, 0, 0, 0};  // its pixel rectangle (x0, y0, x1, y1), for the dump
+  size_t shown_ = 0;  // the cycle drawn last
+  float scrub_bar_[4] = {0, 0, 0, 0};
+  int scrolled_to_ = -2;  // the event the list last scrolled to  // its pixel rectangle (x0, y0,
+                          // x1, y1), for the dump
   int screenshot_count_ = 0;
 };
 
@@ -208,7 +210,7 @@ void ReplayApp::HandleKeys() {
 
 void ReplayApp::DrawTimeline() {
   const ImGuiViewport* vp = ImGui::GetMainViewport();
-  const float height = 215;
+  const float height = 225;
   ImGui::SetNextWindowPos(ImVec2(vp->Pos.x + 8, vp->Pos.y + vp->Size.y - height - 8),
                           ImGuiCond_Always);
   ImGui::SetNextWindowSize(ImVec2(vp->Size.x - 16, height), ImGuiCond_Always);
@@ -285,7 +287,7 @@ void ReplayApp::DrawTimeline() {
     ImGui::BeginGroup();
     ImGui::TextDisabled("%s", label);
     ImGui::PlotLines(id, v.data(), static_cast<int>(v.size()), 0, nullptr, FLT_MAX, FLT_MAX,
-                     ImVec2(plot_w, 50));
+                     ImVec2(plot_w, 40));
     const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
     const float x =
         a.x + (x_of(timeline_.cycle()) - bar_min.x) / (bar_max.x - bar_min.x) * (b.x - a.x);
@@ -306,7 +308,10 @@ void ReplayApp::DrawTimeline() {
     char line[320];
     std::snprintf(line, sizeof line, "%8.3f s  %s##%zu", e.time, e.label.c_str(), i);
     if (ImGui::Selectable(line, static_cast<int>(i) == current)) timeline_.SeekCycle(e.cycle);
+    // Keep the current event in view as the playhead passes events.
+    if (static_cast<int>(i) == current && current != scrolled_to_) ImGui::SetScrollHereY(0.5f);
   }
+  scrolled_to_ = current;
   if (timeline_.events().empty()) ImGui::TextDisabled("no events recorded");
   ImGui::EndChild();
   ImGui::End();
@@ -314,7 +319,7 @@ void ReplayApp::DrawTimeline() {
 
 void ReplayApp::DrawInfo(const RecordedCycle& c, const Scenario& sc) {
   ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSize(ImVec2(330, 540), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSize(ImVec2(350, 556), ImGuiCond_FirstUseEver);
   ImGui::Begin("Recording");
   ImGui::Text("%s", options_.file.c_str());
   ImGui::TextDisabled("%s, %s", rec_.header.build.c_str(), rec_.header.planner.c_str());
@@ -357,9 +362,9 @@ void ReplayApp::DrawInfo(const RecordedCycle& c, const Scenario& sc) {
   if (ImGui::Button("Screenshot")) want_screenshot_ = true;
   if (!status_.empty()) ImGui::TextDisabled("%s", status_.c_str());
   ImGui::TextDisabled(
-      "space: play/pause  Left/Right: step (Shift: 1 s)\n"
-      "PgUp/PgDn: events  Home/End  Up/Down: speed\n"
-      "1-4: views  R: reset view  F12: screenshot");
+      "space play/pause, Left/Right step (Shift 1 s)\n"
+      "PgUp/PgDn events, Home/End, Up/Down speed\n"
+      "1-4 views, R reset view, F12 screenshot");
   ImGui::End();
 }
 
