@@ -213,7 +213,6 @@ int Replay(const ReplayOptions& opt) {
     if (const size_t p = rec.ScenarioIndexOf(i); p != part) {
       part = p;
       sc = &scenarios[p];
-      in.params = sc->planner;
       in.target_path.clear();
       framed = false;
       next = c.time;
@@ -223,13 +222,14 @@ int Replay(const ReplayOptions& opt) {
     if (i % 20 == 0) in.target_path.push_back(c.target);
     if (c.time + 1e-9 < next && i + 1 != rec.cycles.size()) continue;
     in.target = c.target;
+    in.params = rec.ParamsAt(i, sc->planner);
     in.obstacles = ObstacleInputs(c.obstacles, sc->obstacles);
     if (!framed) camera = FrameCamera(sc->robot, c.q, in), framed = true;
     const render::Scene scene = BuildScene(sc->robot, c.q, in, style);
     MetricsPanelData panel;
     panel.title = "Tendril replay";
     panel.scenario = sc->name;
-    panel.planner = PlannerMethodName(sc->planner.method);
+    panel.planner = PlannerMethodName(in.params.method);
     panel.time_s = c.time;
     panel.tip_error_m = (c.tip - c.target).norm();
     panel.has_slice = scene.slice.visible;

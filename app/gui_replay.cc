@@ -167,7 +167,7 @@ int ReplayApp::Run() {
 SceneInputs ReplayApp::InputsAt(size_t cycle, const Scenario& sc) const {
   const RecordedCycle& c = rec_.cycles[cycle];
   SceneInputs in;
-  in.params = sc.planner;
+  in.params = rec_.ParamsAt(cycle, sc.planner);
   in.has_target = true;
   in.target = c.target;
   in.obstacles = ObstacleInputs(c.obstacles, sc.obstacles);
@@ -322,10 +322,17 @@ void ReplayApp::DrawInfo(const RecordedCycle& c, const Scenario& sc) {
   ImGui::SetNextWindowSize(ImVec2(350, 556), ImGuiCond_FirstUseEver);
   ImGui::Begin("Recording");
   ImGui::Text("%s", options_.file.c_str());
-  ImGui::TextDisabled("%s, %s", rec_.header.build.c_str(), rec_.header.planner.c_str());
+  ImGui::TextDisabled("%s", rec_.header.build.c_str());
   if (rec_.truncated) ImGui::TextColored(ImVec4(1, 0.6f, 0.3f, 1), "cut short (crash or kill?)");
   ImGui::Text("scenario %s", sc.name.c_str());
   ImGui::Text("robot %s, %d segments", sc.robot.name.c_str(), sc.robot.num_segments());
+  // The parameters this cycle ran with (the operator may have changed them).
+  const PlannerParams& p = rec_.ParamsAt(shown_, sc.planner);
+  ImGui::Text("planner %s%s%s", PlannerMethodName(p.method),
+              p.distance_from == DistanceFrom::kSurface ? ", surface" : "",
+              p.psp_mode == PspMode::kClosest ? ", closest PSPs" : "");
+  ImGui::TextDisabled("k %g  eta %.3g  rho0 %g\nsigma %g  mu %g  zeta %g", p.k, p.eta, p.rho0,
+                      p.sigma, p.mu, p.zeta);
   ImGui::Separator();
   if (c.hold) ImGui::TextColored(ImVec4(1, 0.35f, 0.3f, 1), "HOLD");
   ImGui::Text("tip error   %.2f mm", (c.tip - c.target).norm() * 1e3);
@@ -338,7 +345,7 @@ void ReplayApp::DrawInfo(const RecordedCycle& c, const Scenario& sc) {
   ImGui::TextDisabled("tendon |strain| against its limit");
   for (int s = 0; s < sc.robot.num_segments(); ++s) {
     const double L = sc.robot.segments[s].normal_length;
-    const double limit = StrainLimit(sc.robot, sc.planner, s);
+    const double limit = StrainLimit(sc.robot, rec_.ParamsAt(shown_, sc.planner), s);
     for (int j = 0; j < 3; ++j) {
       const double strain = (c.q[TendonIndex(s, j)] - L) / L;
       char overlay[64];

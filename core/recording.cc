@@ -16,6 +16,7 @@ constexpr char kMagic[8] = {'T', 'E', 'N', 'D', 'R', 'I', 'L', 'R'};
 constexpr unsigned char kCycleRecord = 1;
 constexpr unsigned char kEventRecord = 2;
 constexpr unsigned char kScenarioRecord = 3;  // version 2
+constexpr unsigned char kParamsRecord = 4;    // version 2
 constexpr unsigned kMaxRecordBytes = 1u << 24;
 
 template <typename T>
@@ -90,6 +91,18 @@ size_t Recording::ScenarioIndexOf(size_t cycle) const {
       std::upper_bound(scenarios.begin(), scenarios.end(), cycle,
                        [](size_t c, const RecordedScenario& s) { return c < s.first_cycle; });
   return after == scenarios.begin() ? 0 : static_cast<size_t>(after - scenarios.begin()) - 1;
+}
+
+const PlannerParams& Recording::ParamsAt(size_t cycle, const PlannerParams& part_params) const {
+  const size_t part_first = scenarios.empty() ? 0 : scenarios[ScenarioIndexOf(cycle)].first_cycle;
+  const auto after =
+      std::upper_bound(params.begin(), params.end(), cycle,
+                       [](size_t c, const RecordedParams& p) { return c < p.first_cycle; });
+  if (after == params.begin()) return part_params;
+  const RecordedParams& latest = *(after - 1);
+  // A change before this part's start belongs to an earlier part; a change at the part's very
+  // first cycle came after its load (the load's records come first).
+  return latest.first_cycle >= part_first ? latest.params : part_params;
 }
 
 Scenario LoadRecordedScenario(const RecordedScenario& s) {
@@ -196,6 +209,14 @@ void RecordingWriter::WriteScenario(const Simulation& sim) {
   PutString(&buf_, ScenarioDescription(sim.scenario()));
   WriteRecord(kScenarioRecord);
   Restarted(sim);
+}
+
+void RecordingWriter::WriteParams(double time, const PlannerParams& params) {
+  if (!file_) return;
+  buf_.clear();
+  Put<double>(&buf_, time);
+  PutString(&buf_, PlannerParamsToYaml(params));
+  WriteRecord(kParamsRecord);
 }
 
 void RecordingWriter::Restarted(const Simulation& sim) {
@@ -338,6 +359,19 @@ Recording LoadRecording(const std::string& path) {
         s.first_cycle = rec.cycles.size();
         s.time = time;
         rec.scenarios.push_back(std::move(s));
+      }
+    } else if (type == kParamsRecord && version >= 2) {
+      RecordedParams p;
+      std::string text;
+      ok = c.Get(&p.time) && c.GetString(&text) && c.done();
+      if (ok) {
+        try {
+          p.params = PlannerParamsFromYaml(text, where() + " (planner parameters)");
+        } catch (const ConfigError& e) {
+          throw ConfigError(std::string("corrupt planner parameters: ") + e.what());
+        }
+        p.first_cycle = rec.cycles.size();
+        rec.params.push_back(std::move(p));
       }
     } else {
       ok = false;

@@ -8,7 +8,9 @@
 //
 // Record types: 1 cycle, 2 event, 3 scenario (version 2: the operator loaded another scenario;
 // payload [f64 time][u32 length][the header's YAML minus build], and the cycles after it run
-// under it). Version 1 files have the same layout without scenario records.
+// under it), 4 planner parameters (version 2: the operator changed them; payload [f64 time]
+// [u32 length][a scenario's `planner:` flow map, every number exact]). Version 1 files have the
+// same layout without scenario and parameter records.
 #pragma once
 
 #include <cstdio>
@@ -64,16 +66,28 @@ struct RecordedScenario {
   std::string yaml;  // loadable scenario file (ScenarioToYaml)
 };
 
+// Planner parameters the operator set (a "param" event), in effect from `first_cycle` on until
+// the next change or the next part.
+struct RecordedParams {
+  size_t first_cycle = 0;
+  double time = 0;  // simulation time of the change
+  PlannerParams params;
+};
+
 struct Recording {
   RecordingHeader header;
   std::vector<RecordedScenario> scenarios;  // [0] is the header's; later ones follow "load" events
   std::vector<RecordedCycle> cycles;
   std::vector<RecordedEvent> events;
+  std::vector<RecordedParams> params;  // changes within the parts, in file order
   bool truncated = false;  // the file ended inside a record (crash or kill); the rest is intact
   std::string warning;
 
   // Index in `scenarios` of the part that `cycle` belongs to (0 when `scenarios` is empty).
   size_t ScenarioIndexOf(size_t cycle) const;
+  // The planner parameters `cycle` ran with: the latest change within its part, else
+  // `part_params` (its part's scenario's).
+  const PlannerParams& ParamsAt(size_t cycle, const PlannerParams& part_params) const;
 };
 
 class RecordingWriter {
@@ -93,6 +107,9 @@ class RecordingWriter {
   // "load"): writes its scenario (as the header describes the first) and the faults it raised
   // so far; later faults are taken from `sim` with each WriteCycle.
   void WriteScenario(const Simulation& sim);
+  // The planner parameters changed to `params` at simulation time `time` (before the next
+  // cycle), exactly as the planner will use them.
+  void WriteParams(double time, const PlannerParams& params);
   // `sim` is a new simulation of the same scenario (a reset): its faults count from its start.
   void Restarted(const Simulation& sim);
   // Pushes buffered records to the OS (done every 100 cycles and on Close).

@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <sstream>
 
 #include "core/kinematics.h"
@@ -245,6 +247,47 @@ Scenario LoadScenarioFromYaml(const std::string& text, const std::string& origin
   return ParseScenario(YamlReader::LoadString(text, origin), origin);
 }
 
+namespace {
+
+// The shortest decimal that reads back to the same double.
+std::string Exact(double v) {
+  char buf[32];
+  for (int digits = 15; digits <= 17; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+    if (std::strtod(buf, nullptr) == v) break;
+  }
+  return buf;
+}
+
+}  // namespace
+
+std::string PlannerParamsToYaml(const PlannerParams& p) {
+  // Exact: a recording's parameters are the ones the planner ran with, to the last bit.
+  std::ostringstream os;
+  os << "{method: " << PlannerMethodName(p.method) << ", k: " << Exact(p.k)
+     << ", eta: " << Exact(p.eta) << ", rho0: " << Exact(p.rho0) << ", sigma: " << Exact(p.sigma)
+     << ", mu: " << Exact(p.mu) << ", psp_per_segment: " << p.psp_per_segment
+     << ", damping: " << Exact(p.damping) << ", damping_threshold: " << Exact(p.damping_threshold)
+     << ", distance_from: " << (p.distance_from == DistanceFrom::kSurface ? "surface" : "backbone")
+     << ", psp_mode: " << (p.psp_mode == PspMode::kClosest ? "closest" : "fixed")
+     << ", escape: " << (p.escape == EscapeMode::kCirculate ? "circulate" : "none")
+     << ", escape_speed: " << Exact(p.escape_speed);
+  if (p.zeta > 0) os << ", zeta: " << Exact(p.zeta);
+  if (p.slowdown_clearance > 0) {
+    os << ", slowdown: {clearance: " << Exact(p.slowdown_clearance)
+       << ", min_scale: " << Exact(p.slowdown_min_scale) << "}";
+  }
+  os << "}";
+  return os.str();
+}
+
+PlannerParams PlannerParamsFromYaml(const std::string& text, const std::string& origin) {
+  const YAML::Node n = YamlReader::LoadString(text, origin);
+  PlannerParams p;
+  ParsePlanner(YamlReader(origin), n, &p);
+  return p;
+}
+
 std::string ScenarioToYaml(const Scenario& sc) {
   std::ostringstream os;
   os.precision(10);
@@ -252,20 +295,7 @@ std::string ScenarioToYaml(const Scenario& sc) {
   const PlannerParams& p = sc.planner;
   os << "name: " << sc.name << "\n";
   os << "robot: " << (sc.robot_name.empty() ? sc.robot.name : sc.robot_name) << "\n";
-  os << "planner: {method: " << PlannerMethodName(p.method) << ", k: " << p.k << ", eta: " << p.eta
-     << ", rho0: " << p.rho0 << ", sigma: " << p.sigma << ", mu: " << p.mu
-     << ", psp_per_segment: " << p.psp_per_segment << ", damping: " << p.damping
-     << ", damping_threshold: " << p.damping_threshold
-     << ", distance_from: " << (p.distance_from == DistanceFrom::kSurface ? "surface" : "backbone")
-     << ", psp_mode: " << (p.psp_mode == PspMode::kClosest ? "closest" : "fixed")
-     << ", escape: " << (p.escape == EscapeMode::kCirculate ? "circulate" : "none")
-     << ", escape_speed: " << p.escape_speed;
-  if (p.zeta > 0) os << ", zeta: " << p.zeta;
-  if (p.slowdown_clearance > 0) {
-    os << ", slowdown: {clearance: " << p.slowdown_clearance
-       << ", min_scale: " << p.slowdown_min_scale << "}";
-  }
-  os << "}\n";
+  os << "planner: " << PlannerParamsToYaml(p) << "\n";
   os << "sim: {dt: " << sc.sim.dt << ", duration: " << sc.sim.duration << ", seed: " << sc.sim.seed
      << ", tracker_noise: " << sc.sim.tracker_noise << "}\n";
   os << "initial:\n  base: [";

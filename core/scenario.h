@@ -57,6 +57,11 @@ Scenario LoadScenario(const std::string& name_or_path);
 // the text in errors ("origin:line: what is wrong"); a relative robot path is looked up as for
 // a file at `origin`, then as given. The result's `file` is "".
 Scenario LoadScenarioFromYaml(const std::string& text, const std::string& origin);
+// The planner parameters as a YAML flow map (a scenario's `planner:` value), and back; the
+// reader throws ConfigError "origin:line: ..." like LoadScenario.
+std::string PlannerParamsToYaml(const PlannerParams& params);
+PlannerParams PlannerParamsFromYaml(const std::string& text, const std::string& origin);
+
 // Writes a scenario file that LoadScenario reads back to the same scenario.
 std::string ScenarioToYaml(const Scenario& scenario);
 // Names of the scenarios shipped in config/scenarios.

@@ -215,6 +215,7 @@ void PlannerWorker::ApplyCommand(WorkerCommand* cmd) {
     const std::string change = DescribeParamChanges(sc.planner, *cmd->params);
     sc.planner = *cmd->params;
     Event("param", change);
+    recorder_.WriteParams(sim_->time(), sc.planner);
   }
   const bool world_edit = cmd->obstacles || cmd->target;
   if (world_edit && cmd->drag && !dragging_) {

@@ -376,6 +376,12 @@ TEST(PlannerWorkerTest, RecordsWhatAParameterChangeChanged) {
     if (e.kind == "param") detail = e.detail;
   }
   EXPECT_EQ(detail, "rho0 0.025 -> 0.0375");
+  // And the values themselves, from the cycle after the change on.
+  ASSERT_EQ(rec.params.size(), 1u);
+  EXPECT_EQ(rec.params[0].params.rho0, 0.0375);
+  EXPECT_EQ(DescribeParamChanges(p, rec.params[0].params), "no change");
+  ASSERT_GT(rec.cycles.size(), rec.params[0].first_cycle);
+  EXPECT_EQ(rec.ParamsAt(rec.cycles.size() - 1, A1().planner).rho0, 0.0375);
 }
 
 }  // namespace

@@ -229,6 +229,41 @@ TEST(Recording, FaultsOfARestartedSimulationAreRecorded) {
   EXPECT_EQ(rec.events[2].cycle_index, 2u);
 }
 
+TEST(Recording, ParameterChangesReadBackExactlyAndHoldWithinTheirPart) {
+  const std::string path = ::testing::TempDir() + "/params.trec";
+  auto sim = std::make_unique<Simulation>(LoadScenario("a1-moving-obstacles"));
+  const PlannerParams original = sim->scenario().planner;
+  ASSERT_TRUE(sim->Start(nullptr));
+  RecordingWriter w;
+  std::string error;
+  ASSERT_TRUE(w.Open(path, *sim, &error)) << error;
+  PlannerParams changed = original;
+  changed.rho0 = static_cast<double>(0.0375f);  // a GUI slider's float: 17 digits to read back
+  changed.k = 1.0 / 3.0;
+  changed.psp_mode = PspMode::kClosest;
+  for (int c = 0; c < 30; ++c) {
+    if (c == 10) w.WriteParams(sim->time(), changed);
+    if (c == 20) {  // a load: the new part runs under its own scenario's parameters
+      sim = std::make_unique<Simulation>(LoadScenario("a1-moving-obstacles"));
+      ASSERT_TRUE(sim->Start(nullptr));
+      w.WriteScenario(*sim);
+    }
+    sim->Step();
+    w.WriteCycle(*sim);
+  }
+  w.Close();
+  const Recording rec = LoadRecording(path);
+  ASSERT_EQ(rec.params.size(), 1u);
+  EXPECT_EQ(rec.params[0].first_cycle, 10u);
+  EXPECT_EQ(rec.params[0].params.rho0, changed.rho0);
+  EXPECT_EQ(rec.params[0].params.k, changed.k);
+  EXPECT_EQ(DescribeParamChanges(changed, rec.params[0].params), "no change");
+  EXPECT_EQ(rec.ParamsAt(9, original).rho0, original.rho0);
+  EXPECT_EQ(rec.ParamsAt(10, original).rho0, changed.rho0);
+  EXPECT_EQ(rec.ParamsAt(19, original).psp_mode, PspMode::kClosest);
+  EXPECT_EQ(rec.ParamsAt(20, original).rho0, original.rho0) << "a change outlived its part";
+}
+
 TEST(Recording, ScenarioIndexOfSkipsPartsWithoutCycles) {
   Recording rec;
   rec.scenarios.resize(4);
