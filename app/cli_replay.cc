@@ -26,6 +26,7 @@
 #include "core/figures.h"
 #include "core/json_writer.h"
 #include "core/recording.h"
+#include "core/replay_verify.h"
 #include "core/scenario.h"
 #include "core/simulation.h"
 
@@ -104,6 +105,7 @@ struct ReplayOptions {
   double every = 1.0;
   std::string size = "1280x720";
   bool headless = false;  // never open the window
+  bool verify = false;    // re-run the planner on the recorded inputs
   ReplayGuiOptions gui;   // the window's (with a display)
   bool no_vsync = false;
 };
@@ -149,10 +151,34 @@ void PrintInfo(const Recording& rec, const std::vector<Scenario>& scenarios) {
   w.EndObject();
 }
 
+// --verify: the planner re-run on every recorded cycle must give what it gave then.
+int Verify(const std::string& file, const Recording& rec, const std::vector<Scenario>& parts) {
+  const VerifyResult r = VerifyRecording(rec, parts);
+  JsonWriter w(std::cout);
+  w.BeginObject();
+  w.Field("file", file).Field("cycles", r.cycles).Field("mismatches", r.mismatches);
+  w.Field("max_qdot_error", r.max_qdot_error);
+  w.Key("first_mismatch");
+  if (r.first_mismatch < 0) {
+    w.Null();
+  } else {
+    w.BeginObject().Field("cycle", r.first_mismatch).Field("detail", r.first_detail).EndObject();
+  }
+  w.EndObject();
+  std::cout << "\n";
+  if (r.mismatches == 0) return kExitOk;
+  std::cerr << "tendril replay: " << file << ": " << r.mismatches << " of " << r.cycles
+            << " cycles do not reproduce (first: cycle " << r.first_mismatch << ", "
+            << r.first_detail << "); recorded by " << rec.header.build
+            << " - another build or machine may round differently\n";
+  return kExitFault;
+}
+
 int Replay(const ReplayOptions& opt) {
   Recording rec;
   std::vector<Scenario> scenarios;
   if (!LoadFor("replay", opt.file, &rec, &scenarios)) return kExitUsage;
+  if (opt.verify) return Verify(opt.file, rec, scenarios);
   double shot_at = 0;
   std::string shot;
   if (!opt.gui.screenshot_at.empty() &&
@@ -397,6 +423,8 @@ void AddReplayCommands(CLI::App& app, int* exit_code) {
   replay->add_option("--every", r->every, "Seconds between frames")->capture_default_str();
   replay->add_option("--size", r->size, "Frame or window size WxH")->capture_default_str();
   replay->add_flag("--headless", r->headless, "Do not open the window even with a display");
+  replay->add_flag("--verify", r->verify,
+                   "Re-run the planner on every recorded cycle and compare (exit 3 if it differs)");
   replay->add_option("--at", r->gui.at_s, "Window: start at this time on the timeline [s]")
       ->check(CLI::NonNegativeNumber);
   replay->add_flag("--paused", r->gui.paused, "Window: start paused (default: playing)");

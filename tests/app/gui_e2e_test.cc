@@ -310,6 +310,15 @@ TEST_F(GuiE2eTest, RecordedGuiSessionReplaysOnATimeline) {
     if (e.kind == "pause") pause_cycle = e.cycle_index;
   }
   ASSERT_GT(pause_cycle, 0u) << "no pause event in the recording";
+  // The planner re-run on the recorded inputs gives what it gave during the session, to the bit.
+  const std::string verify = dir_ + "/verify.json";
+  const int verify_rc = std::system(
+      (std::string(TENDRIL_BINARY) + " replay " + record + " --verify > " + verify + " 2>&1")
+          .c_str());
+  EXPECT_EQ(WEXITSTATUS(verify_rc), 0) << "see " << verify;
+  const YAML::Node v = ReadState(verify);
+  EXPECT_EQ(v["mismatches"].as<long long>(-1), 0) << "see " << verify;
+  EXPECT_EQ(v["cycles"].as<size_t>(0), rec.cycles.size());
 
   // 2. Replay it, paused at 0.5 s.
   const std::string state = dir_ + "/replay.json";

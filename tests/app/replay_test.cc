@@ -182,4 +182,14 @@ TEST(ReplayCli, RejectsBadWindowOptions) {
   EXPECT_NE(out.find("--screenshots DIR"), std::string::npos) << out;
 }
 
+// `replay --verify`: the recorded run re-planned cycle by cycle, every output identical.
+TEST(ReplayCli, VerifyReproducesARecordedRun) {
+  const std::string rec = ::testing::TempDir() + "/verify_cli.trec";
+  ASSERT_EQ(Tendril("run --scenario wholebody-demo --duration 5 --record " + rec), 0);
+  std::string out;
+  ASSERT_EQ(Tendril("replay " + rec + " --verify", &out), 0) << out;
+  EXPECT_NE(out.find("\"cycles\": 5000"), std::string::npos) << out;
+  EXPECT_NE(out.find("\"mismatches\": 0"), std::string::npos) << out;
+}
+
 }  // namespace
