@@ -218,27 +218,22 @@ void ReplayApp::DrawTimeline() {
   ImGui::Begin("Timeline", nullptr,
                ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize |
                    ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoCollapse);
-  if (ImGui::Button("|<")) timeline_.SeekCycle(0);
-  if (ImGui::IsItemHovered()) ImGui::SetTooltip("Start (Home)");
-  ImGui::SameLine();
-  if (ImGui::Button("<<")) timeline_.PreviousEvent();
-  if (ImGui::IsItemHovered()) ImGui::SetTooltip("Previous event (Page Up)");
-  ImGui::SameLine();
-  if (ImGui::Button("<")) timeline_.Step(-1);
-  if (ImGui::IsItemHovered()) ImGui::SetTooltip("One cycle back (Left; Shift: 1 s)");
-  ImGui::SameLine();
-  if (ImGui::Button(timeline_.playing() ? " Pause " : " Play  ")) timeline_.TogglePlay();
-  if (ImGui::IsItemHovered()) ImGui::SetTooltip("Play or pause (space)");
-  ImGui::SameLine();
-  if (ImGui::Button(">")) timeline_.Step(1);
-  if (ImGui::IsItemHovered()) ImGui::SetTooltip("One cycle forward (Right; Shift: 1 s)");
-  ImGui::SameLine();
-  if (ImGui::Button(">>")) timeline_.NextEvent();
-  if (ImGui::IsItemHovered()) ImGui::SetTooltip("Next event (Page Down)");
-  ImGui::SameLine();
-  if (ImGui::Button(">|")) timeline_.SeekCycle(timeline_.num_cycles() - 1);
-  if (ImGui::IsItemHovered()) ImGui::SetTooltip("End (End)");
-  ImGui::SameLine();
+  // A button with its tooltip, the next item on the same line.
+  auto button = [](const char* label, const char* tip) {
+    const bool pressed = ImGui::Button(label);
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", tip);
+    ImGui::SameLine();
+    return pressed;
+  };
+  if (button("|<", "Start (Home)")) timeline_.SeekCycle(0);
+  if (button("<<", "Previous event (Page Up)")) timeline_.PreviousEvent();
+  if (button("<", "One cycle back (Left; Shift: 1 s)")) timeline_.Step(-1);
+  if (button(timeline_.playing() ? " Pause " : " Play  ", "Play or pause (space)")) {
+    timeline_.TogglePlay();
+  }
+  if (button(">", "One cycle forward (Right; Shift: 1 s)")) timeline_.Step(1);
+  if (button(">>", "Next event (Page Down)")) timeline_.NextEvent();
+  if (button(">|", "End (End)")) timeline_.SeekCycle(timeline_.num_cycles() - 1);
   ImGui::SetNextItemWidth(110);
   char speed_label[32];
   std::snprintf(speed_label, sizeof speed_label, "%gx", timeline_.speed());

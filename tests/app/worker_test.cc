@@ -321,19 +321,24 @@ TEST(PlannerWorkerTest, SwitchesToTheEmulatedPrototypeOnlyAtRest) {
 
 // A GUI session that loads a robot of another dof mid-way: the recording names the new scenario
 // before its first cycle, and every cycle reads back with its own robot's dof.
-TEST(PlannerWorkerTest, RecordsTheScenarioItLoads) {
+// A1 run by a recording worker: 50 cycles, then `edit`, then 50 more cycles (of whatever the
+// edit made); returns what it recorded.
+Recording RecordWorker(const std::string& name, const std::function<void(WorkerCommand*)>& edit) {
   WorkerOptions o;
-  o.record_path = ::testing::TempDir() + "/worker_load.trec";
+  o.record_path = ::testing::TempDir() + "/" + name;
   PlannerWorker worker(A1(), o);
   std::string error;
-  ASSERT_TRUE(worker.Start(&error)) << error;
+  EXPECT_TRUE(worker.Start(&error)) << error;
   WaitFor(worker, [](const Snapshot& s) { return s.cycle >= 50; });
-  auto next = std::make_shared<const Scenario>(LoadScenario("e-prototype-line"));
-  const uint64_t n = worker.Submit([&](WorkerCommand* c) { c->load = next; });
+  const uint64_t n = worker.Submit(edit);
   WaitFor(worker, [&](const Snapshot& s) { return s.applied_command >= n && s.cycle >= 50; });
   worker.Stop();
+  return LoadRecording(o.record_path);
+}
 
-  const Recording rec = LoadRecording(o.record_path);
+TEST(PlannerWorkerTest, RecordsTheScenarioItLoads) {
+  auto next = std::make_shared<const Scenario>(LoadScenario("e-prototype-line"));
+  const Recording rec = RecordWorker("worker_load.trec", [&](WorkerCommand* c) { c->load = next; });
   ASSERT_EQ(rec.scenarios.size(), 2u);
   EXPECT_EQ(rec.scenarios[0].name, "a1-moving-obstacles");
   EXPECT_EQ(rec.scenarios[1].name, "e-prototype-line");
@@ -359,18 +364,9 @@ TEST(PlannerWorkerTest, RecordsTheScenarioItLoads) {
 }
 
 TEST(PlannerWorkerTest, RecordsWhatAParameterChangeChanged) {
-  WorkerOptions o;
-  o.record_path = ::testing::TempDir() + "/worker_param.trec";
-  PlannerWorker worker(A1(), o);
-  std::string error;
-  ASSERT_TRUE(worker.Start(&error)) << error;
-  WaitFor(worker, [](const Snapshot& s) { return s.cycle >= 20; });
-  PlannerParams p = worker.Latest()->params;
+  PlannerParams p = A1().planner;
   p.rho0 = 0.0375;
-  const uint64_t n = worker.Submit([&](WorkerCommand* c) { c->params = p; });
-  WaitFor(worker, [&](const Snapshot& s) { return s.applied_command >= n; });
-  worker.Stop();
-  const Recording rec = LoadRecording(o.record_path);
+  const Recording rec = RecordWorker("worker_param.trec", [&](WorkerCommand* c) { c->params = p; });
   std::string detail;
   for (const RecordedEvent& e : rec.events) {
     if (e.kind == "param") detail = e.detail;
