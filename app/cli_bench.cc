@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "core/alloc_counter.h"
 #include "app/commands.h"
+#include "core/alloc_counter.h"
 #include "core/config_error.h"
 #include "core/json_writer.h"
 #include "core/run_metrics.h"
@@ -224,10 +224,7 @@ int Bench(const BenchOptions& opt) {
   }
   PlannerParams whole = sc.planner;
   whole.method = PlannerMethod::kPotentialField;
-  whole.distance_from = DistanceFrom::kSurface;
-  whole.psp_mode = PspMode::kClosest;
-  if (whole.slowdown_clearance <= 0) whole.slowdown_clearance = 0.02;
-  whole.escape = EscapeMode::kCirculate;
+  SetWholeBodyMode(&whole);
   planners.emplace_back("pf_wholebody", whole);
 
   std::vector<PlannerTiming> timings;

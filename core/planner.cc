@@ -48,6 +48,21 @@ const char* PlannerMethodName(PlannerMethod m) {
   return "?";
 }
 
+void SetPaperMode(PlannerParams* p) {
+  p->distance_from = DistanceFrom::kBackbone;
+  p->psp_mode = PspMode::kFixed;
+  p->slowdown_clearance = 0;
+  p->escape = EscapeMode::kNone;
+}
+
+void SetWholeBodyMode(PlannerParams* p) {
+  p->distance_from = DistanceFrom::kSurface;
+  p->psp_mode = PspMode::kClosest;
+  p->slowdown_clearance = 0.02;
+  p->slowdown_min_scale = 0.1;
+  p->escape = EscapeMode::kCirculate;
+}
+
 std::string DescribeParamChanges(const PlannerParams& a, const PlannerParams& b) {
   std::string out;
   auto add = [&out](const char* name, const std::string& from, const std::string& to) {

@@ -44,6 +44,12 @@ struct PlannerParams {
   double escape_timeout = 20.0;          // give up circulating after this long [s]
 };
 
+// The paper's mode (backbone distances, fixed PSPs, no slowdown, no escape) and the whole-body
+// mode of wholebody-demo.yaml (surface distances, closest-point PSPs, slowdown at 2 cm down to
+// x0.1, escape by circulation); the other parameters are left as they are.
+void SetPaperMode(PlannerParams* params);
+void SetWholeBodyMode(PlannerParams* params);
+
 // "k 5 -> 2.5, psp_mode fixed -> closest": every field that differs from `before` to `after`,
 // or "no change". The GUI's parameter events carry it, so a recording says what changed.
 std::string DescribeParamChanges(const PlannerParams& before, const PlannerParams& after);

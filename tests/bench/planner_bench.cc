@@ -11,13 +11,6 @@
 namespace tendril {
 namespace {
 
-void WholeBody(PlannerParams* p) {
-  p->distance_from = DistanceFrom::kSurface;
-  p->psp_mode = PspMode::kClosest;
-  p->slowdown_clearance = 0.02;
-  p->escape = EscapeMode::kCirculate;
-}
-
 // One PlanStep per iteration on a fixed state and world.
 void RunCycles(benchmark::State& state, const RobotModel& robot, const PlannerParams& params,
                const VecQ& q, const Vec3& target, const std::vector<Obstacle>& obstacles) {
@@ -54,7 +47,7 @@ void ApplyVariant(int v, PlannerParams* p) {
   p->method = v == 1   ? PlannerMethod::kHardLimit
               : v == 2 ? PlannerMethod::kNullSpace
                        : PlannerMethod::kPotentialField;
-  if (v == 3) WholeBody(p);
+  if (v == 3) SetWholeBodyMode(p);
 }
 const char* VariantName(int v) {
   static const char* names[] = {"pf", "hardlimit", "nullspace", "pf_wholebody"};
@@ -102,7 +95,7 @@ void BM_PlanStepSweep(benchmark::State& state) {
   }
   PlannerParams p;
   p.psp_per_segment = static_cast<int>(state.range(1));
-  if (state.range(3)) WholeBody(&p);
+  if (state.range(3)) SetWholeBodyMode(&p);
   const Vec3 target = kin.frame_o[n] + Vec3(0.02, 0, 0);
   RunCycles(state, robot, p, q, target, obstacles);
   state.counters["pairs"] = static_cast<double>(n * p.psp_per_segment * state.range(2));

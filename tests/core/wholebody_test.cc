@@ -14,19 +14,9 @@
 namespace tendril {
 namespace {
 
-// The paper's mode as in the shipped scenario files, and the whole-body mode of
-// wholebody-demo.yaml.
-void PaperMode(PlannerParams* p) {
-  p->distance_from = DistanceFrom::kBackbone;
-  p->psp_mode = PspMode::kFixed;
-  p->slowdown_clearance = 0;
-  p->escape = EscapeMode::kNone;
-}
+// The whole-body mode of wholebody-demo.yaml, optionally with another escape.
 void WholeBodyMode(PlannerParams* p, EscapeMode escape = EscapeMode::kCirculate) {
-  p->distance_from = DistanceFrom::kSurface;
-  p->psp_mode = PspMode::kClosest;
-  p->slowdown_clearance = 0.02;
-  p->slowdown_min_scale = 0.1;
+  SetWholeBodyMode(p);
   p->escape = escape;
 }
 
@@ -52,7 +42,7 @@ Outcome RunScenario(const Scenario& sc);
 
 // `sc` run in the paper's mode and in the whole-body mode, with the clearances printed.
 std::pair<Outcome, Outcome> BothModes(Scenario* sc, const char* what) {
-  PaperMode(&sc->planner);
+  SetPaperMode(&sc->planner);
   const Outcome paper = RunScenario(*sc);
   WholeBodyMode(&sc->planner);
   const Outcome whole = RunScenario(*sc);
