@@ -103,9 +103,7 @@ std::vector<PspInput> PlannerPsps(const RobotModel& model, const VecQ& q,
   pin.q = &q;
   pin.obstacles = obstacles.data();
   pin.num_obstacles = static_cast<int>(obstacles.size());
-  KinematicsWorkspace kin;
-  UpdateKinematics(model, q, &kin);
-  pin.tip_measured = pin.target = PointPosition(kin, model.num_segments() - 1, 1.0);
+  pin.tip_measured = pin.target = Vec3::Zero();  // no attraction: not needed here
   PlanStep(model, params, pin, &ws, nullptr);
   std::vector<PspInput> out;
   for (int a = 0; a < ws.out.num_psps; ++a) {
