@@ -15,6 +15,7 @@ void AddGuiCommand(CLI::App& app, int* exit_code) {
   auto size = std::make_shared<std::string>("1280x800");
   auto no_vsync = std::make_shared<bool>(false);
   auto plant = std::make_shared<std::string>("sim");
+  auto screenshot_at = std::make_shared<std::string>();
   CLI::App* cmd = app.add_subcommand("gui", "Open the interactive window (needs a display)");
   cmd->add_option("--scenario", opt->scenario, "Scenario name in config/scenarios, or a file")
       ->capture_default_str();
@@ -36,7 +37,7 @@ void AddGuiCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--quit-after", opt->quit_after_s, "Close the window after S seconds");
   cmd->add_option("--screenshot-dir", opt->screenshot_dir, "Folder of the screenshot button")
       ->capture_default_str();
-  cmd->add_option("--screenshot-at", opt->screenshot_at,
+  cmd->add_option("--screenshot-at", *screenshot_at,
                   "S:FILE - save a screenshot of the window S seconds after start");
   cmd->add_option("--overrun-hold-ms", opt->overrun_hold_ms,
                   "HOLD when a planner cycle wakes this many ms late (0 = never)");
@@ -47,7 +48,7 @@ void AddGuiCommand(CLI::App& app, int* exit_code) {
       ->check(CLI::IsMember({"none", "xy", "xz", "yz"}))
       ->capture_default_str();
   cmd->add_option("--msaa", opt->msaa, "MSAA samples (default 4; 0 on software GL)");
-  cmd->callback([opt, size, no_vsync, plant, exit_code] {
+  cmd->callback([opt, size, no_vsync, plant, screenshot_at, exit_code] {
     std::string error;
     if (*plant == "prototype" && (opt->tracker.empty() || opt->motors.empty())) {
       std::cerr << "tendril gui: --plant prototype needs --tracker DEV and --motors DEV\n";
@@ -61,10 +62,8 @@ void AddGuiCommand(CLI::App& app, int* exit_code) {
       return;
     }
     opt->vsync = !*no_vsync;
-    double at = 0;
-    std::string shot;
-    if (!opt->screenshot_at.empty() && !ParseScreenshotAt(opt->screenshot_at, &at, &shot)) {
-      std::cerr << "tendril gui: --screenshot-at '" << opt->screenshot_at
+    if (!screenshot_at->empty() && !ParseScreenshotAt(*screenshot_at, &opt->screenshot_at)) {
+      std::cerr << "tendril gui: --screenshot-at '" << *screenshot_at
                 << "': expected SECONDS:FILE\n";
       *exit_code = kExitUsage;
       return;

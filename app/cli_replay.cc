@@ -108,6 +108,7 @@ struct ReplayOptions {
   bool verify = false;    // re-run the planner on the recorded inputs
   ReplayGuiOptions gui;   // the window's (with a display)
   bool no_vsync = false;
+  std::string screenshot_at;  // S:FILE, for the window
 };
 
 bool HaveDisplay() {
@@ -179,16 +180,15 @@ int Replay(const ReplayOptions& opt) {
   std::vector<Scenario> scenarios;
   if (!LoadFor("replay", opt.file, &rec, &scenarios)) return kExitUsage;
   if (opt.verify) return Verify(opt.file, rec, scenarios);
-  double shot_at = 0;
-  std::string shot;
-  if (!opt.gui.screenshot_at.empty() &&
-      !ParseScreenshotAt(opt.gui.screenshot_at, &shot_at, &shot)) {
-    std::cerr << "tendril replay: --screenshot-at '" << opt.gui.screenshot_at
+  TimedScreenshot shot;
+  if (!opt.screenshot_at.empty() && !ParseScreenshotAt(opt.screenshot_at, &shot)) {
+    std::cerr << "tendril replay: --screenshot-at '" << opt.screenshot_at
               << "': expected SECONDS:FILE\n";
     return kExitUsage;
   }
   if (!opt.info && opt.screenshots.empty() && !opt.headless && HaveDisplay()) {
     ReplayGuiOptions g = opt.gui;
+    g.screenshot_at = shot;
     std::string error;
     if (!ParseSize(opt.size, &g.width, &g.height, &error)) {
       std::cerr << "tendril replay: " << error << "\n";
@@ -440,7 +440,7 @@ void AddReplayCommands(CLI::App& app, int* exit_code) {
   replay->add_option("--dump-state", r->gui.dump_state,
                      "Window: write the playhead and the cycle shown as JSON (every 0.2 s)");
   replay->add_option("--quit-after", r->gui.quit_after_s, "Window: close after S seconds");
-  replay->add_option("--screenshot-at", r->gui.screenshot_at,
+  replay->add_option("--screenshot-at", r->screenshot_at,
                      "Window: S:FILE - save a screenshot S seconds after start");
   replay->callback([r, exit_code] { *exit_code = Replay(*r); });
 

@@ -124,12 +124,8 @@ bool GuiApp::Init() {
     std::cerr << "tendril gui: plant: " << error << "\n";
     return false;
   }
-  if (!options_.screenshot_at.empty() &&
-      !ParseScreenshotAt(options_.screenshot_at, &screenshot_at_s_, &screenshot_path_)) {
-    std::cerr << "tendril gui: --screenshot-at '" << options_.screenshot_at
-              << "': expected SECONDS:FILE\n";
-    return false;
-  }
+  screenshot_at_s_ = options_.screenshot_at.at_s;
+  screenshot_path_ = options_.screenshot_at.path;
   std::cerr << "tendril gui: " << sc.name << " on " << window_->Description() << "\n";
   start_time_ = last_frame_start_ = window_->Time();
   return true;

@@ -7,6 +7,8 @@
 #include <memory>
 #include <string>
 
+#include "app/gui_context.h"
+
 namespace tendril::app {
 
 struct GuiOptions {
@@ -22,11 +24,11 @@ struct GuiOptions {
   bool vsync = true;
   double quit_after_s = 0;  // close by itself after this many wall seconds (0 = never)
   std::string screenshot_dir = ".";
-  std::string screenshot_at;   // "S:FILE": save a screenshot S wall seconds after start
-  double overrun_hold_ms = 0;  // HOLD when a planner cycle wakes this late (0 = never)
-  int realtime_priority = 10;  // SCHED_FIFO priority of the planner thread (0 = normal)
-  std::string slice = "xz";    // field slice: none | xy | xz | yz
-  int msaa = -1;               // MSAA samples; -1 = 4, or 0 on a software rasteriser
+  TimedScreenshot screenshot_at;  // --screenshot-at S:FILE
+  double overrun_hold_ms = 0;     // HOLD when a planner cycle wakes this late (0 = never)
+  int realtime_priority = 10;     // SCHED_FIFO priority of the planner thread (0 = normal)
+  std::string slice = "xz";       // field slice: none | xy | xz | yz
+  int msaa = -1;                  // MSAA samples; -1 = 4, or 0 on a software rasteriser
 };
 
 // Runs the GUI until the window closes or Ctrl+Q; returns the process exit code.

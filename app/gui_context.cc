@@ -56,15 +56,15 @@ void CameraFromMouse(ViewController* view, int viewport_height) {
   if (io.MouseWheel != 0) view->ZoomSteps(io.MouseWheel);
 }
 
-bool ParseScreenshotAt(const std::string& spec, double* at_s, std::string* path) {
+bool ParseScreenshotAt(const std::string& spec, TimedScreenshot* out) {
   const size_t colon = spec.find(':');
   const std::string s = spec.substr(0, colon);
   char* end = nullptr;
   const double v = std::strtod(s.c_str(), &end);
   if (s.empty() || end != s.c_str() + s.size() || !std::isfinite(v) || v < 0) return false;
-  *at_s = v;
-  *path = colon == std::string::npos || colon + 1 == spec.size() ? "screenshot.png"
-                                                                 : spec.substr(colon + 1);
+  out->at_s = v;
+  out->path = colon == std::string::npos || colon + 1 == spec.size() ? "screenshot.png"
+                                                                     : spec.substr(colon + 1);
   return true;
 }
 

@@ -37,8 +37,13 @@ class GuiContext {
 // right or middle drag pans, the wheel zooms. Nothing while ImGui wants the mouse.
 void CameraFromMouse(ViewController* view, int viewport_height);
 
+// --screenshot-at S:FILE: a screenshot S wall seconds after start.
+struct TimedScreenshot {
+  double at_s = -1;  // -1: none
+  std::string path;
+};
 // "S:FILE" -> seconds and path ("screenshot.png" without a path). False for a bad S.
-bool ParseScreenshotAt(const std::string& spec, double* at_s, std::string* path);
+bool ParseScreenshotAt(const std::string& spec, TimedScreenshot* out);
 
 // Where ImGui keeps the window layout: $XDG_CONFIG_HOME/tendril/imgui.ini, else
 // ~/.config/tendril/imgui.ini (the folder is created). Empty when neither is known.

@@ -94,12 +94,8 @@ bool ReplayApp::Init() {
   for (int i = 0; i < 4; ++i) {
     if (options_.slice == slices[i]) vis_.slice = static_cast<SlicePlane>(i);
   }
-  if (!options_.screenshot_at.empty() &&
-      !ParseScreenshotAt(options_.screenshot_at, &screenshot_at_s_, &screenshot_path_)) {
-    std::cerr << "tendril replay: --screenshot-at '" << options_.screenshot_at
-              << "': expected SECONDS:FILE\n";
-    return false;
-  }
+  screenshot_at_s_ = options_.screenshot_at.at_s;
+  screenshot_path_ = options_.screenshot_at.path;
   WindowOptions wo;
   wo.width = options_.width;
   wo.height = options_.height;
@@ -340,7 +336,7 @@ void ReplayApp::DrawInfo(const RecordedCycle& c, const Scenario& sc) {
   ImGui::TextDisabled("tendon |strain| against its limit");
   for (int s = 0; s < sc.robot.num_segments(); ++s) {
     const double L = sc.robot.segments[s].normal_length;
-    const double limit = StrainLimit(sc.robot, rec_.ParamsAt(shown_, sc.planner), s);
+    const double limit = StrainLimit(sc.robot, p, s);
     for (int j = 0; j < 3; ++j) {
       const double strain = (c.q[TendonIndex(s, j)] - L) / L;
       char overlay[64];

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "app/gui_context.h"
 #include "core/recording.h"
 #include "core/scenario.h"
 
@@ -20,11 +21,11 @@ struct ReplayGuiOptions {
   int width = 1280;
   int height = 800;
   bool vsync = true;
-  int msaa = -1;              // -1: 4, or 0 on a software rasteriser
-  std::string slice = "xz";   // none | xy | xz | yz
-  double quit_after_s = 0;    // close by itself after this many wall seconds (0 = never)
-  std::string screenshot_at;  // "S:FILE": save a screenshot S wall seconds after start
-  std::string dump_state;     // JSON of the playhead and the cycle shown (every 0.2 s, at exit)
+  int msaa = -1;                  // -1: 4, or 0 on a software rasteriser
+  std::string slice = "xz";       // none | xy | xz | yz
+  double quit_after_s = 0;        // close by itself after this many wall seconds (0 = never)
+  TimedScreenshot screenshot_at;  // --screenshot-at S:FILE
+  std::string dump_state;         // JSON of the playhead and the cycle shown (every 0.2 s, at exit)
 };
 
 // `parts[k]` is the loaded scenario of rec.scenarios[k]. Returns the process exit code.
