@@ -1,7 +1,7 @@
 cmake_minimum_required(VERSION 3.20)
 project(tendril VERSION 0.1.0 LANGUAGES C CXX)
 
-# Release by default; Debian-package dependencies only (DESIGN.md section 1).
+# Release by default; Debian-package dependencies only (docs/ARCHITECTURE.md, Dependencies).
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
@@ -24,6 +24,9 @@ if(TENDRIL_SANITIZE)
   add_link_options(-fsanitize=${TENDRIL_SANITIZE})
 endif()
 
+# Where shipped config/ and assets/ are found, and the version recordings carry.
+add_compile_definitions(TENDRIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TENDRIL_VERSION="${PROJECT_VERSION}")
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(Threads REQUIRED)
@@ -32,9 +35,29 @@ enable_testing()
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# One folder, one library; a library links only the layers below it (docs/ARCHITECTURE.md,
+# Layers). tendril_layer() records each one's folder and direct dependencies for the structure
+# check (tests/structure_test.py), which refuses an #include of a folder that is not linked.
+set(TENDRIL_LAYERS_FILE ${CMAKE_BINARY_DIR}/layers.txt)
+file(WRITE ${TENDRIL_LAYERS_FILE} "")
+function(tendril_layer name kind)
+  cmake_parse_arguments(L "" "" "SOURCES;DEPS;EXTERNAL" ${ARGN})
+  if(NOT L_SOURCES)
+    file(GLOB L_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+  endif()
+  add_library(${name} ${kind} ${L_SOURCES})
+  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(${name} PUBLIC ${L_DEPS} ${L_EXTERNAL})
+  file(RELATIVE_PATH folder ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+  string(REPLACE ";" " " deps "${L_DEPS}")
+  file(APPEND ${TENDRIL_LAYERS_FILE} "${name} ${folder} : ${deps}\n")
+endfunction()
+
 add_subdirectory(core)
+add_subdirectory(devices)
 if(NOT TENDRIL_CORE_ONLY)
   add_subdirectory(render)
+  add_subdirectory(platform)
   add_subdirectory(app)
 endif()
 add_subdirectory(tests)

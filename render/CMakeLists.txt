@@ -1,4 +1,5 @@
-# tendril_render: OpenGL 3.3 core scene drawing through glad; never creates contexts (DESIGN.md 7).
+# tendril_render: OpenGL 3.3 core drawing of a plain-data Scene through glad; it never creates a
+# context (docs/ARCHITECTURE.md, Rendering).
 
 # glad 2 (python3-glad) generates the GL 3.3 core loader at configure time, into the build dir.
 find_program(GLAD_EXECUTABLE glad REQUIRED)
@@ -21,7 +22,6 @@ set_target_properties(tendril_glad PROPERTIES POSITION_INDEPENDENT_CODE ON)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
 
-file(GLOB_RECURSE TENDRIL_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
-add_library(tendril_render STATIC ${TENDRIL_RENDER_SOURCES})
-target_link_libraries(tendril_render PUBLIC tendril_core tendril_glad PRIVATE PkgConfig::ASSIMP)
+tendril_layer(tendril_render STATIC DEPS tendril_base EXTERNAL tendril_glad)
+target_link_libraries(tendril_render PRIVATE PkgConfig::ASSIMP)
 target_compile_definitions(tendril_render PUBLIC TENDRIL_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")

@@ -3,7 +3,7 @@
 
 #include <Eigen/Core>
 
-#include "core/types.h"
+#include "core/base/types.h"
 
 namespace tendril::render {
 

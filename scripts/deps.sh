@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages Tendril builds and tests with (DESIGN.md 1). Idempotent: does
+# Installs the Debian 12 packages Tendril builds and tests with (docs/ARCHITECTURE.md, Dependencies). Idempotent: does
 # nothing when everything is present. As root it runs apt-get; otherwise it prints the command.
 set -euo pipefail
 packages=(

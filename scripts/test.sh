@@ -23,7 +23,7 @@ echo "== ThreadSanitizer (threaded tests: planner worker, device links and emula
 cmake -S . -B build/tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTENDRIL_WERROR=ON \
   -DTENDRIL_SANITIZE=thread -DTENDRIL_BENCHMARKS=OFF >build/tsan.configure.log 2>&1 ||
   { cat build/tsan.configure.log >&2; exit 1; }
-cmake --build build/tsan -j"$(nproc)" --target tendril_core_tests tendril_worker_tests
+cmake --build build/tsan -j"$(nproc)" --target tendril_devices_tests tendril_worker_tests
 (cd build/tsan && TSAN_OPTIONS=halt_on_error=1 ctest --output-on-failure -L threaded \
   --timeout 900)
 

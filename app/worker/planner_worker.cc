@@ -11,9 +11,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/devices/prototype_plant.h"
-#include "core/run_metrics.h"
-#include "core/simulated_plant.h"
+#include "core/loop/run_metrics.h"
+#include "core/loop/simulated_plant.h"
+#include "devices/prototype_plant.h"
 
 namespace tendril::app {
 namespace {

@@ -1,7 +1,7 @@
-// The planner in a worker thread at a fixed rate (DESIGN.md 6). It owns the Simulation; the UI
-// talks to it only through Submit() (intents merged into one pending command, swapped out at
-// the top of each cycle) and Latest() (the last immutable snapshot). Neither side ever waits
-// for the other beyond a pointer swap.
+// The planner in a worker thread at a fixed rate (docs/ARCHITECTURE.md, Threads). It owns the
+// Simulation; the UI talks to it only through Submit() (intents merged into one pending command,
+// swapped out at the top of each cycle) and Latest() (the last immutable snapshot). Neither side
+// ever waits for the other beyond a pointer swap.
 #pragma once
 
 #include <atomic>
@@ -12,8 +12,8 @@
 
 #include "app/worker/loop_stats.h"
 #include "app/worker/worker_types.h"
-#include "core/emulator/prototype_emulator.h"
-#include "core/recording.h"
+#include "core/record/recording.h"
+#include "devices/emulator/prototype_emulator.h"
 
 namespace tendril::app {
 

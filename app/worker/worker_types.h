@@ -1,5 +1,5 @@
-// What crosses between the UI thread and the planner worker (DESIGN.md 6, STYLE.md "one sync
-// point"): a command struct of operator intents going in, an immutable snapshot coming out.
+// What crosses between the UI thread and the planner worker (docs/ARCHITECTURE.md, Threads:
+// one sync point): a command struct of operator intents going in, an immutable snapshot coming out.
 // Plain data only; no GL, no GLFW, no ImGui.
 #pragma once
 
@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
-#include "core/planner.h"
-#include "core/planner_params.h"
-#include "core/scenario.h"
-#include "core/simulation.h"
+#include "core/loop/simulation.h"
+#include "core/planner/planner.h"
+#include "core/planner/planner_params.h"
+#include "core/world/scenario.h"
 
 namespace tendril::app {
 

@@ -1,4 +1,4 @@
-# Whole-body mode (issue 9) on A1's arm: distances from the arm's surface, the closest point of
+# Whole-body mode on A1's arm: distances from the arm's surface, the closest point of
 # every segment as an extra PSP, slowing near contact and circulating out of local minima.
 # An obstacle first crosses the middle segment between two fixed PSPs (in the paper's mode it
 # reaches the arm's surface there); then the target moves to a point straight behind a second,

@@ -1,6 +1,6 @@
 // The interaction state machine on a scripted mouse: hover, click-select, view-plane drag with
 // a drop record, axis handles, the depth modifier, nudges, and stale selections.
-#include "app/interaction.h"
+#include "app/gui/interaction.h"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // Picking and drag maths: rays from pixels, sphere / plane / axis hits, the drag controller.
-#include "app/picking.h"
+#include "app/gui/picking.h"
 
 #include <gtest/gtest.h>
 

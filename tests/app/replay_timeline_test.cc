@@ -1,5 +1,5 @@
 // The replay playhead: what the timeline's buttons, keys and slider do to the cycle shown.
-#include "app/replay_timeline.h"
+#include "app/replay/replay_timeline.h"
 
 #include <gtest/gtest.h>
 

@@ -1,11 +1,11 @@
 // The scene's PSPs without a planner snapshot (replays, screenshots) are the planner's own.
-#include "app/scene_builder.h"
+#include "app/scene/scene_builder.h"
 
 #include <gtest/gtest.h>
 
-#include "core/kinematics.h"
-#include "core/planner.h"
-#include "core/scenario.h"
+#include "core/model/kinematics.h"
+#include "core/planner/planner.h"
+#include "core/world/scenario.h"
 
 namespace tendril::app {
 namespace {

@@ -1,7 +1,7 @@
 // FK and Jacobian cost per backbone point (Google Benchmark).
 #include <benchmark/benchmark.h>
 
-#include "core/kinematics.h"
+#include "core/model/kinematics.h"
 
 namespace tendril {
 namespace {

@@ -1,12 +1,12 @@
-// Planner cycle cost (issue 4): pf / hardlimit / nullspace at the sizes of A1 and B, the
+// Planner cycle cost: pf / hardlimit / nullspace at the sizes of A1 and B, the
 // whole-body mode next to the paper's, and sweeps over segments, PSPs and obstacles.
 #include <benchmark/benchmark.h>
 
 #include <random>
 #include <vector>
 
-#include "core/planner.h"
-#include "core/scenario.h"
+#include "core/planner/planner.h"
+#include "core/world/scenario.h"
 
 namespace tendril {
 namespace {

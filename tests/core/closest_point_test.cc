@@ -1,5 +1,5 @@
-// Closest point of a segment's arc against brute-force sampling (issue 9).
-#include "core/closest_point.h"
+// Closest point of a segment's arc against brute-force sampling.
+#include "core/model/closest_point.h"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // Figure data from recordings, and tick placement.
-#include "core/figures.h"
+#include "core/record/figures.h"
 
 #include <gtest/gtest.h>
 

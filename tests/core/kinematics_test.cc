@@ -1,5 +1,5 @@
 // Kinematics against closed forms and the analytic Jacobian against central finite differences.
-#include "core/kinematics.h"
+#include "core/model/kinematics.h"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 #include <fstream>
 #include <random>
 
-#include "core/config_error.h"
+#include "core/base/config_error.h"
 
 namespace tendril {
 namespace {

@@ -1,13 +1,13 @@
 // The planner's terms against the paper's equations, and its real-time properties.
-#include "core/planner.h"
+#include "core/planner/planner.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "core/alloc_counter.h"
-#include "core/scenario.h"
-#include "core/simulation.h"
+#include "core/alloc/alloc_counter.h"
+#include "core/loop/simulation.h"
+#include "core/world/scenario.h"
 
 namespace tendril {
 namespace {

@@ -1,5 +1,5 @@
 // Recordings: round trip, truncation, foreign files, determinism, scenario switches, version 1.
-#include "core/recording.h"
+#include "core/record/recording.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -9,7 +9,7 @@
 #include <iterator>
 #include <memory>
 
-#include "core/config_error.h"
+#include "core/base/config_error.h"
 
 namespace tendril {
 namespace {

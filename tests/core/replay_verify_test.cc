@@ -1,12 +1,12 @@
 // Re-running the planner on a recording reproduces it to the bit, through parameter changes
 // and restarts, and a recording that was not made so does not pass.
-#include "core/replay_verify.h"
+#include "core/record/replay_verify.h"
 
 #include <gtest/gtest.h>
 
 #include <memory>
 
-#include "core/simulation.h"
+#include "core/loop/simulation.h"
 
 namespace tendril {
 namespace {

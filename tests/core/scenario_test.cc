@@ -1,13 +1,13 @@
 // The paper's scenarios hold their outcomes, and bad scenario files are refused with
 // "file:line: what is wrong" before anything runs.
-#include "core/scenario.h"
+#include "core/world/scenario.h"
 
 #include <gtest/gtest.h>
 
 #include <fstream>
 
-#include "core/config_error.h"
-#include "core/simulation.h"
+#include "core/base/config_error.h"
+#include "core/loop/simulation.h"
 
 namespace tendril {
 namespace {

@@ -1,4 +1,4 @@
-// Whole-body safety (issue 9): surface distances, closest-point PSPs, slowdown and the
+// Whole-body safety: surface distances, closest-point PSPs, slowdown and the
 // local-minimum escape, against the paper's mode on the paper-sim arm.
 #include <gtest/gtest.h>
 
@@ -6,10 +6,10 @@
 #include <cstdio>
 #include <utility>
 
-#include "core/alloc_counter.h"
-#include "core/planner.h"
-#include "core/scenario.h"
-#include "core/simulation.h"
+#include "core/alloc/alloc_counter.h"
+#include "core/loop/simulation.h"
+#include "core/planner/planner.h"
+#include "core/world/scenario.h"
 
 namespace tendril {
 namespace {

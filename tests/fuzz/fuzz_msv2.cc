@@ -5,7 +5,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "core/devices/msv2.h"
+#include "devices/msv2.h"
 
 using namespace tendril::devices;
 

@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <string>
 
-#include "core/devices/ndi_protocol.h"
+#include "devices/ndi_protocol.h"
 
 using namespace tendril::devices;
 

@@ -7,8 +7,8 @@
 #include <cstdio>
 #include <string>
 
-#include "core/config_error.h"
-#include "core/robot_model.h"
+#include "core/base/config_error.h"
+#include "core/model/robot_model.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   static const std::string path = "/tmp/tendril_fuzz_robot_" + std::to_string(getpid()) + ".yaml";

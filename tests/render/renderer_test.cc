@@ -14,13 +14,13 @@
 #include <cstdlib>
 #include <iostream>
 
-#include "app/headless_renderer.h"
-#include "app/png_io.h"
-#include "app/scene_builder.h"
-#include "app/sim_frames.h"
-#include "core/kinematics.h"
-#include "core/scenario.h"
-#include "core/simulation.h"
+#include "app/headless/headless_renderer.h"
+#include "app/headless/sim_frames.h"
+#include "app/scene/scene_builder.h"
+#include "core/loop/simulation.h"
+#include "core/model/kinematics.h"
+#include "core/world/scenario.h"
+#include "platform/png_io.h"
 
 namespace tendril::app {
 namespace {
@@ -228,7 +228,7 @@ TEST(RendererTest, PanelsAreDrawnHeadless) {
 
 TEST(RendererTest, FrameTime1280x720OfA1) {
   // Scenario A1 at t = 12 s (both obstacles near the arm), with panels, as `tendril screenshot`
-  // draws it. Printed for the record; the target (<= 100 ms, issue 5) is not asserted.
+  // draws it. Printed for the record; the target (<= 100 ms) is not asserted.
   const Scenario sc = LoadScenario("a1-moving-obstacles");
   Simulation sim(sc);
   std::string error;

@@ -5,10 +5,10 @@
 #include <cmath>
 #include <map>
 
-#include "app/png_io.h"
-#include "app/sim_frames.h"
-#include "core/scenario.h"
-#include "core/simulation.h"
+#include "app/headless/sim_frames.h"
+#include "core/loop/simulation.h"
+#include "core/world/scenario.h"
+#include "platform/png_io.h"
 
 namespace tendril::app {
 namespace {

@@ -9,7 +9,7 @@ limits:
   tendon_speed: 0.01
   base_linear_speed: 0.05
   base_angular_speed: 0.5
-# Three EPOS4 on one USB-serial line (MAXON SERIAL V2), 128:1 gearboxes (DEVICES.md).
+# Three EPOS4 on one USB-serial line (MAXON SERIAL V2), 128:1 gearboxes (docs/DEVICES.md).
 drives:
   gear_ratio: 128
   pulley_radius: 0.005

@@ -1,0 +1,120 @@
+// `tendril emulate prototype`: the emulated prototype on two pseudo-terminals (an NDI Aurora and
+// three EPOS4 on one line) until Ctrl+C, for `tendril run --plant prototype --tracker PTY
+// --motors PTY` or any other client.
+#include <csignal>
+#include <iostream>
+#include <thread>
+
+#include "app/cli/commands.h"
+#include "core/base/config_error.h"
+#include "core/world/scenario.h"
+#include "devices/emulator/prototype_emulator.h"
+
+namespace tendril::app {
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+void OnSignal(int) { g_stop = 1; }
+
+struct EmulateOptions {
+  std::string what;
+  std::string robot = "prototype";
+  std::string scenario;  // start the arm in this scenario's initial shape, obstacle coil on its
+                         // first obstacle
+  std::vector<std::string> faults;  // NAME@T: switched on T seconds after start
+  double duration = 0;              // 0: until Ctrl+C
+};
+
+int RunEmulate(const EmulateOptions& opt) {
+  if (opt.what != "prototype") {
+    std::cerr << "tendril emulate: unknown device set '" << opt.what << "' (prototype)\n";
+    return kExitUsage;
+  }
+  RobotModel model;
+  emulator::PrototypeEmulatorOptions eo;
+  try {
+    model = LoadRobotModel(opt.robot);
+    if (!opt.scenario.empty()) {
+      const Scenario sc = LoadScenario(opt.scenario);
+      model = sc.robot;
+      if (model.num_segments() != 1) {
+        std::cerr << "tendril emulate: scenario '" << sc.name
+                  << "' is not for the 1-segment prototype\n";
+        return kExitUsage;
+      }
+      for (int j = 0; j < 3; ++j) eo.initial_tendons[j] = sc.initial_q[TendonIndex(0, j)];
+      if (!sc.obstacles.empty()) eo.obstacle = sc.obstacles[0].center;
+    }
+  } catch (const ConfigError& e) {
+    std::cerr << "tendril emulate: " << e.what() << "\n";
+    return kExitUsage;
+  }
+  std::vector<std::pair<emulator::EmulatorFault, double>> schedule;
+  for (const auto& spec : opt.faults) {
+    const size_t at = spec.find('@');
+    emulator::EmulatorFault f;
+    char* end = nullptr;
+    const double t = at == std::string::npos ? -1 : std::strtod(spec.c_str() + at + 1, &end);
+    if (at == std::string::npos || !emulator::ParseEmulatorFault(spec.substr(0, at), &f) ||
+        !(t >= 0) || *end != '\0') {
+      std::cerr << "tendril emulate: --fault '" << spec << "': expected NAME@T with a device fault"
+                << " (tracker-unplug, crc-errors, stale-frames, tracker-error-reply, "
+                   "obstacle-coil-missing, motor-timeout, drive-fault)\n";
+      return kExitUsage;
+    }
+    schedule.push_back({f, t});
+  }
+  emulator::PrototypeEmulator emu(model, eo);
+  std::string error;
+  if (!emu.Start(&error)) {
+    std::cerr << "tendril emulate: " << error << "\n";
+    return kExitFault;
+  }
+  std::cout << "{\"tracker\": \"" << emu.tracker_path() << "\", \"motors\": \"" << emu.motors_path()
+            << "\"}\n"
+            << std::flush;
+  std::cerr << "Aurora emulator on " << emu.tracker_path() << " (9600 baud until COMM), "
+            << "3 x EPOS4 (nodes " << model.drives.node_ids[0] << ", " << model.drives.node_ids[1]
+            << ", " << model.drives.node_ids[2] << ") on " << emu.motors_path() << "\n"
+            << "  tendril run --scenario e-prototype-line --plant prototype --tracker "
+            << emu.tracker_path() << " --motors " << emu.motors_path() << "\n"
+            << "Ctrl+C to stop.\n";
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!g_stop) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    for (auto& [fault, at] : schedule) {
+      if (at >= 0 && t >= at) {
+        emu.SetFault(fault, true);
+        std::cerr << "emulator: " << emulator::EmulatorFaultName(fault) << " on at " << t << " s\n";
+        at = -1;
+      }
+    }
+    if (opt.duration > 0 && t >= opt.duration) break;
+  }
+  emu.Stop();
+  std::cerr << "emulator: served " << emu.aurora().frames_served() << " tracker frames, "
+            << emu.epos().requests() << " drive requests (" << emu.epos().bad_frames()
+            << " bad frames)\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+void AddEmulateCommand(CLI::App& app, int* exit_code) {
+  auto opt = std::make_shared<EmulateOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "emulate", "Emulate the prototype's devices on pseudo-terminals until Ctrl+C");
+  cmd->add_option("what", opt->what, "Device set: prototype")->required();
+  cmd->add_option("--robot", opt->robot, "Robot file with drives and tracker")
+      ->capture_default_str();
+  cmd->add_option("--scenario", opt->scenario,
+                  "Start in this scenario's initial tendon lengths, obstacle coil on its obstacle");
+  cmd->add_option("--fault", opt->faults, "Switch a device fault on at NAME@T (repeatable)");
+  cmd->add_option("--duration", opt->duration, "Stop after this many seconds (0: Ctrl+C)");
+  cmd->callback([opt, exit_code] { *exit_code = RunEmulate(*opt); });
+}
+
+}  // namespace tendril::app

@@ -1,0 +1,232 @@
+// `tendril run`: a scenario headless, with a JSON summary, an optional per-cycle CSV and a
+// progress bar on a terminal (docs/CONVENTIONS.md, Command line).
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <thread>
+
+#include "app/cli/cli_parse.h"
+#include "app/cli/commands.h"
+#include "app/cli/run_summary.h"
+#include "app/headless/sim_frames.h"
+#include "app/plant/plant_session.h"
+#include "core/base/config_error.h"
+#include "core/loop/simulation.h"
+#include "core/record/recording.h"
+
+namespace tendril::app {
+namespace {
+
+struct RunOptions {
+  std::string scenario;
+  std::string planner;
+  double duration = 0;
+  std::string csv;
+  std::string screenshots;
+  double every = 1.0;
+  std::string size = "1280x720";
+  std::string plant = "sim";
+  std::string record;
+  PlantSessionOptions devices;  // --plant, --tracker, --motors, --fault, --rearm-after
+};
+
+void WriteCsvHeader(std::ostream& os, const Simulation& sim) {
+  os << "time";
+  const int n = sim.robot().dof();
+  static const char* base[] = {"x", "y", "z", "roll", "pitch", "yaw"};
+  for (int i = 0; i < n; ++i) {
+    if (i < kBaseDof)
+      os << ",base_" << base[i];
+    else
+      os << ",l" << (i - kBaseDof) / 3 + 1 << (i - kBaseDof) % 3 + 1;
+  }
+  os << ",tip_x,tip_y,tip_z,target_x,target_y,target_z,tip_error";
+  for (size_t b = 0; b < sim.obstacles().size(); ++b) {
+    os << ",obs" << b + 1 << "_body_m,obs" << b + 1 << "_target_m";
+  }
+  os << ",w,slowdown,local_minimum,escaping,hold\n";
+}
+
+void WriteCsvRow(std::ostream& os, const Simulation& sim) {
+  // The state the planner saw this cycle (reading_) and the world it planned in.
+  const PlantReading& r = sim.reading();
+  char buf[64];
+  auto num = [&](double v) {
+    std::snprintf(buf, sizeof buf, ",%.9g", v);
+    os << buf;
+  };
+  std::snprintf(buf, sizeof buf, "%.6f", r.time_s);
+  os << buf;
+  for (int i = 0; i < r.q.size(); ++i) num(r.q[i]);
+  for (int i = 0; i < 3; ++i) num(r.tip[i]);
+  for (int i = 0; i < 3; ++i) num(sim.target()[i]);
+  num((r.tip - sim.target()).norm());
+  for (const Obstacle& ob : sim.obstacles()) {
+    num(BodyObstacleDistance(sim.robot(), sim.kinematics(), ob).surface);
+    num((ob.center - sim.target()).norm() - ob.radius);
+  }
+  const PlannerOutput& po = sim.planner_output();
+  num(po.w);
+  num(po.slowdown_scale);
+  os << "," << (po.local_minimum ? 1 : 0) << "," << (po.escaping ? 1 : 0) << ","
+     << (sim.holding() ? 1 : 0) << "\n";
+}
+
+void Progress(long long done, long long total, int* last_percent) {
+  const int pct = static_cast<int>(100 * done / std::max(1LL, total));
+  if (pct == *last_percent) return;
+  *last_percent = pct;
+  const int width = 40, fill = pct * width / 100;
+  std::cerr << "\r[" << std::string(fill, '#') << std::string(width - fill, '.') << "] " << pct
+            << "% " << std::flush;
+  if (pct == 100) std::cerr << "\n";
+}
+
+int RunScenario(const RunOptions& opt) {
+  Scenario sc;
+  try {
+    sc = LoadScenario(opt.scenario);
+  } catch (const ConfigError& e) {
+    std::cerr << "tendril run: " << e.what() << "\n";
+    return kExitUsage;
+  }
+  if (!opt.planner.empty() && !ParsePlannerMethod(opt.planner, &sc.planner.method)) {
+    std::cerr << "tendril run: --planner: unknown method '" << opt.planner
+              << "' (pf, hardlimit, nullspace)\n";
+    return kExitUsage;
+  }
+  if (opt.duration < 0 || !std::isfinite(opt.duration)) {
+    std::cerr << "tendril run: --duration must be > 0\n";
+    return kExitUsage;
+  }
+  if (opt.duration > 0) sc.sim.duration = opt.duration;
+
+  std::ofstream csv;
+  if (!opt.csv.empty()) {
+    csv.open(opt.csv);
+    if (!csv) {
+      std::cerr << "tendril run: --csv: cannot write '" << opt.csv << "'\n";
+      return kExitUsage;
+    }
+  }
+  // --screenshots DIR --every S: headless frames of the run (OSMesa).
+  std::unique_ptr<SimFrameRecorder> frames;
+  if (!opt.screenshots.empty()) {
+    ScreenshotOptions shot;
+    std::string size_error;
+    if (!ParseSize(opt.size, &shot.width, &shot.height, &size_error)) {
+      std::cerr << "tendril run: " << size_error << "\n";
+      return kExitUsage;
+    }
+    if (!(opt.every > 0)) {
+      std::cerr << "tendril run: --every must be > 0 seconds\n";
+      return kExitUsage;
+    }
+    std::error_code ec;
+    std::filesystem::create_directories(opt.screenshots, ec);
+    if (ec) {
+      std::cerr << "tendril run: --screenshots: cannot create '" << opt.screenshots
+                << "': " << ec.message() << "\n";
+      return kExitUsage;
+    }
+    frames = SimFrameRecorder::Create(shot, SceneStyle(), &size_error);
+    if (!frames) {
+      std::cerr << "tendril run: --screenshots: " << size_error << "\n";
+      return kExitFault;
+    }
+  }
+  PlantSession session;
+  std::string error;
+  bool usage = false;
+  PlantSessionOptions devices = opt.devices;
+  devices.plant = opt.plant;
+  if (!session.Open(devices, sc, &error, &usage)) {
+    std::cerr << "tendril run: " << error << "\n";
+    return usage ? kExitUsage : kExitFault;
+  }
+  Simulation sim(sc, session.TakePlant());
+  if (!sim.Start(&error)) {
+    std::cerr << "tendril run: plant failed to start: " << error << "\n";
+    return kExitFault;
+  }
+  if (csv.is_open()) WriteCsvHeader(csv, sim);
+  RecordingWriter recorder;
+  if (!opt.record.empty() && !recorder.Open(opt.record, sim, &error)) {
+    std::cerr << "tendril run: --record: " << error << "\n";
+    return kExitUsage;
+  }
+  const long long total = sim.TotalCycles();
+  const bool tty = isatty(STDERR_FILENO);
+  int last_pct = -1;
+  // Device plants run in real time, one cycle per dt.
+  const auto wall0 = std::chrono::steady_clock::now();
+  double next_frame = 0;  // the first frame shows the first cycle
+  int frame_index = 0;
+  for (long long c = 0; c < total; ++c) {
+    if (session.realtime()) {
+      std::this_thread::sleep_until(wall0 + std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                                std::chrono::duration<double>(c * sc.sim.dt)));
+    }
+    session.BeforeStep(sim);
+    sim.Step();
+    session.AfterStep(sim);
+    if (csv.is_open()) WriteCsvRow(csv, sim);
+    recorder.WriteCycle(sim);
+    if (frames) {
+      frames->Observe(sim);
+      if (sim.time() + 1e-9 >= next_frame || c + 1 == total) {
+        char name[64];
+        std::snprintf(name, sizeof name, "/frame_%04d_t%07.3f.png", frame_index++, sim.time());
+        if (!frames->Write(sim, opt.screenshots + name, &error)) {
+          std::cerr << "tendril run: " << error << "\n";
+          return kExitFault;
+        }
+        next_frame += opt.every;
+      }
+    }
+    if (tty && (c % 256 == 0 || c + 1 == total)) Progress(c + 1, total, &last_pct);
+  }
+  sim.Stop();
+  session.Close();
+  recorder.Close();
+  RunSummaryExtras extras;
+  extras.faults = [&](JsonWriter& w) { session.WriteFaults(w, sim); };
+  extras.fields = [&](JsonWriter& w) { session.WriteFields(w); };
+  WriteRunSummary(std::cout, sim, &extras);
+  return kExitOk;
+}
+
+}  // namespace
+
+void AddRunCommand(CLI::App& app, int* exit_code) {
+  auto opt = std::make_shared<RunOptions>();
+  CLI::App* cmd = app.add_subcommand("run", "Run a scenario headless and print a JSON summary");
+  cmd->add_option("--scenario", opt->scenario, "Scenario name in config/scenarios, or a file")
+      ->required();
+  cmd->add_option("--planner", opt->planner, "pf | hardlimit | nullspace (default: the file's)");
+  cmd->add_option("--duration", opt->duration, "Simulated duration [s] (default: the file's)");
+  cmd->add_option("--csv", opt->csv, "Write the per-cycle series to this CSV file");
+  cmd->add_option("--screenshots", opt->screenshots, "Write PNG frames into this folder");
+  cmd->add_option("--every", opt->every, "Seconds between screenshots")->capture_default_str();
+  cmd->add_option("--size", opt->size, "Screenshot size WxH")->capture_default_str();
+  cmd->add_option("--record", opt->record, "Record every cycle and event to this file");
+  cmd->add_option("--plant", opt->plant, "sim | emulator | prototype")->capture_default_str();
+  cmd->add_option("--tracker", opt->devices.tracker,
+                  "--plant prototype: the Aurora's serial device");
+  cmd->add_option("--motors", opt->devices.motors,
+                  "--plant prototype: the EPOS4 line's serial device");
+  cmd->add_option("--fault", opt->devices.faults,
+                  "Inject NAME@T[+D] (repeatable): tracker-unplug, crc-errors, stale-frames, "
+                  "tracker-error-reply, obstacle-coil-missing, motor-timeout, drive-fault, "
+                  "planner-nan, planner-stall");
+  cmd->add_option("--rearm-after", opt->devices.rearm_after,
+                  "Re-arm (as the operator) this many seconds after the last fault cleared");
+  cmd->callback([opt, exit_code] { *exit_code = RunScenario(*opt); });
+}
+
+}  // namespace tendril::app

@@ -1,0 +1,23 @@
+// Subcommands of the `tendril` executable (docs/CONVENTIONS.md, Command line). Each Add*
+// registers one subcommand on `app`; when it runs, its callback stores the process exit code
+// (core/base/exit_codes.h) in *exit_code.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include "core/base/exit_codes.h"
+
+namespace tendril::app {
+
+void AddFkCommand(CLI::App& app, int* exit_code);
+void AddRunCommand(CLI::App& app, int* exit_code);
+void AddScreenshotCommand(CLI::App& app, int* exit_code);
+void AddGuiCommand(CLI::App& app, int* exit_code);
+// The GUI with its defaults (bare `tendril` on a display).
+int RunDefaultGui();
+// `replay` and `plot` (recordings).
+void AddReplayCommands(CLI::App& app, int* exit_code);
+void AddBenchCommand(CLI::App& app, int* exit_code);
+void AddEmulateCommand(CLI::App& app, int* exit_code);
+
+}  // namespace tendril::app

@@ -1,0 +1,49 @@
+#include "app/cli/run_summary.h"
+
+#include "core/base/json_writer.h"
+
+namespace tendril::app {
+
+void WriteRunSummary(std::ostream& os, const Simulation& sim, const RunSummaryExtras* extras) {
+  const RunMetrics& m = sim.metrics();
+  const CycleTimeStats ct = m.CycleTimes();
+  JsonWriter w(os);
+  w.BeginObject();
+  w.Field("scenario", sim.scenario().name);
+  w.Field("planner", PlannerMethodName(sim.scenario().planner.method));
+  w.Field("plant", sim.plant().Name());
+  w.Field("robot", sim.robot().name);
+  w.Field("cycles", m.cycles);
+  w.Field("duration_s", sim.time());
+  const bool any_obstacle = !sim.obstacles().empty();
+  w.Key("min_clearance_m");
+  any_obstacle ? w.Value(m.min_clearance) : w.Null();
+  w.Key("min_backbone_distance_m");
+  any_obstacle ? w.Value(m.min_backbone_distance) : w.Null();
+  w.Field("collisions", m.collisions);
+  w.Field("collision_time_s", m.collision_cycles * sim.scenario().sim.dt);
+  w.Field("final_tip_error_m", m.final_tip_error);
+  w.Field("max_tip_error_m", m.max_tip_error);
+  w.Field("max_tendon_strain", m.max_strain);
+  w.Field("limit_violations", m.limit_violations);
+  w.Field("tendon_jerk_rms", m.TendonJerkRms());
+  w.Field("base_travel_m", m.base_travel);
+  w.Field("local_minimum_events", sim.planner_memory().local_minimum_events);
+  w.Key("cycle_time_us").BeginObject();
+  w.Field("median", ct.median_us).Field("p99", ct.p99_us).Field("max", ct.max_us);
+  w.EndObject();
+  if (extras && extras->faults) {
+    extras->faults(w);
+  } else {
+    w.Key("faults").BeginArray();
+    for (const FaultEvent& f : sim.faults()) {
+      w.BeginObject().Field("name", f.name).Field("detail", f.detail).Field("at_s", f.time_s);
+      w.EndObject();
+    }
+    w.EndArray();
+  }
+  if (extras && extras->fields) extras->fields(w);
+  w.EndObject();
+}
+
+}  // namespace tendril::app

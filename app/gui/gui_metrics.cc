@@ -1,0 +1,150 @@
+#include "app/gui/gui_metrics.h"
+
+#include <imgui.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace tendril::app {
+
+void TimePlots::Add(std::vector<Series>* set, size_t i, const std::string& label, float v) {
+  if (set->size() <= i) set->resize(i + 1);
+  Series& s = (*set)[i];
+  if (s.values.empty()) s.values.assign(kLength, 0.0f);
+  s.label = label;
+  s.values[head_] = v;
+}
+
+void TimePlots::Push(const Snapshot& s, double frame_ms) {
+  if (s.time_s < last_time_) {  // reset or load: start over
+    clearance_.clear();
+    strain_.clear();
+    timing_.clear();
+    head_ = count_ = 0;
+    last_time_ = -1;
+  }
+  if (last_time_ >= 0 && s.time_s - last_time_ < kSamplePeriod) return;
+  last_time_ = s.time_s;
+  if (clearance_.size() > s.obstacle_clearance.size())
+    clearance_.resize(s.obstacle_clearance.size());
+  for (size_t b = 0; b < s.obstacle_clearance.size(); ++b) {
+    Add(&clearance_, b, "obstacle " + std::to_string(b + 1) + " [mm]",
+        static_cast<float>(s.obstacle_clearance[b] * 1e3));
+  }
+  for (size_t seg = 0; seg * 3 < s.tendon_strain.size(); ++seg) {
+    float m = 0;
+    for (int j = 0; j < 3; ++j)
+      m = std::max(m, std::abs(static_cast<float>(s.tendon_strain[3 * seg + j])));
+    Add(&strain_, seg, "segment " + std::to_string(seg + 1) + " |strain|", m);
+  }
+  Add(&timing_, 0, "cycle [us]", static_cast<float>(s.timing.cycle_us));
+  Add(&timing_, 1, "period error p99 [us]", static_cast<float>(s.timing.period_error_p99_us));
+  Add(&timing_, 2, "frame [ms]", static_cast<float>(frame_ms));
+  head_ = (head_ + 1) % kLength;
+  count_ = std::min(count_ + 1, kLength);
+}
+
+void TimePlots::Draw() const {
+  auto draw = [&](const std::vector<Series>& set, float lo, float hi, bool auto_range) {
+    for (const Series& s : set) {
+      if (s.values.empty()) continue;
+      // Oldest sample first: PlotLines' offset is the index of the first value.
+      const int offset = count_ < kLength ? 0 : head_;
+      const int n = count_;
+      float mn = hi, mx = lo;
+      for (int i = 0; i < n; ++i) {
+        const float v = s.values[(offset + i) % kLength];
+        mn = std::min(mn, v);
+        mx = std::max(mx, v);
+      }
+      char overlay[96];
+      const float last = n ? s.values[(head_ + kLength - 1) % kLength] : 0;
+      std::snprintf(overlay, sizeof overlay, "%s: %.2f", s.label.c_str(), last);
+      const float a = auto_range ? std::min(lo, mn) : lo;
+      const float b = auto_range ? std::max(hi, mx * 1.1f) : hi;
+      ImGui::PlotLines("##plot", s.values.data(), n, offset, overlay, a, b, ImVec2(0, 48));
+    }
+  };
+  ImGui::TextDisabled("obstacle to body surface distance (Fig. 6b), last %.0f s",
+                      kLength * kSamplePeriod);
+  ImGui::PushID("clear");
+  draw(clearance_, 0.0f, 30.0f, true);
+  ImGui::PopID();
+  ImGui::TextDisabled("tendon strain |l - L| / (zeta L); 1 = limit");
+  ImGui::PushID("strain");
+  draw(strain_, 0.0f, 1.0f, true);
+  ImGui::PopID();
+  ImGui::PushID("timing");
+  draw(timing_, 0.0f, 1.0f, true);
+  ImGui::PopID();
+}
+
+void FrameStats::Add(double ms) {
+  last_ = ms;
+  sum_ += ms;
+  ++n_;
+  recent_.push_back(ms);
+  if (recent_.size() > 1000) recent_.pop_front();
+}
+
+double FrameStats::Percentile(double p) const {
+  if (recent_.empty()) return 0;
+  std::vector<double> v(recent_.begin(), recent_.end());
+  const size_t k = std::min(v.size() - 1, static_cast<size_t>(std::ceil(p * v.size())) - 1);
+  std::nth_element(v.begin(), v.begin() + k, v.end());
+  return v[k];
+}
+
+void DrawMetricsWindow(const Snapshot& s, const FrameStats& frames, const TimePlots& plots) {
+  const ImGuiViewport* vp = ImGui::GetMainViewport();
+  ImGui::SetNextWindowPos(ImVec2(vp->Size.x - 348, 64), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSize(ImVec2(340, 720), ImGuiCond_FirstUseEver);
+  ImGui::Begin("Metrics");
+  const WorkerTiming& t = s.timing;
+  ImGui::Text("planner %.0f Hz (of %.0f)  cycle %.1f us", t.achieved_hz, t.rate_hz, t.cycle_us);
+  ImGui::Text("period error p99 %.0f us  max %.0f us", t.period_error_p99_us,
+              t.period_error_max_us);
+  ImGui::Text("overruns %lld  %s  frame %.1f ms (p99 %.1f)", t.overruns,
+              t.realtime ? "SCHED_FIFO" : "normal prio", frames.last_ms(), frames.Percentile(0.99));
+  ImGui::Separator();
+  ImGui::Text("tip error      %7.2f mm", s.tip_error * 1e3);
+  ImGui::Text("min clearance  %7.2f mm  (run %.2f)",
+              s.min_clearance < 1e8 ? s.min_clearance * 1e3 : NAN,
+              s.run_min_clearance < 1e8 ? s.run_min_clearance * 1e3 : NAN);
+  ImGui::Text("w(x) %.3f   repulsions %d   collisions %lld", s.w, s.active_repulsions,
+              s.collisions);
+  ImGui::Text("max strain (run) %.3f   limit cycles %lld", s.max_strain, s.limit_violations);
+  if (s.local_minimum || s.local_minimum_events > 0) {
+    const ImVec4 amber(1.0f, 0.7f, 0.2f, 1.0f);
+    ImGui::TextColored(amber, "local minimum: %s%s  (events %lld)", s.local_minimum ? "now" : "no",
+                       s.escaping ? ", escaping" : "", s.local_minimum_events);
+  }
+  if (s.q.size() >= 6) {
+    ImGui::Text("base xyz %.3f %.3f %.3f m", s.q[0], s.q[1], s.q[2]);
+    ImGui::Text("base rpy %.1f %.1f %.1f deg", s.q[3] * 180 / M_PI, s.q[4] * 180 / M_PI,
+                s.q[5] * 180 / M_PI);
+  }
+  if (ImGui::CollapsingHeader("Tendon strain", ImGuiTreeNodeFlags_DefaultOpen)) {
+    // Bars from -1 (at (1 - zeta) L) to +1 (at (1 + zeta) L); centre = normal length.
+    for (size_t i = 0; i < s.tendon_strain.size(); ++i) {
+      const double e = s.tendon_strain[i];
+      const float frac = static_cast<float>(std::clamp(0.5 + 0.5 * e, 0.0, 1.0));
+      const bool near = std::abs(e) > 0.9;
+      if (near) ImGui::PushStyleColor(ImGuiCol_PlotHistogram, ImVec4(0.9f, 0.2f, 0.2f, 1));
+      char label[48];
+      std::snprintf(label, sizeof label, "l%zu%zu %+.2f", i / 3 + 1, i % 3 + 1, e);
+      ImGui::ProgressBar(frac, ImVec2(-1, 14), label);
+      if (near) ImGui::PopStyleColor();
+    }
+  }
+  if (ImGui::CollapsingHeader("Plots", ImGuiTreeNodeFlags_DefaultOpen)) plots.Draw();
+  if (ImGui::CollapsingHeader("Events")) {
+    for (auto it = s.events.rbegin(); it != s.events.rend(); ++it) {
+      ImGui::TextWrapped("%.2f s  %s  %s", it->time_s, it->name.c_str(), it->detail.c_str());
+    }
+  }
+  ImGui::End();
+}
+
+}  // namespace tendril::app

@@ -1,0 +1,364 @@
+#include "app/gui/gui_panels.h"
+
+#include <imgui.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+namespace tendril::app {
+namespace {
+
+void Tip(const char* text) {
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", text);
+}
+
+bool DragDouble(const char* label, double* v, double speed, double lo, double hi,
+                const char* format, const char* tip) {
+  const bool changed = ImGui::DragScalar(label, ImGuiDataType_Double, v, static_cast<float>(speed),
+                                         &lo, &hi, format, ImGuiSliderFlags_AlwaysClamp);
+  Tip(tip);
+  return changed;
+}
+
+bool DragVec3(const char* label, Vec3* v, double speed, const char* tip) {
+  double a[3] = {v->x(), v->y(), v->z()};
+  const bool changed = ImGui::DragScalarN(label, ImGuiDataType_Double, a, 3,
+                                          static_cast<float>(speed), nullptr, nullptr, "%.4f");
+  Tip(tip);
+  if (changed) *v = Vec3(a[0], a[1], a[2]);
+  return changed;
+}
+
+}  // namespace
+
+GuiPanels::GuiPanels() { scenarios_ = ListScenarios(); }
+
+void GuiPanels::DrawRunBar(const Snapshot& s, PanelActions* out) {
+  const ImGuiViewport* vp = ImGui::GetMainViewport();
+  ImGui::SetNextWindowPos(ImVec2(vp->Pos.x + 8, vp->Pos.y + 6), ImGuiCond_Always);
+  ImGui::SetNextWindowBgAlpha(0.9f);
+  const ImGuiWindowFlags flags = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize |
+                                 ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoMove;
+  ImGui::Begin("##runbar", nullptr, flags);
+  // HOLD / e-stop: red while armed, green re-arm while holding. Space does the same.
+  if (!s.holding) {
+    ImGui::PushStyleColor(ImGuiCol_Button, ImVec4(0.75f, 0.1f, 0.1f, 1));
+    ImGui::PushStyleColor(ImGuiCol_ButtonHovered, ImVec4(0.9f, 0.15f, 0.15f, 1));
+    if (ImGui::Button("  HOLD / E-STOP  ")) out->hold = true;
+    Tip("Ramp every tendon velocity to zero and stay stopped until re-armed (space bar)");
+  } else {
+    ImGui::PushStyleColor(ImGuiCol_Button, ImVec4(0.1f, 0.55f, 0.2f, 1));
+    ImGui::PushStyleColor(ImGuiCol_ButtonHovered, ImVec4(0.15f, 0.7f, 0.25f, 1));
+    if (ImGui::Button("  RE-ARM  ")) out->rearm = true;
+    Tip("Leave HOLD and let the planner move the arm again (space bar)");
+  }
+  ImGui::PopStyleColor(2);
+  ImGui::SameLine();
+  if (ImGui::Button(s.paused ? "Run" : "Pause")) out->paused = !s.paused;
+  Tip("Pause or resume the simulation (P)");
+  ImGui::SameLine();
+  ImGui::BeginDisabled(!s.paused);
+  if (ImGui::Button("Step")) out->step = true;
+  Tip("One planner cycle while paused (N)");
+  ImGui::EndDisabled();
+  ImGui::SameLine();
+  if (ImGui::Button("Reset")) out->reset = true;
+  Tip("Restart from the initial arm state and t = 0, keeping the world as edited");
+  ImGui::SameLine();
+  ImGui::SetNextItemWidth(90);
+  if (ImGui::SliderFloat("speed", &speed_, 0.05f, 4.0f, "%.2fx", ImGuiSliderFlags_Logarithmic)) {
+    out->speed = speed_;
+  }
+  Tip("Simulated seconds per wall-clock second");
+  ImGui::SameLine();
+  if (ImGui::Button("Screenshot")) out->screenshot = true;
+  Tip("Save the window as a PNG (in the current folder)");
+  ImGui::SameLine();
+  const char* state = s.holding ? "HOLD" : s.paused ? "PAUSED" : "RUNNING";
+  const ImVec4 color = s.holding  ? ImVec4(1, 0.35f, 0.3f, 1)
+                       : s.paused ? ImVec4(1, 0.85f, 0.3f, 1)
+                                  : ImVec4(0.4f, 1, 0.5f, 1);
+  ImGui::TextColored(color, "%s  t = %.2f s", state, s.time_s);
+  if (s.holding && !s.events.empty()) {
+    ImGui::SameLine();
+    ImGui::TextColored(ImVec4(1, 0.5f, 0.4f, 1), "HOLD: %s %s", s.events.back().name.c_str(),
+                       s.events.back().detail.c_str());
+  }
+  if (!status_.empty()) {
+    ImGui::SameLine();
+    ImGui::TextDisabled("| %s", status_.c_str());
+  }
+  ImGui::End();
+}
+
+void GuiPanels::DrawControls(const Snapshot& s, WorldEdit* world, Interaction* interaction,
+                             VisToggles* vis, PanelActions* out) {
+  ImGui::SetNextWindowPos(ImVec2(8, 64), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSize(ImVec2(330, 720), ImGuiCond_FirstUseEver);
+  ImGui::Begin("Controls");
+  if (ImGui::CollapsingHeader("Scenario", ImGuiTreeNodeFlags_DefaultOpen)) DrawScenario(s, out);
+  if (ImGui::CollapsingHeader("Planner", ImGuiTreeNodeFlags_DefaultOpen)) DrawPlanner(s, out);
+  if (ImGui::CollapsingHeader("World", ImGuiTreeNodeFlags_DefaultOpen)) {
+    DrawWorld(s, world, interaction, out);
+  }
+  if (ImGui::CollapsingHeader("Plant")) DrawPlant(s, out);
+  if (ImGui::CollapsingHeader("View")) DrawViewPanel(vis, out);
+  ImGui::End();
+}
+
+void GuiPanels::DrawPlant(const Snapshot& s, PanelActions* out) {
+  ImGui::Text("plant: %s%s%s", s.plant.c_str(), s.plant_devices.empty() ? "" : "  ",
+              s.plant_devices.c_str());
+  if (s.plant != "sim" && s.plant_time_s > 0) {
+    ImGui::Text("tracker %lld frames (%.1f Hz)  CRC errors %lld", s.tracker_frames,
+                s.tracker_frames / s.plant_time_s, s.crc_errors);
+    ImGui::Text("drives %lld commands (%.0f Hz)  reconnects %lld", s.motor_commands,
+                s.motor_commands / s.plant_time_s, s.reconnects);
+    ImGui::Text("latency: drive exchange %.2f ms (max %.2f)  tracker pose age %.1f ms",
+                s.drive_exchange_ms, s.drive_exchange_max_ms, s.tracker_age_ms);
+    Tip("Drive exchange: setpoint, encoder and statusword of all three drives in one control "
+        "period. Pose age: time since the newest tracker frame arrived.");
+  }
+  ImGui::TextDisabled("Switches only at rest: HOLD, let it stop, switch, re-arm.");
+  if (ImGui::Button("Simulated")) out->plant = "sim";
+  ImGui::SameLine();
+  if (ImGui::Button("Emulated prototype")) out->plant = "emulator";
+  Tip("The built-in NDI Aurora and EPOS4 emulators on pseudo-terminals, behind the same\n"
+      "serial protocols as the real devices (single-segment robots only).");
+  ImGui::SetNextItemWidth(200);
+  ImGui::InputText("tracker", tracker_dev_, sizeof tracker_dev_);
+  ImGui::SetNextItemWidth(200);
+  ImGui::InputText("motors", motors_dev_, sizeof motors_dev_);
+  if (ImGui::Button("Connect prototype")) {
+    out->plant = "prototype";
+    out->plant_tracker = tracker_dev_;
+    out->plant_motors = motors_dev_;
+  }
+  ImGui::Text("%s", s.holding ? "HOLD: re-arm to move" : "armed");
+  for (auto it = s.events.rbegin(); it != s.events.rend(); ++it) {
+    if (it->name == "plant" || it->name == "plant-switch") {
+      ImGui::TextWrapped("%.2f s  %s", it->time_s, it->detail.c_str());
+      break;
+    }
+  }
+}
+
+void GuiPanels::DrawScenario(const Snapshot& s, PanelActions* out) {
+  ImGui::Text("%s  (%s)", s.scenario->name.c_str(), s.scenario->robot.name.c_str());
+  if (!scenarios_.empty()) {
+    scenario_index_ = std::clamp(scenario_index_, 0, static_cast<int>(scenarios_.size()) - 1);
+    ImGui::SetNextItemWidth(200);
+    if (ImGui::BeginCombo("##scenarios", scenarios_[scenario_index_].c_str())) {
+      for (int i = 0; i < static_cast<int>(scenarios_.size()); ++i) {
+        if (ImGui::Selectable(scenarios_[i].c_str(), i == scenario_index_)) scenario_index_ = i;
+      }
+      ImGui::EndCombo();
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("Load")) out->load_scenario = scenarios_[scenario_index_];
+    Tip("Load a shipped scenario from config/scenarios (restarts the run)");
+  }
+  ImGui::SetNextItemWidth(200);
+  ImGui::InputTextWithHint("##loadpath", "file.yaml", load_path_, sizeof load_path_);
+  ImGui::SameLine();
+  if (ImGui::Button("Open") && load_path_[0]) out->load_scenario = load_path_;
+  Tip("Load a scenario file by path");
+  if (!save_path_[0])
+    std::snprintf(save_path_, sizeof save_path_, "%s-edited.yaml", s.scenario->name.c_str());
+  ImGui::SetNextItemWidth(200);
+  ImGui::InputText("##savepath", save_path_, sizeof save_path_);
+  ImGui::SameLine();
+  if (ImGui::Button("Save")) out->save_path = save_path_;
+  Tip("Save what is on screen (arm state, target, obstacles, parameters) as a scenario file");
+}
+
+void GuiPanels::DrawPlanner(const Snapshot& s, PanelActions* out) {
+  // Edit a local copy; follow the planner's values while the operator is not editing.
+  if (params_idle_frames_ > 30 || s.scenario.get() == nullptr) params_ = s.params;
+  ++params_idle_frames_;
+  PlannerParams p = params_;
+  bool changed = false;
+
+  int method = static_cast<int>(p.method);
+  const char* methods[] = {"pf (paper)", "hardlimit", "nullspace"};
+  if (ImGui::Combo("planner", &method, methods, 3)) {
+    p.method = static_cast<PlannerMethod>(method);
+    changed = true;
+  }
+  Tip("pf: the paper's potential fields with the actuator-space limit field (eqs. 7-15).\n"
+      "hardlimit: eqs. 7-10 with tendon lengths clamped at (1 +- zeta) L.\n"
+      "nullspace: obstacle and limit avoidance in the null space of the tip task (ref. [16]).");
+  changed |= DragDouble("k", &p.k, 0.01, 0.0, 50.0, "%.3f",
+                        "Attractive gain k [1/s], eq. 7: v_att = -k (x_e - x_d).\n"
+                        "Table I: 5.0 (simulation), 0.1 (experiment).");
+  double eta_e7 = p.eta * 1e7;
+  if (DragDouble("eta x1e-7", &eta_e7, 0.01, 0.0, 100.0, "%.3f",
+                 "Repulsive gain eta [m^3/s], eq. 8: v_ab = eta (1/rho - 1/rho0) / rho^2 n.\n"
+                 "Table I: 3e-7 (simulation), 2e-9 (experiment).")) {
+    p.eta = eta_e7 * 1e-7;
+    changed = true;
+  }
+  changed |= DragDouble("rho0 [m]", &p.rho0, 0.0005, 0.001, 0.2, "%.4f",
+                        "Influence distance rho0 of an obstacle, eq. 8: no repulsion beyond it.\n"
+                        "Table I: 0.025 m.");
+  changed |= DragDouble("sigma", &p.sigma, 0.001, 0.0, 1.0, "%.5f",
+                        "Gain sigma of the mechanical-limit field in actuator space, eq. 11:\n"
+                        "qdot_lim = -2 sigma / (zeta^2 L^2) (l - L). Table I: 0.04167.");
+  changed |= DragDouble("mu [1/m]", &p.mu, 0.01, 0.0, 100.0, "%.3f",
+                        "Weight constant mu of w(x) = 1 - exp(-mu |x_e - x_d|), eq. 13: the limit\n"
+                        "field fades out as the tip reaches the target. Table I: 2.5.");
+  changed |=
+      DragDouble("zeta", &p.zeta, 0.005, 0.0, 0.9, "%.3f",
+                 "Tendon strain limit zeta: tendons stay inside (1 +- zeta) L (eqs. 11-12).\n"
+                 "0 uses the robot file's max_strain. Table I: 0.3.");
+  changed |= ImGui::SliderInt("PSPs/segment", &p.psp_per_segment, 1, 10);
+  Tip("Points subjected to potential per segment, at xi = 1/m, ..., 1 (the tip is one).\n"
+      "Table I: 3 per segment (simulation), tip only (experiment).");
+  changed |= DragDouble("damping", &p.damping, 0.0005, 0.0, 0.5, "%.4f",
+                        "Largest damping lambda of the damped least-squares J^+ used near\n"
+                        "singular J J^T (eqs. 9-10 use the plain pseudo-inverse).");
+  ImGui::Text("w(x) = %.3f   cond(J J^T) = %.1f   lambda = %.4f", s.w, s.tip_condition,
+              s.tip_damping);
+
+  // Whole-body options (beyond the paper; defaults reproduce it).
+  ImGui::Separator();
+  ImGui::TextDisabled("whole body (beyond the paper)");
+  int from = p.distance_from == DistanceFrom::kSurface ? 1 : 0;
+  const char* froms[] = {"backbone (paper)", "surface"};
+  if (ImGui::Combo("distance from", &from, froms, 2)) {
+    p.distance_from = from ? DistanceFrom::kSurface : DistanceFrom::kBackbone;
+    changed = true;
+  }
+  Tip("rho measured from the backbone (the paper) or from the arm's surface\n"
+      "(backbone distance minus the body radius) to the obstacle's surface.");
+  bool closest = p.psp_mode == PspMode::kClosest;
+  if (ImGui::Checkbox("closest-point PSPs", &closest)) {
+    p.psp_mode = closest ? PspMode::kClosest : PspMode::kFixed;
+    changed = true;
+  }
+  Tip("Adds, per segment and obstacle in reach, the closest point of the segment's arc\n"
+      "as an extra PSP, so obstacles cannot slip between the fixed PSPs.");
+  changed |= DragDouble("slowdown clearance [m]", &p.slowdown_clearance, 0.0005, 0.0, 0.1, "%.4f",
+                        "Below this surface clearance, in the direction of motion, the goal\n"
+                        "velocity is scaled down (never when moving away). 0 = off.");
+  bool circulate = p.escape == EscapeMode::kCirculate;
+  if (ImGui::Checkbox("escape local minima (circulate)", &circulate)) {
+    p.escape = circulate ? EscapeMode::kCirculate : EscapeMode::kNone;
+    changed = true;
+  }
+  Tip("When the tip stalls against an obstacle (a local minimum of the field), slide\n"
+      "around the obstacle's surface instead of waiting.");
+  ImGui::Text("slowdown x%.2f   local minimum: %s%s   events %lld", s.slowdown_scale,
+              s.local_minimum ? "YES" : "no", s.escaping ? " (escaping)" : "",
+              s.local_minimum_events);
+  if (changed) {
+    params_ = p;
+    params_idle_frames_ = 0;
+    out->params = p;
+  }
+}
+
+void GuiPanels::DrawWorld(const Snapshot& s, WorldEdit* world, Interaction* interaction,
+                          PanelActions* out) {
+  // Target motion.
+  TargetMotion& t = world->target;
+  int mode = static_cast<int>(t.mode);
+  const char* modes[] = {"scenario", "static", "line", "circle", "gamepad"};
+  if (ImGui::Combo("target", &mode, modes, 5)) {
+    const TargetMode m = static_cast<TargetMode>(mode);
+    if (m != t.mode) {
+      t.mode = m;
+      t.position = world->target_now;
+      if (m == TargetMode::kLine && (t.end - t.position).norm() < 1e-6) {
+        t.end = t.position + Vec3(0.05, 0, 0);
+      }
+      out->target_edited = true;
+    }
+  }
+  Tip("How the target x_d moves: as the scenario says, fixed, back and forth on a line, on a\n"
+      "circle, or driven by a gamepad's left stick (x, y) and right stick (z)");
+  if (t.mode == TargetMode::kLine || t.mode == TargetMode::kCircle) {
+    out->target_edited |= DragDouble("speed [m/s]", &t.speed, 0.0005, 0.0, 0.2, "%.4f",
+                                     "Speed of the target along its path");
+  }
+  if (t.mode == TargetMode::kLine) {
+    out->target_edited |= DragVec3("line end", &t.end, 0.001, "Far end of the line [m]");
+  }
+  if (t.mode == TargetMode::kCircle) {
+    out->target_edited |= DragDouble("radius [m]", &t.radius, 0.0005, 0.001, 0.2, "%.4f",
+                                     "Radius of the circle around the anchor");
+    out->target_edited |= DragVec3("normal", &t.axis, 0.01, "Normal of the circle's plane");
+  }
+
+  ImGui::Separator();
+  const PickId sel = interaction->selected();
+  for (int i = 0; i < static_cast<int>(world->obstacles.size()); ++i) {
+    ObstacleState& o = world->obstacles[i];
+    ImGui::PushID(i);
+    char label[64];
+    const double clearance =
+        i < static_cast<int>(s.obstacle_clearance.size()) ? s.obstacle_clearance[i] : std::nan("");
+    std::snprintf(label, sizeof label, "obstacle %d  (%.1f mm)", i + 1, clearance * 1e3);
+    const bool is_sel = sel.kind == PickKind::kObstacle && sel.index == i;
+    if (ImGui::Selectable(label, is_sel)) interaction->Select({PickKind::kObstacle, i});
+    if (is_sel) {
+      out->world_edited |= DragVec3("centre", &o.center, 0.001, "Obstacle centre now [m]");
+      out->world_edited |= DragDouble("radius", &o.radius, 0.0005, 0.001, 0.2, "%.4f",
+                                      "Radius of the obstacle's planning sphere [m]");
+      out->world_edited |= DragVec3("velocity", &o.velocity, 0.0005, "Constant velocity [m/s]");
+      if (ImGui::Button("Delete (Del)")) {
+        world->obstacles.erase(world->obstacles.begin() + i);
+        interaction->Validate(*world);
+        out->world_edited = true;
+        ImGui::PopID();
+        break;
+      }
+    }
+    ImGui::PopID();
+  }
+  if (ImGui::Button("Add obstacle")) {
+    ObstacleState o;
+    o.center = world->target_now + Vec3(0.0, 0.06, 0.0);
+    o.radius = 0.01;
+    world->obstacles.push_back(o);
+    interaction->Select({PickKind::kObstacle, static_cast<int>(world->obstacles.size()) - 1});
+    out->world_edited = true;
+  }
+  Tip("A new 10 mm obstacle 6 cm beside the target; drag it where you want it");
+  ImGui::TextDisabled(
+      "Click to select, drag to move (Shift: depth),\n"
+      "handles: along x/y/z, arrows/PgUp/PgDn: nudge");
+}
+
+void DrawViewPanel(VisToggles* vis, PanelActions* out) {
+  int slice = static_cast<int>(vis->slice);
+  const char* slices[] = {"none", "xy", "xz", "yz"};
+  ImGui::Combo("field slice", &slice, slices, 4);
+  Tip("Potential U(x) of the workspace fields on a plane through the target (log colour)");
+  vis->slice = static_cast<SlicePlane>(slice);
+  ImGui::Checkbox("slice arrows", &vis->slice_arrows);
+  ImGui::SameLine();
+  ImGui::Checkbox("shells", &vis->shells);
+  Tip("Translucent shells at radius + rho0: the obstacles' influence");
+  ImGui::Checkbox("PSPs", &vis->psps);
+  ImGui::SameLine();
+  ImGui::Checkbox("tendons", &vis->tendons);
+  ImGui::SameLine();
+  ImGui::Checkbox("handles", &vis->handles);
+  ImGui::Checkbox("ground", &vis->ground);
+  ImGui::SameLine();
+  ImGui::Checkbox("axes", &vis->axes);
+  ImGui::SameLine();
+  ImGui::Checkbox("target path", &vis->target_path);
+  for (ViewPreset p : {ViewPreset::kFront, ViewPreset::kSide, ViewPreset::kTop, ViewPreset::kIso}) {
+    if (ImGui::Button(ViewPresetName(p))) out->preset = p;
+    ImGui::SameLine();
+  }
+  if (ImGui::Button("Reset view")) out->reset_view = true;
+  ImGui::TextDisabled(
+      "Left-drag: orbit, right/Shift-drag: pan, wheel: zoom\n"
+      "keys 1-4: presets, Home: reset, +/-: zoom");
+}
+
+}  // namespace tendril::app

@@ -1,0 +1,84 @@
+// The GUI's ImGui panels: the always-visible run bar (HOLD / e-stop, pause, step, reset, speed,
+// screenshot), the scenario and planner panel, the world editor and the view toggles. Panels
+// read a snapshot and the UI-side world, and report what the operator asked for in
+// PanelActions; they never talk to the worker or the window.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "app/gui/interaction.h"
+#include "app/gui/view_controller.h"
+#include "app/scene/scene_builder.h"
+#include "app/worker/worker_types.h"
+
+namespace tendril::app {
+
+struct VisToggles {
+  SlicePlane slice = SlicePlane::kXZ;
+  bool slice_arrows = true;
+  bool shells = true;
+  bool psps = true;
+  bool tendons = true;
+  bool handles = true;
+  bool target_path = true;
+  bool ground = true;
+  bool axes = true;
+};
+
+// What the operator asked for this frame.
+struct PanelActions {
+  std::string load_scenario;  // name or path
+  std::string save_path;
+  std::optional<PlannerParams> params;
+  std::optional<bool> paused;
+  bool step = false;
+  bool reset = false;
+  std::optional<double> speed;
+  bool hold = false;
+  bool rearm = false;
+  bool screenshot = false;
+  bool quit = false;
+  bool world_edited = false;  // obstacles added, deleted or edited in the panel
+  bool target_edited = false;
+  std::optional<ViewPreset> preset;
+  bool reset_view = false;
+  std::optional<std::string> plant;  // sim | emulator | prototype
+  std::string plant_tracker, plant_motors;
+};
+
+// The view toggles (layers, field slice) and camera presets; also the replay's.
+void DrawViewPanel(VisToggles* vis, PanelActions* out);
+
+class GuiPanels {
+ public:
+  GuiPanels();
+  // The run bar at the top: always visible.
+  void DrawRunBar(const Snapshot& s, PanelActions* out);
+  // The left panel: scenario, planner, world, view.
+  void DrawControls(const Snapshot& s, WorldEdit* world, Interaction* interaction, VisToggles* vis,
+                    PanelActions* out);
+  // A status line (last save / screenshot / error) shown in the run bar.
+  void SetStatus(const std::string& status) { status_ = status; }
+
+ private:
+  void DrawScenario(const Snapshot& s, PanelActions* out);
+  void DrawPlanner(const Snapshot& s, PanelActions* out);
+  void DrawWorld(const Snapshot& s, WorldEdit* world, Interaction* interaction, PanelActions* out);
+  void DrawPlant(const Snapshot& s, PanelActions* out);
+
+  std::vector<std::string> scenarios_;
+  int scenario_index_ = 0;
+  char load_path_[256] = "";
+  char save_path_[256] = "";
+  char tracker_dev_[128] = "/dev/ttyUSB0";
+  char motors_dev_[128] = "/dev/ttyUSB1";
+  PlannerParams params_;
+  uint64_t params_seen_snapshot_ = 0;
+  int params_idle_frames_ = 1000;
+  float speed_ = 1.0f;
+  std::string status_;
+};
+
+}  // namespace tendril::app

@@ -1,0 +1,126 @@
+#include "app/gui/gui_scene.h"
+
+#include <imgui.h>
+
+#include <cmath>
+
+namespace tendril::app {
+namespace {
+
+// Points along the target's path for drawing (line, circle), world [m].
+std::vector<Vec3> TargetPath(const TargetMotion& m) {
+  std::vector<Vec3> pts;
+  if (m.mode == TargetMode::kLine) {
+    pts = {m.position, m.end};
+  } else if (m.mode == TargetMode::kCircle && m.radius > 0 && m.speed > 0) {
+    const double period = 2 * M_PI * m.radius / m.speed;
+    for (int i = 0; i <= 64; ++i) pts.push_back(m.At(period * i / 64.0));
+  }
+  return pts;
+}
+
+render::Color Highlight(const render::Color& c, float amount) {
+  render::Color out = c;
+  for (int i = 0; i < 3; ++i) out[i] = c[i] + (1.0f - c[i]) * amount;
+  return out;
+}
+
+const render::Color kSelected(0.98f, 0.8f, 0.1f, 1.0f);
+
+}  // namespace
+
+SceneStyle GuiSceneStyle(const VisToggles& vis) {
+  SceneStyle style;
+  style.tendons = vis.tendons;
+  style.psps = vis.psps;
+  style.slice = vis.slice;
+  // Rebuilt and uploaded every frame: 40 x 40 nodes keep the colour smooth at a third of the
+  // default's vertices (the slice is the costliest layer on llvmpipe).
+  style.slice_resolution = 40;
+  return style;
+}
+
+void ApplyToggles(const VisToggles& vis, render::Scene* scene) {
+  if (!vis.slice_arrows) scene->slice.arrows.clear();
+  scene->show_ground = vis.ground;
+  scene->show_axes = vis.axes;
+  if (!vis.shells) {
+    for (render::SceneObstacle& o : scene->obstacles) o.influence_radius = 0;
+  }
+}
+
+SceneInputs GuiSceneInputs(const Snapshot& s, const WorldEdit& world, const VisToggles& vis) {
+  SceneInputs in;
+  for (const ObstacleState& o : world.obstacles)
+    in.obstacles.push_back({o.center, o.radius, o.mesh});
+  in.has_target = true;
+  in.target = world.target_now;
+  if (vis.target_path) in.target_path = TargetPath(world.target);
+  in.params = s.params;
+  // The planner's own PSPs and repulsive velocities (eq. 8) of this snapshot.
+  for (const PspDiagnostics& p : s.psps) in.psps.push_back({p.segment, p.position, p.v_rep});
+  return in;
+}
+
+render::Scene BuildGuiScene(const Snapshot& s, const WorldEdit& world, const VisToggles& vis,
+                            const Interaction& interaction) {
+  render::Scene scene =
+      BuildScene(s.scenario->robot, s.q, GuiSceneInputs(s, world, vis), GuiSceneStyle(vis));
+  ApplyToggles(vis, &scene);
+
+  // Highlights: hovered objects lighter, the selection in amber.
+  const PickId hover = interaction.hover(), sel = interaction.selected();
+  for (int i = 0; i < static_cast<int>(scene.obstacles.size()); ++i) {
+    render::SceneObstacle& o = scene.obstacles[i];
+    const PickId id{PickKind::kObstacle, i};
+    if (id == sel) {
+      o.color = kSelected;
+    } else if (id == hover) {
+      o.color = Highlight(o.color, 0.45f);
+    }
+  }
+  const PickId target{PickKind::kTarget, 0};
+  if (target == sel) {
+    scene.target_color = kSelected;
+  } else if (target == hover) {
+    scene.target_color = Highlight(scene.target_color, 0.5f);
+  }
+  return scene;
+}
+
+void DrawOverlay(const ViewProjection& vp, const WorldEdit& world, const VisToggles& vis,
+                 const Interaction& interaction) {
+  ImDrawList* dl = ImGui::GetBackgroundDrawList();
+  // Hover outline: a circle of the object's projected radius.
+  const PickId hover = interaction.hover();
+  if (hover.kind != PickKind::kNone && hover != interaction.selected()) {
+    const Vec3 c = Interaction::CenterOf(world, hover);
+    const double r = hover.kind == PickKind::kObstacle ? world.obstacles[hover.index].radius
+                                                       : world.target_pick_radius;
+    if (const std::optional<Vec2> px = ProjectToPixel(vp, c)) {
+      const float rp = static_cast<float>(r / WorldPerPixel(vp, c)) + 3.0f;
+      dl->AddCircle(ImVec2(px->x(), px->y()), rp, IM_COL32(255, 255, 255, 200), 32, 2.0f);
+    }
+  }
+  // Axis handles of the selection: x red, y green, z blue; the hot one thicker and brighter.
+  const PickId sel = interaction.selected();
+  if (!vis.handles || sel.kind == PickKind::kNone) return;
+  const Vec3 c = Interaction::CenterOf(world, sel);
+  const std::optional<Vec2> pc = ProjectToPixel(vp, c);
+  if (!pc) return;
+  const double len = interaction.HandleLength(vp, c);
+  const ImU32 colors[3] = {IM_COL32(230, 50, 50, 255), IM_COL32(40, 200, 60, 255),
+                           IM_COL32(50, 110, 240, 255)};
+  for (int a = 0; a < 3; ++a) {
+    const std::optional<Vec2> pe = ProjectToPixel(vp, c + len * Vec3::Unit(a));
+    if (!pe) continue;
+    const bool hot = interaction.hot_handle() == a;
+    const ImVec2 p0(pc->x(), pc->y()), p1(pe->x(), pe->y());
+    dl->AddLine(p0, p1, hot ? IM_COL32(255, 255, 160, 255) : colors[a], hot ? 5.0f : 3.0f);
+    dl->AddCircleFilled(p1, hot ? 7.0f : 5.0f, colors[a]);
+    const char* names[3] = {"x", "y", "z"};
+    dl->AddText(ImVec2(p1.x + 6, p1.y - 6), colors[a], names[a]);
+  }
+}
+
+}  // namespace tendril::app

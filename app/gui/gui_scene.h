@@ -1,0 +1,25 @@
+// Turns the latest snapshot plus the UI-side world into the renderer's Scene (with hover and
+// selection highlights) and draws the 2-D overlay: axis handles of the selection and the hover
+// outline, through ImGui's background draw list.
+#pragma once
+
+#include "app/gui/gui_panels.h"
+#include "app/gui/interaction.h"
+#include "app/gui/picking.h"
+#include "app/scene/scene_builder.h"
+#include "app/worker/worker_types.h"
+#include "render/scene.h"
+
+namespace tendril::app {
+
+// The scene style and the toggles applied after building, shared by the GUI and its replay.
+SceneStyle GuiSceneStyle(const VisToggles& vis);
+void ApplyToggles(const VisToggles& vis, render::Scene* scene);
+
+SceneInputs GuiSceneInputs(const Snapshot& s, const WorldEdit& world, const VisToggles& vis);
+render::Scene BuildGuiScene(const Snapshot& s, const WorldEdit& world, const VisToggles& vis,
+                            const Interaction& interaction);
+void DrawOverlay(const ViewProjection& vp, const WorldEdit& world, const VisToggles& vis,
+                 const Interaction& interaction);
+
+}  // namespace tendril::app

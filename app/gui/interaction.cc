@@ -1,0 +1,145 @@
+#include "app/gui/interaction.h"
+
+namespace tendril::app {
+namespace {
+
+DragMode AxisMode(int axis) {
+  return axis == 0 ? DragMode::kAxisX : axis == 1 ? DragMode::kAxisY : DragMode::kAxisZ;
+}
+
+}  // namespace
+
+Vec3 Interaction::CenterOf(const WorldEdit& world, PickId id) {
+  if (id.kind == PickKind::kObstacle) return world.obstacles[id.index].center;
+  return world.target_now;
+}
+
+void Interaction::MoveTo(WorldEdit* world, PickId id, const Vec3& center) {
+  if (id.kind == PickKind::kObstacle) {
+    world->obstacles[id.index].center = center;
+  } else if (id.kind == PickKind::kTarget) {
+    // The path moves with the target: shift its anchor (and a line's end) by the same amount.
+    const Vec3 delta = center - world->target_now;
+    if (world->target.mode == TargetMode::kScenario) world->target.mode = TargetMode::kStatic;
+    if (world->target.mode == TargetMode::kStatic || world->target.mode == TargetMode::kVelocity) {
+      world->target.position = center;
+    } else {
+      world->target.position += delta;
+      world->target.end += delta;
+    }
+    world->target_now = center;
+  }
+}
+
+double Interaction::HandleLength(const ViewProjection& vp, const Vec3& at) const {
+  return kHandlePixels * WorldPerPixel(vp, at);
+}
+
+PickId Interaction::PickAt(const ViewProjection& vp, const Vec2& pixel,
+                           const WorldEdit& world) const {
+  // Spheres: the target (index 0 in the list) and the obstacles; the nearest hit wins.
+  std::vector<PickSphere> spheres;
+  spheres.reserve(world.obstacles.size() + 1);
+  // Keep small things pickable: at least 6 px of radius.
+  const double min_r = 6 * WorldPerPixel(vp, world.target_now);
+  spheres.push_back({world.target_now, std::max(world.target_pick_radius, min_r)});
+  for (const ObstacleState& o : world.obstacles) spheres.push_back({o.center, o.radius});
+  const SphereHit hit = NearestSphere(PixelRay(vp, pixel), spheres);
+  PickId id;
+  if (hit.index == 0) id.kind = PickKind::kTarget;
+  if (hit.index > 0) {
+    id.kind = PickKind::kObstacle;
+    id.index = hit.index - 1;
+  }
+  return id;
+}
+
+bool Interaction::Update(const ViewProjection& vp, const MouseInput& in, WorldEdit* world,
+                         bool* consumed) {
+  *consumed = false;
+  Validate(*world);
+  bool changed = false;
+
+  if (drag_.active()) {
+    *consumed = true;
+    // The depth modifier switches the constraint mid-drag, from where the object is.
+    if (in.depth_modifier != depth_ && drag_.mode() != DragMode::kAxisX &&
+        drag_.mode() != DragMode::kAxisY && drag_.mode() != DragMode::kAxisZ) {
+      depth_ = in.depth_modifier;
+      drag_.SetMode(vp, in.position, depth_ ? DragMode::kDepth : DragMode::kViewPlane);
+    }
+    const Vec3 c = drag_.Update(vp, in.position);
+    if ((c - CenterOf(*world, selected_)).norm() > 0) {
+      MoveTo(world, selected_, c);
+      changed = true;
+    }
+    if (in.left_released || !in.left_down) {
+      current_.drop_pixel = in.position;
+      current_.center = c;
+      drops_.push_back(current_);
+      drag_.End();
+      hot_handle_ = -1;
+    }
+    return changed;
+  }
+
+  if (in.over_ui) {
+    hover_ = PickId();
+    hot_handle_ = -1;
+    return false;
+  }
+
+  // Hover: a handle of the selection first, then objects.
+  hot_handle_ = -1;
+  if (selected_.kind != PickKind::kNone) {
+    const Vec3 c = CenterOf(*world, selected_);
+    hot_handle_ = PickAxisHandle(vp, in.position, c, HandleLength(vp, c), kHandleTolerance);
+  }
+  hover_ = hot_handle_ >= 0 ? selected_ : PickAt(vp, in.position, *world);
+
+  if (in.left_pressed) {
+    if (hot_handle_ >= 0 || hover_.kind != PickKind::kNone) {
+      // Press on a handle: axis drag; on an object: select it and drag on the view plane.
+      selected_ = hover_;
+      const Vec3 c = CenterOf(*world, selected_);
+      depth_ = in.depth_modifier && hot_handle_ < 0;
+      const DragMode mode = hot_handle_ >= 0 ? AxisMode(hot_handle_)
+                            : depth_         ? DragMode::kDepth
+                                             : DragMode::kViewPlane;
+      drag_.Begin(vp, in.position, c, mode);
+      current_ = DropEvent();
+      current_.what = selected_;
+      current_.press_pixel = in.position;
+      current_.start = c;
+      current_.mode = mode;
+      *consumed = true;
+    } else {
+      selected_ = PickId();  // a click on empty space clears the selection (and orbits)
+    }
+  }
+  return changed;
+}
+
+bool Interaction::Nudge(const Vec3& delta, WorldEdit* world) {
+  if (selected_.kind == PickKind::kNone || drag_.active()) return false;
+  MoveTo(world, selected_, CenterOf(*world, selected_) + delta);
+  return true;
+}
+
+void Interaction::Validate(const WorldEdit& world) {
+  const int n = static_cast<int>(world.obstacles.size());
+  auto stale = [n](const PickId& id) { return id.kind == PickKind::kObstacle && id.index >= n; };
+  if (stale(selected_)) {
+    selected_ = PickId();
+    drag_.End();
+  }
+  if (stale(hover_)) hover_ = PickId();
+}
+
+std::vector<DropEvent> Interaction::TakeDrops() {
+  std::vector<DropEvent> out;
+  out.swap(drops_);
+  return out;
+}
+
+}  // namespace tendril::app

@@ -1,0 +1,94 @@
+// Mouse and keyboard interaction with the 3-D world: hover highlight, click to select the target
+// or an obstacle, drag on a view-aligned plane, along axis handles (RViz interactive-marker
+// style) or in depth (Shift), and arrow-key nudges. It edits the UI-side copy of the world
+// (WorldEdit) and says when that copy must be sent to the planner; it never talks to the
+// worker, the window or GL.
+#pragma once
+
+#include <vector>
+
+#include "app/gui/picking.h"
+#include "app/worker/worker_types.h"
+
+namespace tendril::app {
+
+enum class PickKind { kNone, kTarget, kObstacle };
+
+struct PickId {
+  PickKind kind = PickKind::kNone;
+  int index = 0;  // obstacle index
+  bool operator==(const PickId& o) const {
+    return kind == o.kind && (kind != PickKind::kObstacle || index == o.index);
+  }
+  bool operator!=(const PickId& o) const { return !(*this == o); }
+};
+
+// The editable world as the UI holds it between snapshots.
+struct WorldEdit {
+  std::vector<ObstacleState> obstacles;
+  TargetMotion target;                // mode and path; position is the path's anchor
+  Vec3 target_now = Vec3::Zero();     // where the target is drawn [m]
+  double target_pick_radius = 0.008;  // [m]
+};
+
+// One finished drag, for the session record.
+struct DropEvent {
+  PickId what;
+  Vec2 press_pixel = Vec2::Zero();
+  Vec2 drop_pixel = Vec2::Zero();
+  Vec3 start = Vec3::Zero();   // object centre at the press [m]
+  Vec3 center = Vec3::Zero();  // object centre at the drop [m]
+  DragMode mode = DragMode::kViewPlane;
+};
+
+// Mouse state of one frame, in viewport pixels.
+struct MouseInput {
+  Vec2 position = Vec2::Zero();
+  bool left_pressed = false;  // went down this frame
+  bool left_down = false;
+  bool left_released = false;   // went up this frame
+  bool over_ui = false;         // the panels own the mouse
+  bool depth_modifier = false;  // Shift: drag in depth
+};
+
+class Interaction {
+ public:
+  // Handle length on screen [px] and pick tolerance [px].
+  static constexpr double kHandlePixels = 70;
+  static constexpr double kHandleTolerance = 7;
+
+  // Processes one frame of mouse input. Returns true when `world` changed (send it). Sets
+  // *consumed when the mouse acted on the world (so the camera must not move).
+  bool Update(const ViewProjection& vp, const MouseInput& in, WorldEdit* world, bool* consumed);
+  // Moves the selection by `delta` world metres; true when something moved.
+  bool Nudge(const Vec3& delta, WorldEdit* world);
+  void Select(PickId id) { selected_ = id; }
+  // After obstacles were deleted or the world replaced: drop stale ids.
+  void Validate(const WorldEdit& world);
+
+  PickId hover() const { return hover_; }
+  PickId selected() const { return selected_; }
+  bool dragging() const { return drag_.active(); }
+  int hot_handle() const { return hot_handle_; }  // handle under the mouse or dragged; -1 none
+  // Handle length in world units for the selection at its depth [m].
+  double HandleLength(const ViewProjection& vp, const Vec3& at) const;
+  // Drops since the last call.
+  std::vector<DropEvent> TakeDrops();
+
+  // The picked object's centre in `world` (target: its current position).
+  static Vec3 CenterOf(const WorldEdit& world, PickId id);
+  static void MoveTo(WorldEdit* world, PickId id, const Vec3& center);
+
+ private:
+  PickId PickAt(const ViewProjection& vp, const Vec2& pixel, const WorldEdit& world) const;
+
+  PickId hover_;
+  PickId selected_;
+  int hot_handle_ = -1;
+  DragController drag_;
+  DropEvent current_;
+  bool depth_ = false;
+  std::vector<DropEvent> drops_;
+};
+
+}  // namespace tendril::app

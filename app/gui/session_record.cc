@@ -1,0 +1,152 @@
+#include "app/gui/session_record.h"
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "core/base/json_writer.h"
+
+namespace tendril::app {
+namespace {
+
+const char* KindName(PickKind k) {
+  return k == PickKind::kTarget ? "target" : k == PickKind::kObstacle ? "obstacle" : "none";
+}
+
+const char* ModeName(DragMode m) {
+  switch (m) {
+    case DragMode::kViewPlane:
+      return "view-plane";
+    case DragMode::kAxisX:
+      return "axis-x";
+    case DragMode::kAxisY:
+      return "axis-y";
+    case DragMode::kAxisZ:
+      return "axis-z";
+    case DragMode::kDepth:
+      return "depth";
+  }
+  return "?";
+}
+
+void Matrix(JsonWriter& w, const std::string& key, const Mat4& m) {
+  // Row-major 16 values.
+  w.Key(key).BeginArray();
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) w.Value(m(r, c));
+  w.EndArray();
+}
+
+void Pixel(JsonWriter& w, const ViewProjection& vp, const Vec3& p) {
+  const std::optional<Vec2> px = ProjectToPixel(vp, p);
+  w.Key("pixel");
+  if (px) {
+    w.Vector(*px, 2);
+  } else {
+    w.Null();
+  }
+}
+
+}  // namespace
+
+bool WriteSessionRecord(const std::string& path, const SessionRecord& rec, std::string* error) {
+  const Snapshot& s = *rec.snapshot;
+  std::ostringstream os;
+  JsonWriter w(os, true);
+  w.BeginObject();
+  w.Field("scenario", s.scenario->name).Field("time_s", s.time_s).Field("cycle", s.cycle);
+  w.Field("paused", s.paused).Field("holding", s.holding).Field("gl", rec.gl);
+  w.Field("plant", s.plant).Field("plant_devices", s.plant_devices);
+  w.Key("view").BeginObject();
+  w.Field("width", rec.view.width).Field("height", rec.view.height);
+  Matrix(w, "view", rec.view.view);
+  Matrix(w, "projection", rec.view.projection);
+  w.Key("eye").Vector(EyePosition(rec.view), 3);
+  w.EndObject();
+
+  w.Key("obstacles").BeginArray();
+  for (size_t b = 0; b < s.obstacles.size(); ++b) {
+    const ObstacleState& o = s.obstacles[b];
+    w.BeginObject();
+    w.Key("center").Vector(o.center, 3);
+    w.Field("radius", o.radius);
+    w.Key("velocity").Vector(o.velocity, 3);
+    Pixel(w, rec.view, o.center);
+    if (b < s.obstacle_clearance.size()) w.Field("clearance_m", s.obstacle_clearance[b]);
+    w.EndObject();
+  }
+  w.EndArray();
+  w.Key("target").BeginObject();
+  w.Key("position").Vector(s.target, 3);
+  w.Field("mode", TargetModeName(s.target_motion.mode));
+  Pixel(w, rec.view, s.target);
+  w.EndObject();
+  w.Key("tip").Vector(s.tip, 3);
+  w.Key("q").Vector(s.q, static_cast<int>(s.q.size()));
+  w.Field("tip_error_m", s.tip_error).Field("min_clearance_m", s.min_clearance);
+  w.Field("run_min_clearance_m", s.run_min_clearance).Field("collisions", s.collisions);
+  w.Field("active_repulsions", s.active_repulsions).Field("w", s.w);
+  w.Key("psp_repulsion_max_mps");
+  double vmax = 0;
+  for (const PspDiagnostics& p : s.psps) vmax = std::max(vmax, p.v_rep.norm());
+  w.Value(vmax);
+
+  w.Key("drops").BeginArray();
+  for (const RecordedDrop& d : rec.drops) {
+    w.BeginObject();
+    w.Field("kind", KindName(d.drop.what.kind)).Field("index", d.drop.what.index);
+    w.Field("mode", ModeName(d.drop.mode)).Field("time_s", d.time_s);
+    w.Key("press_pixel").Vector(d.drop.press_pixel, 2);
+    w.Key("drop_pixel").Vector(d.drop.drop_pixel, 2);
+    w.Key("start").Vector(d.drop.start, 3);
+    w.Key("center").Vector(d.drop.center, 3);
+    w.EndObject();
+  }
+  w.EndArray();
+
+  w.Key("planner").BeginObject();
+  w.Field("rate_hz", s.timing.rate_hz).Field("achieved_hz", s.timing.achieved_hz);
+  w.Field("cycle_us", s.timing.cycle_us).Field("cycle_p99_us", s.timing.cycle_p99_us);
+  w.Field("period_error_p99_us", s.timing.period_error_p99_us);
+  w.Field("period_error_max_us", s.timing.period_error_max_us);
+  w.Field("period_error_max_loop", s.timing.period_error_max_loop);
+  w.Field("overruns", s.timing.overruns).Field("loops", s.timing.loops);
+  w.Field("realtime", s.timing.realtime).Field("lock_misses", s.timing.lock_misses);
+  w.EndObject();
+  w.Key("frames").BeginObject();
+  w.Field("count", rec.frames)
+      .Field("mean_ms", rec.frame_ms_mean)
+      .Field("p50_ms", rec.frame_ms_p50);
+  w.Field("p99_ms", rec.frame_ms_p99).Field("max_ms", rec.frame_ms_max);
+  w.Field("work_mean_ms", rec.work_ms_mean).Field("work_p99_ms", rec.work_ms_p99);
+  w.Field("scene_mean_ms", rec.scene_ms_mean).Field("swap_mean_ms", rec.swap_ms_mean);
+  w.EndObject();
+  w.Key("events").BeginArray();
+  for (const FaultEvent& e : s.events) {
+    w.BeginObject().Field("name", e.name).Field("detail", e.detail).Field("time_s", e.time_s);
+    w.EndObject();
+  }
+  w.EndArray();
+  w.Key("screenshots").BeginArray();
+  for (const std::string& f : rec.screenshots) w.Value(f);
+  w.EndArray();
+  w.EndObject();
+  os << "\n";
+
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp);
+    f << os.str();
+    if (!f) {
+      *error = tmp + ": cannot write";
+      return false;
+    }
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    *error = path + ": cannot rename " + tmp;
+    return false;
+  }
+  return true;
+}
+
+}  // namespace tendril::app

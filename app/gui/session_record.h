@@ -1,0 +1,36 @@
+// `tendril gui --dump-state FILE`: the GUI's state as JSON (written every half second and at
+// exit, atomically): camera matrices, the world as drawn and as the planner has it, the arm,
+// finished drags with their pixels, planner timing and UI frame times. Tests and measurements
+// read it; nothing reads it back into the app.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "app/gui/interaction.h"
+#include "app/gui/picking.h"
+#include "app/worker/worker_types.h"
+
+namespace tendril::app {
+
+struct RecordedDrop {
+  DropEvent drop;
+  double time_s = 0;  // simulated time of the drop [s]
+};
+
+struct SessionRecord {
+  const Snapshot* snapshot = nullptr;
+  ViewProjection view;
+  std::vector<RecordedDrop> drops;
+  double frame_ms_mean = 0, frame_ms_p50 = 0, frame_ms_p99 = 0, frame_ms_max = 0;
+  double work_ms_mean = 0, work_ms_p99 = 0;
+  double scene_ms_mean = 0, swap_ms_mean = 0;
+  long long frames = 0;
+  std::string gl;  // renderer description
+  std::vector<std::string> screenshots;
+};
+
+// Writes `record` to `path` (through path.tmp and a rename). False with *error on failure.
+bool WriteSessionRecord(const std::string& path, const SessionRecord& record, std::string* error);
+
+}  // namespace tendril::app

@@ -1,0 +1,327 @@
+#include "app/plant/plant_session.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <thread>
+
+#include "core/loop/simulated_plant.h"
+
+namespace tendril::app {
+namespace {
+
+constexpr const char* kPlannerNan = "planner-nan";
+constexpr const char* kPlannerStall = "planner-stall";
+
+}  // namespace
+
+struct PlantSession::Injection {
+  std::string name;
+  bool device = false;  // an emulator fault (else a planner fault)
+  emulator::EmulatorFault fault{};
+  double at_s = 0, duration_s = 0.5;
+  bool active = false, done = false;
+  double injected_at_s = -1, detected_at_s = -1, hold_at_s = -1;
+  std::string detected_as, detail;
+};
+
+// Stands between the planner and the plant to play planner faults: a NaN in the command, or
+// a planner that stops calling for a while.
+class PlantSession::InjectingPlant : public Plant {
+ public:
+  InjectingPlant(std::unique_ptr<Plant> inner, std::string name)
+      : inner_(std::move(inner)), name_(std::move(name)) {}
+  const char* Name() const override { return name_.c_str(); }
+  bool Start(std::string* error) override { return inner_->Start(error); }
+  void Stop() override { inner_->Stop(); }
+  PlantStatus Read(PlantReading* r) override { return inner_->Read(r); }
+  PlantStatus Command(const VecQ& qdot, double dt) override {
+    if (stall_s_ > 0) {
+      std::this_thread::sleep_for(std::chrono::duration<double>(stall_s_));
+      stall_s_ = 0;
+    }
+    if (!nan_) return inner_->Command(qdot, dt);
+    VecQ bad = qdot;
+    bad[bad.size() - 1] = std::numeric_limits<double>::quiet_NaN();
+    return inner_->Command(bad, dt);
+  }
+  void SetNan(bool on) { nan_ = on; }
+  void Stall(double seconds) { stall_s_ = seconds; }
+
+ private:
+  std::unique_ptr<Plant> inner_;
+  std::string name_;  // as chosen with --plant
+  bool nan_ = false;
+  double stall_s_ = 0;
+};
+
+std::vector<std::string> FaultNames() {
+  std::vector<std::string> out;
+  for (int i = 0; i < static_cast<int>(emulator::EmulatorFault::kCount); ++i) {
+    out.push_back(emulator::EmulatorFaultName(static_cast<emulator::EmulatorFault>(i)));
+  }
+  out.push_back(kPlannerNan);
+  out.push_back(kPlannerStall);
+  return out;
+}
+
+PlantSession::PlantSession() = default;
+PlantSession::~PlantSession() { Close(); }
+
+bool PlantSession::Open(const PlantSessionOptions& options, const Scenario& sc, std::string* error,
+                        bool* usage) {
+  options_ = options;
+  *usage = true;
+  if (options.plant == "sim") {
+    kind_ = Kind::kSim;
+  } else if (options.plant == "emulator") {
+    kind_ = Kind::kEmulator;
+  } else if (options.plant == "prototype") {
+    kind_ = Kind::kPrototype;
+    if (options.tracker.empty() || options.motors.empty()) {
+      *error = "--plant prototype needs --tracker DEV and --motors DEV";
+      return false;
+    }
+  } else {
+    *error = "--plant: unknown plant '" + options.plant + "' (sim, emulator, prototype)";
+    return false;
+  }
+  if (kind_ != Kind::kSim && sc.robot.num_segments() != 1) {
+    *error = "--plant " + options.plant + ": robot '" + sc.robot.name + "' has " +
+             std::to_string(sc.robot.num_segments()) + " segments; the prototype has 1";
+    return false;
+  }
+  // --fault NAME@T[+D]
+  for (const std::string& spec : options.faults) {
+    Injection inj;
+    const size_t at = spec.find('@');
+    inj.name = spec.substr(0, at);
+    const std::string when = at == std::string::npos ? "" : spec.substr(at + 1);
+    char* end = nullptr;
+    inj.at_s = std::strtod(when.c_str(), &end);
+    if (when.empty() || end == when.c_str() || !(inj.at_s >= 0) || !std::isfinite(inj.at_s)) {
+      *error = "--fault '" + spec + "': expected NAME@T or NAME@T+D with T >= 0 in seconds";
+      return false;
+    }
+    if (*end == '+') {
+      const char* d = end + 1;
+      inj.duration_s = std::strtod(d, &end);
+      if (end == d || !(inj.duration_s > 0) || !std::isfinite(inj.duration_s)) {
+        *error = "--fault '" + spec + "': duration D must be > 0";
+        return false;
+      }
+    }
+    if (*end != '\0') {
+      *error = "--fault '" + spec + "': trailing '" + std::string(end) + "'";
+      return false;
+    }
+    inj.device = emulator::ParseEmulatorFault(inj.name, &inj.fault);
+    if (!inj.device && inj.name != kPlannerNan && inj.name != kPlannerStall) {
+      std::string names;
+      for (const auto& n : FaultNames()) names += (names.empty() ? "" : ", ") + n;
+      *error = "--fault: unknown fault '" + inj.name + "' (" + names + ")";
+      return false;
+    }
+    if (inj.device && kind_ != Kind::kEmulator) {
+      *error = "--fault " + inj.name + " is played by the device emulators: use --plant emulator";
+      return false;
+    }
+    if (inj.name == kPlannerStall && kind_ == Kind::kSim) {
+      *error = "--fault planner-stall needs a real-time plant (--plant emulator)";
+      return false;
+    }
+    injections_.push_back(inj);
+  }
+
+  *usage = false;
+  std::unique_ptr<Plant> inner;
+  if (kind_ == Kind::kSim) {
+    if (injections_.empty()) return true;  // Simulation builds its own simulated plant
+    inner =
+        std::make_unique<SimulatedPlant>(sc.robot, sc.initial_q, sc.sim.tracker_noise, sc.sim.seed);
+  } else {
+    devices::PrototypePlantOptions po;
+    po.drives.home_lengths = Vec3(sc.initial_q[TendonIndex(0, 0)], sc.initial_q[TendonIndex(0, 1)],
+                                  sc.initial_q[TendonIndex(0, 2)]);
+    if (kind_ == Kind::kEmulator) {
+      emulator::PrototypeEmulatorOptions eo;
+      eo.initial_tendons = po.drives.home_lengths;
+      if (!sc.obstacles.empty()) eo.obstacle = sc.obstacles[0].center;
+      emulator_ = std::make_unique<emulator::PrototypeEmulator>(sc.robot, eo);
+      if (!emulator_->Start(error)) return false;
+      po.tracker_path = emulator_->tracker_path();
+      po.motors_path = emulator_->motors_path();
+    } else {
+      po.tracker_path = options.tracker;
+      po.motors_path = options.motors;
+    }
+    RobotModel robot = sc.robot;
+    // The in-process emulators share the CPU with the planner: allow 50 ms drive replies
+    // (a real EPOS4 answers in about 1 ms; the robot file's 20 ms is meant for it).
+    if (kind_ == Kind::kEmulator)
+      robot.drives.reply_timeout = std::max(robot.drives.reply_timeout, 0.05);
+    auto device = std::make_unique<devices::PrototypePlant>(robot, po);
+    device_ = device.get();
+    inner = std::move(device);
+  }
+  auto injector = std::make_unique<InjectingPlant>(std::move(inner), options.plant);
+  injector_ = injector.get();
+  plant_ = std::move(injector);
+  return true;
+}
+
+std::unique_ptr<Plant> PlantSession::TakePlant() { return std::move(plant_); }
+
+double PlantSession::PlantTime() const { return device_ ? device_->Now() : 0; }
+
+Vec3 PlantSession::TrueTip(const Simulation& sim) const {
+  if (emulator_) return emulator_->arm().Sample().tip;  // the physical truth
+  return sim.reading().tip;
+}
+
+void PlantSession::BeforeStep(Simulation& sim) {
+  const double t = sim.time();
+  if (!offset_known_) {
+    plant_offset_ = PlantTime() - t;
+    offset_known_ = true;
+  }
+  for (Injection& inj : injections_) {
+    if (!inj.active && !inj.done && t >= inj.at_s) {
+      inj.active = true;
+      inj.injected_at_s = t;
+      if (inj.device) emulator_->SetFault(inj.fault, true);
+      if (inj.name == kPlannerNan) injector_->SetNan(true);
+      if (inj.name == kPlannerStall) injector_->Stall(inj.duration_s);
+    } else if (inj.active && t >= inj.at_s + inj.duration_s) {
+      inj.active = false;
+      inj.done = true;
+      if (inj.device) emulator_->SetFault(inj.fault, false);
+      if (inj.name == kPlannerNan) injector_->SetNan(false);
+    }
+  }
+  // The operator re-arms once every fault has been gone for rearm_after seconds.
+  if (options_.rearm_after > 0 && sim.holding()) {
+    double last_clear = -1;
+    bool any_active = false;
+    for (const Injection& inj : injections_) {
+      any_active = any_active || inj.active;
+      if (inj.done) last_clear = std::max(last_clear, inj.at_s + inj.duration_s);
+    }
+    if (!any_active && t >= last_clear + options_.rearm_after) {
+      std::string error;
+      if (!device_ || device_->Rearm(&error)) {
+        sim.Rearm();
+        hold_reached_at_ = -1;
+      }
+    }
+  }
+}
+
+void PlantSession::AfterStep(Simulation& sim) {
+  const double t = sim.time();
+  // Detection and HOLD times of each injected fault.
+  const auto device_events = device_ ? device_->events() : std::vector<devices::PlantEvent>{};
+  for (Injection& inj : injections_) {
+    if (inj.injected_at_s < 0 || inj.detected_at_s >= 0) continue;
+    const double injected_plant = inj.injected_at_s + plant_offset_;
+    for (const auto& e : device_events) {
+      if (e.detected_at_s + 1e-3 < injected_plant) continue;
+      inj.detected_at_s = e.detected_at_s - plant_offset_;
+      inj.detected_as = PlantFaultName(e.fault);
+      inj.detail = e.detail;
+      break;
+    }
+    if (inj.detected_at_s < 0) {
+      for (const FaultEvent& f : sim.faults()) {
+        if (f.time_s + 1e-9 < inj.injected_at_s) continue;
+        inj.detected_at_s = f.time_s;
+        inj.detected_as = f.name;
+        inj.detail = f.detail;
+        break;
+      }
+    }
+  }
+  // HOLD reached: the plant's own ramp (device plants) or the commanded velocity at zero.
+  if (sim.holding()) {
+    double hold_at = -1;
+    if (device_) {
+      // The current HOLD is the last event that caused one.
+      for (const auto& e : device_events) {
+        if (e.caused_hold) hold_at = e.hold_at_s >= 0 ? e.hold_at_s - plant_offset_ : -1;
+      }
+      if (!device_->held()) hold_at = -1;
+    } else if (sim.commanded_qdot().isZero(0.0)) {
+      hold_at = t;
+    }
+    if (hold_at >= 0) {
+      if (hold_reached_at_ < 0) {
+        hold_reached_at_ = hold_at;
+        hold_tip_ = TrueTip(sim);
+      }
+      motion_after_hold_ = std::max(motion_after_hold_, (TrueTip(sim) - hold_tip_).norm());
+      for (Injection& inj : injections_) {
+        if (inj.detected_at_s >= 0 && inj.hold_at_s < 0) {
+          inj.hold_at_s = std::max(hold_at, inj.detected_at_s);
+        }
+      }
+    }
+  } else {
+    hold_reached_at_ = -1;
+  }
+  if (device_) last_stats_ = device_->stats();
+}
+
+void PlantSession::Close() {
+  // The Simulation stops the plant; the emulators go last.
+  if (emulator_) emulator_->Stop();
+}
+
+void PlantSession::WriteFaults(JsonWriter& w, const Simulation& sim) const {
+  w.Key("faults").BeginArray();
+  for (const Injection& inj : injections_) {
+    w.BeginObject().Field("name", inj.name).Field("injected_at_s", inj.injected_at_s);
+    w.Key("detected_at_s");
+    inj.detected_at_s >= 0 ? w.Value(inj.detected_at_s) : w.Null();
+    w.Key("hold_at_s");
+    inj.hold_at_s >= 0 ? w.Value(inj.hold_at_s) : w.Null();
+    w.Key("detection_ms");
+    inj.detected_at_s >= 0 ? w.Value(1000 * (inj.detected_at_s - inj.injected_at_s)) : w.Null();
+    w.Field("detected_as", inj.detected_as).Field("detail", inj.detail);
+    w.EndObject();
+  }
+  // Faults nobody injected (a real device, or a planner NaN of its own).
+  for (const FaultEvent& f : sim.faults()) {
+    bool injected = false;
+    for (const Injection& inj : injections_) {
+      injected = injected || (inj.injected_at_s >= 0 && f.time_s + 1e-9 >= inj.injected_at_s &&
+                              f.time_s <= inj.at_s + inj.duration_s + 1.0);
+    }
+    if (injected) continue;
+    w.BeginObject().Field("name", f.name).Key("injected_at_s").Null();
+    w.Field("detected_at_s", f.time_s).Key("hold_at_s").Null();
+    w.Field("detail", f.detail).EndObject();
+  }
+  w.EndArray();
+}
+
+void PlantSession::WriteFields(JsonWriter& w) const {
+  w.Key("link");
+  if (device_) {
+    w.BeginObject();
+    w.Field("tracker_frames", static_cast<long long>(last_stats_.tracker_frames));
+    w.Field("crc_errors", static_cast<long long>(last_stats_.crc_errors));
+    w.Field("motor_commands", static_cast<long long>(last_stats_.motor_commands));
+    w.Field("reconnects", static_cast<long long>(last_stats_.reconnects));
+    w.Field("drive_exchange_ms", last_stats_.drive_exchange_ms);
+    w.Field("drive_exchange_max_ms", last_stats_.drive_exchange_max_ms);
+    w.Field("tracker_age_ms", last_stats_.tracker_age_ms);
+    if (emulator_) w.Field("tracker_device", emulator_->tracker_path());
+    if (emulator_) w.Field("motors_device", emulator_->motors_path());
+    w.EndObject();
+  } else {
+    w.Null();
+  }
+  w.Field("motion_after_hold_m", motion_after_hold_);
+}
+
+}  // namespace tendril::app

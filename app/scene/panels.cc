@@ -1,0 +1,49 @@
+#include "app/scene/panels.h"
+
+#include <imgui.h>
+
+#include "render/renderer.h"
+
+namespace tendril::app {
+
+void DrawMetricsPanel(const MetricsPanelData& d) {
+  ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_Always);
+  ImGui::SetNextWindowBgAlpha(0.75f);
+  const ImGuiWindowFlags flags = ImGuiWindowFlags_AlwaysAutoResize |
+                                 ImGuiWindowFlags_NoSavedSettings |
+                                 ImGuiWindowFlags_NoFocusOnAppearing;
+  ImGui::Begin(d.title.c_str(), nullptr, flags);
+  if (!d.scenario.empty()) ImGui::Text("scenario   %s", d.scenario.c_str());
+  if (!d.planner.empty()) ImGui::Text("planner    %s", d.planner.c_str());
+  ImGui::Text("time       %.3f s", d.time_s);
+  if (d.tip_error_m >= 0) ImGui::Text("tip error  %.2f mm", 1e3 * d.tip_error_m);
+  if (d.min_clearance_m >= 0) ImGui::Text("clearance  %.2f mm", 1e3 * d.min_clearance_m);
+  ImGui::Text("strain     %.2f", d.max_tendon_strain);
+  if (d.collisions > 0) {
+    ImGui::TextColored(ImVec4(1, 0.3f, 0.3f, 1), "collisions %d", d.collisions);
+  }
+  if (d.frame_ms >= 0) ImGui::Text("frame      %.1f ms", d.frame_ms);
+  for (const std::string& note : d.notes) ImGui::TextUnformatted(note.c_str());
+  ImGui::End();
+}
+
+void DrawLegendLabels(const MetricsPanelData& d, int width, int height) {
+  if (!d.has_slice) return;
+  const render::PixelRect r = render::LegendRect(width, height);
+  ImDrawList* draw = ImGui::GetForegroundDrawList();
+  const ImU32 color = IM_COL32(20, 20, 25, 255);
+  char text[32];
+  auto right_aligned = [&](float y, const char* s) {
+    const ImVec2 size = ImGui::CalcTextSize(s);
+    draw->AddText(ImVec2(r.x0 - 6 - size.x, y - 0.5f * size.y), color, s);
+  };
+  std::snprintf(text, sizeof(text), "%.1f", d.slice_max);
+  right_aligned(static_cast<float>(r.y0), text);
+  std::snprintf(text, sizeof(text), "%.1f", d.slice_min);
+  right_aligned(static_cast<float>(r.y1), text);
+  const char* label = "log10 U";
+  const ImVec2 size = ImGui::CalcTextSize(label);
+  draw->AddText(ImVec2(r.x1 - size.x, r.y0 - 8 - size.y), color, label);
+}
+
+}  // namespace tendril::app

@@ -1,0 +1,244 @@
+#include "app/scene/scene_builder.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/loop/simulation.h"
+
+namespace tendril::app {
+
+namespace {
+
+const render::Color kSegmentColors[] = {{0.92f, 0.52f, 0.16f, 1},
+                                        {0.20f, 0.56f, 0.82f, 1},
+                                        {0.56f, 0.76f, 0.26f, 1},
+                                        {0.72f, 0.40f, 0.75f, 1}};
+
+// Plane frame of a slice through `center`: the plane is spanned by the frame's x and y.
+Iso3 SlicePose(SlicePlane plane, const Vec3& center) {
+  Iso3 pose = Iso3::Identity();
+  Mat3 r = Mat3::Identity();
+  if (plane == SlicePlane::kXZ) r << 1, 0, 0, 0, 0, -1, 0, 1, 0;  // x, z, -y
+  if (plane == SlicePlane::kYZ) r << 0, 0, 1, 1, 0, 0, 0, 1, 0;   // y, z, x
+  pose.linear() = r;
+  pose.translation() = center;
+  return pose;
+}
+
+void BuildSlice(const SceneInputs& in, const std::vector<Obstacle>& obstacles,
+                const SceneStyle& style, double half_size, const Vec3& center,
+                render::FieldSlice* fs) {
+  // Without a target only the repulsive field is drawn.
+  PlannerParams params = in.params;
+  if (!in.has_target) params.k = 0;
+  const Vec3 target = in.has_target ? in.target : center;
+  const int n_ob = obstacles.size();
+  fs->visible = true;
+  fs->pose = SlicePose(style.slice, center);
+  fs->half_u = fs->half_v = half_size;
+  fs->nu = fs->nv = std::max(2, style.slice_resolution);
+  fs->value.resize(fs->nu * fs->nv);
+  for (int iv = 0; iv < fs->nv; ++iv) {
+    for (int iu = 0; iu < fs->nu; ++iu) {
+      const Vec3 local(fs->half_u * (2.0 * iu / (fs->nu - 1) - 1),
+                       fs->half_v * (2.0 * iv / (fs->nv - 1) - 1), 0);
+      fs->value[iv * fs->nu + iu] = static_cast<float>(std::log10(
+          WorkspacePotential(params, fs->pose * local, target, obstacles.data(), n_ob) + 1e-6));
+    }
+  }
+  // Legend range: the 2% and 98% quantiles, so one singular obstacle does not wash it out.
+  std::vector<float> sorted = fs->value;
+  std::sort(sorted.begin(), sorted.end());
+  fs->value_min = sorted[sorted.size() / 50];
+  fs->value_max = std::max(sorted[sorted.size() - 1 - sorted.size() / 50], fs->value_min + 1e-3f);
+
+  // Arrows of the commanded velocity, lengths compressed to fit a cell.
+  const int n = std::max(2, style.slice_arrows);
+  const double cell = 2 * half_size / (n - 1);
+  std::vector<std::pair<Vec3, Vec3>> samples;
+  std::vector<double> speeds;
+  for (int iv = 0; iv < n; ++iv) {
+    for (int iu = 0; iu < n; ++iu) {
+      const Vec3 x = fs->pose * Vec3(-fs->half_u + iu * cell, -fs->half_v + iv * cell, 0);
+      Vec3 v = WorkspaceVelocity(params, x, target, obstacles.data(), n_ob);
+      v -= v.dot(fs->pose.linear().col(2)) * fs->pose.linear().col(2);  // in-plane part
+      samples.emplace_back(x, v);
+      speeds.push_back(v.norm());
+    }
+  }
+  std::nth_element(speeds.begin(), speeds.begin() + speeds.size() / 2, speeds.end());
+  const double v_half = std::max(speeds[speeds.size() / 2], 1e-9);
+  for (const auto& [x, v] : samples) {
+    const double speed = v.norm();
+    if (speed < 1e-12) continue;
+    const double length = 0.8 * cell * speed / (speed + v_half);
+    fs->arrows.push_back({x, length * v / speed, {0.12f, 0.12f, 0.16f, 1}});
+  }
+}
+
+}  // namespace
+
+std::vector<ObstacleInput> ObstacleInputs(const std::vector<Obstacle>& spheres,
+                                          const std::vector<ObstacleSpec>& specs) {
+  std::vector<ObstacleInput> out;
+  for (size_t b = 0; b < spheres.size(); ++b) {
+    out.push_back({spheres[b].center, spheres[b].radius, b < specs.size() ? specs[b].mesh : ""});
+  }
+  return out;
+}
+
+std::vector<Obstacle> PlanningObstacles(const SceneInputs& in) {
+  std::vector<Obstacle> out;
+  for (const ObstacleInput& ob : in.obstacles) out.push_back({ob.center, ob.radius});
+  return out;
+}
+
+std::vector<PspInput> PlannerPsps(const RobotModel& model, const VecQ& q,
+                                  const PlannerParams& params,
+                                  const std::vector<Obstacle>& obstacles) {
+  // The fixed PSPs' repulsion depends on q, the obstacles and the parameters only: the tip,
+  // the target and the planner's memory do not enter it.
+  PlannerWorkspace ws(model, static_cast<int>(obstacles.size()));
+  PlannerInput pin;
+  pin.q = &q;
+  pin.obstacles = obstacles.data();
+  pin.num_obstacles = static_cast<int>(obstacles.size());
+  pin.tip_measured = pin.target = Vec3::Zero();  // no attraction: not needed here
+  PlanStep(model, params, pin, &ws, nullptr);
+  std::vector<PspInput> out;
+  for (int a = 0; a < ws.out.num_psps; ++a) {
+    out.push_back({ws.out.psps[a].segment, ws.out.psps[a].position, ws.out.psps[a].v_rep});
+  }
+  return out;
+}
+
+SceneInputs InputsFromSimulation(const Simulation& sim, const std::vector<Vec3>& target_path) {
+  SceneInputs in;
+  const Scenario& sc = sim.scenario();
+  for (size_t b = 0; b < sim.obstacles().size(); ++b) {
+    const Obstacle& ob = sim.obstacles()[b];
+    in.obstacles.push_back(
+        {ob.center, ob.radius, b < sc.obstacles.size() ? sc.obstacles[b].mesh : ""});
+  }
+  in.has_target = true;
+  in.target = sim.target();
+  in.target_path = target_path;
+  in.params = sc.planner;
+  const PlannerOutput& out = sim.planner_output();
+  for (int a = 0; a < out.num_psps; ++a) {
+    in.psps.push_back({out.psps[a].segment, out.psps[a].position, out.psps[a].v_rep});
+  }
+  return in;
+}
+
+render::Scene BuildScene(const RobotModel& model, const VecQ& q, const SceneInputs& in,
+                         const SceneStyle& style) {
+  render::Scene scene;
+  KinematicsWorkspace ws;
+  UpdateKinematics(model, q, &ws);
+  scene.base_pose = Iso3::Identity();
+  scene.base_pose.linear() = ws.frame_R[0];
+  scene.base_pose.translation() = ws.frame_o[0];
+  scene.ground_height = -0.1;  // the base stand (plate + housing) is 0.1 m tall
+  scene.axes_length = 0.25 * model.NominalLength();
+
+  // Base assembly (assets/ meshes in the base frame) and the example environment.
+  if (style.base_meshes) {
+    scene.meshes.push_back(
+        {"base_plate.obj", scene.base_pose, {0.55f, 0.57f, 0.6f, 1}, Vec3(0.16, 0.16, 0.008)});
+    scene.meshes.push_back(
+        {"motor_housing.obj", scene.base_pose, {0.3f, 0.32f, 0.36f, 1}, Vec3(0.1, 0.1, 0.09)});
+  }
+  if (style.environment) {
+    scene.meshes.push_back(
+        {"environment_cell.obj", Iso3::Identity(), {0.7f, 0.66f, 0.58f, 1}, Vec3(0.05, 0.05, 0.3)});
+  }
+
+  // Arm: backbone samples per segment, rings at the segment ends, tendon paths.
+  const int m = std::max(2, style.samples_per_segment);
+  for (int i = 0; i < model.num_segments(); ++i) {
+    const SegmentSpec& spec = model.segments[i];
+    render::SceneSegment seg;
+    seg.body_radius = spec.body_radius;
+    seg.color = kSegmentColors[i % 4];
+    for (int k = 0; k <= m; ++k) seg.backbone.push_back(PointPosition(ws, i, double(k) / m));
+    scene.segments.push_back(seg);
+    scene.rings.push_back({PointFrame(ws, i, 1.0), 1.25 * spec.body_radius});
+    if (i == 0) scene.rings.push_back({PointFrame(ws, 0, 0.0), 1.25 * spec.body_radius});
+    if (style.tendons) {
+      // Drawn just outside the body when the tendons run on its surface, to stay visible.
+      const double r = std::max(spec.tendon_radius, 1.04 * spec.body_radius);
+      for (int j = 0; j < 3; ++j) {
+        const double beta = 2 * M_PI * j / 3 + spec.tendon_offset;
+        render::ScenePolyline line;
+        line.color = {0.15f, 0.15f, 0.18f, 1};
+        for (int k = 0; k <= m; ++k) {
+          line.points.push_back(PointFrame(ws, i, double(k) / m) *
+                                Vec3(r * std::cos(beta), r * std::sin(beta), 0));
+        }
+        scene.tendons.push_back(line);
+      }
+    }
+  }
+
+  // Obstacles with their rho0 shells; PSPs with their repulsive velocities.
+  for (const ObstacleInput& ob : in.obstacles) {
+    render::SceneObstacle so;
+    so.center = ob.center;
+    so.radius = ob.radius;
+    so.mesh_path = ob.mesh;
+    so.influence_radius = in.params.rho0;
+    scene.obstacles.push_back(so);
+  }
+  const std::vector<Obstacle> obstacles = PlanningObstacles(in);
+  if (style.psps) {
+    const std::vector<PspInput> psps =
+        in.psps.empty() ? PlannerPsps(model, q, in.params, obstacles) : in.psps;
+    for (const PspInput& in_psp : psps) {
+      render::ScenePsp psp;
+      psp.position = in_psp.position;
+      const int seg = std::clamp(in_psp.segment, 0, model.num_segments() - 1);
+      psp.radius = 1.1 * model.segments[seg].body_radius;
+      const double speed = in_psp.v_rep.norm();
+      if (speed > 1e-9) {
+        const Vec3 dir = in_psp.v_rep / speed;
+        const double length = 0.01 + 0.05 * speed / (speed + style.psp_arrow_speed);
+        psp.repulsion = {psp.position + psp.radius * dir, length * dir, {0.85f, 0.15f, 0.55f, 1}};
+      }
+      scene.psps.push_back(psp);
+    }
+  }
+  scene.has_target = in.has_target;
+  scene.target = in.target;
+  scene.target_path.points = in.target_path;
+  scene.target_path.color = {0.1f, 0.6f, 0.2f, 1};
+
+  if (style.slice != SlicePlane::kNone) {
+    const Vec3 center = in.has_target ? in.target : ws.frame_o[model.num_segments()];
+    const double half_size =
+        style.slice_half_size > 0 ? style.slice_half_size : 0.45 * model.NominalLength();
+    BuildSlice(in, obstacles, style, half_size, center, &scene.slice);
+  }
+  return scene;
+}
+
+render::Camera FrameCamera(const RobotModel& model, const VecQ& q, const SceneInputs& in) {
+  KinematicsWorkspace ws;
+  UpdateKinematics(model, q, &ws);
+  // Bounds of the arm at full length around its base, the current tip and the obstacles.
+  Eigen::AlignedBox3d box;
+  const Vec3 base = ws.frame_o[0];
+  const double reach = model.NominalLength();
+  box.extend(base + Vec3(-0.3 * reach, -0.3 * reach, -0.1));
+  box.extend(base + Vec3(0.3 * reach, 0.3 * reach, reach));
+  box.extend(ws.frame_o[model.num_segments()]);
+  for (const ObstacleInput& ob : in.obstacles) box.extend(ob.center);
+  if (in.has_target) box.extend(in.target);
+  render::Camera cam;
+  cam.target = box.center();
+  const double radius = 0.5 * box.diagonal().norm();
+  cam.distance = 1.12 * radius / std::sin(0.5 * cam.fov_y);
+  return cam;
+}
+
+}  // namespace tendril::app

@@ -1,0 +1,10 @@
+// Process exit codes of every `tendril` subcommand (docs/CONVENTIONS.md, Command line).
+#pragma once
+
+namespace tendril {
+
+inline constexpr int kExitOk = 0;     // success
+inline constexpr int kExitUsage = 2;  // bad usage or bad input file
+inline constexpr int kExitFault = 3;  // runtime fault
+
+}  // namespace tendril

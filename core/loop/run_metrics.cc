@@ -1,0 +1,97 @@
+#include "core/loop/run_metrics.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace tendril {
+
+BodyDistance BodyObstacleDistance(const RobotModel& model, const KinematicsWorkspace& kin,
+                                  const Obstacle& ob) {
+  BodyDistance best{1e9, 1e9};
+  for (int s = 0; s < model.num_segments(); ++s) {
+    const double body = model.segments[s].body_radius;
+    for (int k = 0; k <= kClearanceSamplesPerSegment; ++k) {
+      const Vec3 p = PointPosition(kin, s, static_cast<double>(k) / kClearanceSamplesPerSegment);
+      const double d = (p - ob.center).norm() - ob.radius;
+      best.backbone = std::min(best.backbone, d);
+      best.surface = std::min(best.surface, d - body);
+    }
+  }
+  return best;
+}
+
+double MaxTendonStrain(const RobotModel& model, const VecQ& q) {
+  double m = 0;
+  for (int s = 0; s < model.num_segments(); ++s) {
+    const SegmentSpec& spec = model.segments[s];
+    for (int j = 0; j < 3; ++j) {
+      const double strain = std::abs(q[TendonIndex(s, j)] - spec.normal_length) /
+                            (spec.max_strain * spec.normal_length);
+      m = std::max(m, strain);
+    }
+  }
+  return m;
+}
+
+CycleTimeStats SummarizeCycleTimes(std::vector<double>* v) {
+  CycleTimeStats st;
+  if (v->empty()) return st;
+  std::sort(v->begin(), v->end());
+  const size_t n = v->size();
+  st.median_us = n % 2 ? (*v)[n / 2] : 0.5 * ((*v)[n / 2 - 1] + (*v)[n / 2]);
+  st.p99_us = (*v)[std::min(n - 1, static_cast<size_t>(std::ceil(0.99 * n)) - 1)];
+  st.max_us = v->back();
+  return st;
+}
+
+void RunMetrics::Add(const VecQ& q, const KinematicsWorkspace& kin, const Vec3& tip,
+                     const Vec3& target, const Obstacle* obstacles, int num_obstacles, double dt,
+                     double cycle_us) {
+  ++cycles;
+  bool contact = false;
+  for (int b = 0; b < num_obstacles; ++b) {
+    const BodyDistance d = BodyObstacleDistance(model_, kin, obstacles[b]);
+    min_clearance = std::min(min_clearance, d.surface);
+    min_backbone_distance = std::min(min_backbone_distance, d.backbone);
+    contact = contact || d.surface < 0;
+  }
+  if (contact) ++collision_cycles;
+  if (contact && !in_contact_) ++collisions;
+  in_contact_ = contact;
+
+  final_tip_error = (tip - target).norm();
+  max_tip_error = std::max(max_tip_error, final_tip_error);
+  const double strain = MaxTendonStrain(model_, q);
+  max_strain = std::max(max_strain, strain);
+  if (strain >= 1 - 1e-9) ++limit_violations;
+
+  if (history_ > 0) {
+    base_travel += (q.head<3>() - prev_q_.head<3>()).norm();
+    const VecQ v = (q - prev_q_) / dt;
+    if (history_ > 1) {
+      const VecQ a = (v - prev_v_) / dt;
+      if (history_ > 2) {
+        const int nt = 3 * model_.num_segments();
+        const double j2 = ((a - prev_a_) / dt).tail(nt).squaredNorm();
+        jerk_sq_ += j2;
+        jerk_n_ += nt;
+      }
+      prev_a_ = a;
+    }
+    prev_v_ = v;
+  }
+  prev_q_ = q;
+  history_ = std::min(history_ + 1, 3);
+  cycle_us_.push_back(cycle_us);
+}
+
+double RunMetrics::TendonJerkRms() const {
+  return jerk_n_ > 0 ? std::sqrt(jerk_sq_ / jerk_n_) : 0.0;
+}
+
+CycleTimeStats RunMetrics::CycleTimes() const {
+  std::vector<double> copy = cycle_us_;
+  return SummarizeCycleTimes(&copy);
+}
+
+}  // namespace tendril

@@ -1,0 +1,63 @@
+// Outcome measures of a run (docs/CONVENTIONS.md, Command line): clearance over the densely sampled
+// body, tip error, tendon strain, smoothness, base travel and cycle times.
+#pragma once
+
+#include <vector>
+
+#include "core/model/kinematics.h"
+#include "core/model/robot_model.h"
+#include "core/planner/planner.h"
+
+namespace tendril {
+
+inline constexpr int kClearanceSamplesPerSegment = 40;
+
+// Smallest distance between the arm's body and an obstacle, over the backbone sampled densely.
+struct BodyDistance {
+  double surface = 0;   // body surface to obstacle surface [m] (< 0: contact)
+  double backbone = 0;  // backbone to obstacle surface [m]
+};
+BodyDistance BodyObstacleDistance(const RobotModel& model, const KinematicsWorkspace& kin,
+                                  const Obstacle& obstacle);
+
+// Largest |l - L| / (zeta L) over all tendons of q (> 1 is beyond the limit).
+double MaxTendonStrain(const RobotModel& model, const VecQ& q);
+
+struct CycleTimeStats {
+  double median_us = 0, p99_us = 0, max_us = 0;
+};
+// Order statistics of `samples_us` (reorders it).
+CycleTimeStats SummarizeCycleTimes(std::vector<double>* samples_us);
+
+class RunMetrics {
+ public:
+  explicit RunMetrics(const RobotModel& model) : model_(model) {}
+  void Reserve(long long cycles) { cycle_us_.reserve(static_cast<size_t>(cycles)); }
+  // Accounts one cycle after the plant moved; `q` is the new state, `kin` its kinematics.
+  void Add(const VecQ& q, const KinematicsWorkspace& kin, const Vec3& tip, const Vec3& target,
+           const Obstacle* obstacles, int num_obstacles, double dt, double cycle_us);
+
+  long long cycles = 0;
+  double min_clearance = 1e9;
+  double min_backbone_distance = 1e9;
+  long long collisions = 0;        // contact events (entering contact)
+  long long collision_cycles = 0;  // cycles in contact
+  double final_tip_error = 0;
+  double max_tip_error = 0;
+  double max_strain = 0;
+  long long limit_violations = 0;  // cycles with any tendon at or beyond (1 +- zeta) L
+  double base_travel = 0;
+  double TendonJerkRms() const;
+  CycleTimeStats CycleTimes() const;
+
+ private:
+  const RobotModel& model_;
+  bool in_contact_ = false;
+  VecQ prev_q_, prev_v_, prev_a_;
+  int history_ = 0;
+  double jerk_sq_ = 0;
+  long long jerk_n_ = 0;
+  std::vector<double> cycle_us_;
+};
+
+}  // namespace tendril

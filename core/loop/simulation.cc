@@ -1,0 +1,140 @@
+#include "core/loop/simulation.h"
+
+#include <cmath>
+
+#include "core/loop/simulated_plant.h"
+
+namespace tendril {
+
+Simulation::Simulation(const Scenario& scenario, std::unique_ptr<Plant> plant)
+    : scenario_(scenario),
+      plant_(plant
+                 ? std::move(plant)
+                 : std::make_unique<SimulatedPlant>(scenario_.robot, scenario.initial_q,
+                                                    scenario.sim.tracker_noise, scenario.sim.seed)),
+      ws_(scenario_.robot, static_cast<int>(scenario.obstacles.size()) + 8),
+      metrics_(scenario_.robot),
+      command_(VecQ::Zero(scenario_.robot.dof())) {
+  obstacles_.reserve(scenario.obstacles.size() + 8);
+  reading_.q = scenario.initial_q;
+  metrics_.Reserve(TotalCycles() + 1);
+  faults_.reserve(64);
+  UpdateWorld();
+}
+
+Simulation::~Simulation() { Stop(); }
+
+bool Simulation::Start(std::string* error) {
+  if (!plant_->Start(error)) return false;
+  const PlantStatus st = plant_->Read(&reading_);
+  if (!st.ok()) {
+    if (error) *error = st.detail;
+    return false;
+  }
+  return true;
+}
+
+void Simulation::Stop() {
+  if (plant_) plant_->Stop();
+}
+
+long long Simulation::TotalCycles() const {
+  return static_cast<long long>(std::llround(scenario_.sim.duration / scenario_.sim.dt));
+}
+
+void Simulation::UpdateWorld() {
+  const size_t n = scenario_.obstacles.size();
+  if (static_cast<int>(n) > ws_.max_obstacles()) ws_.Reserve(static_cast<int>(n) + 8);
+  obstacles_.resize(n);
+  for (size_t b = 0; b < n; ++b) {
+    obstacles_[b].center = scenario_.obstacles[b].At(time_);
+    obstacles_[b].radius = scenario_.obstacles[b].radius;
+  }
+  // Obstacles the plant measures itself (the prototype's obstacle coil) replace the first ones.
+  for (int b = 0; b < reading_.num_tracked_obstacles && b < static_cast<int>(n); ++b) {
+    obstacles_[b].center = reading_.tracked_obstacles[b];
+  }
+  target_ = scenario_.target.At(time_);
+}
+
+void Simulation::Hold(const std::string& name, const std::string& detail) {
+  if (!holding_) faults_.push_back({name, detail, time_});
+  holding_ = true;
+}
+
+void Simulation::Rearm() { holding_ = false; }
+
+bool Simulation::SwitchPlant(std::unique_ptr<Plant> next, std::string* error) {
+  auto fail = [error](const std::string& why) {
+    if (error) *error = why;
+    return false;
+  };
+  if (!next) return fail("no plant to switch to");
+  if (command_.size() && command_.cwiseAbs().maxCoeff() > 0) {
+    return fail(std::string("switch to '") + next->Name() +
+                "' refused: the arm is moving; HOLD and let it stop first");
+  }
+  std::string start_error;
+  if (!next->Start(&start_error)) {
+    return fail(std::string("plant '") + next->Name() + "' failed to start: " + start_error);
+  }
+  PlantReading r = reading_;
+  const PlantStatus st = next->Read(&r);
+  if (!st.ok() || r.q.size() != scenario_.robot.dof() || !r.q.allFinite()) {
+    next->Stop();
+    return fail(std::string("plant '") + next->Name() + "' gave no valid state: " + st.detail);
+  }
+  const std::string from = plant_->Name();
+  plant_->Stop();
+  plant_ = std::move(next);
+  reading_ = r;
+  ++plant_switches_;
+  // Stopped, with the new state read back; motion waits for the operator.
+  faults_.push_back({"plant-switch", from + " -> " + plant_->Name(), time_});
+  holding_ = true;
+  return true;
+}
+
+void Simulation::Step() {
+  const double dt = scenario_.sim.dt;
+  const PlantStatus rs = plant_->Read(&reading_);
+  if (!rs.ok()) Hold(PlantFaultName(rs.fault), rs.detail);
+  UpdateWorld();
+
+  const auto t0 = std::chrono::steady_clock::now();
+  PlannerInput in;
+  in.q = &reading_.q;
+  in.tip_measured = reading_.tip;
+  in.target = target_;
+  in.obstacles = obstacles_.data();
+  in.num_obstacles = static_cast<int>(obstacles_.size());
+  in.dt = dt;
+  PlanStep(scenario_.robot, scenario_.planner, in, &ws_, &memory_);
+  const auto t1 = std::chrono::steady_clock::now();
+  last_cycle_us_ = std::chrono::duration<double, std::micro>(t1 - t0).count();
+  if (!ws_.out.valid) Hold("planner-nan", "planner produced a non-finite velocity; zeroed");
+
+  if (holding_) {
+    // Ramp every velocity toward zero at the hold deceleration, from no more than the tendon
+    // speed limit (a huge last command would otherwise take long to ramp down).
+    const double cap = scenario_.robot.limits.tendon_speed;
+    const double top = command_.cwiseAbs().maxCoeff();
+    if (top > cap) command_ *= cap / top;
+    const double dv = kHoldDeceleration * dt;
+    for (int i = 0; i < command_.size(); ++i) {
+      const double v = command_[i];
+      command_[i] = std::abs(v) <= dv ? 0.0 : v - std::copysign(dv, v);
+    }
+  } else {
+    command_ = ws_.out.qdot;
+  }
+  const PlantStatus cs = plant_->Command(command_, dt);
+  if (!cs.ok()) Hold(PlantFaultName(cs.fault), cs.detail);
+
+  metrics_.Add(reading_.q, ws_.kin, reading_.tip, target_, obstacles_.data(),
+               static_cast<int>(obstacles_.size()), dt, last_cycle_us_);
+  ++cycle_;
+  time_ = cycle_ * dt;
+}
+
+}  // namespace tendril

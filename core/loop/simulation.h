@@ -1,0 +1,96 @@
+// A scenario running against a plant: the world (moving obstacles and target), the planner,
+// the plant, HOLD on faults, and the run's metrics. Single-threaded; the GUI's worker thread
+// owns one and talks to the UI through commands and snapshots.
+#pragma once
+
+#include <chrono>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/loop/plant.h"
+#include "core/loop/run_metrics.h"
+#include "core/planner/planner.h"
+#include "core/world/scenario.h"
+
+namespace tendril {
+
+struct FaultEvent {
+  std::string name;  // e.g. "tracker-lost", "planner-nan"
+  std::string detail;
+  double time_s = 0;
+};
+
+class Simulation {
+ public:
+  // Runs `scenario` against `plant` (a SimulatedPlant from the scenario when null).
+  explicit Simulation(const Scenario& scenario, std::unique_ptr<Plant> plant = nullptr);
+  ~Simulation();
+
+  // Connects the plant and reads its state back; false with *error on failure.
+  bool Start(std::string* error);
+  // One cycle at time(): world -> read -> plan -> command -> metrics.
+  void Step();
+  void Stop();
+
+  // Cycles in the scenario's duration.
+  long long TotalCycles() const;
+  double time() const { return time_; }
+  long long cycle() const { return cycle_; }
+
+  // HOLD: tendon velocities ramp to zero; motion resumes only after Rearm().
+  bool holding() const { return holding_; }
+  void Hold(const std::string& name, const std::string& detail);
+  void Rearm();
+  const std::vector<FaultEvent>& faults() const { return faults_; }
+
+  // Replaces the plant between cycles (docs/ARCHITECTURE.md, Threads). Refused unless the arm is at
+  // rest (HOLD ramped to zero, or never moved); the new plant is started and its state read back
+  // before the old one is stopped, and the system stays in HOLD until the operator re-arms. On
+  // failure the old plant keeps running and *error says why.
+  bool SwitchPlant(std::unique_ptr<Plant> next, std::string* error);
+  int plant_switches() const { return plant_switches_; }
+
+  // The live world and parameters; change them only between cycles.
+  Scenario& scenario() { return scenario_; }
+  const Scenario& scenario() const { return scenario_; }
+  PlannerParams& params() { return scenario_.planner; }
+
+  const RobotModel& robot() const { return scenario_.robot; }
+  const PlantReading& reading() const { return reading_; }
+  const PlannerOutput& planner_output() const { return ws_.out; }
+  // Local-minimum detector and escape state carried across cycles.
+  const PlannerMemory& planner_memory() const { return memory_; }
+  const KinematicsWorkspace& kinematics() const { return ws_.kin; }
+  const Vec3& target() const { return target_; }
+  const std::vector<Obstacle>& obstacles() const { return obstacles_; }
+  const VecQ& commanded_qdot() const { return command_; }
+  const RunMetrics& metrics() const { return metrics_; }
+  Plant& plant() { return *plant_; }
+  const Plant& plant() const { return *plant_; }
+  double last_cycle_us() const { return last_cycle_us_; }
+
+ private:
+  void UpdateWorld();
+
+  Scenario scenario_;
+  std::unique_ptr<Plant> plant_;
+  PlannerWorkspace ws_;
+  PlannerMemory memory_;
+  RunMetrics metrics_;
+  PlantReading reading_;
+  std::vector<Obstacle> obstacles_;
+  Vec3 target_ = Vec3::Zero();
+  VecQ command_;
+  double time_ = 0;
+  long long cycle_ = 0;
+  bool holding_ = false;
+  std::vector<FaultEvent> faults_;
+  double last_cycle_us_ = 0;
+  int plant_switches_ = 0;
+};
+
+// Tendon deceleration used to ramp velocities to zero in HOLD [m/s^2].
+inline constexpr double kHoldDeceleration = 0.5;
+
+}  // namespace tendril

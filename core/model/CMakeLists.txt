@@ -1,0 +1,2 @@
+# The robot file and constant-curvature kinematics (docs/CONVENTIONS.md, Kinematics).
+tendril_layer(tendril_model STATIC DEPS tendril_base)

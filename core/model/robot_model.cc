@@ -1,0 +1,203 @@
+#include "core/model/robot_model.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <stdexcept>
+
+#include "core/base/yaml_reader.h"
+
+namespace tendril {
+namespace {
+
+void ParseDrives(const YamlReader& r, const YAML::Node& n, DriveConfig* d) {
+  r.CheckKeys(n, "drives",
+              {"gear_ratio", "pulley_radius", "counts_per_turn", "node_ids", "baud", "max_accel",
+               "reply_timeout"});
+  d->gear_ratio = r.PositiveNumber(n, "gear_ratio", d->gear_ratio);
+  d->pulley_radius = r.PositiveNumber(n, "pulley_radius", d->pulley_radius);
+  d->counts_per_turn = r.Integer(n, "counts_per_turn", d->counts_per_turn);
+  if (d->counts_per_turn <= 0) r.Fail(n["counts_per_turn"], "'counts_per_turn' must be > 0");
+  if (n["node_ids"]) {
+    const auto ids = r.Numbers(n["node_ids"], "node_ids", 3);
+    for (int j = 0; j < 3; ++j) {
+      if (ids[j] != static_cast<int>(ids[j]) || ids[j] < 1 || ids[j] > 127) {
+        r.Fail(n["node_ids"], "'node_ids' must be 3 integers in 1..127");
+      }
+      d->node_ids[j] = static_cast<int>(ids[j]);
+    }
+    if (d->node_ids[0] == d->node_ids[1] || d->node_ids[0] == d->node_ids[2] ||
+        d->node_ids[1] == d->node_ids[2]) {
+      r.Fail(n["node_ids"], "'node_ids' must be distinct");
+    }
+  }
+  d->baud = r.Integer(n, "baud", d->baud);
+  d->max_accel = r.PositiveNumber(n, "max_accel", d->max_accel);
+  d->reply_timeout = r.PositiveNumber(n, "reply_timeout", d->reply_timeout);
+}
+
+void ParseTracker(const YamlReader& r, const YAML::Node& n, TrackerConfig* t) {
+  r.CheckKeys(n, "tracker",
+              {"baud", "to_base", "tip_tool", "obstacle_tool", "obstacle_radius", "max_frame_age",
+               "max_rms_mm", "max_jump"});
+  t->baud = r.Integer(n, "baud", t->baud);
+  if (const YAML::Node tb = n["to_base"]) {
+    // Tracker frame -> robot world frame: p_world = R * p_tracker + translation.
+    r.CheckKeys(tb, "to_base", {"translation", "rpy"});
+    const auto p = r.Vec3(tb, "translation", {0, 0, 0});
+    const auto a = r.Vec3(tb, "rpy", {0, 0, 0});
+    t->tracker_to_base.setIdentity();
+    t->tracker_to_base.linear() =
+        (Eigen::AngleAxisd(a[2], Vec3::UnitZ()) * Eigen::AngleAxisd(a[1], Vec3::UnitY()) *
+         Eigen::AngleAxisd(a[0], Vec3::UnitX()))
+            .toRotationMatrix();
+    t->tracker_to_base.translation() = Vec3(p[0], p[1], p[2]);
+  }
+  t->tip_tool = r.Integer(n, "tip_tool", t->tip_tool);
+  t->obstacle_tool = r.Integer(n, "obstacle_tool", t->obstacle_tool);
+  if (t->tip_tool < 0 || t->tip_tool >= 8 || t->obstacle_tool < -1 || t->obstacle_tool >= 8 ||
+      t->tip_tool == t->obstacle_tool) {
+    r.Fail(n, "'tip_tool' must be in 0..7 and 'obstacle_tool' in -1..7, different from it");
+  }
+  t->obstacle_radius = r.PositiveNumber(n, "obstacle_radius", t->obstacle_radius);
+  t->max_frame_age = r.PositiveNumber(n, "max_frame_age", t->max_frame_age);
+  t->max_rms_mm = r.PositiveNumber(n, "max_rms_mm", t->max_rms_mm);
+  t->max_jump = r.PositiveNumber(n, "max_jump", t->max_jump);
+}
+
+bool IsBaud(int b) {
+  return b == 9600 || b == 19200 || b == 38400 || b == 57600 || b == 115200 || b == 230400 ||
+         b == 921600;
+}
+
+}  // namespace
+
+double RobotModel::NominalLength() const {
+  double sum = 0;
+  for (const auto& s : segments) sum += s.normal_length;
+  return sum;
+}
+
+VecQ RobotModel::NeutralQ() const {
+  VecQ q(dof());
+  for (int i = 0; i < kBaseDof; ++i) q[i] = base_pose[i];
+  for (int i = 0; i < num_segments(); ++i) {
+    for (int j = 0; j < 3; ++j) q[TendonIndex(i, j)] = segments[i].normal_length;
+  }
+  return q;
+}
+
+void RobotModel::Validate() const {
+  if (segments.empty()) throw std::invalid_argument("robot has no segments");
+  if (num_segments() > kMaxSegments) {
+    throw std::invalid_argument("robot has " + std::to_string(num_segments()) +
+                                " segments; at most " + std::to_string(kMaxSegments));
+  }
+  for (size_t i = 0; i < segments.size(); ++i) {
+    const auto& s = segments[i];
+    const std::string where = "segment " + std::to_string(i + 1) + ": ";
+    if (!(s.tendon_radius > 0)) throw std::invalid_argument(where + "tendon_radius must be > 0");
+    if (!(s.normal_length > 0)) throw std::invalid_argument(where + "length must be > 0");
+    if (!(s.max_strain > 0 && s.max_strain < 1)) {
+      throw std::invalid_argument(where + "max_strain must be in (0, 1)");
+    }
+    if (!std::isfinite(s.tendon_offset)) {
+      throw std::invalid_argument(where + "tendon_offset must be finite");
+    }
+    if (!(s.body_radius >= 0)) throw std::invalid_argument(where + "body_radius must be >= 0");
+  }
+  if (!(limits.tendon_speed > 0 && limits.base_linear_speed > 0 && limits.base_angular_speed > 0)) {
+    throw std::invalid_argument("limits must be > 0");
+  }
+}
+
+std::string ConfigDir() {
+  if (const char* env = std::getenv("TENDRIL_CONFIG_DIR")) return env;
+  return std::string(TENDRIL_SOURCE_DIR) + "/config";
+}
+
+std::string RobotPath(const std::string& name_or_path) {
+  const bool is_path =
+      name_or_path.find('/') != std::string::npos ||
+      (name_or_path.size() > 5 && name_or_path.compare(name_or_path.size() - 5, 5, ".yaml") == 0);
+  return is_path ? name_or_path : ConfigDir() + "/robots/" + name_or_path + ".yaml";
+}
+
+RobotModel LoadRobotModel(const std::string& name_or_path) {
+  const std::string path = RobotPath(name_or_path);
+  const YAML::Node root = YamlReader::LoadFile(path);
+  const YamlReader r(path);
+  r.CheckKeys(root, "robot", {"name", "segments", "base", "limits", "drives", "tracker"});
+
+  RobotModel m;
+  m.name = r.String(root, "name");
+  const YAML::Node segs = root["segments"];
+  if (!segs) r.Fail(root, "missing required key 'segments'");
+  if (!segs.IsSequence() || segs.size() == 0) r.Fail(segs, "'segments' must be a non-empty list");
+  if (segs.size() > static_cast<size_t>(kMaxSegments)) {
+    r.Fail(segs, "at most " + std::to_string(kMaxSegments) + " segments are supported");
+  }
+  for (const auto& s : segs) {
+    r.CheckKeys(s, "segment",
+                {"tendon_radius", "length", "max_strain", "tendon_offset", "body_radius"});
+    SegmentSpec spec;
+    spec.tendon_radius = r.PositiveNumber(s, "tendon_radius", spec.tendon_radius);
+    spec.normal_length = r.PositiveNumber(s, "length", spec.normal_length);
+    spec.max_strain = r.PositiveNumber(s, "max_strain", spec.max_strain);
+    if (spec.max_strain >= 1) r.Fail(s["max_strain"], "'max_strain' must be < 1");
+    spec.tendon_offset = r.Number(s, "tendon_offset", 0.0);
+    spec.body_radius = r.Number(s, "body_radius", spec.tendon_radius);
+    if (spec.body_radius < 0) r.Fail(s["body_radius"], "'body_radius' must be >= 0");
+    m.segments.push_back(spec);
+  }
+  if (const YAML::Node base = root["base"]) {
+    r.CheckKeys(base, "base", {"pose", "locked"});
+    if (base["pose"]) {
+      const auto p = r.Numbers(base["pose"], "pose", 6);
+      for (int i = 0; i < 6; ++i) m.base_pose[i] = p[i];
+    }
+    if (const YAML::Node locked = base["locked"]) {
+      if (locked.IsScalar() && (locked.Scalar() == "all" || locked.Scalar() == "true")) {
+        m.base_locked.fill(true);
+      } else if (locked.IsSequence()) {
+        for (const auto& e : locked) {
+          if (!e.IsScalar())
+            r.Fail(e, "'locked' entries must be names (x, y, z, roll, pitch, yaw)");
+          const std::string n = e.Scalar();
+          bool found = false;
+          for (int i = 0; i < 6; ++i) {
+            if (n == kBaseDofNames[i]) m.base_locked[i] = found = true;
+          }
+          if (!found) r.Fail(e, "unknown base DOF '" + n + "' (x, y, z, roll, pitch, yaw)");
+        }
+      } else {
+        r.Fail(locked, "'locked' must be 'all' or a list of x, y, z, roll, pitch, yaw");
+      }
+    }
+  }
+  if (const YAML::Node lim = root["limits"]) {
+    r.CheckKeys(lim, "limits", {"tendon_speed", "base_linear_speed", "base_angular_speed"});
+    m.limits.tendon_speed = r.PositiveNumber(lim, "tendon_speed", m.limits.tendon_speed);
+    m.limits.base_linear_speed =
+        r.PositiveNumber(lim, "base_linear_speed", m.limits.base_linear_speed);
+    m.limits.base_angular_speed =
+        r.PositiveNumber(lim, "base_angular_speed", m.limits.base_angular_speed);
+  }
+  if (const YAML::Node d = root["drives"]) {
+    ParseDrives(r, d, &m.drives);
+    if (!IsBaud(m.drives.baud))
+      r.Fail(d, "drives: unsupported 'baud' " + std::to_string(m.drives.baud));
+  }
+  if (const YAML::Node t = root["tracker"]) {
+    ParseTracker(r, t, &m.tracker);
+    if (!IsBaud(m.tracker.baud))
+      r.Fail(t, "tracker: unsupported 'baud' " + std::to_string(m.tracker.baud));
+  }
+  try {
+    m.Validate();
+  } catch (const std::invalid_argument& e) {
+    r.Fail(root, e.what());
+  }
+  return m;
+}
+
+}  // namespace tendril

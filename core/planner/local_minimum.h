@@ -1,0 +1,46 @@
+// Local-minimum detection and escape for the potential-field planner: the tip error
+// stops decreasing while a repulsion balances the attraction. With escape: circulate, a bounded
+// velocity tangential to the obstacle's surface slides the blocked part of the arm around it,
+// after the magnetic-field-inspired navigation of Ataka et al.: at the arm's point closest to
+// the blocking obstacle, v = B x n, with n the obstacle's outward normal there and the field
+// direction B fixed when the escape starts (n x the direction the attraction pulls the point),
+// so the point orbits the obstacle toward the target side instead of dithering.
+#pragma once
+
+#include "core/model/kinematics.h"
+#include "core/planner/planner.h"
+
+namespace tendril {
+
+struct EscapeInput {
+  Vec3 tip = Vec3::Zero();     // x_e, world frame [m]
+  Vec3 target = Vec3::Zero();  // x_d [m]
+  double tip_speed = 0;        // commanded tip speed without the escape term [m/s]
+  bool repulsion_active = false;
+  int num_obstacles = 0;
+  double dt = 0.001;
+};
+
+struct EscapeState {
+  bool local_minimum = false;
+  bool start = false;     // an escape should start this cycle (call StartEscape)
+  bool escaping = false;  // an escape is in progress
+};
+
+// Advances the detector by one cycle; ends a finished escape.
+EscapeState UpdateEscape(const PlannerParams& params, const EscapeInput& in, PlannerMemory* memory);
+
+// Picks the blocking (segment, obstacle) pair, the one with the smallest surface distance, and
+// fixes the field direction B from the attractive actuator velocity q_att.
+void StartEscape(const RobotModel& model, const KinematicsWorkspace& kin, const Obstacle* obstacles,
+                 int num_obstacles, const VecQ& q_att, PlannerMemory* memory);
+
+// The circulation velocity (|v| = escape_speed) and where it acts: the point of the escape's
+// segment closest to its obstacle, and the obstacle's outward normal there. Ends the escape, and
+// returns false, once that point is beyond rho0 of the obstacle (it is free), or if no escape is in
+// progress.
+bool EscapeVelocity(const PlannerParams& params, const RobotModel& model,
+                    const KinematicsWorkspace& kin, const Obstacle* obstacles,
+                    PlannerMemory* memory, int* segment, double* xi, Vec3* velocity, Vec3* normal);
+
+}  // namespace tendril

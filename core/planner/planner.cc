@@ -1,0 +1,533 @@
+#include "core/planner/planner.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "core/model/closest_point.h"
+#include "core/planner/local_minimum.h"
+
+namespace tendril {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Repulsive velocity of eq. 8 for distance rho (floored) along unit direction n.
+Vec3 Repulsion(const PlannerParams& p, double rho, const Vec3& n) {
+  const double r = std::max(rho, p.rho_floor);
+  return p.eta * (1.0 / r - 1.0 / p.rho0) / (r * r) * n;
+}
+
+void ZeroLockedColumns(const RobotModel& model, Jac3* J) {
+  for (int i = 0; i < kBaseDof; ++i) {
+    if (model.base_locked[i]) J->col(i).setZero();
+  }
+}
+
+// Distance of x from obstacle b's surface, and the unit direction from its centre to x.
+double ObstacleDistance(const Vec3& x, const Obstacle& b, double body_radius, Vec3* n) {
+  const Vec3 d = x - b.center;
+  const double len = d.norm();
+  *n = len > 0 ? Vec3(d / len) : Vec3::UnitZ();
+  return len - b.radius - body_radius;
+}
+
+}  // namespace
+
+const char* PlannerMethodName(PlannerMethod m) {
+  switch (m) {
+    case PlannerMethod::kPotentialField:
+      return "pf";
+    case PlannerMethod::kHardLimit:
+      return "hardlimit";
+    case PlannerMethod::kNullSpace:
+      return "nullspace";
+  }
+  return "?";
+}
+
+void SetPaperMode(PlannerParams* p) {
+  p->distance_from = DistanceFrom::kBackbone;
+  p->psp_mode = PspMode::kFixed;
+  p->slowdown_clearance = 0;
+  p->escape = EscapeMode::kNone;
+}
+
+void SetWholeBodyMode(PlannerParams* p) {
+  p->distance_from = DistanceFrom::kSurface;
+  p->psp_mode = PspMode::kClosest;
+  p->slowdown_clearance = 0.02;
+  p->slowdown_min_scale = 0.1;
+  p->escape = EscapeMode::kCirculate;
+}
+
+std::string DescribeParamChanges(const PlannerParams& a, const PlannerParams& b) {
+  std::string out;
+  auto add = [&out](const char* name, const std::string& from, const std::string& to) {
+    if (from == to) return;
+    out += (out.empty() ? "" : ", ") + std::string(name) + " " + from + " -> " + to;
+  };
+  auto num = [](double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.6g", v);
+    return std::string(buf);
+  };
+  add("method", PlannerMethodName(a.method), PlannerMethodName(b.method));
+  const std::pair<const char*, double PlannerParams::*> numbers[] = {
+      {"k", &PlannerParams::k},
+      {"eta", &PlannerParams::eta},
+      {"rho0", &PlannerParams::rho0},
+      {"sigma", &PlannerParams::sigma},
+      {"mu", &PlannerParams::mu},
+      {"zeta", &PlannerParams::zeta},
+      {"damping", &PlannerParams::damping},
+      {"damping_threshold", &PlannerParams::damping_threshold},
+      {"rho_floor", &PlannerParams::rho_floor},
+      {"slowdown_clearance", &PlannerParams::slowdown_clearance},
+      {"slowdown_min_scale", &PlannerParams::slowdown_min_scale},
+      {"escape_speed", &PlannerParams::escape_speed},
+      {"escape_window", &PlannerParams::escape_window},
+      {"escape_progress", &PlannerParams::escape_progress},
+      {"escape_stall_ratio", &PlannerParams::escape_stall_ratio},
+      {"escape_goal_tolerance", &PlannerParams::escape_goal_tolerance},
+      {"escape_timeout", &PlannerParams::escape_timeout},
+  };
+  for (const auto& [name, field] : numbers) {
+    if (a.*field != b.*field) add(name, num(a.*field), num(b.*field));
+  }
+  add("psp_per_segment", std::to_string(a.psp_per_segment), std::to_string(b.psp_per_segment));
+  auto from = [](DistanceFrom d) { return d == DistanceFrom::kSurface ? "surface" : "backbone"; };
+  add("distance_from", from(a.distance_from), from(b.distance_from));
+  auto mode = [](PspMode m) { return m == PspMode::kClosest ? "closest" : "fixed"; };
+  add("psp_mode", mode(a.psp_mode), mode(b.psp_mode));
+  auto esc = [](EscapeMode e) { return e == EscapeMode::kCirculate ? "circulate" : "none"; };
+  add("escape", esc(a.escape), esc(b.escape));
+  return out.empty() ? "no change" : out;
+}
+
+bool ParsePlannerMethod(const std::string& name, PlannerMethod* m) {
+  if (name == "pf")
+    *m = PlannerMethod::kPotentialField;
+  else if (name == "hardlimit")
+    *m = PlannerMethod::kHardLimit;
+  else if (name == "nullspace")
+    *m = PlannerMethod::kNullSpace;
+  else
+    return false;
+  return true;
+}
+
+double StrainLimit(const RobotModel& model, const PlannerParams& params, int segment) {
+  return params.zeta > 0 ? params.zeta : model.segments[segment].max_strain;
+}
+
+PlannerWorkspace::PlannerWorkspace(const RobotModel& model, int max_obstacles)
+    : dof_(model.dof()), max_obstacles_(0) {
+  out.qdot = VecQ::Zero(dof_);
+  out.qdot_limit = VecQ::Zero(dof_);
+  Reserve(max_obstacles);
+}
+
+void PlannerWorkspace::Reserve(int max_obstacles) {
+  if (max_obstacles <= max_obstacles_) return;
+  max_obstacles_ = max_obstacles;
+  out.rho.assign(static_cast<size_t>(kMaxFixedPsps) * max_obstacles_, kInf);
+}
+
+double PseudoInverseApply(const Jac3& J, const Vec3& v, const PlannerParams& params, VecQ* out,
+                          double* condition, int used_cols) {
+  const int cols = used_cols >= 0 ? std::min<int>(used_cols, J.cols()) : J.cols();
+  // J J^T by columns: a 3 x 3 symmetric sum of outer products (Eigen's product of a dynamic
+  // inner size would take its general matrix-matrix kernel, several times slower here).
+  double a00 = 0, a01 = 0, a02 = 0, a11 = 0, a12 = 0, a22 = 0;
+  for (int c = 0; c < cols; ++c) {
+    const double x = J(0, c), y = J(1, c), z = J(2, c);
+    a00 += x * x;
+    a01 += x * y;
+    a02 += x * z;
+    a11 += y * y;
+    a12 += y * z;
+    a22 += z * z;
+  }
+  Mat3 JJt;
+  JJt << a00, a01, a02, a01, a11, a12, a02, a12, a22;
+  // Variable damping: zero while the smallest singular value is above the threshold, rising
+  // smoothly to `damping` as it goes to zero. The eigenvalues are needed only when asked for
+  // the condition number or when the cheap bound lambda_min >= 4 det / trace^2 (from
+  // lambda_mid lambda_max <= (trace / 2)^2) does not already clear the threshold.
+  const double thr2 = params.damping_threshold * params.damping_threshold;
+  const double trace = a00 + a11 + a22;
+  const double det = JJt.determinant();
+  double lambda2 = 0;
+  if (condition || !(4 * det >= thr2 * trace * trace)) {
+    Eigen::SelfAdjointEigenSolver<Mat3> eig;
+    eig.computeDirect(JJt, Eigen::EigenvaluesOnly);
+    const double lmin = std::max(eig.eigenvalues()[0], 0.0);
+    const double lmax = eig.eigenvalues()[2];
+    if (condition) *condition = lmin > 0 ? lmax / lmin : kInf;
+    if (lmin < thr2) lambda2 = params.damping * params.damping * (1 - lmin / thr2);
+  }
+  // The 3 x 3 system is symmetric positive (semi)definite and, with the damping, well
+  // conditioned: its closed-form inverse is exact enough and several times cheaper than LDLT.
+  JJt.diagonal().array() += lambda2;
+  const Vec3 y = JJt.inverse() * v;
+  out->resize(J.cols());
+  out->head(cols).noalias() = J.leftCols(cols).transpose() * y;
+  out->tail(J.cols() - cols).setZero();
+  return std::sqrt(lambda2);
+}
+
+namespace {
+
+// Per-cycle accumulators shared by the fixed and the closest-point PSPs.
+struct CycleSums {
+  VecQ q_att;  // J_e^+ v_att
+  VecQ q_rep;  // sum_a J_a^+ v_a
+  VecQ tmp;
+  Jac3 J;
+  double slowdown = 1;  // smallest slowdown factor over (point, obstacle) pairs
+};
+
+// What the PSP stages derive from the parameters once per cycle.
+struct PspSetup {
+  explicit PspSetup(const PlannerParams& p)
+      : surface(p.distance_from == DistanceFrom::kSurface),
+        slowdown(p.slowdown_clearance > 0),
+        per_segment(std::max(1, p.psp_per_segment)),
+        // Points whose Jacobian is needed: within rho0 (repulsion) or the slowdown clearance.
+        reach(std::max(p.rho0, slowdown ? p.slowdown_clearance : 0.0)) {}
+  // Distances are from the backbone, or from the body's surface.
+  double BodyRadius(const RobotModel& model, int segment) const {
+    return surface ? model.segments[segment].body_radius : 0.0;
+  }
+  bool surface;
+  bool slowdown;
+  int per_segment;
+  double reach;
+};
+
+// Slowdown factor of one (point, obstacle) pair: the attractive velocity of the point v_a
+// approaching the obstacle (outward normal n) at surface clearance rho. Linear in clearance
+// from min_scale at contact to 1 at `clearance`, weighted by the cosine of the approach angle,
+// so motion tangential to or away from the obstacle is not slowed.
+double SlowdownFactor(const PlannerParams& p, double rho, const Vec3& n, const Vec3& v_a) {
+  const double speed = v_a.norm();
+  if (speed <= 0 || rho >= p.slowdown_clearance) return 1;
+  const double approach = -n.dot(v_a) / speed;
+  if (approach <= 0) return 1;
+  const double lin = std::clamp(rho / p.slowdown_clearance, 0.0, 1.0);
+  const double scale = p.slowdown_min_scale + (1 - p.slowdown_min_scale) * lin;
+  return 1 - (1 - scale) * approach;
+}
+
+// Closest-point PSPs (psp_mode: closest): for every segment and every obstacle within reach
+// (bounding-sphere test first), the arc's closest point to the obstacle repels from it and
+// feeds the slowdown.
+void AddClosestPointPsps(const RobotModel& model, const PlannerParams& params,
+                         const PlannerInput& in, const KinematicsWorkspace& kin,
+                         const PspSetup& setup, CycleSums* sums_ptr, PlannerOutput* out_ptr) {
+  CycleSums& sums = *sums_ptr;
+  PlannerOutput& out = *out_ptr;
+  const double reach = setup.reach;
+  const bool slowdown = setup.slowdown;
+  const int m = setup.per_segment;
+  for (int s = 0; s < model.num_segments(); ++s) {
+    const double body = setup.BodyRadius(model, s);
+    for (int b = 0; b < in.num_obstacles; ++b) {
+      const Obstacle& ob = in.obstacles[b];
+      if (SegmentDistanceBound(kin, s, ob.center) - ob.radius - body >= reach) continue;
+      const ArcClosestPoint cp = ClosestPointOnSegment(kin, s, ob.center);
+      const double rho = cp.distance - ob.radius - body;
+      if (rho >= reach) continue;
+      // Skip points that coincide with a fixed PSP (or the previous segment's tip).
+      const double km = cp.xi * m;
+      if (std::abs(km - std::round(km)) < 1e-6 && (km > 0.5 || s > 0)) continue;
+      Vec3 nrm;
+      ObstacleDistance(cp.position, ob, body, &nrm);
+      const bool repel = rho < params.rho0;
+      const Vec3 v_rep = repel ? Repulsion(params, rho, nrm) : Vec3::Zero();
+      PointJacobian(model, kin, s, cp.xi, nullptr, &sums.J);
+      ZeroLockedColumns(model, &sums.J);
+      double damping = 0;
+      if (repel) {
+        damping =
+            PseudoInverseApply(sums.J, v_rep, params, &sums.tmp, nullptr, kBaseDof + 3 * (s + 1));
+        sums.q_rep += sums.tmp;
+      }
+      if (slowdown && rho < params.slowdown_clearance) {
+        const Vec3 v_a = sums.J * sums.q_att;
+        sums.slowdown = std::min(sums.slowdown, SlowdownFactor(params, rho, nrm, v_a));
+      }
+      out.min_rho = std::min(out.min_rho, rho);
+      if (rho <= 0) ++out.penetrating;
+      if (!repel) continue;
+      ++out.active_repulsions;
+      if (out.num_closest_diag < kMaxClosestDiagnostics) {
+        PspDiagnostics& d = out.closest_psps[out.num_closest_diag++];
+        d.segment = s;
+        d.xi = cp.xi;
+        d.position = cp.position;
+        d.min_rho = rho;
+        d.active = 1;
+        d.v_rep = v_rep;
+        d.damping = damping;
+      }
+      ++out.num_closest_psps;
+    }
+  }
+}
+
+}  // namespace
+
+namespace {
+
+void ResetOutput(int n, int num_obstacles, PlannerOutput* out) {
+  out->qdot.setZero(n);
+  out->qdot_limit.setZero(n);
+  out->num_obstacles = num_obstacles;
+  out->active_repulsions = 0;
+  out->penetrating = 0;
+  out->min_rho = kInf;
+  out->num_psps = 0;
+  out->num_closest_psps = 0;
+  out->num_closest_diag = 0;
+  out->slowdown_scale = 1;
+  out->local_minimum = false;
+  out->escaping = false;
+  out->v_escape.setZero();
+}
+
+// 2-3. Repulsion at every fixed PSP from every obstacle within rho0 (eqs. 8-9), and the
+// slowdown of the points within the slowdown clearance.
+void AddFixedPsps(const RobotModel& model, const PlannerParams& params, const PlannerInput& in,
+                  const KinematicsWorkspace& kin, const Jac3& Je, const PspSetup& setup,
+                  int max_obstacles, CycleSums* sums_ptr, PlannerOutput* out_ptr) {
+  CycleSums& sums = *sums_ptr;
+  PlannerOutput& out = *out_ptr;
+  const double reach = setup.reach;
+  const bool slowdown = setup.slowdown;
+  const int m = setup.per_segment;
+  const int nseg = model.num_segments();
+  for (int s = 0; s < nseg; ++s) {
+    const double body = setup.BodyRadius(model, s);
+    for (int k = 1; k <= m && out.num_psps < kMaxFixedPsps; ++k) {
+      PspDiagnostics& d = out.psps[out.num_psps];
+      d.segment = s;
+      d.xi = static_cast<double>(k) / m;
+      d.position = PointPosition(kin, s, d.xi);
+      d.min_rho = kInf;
+      d.active = 0;
+      d.v_rep.setZero();
+      d.damping = 0;
+      double* rho_row = out.rho.data() + static_cast<size_t>(out.num_psps) * max_obstacles;
+      for (int b = 0; b < in.num_obstacles; ++b) {
+        // One square root per pair; the direction only for pairs within rho0.
+        const Vec3 diff = d.position - in.obstacles[b].center;
+        const double len = diff.norm();
+        const double rho = len - in.obstacles[b].radius - body;
+        rho_row[b] = rho;
+        d.min_rho = std::min(d.min_rho, rho);
+        if (rho <= 0) ++out.penetrating;
+        if (rho < params.rho0) {
+          d.v_rep += Repulsion(params, rho, len > 0 ? Vec3(diff / len) : Vec3(Vec3::UnitZ()));
+          ++d.active;
+        }
+      }
+      out.min_rho = std::min(out.min_rho, d.min_rho);
+      ++out.num_psps;
+      if (d.min_rho >= reach) continue;  // nothing near: skip the Jacobian
+      out.active_repulsions += d.active;
+      const bool is_tip = (s == nseg - 1 && k == m);
+      const Jac3* J = &Je;
+      if (!is_tip) {
+        PointJacobian(model, kin, s, d.xi, nullptr, &sums.J);
+        ZeroLockedColumns(model, &sums.J);
+        J = &sums.J;
+      }
+      if (d.active > 0) {
+        d.damping =
+            PseudoInverseApply(*J, d.v_rep, params, &sums.tmp, nullptr, kBaseDof + 3 * (s + 1));
+        sums.q_rep += sums.tmp;
+      }
+      if (slowdown) {
+        const Vec3 v_a = is_tip ? out.v_att : Vec3(*J * sums.q_att);
+        for (int b = 0; b < in.num_obstacles; ++b) {
+          if (rho_row[b] >= params.slowdown_clearance) continue;
+          Vec3 nrm;
+          ObstacleDistance(d.position, in.obstacles[b], body, &nrm);
+          sums.slowdown = std::min(sums.slowdown, SlowdownFactor(params, rho_row[b], nrm, v_a));
+        }
+      }
+    }
+  }
+}
+
+// 4. Mechanical-limit field on tendon entries (eq. 12), weighted by `weight` (w(x), eq. 13).
+// The field is stiff (2 sigma / (zeta L)^2 is about 6,430 1/s for Table I's L), so its velocity
+// is the exact solution of l' = -g (l - L) over one cycle, which equals -g (l - L) when
+// g dt << 1.
+void LimitField(const RobotModel& model, const PlannerParams& params, const VecQ& q, double dt,
+                double weight, VecQ* qdot_limit) {
+  for (int s = 0; s < model.num_segments(); ++s) {
+    const double L = model.segments[s].normal_length;
+    const double zeta = StrainLimit(model, params, s);
+    const double g = weight * 2 * params.sigma / (zeta * zeta * L * L);
+    const double factor = g * dt > 1e-9 ? -(1 - std::exp(-g * dt)) / dt : -g;
+    for (int j = 0; j < 3; ++j) {
+      const int i = TendonIndex(s, j);
+      (*qdot_limit)[i] = factor * (q[i] - L);
+    }
+  }
+}
+
+// Local minimum: detection on the commanded tip speed; circulation joins the tip task.
+void Escape(const RobotModel& model, const PlannerParams& params, const PlannerInput& in,
+            const KinematicsWorkspace& kin, const Jac3& Je, PlannerMemory* memory,
+            CycleSums* sums_ptr, PlannerOutput* out_ptr) {
+  CycleSums& sums = *sums_ptr;
+  PlannerOutput& out = *out_ptr;
+  EscapeInput e;
+  e.tip = in.tip_measured;
+  e.target = in.target;
+  e.tip_speed = (Je * (sums.q_att + sums.q_rep + out.qdot_limit)).norm();
+  e.repulsion_active = out.active_repulsions > 0;
+  e.num_obstacles = in.num_obstacles;
+  e.dt = in.dt;
+  const EscapeState st = UpdateEscape(params, e, memory);
+  if (st.start) {
+    StartEscape(model, kin, in.obstacles, in.num_obstacles, sums.q_att, memory);
+  }
+  int seg = 0;
+  double xi = 0;
+  Vec3 nrm;
+  if (st.escaping &&
+      EscapeVelocity(params, model, kin, in.obstacles, memory, &seg, &xi, &out.v_escape, &nrm)) {
+    // While escaping, the attraction no longer presses into the obstacle (its component along
+    // -n is dropped), so the circulation slides the arm instead of fighting a balance of two
+    // large terms.
+    out.escaping = true;
+    const double press = out.v_att.dot(nrm);
+    if (press < 0) {
+      PseudoInverseApply(Je, press * nrm, params, &sums.tmp);
+      sums.q_att -= sums.tmp;
+      out.v_att -= press * nrm;
+    }
+    PointJacobian(model, kin, seg, xi, nullptr, &sums.J);
+    ZeroLockedColumns(model, &sums.J);
+    PseudoInverseApply(sums.J, out.v_escape, params, &sums.tmp);
+    sums.q_att += sums.tmp;
+  }
+  out.local_minimum = memory->local_minimum;
+}
+
+// The method's combination of the terms into qdot.
+void Combine(const RobotModel& model, const PlannerParams& params, const VecQ& q, double dt,
+             const Jac3& Je, CycleSums* sums, PlannerOutput* out) {
+  const VecQ& q_att = sums->q_att;
+  const VecQ& q_rep = sums->q_rep;
+  switch (params.method) {
+    case PlannerMethod::kPotentialField:  // eq. 15
+      out->qdot = q_att + q_rep + out->qdot_limit;
+      break;
+    case PlannerMethod::kHardLimit: {
+      out->qdot_limit.setZero(model.dof());
+      out->qdot = q_att + q_rep;
+      // Hard clamp: no tendon may pass (1 +- zeta) L within this cycle.
+      for (int s = 0; s < model.num_segments(); ++s) {
+        const double L = model.segments[s].normal_length;
+        const double zeta = StrainLimit(model, params, s);
+        for (int j = 0; j < 3; ++j) {
+          const int i = TendonIndex(s, j);
+          const double next = q[i] + out->qdot[i] * dt;
+          const double clamped = std::min(std::max(next, (1 - zeta) * L), (1 + zeta) * L);
+          out->qdot[i] = (clamped - q[i]) / dt;
+        }
+      }
+      break;
+    }
+    case PlannerMethod::kNullSpace: {
+      // Tip task first; obstacle and limit avoidance in the null space of J_e.
+      const VecQ z = q_rep + out->qdot_limit;
+      const Vec3 Jz = Je * z;
+      PseudoInverseApply(Je, Jz, params, &sums->tmp);
+      out->qdot = q_att + z - sums->tmp;
+      break;
+    }
+  }
+}
+
+}  // namespace
+
+void PlanStep(const RobotModel& model, const PlannerParams& params, const PlannerInput& in,
+              PlannerWorkspace* ws, PlannerMemory* memory) {
+  const VecQ& q = *in.q;
+  const int n = model.dof();
+  PlannerOutput& out = ws->out;
+  KinematicsWorkspace& kin = ws->kin;
+  UpdateKinematics(model, q, &kin);
+  ResetOutput(n, in.num_obstacles, &out);
+
+  // 1. Attractive tip velocity through J_e^+ (eq. 7).
+  Jac3 Je;
+  Vec3 tip_model;
+  PointJacobian(model, kin, model.num_segments() - 1, 1.0, &tip_model, &Je);
+  ZeroLockedColumns(model, &Je);
+  const Vec3 err = in.tip_measured - in.target;
+  out.v_att = -params.k * err;
+  CycleSums sums;
+  sums.q_att.resize(n);
+  sums.q_rep.setZero(n);
+  sums.tmp.resize(n);
+  out.tip_damping = PseudoInverseApply(Je, out.v_att, params, &sums.q_att, &out.tip_condition);
+
+  // 2-3. Repulsion, at the fixed PSPs and (psp_mode closest) the closest points.
+  const PspSetup setup(params);
+  AddFixedPsps(model, params, in, kin, Je, setup, ws->max_obstacles(), &sums, &out);
+  if (params.psp_mode == PspMode::kClosest) {
+    AddClosestPointPsps(model, params, in, kin, setup, &sums, &out);
+  }
+
+  // Slowdown: the attractive term shrinks as the body closes on an obstacle it moves toward.
+  out.slowdown_scale = sums.slowdown;
+  if (sums.slowdown < 1) {
+    sums.q_att *= sums.slowdown;
+    out.v_att *= sums.slowdown;
+  }
+
+  // 4. Mechanical-limit field, weighted by w(x) (eq. 13); the null-space method keeps it whole.
+  out.w = 1 - std::exp(-params.mu * err.norm());
+  const double limit_weight = params.method == PlannerMethod::kNullSpace ? 1.0 : out.w;
+  LimitField(model, params, q, in.dt, limit_weight, &out.qdot_limit);
+
+  if (memory) Escape(model, params, in, kin, Je, memory, &sums, &out);
+  Combine(model, params, q, in.dt, Je, &sums, &out);
+
+  out.valid = out.qdot.allFinite();
+  if (!out.valid) out.qdot.setZero(n);
+}
+
+double WorkspacePotential(const PlannerParams& p, const Vec3& x, const Vec3& target,
+                          const Obstacle* obstacles, int num_obstacles) {
+  double u = 0.5 * p.k * (x - target).squaredNorm();
+  for (int b = 0; b < num_obstacles; ++b) {
+    Vec3 nrm;
+    const double rho = std::max(ObstacleDistance(x, obstacles[b], 0, &nrm), p.rho_floor);
+    if (rho < p.rho0) u += 0.5 * p.eta * std::pow(1 / rho - 1 / p.rho0, 2);
+  }
+  return u;
+}
+
+Vec3 WorkspaceVelocity(const PlannerParams& p, const Vec3& x, const Vec3& target,
+                       const Obstacle* obstacles, int num_obstacles) {
+  Vec3 v = -p.k * (x - target);
+  for (int b = 0; b < num_obstacles; ++b) {
+    Vec3 nrm;
+    const double rho = ObstacleDistance(x, obstacles[b], 0, &nrm);
+    if (rho < p.rho0) v += Repulsion(p, rho, nrm);
+  }
+  return v;
+}
+
+}  // namespace tendril

@@ -1,0 +1,130 @@
+// The real-time planner of Ataka et al. (docs/CONVENTIONS.md, Planner, paper eqs. 7-15) and two
+// baselines.
+//
+// PlanStep is a pure function of (model, params, state, world) that writes into a workspace
+// preallocated for the model and an obstacle capacity; it never allocates.
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include "core/model/kinematics.h"
+#include "core/model/robot_model.h"
+#include "core/planner/planner_params.h"
+
+namespace tendril {
+
+// A spherical obstacle (the planning proxy of any obstacle).
+struct Obstacle {
+  Vec3 center = Vec3::Zero();  // world frame [m]
+  double radius = 0.01;        // [m]
+};
+
+struct PlannerInput {
+  const VecQ* q = nullptr;  // actuator state (size model.dof())
+  Vec3 tip_measured;        // x_e, world frame [m]
+  Vec3 target;              // x_d, world frame [m]
+  const Obstacle* obstacles = nullptr;
+  int num_obstacles = 0;
+  double dt = 0.001;  // cycle period; makes the stiff limit field exact over a cycle
+};
+
+inline constexpr int kMaxFixedPsps = kMaxSegments * 10;
+// Closest-point PSPs (psp_mode: closest) whose diagnostics are kept; all of them act.
+inline constexpr int kMaxClosestDiagnostics = 32;
+
+// Diagnostics of one point subjected to potential.
+struct PspDiagnostics {
+  int segment = 0;
+  double xi = 0;
+  Vec3 position = Vec3::Zero();
+  double min_rho = 0;         // smallest rho to any obstacle [m] (inf if none)
+  int active = 0;             // obstacles within rho0
+  Vec3 v_rep = Vec3::Zero();  // summed repulsive workspace velocity [m/s]
+  double damping = 0;         // damping used in its pseudo-inverse
+};
+
+struct PlannerOutput {
+  VecQ qdot;                  // actuator velocity (eq. 15) [m/s, rad/s]
+  VecQ qdot_limit;            // w * mechanical-limit term, tendon entries only
+  Vec3 v_att = Vec3::Zero();  // attractive tip velocity (eq. 7)
+  double w = 0;               // weight w(x) (eq. 13)
+  double tip_damping = 0;     // damping used for J_e^+
+  double tip_condition = 0;   // condition number of J_e J_e^T
+  int num_psps = 0;
+  std::array<PspDiagnostics, kMaxFixedPsps> psps;
+  // psp_mode closest: the closest backbone point of each segment to each obstacle in reach.
+  int num_closest_psps = 0;  // all that acted this cycle
+  int num_closest_diag = 0;  // min(num_closest_psps, kMaxClosestDiagnostics)
+  std::array<PspDiagnostics, kMaxClosestDiagnostics> closest_psps;
+  double slowdown_scale = 1;     // factor applied to the attractive velocity (1 = none)
+  bool local_minimum = false;    // a local minimum is detected (and not yet escaped)
+  bool escaping = false;         // the circulation velocity is active
+  Vec3 v_escape = Vec3::Zero();  // circulation velocity of the blocked point [m/s]
+  int active_repulsions = 0;     // (PSP, obstacle) pairs within rho0
+  int penetrating = 0;           // pairs with rho <= 0 (collisions at PSPs)
+  double min_rho = 0;            // over all pairs [m]
+  // rho of every (PSP, obstacle) pair, row-major [psp * num_obstacles + obstacle].
+  std::vector<double> rho;
+  int num_obstacles = 0;
+  bool valid = false;  // false if the result was not finite (qdot is zeroed)
+};
+
+// Preallocated per-caller scratch (one per thread).
+class PlannerWorkspace {
+ public:
+  PlannerWorkspace(const RobotModel& model, int max_obstacles);
+  int max_obstacles() const { return max_obstacles_; }
+  int dof() const { return dof_; }
+  // Grows the obstacle capacity (allocates; call outside the real-time loop).
+  void Reserve(int max_obstacles);
+
+  KinematicsWorkspace kin;
+  PlannerOutput out;
+
+ private:
+  int dof_;
+  int max_obstacles_;
+};
+
+// State that the local-minimum detection and the escape carry across cycles. The caller owns
+// it (one per planning loop); PlanStep keeps no other state between calls.
+struct PlannerMemory {
+  double window_time = 0;          // time since the progress window started [s]
+  double window_start_error = -1;  // tip error at its start (< 0: not started) [m]
+  bool local_minimum = false;
+  long long local_minimum_events = 0;  // rising edges of local_minimum
+  // Circulation: the obstacle escaped from and the fixed field direction B around it.
+  int escape_obstacle = -1;
+  int escape_segment = -1;
+  Vec3 escape_axis = Vec3::Zero();
+  Vec3 escape_center = Vec3::Zero();  // the obstacle's centre when the escape started [m]
+  double escape_time = 0;             // since the escape started [s]
+  double escape_start_error = 0;      // tip error when it started [m]
+  void Reset() { *this = PlannerMemory(); }
+};
+
+// One planning cycle. Requires ws built for `model` and input.num_obstacles <= capacity.
+// `memory` (may be null: no detection, no escape) is read and updated.
+void PlanStep(const RobotModel& model, const PlannerParams& params, const PlannerInput& input,
+              PlannerWorkspace* ws, PlannerMemory* memory = nullptr);
+
+// Damped least-squares pseudo-inverse times a workspace vector: J^T (J J^T + lambda^2 I)^-1 v.
+// Writes the result (size J.cols()) to *out; returns the damping lambda used. If used_cols >= 0,
+// the columns from used_cols on are known to be zero (a point's Jacobian has no column for the
+// segments beyond its own) and are skipped.
+double PseudoInverseApply(const Jac3& J, const Vec3& v, const PlannerParams& params, VecQ* out,
+                          double* condition = nullptr, int used_cols = -1);
+
+// The potential U(x) of the workspace fields at x for the renderer's field slice:
+// attractive 0.5 k |x - x_d|^2 plus repulsive 0.5 eta (1/rho - 1/rho0)^2.
+double WorkspacePotential(const PlannerParams& params, const Vec3& x, const Vec3& target,
+                          const Obstacle* obstacles, int num_obstacles);
+// Workspace velocity -grad U at x (the arrow field of the slice).
+Vec3 WorkspaceVelocity(const PlannerParams& params, const Vec3& x, const Vec3& target,
+                       const Obstacle* obstacles, int num_obstacles);
+
+// Strain limit of segment i under params (zeta override or the robot's).
+double StrainLimit(const RobotModel& model, const PlannerParams& params, int segment);
+
+}  // namespace tendril

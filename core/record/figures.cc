@@ -1,0 +1,172 @@
+#include "core/record/figures.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+
+#include "core/loop/run_metrics.h"
+#include "core/model/kinematics.h"
+
+namespace tendril {
+namespace {
+
+constexpr unsigned kPalette[] = {0xFF2828D6, 0xFFB4771F, 0xFF2CA02C, 0xFF0E7FFF, 0xFFBD6794,
+                                 0xFF4B568C, 0xFFC27FE3, 0xFF7F7F7F, 0xFF22BDBC};
+
+size_t Stride(size_t n, int max_points) {
+  return std::max<size_t>(1, (n + max_points - 1) / std::max(1, max_points));
+}
+
+}  // namespace
+
+bool ParseFigure(const std::string& name, Figure* f) {
+  if (name == "distances")
+    *f = Figure::kDistances;
+  else if (name == "strains")
+    *f = Figure::kStrains;
+  else if (name == "tip")
+    *f = Figure::kTip;
+  else
+    return false;
+  return true;
+}
+
+PlotSpec MakeFigure(const Recording& rec, const RobotModel& robot, Figure figure, int max_points) {
+  PlotSpec p;
+  const size_t n = rec.cycles.size();
+  const size_t stride = Stride(n, max_points);
+  KinematicsWorkspace kin;
+  switch (figure) {
+    case Figure::kDistances: {
+      // Fig. 6b: closest distance from each obstacle to the arm's body (backbone) and to the
+      // target, centre distances as in the paper, with the influence distance rho0 marked.
+      p.title = "Obstacle distances (Fig. 6b)";
+      p.x_label = "time [s]";
+      p.y_label = "distance [m]";
+      const size_t nobs = n ? rec.cycles[0].obstacles.size() : 0;
+      for (size_t b = 0; b < nobs; ++b) {
+        const std::string tag = nobs > 1 ? " " + std::to_string(b + 1) : "";
+        PlotSeries body{"obstacle" + tag + " to body", {}, {}, kPalette[(2 * b) % 9], false};
+        PlotSeries target{"obstacle" + tag + " to target", {}, {}, kPalette[(2 * b + 1) % 9], true};
+        for (size_t i = 0; i < n; i += stride) {
+          const RecordedCycle& c = rec.cycles[i];
+          if (b >= c.obstacles.size()) continue;
+          UpdateKinematics(robot, c.q, &kin);
+          Obstacle centre = c.obstacles[b];
+          centre.radius = 0;
+          body.x.push_back(c.time);
+          body.y.push_back(BodyObstacleDistance(robot, kin, centre).backbone);
+          target.x.push_back(c.time);
+          target.y.push_back((c.obstacles[b].center - c.target).norm());
+        }
+        p.series.push_back(std::move(body));
+        p.series.push_back(std::move(target));
+      }
+      break;
+    }
+    case Figure::kStrains: {
+      p.title = "Tendon strain against the limits";
+      p.x_label = "time [s]";
+      p.y_label = "(l - L) / (zeta L)";
+      for (int s = 0; s < robot.num_segments(); ++s) {
+        const SegmentSpec& spec = robot.segments[s];
+        for (int j = 0; j < 3; ++j) {
+          PlotSeries ser{"l" + std::to_string(s + 1) + std::to_string(j + 1),
+                         {},
+                         {},
+                         kPalette[(3 * s + j) % 9],
+                         j == 2};
+          for (size_t i = 0; i < n; i += stride) {
+            const RecordedCycle& c = rec.cycles[i];
+            ser.x.push_back(c.time);
+            ser.y.push_back((c.q[TendonIndex(s, j)] - spec.normal_length) /
+                            (spec.max_strain * spec.normal_length));
+          }
+          p.series.push_back(std::move(ser));
+        }
+      }
+      p.references = {{1.0, "limit +"}, {-1.0, "limit -"}};
+      break;
+    }
+    case Figure::kTip: {
+      // Fig. 6a seen from above: the tip's path against the target's, in the horizontal plane.
+      p.title = "Tip path against the target path (top view)";
+      p.x_label = "x [m]";
+      p.y_label = "y [m]";
+      p.equal_aspect = true;
+      PlotSeries target{"target", {}, {}, 0xFFB4771F, true};
+      PlotSeries tip{"tip", {}, {}, 0xFF2828D6, false};
+      for (size_t i = 0; i < n; i += stride) {
+        const RecordedCycle& c = rec.cycles[i];
+        target.x.push_back(c.target.x());
+        target.y.push_back(c.target.y());
+        tip.x.push_back(c.tip.x());
+        tip.y.push_back(c.tip.y());
+      }
+      p.series = {std::move(target), std::move(tip)};
+      if (n) {
+        for (size_t b = 0; b < rec.cycles[0].obstacles.size(); ++b) {
+          const Obstacle& o = rec.cycles[0].obstacles[b];
+          PlotSeries ring{b == 0 ? "obstacle (start)" : "", {}, {}, 0xFF202020, false};
+          for (int k = 0; k <= 48; ++k) {
+            const double a = 2 * M_PI * k / 48;
+            ring.x.push_back(o.center.x() + o.radius * std::cos(a));
+            ring.y.push_back(o.center.y() + o.radius * std::sin(a));
+          }
+          p.series.push_back(std::move(ring));
+        }
+      }
+      break;
+    }
+  }
+  return p;
+}
+
+bool WritePlotCsv(const PlotSpec& plot, const std::string& path, std::string* error) {
+  std::ofstream out(path);
+  if (!out) {
+    if (error) *error = path + ": cannot write CSV";
+    return false;
+  }
+  size_t rows = 0;
+  for (size_t i = 0; i < plot.series.size(); ++i) {
+    const std::string name =
+        plot.series[i].label.empty() ? "series" + std::to_string(i + 1) : plot.series[i].label;
+    out << (i ? "," : "") << '"' << name << " x\",\"" << name << " y\"";
+    rows = std::max(rows, plot.series[i].x.size());
+  }
+  out << "\n";
+  out.precision(9);
+  for (size_t r = 0; r < rows; ++r) {
+    for (size_t i = 0; i < plot.series.size(); ++i) {
+      const PlotSeries& s = plot.series[i];
+      if (i) out << ",";
+      if (r < s.x.size())
+        out << s.x[r] << "," << s.y[r];
+      else
+        out << ",";
+    }
+    out << "\n";
+  }
+  return static_cast<bool>(out);
+}
+
+std::vector<double> NiceTicks(double lo, double hi, int target_count) {
+  std::vector<double> ticks;
+  if (!(hi > lo) || !std::isfinite(lo) || !std::isfinite(hi)) return ticks;
+  const double raw = (hi - lo) / std::max(1, target_count);
+  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+  double step = mag;
+  for (double m : {1.0, 2.0, 2.5, 5.0, 10.0}) {
+    if (m * mag >= raw) {
+      step = m * mag;
+      break;
+    }
+  }
+  for (double t = std::ceil(lo / step - 1e-9) * step; t <= hi + step * 1e-9; t += step) {
+    ticks.push_back(std::abs(t) < step * 1e-9 ? 0.0 : t);
+  }
+  return ticks;
+}
+
+}  // namespace tendril

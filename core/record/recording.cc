@@ -1,0 +1,392 @@
+#include "core/record/recording.h"
+
+#include <algorithm>
+#include <array>
+#include <cerrno>
+#include <cstring>
+#include <sstream>
+
+#include "core/base/config_error.h"
+#include "core/base/yaml_reader.h"
+
+namespace tendril {
+namespace {
+
+constexpr char kMagic[8] = {'T', 'E', 'N', 'D', 'R', 'I', 'L', 'R'};
+constexpr unsigned char kCycleRecord = 1;
+constexpr unsigned char kEventRecord = 2;
+constexpr unsigned char kScenarioRecord = 3;  // version 2
+constexpr unsigned char kParamsRecord = 4;    // version 2
+constexpr unsigned kMaxRecordBytes = 1u << 24;
+
+template <typename T>
+void Put(std::vector<unsigned char>* b, T v) {
+  const size_t at = b->size();
+  b->resize(at + sizeof(T));
+  std::memcpy(b->data() + at, &v, sizeof(T));
+}
+
+void PutString(std::vector<unsigned char>* b, const std::string& s) {
+  Put<unsigned>(b, static_cast<unsigned>(s.size()));
+  const size_t at = b->size();
+  b->resize(at + s.size());
+  if (!s.empty()) std::memcpy(b->data() + at, s.data(), s.size());
+}
+
+// Bounds-checked reader over one record's payload.
+class Cursor {
+ public:
+  Cursor(const unsigned char* p, size_t n) : p_(p), n_(n) {}
+  template <typename T>
+  bool Get(T* v) {
+    if (n_ - i_ < sizeof(T) || i_ > n_) return false;
+    std::memcpy(v, p_ + i_, sizeof(T));
+    i_ += sizeof(T);
+    return true;
+  }
+  bool GetString(std::string* s) {
+    unsigned len = 0;
+    if (!Get(&len) || len > n_ - i_) return false;
+    s->assign(reinterpret_cast<const char*>(p_ + i_), len);
+    i_ += len;
+    return true;
+  }
+  bool done() const { return i_ == n_; }
+
+ private:
+  const unsigned char* p_;
+  size_t n_;
+  size_t i_ = 0;
+};
+
+// What the header and each scenario record say about a scenario (YAML; the header adds build).
+std::string ScenarioDescription(const Scenario& sc) {
+  std::ostringstream h;
+  h.precision(17);
+  h << "robot: " << sc.robot.name << "\nscenario: " << sc.name
+    << "\nplanner: " << PlannerMethodName(sc.planner.method) << "\ndof: " << sc.robot.dof()
+    << "\ndt: " << sc.sim.dt << "\nscenario_yaml: |\n";
+  std::istringstream yaml(ScenarioToYaml(sc));
+  for (std::string line; std::getline(yaml, line);) h << "  " << line << "\n";
+  return h.str();
+}
+
+// The inverse of ScenarioDescription, without first_cycle and time. Throws YAML::Exception.
+RecordedScenario ParseDescription(const YAML::Node& d) {
+  RecordedScenario s;
+  s.name = d["scenario"].as<std::string>();
+  s.robot = d["robot"].as<std::string>();
+  s.dof = d["dof"].as<int>();
+  s.yaml = d["scenario_yaml"].as<std::string>();
+  return s;
+}
+
+bool PossibleDof(int dof) { return dof >= kBaseDof + 3 && dof <= kMaxDof; }
+
+}  // namespace
+
+size_t Recording::ScenarioIndexOf(size_t cycle) const {
+  // The last part that starts at or before `cycle` (a part may hold no cycles at all).
+  const auto after =
+      std::upper_bound(scenarios.begin(), scenarios.end(), cycle,
+                       [](size_t c, const RecordedScenario& s) { return c < s.first_cycle; });
+  return after == scenarios.begin() ? 0 : static_cast<size_t>(after - scenarios.begin()) - 1;
+}
+
+const PlannerParams& Recording::ParamsAt(size_t cycle, const PlannerParams& part_params) const {
+  const size_t part_first = scenarios.empty() ? 0 : scenarios[ScenarioIndexOf(cycle)].first_cycle;
+  const auto after =
+      std::upper_bound(params.begin(), params.end(), cycle,
+                       [](size_t c, const RecordedParams& p) { return c < p.first_cycle; });
+  if (after == params.begin()) return part_params;
+  const RecordedParams& latest = *(after - 1);
+  // A change before this part's start belongs to an earlier part; a change at the part's very
+  // first cycle came after its load (the load's records come first).
+  return latest.first_cycle >= part_first ? latest.params : part_params;
+}
+
+Scenario LoadRecordedScenario(const RecordedScenario& s) {
+  Scenario sc = LoadScenarioFromYaml(s.yaml, "recorded scenario '" + s.name + "'");
+  if (sc.robot.dof() != s.dof) {
+    throw ConfigError("recorded scenario '" + s.name + "': robot '" + sc.robot.name + "' has " +
+                      std::to_string(sc.robot.dof()) + " actuators here, the recording " +
+                      std::to_string(s.dof));
+  }
+  return sc;
+}
+
+unsigned Crc32(const unsigned char* data, size_t n) {
+  static const auto table = [] {
+    std::array<unsigned, 256> t{};
+    for (unsigned i = 0; i < 256; ++i) {
+      unsigned c = i;
+      for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+      t[i] = c;
+    }
+    return t;
+  }();
+  unsigned crc = 0xFFFFFFFFu;
+  for (size_t i = 0; i < n; ++i) crc = table[(crc ^ data[i]) & 0xFF] ^ (crc >> 8);
+  return crc ^ 0xFFFFFFFFu;
+}
+
+bool RecordingWriter::Open(const std::string& path, const Simulation& sim, std::string* error) {
+  Close();
+  file_ = std::fopen(path.c_str(), "wb");
+  if (!file_) {
+    if (error) *error = path + ": cannot create recording: " + std::strerror(errno);
+    return false;
+  }
+  const std::string header =
+      std::string("build: tendril ") + TENDRIL_VERSION + "\n" + ScenarioDescription(sim.scenario());
+  std::fwrite(kMagic, 1, sizeof kMagic, file_);
+  const unsigned version = kRecordingVersion, len = static_cast<unsigned>(header.size());
+  std::fwrite(&version, sizeof version, 1, file_);
+  std::fwrite(&len, sizeof len, 1, file_);
+  std::fwrite(header.data(), 1, header.size(), file_);
+  buf_.reserve(4096);
+  faults_seen_ = sim.faults().size();
+  cycles_ = 0;
+  return !std::ferror(file_);
+}
+
+void RecordingWriter::WriteRecord(unsigned char type) {
+  const unsigned len = static_cast<unsigned>(buf_.size());
+  const unsigned crc = Crc32(buf_.data(), buf_.size());
+  std::fputc(type, file_);
+  std::fwrite(&len, sizeof len, 1, file_);
+  std::fwrite(buf_.data(), 1, buf_.size(), file_);
+  std::fwrite(&crc, sizeof crc, 1, file_);
+}
+
+void RecordingWriter::WriteFaults(const Simulation& sim) {
+  const auto& faults = sim.faults();
+  for (; faults_seen_ < faults.size(); ++faults_seen_) {
+    const FaultEvent& f = faults[faults_seen_];
+    WriteEvent(f.time_s, "fault", f.name + ": " + f.detail);
+  }
+}
+
+void RecordingWriter::WriteCycle(const Simulation& sim) {
+  if (!file_) return;
+  WriteFaults(sim);
+  const PlantReading& r = sim.reading();
+  const PlannerOutput& out = sim.planner_output();
+  buf_.clear();
+  Put<double>(&buf_, r.time_s);
+  Put<unsigned short>(&buf_, static_cast<unsigned short>(r.q.size()));
+  for (int i = 0; i < r.q.size(); ++i) Put<double>(&buf_, r.q[i]);
+  const VecQ& qdot = sim.commanded_qdot();
+  for (int i = 0; i < r.q.size(); ++i) Put<double>(&buf_, qdot[i]);
+  for (int i = 0; i < 3; ++i) Put<double>(&buf_, r.tip[i]);
+  for (int i = 0; i < 3; ++i) Put<double>(&buf_, sim.target()[i]);
+  Put<unsigned short>(&buf_, static_cast<unsigned short>(sim.obstacles().size()));
+  for (const Obstacle& o : sim.obstacles()) {
+    for (int i = 0; i < 3; ++i) Put<double>(&buf_, o.center[i]);
+    Put<double>(&buf_, o.radius);
+  }
+  Put<double>(&buf_, out.w);
+  Put<double>(&buf_, out.min_rho);
+  Put<int>(&buf_, out.active_repulsions);
+  Put<unsigned char>(&buf_, sim.holding() ? 1 : 0);
+  WriteRecord(kCycleRecord);
+  if (++cycles_ % 100 == 0) Flush();
+}
+
+void RecordingWriter::WriteEvent(double time, const std::string& kind, const std::string& detail) {
+  if (!file_) return;
+  buf_.clear();
+  Put<double>(&buf_, time);
+  PutString(&buf_, kind);
+  PutString(&buf_, detail);
+  WriteRecord(kEventRecord);
+}
+
+void RecordingWriter::WriteScenario(const Simulation& sim) {
+  if (!file_) return;
+  buf_.clear();
+  Put<double>(&buf_, sim.time());
+  PutString(&buf_, ScenarioDescription(sim.scenario()));
+  WriteRecord(kScenarioRecord);
+  Restarted(sim);
+}
+
+void RecordingWriter::WriteParams(double time, const PlannerParams& params) {
+  if (!file_) return;
+  buf_.clear();
+  Put<double>(&buf_, time);
+  PutString(&buf_, PlannerParamsToYaml(params));
+  WriteRecord(kParamsRecord);
+}
+
+void RecordingWriter::Restarted(const Simulation& sim) {
+  if (!file_) return;
+  faults_seen_ = 0;  // a new simulation: its faults count from its start
+  WriteFaults(sim);
+}
+
+void RecordingWriter::Flush() {
+  if (file_) std::fflush(file_);
+}
+
+void RecordingWriter::Close() {
+  if (!file_) return;
+  std::fclose(file_);
+  file_ = nullptr;
+}
+
+Recording LoadRecording(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) throw ConfigError(path + ": cannot open recording: " + std::strerror(errno));
+  std::vector<unsigned char> data;
+  unsigned char chunk[65536];
+  for (size_t n; (n = std::fread(chunk, 1, sizeof chunk, f)) > 0;) {
+    data.insert(data.end(), chunk, chunk + n);
+  }
+  std::fclose(f);
+
+  Recording rec;
+  const size_t fixed = sizeof kMagic + 8;
+  if (data.size() < fixed || std::memcmp(data.data(), kMagic, sizeof kMagic) != 0) {
+    throw ConfigError(path + ": not a Tendril recording (bad magic)");
+  }
+  unsigned version = 0, hlen = 0;
+  std::memcpy(&version, data.data() + 8, 4);
+  std::memcpy(&hlen, data.data() + 12, 4);
+  if (version < 1 || version > kRecordingVersion) {
+    throw ConfigError(path + ": recording version " + std::to_string(version) +
+                      " is not supported (this build reads versions 1 to " +
+                      std::to_string(kRecordingVersion) + ")");
+  }
+  if (hlen > data.size() - fixed) throw ConfigError(path + ": header is truncated");
+  const std::string header(reinterpret_cast<const char*>(data.data() + fixed), hlen);
+  try {
+    const YAML::Node h = YAML::Load(header);
+    rec.scenarios.push_back(ParseDescription(h));
+    const RecordedScenario& first = rec.scenarios[0];
+    rec.header.version = version;
+    rec.header.robot = first.robot;
+    rec.header.scenario = first.name;
+    rec.header.planner = h["planner"].as<std::string>();
+    rec.header.build = h["build"].as<std::string>();
+    rec.header.dof = first.dof;
+    rec.header.dt = h["dt"].as<double>();
+    rec.header.scenario_yaml = first.yaml;
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(path + ": corrupt header: " + e.what());
+  }
+  if (!PossibleDof(rec.header.dof)) {
+    throw ConfigError(path + ": header has an impossible dof " + std::to_string(rec.header.dof));
+  }
+
+  size_t i = fixed + hlen;
+  long long index = 0;
+  while (i < data.size()) {
+    if (data.size() - i < 5) {
+      rec.truncated = true;
+      break;
+    }
+    const unsigned char type = data[i];
+    unsigned len = 0;
+    std::memcpy(&len, data.data() + i + 1, 4);
+    if (len > kMaxRecordBytes) {
+      throw ConfigError(path + ": record " + std::to_string(index) + " at byte " +
+                        std::to_string(i) + " has an impossible length");
+    }
+    if (data.size() - i - 5 < static_cast<size_t>(len) + 4) {
+      rec.truncated = true;
+      break;
+    }
+    const unsigned char* payload = data.data() + i + 5;
+    unsigned crc = 0;
+    std::memcpy(&crc, payload + len, 4);
+    if (crc != Crc32(payload, len)) {
+      throw ConfigError(path + ": record " + std::to_string(index) + " at byte " +
+                        std::to_string(i) + " fails its CRC");
+    }
+    const auto where = [&] {
+      return path + ": record " + std::to_string(index) + " at byte " + std::to_string(i);
+    };
+    Cursor c(payload, len);
+    bool ok = true;
+    if (type == kCycleRecord) {
+      RecordedCycle cy;
+      unsigned short n = 0, nobs = 0;
+      ok = c.Get(&cy.time) && c.Get(&n);
+      const RecordedScenario& part = rec.scenarios.back();
+      if (ok && n != part.dof) {
+        throw ConfigError(where() + " is a cycle of " + std::to_string(n) +
+                          " actuators, but its scenario '" + part.name + "' (robot '" + part.robot +
+                          "') has " + std::to_string(part.dof));
+      }
+      cy.q.resize(n);
+      cy.qdot.resize(n);
+      for (int k = 0; ok && k < n; ++k) ok = c.Get(&cy.q[k]);
+      for (int k = 0; ok && k < n; ++k) ok = c.Get(&cy.qdot[k]);
+      for (int k = 0; ok && k < 3; ++k) ok = c.Get(&cy.tip[k]);
+      for (int k = 0; ok && k < 3; ++k) ok = c.Get(&cy.target[k]);
+      ok = ok && c.Get(&nobs);
+      cy.obstacles.resize(ok ? nobs : 0);
+      for (Obstacle& o : cy.obstacles) {
+        for (int k = 0; ok && k < 3; ++k) ok = c.Get(&o.center[k]);
+        ok = ok && c.Get(&o.radius);
+      }
+      unsigned char hold = 0;
+      ok = ok && c.Get(&cy.w) && c.Get(&cy.min_rho) && c.Get(&cy.active_repulsions) &&
+           c.Get(&hold) && c.done();
+      cy.hold = hold != 0;
+      if (ok) rec.cycles.push_back(std::move(cy));
+    } else if (type == kEventRecord) {
+      RecordedEvent ev;
+      ok = c.Get(&ev.time) && c.GetString(&ev.kind) && c.GetString(&ev.detail) && c.done();
+      ev.cycle_index = rec.cycles.size();
+      if (ok) rec.events.push_back(std::move(ev));
+    } else if (type == kScenarioRecord && version >= 2) {
+      double time = 0;
+      std::string text;
+      ok = c.Get(&time) && c.GetString(&text) && c.done();
+      if (ok) {
+        RecordedScenario s;
+        try {
+          s = ParseDescription(YAML::Load(text));
+        } catch (const YAML::Exception& e) {
+          throw ConfigError(where() + ": corrupt scenario: " + e.what());
+        }
+        if (!PossibleDof(s.dof)) {
+          throw ConfigError(where() + ": scenario '" + s.name + "' has an impossible dof " +
+                            std::to_string(s.dof));
+        }
+        s.first_cycle = rec.cycles.size();
+        s.time = time;
+        rec.scenarios.push_back(std::move(s));
+      }
+    } else if (type == kParamsRecord && version >= 2) {
+      RecordedParams p;
+      std::string text;
+      ok = c.Get(&p.time) && c.GetString(&text) && c.done();
+      if (ok) {
+        try {
+          p.params = PlannerParamsFromYaml(text, where() + " (planner parameters)");
+        } catch (const ConfigError& e) {
+          throw ConfigError(std::string("corrupt planner parameters: ") + e.what());
+        }
+        p.first_cycle = rec.cycles.size();
+        rec.params.push_back(std::move(p));
+      }
+    } else {
+      ok = false;
+    }
+    if (!ok) {
+      throw ConfigError(where() + " is malformed (type " + std::to_string(type) + ")");
+    }
+    i += 5 + len + 4;
+    ++index;
+  }
+  if (rec.truncated) {
+    rec.warning = path + ": recording ends inside a record (cut short?); read " +
+                  std::to_string(rec.cycles.size()) + " whole cycles";
+  }
+  return rec;
+}
+
+}  // namespace tendril

@@ -1,0 +1,141 @@
+// Recordings of runs: every cycle's state, world and planner diagnostics, plus events (faults,
+// drags, parameter changes, plant switches), in a compact versioned binary file.
+//
+// Layout (little-endian): magic "TENDRILR", u32 version, u32 header length, header text (YAML:
+// robot, scenario, planner, build, dof, dt, and the whole scenario file), then records
+// [u8 type][u32 payload length][payload][u32 CRC-32 of payload]. A file cut short by a crash or
+// a kill reads back up to its last whole record.
+//
+// Record types: 1 cycle, 2 event, 3 scenario (version 2: the operator loaded another scenario;
+// payload [f64 time][u32 length][the header's YAML minus build], and the cycles after it run
+// under it), 4 planner parameters (version 2: the operator changed them; payload [f64 time]
+// [u32 length][a scenario's `planner:` flow map, every number exact]). Version 1 files have the
+// same layout without scenario and parameter records.
+#pragma once
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "core/loop/simulation.h"
+#include "core/planner/planner.h"
+
+namespace tendril {
+
+inline constexpr unsigned kRecordingVersion = 2;
+
+// The file's header: the scenario the recording started with (Recording::scenarios[0]).
+struct RecordingHeader {
+  unsigned version = kRecordingVersion;  // of the file read
+  std::string robot;
+  std::string scenario;  // scenario name
+  std::string planner;   // method name at the start
+  std::string build;     // "tendril <version>"
+  int dof = 0;
+  double dt = 0;
+  std::string scenario_yaml;  // the scenario as a loadable file (ScenarioToYaml)
+};
+
+struct RecordedCycle {
+  double time = 0;
+  VecQ q;
+  VecQ qdot;
+  Vec3 tip = Vec3::Zero();
+  Vec3 target = Vec3::Zero();
+  std::vector<Obstacle> obstacles;
+  double w = 0;
+  double min_rho = 0;
+  int active_repulsions = 0;
+  bool hold = false;
+};
+
+struct RecordedEvent {
+  double time = 0;
+  std::string kind;  // "fault", "drag", "param", "plant", ...
+  std::string detail;
+  size_t cycle_index = 0;  // cycles in the file before this event
+};
+
+// A scenario a part of the recording ran under: the header's, then one per "load" event.
+struct RecordedScenario {
+  size_t first_cycle = 0;  // index in Recording::cycles of the first cycle run under it
+  double time = 0;         // simulation time when it took effect (0 for the header's)
+  std::string name;        // scenario name
+  std::string robot;       // robot name
+  int dof = 0;
+  std::string yaml;  // loadable scenario file (ScenarioToYaml)
+};
+
+// Planner parameters the operator set (a "param" event), in effect from `first_cycle` on until
+// the next change or the next part.
+struct RecordedParams {
+  size_t first_cycle = 0;
+  double time = 0;  // simulation time of the change
+  PlannerParams params;
+};
+
+struct Recording {
+  RecordingHeader header;
+  std::vector<RecordedScenario> scenarios;  // [0] is the header's; later ones follow "load" events
+  std::vector<RecordedCycle> cycles;
+  std::vector<RecordedEvent> events;
+  std::vector<RecordedParams> params;  // changes within the parts, in file order
+  bool truncated = false;  // the file ended inside a record (crash or kill); the rest is intact
+  std::string warning;
+
+  // Index in `scenarios` of the part that `cycle` belongs to (0 when `scenarios` is empty).
+  size_t ScenarioIndexOf(size_t cycle) const;
+  // The planner parameters `cycle` ran with: the latest change within its part, else
+  // `part_params` (its part's scenario's).
+  const PlannerParams& ParamsAt(size_t cycle, const PlannerParams& part_params) const;
+};
+
+class RecordingWriter {
+ public:
+  RecordingWriter() = default;
+  ~RecordingWriter() { Close(); }
+  RecordingWriter(const RecordingWriter&) = delete;
+  RecordingWriter& operator=(const RecordingWriter&) = delete;
+
+  // Creates `path` and writes the header of `sim`'s scenario. False with *error on failure.
+  bool Open(const std::string& path, const Simulation& sim, std::string* error);
+  bool is_open() const { return file_ != nullptr; }
+  // Appends the cycle `sim` just ran, and any fault events new since the last call.
+  void WriteCycle(const Simulation& sim);
+  void WriteEvent(double time, const std::string& kind, const std::string& detail);
+  // Records that the cycles from now on run `sim`, a new simulation of another scenario (after a
+  // "load"): writes its scenario (as the header describes the first) and the faults it raised
+  // so far; later faults are taken from `sim` with each WriteCycle.
+  void WriteScenario(const Simulation& sim);
+  // The planner parameters changed to `params` at simulation time `time` (before the next
+  // cycle), exactly as the planner will use them.
+  void WriteParams(double time, const PlannerParams& params);
+  // `sim` is a new simulation of the same scenario (a reset): its faults count from its start.
+  void Restarted(const Simulation& sim);
+  // Pushes buffered records to the OS (done every 100 cycles and on Close).
+  void Flush();
+  void Close();
+  long long cycles_written() const { return cycles_; }
+
+ private:
+  void WriteRecord(unsigned char type);
+  void WriteFaults(const Simulation& sim);  // those of `sim` not written yet, as events
+  std::FILE* file_ = nullptr;
+  std::vector<unsigned char> buf_;
+  size_t faults_seen_ = 0;
+  long long cycles_ = 0;
+};
+
+// Loads a recording (version 1 or 2); throws ConfigError "path: what is wrong" for foreign or
+// corrupt files, and for cycles whose dof is not their scenario's. A truncated tail is not an
+// error: `truncated` is set and the whole records are returned.
+Recording LoadRecording(const std::string& path);
+
+// The scenario of a part of a recording, parsed from its YAML; throws ConfigError naming the
+// recorded scenario when it does not load (e.g. its robot file is missing on this machine).
+Scenario LoadRecordedScenario(const RecordedScenario& s);
+
+// CRC-32 (IEEE 802.3, reflected 0xEDB88320) of `n` bytes.
+unsigned Crc32(const unsigned char* data, size_t n);
+
+}  // namespace tendril

@@ -1,0 +1,76 @@
+#include "core/record/replay_verify.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include "core/planner/planner.h"
+
+namespace tendril {
+
+VerifyResult VerifyRecording(const Recording& rec, const std::vector<Scenario>& parts) {
+  VerifyResult result;
+  // Cycles where a new simulation (and so a fresh planner memory) began: parts and resets.
+  std::vector<size_t> restarts;
+  for (const RecordedScenario& s : rec.scenarios) restarts.push_back(s.first_cycle);
+  for (const RecordedEvent& e : rec.events) {
+    if (e.kind == "reset") restarts.push_back(e.cycle_index);
+  }
+  std::sort(restarts.begin(), restarts.end());
+  size_t next_restart = 0;
+
+  std::unique_ptr<PlannerWorkspace> ws;
+  PlannerMemory memory;
+  size_t part = parts.size();  // none yet
+  for (size_t i = 0; i < rec.cycles.size(); ++i) {
+    const RecordedCycle& c = rec.cycles[i];
+    const size_t p = std::min(rec.ScenarioIndexOf(i), parts.size() - 1);
+    const Scenario& sc = parts[p];
+    if (p != part || static_cast<int>(c.obstacles.size()) > ws->max_obstacles()) {
+      part = p;
+      ws = std::make_unique<PlannerWorkspace>(sc.robot, static_cast<int>(c.obstacles.size()));
+    }
+    bool restart = false;
+    while (next_restart < restarts.size() && restarts[next_restart] <= i) {
+      restart = restart || restarts[next_restart] == i;
+      ++next_restart;
+    }
+    if (restart) memory.Reset();
+
+    PlannerInput in;
+    in.q = &c.q;
+    in.tip_measured = c.tip;
+    in.target = c.target;
+    in.obstacles = c.obstacles.data();
+    in.num_obstacles = static_cast<int>(c.obstacles.size());
+    in.dt = sc.sim.dt;
+    PlanStep(sc.robot, rec.ParamsAt(i, sc.planner), in, ws.get(), &memory);
+    const PlannerOutput& out = ws->out;
+    ++result.cycles;
+
+    char what[160] = "";
+    // While holding, the command is the hold ramp, not the planner's output.
+    const double qdot_error = c.hold ? 0.0 : (out.qdot - c.qdot).cwiseAbs().maxCoeff();
+    result.max_qdot_error = std::max(result.max_qdot_error, qdot_error);
+    if (qdot_error != 0) {
+      std::snprintf(what, sizeof what, "qdot differs by %.3g", qdot_error);
+    } else if (out.w != c.w) {
+      std::snprintf(what, sizeof what, "w(x) %.17g, recorded %.17g", out.w, c.w);
+    } else if (out.min_rho != c.min_rho && !(std::isinf(out.min_rho) && std::isinf(c.min_rho))) {
+      std::snprintf(what, sizeof what, "min rho %.17g, recorded %.17g", out.min_rho, c.min_rho);
+    } else if (out.active_repulsions != c.active_repulsions) {
+      std::snprintf(what, sizeof what, "%d active repulsions, recorded %d", out.active_repulsions,
+                    c.active_repulsions);
+    }
+    if (what[0] != 0) {
+      if (result.mismatches++ == 0) {
+        result.first_mismatch = static_cast<long long>(i);
+        result.first_detail = what;
+      }
+    }
+  }
+  return result;
+}
+
+}  // namespace tendril

@@ -1,0 +1,28 @@
+// Re-runs the planner on a recording: every cycle's recorded inputs (actuator state, measured
+// tip, target, obstacles) with the parameters in effect and the planner's memory carried along
+// as the run carried it (fresh at each part and reset), and compares what the planner gave then
+// with what it gives now. On the machine and build that recorded it, every number matches to
+// the bit: the recording is the run, and the run can be checked from it.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "core/record/recording.h"
+#include "core/world/scenario.h"
+
+namespace tendril {
+
+struct VerifyResult {
+  long long cycles = 0;           // cycles re-planned
+  long long mismatches = 0;       // cycles whose planner output differs from the recorded one
+  long long first_mismatch = -1;  // its index in Recording::cycles, or -1
+  std::string first_detail;       // what differs there
+  double max_qdot_error = 0;      // largest |qdot now - qdot recorded| over non-HOLD cycles
+};
+
+// `parts[k]` is the loaded scenario of rec.scenarios[k] (LoadRecordedScenario).
+VerifyResult VerifyRecording(const Recording& rec, const std::vector<Scenario>& parts);
+
+}  // namespace tendril

@@ -1,0 +1,332 @@
+#include "core/world/scenario.h"
+
+#include <dirent.h>
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+
+#include "core/base/yaml_reader.h"
+#include "core/model/kinematics.h"
+
+namespace tendril {
+namespace {
+
+bool FileExists(const std::string& p) {
+  struct stat st;
+  return stat(p.c_str(), &st) == 0 && S_ISREG(st.st_mode);
+}
+
+Vec3 ToVec3(const std::array<double, 3>& a) { return Vec3(a[0], a[1], a[2]); }
+
+void ParsePlanner(const YamlReader& r, const YAML::Node& n, PlannerParams* p) {
+  r.CheckKeys(
+      n, "planner",
+      {"method", "k", "eta", "rho0", "sigma", "mu", "zeta", "psp_per_segment", "damping",
+       "damping_threshold", "distance_from", "psp_mode", "slowdown", "escape", "escape_speed"});
+  if (n["method"]) {
+    const std::string m = r.String(n, "method");
+    if (!ParsePlannerMethod(m, &p->method)) {
+      r.Fail(n["method"], "unknown planner method '" + m + "' (pf, hardlimit, nullspace)");
+    }
+  }
+  p->k = r.PositiveNumber(n, "k", p->k);
+  p->eta = r.Number(n, "eta", p->eta);
+  if (p->eta < 0) r.Fail(n["eta"], "'eta' must be >= 0");
+  p->rho0 = r.PositiveNumber(n, "rho0", p->rho0);
+  p->sigma = r.Number(n, "sigma", p->sigma);
+  if (p->sigma < 0) r.Fail(n["sigma"], "'sigma' must be >= 0");
+  p->mu = r.PositiveNumber(n, "mu", p->mu);
+  p->zeta = r.Number(n, "zeta", p->zeta);
+  if (p->zeta < 0 || p->zeta >= 1) r.Fail(n["zeta"], "'zeta' must be in (0, 1)");
+  p->psp_per_segment = r.Integer(n, "psp_per_segment", p->psp_per_segment);
+  if (p->psp_per_segment < 1 || p->psp_per_segment > 10) {
+    r.Fail(n["psp_per_segment"], "'psp_per_segment' must be in 1..10");
+  }
+  p->damping = r.Number(n, "damping", p->damping);
+  if (p->damping < 0) r.Fail(n["damping"], "'damping' must be >= 0");
+  p->damping_threshold = r.PositiveNumber(n, "damping_threshold", p->damping_threshold);
+  if (n["distance_from"]) {
+    const std::string v = r.String(n, "distance_from");
+    if (v == "backbone")
+      p->distance_from = DistanceFrom::kBackbone;
+    else if (v == "surface")
+      p->distance_from = DistanceFrom::kSurface;
+    else
+      r.Fail(n["distance_from"], "'distance_from' must be backbone or surface");
+  }
+  if (n["psp_mode"]) {
+    const std::string v = r.String(n, "psp_mode");
+    if (v == "fixed")
+      p->psp_mode = PspMode::kFixed;
+    else if (v == "closest")
+      p->psp_mode = PspMode::kClosest;
+    else
+      r.Fail(n["psp_mode"], "'psp_mode' must be fixed or closest");
+  }
+  if (const YAML::Node s = n["slowdown"]) {
+    r.CheckKeys(s, "slowdown", {"clearance", "min_scale"});
+    p->slowdown_clearance = r.Number(s, "clearance", 0.0);
+    if (p->slowdown_clearance < 0) r.Fail(s["clearance"], "'clearance' must be >= 0");
+    p->slowdown_min_scale = r.Number(s, "min_scale", p->slowdown_min_scale);
+    if (p->slowdown_min_scale < 0 || p->slowdown_min_scale > 1) {
+      r.Fail(s["min_scale"], "'min_scale' must be in [0, 1]");
+    }
+  }
+  if (n["escape"]) {
+    const std::string v = r.String(n, "escape");
+    if (v == "none")
+      p->escape = EscapeMode::kNone;
+    else if (v == "circulate")
+      p->escape = EscapeMode::kCirculate;
+    else
+      r.Fail(n["escape"], "'escape' must be none or circulate");
+  }
+  p->escape_speed = r.PositiveNumber(n, "escape_speed", p->escape_speed);
+}
+
+std::string ResolveRobot(const std::string& scenario_file, const std::string& robot) {
+  const std::string path = RobotPath(robot);
+  if (path == robot && robot.size() && robot[0] != '/') {
+    const size_t slash = scenario_file.rfind('/');
+    const std::string rel = (slash == std::string::npos ? "" : scenario_file.substr(0, slash + 1));
+    if (FileExists(rel + robot)) return rel + robot;
+  }
+  return path;
+}
+
+}  // namespace
+
+Vec3 TargetSpec::At(double t) const {
+  const double tm = std::max(0.0, t - start_time);
+  if (has_end) {
+    const Vec3 d = end - position;
+    const double len = d.norm();
+    if (len <= 0 || speed <= 0) return position;
+    return position + std::min(tm * speed, len) / len * d;
+  }
+  return position + tm * velocity;
+}
+
+std::string ScenarioPath(const std::string& name_or_path) {
+  const bool is_path =
+      name_or_path.find('/') != std::string::npos ||
+      (name_or_path.size() > 5 && name_or_path.compare(name_or_path.size() - 5, 5, ".yaml") == 0);
+  return is_path ? name_or_path : ConfigDir() + "/scenarios/" + name_or_path + ".yaml";
+}
+
+std::vector<std::string> ListScenarios() {
+  std::vector<std::string> names;
+  const std::string dir = ConfigDir() + "/scenarios";
+  if (DIR* d = opendir(dir.c_str())) {
+    while (dirent* e = readdir(d)) {
+      std::string f = e->d_name;
+      if (f.size() > 5 && f.compare(f.size() - 5, 5, ".yaml") == 0) {
+        names.push_back(f.substr(0, f.size() - 5));
+      }
+    }
+    closedir(d);
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+namespace {
+
+// The scenario in `root`, parsed from the file (or text) `path`.
+Scenario ParseScenario(const YAML::Node& root, const std::string& path) {
+  const YamlReader r(path);
+  r.CheckKeys(root, "scenario",
+              {"name", "description", "robot", "planner", "sim", "initial", "target", "obstacles"});
+  Scenario sc;
+  sc.name = r.String(root, "name");
+  sc.robot_name = r.String(root, "robot");
+  try {
+    sc.robot = LoadRobotModel(ResolveRobot(path, sc.robot_name));
+  } catch (const ConfigError& e) {
+    r.Fail(root["robot"], "robot '" + sc.robot_name + "': " + e.what());
+  }
+  const RobotModel& robot = sc.robot;
+  if (const YAML::Node p = root["planner"]) ParsePlanner(r, p, &sc.planner);
+
+  if (const YAML::Node s = root["sim"]) {
+    r.CheckKeys(s, "sim", {"dt", "duration", "seed", "tracker_noise"});
+    sc.sim.dt = r.Number(s, "dt", sc.sim.dt);
+    if (!(sc.sim.dt > 0) || sc.sim.dt > 0.1) r.Fail(s["dt"], "'dt' must be in (0, 0.1] s");
+    sc.sim.duration = r.Number(s, "duration", sc.sim.duration);
+    if (!(sc.sim.duration > 0)) r.Fail(s["duration"], "'duration' must be > 0");
+    const int seed = r.Integer(s, "seed", 1);
+    if (seed < 0) r.Fail(s["seed"], "'seed' must be >= 0");
+    sc.sim.seed = static_cast<unsigned long long>(seed);
+    sc.sim.tracker_noise = r.Number(s, "tracker_noise", 0.0);
+    if (sc.sim.tracker_noise < 0) r.Fail(s["tracker_noise"], "'tracker_noise' must be >= 0");
+  }
+
+  sc.initial_q = robot.NeutralQ();
+  if (const YAML::Node init = root["initial"]) {
+    r.CheckKeys(init, "initial", {"base", "tendons"});
+    if (init["base"]) {
+      const auto b = r.Numbers(init["base"], "base", 6);
+      for (int i = 0; i < 6; ++i) sc.initial_q[i] = b[i];
+    }
+    if (const YAML::Node t = init["tendons"]) {
+      if (!t.IsSequence() || static_cast<int>(t.size()) != robot.num_segments()) {
+        r.Fail(t, "'tendons' must list " + std::to_string(robot.num_segments()) +
+                      " segments of 3 lengths for robot '" + robot.name + "'");
+      }
+      for (int s = 0; s < robot.num_segments(); ++s) {
+        const auto l = r.Numbers(t[s], "tendons of segment " + std::to_string(s + 1), 3);
+        const SegmentSpec& spec = robot.segments[s];
+        for (int j = 0; j < 3; ++j) {
+          if (l[j] < spec.MinLength() - 1e-12 || l[j] > spec.MaxLength() + 1e-12) {
+            std::ostringstream os;
+            os << "tendon l" << s + 1 << j + 1 << " = " << l[j] << " m is outside ["
+               << spec.MinLength() << ", " << spec.MaxLength() << "] m = (1 +- " << spec.max_strain
+               << ") L";
+            r.Fail(t[s][j], os.str());
+          }
+          sc.initial_q[TendonIndex(s, j)] = l[j];
+        }
+      }
+    }
+  }
+
+  const YAML::Node tg = root["target"];
+  if (!tg) r.Fail(root, "missing required key 'target'");
+  r.CheckKeys(tg, "target", {"position", "at_tip", "velocity", "line_to", "speed", "start_time"});
+  sc.target.at_tip = r.Bool(tg, "at_tip", false);
+  if (sc.target.at_tip == static_cast<bool>(tg["position"])) {
+    r.Fail(tg, "target needs exactly one of 'position' or 'at_tip: true'");
+  }
+  sc.target.position =
+      sc.target.at_tip ? TipPosition(robot, sc.initial_q) : ToVec3(r.Vec3(tg, "position"));
+  sc.target.velocity = ToVec3(r.Vec3(tg, "velocity", {0, 0, 0}));
+  sc.target.start_time = r.Number(tg, "start_time", 0.0);
+  if (tg["line_to"]) {
+    sc.target.has_end = true;
+    sc.target.end = ToVec3(r.Vec3(tg, "line_to"));
+    if (!tg["speed"]) r.Fail(tg, "'line_to' needs 'speed' [m/s]");
+    sc.target.speed = r.PositiveNumber(tg, "speed", 0.0);
+    if (tg["velocity"]) r.Fail(tg["velocity"], "give either 'velocity' or 'line_to', not both");
+  }
+
+  if (const YAML::Node obs = root["obstacles"]) {
+    if (!obs.IsSequence()) r.Fail(obs, "'obstacles' must be a list");
+    for (const auto& o : obs) {
+      r.CheckKeys(o, "obstacle", {"center", "radius", "velocity", "mesh"});
+      ObstacleSpec spec;
+      spec.center = ToVec3(r.Vec3(o, "center"));
+      spec.radius = r.Number(o, "radius", spec.radius);
+      if (spec.radius < 0) r.Fail(o["radius"], "obstacle 'radius' must be >= 0");
+      spec.velocity = ToVec3(r.Vec3(o, "velocity", {0, 0, 0}));
+      spec.mesh = r.String(o, "mesh", "");
+      sc.obstacles.push_back(spec);
+    }
+  }
+  return sc;
+}
+
+}  // namespace
+
+Scenario LoadScenario(const std::string& name_or_path) {
+  const std::string path = ScenarioPath(name_or_path);
+  if (!FileExists(path)) {
+    std::string known;
+    for (const auto& n : ListScenarios()) known += (known.empty() ? "" : ", ") + n;
+    throw ConfigError(path + ": no such scenario file (shipped scenarios: " + known + ")");
+  }
+  Scenario sc = ParseScenario(YamlReader::LoadFile(path), path);
+  sc.file = path;
+  return sc;
+}
+
+Scenario LoadScenarioFromYaml(const std::string& text, const std::string& origin) {
+  return ParseScenario(YamlReader::LoadString(text, origin), origin);
+}
+
+namespace {
+
+// The shortest decimal that reads back to the same double.
+std::string Exact(double v) {
+  char buf[32];
+  for (int digits = 15; digits <= 17; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+    if (std::strtod(buf, nullptr) == v) break;
+  }
+  return buf;
+}
+
+}  // namespace
+
+std::string PlannerParamsToYaml(const PlannerParams& p) {
+  // Exact: a recording's parameters are the ones the planner ran with, to the last bit.
+  std::ostringstream os;
+  os << "{method: " << PlannerMethodName(p.method) << ", k: " << Exact(p.k)
+     << ", eta: " << Exact(p.eta) << ", rho0: " << Exact(p.rho0) << ", sigma: " << Exact(p.sigma)
+     << ", mu: " << Exact(p.mu) << ", psp_per_segment: " << p.psp_per_segment
+     << ", damping: " << Exact(p.damping) << ", damping_threshold: " << Exact(p.damping_threshold)
+     << ", distance_from: " << (p.distance_from == DistanceFrom::kSurface ? "surface" : "backbone")
+     << ", psp_mode: " << (p.psp_mode == PspMode::kClosest ? "closest" : "fixed")
+     << ", escape: " << (p.escape == EscapeMode::kCirculate ? "circulate" : "none")
+     << ", escape_speed: " << Exact(p.escape_speed);
+  if (p.zeta > 0) os << ", zeta: " << Exact(p.zeta);
+  if (p.slowdown_clearance > 0) {
+    os << ", slowdown: {clearance: " << Exact(p.slowdown_clearance)
+       << ", min_scale: " << Exact(p.slowdown_min_scale) << "}";
+  }
+  os << "}";
+  return os.str();
+}
+
+PlannerParams PlannerParamsFromYaml(const std::string& text, const std::string& origin) {
+  const YAML::Node n = YamlReader::LoadString(text, origin);
+  PlannerParams p;
+  ParsePlanner(YamlReader(origin), n, &p);
+  return p;
+}
+
+std::string ScenarioToYaml(const Scenario& sc) {
+  std::ostringstream os;
+  os.precision(10);
+  auto vec = [&os](const Vec3& v) { os << "[" << v.x() << ", " << v.y() << ", " << v.z() << "]"; };
+  const PlannerParams& p = sc.planner;
+  os << "name: " << sc.name << "\n";
+  os << "robot: " << (sc.robot_name.empty() ? sc.robot.name : sc.robot_name) << "\n";
+  os << "planner: " << PlannerParamsToYaml(p) << "\n";
+  os << "sim: {dt: " << sc.sim.dt << ", duration: " << sc.sim.duration << ", seed: " << sc.sim.seed
+     << ", tracker_noise: " << sc.sim.tracker_noise << "}\n";
+  os << "initial:\n  base: [";
+  for (int i = 0; i < 6; ++i) os << (i ? ", " : "") << sc.initial_q[i];
+  os << "]\n  tendons:\n";
+  for (int s = 0; s < sc.robot.num_segments(); ++s) {
+    os << "    - [" << sc.initial_q[TendonIndex(s, 0)] << ", " << sc.initial_q[TendonIndex(s, 1)]
+       << ", " << sc.initial_q[TendonIndex(s, 2)] << "]\n";
+  }
+  os << "target: {position: ";
+  vec(sc.target.position);
+  if (sc.target.has_end) {
+    os << ", line_to: ";
+    vec(sc.target.end);
+    os << ", speed: " << sc.target.speed;
+  } else {
+    os << ", velocity: ";
+    vec(sc.target.velocity);
+  }
+  if (sc.target.start_time > 0) os << ", start_time: " << sc.target.start_time;
+  os << "}\n";
+  os << "obstacles:" << (sc.obstacles.empty() ? " []" : "") << "\n";
+  for (const auto& o : sc.obstacles) {
+    os << "  - {center: ";
+    vec(o.center);
+    os << ", radius: " << o.radius << ", velocity: ";
+    vec(o.velocity);
+    if (!o.mesh.empty()) os << ", mesh: " << o.mesh;
+    os << "}\n";
+  }
+  return os.str();
+}
+
+}  // namespace tendril

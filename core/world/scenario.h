@@ -1,0 +1,71 @@
+// A scenario file (docs/CONVENTIONS.md, Scenario and robot files): robot, planner parameters,
+// simulation settings, initial state, target and obstacles. Loading validates everything and
+// reports "file:line: what is wrong".
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/model/robot_model.h"
+#include "core/planner/planner.h"
+#include "core/planner/planner_params.h"
+
+namespace tendril {
+
+struct ObstacleSpec {
+  Vec3 center = Vec3::Zero();    // position at t = 0, world frame [m]
+  double radius = 0.01;          // [m]
+  Vec3 velocity = Vec3::Zero();  // constant velocity [m/s]
+  std::string mesh;              // optional mesh for drawing; the sphere is the planning proxy
+  Vec3 At(double t) const { return center + t * velocity; }
+};
+
+struct TargetSpec {
+  bool at_tip = false;           // start at the initial tip position
+  Vec3 position = Vec3::Zero();  // start position (resolved when at_tip) [m]
+  Vec3 velocity = Vec3::Zero();  // constant velocity [m/s]
+  bool has_end = false;          // with `line_to`: move toward `end` at `speed`, then stop
+  Vec3 end = Vec3::Zero();
+  double speed = 0;
+  double start_time = 0;  // the target starts moving at this time [s]
+  Vec3 At(double t) const;
+};
+
+struct SimSettings {
+  double dt = 0.001;            // planner and plant period [s]
+  double duration = 20.0;       // [s]
+  unsigned long long seed = 1;  // noise seed
+  double tracker_noise = 0;     // standard deviation of the measured tip per axis [m]
+};
+
+struct Scenario {
+  std::string name;
+  std::string file;        // where it was loaded from ("" if built in code or from text)
+  std::string robot_name;  // as written in the file
+  RobotModel robot;
+  PlannerParams planner;
+  SimSettings sim;
+  VecQ initial_q;
+  TargetSpec target;
+  std::vector<ObstacleSpec> obstacles;
+};
+
+// name: config/scenarios/<name>.yaml; anything with '/' or ending in .yaml is a path.
+std::string ScenarioPath(const std::string& name_or_path);
+// Throws ConfigError "file:line: what is wrong".
+Scenario LoadScenario(const std::string& name_or_path);
+// The same from the text of a scenario file (e.g. one carried by a recording). `origin` names
+// the text in errors ("origin:line: what is wrong"); a relative robot path is looked up as for
+// a file at `origin`, then as given. The result's `file` is "".
+Scenario LoadScenarioFromYaml(const std::string& text, const std::string& origin);
+// The planner parameters as a YAML flow map (a scenario's `planner:` value), and back; the
+// reader throws ConfigError "origin:line: ..." like LoadScenario.
+std::string PlannerParamsToYaml(const PlannerParams& params);
+PlannerParams PlannerParamsFromYaml(const std::string& text, const std::string& origin);
+
+// Writes a scenario file that LoadScenario reads back to the same scenario.
+std::string ScenarioToYaml(const Scenario& scenario);
+// Names of the scenarios shipped in config/scenarios.
+std::vector<std::string> ListScenarios();
+
+}  // namespace tendril

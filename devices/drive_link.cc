@@ -1,0 +1,303 @@
+#include "devices/drive_link.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "devices/realtime.h"
+
+namespace tendril::devices {
+
+DriveLink::DriveLink(const RobotModel& model, DriveLinkOptions options, Clock::time_point t0)
+    : model_(model), options_(options), t0_(t0), bus_(model.drives.reply_timeout) {}
+
+DriveLink::~DriveLink() { Stop(); }
+
+double DriveLink::Now() const { return std::chrono::duration<double>(Clock::now() - t0_).count(); }
+
+namespace {
+
+uint32_t MaxRpm(const RobotModel& m) {
+  return static_cast<uint32_t>(TendonSpeedToRpm(m.drives, 1.2 * m.limits.tendon_speed));
+}
+uint32_t AccelRpmPerS(const RobotModel& m) {
+  return static_cast<uint32_t>(TendonSpeedToRpm(m.drives, m.drives.max_accel));
+}
+
+}  // namespace
+
+bool DriveLink::Start(const std::string& path, std::string* error) {
+  if (!bus_.Open(path, model_.drives.baud, error)) return false;
+  Vec3 counts;
+  for (int j = 0; j < 3; ++j) {
+    const auto node = static_cast<uint8_t>(model_.drives.node_ids[j]);
+    uint32_t c = 0;
+    if (!bus_.EnableVelocityMode(node, MaxRpm(model_), AccelRpmPerS(model_), error) ||
+        !bus_.Read(node, kPositionActual, 0, &c, error)) {
+      bus_.Close();
+      return false;
+    }
+    counts[j] = static_cast<int32_t>(c);
+  }
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (!homed_) {
+      home_counts_ = counts;
+      const double L = model_.segments[0].normal_length;
+      home_lengths_ = options_.home_lengths.isZero(0.0) ? Vec3(L, L, L) : options_.home_lengths;
+    }
+    homed_ = true;
+    const double mpc = TendonMetersPerCount(model_.drives);
+    for (int j = 0; j < 3; ++j) {
+      snap_.lengths[j] = home_lengths_[j] + (counts[j] - home_counts_[j]) * mpc;
+    }
+    snap_.measured_at_s = Now();
+    snap_.all_enabled = true;
+    requested_.setZero();
+    requested_at_s_ = Now();
+  }
+  running_ = true;
+  thread_ = std::thread([this] { Run(); });
+  return true;
+}
+
+void DriveLink::Stop() {
+  if (running_) {
+    hold_ = true;
+    // Let the ramp reach zero (at most tendon_speed / max_accel).
+    const double ramp = model_.limits.tendon_speed / model_.drives.max_accel + 0.05;
+    const auto until = Clock::now() + std::chrono::duration<double>(ramp);
+    while (Clock::now() < until && Get().zero_since_s < 0) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+  }
+  running_ = false;
+  if (thread_.joinable()) thread_.join();
+  if (bus_.is_open()) {
+    std::string error;
+    for (int node : model_.drives.node_ids) {
+      bus_.Write(static_cast<uint8_t>(node), kTargetVelocity, 0, 0, &error);
+      bus_.Write(static_cast<uint8_t>(node), kControlword, 0, 0x06, &error);  // shutdown
+    }
+    bus_.Close();
+  }
+}
+
+void DriveLink::SetRequested(const Vec3& v) {
+  std::lock_guard<std::mutex> lock(mu_);
+  requested_ = v;
+  requested_at_s_ = Now();
+}
+
+DriveLink::Snapshot DriveLink::Get() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return snap_;
+}
+
+std::vector<LinkEvent> DriveLink::TakeEvents() {
+  std::lock_guard<std::mutex> lock(mu_);
+  std::vector<LinkEvent> out;
+  out.swap(events_);
+  return out;
+}
+
+void DriveLink::Event(PlantFault fault, const std::string& detail, double /*cycle_start*/) {
+  // Stamped when detected (a timeout is known only after the wait), not at the cycle start.
+  const double now = Now();
+  std::lock_guard<std::mutex> lock(mu_);
+  snap_.last_event_s = now;
+  if (events_.size() < 64) events_.push_back({fault, detail, now});
+}
+
+bool DriveLink::Rearm(std::string* error) {
+  rearm_state_ = 1;
+  const auto until = Clock::now() + std::chrono::seconds(2);
+  while (rearm_state_ == 1 && Clock::now() < until) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  const int s = rearm_state_.exchange(0);
+  if (s == 2) return true;
+  std::lock_guard<std::mutex> lock(mu_);
+  *error = s == 3 ? rearm_error_ : "drives: re-arm timed out";
+  return false;
+}
+
+void DriveLink::Run() {
+  RaiseThreadPriority(20);  // best effort; see realtime.h
+  double last = Now();
+  auto next = Clock::now();
+  while (running_) {
+    next +=
+        std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.period));
+    const double now = Now();
+    Cycle(now, now - last);
+    last = now;
+    if (hook_) hook_();
+    std::this_thread::sleep_until(next);
+    if (Clock::now() > next + std::chrono::milliseconds(50)) next = Clock::now();  // overrun
+  }
+}
+
+bool DriveLink::Cycle(double now, double dt) {
+  const DriveConfig& cfg = model_.drives;
+  const auto& ids = cfg.node_ids;
+  std::string error;
+
+  // Re-arm: fault reset and enable, from this thread, which owns the bus.
+  if (rearm_state_ == 1) {
+    bool ok = true;
+    for (int j = 0; j < 3 && ok; ++j) {
+      ok = bus_.EnableVelocityMode(static_cast<uint8_t>(ids[j]), MaxRpm(model_),
+                                   AccelRpmPerS(model_), &error);
+    }
+    std::lock_guard<std::mutex> lock(mu_);
+    if (ok) {
+      quick_stop_request_ = false;  // requested by the fault that is now reset
+      snap_.applied.setZero();
+      snap_.quick_stopped = false;
+      snap_.all_enabled = true;
+      requested_.setZero();
+      requested_at_s_ = now;
+      stalled_ = false;
+    } else {
+      rearm_error_ = error;
+    }
+    rearm_state_ = ok ? 2 : 3;
+  }
+
+  // Target: zero when held, stalled or quick-stopped; else the request clamped to the limit.
+  Vec3 target, applied, lengths;
+  bool stall_event = false;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    const bool stalled = now - requested_at_s_ > options_.stall_timeout;
+    stall_event = stalled && !stalled_ && !hold_;
+    stalled_ = stalled;
+    target = (hold_ || stalled || snap_.quick_stopped) ? Vec3::Zero() : requested_;
+    applied = snap_.applied;
+    lengths = snap_.lengths;
+  }
+  if (stall_event) {
+    Event(PlantFault::kBadCommand,
+          "planner stall: no command for " +
+              std::to_string(static_cast<int>(options_.stall_timeout * 1000)) +
+              " ms, ramping to zero",
+          now);
+  }
+  const double vmax = model_.limits.tendon_speed;
+  const double dv = cfg.max_accel * std::max(dt, 0.0);
+  const SegmentSpec& seg = model_.segments[0];
+  const double lookahead = 2 * std::max(dt, options_.period) + 0.02;
+  bool breach = false;
+  for (int j = 0; j < 3; ++j) {
+    const double t = std::clamp(target[j], -vmax, vmax);
+    applied[j] += std::clamp(t - applied[j], -dv, dv);  // slew limit, also the HOLD ramp
+    // Tendon limits, enforced here again: into a limit is zeroed, away from it allowed. The
+    // check looks ahead by two periods and the motor's response, so the arm stops at the limit.
+    const double ahead = lengths[j] + applied[j] * lookahead;
+    if ((ahead <= seg.MinLength() && applied[j] < 0) ||
+        (ahead >= seg.MaxLength() && applied[j] > 0)) {
+      applied[j] = 0;
+    }
+    if (lengths[j] < seg.MinLength() - options_.limit_margin ||
+        lengths[j] > seg.MaxLength() + options_.limit_margin) {
+      breach = true;
+    }
+  }
+  if (breach) {
+    Event(PlantFault::kLimit,
+          "drives: tendon lengths " + std::to_string(lengths[0]) + ", " +
+              std::to_string(lengths[1]) + ", " + std::to_string(lengths[2]) +
+              " m outside the hard limits",
+          now);
+    quick_stop_request_ = true;
+  }
+
+  // Quick stop (timeout, fault, e-stop, hard limit): every axis, latched until re-arm.
+  if (quick_stop_request_.exchange(false)) {
+    applied.setZero();
+    StopAllDrives();
+  }
+
+  // Setpoints out, encoders and statuswords in.
+  const double exchange_start = Now();
+  uint64_t sent = 0;
+  bool ok = true;
+  Vec3 counts;
+  for (int j = 0; j < 3 && ok; ++j) {
+    const auto node = static_cast<uint8_t>(ids[j]);
+    const int32_t rpm = TendonSpeedToRpm(cfg, applied[j]);
+    uint32_t c = 0;
+    uint16_t sw = 0;
+    ok = bus_.Write(node, kTargetVelocity, 0, static_cast<uint32_t>(rpm), &error) &&
+         bus_.Read(node, kPositionActual, 0, &c, &error) && bus_.Statusword(node, &sw, &error);
+    if (!ok) break;
+    ++sent;
+    counts[j] = static_cast<int32_t>(c);
+    if (StatusFault(sw)) {
+      uint32_t code = 0;
+      bus_.Read(node, kErrorCode, 0, &code, &error);
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "EPOS4 node %d: fault, statusword 0x%04X, error code 0x%04X",
+                    node, sw, code);
+      Event(PlantFault::kDriveFault, buf, now);
+      quick_stop_request_ = true;
+    }
+  }
+  if (!ok) {
+    Event(bus_.failure() == Epos4Bus::Failure::kTimeout ? PlantFault::kDriveTimeout
+                                                        : PlantFault::kDriveFault,
+          error, now);
+    quick_stop_request_ = true;
+  }
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    snap_.applied = applied;
+    snap_.motor_commands += sent;
+    if (ok) {
+      snap_.exchange_ms = (Now() - exchange_start) * 1e3;
+      snap_.exchange_max_ms = std::max(snap_.exchange_max_ms, snap_.exchange_ms);
+    }
+    if (ok) {
+      const double mpc = TendonMetersPerCount(cfg);
+      for (int j = 0; j < 3; ++j) {
+        snap_.lengths[j] = home_lengths_[j] + (counts[j] - home_counts_[j]) * mpc;
+      }
+      snap_.measured_at_s = now;
+    }
+    const bool zero = applied.isZero(0.0);
+    if (!zero) {
+      snap_.zero_since_s = -1;
+    } else if (snap_.zero_since_s < 0) {
+      snap_.zero_since_s = now;
+    }
+  }
+  // A fault found in this exchange stops the drives now, not a period later.
+  if (quick_stop_request_.exchange(false)) StopAllDrives();
+  return ok;
+}
+
+void DriveLink::StopAllDrives() {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    snap_.applied.setZero();
+    snap_.quick_stopped = true;
+    snap_.all_enabled = false;
+    if (snap_.zero_since_s < 0) snap_.zero_since_s = Now();
+  }
+  // Every drive gets its quick stop at once: a drive that does not answer must not hold up
+  // the others' for a full reply timeout each. Replies that come late are discarded before
+  // the next exchange, so that none is taken for another request's.
+  const double wait = std::min(model_.drives.reply_timeout, kQuickStopReplyWait);
+  bool late = false;
+  std::string error;
+  for (int j = 0; j < 3; ++j) {
+    const auto node = static_cast<uint8_t>(model_.drives.node_ids[j]);
+    if (!bus_.QuickStop(node, &error, wait) && bus_.failure() == Epos4Bus::Failure::kTimeout) {
+      late = true;
+    }
+  }
+  if (late) bus_.DiscardLateReplies(model_.drives.reply_timeout);
+}
+
+}  // namespace tendril::devices

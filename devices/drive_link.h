@@ -1,0 +1,99 @@
+// The drive side of PrototypePlant: a thread that owns the EPOS4 bus and, every period, turns
+// the requested tendon velocities into motor setpoints through the last line of defence:
+// velocity clamp, slew limit, HOLD ramp, planner-stall ramp, tendon limits (motion into a limit
+// zeroed, away allowed), quick stop on timeout, fault or e-stop. Then it reads positions and
+// statuswords back.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <functional>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "core/model/robot_model.h"
+#include "devices/epos4.h"
+#include "devices/tracker_link.h"
+
+namespace tendril::devices {
+
+struct DriveLinkOptions {
+  double period = 0.005;        // control period of the drive thread [s]
+  double stall_timeout = 0.1;   // no Command for this long -> ramp to zero [s]
+  double limit_margin = 0.002;  // beyond the tendon limit by this much -> quick stop [m]
+  // Tendon lengths at the encoder positions found by the first Start (homing) [m]; zero means
+  // the straight arm (every tendon at its normal length).
+  Vec3 home_lengths = Vec3::Zero();
+};
+
+class DriveLink {
+ public:
+  using Clock = std::chrono::steady_clock;
+  struct Snapshot {
+    Vec3 lengths = Vec3::Zero();  // measured tendon lengths [m]
+    Vec3 applied = Vec3::Zero();  // tendon velocities last sent [m/s]
+    double measured_at_s = -1;
+    bool all_enabled = false;
+    bool quick_stopped = false;
+    double zero_since_s = -1;  // applied velocities have been zero since then (-1: moving)
+    uint64_t motor_commands = 0;
+    double last_event_s = -1;
+    // The period's bus exchange (setpoint, encoder and statusword of every drive) [ms].
+    double exchange_ms = 0;
+    double exchange_max_ms = 0;  // the slowest complete exchange since Start
+  };
+
+  DriveLink(const RobotModel& model, DriveLinkOptions options, Clock::time_point t0);
+  ~DriveLink();
+  // Opens the bus, enables the three drives in profile velocity mode, reads the encoders
+  // (the first start defines the straight arm: every tendon at its normal length).
+  bool Start(const std::string& path, std::string* error);
+  // Ramps to zero, disables the drives (shutdown) and closes the bus.
+  void Stop();
+
+  // Tendon velocities wanted by the planner [m/s]; finite, already checked by the plant.
+  void SetRequested(const Vec3& v);
+  // While held the target is zero, whatever is requested.
+  void SetHold(bool on) { hold_ = on; }
+  void QuickStopAll() { quick_stop_request_ = true; }
+  // Fault reset and re-enable of every drive that is not enabled; waits for the thread.
+  bool Rearm(std::string* error);
+  Snapshot Get() const;
+  std::vector<LinkEvent> TakeEvents();
+  // Called once per drive period from the drive thread, without locks held.
+  void SetTickHook(std::function<void()> hook) { hook_ = std::move(hook); }
+
+ private:
+  void Run();
+  bool Cycle(double now, double dt);
+  // Quick stop of all three drives, from this thread (latched until re-arm).
+  void StopAllDrives();
+  // How long a quick stop waits for each drive's reply (a real EPOS4 answers in ~1 ms) [s].
+  static constexpr double kQuickStopReplyWait = 0.005;
+  void Event(PlantFault fault, const std::string& detail, double now);
+  double Now() const;
+
+  const RobotModel& model_;
+  const DriveLinkOptions options_;
+  const Clock::time_point t0_;
+  Epos4Bus bus_;
+  std::thread thread_;
+  std::function<void()> hook_;
+  std::atomic<bool> running_{false}, hold_{false}, quick_stop_request_{false};
+  std::atomic<int> rearm_state_{0};  // 0 idle, 1 requested, 2 done ok, 3 failed
+
+  mutable std::mutex mu_;
+  Snapshot snap_;
+  Vec3 requested_ = Vec3::Zero();
+  double requested_at_s_ = -1;
+  bool stalled_ = false;
+  std::vector<LinkEvent> events_;
+  std::string rearm_error_;
+  bool homed_ = false;
+  Vec3 home_counts_ = Vec3::Zero();
+  Vec3 home_lengths_ = Vec3::Zero();
+};
+
+}  // namespace tendril::devices

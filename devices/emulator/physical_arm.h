@@ -1,0 +1,56 @@
+// The emulated prototype's physics: a single-segment arm whose three tendons are wound on
+// motor pulleys (first-order motor velocity response), plus the obstacle that carries the
+// tracker's second coil. Thread-safe: both device emulators query and drive it.
+#pragma once
+
+#include <array>
+#include <chrono>
+#include <mutex>
+
+#include "core/base/types.h"
+#include "core/model/robot_model.h"
+
+namespace tendril::emulator {
+
+struct ArmTruth {
+  double time_s = 0;
+  std::array<double, 3> counts{};        // motor encoder positions [counts]
+  std::array<double, 3> velocity_rpm{};  // motor shaft speeds [rpm]
+  Vec3 tendons = Vec3::Zero();           // tendon lengths [m]
+  Vec3 tip = Vec3::Zero();               // tip position, world [m]
+  Vec3 tip_axis = Vec3::UnitZ();         // backbone tangent at the tip, world
+  Vec3 obstacle = Vec3::Zero();          // obstacle coil position, world [m]
+};
+
+class PhysicalArm {
+ public:
+  using Clock = std::chrono::steady_clock;
+
+  // Tendons start at `initial` lengths (encoder counts 0 there).
+  PhysicalArm(const RobotModel& model, const Vec3& initial, double motor_tau_s = 0.015);
+
+  // Advances the motors to now and returns the state.
+  ArmTruth Sample();
+  // Motor speed setpoint (what the drive's velocity loop tracks) [rpm]; i in 0..2.
+  void SetMotorSetpoint(int i, double rpm);
+  void SetObstacle(const Vec3& world, const Vec3& velocity = Vec3::Zero());
+  double Now() const;
+  const RobotModel& model() const { return model_; }
+
+ private:
+  void AdvanceLocked(Clock::time_point now);
+
+  const RobotModel model_;
+  const Vec3 initial_;
+  const double tau_;
+  const Clock::time_point t0_;
+  std::mutex mu_;
+  Clock::time_point last_;
+  std::array<double, 3> counts_{};
+  std::array<double, 3> rpm_{};
+  std::array<double, 3> setpoint_{};
+  Vec3 obstacle_ = Vec3(0.04, 0.0, 0.10);
+  Vec3 obstacle_velocity_ = Vec3::Zero();
+};
+
+}  // namespace tendril::emulator

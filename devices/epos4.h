@@ -1,0 +1,84 @@
+// Host client of maxon EPOS4 drives on one serial line (MAXON SERIAL V2, CiA 402): object
+// read/write by node id, the enable / quick stop / fault reset sequences, profile velocity
+// mode, and the unit conversions between tendons and motors. Not thread-safe: one thread owns
+// a bus.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "core/model/robot_model.h"
+#include "devices/msv2.h"
+#include "devices/serial_port.h"
+
+namespace tendril::devices {
+
+// CiA 402 objects used here (docs/docs/DEVICES.md).
+inline constexpr uint16_t kControlword = 0x6040;
+inline constexpr uint16_t kStatusword = 0x6041;
+inline constexpr uint16_t kModesOfOperation = 0x6060;
+inline constexpr uint16_t kTargetVelocity = 0x60FF;
+inline constexpr uint16_t kVelocityActual = 0x606C;
+inline constexpr uint16_t kPositionActual = 0x6064;
+inline constexpr uint16_t kProfileAcceleration = 0x6083;
+inline constexpr uint16_t kProfileDeceleration = 0x6084;
+inline constexpr uint16_t kQuickStopDeceleration = 0x6085;
+inline constexpr uint16_t kMaxProfileVelocity = 0x607F;
+inline constexpr uint16_t kAbortConnectionOption = 0x6007;
+inline constexpr uint16_t kErrorCode = 0x603F;
+inline constexpr int8_t kProfileVelocityMode = 3;
+
+inline bool StatusEnabled(uint16_t sw) { return (sw & 0x6F) == 0x27; }
+inline bool StatusQuickStop(uint16_t sw) { return (sw & 0x6F) == 0x07; }
+inline bool StatusFault(uint16_t sw) { return (sw & 0x4F) == 0x08; }
+
+// Tendon <-> motor units through gear ratio, pulley radius and encoder resolution.
+double TendonMetersPerCount(const DriveConfig& d);
+// Tendon speed [m/s] -> motor shaft speed [rpm] (the unit of 0x60FF), rounded.
+int32_t TendonSpeedToRpm(const DriveConfig& d, double meters_per_second);
+double RpmToTendonSpeed(const DriveConfig& d, double rpm);
+
+class Epos4Bus {
+ public:
+  enum class Failure { kNone, kTimeout, kLink, kAbort, kMalformed };
+
+  explicit Epos4Bus(double reply_timeout_s = 0.02) : timeout_s_(reply_timeout_s) {}
+  bool Open(const std::string& path, int baud, std::string* error);
+  void Close() { port_.Close(); }
+  bool is_open() const { return port_.is_open(); }
+
+  // One request and its reply. On failure *error names the node, object and what came back,
+  // and failure() says which kind.
+  bool Read(uint8_t node, uint16_t index, uint8_t sub, uint32_t* value, std::string* error);
+  bool Write(uint8_t node, uint16_t index, uint8_t sub, uint32_t value, std::string* error);
+  Failure failure() const { return failure_; }
+
+  // Profile velocity mode with the given limits, target 0, quick stop on host loss, then
+  // shutdown -> switch on -> enable; a faulted drive gets a fault reset first.
+  bool EnableVelocityMode(uint8_t node, uint32_t max_rpm, uint32_t accel_rpm_s, std::string* error);
+  // Controlword quick stop (0x02): the drive decelerates on its quick stop ramp. Its reply is
+  // awaited for at most `reply_wait_s` (0: the bus's reply timeout).
+  bool QuickStop(uint8_t node, std::string* error, double reply_wait_s = 0);
+  // Waits `seconds` and discards what arrives meanwhile: the late replies of requests that
+  // timed out, which would otherwise be read as the replies of the next ones.
+  void DiscardLateReplies(double seconds);
+  // Rising edge of controlword bit 7.
+  bool FaultReset(uint8_t node, std::string* error);
+  bool Statusword(uint8_t node, uint16_t* sw, std::string* error);
+
+  uint64_t transactions() const { return transactions_; }
+  uint64_t corrupt_replies() const { return decoder_.corrupt_frames(); }
+
+ private:
+  bool Transact(uint8_t opcode, const std::vector<uint8_t>& data, Msv2Frame* reply,
+                std::string* error);
+  std::string Name(uint8_t node, uint16_t index) const;
+
+  double timeout_s_;
+  SerialPort port_;
+  Msv2Decoder decoder_;
+  Failure failure_ = Failure::kNone;
+  uint64_t transactions_ = 0;
+};
+
+}  // namespace tendril::devices

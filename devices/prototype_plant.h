@@ -1,0 +1,89 @@
+// The connected prototype as a Plant (docs/ARCHITECTURE.md, Threads, docs/DEVICES.md, Fault table):
+// three EPOS4 drives pull the tendons, an Aurora measures the tip coil and the obstacle coil. Every
+// fault latches HOLD: tendon velocities ramp to zero at the drives' maximum deceleration, the
+// drives stay enabled (unless the fault needs a quick stop), the event is logged, and nothing moves
+// again until Rearm(). The watchdogs run in the drive thread too, so a stalled planner is covered.
+#pragma once
+
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "core/loop/plant.h"
+#include "core/model/robot_model.h"
+#include "devices/drive_link.h"
+#include "devices/tracker_link.h"
+
+namespace tendril::devices {
+
+struct PrototypePlantOptions {
+  std::string tracker_path;  // serial device of the Aurora (a pty for the emulator)
+  std::string motors_path;   // serial device of the EPOS4 line
+  NdiTrackerOptions tracker;
+  DriveLinkOptions drives;
+  double first_frame_timeout = 1.0;  // Start waits this long for a valid tip pose [s]
+};
+
+struct PlantEvent {
+  PlantFault fault = PlantFault::kNone;
+  std::string detail;
+  double detected_at_s = 0;  // plant clock
+  double hold_at_s = -1;     // velocities reached zero (-1: not yet)
+  bool caused_hold = false;  // the first event of a HOLD; later ones happened while held
+};
+
+struct LinkStats {
+  uint64_t tracker_frames = 0;
+  uint64_t crc_errors = 0;
+  uint64_t motor_commands = 0;
+  uint64_t reconnects = 0;
+  // Latency: the drive period's bus exchange (last, and slowest since start) and the age of the
+  // newest tracker pose when the stats were taken (-1: none yet) [ms].
+  double drive_exchange_ms = 0;
+  double drive_exchange_max_ms = 0;
+  double tracker_age_ms = -1;
+};
+
+class PrototypePlant : public Plant {
+ public:
+  PrototypePlant(const RobotModel& model, PrototypePlantOptions options);
+  ~PrototypePlant() override;
+
+  const char* Name() const override { return "prototype"; }
+  bool Start(std::string* error) override;
+  void Stop() override;
+  PlantStatus Read(PlantReading* reading) override;
+  PlantStatus Command(const VecQ& qdot, double dt) override;
+
+  // Operator re-arm: needs a valid tracker frame after the last fault and every drive enabled
+  // (fault reset done here). False with *error saying what is still wrong.
+  bool Rearm(std::string* error);
+  // Quick stop of all axes within one drive period, latched until Rearm().
+  void EStop();
+  bool held() const;
+  double Now() const;
+  std::vector<PlantEvent> events() const;
+  LinkStats stats() const;
+
+ private:
+  // Collects link events and checks the frame-age watchdog; latches HOLD.
+  void Monitor();
+  void Latch(PlantFault fault, const std::string& detail, double now);
+
+  const RobotModel model_;
+  const PrototypePlantOptions options_;
+  const std::chrono::steady_clock::time_point t0_;
+  std::unique_ptr<TrackerLink> tracker_;
+  std::unique_ptr<DriveLink> drives_;
+  bool started_ = false;
+
+  mutable std::mutex mu_;
+  bool held_ = false;
+  PlantStatus hold_status_;
+  std::vector<PlantEvent> events_;
+  int hold_event_ = -1;               // index of the event that caused the current HOLD
+  double fault_cleared_after_s_ = 0;  // re-arm needs a frame newer than this
+};
+
+}  // namespace tendril::devices

@@ -1,0 +1,230 @@
+#include "devices/tracker_link.h"
+
+#include <cmath>
+
+#include "devices/realtime.h"
+
+namespace tendril::devices {
+namespace {
+
+constexpr uint32_t kToolOk = kPortOccupied | kPortInitialized | kPortEnabled;
+
+// Why a tool's pose cannot be used, or "" if it can.
+std::string ToolProblem(const NdiTool* t, const char* name) {
+  if (t == nullptr) return std::string(name) + " coil absent from the frame";
+  if (t->missing) return std::string(name) + " coil MISSING";
+  if (t->disabled) return std::string(name) + " coil DISABLED";
+  if ((t->port_status & kToolOk) != kToolOk) {
+    return std::string(name) + " coil port status 0x" + Hex4(t->port_status & 0xFFFF);
+  }
+  if (t->port_status & (kPortOutOfVolume | kPortPartiallyOut)) {
+    return std::string(name) + " coil out of volume";
+  }
+  return "";
+}
+
+}  // namespace
+
+TrackerLink::TrackerLink(const RobotModel& model, NdiTrackerOptions options, Clock::time_point t0)
+    : model_(model), options_(options), t0_(t0), tracker_(options) {}
+
+TrackerLink::~TrackerLink() { Stop(); }
+
+double TrackerLink::Now() const {
+  return std::chrono::duration<double>(Clock::now() - t0_).count();
+}
+
+bool TrackerLink::Start(const std::string& path, std::string* error) {
+  path_ = path;
+  if (!tracker_.Connect(path, error)) return false;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    snap_.connected = true;
+  }
+  running_ = true;
+  thread_ = std::thread([this] { Run(); });
+  return true;
+}
+
+void TrackerLink::Stop() {
+  running_ = false;
+  if (thread_.joinable()) thread_.join();
+  tracker_.Disconnect();
+}
+
+TrackerLink::Snapshot TrackerLink::Get() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return snap_;
+}
+
+std::vector<LinkEvent> TrackerLink::TakeEvents() {
+  std::lock_guard<std::mutex> lock(mu_);
+  std::vector<LinkEvent> out;
+  out.swap(events_);
+  return out;
+}
+
+void TrackerLink::Event(PlantFault fault, const std::string& detail, double now) {
+  // Called with mu_ held.
+  snap_.valid = false;
+  snap_.last_event_s = now;
+  if (events_.size() < 64) events_.push_back({fault, detail, now});
+}
+
+void TrackerLink::Run() {
+  RaiseThreadPriority(20);  // best effort; see realtime.h
+  double backoff = 0.1;
+  double retry_at = 0;
+  int timeouts = 0;
+  while (running_) {
+    if (!tracker_.connected()) {
+      // Reconnect with backoff; resuming motion is the operator's decision, not ours.
+      const double now = Now();
+      if (now < retry_at) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+        continue;
+      }
+      std::string error;
+      const bool ok = tracker_.Connect(path_, &error);
+      std::lock_guard<std::mutex> lock(mu_);
+      snap_.connected = ok;
+      if (ok) {
+        ++snap_.reconnects;
+        have_frame_ = false;
+        jump_reference_ = false;
+        backoff = 0.1;
+      } else {
+        retry_at = Now() + backoff;
+        backoff = std::min(2.0, backoff * 2);
+      }
+      continue;
+    }
+    NdiFrame frame;
+    std::string detail;
+    int code = -1;
+    const auto result = tracker_.Poll(&frame, &detail, &code);
+    const double now = Now();
+    bool restart = false, drop = false;
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      if (result != NdiTracker::PollResult::kTimeout &&
+          result != NdiTracker::PollResult::kLinkDown) {
+        snap_.reply_at_s = now;
+        timeouts = 0;
+      }
+      switch (result) {
+        case NdiTracker::PollResult::kFrame:
+          consecutive_corrupt_ = 0;
+          OnFrame(frame, now);
+          break;
+        case NdiTracker::PollResult::kCorrupt:
+          ++snap_.corrupt;
+          if (++consecutive_corrupt_ >= 2) {
+            Event(
+                PlantFault::kTrackerInvalid,
+                std::to_string(consecutive_corrupt_) + " corrupt replies in a row, last: " + detail,
+                now);
+          }
+          break;
+        case NdiTracker::PollResult::kDeviceError:
+          Event(PlantFault::kTrackerInvalid, detail, now);
+          restart = true;
+          break;
+        case NdiTracker::PollResult::kTimeout:
+          // The frame-age watchdog reports the loss; after 3 silent polls re-initialize.
+          drop = ++timeouts >= 3;
+          break;
+        case NdiTracker::PollResult::kLinkDown:
+          Event(PlantFault::kTrackerLost, detail, now);
+          drop = true;
+          break;
+      }
+      if (drop) snap_.connected = false;
+    }
+    if (restart) {
+      std::string error;
+      if (!tracker_.RestartTracking(&error)) drop = true;
+    }
+    if (drop) {
+      tracker_.Disconnect();
+      retry_at = Now() + backoff;
+      timeouts = 0;
+      std::lock_guard<std::mutex> lock(mu_);
+      snap_.connected = false;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(4));
+  }
+}
+
+void TrackerLink::OnFrame(const NdiFrame& f, double now) {
+  // Called with mu_ held.
+  const auto& handles = tracker_.enabled_handles();
+  const TrackerConfig& cfg = model_.tracker;
+  if (cfg.tip_tool >= static_cast<int>(handles.size())) {
+    Event(PlantFault::kTrackerInvalid,
+          "tracker: only " + std::to_string(handles.size()) + " tools enabled, tip is tool " +
+              std::to_string(cfg.tip_tool),
+          now);
+    return;
+  }
+  const NdiTool* tip = f.Find(handles[cfg.tip_tool]);
+  const NdiTool* obstacle =
+      cfg.obstacle_tool >= 0 && cfg.obstacle_tool < static_cast<int>(handles.size())
+          ? f.Find(handles[cfg.obstacle_tool])
+          : nullptr;
+  // Frame counter: repeats are normal when polling faster than 40 Hz; going back is not.
+  const uint32_t number = tip != nullptr ? tip->frame : 0;
+  if (have_frame_ && number < last_frame_) {
+    Event(PlantFault::kTrackerStale,
+          "tracker: frame counter went back from " + std::to_string(last_frame_) + " to " +
+              std::to_string(number),
+          now);
+    last_frame_ = number;
+    return;
+  }
+  if (have_frame_ && number == last_frame_) return;
+  have_frame_ = true;
+  last_frame_ = number;
+  ++snap_.frames;
+  snap_.frame = number;
+  std::string problem = ToolProblem(tip, "tip");
+  if (problem.empty() && cfg.obstacle_tool >= 0) problem = ToolProblem(obstacle, "obstacle");
+  if (!problem.empty()) {
+    Event(PlantFault::kTrackerInvalid, "tracker frame " + std::to_string(number) + ": " + problem,
+          now);
+    return;
+  }
+  // Plausibility of the tip pose: finite, unit quaternion, small RMS, no jump.
+  const double qn = std::sqrt(tip->q[0] * tip->q[0] + tip->q[1] * tip->q[1] +
+                              tip->q[2] * tip->q[2] + tip->q[3] * tip->q[3]);
+  const Vec3 world = cfg.tracker_to_base * (tip->position_mm / 1000.0);
+  std::string implausible;
+  if (!world.allFinite() || !std::isfinite(qn) || !std::isfinite(tip->rms_mm)) {
+    implausible = "non-finite pose";
+  } else if (std::abs(qn - 1) > 0.01) {
+    implausible = "quaternion norm " + std::to_string(qn);
+  } else if (tip->rms_mm > cfg.max_rms_mm) {
+    implausible = "RMS error " + std::to_string(tip->rms_mm) + " mm";
+  } else if (jump_reference_ && (world - snap_.tip).norm() > cfg.max_jump) {
+    implausible = "jump of " + std::to_string((world - snap_.tip).norm() * 1000) + " mm";
+  }
+  if (!implausible.empty()) {
+    snap_.valid = false;
+    if (++consecutive_implausible_ >= 2) {
+      Event(PlantFault::kTrackerInvalid,
+            "tracker frame " + std::to_string(number) +
+                ": implausible tip pose twice: " + implausible,
+            now);
+    }
+    return;
+  }
+  consecutive_implausible_ = 0;
+  jump_reference_ = true;
+  snap_.valid = true;
+  snap_.pose_at_s = now;
+  snap_.tip = world;
+  snap_.obstacle_valid = obstacle != nullptr && obstacle->valid;
+  if (snap_.obstacle_valid) snap_.obstacle = cfg.tracker_to_base * (obstacle->position_mm / 1000.0);
+}
+
+}  // namespace tendril::devices

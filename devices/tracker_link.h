@@ -1,0 +1,74 @@
+// The tracker side of PrototypePlant: a thread that owns the NdiTracker, polls BX, checks every
+// frame (CRC, frame counter, tool status, plausibility) and reconnects with backoff when the
+// link is lost. It reports poses and fault events; it never decides about motion.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "core/loop/plant.h"
+#include "core/model/robot_model.h"
+#include "devices/ndi_tracker.h"
+
+namespace tendril::devices {
+
+struct LinkEvent {
+  PlantFault fault = PlantFault::kNone;
+  std::string detail;
+  double at_s = 0;  // plant clock
+};
+
+class TrackerLink {
+ public:
+  using Clock = std::chrono::steady_clock;
+  struct Snapshot {
+    bool connected = false;
+    bool valid = false;      // latest accepted pose is usable
+    double pose_at_s = -1;   // arrival of the newest accepted frame
+    double reply_at_s = -1;  // arrival of the newest reply of any kind
+    double last_event_s = -1;
+    uint32_t frame = 0;
+    Vec3 tip = Vec3::Zero();  // world [m]
+    bool obstacle_valid = false;
+    Vec3 obstacle = Vec3::Zero();
+    uint64_t frames = 0, corrupt = 0, reconnects = 0;
+  };
+
+  TrackerLink(const RobotModel& model, NdiTrackerOptions options, Clock::time_point t0);
+  ~TrackerLink();
+  // Connects (synchronously) and starts polling.
+  bool Start(const std::string& path, std::string* error);
+  void Stop();
+  Snapshot Get() const;
+  // Events since the last call.
+  std::vector<LinkEvent> TakeEvents();
+
+ private:
+  void Run();
+  void OnFrame(const NdiFrame& f, double now);
+  void Event(PlantFault fault, const std::string& detail, double now);
+  double Now() const;
+
+  const RobotModel& model_;
+  const NdiTrackerOptions options_;
+  const Clock::time_point t0_;
+  std::string path_;
+  NdiTracker tracker_;  // owned by the thread once started
+  std::thread thread_;
+  std::atomic<bool> running_{false};
+
+  mutable std::mutex mu_;
+  Snapshot snap_;
+  std::vector<LinkEvent> events_;
+  bool have_frame_ = false;
+  uint32_t last_frame_ = 0;
+  int consecutive_corrupt_ = 0;
+  int consecutive_implausible_ = 0;
+  bool jump_reference_ = false;  // snap_.tip may be used for the jump check
+};
+
+}  // namespace tendril::devices

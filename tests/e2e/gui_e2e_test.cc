@@ -1,0 +1,445 @@
+// End to end under Xvfb: the real binary, real X events through GLFW (xdotool), and the app's
+// own session record (--dump-state). Drags obstacle 0 of A1 next to the arm, checks that it
+// ended where the drop pixel projects back to, and that the planner reacted.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+#include <chrono>
+#include <cstdlib>
+#include <fstream>
+#include <functional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "app/gui/picking.h"
+#include "core/record/recording.h"
+#include "platform/png_io.h"
+
+namespace tendril::app {
+namespace {
+
+using namespace std::chrono_literals;
+
+bool Have(const std::string& tool) {
+  return std::system(("command -v " + tool + " >/dev/null 2>&1").c_str()) == 0;
+}
+
+bool Exists(const std::string& path) {
+  struct stat st;
+  return stat(path.c_str(), &st) == 0;
+}
+
+// fork + exec with extra environment; returns the child's pid.
+pid_t Spawn(const std::vector<std::string>& argv, const std::vector<std::string>& env,
+            const std::string& log) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    for (const std::string& e : env) putenv(const_cast<char*>(e.c_str()));
+    if (!log.empty()) {
+      freopen(log.c_str(), "w", stderr);
+      freopen(log.c_str(), "a", stdout);
+    }
+    std::vector<char*> args;
+    for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    execvp(args[0], args.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+// Waits for `pid` up to `timeout`; returns its exit code, or -1 (killed) on timeout.
+int WaitExit(pid_t pid, std::chrono::milliseconds timeout) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  int status = 0;
+  while (std::chrono::steady_clock::now() < end) {
+    if (waitpid(pid, &status, WNOHANG) == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : -2;
+    std::this_thread::sleep_for(20ms);
+  }
+  kill(pid, SIGKILL);
+  waitpid(pid, &status, 0);
+  return -1;
+}
+
+bool WaitUntil(const std::function<bool()>& pred, std::chrono::milliseconds timeout) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < end) {
+    if (pred()) return true;
+    std::this_thread::sleep_for(50ms);
+  }
+  return pred();
+}
+
+YAML::Node ReadState(const std::string& path) {
+  try {
+    return YAML::LoadFile(path);  // JSON is YAML
+  } catch (const std::exception&) {
+    return YAML::Node();
+  }
+}
+
+Vec3 V3(const YAML::Node& n) {
+  return Vec3(n[0].as<double>(), n[1].as<double>(), n[2].as<double>());
+}
+
+ViewProjection ViewOf(const YAML::Node& state) {
+  ViewProjection vp;
+  const YAML::Node v = state["view"];
+  vp.width = v["width"].as<int>();
+  vp.height = v["height"].as<int>();
+  for (int i = 0; i < 16; ++i) {
+    vp.view(i / 4, i % 4) = v["view"][i].as<double>();
+    vp.projection(i / 4, i % 4) = v["projection"][i].as<double>();
+  }
+  return vp;
+}
+
+class GuiE2eTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!Have("Xvfb")) GTEST_SKIP() << "Xvfb is not installed (Debian package xvfb)";
+    if (!Have("xdotool")) GTEST_SKIP() << "xdotool is not installed (Debian package xdotool)";
+    char tmpl[] = "/tmp/tendril-e2e-XXXXXX";
+    dir_ = mkdtemp(tmpl);
+    // A free display number: no socket and no lock file.
+    for (int n = 91; n < 160; ++n) {
+      if (!Exists("/tmp/.X11-unix/X" + std::to_string(n)) &&
+          !Exists("/tmp/.X" + std::to_string(n) + "-lock")) {
+        display_ = ":" + std::to_string(n);
+        socket_ = "/tmp/.X11-unix/X" + std::to_string(n);
+        break;
+      }
+    }
+    ASSERT_FALSE(display_.empty());
+    xvfb_ = Spawn({"Xvfb", display_, "-screen", "0", "1280x800x24", "-nolisten", "tcp"}, {},
+                  dir_ + "/xvfb.log");
+    ASSERT_TRUE(WaitUntil([&] { return Exists(socket_); }, 10s)) << "Xvfb did not start";
+  }
+  void TearDown() override {
+    if (app_ > 0) WaitExit(app_, 100ms);
+    if (xvfb_ > 0) {
+      kill(xvfb_, SIGTERM);
+      WaitExit(xvfb_, 5s);
+    }
+    // Keep the logs and the state dump of a failure; tidy up after a pass.
+    if (!dir_.empty() && !HasFailure()) std::system(("rm -rf " + dir_).c_str());
+  }
+  // Runs xdotool on the test's display.
+  int Xdo(const std::string& args) {
+    return std::system(
+        ("export DISPLAY=" + display_ + "; xdotool " + args + " >/dev/null 2>&1").c_str());
+  }
+  // The first output line of xdotool (e.g. a window id).
+  std::string XdoOut(const std::string& args) {
+    FILE* p =
+        popen(("export DISPLAY=" + display_ + "; xdotool " + args + " 2>/dev/null").c_str(), "r");
+    if (!p) return "";
+    char buf[128] = "";
+    if (!fgets(buf, sizeof buf, p)) buf[0] = 0;
+    pclose(p);
+    std::string out = buf;
+    while (!out.empty() && (out.back() == '\n' || out.back() == ' ')) out.pop_back();
+    return out;
+  }
+
+  std::string dir_, display_, socket_;
+  pid_t xvfb_ = -1, app_ = -1;
+};
+
+TEST_F(GuiE2eTest, DragObstacleWithRealXEvents) {
+  const std::string state = dir_ + "/state.json";
+  const std::string record = dir_ + "/session.trec";
+  app_ = Spawn({TENDRIL_BINARY, "gui", "--scenario", "a1-moving-obstacles", "--dump-state", state,
+                "--record", record, "--size", "1280x800"},
+               {"DISPLAY=" + display_, "XDG_CONFIG_HOME=" + dir_, "ASAN_OPTIONS=detect_leaks=0"},
+               dir_ + "/app.log");
+  ASSERT_TRUE(WaitUntil([&] { return Exists(state); }, 30s)) << "no state dump; see " << dir_;
+  const std::string win = XdoOut("search --sync --name Tendril");
+  ASSERT_FALSE(win.empty()) << "no Tendril window on " << display_;
+  Xdo("mousemove 640 780");  // over the window (keyboard focus follows the pointer)
+  Xdo("windowfocus --sync " + win);
+
+  // Front view (key 1) and pause (key p), so the obstacle holds still while we aim.
+  Xdo("key 1");
+  Xdo("key p");
+  YAML::Node s0;
+  ASSERT_TRUE(WaitUntil(
+      [&] {
+        s0 = ReadState(state);
+        return s0 && s0["paused"].as<bool>(false);
+      },
+      10s))
+      << "the app did not pause; log in " << dir_;
+  std::this_thread::sleep_for(700ms);  // a fresh record with the front view
+  s0 = ReadState(state);
+  const ViewProjection vp = ViewOf(s0);
+  const Vec3 c0 = V3(s0["obstacles"][0]["center"]);
+  const Vec3 tip0 = V3(s0["tip"]);
+  const double t0 = s0["time_s"].as<double>();
+
+  // Aim: the point of obstacle 0's view plane nearest the tip, 20 mm to the right on screen.
+  const Vec3 f = ViewForward(vp);
+  const Vec3 right = vp.view.block<1, 3>(0, 0).transpose();
+  const Vec3 aim = tip0 - (tip0 - c0).dot(f) * f + 0.02 * right;
+  const Vec2 press = *ProjectToPixel(vp, c0);
+  const Vec2 drop = *ProjectToPixel(vp, aim);
+  const int px = static_cast<int>(std::lround(press.x())),
+            py = static_cast<int>(std::lround(press.y()));
+  const int dx = static_cast<int>(std::lround(drop.x())),
+            dy = static_cast<int>(std::lround(drop.y()));
+
+  // Real X events: move, press, move in steps, release.
+  Xdo("mousemove --window " + win + " " + std::to_string(px) + " " + std::to_string(py));
+  std::this_thread::sleep_for(300ms);
+  Xdo("mousedown 1");
+  std::this_thread::sleep_for(300ms);
+  for (int i = 1; i <= 8; ++i) {
+    const int x = px + (dx - px) * i / 8, y = py + (dy - py) * i / 8;
+    Xdo("mousemove --window " + win + " " + std::to_string(x) + " " + std::to_string(y));
+    std::this_thread::sleep_for(80ms);
+  }
+  std::this_thread::sleep_for(300ms);
+  Xdo("mouseup 1");
+  std::this_thread::sleep_for(700ms);
+  const YAML::Node s1 = ReadState(state);
+  ASSERT_TRUE(s1["drops"] && s1["drops"].size() >= 1) << "no drop recorded; log in " << dir_;
+
+  // Resume; let the planner react for a while; quit with Ctrl+Q.
+  Xdo("key p");
+  // Watch the planner for two seconds: the strongest repulsion any record shows.
+  double max_repulsion = 0;
+  int max_active = 0;
+  const auto watch_end = std::chrono::steady_clock::now() + 2000ms;
+  while (std::chrono::steady_clock::now() < watch_end) {
+    const YAML::Node r = ReadState(state);
+    if (r && r["psp_repulsion_max_mps"]) {
+      max_repulsion = std::max(max_repulsion, r["psp_repulsion_max_mps"].as<double>(0));
+      max_active = std::max(max_active, r["active_repulsions"].as<int>(0));
+    }
+    std::this_thread::sleep_for(100ms);
+  }
+  Xdo("key ctrl+q");
+  const int rc = WaitExit(app_, 15s);
+  app_ = -1;
+  EXPECT_EQ(rc, 0) << "log in " << dir_;
+  const YAML::Node s2 = ReadState(state);
+  ASSERT_TRUE(s2);
+
+  // The drop: obstacle 0, at the pixel xdotool released, on the view plane through its start.
+  const YAML::Node d = s1["drops"][0];
+  EXPECT_EQ(d["kind"].as<std::string>(), "obstacle");
+  EXPECT_EQ(d["index"].as<int>(), 0);
+  EXPECT_NEAR(d["drop_pixel"][0].as<double>(), dx, 1.0);
+  EXPECT_NEAR(d["drop_pixel"][1].as<double>(), dy, 1.0);
+  const Ray ray = PixelRay(vp, Vec2(dx, dy));
+  const std::optional<double> t = RayPlane(ray, c0, f);
+  ASSERT_TRUE(t);
+  const Vec3 expected = ray.At(*t);
+  const Vec3 dropped = V3(d["center"]);
+  EXPECT_LT((dropped - expected).norm(), 1.5e-3)
+      << "dropped " << dropped.transpose() << " expected " << expected.transpose();
+  // While paused the planner holds it there (time did not move between press and drop).
+  EXPECT_NEAR(d["time_s"].as<double>(), t0, 1e-9);
+  const Vec3 held = V3(s1["obstacles"][0]["center"]);
+  EXPECT_LT((held - dropped).norm(), 1e-9);
+
+  // After resuming, it moves on from the drop with its velocity, and the arm gets out of the way.
+  const double t2 = s2["time_s"].as<double>();
+  ASSERT_GT(t2, t0 + 0.5);
+  const Vec3 v = V3(s2["obstacles"][0]["velocity"]);
+  EXPECT_LT((V3(s2["obstacles"][0]["center"]) - (dropped + (t2 - t0) * v)).norm(), 1e-6);
+  EXPECT_GT((V3(s2["tip"]) - tip0).norm(), 5e-4) << "the tip did not move away";
+  EXPECT_GT(max_repulsion, 0.0) << "no PSP felt the dropped obstacle";
+  EXPECT_GT(max_active, 0);
+
+  // The session's recording holds the drag as an event and the obstacle where it was dropped.
+  const Recording rec = LoadRecording(record);
+  // One drag, two events: where it started and where it was dropped, not one per frame.
+  int drags = 0, drops = 0;
+  for (const RecordedEvent& e : rec.events) {
+    drags += e.kind == "drag";
+    drops += e.kind == "obstacles";
+  }
+  EXPECT_EQ(drags, 1);
+  EXPECT_EQ(drops, 1);
+  ASSERT_FALSE(rec.cycles.empty());
+  double best = 1e9;
+  for (const RecordedCycle& c : rec.cycles) {
+    if (std::abs(c.time - t0) < 0.0015 && !c.obstacles.empty()) {
+      best = std::min(best, (c.obstacles[0].center - dropped).norm());
+    }
+  }
+  EXPECT_LT(best, 1e-6) << "the recording does not show the obstacle at its drop";
+}
+
+// A GUI session recorded with --record replays in the window: the playhead shows the recorded
+// cycles bit for bit, steps and jumps to events with real key presses, and plays.
+TEST_F(GuiE2eTest, RecordedGuiSessionReplaysOnATimeline) {
+  const std::string record = dir_ + "/session.trec";
+  const std::string gui_state = dir_ + "/gui.json";
+  const std::vector<std::string> env = {"DISPLAY=" + display_, "XDG_CONFIG_HOME=" + dir_,
+                                        "ASAN_OPTIONS=detect_leaks=0"};
+  // 1. A GUI session with two events from the keyboard: pause (p) and resume (p).
+  app_ = Spawn({TENDRIL_BINARY, "gui", "--scenario", "a1-moving-obstacles", "--record", record,
+                "--dump-state", gui_state, "--size", "1280x800"},
+               env, dir_ + "/gui.log");
+  ASSERT_TRUE(WaitUntil([&] { return Exists(gui_state); }, 30s)) << "no GUI; see " << dir_;
+  std::string win = XdoOut("search --sync --name Tendril");
+  ASSERT_FALSE(win.empty());
+  Xdo("mousemove 640 400");
+  Xdo("windowfocus --sync " + win);
+  std::this_thread::sleep_for(1500ms);
+  Xdo("key p");
+  std::this_thread::sleep_for(500ms);
+  Xdo("key p");
+  std::this_thread::sleep_for(1000ms);
+  Xdo("key ctrl+q");
+  ASSERT_EQ(WaitExit(app_, 20s), 0) << "the GUI did not quit; log in " << dir_;
+  app_ = -1;
+  const Recording rec = LoadRecording(record);
+  ASSERT_GT(rec.cycles.size(), 1200u) << "log in " << dir_;
+  size_t pause_cycle = 0;
+  for (const RecordedEvent& e : rec.events) {
+    if (e.kind == "pause") pause_cycle = e.cycle_index;
+  }
+  ASSERT_GT(pause_cycle, 0u) << "no pause event in the recording";
+  // The planner re-run on the recorded inputs gives what it gave during the session, to the bit.
+  const std::string verify = dir_ + "/verify.json";
+  const int verify_rc = std::system(
+      (std::string(TENDRIL_BINARY) + " replay " + record + " --verify > " + verify + " 2>&1")
+          .c_str());
+  EXPECT_EQ(WEXITSTATUS(verify_rc), 0) << "see " << verify;
+  const YAML::Node v = ReadState(verify);
+  EXPECT_EQ(v["mismatches"].as<long long>(-1), 0) << "see " << verify;
+  EXPECT_EQ(v["cycles"].as<size_t>(0), rec.cycles.size());
+
+  // 2. Replay it, paused at 0.5 s.
+  const std::string state = dir_ + "/replay.json";
+  const std::string shot = dir_ + "/replay.png";
+  app_ = Spawn({TENDRIL_BINARY, "replay", record, "--paused", "--at", "0.5", "--dump-state", state,
+                "--size", "1280x800", "--screenshot-at", "1.5:" + shot},
+               env, dir_ + "/replay.log");
+  auto state_at = [&](const std::function<bool(const YAML::Node&)>& pred, YAML::Node* out) {
+    return WaitUntil(
+        [&] {
+          *out = ReadState(state);
+          return *out && (*out)["cycle"] && pred(*out);
+        },
+        15s);
+  };
+  // The cycle under the playhead is the recorded one, bit for bit.
+  auto expect_exact = [&](const YAML::Node& s) {
+    const size_t i = s["cycle"].as<size_t>();
+    ASSERT_LT(i, rec.cycles.size());
+    const RecordedCycle& c = rec.cycles[i];
+    EXPECT_EQ(s["time_s"].as<double>(), c.time);
+    ASSERT_EQ(s["q"].size(), static_cast<size_t>(c.q.size()));
+    for (int k = 0; k < c.q.size(); ++k) EXPECT_EQ(s["q"][k].as<double>(), c.q[k]) << k;
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(s["tip"][k].as<double>(), c.tip[k]);
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(s["target"][k].as<double>(), c.target[k]);
+  };
+  const size_t start = static_cast<size_t>(std::llround(0.5 / rec.header.dt));
+  YAML::Node s;
+  ASSERT_TRUE(state_at([&](const YAML::Node& n) { return n["frames"].as<long long>() > 2; }, &s))
+      << "no replay window; log in " << dir_;
+  EXPECT_EQ(s["cycle"].as<size_t>(), start);
+  EXPECT_FALSE(s["playing"].as<bool>());
+  EXPECT_EQ(s["cycles"].as<size_t>(), rec.cycles.size());
+  expect_exact(s);
+
+  win = XdoOut("search --sync --name 'Tendril replay'");
+  ASSERT_FALSE(win.empty());
+  Xdo("mousemove 640 300");  // over the 3-D view, not a panel
+  Xdo("windowfocus --sync " + win);
+  // Three single steps forward, one back.
+  for (int i = 0; i < 3; ++i) {
+    Xdo("key Right");
+    std::this_thread::sleep_for(150ms);
+  }
+  Xdo("key Left");
+  ASSERT_TRUE(
+      state_at([&](const YAML::Node& n) { return n["cycle"].as<size_t>() == start + 2; }, &s))
+      << "steps did not land on cycle " << start + 2 << "; at " << s["cycle"].as<size_t>(0);
+  expect_exact(s);
+  // The next event after 0.5 s is the pause.
+  size_t next_event = rec.cycles.size() - 1;
+  for (const RecordedEvent& e : rec.events) {
+    if (e.cycle_index > start + 2) next_event = std::min(next_event, e.cycle_index);
+  }
+  Xdo("key Next");
+  ASSERT_TRUE(
+      state_at([&](const YAML::Node& n) { return n["cycle"].as<size_t>() == next_event; }, &s))
+      << "Page Down did not jump to the event at cycle " << next_event;
+  expect_exact(s);
+  // No cycles run while paused: pause and resume share the cycle; the later one is current.
+  EXPECT_EQ(next_event, pause_cycle);
+  EXPECT_EQ(s["event"].as<std::string>(""), "resume") << s["event"];
+  // Play: the playhead moves on, still on recorded cycles; End and Home.
+  Xdo("key space");
+  ASSERT_TRUE(state_at(
+      [&](const YAML::Node& n) {
+        return n["playing"].as<bool>() && n["cycle"].as<size_t>() > next_event + 50;
+      },
+      &s))
+      << "playing did not advance";
+  expect_exact(s);
+  Xdo("key space");
+  Xdo("key End");
+  ASSERT_TRUE(state_at(
+      [&](const YAML::Node& n) {
+        return !n["playing"].as<bool>() && n["cycle"].as<size_t>() == rec.cycles.size() - 1;
+      },
+      &s));
+  expect_exact(s);
+  Xdo("key Home");
+  ASSERT_TRUE(state_at([&](const YAML::Node& n) { return n["cycle"].as<size_t>() == 0; }, &s));
+  expect_exact(s);
+  // A click on the scrub bar a quarter along goes there (the slider's grab is a few pixels
+  // wide, hence the tolerance).
+  const YAML::Node bar = s["scrub_bar"];
+  const double x0 = bar[0].as<double>(), y0 = bar[1].as<double>(), x1 = bar[2].as<double>(),
+               y1 = bar[3].as<double>();
+  ASSERT_GT(x1 - x0, 200) << "no scrub bar in the dump";
+  const int cx = static_cast<int>(x0 + 0.25 * (x1 - x0)), cy = static_cast<int>((y0 + y1) / 2);
+  Xdo("mousemove --window " + win + " " + std::to_string(cx) + " " + std::to_string(cy));
+  std::this_thread::sleep_for(200ms);
+  Xdo("click 1");
+  const double quarter = 0.25 * static_cast<double>(rec.cycles.size());
+  ASSERT_TRUE(state_at(
+      [&](const YAML::Node& n) {
+        return std::abs(n["cycle"].as<double>() - quarter) < 0.03 * rec.cycles.size();
+      },
+      &s))
+      << "the click did not scrub to a quarter; at cycle " << s["cycle"].as<size_t>(0) << " of "
+      << rec.cycles.size();
+  expect_exact(s);
+
+  // The screenshot shows the arm over the timeline: not blank, the panel's dark and the
+  // arm's colours both present.
+  ASSERT_TRUE(WaitUntil([&] { return Exists(shot); }, 10s)) << "no screenshot";
+  Xdo("key ctrl+q");
+  EXPECT_EQ(WaitExit(app_, 20s), 0) << "the replay did not quit; log in " << dir_;
+  app_ = -1;
+  render::Image img;
+  std::string error;
+  ASSERT_TRUE(ReadPng(shot, &img, &error)) << error;
+  ASSERT_EQ(img.width, 1280);
+  int distinct = 0;
+  std::vector<bool> seen(1 << 12, false);
+  for (int i = 0; i < img.width * img.height; ++i) {
+    const uint8_t* p = &img.rgba[4 * i];
+    const int key = (p[0] >> 4) << 8 | (p[1] >> 4) << 4 | (p[2] >> 4);
+    if (!seen[key]) seen[key] = true, ++distinct;
+  }
+  EXPECT_GT(distinct, 40) << "the replay screenshot is nearly flat";
+}
+
+}  // namespace
+}  // namespace tendril::app
