@@ -89,6 +89,12 @@ void GlfwWindow::SwapBuffers() { glfwSwapBuffers(window_); }
 bool GlfwWindow::ShouldClose() const { return glfwWindowShouldClose(window_); }
 void GlfwWindow::RequestClose() { glfwSetWindowShouldClose(window_, GLFW_TRUE); }
 
+bool GlfwWindow::MakeCurrent() {
+  if (!window_) return false;
+  glfwMakeContextCurrent(window_);
+  return true;
+}
+
 int GlfwWindow::width() const {
   int w = 0, h = 0;
   glfwGetFramebufferSize(window_, &w, &h);

@@ -9,6 +9,8 @@
 #include <optional>
 #include <string>
 
+#include "platform/gl_context.h"
+
 struct GLFWwindow;
 
 namespace tendril::app {
@@ -63,11 +65,11 @@ struct JoystickState {
   int num_axes = 0;
 };
 
-class GlfwWindow {
+class GlfwWindow : public GlContext {
  public:
   // Opens the window, makes its context current, loads glad. Null with *error on failure.
   static std::unique_ptr<GlfwWindow> Create(const WindowOptions& options, std::string* error);
-  ~GlfwWindow();
+  ~GlfwWindow() override;
   GlfwWindow(const GlfwWindow&) = delete;
   GlfwWindow& operator=(const GlfwWindow&) = delete;
 
@@ -80,9 +82,10 @@ class GlfwWindow {
   void SwapBuffers();
   bool ShouldClose() const;
   void RequestClose();
+  bool MakeCurrent() override;
   // Framebuffer size [px].
-  int width() const;
-  int height() const;
+  int width() const override;
+  int height() const override;
   // Seconds on GLFW's monotonic clock.
   double Time() const;
 
@@ -94,7 +97,7 @@ class GlfwWindow {
   bool AltDown() const;
   std::optional<JoystickState> Joystick() const;
   // "GL_RENDERER, GL_VERSION".
-  std::string Description() const;
+  std::string Description() const override;
 
  private:
   GlfwWindow() = default;

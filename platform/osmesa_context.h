@@ -6,24 +6,26 @@
 #include <string>
 #include <vector>
 
+#include "platform/gl_context.h"
+
 struct osmesa_context;  // OSMesaContext from GL/osmesa.h, kept out of this header
 
 namespace tendril::app {
 
-class OsMesaContext {
+class OsMesaContext : public GlContext {
  public:
   // Creates a width x height context, makes it current and loads glad through
   // OSMesaGetProcAddress. Null with *error on failure.
   static std::unique_ptr<OsMesaContext> Create(int width, int height, std::string* error);
-  ~OsMesaContext();
+  ~OsMesaContext() override;
   OsMesaContext(const OsMesaContext&) = delete;
   OsMesaContext& operator=(const OsMesaContext&) = delete;
 
-  bool MakeCurrent();
-  int width() const { return width_; }
-  int height() const { return height_; }
+  bool MakeCurrent() override;
+  int width() const override { return width_; }
+  int height() const override { return height_; }
   // "renderer, GL version" of the context, for logs.
-  std::string Description() const;
+  std::string Description() const override;
 
  private:
   OsMesaContext() = default;

@@ -14,7 +14,7 @@
 
 namespace tendril::app {
 
-class OsMesaContext;
+class GlContext;
 class ImGuiLayer;
 
 struct ScreenshotOptions {
@@ -46,7 +46,7 @@ class HeadlessRenderer {
  private:
   HeadlessRenderer() = default;
   ScreenshotOptions options_;
-  std::unique_ptr<OsMesaContext> context_;
+  std::unique_ptr<GlContext> context_;  // an OSMesa buffer (platform/osmesa_context.h)
   std::unique_ptr<render::Renderer> renderer_;
   std::unique_ptr<ImGuiLayer> imgui_;
   double last_frame_ms_ = 0;
