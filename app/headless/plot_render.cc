@@ -58,73 +58,89 @@ void DrawDashed(ImDrawList* dl, ImVec2 a, ImVec2 b, ImU32 col, float th, float* 
   }
 }
 
-void DrawPlot(const PlotSpec& p, const Fonts& fonts, int w, int h) {
-  ImDrawList* dl = ImGui::GetBackgroundDrawList();
-  const ImU32 black = IM_COL32(20, 20, 20, 255), grey = IM_COL32(225, 225, 225, 255);
-  // Data range over every series and reference line, with a margin.
+constexpr ImU32 kBlack = IM_COL32(20, 20, 20, 255);
+constexpr ImU32 kGrey = IM_COL32(225, 225, 225, 255);
+
+// The axes box in pixels and the data range it shows.
+struct PlotFrame {
   double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+  float left = 0, right = 0, top = 0, bottom = 0;
+  float X(double x) const {
+    return static_cast<float>(left + (x - x0) / (x1 - x0) * (right - left));
+  }
+  float Y(double y) const {
+    return static_cast<float>(bottom - (y - y0) / (y1 - y0) * (bottom - top));
+  }
+};
+
+// Data range over every series and reference line, with a margin; equal_aspect keeps the same
+// metres per pixel on both axes.
+PlotFrame FitFrame(const PlotSpec& p, int w, int h) {
+  PlotFrame f;
   for (const PlotSeries& s : p.series) {
     for (size_t i = 0; i < s.x.size(); ++i) {
       if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
-      x0 = std::min(x0, s.x[i]), x1 = std::max(x1, s.x[i]);
-      y0 = std::min(y0, s.y[i]), y1 = std::max(y1, s.y[i]);
+      f.x0 = std::min(f.x0, s.x[i]), f.x1 = std::max(f.x1, s.x[i]);
+      f.y0 = std::min(f.y0, s.y[i]), f.y1 = std::max(f.y1, s.y[i]);
     }
   }
-  for (const PlotReference& r : p.references) y0 = std::min(y0, r.y), y1 = std::max(y1, r.y);
-  if (!(x1 > x0)) x0 -= 1, x1 += 1;
-  if (!(y1 > y0)) y0 -= 1, y1 += 1;
-  const double ym = 0.06 * (y1 - y0);
-  y0 -= ym, y1 += ym;
+  for (const PlotReference& r : p.references)
+    f.y0 = std::min(f.y0, r.y), f.y1 = std::max(f.y1, r.y);
+  if (!(f.x1 > f.x0)) f.x0 -= 1, f.x1 += 1;
+  if (!(f.y1 > f.y0)) f.y0 -= 1, f.y1 += 1;
+  const double ym = 0.06 * (f.y1 - f.y0);
+  f.y0 -= ym, f.y1 += ym;
 
-  const float left = 0.12f * w, right = w - 0.04f * w, top = 0.11f * h, bottom = h - 0.13f * h;
-  if (p.equal_aspect) {  // same metres per pixel on both axes
-    const double sx = (x1 - x0) / (right - left), sy = (y1 - y0) / (bottom - top);
+  f.left = 0.12f * w, f.right = w - 0.04f * w, f.top = 0.11f * h, f.bottom = h - 0.13f * h;
+  if (p.equal_aspect) {
+    const double sx = (f.x1 - f.x0) / (f.right - f.left), sy = (f.y1 - f.y0) / (f.bottom - f.top);
     if (sx > sy) {
-      const double c = 0.5 * (y0 + y1), half = 0.5 * sx * (bottom - top);
-      y0 = c - half, y1 = c + half;
+      const double c = 0.5 * (f.y0 + f.y1), half = 0.5 * sx * (f.bottom - f.top);
+      f.y0 = c - half, f.y1 = c + half;
     } else {
-      const double c = 0.5 * (x0 + x1), half = 0.5 * sy * (right - left);
-      x0 = c - half, x1 = c + half;
+      const double c = 0.5 * (f.x0 + f.x1), half = 0.5 * sy * (f.right - f.left);
+      f.x0 = c - half, f.x1 = c + half;
     }
   }
-  auto X = [&](double x) {
-    return static_cast<float>(left + (x - x0) / (x1 - x0) * (right - left));
-  };
-  auto Y = [&](double y) {
-    return static_cast<float>(bottom - (y - y0) / (y1 - y0) * (bottom - top));
-  };
+  return f;
+}
 
-  // Grid, ticks and their labels.
-  const auto xt = NiceTicks(x0, x1, 7), yt = NiceTicks(y0, y1, 6);
-  ImGui::PushFont(fonts.label);
+// Grid, ticks and their labels.
+void DrawGrid(ImDrawList* dl, const PlotFrame& f) {
+  const auto xt = NiceTicks(f.x0, f.x1, 7), yt = NiceTicks(f.y0, f.y1, 6);
   for (double t : xt) {
-    dl->AddLine(ImVec2(X(t), top), ImVec2(X(t), bottom), grey);
-    dl->AddLine(ImVec2(X(t), bottom), ImVec2(X(t), bottom + 6), black, 1.5f);
+    dl->AddLine(ImVec2(f.X(t), f.top), ImVec2(f.X(t), f.bottom), kGrey);
+    dl->AddLine(ImVec2(f.X(t), f.bottom), ImVec2(f.X(t), f.bottom + 6), kBlack, 1.5f);
     const std::string s = TickLabel(t, xt.size() > 1 ? xt[1] - xt[0] : 1);
     const ImVec2 sz = ImGui::CalcTextSize(s.c_str());
-    dl->AddText(ImVec2(X(t) - sz.x / 2, bottom + 9), black, s.c_str());
+    dl->AddText(ImVec2(f.X(t) - sz.x / 2, f.bottom + 9), kBlack, s.c_str());
   }
   for (double t : yt) {
-    dl->AddLine(ImVec2(left, Y(t)), ImVec2(right, Y(t)), grey);
-    dl->AddLine(ImVec2(left - 6, Y(t)), ImVec2(left, Y(t)), black, 1.5f);
+    dl->AddLine(ImVec2(f.left, f.Y(t)), ImVec2(f.right, f.Y(t)), kGrey);
+    dl->AddLine(ImVec2(f.left - 6, f.Y(t)), ImVec2(f.left, f.Y(t)), kBlack, 1.5f);
     const std::string s = TickLabel(t, yt.size() > 1 ? yt[1] - yt[0] : 1);
     const ImVec2 sz = ImGui::CalcTextSize(s.c_str());
-    dl->AddText(ImVec2(left - 10 - sz.x, Y(t) - sz.y / 2), black, s.c_str());
+    dl->AddText(ImVec2(f.left - 10 - sz.x, f.Y(t) - sz.y / 2), kBlack, s.c_str());
   }
-  // Reference lines.
+}
+
+// Reference lines (dashed), labelled at the left end: the legend sits in the top right corner.
+void DrawReferences(ImDrawList* dl, const PlotSpec& p, const PlotFrame& f) {
   for (const PlotReference& r : p.references) {
     float phase = 0;
-    DrawDashed(dl, ImVec2(left, Y(r.y)), ImVec2(right, Y(r.y)), IM_COL32(120, 120, 120, 255), 1.5f,
-               &phase);
-    // At the left end: the legend sits in the top right corner.
-    dl->AddText(ImVec2(left + 6, Y(r.y) - 20), IM_COL32(90, 90, 90, 255), r.label.c_str());
+    DrawDashed(dl, ImVec2(f.left, f.Y(r.y)), ImVec2(f.right, f.Y(r.y)),
+               IM_COL32(120, 120, 120, 255), 1.5f, &phase);
+    dl->AddText(ImVec2(f.left + 6, f.Y(r.y) - 20), IM_COL32(90, 90, 90, 255), r.label.c_str());
   }
-  // Series, clipped to the axes box.
-  dl->PushClipRect(ImVec2(left, top), ImVec2(right, bottom), true);
+}
+
+// Series, clipped to the axes box, then the box.
+void DrawSeries(ImDrawList* dl, const PlotSpec& p, const PlotFrame& f) {
+  dl->PushClipRect(ImVec2(f.left, f.top), ImVec2(f.right, f.bottom), true);
   for (const PlotSeries& s : p.series) {
     float phase = 0;
     for (size_t i = 1; i < s.x.size(); ++i) {
-      const ImVec2 a(X(s.x[i - 1]), Y(s.y[i - 1])), b(X(s.x[i]), Y(s.y[i]));
+      const ImVec2 a(f.X(s.x[i - 1]), f.Y(s.y[i - 1])), b(f.X(s.x[i]), f.Y(s.y[i]));
       if (s.dashed)
         DrawDashed(dl, a, b, s.color, 2.2f, &phase);
       else
@@ -132,25 +148,21 @@ void DrawPlot(const PlotSpec& p, const Fonts& fonts, int w, int h) {
     }
   }
   dl->PopClipRect();
-  dl->AddRect(ImVec2(left, top), ImVec2(right, bottom), black, 0, 0, 1.5f);
-  // Axis labels.
-  const ImVec2 xs = ImGui::CalcTextSize(p.x_label.c_str());
-  dl->AddText(ImVec2((left + right) / 2 - xs.x / 2, h - 0.055f * h - xs.y / 2), black,
-              p.x_label.c_str());
-  dl->AddText(ImVec2(8, top - ImGui::GetFontSize() - 8), black, p.y_label.c_str());
-  // Legend, top right inside the axes.
-  float ly = top + 10;
+  dl->AddRect(ImVec2(f.left, f.top), ImVec2(f.right, f.bottom), kBlack, 0, 0, 1.5f);
+}
+
+// Legend, top right inside the axes: a sample of each labelled series' line and its label.
+void DrawLegend(ImDrawList* dl, const PlotSpec& p, const PlotFrame& f) {
+  float ly = f.top + 10;
   float lw = 0;
   for (const PlotSeries& s : p.series) lw = std::max(lw, ImGui::CalcTextSize(s.label.c_str()).x);
-  const float lx = right - lw - 60;
+  const float lx = f.right - lw - 60;
   int entries = 0;
   for (const PlotSeries& s : p.series) entries += !s.label.empty();
   if (entries) {
-    dl->AddRectFilled(ImVec2(lx - 8, ly - 4),
-                      ImVec2(right - 8, ly + entries * (ImGui::GetFontSize() + 6) + 2),
-                      IM_COL32(255, 255, 255, 230));
-    dl->AddRect(ImVec2(lx - 8, ly - 4),
-                ImVec2(right - 8, ly + entries * (ImGui::GetFontSize() + 6) + 2), grey);
+    const ImVec2 a(lx - 8, ly - 4), b(f.right - 8, ly + entries * (ImGui::GetFontSize() + 6) + 2);
+    dl->AddRectFilled(a, b, IM_COL32(255, 255, 255, 230));
+    dl->AddRect(a, b, kGrey);
   }
   for (const PlotSeries& s : p.series) {
     if (s.label.empty()) continue;
@@ -160,13 +172,28 @@ void DrawPlot(const PlotSpec& p, const Fonts& fonts, int w, int h) {
       DrawDashed(dl, ImVec2(lx, cy), ImVec2(lx + 36, cy), s.color, 2.2f, &phase);
     else
       dl->AddLine(ImVec2(lx, cy), ImVec2(lx + 36, cy), s.color, 2.2f);
-    dl->AddText(ImVec2(lx + 44, ly), black, s.label.c_str());
+    dl->AddText(ImVec2(lx + 44, ly), kBlack, s.label.c_str());
     ly += ImGui::GetFontSize() + 6;
   }
+}
+
+void DrawPlot(const PlotSpec& p, const Fonts& fonts, int w, int h) {
+  ImDrawList* dl = ImGui::GetBackgroundDrawList();
+  const PlotFrame f = FitFrame(p, w, h);
+  ImGui::PushFont(fonts.label);
+  DrawGrid(dl, f);
+  DrawReferences(dl, p, f);
+  DrawSeries(dl, p, f);
+  // Axis labels.
+  const ImVec2 xs = ImGui::CalcTextSize(p.x_label.c_str());
+  dl->AddText(ImVec2((f.left + f.right) / 2 - xs.x / 2, h - 0.055f * h - xs.y / 2), kBlack,
+              p.x_label.c_str());
+  dl->AddText(ImVec2(8, f.top - ImGui::GetFontSize() - 8), kBlack, p.y_label.c_str());
+  DrawLegend(dl, p, f);
   ImGui::PopFont();
   ImGui::PushFont(fonts.title);
   const ImVec2 ts = ImGui::CalcTextSize(p.title.c_str());
-  dl->AddText(ImVec2((left + right) / 2 - ts.x / 2, 0.035f * h), black, p.title.c_str());
+  dl->AddText(ImVec2((f.left + f.right) / 2 - ts.x / 2, 0.035f * h), kBlack, p.title.c_str());
   ImGui::PopFont();
 }
 
