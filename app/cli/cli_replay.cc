@@ -175,6 +175,11 @@ int Verify(const std::string& file, const Recording& rec, const std::vector<Scen
   return kExitFault;
 }
 
+int ReplayWindow(const ReplayOptions& opt, const TimedScreenshot& shot, const Recording& rec,
+                 const std::vector<Scenario>& scenarios);
+int ReplayFrames(const ReplayOptions& opt, const Recording& rec,
+                 const std::vector<Scenario>& scenarios);
+
 int Replay(const ReplayOptions& opt) {
   Recording rec;
   std::vector<Scenario> scenarios;
@@ -187,16 +192,7 @@ int Replay(const ReplayOptions& opt) {
     return kExitUsage;
   }
   if (!opt.info && opt.screenshots.empty() && !opt.headless && HaveDisplay()) {
-    ReplayGuiOptions g = opt.gui;
-    g.screenshot_at = shot;
-    std::string error;
-    if (!ParseSize(opt.size, &g.width, &g.height, &error)) {
-      std::cerr << "tendril replay: " << error << "\n";
-      return kExitUsage;
-    }
-    g.file = opt.file;
-    g.vsync = !opt.no_vsync;
-    return RunReplayGui(rec, scenarios, g);
+    return ReplayWindow(opt, shot, rec, scenarios);
   }
   if (opt.info || opt.screenshots.empty()) {
     PrintInfo(rec, scenarios);
@@ -207,6 +203,28 @@ int Replay(const ReplayOptions& opt) {
     }
     if (opt.screenshots.empty()) return kExitOk;
   }
+  return ReplayFrames(opt, rec, scenarios);
+}
+
+// The timeline window (app/replay).
+int ReplayWindow(const ReplayOptions& opt, const TimedScreenshot& shot, const Recording& rec,
+                 const std::vector<Scenario>& scenarios) {
+  ReplayGuiOptions g = opt.gui;
+  g.screenshot_at = shot;
+  std::string error;
+  if (!ParseSize(opt.size, &g.width, &g.height, &error)) {
+    std::cerr << "tendril replay: " << error << "\n";
+    return kExitUsage;
+  }
+  g.file = opt.file;
+  g.vsync = !opt.no_vsync;
+  return RunReplayGui(rec, scenarios, g);
+}
+
+// --screenshots DIR: a headless frame every --every recorded seconds, each cycle drawn with its
+// part's robot and meshes.
+int ReplayFrames(const ReplayOptions& opt, const Recording& rec,
+                 const std::vector<Scenario>& scenarios) {
   ScreenshotOptions so;
   std::string error;
   if (!ParseSize(opt.size, &so.width, &so.height, &error)) {

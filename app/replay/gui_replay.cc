@@ -21,9 +21,10 @@
 namespace tendril::app {
 namespace {
 
-constexpr double kDumpPeriod = 0.2;   // state dump [wall s]
-constexpr size_t kTrailStride = 20;   // cycles between target-trail points
-constexpr int kOverviewPoints = 600;  // samples of the whole-recording plots
+constexpr double kDumpPeriod = 0.2;     // state dump [wall s]
+constexpr size_t kTrailStride = 20;     // cycles between target-trail points
+constexpr int kOverviewPoints = 600;    // samples of the whole-recording plots
+constexpr float kTimelineHeight = 225;  // the timeline window at the bottom [px]
 
 // The recording's events on the timeline, at the first cycle after each.
 std::vector<TimelineEvent> TimelineEvents(const Recording& rec) {
@@ -58,6 +59,12 @@ class ReplayApp {
   void Frame();
   void HandleKeys();
   void DrawTimeline();
+  void DrawTransport();
+  void DrawScrubBar();
+  void DrawOverviewPlots();
+  void DrawEventList();
+  // x [px] of a cycle on the scrub bar drawn last.
+  float ScrubX(size_t cycle) const;
   void DrawInfo(const RecordedCycle& c, const Scenario& sc);
   SceneInputs InputsAt(size_t cycle, const Scenario& sc) const;
   void Screenshot(const std::string& path);
@@ -206,7 +213,7 @@ void ReplayApp::HandleKeys() {
 
 void ReplayApp::DrawTimeline() {
   const ImGuiViewport* vp = ImGui::GetMainViewport();
-  const float height = 225;
+  const float height = kTimelineHeight;
   ImGui::SetNextWindowPos(ImVec2(vp->Pos.x + 8, vp->Pos.y + vp->Size.y - height - 8),
                           ImGuiCond_Always);
   ImGui::SetNextWindowSize(ImVec2(vp->Size.x - 16, height), ImGuiCond_Always);
@@ -214,6 +221,15 @@ void ReplayApp::DrawTimeline() {
   ImGui::Begin("Timeline", nullptr,
                ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize |
                    ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoCollapse);
+  DrawTransport();
+  DrawScrubBar();
+  DrawOverviewPlots();
+  DrawEventList();
+  ImGui::End();
+}
+
+// Start, previous event, step, play/pause, step, next event, end; the speed; where we are.
+void ReplayApp::DrawTransport() {
   // A button with its tooltip, the next item on the same line.
   auto button = [](const char* label, const char* tip) {
     const bool pressed = ImGui::Button(label);
@@ -246,8 +262,17 @@ void ReplayApp::DrawTimeline() {
   const RecordedCycle& c = rec_.cycles[timeline_.cycle()];
   ImGui::Text("cycle %zu / %zu   t = %.3f s   %s", timeline_.cycle() + 1, timeline_.num_cycles(),
               c.time, timeline_.playing() ? "PLAYING" : "PAUSED");
+}
 
-  // The scrub bar over the whole recording, with a tick per event.
+float ReplayApp::ScrubX(size_t cycle) const {
+  const float grab = ImGui::GetStyle().GrabMinSize;
+  const double f =
+      timeline_.num_cycles() > 1 ? static_cast<double>(cycle) / (timeline_.num_cycles() - 1) : 0.0;
+  return scrub_bar_[0] + grab / 2 + static_cast<float>(f) * (scrub_bar_[2] - scrub_bar_[0] - grab);
+}
+
+// The scrub bar over the whole recording, with a tick per event (red: faults).
+void ReplayApp::DrawScrubBar() {
   double pos = timeline_.position();
   const double lo = 0, hi = std::max(timeline_.last_position(), 1e-9);
   ImGui::SetNextItemWidth(-1);
@@ -258,30 +283,26 @@ void ReplayApp::DrawTimeline() {
   scrub_bar_[0] = bar_min.x, scrub_bar_[1] = bar_min.y, scrub_bar_[2] = bar_max.x,
   scrub_bar_[3] = bar_max.y;
   ImDrawList* dl = ImGui::GetWindowDrawList();
-  const float grab = ImGui::GetStyle().GrabMinSize;
-  auto x_of = [&](size_t cycle) {
-    const double f = timeline_.num_cycles() > 1
-                         ? static_cast<double>(cycle) / (timeline_.num_cycles() - 1)
-                         : 0.0;
-    return bar_min.x + grab / 2 + static_cast<float>(f) * (bar_max.x - bar_min.x - grab);
-  };
   for (const TimelineEvent& e : timeline_.events()) {
     const bool fault = e.label.rfind("fault", 0) == 0;
-    const float x = x_of(e.cycle);
+    const float x = ScrubX(e.cycle);
     dl->AddLine(ImVec2(x, bar_min.y), ImVec2(x, bar_min.y + 5),
                 fault ? IM_COL32(255, 80, 60, 255) : IM_COL32(255, 210, 80, 255), 2);
   }
+}
 
-  // Whole-recording plots with the playhead: where things happen at a glance.
+// Whole-recording plots with the playhead: where things happen at a glance.
+void ReplayApp::DrawOverviewPlots() {
+  ImDrawList* dl = ImGui::GetWindowDrawList();
   const float plot_w = (ImGui::GetContentRegionAvail().x - 8) * 0.5f;
+  const float bar_w = scrub_bar_[2] - scrub_bar_[0];
   auto plot = [&](const char* label, const char* id, const std::vector<float>& v) {
     ImGui::BeginGroup();
     ImGui::TextDisabled("%s", label);
     ImGui::PlotLines(id, v.data(), static_cast<int>(v.size()), 0, nullptr, FLT_MAX, FLT_MAX,
                      ImVec2(plot_w, 40));
     const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
-    const float x =
-        a.x + (x_of(timeline_.cycle()) - bar_min.x) / (bar_max.x - bar_min.x) * (b.x - a.x);
+    const float x = a.x + (ScrubX(timeline_.cycle()) - scrub_bar_[0]) / bar_w * (b.x - a.x);
     dl->AddLine(ImVec2(x, a.y), ImVec2(x, b.y), IM_COL32(255, 255, 255, 200), 1.5f);
     ImGui::EndGroup();
   };
@@ -290,8 +311,10 @@ void ReplayApp::DrawTimeline() {
   ImGui::SameLine();
   plot("tip error [mm]", "##tip", overview_tip_mm_);
   ImGui::PopID();
+}
 
-  // The events: click one to go there.
+// The events: click one to go there; the current one stays in view as the playhead passes.
+void ReplayApp::DrawEventList() {
   ImGui::BeginChild("events", ImVec2(0, 0), true);
   const int current = timeline_.CurrentEvent();
   for (size_t i = 0; i < timeline_.events().size(); ++i) {
@@ -299,18 +322,20 @@ void ReplayApp::DrawTimeline() {
     char line[320];
     std::snprintf(line, sizeof line, "%8.3f s  %s##%zu", e.time, e.label.c_str(), i);
     if (ImGui::Selectable(line, static_cast<int>(i) == current)) timeline_.SeekCycle(e.cycle);
-    // Keep the current event in view as the playhead passes events.
     if (static_cast<int>(i) == current && current != scrolled_to_) ImGui::SetScrollHereY(0.5f);
   }
   scrolled_to_ = current;
   if (timeline_.events().empty()) ImGui::TextDisabled("no events recorded");
   ImGui::EndChild();
-  ImGui::End();
 }
 
 void ReplayApp::DrawInfo(const RecordedCycle& c, const Scenario& sc) {
   ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
   ImGui::SetNextWindowSize(ImVec2(350, 556), ImGuiCond_FirstUseEver);
+  // Never over the timeline, whatever the window's height.
+  const float free_height = ImGui::GetMainViewport()->Size.y - kTimelineHeight - 24;
+  ImGui::SetNextWindowSizeConstraints(ImVec2(200, std::min(100.0f, free_height)),
+                                      ImVec2(FLT_MAX, std::max(100.0f, free_height)));
   ImGui::Begin("Recording");
   ImGui::Text("%s", options_.file.c_str());
   ImGui::TextDisabled("%s", rec_.header.build.c_str());
