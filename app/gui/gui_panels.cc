@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <cstring>
 
+#include "core/planner/param_table.h"
+
 namespace tendril::app {
 namespace {
 
@@ -173,82 +175,67 @@ void GuiPanels::DrawScenario(const Snapshot& s, PanelActions* out) {
   Tip("Save what is on screen (arm state, target, obstacles, parameters) as a scenario file");
 }
 
+namespace {
+
+// One row of the planner table (core/planner/param_table.h) as its widget, with the row's
+// tooltip; true if the operator changed it.
+bool DrawParamRow(const ParamRow& row, PlannerParams* p) {
+  const ParamGui& g = row.gui;
+  const char* label = g.label ? g.label : row.name;
+  bool changed = false;
+  switch (row.kind) {
+    case ParamKind::kReal: {
+      double shown = g.scale * (p->*row.real);
+      changed = DragDouble(label, &shown, g.speed, g.lo, g.hi, g.format, row.tooltip);
+      if (changed) p->*row.real = shown / g.scale;
+      return changed;
+    }
+    case ParamKind::kInteger:
+      changed = ImGui::SliderInt(label, &(p->*row.integer), static_cast<int>(g.lo),
+                                 static_cast<int>(g.hi));
+      break;
+    case ParamKind::kChoice: {
+      const ParamChoice& c = *row.choice;
+      int index = c.get(*p);
+      if (c.checkbox) {
+        bool on = index == 1;
+        changed = ImGui::Checkbox(c.checkbox, &on);
+        index = on ? 1 : 0;
+      } else {
+        const std::vector<const char*>& names = c.labels.empty() ? c.names : c.labels;
+        changed = ImGui::Combo(label, &index, names.data(), static_cast<int>(names.size()));
+      }
+      if (changed) c.set(p, index);
+      break;
+    }
+  }
+  Tip(row.tooltip);
+  return changed;
+}
+
+bool DrawParamSection(GuiSection section, PlannerParams* p) {
+  bool changed = false;
+  for (const ParamRow& row : PlannerParamTable()) {
+    if (row.gui.section == section) changed |= DrawParamRow(row, p);
+  }
+  return changed;
+}
+
+}  // namespace
+
 void GuiPanels::DrawPlanner(const Snapshot& s, PanelActions* out) {
   // Edit a local copy; follow the planner's values while the operator is not editing.
   if (params_idle_frames_ > 30 || s.scenario.get() == nullptr) params_ = s.params;
   ++params_idle_frames_;
   PlannerParams p = params_;
-  bool changed = false;
-
-  int method = static_cast<int>(p.method);
-  const char* methods[] = {"pf (paper)", "hardlimit", "nullspace"};
-  if (ImGui::Combo("planner", &method, methods, 3)) {
-    p.method = static_cast<PlannerMethod>(method);
-    changed = true;
-  }
-  Tip("pf: the paper's potential fields with the actuator-space limit field (eqs. 7-15).\n"
-      "hardlimit: eqs. 7-10 with tendon lengths clamped at (1 +- zeta) L.\n"
-      "nullspace: obstacle and limit avoidance in the null space of the tip task (ref. [16]).");
-  changed |= DragDouble("k", &p.k, 0.01, 0.0, 50.0, "%.3f",
-                        "Attractive gain k [1/s], eq. 7: v_att = -k (x_e - x_d).\n"
-                        "Table I: 5.0 (simulation), 0.1 (experiment).");
-  double eta_e7 = p.eta * 1e7;
-  if (DragDouble("eta x1e-7", &eta_e7, 0.01, 0.0, 100.0, "%.3f",
-                 "Repulsive gain eta [m^3/s], eq. 8: v_ab = eta (1/rho - 1/rho0) / rho^2 n.\n"
-                 "Table I: 3e-7 (simulation), 2e-9 (experiment).")) {
-    p.eta = eta_e7 * 1e-7;
-    changed = true;
-  }
-  changed |= DragDouble("rho0 [m]", &p.rho0, 0.0005, 0.001, 0.2, "%.4f",
-                        "Influence distance rho0 of an obstacle, eq. 8: no repulsion beyond it.\n"
-                        "Table I: 0.025 m.");
-  changed |= DragDouble("sigma", &p.sigma, 0.001, 0.0, 1.0, "%.5f",
-                        "Gain sigma of the mechanical-limit field in actuator space, eq. 11:\n"
-                        "qdot_lim = -2 sigma / (zeta^2 L^2) (l - L). Table I: 0.04167.");
-  changed |= DragDouble("mu [1/m]", &p.mu, 0.01, 0.0, 100.0, "%.3f",
-                        "Weight constant mu of w(x) = 1 - exp(-mu |x_e - x_d|), eq. 13: the limit\n"
-                        "field fades out as the tip reaches the target. Table I: 2.5.");
-  changed |=
-      DragDouble("zeta", &p.zeta, 0.005, 0.0, 0.9, "%.3f",
-                 "Tendon strain limit zeta: tendons stay inside (1 +- zeta) L (eqs. 11-12).\n"
-                 "0 uses the robot file's max_strain. Table I: 0.3.");
-  changed |= ImGui::SliderInt("PSPs/segment", &p.psp_per_segment, 1, 10);
-  Tip("Points subjected to potential per segment, at xi = 1/m, ..., 1 (the tip is one).\n"
-      "Table I: 3 per segment (simulation), tip only (experiment).");
-  changed |= DragDouble("damping", &p.damping, 0.0005, 0.0, 0.5, "%.4f",
-                        "Largest damping lambda of the damped least-squares J^+ used near\n"
-                        "singular J J^T (eqs. 9-10 use the plain pseudo-inverse).");
+  bool changed = DrawParamSection(GuiSection::kPaper, &p);
   ImGui::Text("w(x) = %.3f   cond(J J^T) = %.1f   lambda = %.4f", s.w, s.tip_condition,
               s.tip_damping);
 
   // Whole-body options (beyond the paper; defaults reproduce it).
   ImGui::Separator();
   ImGui::TextDisabled("whole body (beyond the paper)");
-  int from = p.distance_from == DistanceFrom::kSurface ? 1 : 0;
-  const char* froms[] = {"backbone (paper)", "surface"};
-  if (ImGui::Combo("distance from", &from, froms, 2)) {
-    p.distance_from = from ? DistanceFrom::kSurface : DistanceFrom::kBackbone;
-    changed = true;
-  }
-  Tip("rho measured from the backbone (the paper) or from the arm's surface\n"
-      "(backbone distance minus the body radius) to the obstacle's surface.");
-  bool closest = p.psp_mode == PspMode::kClosest;
-  if (ImGui::Checkbox("closest-point PSPs", &closest)) {
-    p.psp_mode = closest ? PspMode::kClosest : PspMode::kFixed;
-    changed = true;
-  }
-  Tip("Adds, per segment and obstacle in reach, the closest point of the segment's arc\n"
-      "as an extra PSP, so obstacles cannot slip between the fixed PSPs.");
-  changed |= DragDouble("slowdown clearance [m]", &p.slowdown_clearance, 0.0005, 0.0, 0.1, "%.4f",
-                        "Below this surface clearance, in the direction of motion, the goal\n"
-                        "velocity is scaled down (never when moving away). 0 = off.");
-  bool circulate = p.escape == EscapeMode::kCirculate;
-  if (ImGui::Checkbox("escape local minima (circulate)", &circulate)) {
-    p.escape = circulate ? EscapeMode::kCirculate : EscapeMode::kNone;
-    changed = true;
-  }
-  Tip("When the tip stalls against an obstacle (a local minimum of the field), slide\n"
-      "around the obstacle's surface instead of waiting.");
+  changed |= DrawParamSection(GuiSection::kWholeBody, &p);
   ImGui::Text("slowdown x%.2f   local minimum: %s%s   events %lld", s.slowdown_scale,
               s.local_minimum ? "YES" : "no", s.escaping ? " (escaping)" : "",
               s.local_minimum_events);

@@ -8,6 +8,7 @@
 
 #include "core/model/closest_point.h"
 #include "core/planner/local_minimum.h"
+#include "core/planner/param_table.h"
 
 namespace tendril {
 namespace {
@@ -65,45 +66,11 @@ void SetWholeBodyMode(PlannerParams* p) {
 
 std::string DescribeParamChanges(const PlannerParams& a, const PlannerParams& b) {
   std::string out;
-  auto add = [&out](const char* name, const std::string& from, const std::string& to) {
-    if (from == to) return;
-    out += (out.empty() ? "" : ", ") + std::string(name) + " " + from + " -> " + to;
-  };
-  auto num = [](double v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.6g", v);
-    return std::string(buf);
-  };
-  add("method", PlannerMethodName(a.method), PlannerMethodName(b.method));
-  const std::pair<const char*, double PlannerParams::*> numbers[] = {
-      {"k", &PlannerParams::k},
-      {"eta", &PlannerParams::eta},
-      {"rho0", &PlannerParams::rho0},
-      {"sigma", &PlannerParams::sigma},
-      {"mu", &PlannerParams::mu},
-      {"zeta", &PlannerParams::zeta},
-      {"damping", &PlannerParams::damping},
-      {"damping_threshold", &PlannerParams::damping_threshold},
-      {"rho_floor", &PlannerParams::rho_floor},
-      {"slowdown_clearance", &PlannerParams::slowdown_clearance},
-      {"slowdown_min_scale", &PlannerParams::slowdown_min_scale},
-      {"escape_speed", &PlannerParams::escape_speed},
-      {"escape_window", &PlannerParams::escape_window},
-      {"escape_progress", &PlannerParams::escape_progress},
-      {"escape_stall_ratio", &PlannerParams::escape_stall_ratio},
-      {"escape_goal_tolerance", &PlannerParams::escape_goal_tolerance},
-      {"escape_timeout", &PlannerParams::escape_timeout},
-  };
-  for (const auto& [name, field] : numbers) {
-    if (a.*field != b.*field) add(name, num(a.*field), num(b.*field));
+  for (const ParamRow& row : PlannerParamTable()) {
+    if (row.Same(a, b)) continue;
+    out += (out.empty() ? "" : ", ") + std::string(row.name) + " " + row.Short(a) + " -> " +
+           row.Short(b);
   }
-  add("psp_per_segment", std::to_string(a.psp_per_segment), std::to_string(b.psp_per_segment));
-  auto from = [](DistanceFrom d) { return d == DistanceFrom::kSurface ? "surface" : "backbone"; };
-  add("distance_from", from(a.distance_from), from(b.distance_from));
-  auto mode = [](PspMode m) { return m == PspMode::kClosest ? "closest" : "fixed"; };
-  add("psp_mode", mode(a.psp_mode), mode(b.psp_mode));
-  auto esc = [](EscapeMode e) { return e == EscapeMode::kCirculate ? "circulate" : "none"; };
-  add("escape", esc(a.escape), esc(b.escape));
   return out.empty() ? "no change" : out;
 }
 

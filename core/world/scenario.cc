@@ -7,10 +7,12 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <sstream>
 
 #include "core/base/yaml_reader.h"
 #include "core/model/kinematics.h"
+#include "core/planner/param_table.h"
 
 namespace tendril {
 namespace {
@@ -22,70 +24,54 @@ bool FileExists(const std::string& p) {
 
 Vec3 ToVec3(const std::array<double, 3>& a) { return Vec3(a[0], a[1], a[2]); }
 
+// The keys of the planner section, or of its map `group` (nullptr: the section itself).
+std::vector<std::string> PlannerKeys(const char* group) {
+  std::vector<std::string> keys;
+  for (const ParamRow& row : PlannerParamTable()) {
+    const char* key = group ? (row.group && !std::strcmp(row.group, group) ? row.key : nullptr)
+                            : (row.group ? row.group : row.key);
+    if (key && std::find(keys.begin(), keys.end(), key) == keys.end()) keys.push_back(key);
+  }
+  return keys;
+}
+
+// One row of the planner table from map `m` (the planner section or one of its maps).
+void ParsePlannerRow(const YamlReader& r, const YAML::Node& m, const ParamRow& row,
+                     PlannerParams* p) {
+  const YAML::Node v = m[row.key];
+  if (!v) return;
+  if (row.kind == ParamKind::kChoice) {
+    const std::string name = r.String(m, row.key);
+    if (!row.SetChoice(name, p)) {
+      const std::string allowed = "'" + std::string(row.key) + "' must be " + row.ChoiceList();
+      if (row.choice->noun)
+        r.Fail(v, "unknown " + std::string(row.choice->noun) + " '" + name + "': " + allowed);
+      r.Fail(v, allowed + ", got '" + name + "'");
+    }
+    return;
+  }
+  const double x = row.kind == ParamKind::kReal ? r.Number(m, row.key) : r.Integer(m, row.key, 0);
+  if (!row.InRange(x)) r.Fail(v, row.RangeMessage() + ", got " + v.Scalar());
+  if (row.kind == ParamKind::kReal)
+    p->*row.real = x;
+  else
+    p->*row.integer = static_cast<int>(x);
+}
+
+// The planner section (docs/CONVENTIONS.md, Scenario and robot files): every row of the
+// planner table, validated against its range.
 void ParsePlanner(const YamlReader& r, const YAML::Node& n, PlannerParams* p) {
-  r.CheckKeys(
-      n, "planner",
-      {"method", "k", "eta", "rho0", "sigma", "mu", "zeta", "psp_per_segment", "damping",
-       "damping_threshold", "distance_from", "psp_mode", "slowdown", "escape", "escape_speed"});
-  if (n["method"]) {
-    const std::string m = r.String(n, "method");
-    if (!ParsePlannerMethod(m, &p->method)) {
-      r.Fail(n["method"], "unknown planner method '" + m + "' (pf, hardlimit, nullspace)");
-    }
+  r.CheckKeys(n, "planner", PlannerKeys(nullptr));
+  for (const std::string& group : PlannerKeys(nullptr)) {
+    const std::vector<std::string> members = PlannerKeys(group.c_str());
+    if (!members.empty() && n[group]) r.CheckKeys(n[group], group, members);
   }
-  p->k = r.PositiveNumber(n, "k", p->k);
-  p->eta = r.Number(n, "eta", p->eta);
-  if (p->eta < 0) r.Fail(n["eta"], "'eta' must be >= 0");
-  p->rho0 = r.PositiveNumber(n, "rho0", p->rho0);
-  p->sigma = r.Number(n, "sigma", p->sigma);
-  if (p->sigma < 0) r.Fail(n["sigma"], "'sigma' must be >= 0");
-  p->mu = r.PositiveNumber(n, "mu", p->mu);
-  p->zeta = r.Number(n, "zeta", p->zeta);
-  if (p->zeta < 0 || p->zeta >= 1) r.Fail(n["zeta"], "'zeta' must be in (0, 1)");
-  p->psp_per_segment = r.Integer(n, "psp_per_segment", p->psp_per_segment);
-  if (p->psp_per_segment < 1 || p->psp_per_segment > 10) {
-    r.Fail(n["psp_per_segment"], "'psp_per_segment' must be in 1..10");
+  for (const ParamRow& row : PlannerParamTable()) {
+    if (!row.group)
+      ParsePlannerRow(r, n, row, p);
+    else if (const YAML::Node g = n[row.group])
+      ParsePlannerRow(r, g, row, p);
   }
-  p->damping = r.Number(n, "damping", p->damping);
-  if (p->damping < 0) r.Fail(n["damping"], "'damping' must be >= 0");
-  p->damping_threshold = r.PositiveNumber(n, "damping_threshold", p->damping_threshold);
-  if (n["distance_from"]) {
-    const std::string v = r.String(n, "distance_from");
-    if (v == "backbone")
-      p->distance_from = DistanceFrom::kBackbone;
-    else if (v == "surface")
-      p->distance_from = DistanceFrom::kSurface;
-    else
-      r.Fail(n["distance_from"], "'distance_from' must be backbone or surface");
-  }
-  if (n["psp_mode"]) {
-    const std::string v = r.String(n, "psp_mode");
-    if (v == "fixed")
-      p->psp_mode = PspMode::kFixed;
-    else if (v == "closest")
-      p->psp_mode = PspMode::kClosest;
-    else
-      r.Fail(n["psp_mode"], "'psp_mode' must be fixed or closest");
-  }
-  if (const YAML::Node s = n["slowdown"]) {
-    r.CheckKeys(s, "slowdown", {"clearance", "min_scale"});
-    p->slowdown_clearance = r.Number(s, "clearance", 0.0);
-    if (p->slowdown_clearance < 0) r.Fail(s["clearance"], "'clearance' must be >= 0");
-    p->slowdown_min_scale = r.Number(s, "min_scale", p->slowdown_min_scale);
-    if (p->slowdown_min_scale < 0 || p->slowdown_min_scale > 1) {
-      r.Fail(s["min_scale"], "'min_scale' must be in [0, 1]");
-    }
-  }
-  if (n["escape"]) {
-    const std::string v = r.String(n, "escape");
-    if (v == "none")
-      p->escape = EscapeMode::kNone;
-    else if (v == "circulate")
-      p->escape = EscapeMode::kCirculate;
-    else
-      r.Fail(n["escape"], "'escape' must be none or circulate");
-  }
-  p->escape_speed = r.PositiveNumber(n, "escape_speed", p->escape_speed);
 }
 
 std::string ResolveRobot(const std::string& scenario_file, const std::string& robot) {
@@ -247,35 +233,39 @@ Scenario LoadScenarioFromYaml(const std::string& text, const std::string& origin
   return ParseScenario(YamlReader::LoadString(text, origin), origin);
 }
 
-namespace {
-
-// The shortest decimal that reads back to the same double.
-std::string Exact(double v) {
-  char buf[32];
-  for (int digits = 15; digits <= 17; ++digits) {
-    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-    if (std::strtod(buf, nullptr) == v) break;
-  }
-  return buf;
-}
-
-}  // namespace
-
 std::string PlannerParamsToYaml(const PlannerParams& p) {
-  // Exact: a recording's parameters are the ones the planner ran with, to the last bit.
+  // Exact: a recording's parameters are the ones the planner ran with, to the last bit. Rows
+  // written "unless default" keep the recordings of the paper's scenarios as they were; a map
+  // (slowdown) is written whole when any of its rows is.
+  const std::vector<ParamRow>& table = PlannerParamTable();
+  auto written = [&p](const ParamRow& row) {
+    return row.write == ParamWrite::kAlways || !row.IsDefault(p);
+  };
+  auto same_group = [&table](size_t i, size_t j) {
+    return table[i].group && table[j].group && !std::strcmp(table[i].group, table[j].group);
+  };
   std::ostringstream os;
-  os << "{method: " << PlannerMethodName(p.method) << ", k: " << Exact(p.k)
-     << ", eta: " << Exact(p.eta) << ", rho0: " << Exact(p.rho0) << ", sigma: " << Exact(p.sigma)
-     << ", mu: " << Exact(p.mu) << ", psp_per_segment: " << p.psp_per_segment
-     << ", damping: " << Exact(p.damping) << ", damping_threshold: " << Exact(p.damping_threshold)
-     << ", distance_from: " << (p.distance_from == DistanceFrom::kSurface ? "surface" : "backbone")
-     << ", psp_mode: " << (p.psp_mode == PspMode::kClosest ? "closest" : "fixed")
-     << ", escape: " << (p.escape == EscapeMode::kCirculate ? "circulate" : "none")
-     << ", escape_speed: " << Exact(p.escape_speed);
-  if (p.zeta > 0) os << ", zeta: " << Exact(p.zeta);
-  if (p.slowdown_clearance > 0) {
-    os << ", slowdown: {clearance: " << Exact(p.slowdown_clearance)
-       << ", min_scale: " << Exact(p.slowdown_min_scale) << "}";
+  const char* sep = "";
+  os << "{";
+  for (size_t i = 0; i < table.size(); ++i) {
+    const ParamRow& row = table[i];
+    if (!row.group) {
+      if (!written(row)) continue;
+      os << sep << row.key << ": " << row.Exact(p);
+      sep = ", ";
+      continue;
+    }
+    if (i > 0 && same_group(i - 1, i)) continue;  // written with the group's first row
+    size_t end = i;
+    bool any = false;
+    for (; end < table.size() && same_group(i, end); ++end) any |= written(table[end]);
+    if (!any) continue;
+    os << sep << row.group << ": {";
+    for (size_t j = i; j < end; ++j) {
+      os << (j == i ? "" : ", ") << table[j].key << ": " << table[j].Exact(p);
+    }
+    os << "}";
+    sep = ", ";
   }
   os << "}";
   return os.str();
