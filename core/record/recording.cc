@@ -235,7 +235,9 @@ void RecordingWriter::Close() {
   file_ = nullptr;
 }
 
-Recording LoadRecording(const std::string& path) {
+namespace {
+
+std::vector<unsigned char> ReadWholeFile(const std::string& path) {
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) throw ConfigError(path + ": cannot open recording: " + std::strerror(errno));
   std::vector<unsigned char> data;
@@ -244,10 +246,15 @@ Recording LoadRecording(const std::string& path) {
     data.insert(data.end(), chunk, chunk + n);
   }
   std::fclose(f);
+  return data;
+}
 
-  Recording rec;
-  const size_t fixed = sizeof kMagic + 8;
-  if (data.size() < fixed || std::memcmp(data.data(), kMagic, sizeof kMagic) != 0) {
+constexpr size_t kFixedBytes = sizeof kMagic + 8;  // magic, version, header length
+
+// The magic, version and header written by RecordingWriter::Open; returns where the records
+// start.
+size_t ReadHeader(const std::string& path, const std::vector<unsigned char>& data, Recording* rec) {
+  if (data.size() < kFixedBytes || std::memcmp(data.data(), kMagic, sizeof kMagic) != 0) {
     throw ConfigError(path + ": not a Tendril recording (bad magic)");
   }
   unsigned version = 0, hlen = 0;
@@ -258,41 +265,140 @@ Recording LoadRecording(const std::string& path) {
                       " is not supported (this build reads versions 1 to " +
                       std::to_string(kRecordingVersion) + ")");
   }
-  if (hlen > data.size() - fixed) throw ConfigError(path + ": header is truncated");
-  const std::string header(reinterpret_cast<const char*>(data.data() + fixed), hlen);
+  if (hlen > data.size() - kFixedBytes) throw ConfigError(path + ": header is truncated");
+  const std::string header(reinterpret_cast<const char*>(data.data() + kFixedBytes), hlen);
   try {
     const YAML::Node h = YAML::Load(header);
-    rec.scenarios.push_back(ParseDescription(h));
-    const RecordedScenario& first = rec.scenarios[0];
-    rec.header.version = version;
-    rec.header.robot = first.robot;
-    rec.header.scenario = first.name;
-    rec.header.planner = h["planner"].as<std::string>();
-    rec.header.build = h["build"].as<std::string>();
-    rec.header.dof = first.dof;
-    rec.header.dt = h["dt"].as<double>();
-    rec.header.scenario_yaml = first.yaml;
+    rec->scenarios.push_back(ParseDescription(h));
+    const RecordedScenario& first = rec->scenarios[0];
+    rec->header.version = version;
+    rec->header.robot = first.robot;
+    rec->header.scenario = first.name;
+    rec->header.planner = h["planner"].as<std::string>();
+    rec->header.build = h["build"].as<std::string>();
+    rec->header.dof = first.dof;
+    rec->header.dt = h["dt"].as<double>();
+    rec->header.scenario_yaml = first.yaml;
   } catch (const YAML::Exception& e) {
     throw ConfigError(path + ": corrupt header: " + e.what());
   }
-  if (!PossibleDof(rec.header.dof)) {
-    throw ConfigError(path + ": header has an impossible dof " + std::to_string(rec.header.dof));
+  if (!PossibleDof(rec->header.dof)) {
+    throw ConfigError(path + ": header has an impossible dof " + std::to_string(rec->header.dof));
   }
+  return kFixedBytes + hlen;
+}
 
-  size_t i = fixed + hlen;
-  long long index = 0;
-  while (i < data.size()) {
+// Names a record in errors: "file: record 12 at byte 3456".
+struct RecordPlace {
+  const std::string& path;
+  long long index;
+  size_t byte;
+  std::string Where() const {
+    return path + ": record " + std::to_string(index) + " at byte " + std::to_string(byte);
+  }
+};
+
+// The readers of RecordingWriter's records, one per Write*; false if the payload is malformed.
+bool ReadCycle(Cursor* c, const RecordPlace& at, Recording* rec) {
+  RecordedCycle cy;
+  unsigned short n = 0, nobs = 0;
+  bool ok = c->Get(&cy.time) && c->Get(&n);
+  const RecordedScenario& part = rec->scenarios.back();
+  if (ok && n != part.dof) {
+    throw ConfigError(at.Where() + " is a cycle of " + std::to_string(n) +
+                      " actuators, but its scenario '" + part.name + "' (robot '" + part.robot +
+                      "') has " + std::to_string(part.dof));
+  }
+  cy.q.resize(n);
+  cy.qdot.resize(n);
+  for (int k = 0; ok && k < n; ++k) ok = c->Get(&cy.q[k]);
+  for (int k = 0; ok && k < n; ++k) ok = c->Get(&cy.qdot[k]);
+  for (int k = 0; ok && k < 3; ++k) ok = c->Get(&cy.tip[k]);
+  for (int k = 0; ok && k < 3; ++k) ok = c->Get(&cy.target[k]);
+  ok = ok && c->Get(&nobs);
+  cy.obstacles.resize(ok ? nobs : 0);
+  for (Obstacle& o : cy.obstacles) {
+    for (int k = 0; ok && k < 3; ++k) ok = c->Get(&o.center[k]);
+    ok = ok && c->Get(&o.radius);
+  }
+  unsigned char hold = 0;
+  ok = ok && c->Get(&cy.w) && c->Get(&cy.min_rho) && c->Get(&cy.active_repulsions) &&
+       c->Get(&hold) && c->done();
+  cy.hold = hold != 0;
+  if (ok) rec->cycles.push_back(std::move(cy));
+  return ok;
+}
+
+bool ReadEvent(Cursor* c, Recording* rec) {
+  RecordedEvent ev;
+  const bool ok =
+      c->Get(&ev.time) && c->GetString(&ev.kind) && c->GetString(&ev.detail) && c->done();
+  ev.cycle_index = rec->cycles.size();
+  if (ok) rec->events.push_back(std::move(ev));
+  return ok;
+}
+
+bool ReadScenario(Cursor* c, const RecordPlace& at, Recording* rec) {
+  double time = 0;
+  std::string text;
+  if (!(c->Get(&time) && c->GetString(&text) && c->done())) return false;
+  RecordedScenario s;
+  try {
+    s = ParseDescription(YAML::Load(text));
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(at.Where() + ": corrupt scenario: " + e.what());
+  }
+  if (!PossibleDof(s.dof)) {
+    throw ConfigError(at.Where() + ": scenario '" + s.name + "' has an impossible dof " +
+                      std::to_string(s.dof));
+  }
+  s.first_cycle = rec->cycles.size();
+  s.time = time;
+  rec->scenarios.push_back(std::move(s));
+  return true;
+}
+
+bool ReadParams(Cursor* c, const RecordPlace& at, Recording* rec) {
+  RecordedParams p;
+  std::string text;
+  if (!(c->Get(&p.time) && c->GetString(&text) && c->done())) return false;
+  try {
+    p.params = PlannerParamsFromYaml(text, at.Where() + " (planner parameters)");
+  } catch (const ConfigError& e) {
+    throw ConfigError(std::string("corrupt planner parameters: ") + e.what());
+  }
+  p.first_cycle = rec->cycles.size();
+  rec->params.push_back(std::move(p));
+  return true;
+}
+
+// One record's payload by its type; false if malformed or of a type this version lacks.
+bool ReadRecord(unsigned char type, Cursor* c, const RecordPlace& at, Recording* rec) {
+  const bool v2 = rec->header.version >= 2;
+  if (type == kCycleRecord) return ReadCycle(c, at, rec);
+  if (type == kEventRecord) return ReadEvent(c, rec);
+  if (type == kScenarioRecord && v2) return ReadScenario(c, at, rec);
+  if (type == kParamsRecord && v2) return ReadParams(c, at, rec);
+  return false;
+}
+
+}  // namespace
+
+Recording LoadRecording(const std::string& path) {
+  const std::vector<unsigned char> data = ReadWholeFile(path);
+  Recording rec;
+  size_t i = ReadHeader(path, data, &rec);
+  // Records: type, length, payload, CRC of the payload (RecordingWriter::WriteRecord).
+  for (long long index = 0; i < data.size(); ++index) {
     if (data.size() - i < 5) {
       rec.truncated = true;
       break;
     }
+    const RecordPlace at{path, index, i};
     const unsigned char type = data[i];
     unsigned len = 0;
     std::memcpy(&len, data.data() + i + 1, 4);
-    if (len > kMaxRecordBytes) {
-      throw ConfigError(path + ": record " + std::to_string(index) + " at byte " +
-                        std::to_string(i) + " has an impossible length");
-    }
+    if (len > kMaxRecordBytes) throw ConfigError(at.Where() + " has an impossible length");
     if (data.size() - i - 5 < static_cast<size_t>(len) + 4) {
       rec.truncated = true;
       break;
@@ -300,87 +406,12 @@ Recording LoadRecording(const std::string& path) {
     const unsigned char* payload = data.data() + i + 5;
     unsigned crc = 0;
     std::memcpy(&crc, payload + len, 4);
-    if (crc != Crc32(payload, len)) {
-      throw ConfigError(path + ": record " + std::to_string(index) + " at byte " +
-                        std::to_string(i) + " fails its CRC");
-    }
-    const auto where = [&] {
-      return path + ": record " + std::to_string(index) + " at byte " + std::to_string(i);
-    };
+    if (crc != Crc32(payload, len)) throw ConfigError(at.Where() + " fails its CRC");
     Cursor c(payload, len);
-    bool ok = true;
-    if (type == kCycleRecord) {
-      RecordedCycle cy;
-      unsigned short n = 0, nobs = 0;
-      ok = c.Get(&cy.time) && c.Get(&n);
-      const RecordedScenario& part = rec.scenarios.back();
-      if (ok && n != part.dof) {
-        throw ConfigError(where() + " is a cycle of " + std::to_string(n) +
-                          " actuators, but its scenario '" + part.name + "' (robot '" + part.robot +
-                          "') has " + std::to_string(part.dof));
-      }
-      cy.q.resize(n);
-      cy.qdot.resize(n);
-      for (int k = 0; ok && k < n; ++k) ok = c.Get(&cy.q[k]);
-      for (int k = 0; ok && k < n; ++k) ok = c.Get(&cy.qdot[k]);
-      for (int k = 0; ok && k < 3; ++k) ok = c.Get(&cy.tip[k]);
-      for (int k = 0; ok && k < 3; ++k) ok = c.Get(&cy.target[k]);
-      ok = ok && c.Get(&nobs);
-      cy.obstacles.resize(ok ? nobs : 0);
-      for (Obstacle& o : cy.obstacles) {
-        for (int k = 0; ok && k < 3; ++k) ok = c.Get(&o.center[k]);
-        ok = ok && c.Get(&o.radius);
-      }
-      unsigned char hold = 0;
-      ok = ok && c.Get(&cy.w) && c.Get(&cy.min_rho) && c.Get(&cy.active_repulsions) &&
-           c.Get(&hold) && c.done();
-      cy.hold = hold != 0;
-      if (ok) rec.cycles.push_back(std::move(cy));
-    } else if (type == kEventRecord) {
-      RecordedEvent ev;
-      ok = c.Get(&ev.time) && c.GetString(&ev.kind) && c.GetString(&ev.detail) && c.done();
-      ev.cycle_index = rec.cycles.size();
-      if (ok) rec.events.push_back(std::move(ev));
-    } else if (type == kScenarioRecord && version >= 2) {
-      double time = 0;
-      std::string text;
-      ok = c.Get(&time) && c.GetString(&text) && c.done();
-      if (ok) {
-        RecordedScenario s;
-        try {
-          s = ParseDescription(YAML::Load(text));
-        } catch (const YAML::Exception& e) {
-          throw ConfigError(where() + ": corrupt scenario: " + e.what());
-        }
-        if (!PossibleDof(s.dof)) {
-          throw ConfigError(where() + ": scenario '" + s.name + "' has an impossible dof " +
-                            std::to_string(s.dof));
-        }
-        s.first_cycle = rec.cycles.size();
-        s.time = time;
-        rec.scenarios.push_back(std::move(s));
-      }
-    } else if (type == kParamsRecord && version >= 2) {
-      RecordedParams p;
-      std::string text;
-      ok = c.Get(&p.time) && c.GetString(&text) && c.done();
-      if (ok) {
-        try {
-          p.params = PlannerParamsFromYaml(text, where() + " (planner parameters)");
-        } catch (const ConfigError& e) {
-          throw ConfigError(std::string("corrupt planner parameters: ") + e.what());
-        }
-        p.first_cycle = rec.cycles.size();
-        rec.params.push_back(std::move(p));
-      }
-    } else {
-      ok = false;
-    }
-    if (!ok) {
-      throw ConfigError(where() + " is malformed (type " + std::to_string(type) + ")");
+    if (!ReadRecord(type, &c, at, &rec)) {
+      throw ConfigError(at.Where() + " is malformed (type " + std::to_string(type) + ")");
     }
     i += 5 + len + 4;
-    ++index;
   }
   if (rec.truncated) {
     rec.warning = path + ": recording ends inside a record (cut short?); read " +
