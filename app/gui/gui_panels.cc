@@ -187,6 +187,8 @@ bool DrawParamRow(const ParamRow& row, PlannerParams* p) {
     case ParamKind::kReal: {
       double shown = g.scale * (p->*row.real);
       changed = DragDouble(label, &shown, g.speed, g.lo, g.hi, g.format, row.tooltip);
+      // Only what a scenario file accepts: a saved scenario must load (k = 0 would not).
+      changed = changed && row.InRange(shown / g.scale);
       if (changed) p->*row.real = shown / g.scale;
       return changed;
     }

@@ -24,7 +24,7 @@ struct ParamChoice {
   void (*set)(PlannerParams*, int index);  // index < names.size()
 };
 
-// How the GUI's planner panel shows a row (docs/CONVENTIONS.md, Planner).
+// How the GUI's planner panel (app/gui) shows a row.
 enum class GuiSection { kHidden, kPaper, kWholeBody };
 struct ParamGui {
   GuiSection section = GuiSection::kHidden;
