@@ -57,7 +57,9 @@ if(NOT TENDRIL_CORE_ONLY)
   target_link_libraries(tendril_gui_e2e_tests PRIVATE tendril_gui GTest::gtest_main)
   target_compile_definitions(tendril_gui_e2e_tests PRIVATE TENDRIL_BINARY="$<TARGET_FILE:tendril>")
   add_dependencies(tendril_gui_e2e_tests tendril)
-  gtest_discover_tests(tendril_gui_e2e_tests PROPERTIES "LABELS;e2e;LABELS;app" DISCOVERY_TIMEOUT 60)
+  # Serial: each picks a free X display by looking for its socket, which two at once can race for.
+  gtest_discover_tests(tendril_gui_e2e_tests PROPERTIES "LABELS;e2e;LABELS;app" RUN_SERIAL TRUE
+    DISCOVERY_TIMEOUT 60)
 endif()
 
 if(TENDRIL_BENCHMARKS)
