@@ -31,95 +31,114 @@ bool ParseFigure(const std::string& name, Figure* f) {
   return true;
 }
 
-PlotSpec MakeFigure(const Recording& rec, const RobotModel& robot, Figure figure, int max_points) {
+namespace {
+
+// Fig. 6b: closest distance from each obstacle to the arm's body (backbone) and to the target,
+// centre distances as in the paper, with the influence distance rho0 marked.
+PlotSpec DistancesFigure(const Recording& rec, const RobotModel& robot, size_t stride) {
   PlotSpec p;
   const size_t n = rec.cycles.size();
-  const size_t stride = Stride(n, max_points);
   KinematicsWorkspace kin;
-  switch (figure) {
-    case Figure::kDistances: {
-      // Fig. 6b: closest distance from each obstacle to the arm's body (backbone) and to the
-      // target, centre distances as in the paper, with the influence distance rho0 marked.
-      p.title = "Obstacle distances (Fig. 6b)";
-      p.x_label = "time [s]";
-      p.y_label = "distance [m]";
-      const size_t nobs = n ? rec.cycles[0].obstacles.size() : 0;
-      for (size_t b = 0; b < nobs; ++b) {
-        const std::string tag = nobs > 1 ? " " + std::to_string(b + 1) : "";
-        PlotSeries body{"obstacle" + tag + " to body", {}, {}, kPalette[(2 * b) % 9], false};
-        PlotSeries target{"obstacle" + tag + " to target", {}, {}, kPalette[(2 * b + 1) % 9], true};
-        for (size_t i = 0; i < n; i += stride) {
-          const RecordedCycle& c = rec.cycles[i];
-          if (b >= c.obstacles.size()) continue;
-          UpdateKinematics(robot, c.q, &kin);
-          Obstacle centre = c.obstacles[b];
-          centre.radius = 0;
-          body.x.push_back(c.time);
-          body.y.push_back(BodyObstacleDistance(robot, kin, centre).backbone);
-          target.x.push_back(c.time);
-          target.y.push_back((c.obstacles[b].center - c.target).norm());
-        }
-        p.series.push_back(std::move(body));
-        p.series.push_back(std::move(target));
-      }
-      break;
+  p.title = "Obstacle distances (Fig. 6b)";
+  p.x_label = "time [s]";
+  p.y_label = "distance [m]";
+  const size_t nobs = n ? rec.cycles[0].obstacles.size() : 0;
+  for (size_t b = 0; b < nobs; ++b) {
+    const std::string tag = nobs > 1 ? " " + std::to_string(b + 1) : "";
+    PlotSeries body{"obstacle" + tag + " to body", {}, {}, kPalette[(2 * b) % 9], false};
+    PlotSeries target{"obstacle" + tag + " to target", {}, {}, kPalette[(2 * b + 1) % 9], true};
+    for (size_t i = 0; i < n; i += stride) {
+      const RecordedCycle& c = rec.cycles[i];
+      if (b >= c.obstacles.size()) continue;
+      UpdateKinematics(robot, c.q, &kin);
+      Obstacle centre = c.obstacles[b];
+      centre.radius = 0;
+      body.x.push_back(c.time);
+      body.y.push_back(BodyObstacleDistance(robot, kin, centre).backbone);
+      target.x.push_back(c.time);
+      target.y.push_back((c.obstacles[b].center - c.target).norm());
     }
-    case Figure::kStrains: {
-      p.title = "Tendon strain against the limits";
-      p.x_label = "time [s]";
-      p.y_label = "(l - L) / (zeta L)";
-      for (int s = 0; s < robot.num_segments(); ++s) {
-        const SegmentSpec& spec = robot.segments[s];
-        for (int j = 0; j < 3; ++j) {
-          PlotSeries ser{"l" + std::to_string(s + 1) + std::to_string(j + 1),
-                         {},
-                         {},
-                         kPalette[(3 * s + j) % 9],
-                         j == 2};
-          for (size_t i = 0; i < n; i += stride) {
-            const RecordedCycle& c = rec.cycles[i];
-            ser.x.push_back(c.time);
-            ser.y.push_back((c.q[TendonIndex(s, j)] - spec.normal_length) /
-                            (spec.max_strain * spec.normal_length));
-          }
-          p.series.push_back(std::move(ser));
-        }
-      }
-      p.references = {{1.0, "limit +"}, {-1.0, "limit -"}};
-      break;
-    }
-    case Figure::kTip: {
-      // Fig. 6a seen from above: the tip's path against the target's, in the horizontal plane.
-      p.title = "Tip path against the target path (top view)";
-      p.x_label = "x [m]";
-      p.y_label = "y [m]";
-      p.equal_aspect = true;
-      PlotSeries target{"target", {}, {}, 0xFFB4771F, true};
-      PlotSeries tip{"tip", {}, {}, 0xFF2828D6, false};
+    p.series.push_back(std::move(body));
+    p.series.push_back(std::move(target));
+  }
+  return p;
+}
+
+// Every tendon's strain (l - L) / (zeta L) with the limits at +-1.
+PlotSpec StrainsFigure(const Recording& rec, const RobotModel& robot, size_t stride) {
+  PlotSpec p;
+  const size_t n = rec.cycles.size();
+  p.title = "Tendon strain against the limits";
+  p.x_label = "time [s]";
+  p.y_label = "(l - L) / (zeta L)";
+  for (int s = 0; s < robot.num_segments(); ++s) {
+    const SegmentSpec& spec = robot.segments[s];
+    for (int j = 0; j < 3; ++j) {
+      PlotSeries ser{"l" + std::to_string(s + 1) + std::to_string(j + 1),
+                     {},
+                     {},
+                     kPalette[(3 * s + j) % 9],
+                     j == 2};
       for (size_t i = 0; i < n; i += stride) {
         const RecordedCycle& c = rec.cycles[i];
-        target.x.push_back(c.target.x());
-        target.y.push_back(c.target.y());
-        tip.x.push_back(c.tip.x());
-        tip.y.push_back(c.tip.y());
+        ser.x.push_back(c.time);
+        ser.y.push_back((c.q[TendonIndex(s, j)] - spec.normal_length) /
+                        (spec.max_strain * spec.normal_length));
       }
-      p.series = {std::move(target), std::move(tip)};
-      if (n) {
-        for (size_t b = 0; b < rec.cycles[0].obstacles.size(); ++b) {
-          const Obstacle& o = rec.cycles[0].obstacles[b];
-          PlotSeries ring{b == 0 ? "obstacle (start)" : "", {}, {}, 0xFF202020, false};
-          for (int k = 0; k <= 48; ++k) {
-            const double a = 2 * M_PI * k / 48;
-            ring.x.push_back(o.center.x() + o.radius * std::cos(a));
-            ring.y.push_back(o.center.y() + o.radius * std::sin(a));
-          }
-          p.series.push_back(std::move(ring));
-        }
+      p.series.push_back(std::move(ser));
+    }
+  }
+  p.references = {{1.0, "limit +"}, {-1.0, "limit -"}};
+  return p;
+}
+
+// Fig. 6a seen from above: the tip's path against the target's, in the horizontal plane, with
+// the obstacles where they started.
+PlotSpec TipFigure(const Recording& rec, size_t stride) {
+  PlotSpec p;
+  const size_t n = rec.cycles.size();
+  p.title = "Tip path against the target path (top view)";
+  p.x_label = "x [m]";
+  p.y_label = "y [m]";
+  p.equal_aspect = true;
+  PlotSeries target{"target", {}, {}, 0xFFB4771F, true};
+  PlotSeries tip{"tip", {}, {}, 0xFF2828D6, false};
+  for (size_t i = 0; i < n; i += stride) {
+    const RecordedCycle& c = rec.cycles[i];
+    target.x.push_back(c.target.x());
+    target.y.push_back(c.target.y());
+    tip.x.push_back(c.tip.x());
+    tip.y.push_back(c.tip.y());
+  }
+  p.series = {std::move(target), std::move(tip)};
+  if (n) {
+    for (size_t b = 0; b < rec.cycles[0].obstacles.size(); ++b) {
+      const Obstacle& o = rec.cycles[0].obstacles[b];
+      PlotSeries ring{b == 0 ? "obstacle (start)" : "", {}, {}, 0xFF202020, false};
+      for (int k = 0; k <= 48; ++k) {
+        const double a = 2 * M_PI * k / 48;
+        ring.x.push_back(o.center.x() + o.radius * std::cos(a));
+        ring.y.push_back(o.center.y() + o.radius * std::sin(a));
       }
-      break;
+      p.series.push_back(std::move(ring));
     }
   }
   return p;
+}
+
+}  // namespace
+
+PlotSpec MakeFigure(const Recording& rec, const RobotModel& robot, Figure figure, int max_points) {
+  const size_t stride = Stride(rec.cycles.size(), max_points);
+  switch (figure) {
+    case Figure::kDistances:
+      return DistancesFigure(rec, robot, stride);
+    case Figure::kStrains:
+      return StrainsFigure(rec, robot, stride);
+    case Figure::kTip:
+      return TipFigure(rec, stride);
+  }
+  return PlotSpec();
 }
 
 bool WritePlotCsv(const PlotSpec& plot, const std::string& path, std::string* error) {
