@@ -1,0 +1,323 @@
+#include "core/guide/global_guide.h"
+
+#include <ompl/base/MotionValidator.h>
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/SpaceInformation.h>
+#include <ompl/base/goals/GoalStates.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/util/Console.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <mutex>
+
+#include "core/guide/motion_check.h"
+#include "core/model/kinematics.h"
+
+namespace tendril {
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+const char* GuideStatusName(GuideStatus s) {
+  switch (s) {
+    case GuideStatus::kFound:
+      return "found";
+    case GuideStatus::kTargetInObstacle:
+      return "target inside obstacle";
+    case GuideStatus::kStartInCollision:
+      return "start too close to obstacle";
+    case GuideStatus::kOutsideWorkspace:
+      return "target outside the workspace";
+    case GuideStatus::kNoClearGoal:
+      return "no clear goal configuration";
+    case GuideStatus::kNoPathInTime:
+      return "no path found in time";
+  }
+  return "?";
+}
+
+int FirstBlockedMotion(const PlanningSpace& space, const ClearanceField& field,
+                       const std::vector<VecQ>& waypoints, double margin, double resolution) {
+  for (size_t i = 0; i + 1 < waypoints.size(); ++i)
+    if (!CheckMotion(space, field, waypoints[i], waypoints[i + 1], margin, resolution).valid)
+      return static_cast<int>(i);
+  return -1;
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double MsSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+std::string Format(const char* fmt, double a, double b = 0) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, fmt, a, b);
+  return buf;
+}
+
+// OMPL states hold the free DOFs in metric coordinates y_k = w_i q_i (i = free_index(k)), so
+// that OMPL's Euclidean distance is about metres of body motion (docs/CONVENTIONS.md, Global
+// guide: metric). Locked DOFs come from the space's reference.
+class StateMap {
+ public:
+  explicit StateMap(const PlanningSpace& space) : space_(space) {}
+  void ToState(const VecQ& q, ob::State* s) const {
+    auto* v = s->as<ob::RealVectorStateSpace::StateType>()->values;
+    for (int k = 0; k < space_.num_free(); ++k) {
+      const int i = space_.free_index(k);
+      v[k] = space_.weights()[i] * q[i];
+    }
+  }
+  VecQ ToQ(const ob::State* s) const {
+    const auto* v = s->as<ob::RealVectorStateSpace::StateType>()->values;
+    VecQ q = space_.reference();
+    for (int k = 0; k < space_.num_free(); ++k) {
+      const int i = space_.free_index(k);
+      q[i] = v[k] / space_.weights()[i];
+    }
+    return q;
+  }
+
+ private:
+  const PlanningSpace& space_;
+};
+
+// Everything one plan's checks share; counts clearance evaluations.
+struct CheckContext {
+  const PlanningSpace& space;
+  const ClearanceField& field;
+  const StateMap& map;
+  double margin;
+  double resolution;
+  long long evaluations = 0;
+};
+
+class CertifiedMotionValidator : public ob::MotionValidator {
+ public:
+  CertifiedMotionValidator(const ob::SpaceInformationPtr& si, CheckContext* ctx)
+      : ob::MotionValidator(si), ctx_(ctx) {}
+  bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
+    const MotionCheckResult r = Check(s1, s2);
+    r.valid ? ++valid_ : ++invalid_;
+    return r.valid;
+  }
+  bool checkMotion(const ob::State* s1, const ob::State* s2,
+                   std::pair<ob::State*, double>& last_valid) const override {
+    const MotionCheckResult r = Check(s1, s2);
+    if (!r.valid) {
+      if (last_valid.first)
+        si_->getStateSpace()->interpolate(s1, s2, r.last_valid, last_valid.first);
+      last_valid.second = r.last_valid;
+    }
+    r.valid ? ++valid_ : ++invalid_;
+    return r.valid;
+  }
+
+ private:
+  MotionCheckResult Check(const ob::State* s1, const ob::State* s2) const {
+    const MotionCheckResult r = CheckMotion(ctx_->space, ctx_->field, ctx_->map.ToQ(s1),
+                                            ctx_->map.ToQ(s2), ctx_->margin, ctx_->resolution);
+    ctx_->evaluations += r.evaluations;
+    return r;
+  }
+  CheckContext* ctx_;
+};
+
+// Uniform samples from the guide's own seed, so a plan does not depend on OMPL's process-wide
+// random state (the same seed gives the same path, whatever was planned before).
+class SeededSampler : public ob::RealVectorStateSampler {
+ public:
+  SeededSampler(const ob::StateSpace* space, std::uint32_t seed)
+      : ob::RealVectorStateSampler(space) {
+    rng_.setLocalSeed(seed);
+  }
+};
+
+void QuietOmpl() {
+  static std::once_flag once;
+  std::call_once(once, [] { ompl::msg::setLogLevel(ompl::msg::LOG_ERROR); });
+}
+
+GuidePath Fail(GuidePath path, GuideStatus status, int obstacle, std::string message) {
+  path.status = status;
+  path.obstacle = obstacle;
+  path.message = "no path: " + message;
+  return path;
+}
+
+// Stage 1: the tip's body needs its radius plus the margin around the target.
+bool TargetInObstacle(const RobotModel& model, const GuideParams& params, const Vec3& target,
+                      const ClearanceField& field, GuidePath* path) {
+  int nearest = -1;
+  const double need = model.segments.back().body_radius + params.margin;
+  const double d = field.PointClearance(target, &nearest);
+  if (d >= need) return false;
+  const char* what = d < 0 ? "target inside obstacle %.0f" : "target within %.1f mm of obstacle";
+  std::string m =
+      d < 0 ? Format(what, nearest) : Format(what, need * 1e3) + " " + std::to_string(nearest);
+  *path = Fail(std::move(*path), GuideStatus::kTargetInObstacle, nearest, m);
+  return true;
+}
+
+// Stage 4: RRTConnect from the start to the goals within the time left.
+bool Search(const GuideParams& params, const std::vector<VecQ>& goals, const VecQ& start,
+            CheckContext* ctx, double seconds, std::vector<VecQ>* out) {
+  const PlanningSpace& space = ctx->space;
+  auto rv = std::make_shared<ob::RealVectorStateSpace>(space.num_free());
+  ob::RealVectorBounds bounds(space.num_free());
+  for (int k = 0; k < space.num_free(); ++k) {
+    const double w = space.weights()[space.free_index(k)];
+    bounds.setLow(k, w * space.lower(k));
+    bounds.setHigh(k, w * space.upper(k));
+  }
+  rv->setBounds(bounds);
+  const auto seed = static_cast<std::uint32_t>(params.seed * 2654435761u + 1);
+  rv->setStateSamplerAllocator(
+      [seed](const ob::StateSpace* s) { return std::make_shared<SeededSampler>(s, seed); });
+  auto si = std::make_shared<ob::SpaceInformation>(rv);
+  si->setStateValidityChecker([ctx](const ob::State* s) {
+    ++ctx->evaluations;
+    return ctx->field.Clearance(ctx->map.ToQ(s)) >= ctx->margin;
+  });
+  si->setMotionValidator(std::make_shared<CertifiedMotionValidator>(si, ctx));
+  si->setup();
+
+  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  ob::ScopedState<> s(rv);
+  ctx->map.ToState(start, s.get());
+  pdef->addStartState(s);
+  auto goal = std::make_shared<ob::GoalStates>(si);
+  for (const VecQ& g : goals) {
+    ctx->map.ToState(g, s.get());
+    goal->addState(s);
+  }
+  pdef->setGoal(goal);
+
+  og::RRTConnect planner(si);
+  planner.setRange(params.range);
+  planner.setProblemDefinition(pdef);
+  planner.setup();
+  const Clock::time_point deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                                        std::chrono::duration<double>(seconds));
+  long long iterations = 0;
+  const long long cap = params.max_iterations;
+  ob::PlannerTerminationCondition ptc(
+      [&] { return (cap > 0 && ++iterations > cap) || Clock::now() >= deadline; });
+  if (planner.solve(ptc) != ob::PlannerStatus::EXACT_SOLUTION) return false;
+  auto* p = pdef->getSolutionPath()->as<og::PathGeometric>();
+  out->clear();
+  for (const ob::State* st : p->getStates()) out->push_back(ctx->map.ToQ(st));
+  return true;
+}
+
+// Stage 5a: random shortcuts between waypoints (the guide's own generator: deterministic).
+void Shorten(const GuideParams& params, CheckContext* ctx, Clock::time_point deadline,
+             std::vector<VecQ>* wp) {
+  std::uint64_t rng = params.seed ^ 0x5DEECE66Dull;
+  for (int a = 0; a < params.shortcut_attempts && wp->size() > 2; ++a) {
+    if (Clock::now() >= deadline) break;
+    const size_t n = wp->size();
+    size_t i = static_cast<size_t>(UniformUnit(&rng) * n);
+    size_t j = static_cast<size_t>(UniformUnit(&rng) * n);
+    if (i > j) std::swap(i, j);
+    if (j < i + 2) continue;
+    const MotionCheckResult r =
+        CheckMotion(ctx->space, ctx->field, (*wp)[i], (*wp)[j], ctx->margin, ctx->resolution);
+    ctx->evaluations += r.evaluations;
+    if (r.valid)
+      wp->erase(wp->begin() + static_cast<long>(i) + 1, wp->begin() + static_cast<long>(j));
+  }
+}
+
+// Stage 5b: waypoints at most `spacing` apart (motion bound), so that the tip curve follows the
+// arm and a follower's carrot moves smoothly. Sub-pieces of a certified line are certified.
+void Densify(const PlanningSpace& space, double spacing, std::vector<VecQ>* wp, double* length) {
+  std::vector<VecQ> out;
+  *length = 0;
+  for (size_t i = 0; i + 1 < wp->size(); ++i) {
+    const double d = space.MotionBound((*wp)[i], (*wp)[i + 1]);
+    *length += d;
+    const int pieces = std::max(1, static_cast<int>(std::ceil(d / spacing)));
+    for (int k = 0; k < pieces; ++k)
+      out.push_back((*wp)[i] + (static_cast<double>(k) / pieces) * ((*wp)[i + 1] - (*wp)[i]));
+  }
+  out.push_back(wp->back());
+  *wp = std::move(out);
+}
+
+}  // namespace
+
+GuidePath PlanGuidePath(const RobotModel& model, const PlannerParams& params_planner,
+                        const GuideParams& params, const VecQ& start, const Vec3& target,
+                        const ClearanceField& field) {
+  QuietOmpl();
+  const Clock::time_point t0 = Clock::now();
+  const Clock::time_point deadline = t0 + std::chrono::duration_cast<Clock::duration>(
+                                              std::chrono::duration<double>(params.time_budget));
+  const PlanningSpace space(model, params_planner, start, params.space);
+  GuidePath path;
+  path.metric = space.weights();
+  auto finish = [&](GuidePath p) {
+    p.plan_ms = MsSince(t0);
+    return p;
+  };
+
+  // 1. Target and start.
+  if (TargetInObstacle(model, params, target, field, &path)) return finish(std::move(path));
+  int nearest = -1;
+  const double c_start = field.Clearance(start, &nearest);
+  if (c_start < params.margin)
+    return finish(Fail(std::move(path), GuideStatus::kStartInCollision, nearest,
+                       Format("start %.1f mm from obstacle", c_start * 1e3) + " " +
+                           std::to_string(nearest) +
+                           Format(", margin %.1f mm", params.margin * 1e3)));
+
+  // 2. Goal configurations.
+  GoalSamplingOptions gopt = params.goals;
+  gopt.margin = params.margin;
+  gopt.seed = params.seed;
+  const GoalSamplingResult goals =
+      SampleGoalConfigurations(model, space, field, target, start, gopt);
+  path.goals = static_cast<int>(goals.goals.size());
+  if (goals.converged == 0)
+    return finish(Fail(std::move(path), GuideStatus::kOutsideWorkspace, -1,
+                       Format("target outside the workspace (tip at best %.1f mm from it)",
+                              goals.best_tip_error * 1e3)));
+  if (goals.goals.empty())
+    return finish(Fail(std::move(path), GuideStatus::kNoClearGoal, goals.blocking_obstacle,
+                       "every configuration reaching the target is within the margin of obstacle " +
+                           std::to_string(goals.blocking_obstacle)));
+
+  // 3. Search, then shorten in the time left.
+  const StateMap map(space);
+  CheckContext ctx{space, field, map, params.margin, params.resolution_fraction * params.margin};
+  const double left = std::chrono::duration<double>(deadline - Clock::now()).count();
+  if (left <= 0 || !Search(params, goals.goals, start, &ctx, left, &path.waypoints)) {
+    path.evaluations = ctx.evaluations;
+    return finish(Fail(std::move(path), GuideStatus::kNoPathInTime, -1,
+                       Format("no path found within %.0f ms", params.time_budget * 1e3)));
+  }
+  path.waypoints.front() = start;  // bit-exact start (the metric map rounds)
+  Shorten(params, &ctx, deadline, &path.waypoints);
+  Densify(space, params.waypoint_spacing, &path.waypoints, &path.length);
+  path.evaluations = ctx.evaluations;
+
+  // 4. The tip curve.
+  KinematicsWorkspace kin;
+  for (const VecQ& q : path.waypoints) {
+    UpdateKinematics(model, q, &kin);
+    path.tip_curve.push_back(PointPosition(kin, model.num_segments() - 1, 1.0));
+  }
+  path.status = GuideStatus::kFound;
+  path.message = "path found";
+  return finish(std::move(path));
+}
+
+}  // namespace tendril
