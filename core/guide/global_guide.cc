@@ -285,6 +285,7 @@ GuidePath PlanGuidePath(const RobotModel& model, const PlannerParams& params_pla
   gopt.seed = params.seed;
   const GoalSamplingResult goals =
       SampleGoalConfigurations(model, space, field, target, start, gopt);
+  path.goals_ms = MsSince(t0);
   path.goals = static_cast<int>(goals.goals.size());
   if (goals.converged == 0)
     return finish(Fail(std::move(path), GuideStatus::kOutsideWorkspace, -1,
@@ -299,10 +300,15 @@ GuidePath PlanGuidePath(const RobotModel& model, const PlannerParams& params_pla
   const StateMap map(space);
   CheckContext ctx{space, field, map, params.margin, params.resolution_fraction * params.margin};
   const double left = std::chrono::duration<double>(deadline - Clock::now()).count();
-  if (left <= 0 || !Search(params, goals.goals, start, &ctx, left, &path.waypoints)) {
+  const bool searched = left > 0 && Search(params, goals.goals, start, &ctx, left, &path.waypoints);
+  path.search_ms = MsSince(t0) - path.goals_ms;
+  if (!searched) {
     path.evaluations = ctx.evaluations;
     return finish(Fail(std::move(path), GuideStatus::kNoPathInTime, -1,
-                       Format("no path found within %.0f ms", params.time_budget * 1e3)));
+                       Format("no path found within %.0f ms", params.time_budget * 1e3) +
+                           (params.max_iterations > 0
+                                ? " or " + std::to_string(params.max_iterations) + " iterations"
+                                : std::string())));
   }
   path.waypoints.front() = start;  // bit-exact start (the metric map rounds)
   Shorten(params, &ctx, deadline, &path.waypoints);

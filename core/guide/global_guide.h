@@ -51,6 +51,8 @@ struct GuidePath {
   VecQ metric;                  // PlanningSpace::weights(): the follower's metric
   int goals = 0;                // clear goal configurations the search had
   double plan_ms = 0;           // wall time of the whole call [ms]
+  double goals_ms = 0;          // of it: goal configurations [ms]
+  double search_ms = 0;         // of it: the search [ms] (the rest: shortening, densifying)
   double length = 0;            // sum of waypoint-to-waypoint motion bounds [m]
   long long evaluations = 0;    // clearance evaluations of the search and the shortening
   bool found() const { return status == GuideStatus::kFound; }

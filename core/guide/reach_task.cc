@@ -1,6 +1,8 @@
 #include "core/guide/reach_task.h"
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "core/guide/clearance.h"
 #include "core/guide/goal_configurations.h"
@@ -8,6 +10,8 @@
 
 namespace tendril {
 namespace {
+
+constexpr int kMaxTargetDraws = 1000;
 
 double Uniform(std::uint64_t* rng, double lo, double hi) {
   return lo + UniformUnit(rng) * (hi - lo);
@@ -53,7 +57,10 @@ ReachTask GenerateReachTask(const RobotModel& model, const PlannerParams& params
   task.start = start;
   task.start_tip = Tip(model, start);
   std::uint64_t rng = seed * 0x9E3779B97F4A7C15ull + 12345;
-  for (;;) {
+  for (int draw = 0;; ++draw) {
+    if (draw == kMaxTargetDraws)
+      throw std::invalid_argument("reach task: no obstacles fit the options after " +
+                                  std::to_string(kMaxTargetDraws) + " targets");
     task.goal = RandomGoal(model, params, start, options.strain_fraction, &rng);
     task.target = Tip(model, task.goal);
     if ((task.target - task.start_tip).norm() < options.min_target_distance) continue;

@@ -35,7 +35,8 @@ struct ReachTask {
   std::vector<Obstacle> obstacles;
 };
 
-// Task number `seed` from `start`; zeta from `params` (or the robot's).
+// Task number `seed` from `start`; zeta from `params` (or the robot's). Throws
+// std::invalid_argument when the options leave no room for the obstacles.
 ReachTask GenerateReachTask(const RobotModel& model, const PlannerParams& params, const VecQ& start,
                             std::uint64_t seed, const ReachTaskOptions& options = {});
 

@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/guide/clearance.h"
@@ -396,31 +397,77 @@ TEST_F(GuideTest, ReachTasksAreDeterministicAndReachable) {
             GenerateReachTask(model_, planner_, start_, 2).target);
 }
 
+// An obstacle moved onto a planned path blocks the motion it crosses, and only that one.
+TEST_F(GuideTest, ObstacleDraggedOntoThePathBlocksIt) {
+  const ReachTask task = GenerateReachTask(model_, planner_, start_, 3);
+  GuideParams params;
+  params.time_budget = 5;
+  const SphereClearance field(model_, task.obstacles);
+  const GuidePath path = PlanGuidePath(model_, planner_, params, start_, task.target, field);
+  ASSERT_TRUE(path.found()) << path.message;
+  const PlanningSpace space(model_, planner_, start_);
+  const double res = params.resolution_fraction * params.margin;
+  EXPECT_EQ(FirstBlockedMotion(space, field, path.waypoints, params.margin, res), -1);
+  const size_t mid = path.waypoints.size() / 2;
+  std::vector<Obstacle> moved = task.obstacles;
+  moved[0].center = TipPosition(model_, path.waypoints[mid]);
+  const SphereClearance now(model_, moved);
+  const int blocked = FirstBlockedMotion(space, now, path.waypoints, params.margin, res);
+  EXPECT_GE(blocked, 0);
+  EXPECT_LE(blocked, static_cast<int>(mid));
+}
+
 // Planning times and success on generated tasks (a measurement, not a test):
 //   TENDRIL_REACH_N=50 build/rel/tests/tendril_core_tests --gtest_also_run_disabled_tests
 //   --gtest_filter='*DISABLED_ReachPlanning*'
+// from the straight arm and from the gentle bend of the paper's scenarios.
 TEST_F(GuideTest, DISABLED_ReachPlanningTimes) {
   const char* env = std::getenv("TENDRIL_REACH_N");
   const int n = env ? std::atoi(env) : 50;
-  GuideParams params;
-  std::vector<double> ms;
-  std::map<std::string, int> failures;
-  int found = 0;
-  for (int seed = 1; seed <= n; ++seed) {
-    const ReachTask task = GenerateReachTask(model_, planner_, start_, seed);
-    const SphereClearance field(model_, task.obstacles);
-    const GuidePath p = PlanGuidePath(model_, planner_, params, start_, task.target, field);
-    ms.push_back(p.plan_ms);
-    if (p.found())
-      ++found;
-    else
-      ++failures[GuideStatusName(p.status)];
+  VecQ bent = start_;
+  const double tendons[9] = {0.11895, 0.12035, 0.1207,  0.12,   0.11951,
+                             0.12049, 0.11965, 0.12021, 0.12014};
+  for (int i = 0; i < 9; ++i) bent[6 + i] = tendons[i];
+  const GuideParams params;
+  const std::vector<std::pair<const char*, VecQ>> starts = {{"straight", start_}, {"bent", bent}};
+  for (const auto& [name, start] : starts) {
+    const PlanningSpace space(model_, planner_, start);
+    std::vector<double> ms, goal_ms, search_ms, lengths, waypoints, evals;
+    std::map<std::string, int> failures;
+    int found = 0, straight = 0;
+    for (int seed = 1; seed <= n; ++seed) {
+      const ReachTask task = GenerateReachTask(model_, planner_, start, seed);
+      const SphereClearance field(model_, task.obstacles);
+      straight += CheckMotion(space, field, start, task.goal, params.margin,
+                              params.resolution_fraction * params.margin)
+                      .valid;
+      const GuidePath p = PlanGuidePath(model_, planner_, params, start, task.target, field);
+      ms.push_back(p.plan_ms);
+      goal_ms.push_back(p.goals_ms);
+      search_ms.push_back(p.search_ms);
+      evals.push_back(static_cast<double>(p.evaluations));
+      if (p.found()) {
+        ++found;
+        lengths.push_back(p.length);
+        waypoints.push_back(static_cast<double>(p.waypoints.size()));
+      } else {
+        ++failures[GuideStatusName(p.status)];
+      }
+    }
+    const auto at = [](std::vector<double> v, double f) {
+      if (v.empty()) return 0.0;
+      std::sort(v.begin(), v.end());
+      return v[std::min(v.size() - 1, static_cast<size_t>(f * v.size()))];
+    };
+    std::printf(
+        "reach planning (%s start): %d tasks, found %d, straight line in q clear for %d; plan "
+        "median %.1f ms (goals %.1f, search %.1f), p95 %.1f ms, max %.1f ms; clearance evaluations "
+        "median %.0f; path "
+        "motion bound median %.3f m, %.0f waypoints\n",
+        name, n, found, straight, at(ms, 0.5), at(goal_ms, 0.5), at(search_ms, 0.5), at(ms, 0.95),
+        at(ms, 1.0), at(evals, 0.5), at(lengths, 0.5), at(waypoints, 0.5));
+    for (const auto& [why, count] : failures) std::printf("  %s: %d\n", why.c_str(), count);
   }
-  std::sort(ms.begin(), ms.end());
-  const auto at = [&](double f) { return ms[std::min(ms.size() - 1, size_t(f * ms.size()))]; };
-  std::printf("reach planning: %d tasks, found %d, median %.1f ms, p95 %.1f ms, max %.1f ms\n", n,
-              found, at(0.5), at(0.95), ms.back());
-  for (const auto& [why, count] : failures) std::printf("  %s: %d\n", why.c_str(), count);
 }
 
 }  // namespace
