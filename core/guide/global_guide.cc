@@ -166,6 +166,54 @@ bool TargetInObstacle(const RobotModel& model, const GuideParams& params, const 
   return true;
 }
 
+// Stage 1b: from a start nearer than the margin, steps up the clearance gradient (finite
+// differences in the metric coordinates) until it is clear by the margin, each step's motion
+// certified to keep at least c_start - escape_slack. Writes the configurations after each
+// step (the last one is clear by the margin).
+bool EscapeStart(const PlanningSpace& space, const ClearanceField& field, const GuideParams& params,
+                 const VecQ& start, double c_start, std::vector<VecQ>* steps,
+                 long long* evaluations) {
+  constexpr int kMaxSteps = 40;
+  constexpr double kH = 1e-5;  // finite-difference step [metric units]
+  const double keep = c_start - params.escape_slack;
+  const double resolution = params.resolution_fraction * params.margin;
+  const double want = params.margin * 1.05;
+  const VecQ& w = space.weights();
+  VecQ q = start;
+  double c = c_start;
+  double step = 0.1 * params.margin;  // metric units, about metres of body motion
+  for (int it = 0; it < kMaxSteps && c < want; ++it) {
+    VecQ g = VecQ::Zero(q.size());
+    for (int k = 0; k < space.num_free(); ++k) {
+      const int i = space.free_index(k);
+      VecQ qh = q;
+      const double dq = (qh[i] + kH / w[i] <= space.upper(k) ? 1 : -1) * kH / w[i];
+      qh[i] += dq;
+      g[i] = (field.Clearance(qh) - c) / (dq * w[i]);  // dc/dy
+    }
+    *evaluations += space.num_free();
+    const double gn = g.norm();
+    if (!(gn > 0)) return false;
+    VecQ next = q;
+    for (int k = 0; k < space.num_free(); ++k) {
+      const int i = space.free_index(k);
+      next[i] += step * g[i] / gn / w[i];
+    }
+    space.Clamp(&next);
+    const MotionCheckResult r = CheckMotion(space, field, q, next, keep, resolution, c);
+    *evaluations += r.evaluations;
+    if (!r.valid) {
+      step *= 0.5;
+      continue;
+    }
+    q = next;
+    steps->push_back(q);
+    c = field.Clearance(q);
+    ++*evaluations;
+  }
+  return c >= want;
+}
+
 // Stage 4: RRTConnect from the start to the goals within the time left.
 bool Search(const GuideParams& params, const std::vector<VecQ>& goals, const VecQ& start,
             CheckContext* ctx, double seconds, std::vector<VecQ>* out) {
@@ -273,18 +321,24 @@ GuidePath PlanGuidePath(const RobotModel& model, const PlannerParams& params_pla
   if (TargetInObstacle(model, params, target, field, &path)) return finish(std::move(path));
   int nearest = -1;
   const double c_start = field.Clearance(start, &nearest);
-  if (c_start < params.margin)
-    return finish(Fail(std::move(path), GuideStatus::kStartInCollision, nearest,
-                       Format("start %.1f mm from obstacle", c_start * 1e3) + " " +
-                           std::to_string(nearest) +
-                           Format(", margin %.1f mm", params.margin * 1e3)));
+  std::vector<VecQ> escape;  // configurations backing away from a too near obstacle
+  if (c_start < params.margin) {
+    path.escaped = params.escape_start && c_start > params.escape_slack &&
+                   EscapeStart(space, field, params, start, c_start, &escape, &path.evaluations);
+    if (!path.escaped)
+      return finish(Fail(std::move(path), GuideStatus::kStartInCollision, nearest,
+                         Format("start %.1f mm from obstacle", c_start * 1e3) + " " +
+                             std::to_string(nearest) +
+                             Format(", margin %.1f mm", params.margin * 1e3)));
+  }
+  const VecQ from = path.escaped ? escape.back() : start;  // where the search starts
 
   // 2. Goal configurations.
   GoalSamplingOptions gopt = params.goals;
   gopt.margin = params.margin;
   gopt.seed = params.seed;
   const GoalSamplingResult goals =
-      SampleGoalConfigurations(model, space, field, target, start, gopt);
+      SampleGoalConfigurations(model, space, field, target, from, gopt);
   path.goals_ms = MsSince(t0);
   path.goals = static_cast<int>(goals.goals.size());
   if (goals.converged == 0)
@@ -300,20 +354,24 @@ GuidePath PlanGuidePath(const RobotModel& model, const PlannerParams& params_pla
   const StateMap map(space);
   CheckContext ctx{space, field, map, params.margin, params.resolution_fraction * params.margin};
   const double left = std::chrono::duration<double>(deadline - Clock::now()).count();
-  const bool searched = left > 0 && Search(params, goals.goals, start, &ctx, left, &path.waypoints);
+  const bool searched = left > 0 && Search(params, goals.goals, from, &ctx, left, &path.waypoints);
   path.search_ms = MsSince(t0) - path.goals_ms;
   if (!searched) {
-    path.evaluations = ctx.evaluations;
+    path.evaluations += ctx.evaluations;
     return finish(Fail(std::move(path), GuideStatus::kNoPathInTime, -1,
                        Format("no path found within %.0f ms", params.time_budget * 1e3) +
                            (params.max_iterations > 0
                                 ? " or " + std::to_string(params.max_iterations) + " iterations"
                                 : std::string())));
   }
-  path.waypoints.front() = start;  // bit-exact start (the metric map rounds)
+  path.waypoints.front() = from;  // bit-exact (the metric map rounds)
   Shorten(params, &ctx, deadline, &path.waypoints);
+  if (path.escaped) {  // start, then every escape step but the last (the search's first)
+    escape.insert(escape.begin(), start);
+    path.waypoints.insert(path.waypoints.begin(), escape.begin(), escape.end() - 1);
+  }
   Densify(space, params.waypoint_spacing, &path.waypoints, &path.length);
-  path.evaluations = ctx.evaluations;
+  path.evaluations += ctx.evaluations;
 
   // 4. The tip curve.
   KinematicsWorkspace kin;

@@ -28,6 +28,11 @@ struct GuideParams {
   double range = 0.05;          // RRTConnect's step, in metric units (about metres of body motion)
   int shortcut_attempts = 100;  // random shortcut tries after a path is found
   double waypoint_spacing = 0.005;  // output waypoints at most this far apart (motion bound) [m]
+  // A start closer than the margin (an obstacle came near) is first moved up the clearance
+  // gradient until it is clear by the margin; that first motion keeps at least the start's
+  // clearance minus escape_slack. false: such a start is a failure.
+  bool escape_start = true;
+  double escape_slack = 0.0005;  // [m]
   PlanningSpaceOptions space;
   GoalSamplingOptions goals;  // its margin and seed are taken from here
 };
@@ -35,7 +40,8 @@ struct GuideParams {
 enum class GuideStatus {
   kFound,
   kTargetInObstacle,  // the target is inside an obstacle or too near it for the tip body
-  kStartInCollision,  // the current state is closer than the margin to an obstacle
+  kStartInCollision,  // the current state touches an obstacle, or is nearer than the margin
+                      // and cannot back away (escape_start)
   kOutsideWorkspace,  // no configuration within the limits puts the tip at the target
   kNoClearGoal,       // the tip reaches the target only with the body near an obstacle
   kNoPathInTime,      // goals exist, no path found within the time or iteration budget
@@ -47,6 +53,7 @@ struct GuidePath {
   int obstacle = -1;            // the obstacle a status names, or -1
   std::string message;          // "no path: target inside obstacle 2" and the like
   std::vector<VecQ> waypoints;  // start first, a goal configuration last
+  bool escaped = false;         // the start was nearer than the margin; waypoint 1 backs away
   std::vector<Vec3> tip_curve;  // tip position of every waypoint, world frame [m]
   VecQ metric;                  // PlanningSpace::weights(): the follower's metric
   int goals = 0;                // clear goal configurations the search had

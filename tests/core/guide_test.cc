@@ -261,6 +261,7 @@ TEST_F(GuideTest, NoPathReasons) {
     Obstacle touching;
     touching.center = tip + Vec3(0.02, 0, -0.03);
     const SphereClearance field(model_, {touching});
+    ASSERT_LT(field.Clearance(start_), 0.0);
     const GuidePath p = PlanGuidePath(model_, planner_, params, start_, target, field);
     EXPECT_EQ(p.status, GuideStatus::kStartInCollision) << p.message;
     EXPECT_EQ(p.obstacle, 0);
@@ -294,6 +295,39 @@ TEST_F(GuideTest, NoPathReasons) {
     EXPECT_NE(p.message.find("no path found within"), std::string::npos) << p.message;
     EXPECT_TRUE(p.waypoints.empty());
   }
+}
+
+// An obstacle 2 mm from the body (inside the margin): the path first backs away, never closer
+// than the start's clearance minus the slack, then keeps the margin.
+TEST_F(GuideTest, StartNearerThanTheMarginBacksAwayFirst) {
+  const Vec3 tip = TipPosition(model_, start_);
+  Obstacle near;
+  near.center = tip + Vec3(0.0134 + 0.01 + 0.002, 0, -0.03);
+  const SphereClearance field(model_, {near});
+  const double c0 = field.Clearance(start_);
+  ASSERT_GT(c0, 0.001);
+  ASSERT_LT(c0, 0.005);
+  GuideParams params;
+  params.time_budget = 5;
+  const Vec3 target = tip + Vec3(0.08, 0.02, -0.05);
+  const GuidePath p = PlanGuidePath(model_, planner_, params, start_, target, field);
+  ASSERT_TRUE(p.found()) << p.message;
+  EXPECT_TRUE(p.escaped);
+  EXPECT_EQ(p.waypoints.front(), start_);
+  const PlanningSpace space(model_, planner_, start_);
+  // Up to the end of the backing away (clear by 1.05 margins), the slack; then the margin.
+  size_t first_clear = 0;
+  while (first_clear < p.waypoints.size() &&
+         DenseClearance(p.waypoints[first_clear], {near}) < 1.05 * params.margin)
+    ++first_clear;
+  ASSERT_LT(first_clear, p.waypoints.size());
+  const std::vector<VecQ> escape(p.waypoints.begin(), p.waypoints.begin() + first_clear + 1);
+  const std::vector<VecQ> rest(p.waypoints.begin() + first_clear, p.waypoints.end());
+  EXPECT_GE(PathClearance(space, escape, {near}), c0 - params.escape_slack);
+  EXPECT_GE(PathClearance(space, rest, {near}), params.margin - 1e-12);
+  params.escape_start = false;
+  EXPECT_EQ(PlanGuidePath(model_, planner_, params, start_, target, field).status,
+            GuideStatus::kStartInCollision);
 }
 
 TEST_F(GuideTest, SameSeedSamePath) {
