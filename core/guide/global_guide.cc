@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <memory>
 #include <mutex>
+#include <stdexcept>
 
 #include "core/guide/motion_check.h"
 #include "core/model/kinematics.h"
@@ -214,6 +215,43 @@ bool EscapeStart(const PlanningSpace& space, const ClearanceField& field, const 
   return c >= want;
 }
 
+// Stage 1c: the start clear by the margin, or backed away to a configuration that is (its
+// steps in *escape). False: *path says why not.
+bool PrepareStart(const PlanningSpace& space, const ClearanceField& field,
+                  const GuideParams& params, const VecQ& start, std::vector<VecQ>* escape,
+                  GuidePath* path) {
+  int nearest = -1;
+  const double c_start = field.Clearance(start, &nearest);
+  if (c_start >= params.margin) return true;
+  path->escaped = params.escape_start && c_start > params.escape_slack &&
+                  EscapeStart(space, field, params, start, c_start, escape, &path->evaluations);
+  if (path->escaped) return true;
+  *path = Fail(std::move(*path), GuideStatus::kStartInCollision, nearest,
+               Format("start %.1f mm from obstacle", c_start * 1e3) + " " +
+                   std::to_string(nearest) + Format(", margin %.1f mm", params.margin * 1e3));
+  return false;
+}
+
+// Stage 0: inputs from callers (GUI, files, the command line) are checked, not trusted.
+void ValidateInputs(const RobotModel& model, const GuideParams& p, const VecQ& start,
+                    const Vec3& target) {
+  auto fail = [](const std::string& what) { throw std::invalid_argument("global guide: " + what); };
+  if (start.size() != model.dof())
+    fail("start has " + std::to_string(start.size()) + " entries, the robot " +
+         std::to_string(model.dof()));
+  if (!start.allFinite()) fail("start is not finite");
+  if (!target.allFinite()) fail("target is not finite");
+  if (!(p.margin > 0)) fail("margin must be > 0");
+  if (!(p.time_budget > 0)) fail("time_budget must be > 0");
+  if (!(p.resolution_fraction > 0 && p.resolution_fraction <= 1))
+    fail("resolution_fraction must be in (0, 1]");
+  if (!(p.range > 0)) fail("range must be > 0");
+  if (!(p.waypoint_spacing > 0)) fail("waypoint_spacing must be > 0");
+  if (!(p.escape_slack >= 0)) fail("escape_slack must be >= 0");
+  if (p.goals.seeds < 1 || p.goals.max_goals < 1) fail("goals.seeds and max_goals must be >= 1");
+  if (!(p.goals.ik.tolerance > 0)) fail("goals.ik.tolerance must be > 0");
+}
+
 // Stage 4: RRTConnect from the start to the goals within the time left.
 bool Search(const GuideParams& params, const std::vector<VecQ>& goals, const VecQ& start,
             CheckContext* ctx, double seconds, std::vector<VecQ>* out) {
@@ -318,19 +356,10 @@ GuidePath PlanGuidePath(const RobotModel& model, const PlannerParams& params_pla
   };
 
   // 1. Target and start.
+  ValidateInputs(model, params, start, target);
   if (TargetInObstacle(model, params, target, field, &path)) return finish(std::move(path));
-  int nearest = -1;
-  const double c_start = field.Clearance(start, &nearest);
   std::vector<VecQ> escape;  // configurations backing away from a too near obstacle
-  if (c_start < params.margin) {
-    path.escaped = params.escape_start && c_start > params.escape_slack &&
-                   EscapeStart(space, field, params, start, c_start, &escape, &path.evaluations);
-    if (!path.escaped)
-      return finish(Fail(std::move(path), GuideStatus::kStartInCollision, nearest,
-                         Format("start %.1f mm from obstacle", c_start * 1e3) + " " +
-                             std::to_string(nearest) +
-                             Format(", margin %.1f mm", params.margin * 1e3)));
-  }
+  if (!PrepareStart(space, field, params, start, &escape, &path)) return finish(std::move(path));
   const VecQ from = path.escaped ? escape.back() : start;  // where the search starts
 
   // 2. Goal configurations.

@@ -66,7 +66,8 @@ struct GuidePath {
 };
 
 // Plans from `start` to the tip target. `field` gives the obstacles; `params_planner` the strain
-// limits (zeta). Allocates; never call it in the 1 kHz loop.
+// limits (zeta). Allocates; never call it in the 1 kHz loop. Throws std::invalid_argument
+// ("global guide: ...") for a start of the wrong size, non-finite inputs or bad parameters.
 GuidePath PlanGuidePath(const RobotModel& model, const PlannerParams& params_planner,
                         const GuideParams& params, const VecQ& start, const Vec3& target,
                         const ClearanceField& field);

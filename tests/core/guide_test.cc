@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <map>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -328,6 +329,24 @@ TEST_F(GuideTest, StartNearerThanTheMarginBacksAwayFirst) {
   params.escape_start = false;
   EXPECT_EQ(PlanGuidePath(model_, planner_, params, start_, target, field).status,
             GuideStatus::kStartInCollision);
+}
+
+TEST_F(GuideTest, BadInputsAreRefusedWithTheirName) {
+  const SphereClearance field(model_, {});
+  const Vec3 target = TipPosition(model_, start_);
+  GuideParams params;
+  VecQ short_q = start_.head(9);
+  EXPECT_THROW(PlanGuidePath(model_, planner_, params, short_q, target, field),
+               std::invalid_argument);
+  EXPECT_THROW(PlanGuidePath(model_, planner_, params, start_, Vec3(NAN, 0, 0), field),
+               std::invalid_argument);
+  params.margin = 0;
+  try {
+    PlanGuidePath(model_, planner_, params, start_, target, field);
+    ADD_FAILURE() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), "global guide: margin must be > 0");
+  }
 }
 
 TEST_F(GuideTest, SameSeedSamePath) {
