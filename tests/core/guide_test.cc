@@ -426,6 +426,43 @@ TEST(PathFollower, EndsAtTheLastWaypointAndNeverGoesBack) {
   EXPECT_EQ(c.q, path.wp[1]);
 }
 
+// Driven by the carrot alone (an actuator-space pull, the simulated plant's speed limits, no
+// potential field), the arm follows a planned path to the target without touching anything.
+TEST_F(GuideTest, CarrotAloneTakesTheArmAlongThePath) {
+  GuideParams params;
+  params.time_budget = 5;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const ReachTask task = GenerateReachTask(model_, planner_, start_, seed);
+    const SphereClearance field(model_, task.obstacles);
+    const GuidePath path = PlanGuidePath(model_, planner_, params, start_, task.target, field);
+    ASSERT_TRUE(path.found()) << path.message;
+    VecQ q = start_;
+    int progress = 0;
+    double min_clearance = 1e9;
+    const double dt = 0.001;
+    Carrot c;
+    for (int cycle = 0; cycle < 30000; ++cycle) {
+      c = FollowPath(path.waypoints, path.tip_curve, path.metric, q, progress);
+      progress = c.piece;
+      VecQ qdot = CarrotAttraction(c, q, 5.0);
+      const double tendon = qdot.tail(9).cwiseAbs().maxCoeff() / model_.limits.tendon_speed;
+      const double lin = qdot.head<3>().norm() / model_.limits.base_linear_speed;
+      const double ang = qdot.segment<3>(3).norm() / model_.limits.base_angular_speed;
+      const double over = std::max({1.0, tendon, lin, ang});
+      q += dt / over * qdot;
+      if (cycle % 20 == 0)
+        min_clearance = std::min(min_clearance, DenseClearance(q, task.obstacles));
+      if (c.at_end && (q - path.waypoints.back()).norm() < 1e-6) break;
+    }
+    const double error = (TipPosition(model_, q) - task.target).norm();
+    std::printf("task %llu: carrot-only final tip error %.2f mm, min clearance %.1f mm\n",
+                static_cast<unsigned long long>(seed), error * 1e3, min_clearance * 1e3);
+    EXPECT_TRUE(c.at_end);
+    EXPECT_LT(error, 0.002);
+    EXPECT_GT(min_clearance, 0.0);
+  }
+}
+
 TEST_F(GuideTest, ReachTasksAreDeterministicAndReachable) {
   for (std::uint64_t seed = 1; seed <= 20; ++seed) {
     const ReachTask a = GenerateReachTask(model_, planner_, start_, seed);
@@ -482,8 +519,11 @@ TEST_F(GuideTest, DISABLED_ReachPlanningTimes) {
                              0.12049, 0.11965, 0.12021, 0.12014};
   for (int i = 0; i < 9; ++i) bent[6 + i] = tendons[i];
   const GuideParams params;
-  const std::vector<std::pair<const char*, VecQ>> starts = {{"straight", start_}, {"bent", bent}};
+  const std::vector<std::pair<const char*, VecQ>> starts = {
+      {"straight", start_}, {"bent", bent}, {"bent, base locked", bent}};
   for (const auto& [name, start] : starts) {
+    if (std::string(name).find("locked") != std::string::npos)
+      model_.base_locked = {true, true, true, true, true, true};
     const PlanningSpace space(model_, planner_, start);
     std::vector<double> ms, goal_ms, search_ms, lengths, waypoints, evals;
     std::map<std::string, int> failures;
