@@ -194,7 +194,7 @@ int RunScreenshot(const ScreenshotCli& cli) {
       return Fail("--obstacle '" + text + "': expected x,y,z,radius with radius > 0 [m]",
                   kExitUsage);
     }
-    in.obstacles.push_back({Vec3(v[0], v[1], v[2]), v[3], cli.obstacle_mesh});
+    in.obstacles.push_back(WorldObstacle::Sphere(Vec3(v[0], v[1], v[2]), v[3], cli.obstacle_mesh));
   }
   if (!cli.target.empty()) {
     std::vector<double> v;

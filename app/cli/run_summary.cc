@@ -10,7 +10,7 @@ void WriteRunSummary(std::ostream& os, const Simulation& sim, const RunSummaryEx
   JsonWriter w(os);
   w.BeginObject();
   w.Field("scenario", sim.scenario().name);
-  w.Field("planner", PlannerMethodName(sim.scenario().planner.method));
+  w.Field("planner", PlannerMethodName(sim.params().method));
   w.Field("plant", sim.plant().Name());
   w.Field("robot", sim.robot().name);
   w.Field("cycles", m.cycles);

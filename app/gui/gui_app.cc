@@ -18,6 +18,7 @@
 #include "app/worker/planner_worker.h"
 #include "core/base/config_error.h"
 #include "core/base/exit_codes.h"
+#include "core/world/world.h"
 #include "platform/glfw_window.h"
 #include "platform/imgui_layer.h"
 #include "platform/png_io.h"
@@ -149,7 +150,7 @@ void GuiApp::SyncWorld(const Snapshot& s) {
   const PickId dragged = interaction_.dragging() ? interaction_.selected() : PickId();
   if (applied) {
     // Take the planner's world, except what the operator is dragging right now.
-    std::vector<ObstacleState> obs = s.obstacles;
+    std::vector<WorldObstacle> obs = s.obstacles;
     if (dragged.kind == PickKind::kObstacle && dragged.index < static_cast<int>(obs.size()) &&
         dragged.index < static_cast<int>(world_.obstacles.size())) {
       obs[dragged.index] = world_.obstacles[dragged.index];
@@ -170,9 +171,14 @@ void GuiApp::SyncWorld(const Snapshot& s) {
 }
 
 void GuiApp::SendWorld(bool target, bool continuous) {
-  const std::vector<ObstacleState> obs = world_.obstacles;
+  std::vector<WorldObstacle> obs = world_.obstacles;
   const TargetMotion t = world_.target;
   const bool drag = continuous || interaction_.dragging();
+  // The obstacle under the mouse stays where the operator holds it until the drop.
+  const PickId held = interaction_.dragging() ? interaction_.selected() : PickId();
+  if (held.kind == PickKind::kObstacle && held.index < static_cast<int>(obs.size())) {
+    obs[held.index].dragged = true;
+  }
   last_world_command_ = worker_->Submit([&](WorkerCommand* c) {
     c->obstacles = obs;
     if (target) c->target = t;
@@ -328,24 +334,26 @@ void GuiApp::LoadScenarioFile(const std::string& name) {
 
 void GuiApp::SaveScenario(const std::string& path, const Snapshot& s) {
   // What is on screen: the arm as it is now, the target and obstacles where they are now.
-  Scenario sc = *s.scenario;
-  sc.initial_q = s.q;
-  sc.target = TargetSpec();
-  sc.target.position = world_.target_now;
+  // The world on screen at the snapshot's time, written re-referenced so that now becomes t = 0.
+  const double now = s.time_s;
+  World world;
+  for (const WorldObstacle& o : world_.obstacles) {
+    WorldObstacle on_screen = o;
+    on_screen.time = now;  // its centre is where it is drawn now
+    on_screen.dragged = false;
+    world.Add(on_screen);
+  }
+  TargetSpec target;
+  target.position = world_.target_now;
+  target.start_time = now;
   if (world_.target.mode == TargetMode::kLine) {
-    sc.target.has_end = true;
-    sc.target.end = world_.target.end;
-    sc.target.speed = world_.target.speed;
+    target.has_end = true;
+    target.end = world_.target.end;
+    target.speed = world_.target.speed;
   }
-  sc.obstacles.clear();
-  for (const ObstacleState& o : world_.obstacles) {
-    ObstacleSpec spec;
-    spec.center = o.center;
-    spec.radius = o.radius;
-    spec.velocity = o.velocity;
-    spec.mesh = o.mesh;
-    sc.obstacles.push_back(spec);
-  }
+  world.SetTarget(target);
+  Scenario sc = world.ToScenario(*s.scenario, now);
+  sc.initial_q = s.q;
   std::ofstream f(path);
   f << ScenarioToYaml(sc);
   panels_.SetStatus(f ? "saved " + path : path + ": cannot write");

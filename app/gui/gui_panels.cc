@@ -294,7 +294,7 @@ void GuiPanels::DrawWorld(const Snapshot& s, WorldEdit* world, Interaction* inte
   ImGui::Separator();
   const PickId sel = interaction->selected();
   for (int i = 0; i < static_cast<int>(world->obstacles.size()); ++i) {
-    ObstacleState& o = world->obstacles[i];
+    WorldObstacle& o = world->obstacles[i];
     ImGui::PushID(i);
     char label[64];
     const double clearance =
@@ -318,7 +318,7 @@ void GuiPanels::DrawWorld(const Snapshot& s, WorldEdit* world, Interaction* inte
     ImGui::PopID();
   }
   if (ImGui::Button("Add obstacle")) {
-    ObstacleState o;
+    WorldObstacle o;
     o.center = world->target_now + Vec3(0.0, 0.06, 0.0);
     o.radius = 0.01;
     world->obstacles.push_back(o);

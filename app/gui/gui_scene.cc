@@ -51,8 +51,7 @@ void ApplyToggles(const VisToggles& vis, render::Scene* scene) {
 
 SceneInputs GuiSceneInputs(const Snapshot& s, const WorldEdit& world, const VisToggles& vis) {
   SceneInputs in;
-  for (const ObstacleState& o : world.obstacles)
-    in.obstacles.push_back({o.center, o.radius, o.mesh});
+  in.obstacles = world.obstacles;
   in.has_target = true;
   in.target = world.target_now;
   if (vis.target_path) in.target_path = TargetPath(world.target);

@@ -43,7 +43,7 @@ PickId Interaction::PickAt(const ViewProjection& vp, const Vec2& pixel,
   // Keep small things pickable: at least 6 px of radius.
   const double min_r = 6 * WorldPerPixel(vp, world.target_now);
   spheres.push_back({world.target_now, std::max(world.target_pick_radius, min_r)});
-  for (const ObstacleState& o : world.obstacles) spheres.push_back({o.center, o.radius});
+  for (const WorldObstacle& o : world.obstacles) spheres.push_back({o.center, o.radius});
   const SphereHit hit = NearestSphere(PixelRay(vp, pixel), spheres);
   PickId id;
   if (hit.index == 0) id.kind = PickKind::kTarget;

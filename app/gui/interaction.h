@@ -25,7 +25,7 @@ struct PickId {
 
 // The editable world as the UI holds it between snapshots.
 struct WorldEdit {
-  std::vector<ObstacleState> obstacles;
+  std::vector<WorldObstacle> obstacles;
   TargetMotion target;                // mode and path; position is the path's anchor
   Vec3 target_now = Vec3::Zero();     // where the target is drawn [m]
   double target_pick_radius = 0.008;  // [m]

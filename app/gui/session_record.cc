@@ -66,7 +66,7 @@ bool WriteSessionRecord(const std::string& path, const SessionRecord& rec, std::
 
   w.Key("obstacles").BeginArray();
   for (size_t b = 0; b < s.obstacles.size(); ++b) {
-    const ObstacleState& o = s.obstacles[b];
+    const WorldObstacle& o = s.obstacles[b];
     w.BeginObject();
     w.Key("center").Vector(o.center, 3);
     w.Field("radius", o.radius);

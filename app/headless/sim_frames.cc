@@ -13,7 +13,7 @@ constexpr size_t kMaxTrailPoints = 4000;
 MetricsPanelData PanelFromSimulation(const Simulation& sim) {
   MetricsPanelData d;
   d.scenario = sim.scenario().name;
-  d.planner = PlannerMethodName(sim.scenario().planner.method);
+  d.planner = PlannerMethodName(sim.params().method);
   d.time_s = sim.time();
   d.tip_error_m = (sim.reading().tip - sim.target()).norm();
   if (!sim.obstacles().empty() && sim.metrics().cycles > 0) {

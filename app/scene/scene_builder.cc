@@ -9,6 +9,17 @@ namespace tendril::app {
 
 namespace {
 
+// The renderer's plain data of an obstacle (render/ knows nothing of the world): the one place
+// an obstacle becomes a SceneObstacle. A new obstacle kind draws from here.
+render::SceneObstacle ToSceneObstacle(const WorldObstacle& o, double influence_radius) {
+  render::SceneObstacle so;
+  so.center = o.center;
+  so.radius = o.radius;
+  so.mesh_path = o.mesh;
+  so.influence_radius = influence_radius;
+  return so;
+}
+
 const render::Color kSegmentColors[] = {{0.92f, 0.52f, 0.16f, 1},
                                         {0.20f, 0.56f, 0.82f, 1},
                                         {0.56f, 0.76f, 0.26f, 1},
@@ -78,18 +89,21 @@ void BuildSlice(const SceneInputs& in, const std::vector<Obstacle>& obstacles,
 
 }  // namespace
 
-std::vector<ObstacleInput> ObstacleInputs(const std::vector<Obstacle>& spheres,
-                                          const std::vector<ObstacleSpec>& specs) {
-  std::vector<ObstacleInput> out;
+// Where the sphere of `spheres[b]` came from: the same obstacle at that instant, with the
+// mesh of the b-th obstacle of `specs`.
+std::vector<WorldObstacle> ObstacleInputs(const std::vector<Obstacle>& spheres,
+                                          const std::vector<WorldObstacle>& specs) {
+  std::vector<WorldObstacle> out;
   for (size_t b = 0; b < spheres.size(); ++b) {
-    out.push_back({spheres[b].center, spheres[b].radius, b < specs.size() ? specs[b].mesh : ""});
+    out.push_back(WorldObstacle::Sphere(spheres[b].center, spheres[b].radius,
+                                        b < specs.size() ? specs[b].mesh : ""));
   }
   return out;
 }
 
 std::vector<Obstacle> PlanningObstacles(const SceneInputs& in) {
   std::vector<Obstacle> out;
-  for (const ObstacleInput& ob : in.obstacles) out.push_back({ob.center, ob.radius});
+  for (const WorldObstacle& ob : in.obstacles) out.push_back({ob.center, ob.radius});
   return out;
 }
 
@@ -114,16 +128,11 @@ std::vector<PspInput> PlannerPsps(const RobotModel& model, const VecQ& q,
 
 SceneInputs InputsFromSimulation(const Simulation& sim, const std::vector<Vec3>& target_path) {
   SceneInputs in;
-  const Scenario& sc = sim.scenario();
-  for (size_t b = 0; b < sim.obstacles().size(); ++b) {
-    const Obstacle& ob = sim.obstacles()[b];
-    in.obstacles.push_back(
-        {ob.center, ob.radius, b < sc.obstacles.size() ? sc.obstacles[b].mesh : ""});
-  }
+  in.obstacles = ObstacleInputs(sim.obstacles(), sim.world().obstacles());
   in.has_target = true;
   in.target = sim.target();
   in.target_path = target_path;
-  in.params = sc.planner;
+  in.params = sim.params();
   const PlannerOutput& out = sim.planner_output();
   for (int a = 0; a < out.num_psps; ++a) {
     in.psps.push_back({out.psps[a].segment, out.psps[a].position, out.psps[a].v_rep});
@@ -182,13 +191,8 @@ render::Scene BuildScene(const RobotModel& model, const VecQ& q, const SceneInpu
   }
 
   // Obstacles with their rho0 shells; PSPs with their repulsive velocities.
-  for (const ObstacleInput& ob : in.obstacles) {
-    render::SceneObstacle so;
-    so.center = ob.center;
-    so.radius = ob.radius;
-    so.mesh_path = ob.mesh;
-    so.influence_radius = in.params.rho0;
-    scene.obstacles.push_back(so);
+  for (const WorldObstacle& ob : in.obstacles) {
+    scene.obstacles.push_back(ToSceneObstacle(ob, in.params.rho0));
   }
   const std::vector<Obstacle> obstacles = PlanningObstacles(in);
   if (style.psps) {
@@ -232,7 +236,7 @@ render::Camera FrameCamera(const RobotModel& model, const VecQ& q, const SceneIn
   box.extend(base + Vec3(-0.3 * reach, -0.3 * reach, -0.1));
   box.extend(base + Vec3(0.3 * reach, 0.3 * reach, reach));
   box.extend(ws.frame_o[model.num_segments()]);
-  for (const ObstacleInput& ob : in.obstacles) box.extend(ob.center);
+  for (const WorldObstacle& ob : in.obstacles) box.extend(ob.center);
   if (in.has_target) box.extend(in.target);
   render::Camera cam;
   cam.target = box.center();

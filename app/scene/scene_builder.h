@@ -9,17 +9,12 @@
 #include "core/model/robot_model.h"
 #include "core/planner/planner.h"
 #include "core/planner/planner_params.h"
+#include "core/world/obstacle.h"
 #include "core/world/scenario.h"
 #include "render/camera.h"
 #include "render/scene.h"
 
 namespace tendril::app {
-
-struct ObstacleInput {
-  Vec3 center = Vec3::Zero();  // [m, world]
-  double radius = 0.01;        // planning sphere [m]
-  std::string mesh;            // optional mesh (assets/ relative or absolute), scaled to the sphere
-};
 
 // A point subjected to potential with its summed repulsive velocity, as the planner saw it.
 struct PspInput {
@@ -30,7 +25,8 @@ struct PspInput {
 
 // What a planner snapshot provides besides q.
 struct SceneInputs {
-  std::vector<ObstacleInput> obstacles;
+  // Drawn where their `center` is (the scene's instant), meshes scaled to the sphere.
+  std::vector<WorldObstacle> obstacles;
   bool has_target = false;
   Vec3 target = Vec3::Zero();     // [m, world]
   std::vector<Vec3> target_path;  // past (or planned) target positions [m, world]
@@ -63,8 +59,8 @@ render::Scene BuildScene(const RobotModel& model, const VecQ& q, const SceneInpu
 render::Camera FrameCamera(const RobotModel& model, const VecQ& q, const SceneInputs& in);
 
 // Recorded obstacle spheres with the meshes of their scenario's obstacles (by index).
-std::vector<ObstacleInput> ObstacleInputs(const std::vector<Obstacle>& spheres,
-                                          const std::vector<ObstacleSpec>& specs);
+std::vector<WorldObstacle> ObstacleInputs(const std::vector<Obstacle>& spheres,
+                                          const std::vector<WorldObstacle>& specs);
 
 // The planner's fixed PSPs at state `q` with their repulsive velocities (eq. 8), as PlanStep
 // computes them: what a scene shows when no planner output comes with it (replays, screenshots).

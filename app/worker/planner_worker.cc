@@ -185,12 +185,13 @@ void PlannerWorker::Run() {
 void PlannerWorker::ApplyCommand(WorkerCommand* cmd) {
   if (cmd->load || cmd->reset) {
     // Restart: a new simulation from the initial state, with the world as loaded or as edited.
-    Scenario next = cmd->load ? *cmd->load : sim_->scenario();
+    Scenario next = cmd->load ? *cmd->load : sim_->world().ToScenario(sim_->scenario(), 0);
     if (cmd->load) {
       initial_ = *cmd->load;
       target_motion_ = TargetMotion();
     } else {
       next.initial_q = initial_.initial_q;
+      next.planner = sim_->params();
     }
     sim_->Stop();
     sim_ = std::make_unique<Simulation>(next);
@@ -210,52 +211,19 @@ void PlannerWorker::ApplyCommand(WorkerCommand* cmd) {
       recorder_.Restarted(*sim_);
     }
   }
-  Scenario& sc = sim_->scenario();
   if (cmd->params) {
-    const std::string change = DescribeParamChanges(sc.planner, *cmd->params);
-    sc.planner = *cmd->params;
+    const std::string change = DescribeParamChanges(sim_->params(), *cmd->params);
+    sim_->params() = *cmd->params;
     Event("param", change);
-    recorder_.WriteParams(sim_->time(), sc.planner);
+    recorder_.WriteParams(sim_->time(), sim_->params());
   }
   const bool world_edit = cmd->obstacles || cmd->target;
   if (world_edit && cmd->drag && !dragging_) {
     Event("drag", cmd->target ? "the operator drags the target" : "the operator drags an obstacle");
   }
   if (world_edit) dragging_ = cmd->drag;
-  if (cmd->obstacles) {
-    // Current positions -> specs referenced to t = 0, so that At(now) is where the UI put them.
-    const double t = sim_->time();
-    sc.obstacles.clear();
-    for (const ObstacleState& o : *cmd->obstacles) {
-      ObstacleSpec spec;
-      spec.center = o.center - t * o.velocity;
-      spec.radius = o.radius;
-      spec.velocity = o.velocity;
-      spec.mesh = o.mesh;
-      sc.obstacles.push_back(spec);
-    }
-    std::string where;
-    for (const ObstacleState& o : *cmd->obstacles) {
-      char buf[96];
-      std::snprintf(buf, sizeof buf, "%s(%.4f, %.4f, %.4f) r %.4f", where.empty() ? "" : "; ",
-                    o.center.x(), o.center.y(), o.center.z(), o.radius);
-      where += buf;
-    }
-    if (!cmd->drag) Event("obstacles", where.empty() ? "none" : where);
-  }
-  if (cmd->target) {
-    target_motion_ = *cmd->target;
-    target_motion_start_ = sim_->time();
-    if (target_motion_.mode == TargetMode::kScenario) sc.target = initial_.target;
-    if (!cmd->drag) {
-      const Vec3 p = target_motion_.mode == TargetMode::kScenario ? sc.target.At(sim_->time())
-                                                                  : target_motion_.position;
-      char buf[96];
-      std::snprintf(buf, sizeof buf, "%s at (%.4f, %.4f, %.4f)",
-                    TargetModeName(target_motion_.mode), p.x(), p.y(), p.z());
-      Event("target", buf);
-    }
-  }
+  if (cmd->obstacles) ApplyObstacles(*cmd->obstacles, cmd->drag);
+  if (cmd->target) ApplyTarget(*cmd->target, cmd->drag);
   if (cmd->paused && *cmd->paused != paused_) {
     paused_ = *cmd->paused;
     Event(paused_ ? "pause" : "resume", "");
@@ -278,6 +246,54 @@ void PlannerWorker::ApplyCommand(WorkerCommand* cmd) {
   scenario_copy_.reset();
 }
 
+void PlannerWorker::ApplyObstacles(const std::vector<WorldObstacle>& set, bool drag) {
+  // Each obstacle is where the operator sees it now: it moves on from there at its velocity,
+  // or stays put while the operator holds it (a step of a drag).
+  World& world = sim_->world();
+  const double now = sim_->time();
+  while (world.num_obstacles() > static_cast<int>(set.size())) {
+    world.Remove(world.num_obstacles() - 1);
+  }
+  for (int i = 0; i < static_cast<int>(set.size()); ++i) {
+    const WorldObstacle& o = set[i];
+    if (i == world.num_obstacles()) {
+      WorldObstacle added = o;
+      added.time = now;
+      added.dragged = false;
+      world.Add(added);
+    }
+    world.SetDragged(i, false, now);
+    world.Move(i, o.center, now);
+    world.SetVelocity(i, o.velocity, now);
+    world.SetDragged(i, drag && o.dragged, now);
+    world.SetRadius(i, o.radius);
+    world.SetMesh(i, o.mesh);
+  }
+  if (drag) return;
+  std::string where;
+  for (const WorldObstacle& o : set) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "%s(%.4f, %.4f, %.4f) r %.4f", where.empty() ? "" : "; ",
+                  o.center.x(), o.center.y(), o.center.z(), o.radius);
+    where += buf;
+  }
+  Event("obstacles", where.empty() ? "none" : where);
+}
+
+void PlannerWorker::ApplyTarget(const TargetMotion& motion, bool drag) {
+  target_motion_ = motion;
+  target_motion_start_ = sim_->time();
+  // The scenario's own motion runs on the world's clock; the others are set every step.
+  if (target_motion_.mode == TargetMode::kScenario) sim_->world().SetTarget(initial_.target);
+  if (drag) return;
+  const Vec3 p = target_motion_.mode == TargetMode::kScenario ? sim_->world().TargetAt(sim_->time())
+                                                              : target_motion_.position;
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "%s at (%.4f, %.4f, %.4f)", TargetModeName(target_motion_.mode),
+                p.x(), p.y(), p.z());
+  Event("target", buf);
+}
+
 void PlannerWorker::StepSimulation() {
   int n = 0;
   if (paused_) {
@@ -293,9 +309,7 @@ void PlannerWorker::StepSimulation() {
   }
   for (int i = 0; i < n; ++i) {
     if (target_motion_.mode != TargetMode::kScenario) {
-      TargetSpec spec;
-      spec.position = target_motion_.At(sim_->time() - target_motion_start_);
-      sim_->scenario().target = spec;
+      sim_->world().SetTargetPosition(target_motion_.At(sim_->time() - target_motion_start_));
     }
     sim_->Step();
     recorder_.WriteCycle(*sim_);
@@ -371,7 +385,12 @@ void PlannerWorker::Event(const std::string& name, const std::string& detail) {
 }
 
 std::shared_ptr<const Scenario> PlannerWorker::LiveScenario() const {
-  if (!scenario_copy_) scenario_copy_ = std::make_shared<const Scenario>(sim_->scenario());
+  if (!scenario_copy_) {
+    // The world as edited, referenced to t = 0 as a file would have it, and the live parameters.
+    Scenario live = sim_->world().ToScenario(sim_->scenario(), 0);
+    live.planner = sim_->params();
+    scenario_copy_ = std::make_shared<const Scenario>(std::move(live));
+  }
   return scenario_copy_;
 }
 
@@ -405,7 +424,7 @@ std::shared_ptr<const Snapshot> PlannerWorker::MakeSnapshot(uint64_t seq) const 
   s->time_s = sim.time();
   s->cycle = sim.cycle();
   s->scenario = LiveScenario();
-  s->params = sim.scenario().planner;
+  s->params = sim.params();
 
   // Kinematics of the state the planner saw this cycle.
   s->q = sim.reading().q;
@@ -414,7 +433,7 @@ std::shared_ptr<const Snapshot> PlannerWorker::MakeSnapshot(uint64_t seq) const 
   s->tip = sim.reading().tip_measured ? sim.reading().tip
                                       : PointPosition(kin, kin.num_segments - 1, 1.0);
   s->target = target_motion_.mode == TargetMode::kScenario
-                  ? sim.scenario().target.At(sim.time())
+                  ? sim.world().TargetAt(sim.time())
                   : target_motion_.At(sim.time() - target_motion_start_);
   s->target_motion = target_motion_;
   s->samples_per_segment = options_.samples_per_segment;
@@ -426,22 +445,15 @@ std::shared_ptr<const Snapshot> PlannerWorker::MakeSnapshot(uint64_t seq) const 
   // it), and the body's clearance to each obstacle (Fig. 6b). Obstacles the plant tracks itself
   // are where the planner last saw them.
   s->min_clearance = 1e9;
-  const std::vector<ObstacleSpec>& specs = sim.scenario().obstacles;
+  const World& world = sim.world();
   const int tracked = sim.reading().num_tracked_obstacles;
-  for (size_t b = 0; b < specs.size(); ++b) {
-    ObstacleState st;
-    st.center = specs[b].At(sim.time());
-    if (static_cast<int>(b) < tracked && b < sim.obstacles().size()) {
+  for (int b = 0; b < world.num_obstacles(); ++b) {
+    WorldObstacle st = world.ObstacleAt(b, sim.time());
+    if (b < tracked && b < static_cast<int>(sim.obstacles().size())) {
       st.center = sim.obstacles()[b].center;
     }
-    st.radius = specs[b].radius;
-    st.velocity = specs[b].velocity;
-    st.mesh = specs[b].mesh;
     s->obstacles.push_back(st);
-    Obstacle ob;
-    ob.center = st.center;
-    ob.radius = st.radius;
-    const double c = BodyObstacleDistance(robot, kin, ob).surface;
+    const double c = BodyObstacleDistance(robot, kin, st.PlanningSphere(sim.time())).surface;
     s->obstacle_clearance.push_back(c);
     s->min_clearance = std::min(s->min_clearance, c);
   }

@@ -50,6 +50,8 @@ class PlannerWorker {
  private:
   void Run();
   void ApplyCommand(WorkerCommand* cmd);
+  void ApplyObstacles(const std::vector<WorldObstacle>& set, bool drag);
+  void ApplyTarget(const TargetMotion& motion, bool drag);
   void SwitchPlant(const WorkerCommand& cmd);
   void StepSimulation();
   void Publish();     // before the thread runs

@@ -12,17 +12,10 @@
 #include "core/loop/simulation.h"
 #include "core/planner/planner.h"
 #include "core/planner/planner_params.h"
+#include "core/world/obstacle.h"
 #include "core/world/scenario.h"
 
 namespace tendril::app {
-
-// An obstacle as the operator sees it now: current centre, not the t = 0 centre of a spec.
-struct ObstacleState {
-  Vec3 center = Vec3::Zero();    // world frame [m]
-  double radius = 0.01;          // [m]
-  Vec3 velocity = Vec3::Zero();  // [m/s]
-  std::string mesh;
-};
 
 // How the target moves. Positions are world frame [m]; speeds along the path [m/s].
 enum class TargetMode {
@@ -50,7 +43,9 @@ struct TargetMotion {
 // pending command that the worker swaps out at the top of its next cycle.
 struct WorkerCommand {
   std::optional<TargetMotion> target;
-  std::optional<std::vector<ObstacleState>> obstacles;  // the whole set, replaces the world's
+  // The whole set as the operator sees it now (each `center` is where it is now, whatever its
+  // `time`); replaces the world's. `dragged` marks the one a drag holds.
+  std::optional<std::vector<WorldObstacle>> obstacles;
   // The target/obstacle edit is a step of a mouse drag: the recording marks the drag's start
   // and its drop (the next edit without this flag), not each of its frames.
   bool drag = false;
@@ -89,7 +84,8 @@ struct Snapshot {
   uint64_t applied_command = 0;  // last Submit() number this state reflects
   double time_s = 0;             // simulated time [s]
   long long cycle = 0;
-  std::shared_ptr<const Scenario> scenario;  // the live scenario (robot, specs, parameters)
+  // The live scenario: robot, the world as edited referenced to t = 0, the live parameters.
+  std::shared_ptr<const Scenario> scenario;
   PlannerParams params;
 
   VecQ q;                      // actuator state [m, rad]
@@ -98,9 +94,9 @@ struct Snapshot {
   TargetMotion target_motion;
   std::vector<Vec3> backbone;  // samples_per_segment * N + 1 points, base first [m]
   int samples_per_segment = 0;
-  std::vector<Iso3> segment_ends;    // world frame of each segment's end (z along the tangent)
-  std::vector<PspDiagnostics> psps;  // with repulsive velocities v_rep [m/s]
-  std::vector<ObstacleState> obstacles;
+  std::vector<Iso3> segment_ends;        // world frame of each segment's end (z along the tangent)
+  std::vector<PspDiagnostics> psps;      // with repulsive velocities v_rep [m/s]
+  std::vector<WorldObstacle> obstacles;  // as of time_s
   std::vector<double> obstacle_clearance;  // body surface to obstacle surface, per obstacle [m]
   std::vector<double> tendon_strain;  // signed (l - L) / (zeta L), 3 per segment; |.| > 1 violates
 

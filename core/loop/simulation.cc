@@ -8,6 +8,8 @@ namespace tendril {
 
 Simulation::Simulation(const Scenario& scenario, std::unique_ptr<Plant> plant)
     : scenario_(scenario),
+      world_(scenario),
+      params_(scenario.planner),
       plant_(plant
                  ? std::move(plant)
                  : std::make_unique<SimulatedPlant>(scenario_.robot, scenario.initial_q,
@@ -15,7 +17,6 @@ Simulation::Simulation(const Scenario& scenario, std::unique_ptr<Plant> plant)
       ws_(scenario_.robot, static_cast<int>(scenario.obstacles.size()) + 8),
       metrics_(scenario_.robot),
       command_(VecQ::Zero(scenario_.robot.dof())) {
-  obstacles_.reserve(scenario.obstacles.size() + 8);
   reading_.q = scenario.initial_q;
   metrics_.Reserve(TotalCycles() + 1);
   faults_.reserve(64);
@@ -43,18 +44,10 @@ long long Simulation::TotalCycles() const {
 }
 
 void Simulation::UpdateWorld() {
-  const size_t n = scenario_.obstacles.size();
-  if (static_cast<int>(n) > ws_.max_obstacles()) ws_.Reserve(static_cast<int>(n) + 8);
-  obstacles_.resize(n);
-  for (size_t b = 0; b < n; ++b) {
-    obstacles_[b].center = scenario_.obstacles[b].At(time_);
-    obstacles_[b].radius = scenario_.obstacles[b].radius;
-  }
+  const int n = world_.num_obstacles();
+  if (n > ws_.max_obstacles()) ws_.Reserve(n + 8);
   // Obstacles the plant measures itself (the prototype's obstacle coil) replace the first ones.
-  for (int b = 0; b < reading_.num_tracked_obstacles && b < static_cast<int>(n); ++b) {
-    obstacles_[b].center = reading_.tracked_obstacles[b];
-  }
-  target_ = scenario_.target.At(time_);
+  world_.Advance(time_, reading_.tracked_obstacles.data(), reading_.num_tracked_obstacles);
 }
 
 void Simulation::Hold(const std::string& name, const std::string& detail) {
@@ -105,11 +98,11 @@ void Simulation::Step() {
   PlannerInput in;
   in.q = &reading_.q;
   in.tip_measured = reading_.tip;
-  in.target = target_;
-  in.obstacles = obstacles_.data();
-  in.num_obstacles = static_cast<int>(obstacles_.size());
+  in.target = world_.target();
+  in.obstacles = world_.spheres().data();
+  in.num_obstacles = static_cast<int>(world_.spheres().size());
   in.dt = dt;
-  PlanStep(scenario_.robot, scenario_.planner, in, &ws_, &memory_);
+  PlanStep(scenario_.robot, params_, in, &ws_, &memory_);
   const auto t1 = std::chrono::steady_clock::now();
   last_cycle_us_ = std::chrono::duration<double, std::micro>(t1 - t0).count();
   if (!ws_.out.valid) Hold("planner-nan", "planner produced a non-finite velocity; zeroed");
@@ -131,8 +124,8 @@ void Simulation::Step() {
   const PlantStatus cs = plant_->Command(command_, dt);
   if (!cs.ok()) Hold(PlantFaultName(cs.fault), cs.detail);
 
-  metrics_.Add(reading_.q, ws_.kin, reading_.tip, target_, obstacles_.data(),
-               static_cast<int>(obstacles_.size()), dt, last_cycle_us_);
+  metrics_.Add(reading_.q, ws_.kin, reading_.tip, world_.target(), world_.spheres().data(),
+               static_cast<int>(world_.spheres().size()), dt, last_cycle_us_);
   ++cycle_;
   time_ = cycle_ * dt;
 }

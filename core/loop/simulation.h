@@ -12,6 +12,7 @@
 #include "core/loop/run_metrics.h"
 #include "core/planner/planner.h"
 #include "core/world/scenario.h"
+#include "core/world/world.h"
 
 namespace tendril {
 
@@ -51,10 +52,15 @@ class Simulation {
   bool SwitchPlant(std::unique_ptr<Plant> next, std::string* error);
   int plant_switches() const { return plant_switches_; }
 
-  // The live world and parameters; change them only between cycles.
-  Scenario& scenario() { return scenario_; }
+  // The scenario as given to the constructor (the file's spec; the live world and parameters
+  // start from it and are edited below).
   const Scenario& scenario() const { return scenario_; }
-  PlannerParams& params() { return scenario_.planner; }
+  // The live world (obstacles, target, their motion) and the planner's parameters; change
+  // them only between cycles (docs/ARCHITECTURE.md, Data flow of a cycle).
+  World& world() { return world_; }
+  const World& world() const { return world_; }
+  PlannerParams& params() { return params_; }
+  const PlannerParams& params() const { return params_; }
 
   const RobotModel& robot() const { return scenario_.robot; }
   const PlantReading& reading() const { return reading_; }
@@ -62,8 +68,9 @@ class Simulation {
   // Local-minimum detector and escape state carried across cycles.
   const PlannerMemory& planner_memory() const { return memory_; }
   const KinematicsWorkspace& kinematics() const { return ws_.kin; }
-  const Vec3& target() const { return target_; }
-  const std::vector<Obstacle>& obstacles() const { return obstacles_; }
+  // The target and the obstacles' planning spheres of the last cycle (or of construction).
+  const Vec3& target() const { return world_.target(); }
+  const std::vector<Obstacle>& obstacles() const { return world_.spheres(); }
   const VecQ& commanded_qdot() const { return command_; }
   const RunMetrics& metrics() const { return metrics_; }
   Plant& plant() { return *plant_; }
@@ -73,14 +80,14 @@ class Simulation {
  private:
   void UpdateWorld();
 
-  Scenario scenario_;
+  const Scenario scenario_;
+  World world_;
+  PlannerParams params_;
   std::unique_ptr<Plant> plant_;
   PlannerWorkspace ws_;
   PlannerMemory memory_;
   RunMetrics metrics_;
   PlantReading reading_;
-  std::vector<Obstacle> obstacles_;
-  Vec3 target_ = Vec3::Zero();
   VecQ command_;
   double time_ = 0;
   long long cycle_ = 0;

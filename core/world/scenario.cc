@@ -111,6 +111,18 @@ Vec3 TargetSpec::At(double t) const {
   return position + tm * velocity;
 }
 
+TargetSpec TargetSpec::Rebased(double t) const {
+  TargetSpec r = *this;
+  r.at_tip = false;
+  if (t <= start_time) {
+    r.start_time = start_time - t;  // not moving yet: the same start position, later
+  } else {
+    r.position = At(t);  // moving: start from where it is, at once
+    r.start_time = 0;
+  }
+  return r;
+}
+
 std::string ScenarioPath(const std::string& name_or_path) {
   const bool is_path =
       name_or_path.find('/') != std::string::npos ||
@@ -136,96 +148,122 @@ std::vector<std::string> ListScenarios() {
 
 namespace {
 
+// The stages of ParseScenario, in the file's order. Each reads its section of `root` into *sc.
+
+void ParseRobot(const YamlReader& r, const YAML::Node& root, const std::string& path,
+                Scenario* sc) {
+  sc->name = r.String(root, "name");
+  sc->robot_name = r.String(root, "robot");
+  try {
+    sc->robot = LoadRobotModel(ResolveRobot(path, sc->robot_name));
+  } catch (const ConfigError& e) {
+    r.Fail(root["robot"], "robot '" + sc->robot_name + "': " + e.what());
+  }
+}
+
+void ParseSim(const YamlReader& r, const YAML::Node& s, SimSettings* sim) {
+  r.CheckKeys(s, "sim", {"dt", "duration", "seed", "tracker_noise"});
+  sim->dt = r.Number(s, "dt", sim->dt);
+  if (!(sim->dt > 0) || sim->dt > 0.1) r.Fail(s["dt"], "'dt' must be in (0, 0.1] s");
+  sim->duration = r.Number(s, "duration", sim->duration);
+  if (!(sim->duration > 0)) r.Fail(s["duration"], "'duration' must be > 0");
+  const int seed = r.Integer(s, "seed", 1);
+  if (seed < 0) r.Fail(s["seed"], "'seed' must be >= 0");
+  sim->seed = static_cast<unsigned long long>(seed);
+  sim->tracker_noise = r.Number(s, "tracker_noise", 0.0);
+  if (sim->tracker_noise < 0) r.Fail(s["tracker_noise"], "'tracker_noise' must be >= 0");
+}
+
+// The tendon lengths of `initial.tendons`, each within the robot's strain limit.
+void ParseTendons(const YamlReader& r, const YAML::Node& t, const RobotModel& robot, VecQ* q) {
+  if (!t.IsSequence() || static_cast<int>(t.size()) != robot.num_segments()) {
+    r.Fail(t, "'tendons' must list " + std::to_string(robot.num_segments()) +
+                  " segments of 3 lengths for robot '" + robot.name + "'");
+  }
+  for (int s = 0; s < robot.num_segments(); ++s) {
+    const auto l = r.Numbers(t[s], "tendons of segment " + std::to_string(s + 1), 3);
+    const SegmentSpec& spec = robot.segments[s];
+    for (int j = 0; j < 3; ++j) {
+      if (l[j] < spec.MinLength() - 1e-12 || l[j] > spec.MaxLength() + 1e-12) {
+        std::ostringstream os;
+        os << "tendon l" << s + 1 << j + 1 << " = " << l[j] << " m is outside [" << spec.MinLength()
+           << ", " << spec.MaxLength() << "] m = (1 +- " << spec.max_strain << ") L";
+        r.Fail(t[s][j], os.str());
+      }
+      (*q)[TendonIndex(s, j)] = l[j];
+    }
+  }
+}
+
+// The initial actuator state: the robot's neutral one unless `initial` says otherwise.
+VecQ ParseInitialState(const YamlReader& r, const YAML::Node& root, const RobotModel& robot) {
+  VecQ q = robot.NeutralQ();
+  if (const YAML::Node init = root["initial"]) {
+    r.CheckKeys(init, "initial", {"base", "tendons"});
+    if (init["base"]) {
+      const auto b = r.Numbers(init["base"], "base", 6);
+      for (int i = 0; i < 6; ++i) q[i] = b[i];
+    }
+    if (const YAML::Node t = init["tendons"]) ParseTendons(r, t, robot, &q);
+  }
+  return q;
+}
+
+// The target's motion; `at_tip` resolves to the tip of the initial state.
+TargetSpec ParseTarget(const YamlReader& r, const YAML::Node& root, const RobotModel& robot,
+                       const VecQ& initial_q) {
+  const YAML::Node tg = root["target"];
+  if (!tg) r.Fail(root, "missing required key 'target'");
+  r.CheckKeys(tg, "target", {"position", "at_tip", "velocity", "line_to", "speed", "start_time"});
+  TargetSpec target;
+  target.at_tip = r.Bool(tg, "at_tip", false);
+  if (target.at_tip == static_cast<bool>(tg["position"])) {
+    r.Fail(tg, "target needs exactly one of 'position' or 'at_tip: true'");
+  }
+  target.position = target.at_tip ? TipPosition(robot, initial_q) : ToVec3(r.Vec3(tg, "position"));
+  target.velocity = ToVec3(r.Vec3(tg, "velocity", {0, 0, 0}));
+  target.start_time = r.Number(tg, "start_time", 0.0);
+  if (tg["line_to"]) {
+    target.has_end = true;
+    target.end = ToVec3(r.Vec3(tg, "line_to"));
+    if (!tg["speed"]) r.Fail(tg, "'line_to' needs 'speed' [m/s]");
+    target.speed = r.PositiveNumber(tg, "speed", 0.0);
+    if (tg["velocity"]) r.Fail(tg["velocity"], "give either 'velocity' or 'line_to', not both");
+  }
+  return target;
+}
+
+// The obstacles, as of t = 0.
+std::vector<WorldObstacle> ParseObstacles(const YamlReader& r, const YAML::Node& root) {
+  std::vector<WorldObstacle> out;
+  const YAML::Node obs = root["obstacles"];
+  if (!obs) return out;
+  if (!obs.IsSequence()) r.Fail(obs, "'obstacles' must be a list");
+  for (const auto& o : obs) {
+    r.CheckKeys(o, "obstacle", {"center", "radius", "velocity", "mesh"});
+    WorldObstacle ob;
+    ob.center = ToVec3(r.Vec3(o, "center"));
+    ob.radius = r.Number(o, "radius", ob.radius);
+    if (ob.radius < 0) r.Fail(o["radius"], "obstacle 'radius' must be >= 0");
+    ob.velocity = ToVec3(r.Vec3(o, "velocity", {0, 0, 0}));
+    ob.mesh = r.String(o, "mesh", "");
+    out.push_back(ob);
+  }
+  return out;
+}
+
 // The scenario in `root`, parsed from the file (or text) `path`.
 Scenario ParseScenario(const YAML::Node& root, const std::string& path) {
   const YamlReader r(path);
   r.CheckKeys(root, "scenario",
               {"name", "description", "robot", "planner", "sim", "initial", "target", "obstacles"});
   Scenario sc;
-  sc.name = r.String(root, "name");
-  sc.robot_name = r.String(root, "robot");
-  try {
-    sc.robot = LoadRobotModel(ResolveRobot(path, sc.robot_name));
-  } catch (const ConfigError& e) {
-    r.Fail(root["robot"], "robot '" + sc.robot_name + "': " + e.what());
-  }
-  const RobotModel& robot = sc.robot;
+  ParseRobot(r, root, path, &sc);
   if (const YAML::Node p = root["planner"]) ParsePlanner(r, p, &sc.planner);
-
-  if (const YAML::Node s = root["sim"]) {
-    r.CheckKeys(s, "sim", {"dt", "duration", "seed", "tracker_noise"});
-    sc.sim.dt = r.Number(s, "dt", sc.sim.dt);
-    if (!(sc.sim.dt > 0) || sc.sim.dt > 0.1) r.Fail(s["dt"], "'dt' must be in (0, 0.1] s");
-    sc.sim.duration = r.Number(s, "duration", sc.sim.duration);
-    if (!(sc.sim.duration > 0)) r.Fail(s["duration"], "'duration' must be > 0");
-    const int seed = r.Integer(s, "seed", 1);
-    if (seed < 0) r.Fail(s["seed"], "'seed' must be >= 0");
-    sc.sim.seed = static_cast<unsigned long long>(seed);
-    sc.sim.tracker_noise = r.Number(s, "tracker_noise", 0.0);
-    if (sc.sim.tracker_noise < 0) r.Fail(s["tracker_noise"], "'tracker_noise' must be >= 0");
-  }
-
-  sc.initial_q = robot.NeutralQ();
-  if (const YAML::Node init = root["initial"]) {
-    r.CheckKeys(init, "initial", {"base", "tendons"});
-    if (init["base"]) {
-      const auto b = r.Numbers(init["base"], "base", 6);
-      for (int i = 0; i < 6; ++i) sc.initial_q[i] = b[i];
-    }
-    if (const YAML::Node t = init["tendons"]) {
-      if (!t.IsSequence() || static_cast<int>(t.size()) != robot.num_segments()) {
-        r.Fail(t, "'tendons' must list " + std::to_string(robot.num_segments()) +
-                      " segments of 3 lengths for robot '" + robot.name + "'");
-      }
-      for (int s = 0; s < robot.num_segments(); ++s) {
-        const auto l = r.Numbers(t[s], "tendons of segment " + std::to_string(s + 1), 3);
-        const SegmentSpec& spec = robot.segments[s];
-        for (int j = 0; j < 3; ++j) {
-          if (l[j] < spec.MinLength() - 1e-12 || l[j] > spec.MaxLength() + 1e-12) {
-            std::ostringstream os;
-            os << "tendon l" << s + 1 << j + 1 << " = " << l[j] << " m is outside ["
-               << spec.MinLength() << ", " << spec.MaxLength() << "] m = (1 +- " << spec.max_strain
-               << ") L";
-            r.Fail(t[s][j], os.str());
-          }
-          sc.initial_q[TendonIndex(s, j)] = l[j];
-        }
-      }
-    }
-  }
-
-  const YAML::Node tg = root["target"];
-  if (!tg) r.Fail(root, "missing required key 'target'");
-  r.CheckKeys(tg, "target", {"position", "at_tip", "velocity", "line_to", "speed", "start_time"});
-  sc.target.at_tip = r.Bool(tg, "at_tip", false);
-  if (sc.target.at_tip == static_cast<bool>(tg["position"])) {
-    r.Fail(tg, "target needs exactly one of 'position' or 'at_tip: true'");
-  }
-  sc.target.position =
-      sc.target.at_tip ? TipPosition(robot, sc.initial_q) : ToVec3(r.Vec3(tg, "position"));
-  sc.target.velocity = ToVec3(r.Vec3(tg, "velocity", {0, 0, 0}));
-  sc.target.start_time = r.Number(tg, "start_time", 0.0);
-  if (tg["line_to"]) {
-    sc.target.has_end = true;
-    sc.target.end = ToVec3(r.Vec3(tg, "line_to"));
-    if (!tg["speed"]) r.Fail(tg, "'line_to' needs 'speed' [m/s]");
-    sc.target.speed = r.PositiveNumber(tg, "speed", 0.0);
-    if (tg["velocity"]) r.Fail(tg["velocity"], "give either 'velocity' or 'line_to', not both");
-  }
-
-  if (const YAML::Node obs = root["obstacles"]) {
-    if (!obs.IsSequence()) r.Fail(obs, "'obstacles' must be a list");
-    for (const auto& o : obs) {
-      r.CheckKeys(o, "obstacle", {"center", "radius", "velocity", "mesh"});
-      ObstacleSpec spec;
-      spec.center = ToVec3(r.Vec3(o, "center"));
-      spec.radius = r.Number(o, "radius", spec.radius);
-      if (spec.radius < 0) r.Fail(o["radius"], "obstacle 'radius' must be >= 0");
-      spec.velocity = ToVec3(r.Vec3(o, "velocity", {0, 0, 0}));
-      spec.mesh = r.String(o, "mesh", "");
-      sc.obstacles.push_back(spec);
-    }
-  }
+  if (const YAML::Node s = root["sim"]) ParseSim(r, s, &sc.sim);
+  sc.initial_q = ParseInitialState(r, root, sc.robot);
+  sc.target = ParseTarget(r, root, sc.robot, sc.initial_q);
+  sc.obstacles = ParseObstacles(r, root);
   return sc;
 }
 

@@ -9,16 +9,9 @@
 #include "core/model/robot_model.h"
 #include "core/planner/planner.h"
 #include "core/planner/planner_params.h"
+#include "core/world/obstacle.h"
 
 namespace tendril {
-
-struct ObstacleSpec {
-  Vec3 center = Vec3::Zero();    // position at t = 0, world frame [m]
-  double radius = 0.01;          // [m]
-  Vec3 velocity = Vec3::Zero();  // constant velocity [m/s]
-  std::string mesh;              // optional mesh for drawing; the sphere is the planning proxy
-  Vec3 At(double t) const { return center + t * velocity; }
-};
 
 struct TargetSpec {
   bool at_tip = false;           // start at the initial tip position
@@ -29,6 +22,8 @@ struct TargetSpec {
   double speed = 0;
   double start_time = 0;  // the target starts moving at this time [s]
   Vec3 At(double t) const;
+  // The same motion with time t as its origin: At'(s) == At(t + s) [s].
+  TargetSpec Rebased(double t) const;
 };
 
 struct SimSettings {
@@ -47,7 +42,7 @@ struct Scenario {
   SimSettings sim;
   VecQ initial_q;
   TargetSpec target;
-  std::vector<ObstacleSpec> obstacles;
+  std::vector<WorldObstacle> obstacles;  // as of t = 0 (`time` 0), as the file says
 };
 
 // name: config/scenarios/<name>.yaml; anything with '/' or ending in .yaml is a path.

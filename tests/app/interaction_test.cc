@@ -21,7 +21,7 @@ WorldEdit World() {
   w.target_now = Vec3(0.0, 0.0, 0.3);
   w.target.mode = TargetMode::kStatic;
   w.target.position = w.target_now;
-  ObstacleState o;
+  WorldObstacle o;
   o.center = Vec3(0.1, 0.0, 0.3);
   o.radius = 0.02;
   w.obstacles.push_back(o);

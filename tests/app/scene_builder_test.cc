@@ -21,7 +21,7 @@ struct ArmNearObstacle {
     const Vec3 p = PointPosition(kin, 1, 2.0 / 3.0);
     const double r = 0.01, body = sc.robot.segments[1].body_radius;
     obstacles.push_back({p + Vec3(r + body + 0.005, 0, 0), r});
-    in.obstacles.push_back({obstacles[0].center, r, ""});
+    in.obstacles.push_back(WorldObstacle::Sphere(obstacles[0].center, r));
     in.params = sc.planner;
   }
 };

@@ -127,7 +127,7 @@ TEST(PlannerWorkerTest, DroppedObstacleIsWhereTheUiPutItAndThePlannerReacts) {
   const Vec3 start = before->obstacles[0].center;
   uint64_t last = 0;
   for (int i = 1; i <= 20; ++i) {
-    std::vector<ObstacleState> obs = before->obstacles;
+    std::vector<WorldObstacle> obs = before->obstacles;
     obs[0].center = start + (drop - start) * (i / 20.0);
     obs[0].velocity = Vec3::Zero();
     last = worker.Submit([&](WorkerCommand* c) { c->obstacles = obs; });
@@ -236,7 +236,7 @@ TEST(PlannerWorkerTest, ConcurrentProducersAndConsumersStopCleanly) {
         t.position = s->target;
         t.end = s->target + Vec3(0.01, 0, 0);
         c->target = t;
-        std::vector<ObstacleState> obs = s->obstacles;
+        std::vector<WorldObstacle> obs = s->obstacles;
         if (!obs.empty()) obs[0].radius = 0.008 + 0.001 * (i % 4);
         c->obstacles = obs;
         c->speed = 0.5 + (i % 3) * 0.5;

@@ -37,7 +37,7 @@ struct SceneAt {
 };
 SceneAt PaperScene(const char* name, double t) {
   SceneAt s{LoadScenario(name), {}, Vec3::Zero()};
-  for (const ObstacleSpec& o : s.sc.obstacles) s.obstacles.push_back({o.At(t), o.radius});
+  for (const WorldObstacle& o : s.sc.obstacles) s.obstacles.push_back({o.At(t), o.radius});
   s.target = s.sc.target.At(t);
   return s;
 }

@@ -22,12 +22,13 @@ Recording RecordSession(const std::string& path, bool record_params = true) {
   EXPECT_TRUE(w.Open(path, *sim, &error)) << error;
   for (int c = 0; c < 1500; ++c) {
     if (c == 500) {
-      sim->scenario().planner.k = 2.0;  // the operator softens the attraction
+      sim->params().k = 2.0;  // the operator softens the attraction
       w.WriteEvent(sim->time(), "param", "k 5 -> 2");
-      if (record_params) w.WriteParams(sim->time(), sim->scenario().planner);
+      if (record_params) w.WriteParams(sim->time(), sim->params());
     }
     if (c == 1000) {
       Scenario again = sim->scenario();
+      again.planner = sim->params();
       sim = std::make_unique<Simulation>(again);
       EXPECT_TRUE(sim->Start(nullptr));
       w.WriteEvent(sim->time(), "reset", again.name);

@@ -76,7 +76,7 @@ Scenario CrossingMiddleSegment(double offset) {
   KinematicsWorkspace kin;
   UpdateKinematics(sc.robot, sc.initial_q, &kin);
   const Vec3 mid = PointPosition(kin, 1, 0.5);
-  ObstacleSpec ob;
+  WorldObstacle ob;
   ob.radius = 0.01;
   ob.center = mid + Vec3(offset, -0.06, 0);
   ob.velocity = Vec3(0, 0.01, 0);
@@ -97,7 +97,7 @@ TEST(WholeBody, HeadOnApproachToTheTipMakesNoContact) {
   Scenario sc = BaseScenario(15.0);
   const Vec3 tip = InitialTip(sc);
   sc.target.position = tip;
-  ObstacleSpec ob;
+  WorldObstacle ob;
   ob.radius = 0.01;
   ob.center = tip + Vec3(0.08, 0, 0);
   ob.velocity = Vec3(-0.01, 0, 0);  // straight at the tip
@@ -112,7 +112,7 @@ TEST(WholeBody, ObstacleSweepingTheBaseSegmentMakesNoContact) {
   sc.target.position = InitialTip(sc);
   KinematicsWorkspace kin;
   UpdateKinematics(sc.robot, sc.initial_q, &kin);
-  ObstacleSpec ob;
+  WorldObstacle ob;
   ob.radius = 0.01;
   ob.center = PointPosition(kin, 0, 0.45) + Vec3(0.016, -0.08, 0);
   ob.velocity = Vec3(0, 0.01, 0);
@@ -187,7 +187,7 @@ Scenario Trap(EscapeMode escape) {
   sc.initial_q = sc.robot.NeutralQ();
   const Vec3 tip = InitialTip(sc);
   sc.target.position = tip + Vec3(0.09, 0, 0);
-  ObstacleSpec ob;
+  WorldObstacle ob;
   ob.radius = 0.01;
   ob.center = tip + Vec3(0.045, 0, 0);
   sc.obstacles.push_back(ob);

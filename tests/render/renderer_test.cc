@@ -48,7 +48,8 @@ struct FixedScene {
     const render::Camera probe;  // default azimuth and elevation, as FrameCamera uses
     const Vec3 right = Vec3(-std::sin(probe.azimuth), std::cos(probe.azimuth), 0);
     const Vec3 away = -Vec3(std::cos(probe.azimuth), std::sin(probe.azimuth), 0);
-    in.obstacles.push_back({PointPosition(ws, 1, 0.7) - 0.046 * right + 0.02 * away, 0.027, ""});
+    in.obstacles.push_back(
+        WorldObstacle::Sphere(PointPosition(ws, 1, 0.7) - 0.046 * right + 0.02 * away, 0.027));
     in.has_target = true;
     in.target = Vec3(-0.05, 0.09, 0.33);
     in.target_path = {Vec3(-0.05, 0.09, 0.25), Vec3(-0.05, 0.09, 0.29), in.target};
