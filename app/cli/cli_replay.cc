@@ -249,7 +249,7 @@ int Replay(const ReplayOptions& opt) {
     if (c.time + 1e-9 < next && i + 1 != rec.cycles.size()) continue;
     in.target = c.target;
     in.params = rec.ParamsAt(i, sc->planner);
-    in.obstacles = ObstacleInputs(c.obstacles, sc->obstacles);
+    in.obstacles = RecordedObstacles(c.obstacles, sc->obstacles);
     if (!framed) camera = FrameCamera(sc->robot, c.q, in), framed = true;
     const render::Scene scene = BuildScene(sc->robot, c.q, in, style);
     MetricsPanelData panel;

@@ -166,7 +166,7 @@ SceneInputs ReplayApp::InputsAt(size_t cycle, const Scenario& sc) const {
   in.params = rec_.ParamsAt(cycle, sc.planner);
   in.has_target = true;
   in.target = c.target;
-  in.obstacles = ObstacleInputs(c.obstacles, sc.obstacles);
+  in.obstacles = RecordedObstacles(c.obstacles, sc.obstacles);
   if (vis_.target_path) {
     // The target's trail so far, within this cycle's scenario.
     const size_t part_first = rec_.scenarios[rec_.ScenarioIndexOf(cycle)].first_cycle;

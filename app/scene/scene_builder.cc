@@ -91,8 +91,8 @@ void BuildSlice(const SceneInputs& in, const std::vector<Obstacle>& obstacles,
 
 // Where the sphere of `spheres[b]` came from: the same obstacle at that instant, with the
 // mesh of the b-th obstacle of `specs`.
-std::vector<WorldObstacle> ObstacleInputs(const std::vector<Obstacle>& spheres,
-                                          const std::vector<WorldObstacle>& specs) {
+std::vector<WorldObstacle> RecordedObstacles(const std::vector<Obstacle>& spheres,
+                                             const std::vector<WorldObstacle>& specs) {
   std::vector<WorldObstacle> out;
   for (size_t b = 0; b < spheres.size(); ++b) {
     out.push_back(WorldObstacle::Sphere(spheres[b].center, spheres[b].radius,
@@ -128,7 +128,7 @@ std::vector<PspInput> PlannerPsps(const RobotModel& model, const VecQ& q,
 
 SceneInputs InputsFromSimulation(const Simulation& sim, const std::vector<Vec3>& target_path) {
   SceneInputs in;
-  in.obstacles = ObstacleInputs(sim.obstacles(), sim.world().obstacles());
+  in.obstacles = RecordedObstacles(sim.obstacles(), sim.world().obstacles());
   in.has_target = true;
   in.target = sim.target();
   in.target_path = target_path;

@@ -59,8 +59,8 @@ render::Scene BuildScene(const RobotModel& model, const VecQ& q, const SceneInpu
 render::Camera FrameCamera(const RobotModel& model, const VecQ& q, const SceneInputs& in);
 
 // Recorded obstacle spheres with the meshes of their scenario's obstacles (by index).
-std::vector<WorldObstacle> ObstacleInputs(const std::vector<Obstacle>& spheres,
-                                          const std::vector<WorldObstacle>& specs);
+std::vector<WorldObstacle> RecordedObstacles(const std::vector<Obstacle>& spheres,
+                                             const std::vector<WorldObstacle>& specs);
 
 // The planner's fixed PSPs at state `q` with their repulsive velocities (eq. 8), as PlanStep
 // computes them: what a scene shows when no planner output comes with it (replays, screenshots).

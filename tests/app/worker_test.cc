@@ -149,6 +149,53 @@ TEST(PlannerWorkerTest, DroppedObstacleIsWhereTheUiPutItAndThePlannerReacts) {
   ExpectConsistent(*later);
 }
 
+// A moving obstacle the operator holds stays put while the simulation runs; dropped, it moves
+// on at its velocity from the drop; a reset starts the world as edited (from t = 0).
+TEST(PlannerWorkerTest, HeldObstacleStaysAndMovesOnFromTheDrop) {
+  WorkerOptions opt;
+  opt.paused = true;
+  PlannerWorker worker(A1(), opt);
+  std::string error;
+  ASSERT_TRUE(worker.Start(&error)) << error;
+  uint64_t n = worker.Submit([](WorkerCommand* c) { c->steps = 100; });
+  SnapPtr s = WaitFor(worker, [&](const Snapshot& s) { return s.cycle >= 100; });
+  ASSERT_EQ(s->cycle, 100);
+
+  const Vec3 v(0.0, 0.02, 0.0);
+  const Vec3 held = s->tip + Vec3(0.05, 0, 0);
+  std::vector<WorldObstacle> obs = s->obstacles;
+  obs[0].center = held;
+  obs[0].velocity = v;
+  obs[0].dragged = true;
+  n = worker.Submit([&](WorkerCommand* c) {
+    c->obstacles = obs;
+    c->drag = true;
+    c->steps = 50;
+  });
+  s = WaitFor(worker, [&](const Snapshot& x) { return x.applied_command >= n && x.cycle >= 150; });
+  ASSERT_EQ(s->cycle, 150);
+  EXPECT_EQ(s->obstacles[0].center, held);  // 50 ms later, still in the operator's hand
+  EXPECT_EQ(s->obstacles[0].motion(), ObstacleMotion::kDragged);
+
+  obs[0].dragged = false;  // the drop
+  n = worker.Submit([&](WorkerCommand* c) {
+    c->obstacles = obs;
+    c->steps = 50;
+  });
+  s = WaitFor(worker, [&](const Snapshot& x) { return x.applied_command >= n && x.cycle >= 200; });
+  ASSERT_EQ(s->cycle, 200);
+  EXPECT_NEAR((s->obstacles[0].center - (held + 0.05 * v)).norm(), 0, 1e-12);
+  EXPECT_EQ(s->obstacles[0].motion(), ObstacleMotion::kConstantVelocity);
+
+  // Reset: the edited obstacle is where its edited motion puts it at t = 0.
+  n = worker.Submit([](WorkerCommand* c) { c->reset = true; });
+  s = WaitFor(worker, [&](const Snapshot& s) { return s.applied_command >= n; });
+  worker.Stop();
+  ASSERT_EQ(s->cycle, 0);
+  EXPECT_NEAR((s->obstacles[0].center - (held - 0.15 * v)).norm(), 0, 1e-12);
+  EXPECT_EQ(s->scenario->obstacles[0].center, s->obstacles[0].center);
+}
+
 TEST(PlannerWorkerTest, PauseStepResetAndSpeed) {
   WorkerOptions opt;
   opt.paused = true;
