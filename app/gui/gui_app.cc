@@ -18,7 +18,6 @@
 #include "app/worker/planner_worker.h"
 #include "core/base/config_error.h"
 #include "core/base/exit_codes.h"
-#include "core/world/world.h"
 #include "platform/glfw_window.h"
 #include "platform/imgui_layer.h"
 #include "platform/png_io.h"
@@ -334,26 +333,7 @@ void GuiApp::LoadScenarioFile(const std::string& name) {
 
 void GuiApp::SaveScenario(const std::string& path, const Snapshot& s) {
   // What is on screen: the arm as it is now, the target and obstacles where they are now.
-  // The world on screen at the snapshot's time, written re-referenced so that now becomes t = 0.
-  const double now = s.time_s;
-  World world;
-  for (const WorldObstacle& o : world_.obstacles) {
-    WorldObstacle on_screen = o;
-    on_screen.time = now;  // its centre is where it is drawn now
-    on_screen.dragged = false;
-    world.Add(on_screen);
-  }
-  TargetSpec target;
-  target.position = world_.target_now;
-  target.start_time = now;
-  if (world_.target.mode == TargetMode::kLine) {
-    target.has_end = true;
-    target.end = world_.target.end;
-    target.speed = world_.target.speed;
-  }
-  world.SetTarget(target);
-  Scenario sc = world.ToScenario(*s.scenario, now);
-  sc.initial_q = s.q;
+  const Scenario sc = ScenarioOnScreen(s, world_);
   std::ofstream f(path);
   f << ScenarioToYaml(sc);
   panels_.SetStatus(f ? "saved " + path : path + ": cannot write");

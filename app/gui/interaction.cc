@@ -1,5 +1,7 @@
 #include "app/gui/interaction.h"
 
+#include "core/world/world.h"
+
 namespace tendril::app {
 namespace {
 
@@ -8,6 +10,30 @@ DragMode AxisMode(int axis) {
 }
 
 }  // namespace
+
+Scenario ScenarioOnScreen(const Snapshot& s, const WorldEdit& edit) {
+  // The world on screen at the snapshot's time, written re-referenced so that now becomes t = 0.
+  const double now = s.time_s;
+  World world;
+  for (const WorldObstacle& o : edit.obstacles) {
+    WorldObstacle on_screen = o;
+    on_screen.time = now;  // its centre is where it is drawn now
+    on_screen.dragged = false;
+    world.Add(on_screen);
+  }
+  TargetSpec target;
+  target.position = edit.target_now;
+  target.start_time = now;
+  if (edit.target.mode == TargetMode::kLine) {
+    target.has_end = true;
+    target.end = edit.target.end;
+    target.speed = edit.target.speed;
+  }
+  world.SetTarget(target);
+  Scenario sc = world.ToScenario(*s.scenario, now);
+  sc.initial_q = s.q;
+  return sc;
+}
 
 Vec3 Interaction::CenterOf(const WorldEdit& world, PickId id) {
   if (id.kind == PickKind::kObstacle) return world.obstacles[id.index].center;

@@ -31,6 +31,11 @@ struct WorldEdit {
   double target_pick_radius = 0.008;  // [m]
 };
 
+// What is on screen as a scenario (for "Save scenario"): the arm as it is in `s`, the target and
+// obstacles where `world` has them now (with their velocities and the target's line), the live
+// parameters; its t = 0 is the snapshot's time.
+Scenario ScenarioOnScreen(const Snapshot& s, const WorldEdit& world);
+
 // One finished drag, for the session record.
 struct DropEvent {
   PickId what;

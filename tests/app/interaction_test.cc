@@ -124,3 +124,40 @@ TEST(InteractionTest, DraggingALineTargetMovesItsPath) {
 
 }  // namespace
 }  // namespace tendril::app
+
+namespace tendril::app {
+namespace {
+
+// "Save scenario" writes what is on screen: loaded again, its world starts (t = 0) where the
+// screen shows the target and obstacles, and moves on as they would have.
+TEST(ScenarioOnScreen, LoadsBackToTheWorldOnScreen) {
+  Snapshot s;
+  s.scenario = std::make_shared<const Scenario>(LoadScenario("a1-moving-obstacles"));
+  s.time_s = 4.25;
+  s.q = s.scenario->initial_q;
+  WorldEdit edit = World();
+  edit.obstacles[0].velocity = Vec3(0.0, 0.003, 0.0);
+  edit.obstacles[0].time = 1.0;  // as of an older snapshot: the screen's centre counts
+  edit.obstacles.push_back(WorldObstacle::Sphere(Vec3(-0.05, 0.02, 0.25), 0.011));
+  edit.target.mode = TargetMode::kLine;
+  edit.target.end = edit.target_now + Vec3(0.02, 0, 0);
+  edit.target.speed = 0.004;
+
+  const Scenario saved = ScenarioOnScreen(s, edit);
+  const tendril::World back(LoadScenarioFromYaml(ScenarioToYaml(saved), s.scenario->file));
+  ASSERT_EQ(back.num_obstacles(), 2);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_LT((back.ObstacleAt(i, 0).center - edit.obstacles[i].center).norm(), 1e-9) << i;
+    EXPECT_LT(
+        (back.ObstacleAt(i, 2).center - (edit.obstacles[i].center + 2 * edit.obstacles[i].velocity))
+            .norm(),
+        1e-9)
+        << i;
+  }
+  EXPECT_LT((back.TargetAt(0) - edit.target_now).norm(), 1e-9);
+  EXPECT_LT((back.TargetAt(2) - (edit.target_now + Vec3(0.008, 0, 0))).norm(), 1e-9);
+  EXPECT_LT((back.TargetAt(100) - edit.target.end).norm(), 1e-9);  // the line ends there
+}
+
+}  // namespace
+}  // namespace tendril::app
