@@ -1,12 +1,23 @@
 #include "devices/prototype_plant.h"
 
+#include <algorithm>
 #include <cmath>
 #include <thread>
 
 namespace tendril::devices {
+namespace {
+
+RobotModel WithReplyTimeoutFloor(RobotModel model, double floor_s) {
+  model.drives.reply_timeout = std::max(model.drives.reply_timeout, floor_s);
+  return model;
+}
+
+}  // namespace
 
 PrototypePlant::PrototypePlant(const RobotModel& model, PrototypePlantOptions options)
-    : model_(model), options_(std::move(options)), t0_(std::chrono::steady_clock::now()) {}
+    : model_(WithReplyTimeoutFloor(model, options.reply_timeout_floor)),
+      options_(std::move(options)),
+      t0_(std::chrono::steady_clock::now()) {}
 
 PrototypePlant::~PrototypePlant() { Stop(); }
 

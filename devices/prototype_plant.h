@@ -23,6 +23,10 @@ struct PrototypePlantOptions {
   NdiTrackerOptions tracker;
   DriveLinkOptions drives;
   double first_frame_timeout = 1.0;  // Start waits this long for a valid tip pose [s]
+  // Lower bound on the robot file's drives.reply_timeout [s] (0: the file's value). Device
+  // emulators in the same process share the cores with the planner and the UI, so their replies
+  // may come later than a real EPOS4's (docs/DEVICES.md, Decisions: Reply timeout).
+  double reply_timeout_floor = 0;
 };
 
 struct PlantEvent {

@@ -1,12 +1,27 @@
-// Best-effort real-time scheduling for the threads that talk to devices: on a loaded machine a
-// normal thread can wait tens of ms for a CPU, longer than a drive's reply timeout. Every loop
-// that runs at this priority blocks (poll, sleep) between bursts of work.
+// Best-effort real-time scheduling for the threads that talk to devices and for the planner
+// worker: on a loaded machine a normal thread can wait tens of ms for a CPU, longer than a
+// drive's reply timeout. Every loop that runs at this priority blocks (poll, sleep) between
+// bursts of work.
 #pragma once
+
+#include <string>
 
 namespace tendril::devices {
 
 // SCHED_FIFO at `priority` (1..99) for the calling thread; false (and no change) when the
 // process may not (no CAP_SYS_NICE, or a restrictive RLIMIT_RTPRIO).
 bool RaiseThreadPriority(int priority);
+
+// Wakes the calling thread within about 1 us of its sleep deadlines instead of the default
+// 50 us timer slack (Linux; elsewhere nothing).
+void TightenTimerSlack();
+
+// mlockall(MCL_CURRENT | MCL_FUTURE): no page fault on a real-time path for memory touched
+// later. Done only where it cannot starve the process: with CAP_IPC_LOCK or an unlimited
+// RLIMIT_MEMLOCK (with a finite limit and no capability, MCL_FUTURE would make later
+// allocations beyond the limit fail), and not under a sanitizer (its shadow memory is
+// terabytes). False with *why otherwise. Process-wide; the first call decides and later calls
+// return its result.
+bool LockProcessMemory(std::string* why);
 
 }  // namespace tendril::devices

@@ -5,8 +5,6 @@
 #include <limits>
 #include <thread>
 
-#include "core/loop/simulated_plant.h"
-
 namespace tendril::app {
 namespace {
 
@@ -72,23 +70,22 @@ bool PlantSession::Open(const PlantSessionOptions& options, const Scenario& sc, 
                         bool* usage) {
   options_ = options;
   *usage = true;
-  if (options.plant == "sim") {
-    kind_ = Kind::kSim;
-  } else if (options.plant == "emulator") {
-    kind_ = Kind::kEmulator;
-  } else if (options.plant == "prototype") {
-    kind_ = Kind::kPrototype;
-    if (options.tracker.empty() || options.motors.empty()) {
-      *error = "--plant prototype needs --tracker DEV and --motors DEV";
-      return false;
-    }
-  } else {
+  PlantRequest request;
+  if (!ParsePlantKind(options.plant, &request.kind)) {
     *error = "--plant: unknown plant '" + options.plant + "' (sim, emulator, prototype)";
     return false;
   }
-  if (kind_ != Kind::kSim && sc.robot.num_segments() != 1) {
-    *error = "--plant " + options.plant + ": robot '" + sc.robot.name + "' has " +
-             std::to_string(sc.robot.num_segments()) + " segments; the prototype has 1";
+  kind_ = request.kind == PlantKind::kSim        ? Kind::kSim
+          : request.kind == PlantKind::kEmulator ? Kind::kEmulator
+                                                 : Kind::kPrototype;
+  if (kind_ == Kind::kPrototype && (options.tracker.empty() || options.motors.empty())) {
+    *error = "--plant prototype needs --tracker DEV and --motors DEV";
+    return false;
+  }
+  request.tracker = options.tracker;
+  request.motors = options.motors;
+  if (!CheckPlantRequest(request, sc.robot, error)) {
+    *error = "--plant " + options.plant + ": " + *error;
     return false;
   }
   // --fault NAME@T[+D]
@@ -134,36 +131,17 @@ bool PlantSession::Open(const PlantSessionOptions& options, const Scenario& sc, 
   }
 
   *usage = false;
-  std::unique_ptr<Plant> inner;
-  if (kind_ == Kind::kSim) {
-    if (injections_.empty()) return true;  // Simulation builds its own simulated plant
-    inner =
-        std::make_unique<SimulatedPlant>(sc.robot, sc.initial_q, sc.sim.tracker_noise, sc.sim.seed);
-  } else {
-    devices::PrototypePlantOptions po;
-    po.drives.home_lengths = Vec3(sc.initial_q[TendonIndex(0, 0)], sc.initial_q[TendonIndex(0, 1)],
-                                  sc.initial_q[TendonIndex(0, 2)]);
-    if (kind_ == Kind::kEmulator) {
-      emulator::PrototypeEmulatorOptions eo;
-      eo.initial_tendons = po.drives.home_lengths;
-      if (!sc.obstacles.empty()) eo.obstacle = sc.obstacles[0].center;
-      emulator_ = std::make_unique<emulator::PrototypeEmulator>(sc.robot, eo);
-      if (!emulator_->Start(error)) return false;
-      po.tracker_path = emulator_->tracker_path();
-      po.motors_path = emulator_->motors_path();
-    } else {
-      po.tracker_path = options.tracker;
-      po.motors_path = options.motors;
-    }
-    RobotModel robot = sc.robot;
-    // The in-process emulators share the CPU with the planner: allow 50 ms drive replies
-    // (a real EPOS4 answers in about 1 ms; the robot file's 20 ms is meant for it).
-    if (kind_ == Kind::kEmulator)
-      robot.drives.reply_timeout = std::max(robot.drives.reply_timeout, 0.05);
-    auto device = std::make_unique<devices::PrototypePlant>(robot, po);
-    device_ = device.get();
-    inner = std::move(device);
-  }
+  if (kind_ == Kind::kSim && injections_.empty()) return true;  // Simulation builds its own
+  request.start_q = sc.initial_q;
+  request.tracker_noise = sc.sim.tracker_noise;
+  request.seed = sc.sim.seed;
+  request.has_obstacle = !sc.obstacles.empty();
+  if (request.has_obstacle) request.obstacle = sc.obstacles[0].center;
+  OpenedPlant opened;
+  if (!OpenPlant(request, sc.robot, &opened, error, usage)) return false;
+  emulator_ = std::move(opened.emulator);
+  device_ = opened.device;
+  std::unique_ptr<Plant> inner = std::move(opened.plant);
   auto injector = std::make_unique<InjectingPlant>(std::move(inner), options.plant);
   injector_ = injector.get();
   plant_ = std::move(injector);

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "app/plant/plant_factory.h"
 #include "core/base/json_writer.h"
 #include "core/loop/simulation.h"
 #include "devices/emulator/prototype_emulator.h"

@@ -62,6 +62,7 @@ WorkerTiming LoopStats::Summary() const {
   t.achieved_hz = achieved_hz_;
   t.cycle_us = last_cycle_us_;
   t.cycle_p99_us = Percentile(cycle_, n_, 0.99);
+  t.period_error_p50_us = Percentile(period_error_, n_periods_, 0.50);
   t.period_error_p99_us = Percentile(period_error_, n_periods_, 0.99);
   t.period_error_max_us = max_period_error_us_;
   t.period_error_max_loop = max_period_error_loop_;

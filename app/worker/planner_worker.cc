@@ -1,19 +1,10 @@
 #include "app/worker/planner_worker.h"
 
-#include <cstdio>
-
-#if defined(__linux__)
-#include <pthread.h>
-#include <sched.h>
-#include <sys/prctl.h>
-#endif
-
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
-#include "core/loop/run_metrics.h"
-#include "core/loop/simulated_plant.h"
-#include "devices/prototype_plant.h"
+#include "app/worker/worker_loop.h"
 
 namespace tendril::app {
 namespace {
@@ -87,8 +78,10 @@ PlannerWorker::~PlannerWorker() { Stop(); }
 bool PlannerWorker::Start(std::string* error) {
   if (thread_.joinable()) return true;
   if (!sim_->Start(error)) return false;
-  if (!options_.record_path.empty() && !recorder_.Open(options_.record_path, *sim_, error)) {
-    return false;
+  if (!options_.record_path.empty()) {
+    if (!recorder_.Open(options_.record_path, *sim_, error)) return false;
+    // No file I/O on the cycle: the recorder's own thread writes (docs/ARCHITECTURE.md, Threads).
+    recorder_.StartBackgroundWrites(options_.record_ring_bytes, options_.record_drain_s);
   }
   Publish();
   stop_.store(false);
@@ -100,7 +93,7 @@ void PlannerWorker::Stop() {
   stop_.store(true);
   if (thread_.joinable()) thread_.join();
   if (sim_) sim_->Stop();
-  emulator_.reset();
+  plant_.Close();
   recorder_.Close();
 }
 
@@ -116,34 +109,23 @@ std::shared_ptr<const Snapshot> PlannerWorker::Latest() const {
 }
 
 void PlannerWorker::Run() {
-#if defined(__linux__)
-  // Wake within microseconds of the deadline instead of the default 50 us slack.
-  prctl(PR_SET_TIMERSLACK, 1UL, 0, 0, 0);
-  // Real-time scheduling when asked and allowed (root or CAP_SYS_NICE); the loop sleeps most
-  // of each period, so it cannot starve the UI.
+  const RealtimeSetup rt = PrepareRealtimeThread(options_.realtime_priority, options_.lock_memory);
+  realtime_ = rt.scheduled;
+  memory_locked_ = rt.memory_locked;
   if (options_.realtime_priority > 0) {
-    sched_param sp{};
-    sp.sched_priority = options_.realtime_priority;
-    realtime_ = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) == 0;
     Event(realtime_ ? "realtime" : "realtime-unavailable",
-          realtime_ ? "SCHED_FIFO priority " + std::to_string(sp.sched_priority)
+          realtime_ ? "SCHED_FIFO priority " + std::to_string(options_.realtime_priority)
                     : "SCHED_FIFO refused; running at normal priority");
   }
-#endif
-  const auto period = std::chrono::duration_cast<Clock::duration>(
-      std::chrono::duration<double>(1.0 / options_.rate_hz));
+  FixedRateClock clock(options_.rate_hz);
   const auto publish_period = std::chrono::duration_cast<Clock::duration>(
       std::chrono::duration<double>(1.0 / std::max(1.0, options_.publish_hz)));
-  Clock::time_point next = Clock::now();
-  Clock::time_point last_publish = next;
+  Clock::time_point last_publish = Clock::now();
   WorkerCommand cmd;
   bool publish_due = false;
   while (!stop_.load(std::memory_order_acquire)) {
-    next += period;
-    std::this_thread::sleep_until(next);
-    const Clock::time_point wake = Clock::now();
-    const Clock::duration lateness = wake - next;
-    if (lateness > 20 * period) next = wake;  // after a long stall, resume the schedule from now
+    const Clock::time_point wake = clock.SleepUntilNext();
+    const Clock::duration lateness = clock.lateness();
     if (options_.overrun_hold_ms > 0 &&
         std::chrono::duration<double, std::milli>(lateness).count() > options_.overrun_hold_ms) {
       sim_->Hold("overrun",
@@ -194,8 +176,7 @@ void PlannerWorker::ApplyCommand(WorkerCommand* cmd) {
     }
     sim_->Stop();
     sim_ = std::make_unique<Simulation>(next);
-    emulator_.reset();  // a restart runs on the simulated plant
-    plant_devices_.clear();
+    plant_.Close();  // a restart runs on the simulated plant
     std::string error;
     if (!sim_->Start(&error)) sim_->Hold("plant-start", error);
     target_motion_start_ = 0;
@@ -263,17 +244,10 @@ void PlannerWorker::ApplyCommand(WorkerCommand* cmd) {
   pending_steps_ += cmd->steps;
   if (cmd->speed) speed_ = std::clamp(*cmd->speed, 0.05, 4.0);
   if (cmd->hold) sim_->Hold("operator-hold", "HOLD / e-stop pressed by the operator");
-  if (cmd->plant) SwitchPlant(*cmd);
+  if (cmd->plant) Event("plant", plant_.Switch(sim_.get(), *cmd));
   if (cmd->rearm) {
-    // The devices latch their own HOLD; they re-arm only when their links are healthy again.
-    auto* device = dynamic_cast<devices::PrototypePlant*>(&sim_->plant());
-    std::string why;
-    if (device && device->held() && !device->Rearm(&why)) {
-      Event("rearm", "refused by the devices: " + why);
-    } else if (sim_->holding()) {
-      sim_->Rearm();
-      Event("rearm", "motion re-armed by the operator");
-    }
+    const std::string rearmed = plant_.Rearm(sim_.get());
+    if (!rearmed.empty()) Event("rearm", rearmed);
   }
   scenario_copy_.reset();
 }
@@ -304,68 +278,14 @@ void PlannerWorker::StepSimulation() {
   const std::vector<FaultEvent>& faults = sim_->faults();
   for (; faults_seen_ < faults.size(); ++faults_seen_) {
     events_.push_back(faults[faults_seen_]);
+    ++events_seq_;
     if (static_cast<int>(events_.size()) > options_.max_events) events_.erase(events_.begin());
   }
 }
 
-void PlannerWorker::SwitchPlant(const WorkerCommand& cmd) {
-  const std::string& to = *cmd.plant;
-  const RobotModel& robot = sim_->robot();
-  std::string error;
-  std::unique_ptr<Plant> next;
-  std::unique_ptr<emulator::PrototypeEmulator> emu;
-  std::string devices;
-  if (to == "sim") {
-    next = std::make_unique<SimulatedPlant>(robot, sim_->reading().q);
-  } else if (to == "emulator" || to == "prototype") {
-    if (robot.num_segments() != 1) {
-      Event("plant", "refused: robot '" + robot.name + "' has " +
-                         std::to_string(robot.num_segments()) + " segments; the prototype has 1");
-      return;
-    }
-    const VecQ& q = sim_->reading().q;
-    devices::PrototypePlantOptions po;
-    po.drives.home_lengths = q.segment<3>(TendonIndex(0, 0));
-    RobotModel model = robot;
-    if (to == "emulator") {
-      emulator::PrototypeEmulatorOptions eo;
-      eo.initial_tendons = po.drives.home_lengths;
-      if (!sim_->obstacles().empty()) eo.obstacle = sim_->obstacles()[0].center;
-      emu = std::make_unique<emulator::PrototypeEmulator>(robot, eo);
-      if (!emu->Start(&error)) {
-        Event("plant", "emulator failed to start: " + error);
-        return;
-      }
-      po.tracker_path = emu->tracker_path();
-      po.motors_path = emu->motors_path();
-      // In-process emulators share the CPU with the planner and the UI.
-      model.drives.reply_timeout = std::max(model.drives.reply_timeout, 0.05);
-    } else {
-      po.tracker_path = cmd.plant_tracker;
-      po.motors_path = cmd.plant_motors;
-      if (po.tracker_path.empty() || po.motors_path.empty()) {
-        Event("plant", "refused: the prototype needs the tracker and motor devices");
-        return;
-      }
-    }
-    devices = po.tracker_path + ", " + po.motors_path;
-    next = std::make_unique<devices::PrototypePlant>(model, po);
-  } else {
-    Event("plant", "refused: unknown plant '" + to + "'");
-    return;
-  }
-  if (!sim_->SwitchPlant(std::move(next), &error)) {
-    Event("plant", error);
-    return;  // the old plant (and emulator) keep running
-  }
-  emulator_ = std::move(emu);  // the old emulator, if any, stops here
-  plant_devices_ = devices;
-  Event("plant",
-        "switched to " + to + (devices.empty() ? "" : " (" + devices + ")") + "; re-arm to move");
-}
-
 void PlannerWorker::Event(const std::string& name, const std::string& detail) {
   events_.push_back({name, detail, sim_->time()});
+  ++events_seq_;
   if (static_cast<int>(events_.size()) > options_.max_events) events_.erase(events_.begin());
   recorder_.WriteEvent(sim_->time(), name, detail);
 }
@@ -376,7 +296,9 @@ std::shared_ptr<const Scenario> PlannerWorker::LiveScenario() const {
 }
 
 void PlannerWorker::Publish() {
-  std::shared_ptr<const Snapshot> snap = MakeSnapshot(++publish_seq_);
+  std::shared_ptr<const Snapshot> snap = MakeSnapshot(publish_seq_ + 1);
+  if (!snap) return;
+  ++publish_seq_;
   std::lock_guard<std::mutex> lock(snapshot_mutex_);
   latest_ = std::move(snap);
 }
@@ -385,6 +307,7 @@ bool PlannerWorker::TryPublish() {
   // Built before taking the lock; should the UI hold it (descheduled inside Latest()), this
   // one is dropped and a fresh one goes out next cycle. The planner never waits for the UI.
   std::shared_ptr<const Snapshot> snap = MakeSnapshot(publish_seq_ + 1);
+  if (!snap) return false;  // the readers hold every pooled snapshot: retried next cycle
   std::unique_lock<std::mutex> lock(snapshot_mutex_, std::try_to_lock);
   if (!lock.owns_lock()) {
     ++lock_misses_;
@@ -393,103 +316,6 @@ bool PlannerWorker::TryPublish() {
   ++publish_seq_;
   latest_ = std::move(snap);
   return true;
-}
-
-std::shared_ptr<const Snapshot> PlannerWorker::MakeSnapshot(uint64_t seq) const {
-  auto s = std::make_shared<Snapshot>();
-  const Simulation& sim = *sim_;
-  const RobotModel& robot = sim.robot();
-  const PlannerOutput& out = sim.planner_output();
-  s->seq = seq;
-  s->applied_command = applied_command_;
-  s->time_s = sim.time();
-  s->cycle = sim.cycle();
-  s->scenario = LiveScenario();
-  s->params = sim.scenario().planner;
-
-  // Kinematics of the state the planner saw this cycle.
-  s->q = sim.reading().q;
-  KinematicsWorkspace kin;
-  UpdateKinematics(robot, s->q, &kin);
-  s->tip = sim.reading().tip_measured ? sim.reading().tip
-                                      : PointPosition(kin, kin.num_segments - 1, 1.0);
-  s->target = target_motion_.mode == TargetMode::kScenario
-                  ? sim.scenario().target.At(sim.time())
-                  : target_motion_.At(sim.time() - target_motion_start_);
-  s->target_motion = target_motion_;
-  s->samples_per_segment = options_.samples_per_segment;
-  SampleBackbone(kin, options_.samples_per_segment, &s->backbone);
-  for (int i = 0; i < robot.num_segments(); ++i) s->segment_ends.push_back(PointFrame(kin, i, 1.0));
-  s->psps.assign(out.psps.begin(), out.psps.begin() + out.num_psps);
-
-  // The world at the snapshot's time (also while paused, when the simulation does not update
-  // it), and the body's clearance to each obstacle (Fig. 6b). Obstacles the plant tracks itself
-  // are where the planner last saw them.
-  s->min_clearance = 1e9;
-  const std::vector<ObstacleSpec>& specs = sim.scenario().obstacles;
-  const int tracked = sim.reading().num_tracked_obstacles;
-  for (size_t b = 0; b < specs.size(); ++b) {
-    ObstacleState st;
-    st.center = specs[b].At(sim.time());
-    if (static_cast<int>(b) < tracked && b < sim.obstacles().size()) {
-      st.center = sim.obstacles()[b].center;
-    }
-    st.radius = specs[b].radius;
-    st.velocity = specs[b].velocity;
-    st.mesh = specs[b].mesh;
-    s->obstacles.push_back(st);
-    Obstacle ob;
-    ob.center = st.center;
-    ob.radius = st.radius;
-    const double c = BodyObstacleDistance(robot, kin, ob).surface;
-    s->obstacle_clearance.push_back(c);
-    s->min_clearance = std::min(s->min_clearance, c);
-  }
-  for (int seg = 0; seg < robot.num_segments(); ++seg) {
-    const double L = robot.segments[seg].normal_length;
-    const double zeta = StrainLimit(robot, s->params, seg);
-    for (int j = 0; j < 3; ++j) {
-      s->tendon_strain.push_back((s->q[TendonIndex(seg, j)] - L) / (zeta * L));
-    }
-  }
-
-  s->w = out.w;
-  s->v_att = out.v_att;
-  s->tip_error = (s->tip - s->target).norm();
-  s->tip_condition = out.tip_condition;
-  s->tip_damping = out.tip_damping;
-  s->active_repulsions = out.active_repulsions;
-  s->plant = sim.plant().Name();
-  s->plant_devices = plant_devices_;
-  if (const auto* device = dynamic_cast<const devices::PrototypePlant*>(&sim.plant())) {
-    const devices::LinkStats st = device->stats();
-    s->tracker_frames = static_cast<long long>(st.tracker_frames);
-    s->crc_errors = static_cast<long long>(st.crc_errors);
-    s->motor_commands = static_cast<long long>(st.motor_commands);
-    s->reconnects = static_cast<long long>(st.reconnects);
-    s->drive_exchange_ms = st.drive_exchange_ms;
-    s->drive_exchange_max_ms = st.drive_exchange_max_ms;
-    s->tracker_age_ms = st.tracker_age_ms;
-    s->plant_time_s = device->Now();
-  }
-  s->slowdown_scale = out.slowdown_scale;
-  s->local_minimum = out.local_minimum;
-  s->escaping = out.escaping;
-  s->local_minimum_events = sim.planner_memory().local_minimum_events;
-  const RunMetrics& m = sim.metrics();
-  s->run_min_clearance = m.min_clearance;
-  s->collisions = m.collisions;
-  s->max_strain = m.max_strain;
-  s->limit_violations = m.limit_violations;
-
-  s->holding = sim.holding();
-  s->paused = paused_;
-  s->speed = speed_;
-  s->events = events_;
-  s->timing = stats_.Summary();
-  s->timing.realtime = realtime_;
-  s->timing.lock_misses = lock_misses_;
-  return s;
 }
 
 }  // namespace tendril::app

@@ -1,7 +1,9 @@
 // The planner in a worker thread at a fixed rate (docs/ARCHITECTURE.md, Threads). It owns the
 // Simulation; the UI talks to it only through Submit() (intents merged into one pending command,
 // swapped out at the top of each cycle) and Latest() (the last immutable snapshot). Neither side
-// ever waits for the other beyond a pointer swap.
+// ever waits for the other beyond a pointer swap. Its parts: the loop timing (worker_loop.h),
+// the plant handling (worker_plant.h), snapshots from a pool (snapshot_pool.h, filled in
+// snapshot_builder.cc); a cycle without a command allocates nothing and does no file I/O.
 #pragma once
 
 #include <atomic>
@@ -11,9 +13,11 @@
 #include <thread>
 
 #include "app/worker/loop_stats.h"
+#include "app/worker/snapshot_pool.h"
+#include "app/worker/worker_plant.h"
 #include "app/worker/worker_types.h"
+#include "core/model/kinematics.h"
 #include "core/record/recording.h"
-#include "devices/emulator/prototype_emulator.h"
 
 namespace tendril::app {
 
@@ -25,7 +29,12 @@ struct WorkerOptions {
   int max_events = 16;           // events kept in the snapshot
   double overrun_hold_ms = 0;    // HOLD when a cycle wakes this late; 0 = never (simulated plant)
   int realtime_priority = 0;     // SCHED_FIFO priority of the thread (best effort); 0 = normal
+  bool lock_memory = true;       // mlockall where permitted (devices/realtime.h)
   std::string record_path;       // record every cycle and event here (empty: no recording)
+  // The recording goes through a ring of this many bytes, written to the file by its own
+  // thread every record_drain_s (RecordingWriter::StartBackgroundWrites): about 6 s of cycles.
+  size_t record_ring_bytes = size_t{2} << 20;
+  double record_drain_s = 0.05;
 };
 
 class PlannerWorker {
@@ -50,13 +59,20 @@ class PlannerWorker {
  private:
   void Run();
   void ApplyCommand(WorkerCommand* cmd);
-  void SwitchPlant(const WorkerCommand& cmd);
   void StepSimulation();
   void Publish();     // before the thread runs
   bool TryPublish();  // in the thread: false (nothing published) when the UI holds the lock
   void Event(const std::string& name, const std::string& detail);
-  std::shared_ptr<const Snapshot> MakeSnapshot(uint64_t seq) const;
   std::shared_ptr<const Scenario> LiveScenario() const;
+
+  // Snapshot building (snapshot_builder.cc): a pooled snapshot filled in named parts.
+  std::shared_ptr<const Snapshot> MakeSnapshot(uint64_t seq);
+  void FillSnapshot(uint64_t seq, Snapshot* s);
+  void FillState(Snapshot* s);              // time, command echo, q, tip, target
+  void FillWorld(Snapshot* s);              // obstacles now and the body's clearance to each
+  void FillDiagnostics(Snapshot* s) const;  // strains, planner outputs, run metrics
+  void FillPlant(Snapshot* s) const;        // plant name, devices and link statistics
+  void FillStatus(Snapshot* s) const;       // hold, pause, speed, events, timing
 
   WorkerOptions options_;
 
@@ -74,11 +90,15 @@ class PlannerWorker {
   uint64_t applied_command_ = 0;
   mutable std::shared_ptr<const Scenario> scenario_copy_;  // refreshed when the world changes
   std::vector<FaultEvent> events_;
+  uint64_t events_seq_ = 0;  // changes with events_
   size_t faults_seen_ = 0;
   LoopStats stats_;
-  bool realtime_ = false;      // SCHED_FIFO granted
+  bool realtime_ = false;  // SCHED_FIFO granted
+  bool memory_locked_ = false;
   long long lock_misses_ = 0;  // sync points skipped because the UI held the lock
   uint64_t publish_seq_ = 0;
+
+  SnapshotPool pool_{4, 64};  // before latest_: destroyed after it
 
   // The sync points.
   mutable std::mutex command_mutex_;
@@ -87,9 +107,9 @@ class PlannerWorker {
   mutable std::mutex snapshot_mutex_;
   std::shared_ptr<const Snapshot> latest_;
 
+  KinematicsWorkspace snapshot_kin_;  // the snapshot's kinematics pass
   RecordingWriter recorder_;
-  std::unique_ptr<emulator::PrototypeEmulator> emulator_;  // while the plant is "emulator"
-  std::string plant_devices_;  // worker thread only (opened in Start, closed in Stop)
+  WorkerPlant plant_;  // worker thread only (opened in Start, closed in Stop)
 
   std::atomic<bool> stop_{false};
   std::thread thread_;

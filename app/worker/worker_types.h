@@ -74,12 +74,14 @@ struct WorkerTiming {
   double achieved_hz = 0;          // loop iterations per second over the last second
   double cycle_us = 0;             // last planning step (plan + plant) [us]
   double cycle_p99_us = 0;         // since start or reset
-  double period_error_p99_us = 0;  // |actual period - nominal| since start or reset
+  double period_error_p50_us = 0;  // |actual period - nominal| since start or reset
+  double period_error_p99_us = 0;
   double period_error_max_us = 0;
   long long period_error_max_loop = 0;  // loop iteration where the largest error happened
   long long overruns = 0;               // iterations that woke later than one full period
   long long loops = 0;                  // loop iterations since start or reset
   bool realtime = false;                // the thread runs under SCHED_FIFO
+  bool memory_locked = false;           // the process's memory is locked (mlockall)
   long long lock_misses = 0;            // sync points the worker skipped (the UI held the lock)
 };
 
@@ -132,6 +134,7 @@ struct Snapshot {
   bool paused = false;
   double speed = 1;
   std::vector<FaultEvent> events;  // most recent last (HOLD causes and operator actions)
+  uint64_t events_seq = 0;         // changes whenever `events` does
   WorkerTiming timing;
 };
 

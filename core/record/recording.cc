@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cerrno>
+#include <chrono>
 #include <cstring>
 #include <sstream>
 
@@ -153,6 +154,13 @@ bool RecordingWriter::Open(const std::string& path, const Simulation& sim, std::
 void RecordingWriter::WriteRecord(unsigned char type) {
   const unsigned len = static_cast<unsigned>(buf_.size());
   const unsigned crc = Crc32(buf_.data(), buf_.size());
+  if (!ring_.empty()) {
+    if (RingPush(type, len, crc)) return;
+    // The ring is full: write it out here (in order), then this record directly.
+    std::lock_guard<std::mutex> lock(io_mutex_);
+    ++ring_overflows_;
+    RingDrainLocked();
+  }
   std::fputc(type, file_);
   std::fwrite(&len, sizeof len, 1, file_);
   std::fwrite(buf_.data(), 1, buf_.size(), file_);
@@ -190,7 +198,7 @@ void RecordingWriter::WriteCycle(const Simulation& sim) {
   Put<int>(&buf_, out.active_repulsions);
   Put<unsigned char>(&buf_, sim.holding() ? 1 : 0);
   WriteRecord(kCycleRecord);
-  if (++cycles_ % 100 == 0) Flush();
+  if (++cycles_ % 100 == 0 && ring_.empty()) Flush();  // else the drain thread flushes
 }
 
 void RecordingWriter::WriteEvent(double time, const std::string& kind, const std::string& detail) {
@@ -226,13 +234,87 @@ void RecordingWriter::Restarted(const Simulation& sim) {
 }
 
 void RecordingWriter::Flush() {
-  if (file_) std::fflush(file_);
+  if (file_ && ring_.empty()) std::fflush(file_);
 }
 
 void RecordingWriter::Close() {
   if (!file_) return;
+  StopBackgroundWrites();
   std::fclose(file_);
   file_ = nullptr;
+}
+
+void RecordingWriter::StartBackgroundWrites(size_t ring_bytes, double drain_period_s) {
+  if (!file_ || drain_thread_.joinable()) return;
+  ring_.assign(ring_bytes, 0);
+  ring_head_.store(0);
+  ring_tail_.store(0);
+  stop_drain_ = false;
+  drain_thread_ = std::thread([this, drain_period_s] { DrainLoop(drain_period_s); });
+}
+
+void RecordingWriter::StopBackgroundWrites() {
+  if (!drain_thread_.joinable()) return;
+  {
+    std::lock_guard<std::mutex> lock(wake_mutex_);
+    stop_drain_ = true;
+  }
+  wake_.notify_one();
+  drain_thread_.join();
+  RingDrainLocked();  // the thread is gone: nobody else touches the file
+  ring_.clear();
+  ring_.shrink_to_fit();
+}
+
+bool RecordingWriter::RingPush(unsigned char type, unsigned len, unsigned crc) {
+  const size_t n = ring_.size();
+  const size_t need = 1 + sizeof len + buf_.size() + sizeof crc;
+  const size_t head = ring_head_.load(std::memory_order_relaxed);
+  if (need > n - (head - ring_tail_.load(std::memory_order_acquire))) return false;
+  size_t at = head;
+  const auto put = [&](const void* data, size_t size) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    for (size_t done = 0; done < size;) {
+      const size_t off = at % n;
+      const size_t chunk = std::min(size - done, n - off);
+      std::memcpy(ring_.data() + off, p + done, chunk);
+      done += chunk;
+      at += chunk;
+    }
+  };
+  put(&type, 1);
+  put(&len, sizeof len);
+  put(buf_.data(), buf_.size());
+  put(&crc, sizeof crc);
+  ring_head_.store(at, std::memory_order_release);
+  return true;
+}
+
+void RecordingWriter::RingDrainLocked() {
+  const size_t n = ring_.size();
+  const size_t head = ring_head_.load(std::memory_order_acquire);
+  size_t tail = ring_tail_.load(std::memory_order_relaxed);
+  while (tail != head) {
+    const size_t off = tail % n;
+    const size_t chunk = std::min(head - tail, n - off);
+    std::fwrite(ring_.data() + off, 1, chunk, file_);
+    tail += chunk;
+  }
+  ring_tail_.store(tail, std::memory_order_release);
+  std::fflush(file_);
+}
+
+void RecordingWriter::DrainLoop(double period_s) {
+  const auto period = std::chrono::duration<double>(period_s);
+  for (bool stop = false; !stop;) {
+    {
+      std::unique_lock<std::mutex> wake(wake_mutex_);
+      wake_.wait_for(wake, period, [this] { return stop_drain_; });
+      stop = stop_drain_;
+    }
+    std::lock_guard<std::mutex> io(io_mutex_);
+    RingDrainLocked();
+  }
 }
 
 Recording LoadRecording(const std::string& path) {

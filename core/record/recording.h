@@ -13,8 +13,12 @@
 // same layout without scenario and parameter records.
 #pragma once
 
+#include <atomic>
+#include <condition_variable>
 #include <cstdio>
+#include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "core/loop/simulation.h"
@@ -117,13 +121,38 @@ class RecordingWriter {
   void Close();
   long long cycles_written() const { return cycles_; }
 
+  // For a real-time writer (docs/ARCHITECTURE.md, Threads): from now on the Write* calls copy
+  // each record into a preallocated ring of `ring_bytes` and a thread of this writer writes the
+  // ring to the file every `drain_period_s`, so the caller does no file I/O. The bytes in the
+  // file are the same. Should the ring fill up (the disk stalls for longer than the ring
+  // holds), the caller writes the ring out itself (counted in ring_overflows()). Close() stops
+  // the thread and writes what is left. Call after Open, from the thread that writes.
+  void StartBackgroundWrites(size_t ring_bytes, double drain_period_s);
+  long long ring_overflows() const { return ring_overflows_; }
+
  private:
   void WriteRecord(unsigned char type);
   void WriteFaults(const Simulation& sim);  // those of `sim` not written yet, as events
+  // Background writes: the producer side (the caller) and the file side (under io_mutex_).
+  bool RingPush(unsigned char type, unsigned len, unsigned crc);
+  void RingDrainLocked();
+  void DrainLoop(double period_s);
+  void StopBackgroundWrites();
+
   std::FILE* file_ = nullptr;
   std::vector<unsigned char> buf_;
   size_t faults_seen_ = 0;
   long long cycles_ = 0;
+
+  std::vector<unsigned char> ring_;   // empty: direct writes
+  std::atomic<size_t> ring_head_{0};  // bytes ever pushed (written by the caller)
+  std::atomic<size_t> ring_tail_{0};  // bytes ever written to the file (under io_mutex_)
+  long long ring_overflows_ = 0;
+  std::mutex io_mutex_;  // the file, while the drain thread runs
+  std::mutex wake_mutex_;
+  std::condition_variable wake_;
+  bool stop_drain_ = false;  // under wake_mutex_
+  std::thread drain_thread_;
 };
 
 // Loads a recording (version 1 or 2); throws ConfigError "path: what is wrong" for foreign or

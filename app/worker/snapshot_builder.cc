@@ -1,0 +1,147 @@
+// PlannerWorker's snapshots (docs/ARCHITECTURE.md, Threads): a pooled Snapshot filled in place,
+// part by part. Every container keeps the capacity of the snapshot this slot carried before,
+// so that a publication without a change of robot, world size or events allocates nothing.
+#include <algorithm>
+
+#include "app/worker/planner_worker.h"
+#include "core/loop/run_metrics.h"
+#include "devices/prototype_plant.h"
+
+namespace tendril::app {
+
+std::shared_ptr<const Snapshot> PlannerWorker::MakeSnapshot(uint64_t seq) {
+  Snapshot* s = pool_.Acquire();
+  if (!s) return nullptr;
+  FillSnapshot(seq, s);
+  return pool_.Share(s);
+}
+
+void PlannerWorker::FillSnapshot(uint64_t seq, Snapshot* s) {
+  s->seq = seq;
+  FillState(s);
+  FillWorld(s);
+  FillDiagnostics(s);
+  FillPlant(s);
+  FillStatus(s);
+}
+
+void PlannerWorker::FillState(Snapshot* s) {
+  const Simulation& sim = *sim_;
+  const RobotModel& robot = sim.robot();
+  s->applied_command = applied_command_;
+  s->time_s = sim.time();
+  s->cycle = sim.cycle();
+  s->scenario = LiveScenario();
+  s->params = sim.scenario().planner;
+
+  // Kinematics of the state the planner saw this cycle.
+  s->q = sim.reading().q;
+  KinematicsWorkspace& kin = snapshot_kin_;
+  UpdateKinematics(robot, s->q, &kin);
+  s->tip = sim.reading().tip_measured ? sim.reading().tip
+                                      : PointPosition(kin, kin.num_segments - 1, 1.0);
+  s->target = target_motion_.mode == TargetMode::kScenario
+                  ? sim.scenario().target.At(sim.time())
+                  : target_motion_.At(sim.time() - target_motion_start_);
+  s->target_motion = target_motion_;
+  s->samples_per_segment = options_.samples_per_segment;
+  SampleBackbone(kin, options_.samples_per_segment, &s->backbone);
+  s->segment_ends.clear();
+  for (int i = 0; i < robot.num_segments(); ++i) s->segment_ends.push_back(PointFrame(kin, i, 1.0));
+  const PlannerOutput& out = sim.planner_output();
+  s->psps.assign(out.psps.begin(), out.psps.begin() + out.num_psps);
+}
+
+void PlannerWorker::FillWorld(Snapshot* s) {
+  // The world at the snapshot's time (also while paused, when the simulation does not update
+  // it), and the body's clearance to each obstacle (Fig. 6b). Obstacles the plant tracks itself
+  // are where the planner last saw them. Resized, not rebuilt: the mesh names keep their storage.
+  const Simulation& sim = *sim_;
+  const std::vector<ObstacleSpec>& specs = sim.scenario().obstacles;
+  const int tracked = sim.reading().num_tracked_obstacles;
+  s->min_clearance = 1e9;
+  s->obstacles.resize(specs.size());
+  s->obstacle_clearance.resize(specs.size());
+  for (size_t b = 0; b < specs.size(); ++b) {
+    ObstacleState& st = s->obstacles[b];
+    st.center = specs[b].At(sim.time());
+    if (static_cast<int>(b) < tracked && b < sim.obstacles().size()) {
+      st.center = sim.obstacles()[b].center;
+    }
+    st.radius = specs[b].radius;
+    st.velocity = specs[b].velocity;
+    st.mesh = specs[b].mesh;
+    Obstacle ob;
+    ob.center = st.center;
+    ob.radius = st.radius;
+    const double c = BodyObstacleDistance(sim.robot(), snapshot_kin_, ob).surface;
+    s->obstacle_clearance[b] = c;
+    s->min_clearance = std::min(s->min_clearance, c);
+  }
+}
+
+void PlannerWorker::FillDiagnostics(Snapshot* s) const {
+  const Simulation& sim = *sim_;
+  const RobotModel& robot = sim.robot();
+  s->tendon_strain.clear();
+  for (int seg = 0; seg < robot.num_segments(); ++seg) {
+    const double L = robot.segments[seg].normal_length;
+    const double zeta = StrainLimit(robot, s->params, seg);
+    for (int j = 0; j < 3; ++j) {
+      s->tendon_strain.push_back((s->q[TendonIndex(seg, j)] - L) / (zeta * L));
+    }
+  }
+  const PlannerOutput& out = sim.planner_output();
+  s->w = out.w;
+  s->v_att = out.v_att;
+  s->tip_error = (s->tip - s->target).norm();
+  s->tip_condition = out.tip_condition;
+  s->tip_damping = out.tip_damping;
+  s->active_repulsions = out.active_repulsions;
+  s->slowdown_scale = out.slowdown_scale;
+  s->local_minimum = out.local_minimum;
+  s->escaping = out.escaping;
+  s->local_minimum_events = sim.planner_memory().local_minimum_events;
+  const RunMetrics& m = sim.metrics();
+  s->run_min_clearance = m.min_clearance;
+  s->collisions = m.collisions;
+  s->max_strain = m.max_strain;
+  s->limit_violations = m.limit_violations;
+}
+
+void PlannerWorker::FillPlant(Snapshot* s) const {
+  const Simulation& sim = *sim_;
+  s->plant = sim.plant().Name();
+  s->plant_devices = plant_.devices();
+  s->tracker_frames = s->crc_errors = s->motor_commands = s->reconnects = 0;
+  s->drive_exchange_ms = s->drive_exchange_max_ms = 0;
+  s->tracker_age_ms = -1;
+  s->plant_time_s = 0;
+  if (const auto* device = dynamic_cast<const devices::PrototypePlant*>(&sim.plant())) {
+    const devices::LinkStats st = device->stats();
+    s->tracker_frames = static_cast<long long>(st.tracker_frames);
+    s->crc_errors = static_cast<long long>(st.crc_errors);
+    s->motor_commands = static_cast<long long>(st.motor_commands);
+    s->reconnects = static_cast<long long>(st.reconnects);
+    s->drive_exchange_ms = st.drive_exchange_ms;
+    s->drive_exchange_max_ms = st.drive_exchange_max_ms;
+    s->tracker_age_ms = st.tracker_age_ms;
+    s->plant_time_s = device->Now();
+  }
+}
+
+void PlannerWorker::FillStatus(Snapshot* s) const {
+  s->holding = sim_->holding();
+  s->paused = paused_;
+  s->speed = speed_;
+  if (s->events_seq != events_seq_ || s->events.size() != events_.size()) {
+    s->events = events_;  // only when they changed: the strings keep their storage otherwise
+    s->events_seq = events_seq_;
+  }
+  s->timing = stats_.Summary();
+  s->timing.realtime = realtime_;
+  s->timing.memory_locked = memory_locked_;
+  s->timing.lock_misses = lock_misses_;
+}
+
+}  // namespace tendril::app
