@@ -34,7 +34,8 @@ if(NOT TENDRIL_CORE_ONLY)
   # under ThreadSanitizer (scripts/test.sh). Two labels need LABELS twice: gtest_discover_tests
   # flattens "LABELS;unit;threaded" into LABELS unit plus a stray property "threaded".
   add_executable(tendril_worker_tests ${CMAKE_CURRENT_SOURCE_DIR}/app/worker_test.cc)
-  target_link_libraries(tendril_worker_tests PRIVATE tendril_worker GTest::gtest_main)
+  target_link_libraries(tendril_worker_tests PRIVATE tendril_worker tendril_alloc_counter
+                        GTest::gtest_main)
   gtest_discover_tests(tendril_worker_tests PROPERTIES "LABELS;unit;LABELS;threaded" DISCOVERY_TIMEOUT 60)
 
   file(GLOB TENDRIL_APP_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cc)

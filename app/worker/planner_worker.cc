@@ -161,6 +161,7 @@ void PlannerWorker::Run() {
       publish_due = !TryPublish();
       if (!publish_due) last_publish = wake;
     }
+    if (options_.after_cycle) options_.after_cycle();
   }
 }
 

@@ -35,6 +35,9 @@ struct WorkerOptions {
   // thread every record_drain_s (RecordingWriter::StartBackgroundWrites): about 6 s of cycles.
   size_t record_ring_bytes = size_t{2} << 20;
   double record_drain_s = 0.05;
+  // Called on the worker thread at the end of every loop iteration, for tests that measure the
+  // cycle from inside (allocation counts). Must not block.
+  std::function<void()> after_cycle;
 };
 
 class PlannerWorker {

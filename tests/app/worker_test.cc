@@ -4,11 +4,13 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <functional>
 #include <thread>
 
 #include "app/worker/planner_worker.h"
+#include "core/alloc/alloc_counter.h"
 
 namespace tendril::app {
 namespace {
@@ -279,7 +281,6 @@ namespace {
 // three-segment robot is refused and keeps its simulated plant.
 TEST(PlannerWorkerTest, SwitchesToTheEmulatedPrototypeOnlyAtRest) {
   Scenario sc = LoadScenario("e-prototype-line");
-  sc.robot.drives.reply_timeout = 0.05;  // shared CI cores
   WorkerOptions o;
   o.paused = true;
   PlannerWorker worker(sc, o);
@@ -380,5 +381,62 @@ TEST(PlannerWorkerTest, RecordsWhatAParameterChangeChanged) {
   EXPECT_EQ(rec.ParamsAt(rec.cycles.size() - 1, A1().planner).rho0, 0.0375);
 }
 
+// The real-time path (docs/ARCHITECTURE.md, Threads): once warm, the worker thread allocates
+// nothing in its cycles, with a recording being written and a UI-like reader taking every
+// snapshot it can and holding each for a few milliseconds (so pooled snapshots are recycled
+// while others are held).
+TEST(PlannerWorkerTest, CyclesAllocateNothingWhileRecordingAndPublishing) {
+  std::atomic<long long> worker_allocations{-1};
+  std::atomic<long long> worker_loops{0};
+  WorkerOptions o;
+  o.record_path = ::testing::TempDir() + "/worker_alloc.trec";
+  o.after_cycle = [&] {
+    worker_allocations.store(ThreadAllocationCount(), std::memory_order_relaxed);
+    worker_loops.fetch_add(1, std::memory_order_relaxed);
+  };
+  PlannerWorker worker(A1(), o);
+  std::string error;
+  ASSERT_TRUE(worker.Start(&error)) << error;
+
+  std::atomic<bool> stop{false};
+  std::atomic<long long> reads{0};
+  std::thread reader([&] {
+    double sum = 0;
+    while (!stop.load()) {
+      const SnapPtr s = worker.Latest();
+      for (const Vec3& p : s->backbone) sum += p.z();
+      sum += s->min_clearance + static_cast<double>(s->events.size());
+      reads.fetch_add(1);
+      std::this_thread::sleep_for(3ms);
+    }
+    EXPECT_TRUE(std::isfinite(sum));
+  });
+
+  const auto loops_reached = [&](long long n) {
+    const auto end = std::chrono::steady_clock::now() + 20s;
+    while (worker_loops.load() < n && std::chrono::steady_clock::now() < end) {
+      std::this_thread::sleep_for(5ms);
+    }
+    return worker_loops.load() >= n;
+  };
+  ASSERT_TRUE(loops_reached(500));  // warm-up: every pooled snapshot filled at least once
+  const long long loops0 = worker_loops.load();
+  const long long allocations0 = worker_allocations.load();
+  ASSERT_TRUE(loops_reached(loops0 + 1500));
+  const long long loops1 = worker_loops.load();
+  const long long allocations1 = worker_allocations.load();
+  const SnapPtr last = worker.Latest();
+  stop.store(true);
+  reader.join();
+  worker.Stop();
+
+  EXPECT_EQ(allocations1 - allocations0, 0) << "over " << (loops1 - loops0) << " worker cycles";
+  EXPECT_GT(reads.load(), 100);
+  EXPECT_GT(last->seq, 300u);  // snapshots went out all along (250 Hz)
+  // The recording was written (by its own thread) and holds every cycle that ran.
+  const Recording rec = LoadRecording(o.record_path);
+  EXPECT_FALSE(rec.truncated);
+  EXPECT_GE(static_cast<long long>(rec.cycles.size()), loops1 - 1);
+}
 }  // namespace
 }  // namespace tendril::app

@@ -36,7 +36,6 @@ void HoldUntilAtRest(Simulation* sim) {
 
 TEST(PlantSwitchThreaded, SimToEmulatorAndBackOnlyFromRest) {
   Scenario sc = LoadScenario("e-prototype-line");
-  sc.robot.drives.reply_timeout = 0.05;  // shared CI cores (see devices_plant_test.cc)
   Simulation sim(sc);
   std::string error;
   ASSERT_TRUE(sim.Start(&error)) << error;
@@ -49,6 +48,8 @@ TEST(PlantSwitchThreaded, SimToEmulatorAndBackOnlyFromRest) {
     devices::PrototypePlantOptions o;
     o.tracker_path = emu.tracker_path();
     o.motors_path = emu.motors_path();
+    // In-process emulators on shared cores (docs/DEVICES.md, Decisions: Reply timeout).
+    o.reply_timeout_floor = 0.05;
     return std::make_unique<devices::PrototypePlant>(sim.robot(), o);
   };
 
