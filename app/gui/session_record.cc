@@ -107,11 +107,13 @@ bool WriteSessionRecord(const std::string& path, const SessionRecord& rec, std::
   w.Key("planner").BeginObject();
   w.Field("rate_hz", s.timing.rate_hz).Field("achieved_hz", s.timing.achieved_hz);
   w.Field("cycle_us", s.timing.cycle_us).Field("cycle_p99_us", s.timing.cycle_p99_us);
+  w.Field("period_error_p50_us", s.timing.period_error_p50_us);
   w.Field("period_error_p99_us", s.timing.period_error_p99_us);
   w.Field("period_error_max_us", s.timing.period_error_max_us);
   w.Field("period_error_max_loop", s.timing.period_error_max_loop);
   w.Field("overruns", s.timing.overruns).Field("loops", s.timing.loops);
-  w.Field("realtime", s.timing.realtime).Field("lock_misses", s.timing.lock_misses);
+  w.Field("realtime", s.timing.realtime).Field("memory_locked", s.timing.memory_locked);
+  w.Field("lock_misses", s.timing.lock_misses);
   w.EndObject();
   w.Key("frames").BeginObject();
   w.Field("count", rec.frames)

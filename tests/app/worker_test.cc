@@ -438,5 +438,31 @@ TEST(PlannerWorkerTest, CyclesAllocateNothingWhileRecordingAndPublishing) {
   EXPECT_FALSE(rec.truncated);
   EXPECT_GE(static_cast<long long>(rec.cycles.size()), loops1 - 1);
 }
+
+// Not a check (no timed assertions): the loop's timing over 20 s headless, with a recording
+// and a reader, for the README's Threads paragraph. Run it with
+//   tendril_worker_tests --gtest_also_run_disabled_tests --gtest_filter=*Timing*
+TEST(PlannerWorkerTiming, DISABLED_TwentySecondsHeadless) {
+  WorkerOptions o;
+  o.record_path = ::testing::TempDir() + "/worker_timing.trec";
+  PlannerWorker worker(A1(), o);
+  std::string error;
+  ASSERT_TRUE(worker.Start(&error)) << error;
+  const auto end = std::chrono::steady_clock::now() + 20s;
+  double sum = 0;
+  while (std::chrono::steady_clock::now() < end) {
+    const SnapPtr s = worker.Latest();
+    for (const Vec3& p : s->backbone) sum += p.z();
+    std::this_thread::sleep_for(16ms);  // a 60 Hz UI
+  }
+  const WorkerTiming t = worker.Latest()->timing;
+  worker.Stop();
+  std::printf(
+      "loops %lld achieved %.1f Hz period error p50 %.0f us p99 %.0f us max %.0f us "
+      "overruns %lld cycle p99 %.0f us realtime %d memory locked %d (%g)\n",
+      t.loops, t.achieved_hz, t.period_error_p50_us, t.period_error_p99_us, t.period_error_max_us,
+      t.overruns, t.cycle_p99_us, t.realtime, t.memory_locked, sum);
+}
+
 }  // namespace
 }  // namespace tendril::app
