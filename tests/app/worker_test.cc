@@ -166,13 +166,15 @@ TEST(PlannerWorkerTest, PauseStepResetAndSpeed) {
   std::this_thread::sleep_for(20ms);
   EXPECT_EQ(worker.Latest()->cycle, 5);
 
-  // Double speed: two simulation steps per loop on average.
-  worker.Submit([](WorkerCommand* c) {
+  // Double speed: two simulation steps per loop on average, counted from the first snapshot
+  // with the new speed (the paused loops before it ran no steps).
+  const uint64_t fast = worker.Submit([](WorkerCommand* c) {
     c->paused = false;
     c->speed = 2.0;
   });
+  const SnapPtr s0 = WaitFor(worker, [&](const Snapshot& s) { return s.applied_command >= fast; });
   s = WaitFor(worker, [](const Snapshot& s) { return s.cycle > 400; });
-  EXPECT_GT(static_cast<double>(s->cycle - 5) / s->timing.loops, 1.5);
+  EXPECT_GT(static_cast<double>(s->cycle - s0->cycle) / (s->timing.loops - s0->timing.loops), 1.5);
   EXPECT_DOUBLE_EQ(s->speed, 2.0);
 
   const uint64_t n = worker.Submit([](WorkerCommand* c) {
