@@ -132,7 +132,7 @@ void DriveLink::Run() {
     const double now = Now();
     Cycle(now, now - last);
     last = now;
-    if (hook_) hook_();
+    if (hook_set_.load(std::memory_order_acquire) && hook_) hook_();
     std::this_thread::sleep_until(next);
     if (Clock::now() > next + std::chrono::milliseconds(50)) next = Clock::now();  // overrun
   }

@@ -62,8 +62,12 @@ class DriveLink {
   bool Rearm(std::string* error);
   Snapshot Get() const;
   std::vector<LinkEvent> TakeEvents();
-  // Called once per drive period from the drive thread, without locks held.
-  void SetTickHook(std::function<void()> hook) { hook_ = std::move(hook); }
+  // Called once per drive period from the drive thread, without locks held. Set once, also
+  // while the thread runs (the thread takes it only once hook_set_ says it is complete).
+  void SetTickHook(std::function<void()> hook) {
+    hook_ = std::move(hook);
+    hook_set_.store(true, std::memory_order_release);
+  }
 
  private:
   void Run();
@@ -81,6 +85,7 @@ class DriveLink {
   Epos4Bus bus_;
   std::thread thread_;
   std::function<void()> hook_;
+  std::atomic<bool> hook_set_{false};
   std::atomic<bool> running_{false}, hold_{false}, quick_stop_request_{false};
   std::atomic<int> rearm_state_{0};  // 0 idle, 1 requested, 2 done ok, 3 failed
 
