@@ -447,6 +447,7 @@ TEST(PlannerWorkerTest, CyclesAllocateNothingWhileRecordingAndPublishing) {
 TEST(PlannerWorkerTiming, DISABLED_TwentySecondsHeadless) {
   WorkerOptions o;
   o.record_path = ::testing::TempDir() + "/worker_timing.trec";
+  o.realtime_priority = 10;  // as `tendril gui` asks (best effort)
   PlannerWorker worker(A1(), o);
   std::string error;
   ASSERT_TRUE(worker.Start(&error)) << error;
