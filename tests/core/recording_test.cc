@@ -14,7 +14,9 @@
 namespace tendril {
 namespace {
 
-std::string Record(double duration, const std::string& path) {
+// ring_bytes > 0: through the background writer's ring of that size.
+std::string Record(double duration, const std::string& path, size_t ring_bytes = 0,
+                   long long* ring_overflows = nullptr) {
   Scenario sc = LoadScenario("a1-moving-obstacles");
   sc.sim.duration = duration;
   sc.sim.tracker_noise = 0.0002;
@@ -23,11 +25,13 @@ std::string Record(double duration, const std::string& path) {
   RecordingWriter w;
   std::string error;
   EXPECT_TRUE(w.Open(path, sim, &error)) << error;
+  if (ring_bytes > 0) w.StartBackgroundWrites(ring_bytes, 0.002);
   for (long long c = 0; c < sim.TotalCycles(); ++c) {
     sim.Step();
     w.WriteCycle(sim);
     if (c == 10) w.WriteEvent(sim.time(), "drag", "obstacle 1 to (0.1, 0, 0.3)");
   }
+  if (ring_overflows) *ring_overflows = w.ring_overflows();
   w.Close();
   return path;
 }
@@ -95,6 +99,18 @@ TEST(Recording, SameScenarioAndSeedGiveBitIdenticalFiles) {
   const std::string a = Record(1.0, ::testing::TempDir() + "/d1.trec");
   const std::string b = Record(1.0, ::testing::TempDir() + "/d2.trec");
   EXPECT_EQ(Slurp(a), Slurp(b));
+}
+
+// The worker's recordings (docs/ARCHITECTURE.md, Threads) go through a ring written out by the
+// recorder's own thread: the file holds the same bytes, also when the ring fills up and the
+// caller has to write it out itself.
+TEST(Recording, BackgroundWritesGiveTheSameBytes) {
+  const std::string direct = Slurp(Record(1.0, ::testing::TempDir() + "/bg0.trec"));
+  long long overflows = -1;
+  EXPECT_EQ(Slurp(Record(1.0, ::testing::TempDir() + "/bg1.trec", 1 << 20, &overflows)), direct);
+  EXPECT_EQ(overflows, 0);
+  EXPECT_EQ(Slurp(Record(1.0, ::testing::TempDir() + "/bg2.trec", 1000, &overflows)), direct);
+  EXPECT_GT(overflows, 0);  // a 1000-byte ring holds two cycles
 }
 
 // A GUI session as the worker records it: `n1` cycles of a1-moving-obstacles (paper-sim, 15
