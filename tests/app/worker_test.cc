@@ -4,11 +4,13 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <functional>
 #include <thread>
 
 #include "app/worker/planner_worker.h"
+#include "core/alloc/alloc_counter.h"
 
 namespace tendril::app {
 namespace {
@@ -211,13 +213,15 @@ TEST(PlannerWorkerTest, PauseStepResetAndSpeed) {
   std::this_thread::sleep_for(20ms);
   EXPECT_EQ(worker.Latest()->cycle, 5);
 
-  // Double speed: two simulation steps per loop on average.
-  worker.Submit([](WorkerCommand* c) {
+  // Double speed: two simulation steps per loop on average, counted from the first snapshot
+  // with the new speed (the paused loops before it ran no steps).
+  const uint64_t fast = worker.Submit([](WorkerCommand* c) {
     c->paused = false;
     c->speed = 2.0;
   });
+  const SnapPtr s0 = WaitFor(worker, [&](const Snapshot& s) { return s.applied_command >= fast; });
   s = WaitFor(worker, [](const Snapshot& s) { return s.cycle > 400; });
-  EXPECT_GT(static_cast<double>(s->cycle - 5) / s->timing.loops, 1.5);
+  EXPECT_GT(static_cast<double>(s->cycle - s0->cycle) / (s->timing.loops - s0->timing.loops), 1.5);
   EXPECT_DOUBLE_EQ(s->speed, 2.0);
 
   const uint64_t n = worker.Submit([](WorkerCommand* c) {
@@ -326,7 +330,6 @@ namespace {
 // three-segment robot is refused and keeps its simulated plant.
 TEST(PlannerWorkerTest, SwitchesToTheEmulatedPrototypeOnlyAtRest) {
   Scenario sc = LoadScenario("e-prototype-line");
-  sc.robot.drives.reply_timeout = 0.05;  // shared CI cores
   WorkerOptions o;
   o.paused = true;
   PlannerWorker worker(sc, o);
@@ -425,6 +428,90 @@ TEST(PlannerWorkerTest, RecordsWhatAParameterChangeChanged) {
   EXPECT_EQ(DescribeParamChanges(p, rec.params[0].params), "no change");
   ASSERT_GT(rec.cycles.size(), rec.params[0].first_cycle);
   EXPECT_EQ(rec.ParamsAt(rec.cycles.size() - 1, A1().planner).rho0, 0.0375);
+}
+
+// The real-time path (docs/ARCHITECTURE.md, Threads): once warm, the worker thread allocates
+// nothing in its cycles, with a recording being written and a UI-like reader taking every
+// snapshot it can and holding each for a few milliseconds (so pooled snapshots are recycled
+// while others are held).
+TEST(PlannerWorkerTest, CyclesAllocateNothingWhileRecordingAndPublishing) {
+  std::atomic<long long> worker_allocations{-1};
+  std::atomic<long long> worker_loops{0};
+  WorkerOptions o;
+  o.record_path = ::testing::TempDir() + "/worker_alloc.trec";
+  o.after_cycle = [&] {
+    worker_allocations.store(ThreadAllocationCount(), std::memory_order_relaxed);
+    worker_loops.fetch_add(1, std::memory_order_relaxed);
+  };
+  PlannerWorker worker(A1(), o);
+  std::string error;
+  ASSERT_TRUE(worker.Start(&error)) << error;
+
+  std::atomic<bool> stop{false};
+  std::atomic<long long> reads{0};
+  std::thread reader([&] {
+    double sum = 0;
+    while (!stop.load()) {
+      const SnapPtr s = worker.Latest();
+      for (const Vec3& p : s->backbone) sum += p.z();
+      sum += s->min_clearance + static_cast<double>(s->events.size());
+      reads.fetch_add(1);
+      std::this_thread::sleep_for(3ms);
+    }
+    EXPECT_TRUE(std::isfinite(sum));
+  });
+
+  const auto loops_reached = [&](long long n) {
+    const auto end = std::chrono::steady_clock::now() + 20s;
+    while (worker_loops.load() < n && std::chrono::steady_clock::now() < end) {
+      std::this_thread::sleep_for(5ms);
+    }
+    return worker_loops.load() >= n;
+  };
+  ASSERT_TRUE(loops_reached(500));  // warm-up: every pooled snapshot filled at least once
+  const long long loops0 = worker_loops.load();
+  const long long allocations0 = worker_allocations.load();
+  ASSERT_TRUE(loops_reached(loops0 + 1500));
+  const long long loops1 = worker_loops.load();
+  const long long allocations1 = worker_allocations.load();
+  const SnapPtr last = worker.Latest();
+  stop.store(true);
+  reader.join();
+  worker.Stop();
+
+  EXPECT_EQ(allocations1 - allocations0, 0) << "over " << (loops1 - loops0) << " worker cycles";
+  EXPECT_GT(reads.load(), 100);
+  EXPECT_GT(last->seq, 300u);  // snapshots went out all along (250 Hz)
+  // The recording was written (by its own thread) and holds every cycle that ran.
+  const Recording rec = LoadRecording(o.record_path);
+  EXPECT_FALSE(rec.truncated);
+  EXPECT_GE(static_cast<long long>(rec.cycles.size()), loops1 - 1);
+}
+
+// Not a check (no timed assertions): the loop's timing over 20 s headless, with a recording
+// and a reader, for the README's Threads paragraph. Run it with
+//   tendril_worker_tests --gtest_also_run_disabled_tests --gtest_filter=*Timing*
+TEST(PlannerWorkerTiming, DISABLED_TwentySecondsHeadless) {
+  WorkerOptions o;
+  o.record_path = ::testing::TempDir() + "/worker_timing.trec";
+  o.realtime_priority = 10;  // as `tendril gui` asks (best effort)
+  PlannerWorker worker(A1(), o);
+  std::string error;
+  ASSERT_TRUE(worker.Start(&error)) << error;
+  const auto end = std::chrono::steady_clock::now() + 20s;
+  double sum = 0;
+  while (std::chrono::steady_clock::now() < end) {
+    const SnapPtr s = worker.Latest();
+    for (const Vec3& p : s->backbone) sum += p.z();
+    std::this_thread::sleep_for(16ms);  // a 60 Hz UI
+  }
+  const WorkerTiming t = worker.Latest()->timing;
+  worker.Stop();
+  std::printf(
+      "loops %lld achieved %.1f Hz period error p50 %.0f us p99 %.0f us max %.0f us "
+      "overruns %lld cycle p99 %.0f us realtime %d memory locked %d (%g)\n",
+      t.loops, t.achieved_hz, t.period_error_p50_us, t.period_error_p99_us, t.period_error_max_us,
+      t.overruns, t.cycle_p99_us, t.realtime, t.memory_locked, sum);
 }
 
 }  // namespace
