@@ -70,13 +70,14 @@ void AddQuad(std::vector<ColoredVertex>* v, float x0, float y0, float x1, float 
 
 }  // namespace
 
-PixelRect LegendRect(int width, int height) {
+PixelRect LegendRect(int width, int height, int inset_right, int inset_bottom) {
   const int bar = std::max(8, height / 32);
+  const int free_height = std::max(height / 4, height - std::max(0, inset_bottom));
   PixelRect r;
-  r.x1 = width - std::max(10, height / 24);
+  r.x1 = std::max(bar, width - std::max(0, inset_right)) - std::max(10, height / 24);
   r.x0 = r.x1 - bar;
   r.y0 = static_cast<int>(0.15 * height);
-  r.y1 = static_cast<int>(0.85 * height);
+  r.y1 = std::max(r.y0 + bar, static_cast<int>(0.85 * free_height));
   return r;
 }
 
@@ -311,8 +312,9 @@ struct Renderer::Impl {
   }
 
   // Colour legend of the slice: a vertical viridis bar with a dark frame, in screen space.
-  void DrawLegend(int width, int height) {
-    const PixelRect r = LegendRect(width, height);
+  void DrawLegend(const FieldSlice& slice, int width, int height) {
+    const PixelRect r =
+        LegendRect(width, height, slice.legend_inset_right, slice.legend_inset_bottom);
     auto nx = [&](float x) { return 2.f * x / width - 1.f; };
     auto ny = [&](float y) { return 1.f - 2.f * y / height; };
     std::vector<ColoredVertex> v;
@@ -387,7 +389,7 @@ void Renderer::Draw(const Scene& scene, const Camera& camera, int width, int hei
     glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
   }
   glBindFramebuffer(GL_FRAMEBUFFER, target_fbo);
-  if (im.options.legend && scene.slice.visible) im.DrawLegend(width, height);
+  if (im.options.legend && scene.slice.visible) im.DrawLegend(scene.slice, width, height);
   glEnable(GL_DEPTH_TEST);
   glBindVertexArray(0);
   glUseProgram(0);

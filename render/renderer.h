@@ -16,11 +16,12 @@ struct RenderOptions {
   bool legend = true;    // colour legend of the field slice (when the slice is visible)
 };
 
-// Pixel rectangle of the colour legend in a width x height frame (top-left origin).
+// Pixel rectangle of the colour legend in a width x height frame (top-left origin), kept clear of
+// `inset_right` pixels at the right and `inset_bottom` at the bottom.
 struct PixelRect {
   int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // [x0, x1) x [y0, y1)
 };
-PixelRect LegendRect(int width, int height);
+PixelRect LegendRect(int width, int height, int inset_right = 0, int inset_bottom = 0);
 
 class Renderer {
  public:

@@ -77,6 +77,10 @@ struct FieldSlice {
   float value_max = 1;           // value at the top of the colour legend
   float alpha = 0.6f;
   std::vector<SceneArrow> arrows;  // commanded workspace velocity on a coarser grid
+  // Pixels at the right and the bottom of the frame that windows cover: the colour legend stays
+  // in the rest (the GUI's Metrics window, the replay's timeline).
+  int legend_inset_right = 0;
+  int legend_inset_bottom = 0;
 };
 
 struct Scene {

@@ -402,9 +402,11 @@ void GuiApp::Frame() {
 
   // Scene from the snapshot (arm) and the UI-side world (what the operator is editing).
   const double ts = window_->Time();
-  const render::Scene scene = BuildGuiScene(s, world_, vis_, interaction_);
+  render::Scene scene = BuildGuiScene(s, world_, vis_, interaction_);
+  scene.slice.legend_inset_right = kMetricsWindowWidth + 8;  // its default place, at the right
   scene_.Add((window_->Time() - ts) * 1e3);
   ctx_.renderer().Draw(scene, view_.camera(), w, h);
+  DrawSliceLegend(scene, w, h);
   DrawOverlay(view_.Matrices(w, h), world_, vis_, interaction_);
   ctx_.imgui().EndFrame();
 

@@ -96,10 +96,23 @@ double FrameStats::Percentile(double p) const {
   return v[k];
 }
 
+MetricsPanelData KeyMetricsOf(const Snapshot& s) {
+  MetricsPanelData d;
+  d.scenario = s.scenario ? s.scenario->name : "";
+  d.planner = PlannerMethodName(s.params.method);
+  d.time_s = s.time_s;
+  d.tip_error_m = s.tip_error;
+  if (!s.obstacles.empty()) d.min_clearance_m = s.min_clearance;
+  for (double e : s.tendon_strain) d.max_tendon_strain = std::max(d.max_tendon_strain, std::abs(e));
+  d.collisions = static_cast<int>(s.collisions);
+  if (s.holding) d.notes.push_back("HOLD");
+  return d;
+}
+
 void DrawMetricsWindow(const Snapshot& s, const FrameStats& frames, const TimePlots& plots) {
   const ImGuiViewport* vp = ImGui::GetMainViewport();
-  ImGui::SetNextWindowPos(ImVec2(vp->Size.x - 348, 64), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSize(ImVec2(340, 720), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowPos(ImVec2(vp->Size.x - kMetricsWindowWidth - 8, 64), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSize(ImVec2(kMetricsWindowWidth, 720), ImGuiCond_FirstUseEver);
   ImGui::Begin("Metrics");
   const WorkerTiming& t = s.timing;
   ImGui::Text("planner %.0f Hz (of %.0f)  cycle %.1f us", t.achieved_hz, t.rate_hz, t.cycle_us);
@@ -108,13 +121,11 @@ void DrawMetricsWindow(const Snapshot& s, const FrameStats& frames, const TimePl
   ImGui::Text("overruns %lld  %s  frame %.1f ms (p99 %.1f)", t.overruns,
               t.realtime ? "SCHED_FIFO" : "normal prio", frames.last_ms(), frames.Percentile(0.99));
   ImGui::Separator();
-  ImGui::Text("tip error      %7.2f mm", s.tip_error * 1e3);
-  ImGui::Text("min clearance  %7.2f mm  (run %.2f)",
-              s.min_clearance < 1e8 ? s.min_clearance * 1e3 : NAN,
-              s.run_min_clearance < 1e8 ? s.run_min_clearance * 1e3 : NAN);
-  ImGui::Text("w(x) %.3f   repulsions %d   collisions %lld", s.w, s.active_repulsions,
-              s.collisions);
-  ImGui::Text("max strain (run) %.3f   limit cycles %lld", s.max_strain, s.limit_violations);
+  DrawKeyMetrics(KeyMetricsOf(s));
+  ImGui::Text("run: min clearance %.2f mm  max strain %.3f  limit cycles %lld",
+              s.run_min_clearance < 1e8 ? s.run_min_clearance * 1e3 : NAN, s.max_strain,
+              s.limit_violations);
+  ImGui::Text("w(x) %.3f   repulsions %d", s.w, s.active_repulsions);
   if (s.local_minimum || s.local_minimum_events > 0) {
     const ImVec4 amber(1.0f, 0.7f, 0.2f, 1.0f);
     ImGui::TextColored(amber, "local minimum: %s%s  (events %lld)", s.local_minimum ? "now" : "no",

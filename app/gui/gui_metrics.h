@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "app/scene/panels.h"
 #include "app/worker/worker_types.h"
 
 namespace tendril::app {
@@ -50,6 +51,12 @@ class FrameStats {
   double last_ = 0, sum_ = 0;
   long long n_ = 0;
 };
+
+// Default width of the Metrics window, placed at the right edge [px].
+inline constexpr int kMetricsWindowWidth = 340;
+
+// The key numbers of a snapshot, as the headless frames show them.
+MetricsPanelData KeyMetricsOf(const Snapshot& s);
 
 void DrawMetricsWindow(const Snapshot& s, const FrameStats& frames, const TimePlots& plots);
 

@@ -12,6 +12,7 @@
 #include "app/gui/gui_panels.h"
 #include "app/gui/gui_scene.h"
 #include "app/replay/replay_timeline.h"
+#include "app/scene/panels.h"
 #include "app/scene/scene_builder.h"
 #include "core/base/exit_codes.h"
 #include "core/base/json_writer.h"
@@ -470,7 +471,9 @@ void ReplayApp::Frame() {
 
   render::Scene scene = BuildScene(sc.robot, c.q, InputsAt(shown_, sc), GuiSceneStyle(vis_));
   ApplyToggles(vis_, &scene);
+  scene.slice.legend_inset_bottom = static_cast<int>(kTimelineHeight) + 16;
   ctx_.renderer().Draw(scene, view_.camera(), w, h);
+  DrawSliceLegend(scene, w, h);
   ctx_.imgui().EndFrame();
   ++frames_;
 

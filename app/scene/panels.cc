@@ -2,6 +2,8 @@
 
 #include <imgui.h>
 
+#include <cstdio>
+
 #include "render/renderer.h"
 
 namespace tendril::app {
@@ -13,6 +15,12 @@ void DrawMetricsPanel(const MetricsPanelData& d) {
                                  ImGuiWindowFlags_NoSavedSettings |
                                  ImGuiWindowFlags_NoFocusOnAppearing;
   ImGui::Begin(d.title.c_str(), nullptr, flags);
+  DrawKeyMetrics(d);
+  if (d.frame_ms >= 0) ImGui::Text("frame      %.1f ms", d.frame_ms);
+  ImGui::End();
+}
+
+void DrawKeyMetrics(const MetricsPanelData& d) {
   if (!d.scenario.empty()) ImGui::Text("scenario   %s", d.scenario.c_str());
   if (!d.planner.empty()) ImGui::Text("planner    %s", d.planner.c_str());
   ImGui::Text("time       %.3f s", d.time_s);
@@ -22,14 +30,12 @@ void DrawMetricsPanel(const MetricsPanelData& d) {
   if (d.collisions > 0) {
     ImGui::TextColored(ImVec4(1, 0.3f, 0.3f, 1), "collisions %d", d.collisions);
   }
-  if (d.frame_ms >= 0) ImGui::Text("frame      %.1f ms", d.frame_ms);
   for (const std::string& note : d.notes) ImGui::TextUnformatted(note.c_str());
-  ImGui::End();
 }
 
-void DrawLegendLabels(const MetricsPanelData& d, int width, int height) {
-  if (!d.has_slice) return;
-  const render::PixelRect r = render::LegendRect(width, height);
+namespace {
+
+void DrawLegendLabelsAt(const render::PixelRect& r, float value_min, float value_max) {
   ImDrawList* draw = ImGui::GetForegroundDrawList();
   const ImU32 color = IM_COL32(20, 20, 25, 255);
   char text[32];
@@ -37,13 +43,27 @@ void DrawLegendLabels(const MetricsPanelData& d, int width, int height) {
     const ImVec2 size = ImGui::CalcTextSize(s);
     draw->AddText(ImVec2(r.x0 - 6 - size.x, y - 0.5f * size.y), color, s);
   };
-  std::snprintf(text, sizeof(text), "%.1f", d.slice_max);
+  std::snprintf(text, sizeof(text), "%.1f", value_max);
   right_aligned(static_cast<float>(r.y0), text);
-  std::snprintf(text, sizeof(text), "%.1f", d.slice_min);
+  std::snprintf(text, sizeof(text), "%.1f", value_min);
   right_aligned(static_cast<float>(r.y1), text);
   const char* label = "log10 U";
   const ImVec2 size = ImGui::CalcTextSize(label);
   draw->AddText(ImVec2(r.x1 - size.x, r.y0 - 8 - size.y), color, label);
+}
+
+}  // namespace
+
+void DrawLegendLabels(const MetricsPanelData& d, int width, int height) {
+  if (!d.has_slice) return;
+  DrawLegendLabelsAt(render::LegendRect(width, height), d.slice_min, d.slice_max);
+}
+
+void DrawSliceLegend(const render::Scene& scene, int width, int height) {
+  const render::FieldSlice& f = scene.slice;
+  if (!f.visible) return;
+  DrawLegendLabelsAt(render::LegendRect(width, height, f.legend_inset_right, f.legend_inset_bottom),
+                     f.value_min, f.value_max);
 }
 
 }  // namespace tendril::app

@@ -1,12 +1,17 @@
-// ImGui panels shared by the GUI and headless screenshots. Each draws from plain data.
+// What every view of a run shows the same way, from plain data: the key numbers (the headless
+// frames' panel, the GUI's Metrics window and the replay draw them with DrawKeyMetrics) and the
+// labels of the field slice's colour legend.
 #pragma once
 
 #include <string>
 #include <vector>
 
+#include "render/scene.h"
+
 namespace tendril::app {
 
-// What the metrics panel shows; filled from a planner snapshot (or from the CLI for now).
+// The key numbers of a run at one moment: from a Simulation (headless), a worker snapshot (GUI)
+// or a recorded cycle (replay).
 struct MetricsPanelData {
   std::string title = "Tendril";
   std::string scenario;  // scenario or robot name
@@ -23,9 +28,13 @@ struct MetricsPanelData {
   std::vector<std::string> notes;  // extra lines (faults, HOLD, ...)
 };
 
-// Top-left window with the run's key numbers.
+// Top-left window with the run's key numbers (headless frames).
 void DrawMetricsPanel(const MetricsPanelData& data);
+// The key numbers as lines in the current ImGui window.
+void DrawKeyMetrics(const MetricsPanelData& data);
 // Labels of the colour legend drawn by the renderer at render::LegendRect.
 void DrawLegendLabels(const MetricsPanelData& data, int width, int height);
+// The same for a scene drawn at width x height (nothing when it has no field slice).
+void DrawSliceLegend(const render::Scene& scene, int width, int height);
 
 }  // namespace tendril::app

@@ -255,5 +255,22 @@ TEST(RendererTest, FrameTime1280x720OfA1) {
             << ms[ms.size() / 2] << " ms, max " << ms.back() << " ms (target <= 100 ms)\n";
 }
 
+// The legend keeps clear of what windows cover (the GUI's Metrics window at the right, the
+// replay's timeline at the bottom), and without insets it is where headless frames put it.
+TEST(LegendRectTest, StaysClearOfTheInsets) {
+  const render::PixelRect plain = render::LegendRect(1280, 720);
+  EXPECT_EQ(plain.y0, static_cast<int>(0.15 * 720));
+  EXPECT_EQ(plain.y1, static_cast<int>(0.85 * 720));
+  EXPECT_EQ(plain.x1, 1280 - 30);
+  const render::PixelRect r = render::LegendRect(1280, 720, 348, 241);
+  EXPECT_LE(r.x1, 1280 - 348);
+  EXPECT_LE(r.y1, 720 - 241);
+  EXPECT_GT(r.y1 - r.y0, 100);  // still a usable bar
+  EXPECT_EQ(r.x1 - r.x0, plain.x1 - plain.x0);
+  // A window taller than the frame leaves a quarter of it.
+  const render::PixelRect squeezed = render::LegendRect(1280, 720, 0, 5000);
+  EXPECT_GT(squeezed.y1, squeezed.y0);
+}
+
 }  // namespace
 }  // namespace tendril::app
