@@ -23,6 +23,11 @@ struct PlantReading {
   VecQ q;                     // actuator state (base pose, tendon lengths) [m, rad]
   bool tip_measured = false;  // true when a tracker measured the tip this cycle
   Vec3 tip = Vec3::Zero();    // measured tip position in world frame [m]
+  // The tip coil's axis (the backbone tangent at the tip, world, unit) when the tracker gives it.
+  bool tip_axis_measured = false;
+  Vec3 tip_axis = Vec3::UnitZ();
+  // Plant-clock time at which the tip was measured [s]; < 0: at time_s (no latency known).
+  double tip_time_s = -1;
   // Obstacles the plant itself measures (the prototype's obstacle coil); 0 for the simulator.
   int num_tracked_obstacles = 0;
   std::array<Vec3, kMaxTrackedObstacles> tracked_obstacles{};

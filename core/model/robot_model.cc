@@ -64,6 +64,55 @@ void ParseTracker(const YamlReader& r, const YAML::Node& n, TrackerConfig* t) {
   t->max_jump = r.PositiveNumber(n, "max_jump", t->max_jump);
 }
 
+double NonNegative(const YamlReader& r, const YAML::Node& n, const std::string& key,
+                   double fallback) {
+  const double v = r.Number(n, key, fallback);
+  if (v < 0) r.Fail(n[key], "'" + key + "' must be >= 0, got " + n[key].Scalar());
+  return v;
+}
+
+void ParsePlantModel(const YamlReader& r, const YAML::Node& n, PlantModelConfig* p) {
+  r.CheckKeys(n, "plant_model",
+              {"tendon_stiffness", "pretension", "slack", "backlash", "bending_stiffness",
+               "mass_per_length", "gravity", "tracker_axis_noise"});
+  p->tendon_stiffness = NonNegative(r, n, "tendon_stiffness", p->tendon_stiffness);
+  p->pretension = NonNegative(r, n, "pretension", p->pretension);
+  if (p->pretension > 0 && p->tendon_stiffness == 0) {
+    r.Fail(n["pretension"], "'pretension' needs 'tendon_stiffness' (EA) > 0");
+  }
+  p->slack = NonNegative(r, n, "slack", p->slack);
+  p->backlash = NonNegative(r, n, "backlash", p->backlash);
+  if (p->slack > 0.01 || p->backlash > 0.01) {
+    r.Fail(n, "plant_model: 'slack' and 'backlash' are at most 0.01 m");
+  }
+  p->bending_stiffness = NonNegative(r, n, "bending_stiffness", p->bending_stiffness);
+  p->mass_per_length = NonNegative(r, n, "mass_per_length", p->mass_per_length);
+  if ((p->bending_stiffness > 0) != (p->mass_per_length > 0)) {
+    r.Fail(n, "plant_model: gravity sag needs both 'bending_stiffness' and 'mass_per_length'");
+  }
+  const auto g = r.Vec3(n, "gravity", {p->gravity[0], p->gravity[1], p->gravity[2]});
+  p->gravity = Vec3(g[0], g[1], g[2]);
+  p->tracker_axis_noise = NonNegative(r, n, "tracker_axis_noise", p->tracker_axis_noise);
+}
+
+void ParseEstimation(const YamlReader& r, const YAML::Node& n, EstimationConfig* e) {
+  r.CheckKeys(n, "estimation",
+              {"homing_tolerance", "homing_axis_tolerance", "homing_prior_sigma", "tracker_sigma",
+               "axis_sigma", "offset_sigma", "offset_walk", "offset_per_motion", "max_offset",
+               "mismatch_tolerance", "mismatch_time"});
+  e->homing_tolerance = r.PositiveNumber(n, "homing_tolerance", e->homing_tolerance);
+  e->homing_axis_tolerance = r.PositiveNumber(n, "homing_axis_tolerance", e->homing_axis_tolerance);
+  e->homing_prior_sigma = r.PositiveNumber(n, "homing_prior_sigma", e->homing_prior_sigma);
+  e->tracker_sigma = r.PositiveNumber(n, "tracker_sigma", e->tracker_sigma);
+  e->axis_sigma = r.PositiveNumber(n, "axis_sigma", e->axis_sigma);
+  e->offset_sigma = r.PositiveNumber(n, "offset_sigma", e->offset_sigma);
+  e->offset_walk = NonNegative(r, n, "offset_walk", e->offset_walk);
+  e->offset_per_motion = NonNegative(r, n, "offset_per_motion", e->offset_per_motion);
+  e->max_offset = r.PositiveNumber(n, "max_offset", e->max_offset);
+  e->mismatch_tolerance = r.PositiveNumber(n, "mismatch_tolerance", e->mismatch_tolerance);
+  e->mismatch_time = r.PositiveNumber(n, "mismatch_time", e->mismatch_time);
+}
+
 bool IsBaud(int b) {
   return b == 9600 || b == 19200 || b == 38400 || b == 57600 || b == 115200 || b == 230400 ||
          b == 921600;
@@ -126,7 +175,8 @@ RobotModel LoadRobotModel(const std::string& name_or_path) {
   const std::string path = RobotPath(name_or_path);
   const YAML::Node root = YamlReader::LoadFile(path);
   const YamlReader r(path);
-  r.CheckKeys(root, "robot", {"name", "segments", "base", "limits", "drives", "tracker"});
+  r.CheckKeys(root, "robot", {"name", "segments", "base", "limits", "drives", "tracker", "plant_model",
+                             "estimation"});
 
   RobotModel m;
   m.name = r.String(root, "name");
@@ -192,6 +242,8 @@ RobotModel LoadRobotModel(const std::string& name_or_path) {
     if (!IsBaud(m.tracker.baud))
       r.Fail(t, "tracker: unsupported 'baud' " + std::to_string(m.tracker.baud));
   }
+  if (const YAML::Node p = root["plant_model"]) ParsePlantModel(r, p, &m.plant_model);
+  if (const YAML::Node e = root["estimation"]) ParseEstimation(r, e, &m.estimation);
   try {
     m.Validate();
   } catch (const std::invalid_argument& e) {

@@ -1,0 +1,3 @@
+# Knowing where the arm really is: homing from the tracked tip and the backbone observer
+# (README.md, "Homing and the backbone observer").
+tendril_layer(tendril_estimate STATIC DEPS tendril_loop)
