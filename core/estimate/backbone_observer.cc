@@ -8,13 +8,14 @@
 namespace tendril {
 namespace {
 
-constexpr int kMaxRows = 5;  // tip position (3) + axis (2)
+constexpr int kModelSteps = 4;  // integration steps per segment of the model's sag
+constexpr int kMaxRows = 5;     // tip position (3) + axis (2)
 using MatHT = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor,
                             BackboneObserver::kMaxTendons, kMaxRows>;
 using MatH = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kMaxRows,
                            BackboneObserver::kMaxTendons>;
-using MatS = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kMaxRows,
-                           kMaxRows>;
+using MatS =
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kMaxRows, kMaxRows>;
 using VecR = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxRows, 1>;
 
 // Two unit vectors normal to unit t.
@@ -40,27 +41,38 @@ BackboneObserver::BackboneObserver(const RobotModel& model)
   Reset(0, model.NeutralQ());
 }
 
+void BackboneObserver::ModelMean(const VecQ& motor_q, VecQ* q) {
+  if (model_.plant_model.Ideal()) {
+    *q = motor_q;
+    return;
+  }
+  ModelEquivalentTendons(model_, motor_q, kModelSteps, &model_body_, &model_kin_, q);
+}
+
 void BackboneObserver::Reset(double time_s, const VecQ& motor_q, const VecQ* effective_q) {
   const double s0 = model_.estimation.offset_sigma;
   delta_.setZero(n_);
-  if (effective_q) delta_ = (*effective_q - motor_q).tail(n_);
+  play_ = motor_q;
+  ModelMean(play_, &mean_);
+  if (effective_q) delta_ = (*effective_q - mean_).tail(n_);
   P_.setZero(n_, n_);
   P_.diagonal().setConstant(s0 * s0);
   hist_count_ = 0;
   time_ = time_s;
   hist_time_[0] = time_s;
-  hist_q_[0] = motor_q;
+  hist_q_[0] = play_;
   hist_count_ = 1;
   last_frame_time_ = -1e300;
   disagree_since_ = -1;
   innovation_p_.setZero();
   innovation_a_.setZero();
   nis_ = 0;
+  disagreement_ = 0;
   mismatch_ = false;
   mismatch_reason_[0] = '\0';
   frames_used_ = frames_rejected_ = 0;
   ClampOffsets();
-  estimate_ = motor_q;
+  estimate_ = mean_;
   estimate_.tail(n_) += delta_;
   UpdateKinematics(model_, estimate_, &kin_);
 }
@@ -98,7 +110,10 @@ void BackboneObserver::Predict(const VecQ& motor_q, double dt) {
 void BackboneObserver::Correct(const TrackerFrame& frame, const VecQ& motor_at_frame) {
   const EstimationConfig& e = model_.estimation;
   const int n_seg = model_.num_segments();
-  VecQ q = motor_at_frame;
+  VecQ q;
+  ModelMean(motor_at_frame, &q);
+  UpdateKinematics(model_, q, &frame_kin_);
+  disagreement_ = (frame.position - frame_kin_.frame_o[n_seg]).norm();
   q.tail(n_) += delta_;
   UpdateKinematics(model_, q, &frame_kin_);
   const Vec3 tip = frame_kin_.frame_o[n_seg];
@@ -153,7 +168,8 @@ void BackboneObserver::ClampOffsets() {
 
 void BackboneObserver::TrackMismatch(const TrackerFrame& frame) {
   const EstimationConfig& e = model_.estimation;
-  if (innovation_p_.norm() <= e.mismatch_tolerance) {
+  const double off = std::max(innovation_p_.norm(), disagreement_);
+  if (off <= e.mismatch_tolerance) {
     disagree_since_ = -1;
     return;
   }
@@ -161,19 +177,24 @@ void BackboneObserver::TrackMismatch(const TrackerFrame& frame) {
   if (!mismatch_ && frame.time_s - disagree_since_ >= e.mismatch_time) {
     mismatch_ = true;
     std::snprintf(mismatch_reason_.data(), mismatch_reason_.size(),
-                  "model mismatch: tracked tip %.1f mm from the estimated model tip for %.2f s "
+                  "model mismatch: tracked tip %.1f mm from the model's tip for %.2f s "
                   "(tolerance %.1f mm)",
-                  1e3 * innovation_p_.norm(), frame.time_s - disagree_since_,
-                  1e3 * e.mismatch_tolerance);
+                  1e3 * off, frame.time_s - disagree_since_, 1e3 * e.mismatch_tolerance);
   }
 }
 
 void BackboneObserver::Update(double time_s, const VecQ& motor_q, const TrackerFrame* frame) {
   const double dt = std::max(0.0, time_s - time_);
-  Predict(motor_q, dt);
+  // The plant model's friction play on the encoder stream (it has memory, so it runs here).
+  const double b = model_.plant_model.backlash;
+  play_.head<kBaseDof>() = motor_q.head<kBaseDof>();
+  for (int k = kBaseDof; k < kBaseDof + n_; ++k) {
+    play_[k] = std::clamp(play_[k], motor_q[k] - b, motor_q[k] + b);
+  }
+  Predict(play_, dt);
   time_ = time_s;
   hist_time_[hist_count_ % kHistory] = time_s;
-  hist_q_[hist_count_ % kHistory] = motor_q;
+  hist_q_[hist_count_ % kHistory] = play_;
   ++hist_count_;
 
   if (frame && frame->time_s > last_frame_time_ && frame->position.allFinite()) {
@@ -186,7 +207,8 @@ void BackboneObserver::Update(double time_s, const VecQ& motor_q, const TrackerF
       ++frames_rejected_;
     }
   }
-  estimate_ = motor_q;
+  ModelMean(play_, &mean_);
+  estimate_ = mean_;
   estimate_.tail(n_) += delta_;
   UpdateKinematics(model_, estimate_, &kin_);
 }

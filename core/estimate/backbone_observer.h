@@ -4,9 +4,12 @@
 // PSPs and Jacobians) from the encoders (motor-side lengths, every cycle) and the tracker's tip
 // frames (position and coil axis, with their timestamps).
 //
-// State: the offset delta = effective - motor of every tendon (3N numbers). Friction play, slack,
-// tendon stretch and the part of the gravity sag a constant-curvature shape can express all show
-// up as such offsets, which change slowly against the motors, so the model is a random walk whose
+// Model: the tendon lengths the backbone has are m(q) + delta. m(q) is the robot file's plant
+// model on the encoders' stream q (`plant_model`: the friction play band run on q, slack,
+// stretch, and per segment the constant-curvature arc that matches the sagging segment's end
+// frame, ModelEquivalentTendons with 4 integration steps per segment; m(q) = q for an ideal robot
+// file). The state delta (3N numbers) is what that model misses: calibration errors of the play,
+// EA, EI and mass, drift. It changes slowly against the motors, so it is a random walk whose
 // variance grows with time (`offset_walk`) and with motor travel (`offset_per_motion`), bounded by
 // `max_offset`. A frame stamped at t_f is compared with the model at the motor lengths the
 // encoders had at t_f (interpolated from a ring of past cycles): latency compensation that is
@@ -18,15 +21,16 @@
 // covariance at a fixed cost, and cycles without a frame cost one covariance prediction; a window
 // would re-linearise and re-solve every frame. The EKF also gives the covariance the planner needs.
 //
-// A tip innovation beyond `mismatch_tolerance` on every frame for `mismatch_time` latches
-// "model mismatch" (the offsets are bounded, so a gross disagreement cannot be absorbed) until
-// Reset. Update allocates nothing.
+// When the tracked tip is further than `mismatch_tolerance` from the model's tip m(q) (or from the
+// estimate's, if delta is at its bound) on every frame for `mismatch_time`, "model mismatch"
+// latches until Reset. Update allocates nothing.
 #pragma once
 
 #include <array>
 
 #include "core/base/types.h"
 #include "core/loop/plant.h"
+#include "core/loop/realistic_plant.h"
 #include "core/model/kinematics.h"
 #include "core/model/robot_model.h"
 
@@ -72,6 +76,8 @@ class BackboneObserver {
   // The last frame's innovation: tip position [m] (world) and axis [rad, two components].
   const Vec3& position_innovation() const { return innovation_p_; }
   const Eigen::Vector2d& axis_innovation() const { return innovation_a_; }
+  // The last frame's distance from the model's tip m(q), without the estimated offsets [m].
+  double model_disagreement() const { return disagreement_; }
   // Normalised innovation squared of the last frame (chi^2 with 3 or 5 degrees of freedom).
   double nis() const { return nis_; }
   bool mismatch() const { return mismatch_; }
@@ -80,12 +86,15 @@ class BackboneObserver {
   long long frames_rejected() const { return frames_rejected_; }  // older than the history
 
  private:
-  // The encoders' state at time t (linear between stored cycles); false if older than the ring.
+  // The encoders' state after the play band at time t (linear between stored cycles); false if
+  // older than the ring.
   bool MotorAt(double t, VecQ* q) const;
   void Predict(const VecQ& motor_q, double dt);
   void Correct(const TrackerFrame& frame, const VecQ& motor_at_frame);
   void TrackMismatch(const TrackerFrame& frame);
   void ClampOffsets();
+  // m(q): the plant model's equivalent tendon lengths at encoder state q.
+  void ModelMean(const VecQ& motor_q, VecQ* q);
 
   const RobotModel& model_;
   const int n_;  // 3N
@@ -94,6 +103,10 @@ class BackboneObserver {
   VecQ estimate_;
   KinematicsWorkspace kin_;
   KinematicsWorkspace frame_kin_;
+  TrueBody model_body_;  // scratch of ModelMean
+  KinematicsWorkspace model_kin_;
+  VecQ mean_;
+  VecQ play_;  // encoder state after the plant model's friction play
   std::array<double, kHistory> hist_time_{};
   std::array<VecQ, kHistory> hist_q_{};
   long long hist_count_ = 0;
@@ -103,6 +116,7 @@ class BackboneObserver {
   Vec3 innovation_p_ = Vec3::Zero();
   Eigen::Vector2d innovation_a_ = Eigen::Vector2d::Zero();
   double nis_ = 0;
+  double disagreement_ = 0;
   bool mismatch_ = false;
   std::array<char, 160> mismatch_reason_{};
   long long frames_used_ = 0;

@@ -33,9 +33,7 @@ struct FitState {
   int iterations = 0;
 };
 
-double AxisAngle(const Vec3& a, const Vec3& b) {
-  return std::atan2(a.cross(b).norm(), a.dot(b));
-}
+double AxisAngle(const Vec3& a, const Vec3& b) { return std::atan2(a.cross(b).norm(), a.dot(b)); }
 
 // Cost, residuals and (optionally) the normal equations J^T J and J^T r at q.
 double Evaluate(const FitProblem& pb, const VecQ& q, KinematicsWorkspace* ws, MatT* jtj, VecT* jtr,
@@ -49,7 +47,8 @@ double Evaluate(const FitProblem& pb, const VecQ& q, KinematicsWorkspace* ws, Ma
   const Vec3 ra = (axis - pb.tracked.axis) / pb.sigma_a;
   double cost = rp.squaredNorm() + ra.squaredNorm();
   VecT rprior(n);
-  for (int k = 0; k < n; ++k) rprior[k] = (q[kBaseDof + k] - pb.prior[kBaseDof + k]) / pb.sigma_prior;
+  for (int k = 0; k < n; ++k)
+    rprior[k] = (q[kBaseDof + k] - pb.prior[kBaseDof + k]) / pb.sigma_prior;
   cost += rprior.squaredNorm();
   if (st) {
     st->position_residual = (tip - pb.tracked.position).norm();

@@ -28,13 +28,13 @@ struct TipPose {
 
 struct HomingResult {
   bool ok = false;
-  std::string reason;             // why homing was refused (empty when ok)
-  VecQ q;                         // fitted actuator vector (base pose from the prior)
-  double position_residual = 0;   // |fitted model tip - tracked tip| [m]
-  double axis_residual = 0;       // angle between fitted model axis and tracked axis [rad]
-  double prior_tip_error = 0;     // |tip of the prior - tracked tip| [m]
-  double max_tendon_change = 0;   // largest |fitted - prior| tendon length [m]
-  int iterations = 0;             // Gauss-Newton iterations of the chosen fit
+  std::string reason;            // why homing was refused (empty when ok)
+  VecQ q;                        // fitted actuator vector (base pose from the prior)
+  double position_residual = 0;  // |fitted model tip - tracked tip| [m]
+  double axis_residual = 0;      // angle between fitted model axis and tracked axis [rad]
+  double prior_tip_error = 0;    // |tip of the prior - tracked tip| [m]
+  double max_tendon_change = 0;  // largest |fitted - prior| tendon length [m]
+  int iterations = 0;            // Gauss-Newton iterations of the chosen fit
 };
 
 // Closed form for a one-segment arm (no refinement, no refusal): kappa, phi and s from the pose in

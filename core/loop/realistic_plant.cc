@@ -24,8 +24,8 @@ void EffectiveTendons(const RobotModel& model, const VecQ& tendon_q, VecQ* effec
     const SegmentSpec& spec = model.segments[i];
     Vec3 rest;
     for (int j = 0; j < 3; ++j) {
-      rest[j] = spec.normal_length + DeadBand(tendon_q[TendonIndex(i, j)] - spec.normal_length,
-                                              pm.slack);
+      rest[j] =
+          spec.normal_length + DeadBand(tendon_q[TendonIndex(i, j)] - spec.normal_length, pm.slack);
     }
     Vec3 l = rest;
     if (pm.tendon_stiffness > 0) {
@@ -49,15 +49,17 @@ void EffectiveTendons(const RobotModel& model, const VecQ& tendon_q, VecQ* effec
   }
 }
 
-void TrueBody::Update(const RobotModel& model, const VecQ& effective_q, KinematicsWorkspace* kin) {
+void TrueBody::Update(const RobotModel& model, const VecQ& effective_q, KinematicsWorkspace* kin,
+                      int steps) {
   UpdateKinematics(model, effective_q, kin);
   num_segments_ = model.num_segments();
-  steps_ = num_segments_ * kSagSteps;
+  steps_per_segment_ = std::clamp(steps, 1, kSagSteps);
+  steps_ = num_segments_ * steps_per_segment_;
   for (int k = 0; k < steps_; ++k) {
-    const SegmentShape& sh = kin->shape[k / kSagSteps];
+    const SegmentShape& sh = kin->shape[k / steps_per_segment_];
     ux_[k] = sh.ux;
     uy_[k] = sh.uy;
-    h_[k] = sh.s / kSagSteps;
+    h_[k] = sh.s / steps_per_segment_;
   }
   Integrate(*kin);
   if (!model.plant_model.Sags()) return;
@@ -90,7 +92,7 @@ void TrueBody::AddGravityCurvature(const RobotModel& model, const KinematicsWork
     const Vec3 c = 0.5 * (p_[k] + p_[k + 1]);
     const Vec3 m_world = moment - c.cross(force);
     const Vec3 m_body = R_[k].transpose() * m_world;
-    const SegmentShape& sh = kin.shape[k / kSagSteps];
+    const SegmentShape& sh = kin.shape[k / steps_per_segment_];
     // Body angular rate (-uy, ux, 0) gains m_body / EI.
     ux_[k] = sh.ux + m_body.y() / pm.bending_stiffness;
     uy_[k] = sh.uy - m_body.x() / pm.bending_stiffness;
@@ -101,12 +103,28 @@ void TrueBody::AddGravityCurvature(const RobotModel& model, const KinematicsWork
 }
 
 Vec3 TrueBody::Point(int segment, double xi) const {
-  const double x = std::clamp(xi, 0.0, 1.0) * kSagSteps;
-  const int local = std::min(static_cast<int>(x), kSagSteps - 1);
-  const int k = segment * kSagSteps + local;
+  const double x = std::clamp(xi, 0.0, 1.0) * steps_per_segment_;
+  const int local = std::min(static_cast<int>(x), steps_per_segment_ - 1);
+  const int k = segment * steps_per_segment_ + local;
   Vec3 dp;
   ArcTransform(ux_[k], uy_[k], (x - local) * h_[k], &dp, nullptr);
   return p_[k] + R_[k] * dp;
+}
+
+void ModelEquivalentTendons(const RobotModel& model, const VecQ& motor_q, int steps, TrueBody* body,
+                            KinematicsWorkspace* kin, VecQ* equivalent_q) {
+  EffectiveTendons(model, motor_q, equivalent_q);
+  if (!model.plant_model.Sags()) return;
+  body->Update(model, *equivalent_q, kin, steps);
+  for (int i = 0; i < model.num_segments(); ++i) {
+    // Relative rotation of the segment's end frame: exp([w]), w = s (-uy, ux, 0) for an arc.
+    const Mat3 rel = body->segment_rotation(i).transpose() * body->segment_rotation(i + 1);
+    const Eigen::AngleAxisd aa(rel);
+    const Vec3 w = aa.angle() * aa.axis();
+    const double s = kin->shape[i].s;
+    const SegmentShape arc{s, w.y() / s, -w.x() / s};
+    equivalent_q->segment<3>(TendonIndex(i, 0)) = TendonsFromShape(model.segments[i], arc);
+  }
 }
 
 RealisticPlant::RealisticPlant(const RobotModel& model, const VecQ& initial_q, Options options)

@@ -29,9 +29,11 @@ inline constexpr int kSagSteps = 16;
 // The true backbone: per integration step its start frame and its (constant) bending vector.
 class TrueBody {
  public:
-  // Shape of the arm whose tendons (as the backbone sees them) are `effective_q`, under
-  // `config`'s gravity sag. `kin` is scratch. No allocation.
-  void Update(const RobotModel& model, const VecQ& effective_q, KinematicsWorkspace* kin);
+  // Shape of the arm whose tendons (as the backbone sees them) are `effective_q`, under the
+  // robot's gravity sag, integrated in `steps` (1..kSagSteps) per segment. `kin` is scratch. No
+  // allocation.
+  void Update(const RobotModel& model, const VecQ& effective_q, KinematicsWorkspace* kin,
+              int steps = kSagSteps);
 
   // World position of the backbone point at fraction xi of segment `segment` [m].
   Vec3 Point(int segment, double xi) const;
@@ -40,6 +42,8 @@ class TrueBody {
   Vec3 tip_axis() const { return R_[steps_].col(2); }
   // World frame at the base of step k (k = 0 .. N kSagSteps).
   const Mat3& step_rotation(int k) const { return R_[k]; }
+  // World frame at the start of segment i (i = 0..N; N: the tip frame).
+  const Mat3& segment_rotation(int i) const { return R_[i * steps_per_segment_]; }
 
  private:
   void Integrate(const KinematicsWorkspace& kin);
@@ -47,6 +51,7 @@ class TrueBody {
 
   static constexpr int kMaxSteps = kMaxSegments * kSagSteps;
   int num_segments_ = 0;
+  int steps_per_segment_ = kSagSteps;
   int steps_ = 0;
   std::array<double, kMaxSteps> ux_{}, uy_{}, h_{};  // bending vector [1/m], step length [m]
   std::array<Vec3, kMaxSteps + 1> p_{};
@@ -57,10 +62,17 @@ class TrueBody {
 // dead band, then stretch under tension (docs above). Base entries are copied.
 void EffectiveTendons(const RobotModel& model, const VecQ& tendon_q, VecQ* effective_q);
 
+// The constant-curvature tendon lengths that stand for the robot's plant model at motor state
+// `motor_q`, friction aside (it has memory): slack and stretch (EffectiveTendons), then per segment
+// the arc whose end frame, relative to its start frame, matches the sagging body's
+// (`steps` per segment; `body` and `kin` are scratch). Base entries are copied. No allocation.
+void ModelEquivalentTendons(const RobotModel& model, const VecQ& motor_q, int steps, TrueBody* body,
+                            KinematicsWorkspace* kin, VecQ* equivalent_q);
+
 class RealisticPlant : public Plant {
  public:
   struct Options {
-    double tracker_noise = 0;    // 1 sigma per axis of the tracked tip [m]
+    double tracker_noise = 0;  // 1 sigma per axis of the tracked tip [m]
     unsigned long long seed = 1;
     double tracker_period = 0;   // time between tracker frames; 0: one per cycle [s]
     double tracker_latency = 0;  // age of a frame when it is first read [s]

@@ -175,8 +175,9 @@ RobotModel LoadRobotModel(const std::string& name_or_path) {
   const std::string path = RobotPath(name_or_path);
   const YAML::Node root = YamlReader::LoadFile(path);
   const YamlReader r(path);
-  r.CheckKeys(root, "robot", {"name", "segments", "base", "limits", "drives", "tracker", "plant_model",
-                             "estimation"});
+  r.CheckKeys(
+      root, "robot",
+      {"name", "segments", "base", "limits", "drives", "tracker", "plant_model", "estimation"});
 
   RobotModel m;
   m.name = r.String(root, "name");

@@ -57,12 +57,12 @@ struct TrackerConfig {
 // docs/CONVENTIONS.md, Scenario and robot files). Every default is the ideal plant: a robot file
 // without the block simulates exactly the planner's model.
 struct PlantModelConfig {
-  double tendon_stiffness = 0;   // EA of a tendon [N]; 0: inextensible
-  double pretension = 0;         // tension every tendon carries at rest [N]
-  double slack = 0;              // dead band around the normal length per tendon [m]
-  double backlash = 0;           // half-width of the friction play band per tendon [m]
-  double bending_stiffness = 0;  // EI of the backbone [N m^2]; 0: no gravity sag
-  double mass_per_length = 0;    // backbone mass per length [kg/m]; 0: no gravity sag
+  double tendon_stiffness = 0;       // EA of a tendon [N]; 0: inextensible
+  double pretension = 0;             // tension every tendon carries at rest [N]
+  double slack = 0;                  // dead band around the normal length per tendon [m]
+  double backlash = 0;               // half-width of the friction play band per tendon [m]
+  double bending_stiffness = 0;      // EI of the backbone [N m^2]; 0: no gravity sag
+  double mass_per_length = 0;        // backbone mass per length [kg/m]; 0: no gravity sag
   Vec3 gravity = Vec3(0, 0, -9.81);  // world [m/s^2]
   double tracker_axis_noise = 0;     // 1 sigma of the tracked tip axis per component [rad]
 
@@ -82,11 +82,11 @@ struct EstimationConfig {
   double homing_prior_sigma = 0.01;      // 1 sigma of the encoders' belief per tendon [m]
   double tracker_sigma = 0.0005;         // tracked tip position, 1 sigma per axis [m]
   double axis_sigma = 0.01;              // tracked tip axis, 1 sigma per component [rad]
-  double offset_sigma = 0.002;           // initial 1 sigma of effective - motor tendon length [m]
-  double offset_walk = 0.002;            // random walk of that offset [m / sqrt(s)]
-  double offset_per_motion = 0.001;      // offset variance gained per metre of motor travel [m]
+  double offset_sigma = 0.001;           // initial 1 sigma of effective - motor tendon length [m]
+  double offset_walk = 0.0002;           // random walk of that offset [m / sqrt(s)]
+  double offset_per_motion = 1e-5;       // offset variance gained per metre of motor travel [m]
   double max_offset = 0.006;             // |effective - motor| bound per tendon [m]
-  double mismatch_tolerance = 0.004;     // tip innovation beyond this counts as disagreement [m]
+  double mismatch_tolerance = 0.005;     // tracked vs model tip beyond this is a disagreement [m]
   double mismatch_time = 0.5;            // disagreement this long latches "model mismatch" [s]
 };
 

@@ -152,14 +152,13 @@ TEST(Homing, RefusesPosesTheModelCannotReach) {
   }
   const RobotModel one = Arm(1);
   // Straight up at the straight arm's tip, but the axis pointing sideways.
-  const HomingResult axis =
-      HomeFromTracker(one, one.NeutralQ(), {Vec3(0, 0, 0.12), Vec3::UnitX()});
+  const HomingResult axis = HomeFromTracker(one, one.NeutralQ(), {Vec3(0, 0, 0.12), Vec3::UnitX()});
   EXPECT_FALSE(axis.ok);
   EXPECT_NE(axis.reason.find("homing refused"), std::string::npos) << axis.reason;
   // Bent through 3 rad: reachable geometrically but beyond (1 +- zeta) L.
   RobotModel free = Arm(1);
   free.segments[0].max_strain = 0.9;
-  const TipPose tight = PoseOf(free, ArcQ(free, {{25.0, 0.5}}));
+  const TipPose tight = PoseOf(free, ArcQ(free, {{25.0, 0.0}}));
   const HomingResult limit = HomeFromTracker(one, one.NeutralQ(), tight);
   EXPECT_FALSE(limit.ok);
   EXPECT_NE(limit.reason.find("outside"), std::string::npos) << limit.reason;

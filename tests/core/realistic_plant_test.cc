@@ -46,11 +46,12 @@ TEST(RealisticPlant, IdealConfigurationIsTheSimulatedPlant) {
   real.Read(&b);
   EXPECT_EQ(a.q, b.q);
   EXPECT_LT((a.tip - b.tip).norm(), 1e-12);
-  EXPECT_LT((real.body().Point(1, 0.37) - [&] {
-              KinematicsWorkspace ws;
-              UpdateKinematics(m, a.q, &ws);
-              return PointPosition(ws, 1, 0.37);
-            }())
+  EXPECT_LT((real.body().Point(1, 0.37) -
+             [&] {
+               KinematicsWorkspace ws;
+               UpdateKinematics(m, a.q, &ws);
+               return PointPosition(ws, 1, 0.37);
+             }())
                 .norm(),
             1e-12);
 }
@@ -192,14 +193,14 @@ TEST(RealisticPlant, TipErrorAgainstConstantCurvatureIsInTheLiteratureRange) {
     const char* name;
     double median_lo, median_hi, max_hi;
   };
-  for (const Expect& e :
-       {Expect{"paper-sim-realistic", 0.002, 0.005, 0.010}, Expect{"prototype-realistic", 0.0005,
-                                                                    0.003, 0.005}}) {
+  for (const Expect& e : {Expect{"paper-sim-realistic", 0.002, 0.005, 0.010},
+                          Expect{"prototype-realistic", 0.0005, 0.003, 0.005}}) {
     const RobotModel m = LoadRobotModel(e.name);
     ASSERT_FALSE(m.plant_model.Ideal());
     const TipErrorStats st = TipErrorAgainstModel(m, 1000);
-    std::printf("%s: tip error vs CC over 1000 random configurations: median %.2f mm, max %.2f mm\n",
-                e.name, 1e3 * st.median, 1e3 * st.max);
+    std::printf(
+        "%s: tip error vs CC over 1000 random configurations: median %.2f mm, max %.2f mm\n",
+        e.name, 1e3 * st.median, 1e3 * st.max);
     EXPECT_GT(st.median, e.median_lo) << e.name;
     EXPECT_LT(st.median, e.median_hi) << e.name;
     EXPECT_LT(st.max, e.max_hi) << e.name;
@@ -207,9 +208,9 @@ TEST(RealisticPlant, TipErrorAgainstConstantCurvatureIsInTheLiteratureRange) {
 }
 
 TEST(RealisticPlant, FactoryPicksThePlantTheRobotFileAsksFor) {
-  EXPECT_STREQ(MakeModelPlant(LoadRobotModel("paper-sim"), LoadRobotModel("paper-sim").NeutralQ())
-                   ->Name(),
-               "sim");
+  EXPECT_STREQ(
+      MakeModelPlant(LoadRobotModel("paper-sim"), LoadRobotModel("paper-sim").NeutralQ())->Name(),
+      "sim");
   const RobotModel m = LoadRobotModel("paper-sim-realistic");
   EXPECT_STREQ(MakeModelPlant(m, m.NeutralQ())->Name(), "realistic");
 }
