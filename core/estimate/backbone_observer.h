@@ -56,6 +56,8 @@ class BackboneObserver {
   // Motor states kept for latency compensation (cycles).
   static constexpr int kHistory = 256;
 
+  // `model` must outlive the observer. The object is large (about 150 kB: the history ring and
+  // workspaces), so keep it in a long-lived owner rather than on a thread's stack.
   explicit BackboneObserver(const RobotModel& model);
 
   // Starts over at `motor_q` (encoders) with the backbone at `effective_q` (e.g. the homed

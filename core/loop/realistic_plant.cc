@@ -190,6 +190,7 @@ void RealisticPlant::EmitFrame(double sample_time) {
 }
 
 PlantStatus RealisticPlant::Read(PlantReading* r) {
+  if (samples_ == 0) UpdateBody();  // read before Start: the body at the initial state
   r->time_s = time_;
   r->q = motors_.q() + encoder_offset_;
   const double visible = time_ - options_.tracker_latency;

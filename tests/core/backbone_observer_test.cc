@@ -126,8 +126,11 @@ TEST(BackboneObserver, EstimateStaysWithinThreeMillimetresOfTheRealisticBody) {
     RobotModel cc = m;
     cc.plant_model = PlantModelConfig();
     const RunResult plain = RunTrajectory(m, cc, 12.0);
-    std::printf("%s, constant-curvature observer: worst PSP %.2f mm (rms %.2f mm, tip %.2f mm)\n",
-                name, 1e3 * plain.observer_max, 1e3 * plain.observer_rms, 1e3 * plain.tip_max);
+    std::printf(
+        "%s, constant-curvature observer: worst PSP %.2f mm (rms %.2f mm, tip %.2f mm), "
+        "mismatch %s\n",
+        name, 1e3 * plain.observer_max, 1e3 * plain.observer_rms, 1e3 * plain.tip_max,
+        plain.mismatch ? "latched" : "no");
     EXPECT_LT(plain.tip_max, res.model_max) << name;
   }
 }
