@@ -2,7 +2,8 @@
 # ASan/UBSan), threaded (also run under TSan), e2e (the GUI under Xvfb).
 file(GLOB TENDRIL_CORE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cc)
 add_executable(tendril_core_tests ${TENDRIL_CORE_TEST_SOURCES})
-target_link_libraries(tendril_core_tests PRIVATE tendril_record tendril_alloc_counter GTest::gtest_main)
+target_link_libraries(tendril_core_tests PRIVATE tendril_record tendril_geometry tendril_alloc_counter
+                      GTest::gtest_main)
 gtest_discover_tests(tendril_core_tests PROPERTIES "LABELS;unit;LABELS;core" DISCOVERY_TIMEOUT 60)
 
 # Devices: protocol bytes, and (suites named *Threaded*) the clients against the emulators on
