@@ -5,7 +5,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config git
   libeigen3-dev libyaml-cpp-dev libcli11-dev libstb-dev
-  libgtest-dev libgmock-dev libbenchmark-dev
+  libgtest-dev libgmock-dev libbenchmark-dev libfcl-dev
   libglfw3-dev libosmesa6-dev libassimp-dev libimgui-dev python3-glad
   xvfb xauth xdotool
   clang libclang-rt-14-dev

@@ -65,7 +65,11 @@ if(TENDRIL_BENCHMARKS)
   find_package(benchmark REQUIRED)
   file(GLOB TENDRIL_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cc)
   add_executable(tendril_benchmarks ${TENDRIL_BENCH_SOURCES})
-  target_link_libraries(tendril_benchmarks PRIVATE tendril_loop benchmark::benchmark)
+  # FCL only as the reference the geometry benchmark compares with (docs/ARCHITECTURE.md,
+  # Distances).
+  find_package(fcl REQUIRED)
+  target_link_libraries(tendril_benchmarks PRIVATE tendril_loop tendril_geometry fcl
+                        benchmark::benchmark)
 endif()
 
 # libFuzzer targets (clang only): scripts/fuzz.sh.

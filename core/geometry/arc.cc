@@ -6,8 +6,8 @@
 namespace tendril {
 namespace {
 
-constexpr double kMaxPieceAngle = 0.5;    // [rad]
-constexpr double kMaxPieceLength = 0.04;  // [m]
+constexpr double kMaxPieceAngle = 0.25;   // [rad]
+constexpr double kMaxPieceLength = 0.01;  // [m]
 
 }  // namespace
 
@@ -84,6 +84,8 @@ void SampleArc(const Arc& arc, ArcSampling* out) {
 
 double ArcBoxLowerBound(const ArcSampling& s, const Aabb& box) {
   if (s.pieces == 0) return DistanceToAabb(box, s.x[0]);
+  const double far = AabbDistance(s.box, box);
+  if (far > 0) return far;
   double lb = std::numeric_limits<double>::infinity();
   for (int k = 0; k < s.pieces; ++k) {
     lb = std::min(lb, DistanceToAabb(box, s.centre[k]) - s.ball_radius[k]);

@@ -29,9 +29,10 @@ Arc TransformArc(const Iso3& T, const Arc& arc);
 // Largest distance of an arc piece of length h from its chord [m].
 double ArcSagitta(double kappa, double h);
 
-// The arc cut into equal pieces (each at most 0.5 rad and 4 cm), with their end points and the
-// balls around them (chord midpoint, half the chord: an arc piece under half a turn lies inside).
-inline constexpr int kMaxArcPieces = 16;
+// The arc cut into equal pieces (each at most 0.25 rad and 1 cm, at most kMaxArcPieces), with
+// their end points and the balls around them (chord midpoint, half the chord: an arc piece under
+// half a turn lies inside). Small balls make the broad phases tight near the body.
+inline constexpr int kMaxArcPieces = 32;
 struct ArcSampling {
   int pieces = 0;  // 0 for a zero-length arc: one sample
   double piece_length = 0;
@@ -44,8 +45,13 @@ struct ArcSampling {
 };
 void SampleArc(const Arc& arc, ArcSampling* out);
 
-// A lower bound of the distance from the backbone to anything inside `box` [m].
+// A lower bound of the distance from the backbone to anything inside `box` [m]: the box to the
+// sampling's box first, which settles far boxes without looking at the pieces.
 double ArcBoxLowerBound(const ArcSampling& sampling, const Aabb& box);
+// Distance between two boxes (0 if they overlap) [m].
+inline double AabbDistance(const Aabb& a, const Aabb& b) {
+  return (a.lo - b.hi).cwiseMax(b.lo - a.hi).cwiseMax(Vec3::Zero()).norm();
+}
 
 struct ArcPointResult {
   double sigma = 0;       // arc length of the closest backbone point [m]

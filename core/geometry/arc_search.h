@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/geometry/arc.h"
 #include "core/geometry/point_distance.h"
@@ -34,13 +35,16 @@ struct ArcSearchScratch {
     double bound = 0;
   };
   ArcEval evals[kMaxEvals];
+  bool sample_done[kMaxArcPieces + 1] = {};
   Interval intervals[kMaxIntervals];
 };
 
 // Lower bound of f on the arc piece between evaluations ea and eb.
 inline double ArcPieceLowerBound(const Arc& arc, const ArcEval& ea, const ArcEval& eb) {
   const double fa = ea.s.distance, fb = eb.s.distance;
-  const double sag = ArcSagitta(arc.kappa, eb.sigma - ea.sigma);
+  // kappa h^2 / 8 >= the sagitta 2 sin^2(kappa h / 4) / kappa, without trigonometry.
+  const double h = eb.sigma - ea.sigma;
+  const double sag = 0.125 * arc.kappa * h * h;
   const Vec3 chord = eb.x - ea.x;
   const double L = chord.norm();
   if (!(L > 0)) return std::min(fa, fb) - sag;
@@ -59,29 +63,93 @@ inline double ArcPieceLowerBound(const Arc& arc, const ArcEval& ea, const ArcEva
   return std::max(m, lipschitz) - sag;
 }
 
+// A lower bound of the distance from the backbone to anything in `box`, tight to second order in
+// the piece length: the tangent bound on the distance to the box itself (convex), on the pieces
+// whose balls come within `limit`. Returns early (some value >= limit) when it cannot be below.
+inline double ArcBoxTightBound(const Arc& arc, const ArcSampling& sampling, const Aabb& box,
+                               double limit) {
+  if (sampling.pieces == 0) return DistanceToAabb(box, sampling.x[0]);
+  const double far = AabbDistance(sampling.box, box);
+  if (far >= limit) return far;
+  auto eval = [&](int k) {
+    ArcEval e;
+    e.sigma = sampling.sigma[k];
+    e.x = sampling.x[k];
+    const Vec3 q = e.x.cwiseMax(box.lo).cwiseMin(box.hi);
+    const Vec3 d = e.x - q;
+    e.s.distance = d.norm();
+    if (e.s.distance > 0) e.s.gradient = d / e.s.distance;
+    return e;
+  };
+  double lb = std::numeric_limits<double>::infinity();
+  int have = -1;
+  ArcEval a, b;
+  for (int k = 0; k < sampling.pieces; ++k) {
+    const double ball = DistanceToAabb(box, sampling.centre[k]) - sampling.ball_radius[k];
+    if (ball >= limit) {
+      lb = std::min(lb, ball);
+      continue;
+    }
+    if (have != k) a = eval(k);
+    b = eval(k + 1);
+    lb = std::min(lb, std::max(ball, ArcPieceLowerBound(arc, a, b)));
+    a = b;
+    have = k + 1;
+    if (lb < limit) {
+      // Must be visited; the remaining pieces' balls keep the value a lower bound for later
+      // comparisons against a smaller limit.
+      for (int j = k + 1; j < sampling.pieces; ++j) {
+        lb = std::min(lb, DistanceToAabb(box, sampling.centre[j]) - sampling.ball_radius[j]);
+      }
+      return lb;
+    }
+  }
+  return lb;
+}
+
 // Minimises dist(x(sigma)) over the arc, where dist(x) -> SurfacePoint is the primitive's exact
 // signed distance. Returns false when the minimum is provably >= stop - kArcTolerance;
-// otherwise *best is within kArcTolerance of the minimum. `sampling` is SampleArc(arc).
+// otherwise *best is within kArcTolerance of the minimum. `sampling` is SampleArc(arc). Only
+// the pieces whose balls come within stop of `box` (a box around the primitive) are searched,
+// and only their end samples are evaluated.
 template <class Dist>
-bool MinimiseOnArc(const Arc& arc, const ArcSampling& sampling, const Dist& dist, double stop,
-                   ArcSearchScratch* scratch, ArcEval* best) {
+bool MinimiseOnArc(const Arc& arc, const ArcSampling& sampling, const Aabb& box, const Dist& dist,
+                   double stop, ArcSearchScratch* scratch, ArcEval* best) {
   using Interval = ArcSearchScratch::Interval;
   ArcEval* ev = scratch->evals;
   Interval* stack = scratch->intervals;
-  int ne = 0;
-  int best_i = 0;
-  for (int k = 0; k <= sampling.pieces; ++k) {
-    ev[ne].sigma = sampling.sigma[k];
-    ev[ne].x = sampling.x[k];
-    ev[ne].s = dist(ev[ne].x);
-    if (ev[ne].s.distance < ev[best_i].s.distance) best_i = ne;
-    ++ne;
-  }
-  auto limit = [&] { return std::min(stop, ev[best_i].s.distance) - kArcTolerance; };
+  // Samples k = 0..pieces live in ev[k], evaluated on first use; halvings are appended.
+  bool* done = scratch->sample_done;
+  const int ns = sampling.pieces + 1;
+  for (int k = 0; k < ns; ++k) done[k] = false;
+  int ne = ns;
+  double best_f = std::numeric_limits<double>::infinity();
+  int best_i = -1;
+  auto evaluate = [&](int i) {
+    ev[i].s = dist(ev[i].x);
+    if (ev[i].s.distance < best_f) {
+      best_f = ev[i].s.distance;
+      best_i = i;
+    }
+  };
+  auto sample = [&](int k) {
+    if (done[k]) return;
+    done[k] = true;
+    ev[k].sigma = sampling.sigma[k];
+    ev[k].x = sampling.x[k];
+    evaluate(k);
+  };
+  auto limit = [&] { return std::min(stop, best_f) - kArcTolerance; };
+  if (sampling.pieces == 0) sample(0);
   int top = 0;
   for (int k = 0; k < sampling.pieces; ++k) {
+    // The box bounds the unsigned distance only: no cull where the ball reaches into it.
+    const double ball = DistanceToAabb(box, sampling.centre[k]) - sampling.ball_radius[k];
+    if (ball > 0 && ball >= limit()) continue;
+    sample(k);
+    sample(k + 1);
     const double lb = ArcPieceLowerBound(arc, ev[k], ev[k + 1]);
-    if (lb < limit()) stack[top++] = {k, k + 1, lb};
+    if (lb < limit() && top < ArcSearchScratch::kMaxIntervals) stack[top++] = {k, k + 1, lb};
   }
   while (top > 0) {
     const Interval iv = stack[--top];
@@ -91,8 +159,7 @@ bool MinimiseOnArc(const Arc& arc, const ArcSampling& sampling, const Dist& dist
     const int m = ne++;
     ev[m].sigma = 0.5 * (sa + sb);
     ev[m].x = arc.Point(ev[m].sigma);
-    ev[m].s = dist(ev[m].x);
-    if (ev[m].s.distance < ev[best_i].s.distance) best_i = m;
+    evaluate(m);
     const double lb_left = ArcPieceLowerBound(arc, ev[iv.a], ev[m]);
     const double lb_right = ArcPieceLowerBound(arc, ev[m], ev[iv.b]);
     // Depth first, the more promising half on top.
@@ -102,7 +169,7 @@ bool MinimiseOnArc(const Arc& arc, const ArcSampling& sampling, const Dist& dist
     if (first.bound < limit() && top < ArcSearchScratch::kMaxIntervals) stack[top++] = first;
     if (second.bound < limit() && top < ArcSearchScratch::kMaxIntervals) stack[top++] = second;
   }
-  if (!(ev[best_i].s.distance < stop)) return false;
+  if (best_i < 0 || !(best_f < stop)) return false;
   *best = ev[best_i];
   return true;
 }

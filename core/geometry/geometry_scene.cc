@@ -197,10 +197,10 @@ bool GeometryScene::MeshDistance(const Obstacle& o, int id, const Arc& world_arc
   int best_t = -1;
   auto try_triangle = [&](int t) {
     const double limit = stop - kArcTolerance;
-    if (ArcBoxLowerBound(s->local, mesh.triangle_box(t)) >= limit) return;
+    if (ArcBoxTightBound(arc, s->local, mesh.triangle_box(t), limit) >= limit) return;
     const Vec3 &a = mesh.vertex(t, 0), &b = mesh.vertex(t, 1), &c = mesh.vertex(t, 2);
     auto dist = [&](const Vec3& x) { return PointTriangleDistance(x, a, b, c); };
-    if (MinimiseOnArc(arc, s->local, dist, stop, &s->search, &cand)) {
+    if (MinimiseOnArc(arc, s->local, mesh.triangle_box(t), dist, stop, &s->search, &cand)) {
       best = cand;
       best_t = t;
       stop = cand.s.distance;
@@ -210,8 +210,11 @@ bool GeometryScene::MeshDistance(const Obstacle& o, int id, const Arc& world_arc
     for (int t = 0; t < mesh.num_triangles(); ++t) try_triangle(t);
   } else {
     const Bvh& bvh = mesh.bvh();
+    auto bound = [&](int node) {
+      return ArcBoxTightBound(arc, s->local, bvh.node(node).box, stop - kArcTolerance);
+    };
     int top = 0;
-    s->inner[top++] = {bvh.root(), ArcBoxLowerBound(s->local, bvh.node(bvh.root()).box)};
+    s->inner[top++] = {bvh.root(), bound(bvh.root())};
     while (top > 0) {
       const GeometryScratch::Entry e = s->inner[--top];
       if (e.bound >= stop - kArcTolerance) continue;
@@ -220,8 +223,8 @@ bool GeometryScene::MeshDistance(const Obstacle& o, int id, const Arc& world_arc
         for (int k = 0; k < n.count; ++k) try_triangle(bvh.item(n.first + k));
         continue;
       }
-      const double bl = ArcBoxLowerBound(s->local, bvh.node(n.left).box);
-      const double br = ArcBoxLowerBound(s->local, bvh.node(n.right).box);
+      const double bl = bound(n.left);
+      const double br = bound(n.right);
       // Nearer child on top, so that the best pair is found early and prunes the rest.
       if (bl <= br) {
         s->inner[top++] = {n.right, br};
@@ -260,8 +263,10 @@ bool GeometryScene::PointSetDistance(const Obstacle& o, int id, const Arc& arc,
     for (int i = 0; i < ps.size(); ++i) try_point(i);
   } else {
     const Bvh& bvh = ps.bvh();
+    // The balls suffice here: a point's exact distance costs about as much as a tighter bound.
+    auto bound = [&](int node) { return ArcBoxLowerBound(sampling, bvh.node(node).box); };
     int top = 0;
-    s->inner[top++] = {bvh.root(), ArcBoxLowerBound(sampling, bvh.node(bvh.root()).box)};
+    s->inner[top++] = {bvh.root(), bound(bvh.root())};
     while (top > 0) {
       const GeometryScratch::Entry e = s->inner[--top];
       if (e.bound >= stop) continue;
@@ -270,8 +275,8 @@ bool GeometryScene::PointSetDistance(const Obstacle& o, int id, const Arc& arc,
         for (int k = 0; k < n.count; ++k) try_point(bvh.item(n.first + k));
         continue;
       }
-      const double bl = ArcBoxLowerBound(sampling, bvh.node(n.left).box);
-      const double br = ArcBoxLowerBound(sampling, bvh.node(n.right).box);
+      const double bl = bound(n.left);
+      const double br = bound(n.right);
       if (bl <= br) {
         s->inner[top++] = {n.right, br};
         s->inner[top++] = {n.left, bl};
@@ -306,12 +311,12 @@ bool GeometryScene::ObstacleDistance(const Arc& arc, int id, double stop, Geomet
       break;
     case ShapeKind::kCapsule: {
       auto dist = [&](const Vec3& x) { return PointCapsuleDistance(x, o.a, o.b, o.radius); };
-      found = MinimiseOnArc(arc, sampling, dist, stop, &s->search, &e);
+      found = MinimiseOnArc(arc, sampling, o.box, dist, stop, &s->search, &e);
       break;
     }
     case ShapeKind::kBox: {
       auto dist = [&](const Vec3& x) { return PointBoxDistance(x, o.half, o.pose, o.pose_inv); };
-      found = MinimiseOnArc(arc, sampling, dist, stop, &s->search, &e);
+      found = MinimiseOnArc(arc, sampling, o.box, dist, stop, &s->search, &e);
       break;
     }
     case ShapeKind::kMesh:
