@@ -13,9 +13,10 @@ constexpr double kMaxPieceLength = 0.01;  // [m]
 
 Vec3 Arc::Point(double sigma) const {
   if (kappa == 0) return origin + sigma * axis;
-  const double theta = kappa * sigma;
-  const double h = std::sin(0.5 * theta);
-  return origin + (2 * h * h / kappa) * bend + (std::sin(theta) / kappa) * axis;
+  // sin and cos of half the angle (one sincos): 1 - cos = 2 h^2, sin = 2 h c.
+  const double half = 0.5 * kappa * sigma;
+  const double h = std::sin(half), c = std::cos(half);
+  return origin + (2 * h / kappa) * (h * bend + c * axis);
 }
 
 Arc SegmentArc(const KinematicsWorkspace& ws, int segment, double radius) {

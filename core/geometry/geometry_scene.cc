@@ -197,7 +197,7 @@ bool GeometryScene::MeshDistance(const Obstacle& o, int id, const Arc& world_arc
   int best_t = -1;
   auto try_triangle = [&](int t) {
     const double limit = stop - kArcTolerance;
-    if (ArcBoxTightBound(arc, s->local, mesh.triangle_box(t), limit) >= limit) return;
+    if (ArcBoxLowerBound(s->local, mesh.triangle_box(t)) >= limit) return;
     const Vec3 &a = mesh.vertex(t, 0), &b = mesh.vertex(t, 1), &c = mesh.vertex(t, 2);
     auto dist = [&](const Vec3& x) { return PointTriangleDistance(x, a, b, c); };
     if (MinimiseOnArc(arc, s->local, mesh.triangle_box(t), dist, stop, &s->search, &cand)) {
