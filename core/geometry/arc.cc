@@ -59,7 +59,7 @@ void SampleArc(const Arc& arc, ArcSampling* out) {
   if (!(arc.length > 0)) {
     o.pieces = 0;
     o.piece_length = 0;
-    o.piece_sagitta = 0;
+    o.sagitta_bound = 0;
     o.sigma[0] = 0;
     o.x[0] = arc.origin;
     o.box = PointBox(arc.origin, 0);
@@ -69,7 +69,7 @@ void SampleArc(const Arc& arc, ArcSampling* out) {
   const double by_length = std::ceil(arc.length / kMaxPieceLength);
   o.pieces = static_cast<int>(std::clamp(std::max(by_angle, by_length), 1.0, 1.0 * kMaxArcPieces));
   o.piece_length = arc.length / o.pieces;
-  o.piece_sagitta = ArcSagitta(arc.kappa, o.piece_length);
+  o.sagitta_bound = 0.125 * arc.kappa * o.piece_length * o.piece_length;
   o.box = Aabb();
   for (int k = 0; k <= o.pieces; ++k) {
     o.sigma[k] = k == o.pieces ? arc.length : k * o.piece_length;
@@ -78,7 +78,10 @@ void SampleArc(const Arc& arc, ArcSampling* out) {
   for (int k = 0; k < o.pieces; ++k) {
     o.centre[k] = 0.5 * (o.x[k] + o.x[k + 1]);
     // Half the chord, plus a rounding margin; at most half the piece length.
-    o.ball_radius[k] = 0.5 * (o.x[k + 1] - o.x[k]).norm() * (1 + 1e-12) + 1e-15;
+    const Vec3 chord = o.x[k + 1] - o.x[k];
+    o.chord_length[k] = chord.norm();
+    o.chord_unit[k] = o.chord_length[k] > 0 ? Vec3(chord / o.chord_length[k]) : Vec3::Zero();
+    o.ball_radius[k] = 0.5 * o.chord_length[k] * (1 + 1e-12) + 1e-15;
     o.box.Extend(PointBox(o.centre[k], o.ball_radius[k]));
   }
 }

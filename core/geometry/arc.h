@@ -36,12 +36,14 @@ inline constexpr int kMaxArcPieces = 32;
 struct ArcSampling {
   int pieces = 0;  // 0 for a zero-length arc: one sample
   double piece_length = 0;
-  double piece_sagitta = 0;
   double sigma[kMaxArcPieces + 1] = {};
   Vec3 x[kMaxArcPieces + 1];
   Vec3 centre[kMaxArcPieces];
   double ball_radius[kMaxArcPieces] = {};
-  Aabb box;  // around all the balls (or the single sample)
+  Vec3 chord_unit[kMaxArcPieces];  // from x[k] to x[k + 1]
+  double chord_length[kMaxArcPieces] = {};
+  double sagitta_bound = 0;  // kappa h^2 / 8 >= every piece's sagitta [m]
+  Aabb box;                  // around all the balls (or the single sample)
 };
 void SampleArc(const Arc& arc, ArcSampling* out);
 

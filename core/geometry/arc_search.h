@@ -65,41 +65,61 @@ inline double ArcPieceLowerBound(const Arc& arc, const ArcEval& ea, const ArcEva
 
 // A lower bound of the distance from the backbone to anything in `box`, tight to second order in
 // the piece length: the tangent bound on the distance to the box itself (convex), on the pieces
-// whose balls come within `limit`. Returns early (some value >= limit) when it cannot be below.
-inline double ArcBoxTightBound(const Arc& arc, const ArcSampling& sampling, const Aabb& box,
-                               double limit) {
+// whose balls come within `limit`. The value may be `limit` itself where a piece provably stays
+// at or beyond it (still a lower bound); it returns as soon as some piece can be below.
+inline double ArcBoxTightBound(const ArcSampling& sampling, const Aabb& box, double limit) {
   if (sampling.pieces == 0) return DistanceToAabb(box, sampling.x[0]);
   const double far = AabbDistance(sampling.box, box);
   if (far >= limit) return far;
+  struct BoxDistance {
+    double f;
+    Vec3 g;  // gradient (0 inside)
+  };
   auto eval = [&](int k) {
-    ArcEval e;
-    e.sigma = sampling.sigma[k];
-    e.x = sampling.x[k];
-    const Vec3 q = e.x.cwiseMax(box.lo).cwiseMin(box.hi);
-    const Vec3 d = e.x - q;
-    e.s.distance = d.norm();
-    if (e.s.distance > 0) e.s.gradient = d / e.s.distance;
+    const Vec3 d = sampling.x[k] - sampling.x[k].cwiseMax(box.lo).cwiseMin(box.hi);
+    BoxDistance e{d.norm(), Vec3::Zero()};
+    if (e.f > 0) e.g = d / e.f;
     return e;
+  };
+  auto ball_squared = [&](int k) {
+    return (box.lo - sampling.centre[k])
+        .cwiseMax(sampling.centre[k] - box.hi)
+        .cwiseMax(Vec3::Zero())
+        .squaredNorm();
   };
   double lb = std::numeric_limits<double>::infinity();
   int have = -1;
-  ArcEval a, b;
+  BoxDistance a{0, Vec3::Zero()}, b{0, Vec3::Zero()};
   for (int k = 0; k < sampling.pieces; ++k) {
-    const double ball = DistanceToAabb(box, sampling.centre[k]) - sampling.ball_radius[k];
-    if (ball >= limit) {
-      lb = std::min(lb, ball);
+    const double reach = limit + sampling.ball_radius[k];
+    const double d2 = ball_squared(k);
+    if (reach > 0 && d2 >= reach * reach) {  // the ball stays beyond the limit
+      lb = std::min(lb, limit);
       continue;
     }
     if (have != k) a = eval(k);
     b = eval(k + 1);
-    lb = std::min(lb, std::max(ball, ArcPieceLowerBound(arc, a, b)));
+    const double L = sampling.chord_length[k];
+    const Vec3& u = sampling.chord_unit[k];
+    const double ga = a.g.dot(u), gb = b.g.dot(u);
+    double m;
+    if (ga >= 0) {
+      m = a.f;
+    } else if (gb <= 0) {
+      m = b.f;
+    } else {
+      m = a.f + ga * std::clamp((b.f - a.f - gb * L) / (ga - gb), 0.0, L);
+    }
+    // Tangent and Lipschitz bounds on the chord less the sagitta, or the ball if tighter.
+    const double chord = std::max(m, 0.5 * (a.f + b.f - L)) - sampling.sagitta_bound;
+    lb = std::min(lb, std::max(chord, std::sqrt(d2) - sampling.ball_radius[k]));
     a = b;
     have = k + 1;
     if (lb < limit) {
       // Must be visited; the remaining pieces' balls keep the value a lower bound for later
       // comparisons against a smaller limit.
       for (int j = k + 1; j < sampling.pieces; ++j) {
-        lb = std::min(lb, DistanceToAabb(box, sampling.centre[j]) - sampling.ball_radius[j]);
+        lb = std::min(lb, std::sqrt(ball_squared(j)) - sampling.ball_radius[j]);
       }
       return lb;
     }

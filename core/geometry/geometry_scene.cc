@@ -211,7 +211,7 @@ bool GeometryScene::MeshDistance(const Obstacle& o, int id, const Arc& world_arc
   } else {
     const Bvh& bvh = mesh.bvh();
     auto bound = [&](int node) {
-      return ArcBoxTightBound(arc, s->local, bvh.node(node).box, stop - kArcTolerance);
+      return ArcBoxTightBound(s->local, bvh.node(node).box, stop - kArcTolerance);
     };
     int top = 0;
     s->inner[top++] = {bvh.root(), bound(bvh.root())};
