@@ -47,23 +47,19 @@ void Pixel(JsonWriter& w, const ViewProjection& vp, const Vec3& p) {
   }
 }
 
-}  // namespace
-
-bool WriteSessionRecord(const std::string& path, const SessionRecord& rec, std::string* error) {
-  const Snapshot& s = *rec.snapshot;
-  std::ostringstream os;
-  JsonWriter w(os, true);
-  w.BeginObject();
-  w.Field("scenario", s.scenario->name).Field("time_s", s.time_s).Field("cycle", s.cycle);
-  w.Field("paused", s.paused).Field("holding", s.holding).Field("gl", rec.gl);
-  w.Field("plant", s.plant).Field("plant_devices", s.plant_devices);
+// Camera matrices and eye, so a test can turn positions into the pixels it clicks.
+void WriteView(JsonWriter& w, const SessionRecord& rec) {
   w.Key("view").BeginObject();
   w.Field("width", rec.view.width).Field("height", rec.view.height);
   Matrix(w, "view", rec.view.view);
   Matrix(w, "projection", rec.view.projection);
   w.Key("eye").Vector(EyePosition(rec.view), 3);
   w.EndObject();
+}
 
+// Obstacles and target with their pixels, the arm and the planner's view of it.
+void WriteWorldAndArm(JsonWriter& w, const SessionRecord& rec) {
+  const Snapshot& s = *rec.snapshot;
   w.Key("obstacles").BeginArray();
   for (size_t b = 0; b < s.obstacles.size(); ++b) {
     const WorldObstacle& o = s.obstacles[b];
@@ -90,7 +86,10 @@ bool WriteSessionRecord(const std::string& path, const SessionRecord& rec, std::
   double vmax = 0;
   for (const PspDiagnostics& p : s.psps) vmax = std::max(vmax, p.v_rep.norm());
   w.Value(vmax);
+}
 
+// Every finished drag: where it was pressed and dropped, in pixels and in the world.
+void WriteDrops(JsonWriter& w, const SessionRecord& rec) {
   w.Key("drops").BeginArray();
   for (const RecordedDrop& d : rec.drops) {
     w.BeginObject();
@@ -103,7 +102,11 @@ bool WriteSessionRecord(const std::string& path, const SessionRecord& rec, std::
     w.EndObject();
   }
   w.EndArray();
+}
 
+// Planner loop timing and UI frame times.
+void WriteTiming(JsonWriter& w, const SessionRecord& rec) {
+  const Snapshot& s = *rec.snapshot;
   w.Key("planner").BeginObject();
   w.Field("rate_hz", s.timing.rate_hz).Field("achieved_hz", s.timing.achieved_hz);
   w.Field("cycle_us", s.timing.cycle_us).Field("cycle_p99_us", s.timing.cycle_p99_us);
@@ -123,6 +126,11 @@ bool WriteSessionRecord(const std::string& path, const SessionRecord& rec, std::
   w.Field("work_mean_ms", rec.work_ms_mean).Field("work_p99_ms", rec.work_ms_p99);
   w.Field("scene_mean_ms", rec.scene_ms_mean).Field("swap_mean_ms", rec.swap_ms_mean);
   w.EndObject();
+}
+
+// The session's events and the screenshots taken.
+void WriteEventsAndScreenshots(JsonWriter& w, const SessionRecord& rec) {
+  const Snapshot& s = *rec.snapshot;
   w.Key("events").BeginArray();
   for (const FaultEvent& e : s.events) {
     w.BeginObject().Field("name", e.name).Field("detail", e.detail).Field("time_s", e.time_s);
@@ -132,6 +140,23 @@ bool WriteSessionRecord(const std::string& path, const SessionRecord& rec, std::
   w.Key("screenshots").BeginArray();
   for (const std::string& f : rec.screenshots) w.Value(f);
   w.EndArray();
+}
+
+}  // namespace
+
+bool WriteSessionRecord(const std::string& path, const SessionRecord& rec, std::string* error) {
+  const Snapshot& s = *rec.snapshot;
+  std::ostringstream os;
+  JsonWriter w(os, true);
+  w.BeginObject();
+  w.Field("scenario", s.scenario->name).Field("time_s", s.time_s).Field("cycle", s.cycle);
+  w.Field("paused", s.paused).Field("holding", s.holding).Field("gl", rec.gl);
+  w.Field("plant", s.plant).Field("plant_devices", s.plant_devices);
+  WriteView(w, rec);
+  WriteWorldAndArm(w, rec);
+  WriteDrops(w, rec);
+  WriteTiming(w, rec);
+  WriteEventsAndScreenshots(w, rec);
   w.EndObject();
   os << "\n";
 
