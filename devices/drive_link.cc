@@ -53,6 +53,8 @@ bool DriveLink::Start(const std::string& path, std::string* error) {
     }
     snap_.measured_at_s = Now();
     snap_.all_enabled = true;
+    fresh_at_s_ = {snap_.measured_at_s, snap_.measured_at_s, snap_.measured_at_s};
+    snap_.fresh_at_s = fresh_at_s_;
     requested_.setZero();
     requested_at_s_ = Now();
   }
@@ -110,15 +112,15 @@ void DriveLink::Event(PlantFault fault, const std::string& detail, double /*cycl
 }
 
 bool DriveLink::Rearm(std::string* error) {
-  rearm_state_ = 1;
+  rearm_state_ = RearmState::kRequested;
   const auto until = Clock::now() + std::chrono::seconds(2);
-  while (rearm_state_ == 1 && Clock::now() < until) {
+  while (rearm_state_ == RearmState::kRequested && Clock::now() < until) {
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
-  const int s = rearm_state_.exchange(0);
-  if (s == 2) return true;
+  const RearmState s = rearm_state_.exchange(RearmState::kIdle);
+  if (s == RearmState::kDone) return true;
   std::lock_guard<std::mutex> lock(mu_);
-  *error = s == 3 ? rearm_error_ : "drives: re-arm timed out";
+  *error = s == RearmState::kFailed ? rearm_error_ : "drives: re-arm timed out";
   return false;
 }
 
@@ -139,34 +141,54 @@ void DriveLink::Run() {
 }
 
 bool DriveLink::Cycle(double now, double dt) {
-  const DriveConfig& cfg = model_.drives;
-  const auto& ids = cfg.node_ids;
-  std::string error;
-
-  // Re-arm: fault reset and enable, from this thread, which owns the bus.
-  if (rearm_state_ == 1) {
-    bool ok = true;
-    for (int j = 0; j < 3 && ok; ++j) {
-      ok = bus_.EnableVelocityMode(static_cast<uint8_t>(ids[j]), MaxRpm(model_),
-                                   AccelRpmPerS(model_), &error);
-    }
-    std::lock_guard<std::mutex> lock(mu_);
-    if (ok) {
-      quick_stop_request_ = false;  // requested by the fault that is now reset
-      snap_.applied.setZero();
-      snap_.quick_stopped = false;
-      snap_.all_enabled = true;
-      requested_.setZero();
-      requested_at_s_ = now;
-      stalled_ = false;
-    } else {
-      rearm_error_ = error;
-    }
-    rearm_state_ = ok ? 2 : 3;
+  if (rearm_state_ == RearmState::kRequested) RearmStage(now);
+  CycleState cs = TargetStage(now, dt);
+  // Quick stop (timeout, fault, e-stop, hard limit): every axis, latched until re-arm.
+  if (quick_stop_request_.exchange(false)) {
+    cs.applied.setZero();
+    StopAllDrives();
   }
+  ExchangeStage(&cs);
+  PublishStage(cs);
+  // A fault found in this exchange stops the drives now, not a period later.
+  if (quick_stop_request_.exchange(false)) StopAllDrives();
+  return cs.all_ok;
+}
 
+void DriveLink::RearmStage(double now) {
+  // Fault reset and enable, from this thread, which owns the bus.
+  const auto& ids = model_.drives.node_ids;
+  std::string error;
+  bool ok = true;
+  for (int j = 0; j < 3 && ok; ++j) {
+    ok = bus_.EnableVelocityMode(static_cast<uint8_t>(ids[j]), MaxRpm(model_), AccelRpmPerS(model_),
+                                 &error);
+  }
+  const double fresh = Now();
+  std::lock_guard<std::mutex> lock(mu_);
+  if (ok) {
+    quick_stop_request_ = false;  // requested by the fault that is now reset
+    snap_.applied.setZero();
+    snap_.quick_stopped = false;
+    snap_.all_enabled = true;
+    requested_.setZero();
+    requested_at_s_ = now;
+    stalled_ = false;
+    fresh_at_s_ = {fresh, fresh, fresh};  // every drive just answered the enable sequence
+    missed_in_row_ = {0, 0, 0};
+    stale_reported_ = {false, false, false};
+  } else {
+    rearm_error_ = error;
+  }
+  rearm_state_ = ok ? RearmState::kDone : RearmState::kFailed;
+}
+
+DriveLink::CycleState DriveLink::TargetStage(double now, double dt) {
   // Target: zero when held, stalled or quick-stopped; else the request clamped to the limit.
-  Vec3 target, applied, lengths;
+  CycleState cs;
+  cs.now = now;
+  cs.dt = dt;
+  Vec3 target;
   bool stall_event = false;
   {
     std::lock_guard<std::mutex> lock(mu_);
@@ -174,8 +196,8 @@ bool DriveLink::Cycle(double now, double dt) {
     stall_event = stalled && !stalled_ && !hold_;
     stalled_ = stalled;
     target = (hold_ || stalled || snap_.quick_stopped) ? Vec3::Zero() : requested_;
-    applied = snap_.applied;
-    lengths = snap_.lengths;
+    cs.applied = snap_.applied;
+    cs.lengths = snap_.lengths;
   }
   if (stall_event) {
     Event(PlantFault::kBadCommand,
@@ -184,6 +206,7 @@ bool DriveLink::Cycle(double now, double dt) {
               " ms, ramping to zero",
           now);
   }
+  const DriveConfig& cfg = model_.drives;
   const double vmax = model_.limits.tendon_speed;
   const double dv = cfg.max_accel * std::max(dt, 0.0);
   const SegmentSpec& seg = model_.segments[0];
@@ -191,90 +214,173 @@ bool DriveLink::Cycle(double now, double dt) {
   bool breach = false;
   for (int j = 0; j < 3; ++j) {
     const double t = std::clamp(target[j], -vmax, vmax);
-    applied[j] += std::clamp(t - applied[j], -dv, dv);  // slew limit, also the HOLD ramp
+    cs.applied[j] += std::clamp(t - cs.applied[j], -dv, dv);  // slew limit, also the HOLD ramp
     // Tendon limits, enforced here again: into a limit is zeroed, away from it allowed. The
     // check looks ahead by two periods and the motor's response, so the arm stops at the limit.
-    const double ahead = lengths[j] + applied[j] * lookahead;
-    if ((ahead <= seg.MinLength() && applied[j] < 0) ||
-        (ahead >= seg.MaxLength() && applied[j] > 0)) {
-      applied[j] = 0;
+    const double ahead = cs.lengths[j] + cs.applied[j] * lookahead;
+    if ((ahead <= seg.MinLength() && cs.applied[j] < 0) ||
+        (ahead >= seg.MaxLength() && cs.applied[j] > 0)) {
+      cs.applied[j] = 0;
     }
-    if (lengths[j] < seg.MinLength() - options_.limit_margin ||
-        lengths[j] > seg.MaxLength() + options_.limit_margin) {
+    if (cs.lengths[j] < seg.MinLength() - options_.limit_margin ||
+        cs.lengths[j] > seg.MaxLength() + options_.limit_margin) {
       breach = true;
     }
   }
   if (breach) {
     Event(PlantFault::kLimit,
-          "drives: tendon lengths " + std::to_string(lengths[0]) + ", " +
-              std::to_string(lengths[1]) + ", " + std::to_string(lengths[2]) +
+          "drives: tendon lengths " + std::to_string(cs.lengths[0]) + ", " +
+              std::to_string(cs.lengths[1]) + ", " + std::to_string(cs.lengths[2]) +
               " m outside the hard limits",
           now);
     quick_stop_request_ = true;
   }
+  return cs;
+}
 
-  // Quick stop (timeout, fault, e-stop, hard limit): every axis, latched until re-arm.
-  if (quick_stop_request_.exchange(false)) {
-    applied.setZero();
-    StopAllDrives();
-  }
-
-  // Setpoints out, encoders and statuswords in.
-  const double exchange_start = Now();
-  uint64_t sent = 0;
+DriveLink::ExchangeResult DriveLink::ExchangeDrive(int j, int32_t rpm, uint32_t* counts,
+                                                   uint16_t* sw, std::string* error) {
+  const auto node = static_cast<uint8_t>(model_.drives.node_ids[j]);
   bool ok = true;
-  Vec3 counts;
-  for (int j = 0; j < 3 && ok; ++j) {
-    const auto node = static_cast<uint8_t>(ids[j]);
-    const int32_t rpm = TendonSpeedToRpm(cfg, applied[j]);
+  for (Step step = Step::kWriteTarget; ok && step != Step::kDone;) {
+    switch (step) {
+      case Step::kWriteTarget:
+        ok = bus_.Write(node, kTargetVelocity, 0, static_cast<uint32_t>(rpm), error);
+        step = Step::kReadPosition;
+        break;
+      case Step::kReadPosition:
+        ok = bus_.Read(node, kPositionActual, 0, counts, error);
+        step = Step::kReadStatus;
+        break;
+      case Step::kReadStatus:
+        ok = bus_.Statusword(node, sw, error);
+        step = Step::kDone;
+        break;
+      case Step::kDone:
+        break;
+    }
+  }
+  if (ok) return ExchangeResult::kOk;
+  // A late, lost or garbled reply is one missed exchange, not a fault: the budget decides.
+  const auto f = bus_.failure();
+  return f == Epos4Bus::Failure::kTimeout || f == Epos4Bus::Failure::kMalformed
+             ? ExchangeResult::kMissed
+             : ExchangeResult::kFailed;
+}
+
+void DriveLink::ExchangeStage(CycleState* cs) {
+  // Setpoints out, encoders and statuswords in, drive by drive; a drive that misses its
+  // exchange is skipped for this period, and the freshness budget is checked after each one.
+  const DriveConfig& cfg = model_.drives;
+  cs->exchange_start = Now();
+  std::string error;
+  for (int j = 0; j < 3; ++j) {
+    if (quick_stop_request_) break;  // decided meanwhile: stop first, exchange next period
+    // The line must be clear of a late reply before the next request; wait no longer than the
+    // freshness budget allows.
+    if (!bus_.SettleOutstanding(FreshnessDeadline())) {
+      CheckFreshness();
+      cs->all_ok = false;
+      break;
+    }
+    const auto node = static_cast<uint8_t>(cfg.node_ids[j]);
     uint32_t c = 0;
     uint16_t sw = 0;
-    ok = bus_.Write(node, kTargetVelocity, 0, static_cast<uint32_t>(rpm), &error) &&
-         bus_.Read(node, kPositionActual, 0, &c, &error) && bus_.Statusword(node, &sw, &error);
-    if (!ok) break;
-    ++sent;
-    counts[j] = static_cast<int32_t>(c);
-    if (StatusFault(sw)) {
-      uint32_t code = 0;
-      bus_.Read(node, kErrorCode, 0, &code, &error);
-      char buf[64];
-      std::snprintf(buf, sizeof buf, "EPOS4 node %d: fault, statusword 0x%04X, error code 0x%04X",
-                    node, sw, code);
-      Event(PlantFault::kDriveFault, buf, now);
+    const ExchangeResult r =
+        ExchangeDrive(j, TendonSpeedToRpm(cfg, cs->applied[j]), &c, &sw, &error);
+    if (r == ExchangeResult::kOk) {
+      ++cs->sent;
+      cs->counts[j] = static_cast<int32_t>(c);
+      cs->measured[j] = true;
+      fresh_at_s_[j] = Now();
+      missed_in_row_[j] = 0;
+      stale_reported_[j] = false;
+      if (StatusFault(sw)) {
+        uint32_t code = 0;
+        bus_.Read(node, kErrorCode, 0, &code, &error);
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "EPOS4 node %d: fault, statusword 0x%04X, error code 0x%04X",
+                      node, sw, code);
+        Event(PlantFault::kDriveFault, buf, cs->now);
+        quick_stop_request_ = true;
+      }
+    } else if (r == ExchangeResult::kMissed) {
+      cs->all_ok = false;
+      ++missed_in_row_[j];
+      last_miss_ = error;
+      std::lock_guard<std::mutex> lock(mu_);
+      ++snap_.missed_exchanges;
+      std::snprintf(snap_.last_miss, sizeof snap_.last_miss, "%s", error.c_str());
+    } else {
+      cs->all_ok = false;
+      Event(PlantFault::kDriveFault, error, cs->now);
       quick_stop_request_ = true;
     }
+    CheckFreshness();
   }
-  if (!ok) {
-    Event(bus_.failure() == Epos4Bus::Failure::kTimeout ? PlantFault::kDriveTimeout
-                                                        : PlantFault::kDriveFault,
-          error, now);
-    quick_stop_request_ = true;
-  }
+}
+
+DriveLink::Clock::time_point DriveLink::FreshnessDeadline() const {
+  const double oldest = *std::min_element(fresh_at_s_.begin(), fresh_at_s_.end());
+  return t0_ + std::chrono::duration_cast<Clock::duration>(
+                   std::chrono::duration<double>(oldest + model_.drives.stale_limit));
+}
+
+void DriveLink::CheckFreshness() {
+  const DriveConfig& cfg = model_.drives;
+  const double now = Now();
+  bool held = hold_ || quick_stop_request_;
   {
     std::lock_guard<std::mutex> lock(mu_);
-    snap_.applied = applied;
-    snap_.motor_commands += sent;
-    if (ok) {
-      snap_.exchange_ms = (Now() - exchange_start) * 1e3;
-      snap_.exchange_max_ms = std::max(snap_.exchange_max_ms, snap_.exchange_ms);
-    }
-    if (ok) {
-      const double mpc = TendonMetersPerCount(cfg);
-      for (int j = 0; j < 3; ++j) {
-        snap_.lengths[j] = home_lengths_[j] + (counts[j] - home_counts_[j]) * mpc;
-      }
-      snap_.measured_at_s = now;
-    }
-    const bool zero = applied.isZero(0.0);
-    if (!zero) {
-      snap_.zero_since_s = -1;
-    } else if (snap_.zero_since_s < 0) {
-      snap_.zero_since_s = now;
+    held = held || snap_.quick_stopped;
+    snap_.late_replies = bus_.late_replies();
+    snap_.lost_replies = bus_.lost_replies();
+    snap_.fresh_at_s = fresh_at_s_;
+    for (int j = 0; j < 3 && !held; ++j) {
+      snap_.max_state_age_ms = std::max(snap_.max_state_age_ms, (now - fresh_at_s_[j]) * 1e3);
     }
   }
-  // A fault found in this exchange stops the drives now, not a period later.
-  if (quick_stop_request_.exchange(false)) StopAllDrives();
-  return ok;
+  for (int j = 0; j < 3; ++j) {
+    const double age = now - fresh_at_s_[j];
+    if (stale_reported_[j] || (age < cfg.stale_limit && missed_in_row_[j] < cfg.max_missed)) {
+      continue;
+    }
+    stale_reported_[j] = true;
+    char buf[224];
+    std::snprintf(buf, sizeof buf,
+                  "EPOS4 node %d: no fresh state for %.0f ms (%d exchange%s missed in a row, "
+                  "%llu late and %llu lost replies on the line); last: %s",
+                  cfg.node_ids[j], age * 1e3, missed_in_row_[j], missed_in_row_[j] == 1 ? "" : "s",
+                  static_cast<unsigned long long>(bus_.late_replies()),
+                  static_cast<unsigned long long>(bus_.lost_replies()), last_miss_.c_str());
+    Event(PlantFault::kDriveTimeout, buf, now);
+    quick_stop_request_ = true;
+  }
+}
+
+void DriveLink::PublishStage(const CycleState& cs) {
+  const DriveConfig& cfg = model_.drives;
+  std::lock_guard<std::mutex> lock(mu_);
+  snap_.applied = cs.applied;
+  snap_.motor_commands += cs.sent;
+  if (cs.all_ok) {
+    snap_.exchange_ms = (Now() - cs.exchange_start) * 1e3;
+    snap_.exchange_max_ms = std::max(snap_.exchange_max_ms, snap_.exchange_ms);
+  }
+  const double mpc = TendonMetersPerCount(cfg);
+  bool any = false;
+  for (int j = 0; j < 3; ++j) {
+    if (!cs.measured[j]) continue;
+    snap_.lengths[j] = home_lengths_[j] + (cs.counts[j] - home_counts_[j]) * mpc;
+    any = true;
+  }
+  if (any) snap_.measured_at_s = cs.now;
+  const bool zero = cs.applied.isZero(0.0);
+  if (!zero) {
+    snap_.zero_since_s = -1;
+  } else if (snap_.zero_since_s < 0) {
+    snap_.zero_since_s = cs.now;
+  }
 }
 
 void DriveLink::StopAllDrives() {
@@ -291,13 +397,18 @@ void DriveLink::StopAllDrives() {
   const double wait = std::min(model_.drives.reply_timeout, kQuickStopReplyWait);
   bool late = false;
   std::string error;
+  // No waiting out a late reply first: the quick stops' answers are not needed, and the line is
+  // cleared afterwards, so no late reply is taken for a later request's.
+  const bool had_outstanding = bus_.outstanding();
+  bus_.SetUrgent(true);
   for (int j = 0; j < 3; ++j) {
     const auto node = static_cast<uint8_t>(model_.drives.node_ids[j]);
     if (!bus_.QuickStop(node, &error, wait) && bus_.failure() == Epos4Bus::Failure::kTimeout) {
       late = true;
     }
   }
-  if (late) bus_.DiscardLateReplies(model_.drives.reply_timeout);
+  bus_.SetUrgent(false);
+  if (late || had_outstanding) bus_.DiscardLateReplies(model_.drives.reply_timeout);
 }
 
 }  // namespace tendril::devices

@@ -5,6 +5,7 @@
 // statuswords back.
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <functional>
@@ -43,6 +44,13 @@ class DriveLink {
     // The period's bus exchange (setpoint, encoder and statusword of every drive) [ms].
     double exchange_ms = 0;
     double exchange_max_ms = 0;  // the slowest complete exchange since Start
+    // Timing budget (docs/DEVICES.md, Timing): replies after the reply timeout (discarded),
+    // requests never answered, drive exchanges skipped because of either, and the oldest any
+    // drive's state got before it was refreshed (while not held) [ms].
+    uint64_t late_replies = 0, lost_replies = 0, missed_exchanges = 0;
+    double max_state_age_ms = 0;
+    std::array<double, 3> fresh_at_s = {-1, -1, -1};  // each drive's last complete exchange
+    char last_miss[112] = "";                         // what the last missed exchange said
   };
 
   DriveLink(const RobotModel& model, DriveLinkOptions options, Clock::time_point t0);
@@ -66,8 +74,34 @@ class DriveLink {
   void SetTickHook(std::function<void()> hook) { hook_ = std::move(hook); }
 
  private:
+  // One drive period in stages: re-arm (when asked), target (request, HOLD, stall, clamp, slew
+  // and tendon limits), quick stop (when asked), exchange with each drive, publish.
+  enum class RearmState { kIdle, kRequested, kDone, kFailed };
+  // The steps of one drive's exchange, in bus order.
+  enum class Step { kWriteTarget, kReadPosition, kReadStatus, kDone };
+  enum class ExchangeResult { kOk, kMissed, kFailed };
+  struct CycleState {
+    double now = 0, dt = 0;
+    Vec3 applied = Vec3::Zero(), lengths = Vec3::Zero();
+    Vec3 counts = Vec3::Zero();
+    std::array<bool, 3> measured = {false, false, false};
+    uint64_t sent = 0;
+    bool all_ok = true;
+    double exchange_start = 0;
+  };
   void Run();
   bool Cycle(double now, double dt);
+  void RearmStage(double now);
+  CycleState TargetStage(double now, double dt);
+  void ExchangeStage(CycleState* cs);
+  void PublishStage(const CycleState& cs);
+  ExchangeResult ExchangeDrive(int j, int32_t rpm, uint32_t* counts, uint16_t* sw,
+                               std::string* error);
+  // Budget check after every exchange: a drive without fresh state for stale_limit, or with
+  // max_missed misses in a row, is a drive timeout (quick stop of all three).
+  void CheckFreshness();
+  // The time by which the oldest drive state reaches stale_limit.
+  Clock::time_point FreshnessDeadline() const;
   // Quick stop of all three drives, from this thread (latched until re-arm).
   void StopAllDrives();
   // How long a quick stop waits for each drive's reply (a real EPOS4 answers in ~1 ms) [s].
@@ -82,7 +116,12 @@ class DriveLink {
   std::thread thread_;
   std::function<void()> hook_;
   std::atomic<bool> running_{false}, hold_{false}, quick_stop_request_{false};
-  std::atomic<int> rearm_state_{0};  // 0 idle, 1 requested, 2 done ok, 3 failed
+  std::atomic<RearmState> rearm_state_{RearmState::kIdle};
+  // Owned by the drive thread: each drive's last complete exchange and misses in a row.
+  std::array<double, 3> fresh_at_s_ = {0, 0, 0};
+  std::array<int, 3> missed_in_row_ = {0, 0, 0};
+  std::array<bool, 3> stale_reported_ = {false, false, false};
+  std::string last_miss_;
 
   mutable std::mutex mu_;
   Snapshot snap_;

@@ -33,6 +33,8 @@ double RpmToTendonSpeed(const DriveConfig& d, double rpm) {
 
 bool Epos4Bus::Open(const std::string& path, int baud, std::string* error) {
   decoder_.Reset();
+  rx_len_ = rx_pos_ = 0;
+  outstanding_ = false;
   return port_.Open(path, baud, error);
 }
 
@@ -40,45 +42,104 @@ std::string Epos4Bus::Name(uint8_t node, uint16_t index) const {
   return "EPOS4 node " + std::to_string(node) + " on " + port_.path() + ", object " + Hex(index, 4);
 }
 
+Epos4Bus::Wait Epos4Bus::ReadFrame(Clock::time_point deadline, Msv2Frame* frame,
+                                   std::string* error) {
+  uint8_t buf[64];
+  while (true) {
+    // Bytes read but not yet decoded first: what follows a frame belongs to the next one.
+    if (rx_pos_ < rx_len_) {
+      size_t used = 0;
+      std::string why;
+      const auto r = decoder_.Feed(rx_ + rx_pos_, rx_len_ - rx_pos_, &used, frame, &why);
+      rx_pos_ += used;
+      if (r == Msv2Decoder::Result::kCorrupt) {
+        *error = "corrupt reply: " + why;
+        return Wait::kCorrupt;
+      }
+      if (r == Msv2Decoder::Result::kFrame) return Wait::kFrame;
+      continue;
+    }
+    const auto left = std::chrono::duration<double>(deadline - Clock::now()).count();
+    if (left <= 0) return Wait::kNone;
+    const int n = port_.Read(buf, sizeof buf, std::max(1, static_cast<int>(left * 1000)), error);
+    if (n < 0) return Wait::kLink;
+    std::copy(buf, buf + n, rx_);
+    rx_pos_ = 0;
+    rx_len_ = static_cast<size_t>(n);
+  }
+}
+
+bool Epos4Bus::SettleOutstanding(Clock::time_point until) {
+  while (outstanding_) {
+    const auto deadline = std::min(until, outstanding_until_);
+    Msv2Frame frame;
+    std::string error;
+    const Wait w = ReadFrame(deadline, &frame, &error);
+    if (w == Wait::kFrame) {
+      // The late reply of the outstanding request; a reply of another size is not its reply.
+      if (frame.data.size() != outstanding_size_) continue;
+      ++late_replies_;
+      outstanding_ = false;
+    } else if (w == Wait::kCorrupt) {
+      port_.Flush();
+      rx_len_ = rx_pos_ = 0;
+    } else if (w == Wait::kLink || Clock::now() >= outstanding_until_) {
+      ++lost_replies_;
+      outstanding_ = false;
+      decoder_.Reset();
+      rx_len_ = rx_pos_ = 0;
+      port_.Flush();
+    } else {
+      return false;  // `until` came first: still outstanding
+    }
+  }
+  return true;
+}
+
 bool Epos4Bus::Transact(uint8_t opcode, const std::vector<uint8_t>& data, Msv2Frame* reply,
                         std::string* error) {
   ++transactions_;
   failure_ = Failure::kNone;
+  if (outstanding_ && !urgent_) SettleOutstanding(outstanding_until_);
   const std::vector<uint8_t> frame = Msv2Encode(opcode, data);
   if (!port_.Write(frame.data(), frame.size(), error, 50)) {
     failure_ = Failure::kLink;
     return false;
   }
-  const auto deadline = Clock::now() + std::chrono::duration<double>(timeout_s_);
-  uint8_t buf[256];
+  const auto sent = Clock::now();
+  const size_t expected = opcode == kMsv2ReadObject ? 8 : 4;
+  const auto deadline =
+      sent + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s_));
   while (true) {
-    const auto left = std::chrono::duration<double>(deadline - Clock::now()).count();
-    if (left <= 0) {
-      failure_ = Failure::kTimeout;
-      *error = "no reply within " + std::to_string(static_cast<int>(timeout_s_ * 1000)) + " ms";
-      decoder_.Reset();
-      port_.Flush();
-      return false;
+    const Wait w = ReadFrame(deadline, reply, error);
+    if (w == Wait::kFrame) {
+      // One request, one reply; a reply of the wrong size is the late answer to an earlier
+      // request that was sent urgently (quick stop) and is discarded.
+      if (reply->data.size() != expected && reply->opcode == kMsv2Response) {
+        ++late_replies_;
+        continue;
+      }
+      return true;
     }
-    const int n = port_.Read(buf, sizeof buf, std::max(1, static_cast<int>(left * 1000)), error);
-    if (n < 0) {
+    if (w == Wait::kLink) {
       failure_ = Failure::kLink;
       return false;
     }
-    size_t pos = 0;
-    while (pos < static_cast<size_t>(n)) {
-      size_t used = 0;
-      std::string why;
-      const auto r = decoder_.Feed(buf + pos, static_cast<size_t>(n) - pos, &used, reply, &why);
-      pos += used;
-      if (r == Msv2Decoder::Result::kCorrupt) {
-        failure_ = Failure::kMalformed;
-        *error = "corrupt reply: " + why;
-        port_.Flush();
-        return false;
-      }
-      if (r == Msv2Decoder::Result::kFrame) return true;  // one request, one reply
+    if (w == Wait::kCorrupt) {
+      failure_ = Failure::kMalformed;
+      port_.Flush();
+      decoder_.Reset();
+      rx_len_ = rx_pos_ = 0;
+      return false;
     }
+    failure_ = Failure::kTimeout;
+    *error = "no reply within " + std::to_string(static_cast<int>(timeout_s_ * 1000)) + " ms";
+    // Still on its way, perhaps: no other request before it came or the late window passed.
+    outstanding_ = true;
+    outstanding_size_ = expected;
+    outstanding_until_ = sent + std::chrono::duration_cast<Clock::duration>(
+                                    std::chrono::duration<double>(late_window()));
+    return false;
   }
 }
 
@@ -141,14 +202,18 @@ bool Epos4Bus::QuickStop(uint8_t node, std::string* error, double reply_wait_s) 
 }
 
 void Epos4Bus::DiscardLateReplies(double seconds) {
-  const auto until = Clock::now() + std::chrono::duration<double>(seconds);
+  auto until = Clock::now() +
+               std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+  if (outstanding_) until = std::max(until, outstanding_until_);
   uint8_t buf[256];
   std::string error;
-  for (double left = seconds; left > 0;
+  for (double left = std::chrono::duration<double>(until - Clock::now()).count(); left > 0;
        left = std::chrono::duration<double>(until - Clock::now()).count()) {
     if (port_.Read(buf, sizeof buf, std::max(1, static_cast<int>(left * 1000)), &error) < 0) break;
   }
+  outstanding_ = false;
   decoder_.Reset();
+  rx_len_ = rx_pos_ = 0;
   port_.Flush();
 }
 

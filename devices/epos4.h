@@ -4,6 +4,7 @@
 // a bus.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <string>
 
@@ -68,10 +69,29 @@ class Epos4Bus {
 
   uint64_t transactions() const { return transactions_; }
   uint64_t corrupt_replies() const { return decoder_.corrupt_frames(); }
+  // Replies that came after the reply timeout (discarded), and requests that got none within
+  // the late window (docs/DEVICES.md, Timing).
+  uint64_t late_replies() const { return late_replies_; }
+  uint64_t lost_replies() const { return lost_replies_; }
+  // A request without its reply is outstanding until the reply comes or this long after it
+  // was sent; then the reply is taken to be lost [s].
+  double late_window() const { return kLateWindowFactor * timeout_s_; }
+  static constexpr double kLateWindowFactor = 2.5;
+  // The next request is sent without first waiting out an outstanding one (quick stop: its
+  // reply is not needed); DiscardLateReplies() clears the line afterwards.
+  void SetUrgent(bool on) { urgent_ = on; }
+  bool outstanding() const { return outstanding_; }
+  // Waits (at most until `until`) for the reply of a request that timed out; true when the line
+  // is clear, i.e. no reply is outstanding any more.
+  bool SettleOutstanding(std::chrono::steady_clock::time_point until);
 
  private:
+  using Clock = std::chrono::steady_clock;
   bool Transact(uint8_t opcode, const std::vector<uint8_t>& data, Msv2Frame* reply,
                 std::string* error);
+  // Reads and decodes until a frame is complete or `deadline`; kNone on timeout.
+  enum class Wait { kFrame, kNone, kCorrupt, kLink };
+  Wait ReadFrame(Clock::time_point deadline, Msv2Frame* frame, std::string* error);
   std::string Name(uint8_t node, uint16_t index) const;
 
   double timeout_s_;
@@ -79,6 +99,16 @@ class Epos4Bus {
   Msv2Decoder decoder_;
   Failure failure_ = Failure::kNone;
   uint64_t transactions_ = 0;
+  // MSV2 replies name neither node nor object: only their order says which request they answer.
+  // After a timeout the request stays outstanding, and no other is sent until its reply has been
+  // read (and discarded) or the late window has passed.
+  bool outstanding_ = false;
+  size_t outstanding_size_ = 0;  // data bytes of the reply it waits for (8 read, 4 write)
+  Clock::time_point outstanding_until_{};
+  bool urgent_ = false;
+  uint8_t rx_[64];  // bytes read from the port, decoded from rx_pos_ to rx_len_
+  size_t rx_pos_ = 0, rx_len_ = 0;
+  uint64_t late_replies_ = 0, lost_replies_ = 0;
 };
 
 }  // namespace tendril::devices

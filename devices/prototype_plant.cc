@@ -113,6 +113,7 @@ void PrototypePlant::Monitor() {
   }
   if (held_ && hold_event_ >= 0 && events_[hold_event_].hold_at_s < 0 && d.zero_since_s >= 0) {
     events_[hold_event_].hold_at_s = std::max(d.zero_since_s, events_[hold_event_].detected_at_s);
+    ++holds_reached_;
   }
 }
 
@@ -208,6 +209,16 @@ std::vector<PlantEvent> PrototypePlant::events() const {
   return events_;
 }
 
+size_t PrototypePlant::event_count() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return events_.size();
+}
+
+int PrototypePlant::holds_reached() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return holds_reached_;
+}
+
 LinkStats PrototypePlant::stats() const {
   LinkStats s;
   if (tracker_) {
@@ -215,6 +226,8 @@ LinkStats PrototypePlant::stats() const {
     s.tracker_frames = t.frames;
     s.crc_errors = t.corrupt;
     s.reconnects = t.reconnects;
+    s.tracker_late_replies = t.late_replies;
+    s.tracker_lost_replies = t.lost_replies;
     if (t.pose_at_s >= 0) s.tracker_age_ms = (Now() - t.pose_at_s) * 1e3;
   }
   if (drives_) {
@@ -222,6 +235,10 @@ LinkStats PrototypePlant::stats() const {
     s.motor_commands = d.motor_commands;
     s.drive_exchange_ms = d.exchange_ms;
     s.drive_exchange_max_ms = d.exchange_max_ms;
+    s.drive_late_replies = d.late_replies;
+    s.drive_lost_replies = d.lost_replies;
+    s.drive_missed_exchanges = d.missed_exchanges;
+    s.drive_max_state_age_ms = d.max_state_age_ms;
   }
   return s;
 }

@@ -43,6 +43,11 @@ struct LinkStats {
   double drive_exchange_ms = 0;
   double drive_exchange_max_ms = 0;
   double tracker_age_ms = -1;
+  // Timing budget per link (docs/DEVICES.md, Timing): replies after the reply timeout, requests
+  // never answered; drive exchanges skipped for either, and the oldest drive state seen.
+  uint64_t drive_late_replies = 0, drive_lost_replies = 0, drive_missed_exchanges = 0;
+  uint64_t tracker_late_replies = 0, tracker_lost_replies = 0;
+  double drive_max_state_age_ms = 0;
 };
 
 class PrototypePlant : public Plant {
@@ -64,6 +69,10 @@ class PrototypePlant : public Plant {
   bool held() const;
   double Now() const;
   std::vector<PlantEvent> events() const;
+  // How many events events() would return, and whether any has its HOLD time yet: lets a
+  // caller copy them only when they changed.
+  size_t event_count() const;
+  int holds_reached() const;
   LinkStats stats() const;
 
  private:
@@ -83,6 +92,7 @@ class PrototypePlant : public Plant {
   PlantStatus hold_status_;
   std::vector<PlantEvent> events_;
   int hold_event_ = -1;               // index of the event that caused the current HOLD
+  int holds_reached_ = 0;             // HOLDs whose standstill time is known
   double fault_cleared_after_s_ = 0;  // re-arm needs a frame newer than this
 };
 

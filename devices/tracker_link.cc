@@ -73,87 +73,99 @@ void TrackerLink::Event(PlantFault fault, const std::string& detail, double now)
 
 void TrackerLink::Run() {
   RaiseThreadPriority(20);  // best effort; see realtime.h
-  double backoff = 0.1;
-  double retry_at = 0;
-  int timeouts = 0;
+  RunState st;
   while (running_) {
     if (!tracker_.connected()) {
-      // Reconnect with backoff; resuming motion is the operator's decision, not ours.
-      const double now = Now();
-      if (now < retry_at) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(5));
-        continue;
-      }
-      std::string error;
-      const bool ok = tracker_.Connect(path_, &error);
-      std::lock_guard<std::mutex> lock(mu_);
-      snap_.connected = ok;
-      if (ok) {
-        ++snap_.reconnects;
-        have_frame_ = false;
-        jump_reference_ = false;
-        backoff = 0.1;
-      } else {
-        retry_at = Now() + backoff;
-        backoff = std::min(2.0, backoff * 2);
-      }
+      Reconnect(&st);
       continue;
     }
+    const auto sent = Clock::now();
     NdiFrame frame;
     std::string detail;
     int code = -1;
     const auto result = tracker_.Poll(&frame, &detail, &code);
-    const double now = Now();
-    bool restart = false, drop = false;
-    {
-      std::lock_guard<std::mutex> lock(mu_);
-      if (result != NdiTracker::PollResult::kTimeout &&
-          result != NdiTracker::PollResult::kLinkDown) {
-        snap_.reply_at_s = now;
-        timeouts = 0;
-      }
-      switch (result) {
-        case NdiTracker::PollResult::kFrame:
-          consecutive_corrupt_ = 0;
-          OnFrame(frame, now);
-          break;
-        case NdiTracker::PollResult::kCorrupt:
-          ++snap_.corrupt;
-          if (++consecutive_corrupt_ >= 2) {
-            Event(
-                PlantFault::kTrackerInvalid,
-                std::to_string(consecutive_corrupt_) + " corrupt replies in a row, last: " + detail,
-                now);
-          }
-          break;
-        case NdiTracker::PollResult::kDeviceError:
-          Event(PlantFault::kTrackerInvalid, detail, now);
-          restart = true;
-          break;
-        case NdiTracker::PollResult::kTimeout:
-          // The frame-age watchdog reports the loss; after 3 silent polls re-initialize.
-          drop = ++timeouts >= 3;
-          break;
-        case NdiTracker::PollResult::kLinkDown:
-          Event(PlantFault::kTrackerLost, detail, now);
-          drop = true;
-          break;
-      }
-      if (drop) snap_.connected = false;
-    }
-    if (restart) {
+    const double reply_s = std::chrono::duration<double>(Clock::now() - sent).count();
+    const PollAction action = OnPollResult(result, frame, detail, reply_s, &st);
+    bool drop = action == PollAction::kDrop;
+    if (action == PollAction::kRestart) {
       std::string error;
       if (!tracker_.RestartTracking(&error)) drop = true;
     }
-    if (drop) {
-      tracker_.Disconnect();
-      retry_at = Now() + backoff;
-      timeouts = 0;
-      std::lock_guard<std::mutex> lock(mu_);
-      snap_.connected = false;
-    }
+    if (drop) DropLink(&st);
     std::this_thread::sleep_for(std::chrono::milliseconds(4));
   }
+}
+
+void TrackerLink::Reconnect(RunState* st) {
+  // Reconnect with backoff; resuming motion is the operator's decision, not ours.
+  if (Now() < st->retry_at) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    return;
+  }
+  std::string error;
+  const bool ok = tracker_.Connect(path_, &error);
+  std::lock_guard<std::mutex> lock(mu_);
+  snap_.connected = ok;
+  if (ok) {
+    ++snap_.reconnects;
+    have_frame_ = false;
+    jump_reference_ = false;
+    st->backoff = 0.1;
+  } else {
+    st->retry_at = Now() + st->backoff;
+    st->backoff = std::min(2.0, st->backoff * 2);
+  }
+}
+
+TrackerLink::PollAction TrackerLink::OnPollResult(NdiTracker::PollResult result,
+                                                  const NdiFrame& frame, const std::string& detail,
+                                                  double reply_s, RunState* st) {
+  const double now = Now();
+  PollAction action = PollAction::kNone;
+  std::lock_guard<std::mutex> lock(mu_);
+  if (result != NdiTracker::PollResult::kTimeout && result != NdiTracker::PollResult::kLinkDown) {
+    snap_.reply_at_s = now;
+    st->timeouts = 0;
+    // Counted, never acted upon: the frame age decides (docs/DEVICES.md, Timing).
+    if (reply_s > kLateReply) ++snap_.late_replies;
+  }
+  switch (result) {
+    case NdiTracker::PollResult::kFrame:
+      consecutive_corrupt_ = 0;
+      OnFrame(frame, now);
+      break;
+    case NdiTracker::PollResult::kCorrupt:
+      ++snap_.corrupt;
+      if (++consecutive_corrupt_ >= 2) {
+        Event(PlantFault::kTrackerInvalid,
+              std::to_string(consecutive_corrupt_) + " corrupt replies in a row, last: " + detail,
+              now);
+      }
+      break;
+    case NdiTracker::PollResult::kDeviceError:
+      Event(PlantFault::kTrackerInvalid, detail, now);
+      action = PollAction::kRestart;
+      break;
+    case NdiTracker::PollResult::kTimeout:
+      // The frame-age watchdog reports the loss; after 3 silent polls re-initialize.
+      ++snap_.lost_replies;
+      if (++st->timeouts >= 3) action = PollAction::kDrop;
+      break;
+    case NdiTracker::PollResult::kLinkDown:
+      Event(PlantFault::kTrackerLost, detail, now);
+      action = PollAction::kDrop;
+      break;
+  }
+  if (action == PollAction::kDrop) snap_.connected = false;
+  return action;
+}
+
+void TrackerLink::DropLink(RunState* st) {
+  tracker_.Disconnect();
+  st->retry_at = Now() + st->backoff;
+  st->timeouts = 0;
+  std::lock_guard<std::mutex> lock(mu_);
+  snap_.connected = false;
 }
 
 void TrackerLink::OnFrame(const NdiFrame& f, double now) {

@@ -36,7 +36,11 @@ class TrackerLink {
     bool obstacle_valid = false;
     Vec3 obstacle = Vec3::Zero();
     uint64_t frames = 0, corrupt = 0, reconnects = 0;
+    // BX replies that took longer than kLateReply, and polls with no reply at all.
+    uint64_t late_replies = 0, lost_replies = 0;
   };
+  // A BX reply slower than this is counted as late (a 40 Hz frame is 25 ms) [s].
+  static constexpr double kLateReply = 0.03;
 
   TrackerLink(const RobotModel& model, NdiTrackerOptions options, Clock::time_point t0);
   ~TrackerLink();
@@ -48,7 +52,19 @@ class TrackerLink {
   std::vector<LinkEvent> TakeEvents();
 
  private:
+  // The thread's stages: reconnect with backoff while the link is down, otherwise poll, judge
+  // the result, and drop the link when it says so.
+  struct RunState {
+    double backoff = 0.1;  // next reconnect delay [s]
+    double retry_at = 0;   // plant clock
+    int timeouts = 0;      // silent polls in a row
+  };
+  enum class PollAction { kNone, kRestart, kDrop };
   void Run();
+  void Reconnect(RunState* st);
+  PollAction OnPollResult(NdiTracker::PollResult result, const NdiFrame& frame,
+                          const std::string& detail, double reply_s, RunState* st);
+  void DropLink(RunState* st);
   void OnFrame(const NdiFrame& f, double now);
   void Event(PlantFault fault, const std::string& detail, double now);
   double Now() const;

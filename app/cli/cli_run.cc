@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <new>
 #include <thread>
 
 #include "app/cli/cli_parse.h"
@@ -77,6 +78,79 @@ void WriteCsvRow(std::ostream& os, const Simulation& sim) {
      << (sim.holding() ? 1 : 0) << "\n";
 }
 
+// Runs that cannot be carried out: more cycles than a run can hold, CSV files or frame series
+// beyond what a disk takes. Checked before anything is allocated (docs/CONVENTIONS.md, Command
+// line: bad input exits 2, never an abort).
+constexpr double kMaxCycles = 1e9;   // 11.6 days of real time at 1 kHz
+constexpr double kMaxCsvRows = 1e8;  // some 30 GB of CSV
+constexpr double kMaxScreenshots = 1e5;
+
+bool CheckRunSize(const RunOptions& opt, const Scenario& sc, std::string* error) {
+  const double cycles = sc.sim.duration / sc.sim.dt;
+  char buf[320];
+  if (!(sc.sim.duration > 0) || !std::isfinite(cycles) || cycles > kMaxCycles) {
+    std::snprintf(buf, sizeof buf,
+                  "--duration %g s at dt %g s is %.3g cycles; a run takes at most %.0e (and a "
+                  "duration > 0)",
+                  sc.sim.duration, sc.sim.dt, cycles, kMaxCycles);
+    *error = buf;
+    return false;
+  }
+  if (!opt.csv.empty() && cycles > kMaxCsvRows) {
+    std::snprintf(buf, sizeof buf,
+                  "--csv: %.3g rows (one per cycle) is more than the %.0e a CSV may have; "
+                  "shorten --duration or use --record",
+                  cycles, kMaxCsvRows);
+    *error = buf;
+    return false;
+  }
+  if (!opt.screenshots.empty()) {
+    if (!(opt.every > 0) || !std::isfinite(opt.every)) {
+      *error = "--every must be a finite number of seconds > 0";
+      return false;
+    }
+    const double frames = sc.sim.duration / opt.every;
+    if (frames > kMaxScreenshots) {
+      std::snprintf(buf, sizeof buf,
+                    "--every %g s over %g s is %.3g frames; at most %.0e (raise --every)",
+                    opt.every, sc.sim.duration, frames, kMaxScreenshots);
+      *error = buf;
+      return false;
+    }
+  }
+  return true;
+}
+
+// The run's outcome for the summary and the exit code (README, exit codes): a run that ends in
+// HOLD, or had faults it was not re-armed from, is a runtime fault (3).
+struct RunOutcome {
+  bool ended_in_hold = false;
+  int faults = 0;
+  int rearms = 0;
+  std::string reason;
+  int exit_code = kExitOk;
+};
+
+RunOutcome Outcome(const Simulation& sim, const PlantSession& session) {
+  RunOutcome o;
+  o.ended_in_hold = sim.holding();
+  o.faults = static_cast<int>(sim.faults().size());
+  o.rearms = session.rearms();
+  if (o.ended_in_hold) {
+    const std::string first = sim.faults().empty() ? "" : sim.faults().back().name;
+    o.reason = "ended in HOLD" + (first.empty() ? std::string() : " (" + first + ")");
+    o.exit_code = kExitFault;
+  } else if (o.faults > 0 && o.rearms == 0) {
+    o.reason = "faults, not re-armed";
+    o.exit_code = kExitFault;
+  } else if (o.faults > 0) {
+    o.reason = "re-armed after faults";
+  } else {
+    o.reason = "completed";
+  }
+  return o;
+}
+
 void Progress(long long done, long long total, int* last_percent) {
   const int pct = static_cast<int>(100 * done / std::max(1LL, total));
   if (pct == *last_percent) return;
@@ -101,10 +175,15 @@ int RunScenario(const RunOptions& opt) {
     return kExitUsage;
   }
   if (opt.duration < 0 || !std::isfinite(opt.duration)) {
-    std::cerr << "tendril run: --duration must be > 0\n";
+    std::cerr << "tendril run: --duration must be a finite number of seconds > 0\n";
     return kExitUsage;
   }
   if (opt.duration > 0) sc.sim.duration = opt.duration;
+  std::string size_error;
+  if (!CheckRunSize(opt, sc, &size_error)) {
+    std::cerr << "tendril run: " << size_error << "\n";
+    return kExitUsage;
+  }
 
   std::ofstream csv;
   if (!opt.csv.empty()) {
@@ -118,13 +197,8 @@ int RunScenario(const RunOptions& opt) {
   std::unique_ptr<SimFrameRecorder> frames;
   if (!opt.screenshots.empty()) {
     ScreenshotOptions shot;
-    std::string size_error;
     if (!ParseSize(opt.size, &shot.width, &shot.height, &size_error)) {
       std::cerr << "tendril run: " << size_error << "\n";
-      return kExitUsage;
-    }
-    if (!(opt.every > 0)) {
-      std::cerr << "tendril run: --every must be > 0 seconds\n";
       return kExitUsage;
     }
     std::error_code ec;
@@ -149,7 +223,17 @@ int RunScenario(const RunOptions& opt) {
     std::cerr << "tendril run: " << error << "\n";
     return usage ? kExitUsage : kExitFault;
   }
-  Simulation sim(sc, session.TakePlant());
+  // The run's metrics reserve one entry per cycle up front: a run the machine cannot hold is
+  // refused here rather than aborting.
+  std::unique_ptr<Simulation> sim_holder;
+  try {
+    sim_holder = std::make_unique<Simulation>(sc, session.TakePlant());
+  } catch (const std::bad_alloc&) {
+    std::cerr << "tendril run: not enough memory for " << std::llround(sc.sim.duration / sc.sim.dt)
+              << " cycles; shorten --duration\n";
+    return kExitUsage;
+  }
+  Simulation& sim = *sim_holder;
   if (!sim.Start(&error)) {
     std::cerr << "tendril run: plant failed to start: " << error << "\n";
     return kExitFault;
@@ -196,9 +280,17 @@ int RunScenario(const RunOptions& opt) {
   recorder.Close();
   RunSummaryExtras extras;
   extras.faults = [&](JsonWriter& w) { session.WriteFaults(w, sim); };
-  extras.fields = [&](JsonWriter& w) { session.WriteFields(w); };
+  const RunOutcome outcome = Outcome(sim, session);
+  extras.fields = [&](JsonWriter& w) {
+    session.WriteFields(w);
+    w.Field("ended_in_hold", outcome.ended_in_hold);
+    w.Field("rearms", outcome.rearms);
+    w.Field("exit_reason", outcome.reason);
+    w.Field("exit_code", outcome.exit_code);
+  };
   WriteRunSummary(std::cout, sim, &extras);
-  return kExitOk;
+  if (outcome.exit_code != kExitOk) std::cerr << "tendril run: " << outcome.reason << "\n";
+  return outcome.exit_code;
 }
 
 }  // namespace

@@ -212,6 +212,7 @@ void PlantSession::BeforeStep(Simulation& sim) {
       if (!device_ || device_->Rearm(&error)) {
         sim.Rearm();
         hold_reached_at_ = -1;
+        ++rearms_;
       }
     }
   }
@@ -219,12 +220,20 @@ void PlantSession::BeforeStep(Simulation& sim) {
 
 void PlantSession::AfterStep(Simulation& sim) {
   const double t = sim.time();
+  if (device_) {
+    const size_t count = device_->event_count();
+    const int reached = device_->holds_reached();
+    if (count != device_event_count_ || reached != device_holds_reached_) {
+      device_events_ = device_->events();
+      device_event_count_ = count;
+      device_holds_reached_ = reached;
+    }
+  }
   // Detection and HOLD times of each injected fault.
-  const auto device_events = device_ ? device_->events() : std::vector<devices::PlantEvent>{};
   for (Injection& inj : injections_) {
     if (inj.injected_at_s < 0 || inj.detected_at_s >= 0) continue;
     const double injected_plant = inj.injected_at_s + plant_offset_;
-    for (const auto& e : device_events) {
+    for (const auto& e : device_events_) {
       if (e.detected_at_s + 1e-3 < injected_plant) continue;
       inj.detected_at_s = e.detected_at_s - plant_offset_;
       inj.detected_as = PlantFaultName(e.fault);
@@ -241,12 +250,27 @@ void PlantSession::AfterStep(Simulation& sim) {
       }
     }
   }
+  // Faults the run met without an injection (a real device): the device's own detection time
+  // of the event that caused the HOLD, else the time the run saw it.
+  while (seen_faults_.size() < sim.faults().size()) {
+    const FaultEvent& f = sim.faults()[seen_faults_.size()];
+    SeenFault seen{f.time_s, -1, f.name, f.detail};
+    for (const auto& e : device_events_) {
+      const double at = e.detected_at_s - plant_offset_;
+      if (e.caused_hold && at <= f.time_s + 1e-3) {
+        seen.detected_at_s = at;
+        seen.detected_as = PlantFaultName(e.fault);
+        seen.detail = e.detail;
+      }
+    }
+    seen_faults_.push_back(seen);
+  }
   // HOLD reached: the plant's own ramp (device plants) or the commanded velocity at zero.
   if (sim.holding()) {
     double hold_at = -1;
     if (device_) {
       // The current HOLD is the last event that caused one.
-      for (const auto& e : device_events) {
+      for (const auto& e : device_events_) {
         if (e.caused_hold) hold_at = e.hold_at_s >= 0 ? e.hold_at_s - plant_offset_ : -1;
       }
       if (!device_->held()) hold_at = -1;
@@ -263,6 +287,9 @@ void PlantSession::AfterStep(Simulation& sim) {
         if (inj.detected_at_s >= 0 && inj.hold_at_s < 0) {
           inj.hold_at_s = std::max(hold_at, inj.detected_at_s);
         }
+      }
+      for (SeenFault& f : seen_faults_) {
+        if (f.hold_at_s < 0) f.hold_at_s = std::max(hold_at, f.detected_at_s);
       }
     }
   } else {
@@ -289,17 +316,23 @@ void PlantSession::WriteFaults(JsonWriter& w, const Simulation& sim) const {
     w.Field("detected_as", inj.detected_as).Field("detail", inj.detail);
     w.EndObject();
   }
-  // Faults nobody injected (a real device, or a planner NaN of its own).
-  for (const FaultEvent& f : sim.faults()) {
+  // Faults nobody injected (a real device, or a planner NaN of its own), as whole as the
+  // injected ones: detection by the device, HOLD when the velocities reached zero.
+  for (size_t i = 0; i < sim.faults().size(); ++i) {
+    const FaultEvent& f = sim.faults()[i];
     bool injected = false;
     for (const Injection& inj : injections_) {
       injected = injected || (inj.injected_at_s >= 0 && f.time_s + 1e-9 >= inj.injected_at_s &&
                               f.time_s <= inj.at_s + inj.duration_s + 1.0);
     }
     if (injected) continue;
+    const SeenFault seen =
+        i < seen_faults_.size() ? seen_faults_[i] : SeenFault{f.time_s, -1, "", ""};
     w.BeginObject().Field("name", f.name).Key("injected_at_s").Null();
-    w.Field("detected_at_s", f.time_s).Key("hold_at_s").Null();
-    w.Field("detail", f.detail).EndObject();
+    w.Field("detected_at_s", seen.detected_at_s).Key("hold_at_s");
+    seen.hold_at_s >= 0 ? w.Value(seen.hold_at_s) : w.Null();
+    w.Field("detected_as", seen.detected_as.empty() ? f.name : seen.detected_as);
+    w.Field("detail", seen.detail.empty() ? f.detail : seen.detail).EndObject();
   }
   w.EndArray();
 }
@@ -315,6 +348,12 @@ void PlantSession::WriteFields(JsonWriter& w) const {
     w.Field("drive_exchange_ms", last_stats_.drive_exchange_ms);
     w.Field("drive_exchange_max_ms", last_stats_.drive_exchange_max_ms);
     w.Field("tracker_age_ms", last_stats_.tracker_age_ms);
+    w.Field("drive_late_replies", static_cast<long long>(last_stats_.drive_late_replies));
+    w.Field("drive_lost_replies", static_cast<long long>(last_stats_.drive_lost_replies));
+    w.Field("drive_missed_exchanges", static_cast<long long>(last_stats_.drive_missed_exchanges));
+    w.Field("drive_max_state_age_ms", last_stats_.drive_max_state_age_ms);
+    w.Field("tracker_late_replies", static_cast<long long>(last_stats_.tracker_late_replies));
+    w.Field("tracker_lost_replies", static_cast<long long>(last_stats_.tracker_lost_replies));
     if (emulator_) w.Field("tracker_device", emulator_->tracker_path());
     if (emulator_) w.Field("motors_device", emulator_->motors_path());
     w.EndObject();

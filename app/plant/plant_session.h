@@ -45,6 +45,8 @@ class PlantSession {
   // Summary parts: the `faults` array, then `link` and `motion_after_hold_m`.
   void WriteFaults(JsonWriter& w, const Simulation& sim) const;
   void WriteFields(JsonWriter& w) const;
+  // Operator re-arms played by --rearm-after that succeeded.
+  int rearms() const { return rearms_; }
 
  private:
   enum class Kind { kSim, kEmulator, kPrototype };
@@ -68,6 +70,17 @@ class PlantSession {
   Vec3 hold_tip_ = Vec3::Zero();
   double motion_after_hold_ = 0;
   devices::LinkStats last_stats_;
+  int rearms_ = 0;
+  // The device plant's events, copied when their count or HOLD times change (not every cycle).
+  std::vector<devices::PlantEvent> device_events_;
+  size_t device_event_count_ = 0;
+  int device_holds_reached_ = 0;
+  // Detection and HOLD times (run clock) of each entry of sim.faults() nobody injected.
+  struct SeenFault {
+    double detected_at_s = -1, hold_at_s = -1;
+    std::string detected_as, detail;
+  };
+  std::vector<SeenFault> seen_faults_;
 };
 
 }  // namespace tendril::app

@@ -12,7 +12,7 @@ namespace {
 void ParseDrives(const YamlReader& r, const YAML::Node& n, DriveConfig* d) {
   r.CheckKeys(n, "drives",
               {"gear_ratio", "pulley_radius", "counts_per_turn", "node_ids", "baud", "max_accel",
-               "reply_timeout"});
+               "reply_timeout", "stale_limit", "max_missed"});
   d->gear_ratio = r.PositiveNumber(n, "gear_ratio", d->gear_ratio);
   d->pulley_radius = r.PositiveNumber(n, "pulley_radius", d->pulley_radius);
   d->counts_per_turn = r.Integer(n, "counts_per_turn", d->counts_per_turn);
@@ -33,6 +33,20 @@ void ParseDrives(const YamlReader& r, const YAML::Node& n, DriveConfig* d) {
   d->baud = r.Integer(n, "baud", d->baud);
   d->max_accel = r.PositiveNumber(n, "max_accel", d->max_accel);
   d->reply_timeout = r.PositiveNumber(n, "reply_timeout", d->reply_timeout);
+  // The fault table allows 100 ms from the last good reply to zero velocity; the quick stop
+  // itself takes up to 10 ms after the decision (docs/DEVICES.md, Timing).
+  d->stale_limit = r.PositiveNumber(n, "stale_limit", d->stale_limit);
+  if (d->stale_limit > 0.09) {
+    r.Fail(n["stale_limit"], "'stale_limit' must be at most 0.09 s (HOLD within 100 ms)");
+  }
+  if (d->stale_limit < d->reply_timeout) {
+    r.Fail(n["stale_limit"] ? n["stale_limit"] : n["reply_timeout"],
+           "'stale_limit' must be at least 'reply_timeout'");
+  }
+  d->max_missed = r.Integer(n, "max_missed", d->max_missed);
+  if (d->max_missed < 1 || d->max_missed > 20) {
+    r.Fail(n["max_missed"], "'max_missed' must be an integer in 1..20");
+  }
 }
 
 void ParseTracker(const YamlReader& r, const YAML::Node& n, TrackerConfig* t) {

@@ -38,7 +38,11 @@ struct DriveConfig {
   std::array<int, 3> node_ids = {1, 2, 3};
   int baud = 115200;
   double max_accel = 0.2;       // tendon acceleration limit: slew and HOLD ramp [m/s^2]
-  double reply_timeout = 0.02;  // a drive that does not answer within this is lost [s]
+  double reply_timeout = 0.02;  // a reply later than this is late: counted, not a fault [s]
+  // HOLD (drive-timeout) when a drive has given no fresh state for this long, or has missed
+  // `max_missed` exchanges in a row (docs/DEVICES.md, Timing) [s].
+  double stale_limit = 0.05;
+  int max_missed = 3;
 };
 
 // The NDI Aurora (robot file key `tracker`): tip coil and obstacle coil, both 5-DOF.
