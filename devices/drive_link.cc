@@ -28,6 +28,7 @@ uint32_t AccelRpmPerS(const RobotModel& m) {
 
 bool DriveLink::Start(const std::string& path, std::string* error) {
   if (!bus_.Open(path, model_.drives.baud, error)) return false;
+  bus_.SetRetries(kSequenceRetries);
   Vec3 counts;
   for (int j = 0; j < 3; ++j) {
     const auto node = static_cast<uint8_t>(model_.drives.node_ids[j]);
@@ -39,6 +40,7 @@ bool DriveLink::Start(const std::string& path, std::string* error) {
     }
     counts[j] = static_cast<int32_t>(c);
   }
+  bus_.SetRetries(0);  // the drive period: no retries, the freshness budget decides
   {
     std::lock_guard<std::mutex> lock(mu_);
     if (!homed_) {
@@ -76,6 +78,7 @@ void DriveLink::Stop() {
   running_ = false;
   if (thread_.joinable()) thread_.join();
   if (bus_.is_open()) {
+    bus_.SetRetries(kSequenceRetries);
     std::string error;
     for (int node : model_.drives.node_ids) {
       bus_.Write(static_cast<uint8_t>(node), kTargetVelocity, 0, 0, &error);
@@ -160,10 +163,12 @@ void DriveLink::RearmStage(double now) {
   const auto& ids = model_.drives.node_ids;
   std::string error;
   bool ok = true;
+  bus_.SetRetries(kSequenceRetries);
   for (int j = 0; j < 3 && ok; ++j) {
     ok = bus_.EnableVelocityMode(static_cast<uint8_t>(ids[j]), MaxRpm(model_), AccelRpmPerS(model_),
                                  &error);
   }
+  bus_.SetRetries(0);
   const double fresh = Now();
   std::lock_guard<std::mutex> lock(mu_);
   if (ok) {
@@ -241,31 +246,42 @@ DriveLink::CycleState DriveLink::TargetStage(double now, double dt) {
 DriveLink::ExchangeResult DriveLink::ExchangeDrive(int j, int32_t rpm, uint32_t* counts,
                                                    uint16_t* sw, std::string* error) {
   const auto node = static_cast<uint8_t>(model_.drives.node_ids[j]);
-  bool ok = true;
-  for (Step step = Step::kWriteTarget; ok && step != Step::kDone;) {
+  bool retried = false;
+  for (Step step = Step::kWriteTarget; step != Step::kDone;) {
+    bool ok = false;
+    Step next = Step::kDone;
     switch (step) {
       case Step::kWriteTarget:
         ok = bus_.Write(node, kTargetVelocity, 0, static_cast<uint32_t>(rpm), error);
-        step = Step::kReadPosition;
+        next = Step::kReadPosition;
         break;
       case Step::kReadPosition:
         ok = bus_.Read(node, kPositionActual, 0, counts, error);
-        step = Step::kReadStatus;
+        next = Step::kReadStatus;
         break;
       case Step::kReadStatus:
         ok = bus_.Statusword(node, sw, error);
-        step = Step::kDone;
+        next = Step::kDone;
         break;
       case Step::kDone:
         break;
     }
+    if (ok) {
+      if (step != Step::kWriteTarget) fresh_at_s_[j] = Now();  // the drive's state, read back
+      step = next;
+      continue;
+    }
+    const auto f = bus_.failure();
+    if (f != Epos4Bus::Failure::kTimeout && f != Epos4Bus::Failure::kMalformed) {
+      return ExchangeResult::kFailed;
+    }
+    // A late, lost or garbled reply: once per period the step is tried again after the late
+    // reply has been waited out (within the freshness budget); else the exchange is skipped.
+    if (retried || !bus_.SettleOutstanding(FreshnessDeadline())) return ExchangeResult::kMissed;
+    retried = true;
+    ++retries_;
   }
-  if (ok) return ExchangeResult::kOk;
-  // A late, lost or garbled reply is one missed exchange, not a fault: the budget decides.
-  const auto f = bus_.failure();
-  return f == Epos4Bus::Failure::kTimeout || f == Epos4Bus::Failure::kMalformed
-             ? ExchangeResult::kMissed
-             : ExchangeResult::kFailed;
+  return ExchangeResult::kOk;
 }
 
 void DriveLink::ExchangeStage(CycleState* cs) {
@@ -292,7 +308,6 @@ void DriveLink::ExchangeStage(CycleState* cs) {
       ++cs->sent;
       cs->counts[j] = static_cast<int32_t>(c);
       cs->measured[j] = true;
-      fresh_at_s_[j] = Now();
       missed_in_row_[j] = 0;
       stale_reported_[j] = false;
       if (StatusFault(sw)) {
@@ -335,6 +350,7 @@ void DriveLink::CheckFreshness() {
     held = held || snap_.quick_stopped;
     snap_.late_replies = bus_.late_replies();
     snap_.lost_replies = bus_.lost_replies();
+    snap_.retried_exchanges = retries_;
     snap_.fresh_at_s = fresh_at_s_;
     for (int j = 0; j < 3 && !held; ++j) {
       snap_.max_state_age_ms = std::max(snap_.max_state_age_ms, (now - fresh_at_s_[j]) * 1e3);

@@ -47,7 +47,7 @@ class DriveLink {
     // Timing budget (docs/DEVICES.md, Timing): replies after the reply timeout (discarded),
     // requests never answered, drive exchanges skipped because of either, and the oldest any
     // drive's state got before it was refreshed (while not held) [ms].
-    uint64_t late_replies = 0, lost_replies = 0, missed_exchanges = 0;
+    uint64_t late_replies = 0, lost_replies = 0, missed_exchanges = 0, retried_exchanges = 0;
     double max_state_age_ms = 0;
     std::array<double, 3> fresh_at_s = {-1, -1, -1};  // each drive's last complete exchange
     char last_miss[112] = "";                         // what the last missed exchange said
@@ -106,6 +106,8 @@ class DriveLink {
   void StopAllDrives();
   // How long a quick stop waits for each drive's reply (a real EPOS4 answers in ~1 ms) [s].
   static constexpr double kQuickStopReplyWait = 0.005;
+  // Enable, re-arm and stop sequences send a request again after a timeout, this many times.
+  static constexpr int kSequenceRetries = 2;
   void Event(PlantFault fault, const std::string& detail, double now);
   double Now() const;
 
@@ -122,6 +124,7 @@ class DriveLink {
   std::array<int, 3> missed_in_row_ = {0, 0, 0};
   std::array<bool, 3> stale_reported_ = {false, false, false};
   std::string last_miss_;
+  uint64_t retries_ = 0;  // steps sent again after a late or lost reply
 
   mutable std::mutex mu_;
   Snapshot snap_;

@@ -148,8 +148,11 @@ bool Epos4Bus::Read(uint8_t node, uint16_t index, uint8_t sub, uint32_t* value,
   Msv2Frame reply;
   std::string why;
   uint32_t abort_code = 0;
-  if (!Transact(kMsv2ReadObject, Msv2ReadObjectData(node, index, sub), &reply, &why) ||
-      !Msv2ParseReadReply(reply, &abort_code, value, &why)) {
+  bool sent = Transact(kMsv2ReadObject, Msv2ReadObjectData(node, index, sub), &reply, &why);
+  for (int i = 0; !sent && failure_ == Failure::kTimeout && i < retries_; ++i) {
+    sent = Transact(kMsv2ReadObject, Msv2ReadObjectData(node, index, sub), &reply, &why);
+  }
+  if (!sent || !Msv2ParseReadReply(reply, &abort_code, value, &why)) {
     if (failure_ == Failure::kNone) failure_ = Failure::kMalformed;
     *error = Name(node, index) + ": read: " + why;
     return false;
@@ -167,8 +170,12 @@ bool Epos4Bus::Write(uint8_t node, uint16_t index, uint8_t sub, uint32_t value,
   Msv2Frame reply;
   std::string why;
   uint32_t abort_code = 0;
-  if (!Transact(kMsv2WriteObject, Msv2WriteObjectData(node, index, sub, value), &reply, &why) ||
-      !Msv2ParseWriteReply(reply, &abort_code, &why)) {
+  bool sent =
+      Transact(kMsv2WriteObject, Msv2WriteObjectData(node, index, sub, value), &reply, &why);
+  for (int i = 0; !sent && failure_ == Failure::kTimeout && i < retries_; ++i) {
+    sent = Transact(kMsv2WriteObject, Msv2WriteObjectData(node, index, sub, value), &reply, &why);
+  }
+  if (!sent || !Msv2ParseWriteReply(reply, &abort_code, &why)) {
     if (failure_ == Failure::kNone) failure_ = Failure::kMalformed;
     *error = Name(node, index) + ": write " + Hex(value, 8) + ": " + why;
     return false;

@@ -75,11 +75,15 @@ class Epos4Bus {
   uint64_t lost_replies() const { return lost_replies_; }
   // A request without its reply is outstanding until the reply comes or this long after it
   // was sent; then the reply is taken to be lost [s].
-  double late_window() const { return kLateWindowFactor * timeout_s_; }
-  static constexpr double kLateWindowFactor = 2.5;
+  double late_window() const { return timeout_s_ + kLateMargin; }
+  static constexpr double kLateMargin = 0.025;
   // The next request is sent without first waiting out an outstanding one (quick stop: its
   // reply is not needed); DiscardLateReplies() clears the line afterwards.
   void SetUrgent(bool on) { urgent_ = on; }
+  // A request that times out is sent again up to this many times (after its late reply has been
+  // waited out): for the enable, re-arm and stop sequences, whose writes are idempotent. The
+  // drive period's exchange uses none: there the budget decides (docs/DEVICES.md, Timing).
+  void SetRetries(int n) { retries_ = n; }
   bool outstanding() const { return outstanding_; }
   // Waits (at most until `until`) for the reply of a request that timed out; true when the line
   // is clear, i.e. no reply is outstanding any more.
@@ -106,6 +110,7 @@ class Epos4Bus {
   size_t outstanding_size_ = 0;  // data bytes of the reply it waits for (8 read, 4 write)
   Clock::time_point outstanding_until_{};
   bool urgent_ = false;
+  int retries_ = 0;
   uint8_t rx_[64];  // bytes read from the port, decoded from rx_pos_ to rx_len_
   size_t rx_pos_ = 0, rx_len_ = 0;
   uint64_t late_replies_ = 0, lost_replies_ = 0;

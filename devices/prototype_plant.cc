@@ -1,5 +1,6 @@
 #include "devices/prototype_plant.h"
 
+#include <algorithm>
 #include <cmath>
 #include <thread>
 
@@ -238,7 +239,9 @@ LinkStats PrototypePlant::stats() const {
     s.drive_late_replies = d.late_replies;
     s.drive_lost_replies = d.lost_replies;
     s.drive_missed_exchanges = d.missed_exchanges;
+    s.drive_retried_exchanges = d.retried_exchanges;
     s.drive_max_state_age_ms = d.max_state_age_ms;
+    s.drive_newest_fresh_s = *std::max_element(d.fresh_at_s.begin(), d.fresh_at_s.end());
   }
   return s;
 }

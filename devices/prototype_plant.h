@@ -46,8 +46,11 @@ struct LinkStats {
   // Timing budget per link (docs/DEVICES.md, Timing): replies after the reply timeout, requests
   // never answered; drive exchanges skipped for either, and the oldest drive state seen.
   uint64_t drive_late_replies = 0, drive_lost_replies = 0, drive_missed_exchanges = 0;
+  uint64_t drive_retried_exchanges = 0;
   uint64_t tracker_late_replies = 0, tracker_lost_replies = 0;
   double drive_max_state_age_ms = 0;
+  // The newest of the three drives' last complete exchanges (plant clock, -1: none) [s].
+  double drive_newest_fresh_s = -1;
 };
 
 class PrototypePlant : public Plant {

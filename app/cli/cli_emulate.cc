@@ -1,6 +1,7 @@
 // `tendril emulate prototype`: the emulated prototype on two pseudo-terminals (an NDI Aurora and
 // three EPOS4 on one line) until Ctrl+C, for `tendril run --plant prototype --tracker PTY
 // --motors PTY` or any other client.
+#include <cmath>
 #include <csignal>
 #include <iostream>
 #include <thread>
@@ -49,20 +50,34 @@ int RunEmulate(const EmulateOptions& opt) {
     std::cerr << "tendril emulate: " << e.what() << "\n";
     return kExitUsage;
   }
-  std::vector<std::pair<emulator::EmulatorFault, double>> schedule;
+  struct Scheduled {
+    emulator::EmulatorFault fault;
+    double on_at, off_at;  // off_at < 0: stays on
+  };
+  std::vector<Scheduled> schedule;
   for (const auto& spec : opt.faults) {
     const size_t at = spec.find('@');
     emulator::EmulatorFault f;
     char* end = nullptr;
     const double t = at == std::string::npos ? -1 : std::strtod(spec.c_str() + at + 1, &end);
+    double d = -1;
+    if (end != nullptr && *end == '+') {
+      const char* ds = end + 1;
+      d = std::strtod(ds, &end);
+      if (end == ds || !(d > 0) || !std::isfinite(d)) d = -2;
+    }
     if (at == std::string::npos || !emulator::ParseEmulatorFault(spec.substr(0, at), &f) ||
-        !(t >= 0) || *end != '\0') {
-      std::cerr << "tendril emulate: --fault '" << spec << "': expected NAME@T with a device fault"
-                << " (tracker-unplug, crc-errors, stale-frames, tracker-error-reply, "
-                   "obstacle-coil-missing, motor-timeout, drive-fault)\n";
+        !(t >= 0) || !std::isfinite(t) || d == -2 || *end != '\0') {
+      std::string names;
+      for (int i = 0; i < static_cast<int>(emulator::EmulatorFault::kCount); ++i) {
+        names += std::string(names.empty() ? "" : ", ") +
+                 emulator::EmulatorFaultName(static_cast<emulator::EmulatorFault>(i));
+      }
+      std::cerr << "tendril emulate: --fault '" << spec
+                << "': expected NAME@T or NAME@T+D with a device fault (" << names << ")\n";
       return kExitUsage;
     }
-    schedule.push_back({f, t});
+    schedule.push_back({f, t, d > 0 ? t + d : -1});
   }
   emulator::PrototypeEmulator emu(model, eo);
   std::string error;
@@ -85,11 +100,17 @@ int RunEmulate(const EmulateOptions& opt) {
   while (!g_stop) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
     const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    for (auto& [fault, at] : schedule) {
-      if (at >= 0 && t >= at) {
-        emu.SetFault(fault, true);
-        std::cerr << "emulator: " << emulator::EmulatorFaultName(fault) << " on at " << t << " s\n";
-        at = -1;
+    for (Scheduled& s : schedule) {
+      if (s.on_at >= 0 && t >= s.on_at) {
+        emu.SetFault(s.fault, true);
+        std::cerr << "emulator: " << emulator::EmulatorFaultName(s.fault) << " on at " << t
+                  << " s\n";
+        s.on_at = -1;
+      } else if (s.on_at < 0 && s.off_at >= 0 && t >= s.off_at) {
+        emu.SetFault(s.fault, false);
+        std::cerr << "emulator: " << emulator::EmulatorFaultName(s.fault) << " off at " << t
+                  << " s\n";
+        s.off_at = -1;
       }
     }
     if (opt.duration > 0 && t >= opt.duration) break;
@@ -112,7 +133,9 @@ void AddEmulateCommand(CLI::App& app, int* exit_code) {
       ->capture_default_str();
   cmd->add_option("--scenario", opt->scenario,
                   "Start in this scenario's initial tendon lengths, obstacle coil on its obstacle");
-  cmd->add_option("--fault", opt->faults, "Switch a device fault on at NAME@T (repeatable)");
+  cmd->add_option("--fault", opt->faults,
+                  "Switch a device fault on at NAME@T, or on for D seconds with NAME@T+D "
+                  "(repeatable)");
   cmd->add_option("--duration", opt->duration, "Stop after this many seconds (0: Ctrl+C)");
   cmd->callback([opt, exit_code] { *exit_code = RunEmulate(*opt); });
 }

@@ -315,7 +315,7 @@ void AddRunCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--fault", opt->devices.faults,
                   "Inject NAME@T[+D] (repeatable): tracker-unplug, crc-errors, stale-frames, "
                   "tracker-error-reply, obstacle-coil-missing, motor-timeout, drive-fault, "
-                  "planner-nan, planner-stall");
+                  "reply-jitter, motor-silence, planner-nan, planner-stall");
   cmd->add_option("--rearm-after", opt->devices.rearm_after,
                   "Re-arm (as the operator) this many seconds after the last fault cleared");
   cmd->callback([opt, exit_code] { *exit_code = RunScenario(*opt); });

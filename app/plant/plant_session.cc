@@ -351,6 +351,7 @@ void PlantSession::WriteFields(JsonWriter& w) const {
     w.Field("drive_late_replies", static_cast<long long>(last_stats_.drive_late_replies));
     w.Field("drive_lost_replies", static_cast<long long>(last_stats_.drive_lost_replies));
     w.Field("drive_missed_exchanges", static_cast<long long>(last_stats_.drive_missed_exchanges));
+    w.Field("drive_retried_exchanges", static_cast<long long>(last_stats_.drive_retried_exchanges));
     w.Field("drive_max_state_age_ms", last_stats_.drive_max_state_age_ms);
     w.Field("tracker_late_replies", static_cast<long long>(last_stats_.tracker_late_replies));
     w.Field("tracker_lost_replies", static_cast<long long>(last_stats_.tracker_lost_replies));

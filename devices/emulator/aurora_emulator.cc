@@ -1,8 +1,11 @@
 #include "devices/emulator/aurora_emulator.h"
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <thread>
 
 #include "devices/realtime.h"
 
@@ -89,7 +92,7 @@ constexpr uint32_t kPortOk = 0x31;  // occupied, initialized, enabled
 }  // namespace
 
 AuroraEmulator::AuroraEmulator(PhysicalArm* arm, AuroraOptions options)
-    : arm_(arm), options_(options), rng_(options.seed) {}
+    : arm_(arm), options_(options), rng_(options.seed), jitter_rng_(options.seed + 1) {}
 
 AuroraEmulator::~AuroraEmulator() { Stop(); }
 
@@ -181,7 +184,19 @@ void AuroraEmulator::Measure(double now) {
 
 void AuroraEmulator::Reply(const std::string& body) {
   const std::string out = body + Hex(Crc(body), 4) + "\r";
-  pty_.Write(reinterpret_cast<const uint8_t*>(out.data()), out.size());
+  Send(reinterpret_cast<const uint8_t*>(out.data()), out.size());
+}
+
+void AuroraEmulator::Send(const uint8_t* data, size_t size) {
+  double delay = options_.paced ? static_cast<double>(size) * 10.0 / std::max(1, baud_.load()) : 0;
+  const double now = arm_->Now();
+  if (jitter_ && now - last_delay_s_ > 0.1 &&
+      std::uniform_real_distribution<double>(0, 1)(jitter_rng_) < options_.jitter_probability) {
+    delay += std::uniform_real_distribution<double>(0.020, 0.040)(jitter_rng_);
+    last_delay_s_ = now;
+  }
+  if (delay > 0) std::this_thread::sleep_for(std::chrono::duration<double>(delay));
+  pty_.Write(data, size);
 }
 
 void AuroraEmulator::HandleLine(const std::string& line) {
@@ -283,7 +298,7 @@ std::string AuroraEmulator::Execute(const std::string& name, const std::string& 
     ++frames_served_;
     if (name == "TX") return BuildTx(current_);
     const std::vector<uint8_t> frame = BuildBx(current_);
-    pty_.Write(frame.data(), frame.size());
+    Send(frame.data(), frame.size());
     return "";
   }
   return "ERROR01";

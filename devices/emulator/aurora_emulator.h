@@ -23,6 +23,11 @@ struct AuroraOptions {
   double noise_mm = 0.05;          // position noise (1 sigma)
   bool ignore_first_init = false;  // models a device that needs a serial break (see .cc)
   uint32_t seed = 7;
+  // Line timing (docs/DEVICES.md, Timing): replies take 10 bits per byte at the current rate;
+  // under reply-jitter each one is delayed by 20-40 ms with this probability, never two within
+  // 100 ms.
+  bool paced = true;
+  double jitter_probability = 0.05;
 };
 
 class AuroraEmulator {
@@ -38,6 +43,7 @@ class AuroraEmulator {
   void SetStaleFrames(bool on) { stale_ = on; }
   void SetErrorReply(bool on) { error_reply_ = on; }
   void SetObstacleMissing(bool on) { obstacle_missing_ = on; }
+  void SetJitter(bool on) { jitter_ = on; }
 
   uint64_t frames_served() const { return frames_served_; }
   uint64_t commands() const { return commands_; }
@@ -63,6 +69,8 @@ class AuroraEmulator {
   void HandleLine(const std::string& line);
   std::string Execute(const std::string& name, const std::string& params);
   void Reply(const std::string& body);
+  // Writes a reply when its bytes would have crossed the line (and a jitter delay, if on).
+  void Send(const uint8_t* data, size_t size);
   std::vector<uint8_t> BuildBx(const Measurement& m) const;
   std::string BuildTx(const Measurement& m) const;
 
@@ -72,7 +80,7 @@ class AuroraEmulator {
   std::thread thread_;
   std::atomic<bool> running_{false};
   std::atomic<bool> unplugged_{false}, crc_errors_{false}, stale_{false}, error_reply_{false},
-      obstacle_missing_{false};
+      obstacle_missing_{false}, jitter_{false};
   std::atomic<uint64_t> frames_served_{0}, commands_{0};
   std::atomic<int> baud_{9600};
 
@@ -88,6 +96,8 @@ class AuroraEmulator {
   std::vector<Measurement> pipeline_;  // measured, not yet visible (latency)
   Measurement current_;                // what BX/TX report
   std::mt19937 rng_;
+  std::mt19937 jitter_rng_;  // apart from the noise's, so jitter leaves the poses unchanged
+  double last_delay_s_ = -1e9;
 };
 
 }  // namespace tendril::emulator

@@ -18,6 +18,10 @@ const char* EmulatorFaultName(EmulatorFault f) {
       return "motor-timeout";
     case EmulatorFault::kDriveFault:
       return "drive-fault";
+    case EmulatorFault::kReplyJitter:
+      return "reply-jitter";
+    case EmulatorFault::kMotorSilence:
+      return "motor-silence";
     case EmulatorFault::kCount:
       break;
   }

@@ -13,6 +13,8 @@ enum class EmulatorFault {
   kObstacleCoilMissing,  // obstacle coil reported MISSING
   kMotorTimeout,         // drives act on requests but their replies are lost
   kDriveFault,           // drive 2 latches a fault (following error 0x8611) and stops
+  kReplyJitter,          // both devices: some replies 20-40 ms late (docs/DEVICES.md, Timing)
+  kMotorSilence,         // the drive line goes dead both ways: requests unheard, no replies
   kCount,
 };
 

@@ -1,7 +1,9 @@
 #include "devices/emulator/epos4_emulator.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <thread>
 
 #include "devices/realtime.h"
 
@@ -41,9 +43,10 @@ uint32_t Le32(const uint8_t* p) {
 }  // namespace
 
 Epos4Emulator::Epos4Emulator(PhysicalArm* arm, Epos4Options options)
-    : arm_(arm), options_(options) {
+    : arm_(arm), options_(options), rng_(options.seed) {
   for (int i = 0; i < 3; ++i) drives_[i].node = static_cast<uint8_t>(options_.node_ids[i]);
   for (auto& f : inject_) f = 0;
+  for (auto& r : applied_rpm_) r = 0;
 }
 
 Epos4Emulator::~Epos4Emulator() { Stop(); }
@@ -61,12 +64,36 @@ void Epos4Emulator::Stop() {
   pty_.Close();
 }
 
+double Epos4Emulator::ByteTime() const {
+  int baud = options_.baud > 0 ? options_.baud : pty_.ClientBaud();
+  if (baud <= 0) baud = 115200;
+  return 10.0 / baud;  // start bit, 8 data bits, stop bit
+}
+
+void Epos4Emulator::SendDueReplies(double now) {
+  while (!replies_.empty() && replies_.front().due_s <= now) {
+    pty_.Write(replies_.front().bytes.data(), replies_.front().bytes.size());
+    replies_.pop_front();
+  }
+}
+
 void Epos4Emulator::Run() {
   // A device answers on its own hardware; here it needs the CPU promptly (best effort).
   devices::RaiseThreadPriority(20);
   uint8_t buf[512];
   while (running_) {
-    const int n = pty_.Read(buf, sizeof buf, 2);
+    // Wait for requests, but not past the time the next reply is due.
+    int wait_ms = 2;
+    if (!replies_.empty()) {
+      const double left = replies_.front().due_s - arm_->Now();
+      if (left < 0.001) {
+        if (left > 0) std::this_thread::sleep_for(std::chrono::duration<double>(left));
+        SendDueReplies(arm_->Now());
+        continue;
+      }
+      wait_ms = std::min(2, static_cast<int>(left * 1000));
+    }
+    const int n = pty_.Read(buf, sizeof buf, wait_ms);
     const double now = arm_->Now();
     for (int i = 0; i < 3; ++i) {
       Drive& d = drives_[i];
@@ -84,38 +111,52 @@ void Epos4Emulator::Run() {
         UpdateMotor(i);
       }
     }
-    if (n <= 0) continue;
-    for (int k = 0; k < n; ++k) {
-      const uint8_t b = buf[k];
-      // Unstuffing: DLE DLE is data, DLE STX starts a frame, anything else after DLE is noise.
-      if (dle_) {
-        dle_ = false;
-        if (b == kStx) {
-          in_frame_ = true;
-          raw_.clear();
-          continue;
-        }
-        if (b != kDle) {
-          in_frame_ = false;
-          continue;
-        }
-      } else if (b == kDle) {
-        dle_ = true;
+    if (line_silent_) {
+      // A dead line: what the host sends is not heard, what was on its way is lost.
+      replies_.clear();
+      in_frame_ = dle_ = false;
+      continue;
+    }
+    if (n > 0) Receive(buf, static_cast<size_t>(n), now);
+    SendDueReplies(arm_->Now());
+  }
+}
+
+void Epos4Emulator::Receive(const uint8_t* buf, size_t n, double now) {
+  for (size_t k = 0; k < n; ++k) {
+    const uint8_t b = buf[k];
+    ++frame_bytes_;
+    // Unstuffing: DLE DLE is data, DLE STX starts a frame, anything else after DLE is noise.
+    if (dle_) {
+      dle_ = false;
+      if (b == kStx) {
+        in_frame_ = true;
+        raw_.clear();
+        frame_bytes_ = 2;
         continue;
       }
-      if (!in_frame_) continue;
-      raw_.push_back(b);
-      if (raw_.size() >= 2 && raw_.size() == 2u + 2u * raw_[1] + 2u) {
+      if (b != kDle) {
         in_frame_ = false;
-        const uint8_t opcode = raw_[0];
-        const std::vector<uint8_t> data(raw_.begin() + 2, raw_.end() - 2);
-        const uint16_t crc = static_cast<uint16_t>(raw_[raw_.size() - 2] | raw_.back() << 8);
-        if (crc != Crc(opcode, data)) {
-          ++bad_frames_;
-          continue;  // a real EPOS4 stays silent on a CRC error
-        }
-        OnFrame(opcode, data);
+        continue;
       }
+    } else if (b == kDle) {
+      dle_ = true;
+      continue;
+    }
+    if (!in_frame_) continue;
+    raw_.push_back(b);
+    if (raw_.size() >= 2 && raw_.size() == 2u + 2u * raw_[1] + 2u) {
+      in_frame_ = false;
+      const uint8_t opcode = raw_[0];
+      const std::vector<uint8_t> data(raw_.begin() + 2, raw_.end() - 2);
+      const uint16_t crc = static_cast<uint16_t>(raw_[raw_.size() - 2] | raw_.back() << 8);
+      if (crc != Crc(opcode, data)) {
+        ++bad_frames_;
+        continue;  // a real EPOS4 stays silent on a CRC error
+      }
+      // The host wrote the frame at once; on the wire its last byte lands this much later.
+      frame_done_s_ = now + static_cast<double>(frame_bytes_) * ByteTime();
+      OnFrame(opcode, data);
     }
   }
 }
@@ -132,6 +173,7 @@ void Epos4Emulator::OnFrame(uint8_t opcode, const std::vector<uint8_t>& data) {
     }
   }
   if (d == nullptr) return;  // no such node behind the gateway: no answer
+  frame_node_index_ = i;
   d->last_request_s = arm_->Now();
   const uint16_t index = static_cast<uint16_t>(data[1] | data[2] << 8);
   const uint8_t sub = data[3];
@@ -159,12 +201,27 @@ void Epos4Emulator::Respond(const std::vector<uint8_t>& data) {
   body.insert(body.end(), data.begin(), data.end());
   body.push_back(crc & 0xFF);
   body.push_back(crc >> 8);
-  std::vector<uint8_t> out = {kDle, kStx};
+  Reply reply;
+  reply.bytes = {kDle, kStx};
   for (uint8_t b : body) {
-    out.push_back(b);
-    if (b == kDle) out.push_back(kDle);
+    reply.bytes.push_back(b);
+    if (b == kDle) reply.bytes.push_back(kDle);
   }
-  pty_.Write(out.data(), out.size());
+  // Nodes behind the first one answer through its CAN gateway; the reply then takes its bytes'
+  // time on the line, after the previous one (docs/DEVICES.md, Timing).
+  double start = frame_done_s_ + (frame_node_index_ == 0 ? 0.0 : options_.gateway_delay_s);
+  start = std::max(start, line_free_s_);
+  reply.due_s = start + static_cast<double>(reply.bytes.size()) * ByteTime();
+  if (jitter_ && reply.due_s - last_delay_s_ > options_.jitter_spacing_s &&
+      std::uniform_real_distribution<double>(0, 1)(rng_) < options_.jitter_probability) {
+    const double delay =
+        std::uniform_real_distribution<double>(options_.jitter_min_s, options_.jitter_max_s)(rng_);
+    reply.due_s += delay;
+    last_delay_s_ = reply.due_s;
+    ++delayed_replies_;
+  }
+  line_free_s_ = reply.due_s;
+  replies_.push_back(std::move(reply));
 }
 
 uint16_t Epos4Emulator::Statusword(const Drive& d) const {
@@ -320,6 +377,7 @@ void Epos4Emulator::UpdateMotor(int i) {
     rpm = std::clamp<double>(d.target_rpm, -static_cast<double>(d.max_rpm),
                              static_cast<double>(d.max_rpm));
   }
+  applied_rpm_[i] = rpm;
   arm_->SetMotorSetpoint(i, rpm);
 }
 

@@ -7,6 +7,8 @@
 #include <array>
 #include <atomic>
 #include <cstdint>
+#include <deque>
+#include <random>
 #include <string>
 #include <thread>
 #include <vector>
@@ -19,6 +21,16 @@ namespace tendril::emulator {
 struct Epos4Options {
   std::array<int, 3> node_ids = {1, 2, 3};
   double link_watchdog_s = 0.5;  // enabled drive with no request this long -> fault 0x8130
+  // Line timing (docs/DEVICES.md, Timing): bytes take 10 bits at this rate each way (0: the
+  // rate the client set on its end), and nodes behind the first one answer through its CAN
+  // gateway, which adds `gateway_delay_s` to each of their replies.
+  int baud = 0;
+  double gateway_delay_s = 0.001;
+  // reply-jitter: each reply is delayed by jitter_min_s..jitter_max_s with this probability,
+  // never two within jitter_spacing_s (late replies on a USB-serial line come alone).
+  double jitter_probability = 0.05;
+  double jitter_min_s = 0.020, jitter_max_s = 0.040, jitter_spacing_s = 0.1;
+  uint32_t seed = 1;  // the jitter's random sequence
 };
 
 class Epos4Emulator {
@@ -30,11 +42,17 @@ class Epos4Emulator {
   const std::string& path() const { return pty_.slave_path(); }
 
   void SetSilent(bool on) { silent_ = on; }
+  // The line goes dead both ways: requests are not heard, queued replies are dropped.
+  void SetLineSilent(bool on) { line_silent_ = on; }
+  void SetJitter(bool on) { jitter_ = on; }
   // Latches a fault with `error_code` in drive `index` (0..2); the motor stops.
   void InjectFault(int index, uint16_t error_code) { inject_[index] = error_code; }
 
   uint64_t requests() const { return requests_; }
   uint64_t bad_frames() const { return bad_frames_; }
+  uint64_t delayed_replies() const { return delayed_replies_; }
+  // Motor setpoints as the drives apply them [rpm] (0 when not enabled in velocity mode).
+  double applied_rpm(int i) const { return applied_rpm_[i]; }
 
  private:
   enum class State {
@@ -59,6 +77,7 @@ class Epos4Emulator {
   };
 
   void Run();
+  void Receive(const uint8_t* buf, size_t n, double now);
   void OnFrame(uint8_t opcode, const std::vector<uint8_t>& data);
   // Object access; returns the CANopen abort code (0 = ok).
   uint32_t ReadObject(Drive* d, uint16_t index, uint8_t sub, uint32_t* value);
@@ -67,12 +86,21 @@ class Epos4Emulator {
   uint16_t Statusword(const Drive& d) const;
   void UpdateMotor(int i);
   void Respond(const std::vector<uint8_t>& data);
+  // Replies leave in order, each when its bytes would have crossed the line.
+  struct Reply {
+    double due_s = 0;
+    std::vector<uint8_t> bytes;
+  };
+  void SendDueReplies(double now);
+  double ByteTime() const;
 
   PhysicalArm* arm_;
   Epos4Options options_;
   Pty pty_;
   std::thread thread_;
-  std::atomic<bool> running_{false}, silent_{false};
+  std::atomic<bool> running_{false}, silent_{false}, line_silent_{false}, jitter_{false};
+  std::atomic<uint64_t> delayed_replies_{0};
+  std::array<std::atomic<double>, 3> applied_rpm_{};
   std::array<std::atomic<uint16_t>, 3> inject_{};
   std::atomic<uint64_t> requests_{0}, bad_frames_{0};
 
@@ -80,6 +108,13 @@ class Epos4Emulator {
   std::array<Drive, 3> drives_{};
   std::vector<uint8_t> raw_;  // unstuffed bytes of the frame being received
   bool in_frame_ = false, dle_ = false;
+  size_t frame_bytes_ = 0;   // bytes of the request being received, on the wire
+  double frame_done_s_ = 0;  // when the last request was complete on the device side
+  int frame_node_index_ = 0;
+  std::deque<Reply> replies_;
+  double line_free_s_ = 0;  // the reply direction is busy until then
+  double last_delay_s_ = -1e9;
+  std::mt19937 rng_;
 };
 
 }  // namespace tendril::emulator

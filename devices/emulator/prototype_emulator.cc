@@ -47,6 +47,13 @@ void PrototypeEmulator::SetFault(EmulatorFault fault, bool on) {
     case EmulatorFault::kDriveFault:
       if (on) epos_->InjectFault(1, 0x8611);
       break;
+    case EmulatorFault::kReplyJitter:
+      aurora_->SetJitter(on);
+      epos_->SetJitter(on);
+      break;
+    case EmulatorFault::kMotorSilence:
+      epos_->SetLineSilent(on);
+      break;
     case EmulatorFault::kCount:
       break;
   }

@@ -24,20 +24,93 @@ TEST(CliDevices, EmulatorRunReportsLinkAndFaultTimes) {
   const Result r = Tendril(
       "run --scenario e-prototype-line --plant emulator --duration 1.5 "
       "--fault drive-fault@0.5+0.2 --rearm-after 0.2");
+  // Re-armed after the fault and not holding at the end: a success.
   ASSERT_EQ(r.code, 0) << r.out;
   for (const char* key :
        {"\"plant\": \"emulator\"", "\"link\"", "\"tracker_frames\"", "\"crc_errors\"",
         "\"motor_commands\"", "\"reconnects\"", "\"motion_after_hold_m\"", "\"injected_at_s\": 0.5",
-        "\"detected_as\": \"drive-fault\"", "\"hold_at_s\""}) {
+        "\"detected_as\": \"drive-fault\"", "\"hold_at_s\"", "\"drive_late_replies\"",
+        "\"drive_lost_replies\"", "\"tracker_late_replies\"", "\"tracker_lost_replies\"",
+        "\"ended_in_hold\": false", "\"exit_reason\": \"re-armed after faults\""}) {
     EXPECT_TRUE(Has(r.out, key)) << key << "\n" << r.out;
   }
   EXPECT_FALSE(Has(r.out, "\"detected_at_s\": null")) << r.out;
 }
 
+// A run that ends in HOLD is a runtime fault (exit 3), and the summary says why.
+TEST(CliDevices, RunEndingInHoldExitsThree) {
+  const Result r = Tendril(
+      "run --scenario e-prototype-line --plant emulator --duration 1.2 --fault drive-fault@0.5");
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_TRUE(Has(r.out, "\"ended_in_hold\": true")) << r.out;
+  EXPECT_TRUE(Has(r.out, "\"exit_reason\": \"ended in HOLD (drive-fault)\"")) << r.out;
+  EXPECT_FALSE(Has(r.out, "\"hold_at_s\": null")) << r.out;
+}
+
+// Reply jitter alone is no fault: counted in the link, exit 0.
+TEST(CliDevices, ReplyJitterAloneIsNoFault) {
+  const Result r = Tendril(
+      "run --scenario e-prototype-line --plant emulator --duration 2 --fault reply-jitter@0+2");
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(Has(r.out, "\"ended_in_hold\": false")) << r.out;
+  EXPECT_TRUE(Has(r.out, "\"exit_reason\": \"completed\"")) << r.out;
+}
+
+// Durations and sizes a run cannot hold are bad input (exit 2), never an abort.
+TEST(CliDevices, UnrunnableDurationsAreUsageErrors) {
+  for (const char* d : {"1e12", "2e6", "nan", "-1", "inf"}) {
+    const Result r = Tendril(std::string("run --scenario e-prototype-line --duration ") + d);
+    EXPECT_EQ(r.code, 2) << d << ": " << r.out;
+    EXPECT_TRUE(Has(r.out, "--duration")) << d << ": " << r.out;
+  }
+  Result r = Tendril("run --scenario e-prototype-line --duration 2e5 --csv /dev/null");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_TRUE(Has(r.out, "--csv")) << r.out;
+  r = Tendril(
+      "run --scenario e-prototype-line --duration 10 --screenshots /tmp/tendril-shots --every "
+      "1e-5");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_TRUE(Has(r.out, "--every")) << r.out;
+}
+
+// `tendril emulate` on pseudo-terminals and `tendril run --plant prototype` as two processes,
+// as with real devices: every fault kind reaches HOLD, its time is in the summary, exit 3.
+TEST(CliDevices, PrototypePlantReportsHoldForEveryFaultKind) {
+  for (const char* fault :
+       {"tracker-unplug", "crc-errors", "stale-frames", "tracker-error-reply",
+        "obstacle-coil-missing", "motor-timeout", "drive-fault", "motor-silence"}) {
+    const std::string cmd = std::string(TENDRIL_BINARY) +
+                            " emulate prototype --scenario e-prototype-line --duration 4 --fault " +
+                            fault + "@2 2>/dev/null";
+    FILE* emu = popen(cmd.c_str(), "r");
+    ASSERT_NE(emu, nullptr);
+    std::array<char, 512> line{};
+    ASSERT_NE(fgets(line.data(), line.size(), emu), nullptr) << fault;
+    const std::string json = line.data();
+    auto field = [&](const std::string& key) {
+      const size_t k = json.find("\"" + key + "\": \"");
+      if (k == std::string::npos) return std::string();
+      const size_t b = k + key.size() + 5;
+      return json.substr(b, json.find('"', b) - b);
+    };
+    const Result r = Tendril("run --scenario e-prototype-line --plant prototype --tracker " +
+                             field("tracker") + " --motors " + field("motors") + " --duration 3");
+    pclose(emu);
+    EXPECT_EQ(r.code, 3) << fault << ": " << r.out;
+    EXPECT_TRUE(Has(r.out, "\"ended_in_hold\": true")) << fault << ": " << r.out;
+    EXPECT_TRUE(Has(r.out, "\"hold_at_s\": ")) << fault << ": " << r.out;
+    EXPECT_FALSE(Has(r.out, "\"hold_at_s\": null")) << fault << ": " << r.out;
+    EXPECT_FALSE(Has(r.out, "\"detected_at_s\": null")) << fault << ": " << r.out;
+  }
+}
+
+// A planner NaN on the simulated plant holds the run to its end: exit 3 (was 0 before runs
+// reported their faults in the exit code).
 TEST(CliDevices, PlannerNanOnTheSimulatedPlantIsRefused) {
   const Result r =
       Tendril("run --scenario e-prototype-line --duration 0.5 --fault planner-nan@0.2");
-  ASSERT_EQ(r.code, 0) << r.out;
+  ASSERT_EQ(r.code, 3) << r.out;
+  EXPECT_TRUE(Has(r.out, "\"ended_in_hold\": true")) << r.out;
   EXPECT_TRUE(Has(r.out, "\"name\": \"planner-nan\"")) << r.out;
   EXPECT_TRUE(Has(r.out, "\"detected_as\": \"bad-command\"")) << r.out;
   EXPECT_TRUE(Has(r.out, "\"link\": null")) << r.out;

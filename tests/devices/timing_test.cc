@@ -1,0 +1,159 @@
+// The drive link under real device timing (docs/DEVICES.md, Timing): the emulated line is paced
+// at the baud rate, nodes 2 and 3 answer through node 1's CAN gateway, and the robot file's
+// 20 ms reply timeout applies. Late replies are counted and waited out, never taken for another
+// request's answer, and never HOLD by themselves; a silent line does, within the fault table's
+// 100 ms from the last good reply, and every drive ends at zero velocity. Threaded: emulator and
+// link threads.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <thread>
+
+#include "devices/emulator/prototype_emulator.h"
+#include "devices/prototype_plant.h"
+
+namespace tendril {
+namespace {
+
+using devices::PrototypePlant;
+using emulator::EmulatorFault;
+
+class TimedRig {
+ public:
+  explicit TimedRig(emulator::PrototypeEmulatorOptions eo = {})
+      : model_(LoadRobotModel("prototype")), eo_(eo) {}
+  bool Start(std::string* error) {
+    emu_ = std::make_unique<emulator::PrototypeEmulator>(model_, eo_);
+    if (!emu_->Start(error)) return false;
+    devices::PrototypePlantOptions o;
+    o.tracker_path = emu_->tracker_path();
+    o.motors_path = emu_->motors_path();
+    plant_ = std::make_unique<PrototypePlant>(model_, o);
+    return plant_->Start(error);
+  }
+  VecQ Qdot(double a, double b, double c) const {
+    VecQ q = VecQ::Zero(model_.dof());
+    q[TendonIndex(0, 0)] = a;
+    q[TendonIndex(0, 1)] = b;
+    q[TendonIndex(0, 2)] = c;
+    return q;
+  }
+  // A 1 kHz loop; the tendons swing back and forth (0.5 s each way) so no limit is reached.
+  void Swing(double seconds) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto until = t0 + std::chrono::duration<double>(seconds);
+    PlantReading r;
+    while (std::chrono::steady_clock::now() < until) {
+      const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double s = static_cast<long long>(t / 0.5) % 2 == 0 ? 1.0 : -1.0;
+      plant_->Read(&r);
+      plant_->Command(Qdot(0.006 * s, -0.003 * s, -0.003 * s), 0.001);
+      std::this_thread::sleep_for(std::chrono::microseconds(1000));
+    }
+  }
+  std::string Why() const {
+    std::string out;
+    for (const auto& e : plant_->events())
+      out += std::string(PlantFaultName(e.fault)) + ": " + e.detail + "; ";
+    return out;
+  }
+  PrototypePlant& plant() { return *plant_; }
+  emulator::PrototypeEmulator& emu() { return *emu_; }
+  const RobotModel& model() const { return model_; }
+
+ private:
+  RobotModel model_;
+  emulator::PrototypeEmulatorOptions eo_;
+  std::unique_ptr<emulator::PrototypeEmulator> emu_;
+  std::unique_ptr<PrototypePlant> plant_;
+};
+
+// Jitter alone never holds. The run is 10 s instead of 60 s, with jitter dense enough to cover
+// more: one reply in five delayed 20-40 ms (never two within 100 ms) gives a late reply about
+// every 0.12 s, some 80 in the run, against about 9 in 60 s at the rate seen on a USB-serial
+// line (3 of 11,604 replies).
+TEST(DevicesTimingThreaded, ReplyJitterAloneNeverHolds) {
+  emulator::PrototypeEmulatorOptions eo;
+  eo.epos.jitter_probability = 0.2;
+  eo.aurora.jitter_probability = 0.2;
+  TimedRig rig(eo);
+  std::string error;
+  ASSERT_TRUE(rig.Start(&error)) << error;
+  rig.emu().SetFault(EmulatorFault::kReplyJitter, true);
+  rig.Swing(10.0);
+  const devices::LinkStats s = rig.plant().stats();
+  EXPECT_FALSE(rig.plant().held()) << rig.Why();
+  EXPECT_GE(rig.emu().epos().delayed_replies(), 40u);
+  // Delays beyond the 20 ms reply timeout were seen as late (or lost), waited out and the step
+  // sent again, not held on.
+  EXPECT_GE(s.drive_late_replies + s.drive_lost_replies, 20u);
+  EXPECT_GT(s.drive_retried_exchanges + s.drive_missed_exchanges, 0u);
+  // No reply was taken for another request's: the measured tendons are the emulator's.
+  PlantReading r;
+  rig.plant().Read(&r);
+  const Vec3 truth = rig.emu().arm().Sample().tendons;
+  for (int j = 0; j < 3; ++j) EXPECT_NEAR(r.q[TendonIndex(0, j)], truth[j], 5e-4) << j;
+  std::printf(
+      "[ timing   ] reply-jitter 10 s: %llu delayed by the emulator, %llu late and %llu lost "
+      "drive replies, %llu steps retried, %llu exchanges skipped, oldest drive state %.1f ms "
+      "(stale_limit %.0f ms), "
+      "%llu late tracker replies\n",
+      static_cast<unsigned long long>(rig.emu().epos().delayed_replies()),
+      static_cast<unsigned long long>(s.drive_late_replies),
+      static_cast<unsigned long long>(s.drive_lost_replies),
+      static_cast<unsigned long long>(s.drive_retried_exchanges),
+      static_cast<unsigned long long>(s.drive_missed_exchanges), s.drive_max_state_age_ms,
+      rig.model().drives.stale_limit * 1e3,
+      static_cast<unsigned long long>(s.tracker_late_replies));
+}
+
+// 60 ms of a dead drive line: HOLD within 100 ms of the last good reply, and every drive at
+// zero velocity once the line is back (the quick stops land then).
+TEST(DevicesTimingThreaded, SilenceOf60msHoldsWithin100msAndStopsEveryDrive) {
+  TimedRig rig;
+  std::string error;
+  ASSERT_TRUE(rig.Start(&error)) << error;
+  rig.Swing(0.3);
+  ASSERT_FALSE(rig.plant().held()) << rig.Why();
+  rig.emu().SetFault(EmulatorFault::kMotorSilence, true);
+  // Every good reply came before this (no reply crosses a dead line).
+  const double last_good_bound = rig.plant().Now();
+  rig.Swing(0.06);
+  rig.emu().SetFault(EmulatorFault::kMotorSilence, false);
+  rig.Swing(0.2);
+  ASSERT_TRUE(rig.plant().held()) << "no HOLD after 60 ms of silence";
+  const auto events = rig.plant().events();
+  ASSERT_FALSE(events.empty());
+  const devices::PlantEvent& e = events.front();
+  EXPECT_EQ(e.fault, PlantFault::kDriveTimeout) << e.detail;
+  ASSERT_GE(e.hold_at_s, 0.0) << e.detail;
+  EXPECT_LE(e.hold_at_s - last_good_bound, 0.1) << e.detail;
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(rig.emu().epos().applied_rpm(i), 0.0) << "drive " << i;
+  const Vec3 l = rig.emu().arm().Sample().tendons;
+  rig.Swing(0.15);
+  EXPECT_LT((rig.emu().arm().Sample().tendons - l).norm(), 2e-5);
+  std::printf(
+      "[ timing   ] motor-silence 60 ms -> %s detected %.1f ms, zero velocity commanded %.1f ms "
+      "after the silence began: %s\n",
+      PlantFaultName(e.fault), (e.detected_at_s - last_good_bound) * 1e3,
+      (e.hold_at_s - last_good_bound) * 1e3, e.detail.c_str());
+}
+
+// A 30 ms burst is shorter than the budget: counted, not held.
+TEST(DevicesTimingThreaded, SilenceOf30msIsCountedNotHeld) {
+  TimedRig rig;
+  std::string error;
+  ASSERT_TRUE(rig.Start(&error)) << error;
+  rig.Swing(0.3);
+  rig.emu().SetFault(EmulatorFault::kMotorSilence, true);
+  rig.Swing(0.03);
+  rig.emu().SetFault(EmulatorFault::kMotorSilence, false);
+  rig.Swing(0.3);
+  EXPECT_FALSE(rig.plant().held()) << rig.Why();
+  EXPECT_GT(rig.plant().stats().drive_lost_replies, 0u);
+}
+
+}  // namespace
+}  // namespace tendril
