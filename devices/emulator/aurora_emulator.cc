@@ -117,15 +117,7 @@ void AuroraEmulator::Run() {
   while (running_) {
     const int n = pty_.Read(buf, sizeof buf, 2);
     const double now = arm_->Now();
-    if (now >= next_frame_s_) {
-      Measure(now);
-      const double period = 1.0 / options_.frame_rate_hz;
-      next_frame_s_ = std::max(next_frame_s_ + period, now);
-    }
-    while (!pipeline_.empty() && pipeline_.front().valid_after_s <= now) {
-      current_ = pipeline_.front();
-      pipeline_.erase(pipeline_.begin());
-    }
+    MeasureIfDue(now);
     if (unplugged_) {
       // Cable out: nothing is heard; on replug the device has rebooted at 9600 baud.
       was_unplugged = true;
@@ -164,6 +156,18 @@ void AuroraEmulator::Run() {
   }
 }
 
+void AuroraEmulator::MeasureIfDue(double now) {
+  if (now >= next_frame_s_) {
+    Measure(now);
+    const double period = 1.0 / options_.frame_rate_hz;
+    next_frame_s_ = std::max(next_frame_s_ + period, now);
+  }
+  while (!pipeline_.empty() && pipeline_.front().valid_after_s <= now) {
+    current_ = pipeline_.front();
+    pipeline_.erase(pipeline_.begin());
+  }
+}
+
 void AuroraEmulator::Measure(double now) {
   if (stale_) return;  // frozen: the same frame is reported again and again
   const ArmTruth truth = arm_->Sample();
@@ -195,7 +199,12 @@ void AuroraEmulator::Send(const uint8_t* data, size_t size) {
     delay += std::uniform_real_distribution<double>(0.020, 0.040)(jitter_rng_);
     last_delay_s_ = now;
   }
-  if (delay > 0) std::this_thread::sleep_for(std::chrono::duration<double>(delay));
+  // The device keeps measuring while its reply is on the way.
+  for (const double until = now + delay; arm_->Now() < until;) {
+    std::this_thread::sleep_for(
+        std::chrono::duration<double>(std::min(0.001, until - arm_->Now())));
+    MeasureIfDue(arm_->Now());
+  }
   pty_.Write(data, size);
 }
 

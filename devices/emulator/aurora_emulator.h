@@ -66,6 +66,7 @@ class AuroraEmulator {
 
   void Run();
   void Measure(double now);
+  void MeasureIfDue(double now);
   void HandleLine(const std::string& line);
   std::string Execute(const std::string& name, const std::string& params);
   void Reply(const std::string& body);
