@@ -25,9 +25,10 @@ struct AuroraOptions {
   uint32_t seed = 7;
   // Line timing (docs/DEVICES.md, Timing): replies take 10 bits per byte at the current rate;
   // under reply-jitter each one is delayed by 20-40 ms with this probability, never two within
-  // 100 ms.
+  // 100 ms. Off by default: the late replies seen were on the drive line, and 40 ms more on the
+  // tracker line sits at the 90 ms frame-age limit.
   bool paced = true;
-  double jitter_probability = 0.05;
+  double jitter_probability = 0;
 };
 
 class AuroraEmulator {

@@ -73,10 +73,12 @@ class TimedRig {
 // Jitter alone never holds. The run is 10 s instead of 60 s, with jitter dense enough to cover
 // more: one drive reply in five delayed 20-40 ms (never two within 100 ms) gives a late reply
 // about every 0.14 s, some 70 in the run, against about 9 in 60 s at the rate seen on a
-// USB-serial line (3 of 11,604 replies); the tracker line gets the default one in twenty.
+// USB-serial line (3 of 11,604 replies). The tracker line gets one in twenty, which its frame-age
+// budget (90 ms) just holds.
 TEST(DevicesTimingThreaded, ReplyJitterAloneNeverHolds) {
   emulator::PrototypeEmulatorOptions eo;
   eo.epos.jitter_probability = 0.2;
+  eo.aurora.jitter_probability = 0.05;
   TimedRig rig(eo);
   std::string error;
   ASSERT_TRUE(rig.Start(&error)) << error;
