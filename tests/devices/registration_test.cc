@@ -68,6 +68,18 @@ TEST(DevicesRobotConfig, BadDriveKeysNameFileAndLine) {
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("bad_drives.yaml:5"), std::string::npos) << e.what();
   }
+  // A staleness budget beyond the fault table's 100 ms is refused where it is written.
+  std::ofstream(path) << "name: x\nsegments:\n  - {length: 0.12}\ndrives:\n"
+                         "  reply_timeout: 0.02\n  stale_limit: 0.2\n";
+  try {
+    LoadRobotModel(path);
+    FAIL() << "accepted stale_limit 0.2 s";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad_drives.yaml:6"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("stale_limit"), std::string::npos) << e.what();
+  }
+  std::ofstream(path) << "name: x\nsegments:\n  - {length: 0.12}\ndrives:\n  max_missed: 0\n";
+  EXPECT_THROW(LoadRobotModel(path), ConfigError);
   std::ofstream(path) << "name: x\nsegments:\n  - {length: 0.12}\ntracker:\n  baud: 14400\n";
   EXPECT_THROW(LoadRobotModel(path), ConfigError);
   std::ofstream(path) << "name: x\nsegments:\n  - {length: 0.12}\ntracker:\n  rate: 1\n";
