@@ -1,8 +1,11 @@
 #include "devices/emulator/aurora_emulator.h"
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <thread>
 
 #include "devices/realtime.h"
 
@@ -89,7 +92,7 @@ constexpr uint32_t kPortOk = 0x31;  // occupied, initialized, enabled
 }  // namespace
 
 AuroraEmulator::AuroraEmulator(PhysicalArm* arm, AuroraOptions options)
-    : arm_(arm), options_(options), rng_(options.seed) {}
+    : arm_(arm), options_(options), rng_(options.seed), jitter_rng_(options.seed + 1) {}
 
 AuroraEmulator::~AuroraEmulator() { Stop(); }
 
@@ -114,15 +117,7 @@ void AuroraEmulator::Run() {
   while (running_) {
     const int n = pty_.Read(buf, sizeof buf, 2);
     const double now = arm_->Now();
-    if (now >= next_frame_s_) {
-      Measure(now);
-      const double period = 1.0 / options_.frame_rate_hz;
-      next_frame_s_ = std::max(next_frame_s_ + period, now);
-    }
-    while (!pipeline_.empty() && pipeline_.front().valid_after_s <= now) {
-      current_ = pipeline_.front();
-      pipeline_.erase(pipeline_.begin());
-    }
+    MeasureIfDue(now);
     if (unplugged_) {
       // Cable out: nothing is heard; on replug the device has rebooted at 9600 baud.
       was_unplugged = true;
@@ -161,6 +156,18 @@ void AuroraEmulator::Run() {
   }
 }
 
+void AuroraEmulator::MeasureIfDue(double now) {
+  if (now >= next_frame_s_) {
+    Measure(now);
+    const double period = 1.0 / options_.frame_rate_hz;
+    next_frame_s_ = std::max(next_frame_s_ + period, now);
+  }
+  while (!pipeline_.empty() && pipeline_.front().valid_after_s <= now) {
+    current_ = pipeline_.front();
+    pipeline_.erase(pipeline_.begin());
+  }
+}
+
 void AuroraEmulator::Measure(double now) {
   if (stale_) return;  // frozen: the same frame is reported again and again
   const ArmTruth truth = arm_->Sample();
@@ -181,7 +188,24 @@ void AuroraEmulator::Measure(double now) {
 
 void AuroraEmulator::Reply(const std::string& body) {
   const std::string out = body + Hex(Crc(body), 4) + "\r";
-  pty_.Write(reinterpret_cast<const uint8_t*>(out.data()), out.size());
+  Send(reinterpret_cast<const uint8_t*>(out.data()), out.size());
+}
+
+void AuroraEmulator::Send(const uint8_t* data, size_t size) {
+  double delay = options_.paced ? static_cast<double>(size) * 10.0 / std::max(1, baud_.load()) : 0;
+  const double now = arm_->Now();
+  if (jitter_ && now - last_delay_s_ > 0.1 &&
+      std::uniform_real_distribution<double>(0, 1)(jitter_rng_) < options_.jitter_probability) {
+    delay += std::uniform_real_distribution<double>(0.020, 0.040)(jitter_rng_);
+    last_delay_s_ = now;
+  }
+  // The device keeps measuring while its reply is on the way.
+  for (const double until = now + delay; arm_->Now() < until;) {
+    std::this_thread::sleep_for(
+        std::chrono::duration<double>(std::min(0.001, until - arm_->Now())));
+    MeasureIfDue(arm_->Now());
+  }
+  pty_.Write(data, size);
 }
 
 void AuroraEmulator::HandleLine(const std::string& line) {
@@ -283,7 +307,7 @@ std::string AuroraEmulator::Execute(const std::string& name, const std::string& 
     ++frames_served_;
     if (name == "TX") return BuildTx(current_);
     const std::vector<uint8_t> frame = BuildBx(current_);
-    pty_.Write(frame.data(), frame.size());
+    Send(frame.data(), frame.size());
     return "";
   }
   return "ERROR01";
