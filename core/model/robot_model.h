@@ -41,7 +41,7 @@ struct DriveConfig {
   double reply_timeout = 0.02;  // a reply later than this is late: counted, not a fault [s]
   // HOLD (drive-timeout) when a drive has given no fresh state for this long, or has missed
   // `max_missed` exchanges in a row (docs/DEVICES.md, Timing) [s].
-  double stale_limit = 0.08;
+  double stale_limit = 0.09;
   int max_missed = 3;
 };
 

@@ -243,7 +243,9 @@ TEST(DevicesPlantSafetyThreaded, PlannerStallRampsToZero) {
   const auto events = rig.plant().events();
   ASSERT_FALSE(events.empty());
   EXPECT_EQ(events[0].fault, PlantFault::kBadCommand) << events[0].detail;
-  EXPECT_LE(events[0].detected_at_s - stall_start, 0.12);
+  // 100 ms without a command, found at the end of the drive period then running: a paced line
+  // takes about 25 ms for three drives (docs/DEVICES.md, Timing).
+  EXPECT_LE(events[0].detected_at_s - stall_start, 0.135);
   const Vec3 l = rig.Tendons();
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   EXPECT_LT((rig.Tendons() - l).norm(), 2e-5);
