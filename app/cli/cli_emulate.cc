@@ -26,36 +26,39 @@ struct EmulateOptions {
   double duration = 0;              // 0: until Ctrl+C
 };
 
-int RunEmulate(const EmulateOptions& opt) {
-  if (opt.what != "prototype") {
-    std::cerr << "tendril emulate: unknown device set '" << opt.what << "' (prototype)\n";
-    return kExitUsage;
-  }
-  RobotModel model;
-  emulator::PrototypeEmulatorOptions eo;
+// A device fault switched on at `on_at` and, when it has a duration, off at `off_at`.
+struct ScheduledFault {
+  emulator::EmulatorFault fault;
+  double on_at, off_at;  // off_at < 0: stays on
+};
+
+// The robot (or the scenario's) and the emulated arm's start: false on bad input (exit 2).
+bool LoadEmulated(const EmulateOptions& opt, RobotModel* model,
+                  emulator::PrototypeEmulatorOptions* eo) {
   try {
-    model = LoadRobotModel(opt.robot);
+    *model = LoadRobotModel(opt.robot);
     if (!opt.scenario.empty()) {
       const Scenario sc = LoadScenario(opt.scenario);
-      model = sc.robot;
-      if (model.num_segments() != 1) {
+      *model = sc.robot;
+      if (model->num_segments() != 1) {
         std::cerr << "tendril emulate: scenario '" << sc.name
                   << "' is not for the 1-segment prototype\n";
-        return kExitUsage;
+        return false;
       }
-      for (int j = 0; j < 3; ++j) eo.initial_tendons[j] = sc.initial_q[TendonIndex(0, j)];
-      if (!sc.obstacles.empty()) eo.obstacle = sc.obstacles[0].center;
+      for (int j = 0; j < 3; ++j) eo->initial_tendons[j] = sc.initial_q[TendonIndex(0, j)];
+      if (!sc.obstacles.empty()) eo->obstacle = sc.obstacles[0].center;
     }
   } catch (const ConfigError& e) {
     std::cerr << "tendril emulate: " << e.what() << "\n";
-    return kExitUsage;
+    return false;
   }
-  struct Scheduled {
-    emulator::EmulatorFault fault;
-    double on_at, off_at;  // off_at < 0: stays on
-  };
-  std::vector<Scheduled> schedule;
-  for (const auto& spec : opt.faults) {
+  return true;
+}
+
+// --fault NAME@T[+D] for every given spec: false with a message naming the spec and the faults.
+bool ParseFaultSchedule(const std::vector<std::string>& specs,
+                        std::vector<ScheduledFault>* schedule) {
+  for (const auto& spec : specs) {
     const size_t at = spec.find('@');
     emulator::EmulatorFault f;
     char* end = nullptr;
@@ -75,9 +78,49 @@ int RunEmulate(const EmulateOptions& opt) {
       }
       std::cerr << "tendril emulate: --fault '" << spec
                 << "': expected NAME@T or NAME@T+D with a device fault (" << names << ")\n";
-      return kExitUsage;
+      return false;
     }
-    schedule.push_back({f, t, d > 0 ? t + d : -1});
+    schedule->push_back({f, t, d > 0 ? t + d : -1});
+  }
+  return true;
+}
+
+// Serves the devices until Ctrl+C or the duration, switching faults on and off on schedule.
+void ServeUntilStopped(const EmulateOptions& opt, emulator::PrototypeEmulator* emu,
+                       std::vector<ScheduledFault>* schedule) {
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!g_stop) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    for (ScheduledFault& s : *schedule) {
+      if (s.on_at >= 0 && t >= s.on_at) {
+        emu->SetFault(s.fault, true);
+        std::cerr << "emulator: " << emulator::EmulatorFaultName(s.fault) << " on at " << t
+                  << " s\n";
+        s.on_at = -1;
+      } else if (s.on_at < 0 && s.off_at >= 0 && t >= s.off_at) {
+        emu->SetFault(s.fault, false);
+        std::cerr << "emulator: " << emulator::EmulatorFaultName(s.fault) << " off at " << t
+                  << " s\n";
+        s.off_at = -1;
+      }
+    }
+    if (opt.duration > 0 && t >= opt.duration) break;
+  }
+}
+
+int RunEmulate(const EmulateOptions& opt) {
+  if (opt.what != "prototype") {
+    std::cerr << "tendril emulate: unknown device set '" << opt.what << "' (prototype)\n";
+    return kExitUsage;
+  }
+  RobotModel model;
+  emulator::PrototypeEmulatorOptions eo;
+  std::vector<ScheduledFault> schedule;
+  if (!LoadEmulated(opt, &model, &eo) || !ParseFaultSchedule(opt.faults, &schedule)) {
+    return kExitUsage;
   }
   emulator::PrototypeEmulator emu(model, eo);
   std::string error;
@@ -94,27 +137,7 @@ int RunEmulate(const EmulateOptions& opt) {
             << "  tendril run --scenario e-prototype-line --plant prototype --tracker "
             << emu.tracker_path() << " --motors " << emu.motors_path() << "\n"
             << "Ctrl+C to stop.\n";
-  std::signal(SIGINT, OnSignal);
-  std::signal(SIGTERM, OnSignal);
-  const auto t0 = std::chrono::steady_clock::now();
-  while (!g_stop) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    for (Scheduled& s : schedule) {
-      if (s.on_at >= 0 && t >= s.on_at) {
-        emu.SetFault(s.fault, true);
-        std::cerr << "emulator: " << emulator::EmulatorFaultName(s.fault) << " on at " << t
-                  << " s\n";
-        s.on_at = -1;
-      } else if (s.on_at < 0 && s.off_at >= 0 && t >= s.off_at) {
-        emu.SetFault(s.fault, false);
-        std::cerr << "emulator: " << emulator::EmulatorFaultName(s.fault) << " off at " << t
-                  << " s\n";
-        s.off_at = -1;
-      }
-    }
-    if (opt.duration > 0 && t >= opt.duration) break;
-  }
+  ServeUntilStopped(opt, &emu, &schedule);
   emu.Stop();
   std::cerr << "emulator: served " << emu.aurora().frames_served() << " tracker frames, "
             << emu.epos().requests() << " drive requests (" << emu.epos().bad_frames()

@@ -1,6 +1,5 @@
-// `tendril replay FILE` (the timeline window with a display; headless: --info, --screenshots
-// DIR --every S) and
-// `tendril plot FILE --figure distances|strains|tip --out F.png [--csv F]`.
+// `tendril replay FILE`: the timeline window with a display; headless: --info, --screenshots
+// DIR --every S, --verify.
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -15,6 +14,7 @@
 
 #include "app/cli/cli_parse.h"
 #include "app/cli/commands.h"
+#include "app/cli/recording_load.h"
 #include "app/gui/gui_context.h"
 #include "app/headless/headless_renderer.h"
 #include "app/headless/plot_render.h"
@@ -32,71 +32,6 @@
 
 namespace tendril::app {
 namespace {
-
-// Loads `file` and the scenario of each of its parts (rec->scenarios[p] -> (*scenarios)[p]),
-// so that every cycle is shown with its own robot and obstacle meshes.
-bool LoadFor(const std::string& cmd, const std::string& file, Recording* rec,
-             std::vector<Scenario>* scenarios) {
-  try {
-    *rec = LoadRecording(file);
-    scenarios->clear();
-    for (const RecordedScenario& part : rec->scenarios) {
-      try {
-        scenarios->push_back(LoadRecordedScenario(part));
-      } catch (const ConfigError& e) {
-        throw ConfigError(file + ": the scenario from cycle " + std::to_string(part.first_cycle) +
-                          " does not load: " + e.what());
-      }
-    }
-  } catch (const ConfigError& e) {
-    std::cerr << "tendril " << cmd << ": " << e.what() << "\n";
-    return false;
-  }
-  if (rec->truncated) std::cerr << "tendril " << cmd << ": warning: " << rec->warning << "\n";
-  if (rec->cycles.empty()) {
-    std::cerr << "tendril " << cmd << ": " << file << ": the recording holds no cycles\n";
-    return false;
-  }
-  return true;
-}
-
-// Cycles [begin, end) of the part that `rec`'s first cycle belongs to (parts without cycles,
-// e.g. a scenario loaded and replaced while paused, are skipped).
-struct Part {
-  size_t index = 0, begin = 0, end = 0;
-};
-Part FirstPart(const Recording& rec) {
-  Part p;
-  p.index = rec.ScenarioIndexOf(0);
-  p.end = rec.cycles.size();
-  for (size_t k = p.index + 1; k < rec.scenarios.size(); ++k) {
-    if (rec.scenarios[k].first_cycle > 0) {
-      p.end = std::min(p.end, rec.scenarios[k].first_cycle);
-      break;
-    }
-  }
-  return p;
-}
-
-// A recording of the cycles and events of one part only, as if it had been recorded alone.
-Recording Slice(const Recording& rec, const Part& part) {
-  Recording out;
-  out.header = rec.header;
-  RecordedScenario sc = rec.scenarios[part.index];
-  sc.first_cycle = 0;
-  out.scenarios.push_back(sc);
-  out.cycles.assign(rec.cycles.begin() + part.begin, rec.cycles.begin() + part.end);
-  // An event between two parts (the "load") belongs to the later one.
-  const bool last = part.end == rec.cycles.size();
-  for (RecordedEvent e : rec.events) {
-    if (e.cycle_index < part.begin || (e.cycle_index >= part.end && !last)) continue;
-    e.cycle_index -= part.begin;
-    out.events.push_back(e);
-  }
-  out.truncated = rec.truncated && last;
-  out.warning = out.truncated ? rec.warning : "";
-  return out;
-}
 
 struct ReplayOptions {
   std::string file;
@@ -183,7 +118,7 @@ int ReplayFrames(const ReplayOptions& opt, const Recording& rec,
 int Replay(const ReplayOptions& opt) {
   Recording rec;
   std::vector<Scenario> scenarios;
-  if (!LoadFor("replay", opt.file, &rec, &scenarios)) return kExitUsage;
+  if (!LoadRecordingForCommand("replay", opt.file, &rec, &scenarios)) return kExitUsage;
   if (opt.verify) return Verify(opt.file, rec, scenarios);
   TimedScreenshot shot;
   if (!opt.screenshot_at.empty() && !ParseScreenshotAt(opt.screenshot_at, &shot)) {
@@ -294,144 +229,9 @@ int ReplayFrames(const ReplayOptions& opt, const Recording& rec,
   return kExitOk;
 }
 
-// A temporary file, removed when it goes out of scope.
-class TempFile {
- public:
-  TempFile() = default;
-  TempFile(const TempFile&) = delete;
-  TempFile& operator=(const TempFile&) = delete;
-  ~TempFile() {
-    if (!path_.empty()) unlink(path_.c_str());
-  }
-  // `pattern` ends in XXXXXX and a suffix; empty on failure.
-  std::string Create(const std::string& pattern) {
-    std::vector<char> p(pattern.begin(), pattern.end());
-    p.push_back(0);
-    const int suffix = static_cast<int>(pattern.size() - pattern.rfind("XXXXXX") - 6);
-    const int fd = mkstemps(p.data(), suffix);
-    if (fd < 0) {
-      std::cerr << "tendril plot: cannot create a temporary file: " << std::strerror(errno) << "\n";
-      return "";
-    }
-    close(fd);
-    path_ = p.data();
-    return path_;
-  }
-
- private:
-  std::string path_;
-};
-
-// Runs `name` on the simulated plant for its duration, recording every cycle to `path`.
-bool RecordScenario(const std::string& name, const std::string& planner, const std::string& path) {
-  Scenario sc;
-  try {
-    sc = LoadScenario(name);
-  } catch (const ConfigError& e) {
-    std::cerr << "tendril plot: " << e.what() << "\n";
-    return false;
-  }
-  if (!planner.empty() && !ParsePlannerMethod(planner, &sc.planner.method)) {
-    std::cerr << "tendril plot: --planner: unknown method '" << planner
-              << "' (pf, hardlimit, nullspace)\n";
-    return false;
-  }
-  Simulation sim(sc);
-  RecordingWriter writer;
-  std::string error;
-  if (!sim.Start(&error) || !writer.Open(path, sim, &error)) {
-    std::cerr << "tendril plot: " << error << "\n";
-    return false;
-  }
-  const long long total = sim.TotalCycles();
-  for (long long c = 0; c < total; ++c) {
-    sim.Step();
-    writer.WriteCycle(sim);
-  }
-  writer.Close();
-  std::cerr << "tendril plot: ran " << sc.name << " (" << PlannerMethodName(sc.planner.method)
-            << ", " << total << " cycles)\n";
-  return true;
-}
-
-struct PlotOptions {
-  std::string file;
-  std::string scenario;  // instead of a file: run it (simulated plant) and plot that
-  std::string planner;
-  std::string record;  // with --scenario: keep the run's recording here
-  std::string figure = "distances";
-  std::string out;
-  std::string csv;
-  std::string size = "1200x800";
-};
-
-int Plot(const PlotOptions& opt) {
-  Figure figure;
-  if (!ParseFigure(opt.figure, &figure)) {
-    std::cerr << "tendril plot: --figure '" << opt.figure
-              << "': expected distances, strains or tip\n";
-    return kExitUsage;
-  }
-  int w = 0, h = 0;
-  std::string error;
-  if (!ParseSize(opt.size, &w, &h, &error)) {
-    std::cerr << "tendril plot: " << error << "\n";
-    return kExitUsage;
-  }
-  if (opt.out.empty() && opt.csv.empty()) {
-    std::cerr << "tendril plot: give --out F.png and/or --csv F.csv\n";
-    return kExitUsage;
-  }
-  if (opt.file.empty() == opt.scenario.empty()) {
-    std::cerr << "tendril plot: give a recording FILE or --scenario NAME (one of them)\n";
-    return kExitUsage;
-  }
-  std::string file = opt.file;
-  TempFile temp;
-  if (!opt.scenario.empty()) {
-    file = opt.record.empty() ? temp.Create("/tmp/tendril-plot-XXXXXX.trec") : opt.record;
-    if (file.empty() || !RecordScenario(opt.scenario, opt.planner, file)) return kExitUsage;
-  }
-  Recording all;
-  std::vector<Scenario> scenarios;
-  if (!LoadFor("plot", file, &all, &scenarios)) return kExitUsage;
-  // A figure is of one robot and world: the first part, when the operator loaded others.
-  const Part first = FirstPart(all);
-  if (first.end < all.cycles.size()) {
-    const RecordedScenario& to = all.scenarios[all.ScenarioIndexOf(first.end)];
-    std::cerr << "tendril plot: warning: " << file << ": the recording switches to scenario '"
-              << to.name << "' at cycle " << first.end << "; plotting cycles 0.." << first.end - 1
-              << " of scenario '" << all.scenarios[first.index].name << "'\n";
-  }
-  const Recording rec = Slice(all, first);
-  const Scenario& sc = scenarios[first.index];
-  const PlotSpec plot = MakeFigure(rec, sc.robot, figure);
-  if (figure == Figure::kDistances && plot.series.empty()) {
-    std::cerr << "tendril plot: " << file << ": the recording has no obstacles\n";
-    return kExitUsage;
-  }
-  PlotSpec shown = plot;
-  if (figure == Figure::kDistances) {
-    // Distances are to the obstacle's centre; its influence begins at rho0 from its surface.
-    const double r = rec.cycles[0].obstacles[0].radius;
-    shown.references.push_back({sc.planner.rho0 + r, "influence (rho0 + r)"});
-  }
-  if (!opt.csv.empty() && !WritePlotCsv(plot, opt.csv, &error)) {
-    std::cerr << "tendril plot: " << error << "\n";
-    return kExitFault;
-  }
-  if (!opt.out.empty() && !RenderPlotPng(shown, w, h, opt.out, &error)) {
-    std::cerr << "tendril plot: " << error << "\n";
-    return kExitFault;
-  }
-  std::cout << "{\"figure\": \"" << opt.figure << "\", \"out\": \"" << JsonWriter::Escape(opt.out)
-            << "\", \"series\": " << plot.series.size() << "}\n";
-  return kExitOk;
-}
-
 }  // namespace
 
-void AddReplayCommands(CLI::App& app, int* exit_code) {
+void AddReplayCommand(CLI::App& app, int* exit_code) {
   auto r = std::make_shared<ReplayOptions>();
   CLI::App* replay = app.add_subcommand(
       "replay", "Replay a recording: timeline window, or headless info and frames");
@@ -461,20 +261,6 @@ void AddReplayCommands(CLI::App& app, int* exit_code) {
   replay->add_option("--screenshot-at", r->screenshot_at,
                      "Window: S:FILE - save a screenshot S seconds after start");
   replay->callback([r, exit_code] { *exit_code = Replay(*r); });
-
-  auto p = std::make_shared<PlotOptions>();
-  CLI::App* plot =
-      app.add_subcommand("plot", "Plot a paper figure from a recording (or a fresh run)");
-  plot->add_option("file", p->file, "Recording made with --record");
-  plot->add_option("--scenario", p->scenario,
-                   "Instead of FILE: run this scenario (simulated) and plot the run");
-  plot->add_option("--planner", p->planner, "With --scenario: pf | hardlimit | nullspace");
-  plot->add_option("--record", p->record, "With --scenario: keep the run's recording as FILE");
-  plot->add_option("--figure", p->figure, "distances | strains | tip")->capture_default_str();
-  plot->add_option("--out", p->out, "PNG to write");
-  plot->add_option("--csv", p->csv, "Also export the plotted series as CSV");
-  plot->add_option("--size", p->size, "Image size WxH")->capture_default_str();
-  plot->callback([p, exit_code] { *exit_code = Plot(*p); });
 }
 
 }  // namespace tendril::app

@@ -161,120 +161,158 @@ void Progress(long long done, long long total, int* last_percent) {
   if (pct == 100) std::cerr << "\n";
 }
 
-int RunScenario(const RunOptions& opt) {
-  Scenario sc;
+// The scenario with the command line's overrides, checked: false with *rc (exit code) on error.
+bool LoadRunScenario(const RunOptions& opt, Scenario* sc, int* rc) {
+  *rc = kExitUsage;
   try {
-    sc = LoadScenario(opt.scenario);
+    *sc = LoadScenario(opt.scenario);
   } catch (const ConfigError& e) {
     std::cerr << "tendril run: " << e.what() << "\n";
-    return kExitUsage;
+    return false;
   }
-  if (!opt.planner.empty() && !ParsePlannerMethod(opt.planner, &sc.planner.method)) {
+  if (!opt.planner.empty() && !ParsePlannerMethod(opt.planner, &sc->planner.method)) {
     std::cerr << "tendril run: --planner: unknown method '" << opt.planner
               << "' (pf, hardlimit, nullspace)\n";
-    return kExitUsage;
+    return false;
   }
   if (opt.duration < 0 || !std::isfinite(opt.duration)) {
     std::cerr << "tendril run: --duration must be a finite number of seconds > 0\n";
-    return kExitUsage;
+    return false;
   }
-  if (opt.duration > 0) sc.sim.duration = opt.duration;
+  if (opt.duration > 0) sc->sim.duration = opt.duration;
   std::string size_error;
-  if (!CheckRunSize(opt, sc, &size_error)) {
+  if (!CheckRunSize(opt, *sc, &size_error)) {
     std::cerr << "tendril run: " << size_error << "\n";
-    return kExitUsage;
+    return false;
   }
+  return true;
+}
 
+// What a run writes besides its summary: --csv rows and --screenshots frames (OSMesa).
+struct RunOutputs {
   std::ofstream csv;
-  if (!opt.csv.empty()) {
-    csv.open(opt.csv);
-    if (!csv) {
-      std::cerr << "tendril run: --csv: cannot write '" << opt.csv << "'\n";
-      return kExitUsage;
-    }
-  }
-  // --screenshots DIR --every S: headless frames of the run (OSMesa).
   std::unique_ptr<SimFrameRecorder> frames;
-  if (!opt.screenshots.empty()) {
-    ScreenshotOptions shot;
-    if (!ParseSize(opt.size, &shot.width, &shot.height, &size_error)) {
-      std::cerr << "tendril run: " << size_error << "\n";
-      return kExitUsage;
-    }
-    std::error_code ec;
-    std::filesystem::create_directories(opt.screenshots, ec);
-    if (ec) {
-      std::cerr << "tendril run: --screenshots: cannot create '" << opt.screenshots
-                << "': " << ec.message() << "\n";
-      return kExitUsage;
-    }
-    frames = SimFrameRecorder::Create(shot, SceneStyle(), &size_error);
-    if (!frames) {
-      std::cerr << "tendril run: --screenshots: " << size_error << "\n";
-      return kExitFault;
+  double next_frame = 0;  // the first frame shows the first cycle
+  int frame_index = 0;
+};
+
+bool OpenRunOutputs(const RunOptions& opt, RunOutputs* out, int* rc) {
+  *rc = kExitUsage;
+  if (!opt.csv.empty()) {
+    out->csv.open(opt.csv);
+    if (!out->csv) {
+      std::cerr << "tendril run: --csv: cannot write '" << opt.csv << "'\n";
+      return false;
     }
   }
-  PlantSession session;
+  if (opt.screenshots.empty()) return true;
+  std::string error;
+  ScreenshotOptions shot;
+  if (!ParseSize(opt.size, &shot.width, &shot.height, &error)) {
+    std::cerr << "tendril run: " << error << "\n";
+    return false;
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(opt.screenshots, ec);
+  if (ec) {
+    std::cerr << "tendril run: --screenshots: cannot create '" << opt.screenshots
+              << "': " << ec.message() << "\n";
+    return false;
+  }
+  out->frames = SimFrameRecorder::Create(shot, SceneStyle(), &error);
+  if (!out->frames) {
+    std::cerr << "tendril run: --screenshots: " << error << "\n";
+    *rc = kExitFault;
+    return false;
+  }
+  return true;
+}
+
+// The plant and the Simulation on it, started: null with *rc on error.
+std::unique_ptr<Simulation> StartRunSimulation(const RunOptions& opt, const Scenario& sc,
+                                               PlantSession* session, int* rc) {
   std::string error;
   bool usage = false;
   PlantSessionOptions devices = opt.devices;
   devices.plant = opt.plant;
-  if (!session.Open(devices, sc, &error, &usage)) {
+  if (!session->Open(devices, sc, &error, &usage)) {
     std::cerr << "tendril run: " << error << "\n";
-    return usage ? kExitUsage : kExitFault;
+    *rc = usage ? kExitUsage : kExitFault;
+    return nullptr;
   }
   // The run's metrics reserve one entry per cycle up front: a run the machine cannot hold is
   // refused here rather than aborting.
-  std::unique_ptr<Simulation> sim_holder;
+  std::unique_ptr<Simulation> sim;
   try {
-    sim_holder = std::make_unique<Simulation>(sc, session.TakePlant());
+    sim = std::make_unique<Simulation>(sc, session->TakePlant());
   } catch (const std::bad_alloc&) {
     std::cerr << "tendril run: not enough memory for " << std::llround(sc.sim.duration / sc.sim.dt)
               << " cycles; shorten --duration\n";
-    return kExitUsage;
+    *rc = kExitUsage;
+    return nullptr;
   }
-  Simulation& sim = *sim_holder;
-  if (!sim.Start(&error)) {
+  if (!sim->Start(&error)) {
     std::cerr << "tendril run: plant failed to start: " << error << "\n";
-    return kExitFault;
+    *rc = kExitFault;
+    return nullptr;
   }
-  if (csv.is_open()) WriteCsvHeader(csv, sim);
-  RecordingWriter recorder;
-  if (!opt.record.empty() && !recorder.Open(opt.record, sim, &error)) {
-    std::cerr << "tendril run: --record: " << error << "\n";
-    return kExitUsage;
-  }
-  const long long total = sim.TotalCycles();
+  return sim;
+}
+
+// Every cycle of the run (device plants in real time, one cycle per dt), with its CSV row,
+// recording and frames and a progress bar on a terminal. False (exit 3) if a frame fails.
+bool RunCycles(const RunOptions& opt, const Scenario& sc, PlantSession* session, Simulation* sim,
+               RecordingWriter* recorder, RunOutputs* out) {
+  const long long total = sim->TotalCycles();
   const bool tty = isatty(STDERR_FILENO);
   int last_pct = -1;
-  // Device plants run in real time, one cycle per dt.
   const auto wall0 = std::chrono::steady_clock::now();
-  double next_frame = 0;  // the first frame shows the first cycle
-  int frame_index = 0;
+  std::string error;
   for (long long c = 0; c < total; ++c) {
-    if (session.realtime()) {
+    if (session->realtime()) {
       std::this_thread::sleep_until(wall0 + std::chrono::duration_cast<std::chrono::nanoseconds>(
                                                 std::chrono::duration<double>(c * sc.sim.dt)));
     }
-    session.BeforeStep(sim);
-    sim.Step();
-    session.AfterStep(sim);
-    if (csv.is_open()) WriteCsvRow(csv, sim);
-    recorder.WriteCycle(sim);
-    if (frames) {
-      frames->Observe(sim);
-      if (sim.time() + 1e-9 >= next_frame || c + 1 == total) {
+    session->BeforeStep(*sim);
+    sim->Step();
+    session->AfterStep(*sim);
+    if (out->csv.is_open()) WriteCsvRow(out->csv, *sim);
+    recorder->WriteCycle(*sim);
+    if (out->frames) {
+      out->frames->Observe(*sim);
+      if (sim->time() + 1e-9 >= out->next_frame || c + 1 == total) {
         char name[64];
-        std::snprintf(name, sizeof name, "/frame_%04d_t%07.3f.png", frame_index++, sim.time());
-        if (!frames->Write(sim, opt.screenshots + name, &error)) {
+        std::snprintf(name, sizeof name, "/frame_%04d_t%07.3f.png", out->frame_index++,
+                      sim->time());
+        if (!out->frames->Write(*sim, opt.screenshots + name, &error)) {
           std::cerr << "tendril run: " << error << "\n";
-          return kExitFault;
+          return false;
         }
-        next_frame += opt.every;
+        out->next_frame += opt.every;
       }
     }
     if (tty && (c % 256 == 0 || c + 1 == total)) Progress(c + 1, total, &last_pct);
   }
+  return true;
+}
+
+int RunScenario(const RunOptions& opt) {
+  Scenario sc;
+  RunOutputs out;
+  int rc = kExitOk;
+  if (!LoadRunScenario(opt, &sc, &rc) || !OpenRunOutputs(opt, &out, &rc)) return rc;
+  PlantSession session;
+  std::unique_ptr<Simulation> sim_holder = StartRunSimulation(opt, sc, &session, &rc);
+  if (!sim_holder) return rc;
+  Simulation& sim = *sim_holder;
+  if (out.csv.is_open()) WriteCsvHeader(out.csv, sim);
+  RecordingWriter recorder;
+  std::string error;
+  if (!opt.record.empty() && !recorder.Open(opt.record, sim, &error)) {
+    std::cerr << "tendril run: --record: " << error << "\n";
+    return kExitUsage;
+  }
+  if (!RunCycles(opt, sc, &session, &sim, &recorder, &out)) return kExitFault;
   sim.Stop();
   session.Close();
   recorder.Close();

@@ -15,8 +15,9 @@ void AddScreenshotCommand(CLI::App& app, int* exit_code);
 void AddGuiCommand(CLI::App& app, int* exit_code);
 // The GUI with its defaults (bare `tendril` on a display).
 int RunDefaultGui();
-// `replay` and `plot` (recordings).
-void AddReplayCommands(CLI::App& app, int* exit_code);
+// Recordings: `replay` (timeline window, headless frames, --verify) and `plot` (paper figures).
+void AddReplayCommand(CLI::App& app, int* exit_code);
+void AddPlotCommand(CLI::App& app, int* exit_code);
 void AddBenchCommand(CLI::App& app, int* exit_code);
 void AddEmulateCommand(CLI::App& app, int* exit_code);
 

@@ -15,7 +15,8 @@ int main(int argc, char** argv) {
   AddRunCommand(app, &exit_code);
   AddScreenshotCommand(app, &exit_code);
   AddGuiCommand(app, &exit_code);
-  AddReplayCommands(app, &exit_code);
+  AddReplayCommand(app, &exit_code);
+  AddPlotCommand(app, &exit_code);
   AddBenchCommand(app, &exit_code);
   AddEmulateCommand(app, &exit_code);
   try {

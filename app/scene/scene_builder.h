@@ -1,5 +1,5 @@
 // Builds the renderer's Scene from the arm's state and its world: the one place that turns
-// kinematics (and, once it lands, a planner snapshot) into drawable data.
+// kinematics, a Simulation or a recorded cycle into drawable data.
 #pragma once
 
 #include <string>

@@ -26,6 +26,6 @@ tracker:
   tip_tool: 0
   obstacle_tool: 1
   obstacle_radius: 0.01
-  max_frame_age: 0.09
+  max_frame_age: 0.08
   max_rms_mm: 2.0
   max_jump: 0.03

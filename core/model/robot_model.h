@@ -52,7 +52,7 @@ struct TrackerConfig {
   int tip_tool = 0;                         // index of the tip coil among enabled handles
   int obstacle_tool = 1;                    // index of the obstacle coil (-1: none)
   double obstacle_radius = 0.01;            // radius of the obstacle marked by the coil [m]
-  double max_frame_age = 0.09;              // frame older than this -> fault [s]
+  double max_frame_age = 0.08;              // frame older than this -> fault [s]
   double max_rms_mm = 2.0;                  // higher RMS error -> implausible pose [mm]
   double max_jump = 0.03;                   // tip moving more than this between frames [m]
 };
