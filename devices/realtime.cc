@@ -29,6 +29,7 @@ namespace tendril::devices {
 namespace {
 
 #if defined(__linux__)
+#if !defined(TENDRIL_SANITIZED)
 bool HasIpcLock() {
   __user_cap_header_struct header{};
   header.version = _LINUX_CAPABILITY_VERSION_3;
@@ -36,6 +37,7 @@ bool HasIpcLock() {
   if (syscall(SYS_capget, &header, data) != 0) return false;
   return (data[CAP_IPC_LOCK / 32].effective & (1u << (CAP_IPC_LOCK % 32))) != 0;
 }
+#endif
 
 bool TryLockMemory(std::string* why) {
 #if defined(TENDRIL_SANITIZED)
