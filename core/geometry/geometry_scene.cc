@@ -188,6 +188,39 @@ void GeometryScene::Commit() {
   dirty_ = false;
 }
 
+namespace {
+
+// Depth-first over `bvh`, the nearer child first so that the best pair is found early and prunes
+// the rest: `bound(node)` is a lower bound of the distance inside a node, a node whose bound is
+// not below `cutoff()` (read at every visit: leaves lower it) is skipped, and `leaf(item)` sees
+// every item of the leaves reached. `stack` holds 2 Bvh::kMaxDepth entries; nothing allocates.
+template <typename Bound, typename Cutoff, typename Leaf>
+void VisitNearestFirst(const Bvh& bvh, GeometryScratch::Entry* stack, const Bound& bound,
+                       const Cutoff& cutoff, const Leaf& leaf) {
+  int top = 0;
+  stack[top++] = {bvh.root(), bound(bvh.root())};
+  while (top > 0) {
+    const GeometryScratch::Entry e = stack[--top];
+    if (e.bound >= cutoff()) continue;
+    const Bvh::Node& n = bvh.node(e.node);
+    if (n.left < 0) {
+      for (int k = 0; k < n.count; ++k) leaf(bvh.item(n.first + k));
+      continue;
+    }
+    const double bl = bound(n.left);
+    const double br = bound(n.right);
+    if (bl <= br) {
+      stack[top++] = {n.right, br};
+      stack[top++] = {n.left, bl};
+    } else {
+      stack[top++] = {n.left, bl};
+      stack[top++] = {n.right, br};
+    }
+  }
+}
+
+}  // namespace
+
 bool GeometryScene::MeshDistance(const Obstacle& o, int id, const Arc& world_arc, double stop,
                                  GeometryScratch* s, bool broad_phase, GeometryHit* hit) const {
   const TriangleMesh& mesh = *o.mesh;
@@ -213,27 +246,8 @@ bool GeometryScene::MeshDistance(const Obstacle& o, int id, const Arc& world_arc
     auto bound = [&](int node) {
       return ArcBoxTightBound(s->local, bvh.node(node).box, stop - kArcTolerance);
     };
-    int top = 0;
-    s->inner[top++] = {bvh.root(), bound(bvh.root())};
-    while (top > 0) {
-      const GeometryScratch::Entry e = s->inner[--top];
-      if (e.bound >= stop - kArcTolerance) continue;
-      const Bvh::Node& n = bvh.node(e.node);
-      if (n.left < 0) {
-        for (int k = 0; k < n.count; ++k) try_triangle(bvh.item(n.first + k));
-        continue;
-      }
-      const double bl = bound(n.left);
-      const double br = bound(n.right);
-      // Nearer child on top, so that the best pair is found early and prunes the rest.
-      if (bl <= br) {
-        s->inner[top++] = {n.right, br};
-        s->inner[top++] = {n.left, bl};
-      } else {
-        s->inner[top++] = {n.left, bl};
-        s->inner[top++] = {n.right, br};
-      }
-    }
+    VisitNearestFirst(
+        bvh, s->inner, bound, [&] { return stop - kArcTolerance; }, try_triangle);
   }
   if (best_t < 0) return false;
   // Back to the world frame.
@@ -265,26 +279,8 @@ bool GeometryScene::PointSetDistance(const Obstacle& o, int id, const Arc& arc,
     const Bvh& bvh = ps.bvh();
     // The balls suffice here: a point's exact distance costs about as much as a tighter bound.
     auto bound = [&](int node) { return ArcBoxLowerBound(sampling, bvh.node(node).box); };
-    int top = 0;
-    s->inner[top++] = {bvh.root(), bound(bvh.root())};
-    while (top > 0) {
-      const GeometryScratch::Entry e = s->inner[--top];
-      if (e.bound >= stop) continue;
-      const Bvh::Node& n = bvh.node(e.node);
-      if (n.left < 0) {
-        for (int k = 0; k < n.count; ++k) try_point(bvh.item(n.first + k));
-        continue;
-      }
-      const double bl = bound(n.left);
-      const double br = bound(n.right);
-      if (bl <= br) {
-        s->inner[top++] = {n.right, br};
-        s->inner[top++] = {n.left, bl};
-      } else {
-        s->inner[top++] = {n.left, bl};
-        s->inner[top++] = {n.right, br};
-      }
-    }
+    VisitNearestFirst(
+        bvh, s->inner, bound, [&] { return stop; }, try_point);
   }
   if (best_i < 0) return false;
   *hit = MakeHit(arc, id, best_i, best);
