@@ -4,7 +4,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -17,14 +16,11 @@
 #include "app/cli/recording_load.h"
 #include "app/gui/gui_context.h"
 #include "app/headless/headless_renderer.h"
-#include "app/headless/plot_render.h"
 #include "app/replay/gui_replay.h"
 #include "app/replay/replay_timeline.h"
 #include "app/scene/scene_builder.h"
 #include "core/base/config_error.h"
 #include "core/base/json_writer.h"
-#include "core/loop/simulation.h"
-#include "core/record/figures.h"
 #include "core/record/recording.h"
 #include "core/record/replay_verify.h"
 #include "core/world/scenario.h"
