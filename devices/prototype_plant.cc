@@ -71,12 +71,14 @@ void PrototypePlant::Stop() {
   started_ = false;
 }
 
-void PrototypePlant::Latch(PlantFault fault, const std::string& detail, double now) {
+void PrototypePlant::Latch(PlantFault fault, const std::string& detail, double now,
+                           double last_good_s) {
   // Called with mu_ held.
   PlantEvent e;
   e.fault = fault;
   e.detail = detail;
   e.detected_at_s = now;
+  e.last_good_s = last_good_s;
   fault_cleared_after_s_ = now;
   if (!held_) {
     held_ = true;
@@ -115,11 +117,11 @@ void PrototypePlant::Monitor() {
       std::snprintf(buf, sizeof buf,
                     "tracker: no new valid frame for %.0f ms (frame counter stuck at %u)",
                     age * 1000, t.frame);
-      Latch(PlantFault::kTrackerStale, buf, now);
+      Latch(PlantFault::kTrackerStale, buf, now, t.pose_at_s);
     } else {
       std::snprintf(buf, sizeof buf, "tracker: no reply for %.0f ms%s", age * 1000,
                     t.connected ? "" : " (link down, reconnecting)");
-      Latch(PlantFault::kTrackerLost, buf, now);
+      Latch(PlantFault::kTrackerLost, buf, now, t.pose_at_s);
     }
   }
   if (held_ && hold_event_ >= 0 && events_[hold_event_].hold_at_s < 0 && d.zero_since_s >= 0) {

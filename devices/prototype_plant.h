@@ -34,6 +34,10 @@ struct PlantEvent {
   std::string detail;
   double detected_at_s = 0;  // plant clock
   double hold_at_s = -1;     // velocities reached zero (-1: not yet)
+  // The last good input of the link that faulted (the newest accepted tracker frame for a
+  // stale or lost tracker; -1 where the fault is a report, not an absence). The fault table's
+  // 100 ms run from here (docs/DEVICES.md, "Timing budget").
+  double last_good_s = -1;
   bool caused_hold = false;  // the first event of a HOLD; later ones happened while held
 };
 
@@ -85,7 +89,7 @@ class PrototypePlant : public Plant {
  private:
   // Collects link events and checks the frame-age watchdog; latches HOLD.
   void Monitor();
-  void Latch(PlantFault fault, const std::string& detail, double now);
+  void Latch(PlantFault fault, const std::string& detail, double now, double last_good_s = -1);
 
   const RobotModel model_;
   const PrototypePlantOptions options_;

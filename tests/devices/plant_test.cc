@@ -113,7 +113,11 @@ TEST_P(DevicesPlantThreaded, FaultHoldsAndOnlyRearmResumes) {
   const PlantEvent* e = rig.HoldEvent();
   ASSERT_NE(e, nullptr);
   EXPECT_EQ(e->fault, fc.expected) << e->detail;
-  const double detect_ms = (e->detected_at_s - injected) * 1000;
+  // The budget runs from the last good input: a frame already on the line when the fault was
+  // set arrives good, and the link's silence starts after it.
+  const double reference = std::max(injected, e->last_good_s);
+  EXPECT_LE(reference - injected, 0.05) << "the last good frame came long after the injection";
+  const double detect_ms = (e->detected_at_s - reference) * 1000;
   const double hold_ms = (e->hold_at_s - e->detected_at_s) * 1000;
   EXPECT_LE(detect_ms, 100.0) << e->detail;
   EXPECT_GE(e->hold_at_s, 0.0);
