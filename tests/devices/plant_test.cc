@@ -11,6 +11,7 @@
 
 #include "devices/emulator/prototype_emulator.h"
 #include "devices/prototype_plant.h"
+#include "tests/devices/wall_clock.h"
 
 namespace tendril {
 namespace {
@@ -119,9 +120,9 @@ TEST_P(DevicesPlantThreaded, FaultHoldsAndOnlyRearmResumes) {
   EXPECT_LE(reference - injected, 0.05) << "the last good frame came long after the injection";
   const double detect_ms = (e->detected_at_s - reference) * 1000;
   const double hold_ms = (e->hold_at_s - e->detected_at_s) * 1000;
-  EXPECT_LE(detect_ms, 100.0) << e->detail;
+  EXPECT_BUDGET(EXPECT_LE(detect_ms, 100.0) << e->detail);
   EXPECT_GE(e->hold_at_s, 0.0);
-  EXPECT_LE(hold_ms, 100.0);
+  EXPECT_BUDGET(EXPECT_LE(hold_ms, 100.0));
 
   // No motion after HOLD, though the planner still asks for it. Also when the drives stopped
   // answering: their quick stops go out at once (each reply awaited 5 ms, not a full timeout),
@@ -249,7 +250,7 @@ TEST(DevicesPlantSafetyThreaded, PlannerStallRampsToZero) {
   EXPECT_EQ(events[0].fault, PlantFault::kBadCommand) << events[0].detail;
   // 100 ms without a command, found at the end of the drive period then running: a paced line
   // takes about 25 ms for three drives (docs/DEVICES.md, Timing).
-  EXPECT_LE(events[0].detected_at_s - stall_start, 0.135);
+  EXPECT_BUDGET(EXPECT_LE(events[0].detected_at_s - stall_start, 0.135));
   const Vec3 l = rig.Tendons();
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   EXPECT_LT((rig.Tendons() - l).norm(), 2e-5);

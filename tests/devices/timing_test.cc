@@ -13,6 +13,7 @@
 
 #include "devices/emulator/prototype_emulator.h"
 #include "devices/prototype_plant.h"
+#include "tests/devices/wall_clock.h"
 
 namespace tendril {
 namespace {
@@ -134,7 +135,7 @@ TEST(DevicesTimingThreaded, SilenceOf60msHoldsWithin100msAndStopsEveryDrive) {
   const devices::PlantEvent& e = events.front();
   EXPECT_EQ(e.fault, PlantFault::kDriveTimeout) << e.detail;
   ASSERT_GE(e.hold_at_s, 0.0) << e.detail;
-  EXPECT_LE(e.hold_at_s - last_good_bound, 0.1) << e.detail;
+  EXPECT_BUDGET(EXPECT_LE(e.hold_at_s - last_good_bound, 0.1) << e.detail);
   for (int i = 0; i < 3; ++i) EXPECT_EQ(rig.emu().epos().applied_rpm(i), 0.0) << "drive " << i;
   const Vec3 l = rig.emu().arm().Sample().tendons;
   rig.Swing(0.15);
@@ -156,7 +157,7 @@ TEST(DevicesTimingThreaded, SilenceOf30msIsCountedNotHeld) {
   rig.Swing(0.03);
   rig.emu().SetFault(EmulatorFault::kMotorSilence, false);
   rig.Swing(0.3);
-  EXPECT_FALSE(rig.plant().held()) << rig.Why();
+  EXPECT_BUDGET(EXPECT_FALSE(rig.plant().held()) << rig.Why());
   EXPECT_GT(rig.plant().stats().drive_lost_replies, 0u);
 }
 
