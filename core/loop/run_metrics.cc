@@ -82,16 +82,11 @@ void RunMetrics::Add(const VecQ& q, const KinematicsWorkspace& kin, const Vec3& 
   }
   prev_q_ = q;
   history_ = std::min(history_ + 1, 3);
-  cycle_us_.push_back(cycle_us);
+  cycle_us_.Add(cycle_us);
 }
 
 double RunMetrics::TendonJerkRms() const {
   return jerk_n_ > 0 ? std::sqrt(jerk_sq_ / jerk_n_) : 0.0;
-}
-
-CycleTimeStats RunMetrics::CycleTimes() const {
-  std::vector<double> copy = cycle_us_;
-  return SummarizeCycleTimes(&copy);
 }
 
 }  // namespace tendril

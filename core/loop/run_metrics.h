@@ -4,6 +4,7 @@
 
 #include <vector>
 
+#include "core/loop/cycle_time_histogram.h"
 #include "core/model/kinematics.h"
 #include "core/model/robot_model.h"
 #include "core/planner/planner.h"
@@ -23,16 +24,12 @@ BodyDistance BodyObstacleDistance(const RobotModel& model, const KinematicsWorks
 // Largest |l - L| / (zeta L) over all tendons of q (> 1 is beyond the limit).
 double MaxTendonStrain(const RobotModel& model, const VecQ& q);
 
-struct CycleTimeStats {
-  double median_us = 0, p99_us = 0, max_us = 0;
-};
 // Order statistics of `samples_us` (reorders it).
 CycleTimeStats SummarizeCycleTimes(std::vector<double>* samples_us);
 
 class RunMetrics {
  public:
   explicit RunMetrics(const RobotModel& model) : model_(model) {}
-  void Reserve(long long cycles) { cycle_us_.reserve(static_cast<size_t>(cycles)); }
   // Accounts one cycle after the plant moved; `q` is the new state, `kin` its kinematics.
   void Add(const VecQ& q, const KinematicsWorkspace& kin, const Vec3& tip, const Vec3& target,
            const Obstacle* obstacles, int num_obstacles, double dt, double cycle_us);
@@ -48,7 +45,7 @@ class RunMetrics {
   long long limit_violations = 0;  // cycles with any tendon at or beyond (1 +- zeta) L
   double base_travel = 0;
   double TendonJerkRms() const;
-  CycleTimeStats CycleTimes() const;
+  CycleTimeStats CycleTimes() const { return cycle_us_.Summary(); }
 
  private:
   const RobotModel& model_;
@@ -57,7 +54,7 @@ class RunMetrics {
   int history_ = 0;
   double jerk_sq_ = 0;
   long long jerk_n_ = 0;
-  std::vector<double> cycle_us_;
+  CycleTimeHistogram cycle_us_;  // constant memory, whatever the run's length
 };
 
 }  // namespace tendril

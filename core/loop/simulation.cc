@@ -18,7 +18,6 @@ Simulation::Simulation(const Scenario& scenario, std::unique_ptr<Plant> plant)
       metrics_(scenario_.robot),
       command_(VecQ::Zero(scenario_.robot.dof())) {
   reading_.q = scenario.initial_q;
-  metrics_.Reserve(TotalCycles() + 1);
   faults_.reserve(64);
   UpdateWorld();
 }
