@@ -59,6 +59,9 @@ struct LinkStats {
   double drive_max_state_age_ms = 0;
   // The newest of the three drives' last complete exchanges (plant clock, -1: none) [s].
   double drive_newest_fresh_s = -1;
+  // The age of the oldest drive's state when the stats were taken (-1: none yet) [ms]; HOLD at
+  // drives.stale_limit (docs/DEVICES.md, Timing).
+  double drive_state_age_ms = -1;
 };
 
 class PrototypePlant : public Plant {

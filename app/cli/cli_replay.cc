@@ -48,6 +48,27 @@ bool HaveDisplay() {
   return (x && *x) || (wl && *wl);
 }
 
+// The device links' last recorded counts (docs/DEVICES.md, Timing): null for a simulated run.
+void WriteLinkInfo(JsonWriter& w, const Recording& rec) {
+  w.Field("link_records", rec.links.size());
+  w.Key("link");
+  if (rec.links.empty()) {
+    w.Null();
+    return;
+  }
+  const RecordedLink& l = rec.links.back();
+  w.BeginObject().Field("at_s", l.time).Field("cycle", l.cycle_index);
+  w.Field("drive_late_replies", l.drive_late_replies);
+  w.Field("drive_lost_replies", l.drive_lost_replies);
+  w.Field("drive_missed_exchanges", l.drive_missed_exchanges);
+  w.Field("drive_retried_exchanges", l.drive_retried_exchanges);
+  w.Field("drive_max_state_age_ms", l.drive_max_state_age_ms);
+  w.Field("tracker_late_replies", l.tracker_late_replies);
+  w.Field("tracker_lost_replies", l.tracker_lost_replies);
+  w.Field("tracker_frames", l.tracker_frames).Field("motor_commands", l.motor_commands);
+  w.EndObject();
+}
+
 void PrintInfo(const Recording& rec, const std::vector<Scenario>& scenarios) {
   // Simulated time: one step of its scenario's dt per cycle (the clock restarts at a load).
   double duration = 0;
@@ -80,6 +101,7 @@ void PrintInfo(const Recording& rec, const std::vector<Scenario>& scenarios) {
     w.EndObject();
   }
   w.EndArray();
+  WriteLinkInfo(w, rec);
   w.EndObject();
 }
 

@@ -15,6 +15,7 @@
 #include "app/cli/commands.h"
 #include "app/cli/run_summary.h"
 #include "app/headless/sim_frames.h"
+#include "app/plant/link_record.h"
 #include "app/plant/plant_session.h"
 #include "core/base/config_error.h"
 #include "core/loop/simulation.h"
@@ -194,6 +195,7 @@ struct RunOutputs {
   std::unique_ptr<SimFrameRecorder> frames;
   double next_frame = 0;  // the first frame shows the first cycle
   int frame_index = 0;
+  LinkRecorder links;  // device plants: the link counts into the recording
 };
 
 bool OpenRunOutputs(const RunOptions& opt, RunOutputs* out, int* rc) {
@@ -278,6 +280,7 @@ bool RunCycles(const RunOptions& opt, const Scenario& sc, PlantSession* session,
     session->AfterStep(*sim);
     if (out->csv.is_open()) WriteCsvRow(out->csv, *sim);
     recorder->WriteCycle(*sim);
+    out->links.AfterCycle(session->device(), sim->time(), recorder);
     if (out->frames) {
       out->frames->Observe(*sim);
       if (sim->time() + 1e-9 >= out->next_frame || c + 1 == total) {
@@ -313,6 +316,7 @@ int RunScenario(const RunOptions& opt) {
     return kExitUsage;
   }
   if (!RunCycles(opt, sc, &session, &sim, &recorder, &out)) return kExitFault;
+  out.links.Final(session.device(), sim.time(), &recorder);
   sim.Stop();
   session.Close();
   recorder.Close();

@@ -82,10 +82,9 @@ void GuiPanels::DrawRunBar(const Snapshot& s, PanelActions* out) {
                        : s.paused ? ImVec4(1, 0.85f, 0.3f, 1)
                                   : ImVec4(0.4f, 1, 0.5f, 1);
   ImGui::TextColored(color, "%s  t = %.2f s", state, s.time_s);
-  if (s.holding && !s.events.empty()) {
+  if (s.holding && s.hold.fault[0]) {
     ImGui::SameLine();
-    ImGui::TextColored(ImVec4(1, 0.5f, 0.4f, 1), "HOLD: %s %s", s.events.back().name.c_str(),
-                       s.events.back().detail.c_str());
+    ImGui::TextColored(ImVec4(1, 0.5f, 0.4f, 1), "HOLD: %s %s", s.hold.fault, s.hold.detail);
   }
   if (!status_.empty()) {
     ImGui::SameLine();
@@ -104,7 +103,17 @@ void GuiPanels::DrawControls(const Snapshot& s, WorldEdit* world, Interaction* i
   if (ImGui::CollapsingHeader("World", ImGuiTreeNodeFlags_DefaultOpen)) {
     DrawWorld(s, world, interaction, out);
   }
-  if (ImGui::CollapsingHeader("Plant")) DrawPlant(s, out);
+  // A fault's HOLD opens the Plant panel and scrolls to it (not for the operator's own HOLD): it
+  // says why and how to re-arm.
+  const bool fault_hold =
+      s.holding && s.hold.fault[0] && std::strcmp(s.hold.fault, "operator-hold") != 0;
+  const bool hold_began = fault_hold && !was_fault_hold_;
+  was_fault_hold_ = fault_hold;
+  if (hold_began) ImGui::SetNextItemOpen(true);
+  if (ImGui::CollapsingHeader("Plant")) {
+    if (hold_began) ImGui::SetScrollHereY(0.0f);  // the panel at the top of the window
+    DrawPlant(s, out);
+  }
   if (ImGui::CollapsingHeader("View")) DrawViewPanel(vis, out);
   ImGui::End();
 }
@@ -112,16 +121,8 @@ void GuiPanels::DrawControls(const Snapshot& s, WorldEdit* world, Interaction* i
 void GuiPanels::DrawPlant(const Snapshot& s, PanelActions* out) {
   ImGui::Text("plant: %s%s%s", s.plant.c_str(), s.plant_devices.empty() ? "" : "  ",
               s.plant_devices.c_str());
-  if (s.plant != "sim" && s.plant_time_s > 0) {
-    ImGui::Text("tracker %lld frames (%.1f Hz)  CRC errors %lld", s.tracker_frames,
-                s.tracker_frames / s.plant_time_s, s.crc_errors);
-    ImGui::Text("drives %lld commands (%.0f Hz)  reconnects %lld", s.motor_commands,
-                s.motor_commands / s.plant_time_s, s.reconnects);
-    ImGui::Text("latency: drive exchange %.2f ms (max %.2f)  tracker pose age %.1f ms",
-                s.drive_exchange_ms, s.drive_exchange_max_ms, s.tracker_age_ms);
-    Tip("Drive exchange: setpoint, encoder and statusword of all three drives in one control "
-        "period. Pose age: time since the newest tracker frame arrived.");
-  }
+  if (s.plant != "sim" && s.plant_time_s > 0) DrawLink(s);
+  DrawHoldReason(s);
   ImGui::TextDisabled("Switches only at rest: HOLD, let it stop, switch, re-arm.");
   if (ImGui::Button("Simulated")) out->plant = "sim";
   ImGui::SameLine();
@@ -137,10 +138,62 @@ void GuiPanels::DrawPlant(const Snapshot& s, PanelActions* out) {
     out->plant_tracker = tracker_dev_;
     out->plant_motors = motors_dev_;
   }
-  ImGui::Text("%s", s.holding ? "HOLD: re-arm to move" : "armed");
   for (auto it = s.events.rbegin(); it != s.events.rend(); ++it) {
     if (it->name == "plant" || it->name == "plant-switch") {
       ImGui::TextWrapped("%.2f s  %s", it->time_s, it->detail.c_str());
+      break;
+    }
+  }
+}
+
+// Counts and ages of the device links against their budget (docs/DEVICES.md, Timing).
+void GuiPanels::DrawLink(const Snapshot& s) {
+  ImGui::Text("tracker %lld frames (%.1f Hz)  CRC errors %lld", s.tracker_frames,
+              s.tracker_frames / s.plant_time_s, s.crc_errors);
+  ImGui::Text("drives %lld commands (%.0f Hz)  reconnects %lld", s.motor_commands,
+              s.motor_commands / s.plant_time_s, s.reconnects);
+  ImGui::Text("drive replies: late %lld  lost %lld  skipped %lld", s.drive_late_replies,
+              s.drive_lost_replies, s.drive_missed_exchanges);
+  Tip("Late: the reply came after drives.reply_timeout and was discarded. Lost: no reply\n"
+      "within the late window. Either skips that drive's exchange for one period; HOLD comes\n"
+      "only when a drive's state gets older than drives.stale_limit.");
+  ImGui::Text("tracker replies: late %lld  lost %lld", s.tracker_late_replies,
+              s.tracker_lost_replies);
+  Tip("Late: a BX reply slower than 30 ms. Lost: a poll without reply.");
+  // Near the limit in orange; not while held, when the stopped drives are not all read.
+  const bool drive_old = !s.holding && s.drive_state_age_ms > 0.75 * s.drive_stale_limit_ms;
+  const ImVec4 warn(1, 0.7f, 0.3f, 1), normal = ImGui::GetStyleColorVec4(ImGuiCol_Text);
+  ImGui::TextColored(drive_old ? warn : normal, "drive state age %.0f ms  max %.0f  HOLD %.0f",
+                     s.drive_state_age_ms, s.drive_max_state_age_ms, s.drive_stale_limit_ms);
+  Tip("Age of the oldest of the three drives' last complete exchange; max: the oldest seen\n"
+      "while armed; HOLD: drives.stale_limit in the robot file [ms].");
+  ImGui::Text("tracker frame age %.1f ms", s.tracker_age_ms);
+  Tip("Time since the newest accepted tracker frame (HOLD at tracker.max_frame_age).");
+  ImGui::Text("drive exchange %.1f ms (max %.1f)", s.drive_exchange_ms, s.drive_exchange_max_ms);
+  Tip("Setpoint, encoder and statusword of all three drives in one drive period.");
+}
+
+// While held: the fault that latched the HOLD, when it was seen, and how to leave it.
+void GuiPanels::DrawHoldReason(const Snapshot& s) {
+  if (!s.holding) {
+    ImGui::TextColored(ImVec4(0.4f, 1, 0.5f, 1), "armed");
+    return;
+  }
+  const ImVec4 red(1, 0.45f, 0.4f, 1);
+  if (s.hold.fault[0]) {
+    ImGui::TextColored(red, "HOLD: %s at t = %.2f s", s.hold.fault, s.hold.detected_s);
+    Tip("The fault that latched the HOLD and when the planner saw it (simulated time).");
+    ImGui::TextWrapped("%s", s.hold.detail);
+  } else {
+    ImGui::TextColored(red, "HOLD");
+  }
+  ImGui::TextWrapped("To re-arm: %s", RearmHint(s.hold.fault));
+  // A refused re-arm says what is still wrong.
+  for (auto it = s.events.rbegin(); it != s.events.rend(); ++it) {
+    if (it->time_s < s.hold.detected_s) break;
+    if (it->name == "rearm") {
+      ImGui::TextColored(ImVec4(1, 0.7f, 0.3f, 1), "%.2f s  re-arm %s", it->time_s,
+                         it->detail.c_str());
       break;
     }
   }

@@ -67,12 +67,15 @@ class GuiPanels {
   void DrawPlanner(const Snapshot& s, PanelActions* out);
   void DrawWorld(const Snapshot& s, WorldEdit* world, Interaction* interaction, PanelActions* out);
   void DrawPlant(const Snapshot& s, PanelActions* out);
+  void DrawLink(const Snapshot& s);
+  void DrawHoldReason(const Snapshot& s);
 
   std::vector<std::string> scenarios_;
   int scenario_index_ = 0;
   char load_path_[256] = "";
   char save_path_[256] = "";
   char tracker_dev_[128] = "/dev/ttyUSB0";
+  bool was_fault_hold_ = false;  // the Plant panel opens when a fault's HOLD begins
   char motors_dev_[128] = "/dev/ttyUSB1";
   PlannerParams params_;
   uint64_t params_seen_snapshot_ = 0;

@@ -142,6 +142,28 @@ void WriteEventsAndScreenshots(JsonWriter& w, const SessionRecord& rec) {
   w.EndArray();
 }
 
+// The device links' budget and why the system holds, as the Plant panel shows them
+// (docs/DEVICES.md, Timing).
+void WriteLinkAndHold(JsonWriter& w, const SessionRecord& rec) {
+  const Snapshot& s = *rec.snapshot;
+  w.Key("link").BeginObject();
+  w.Field("tracker_frames", s.tracker_frames).Field("motor_commands", s.motor_commands);
+  w.Field("drive_late_replies", s.drive_late_replies);
+  w.Field("drive_lost_replies", s.drive_lost_replies);
+  w.Field("drive_missed_exchanges", s.drive_missed_exchanges);
+  w.Field("tracker_late_replies", s.tracker_late_replies);
+  w.Field("tracker_lost_replies", s.tracker_lost_replies);
+  w.Field("tracker_frame_age_ms", s.tracker_age_ms);
+  w.Field("drive_state_age_ms", s.drive_state_age_ms);
+  w.Field("drive_max_state_age_ms", s.drive_max_state_age_ms);
+  w.EndObject();
+  w.Key("hold").BeginObject();
+  w.Field("fault", std::string(s.hold.fault)).Field("detail", std::string(s.hold.detail));
+  w.Field("detected_s", s.hold.detected_s);
+  w.Field("rearm_hint", std::string(s.holding ? RearmHint(s.hold.fault) : ""));
+  w.EndObject();
+}
+
 }  // namespace
 
 bool WriteSessionRecord(const std::string& path, const SessionRecord& rec, std::string* error) {
@@ -156,6 +178,7 @@ bool WriteSessionRecord(const std::string& path, const SessionRecord& rec, std::
   WriteWorldAndArm(w, rec);
   WriteDrops(w, rec);
   WriteTiming(w, rec);
+  WriteLinkAndHold(w, rec);
   WriteEventsAndScreenshots(w, rec);
   w.EndObject();
   os << "\n";

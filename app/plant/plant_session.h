@@ -48,6 +48,8 @@ class PlantSession {
   void WriteFields(JsonWriter& w) const;
   // Operator re-arms played by --rearm-after that succeeded.
   int rearms() const { return rearms_; }
+  // The device plant (null for the simulated plant).
+  const devices::PrototypePlant* device() const { return device_; }
 
  private:
   enum class Kind { kSim, kEmulator, kPrototype };

@@ -5,11 +5,17 @@
 #include <cstdio>
 
 #include "app/worker/worker_loop.h"
+#include "devices/prototype_plant.h"
 
 namespace tendril::app {
 namespace {
 
 using Clock = LoopStats::Clock;
+
+// The device plant `sim` drives (null for the simulated plant).
+const devices::PrototypePlant* DeviceOf(const Simulation& sim) {
+  return dynamic_cast<const devices::PrototypePlant*>(&sim.plant());
+}
 
 bool HasWork(const WorkerCommand& c) {
   return c.target || c.obstacles || c.params || c.paused || c.steps > 0 || c.reset || c.speed ||
@@ -92,6 +98,7 @@ bool PlannerWorker::Start(std::string* error) {
 void PlannerWorker::Stop() {
   stop_.store(true);
   if (thread_.joinable()) thread_.join();
+  if (sim_) link_recorder_.Final(DeviceOf(*sim_), sim_->time(), &recorder_);
   if (sim_) sim_->Stop();
   plant_.Close();
   recorder_.Close();
@@ -176,6 +183,7 @@ void PlannerWorker::ApplyCommand(WorkerCommand* cmd) {
       next.initial_q = initial_.initial_q;
       next.planner = sim_->params();
     }
+    link_recorder_.Final(DeviceOf(*sim_), sim_->time(), &recorder_);
     sim_->Stop();
     sim_ = std::make_unique<Simulation>(next);
     plant_.Close();  // a restart runs on the simulated plant
@@ -213,7 +221,10 @@ void PlannerWorker::ApplyCommand(WorkerCommand* cmd) {
   pending_steps_ += cmd->steps;
   if (cmd->speed) speed_ = std::clamp(*cmd->speed, 0.05, 4.0);
   if (cmd->hold) sim_->Hold("operator-hold", "HOLD / e-stop pressed by the operator");
-  if (cmd->plant) Event("plant", plant_.Switch(sim_.get(), *cmd));
+  if (cmd->plant) {
+    link_recorder_.Final(DeviceOf(*sim_), sim_->time(), &recorder_);  // the old plant's last counts
+    Event("plant", plant_.Switch(sim_.get(), *cmd));
+  }
   if (cmd->rearm) {
     const std::string rearmed = plant_.Rearm(sim_.get());
     if (!rearmed.empty()) Event("rearm", rearmed);
@@ -288,14 +299,17 @@ void PlannerWorker::StepSimulation() {
     }
     sim_->Step();
     recorder_.WriteCycle(*sim_);
+    link_recorder_.AfterCycle(DeviceOf(*sim_), sim_->time(), &recorder_);
   }
   // Faults the simulation raised (HOLD causes) become events.
   const std::vector<FaultEvent>& faults = sim_->faults();
   for (; faults_seen_ < faults.size(); ++faults_seen_) {
+    hold_.Set(faults[faults_seen_]);  // the simulation logs a fault only when it starts a HOLD
     events_.push_back(faults[faults_seen_]);
     ++events_seq_;
     if (static_cast<int>(events_.size()) > options_.max_events) events_.erase(events_.begin());
   }
+  if (!sim_->holding() && hold_.fault[0]) hold_.Clear();  // re-armed
 }
 
 void PlannerWorker::Event(const std::string& name, const std::string& detail) {

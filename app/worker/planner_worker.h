@@ -12,6 +12,7 @@
 #include <mutex>
 #include <thread>
 
+#include "app/plant/link_record.h"
 #include "app/worker/loop_stats.h"
 #include "app/worker/snapshot_pool.h"
 #include "app/worker/worker_plant.h"
@@ -97,6 +98,7 @@ class PlannerWorker {
   std::vector<FaultEvent> events_;
   uint64_t events_seq_ = 0;  // changes with events_
   size_t faults_seen_ = 0;
+  HoldReason hold_;  // the fault that latched the current HOLD
   LoopStats stats_;
   bool realtime_ = false;  // SCHED_FIFO granted
   bool memory_locked_ = false;
@@ -114,7 +116,8 @@ class PlannerWorker {
 
   KinematicsWorkspace snapshot_kin_;  // the snapshot's kinematics pass
   RecordingWriter recorder_;
-  WorkerPlant plant_;  // worker thread only (opened in Start, closed in Stop)
+  LinkRecorder link_recorder_;  // device plants: their link counts into the recording
+  WorkerPlant plant_;           // worker thread only (opened in Start, closed in Stop)
 
   std::atomic<bool> stop_{false};
   std::thread thread_;

@@ -116,6 +116,11 @@ void PlannerWorker::FillPlant(Snapshot* s) const {
   s->drive_exchange_ms = s->drive_exchange_max_ms = 0;
   s->tracker_age_ms = -1;
   s->plant_time_s = 0;
+  s->drive_late_replies = s->drive_lost_replies = s->drive_missed_exchanges = 0;
+  s->tracker_late_replies = s->tracker_lost_replies = 0;
+  s->drive_state_age_ms = -1;
+  s->drive_max_state_age_ms = 0;
+  s->drive_stale_limit_ms = sim.robot().drives.stale_limit * 1e3;
   if (const auto* device = dynamic_cast<const devices::PrototypePlant*>(&sim.plant())) {
     const devices::LinkStats st = device->stats();
     s->tracker_frames = static_cast<long long>(st.tracker_frames);
@@ -125,12 +130,20 @@ void PlannerWorker::FillPlant(Snapshot* s) const {
     s->drive_exchange_ms = st.drive_exchange_ms;
     s->drive_exchange_max_ms = st.drive_exchange_max_ms;
     s->tracker_age_ms = st.tracker_age_ms;
+    s->drive_late_replies = static_cast<long long>(st.drive_late_replies);
+    s->drive_lost_replies = static_cast<long long>(st.drive_lost_replies);
+    s->drive_missed_exchanges = static_cast<long long>(st.drive_missed_exchanges);
+    s->tracker_late_replies = static_cast<long long>(st.tracker_late_replies);
+    s->tracker_lost_replies = static_cast<long long>(st.tracker_lost_replies);
+    s->drive_state_age_ms = st.drive_state_age_ms;
+    s->drive_max_state_age_ms = st.drive_max_state_age_ms;
     s->plant_time_s = device->Now();
   }
 }
 
 void PlannerWorker::FillStatus(Snapshot* s) const {
   s->holding = sim_->holding();
+  s->hold = hold_;  // fixed buffers: a copy, no allocation
   s->paused = paused_;
   s->speed = speed_;
   if (s->events_seq != events_seq_ || s->events.size() != events_.size()) {

@@ -80,6 +80,18 @@ struct WorkerTiming {
   long long lock_misses = 0;            // sync points the worker skipped (the UI held the lock)
 };
 
+// Why the system holds, in fixed buffers so that a publication copies it without allocating
+// (docs/ARCHITECTURE.md, Threads): the fault that latched the HOLD as the simulation logged it.
+struct HoldReason {
+  char fault[32] = "";  // "" when not holding, or held without a fault (a plant switch)
+  char detail[192] = "";
+  double detected_s = -1;  // simulated time the planner saw it [s]
+  void Set(const FaultEvent& e);
+  void Clear();
+};
+// What the operator does to leave a HOLD caused by `fault` (docs/DEVICES.md, Fault table).
+const char* RearmHint(const char* fault);
+
 // Planner -> UI: everything the UI draws, copied out of the simulation at one instant.
 struct Snapshot {
   uint64_t seq = 0;              // increases with every publication
@@ -125,8 +137,15 @@ struct Snapshot {
   long long tracker_frames = 0, crc_errors = 0, motor_commands = 0, reconnects = 0;
   double drive_exchange_ms = 0, drive_exchange_max_ms = 0;  // drive period's bus exchange
   double tracker_age_ms = -1;                               // newest pose's age (-1: none)
+  // The timing budget per link (docs/DEVICES.md, Timing): replies after the reply timeout and
+  // requests never answered, drive exchanges skipped; the oldest drive's state now (-1: none)
+  // and the oldest seen while not held, and the HOLD limit on it [ms].
+  long long drive_late_replies = 0, drive_lost_replies = 0, drive_missed_exchanges = 0;
+  long long tracker_late_replies = 0, tracker_lost_replies = 0;
+  double drive_state_age_ms = -1, drive_max_state_age_ms = 0, drive_stale_limit_ms = 0;
   double plant_time_s = 0;
   bool holding = false;
+  HoldReason hold;  // while holding
   bool paused = false;
   double speed = 1;
   std::vector<FaultEvent> events;  // most recent last (HOLD causes and operator actions)

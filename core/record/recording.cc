@@ -4,6 +4,7 @@
 #include <array>
 #include <cerrno>
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <sstream>
 
@@ -18,6 +19,7 @@ constexpr unsigned char kCycleRecord = 1;
 constexpr unsigned char kEventRecord = 2;
 constexpr unsigned char kScenarioRecord = 3;  // version 2
 constexpr unsigned char kParamsRecord = 4;    // version 2
+constexpr unsigned char kLinkRecord = 6;      // version 2, device plants only
 constexpr unsigned kMaxRecordBytes = 1u << 24;
 
 template <typename T>
@@ -225,6 +227,54 @@ void RecordingWriter::WriteParams(double time, const PlannerParams& params) {
   Put<double>(&buf_, time);
   PutString(&buf_, PlannerParamsToYaml(params));
   WriteRecord(kParamsRecord);
+}
+
+namespace {
+
+// RecordedLink's values in file order (RecordingWriter::WriteLink, ReadLink): append only.
+constexpr int kLinkValues = 11;
+void LinkValues(const RecordedLink& l, double v[kLinkValues]) {
+  const double values[kLinkValues] = {static_cast<double>(l.drive_late_replies),
+                                      static_cast<double>(l.drive_lost_replies),
+                                      static_cast<double>(l.drive_missed_exchanges),
+                                      static_cast<double>(l.drive_retried_exchanges),
+                                      static_cast<double>(l.tracker_late_replies),
+                                      static_cast<double>(l.tracker_lost_replies),
+                                      static_cast<double>(l.tracker_frames),
+                                      static_cast<double>(l.motor_commands),
+                                      l.drive_max_state_age_ms,
+                                      l.drive_state_age_ms,
+                                      l.tracker_age_ms};
+  std::copy(values, values + kLinkValues, v);
+}
+
+void SetLinkValue(int i, double x, RecordedLink* l) {
+  long long* counts[] = {&l->drive_late_replies,     &l->drive_lost_replies,
+                         &l->drive_missed_exchanges, &l->drive_retried_exchanges,
+                         &l->tracker_late_replies,   &l->tracker_lost_replies,
+                         &l->tracker_frames,         &l->motor_commands};
+  if (i < 8) {
+    *counts[i] = static_cast<long long>(x);
+  } else if (i == 8) {
+    l->drive_max_state_age_ms = x;
+  } else if (i == 9) {
+    l->drive_state_age_ms = x;
+  } else if (i == 10) {
+    l->tracker_age_ms = x;
+  }
+}
+
+}  // namespace
+
+void RecordingWriter::WriteLink(const RecordedLink& link) {
+  if (!file_) return;
+  buf_.clear();
+  Put<double>(&buf_, link.time);
+  Put<unsigned short>(&buf_, static_cast<unsigned short>(kLinkValues));
+  double v[kLinkValues];
+  LinkValues(link, v);
+  for (double x : v) Put<double>(&buf_, x);
+  WriteRecord(kLinkRecord);
 }
 
 void RecordingWriter::Restarted(const Simulation& sim) {
@@ -454,6 +504,22 @@ bool ReadParams(Cursor* c, const RecordPlace& at, Recording* rec) {
   return true;
 }
 
+// A device link record; values past the ones this build knows are skipped (added later).
+bool ReadLink(Cursor* c, Recording* rec) {
+  RecordedLink link;
+  unsigned short n = 0;
+  if (!(c->Get(&link.time) && c->Get(&n))) return false;
+  for (int i = 0; i < n; ++i) {
+    double x = 0;
+    if (!c->Get(&x) || !std::isfinite(x)) return false;
+    SetLinkValue(i, x, &link);
+  }
+  if (!c->done()) return false;
+  link.cycle_index = rec->cycles.size();
+  rec->links.push_back(link);
+  return true;
+}
+
 // One record's payload by its type; false if malformed or of a type this version lacks.
 bool ReadRecord(unsigned char type, Cursor* c, const RecordPlace& at, Recording* rec) {
   const bool v2 = rec->header.version >= 2;
@@ -461,6 +527,7 @@ bool ReadRecord(unsigned char type, Cursor* c, const RecordPlace& at, Recording*
   if (type == kEventRecord) return ReadEvent(c, rec);
   if (type == kScenarioRecord && v2) return ReadScenario(c, at, rec);
   if (type == kParamsRecord && v2) return ReadParams(c, at, rec);
+  if (type == kLinkRecord && v2) return ReadLink(c, rec);
   return false;
 }
 

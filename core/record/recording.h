@@ -9,8 +9,11 @@
 // Record types: 1 cycle, 2 event, 3 scenario (version 2: the operator loaded another scenario;
 // payload [f64 time][u32 length][the header's YAML minus build], and the cycles after it run
 // under it), 4 planner parameters (version 2: the operator changed them; payload [f64 time]
-// [u32 length][a scenario's `planner:` flow map, every number exact]). Version 1 files have the
-// same layout without scenario and parameter records.
+// [u32 length][a scenario's `planner:` flow map, every number exact]), 6 device link counts
+// (device plants only, once a simulated second and when the plant stops; payload [f64 time]
+// [u16 n][n f64 values in RecordedLink's order], a reader takes the values it knows and skips
+// the rest; see docs/DEVICES.md, Timing). Version 1 files have the same layout without
+// scenario and parameter records.
 #pragma once
 
 #include <atomic>
@@ -60,6 +63,19 @@ struct RecordedEvent {
   size_t cycle_index = 0;  // cycles in the file before this event
 };
 
+// The device links' timing budget at one instant (docs/DEVICES.md, Timing): counts since the
+// plant started, and the ages then.
+struct RecordedLink {
+  double time = 0;  // simulation time [s]
+  long long drive_late_replies = 0, drive_lost_replies = 0, drive_missed_exchanges = 0;
+  long long drive_retried_exchanges = 0, tracker_late_replies = 0, tracker_lost_replies = 0;
+  long long tracker_frames = 0, motor_commands = 0;
+  double drive_max_state_age_ms = 0;  // the oldest drive state seen while armed
+  double drive_state_age_ms = -1;     // the oldest drive state then (-1: none)
+  double tracker_age_ms = -1;         // the newest tracker frame's age then (-1: none)
+  size_t cycle_index = 0;             // cycles in the file before this record
+};
+
 // A scenario a part of the recording ran under: the header's, then one per "load" event.
 struct RecordedScenario {
   size_t first_cycle = 0;  // index in Recording::cycles of the first cycle run under it
@@ -84,6 +100,7 @@ struct Recording {
   std::vector<RecordedCycle> cycles;
   std::vector<RecordedEvent> events;
   std::vector<RecordedParams> params;  // changes within the parts, in file order
+  std::vector<RecordedLink> links;     // device plants only, in file order
   bool truncated = false;  // the file ended inside a record (crash or kill); the rest is intact
   std::string warning;
 
@@ -114,6 +131,9 @@ class RecordingWriter {
   // The planner parameters changed to `params` at simulation time `time` (before the next
   // cycle), exactly as the planner will use them.
   void WriteParams(double time, const PlannerParams& params);
+  // The device links' counts (record type 6); allocates nothing once the record buffer has
+  // grown to a cycle's size, so the worker may call it on its cycle.
+  void WriteLink(const RecordedLink& link);
   // `sim` is a new simulation of the same scenario (a reset): its faults count from its start.
   void Restarted(const Simulation& sim);
   // Pushes buffered records to the OS (done every 100 cycles and on Close).

@@ -369,6 +369,64 @@ TEST(PlannerWorkerTest, SwitchesToTheEmulatedPrototypeOnlyAtRest) {
   three.Stop();
 }
 
+// What the Plant panel shows (docs/DEVICES.md, Timing): the device links' counts and ages and,
+// while held, the fault that latched the HOLD with its time and how to re-arm; the session's
+// recording carries the link counts, the simulated plant's none.
+TEST(PlannerWorkerTest, SnapshotsCarryTheLinkAndWhyItHolds) {
+  Scenario sc = LoadScenario("e-prototype-line");
+  WorkerOptions o;
+  o.record_path = ::testing::TempDir() + "/worker_link.trec";
+  PlannerWorker worker(sc, o);
+  std::string error;
+  ASSERT_TRUE(worker.Start(&error)) << error;
+  const SnapPtr sim = worker.Latest();
+  EXPECT_EQ(sim->drive_state_age_ms, -1);  // the simulated plant has no links
+  EXPECT_EQ(sim->hold.fault[0], 0);
+  worker.Submit([](WorkerCommand* c) { c->hold = true; });
+  const SnapPtr stopped = WaitFor(worker, [](const Snapshot& s) { return s.hold.fault[0] != 0; });
+  ASSERT_TRUE(stopped->holding);
+  EXPECT_STREQ(stopped->hold.fault, "operator-hold");
+  EXPECT_GE(stopped->hold.detected_s, sim->time_s);
+  EXPECT_LE(stopped->hold.detected_s, stopped->time_s);
+  EXPECT_NE(std::string(RearmHint(stopped->hold.fault)).find("RE-ARM"), std::string::npos);
+  // HOLD ramps to zero; then the switch, which leaves the system held.
+  std::this_thread::sleep_for(300ms);
+  worker.Submit([](WorkerCommand* c) { c->plant = "emulator"; });
+  const SnapPtr sw = WaitFor(
+      worker, [](const Snapshot& s) { return s.plant != "sim" && s.drive_state_age_ms >= 0; },
+      20000ms);
+  ASSERT_NE(sw->plant, "sim") << (sw->events.empty() ? "" : sw->events.back().detail);
+  EXPECT_TRUE(sw->holding);
+  EXPECT_STREQ(sw->hold.fault, "plant-switch");  // the switch logs itself as the HOLD's cause
+  EXPECT_NE(std::string(sw->hold.detail).find("prototype"), std::string::npos) << sw->hold.detail;
+  EXPECT_DOUBLE_EQ(sw->drive_stale_limit_ms, sc.robot.drives.stale_limit * 1e3);
+  worker.Submit([](WorkerCommand* c) { c->rearm = true; });
+  const SnapPtr armed = WaitFor(
+      worker, [](const Snapshot& s) { return !s.holding; }, 20000ms);
+  ASSERT_FALSE(armed->holding) << (armed->events.empty() ? "" : armed->events.back().detail);
+  EXPECT_EQ(armed->hold.fault[0], 0);
+  EXPECT_EQ(armed->hold.detected_s, -1);
+  const SnapPtr later = WaitFor(
+      worker, [&](const Snapshot& s) { return s.time_s > armed->time_s + 1.2; }, 20000ms);
+  EXPECT_GT(later->tracker_frames, 0);
+  EXPECT_GE(later->tracker_age_ms, 0);
+  EXPECT_GE(later->drive_state_age_ms, 0);
+  EXPECT_GT(later->drive_max_state_age_ms, 0);
+  worker.Stop();
+
+  const Recording rec = LoadRecording(o.record_path);
+  // One a simulated second on the device plant and its last counts when it stopped.
+  ASSERT_GE(rec.links.size(), 2u);
+  EXPECT_GE(rec.links.front().time, sw->time_s);
+  const RecordedLink& last = rec.links.back();
+  EXPECT_GE(last.tracker_frames, later->tracker_frames);
+  EXPECT_GE(last.motor_commands, later->motor_commands);
+  EXPECT_EQ(last.cycle_index, rec.cycles.size());
+  for (size_t i = 1; i < rec.links.size(); ++i) {
+    EXPECT_GE(rec.links[i].motor_commands, rec.links[i - 1].motor_commands);
+  }
+}
+
 // A GUI session that loads a robot of another dof mid-way: the recording names the new scenario
 // before its first cycle, and every cycle reads back with its own robot's dof.
 // A1 run by a recording worker: 50 cycles, then `edit`, then 50 more cycles (of whatever the

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <iterator>
@@ -439,6 +440,111 @@ TEST(Recording, RecordedScenarioThatDoesNotLoadNamesItself) {
 TEST(Crc32, CheckValue) {
   const char* s = "123456789";
   EXPECT_EQ(Crc32(reinterpret_cast<const unsigned char*>(s), 9), 0xCBF43926u);
+}
+
+}  // namespace
+}  // namespace tendril
+
+namespace tendril {
+namespace {
+
+// One record as RecordingWriter frames it: type, length, payload, CRC of the payload.
+std::string Framed(unsigned char type, const std::string& payload) {
+  std::string r(1, static_cast<char>(type));
+  const unsigned len = static_cast<unsigned>(payload.size());
+  const unsigned crc = Crc32(reinterpret_cast<const unsigned char*>(payload.data()), len);
+  r.append(reinterpret_cast<const char*>(&len), 4);
+  r += payload;
+  r.append(reinterpret_cast<const char*>(&crc), 4);
+  return r;
+}
+
+template <typename T>
+void Append(std::string* s, T v) {
+  s->append(reinterpret_cast<const char*>(&v), sizeof v);
+}
+
+// Device link counts (docs/DEVICES.md, Timing) read back with the cycles they follow; files
+// without them (every simulated run) load with none.
+TEST(Recording, DeviceLinkCountsReadBackAfterTheirCycle) {
+  Scenario sc = LoadScenario("e-prototype-line");
+  sc.sim.duration = 0.05;
+  Simulation sim(sc);
+  ASSERT_TRUE(sim.Start(nullptr));
+  const std::string path = ::testing::TempDir() + "/link.trec";
+  RecordingWriter w;
+  std::string error;
+  ASSERT_TRUE(w.Open(path, sim, &error)) << error;
+  RecordedLink link;
+  link.drive_late_replies = 107;
+  link.drive_lost_replies = 1;
+  link.drive_missed_exchanges = 3;
+  link.drive_retried_exchanges = 104;
+  link.tracker_late_replies = 2;
+  link.tracker_lost_replies = 5;
+  link.tracker_frames = 812;
+  link.motor_commands = 2400;
+  link.drive_max_state_age_ms = 74.5;
+  link.drive_state_age_ms = 21.25;
+  link.tracker_age_ms = -1;
+  for (long long c = 0; c < sim.TotalCycles(); ++c) {
+    sim.Step();
+    w.WriteCycle(sim);
+    if (c == 19) {
+      link.time = sim.time();
+      w.WriteLink(link);
+    }
+  }
+  w.Close();
+  const Recording rec = LoadRecording(path);
+  ASSERT_EQ(rec.links.size(), 1u);
+  const RecordedLink& got = rec.links[0];
+  EXPECT_EQ(got.cycle_index, 20u);
+  EXPECT_DOUBLE_EQ(got.time, link.time);
+  EXPECT_EQ(got.drive_late_replies, 107);
+  EXPECT_EQ(got.drive_lost_replies, 1);
+  EXPECT_EQ(got.drive_missed_exchanges, 3);
+  EXPECT_EQ(got.drive_retried_exchanges, 104);
+  EXPECT_EQ(got.tracker_late_replies, 2);
+  EXPECT_EQ(got.tracker_lost_replies, 5);
+  EXPECT_EQ(got.tracker_frames, 812);
+  EXPECT_EQ(got.motor_commands, 2400);
+  EXPECT_DOUBLE_EQ(got.drive_max_state_age_ms, 74.5);
+  EXPECT_DOUBLE_EQ(got.drive_state_age_ms, 21.25);
+  EXPECT_DOUBLE_EQ(got.tracker_age_ms, -1);
+  EXPECT_EQ(rec.cycles.size(), static_cast<size_t>(sim.TotalCycles()));
+
+  EXPECT_TRUE(LoadRecording(Record(0.05, ::testing::TempDir() + "/nolink.trec")).links.empty());
+}
+
+TEST(Recording, LinkRecordsWithMoreValuesLoadAndBrokenOnesAreRefused) {
+  const std::string base = Slurp(Record(0.02, ::testing::TempDir() + "/linkx.trec"));
+  // A later build's record with two values more: the known ones are read, the rest skipped.
+  std::string longer;
+  Append<double>(&longer, 0.5);
+  Append<unsigned short>(&longer, 13);
+  for (int i = 0; i < 13; ++i) Append<double>(&longer, 10.0 + i);
+  const Recording rec = LoadRecording(WriteBytes("linklong.trec", base + Framed(6, longer)));
+  ASSERT_EQ(rec.links.size(), 1u);
+  EXPECT_EQ(rec.links[0].drive_late_replies, 10);
+  EXPECT_EQ(rec.links[0].motor_commands, 17);
+  EXPECT_DOUBLE_EQ(rec.links[0].tracker_age_ms, 20.0);
+  // A count that is not a number, or fewer bytes than it says: malformed, named as such.
+  std::string nan;
+  Append<double>(&nan, 0.5);
+  Append<unsigned short>(&nan, 1);
+  Append<double>(&nan, std::nan(""));
+  EXPECT_THROW(LoadRecording(WriteBytes("linknan.trec", base + Framed(6, nan))), ConfigError);
+  std::string cut;
+  Append<double>(&cut, 0.5);
+  Append<unsigned short>(&cut, 4);
+  Append<double>(&cut, 1.0);
+  try {
+    LoadRecording(WriteBytes("linkcut.trec", base + Framed(6, cut)));
+    FAIL() << "a cut link record accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("malformed (type 6)"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -21,9 +21,11 @@ bool Has(const std::string& out, const std::string& what) {
 }
 
 TEST(CliDevices, EmulatorRunReportsLinkAndFaultTimes) {
+  const std::string rec = ::testing::TempDir() + "/emulator_link.trec";
   const Result r = Tendril(
       "run --scenario e-prototype-line --plant emulator --duration 1.5 "
-      "--fault drive-fault@0.5+0.2 --rearm-after 0.2");
+      "--fault drive-fault@0.5+0.2 --rearm-after 0.2 --record " +
+      rec);
   // Re-armed after the fault and not holding at the end: a success.
   ASSERT_EQ(r.code, 0) << r.out;
   for (const char* key :
@@ -35,6 +37,12 @@ TEST(CliDevices, EmulatorRunReportsLinkAndFaultTimes) {
     EXPECT_TRUE(Has(r.out, key)) << key << "\n" << r.out;
   }
   EXPECT_FALSE(Has(r.out, "\"detected_at_s\": null")) << r.out;
+  // The recording carries the link counts: one after a simulated second and the last ones.
+  const Result info = Tendril("replay " + rec + " --info --headless");
+  ASSERT_EQ(info.code, 0) << info.out;
+  EXPECT_TRUE(Has(info.out, "\"link_records\": 2")) << info.out;
+  EXPECT_TRUE(Has(info.out, "\"drive_late_replies\": ")) << info.out;
+  EXPECT_FALSE(Has(info.out, "\"motor_commands\": 0,")) << info.out;
 }
 
 // A run that ends in HOLD is a runtime fault (exit 3), and the summary says why.

@@ -14,6 +14,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <functional>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -124,6 +125,10 @@ class GuiE2eTest : public ::testing::Test {
   }
   void TearDown() override {
     if (app_ > 0) WaitExit(app_, 100ms);
+    if (emu_ > 0) {
+      kill(emu_, SIGINT);  // Ctrl+C: the emulators stop and close their ptys
+      WaitExit(emu_, 5s);
+    }
     if (xvfb_ > 0) {
       kill(xvfb_, SIGTERM);
       WaitExit(xvfb_, 5s);
@@ -150,7 +155,7 @@ class GuiE2eTest : public ::testing::Test {
   }
 
   std::string dir_, display_, socket_;
-  pid_t xvfb_ = -1, app_ = -1;
+  pid_t xvfb_ = -1, app_ = -1, emu_ = -1;
 };
 
 TEST_F(GuiE2eTest, DragObstacleWithRealXEvents) {
@@ -439,6 +444,107 @@ TEST_F(GuiE2eTest, RecordedGuiSessionReplaysOnATimeline) {
     if (!seen[key]) seen[key] = true, ++distinct;
   }
   EXPECT_GT(distinct, 40) << "the replay screenshot is nearly flat";
+}
+
+// The Plant panel with the prototype's devices (`tendril emulate` on ptys, as with real ones):
+// it shows the links' counts and ages, and when a drive faults it opens and says which fault
+// held the system, what the drive said, when, and how to re-arm; the screenshot shows it.
+TEST_F(GuiE2eTest, PlantPanelShowsTheLinkAndWhyItHolds) {
+  // The fault comes 12 s after the emulators start: time for the GUI to start and be re-armed.
+  const std::string emu_log = dir_ + "/emulate.log";
+  emu_ = Spawn({TENDRIL_BINARY, "emulate", "prototype", "--scenario", "e-prototype-line",
+                "--duration", "60", "--fault", "drive-fault@12"},
+               {}, emu_log);
+  const auto emu_start = std::chrono::steady_clock::now();
+  // Its log names the ptys as a `tendril run` line: "... --tracker T --motors M".
+  std::string tracker, motors;
+  ASSERT_TRUE(WaitUntil(
+      [&] {
+        std::ifstream in(emu_log);
+        for (std::string l; std::getline(in, l);) {
+          std::istringstream words(l);
+          for (std::string w; words >> w;) {
+            if (w == "--tracker") words >> tracker;
+            if (w == "--motors") words >> motors;
+          }
+        }
+        return !motors.empty();
+      },
+      10s))
+      << "tendril emulate named no ptys; see " << emu_log;
+  const std::string state = dir_ + "/state.json";
+  app_ = Spawn({TENDRIL_BINARY, "gui", "--scenario", "e-prototype-line", "--plant", "prototype",
+                "--tracker", tracker, "--motors", motors, "--dump-state", state, "--screenshot-dir",
+                dir_, "--size", "1280x800"},
+               {"DISPLAY=" + display_, "XDG_CONFIG_HOME=" + dir_, "ASAN_OPTIONS=detect_leaks=0"},
+               dir_ + "/app.log");
+  YAML::Node s;
+  auto state_is = [&](const std::function<bool(const YAML::Node&)>& pred,
+                      std::chrono::milliseconds timeout) {
+    return WaitUntil(
+        [&] {
+          s = ReadState(state);
+          return s && s["link"] && pred(s);
+        },
+        timeout);
+  };
+  ASSERT_TRUE(state_is(
+      [](const YAML::Node& n) {
+        return n["plant"].as<std::string>() == "prototype" && n["holding"].as<bool>();
+      },
+      30s))
+      << "no prototype plant; log in " << dir_;
+  const std::string win = XdoOut("search --sync --name Tendril");
+  ASSERT_FALSE(win.empty());
+  Xdo("mousemove 640 400");
+  Xdo("windowfocus --sync " + win);
+  Xdo("key space");  // re-arm
+  ASSERT_TRUE(state_is([](const YAML::Node& n) { return !n["holding"].as<bool>(); }, 10s))
+      << "not re-armed; log in " << dir_;
+  ASSERT_LT(std::chrono::steady_clock::now() - emu_start, 11s)
+      << "the GUI was armed too late for the fault at 12 s";
+  EXPECT_EQ(s["hold"]["fault"].as<std::string>(), "");
+  ASSERT_TRUE(state_is([](const YAML::Node& n) { return n["holding"].as<bool>(); }, 25s))
+      << "no HOLD after the drive fault; log in " << dir_;
+  std::this_thread::sleep_for(1000ms);  // the panel opens with the HOLD; a fresh dump
+  Xdo("key F12");
+  ASSERT_TRUE(state_is([](const YAML::Node& n) { return n["screenshots"].size() > 0; }, 10s))
+      << "no screenshot; log in " << dir_;
+  const YAML::Node hold = s["hold"];
+  // The drive fault, or on a loaded machine perhaps a drive timeout or tracker fault first.
+  const std::string fault = hold["fault"].as<std::string>();
+  EXPECT_TRUE(fault == "drive-fault" || fault == "drive-timeout" || fault.rfind("tracker-", 0) == 0)
+      << hold;
+  if (fault == "drive-fault") {
+    EXPECT_NE(hold["detail"].as<std::string>().find("0x8611"), std::string::npos) << hold;
+  }
+  EXPECT_NE(hold["detail"].as<std::string>().find(fault[0] == 'd' ? "EPOS4 node" : "tracker"),
+            std::string::npos)
+      << hold;
+  EXPECT_GT(hold["detected_s"].as<double>(), 0.0);
+  EXPECT_LE(hold["detected_s"].as<double>(), s["time_s"].as<double>());
+  EXPECT_NE(hold["rearm_hint"].as<std::string>().find("RE-ARM"), std::string::npos) << hold;
+  const YAML::Node link = s["link"];
+  EXPECT_GT(link["tracker_frames"].as<long long>(), 40);
+  EXPECT_GE(link["tracker_frame_age_ms"].as<double>(), 0.0);
+  EXPECT_GE(link["drive_state_age_ms"].as<double>(), 0.0);
+  EXPECT_GT(link["drive_max_state_age_ms"].as<double>(), 0.0);
+  EXPECT_GE(link["drive_late_replies"].as<long long>(), 0);
+  const std::string shot = s["screenshots"][0].as<std::string>();
+  Xdo("key ctrl+q");
+  EXPECT_EQ(WaitExit(app_, 20s), 0) << "log in " << dir_;
+  app_ = -1;
+
+  // The panel's HOLD line is drawn in its own red (DrawHoldReason): present in the picture.
+  render::Image img;
+  std::string error;
+  ASSERT_TRUE(ReadPng(shot, &img, &error)) << error;
+  int red = 0;
+  for (int i = 0; i < img.width * img.height; ++i) {
+    const uint8_t* p = &img.rgba[4 * i];
+    red += std::abs(p[0] - 255) <= 3 && std::abs(p[1] - 115) <= 3 && std::abs(p[2] - 102) <= 3;
+  }
+  EXPECT_GT(red, 20) << "no HOLD reason in " << shot;
 }
 
 }  // namespace
