@@ -250,6 +250,7 @@ DriveLink::ExchangeResult DriveLink::ExchangeDrive(int j, int32_t rpm, uint32_t*
   for (Step step = Step::kWriteTarget; step != Step::kDone;) {
     bool ok = false;
     Step next = Step::kDone;
+    const double step_start = Now();
     switch (step) {
       case Step::kWriteTarget:
         ok = bus_.Write(node, kTargetVelocity, 0, static_cast<uint32_t>(rpm), error);
@@ -267,6 +268,7 @@ DriveLink::ExchangeResult DriveLink::ExchangeDrive(int j, int32_t rpm, uint32_t*
         break;
     }
     if (ok) {
+      NoteHostStall(step_start, Now());
       if (step != Step::kWriteTarget) fresh_at_s_[j] = Now();  // the drive's state, read back
       step = next;
       continue;
@@ -335,6 +337,17 @@ void DriveLink::ExchangeStage(CycleState* cs) {
   }
 }
 
+void DriveLink::NoteHostStall(double start, double end) {
+  // An answered request cannot take longer than the reply timeout unless this thread was not
+  // running when its reply came (docs/DEVICES.md, Timing).
+  const double ms = (end - start) * 1e3;
+  if (ms <= bus_.reply_timeout() * 1e3) return;
+  ++host_stalls_;
+  host_stall_max_ms_ = std::max(host_stall_max_ms_, ms);
+  last_stall_at_s_ = end;
+  last_stall_ms_ = ms;
+}
+
 DriveLink::Clock::time_point DriveLink::FreshnessDeadline() const {
   const double oldest = *std::min_element(fresh_at_s_.begin(), fresh_at_s_.end());
   return t0_ + std::chrono::duration_cast<Clock::duration>(
@@ -351,6 +364,8 @@ void DriveLink::CheckFreshness() {
     snap_.late_replies = bus_.late_replies();
     snap_.lost_replies = bus_.lost_replies();
     snap_.retried_exchanges = retries_;
+    snap_.host_stalls = host_stalls_;
+    snap_.host_stall_max_ms = host_stall_max_ms_;
     snap_.fresh_at_s = fresh_at_s_;
     for (int j = 0; j < 3 && !held; ++j) {
       snap_.max_state_age_ms = std::max(snap_.max_state_age_ms, (now - fresh_at_s_[j]) * 1e3);
@@ -362,13 +377,20 @@ void DriveLink::CheckFreshness() {
       continue;
     }
     stale_reported_[j] = true;
-    char buf[224];
+    // A host stall since the drive's last good reply is named: the drives answered, the host
+    // was not there to read them.
+    char stall[80] = "";
+    if (last_stall_at_s_ > fresh_at_s_[j]) {
+      std::snprintf(stall, sizeof stall, "; the host's link thread stalled %.0f ms",
+                    last_stall_ms_);
+    }
+    char buf[288];
     std::snprintf(buf, sizeof buf,
                   "EPOS4 node %d: no fresh state for %.0f ms (%d exchange%s missed in a row, "
-                  "%llu late and %llu lost replies on the line); last: %s",
+                  "%llu late and %llu lost replies on the line%s); last: %s",
                   cfg.node_ids[j], age * 1e3, missed_in_row_[j], missed_in_row_[j] == 1 ? "" : "s",
                   static_cast<unsigned long long>(bus_.late_replies()),
-                  static_cast<unsigned long long>(bus_.lost_replies()), last_miss_.c_str());
+                  static_cast<unsigned long long>(bus_.lost_replies()), stall, last_miss_.c_str());
     Event(PlantFault::kDriveTimeout, buf, now);
     quick_stop_request_ = true;
   }

@@ -49,6 +49,10 @@ class DriveLink {
     // drive's state got before it was refreshed (while not held) [ms].
     uint64_t late_replies = 0, lost_replies = 0, missed_exchanges = 0, retried_exchanges = 0;
     double max_state_age_ms = 0;
+    // Host stalls: exchange steps whose reply was read but that took longer than the reply
+    // timeout, which only a link thread that was not scheduled explains; the longest [ms].
+    uint64_t host_stalls = 0;
+    double host_stall_max_ms = 0;
     std::array<double, 3> fresh_at_s = {-1, -1, -1};  // each drive's last complete exchange
     char last_miss[112] = "";                         // what the last missed exchange said
   };
@@ -104,6 +108,8 @@ class DriveLink {
   // Budget check after every exchange: a drive without fresh state for stale_limit, or with
   // max_missed misses in a row, is a drive timeout (quick stop of all three).
   void CheckFreshness();
+  // Counts an answered step that took longer than the reply timeout as a host stall.
+  void NoteHostStall(double start, double end);
   // The time by which the oldest drive state reaches stale_limit.
   Clock::time_point FreshnessDeadline() const;
   // Quick stop of all three drives, from this thread (latched until re-arm).
@@ -130,6 +136,9 @@ class DriveLink {
   std::array<bool, 3> stale_reported_ = {false, false, false};
   std::string last_miss_;
   uint64_t retries_ = 0;  // steps sent again after a late or lost reply
+  uint64_t host_stalls_ = 0;
+  double host_stall_max_ms_ = 0;
+  double last_stall_at_s_ = -1, last_stall_ms_ = 0;  // the latest host stall (drive thread)
 
   mutable std::mutex mu_;
   Snapshot snap_;

@@ -76,6 +76,7 @@ class Epos4Bus {
   // A request without its reply is outstanding until the reply comes or this long after it
   // was sent; then the reply is taken to be lost [s].
   double late_window() const { return timeout_s_ + kLateMargin; }
+  double reply_timeout() const { return timeout_s_; }
   static constexpr double kLateMargin = 0.025;
   // The next request is sent without first waiting out an outstanding one (quick stop: its
   // reply is not needed); DiscardLateReplies() clears the line afterwards.

@@ -253,6 +253,8 @@ LinkStats PrototypePlant::stats() const {
     s.drive_missed_exchanges = d.missed_exchanges;
     s.drive_retried_exchanges = d.retried_exchanges;
     s.drive_max_state_age_ms = d.max_state_age_ms;
+    s.drive_host_stalls = d.host_stalls;
+    s.drive_host_stall_max_ms = d.host_stall_max_ms;
     s.drive_newest_fresh_s = *std::max_element(d.fresh_at_s.begin(), d.fresh_at_s.end());
     const double oldest = *std::min_element(d.fresh_at_s.begin(), d.fresh_at_s.end());
     if (oldest >= 0) s.drive_state_age_ms = (Now() - oldest) * 1e3;

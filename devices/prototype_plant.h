@@ -62,6 +62,10 @@ struct LinkStats {
   // The age of the oldest drive's state when the stats were taken (-1: none yet) [ms]; HOLD at
   // drives.stale_limit (docs/DEVICES.md, Timing).
   double drive_state_age_ms = -1;
+  // Drive exchange steps answered but slower than the reply timeout: the host's link thread was
+  // not scheduled (a loaded machine), not a drive that was late; the longest [ms].
+  uint64_t drive_host_stalls = 0;
+  double drive_host_stall_max_ms = 0;
 };
 
 class PrototypePlant : public Plant {

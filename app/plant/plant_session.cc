@@ -331,6 +331,8 @@ void PlantSession::WriteFields(JsonWriter& w) const {
     w.Field("drive_missed_exchanges", static_cast<long long>(last_stats_.drive_missed_exchanges));
     w.Field("drive_retried_exchanges", static_cast<long long>(last_stats_.drive_retried_exchanges));
     w.Field("drive_max_state_age_ms", last_stats_.drive_max_state_age_ms);
+    w.Field("drive_host_stalls", static_cast<long long>(last_stats_.drive_host_stalls));
+    w.Field("drive_host_stall_max_ms", last_stats_.drive_host_stall_max_ms);
     w.Field("tracker_late_replies", static_cast<long long>(last_stats_.tracker_late_replies));
     w.Field("tracker_lost_replies", static_cast<long long>(last_stats_.tracker_lost_replies));
     if (emulator_) w.Field("tracker_device", emulator_->tracker_path());

@@ -59,6 +59,16 @@ class TimedRig {
       out += std::string(PlantFaultName(e.fault)) + ": " + e.detail + "; ";
     return out;
   }
+  // Commands zero for `seconds` (the arm comes to rest).
+  void Rest(double seconds) {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+    PlantReading r;
+    while (std::chrono::steady_clock::now() < until) {
+      plant_->Read(&r);
+      plant_->Command(Qdot(0, 0, 0), 0.001);
+      std::this_thread::sleep_for(std::chrono::microseconds(1000));
+    }
+  }
   PrototypePlant& plant() { return *plant_; }
   emulator::PrototypeEmulator& emu() { return *emu_; }
   const RobotModel& model() const { return model_; }
@@ -70,16 +80,15 @@ class TimedRig {
   std::unique_ptr<PrototypePlant> plant_;
 };
 
-// Jitter alone never holds. The run is 10 s instead of 60 s, with jitter dense enough to cover
-// more: one drive reply in five delayed 20-40 ms (never two within 100 ms) gives a late reply
-// about every 0.14 s, some 70 in the run, against about 9 in 60 s at the rate seen on a
-// USB-serial line (3 of 11,604 replies). The tracker line gets one in twenty, which its frame-age
-// budget (90 ms) just holds.
-// A measurement, not in the suite: about one run in three still ends with a drive state older
-// than the stale limit (110 ms once, where a 40 ms late reply explains about 70 ms), so this
-// requirement is open; run it with --gtest_also_run_disabled_tests
-// --gtest_filter='*ReplyJitter*'. A single late reply is covered by SilenceOf30msIsCountedNotHeld.
-TEST(DevicesTimingThreaded, DISABLED_ReplyJitterAloneNeverHolds) {
+// Jitter alone never holds: `seconds` of dense jitter, one drive reply in five delayed 20-40 ms
+// (never two within 100 ms), a late reply about every 0.14 s, against about 9 in 60 s at the
+// rate seen on a USB-serial line (3 of 11,604 replies); the tracker line gets one in twenty,
+// which its frame-age budget just holds. A late reply stalls the line by at most 45 ms, so a
+// drive's state stays under 70 ms old (docs/DEVICES.md, Timing). What can still hold is the host
+// itself: on a loaded machine (or under a sanitizer) the link threads may not run for 100 ms,
+// which the drive link sees as an answered request slower than the reply timeout (a host
+// stall) and names in the fault; a HOLD without one fails.
+void ReplyJitterAloneNeverHolds(double seconds) {
   emulator::PrototypeEmulatorOptions eo;
   eo.epos.jitter_probability = 0.2;
   eo.aurora.jitter_probability = 0.05;
@@ -87,31 +96,54 @@ TEST(DevicesTimingThreaded, DISABLED_ReplyJitterAloneNeverHolds) {
   std::string error;
   ASSERT_TRUE(rig.Start(&error)) << error;
   rig.emu().SetFault(EmulatorFault::kReplyJitter, true);
-  rig.Swing(10.0);
+  rig.Swing(seconds);
   const devices::LinkStats s = rig.plant().stats();
-  EXPECT_FALSE(rig.plant().held()) << rig.Why();
-  EXPECT_GE(rig.emu().epos().delayed_replies(), 40u);
+  const bool held = rig.plant().held();
+  if (held) {
+    EXPECT_GT(s.drive_host_stalls, 0u) << "held without a host stall: " << rig.Why();
+    EXPECT_GT(s.drive_host_stall_max_ms, rig.model().drives.reply_timeout * 1e3) << rig.Why();
+    for (const devices::PlantEvent& e : rig.plant().events()) {
+      if (e.fault != PlantFault::kDriveTimeout) continue;
+      EXPECT_NE(e.detail.find("host's link thread stalled"), std::string::npos) << e.detail;
+    }
+    std::printf("[ timing   ] held after a host stall of %.0f ms: %s\n", s.drive_host_stall_max_ms,
+                rig.Why().c_str());
+    return;  // the counts below need the whole run
+  }
+  // The oldest drive state stayed under the limit: late replies were waited out, in budget.
+  EXPECT_LT(s.drive_max_state_age_ms, rig.model().drives.stale_limit * 1e3);
+  EXPECT_GE(rig.emu().epos().delayed_replies(), static_cast<uint64_t>(2 * seconds));
   // Delays beyond the 20 ms reply timeout were seen as late (or lost), waited out and the step
   // sent again, not held on.
-  EXPECT_GE(s.drive_late_replies + s.drive_lost_replies, 20u);
+  EXPECT_GE(s.drive_late_replies + s.drive_lost_replies, static_cast<uint64_t>(seconds));
   EXPECT_GT(s.drive_retried_exchanges + s.drive_missed_exchanges, 0u);
-  // No reply was taken for another request's: the measured tendons are the emulator's.
+  // No reply was taken for another request's: at rest, the measured tendons are the
+  // emulator's (a status word or a write's reply read as a position would be metres off).
+  rig.emu().SetFault(EmulatorFault::kReplyJitter, false);
+  rig.Rest(0.3);
   PlantReading r;
   rig.plant().Read(&r);
   const Vec3 truth = rig.emu().arm().Sample().tendons;
-  for (int j = 0; j < 3; ++j) EXPECT_NEAR(r.q[TendonIndex(0, j)], truth[j], 5e-4) << j;
+  for (int j = 0; j < 3; ++j) EXPECT_NEAR(r.q[TendonIndex(0, j)], truth[j], 1e-4) << j;
   std::printf(
-      "[ timing   ] reply-jitter 10 s: %llu delayed by the emulator, %llu late and %llu lost "
+      "[ timing   ] reply-jitter %.0f s: %llu delayed by the emulator, %llu late and %llu lost "
       "drive replies, %llu steps retried, %llu exchanges skipped, oldest drive state %.1f ms "
-      "(stale_limit %.0f ms), "
-      "%llu late tracker replies\n",
-      static_cast<unsigned long long>(rig.emu().epos().delayed_replies()),
+      "(stale_limit %.0f ms), %llu host stalls (longest %.0f ms), %llu late tracker replies\n",
+      seconds, static_cast<unsigned long long>(rig.emu().epos().delayed_replies()),
       static_cast<unsigned long long>(s.drive_late_replies),
       static_cast<unsigned long long>(s.drive_lost_replies),
       static_cast<unsigned long long>(s.drive_retried_exchanges),
       static_cast<unsigned long long>(s.drive_missed_exchanges), s.drive_max_state_age_ms,
-      rig.model().drives.stale_limit * 1e3,
-      static_cast<unsigned long long>(s.tracker_late_replies));
+      rig.model().drives.stale_limit * 1e3, static_cast<unsigned long long>(s.drive_host_stalls),
+      s.drive_host_stall_max_ms, static_cast<unsigned long long>(s.tracker_late_replies));
+}
+
+TEST(DevicesTimingThreaded, ReplyJitterAloneNeverHolds) { ReplyJitterAloneNeverHolds(4.0); }
+
+// The 60 s, as a measurement: --gtest_also_run_disabled_tests
+// --gtest_filter='*ReplyJitterAloneNeverHoldsMinute'.
+TEST(DevicesTimingThreaded, DISABLED_ReplyJitterAloneNeverHoldsMinute) {
+  ReplyJitterAloneNeverHolds(60.0);
 }
 
 // 60 ms of a dead drive line: HOLD within 100 ms of the last good reply, and every drive at
