@@ -267,8 +267,8 @@ DriveLink::ExchangeResult DriveLink::ExchangeDrive(int j, int32_t rpm, uint32_t*
       case Step::kDone:
         break;
     }
+    NoteHostStall(step_start, Now(), ok);
     if (ok) {
-      NoteHostStall(step_start, Now());
       if (step != Step::kWriteTarget) fresh_at_s_[j] = Now();  // the drive's state, read back
       step = next;
       continue;
@@ -297,6 +297,7 @@ void DriveLink::ExchangeStage(CycleState* cs) {
     // The line must be clear of a late reply before the next request; wait no longer than the
     // freshness budget allows.
     if (!bus_.SettleOutstanding(FreshnessDeadline())) {
+      NoteHostStall(0, 0, false);  // a settle that woke late
       CheckFreshness();
       cs->all_ok = false;
       break;
@@ -333,15 +334,21 @@ void DriveLink::ExchangeStage(CycleState* cs) {
       Event(PlantFault::kDriveFault, error, cs->now);
       quick_stop_request_ = true;
     }
+    NoteHostStall(0, 0, false);  // a settle after the last step that woke late
     CheckFreshness();
   }
 }
 
-void DriveLink::NoteHostStall(double start, double end) {
-  // An answered request cannot take longer than the reply timeout unless this thread was not
-  // running when its reply came (docs/DEVICES.md, Timing).
-  const double ms = (end - start) * 1e3;
-  if (ms <= bus_.reply_timeout() * 1e3) return;
+void DriveLink::NoteHostStall(double start, double end, bool answered) {
+  // An answered request cannot take longer than the reply timeout, nor a wait wake more than
+  // a few milliseconds after its deadline, unless this thread was not running
+  // (docs/DEVICES.md, Timing).
+  const double overshoot_ms = bus_.TakeWaitOvershoot() * 1e3;
+  double ms = overshoot_ms > kStallOvershootMs ? overshoot_ms : 0;
+  if (answered && (end - start) * 1e3 > bus_.reply_timeout() * 1e3) {
+    ms = std::max(ms, (end - start) * 1e3);
+  }
+  if (ms <= 0) return;
   ++host_stalls_;
   host_stall_max_ms_ = std::max(host_stall_max_ms_, ms);
   last_stall_at_s_ = end;

@@ -50,7 +50,8 @@ class DriveLink {
     uint64_t late_replies = 0, lost_replies = 0, missed_exchanges = 0, retried_exchanges = 0;
     double max_state_age_ms = 0;
     // Host stalls: exchange steps whose reply was read but that took longer than the reply
-    // timeout, which only a link thread that was not scheduled explains; the longest [ms].
+    // timeout, or whose wait woke over 10 ms after its deadline, which only a link thread that
+    // was not scheduled explains; the longest [ms].
     uint64_t host_stalls = 0;
     double host_stall_max_ms = 0;
     std::array<double, 3> fresh_at_s = {-1, -1, -1};  // each drive's last complete exchange
@@ -108,8 +109,10 @@ class DriveLink {
   // Budget check after every exchange: a drive without fresh state for stale_limit, or with
   // max_missed misses in a row, is a drive timeout (quick stop of all three).
   void CheckFreshness();
-  // Counts an answered step that took longer than the reply timeout as a host stall.
-  void NoteHostStall(double start, double end);
+  // Counts a host stall: an answered step that took longer than the reply timeout, or a wait
+  // of the step that woke more than kStallOvershootMs after its deadline.
+  void NoteHostStall(double start, double end, bool answered);
+  static constexpr double kStallOvershootMs = 10;
   // The time by which the oldest drive state reaches stale_limit.
   Clock::time_point FreshnessDeadline() const;
   // Quick stop of all three drives, from this thread (latched until re-arm).

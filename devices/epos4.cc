@@ -60,7 +60,10 @@ Epos4Bus::Wait Epos4Bus::ReadFrame(Clock::time_point deadline, Msv2Frame* frame,
       continue;
     }
     const auto left = std::chrono::duration<double>(deadline - Clock::now()).count();
-    if (left <= 0) return Wait::kNone;
+    if (left <= 0) {
+      wait_overshoot_s_ = std::max(wait_overshoot_s_, -left);  // woke this late
+      return Wait::kNone;
+    }
     const int n = port_.Read(buf, sizeof buf, std::max(1, static_cast<int>(left * 1000)), error);
     if (n < 0) return Wait::kLink;
     std::copy(buf, buf + n, rx_);

@@ -77,6 +77,13 @@ class Epos4Bus {
   // was sent; then the reply is taken to be lost [s].
   double late_window() const { return timeout_s_ + kLateMargin; }
   double reply_timeout() const { return timeout_s_; }
+  // How much later than its deadline the latest wait that timed out woke, at most, since the
+  // last call (a thread that was not scheduled) [s]; resets it.
+  double TakeWaitOvershoot() {
+    const double o = wait_overshoot_s_;
+    wait_overshoot_s_ = 0;
+    return o;
+  }
   static constexpr double kLateMargin = 0.025;
   // The next request is sent without first waiting out an outstanding one (quick stop: its
   // reply is not needed); DiscardLateReplies() clears the line afterwards.
@@ -115,6 +122,7 @@ class Epos4Bus {
   uint8_t rx_[64];  // bytes read from the port, decoded from rx_pos_ to rx_len_
   size_t rx_pos_ = 0, rx_len_ = 0;
   uint64_t late_replies_ = 0, lost_replies_ = 0;
+  double wait_overshoot_s_ = 0;
 };
 
 }  // namespace tendril::devices
