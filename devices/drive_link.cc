@@ -99,6 +99,12 @@ DriveLink::Snapshot DriveLink::Get() const {
   return snap_;
 }
 
+void DriveLink::Rehome(const Vec3& lengths) {
+  std::lock_guard<std::mutex> lock(mu_);
+  home_lengths_ += lengths - snap_.lengths;
+  snap_.lengths = lengths;
+}
+
 std::vector<LinkEvent> DriveLink::TakeEvents() {
   std::lock_guard<std::mutex> lock(mu_);
   std::vector<LinkEvent> out;

@@ -69,6 +69,9 @@ class DriveLink {
   // Fault reset and re-enable of every drive that is not enabled; waits for the thread.
   bool Rearm(std::string* error);
   Snapshot Get() const;
+  // Homing (README.md, "Homing and the backbone observer"): the tendons are `lengths` at the
+  // encoder positions of the newest snapshot; later lengths follow the encoder increments.
+  void Rehome(const Vec3& lengths);
   std::vector<LinkEvent> TakeEvents();
   // Called once per drive period from the drive thread, without locks held. Set once, also
   // while the thread runs (the thread takes it only once hook_set_ says it is complete).

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <thread>
 
 namespace tendril::devices {
@@ -51,6 +52,11 @@ bool PrototypePlant::Start(std::string* error) {
     tracker_->Stop();
     return false;
   }
+  if (options_.home_from_tracker && !HomeFromTip("start", error)) {
+    drives_->Stop();
+    tracker_->Stop();
+    return false;
+  }
   tracker_->TakeEvents();
   {
     std::lock_guard<std::mutex> lock(mu_);
@@ -61,6 +67,35 @@ bool PrototypePlant::Start(std::string* error) {
   drives_->SetTickHook([this] { Monitor(); });
   started_ = true;
   return true;
+}
+
+bool PrototypePlant::HomeFromTip(const char* when, std::string* error) {
+  const TrackerLink::Snapshot t = tracker_->Get();
+  const DriveLink::Snapshot d = drives_->Get();
+  VecQ prior = model_.NeutralQ();
+  for (int j = 0; j < 3; ++j) prior[TendonIndex(0, j)] = d.lengths[j];
+  TipPose pose;
+  pose.position = t.tip;
+  pose.axis = t.tip_axis;
+  HomingResult h = HomeFromTracker(model_, prior, pose);
+  if (!h.ok) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "homing from the tracker at %s refused (tracked tip %.1f mm",
+                  when, 1e3 * h.prior_tip_error);
+    *error = std::string(buf) + " from the encoders' model tip): " + h.reason;
+    std::lock_guard<std::mutex> lock(mu_);
+    homing_ = std::move(h);
+    return false;
+  }
+  drives_->Rehome(h.q.segment<3>(TendonIndex(0, 0)));
+  std::lock_guard<std::mutex> lock(mu_);
+  homing_ = std::move(h);
+  return true;
+}
+
+HomingResult PrototypePlant::last_homing() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return homing_;
 }
 
 void PrototypePlant::Stop() {
@@ -141,6 +176,9 @@ PlantStatus PrototypePlant::Read(PlantReading* reading) {
   const bool fresh = t.valid && reading->time_s - t.pose_at_s <= model_.tracker.max_frame_age;
   reading->tip_measured = fresh;
   reading->tip = t.tip;
+  reading->tip_axis_measured = fresh;
+  reading->tip_axis = t.tip_axis;
+  reading->tip_time_s = t.pose_at_s;
   reading->num_tracked_obstacles = fresh && t.obstacle_valid ? 1 : 0;
   reading->tracked_obstacles[0] = t.obstacle;
   std::lock_guard<std::mutex> lock(mu_);
@@ -194,6 +232,8 @@ bool PrototypePlant::Rearm(std::string* error) {
     return false;
   }
   drives_->SetRequested(Vec3::Zero());
+  // The arm may have moved while held (friction, an operator's hand): home again first.
+  if (options_.home_from_tracker && !HomeFromTip("re-arm", error)) return false;
   if (!drives_->Rearm(error)) return false;
   drives_->TakeEvents();
   tracker_->TakeEvents();

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "core/estimate/homing.h"
 #include "core/loop/plant.h"
 #include "core/model/robot_model.h"
 #include "devices/drive_link.h"
@@ -27,6 +28,10 @@ struct PrototypePlantOptions {
   // emulators in the same process share the cores with the planner and the UI, so their replies
   // may come later than a real EPOS4's (docs/DEVICES.md, Decisions: Reply timeout).
   double reply_timeout_floor = 0;
+  // Home from the tracker at Start and at every Rearm (README.md, "Homing and the backbone
+  // observer"): the tendon lengths fitted to the tracked tip pose replace the encoders' belief
+  // (drives.home_lengths plus increments); a poor fit refuses to start or to re-arm.
+  bool home_from_tracker = true;
 };
 
 struct PlantEvent {
@@ -71,6 +76,7 @@ class PrototypePlant : public Plant {
   void Stop() override;
   PlantStatus Read(PlantReading* reading) override;
   PlantStatus Command(const VecQ& qdot, double dt) override;
+  bool measures_model_tip() const override { return false; }
 
   // Operator re-arm: needs a valid tracker frame after the last fault and every drive enabled
   // (fault reset done here). False with *error saying what is still wrong.
@@ -85,11 +91,16 @@ class PrototypePlant : public Plant {
   size_t event_count() const;
   int holds_reached() const;
   LinkStats stats() const;
+  // The last homing from the tracker (Start or Rearm); ok = false before the first.
+  HomingResult last_homing() const;
 
  private:
   // Collects link events and checks the frame-age watchdog; latches HOLD.
   void Monitor();
   void Latch(PlantFault fault, const std::string& detail, double now, double last_good_s = -1);
+  // Fits the tendons to the newest tracked tip pose and re-homes the drives on them; false with
+  // *error (what was refused and why) when the fit is poor.
+  bool HomeFromTip(const char* when, std::string* error);
 
   const RobotModel model_;
   const PrototypePlantOptions options_;
@@ -105,6 +116,7 @@ class PrototypePlant : public Plant {
   int hold_event_ = -1;               // index of the event that caused the current HOLD
   int holds_reached_ = 0;             // HOLDs whose standstill time is known
   double fault_cleared_after_s_ = 0;  // re-arm needs a frame newer than this
+  HomingResult homing_;
 };
 
 }  // namespace tendril::devices

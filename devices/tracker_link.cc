@@ -1,5 +1,6 @@
 #include "devices/tracker_link.h"
 
+#include <Eigen/Geometry>
 #include <cmath>
 
 #include "devices/realtime.h"
@@ -235,6 +236,8 @@ void TrackerLink::OnFrame(const NdiFrame& f, double now) {
   snap_.valid = true;
   snap_.pose_at_s = now;
   snap_.tip = world;
+  const Eigen::Quaterniond rot(tip->q[0], tip->q[1], tip->q[2], tip->q[3]);
+  snap_.tip_axis = (cfg.tracker_to_base.linear() * (rot.normalized() * Vec3::UnitZ())).normalized();
   snap_.obstacle_valid = obstacle != nullptr && obstacle->valid;
   if (snap_.obstacle_valid) snap_.obstacle = cfg.tracker_to_base * (obstacle->position_mm / 1000.0);
 }

@@ -33,6 +33,8 @@ class TrackerLink {
     double last_event_s = -1;
     uint32_t frame = 0;
     Vec3 tip = Vec3::Zero();  // world [m]
+    // The tip coil's axis (its +z, the backbone tangent at the tip), world, unit.
+    Vec3 tip_axis = Vec3::UnitZ();
     bool obstacle_valid = false;
     Vec3 obstacle = Vec3::Zero();
     uint64_t frames = 0, corrupt = 0, reconnects = 0;

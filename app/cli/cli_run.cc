@@ -17,6 +17,7 @@
 #include "app/headless/sim_frames.h"
 #include "app/plant/plant_session.h"
 #include "core/base/config_error.h"
+#include "core/estimate/observer_estimator.h"
 #include "core/loop/simulation.h"
 #include "core/record/recording.h"
 
@@ -32,6 +33,8 @@ struct RunOptions {
   double every = 1.0;
   std::string size = "1280x720";
   std::string plant = "sim";
+  std::string robot;     // --robot: the same arm from another robot file (e.g. its plant_model)
+  std::string estimate;  // --estimate: model | observer (default: the file's)
   std::string record;
   PlantSessionOptions devices;  // --plant, --tracker, --motors, --fault, --rearm-after
 };
@@ -161,6 +164,31 @@ void Progress(long long done, long long total, int* last_percent) {
   if (pct == 100) std::cerr << "\n";
 }
 
+// --robot and --estimate on the scenario; false after printing why.
+bool ApplyRobotOverrides(const RunOptions& opt, Scenario* sc) {
+  if (!opt.estimate.empty() && !ParseEstimateMode(opt.estimate, &sc->sim.estimate)) {
+    std::cerr << "tendril run: --estimate: '" << opt.estimate << "' is not model or observer\n";
+    return false;
+  }
+  if (opt.robot.empty()) return true;
+  RobotModel robot;
+  try {
+    robot = LoadRobotModel(opt.robot);
+  } catch (const ConfigError& e) {
+    std::cerr << "tendril run: --robot: " << e.what() << "\n";
+    return false;
+  }
+  if (robot.dof() != sc->robot.dof()) {
+    std::cerr << "tendril run: --robot: '" << robot.name << "' has " << robot.dof()
+              << " actuators, the scenario's robot '" << sc->robot.name << "' " << sc->robot.dof()
+              << "\n";
+    return false;
+  }
+  sc->robot = std::move(robot);
+  sc->robot_name = opt.robot;
+  return true;
+}
+
 // The scenario with the command line's overrides, checked: false with *rc (exit code) on error.
 bool LoadRunScenario(const RunOptions& opt, Scenario* sc, int* rc) {
   *rc = kExitUsage;
@@ -180,6 +208,7 @@ bool LoadRunScenario(const RunOptions& opt, Scenario* sc, int* rc) {
     return false;
   }
   if (opt.duration > 0) sc->sim.duration = opt.duration;
+  if (!ApplyRobotOverrides(opt, sc)) return false;
   std::string size_error;
   if (!CheckRunSize(opt, *sc, &size_error)) {
     std::cerr << "tendril run: " << size_error << "\n";
@@ -194,7 +223,50 @@ struct RunOutputs {
   std::unique_ptr<SimFrameRecorder> frames;
   double next_frame = 0;  // the first frame shows the first cycle
   int frame_index = 0;
+  // On a plant that is not the model: the planner's belief against the true body, worst cycle.
+  bool has_truth = false;
+  BeliefError worst_belief;
 };
+
+// The belief the planner planned on this cycle (the model's or the observer's kinematics)
+// against the plant's true body after the cycle (one cycle of motion later, at most tendon speed
+// times dt apart).
+void AccountBelief(const Simulation& sim, RunOutputs* out) {
+  const TrueBody* truth = sim.plant().true_body();
+  if (!truth) return;
+  const BeliefError e = BeliefErrorAgainst(sim.robot(), sim.kinematics(), *truth);
+  out->has_truth = true;
+  out->worst_belief.tip = std::max(out->worst_belief.tip, e.tip);
+  out->worst_belief.backbone = std::max(out->worst_belief.backbone, e.backbone);
+}
+
+// The "estimate" object of the summary: what the planner planned on, how far that was from the
+// true body, and the observer's innovation and covariance. Only on runs that have one of them,
+// so the summaries of the paper's scenarios keep their keys.
+void WriteEstimateFields(JsonWriter& w, const Simulation& sim, const RunOutputs& out) {
+  const auto* obs = dynamic_cast<const ObserverEstimator*>(sim.estimator());
+  if (!obs && !out.has_truth) return;
+  w.Key("estimate");
+  w.BeginObject();
+  w.Field("mode", obs ? "observer" : "model");
+  w.Field("plant", sim.plant().Name());
+  if (out.has_truth) {
+    w.Field("max_belief_tip_error", out.worst_belief.tip);
+    w.Field("max_belief_backbone_error", out.worst_belief.backbone);
+  }
+  if (obs) {
+    const ObserverStats& s = obs->stats();
+    w.Field("frames", s.frames);
+    w.Field("innovation_max", s.max_innovation);
+    w.Field("innovation_rms", s.InnovationRms());
+    w.Field("nis_max", s.max_nis);
+    w.Field("model_disagreement_max", s.max_disagreement);
+    w.Field("offset_sigma_last", s.last_sigma);
+    w.Field("offset_sigma_max", s.max_sigma);
+    w.Field("mismatch", obs->mismatch());
+  }
+  w.EndObject();
+}
 
 bool OpenRunOutputs(const RunOptions& opt, RunOutputs* out, int* rc) {
   *rc = kExitUsage;
@@ -251,6 +323,7 @@ std::unique_ptr<Simulation> StartRunSimulation(const RunOptions& opt, const Scen
     *rc = kExitUsage;
     return nullptr;
   }
+  sim->SetEstimator(MakeStateEstimator(sc.sim.estimate, sim->robot()));
   if (!sim->Start(&error)) {
     std::cerr << "tendril run: plant failed to start: " << error << "\n";
     *rc = kExitFault;
@@ -278,6 +351,7 @@ bool RunCycles(const RunOptions& opt, const Scenario& sc, PlantSession* session,
     session->AfterStep(*sim);
     if (out->csv.is_open()) WriteCsvRow(out->csv, *sim);
     recorder->WriteCycle(*sim);
+    AccountBelief(*sim, out);
     if (out->frames) {
       out->frames->Observe(*sim);
       if (sim->time() + 1e-9 >= out->next_frame || c + 1 == total) {
@@ -325,6 +399,7 @@ int RunScenario(const RunOptions& opt) {
     w.Field("rearms", outcome.rearms);
     w.Field("exit_reason", outcome.reason);
     w.Field("exit_code", outcome.exit_code);
+    WriteEstimateFields(w, sim, out);
   };
   WriteRunSummary(std::cout, sim, &extras);
   if (outcome.exit_code != kExitOk) std::cerr << "tendril run: " << outcome.reason << "\n";
@@ -346,6 +421,12 @@ void AddRunCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--size", opt->size, "Screenshot size WxH")->capture_default_str();
   cmd->add_option("--record", opt->record, "Record every cycle and event to this file");
   cmd->add_option("--plant", opt->plant, "sim | emulator | prototype")->capture_default_str();
+  cmd->add_option(
+      "--robot", opt->robot,
+      "The scenario's arm from another robot file of as many actuators (e.g. "
+      "paper-sim-realistic: its plant_model makes `sim` a plant that is not the model)");
+  cmd->add_option("--estimate", opt->estimate,
+                  "model | observer: what the planner plans on (default: the file's sim.estimate)");
   cmd->add_option("--tracker", opt->devices.tracker,
                   "--plant prototype: the Aurora's serial device");
   cmd->add_option("--motors", opt->devices.motors,

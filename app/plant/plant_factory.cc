@@ -1,6 +1,6 @@
 #include "app/plant/plant_factory.h"
 
-#include "core/loop/simulated_plant.h"
+#include "core/loop/realistic_plant.h"
 
 namespace tendril::app {
 
@@ -46,8 +46,8 @@ bool OpenPlant(const PlantRequest& request, const RobotModel& robot, OpenedPlant
   *out = OpenedPlant();
   *usage = true;
   if (request.kind == PlantKind::kSim) {
-    out->plant = std::make_unique<SimulatedPlant>(robot, request.start_q, request.tracker_noise,
-                                                  request.seed);
+    // The robot file's plant: ideal, or one that is not the model (`plant_model`).
+    out->plant = MakeModelPlant(robot, request.start_q, request.tracker_noise, request.seed);
     *usage = false;
     return true;
   }
@@ -57,7 +57,7 @@ bool OpenPlant(const PlantRequest& request, const RobotModel& robot, OpenedPlant
   po.drives.home_lengths = request.start_q.segment<3>(TendonIndex(0, 0));
   if (request.kind == PlantKind::kEmulator) {
     emulator::PrototypeEmulatorOptions eo;
-    eo.initial_tendons = po.drives.home_lengths;
+    eo.initial_tendons = request.emulator_arm;
     if (request.has_obstacle) eo.obstacle = request.obstacle;
     auto emu = std::make_unique<emulator::PrototypeEmulator>(robot, eo);
     if (!emu->Start(error)) {

@@ -28,7 +28,10 @@ struct PlantRequest {
   VecQ start_q;                 // the state the plant starts from (devices: the home tendons)
   double tracker_noise = 0;     // kSim
   unsigned long long seed = 1;  // kSim (SimulatedPlant's default)
-  bool has_obstacle = false;    // kEmulator: where the emulated obstacle coil sits
+  // kEmulator: the emulated arm's tendons at power-up (encoders read 0 there, and the plant homes
+  // from the tracker); zero: straight, whatever the scenario believes.
+  Vec3 emulator_arm = Vec3::Zero();
+  bool has_obstacle = false;  // kEmulator: where the emulated obstacle coil sits
   Vec3 obstacle = Vec3::Zero();
 };
 

@@ -16,6 +16,8 @@
 
 namespace tendril {
 
+class TrueBody;  // core/loop/realistic_plant.h
+
 inline constexpr int kMaxTrackedObstacles = 4;
 
 struct PlantReading {
@@ -63,6 +65,14 @@ class Plant {
   virtual PlantStatus Read(PlantReading* reading) = 0;
   // qdot has the robot's dof() entries [m/s, rad/s]; applied for dt seconds.
   virtual PlantStatus Command(const VecQ& qdot, double dt) = 0;
+  // The arm's true backbone when the plant knows it (a simulated plant that is not the planner's
+  // model: README.md, "A plant that is not the model"), for the run's metrics; null when the
+  // planner's model of the read state is all there is.
+  virtual const TrueBody* true_body() const { return nullptr; }
+  // True when the measured tip is the model's tip of the read state (an ideal simulated arm);
+  // false for an arm that is not the model, whose scenario `at_tip` targets then start at the
+  // tip it measured (README.md, "Homing and the backbone observer").
+  virtual bool measures_model_tip() const { return true; }
 };
 
 }  // namespace tendril

@@ -92,6 +92,8 @@ class RealisticPlant : public Plant {
   void Stop() override {}
   PlantStatus Read(PlantReading* reading) override;
   PlantStatus Command(const VecQ& qdot, double dt) override;
+  const TrueBody* true_body() const override { return &body_; }
+  bool measures_model_tip() const override { return false; }
 
   // Motor-side actuator state (what the encoders measure, before their power-up offset).
   const VecQ& motor_q() const { return motors_.q(); }

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/loop/realistic_plant.h"
+
 namespace tendril {
 
 BodyDistance BodyObstacleDistance(const RobotModel& model, const KinematicsWorkspace& kin,
@@ -12,6 +14,21 @@ BodyDistance BodyObstacleDistance(const RobotModel& model, const KinematicsWorks
     const double body = model.segments[s].body_radius;
     for (int k = 0; k <= kClearanceSamplesPerSegment; ++k) {
       const Vec3 p = PointPosition(kin, s, static_cast<double>(k) / kClearanceSamplesPerSegment);
+      const double d = (p - ob.center).norm() - ob.radius;
+      best.backbone = std::min(best.backbone, d);
+      best.surface = std::min(best.surface, d - body);
+    }
+  }
+  return best;
+}
+
+BodyDistance BodyObstacleDistance(const RobotModel& model, const TrueBody& truth,
+                                  const Obstacle& ob) {
+  BodyDistance best{1e9, 1e9};
+  for (int s = 0; s < model.num_segments(); ++s) {
+    const double body = model.segments[s].body_radius;
+    for (int k = 0; k <= kClearanceSamplesPerSegment; ++k) {
+      const Vec3 p = truth.Point(s, static_cast<double>(k) / kClearanceSamplesPerSegment);
       const double d = (p - ob.center).norm() - ob.radius;
       best.backbone = std::min(best.backbone, d);
       best.surface = std::min(best.surface, d - body);
@@ -46,11 +63,12 @@ CycleTimeStats SummarizeCycleTimes(std::vector<double>* v) {
 
 void RunMetrics::Add(const VecQ& q, const KinematicsWorkspace& kin, const Vec3& tip,
                      const Vec3& target, const Obstacle* obstacles, int num_obstacles, double dt,
-                     double cycle_us) {
+                     double cycle_us, const TrueBody* truth) {
   ++cycles;
   bool contact = false;
   for (int b = 0; b < num_obstacles; ++b) {
-    const BodyDistance d = BodyObstacleDistance(model_, kin, obstacles[b]);
+    const BodyDistance d = truth ? BodyObstacleDistance(model_, *truth, obstacles[b])
+                                 : BodyObstacleDistance(model_, kin, obstacles[b]);
     min_clearance = std::min(min_clearance, d.surface);
     min_backbone_distance = std::min(min_backbone_distance, d.backbone);
     contact = contact || d.surface < 0;
@@ -59,7 +77,7 @@ void RunMetrics::Add(const VecQ& q, const KinematicsWorkspace& kin, const Vec3& 
   if (contact && !in_contact_) ++collisions;
   in_contact_ = contact;
 
-  final_tip_error = (tip - target).norm();
+  final_tip_error = ((truth ? truth->tip() : tip) - target).norm();
   max_tip_error = std::max(max_tip_error, final_tip_error);
   const double strain = MaxTendonStrain(model_, q);
   max_strain = std::max(max_strain, strain);

@@ -9,6 +9,10 @@
 #include "core/planner/planner.h"
 
 namespace tendril {
+class TrueBody;  // core/loop/realistic_plant.h
+}
+
+namespace tendril {
 
 inline constexpr int kClearanceSamplesPerSegment = 40;
 
@@ -18,6 +22,9 @@ struct BodyDistance {
   double backbone = 0;  // backbone to obstacle surface [m]
 };
 BodyDistance BodyObstacleDistance(const RobotModel& model, const KinematicsWorkspace& kin,
+                                  const Obstacle& obstacle);
+// The same over a plant's true backbone (RealisticPlant::body()).
+BodyDistance BodyObstacleDistance(const RobotModel& model, const TrueBody& body,
                                   const Obstacle& obstacle);
 
 // Largest |l - L| / (zeta L) over all tendons of q (> 1 is beyond the limit).
@@ -33,9 +40,12 @@ class RunMetrics {
  public:
   explicit RunMetrics(const RobotModel& model) : model_(model) {}
   void Reserve(long long cycles) { cycle_us_.reserve(static_cast<size_t>(cycles)); }
-  // Accounts one cycle after the plant moved; `q` is the new state, `kin` its kinematics.
+  // Accounts one cycle after the plant moved; `q` is the new state, `kin` its kinematics. With
+  // `truth` (a plant that is not the model), clearance, contacts and the tip error are measured
+  // on the true body and its tip instead of `kin` and `tip`.
   void Add(const VecQ& q, const KinematicsWorkspace& kin, const Vec3& tip, const Vec3& target,
-           const Obstacle* obstacles, int num_obstacles, double dt, double cycle_us);
+           const Obstacle* obstacles, int num_obstacles, double dt, double cycle_us,
+           const TrueBody* truth = nullptr);
 
   long long cycles = 0;
   double min_clearance = 1e9;

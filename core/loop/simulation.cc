@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "core/loop/simulated_plant.h"
+#include "core/loop/realistic_plant.h"
 
 namespace tendril {
 
@@ -10,10 +10,9 @@ Simulation::Simulation(const Scenario& scenario, std::unique_ptr<Plant> plant)
     : scenario_(scenario),
       world_(scenario),
       params_(scenario.planner),
-      plant_(plant
-                 ? std::move(plant)
-                 : std::make_unique<SimulatedPlant>(scenario_.robot, scenario.initial_q,
-                                                    scenario.sim.tracker_noise, scenario.sim.seed)),
+      plant_(plant ? std::move(plant)
+                   : MakeModelPlant(scenario_.robot, scenario.initial_q, scenario.sim.tracker_noise,
+                                    scenario.sim.seed)),
       ws_(scenario_.robot, static_cast<int>(scenario.obstacles.size()) + 8),
       metrics_(scenario_.robot),
       command_(VecQ::Zero(scenario_.robot.dof())) {
@@ -32,7 +31,20 @@ bool Simulation::Start(std::string* error) {
     if (error) *error = st.detail;
     return false;
   }
+  // `at_tip` targets start at the tip the plant measured when that is not the model's.
+  if (scenario_.target.at_tip && reading_.tip_measured && !plant_->measures_model_tip()) {
+    TargetSpec motion = world_.target_motion();
+    motion.position = reading_.tip;
+    world_.SetTarget(motion);
+    UpdateWorld();
+  }
+  if (estimator_) estimator_->Reset(reading_);
   return true;
+}
+
+void Simulation::SetEstimator(std::unique_ptr<StateEstimator> estimator) {
+  estimator_ = std::move(estimator);
+  if (estimator_) estimator_->Reset(reading_);
 }
 
 void Simulation::Stop() {
@@ -55,7 +67,10 @@ void Simulation::Hold(const std::string& name, const std::string& detail) {
   holding_ = true;
 }
 
-void Simulation::Rearm() { holding_ = false; }
+void Simulation::Rearm() {
+  holding_ = false;
+  if (estimator_) estimator_->Reset(reading_);
+}
 
 bool Simulation::SwitchPlant(std::unique_ptr<Plant> next, std::string* error) {
   auto fail = [error](const std::string& why) {
@@ -81,6 +96,7 @@ bool Simulation::SwitchPlant(std::unique_ptr<Plant> next, std::string* error) {
   plant_->Stop();
   plant_ = std::move(next);
   reading_ = r;
+  if (estimator_) estimator_->Reset(reading_);
   ++plant_switches_;
   // Stopped, with the new state read back; motion waits for the operator.
   faults_.push_back({"plant-switch", from + " -> " + plant_->Name(), time_});
@@ -97,6 +113,10 @@ void Simulation::Step() {
   const auto t0 = std::chrono::steady_clock::now();
   PlannerInput in;
   in.q = &reading_.q;
+  if (estimator_) {
+    in.q = &estimator_->Update(reading_);
+    if (estimator_->mismatch()) Hold("model-mismatch", estimator_->mismatch_reason());
+  }
   in.tip_measured = reading_.tip;
   in.target = world_.target();
   in.obstacles = world_.spheres().data();
@@ -125,7 +145,7 @@ void Simulation::Step() {
   if (!cs.ok()) Hold(PlantFaultName(cs.fault), cs.detail);
 
   metrics_.Add(reading_.q, ws_.kin, reading_.tip, world_.target(), world_.spheres().data(),
-               static_cast<int>(world_.spheres().size()), dt, last_cycle_us_);
+               static_cast<int>(world_.spheres().size()), dt, last_cycle_us_, plant_->true_body());
   ++cycle_;
   time_ = cycle_ * dt;
 }

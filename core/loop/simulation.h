@@ -10,6 +10,7 @@
 
 #include "core/loop/plant.h"
 #include "core/loop/run_metrics.h"
+#include "core/loop/state_estimator.h"
 #include "core/planner/planner.h"
 #include "core/world/scenario.h"
 #include "core/world/world.h"
@@ -24,7 +25,8 @@ struct FaultEvent {
 
 class Simulation {
  public:
-  // Runs `scenario` against `plant` (a SimulatedPlant from the scenario when null).
+  // Runs `scenario` against `plant` (when null, the plant the robot file asks for: MakeModelPlant,
+  // the ideal SimulatedPlant unless the robot file has a `plant_model` block).
   explicit Simulation(const Scenario& scenario, std::unique_ptr<Plant> plant = nullptr);
   ~Simulation();
 
@@ -51,6 +53,13 @@ class Simulation {
   // failure the old plant keeps running and *error says why.
   bool SwitchPlant(std::unique_ptr<Plant> next, std::string* error);
   int plant_switches() const { return plant_switches_; }
+
+  // The planner plans on `estimator`'s state instead of the encoders' (sim.estimate: observer;
+  // README.md, "Homing and the backbone observer"); null: on the encoders'. Set before Start or
+  // between cycles; the estimator is reset at Start, at a plant switch and at every re-arm, and
+  // its latched mismatch HOLDs ("model-mismatch").
+  void SetEstimator(std::unique_ptr<StateEstimator> estimator);
+  const StateEstimator* estimator() const { return estimator_.get(); }
 
   // The scenario as given to the constructor (the file's spec; the live world and parameters
   // start from it and are edited below).
@@ -95,6 +104,7 @@ class Simulation {
   std::vector<FaultEvent> faults_;
   double last_cycle_us_ = 0;
   int plant_switches_ = 0;
+  std::unique_ptr<StateEstimator> estimator_;
 };
 
 // Tendon deceleration used to ramp velocities to zero in HOLD [m/s^2].

@@ -148,7 +148,7 @@ void ParseRobot(const YamlReader& r, const YAML::Node& root, const std::string& 
 }
 
 void ParseSim(const YamlReader& r, const YAML::Node& s, SimSettings* sim) {
-  r.CheckKeys(s, "sim", {"dt", "duration", "seed", "tracker_noise"});
+  r.CheckKeys(s, "sim", {"dt", "duration", "seed", "tracker_noise", "estimate"});
   sim->dt = r.Number(s, "dt", sim->dt);
   if (!(sim->dt > 0) || sim->dt > 0.1) r.Fail(s["dt"], "'dt' must be in (0, 0.1] s");
   sim->duration = r.Number(s, "duration", sim->duration);
@@ -158,6 +158,10 @@ void ParseSim(const YamlReader& r, const YAML::Node& s, SimSettings* sim) {
   sim->seed = static_cast<unsigned long long>(seed);
   sim->tracker_noise = r.Number(s, "tracker_noise", 0.0);
   if (sim->tracker_noise < 0) r.Fail(s["tracker_noise"], "'tracker_noise' must be >= 0");
+  const std::string estimate = r.String(s, "estimate", "model");
+  if (!ParseEstimateMode(estimate, &sim->estimate)) {
+    r.Fail(s["estimate"], "'estimate' must be model or observer, not '" + estimate + "'");
+  }
 }
 
 // The tendon lengths of `initial.tendons`, each within the robot's strain limit.
@@ -255,6 +259,20 @@ Scenario ParseScenario(const YAML::Node& root, const std::string& path) {
 
 }  // namespace
 
+const char* EstimateModeName(EstimateMode mode) {
+  return mode == EstimateMode::kObserver ? "observer" : "model";
+}
+
+bool ParseEstimateMode(const std::string& name, EstimateMode* mode) {
+  for (EstimateMode m : {EstimateMode::kModel, EstimateMode::kObserver}) {
+    if (name == EstimateModeName(m)) {
+      *mode = m;
+      return true;
+    }
+  }
+  return false;
+}
+
 Scenario LoadScenario(const std::string& name_or_path) {
   const std::string path = ScenarioPath(name_or_path);
   if (!FileExists(path)) {
@@ -325,7 +343,12 @@ std::string ScenarioToYaml(const Scenario& sc) {
   os << "robot: " << (sc.robot_name.empty() ? sc.robot.name : sc.robot_name) << "\n";
   os << "planner: " << PlannerParamsToYaml(p) << "\n";
   os << "sim: {dt: " << sc.sim.dt << ", duration: " << sc.sim.duration << ", seed: " << sc.sim.seed
-     << ", tracker_noise: " << sc.sim.tracker_noise << "}\n";
+     << ", tracker_noise: " << sc.sim.tracker_noise;
+  // Written only when not the default: the paper's scenarios' recordings stay as they were.
+  if (sc.sim.estimate != EstimateMode::kModel) {
+    os << ", estimate: " << EstimateModeName(sc.sim.estimate);
+  }
+  os << "}\n";
   os << "initial:\n  base: [";
   for (int i = 0; i < 6; ++i) os << (i ? ", " : "") << sc.initial_q[i];
   os << "]\n  tendons:\n";

@@ -26,11 +26,19 @@ struct TargetSpec {
   TargetSpec Rebased(double t) const;
 };
 
+// What the planner plans on (README.md, "Homing and the backbone observer"): the encoders' state
+// through the constant-curvature model, or the backbone observer's estimate.
+enum class EstimateMode { kModel, kObserver };
+const char* EstimateModeName(EstimateMode mode);
+// "model" or "observer"; false for anything else.
+bool ParseEstimateMode(const std::string& name, EstimateMode* mode);
+
 struct SimSettings {
   double dt = 0.001;            // planner and plant period [s]
   double duration = 20.0;       // [s]
   unsigned long long seed = 1;  // noise seed
   double tracker_noise = 0;     // standard deviation of the measured tip per axis [m]
+  EstimateMode estimate = EstimateMode::kModel;
 };
 
 struct Scenario {
