@@ -33,6 +33,8 @@ class PlantSession::InjectingPlant : public Plant {
   bool Start(std::string* error) override { return inner_->Start(error); }
   void Stop() override { inner_->Stop(); }
   PlantStatus Read(PlantReading* r) override { return inner_->Read(r); }
+  const TrueBody* true_body() const override { return inner_->true_body(); }
+  bool measures_model_tip() const override { return inner_->measures_model_tip(); }
   PlantStatus Command(const VecQ& qdot, double dt) override {
     if (stall_s_ > 0) {
       std::this_thread::sleep_for(std::chrono::duration<double>(stall_s_));
