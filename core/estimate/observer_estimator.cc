@@ -50,6 +50,14 @@ BeliefError BeliefErrorAgainst(const RobotModel& model, const KinematicsWorkspac
   return e;
 }
 
+EstimateReport ObserverEstimator::report() const {
+  EstimateReport r;
+  r.innovation = observer_->position_innovation();
+  r.disagreement = observer_->model_disagreement();
+  r.sigma = stats_.last_sigma;
+  return r;
+}
+
 std::unique_ptr<StateEstimator> MakeStateEstimator(EstimateMode mode, const RobotModel& model) {
   if (mode == EstimateMode::kModel) return nullptr;
   return std::make_unique<ObserverEstimator>(model);

@@ -34,7 +34,9 @@ class ObserverEstimator : public StateEstimator {
   const char* Name() const override { return "observer"; }
   void Reset(const PlantReading& reading) override;
   const VecQ& Update(const PlantReading& reading) override;
+  const VecQ& estimate() const override { return observer_->estimate(); }
   const KinematicsWorkspace& kinematics() const override { return observer_->kinematics(); }
+  EstimateReport report() const override;
   bool mismatch() const override { return observer_->mismatch(); }
   const char* mismatch_reason() const override { return observer_->mismatch_reason(); }
 

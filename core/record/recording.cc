@@ -18,6 +18,7 @@ constexpr unsigned char kCycleRecord = 1;
 constexpr unsigned char kEventRecord = 2;
 constexpr unsigned char kScenarioRecord = 3;  // version 2
 constexpr unsigned char kParamsRecord = 4;    // version 2
+constexpr unsigned char kEstimateRecord = 8;  // version 2, runs with an estimator only
 constexpr unsigned kMaxRecordBytes = 1u << 24;
 
 template <typename T>
@@ -92,6 +93,12 @@ size_t Recording::ScenarioIndexOf(size_t cycle) const {
       std::upper_bound(scenarios.begin(), scenarios.end(), cycle,
                        [](size_t c, const RecordedScenario& s) { return c < s.first_cycle; });
   return after == scenarios.begin() ? 0 : static_cast<size_t>(after - scenarios.begin()) - 1;
+}
+
+const RecordedEstimate* Recording::EstimateAt(size_t cycle) const {
+  const auto it = std::lower_bound(estimates.begin(), estimates.end(), cycle,
+                                   [](const RecordedEstimate& e, size_t c) { return e.cycle < c; });
+  return it != estimates.end() && it->cycle == cycle ? &*it : nullptr;
 }
 
 const PlannerParams& Recording::ParamsAt(size_t cycle, const PlannerParams& part_params) const {
@@ -198,7 +205,24 @@ void RecordingWriter::WriteCycle(const Simulation& sim) {
   Put<int>(&buf_, out.active_repulsions);
   Put<unsigned char>(&buf_, sim.holding() ? 1 : 0);
   WriteRecord(kCycleRecord);
+  WriteEstimate(sim);
   if (++cycles_ % 100 == 0 && ring_.empty()) Flush();  // else the drain thread flushes
+}
+
+void RecordingWriter::WriteEstimate(const Simulation& sim) {
+  const StateEstimator* e = sim.estimator();
+  if (!e) return;
+  const VecQ& q = e->estimate();
+  const EstimateReport r = e->report();
+  buf_.clear();
+  Put<double>(&buf_, sim.reading().time_s);
+  Put<unsigned short>(&buf_, static_cast<unsigned short>(q.size()));
+  for (int i = 0; i < q.size(); ++i) Put<double>(&buf_, q[i]);
+  for (int i = 0; i < 3; ++i) Put<double>(&buf_, r.innovation[i]);
+  Put<double>(&buf_, r.disagreement);
+  Put<double>(&buf_, r.sigma);
+  Put<unsigned char>(&buf_, e->mismatch() ? 1 : 0);
+  WriteRecord(kEstimateRecord);
 }
 
 void RecordingWriter::WriteEvent(double time, const std::string& kind, const std::string& detail) {
@@ -454,6 +478,27 @@ bool ReadParams(Cursor* c, const RecordPlace& at, Recording* rec) {
   return true;
 }
 
+// An estimate record: belongs to the cycle read last, whose dof it must have.
+bool ReadEstimate(Cursor* c, Recording* rec) {
+  if (rec->cycles.empty()) return false;
+  RecordedEstimate e;
+  e.cycle = rec->cycles.size() - 1;
+  unsigned short n = 0;
+  if (!(c->Get(&e.time) && c->Get(&n)) || n != rec->cycles.back().q.size()) return false;
+  e.q.resize(n);
+  for (int i = 0; i < n; ++i) {
+    if (!c->Get(&e.q[i])) return false;
+  }
+  unsigned char mismatch = 0;
+  if (!(c->Get(&e.innovation[0]) && c->Get(&e.innovation[1]) && c->Get(&e.innovation[2]) &&
+        c->Get(&e.disagreement) && c->Get(&e.sigma) && c->Get(&mismatch) && c->done())) {
+    return false;
+  }
+  e.mismatch = mismatch != 0;
+  rec->estimates.push_back(std::move(e));
+  return true;
+}
+
 // One record's payload by its type; false if malformed or of a type this version lacks.
 bool ReadRecord(unsigned char type, Cursor* c, const RecordPlace& at, Recording* rec) {
   const bool v2 = rec->header.version >= 2;
@@ -461,6 +506,7 @@ bool ReadRecord(unsigned char type, Cursor* c, const RecordPlace& at, Recording*
   if (type == kEventRecord) return ReadEvent(c, rec);
   if (type == kScenarioRecord && v2) return ReadScenario(c, at, rec);
   if (type == kParamsRecord && v2) return ReadParams(c, at, rec);
+  if (type == kEstimateRecord && v2) return ReadEstimate(c, rec);
   return false;
 }
 

@@ -9,7 +9,10 @@
 // Record types: 1 cycle, 2 event, 3 scenario (version 2: the operator loaded another scenario;
 // payload [f64 time][u32 length][the header's YAML minus build], and the cycles after it run
 // under it), 4 planner parameters (version 2: the operator changed them; payload [f64 time]
-// [u32 length][a scenario's `planner:` flow map, every number exact]). Version 1 files have the
+// [u32 length][a scenario's `planner:` flow map, every number exact]), 8 estimate (only in runs
+// whose planner planned on an estimator, right after its cycle: [f64 time][u16 n][n f64: the
+// state the planner used][3 f64 tip innovation][f64 model disagreement][f64 offset sigma]
+// [u8 mismatch]; README.md, "Homing and the backbone observer"). Version 1 files have the
 // same layout without scenario and parameter records.
 #pragma once
 
@@ -78,12 +81,26 @@ struct RecordedParams {
   PlannerParams params;
 };
 
+// The estimator's state of one cycle (record type 8).
+struct RecordedEstimate {
+  size_t cycle = 0;  // index in Recording::cycles
+  double time = 0;
+  VecQ q;  // what the planner planned on
+  Vec3 innovation = Vec3::Zero();
+  double disagreement = 0;
+  double sigma = 0;
+  bool mismatch = false;
+};
+
 struct Recording {
   RecordingHeader header;
   std::vector<RecordedScenario> scenarios;  // [0] is the header's; later ones follow "load" events
   std::vector<RecordedCycle> cycles;
   std::vector<RecordedEvent> events;
-  std::vector<RecordedParams> params;  // changes within the parts, in file order
+  std::vector<RecordedParams> params;       // changes within the parts, in file order
+  std::vector<RecordedEstimate> estimates;  // in cycle order; empty unless an estimator ran
+  // The estimate recorded with `cycle`, or null.
+  const RecordedEstimate* EstimateAt(size_t cycle) const;
   bool truncated = false;  // the file ended inside a record (crash or kill); the rest is intact
   std::string warning;
 
@@ -132,7 +149,8 @@ class RecordingWriter {
 
  private:
   void WriteRecord(unsigned char type);
-  void WriteFaults(const Simulation& sim);  // those of `sim` not written yet, as events
+  void WriteFaults(const Simulation& sim);    // those of `sim` not written yet, as events
+  void WriteEstimate(const Simulation& sim);  // the cycle's estimate, if an estimator ran
   // Background writes: the producer side (the caller) and the file side (under io_mutex_).
   bool RingPush(unsigned char type, unsigned len, unsigned crc);
   void RingDrainLocked();

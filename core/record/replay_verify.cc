@@ -40,6 +40,8 @@ VerifyResult VerifyRecording(const Recording& rec, const std::vector<Scenario>& 
 
     PlannerInput in;
     in.q = &c.q;
+    // A run that planned on an estimator (record type 8): the planner saw its state.
+    if (const RecordedEstimate* e = rec.EstimateAt(i)) in.q = &e->q;
     in.tip_measured = c.tip;
     in.target = c.target;
     in.obstacles = c.obstacles.data();

@@ -13,6 +13,8 @@
 #include "core/loop/run_metrics.h"
 #include "core/loop/simulated_plant.h"
 #include "core/loop/simulation.h"
+#include "core/record/recording.h"
+#include "core/record/replay_verify.h"
 #include "core/world/scenario.h"
 
 namespace tendril {
@@ -184,6 +186,44 @@ TEST(EstimateLoop, EstimateKeyParsesAndRoundTrips) {
     EXPECT_NE(std::string(e.what()).find("x.yaml:"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("model or observer"), std::string::npos) << e.what();
   }
+}
+
+}  // namespace
+}  // namespace tendril
+
+namespace tendril {
+namespace {
+
+// A run that planned on the observer records its estimate with every cycle (record type 8), and
+// the replay verifies to the bit on it; without those records the recorded encoders are not what
+// the planner saw.
+TEST(EstimateLoop, ObserverRunsRecordTheirEstimateAndVerify) {
+  Scenario sc = Realistic("a1-moving-obstacles", "paper-sim-realistic");
+  sc.sim.estimate = EstimateMode::kObserver;
+  Simulation sim(sc);
+  sim.SetEstimator(MakeStateEstimator(sc.sim.estimate, sim.robot()));
+  std::string error;
+  ASSERT_TRUE(sim.Start(&error)) << error;
+  const std::string path = ::testing::TempDir() + "/observer_run.trec";
+  RecordingWriter w;
+  ASSERT_TRUE(w.Open(path, sim, &error)) << error;
+  for (int c = 0; c < 300; ++c) {
+    sim.Step();
+    w.WriteCycle(sim);
+  }
+  w.Close();
+  Recording rec = LoadRecording(path);
+  ASSERT_EQ(rec.cycles.size(), 300u);
+  ASSERT_EQ(rec.estimates.size(), 300u);
+  EXPECT_EQ(rec.estimates.back().q, sim.estimator()->estimate());
+  EXPECT_GT((rec.estimates.back().q - rec.cycles.back().q).norm(), 1e-5);
+  std::vector<Scenario> parts;
+  for (const RecordedScenario& s : rec.scenarios) parts.push_back(LoadRecordedScenario(s));
+  EXPECT_EQ(parts[0].sim.estimate, EstimateMode::kObserver);
+  const VerifyResult ok = VerifyRecording(rec, parts);
+  EXPECT_EQ(ok.mismatches, 0) << ok.first_detail;
+  rec.estimates.clear();
+  EXPECT_GT(VerifyRecording(rec, parts).mismatches, 0);
 }
 
 }  // namespace
