@@ -82,7 +82,10 @@ bool PrototypePlant::HomeFromTip(const char* when, std::string* error) {
     char buf[160];
     std::snprintf(buf, sizeof buf, "homing from the tracker at %s refused (tracked tip %.1f mm",
                   when, 1e3 * h.prior_tip_error);
-    *error = std::string(buf) + " from the encoders' model tip): " + h.reason;
+    std::string why = h.reason;
+    const std::string prefix = "homing refused: ";
+    if (why.compare(0, prefix.size(), prefix) == 0) why.erase(0, prefix.size());
+    *error = std::string(buf) + " from the encoders' model tip): " + why;
     std::lock_guard<std::mutex> lock(mu_);
     homing_ = std::move(h);
     return false;

@@ -1,5 +1,6 @@
 #include "devices/emulator/physical_arm.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/model/kinematics.h"
@@ -7,7 +8,26 @@
 namespace tendril::emulator {
 
 PhysicalArm::PhysicalArm(const RobotModel& model, const Vec3& initial, double motor_tau_s)
-    : model_(model), initial_(initial), tau_(motor_tau_s), t0_(Clock::now()), last_(t0_) {}
+    : model_(model),
+      initial_(initial),
+      tau_(motor_tau_s),
+      t0_(Clock::now()),
+      last_(t0_),
+      tendon_side_(initial),
+      side_q_(model.NeutralQ()),
+      effective_q_(model.NeutralQ()) {}
+
+void PhysicalArm::RealisticTipLocked(const Vec3& motor, ArmTruth* t) {
+  const double b = model_.plant_model.backlash;
+  for (int i = 0; i < 3; ++i) {
+    tendon_side_[i] = std::clamp(tendon_side_[i], motor[i] - b, motor[i] + b);
+    side_q_[TendonIndex(0, i)] = tendon_side_[i];
+  }
+  EffectiveTendons(model_, side_q_, &effective_q_);
+  body_.Update(model_, effective_q_, &body_kin_);
+  t->tip = body_.tip();
+  t->tip_axis = body_.tip_axis();
+}
 
 double PhysicalArm::Now() const {
   return std::chrono::duration<double>(Clock::now() - t0_).count();
@@ -42,6 +62,11 @@ ArmTruth PhysicalArm::Sample() {
   const DriveConfig& d = model_.drives;
   const double m_per_count = 2 * M_PI * d.pulley_radius / (d.counts_per_turn * d.gear_ratio);
   for (int i = 0; i < 3; ++i) t.tendons[i] = initial_[i] + t.counts[i] * m_per_count;
+  if (!model_.plant_model.Ideal()) {
+    std::lock_guard<std::mutex> lock(mu_);
+    RealisticTipLocked(t.tendons, &t);
+    return t;
+  }
   VecQ q = model_.NeutralQ();
   for (int i = 0; i < 3; ++i) q[TendonIndex(0, i)] = t.tendons[i];
   KinematicsWorkspace ws;

@@ -1,6 +1,9 @@
 // The emulated prototype's physics: a single-segment arm whose three tendons are wound on
 // motor pulleys (first-order motor velocity response), plus the obstacle that carries the
-// tracker's second coil. Thread-safe: both device emulators query and drive it.
+// tracker's second coil. Thread-safe: both device emulators query and drive it. A robot file with
+// a `plant_model` block makes the arm move like the RealisticPlant (README.md, "A plant that is
+// not the model"): friction play, slack and stretch between the motors and the backbone, and
+// gravity sag; the tracker then sees that true body's tip.
 #pragma once
 
 #include <array>
@@ -8,6 +11,7 @@
 #include <mutex>
 
 #include "core/base/types.h"
+#include "core/loop/realistic_plant.h"
 #include "core/model/robot_model.h"
 
 namespace tendril::emulator {
@@ -16,7 +20,7 @@ struct ArmTruth {
   double time_s = 0;
   std::array<double, 3> counts{};        // motor encoder positions [counts]
   std::array<double, 3> velocity_rpm{};  // motor shaft speeds [rpm]
-  Vec3 tendons = Vec3::Zero();           // tendon lengths [m]
+  Vec3 tendons = Vec3::Zero();           // tendon lengths at the motors [m]
   Vec3 tip = Vec3::Zero();               // tip position, world [m]
   Vec3 tip_axis = Vec3::UnitZ();         // backbone tangent at the tip, world
   Vec3 obstacle = Vec3::Zero();          // obstacle coil position, world [m]
@@ -39,6 +43,8 @@ class PhysicalArm {
 
  private:
   void AdvanceLocked(Clock::time_point now);
+  // The true tip and axis for motor-side tendon lengths (RealisticPlant's body); under mu_.
+  void RealisticTipLocked(const Vec3& motor_tendons, ArmTruth* t);
 
   const RobotModel model_;
   const Vec3 initial_;
@@ -51,6 +57,11 @@ class PhysicalArm {
   std::array<double, 3> setpoint_{};
   Vec3 obstacle_ = Vec3(0.04, 0.0, 0.10);
   Vec3 obstacle_velocity_ = Vec3::Zero();
+  // The realistic arm (under mu_): each tendon's side of the friction play band, and scratch.
+  Vec3 tendon_side_;
+  VecQ side_q_, effective_q_;
+  TrueBody body_;
+  KinematicsWorkspace body_kin_;
 };
 
 }  // namespace tendril::emulator

@@ -76,6 +76,32 @@ TEST(HomingPlantThreaded, MisHomedStartsAreHomedFromTheTrackedTip) {
   }
 }
 
+TEST(HomingPlantThreaded, AnEmulatedArmThatIsNotTheModelIsHomedOnItsTrueTip) {
+  // The emulated arm moves like the realistic plant (prototype-realistic: stretch, slack, play,
+  // sag); the plant's robot file is the same arm, so homing fits constant curvature to a sagging
+  // tip: accepted, and the model's tip lands on the true one.
+  const Scenario sc = LoadScenario("e-prototype-line");
+  const RobotModel real = LoadRobotModel("prototype-realistic");
+  const double L = real.segments[0].normal_length;
+  const Vec3 bent = FileTendons(sc);
+  Rig rig(real, real, bent, Vec3(L, L, L));
+  const emulator::ArmTruth truth = rig.emu->arm().Sample();
+  VecQ motor_q = real.NeutralQ();
+  motor_q.segment<3>(TendonIndex(0, 0)) = truth.tendons;
+  const double sag = (TipPosition(real, motor_q) - truth.tip).norm();
+  EXPECT_GT(sag, 0.0005) << "the emulated arm is constant-curvature";
+  std::string error;
+  ASSERT_TRUE(rig.plant->Start(&error)) << error;
+  PlantReading r;
+  rig.plant->Read(&r);
+  const double homed = (TipPosition(real, r.q) - rig.emu->arm().Sample().tip).norm();
+  EXPECT_LT(homed, 0.002);
+  std::printf(
+      "[ homing   ] realistic emulated arm: CC tip of its motors %.2f mm off, homed %.3f "
+      "mm off\n",
+      sag * 1e3, homed * 1e3);
+}
+
 TEST(HomingPlantThreaded, APoseTheModelCannotReachIsRefusedWithTheReason) {
   const RobotModel m = LoadRobotModel("prototype");
   // The plant believes the tracker 3 cm off where it is (a wrong registration): the tracked
