@@ -243,9 +243,11 @@ void AccountBelief(const Simulation& sim, RunOutputs* out) {
 // The "estimate" object of the summary: what the planner planned on, how far that was from the
 // true body, and the observer's innovation and covariance. Only on runs that have one of them,
 // so the summaries of the paper's scenarios keep their keys.
-void WriteEstimateFields(JsonWriter& w, const Simulation& sim, const RunOutputs& out) {
+void WriteEstimateFields(JsonWriter& w, const Simulation& sim, const PlantSession& session,
+                         const RunOutputs& out) {
   const auto* obs = dynamic_cast<const ObserverEstimator*>(sim.estimator());
-  if (!obs && !out.has_truth) return;
+  const devices::PrototypePlant* device = session.device();
+  if (!obs && !out.has_truth && !device) return;
   w.Key("estimate");
   w.BeginObject();
   w.Field("mode", obs ? "observer" : "model");
@@ -264,6 +266,18 @@ void WriteEstimateFields(JsonWriter& w, const Simulation& sim, const RunOutputs&
     w.Field("offset_sigma_last", s.last_sigma);
     w.Field("offset_sigma_max", s.max_sigma);
     w.Field("mismatch", obs->mismatch());
+  }
+  if (device) {
+    // The last homing from the tracker (at start, or at the last re-arm).
+    const HomingResult h = device->last_homing();
+    w.Key("homing");
+    w.BeginObject();
+    w.Field("ok", h.ok);
+    w.Field("prior_tip_error", h.prior_tip_error);
+    w.Field("position_residual", h.position_residual);
+    w.Field("axis_residual", h.axis_residual);
+    w.Field("max_tendon_change", h.max_tendon_change);
+    w.EndObject();
   }
   w.EndObject();
 }
@@ -399,7 +413,7 @@ int RunScenario(const RunOptions& opt) {
     w.Field("rearms", outcome.rearms);
     w.Field("exit_reason", outcome.reason);
     w.Field("exit_code", outcome.exit_code);
-    WriteEstimateFields(w, sim, out);
+    WriteEstimateFields(w, sim, session, out);
   };
   WriteRunSummary(std::cout, sim, &extras);
   if (outcome.exit_code != kExitOk) std::cerr << "tendril run: " << outcome.reason << "\n";

@@ -46,6 +46,8 @@ class PlantSession {
   // Summary parts: the `faults` array, then `link` and `motion_after_hold_m`.
   void WriteFaults(JsonWriter& w, const Simulation& sim) const;
   void WriteFields(JsonWriter& w) const;
+  // The device plant (owned by the Simulation once taken), or null for `sim`.
+  const devices::PrototypePlant* device() const { return device_; }
   // Operator re-arms played by --rearm-after that succeeded.
   int rearms() const { return rearms_; }
 
