@@ -7,6 +7,7 @@
 
 #include <memory>
 
+#include "core/alloc/alloc_counter.h"
 #include "core/base/config_error.h"
 #include "core/estimate/observer_estimator.h"
 #include "core/loop/realistic_plant.h"
@@ -110,6 +111,18 @@ TEST(EstimateLoop, ObserverInTheLoopIsCloserToTheTrueBodyThanTheModel) {
   EXPECT_GT(model, 0.003);
   EXPECT_LT(observer, 0.003);
   EXPECT_LT(observer, 0.5 * model);
+}
+
+TEST(EstimateLoop, CyclesWithTheObserverOnTheRealisticPlantAllocateNothing) {
+  const Scenario sc = Realistic("a1-moving-obstacles", "paper-sim-realistic");
+  Simulation sim(sc);
+  sim.SetEstimator(MakeStateEstimator(EstimateMode::kObserver, sim.robot()));
+  std::string error;
+  ASSERT_TRUE(sim.Start(&error)) << error;
+  for (int i = 0; i < 50; ++i) sim.Step();  // warm-up
+  const long long before = ThreadAllocationCount();
+  for (int i = 0; i < 200; ++i) sim.Step();
+  EXPECT_EQ(ThreadAllocationCount() - before, 0);
 }
 
 // A plant whose tracker is registered wrong: every frame `bias` away from the arm.
