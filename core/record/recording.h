@@ -12,8 +12,11 @@
 // [u32 length][a scenario's `planner:` flow map, every number exact]), 6 device link counts
 // (device plants only, once a simulated second and when the plant stops; payload [f64 time]
 // [u16 n][n f64 values in RecordedLink's order], a reader takes the values it knows and skips
-// the rest; see docs/DEVICES.md, Timing). Version 1 files have the same layout without
-// scenario and parameter records.
+// the rest; see docs/DEVICES.md, Timing), 8 estimate (only in runs whose planner planned on an
+// estimator, right after its cycle: [f64 time][u16 n][n f64: the state the planner used][3 f64
+// tip innovation][f64 model disagreement][f64 offset sigma][u8 mismatch]; README.md, "Homing
+// and the backbone observer"). Version 1 files have the same layout without scenario and
+// parameter records.
 #pragma once
 
 #include <atomic>
@@ -94,13 +97,27 @@ struct RecordedParams {
   PlannerParams params;
 };
 
+// The estimator's state of one cycle (record type 8).
+struct RecordedEstimate {
+  size_t cycle = 0;  // index in Recording::cycles
+  double time = 0;
+  VecQ q;  // what the planner planned on
+  Vec3 innovation = Vec3::Zero();
+  double disagreement = 0;
+  double sigma = 0;
+  bool mismatch = false;
+};
+
 struct Recording {
   RecordingHeader header;
   std::vector<RecordedScenario> scenarios;  // [0] is the header's; later ones follow "load" events
   std::vector<RecordedCycle> cycles;
   std::vector<RecordedEvent> events;
-  std::vector<RecordedParams> params;  // changes within the parts, in file order
-  std::vector<RecordedLink> links;     // device plants only, in file order
+  std::vector<RecordedParams> params;       // changes within the parts, in file order
+  std::vector<RecordedLink> links;          // device plants only, in file order
+  std::vector<RecordedEstimate> estimates;  // in cycle order; empty unless an estimator ran
+  // The estimate recorded with `cycle`, or null.
+  const RecordedEstimate* EstimateAt(size_t cycle) const;
   bool truncated = false;  // the file ended inside a record (crash or kill); the rest is intact
   std::string warning;
 
@@ -152,7 +169,8 @@ class RecordingWriter {
 
  private:
   void WriteRecord(unsigned char type);
-  void WriteFaults(const Simulation& sim);  // those of `sim` not written yet, as events
+  void WriteFaults(const Simulation& sim);    // those of `sim` not written yet, as events
+  void WriteEstimate(const Simulation& sim);  // the cycle's estimate, if an estimator ran
   // Background writes: the producer side (the caller) and the file side (under io_mutex_).
   bool RingPush(unsigned char type, unsigned len, unsigned crc);
   void RingDrainLocked();
