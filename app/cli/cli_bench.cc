@@ -2,7 +2,9 @@
 // a run of the scenario (state and world of every cycle), then replays each planner over the
 // recorded states on this thread, so the active repulsions are those of a real run. Prints a table
 // in the style of the paper's Table II, or JSON with --json; heap allocations during the timed
-// replay are counted by the binary's allocation hook.
+// replay are counted by the binary's allocation hook. Obstacles of other kinds than the sphere
+// come from the scenario's World advanced to each recorded time (its GeometryScene); `step_us`
+// times the whole step: the world's advance, the planner and the run metrics.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -32,6 +34,7 @@ struct BenchOptions {
 struct RecordedCycle {
   VecQ q;
   Vec3 tip, target;
+  double time = 0;         // the simulation time of the state [s]
   int first_obstacle = 0;  // into Recording::obstacles
   int num_obstacles = 0;
 };
@@ -58,6 +61,7 @@ bool Record(const Scenario& sc, long long max_cycles, Recording* rec, std::strin
     r.q = sim.reading().q;
     r.tip = sim.reading().tip;
     r.target = sim.target();
+    r.time = sim.time() - sc.sim.dt;  // the world the planner saw in that step
     r.first_obstacle = static_cast<int>(rec->obstacles.size());
     r.num_obstacles = static_cast<int>(sim.obstacles().size());
     rec->obstacles.insert(rec->obstacles.end(), sim.obstacles().begin(), sim.obstacles().end());
@@ -71,6 +75,7 @@ bool Record(const Scenario& sc, long long max_cycles, Recording* rec, std::strin
 struct PlannerTiming {
   std::string name;
   CycleTimeStats stats;
+  CycleTimeStats step;  // world advance, planner and run metrics
   double mean_us = 0;
   long long allocations = 0;
   long long active_cycles = 0;  // cycles with at least one repulsion
@@ -81,8 +86,13 @@ PlannerTiming Replay(const std::string& name, const Scenario& sc, const PlannerP
                      const Recording& rec, int repeats) {
   PlannerWorkspace ws(sc.robot, std::max(1, rec.max_obstacles));
   PlannerMemory memory;
-  std::vector<double> samples;
+  World world(sc);
+  auto scratch = std::make_unique<SceneQueryScratch>();
+  RunMetrics metrics(sc.robot);
+  metrics.Reserve(static_cast<long long>(rec.cycles.size()) * (repeats + 1));
+  std::vector<double> samples, steps;
   samples.reserve(rec.cycles.size() * repeats);
+  steps.reserve(rec.cycles.size() * repeats);
   PlannerTiming t;
   t.name = name;
   double total_us = 0;
@@ -90,19 +100,27 @@ PlannerTiming Replay(const std::string& name, const Scenario& sc, const PlannerP
     memory.Reset();
     const long long allocs_before = AllocationCount();
     for (const RecordedCycle& r : rec.cycles) {
+      const auto s0 = std::chrono::steady_clock::now();
+      world.Advance(r.time);
       PlannerInput in;
       in.q = &r.q;
       in.tip_measured = r.tip;
       in.target = r.target;
       in.obstacles = rec.obstacles.data() + r.first_obstacle;
       in.num_obstacles = r.num_obstacles;
+      in.scene = world.scene();
+      in.scene_scratch = scratch.get();
       in.dt = rec.dt;
       const auto t0 = std::chrono::steady_clock::now();
       PlanStep(sc.robot, params, in, &ws, &memory);
       const auto t1 = std::chrono::steady_clock::now();
-      if (pass == 0) continue;  // warm-up
       const double us = std::chrono::duration<double, std::micro>(t1 - t0).count();
+      metrics.Add(r.q, ws.kin, r.tip, r.target, in.obstacles, in.num_obstacles, rec.dt, us,
+                  in.scene, scratch.get());
+      const auto s1 = std::chrono::steady_clock::now();
+      if (pass == 0) continue;  // warm-up
       samples.push_back(us);
+      steps.push_back(std::chrono::duration<double, std::micro>(s1 - s0).count());
       total_us += us;
       if (ws.out.active_repulsions > 0 && pass == 1) ++t.active_cycles;
     }
@@ -110,6 +128,7 @@ PlannerTiming Replay(const std::string& name, const Scenario& sc, const PlannerP
   }
   t.mean_us = samples.empty() ? 0 : total_us / samples.size();
   t.stats = SummarizeCycleTimes(&samples);
+  t.step = SummarizeCycleTimes(&steps);
   return t;
 }
 
@@ -135,8 +154,8 @@ void PrintTable(const Scenario& sc, const Recording& rec, const std::vector<Plan
       "planner, one thread\n",
       sc.name.c_str(), paper ? ", paper case " : "", paper ? paper->scenario_case : "",
       rec.cycles.size(), cycles_timed);
-  std::printf("%-14s %10s %10s %10s %9s %13s %12s\n", "planner", "median_us", "p99_us", "mean_us",
-              "active_%", "paper_s", "speed-up");
+  std::printf("%-14s %10s %10s %10s %9s %13s %12s %12s\n", "planner", "median_us", "p99_us",
+              "mean_us", "active_%", "paper_s", "speed-up", "step_med_us");
   for (const PlannerTiming& t : ts) {
     double paper_s = 0;
     if (paper && t.name == "pf") paper_s = paper->proposed_s;
@@ -146,10 +165,10 @@ void PrintTable(const Scenario& sc, const Recording& rec, const std::vector<Plan
       std::snprintf(paper_col, sizeof paper_col, "%.4f", paper_s);
       std::snprintf(speedup, sizeof speedup, "%.0fx", paper_s * 1e6 / t.stats.median_us);
     }
-    std::printf("%-14s %10.2f %10.2f %10.2f %9.1f %13s %12s\n", t.name.c_str(), t.stats.median_us,
-                t.stats.p99_us, t.mean_us,
+    std::printf("%-14s %10.2f %10.2f %10.2f %9.1f %13s %12s %12.2f\n", t.name.c_str(),
+                t.stats.median_us, t.stats.p99_us, t.mean_us,
                 100.0 * t.active_cycles / std::max<size_t>(1, rec.cycles.size()), paper_col,
-                speedup);
+                speedup, t.step.median_us);
   }
   std::printf(
       "Paper, Table II (Core i3 2.4 GHz, s/cycle): A %.4f proposed / %.4f "
@@ -171,6 +190,7 @@ void PrintJson(const Recording& rec, const std::vector<PlannerTiming>& ts, long 
     w.Key(t.name).BeginObject();
     w.Field("median_us", t.stats.median_us).Field("p99_us", t.stats.p99_us);
     w.Field("max_us", t.stats.max_us).Field("mean_us", t.mean_us);
+    w.Field("step_median_us", t.step.median_us).Field("step_p99_us", t.step.p99_us);
     w.Field("allocations", t.allocations);
     w.EndObject();
   }

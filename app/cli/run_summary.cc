@@ -15,7 +15,7 @@ void WriteRunSummary(std::ostream& os, const Simulation& sim, const RunSummaryEx
   w.Field("robot", sim.robot().name);
   w.Field("cycles", m.cycles);
   w.Field("duration_s", sim.time());
-  const bool any_obstacle = !sim.obstacles().empty();
+  const bool any_obstacle = sim.world().num_obstacles() > 0;
   w.Key("min_clearance_m");
   any_obstacle ? w.Value(m.min_clearance) : w.Null();
   w.Key("min_backbone_distance_m");

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/geometry/arc.h"
+#include "core/model/closest_point.h"
+
 namespace tendril {
 
 BodyDistance BodyObstacleDistance(const RobotModel& model, const KinematicsWorkspace& kin,
@@ -44,17 +47,58 @@ CycleTimeStats SummarizeCycleTimes(std::vector<double>* v) {
   return st;
 }
 
+bool RunMetrics::AddSphere(const KinematicsWorkspace& kin, const Obstacle& ob) {
+  // The sampled distances are at least the segments' bounding-sphere bounds: a sphere that can
+  // lower neither minimum nor touch is skipped (same numbers, a fraction of the cost in a
+  // scene of many spheres).
+  bool may_count = false;
+  for (int s = 0; s < model_.num_segments() && !may_count; ++s) {
+    const double lb = SegmentDistanceBound(kin, s, ob.center) - ob.radius;
+    const double surface_lb = lb - model_.segments[s].body_radius;
+    may_count = lb < min_backbone_distance || surface_lb < min_clearance || surface_lb < 0;
+  }
+  if (!may_count) return false;
+  const BodyDistance d = BodyObstacleDistance(model_, kin, ob);
+  min_clearance = std::min(min_clearance, d.surface);
+  min_backbone_distance = std::min(min_backbone_distance, d.backbone);
+  return d.surface < 0;
+}
+
+bool RunMetrics::AddScene(const KinematicsWorkspace& kin, const GeometryScene& scene,
+                          SceneQueryScratch* scratch) {
+  // Only obstacles that can lower a minimum or touch are asked for; when the hits overflow,
+  // the nearest one found bounds a tighter query.
+  bool contact = false;
+  for (int s = 0; s < model_.num_segments(); ++s) {
+    const double body = model_.segments[s].body_radius;
+    const Arc arc = SegmentArc(kin, s, body);
+    double cutoff = std::max({min_clearance, min_backbone_distance - body, 1e-12});
+    int n = 0;
+    for (;;) {
+      n = scene.QueryArc(arc, cutoff, &scratch->geometry, scratch->hits, kMaxSceneHits);
+      if (n < kMaxSceneHits) break;
+      double nearest = cutoff;
+      for (int h = 0; h < n; ++h) nearest = std::min(nearest, scratch->hits[h].distance);
+      if (!(nearest < cutoff)) break;
+      cutoff = std::max(nearest + 1e-12, 1e-12);
+    }
+    for (int h = 0; h < n; ++h) {
+      const double d = scratch->hits[h].distance;
+      min_clearance = std::min(min_clearance, d);
+      min_backbone_distance = std::min(min_backbone_distance, d + body);
+      contact = contact || d < 0;
+    }
+  }
+  return contact;
+}
+
 void RunMetrics::Add(const VecQ& q, const KinematicsWorkspace& kin, const Vec3& tip,
                      const Vec3& target, const Obstacle* obstacles, int num_obstacles, double dt,
-                     double cycle_us) {
+                     double cycle_us, const GeometryScene* scene, SceneQueryScratch* scratch) {
   ++cycles;
   bool contact = false;
-  for (int b = 0; b < num_obstacles; ++b) {
-    const BodyDistance d = BodyObstacleDistance(model_, kin, obstacles[b]);
-    min_clearance = std::min(min_clearance, d.surface);
-    min_backbone_distance = std::min(min_backbone_distance, d.backbone);
-    contact = contact || d.surface < 0;
-  }
+  for (int b = 0; b < num_obstacles; ++b) contact |= AddSphere(kin, obstacles[b]);
+  if (scene && scratch) contact |= AddScene(kin, *scene, scratch);
   if (contact) ++collision_cycles;
   if (contact && !in_contact_) ++collisions;
   in_contact_ = contact;

@@ -1,5 +1,7 @@
-// Outcome measures of a run (docs/CONVENTIONS.md, Command line): clearance over the densely sampled
-// body, tip error, tendon strain, smoothness, base travel and cycle times.
+// Outcome measures of a run (docs/CONVENTIONS.md, Command line): clearance (spheres: over the
+// densely sampled body; every other kind: the exact distance of the GeometryScene,
+// docs/ARCHITECTURE.md, Distances), tip error, tendon strain, smoothness, base travel and cycle
+// times.
 #pragma once
 
 #include <vector>
@@ -33,9 +35,11 @@ class RunMetrics {
  public:
   explicit RunMetrics(const RobotModel& model) : model_(model) {}
   void Reserve(long long cycles) { cycle_us_.reserve(static_cast<size_t>(cycles)); }
-  // Accounts one cycle after the plant moved; `q` is the new state, `kin` its kinematics.
+  // Accounts one cycle after the plant moved; `q` is the new state, `kin` its kinematics. The
+  // obstacles of `scene` (optional, with its scratch) count toward the clearance too.
   void Add(const VecQ& q, const KinematicsWorkspace& kin, const Vec3& tip, const Vec3& target,
-           const Obstacle* obstacles, int num_obstacles, double dt, double cycle_us);
+           const Obstacle* obstacles, int num_obstacles, double dt, double cycle_us,
+           const GeometryScene* scene = nullptr, SceneQueryScratch* scratch = nullptr);
 
   long long cycles = 0;
   double min_clearance = 1e9;
@@ -51,6 +55,12 @@ class RunMetrics {
   CycleTimeStats CycleTimes() const;
 
  private:
+  // Lowers the clearances by sphere b if it can; true if the body touches it.
+  bool AddSphere(const KinematicsWorkspace& kin, const Obstacle& ob);
+  // The same for the scene's obstacles.
+  bool AddScene(const KinematicsWorkspace& kin, const GeometryScene& scene,
+                SceneQueryScratch* scratch);
+
   const RobotModel& model_;
   bool in_contact_ = false;
   VecQ prev_q_, prev_v_, prev_a_;

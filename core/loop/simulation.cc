@@ -15,6 +15,7 @@ Simulation::Simulation(const Scenario& scenario, std::unique_ptr<Plant> plant)
                  : std::make_unique<SimulatedPlant>(scenario_.robot, scenario.initial_q,
                                                     scenario.sim.tracker_noise, scenario.sim.seed)),
       ws_(scenario_.robot, static_cast<int>(scenario.obstacles.size()) + 8),
+      scene_scratch_(std::make_unique<SceneQueryScratch>()),
       metrics_(scenario_.robot),
       command_(VecQ::Zero(scenario_.robot.dof())) {
   reading_.q = scenario.initial_q;
@@ -101,6 +102,8 @@ void Simulation::Step() {
   in.target = world_.target();
   in.obstacles = world_.spheres().data();
   in.num_obstacles = static_cast<int>(world_.spheres().size());
+  in.scene = world_.scene();
+  in.scene_scratch = scene_scratch_.get();
   in.dt = dt;
   PlanStep(scenario_.robot, params_, in, &ws_, &memory_);
   const auto t1 = std::chrono::steady_clock::now();
@@ -125,7 +128,8 @@ void Simulation::Step() {
   if (!cs.ok()) Hold(PlantFaultName(cs.fault), cs.detail);
 
   metrics_.Add(reading_.q, ws_.kin, reading_.tip, world_.target(), world_.spheres().data(),
-               static_cast<int>(world_.spheres().size()), dt, last_cycle_us_);
+               static_cast<int>(world_.spheres().size()), dt, last_cycle_us_, world_.scene(),
+               scene_scratch_.get());
   ++cycle_;
   time_ = cycle_ * dt;
 }

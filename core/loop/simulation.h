@@ -85,6 +85,7 @@ class Simulation {
   PlannerParams params_;
   std::unique_ptr<Plant> plant_;
   PlannerWorkspace ws_;
+  std::unique_ptr<SceneQueryScratch> scene_scratch_;  // the exact queries of planner and metrics
   PlannerMemory memory_;
   RunMetrics metrics_;
   PlantReading reading_;

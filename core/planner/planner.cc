@@ -9,23 +9,13 @@
 #include "core/model/closest_point.h"
 #include "core/planner/local_minimum.h"
 #include "core/planner/param_table.h"
+#include "core/planner/psp_terms.h"
+#include "core/planner/scene_repulsion.h"
 
 namespace tendril {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-// Repulsive velocity of eq. 8 for distance rho (floored) along unit direction n.
-Vec3 Repulsion(const PlannerParams& p, double rho, const Vec3& n) {
-  const double r = std::max(rho, p.rho_floor);
-  return p.eta * (1.0 / r - 1.0 / p.rho0) / (r * r) * n;
-}
-
-void ZeroLockedColumns(const RobotModel& model, Jac3* J) {
-  for (int i = 0; i < kBaseDof; ++i) {
-    if (model.base_locked[i]) J->col(i).setZero();
-  }
-}
 
 // Distance of x from obstacle b's surface, and the unit direction from its centre to x.
 double ObstacleDistance(const Vec3& x, const Obstacle& b, double body_radius, Vec3* n) {
@@ -175,20 +165,6 @@ struct PspSetup {
   double reach;
 };
 
-// Slowdown factor of one (point, obstacle) pair: the attractive velocity of the point v_a
-// approaching the obstacle (outward normal n) at surface clearance rho. Linear in clearance
-// from min_scale at contact to 1 at `clearance`, weighted by the cosine of the approach angle,
-// so motion tangential to or away from the obstacle is not slowed.
-double SlowdownFactor(const PlannerParams& p, double rho, const Vec3& n, const Vec3& v_a) {
-  const double speed = v_a.norm();
-  if (speed <= 0 || rho >= p.slowdown_clearance) return 1;
-  const double approach = -n.dot(v_a) / speed;
-  if (approach <= 0) return 1;
-  const double lin = std::clamp(rho / p.slowdown_clearance, 0.0, 1.0);
-  const double scale = p.slowdown_min_scale + (1 - p.slowdown_min_scale) * lin;
-  return 1 - (1 - scale) * approach;
-}
-
 // Closest-point PSPs (psp_mode: closest): for every segment and every obstacle within reach
 // (bounding-sphere test first), the arc's closest point to the obstacle repels from it and
 // feeds the slowdown.
@@ -302,6 +278,7 @@ void AddFixedPsps(const RobotModel& model, const PlannerParams& params, const Pl
           ++d.active;
         }
       }
+      const int scene_hits = AddSceneRepulsionAtPsp(params, in, body, reach, &d, &out.penetrating);
       out.min_rho = std::min(out.min_rho, d.min_rho);
       ++out.num_psps;
       if (d.min_rho >= reach) continue;  // nothing near: skip the Jacobian
@@ -325,6 +302,9 @@ void AddFixedPsps(const RobotModel& model, const PlannerParams& params, const Pl
           Vec3 nrm;
           ObstacleDistance(d.position, in.obstacles[b], body, &nrm);
           sums.slowdown = std::min(sums.slowdown, SlowdownFactor(params, rho_row[b], nrm, v_a));
+        }
+        if (scene_hits > 0) {
+          sums.slowdown = std::min(sums.slowdown, SceneSlowdownAtPsp(params, in, scene_hits, v_a));
         }
       }
     }
@@ -454,6 +434,8 @@ void PlanStep(const RobotModel& model, const PlannerParams& params, const Planne
   AddFixedPsps(model, params, in, kin, Je, setup, ws->max_obstacles(), &sums, &out);
   if (params.psp_mode == PspMode::kClosest) {
     AddClosestPointPsps(model, params, in, kin, setup, &sums, &out);
+    AddSceneClosestPsps(model, params, in, kin, setup.per_segment, setup.surface, setup.reach,
+                        {&sums.q_att, &sums.q_rep, &sums.tmp, &sums.J, &sums.slowdown}, &out);
   }
 
   // Slowdown: the attractive term shrinks as the body closes on an obstacle it moves toward.

@@ -8,6 +8,7 @@
 #include <array>
 #include <vector>
 
+#include "core/geometry/geometry_scene.h"
 #include "core/model/kinematics.h"
 #include "core/model/robot_model.h"
 #include "core/planner/planner_params.h"
@@ -20,12 +21,25 @@ struct Obstacle {
   double radius = 0.01;        // [m]
 };
 
+// What a cycle's exact queries against a GeometryScene use (docs/ARCHITECTURE.md, Distances):
+// the geometry scratch and room for the hits of one query. One per planning loop.
+inline constexpr int kMaxSceneHits = 64;
+struct SceneQueryScratch {
+  GeometryScratch geometry;
+  GeometryHit hits[kMaxSceneHits];
+};
+
 struct PlannerInput {
   const VecQ* q = nullptr;  // actuator state (size model.dof())
   Vec3 tip_measured;        // x_e, world frame [m]
   Vec3 target;              // x_d, world frame [m]
   const Obstacle* obstacles = nullptr;
   int num_obstacles = 0;
+  // Obstacles of every other kind (optional): exact distances to them repel the fixed and the
+  // closest-point PSPs and slow the arm like the spheres (docs/ARCHITECTURE.md, Distances).
+  // They take no part in the local-minimum escape, nor in `rho`. Both or neither.
+  const GeometryScene* scene = nullptr;
+  SceneQueryScratch* scene_scratch = nullptr;
   double dt = 0.001;  // cycle period; makes the stiff limit field exact over a cycle
 };
 
@@ -61,7 +75,7 @@ struct PlannerOutput {
   bool local_minimum = false;    // a local minimum is detected (and not yet escaped)
   bool escaping = false;         // the circulation velocity is active
   Vec3 v_escape = Vec3::Zero();  // circulation velocity of the blocked point [m/s]
-  int active_repulsions = 0;     // (PSP, obstacle) pairs within rho0
+  int active_repulsions = 0;     // (PSP, obstacle) pairs within rho0 (scene ones included)
   int penetrating = 0;           // pairs with rho <= 0 (collisions at PSPs)
   double min_rho = 0;            // over all pairs [m]
   // rho of every (PSP, obstacle) pair, row-major [psp * num_obstacles + obstacle].

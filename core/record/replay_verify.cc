@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "core/planner/planner.h"
+#include "core/world/world.h"
 
 namespace tendril {
 
@@ -22,6 +23,11 @@ VerifyResult VerifyRecording(const Recording& rec, const std::vector<Scenario>& 
 
   std::unique_ptr<PlannerWorkspace> ws;
   PlannerMemory memory;
+  // Obstacles of other kinds than the sphere are not in the cycles: they move as the part's
+  // scenario says, on the simulation's clock (cycles since the last restart times dt).
+  std::unique_ptr<World> world;
+  auto scene_scratch = std::make_unique<SceneQueryScratch>();
+  size_t clock_start = 0;
   size_t part = parts.size();  // none yet
   for (size_t i = 0; i < rec.cycles.size(); ++i) {
     const RecordedCycle& c = rec.cycles[i];
@@ -30,13 +36,18 @@ VerifyResult VerifyRecording(const Recording& rec, const std::vector<Scenario>& 
     if (p != part || static_cast<int>(c.obstacles.size()) > ws->max_obstacles()) {
       part = p;
       ws = std::make_unique<PlannerWorkspace>(sc.robot, static_cast<int>(c.obstacles.size()));
+      world = std::make_unique<World>(sc);
     }
     bool restart = false;
     while (next_restart < restarts.size() && restarts[next_restart] <= i) {
       restart = restart || restarts[next_restart] == i;
       ++next_restart;
     }
-    if (restart) memory.Reset();
+    if (restart) {
+      memory.Reset();
+      clock_start = i;
+    }
+    world->Advance(static_cast<long long>(i - clock_start) * sc.sim.dt);
 
     PlannerInput in;
     in.q = &c.q;
@@ -44,6 +55,8 @@ VerifyResult VerifyRecording(const Recording& rec, const std::vector<Scenario>& 
     in.target = c.target;
     in.obstacles = c.obstacles.data();
     in.num_obstacles = static_cast<int>(c.obstacles.size());
+    in.scene = world->scene();
+    in.scene_scratch = scene_scratch.get();
     in.dt = sc.sim.dt;
     PlanStep(sc.robot, rec.ParamsAt(i, sc.planner), in, ws.get(), &memory);
     const PlannerOutput& out = ws->out;

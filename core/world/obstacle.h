@@ -1,19 +1,23 @@
 // The one obstacle type of the world (docs/ARCHITECTURE.md, Where to add things: an obstacle
 // kind): its geometry, an optional mesh for drawing, and its motion. A scenario file's obstacle,
-// the live world's, a snapshot's and a scene's are all this type; only the planner sees spheres
-// (`Obstacle`, the planning proxy) and the renderer its own plain data.
+// the live world's, a snapshot's and a scene's are all this type. The planner sees the spheres
+// as `Obstacle`s (the paper's code path) and every other kind through the world's
+// GeometryScene (exact distances, docs/ARCHITECTURE.md, Distances).
 #pragma once
 
+#include <memory>
 #include <string>
+#include <vector>
 
 #include "core/base/types.h"
+#include "core/geometry/shapes.h"
 #include "core/planner/planner.h"
 
 namespace tendril {
 
-// The geometry's kind. Today every obstacle is a sphere; a capsule, box, mesh or point set would
-// add its value here, its own data below, and its planning proxy in PlanningSphere().
-enum class ObstacleKind { kSphere };
+// The geometry's kind; each has its data below and its place in World::SyncScene.
+enum class ObstacleKind { kSphere, kCapsule, kBox, kMesh, kPointSet };
+const char* ObstacleKindName(ObstacleKind kind);
 
 // How an obstacle moves.
 enum class ObstacleMotion {
@@ -24,13 +28,28 @@ enum class ObstacleMotion {
 
 struct WorldObstacle {
   ObstacleKind kind = ObstacleKind::kSphere;
-  // Where the obstacle is at `time`: the sphere's centre, world frame [m].
+  // Where the obstacle is at `time`, world frame [m]: the sphere's centre; for every other kind
+  // the origin of its frame (the translation of its pose; 0 unless the file gives a pose).
   Vec3 center = Vec3::Zero();
-  double radius = 0.01;          // kSphere: the sphere's radius [m]
-  std::string mesh;              // optional mesh for drawing (assets/ relative or absolute)
+  double radius = 0.01;  // kSphere, kCapsule: radius; kPointSet: every point's radius [m]
+  // kSphere: optional mesh for drawing (assets/ relative or absolute); kMesh: the geometry's
+  // file as loaded (an absolute path, or as written when not found relative to a file).
+  std::string mesh;
   Vec3 velocity = Vec3::Zero();  // [m/s], world frame
   bool dragged = false;          // the operator holds it (see ObstacleMotion::kDragged)
   double time = 0;               // the time `center` refers to [s]; 0 in a scenario file
+
+  // Every kind but the sphere: orientation of its frame, roll-pitch-yaw (docs/CONVENTIONS.md,
+  // Scenario and robot files) [rad].
+  Vec3 rpy = Vec3::Zero();
+  Vec3 size = Vec3::Zero();  // kBox: full edge lengths in its frame [m]
+  Vec3 a = Vec3::Zero();     // kCapsule: the axis' ends in its frame [m]
+  Vec3 b = Vec3::Zero();
+  double scale = 1;  // kMesh: the file's units to metres (baked into `shape`)
+  std::shared_ptr<const TriangleMesh> shape;  // kMesh: the triangles in its frame [m]
+  // kPointSet: the points in its frame [m], and the file they came from ("" inline).
+  std::shared_ptr<const std::vector<Vec3>> points;
+  std::string points_file;
 
   // A static sphere at `center` [m] of `radius` [m], drawn as `mesh` if given.
   static WorldObstacle Sphere(const Vec3& center, double radius, const std::string& mesh = "") {
@@ -55,8 +74,11 @@ struct WorldObstacle {
     o.time = t;
     return o;
   }
-  // The planner's proxy at time t: the sphere itself.
-  Obstacle PlanningSphere(double t) const { return {At(t), radius}; }
+  // Its frame at time t (world from obstacle): rotation from rpy, translation At(t).
+  Iso3 PoseAt(double t) const;
+  // The planner's proxy at time t: the sphere itself; for the other kinds a sphere around the
+  // obstacle (for picking and overviews; the planner uses their exact geometry).
+  Obstacle PlanningSphere(double t) const;
 };
 
 }  // namespace tendril

@@ -13,6 +13,7 @@
 #include "core/base/yaml_reader.h"
 #include "core/model/kinematics.h"
 #include "core/planner/param_table.h"
+#include "core/world/scenario_obstacles.h"
 
 namespace tendril {
 namespace {
@@ -219,25 +220,6 @@ TargetSpec ParseTarget(const YamlReader& r, const YAML::Node& root, const RobotM
   return target;
 }
 
-// The obstacles, as of t = 0.
-std::vector<WorldObstacle> ParseObstacles(const YamlReader& r, const YAML::Node& root) {
-  std::vector<WorldObstacle> out;
-  const YAML::Node obs = root["obstacles"];
-  if (!obs) return out;
-  if (!obs.IsSequence()) r.Fail(obs, "'obstacles' must be a list");
-  for (const auto& o : obs) {
-    r.CheckKeys(o, "obstacle", {"center", "radius", "velocity", "mesh"});
-    WorldObstacle ob;
-    ob.center = ToVec3(r.Vec3(o, "center"));
-    ob.radius = r.Number(o, "radius", ob.radius);
-    if (ob.radius < 0) r.Fail(o["radius"], "obstacle 'radius' must be >= 0");
-    ob.velocity = ToVec3(r.Vec3(o, "velocity", {0, 0, 0}));
-    ob.mesh = r.String(o, "mesh", "");
-    out.push_back(ob);
-  }
-  return out;
-}
-
 // The scenario in `root`, parsed from the file (or text) `path`.
 Scenario ParseScenario(const YAML::Node& root, const std::string& path) {
   const YamlReader r(path);
@@ -347,12 +329,9 @@ std::string ScenarioToYaml(const Scenario& sc) {
   os << "}\n";
   os << "obstacles:" << (sc.obstacles.empty() ? " []" : "") << "\n";
   for (const auto& o : sc.obstacles) {
-    os << "  - {center: ";
-    vec(o.center);
-    os << ", radius: " << o.radius << ", velocity: ";
-    vec(o.velocity);
-    if (!o.mesh.empty()) os << ", mesh: " << o.mesh;
-    os << "}\n";
+    os << "  - ";
+    WriteObstacle(os, o);
+    os << "\n";
   }
   return os.str();
 }

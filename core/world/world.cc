@@ -8,10 +8,33 @@ namespace {
 constexpr size_t kSpareObstacles = 8;
 }  // namespace
 
+World::World() : scene_(std::make_unique<GeometryScene>()) {}
+
 World::World(const Scenario& scenario)
     : obstacles_(scenario.obstacles), target_motion_(scenario.target) {
   Reserve();
+  BuildScene();
 }
+
+World::World(const World& other)
+    : obstacles_(other.obstacles_), target_motion_(other.target_motion_), target_(other.target_) {
+  Reserve();
+  spheres_ = other.spheres_;
+  BuildScene();
+}
+
+World& World::operator=(const World& other) {
+  if (this == &other) return *this;
+  obstacles_ = other.obstacles_;
+  target_motion_ = other.target_motion_;
+  target_ = other.target_;
+  Reserve();
+  spheres_ = other.spheres_;
+  BuildScene();
+  return *this;
+}
+
+World::~World() = default;
 
 void World::Reserve() {
   if (spheres_.capacity() < obstacles_.size() + 1) {
@@ -19,13 +42,84 @@ void World::Reserve() {
   }
 }
 
+void World::BuildScene() {
+  scene_ = std::make_unique<GeometryScene>();
+  scene_id_.assign(obstacles_.size(), -1);
+  scene_owner_.clear();
+  size_t max_points = 0;
+  for (size_t i = 0; i < obstacles_.size(); ++i) {
+    const WorldObstacle& o = obstacles_[i];
+    int id = -1;
+    switch (o.kind) {
+      case ObstacleKind::kSphere:
+        continue;
+      case ObstacleKind::kCapsule:
+        id = scene_->AddCapsule(o.a, o.b, o.radius);
+        break;
+      case ObstacleKind::kBox:
+        id = scene_->AddBox(o.size, Iso3::Identity());
+        break;
+      case ObstacleKind::kMesh:
+        id = scene_->AddMesh(o.shape, Iso3::Identity());
+        break;
+      case ObstacleKind::kPointSet: {
+        const int n = o.points ? static_cast<int>(o.points->size()) : 0;
+        id = scene_->AddPointSet(n, o.radius);
+        max_points = std::max(max_points, static_cast<size_t>(n));
+        break;
+      }
+    }
+    scene_id_[i] = id;
+    scene_owner_.push_back(static_cast<int>(i));
+  }
+  scene_count_ = scene_->size();
+  point_buffer_.resize(max_points);
+  scene_placed_ = false;
+}
+
+void World::PlaceInScene(int i, int id, double t) {
+  const WorldObstacle& o = obstacles_[i];
+  const Iso3 pose = o.PoseAt(t);
+  switch (o.kind) {
+    case ObstacleKind::kSphere:
+      break;
+    case ObstacleKind::kCapsule:
+      scene_->SetCapsule(id, pose * o.a, pose * o.b, o.radius);
+      break;
+    case ObstacleKind::kBox:
+    case ObstacleKind::kMesh:
+      scene_->SetPose(id, pose);
+      break;
+    case ObstacleKind::kPointSet: {
+      const std::vector<Vec3>& pts = *o.points;
+      const int n = static_cast<int>(pts.size());
+      for (int k = 0; k < n; ++k) point_buffer_[k] = pose * pts[k];
+      scene_->SetPoints(id, point_buffer_.data(), n);
+      break;
+    }
+  }
+}
+
 void World::Advance(double t, const Vec3* measured, int num_measured) {
   const size_t n = obstacles_.size();
-  spheres_.resize(n);  // within the reserve
-  for (size_t b = 0; b < n; ++b) spheres_[b] = obstacles_[b].PlanningSphere(t);
-  for (int b = 0; b < num_measured && b < static_cast<int>(n); ++b) {
-    spheres_[b].center = measured[b];
+  spheres_.clear();  // within the reserve
+  for (size_t b = 0; b < n; ++b) {
+    const WorldObstacle& o = obstacles_[b];
+    if (o.kind != ObstacleKind::kSphere) continue;
+    spheres_.push_back(o.PlanningSphere(t));
+    if (static_cast<int>(b) < num_measured) spheres_.back().center = measured[b];
   }
+  // The scene: the moving obstacles every cycle, all of them after an edit.
+  bool changed = false;
+  for (size_t i = 0; i < n && scene_count_ > 0; ++i) {
+    const int id = scene_id_[i];
+    if (id < 0) continue;
+    if (scene_placed_ && obstacles_[i].motion() != ObstacleMotion::kConstantVelocity) continue;
+    PlaceInScene(static_cast<int>(i), id, t);
+    changed = true;
+  }
+  if (changed) scene_->Commit();
+  scene_placed_ = true;
   target_ = target_motion_.At(t);
 }
 
@@ -33,12 +127,14 @@ void World::Move(int i, const Vec3& position, double now) {
   WorldObstacle& o = obstacles_[i];
   o.center = position;
   o.time = now;
+  scene_placed_ = false;
 }
 
 void World::SetVelocity(int i, const Vec3& velocity, double now) {
   WorldObstacle& o = obstacles_[i];
   o = o.AsOf(now);
   o.velocity = velocity;
+  scene_placed_ = false;
 }
 
 void World::SetDragged(int i, bool dragged, double now) {
@@ -46,16 +142,33 @@ void World::SetDragged(int i, bool dragged, double now) {
   if (o.dragged == dragged) return;
   o = o.AsOf(now);  // held (or released) where it is now
   o.dragged = dragged;
+  scene_placed_ = false;
+}
+
+void World::SetRadius(int i, double radius) {
+  obstacles_[i].radius = radius;
+  // A point set's radius is fixed at its construction: rebuilt (an edit, outside the cycle).
+  if (obstacles_[i].kind == ObstacleKind::kPointSet) BuildScene();
+  scene_placed_ = false;
 }
 
 int World::Add(const WorldObstacle& obstacle) {
   obstacles_.push_back(obstacle);
   Reserve();
+  if (obstacle.kind != ObstacleKind::kSphere) BuildScene();
+  scene_id_.resize(obstacles_.size(), -1);
   return static_cast<int>(obstacles_.size()) - 1;
 }
 
 void World::Remove(int i) {
+  const bool in_scene = obstacles_[i].kind != ObstacleKind::kSphere;
   obstacles_.erase(obstacles_.begin() + i);
+  if (in_scene) {
+    BuildScene();
+  } else {
+    scene_id_.erase(scene_id_.begin() + i);
+    for (int& owner : scene_owner_) owner -= owner > i ? 1 : 0;
+  }
   if (spheres_.size() > obstacles_.size()) spheres_.resize(obstacles_.size());
 }
 

@@ -2,13 +2,16 @@
 // their motion, on the simulation's clock. Built from a Scenario (which stays what was loaded),
 // edited between cycles by whoever owns the simulation (the worker applies the operator's
 // edits), and written back to a Scenario to save what is on screen. Advance(t) fills the
-// planner's sphere proxies into a preallocated array: no allocation per cycle unless an edit
-// added obstacles beyond the reserve.
+// planner's spheres into a preallocated array and keeps a GeometryScene of the other kinds in
+// step (docs/ARCHITECTURE.md, Distances): no allocation per cycle unless an edit added
+// obstacles beyond the reserve (adding or removing one rebuilds the scene, outside the cycle).
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "core/geometry/geometry_scene.h"
 #include "core/planner/planner.h"
 #include "core/world/obstacle.h"
 #include "core/world/scenario.h"
@@ -17,15 +20,24 @@ namespace tendril {
 
 class World {
  public:
-  World() = default;
+  World();
   // The scenario's obstacles and target, its t = 0 being the world's.
   explicit World(const Scenario& scenario);
+  World(const World& other);
+  World& operator=(const World& other);
+  ~World();
 
-  // The planner's input at time t [s]: every obstacle's proxy and the target. Obstacles the
-  // plant measures itself (`measured`, world frame [m]) replace the first ones' centres.
+  // The planner's input at time t [s]: the spheres, the scene of the other kinds and the
+  // target. Obstacles the plant measures itself (`measured`, world frame [m]) replace the
+  // centres of the first ones (those that are spheres).
   void Advance(double t, const Vec3* measured = nullptr, int num_measured = 0);
-  const std::vector<Obstacle>& spheres() const { return spheres_; }  // as of the last Advance
-  const Vec3& target() const { return target_; }                     // as of the last Advance
+  // The sphere obstacles in obstacle order, as of the last Advance (the paper's planning input).
+  const std::vector<Obstacle>& spheres() const { return spheres_; }
+  // The obstacles of every other kind, as of the last Advance; null if there are none.
+  const GeometryScene* scene() const { return scene_count_ > 0 ? scene_.get() : nullptr; }
+  // The world obstacle of scene obstacle `id`.
+  int SceneObstacle(int id) const { return scene_owner_[id]; }
+  const Vec3& target() const { return target_; }  // as of the last Advance
 
   // Any time, without advancing.
   Vec3 TargetAt(double t) const { return target_motion_.At(t); }
@@ -42,7 +54,7 @@ class World {
   void SetVelocity(int i, const Vec3& velocity, double now);
   // Holds obstacle i where it is now (a drag), or lets it move on from there (the drop).
   void SetDragged(int i, bool dragged, double now);
-  void SetRadius(int i, double radius) { obstacles_[i].radius = radius; }
+  void SetRadius(int i, double radius);
   void SetMesh(int i, const std::string& mesh) { obstacles_[i].mesh = mesh; }
   // Adds `obstacle` as described (at its own `time`); returns its index.
   int Add(const WorldObstacle& obstacle);
@@ -58,11 +70,21 @@ class World {
 
  private:
   void Reserve();
+  // Rebuilds the scene from obstacles_ (allocates: construction, Add, Remove).
+  void BuildScene();
+  // Moves scene obstacle `id` (world obstacle i) to where it is at time t.
+  void PlaceInScene(int i, int id, double t);
 
   std::vector<WorldObstacle> obstacles_;
   TargetSpec target_motion_;
   std::vector<Obstacle> spheres_;  // capacity kept above obstacles_.size()
   Vec3 target_ = Vec3::Zero();
+  std::unique_ptr<GeometryScene> scene_;
+  int scene_count_ = 0;
+  std::vector<int> scene_id_;       // per obstacle: its scene id, -1 for a sphere
+  std::vector<int> scene_owner_;    // per scene id: the obstacle
+  std::vector<Vec3> point_buffer_;  // a point set moved into the world frame
+  bool scene_placed_ = false;       // every scene obstacle placed since the last edit
 };
 
 }  // namespace tendril

@@ -33,11 +33,16 @@ TEST(World, ReproducesTheScenarioMotionExactly) {
       const double t = k * 0.001 * 7.3;  // 0 .. 29.2 s, off the cycle grid too
       world.Advance(t);
       ASSERT_EQ(world.target(), sc.target.At(t)) << sc.name << " t " << t;
+      size_t j = 0;  // the spheres, in obstacle order (the other kinds are in the scene)
       for (size_t b = 0; b < sc.obstacles.size(); ++b) {
-        ASSERT_EQ(world.spheres()[b].center, FileObstacleAt(sc.obstacles[b], t))
+        if (sc.obstacles[b].kind != ObstacleKind::kSphere) continue;
+        ASSERT_LT(j, world.spheres().size()) << sc.name;
+        ASSERT_EQ(world.spheres()[j].center, FileObstacleAt(sc.obstacles[b], t))
             << sc.name << " obstacle " << b << " t " << t;
-        ASSERT_EQ(world.spheres()[b].radius, sc.obstacles[b].radius);
+        ASSERT_EQ(world.spheres()[j].radius, sc.obstacles[b].radius);
+        ++j;
       }
+      ASSERT_EQ(j, world.spheres().size()) << sc.name;
     }
   }
 }

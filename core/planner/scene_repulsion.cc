@@ -1,0 +1,98 @@
+#include "core/planner/scene_repulsion.h"
+
+#include <cmath>
+
+#include "core/geometry/arc.h"
+#include "core/planner/psp_terms.h"
+
+namespace tendril {
+
+int AddSceneRepulsionAtPsp(const PlannerParams& params, const PlannerInput& in, double body,
+                           double cutoff, PspDiagnostics* d, int* penetrating) {
+  if (!in.scene) return 0;
+  SceneQueryScratch& s = *in.scene_scratch;
+  const int n = in.scene->QueryPoint(d->position, body, cutoff, &s.geometry, s.hits, kMaxSceneHits);
+  for (int h = 0; h < n; ++h) {
+    const double rho = s.hits[h].distance;
+    d->min_rho = std::min(d->min_rho, rho);
+    if (rho <= 0) ++*penetrating;
+    if (rho < params.rho0) {
+      d->v_rep += Repulsion(params, rho, s.hits[h].normal);
+      ++d->active;
+    }
+  }
+  return n;
+}
+
+double SceneSlowdownAtPsp(const PlannerParams& params, const PlannerInput& in, int num_hits,
+                          const Vec3& v_a) {
+  double f = 1;
+  for (int h = 0; h < num_hits; ++h) {
+    const GeometryHit& hit = in.scene_scratch->hits[h];
+    if (hit.distance >= params.slowdown_clearance) continue;
+    f = std::min(f, SlowdownFactor(params, hit.distance, hit.normal, v_a));
+  }
+  return f;
+}
+
+namespace {
+
+// One closest point (hit on segment s) acting: repulsion, slowdown, diagnostics.
+void ActAtClosestPoint(const RobotModel& model, const PlannerParams& params,
+                       const KinematicsWorkspace& kin, int s, const GeometryHit& hit,
+                       const SceneClosestSums& sums, PlannerOutput* out) {
+  const double rho = hit.distance;
+  const bool repel = rho < params.rho0;
+  const Vec3 v_rep = repel ? Repulsion(params, rho, hit.normal) : Vec3::Zero();
+  PointJacobian(model, kin, s, hit.xi, nullptr, sums.J);
+  ZeroLockedColumns(model, sums.J);
+  double damping = 0;
+  if (repel) {
+    damping = PseudoInverseApply(*sums.J, v_rep, params, sums.tmp, nullptr, kBaseDof + 3 * (s + 1));
+    *sums.q_rep += *sums.tmp;
+  }
+  if (params.slowdown_clearance > 0 && rho < params.slowdown_clearance) {
+    const Vec3 v_a = *sums.J * *sums.q_att;
+    *sums.slowdown = std::min(*sums.slowdown, SlowdownFactor(params, rho, hit.normal, v_a));
+  }
+  out->min_rho = std::min(out->min_rho, rho);
+  if (rho <= 0) ++out->penetrating;
+  if (!repel) return;
+  ++out->active_repulsions;
+  if (out->num_closest_diag < kMaxClosestDiagnostics) {
+    PspDiagnostics& d = out->closest_psps[out->num_closest_diag++];
+    d.segment = s;
+    d.xi = hit.xi;
+    d.position = hit.backbone_point;
+    d.min_rho = rho;
+    d.active = 1;
+    d.v_rep = v_rep;
+    d.damping = damping;
+  }
+  ++out->num_closest_psps;
+}
+
+}  // namespace
+
+void AddSceneClosestPsps(const RobotModel& model, const PlannerParams& params,
+                         const PlannerInput& in, const KinematicsWorkspace& kin, int per_segment,
+                         bool surface, double reach, const SceneClosestSums& sums,
+                         PlannerOutput* out) {
+  if (!in.scene) return;
+  SceneQueryScratch& scratch = *in.scene_scratch;
+  const int m = per_segment;
+  for (int s = 0; s < model.num_segments(); ++s) {
+    const double body = surface ? model.segments[s].body_radius : 0.0;
+    const Arc arc = SegmentArc(kin, s, body);
+    const int n = in.scene->QueryArc(arc, reach, &scratch.geometry, scratch.hits, kMaxSceneHits);
+    for (int h = 0; h < n; ++h) {
+      const GeometryHit& hit = scratch.hits[h];
+      // Skip points that coincide with a fixed PSP (or the previous segment's tip).
+      const double km = hit.xi * m;
+      if (std::abs(km - std::round(km)) < 1e-6 && (km > 0.5 || s > 0)) continue;
+      ActAtClosestPoint(model, params, kin, s, hit, sums, out);
+    }
+  }
+}
+
+}  // namespace tendril

@@ -1,0 +1,39 @@
+// The planner's terms from the obstacles of a GeometryScene (docs/ARCHITECTURE.md, Distances):
+// the exact body-to-obstacle distances of every non-sphere kind repel the fixed PSPs (eq. 8) and
+// the closest points of each segment, and slow the arm, exactly as a sphere's would. Called
+// from PlanStep; allocation-free (the hits go into the input's SceneQueryScratch).
+#pragma once
+
+#include "core/model/kinematics.h"
+#include "core/model/robot_model.h"
+#include "core/planner/planner.h"
+
+namespace tendril {
+
+// The scene's obstacles within `cutoff` of the PSP d (at d->position, body radius `body`):
+// adds their repulsion to d->v_rep and d->active, lowers d->min_rho and counts penetrations.
+// Returns how many hits it left in in.scene_scratch->hits (0 without a scene).
+int AddSceneRepulsionAtPsp(const PlannerParams& params, const PlannerInput& in, double body,
+                           double cutoff, PspDiagnostics* d, int* penetrating);
+// The smallest slowdown factor of the PSP's last `num_hits` hits for its attractive velocity v_a.
+double SceneSlowdownAtPsp(const PlannerParams& params, const PlannerInput& in, int num_hits,
+                          const Vec3& v_a);
+
+// What the closest-point PSPs of the scene accumulate into (PlanStep's per-cycle sums).
+struct SceneClosestSums {
+  const VecQ* q_att = nullptr;  // J_e^+ v_att
+  VecQ* q_rep = nullptr;        // sum_a J_a^+ v_a
+  VecQ* tmp = nullptr;
+  Jac3* J = nullptr;
+  double* slowdown = nullptr;  // smallest slowdown factor
+};
+// Closest-point PSPs (psp_mode: closest) of the scene: every segment's closest backbone point to
+// every scene obstacle within `reach` repels from it and feeds the slowdown. `per_segment`
+// fixed PSPs per segment (points coinciding with them are skipped); `surface`: distances from
+// the body's surface, else from the backbone.
+void AddSceneClosestPsps(const RobotModel& model, const PlannerParams& params,
+                         const PlannerInput& in, const KinematicsWorkspace& kin, int per_segment,
+                         bool surface, double reach, const SceneClosestSums& sums,
+                         PlannerOutput* out);
+
+}  // namespace tendril

@@ -1,0 +1,68 @@
+#include "core/world/obstacle.h"
+
+#include <algorithm>
+
+#include "core/model/kinematics.h"
+
+namespace tendril {
+
+const char* ObstacleKindName(ObstacleKind kind) {
+  switch (kind) {
+    case ObstacleKind::kSphere:
+      return "sphere";
+    case ObstacleKind::kCapsule:
+      return "capsule";
+    case ObstacleKind::kBox:
+      return "box";
+    case ObstacleKind::kMesh:
+      return "mesh";
+    case ObstacleKind::kPointSet:
+      return "points";
+  }
+  return "?";
+}
+
+Iso3 WorldObstacle::PoseAt(double t) const {
+  Iso3 pose = Iso3::Identity();
+  pose.linear() = BaseRotation(rpy.x(), rpy.y(), rpy.z());
+  pose.translation() = At(t);
+  return pose;
+}
+
+Obstacle WorldObstacle::PlanningSphere(double t) const {
+  if (kind == ObstacleKind::kSphere) return {At(t), radius};
+  // A ball around the obstacle in its frame, moved with its pose.
+  Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
+  auto grow = [&lo, &hi](const Vec3& p, double r) {
+    lo = lo.cwiseMin(p - Vec3::Constant(r));
+    hi = hi.cwiseMax(p + Vec3::Constant(r));
+  };
+  switch (kind) {
+    case ObstacleKind::kSphere:
+      break;
+    case ObstacleKind::kCapsule:
+      grow(a, radius);
+      grow(b, radius);
+      break;
+    case ObstacleKind::kBox:
+      grow(-0.5 * size, 0);
+      grow(0.5 * size, 0);
+      break;
+    case ObstacleKind::kMesh:
+      if (shape) {
+        grow(shape->box().lo, 0);
+        grow(shape->box().hi, 0);
+      }
+      break;
+    case ObstacleKind::kPointSet:
+      if (points) {
+        for (const Vec3& p : *points) grow(p, radius);
+      }
+      break;
+  }
+  if (!(lo.array() <= hi.array()).all()) return {At(t), 0};
+  const Vec3 mid = 0.5 * (lo + hi);
+  return {PoseAt(t) * mid, 0.5 * (hi - lo).norm()};
+}
+
+}  // namespace tendril

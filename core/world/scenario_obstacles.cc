@@ -1,0 +1,212 @@
+#include "core/world/scenario_obstacles.h"
+
+#include <filesystem>
+
+#include "core/world/obstacle_files.h"
+
+namespace tendril {
+namespace {
+
+Vec3 ToVec3(const std::array<double, 3>& a) { return Vec3(a[0], a[1], a[2]); }
+
+// `name` relative to the directory of the scenario file `origin` if it is there, else as given;
+// absolute, so that a recording's copy of the scenario finds it from anywhere.
+std::string ResolveFile(const std::string& origin, const std::string& name) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::path p(name);
+  if (p.is_relative()) {
+    const fs::path near = fs::path(origin).parent_path() / p;
+    if (fs::exists(near, ec)) p = near;
+  }
+  return fs::exists(p, ec) ? fs::absolute(p, ec).lexically_normal().string() : name;
+}
+
+double NonNegative(const YamlReader& r, const YAML::Node& m, const std::string& key,
+                   double fallback) {
+  const double v = r.Number(m, key, fallback);
+  if (v < 0) r.Fail(m[key], "'" + key + "' must be >= 0");
+  return v;
+}
+
+// pose: [x, y, z, roll, pitch, yaw] [m, rad]; velocity [m/s].
+void ParsePoseAndMotion(const YamlReader& r, const YAML::Node& o, WorldObstacle* ob) {
+  if (const YAML::Node pose = o["pose"]) {
+    const std::vector<double> v = r.Numbers(pose, "pose", 6);
+    ob->center = Vec3(v[0], v[1], v[2]);
+    ob->rpy = Vec3(v[3], v[4], v[5]);
+  }
+  ob->velocity = ToVec3(r.Vec3(o, "velocity", {0, 0, 0}));
+}
+
+WorldObstacle ParseSphere(const YamlReader& r, const YAML::Node& o) {
+  r.CheckKeys(o, "obstacle", {"center", "radius", "velocity", "mesh"});
+  WorldObstacle ob;
+  ob.center = ToVec3(r.Vec3(o, "center"));
+  ob.radius = r.Number(o, "radius", ob.radius);
+  if (ob.radius < 0) r.Fail(o["radius"], "obstacle 'radius' must be >= 0");
+  ob.velocity = ToVec3(r.Vec3(o, "velocity", {0, 0, 0}));
+  ob.mesh = r.String(o, "mesh", "");
+  return ob;
+}
+
+WorldObstacle ParseMesh(const YamlReader& r, const YAML::Node& o) {
+  r.CheckKeys(o, "mesh obstacle", {"mesh", "scale", "pose", "velocity"});
+  WorldObstacle ob;
+  ob.kind = ObstacleKind::kMesh;
+  ob.scale = r.PositiveNumber(o, "scale", 1.0);
+  ParsePoseAndMotion(r, o, &ob);
+  const std::string name = r.String(o, "mesh");
+  ob.mesh = ResolveFile(r.file(), name);
+  try {
+    ob.shape = LoadTriangleMesh(ob.mesh, ob.scale);
+  } catch (const std::exception& e) {
+    r.Fail(o["mesh"], "mesh '" + name + "': " + e.what());
+  }
+  return ob;
+}
+
+WorldObstacle ParseBox(const YamlReader& r, const YAML::Node& o) {
+  r.CheckKeys(o, "box obstacle", {"box", "pose", "velocity"});
+  WorldObstacle ob;
+  ob.kind = ObstacleKind::kBox;
+  const YAML::Node box = o["box"];
+  r.CheckKeys(box, "box", {"size"});
+  ob.size = ToVec3(r.Vec3(box, "size"));
+  if ((ob.size.array() < 0).any()) r.Fail(box["size"], "box 'size' must be >= 0");
+  ParsePoseAndMotion(r, o, &ob);
+  return ob;
+}
+
+WorldObstacle ParseCapsule(const YamlReader& r, const YAML::Node& o) {
+  r.CheckKeys(o, "capsule obstacle", {"capsule", "pose", "velocity"});
+  WorldObstacle ob;
+  ob.kind = ObstacleKind::kCapsule;
+  const YAML::Node c = o["capsule"];
+  r.CheckKeys(c, "capsule", {"a", "b", "radius"});
+  ob.a = ToVec3(r.Vec3(c, "a"));
+  ob.b = ToVec3(r.Vec3(c, "b"));
+  ob.radius = NonNegative(r, c, "radius", ob.radius);
+  ParsePoseAndMotion(r, o, &ob);
+  return ob;
+}
+
+std::vector<Vec3> InlinePoints(const YamlReader& r, const YAML::Node& list, int capacity) {
+  std::vector<Vec3> pts;
+  for (const auto& p : list) {
+    if (static_cast<int>(pts.size()) >= capacity) {
+      r.Fail(p, "more than the point capacity of " + std::to_string(capacity) + " points");
+    }
+    const std::vector<double> v = r.Numbers(p, "point", 3);
+    pts.emplace_back(v[0], v[1], v[2]);
+  }
+  return pts;
+}
+
+WorldObstacle ParsePoints(const YamlReader& r, const YAML::Node& o) {
+  r.CheckKeys(o, "points obstacle", {"points", "radius", "capacity", "pose", "velocity"});
+  WorldObstacle ob;
+  ob.kind = ObstacleKind::kPointSet;
+  ob.radius = NonNegative(r, o, "radius", 0.0);
+  const int capacity = r.Integer(o, "capacity", kDefaultPointCapacity);
+  if (capacity < 1) r.Fail(o["capacity"], "'capacity' must be >= 1");
+  ParsePoseAndMotion(r, o, &ob);
+  const YAML::Node pts = o["points"];
+  if (pts.IsSequence()) {
+    ob.points = std::make_shared<const std::vector<Vec3>>(InlinePoints(r, pts, capacity));
+    return ob;
+  }
+  const std::string name = r.String(o, "points");
+  ob.points_file = ResolveFile(r.file(), name);
+  try {
+    ob.points = std::make_shared<const std::vector<Vec3>>(LoadPointFile(ob.points_file, capacity));
+  } catch (const std::exception& e) {
+    r.Fail(pts, "points '" + name + "': " + e.what());
+  }
+  return ob;
+}
+
+}  // namespace
+
+std::vector<WorldObstacle> ParseObstacles(const YamlReader& r, const YAML::Node& root) {
+  std::vector<WorldObstacle> out;
+  const YAML::Node obs = root["obstacles"];
+  if (!obs) return out;
+  if (!obs.IsSequence()) r.Fail(obs, "'obstacles' must be a list");
+  for (const auto& o : obs) {
+    if (!o.IsMap()) r.Fail(o, "an obstacle must be a map");
+    if (o["center"]) {
+      out.push_back(ParseSphere(r, o));
+    } else if (o["box"]) {
+      out.push_back(ParseBox(r, o));
+    } else if (o["capsule"]) {
+      out.push_back(ParseCapsule(r, o));
+    } else if (o["points"]) {
+      out.push_back(ParsePoints(r, o));
+    } else if (o["mesh"]) {
+      out.push_back(ParseMesh(r, o));
+    } else {
+      r.Fail(o, "an obstacle needs 'center' (a sphere), 'box', 'capsule', 'mesh' or 'points'");
+    }
+  }
+  return out;
+}
+
+void WriteObstacle(std::ostream& os, const WorldObstacle& o) {
+  auto vec = [&os](const Vec3& v) { os << "[" << v.x() << ", " << v.y() << ", " << v.z() << "]"; };
+  auto pose = [&]() {
+    os << ", pose: [" << o.center.x() << ", " << o.center.y() << ", " << o.center.z() << ", "
+       << o.rpy.x() << ", " << o.rpy.y() << ", " << o.rpy.z() << "], velocity: ";
+    vec(o.velocity);
+  };
+  os << "{";
+  switch (o.kind) {
+    case ObstacleKind::kSphere:
+      os << "center: ";
+      vec(o.center);
+      os << ", radius: " << o.radius << ", velocity: ";
+      vec(o.velocity);
+      if (!o.mesh.empty()) os << ", mesh: " << o.mesh;
+      break;
+    case ObstacleKind::kCapsule:
+      os << "capsule: {a: ";
+      vec(o.a);
+      os << ", b: ";
+      vec(o.b);
+      os << ", radius: " << o.radius << "}";
+      pose();
+      break;
+    case ObstacleKind::kBox:
+      os << "box: {size: ";
+      vec(o.size);
+      os << "}";
+      pose();
+      break;
+    case ObstacleKind::kMesh:
+      os << "mesh: \"" << o.mesh << "\", scale: " << o.scale;
+      pose();
+      break;
+    case ObstacleKind::kPointSet:
+      os << "points: ";
+      if (!o.points_file.empty()) {
+        os << "\"" << o.points_file << "\"";
+      } else {
+        os << "[";
+        const std::vector<Vec3>& pts = *o.points;
+        for (size_t i = 0; i < pts.size(); ++i) {
+          if (i) os << ", ";
+          vec(pts[i]);
+        }
+        os << "]";
+      }
+      os << ", radius: " << o.radius;
+      if (o.points && static_cast<int>(o.points->size()) > kDefaultPointCapacity) {
+        os << ", capacity: " << o.points->size();
+      }
+      pose();
+      break;
+  }
+  os << "}";
+}
+
+}  // namespace tendril
