@@ -189,12 +189,13 @@ struct Renderer::Impl {
         DrawArrow({Vec3::Zero(), scene.axes_length * Vec3::Unit(k), axis_color[k]});
       }
     }
-    // Base assembly and environment meshes; a box where a mesh is missing.
+    // Base assembly, environment and obstacle meshes; a box where a mesh is missing (or none
+    // is named: a box obstacle).
     for (const SceneMesh& m : scene.meshes) {
-      const CachedMesh& cached = Mesh(m.path);
-      if (cached.gpu) {
+      const CachedMesh* cached = m.path.empty() ? nullptr : &Mesh(m.path);
+      if (cached && cached->gpu) {
         Eigen::Affine3d t(m.pose.matrix());
-        DrawLit(*cached.gpu, t.matrix().cast<float>(), m.color);
+        DrawLit(*cached->gpu, t.matrix().cast<float>(), m.color);
       } else {
         DrawLit(box, Scaled(m.pose, m.fallback_box), m.color);
       }

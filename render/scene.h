@@ -50,7 +50,7 @@ struct SceneObstacle {
 
 // A mesh from assets/ placed in the world (base plate, motor housing, environment).
 struct SceneMesh {
-  std::string path;  // OBJ or any format assimp reads
+  std::string path;  // OBJ or any format assimp reads; "" draws the fallback box
   Iso3 pose = Iso3::Identity();
   Color color{0.6f, 0.62f, 0.65f, 1.0f};
   // Drawn when the mesh is missing or corrupt: a box of this size centred at pose [m].

@@ -176,7 +176,9 @@ void PrintTable(const Scenario& sc, const Recording& rec, const std::vector<Plan
       kPaperA.proposed_s, kPaperA.redundancy_s, kPaperB.proposed_s, kPaperB.redundancy_s);
   std::printf(
       "pf_wholebody: pf with distance_from surface, psp_mode closest, slowdown, escape "
-      "circulate.\nheap allocations per cycle (counted): %.3g\n",
+      "circulate; pf_paper (if the scenario's own mode differs): distance_from backbone, psp_mode "
+      "fixed, no slowdown, escape none.\nstep_med_us: the whole step (world advance, planner, run "
+      "metrics).\nheap allocations per cycle (counted): %.3g\n",
       static_cast<double>(allocations) / std::max(1LL, all_cycles));
 }
 
@@ -241,6 +243,13 @@ int Bench(const BenchOptions& opt) {
     PlannerParams p = sc.planner;
     p.method = m;
     planners.emplace_back(PlannerMethodName(m), p);
+  }
+  // A whole-body scenario is timed in the paper's mode too.
+  PlannerParams paper = sc.planner;
+  paper.method = PlannerMethod::kPotentialField;
+  SetPaperMode(&paper);
+  if (DescribeParamChanges(paper, planners.front().second) != "no change") {
+    planners.emplace_back("pf_paper", paper);
   }
   PlannerParams whole = sc.planner;
   whole.method = PlannerMethod::kPotentialField;

@@ -16,7 +16,7 @@ MetricsPanelData PanelFromSimulation(const Simulation& sim) {
   d.planner = PlannerMethodName(sim.params().method);
   d.time_s = sim.time();
   d.tip_error_m = (sim.reading().tip - sim.target()).norm();
-  if (!sim.obstacles().empty() && sim.metrics().cycles > 0) {
+  if (sim.world().num_obstacles() > 0 && sim.metrics().cycles > 0) {
     d.min_clearance_m = sim.metrics().min_clearance;
   }
   d.max_tendon_strain = MaxTendonStrain(sim.robot(), sim.reading().q);

@@ -20,6 +20,45 @@ render::SceneObstacle ToSceneObstacle(const WorldObstacle& o, double influence_r
   return so;
 }
 
+constexpr size_t kMaxDrawnPoints = 1500;  // a larger point set is drawn every k-th point
+const render::Color kSceneObstacleColor{0.75f, 0.12f, 0.12f, 1.0f};
+
+// The drawing of an obstacle that is not a sphere: a mesh or box at its pose (as a scene mesh),
+// a point set's points as small balls, a capsule as its bounding sphere. No rho0 band yet.
+void AddSceneKind(const WorldObstacle& o, render::Scene* scene) {
+  const Iso3 pose = o.PoseAt(o.time);
+  switch (o.kind) {
+    case ObstacleKind::kSphere:
+      break;
+    case ObstacleKind::kMesh:  // drawn at scale 1 (the renderer's meshes are in metres)
+      scene->meshes.push_back({o.mesh, pose, kSceneObstacleColor, Vec3::Constant(0.01)});
+      break;
+    case ObstacleKind::kBox:
+      scene->meshes.push_back({"", pose, kSceneObstacleColor, o.size});
+      break;
+    case ObstacleKind::kCapsule: {
+      render::SceneObstacle so;
+      const Obstacle ball = o.PlanningSphere(o.time);
+      so.center = ball.center;
+      so.radius = ball.radius;
+      scene->obstacles.push_back(so);
+      break;
+    }
+    case ObstacleKind::kPointSet: {
+      if (!o.points) break;
+      const size_t n = o.points->size();
+      const size_t stride = (n + kMaxDrawnPoints - 1) / kMaxDrawnPoints;
+      for (size_t i = 0; i < n; i += std::max<size_t>(1, stride)) {
+        render::SceneObstacle so;
+        so.center = pose * (*o.points)[i];
+        so.radius = std::max(o.radius, 0.0015);
+        scene->obstacles.push_back(so);
+      }
+      break;
+    }
+  }
+}
+
 const render::Color kSegmentColors[] = {{0.92f, 0.52f, 0.16f, 1},
                                         {0.20f, 0.56f, 0.82f, 1},
                                         {0.56f, 0.76f, 0.26f, 1},
@@ -103,7 +142,10 @@ std::vector<WorldObstacle> RecordedObstacles(const std::vector<Obstacle>& sphere
 
 std::vector<Obstacle> PlanningObstacles(const SceneInputs& in) {
   std::vector<Obstacle> out;
-  for (const WorldObstacle& ob : in.obstacles) out.push_back({ob.center, ob.radius});
+  // The spheres: the field slice and the PSP arrows know no other kind yet.
+  for (const WorldObstacle& ob : in.obstacles) {
+    if (ob.kind == ObstacleKind::kSphere) out.push_back({ob.center, ob.radius});
+  }
   return out;
 }
 
@@ -128,7 +170,17 @@ std::vector<PspInput> PlannerPsps(const RobotModel& model, const VecQ& q,
 
 SceneInputs InputsFromSimulation(const Simulation& sim, const std::vector<Vec3>& target_path) {
   SceneInputs in;
-  in.obstacles = RecordedObstacles(sim.obstacles(), sim.world().obstacles());
+  // The spheres as planned (measured ones where they were), then every other kind.
+  std::vector<WorldObstacle> sphere_specs;
+  for (const WorldObstacle& o : sim.world().obstacles()) {
+    if (o.kind == ObstacleKind::kSphere) sphere_specs.push_back(o);
+  }
+  in.obstacles = RecordedObstacles(sim.obstacles(), sphere_specs);
+  for (int i = 0; i < sim.world().num_obstacles(); ++i) {
+    if (sim.world().obstacles()[i].kind != ObstacleKind::kSphere) {
+      in.obstacles.push_back(sim.world().ObstacleAt(i, sim.time()));
+    }
+  }
   in.has_target = true;
   in.target = sim.target();
   in.target_path = target_path;
@@ -192,7 +244,11 @@ render::Scene BuildScene(const RobotModel& model, const VecQ& q, const SceneInpu
 
   // Obstacles with their rho0 shells; PSPs with their repulsive velocities.
   for (const WorldObstacle& ob : in.obstacles) {
-    scene.obstacles.push_back(ToSceneObstacle(ob, in.params.rho0));
+    if (ob.kind == ObstacleKind::kSphere) {
+      scene.obstacles.push_back(ToSceneObstacle(ob, in.params.rho0));
+    } else {
+      AddSceneKind(ob, &scene);
+    }
   }
   const std::vector<Obstacle> obstacles = PlanningObstacles(in);
   if (style.psps) {

@@ -232,8 +232,8 @@ TEST(ObstacleKinds, MovingObstaclesMoveInTheSceneWithoutAllocating) {
 TEST(ObstacleKinds, TheTubeIsReachedWithoutContact) {
   Simulation sim(LoadScenario("tube-reach"));
   ASSERT_TRUE(sim.Start(nullptr));
-  const long long cycles = sim.TotalCycles();
-  for (long long c = 0; c < cycles; ++c) sim.Step();
+  // The target stops at 8.1 s; by 9 s the tip has settled on it.
+  for (int c = 0; c < 9000; ++c) sim.Step();
   const RunMetrics& m = sim.metrics();
   EXPECT_EQ(m.collisions, 0);
   EXPECT_GT(m.min_clearance, 0.0);
