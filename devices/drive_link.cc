@@ -138,7 +138,11 @@ void DriveLink::Run() {
     Cycle(now, now - last);
     last = now;
     if (hook_set_.load(std::memory_order_acquire) && hook_) hook_();
+    const double sleep_start = Now();
     std::this_thread::sleep_until(next);
+    // The next period's first request is due when the sleep ends: a later start is a host
+    // stall (NoteHostStall).
+    last_mark_s_ = std::max(sleep_start, std::chrono::duration<double>(next - t0_).count());
     if (Clock::now() > next + std::chrono::milliseconds(50)) next = Clock::now();  // overrun
   }
 }
@@ -159,6 +163,7 @@ bool DriveLink::Cycle(double now, double dt) {
 }
 
 void DriveLink::RearmStage(double now) {
+  last_mark_s_ = -1;  // the enable sequence is not timed as host stalls
   // Fault reset and enable, from this thread, which owns the bus.
   const auto& ids = model_.drives.node_ids;
   std::string error;
@@ -279,7 +284,7 @@ DriveLink::ExchangeResult DriveLink::ExchangeDrive(int j, int32_t rpm, uint32_t*
     }
     // A late, lost or garbled reply: once per period the step is tried again after the late
     // reply has been waited out (within the freshness budget); else the exchange is skipped.
-    if (retried || !bus_.SettleOutstanding(FreshnessDeadline())) return ExchangeResult::kMissed;
+    if (retried || !Settle()) return ExchangeResult::kMissed;
     retried = true;
     ++retries_;
   }
@@ -296,8 +301,7 @@ void DriveLink::ExchangeStage(CycleState* cs) {
     if (quick_stop_request_) break;  // decided meanwhile: stop first, exchange next period
     // The line must be clear of a late reply before the next request; wait no longer than the
     // freshness budget allows.
-    if (!bus_.SettleOutstanding(FreshnessDeadline())) {
-      NoteHostStall(0, 0, false);  // a settle that woke late
+    if (!Settle()) {
       CheckFreshness();
       cs->all_ok = false;
       break;
@@ -334,20 +338,30 @@ void DriveLink::ExchangeStage(CycleState* cs) {
       Event(PlantFault::kDriveFault, error, cs->now);
       quick_stop_request_ = true;
     }
-    NoteHostStall(0, 0, false);  // a settle after the last step that woke late
     CheckFreshness();
   }
 }
 
+bool DriveLink::Settle() {
+  const double start = Now();
+  const bool clear = bus_.SettleOutstanding(FreshnessDeadline());
+  NoteHostStall(start, Now(), false);
+  return clear;
+}
+
 void DriveLink::NoteHostStall(double start, double end, bool answered) {
-  // An answered request cannot take longer than the reply timeout, nor a wait wake more than
-  // a few milliseconds after its deadline, unless this thread was not running
-  // (docs/DEVICES.md, Timing).
+  // This thread was not running (docs/DEVICES.md, Timing) when an answered request took longer
+  // than the reply timeout, when a wait woke more than kStallOvershootMs after its deadline, or
+  // when an operation began that long after the previous one ended (nothing runs between them).
   const double overshoot_ms = bus_.TakeWaitOvershoot() * 1e3;
   double ms = overshoot_ms > kStallOvershootMs ? overshoot_ms : 0;
   if (answered && (end - start) * 1e3 > bus_.reply_timeout() * 1e3) {
     ms = std::max(ms, (end - start) * 1e3);
   }
+  if (last_mark_s_ >= 0 && (start - last_mark_s_) * 1e3 > kStallOvershootMs) {
+    ms = std::max(ms, (start - last_mark_s_) * 1e3);
+  }
+  last_mark_s_ = end;
   if (ms <= 0) return;
   ++host_stalls_;
   host_stall_max_ms_ = std::max(host_stall_max_ms_, ms);
@@ -429,6 +443,7 @@ void DriveLink::PublishStage(const CycleState& cs) {
 }
 
 void DriveLink::StopAllDrives() {
+  last_mark_s_ = -1;  // its requests are not timed as host stalls
   {
     std::lock_guard<std::mutex> lock(mu_);
     snap_.applied.setZero();

@@ -109,9 +109,12 @@ class DriveLink {
   // Budget check after every exchange: a drive without fresh state for stale_limit, or with
   // max_missed misses in a row, is a drive timeout (quick stop of all three).
   void CheckFreshness();
-  // Counts a host stall: an answered step that took longer than the reply timeout, or a wait
-  // of the step that woke more than kStallOvershootMs after its deadline.
+  // Counts a host stall: an answered step that took longer than the reply timeout, a wait
+  // that woke more than kStallOvershootMs after its deadline, or a gap that long between two
+  // bus operations.
   void NoteHostStall(double start, double end, bool answered);
+  // SettleOutstanding within the freshness budget, timed for host stalls.
+  bool Settle();
   static constexpr double kStallOvershootMs = 10;
   // The time by which the oldest drive state reaches stale_limit.
   Clock::time_point FreshnessDeadline() const;
@@ -142,6 +145,7 @@ class DriveLink {
   uint64_t host_stalls_ = 0;
   double host_stall_max_ms_ = 0;
   double last_stall_at_s_ = -1, last_stall_ms_ = 0;  // the latest host stall (drive thread)
+  double last_mark_s_ = -1;  // when the last bus operation ended (-1: not timed)
 
   mutable std::mutex mu_;
   Snapshot snap_;
