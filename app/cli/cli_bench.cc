@@ -89,7 +89,6 @@ PlannerTiming Replay(const std::string& name, const Scenario& sc, const PlannerP
   World world(sc);
   auto scratch = std::make_unique<SceneQueryScratch>();
   RunMetrics metrics(sc.robot);
-  metrics.Reserve(static_cast<long long>(rec.cycles.size()) * (repeats + 1));
   std::vector<double> samples, steps;
   samples.reserve(rec.cycles.size() * repeats);
   steps.reserve(rec.cycles.size() * repeats);
@@ -116,7 +115,7 @@ PlannerTiming Replay(const std::string& name, const Scenario& sc, const PlannerP
       const auto t1 = std::chrono::steady_clock::now();
       const double us = std::chrono::duration<double, std::micro>(t1 - t0).count();
       metrics.Add(r.q, ws.kin, r.tip, r.target, in.obstacles, in.num_obstacles, rec.dt, us,
-                  in.scene, scratch.get());
+                  nullptr, in.scene, scratch.get());
       const auto s1 = std::chrono::steady_clock::now();
       if (pass == 0) continue;  // warm-up
       samples.push_back(us);

@@ -50,8 +50,6 @@ class PlantSession {
   const devices::PrototypePlant* device() const { return device_; }
   // Operator re-arms played by --rearm-after that succeeded.
   int rearms() const { return rearms_; }
-  // The device plant (null for the simulated plant).
-  const devices::PrototypePlant* device() const { return device_; }
 
  private:
   enum class Kind { kSim, kEmulator, kPrototype };
