@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "app/cli/cli_bench_reach.h"
 #include "app/cli/commands.h"
 #include "core/alloc/alloc_counter.h"
 #include "core/base/config_error.h"
@@ -24,6 +25,7 @@ namespace {
 struct BenchOptions {
   std::string scenario = "a1-moving-obstacles";
   bool json = false;
+  ReachBenchOptions reach;  // --reach, --seed, --shard, --json FILE, --reach-merge
   long long cycles = 20000;
   int repeats = 3;
 };
@@ -252,12 +254,42 @@ void AddBenchCommand(CLI::App& app, int* exit_code) {
       "bench", "Planner cycle timings over a recorded run, side by side with the paper's Table II");
   cmd->add_option("--scenario", opt->scenario, "Scenario name in config/scenarios, or a file")
       ->capture_default_str();
-  cmd->add_flag("--json", opt->json, "Print JSON instead of the table");
+  cmd->add_option("--json", opt->reach.json_file,
+                  "Print JSON instead of the table; with --reach: write the per-task JSON lines "
+                  "to FILE ('-': to stdout instead of the table)")
+      ->expected(0, 1);
+  cmd->add_option("--reach", opt->reach.tasks,
+                  "Reach benchmark of N random reachable tasks in every mode (Global guide)");
+  cmd->add_option("--seed", opt->reach.seed, "Reach benchmark: task seed")->capture_default_str();
+  cmd->add_option("--shard", opt->reach.shard,
+                  "Reach benchmark: run only shard I of K (tasks k with k % K == I - 1)");
+  cmd->add_option("--reach-merge", opt->reach.merge,
+                  "Reach benchmark: join the JSON lines of shards into one table")
+      ->expected(1, -1);
   cmd->add_option("--cycles", opt->cycles, "Recorded states replayed per planner")
       ->capture_default_str();
   cmd->add_option("--repeats", opt->repeats, "Timed passes over the recorded states")
       ->capture_default_str();
-  cmd->callback([opt, exit_code] { *exit_code = Bench(*opt); });
+  cmd->callback([cmd, opt, exit_code] {
+    const bool reach = cmd->count("--reach") > 0 || !opt->reach.merge.empty();
+    if (!reach && (cmd->count("--seed") || cmd->count("--shard"))) {
+      std::cerr << "tendril bench: --seed and --shard belong to --reach N\n";
+      *exit_code = kExitUsage;
+      return;
+    }
+    if (reach) {
+      if (cmd->count("--json") && opt->reach.json_file.empty()) opt->reach.json_file = "-";
+      *exit_code = ReachBench(opt->reach);
+      return;
+    }
+    opt->json = cmd->count("--json") > 0;
+    if (!opt->reach.json_file.empty()) {
+      std::cerr << "tendril bench: --json takes a file only with --reach\n";
+      *exit_code = kExitUsage;
+      return;
+    }
+    *exit_code = Bench(*opt);
+  });
 }
 
 }  // namespace tendril::app

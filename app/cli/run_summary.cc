@@ -3,6 +3,25 @@
 #include "core/base/json_writer.h"
 
 namespace tendril::app {
+namespace {
+
+// The global guide's counts and events (docs/CONVENTIONS.md, Global guide: in the loop).
+void WriteGuide(JsonWriter& w, const Simulation& sim) {
+  const GuideStats& g = sim.guide_stats();
+  w.Key("guide").BeginObject();
+  w.Field("plans", g.plans).Field("replans", g.replans).Field("failures", g.failures);
+  w.Field("median_plan_ms", g.MedianPlanMs());
+  w.Field("over_budget", g.over_budget);
+  w.Key("events").BeginArray();
+  for (const GuideEvent& e : sim.guide_events()) {
+    w.BeginObject().Field("kind", e.kind).Field("detail", e.detail).Field("at_s", e.time_s);
+    w.EndObject();
+  }
+  w.EndArray();
+  w.EndObject();
+}
+
+}  // namespace
 
 void WriteRunSummary(std::ostream& os, const Simulation& sim, const RunSummaryExtras* extras) {
   const RunMetrics& m = sim.metrics();
@@ -42,6 +61,7 @@ void WriteRunSummary(std::ostream& os, const Simulation& sim, const RunSummaryEx
     }
     w.EndArray();
   }
+  if (sim.params().guide != GuideMode::kNone || sim.guide_stats().plans > 0) WriteGuide(w, sim);
   if (extras && extras->fields) extras->fields(w);
   w.EndObject();
 }

@@ -16,7 +16,8 @@ Simulation::Simulation(const Scenario& scenario, std::unique_ptr<Plant> plant)
                                                     scenario.sim.tracker_noise, scenario.sim.seed)),
       ws_(scenario_.robot, static_cast<int>(scenario.obstacles.size()) + 8),
       metrics_(scenario_.robot),
-      command_(VecQ::Zero(scenario_.robot.dof())) {
+      command_(VecQ::Zero(scenario_.robot.dof())),
+      guide_(std::make_unique<GuideState>()) {
   reading_.q = scenario.initial_q;
   metrics_.Reserve(TotalCycles() + 1);
   faults_.reserve(64);
@@ -94,6 +95,7 @@ void Simulation::Step() {
   if (!rs.ok()) Hold(PlantFaultName(rs.fault), rs.detail);
   UpdateWorld();
 
+  const GuideCarrot* carrot = GuideCycle();  // before t0: a headless plan is not the cycle's
   const auto t0 = std::chrono::steady_clock::now();
   PlannerInput in;
   in.q = &reading_.q;
@@ -102,6 +104,7 @@ void Simulation::Step() {
   in.obstacles = world_.spheres().data();
   in.num_obstacles = static_cast<int>(world_.spheres().size());
   in.dt = dt;
+  in.guide = carrot;
   PlanStep(scenario_.robot, params_, in, &ws_, &memory_);
   const auto t1 = std::chrono::steady_clock::now();
   last_cycle_us_ = std::chrono::duration<double, std::micro>(t1 - t0).count();

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/loop/guide_state.h"
 #include "core/loop/plant.h"
 #include "core/loop/run_metrics.h"
 #include "core/planner/planner.h"
@@ -77,8 +78,27 @@ class Simulation {
   const Plant& plant() const { return *plant_; }
   double last_cycle_us() const { return last_cycle_us_; }
 
+  // The global guide (docs/CONVENTIONS.md, Global guide: in the loop), with params().guide
+  // global. By default the Simulation plans itself, in Step, with an iteration bound, and applies
+  // a plan guide_latency after it was asked for (re-checked against the world of then), so a
+  // headless run is deterministic. With set_external_guide(true) it does not plan: an outside
+  // thread reads guide_replan_reason() and hands its paths to SetGuidePath between cycles.
+  void set_external_guide(bool external);
+  // Puts `path` in effect now (null or not found: none); its target is the current one.
+  void SetGuidePath(std::shared_ptr<const GuidePath> path);
+  std::shared_ptr<const GuidePath> guide_path() const;
+  GuideReplanReason guide_replan_reason() const;
+  const GuideStats& guide_stats() const;
+  const std::vector<GuideEvent>& guide_events() const;
+
  private:
   void UpdateWorld();
+  // The guide's part of a cycle: replan triggers, plans, the carrot (null: no guidance).
+  const GuideCarrot* GuideCycle();
+  GuideReplanReason GuideReplanNeeded();
+  void PlanGuide(GuideReplanReason reason);
+  void ApplyPendingGuide();
+  void InstallGuidePath(std::shared_ptr<const GuidePath> path, const Vec3& target);
 
   const Scenario scenario_;
   World world_;
@@ -95,6 +115,7 @@ class Simulation {
   std::vector<FaultEvent> faults_;
   double last_cycle_us_ = 0;
   int plant_switches_ = 0;
+  std::unique_ptr<GuideState> guide_;
 };
 
 // Tendon deceleration used to ramp velocities to zero in HOLD [m/s^2].

@@ -67,11 +67,24 @@ ParamRow Integer(const char* name, int PlannerParams::*field, int lo, int hi, co
   return row;
 }
 
-ParamRow Choice(const char* name, const ParamChoice* choice, const char* tooltip, ParamGui gui) {
+ParamRow IntegerNew(const char* name, int PlannerParams::*field, int lo, int hi,
+                    const char* tooltip, Where where) {
+  ParamRow row = Row(name, where.group, where.key, ParamKind::kInteger);
+  row.integer = field;
+  row.min = lo;
+  row.max = hi;
+  row.tooltip = tooltip;
+  row.write = ParamWrite::kUnlessDefault;
+  return row;
+}
+
+ParamRow Choice(const char* name, const ParamChoice* choice, const char* tooltip, ParamGui gui,
+                ParamWrite write = ParamWrite::kAlways) {
   ParamRow row = Row(name, nullptr, name, ParamKind::kChoice);
   row.choice = choice;
   row.tooltip = tooltip;
   row.gui = gui;
+  row.write = write;
   return row;
 }
 
@@ -108,6 +121,13 @@ const ParamChoice kEscape{nullptr,
                           "escape local minima (circulate)",
                           GetChoice<EscapeMode, &PlannerParams::escape>,
                           SetChoice<EscapeMode, &PlannerParams::escape>};
+
+const ParamChoice kGuide{"guide",
+                         {"none", "global"},
+                         {},
+                         "global guide (follow a planned path)",
+                         GetChoice<GuideMode, &PlannerParams::guide>,
+                         SetChoice<GuideMode, &PlannerParams::guide>};
 
 constexpr GuiSection kPaper = GuiSection::kPaper;
 constexpr GuiSection kBody = GuiSection::kWholeBody;
@@ -200,6 +220,41 @@ std::vector<ParamRow> MakeTable() {
            "Tip errors below this are at the target: never a local minimum.", {}, kNew),
       Real("escape_timeout", &P::escape_timeout, Above(0), "s",
            "Circulating around an obstacle gives up after this long.", {}, kNew),
+      Real("limit_nullspace_below", &P::limit_nullspace_below, ClosedOpen(0, 1), "",
+           "While every tendon's strain |l - L| / (zeta L) is below this fraction, the limit\n"
+           "field of eq. 11 acts only in the null space of the tip task, so it cannot hold the\n"
+           "tip off the target (eq. 15's equilibrium); beyond it, whole. 0 = off (the paper).",
+           Drag(kBody, "limit in null space below", 0.01, 0.0, 0.99, "%.2f"), kNew),
+      Choice("guide", &kGuide,
+             "global: a path planned around the obstacles in the actuator space (OMPL\n"
+             "RRTConnect) that the attraction follows: the tip toward a carrot ahead on the\n"
+             "path, the body toward its configuration in the null space of the tip task;\n"
+             "repulsion and the limit field act as without it. none: the paper's attraction.",
+             {kBody}, kNew),
+      Real("guide_margin", &P::guide_margin, Above(0), "m",
+           "Global guide: every state on the planned path keeps this clearance from every\n"
+           "obstacle's surface.",
+           Drag(kBody, "guide margin [m]", 0.0005, 0.001, 0.05, "%.4f"), kNew,
+           {"guide_path", "margin"}),
+      Real("guide_lookahead", &P::guide_lookahead, Above(0), "m",
+           "Global guide: the carrot the attraction pulls toward is this far ahead along the\n"
+           "path (in the path's metric, about metres of body motion).",
+           Drag(kBody, "guide lookahead [m]", 0.0005, 0.001, 0.2, "%.4f"), kNew,
+           {"guide_path", "lookahead"}),
+      Real("guide_gain", &P::guide_gain, AtLeast(0), "1/s",
+           "Global guide: gain of the actuator-space pull toward the carrot configuration,\n"
+           "in the null space of the tip task.",
+           Drag(kBody, "guide gain [1/s]", 0.01, 0.0, 50.0, "%.3f"), kNew, {"guide_path", "gain"}),
+      Real("guide_replan_distance", &P::guide_replan_distance, Above(0), "m",
+           "Global guide: a new path is planned when the target moved this far from the\n"
+           "one the path was planned for.",
+           {}, kNew, {"guide_path", "replan_distance"}),
+      Real("guide_latency", &P::guide_latency, AtLeast(0), "s",
+           "Global guide, headless runs: a plan is applied this long after it was requested\n"
+           "(its time budget), so runs are deterministic and honest about planning time.",
+           {}, kNew, {"guide_path", "latency"}),
+      IntegerNew("guide_iterations", &P::guide_iterations, 1, 1000000,
+                 "Global guide: search iterations per plan at most.", {"guide_path", "iterations"}),
   };
 }
 

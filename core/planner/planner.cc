@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "core/model/closest_point.h"
+#include "core/planner/limit_projection.h"
 #include "core/planner/local_minimum.h"
 #include "core/planner/param_table.h"
 
@@ -448,6 +449,10 @@ void PlanStep(const RobotModel& model, const PlannerParams& params, const Planne
   sums.q_rep.setZero(n);
   sums.tmp.resize(n);
   out.tip_damping = PseudoInverseApply(Je, out.v_att, params, &sums.q_att, &out.tip_condition);
+  if (in.guide && params.guide == GuideMode::kGlobal) {
+    GuidedAttraction(model, params, q, in.tip_measured, *in.guide, Je, &out.v_att, &sums.q_att,
+                     &sums.tmp);
+  }
 
   // 2-3. Repulsion, at the fixed PSPs and (psp_mode closest) the closest points.
   const PspSetup setup(params);
@@ -467,6 +472,7 @@ void PlanStep(const RobotModel& model, const PlannerParams& params, const Planne
   out.w = 1 - std::exp(-params.mu * err.norm());
   const double limit_weight = params.method == PlannerMethod::kNullSpace ? 1.0 : out.w;
   LimitField(model, params, q, in.dt, limit_weight, &out.qdot_limit);
+  ProjectLimitField(model, params, q, Je, &out.qdot_limit, &sums.tmp);
 
   if (memory) Escape(model, params, in, kin, Je, memory, &sums, &out);
   Combine(model, params, q, in.dt, Je, &sums, &out);

@@ -10,6 +10,7 @@
 
 #include "core/model/kinematics.h"
 #include "core/model/robot_model.h"
+#include "core/planner/guided_attraction.h"
 #include "core/planner/planner_params.h"
 
 namespace tendril {
@@ -27,6 +28,8 @@ struct PlannerInput {
   const Obstacle* obstacles = nullptr;
   int num_obstacles = 0;
   double dt = 0.001;  // cycle period; makes the stiff limit field exact over a cycle
+  // With params.guide global: the guide's carrot the attraction follows (null: eq. 7's).
+  const GuideCarrot* guide = nullptr;
 };
 
 inline constexpr int kMaxFixedPsps = kMaxSegments * 10;

@@ -10,6 +10,9 @@ enum class PlannerMethod { kPotentialField, kHardLimit, kNullSpace };
 enum class DistanceFrom { kBackbone, kSurface };
 enum class PspMode { kFixed, kClosest };
 enum class EscapeMode { kNone, kCirculate };
+// The global guide (docs/CONVENTIONS.md, Global guide): none, or an actuator-space path that the
+// attraction follows.
+enum class GuideMode { kNone, kGlobal };
 
 const char* PlannerMethodName(PlannerMethod m);
 // Parses "pf" | "hardlimit" | "nullspace"; false if unknown.
@@ -42,6 +45,17 @@ struct PlannerParams {
   double escape_stall_ratio = 0.1;       // commanded / attractive tip speed
   double escape_goal_tolerance = 0.003;  // errors below this are "at the target" [m]
   double escape_timeout = 20.0;          // give up circulating after this long [s]
+  // Limit field in the null space of the tip task while every strain is below this fraction of
+  // its limit (docs/CONVENTIONS.md, Planner: limit field in the null space); 0 = off (eq. 15).
+  double limit_nullspace_below = 0;
+  // Global guide (docs/CONVENTIONS.md, Global guide: follower); the defaults leave it off.
+  GuideMode guide = GuideMode::kNone;
+  double guide_margin = 0.01;           // body clearance of every state on the path [m]
+  double guide_lookahead = 0.02;        // carrot this far ahead along the path (path metric) [m]
+  double guide_gain = 20.0;             // actuator-space pull toward the carrot [1/s]
+  double guide_replan_distance = 0.01;  // replan when the target moved this far [m]
+  double guide_latency = 0.05;  // headless runs apply a plan this long after its request [s]
+  int guide_iterations = 4000;  // search iterations per plan (headless: the only bound)
 };
 
 // The paper's mode (backbone distances, fixed PSPs, no slowdown, no escape) and the whole-body

@@ -147,6 +147,7 @@ bool RecordingWriter::Open(const std::string& path, const Simulation& sim, std::
   std::fwrite(header.data(), 1, header.size(), file_);
   buf_.reserve(4096);
   faults_seen_ = sim.faults().size();
+  guide_events_seen_ = sim.guide_events().size();
   cycles_ = 0;
   return !std::ferror(file_);
 }
@@ -175,9 +176,18 @@ void RecordingWriter::WriteFaults(const Simulation& sim) {
   }
 }
 
+void RecordingWriter::WriteGuideEvents(const Simulation& sim) {
+  const auto& events = sim.guide_events();
+  for (; guide_events_seen_ < events.size(); ++guide_events_seen_) {
+    const GuideEvent& e = events[guide_events_seen_];
+    WriteEvent(e.time_s, "guide-" + e.kind, e.detail);
+  }
+}
+
 void RecordingWriter::WriteCycle(const Simulation& sim) {
   if (!file_) return;
   WriteFaults(sim);
+  WriteGuideEvents(sim);
   const PlantReading& r = sim.reading();
   const PlannerOutput& out = sim.planner_output();
   buf_.clear();
@@ -230,7 +240,9 @@ void RecordingWriter::WriteParams(double time, const PlannerParams& params) {
 void RecordingWriter::Restarted(const Simulation& sim) {
   if (!file_) return;
   faults_seen_ = 0;  // a new simulation: its faults count from its start
+  guide_events_seen_ = 0;
   WriteFaults(sim);
+  WriteGuideEvents(sim);
 }
 
 void RecordingWriter::Flush() {

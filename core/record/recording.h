@@ -133,6 +133,9 @@ class RecordingWriter {
  private:
   void WriteRecord(unsigned char type);
   void WriteFaults(const Simulation& sim);  // those of `sim` not written yet, as events
+  // The global guide's events of `sim` not written yet, as events "guide-plan", "guide-no-path"
+  // and "guide-stale" (docs/CONVENTIONS.md, Recordings).
+  void WriteGuideEvents(const Simulation& sim);
   // Background writes: the producer side (the caller) and the file side (under io_mutex_).
   bool RingPush(unsigned char type, unsigned len, unsigned crc);
   void RingDrainLocked();
@@ -142,6 +145,7 @@ class RecordingWriter {
   std::FILE* file_ = nullptr;
   std::vector<unsigned char> buf_;
   size_t faults_seen_ = 0;
+  size_t guide_events_seen_ = 0;
   long long cycles_ = 0;
 
   std::vector<unsigned char> ring_;   // empty: direct writes
