@@ -9,12 +9,14 @@
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
 #include <ompl/util/Console.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <memory>
 #include <mutex>
 #include <stdexcept>
+#include <utility>
 
 #include "core/guide/motion_check.h"
 #include "core/model/kinematics.h"
@@ -252,9 +254,30 @@ void ValidateInputs(const RobotModel& model, const GuideParams& p, const VecQ& s
   if (!(p.goals.ik.tolerance > 0)) fail("goals.ik.tolerance must be > 0");
 }
 
+// Stage 4a: a straight motion to the nearest goal (in the metric) that one proves clear; the
+// search's random detours would only have to be shortened back to it.
+bool DirectMotion(const std::vector<VecQ>& goals, const VecQ& start, CheckContext* ctx,
+                  std::vector<VecQ>* out) {
+  std::vector<std::pair<double, size_t>> order;
+  for (size_t i = 0; i < goals.size(); ++i)
+    order.emplace_back((goals[i] - start).cwiseProduct(ctx->space.weights()).norm(), i);
+  std::sort(order.begin(), order.end());
+  for (const auto& [d, i] : order) {
+    const MotionCheckResult r =
+        CheckMotion(ctx->space, ctx->field, start, goals[i], ctx->margin, ctx->resolution);
+    ctx->evaluations += r.evaluations;
+    if (r.valid) {
+      *out = {start, goals[i]};
+      return true;
+    }
+  }
+  return false;
+}
+
 // Stage 4: RRTConnect from the start to the goals within the time left.
 bool Search(const GuideParams& params, const std::vector<VecQ>& goals, const VecQ& start,
             CheckContext* ctx, double seconds, std::vector<VecQ>* out) {
+  if (DirectMotion(goals, start, ctx, out)) return true;
   const PlanningSpace& space = ctx->space;
   auto rv = std::make_shared<ob::RealVectorStateSpace>(space.num_free());
   ob::RealVectorBounds bounds(space.num_free());

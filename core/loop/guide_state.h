@@ -21,10 +21,13 @@ enum class GuideReplanReason {
   kNoPath,          // no path yet, or the last plan found none
   kTargetMoved,     // the target moved more than guide_replan_distance from the path's
   kObstacleOnPath,  // an obstacle crosses what is left of the path
-  kLocalMinimum,    // the planner's local-minimum detector fired since the path was planned
+  kLocalMinimum,    // the planner's local-minimum detector fired since the path was planned, or
+                    // the follower made no progress along the path for kGuideStallTime
   kStale,           // a plan arrived for a world that moved and its path is blocked now
 };
 const char* GuideReplanReasonName(GuideReplanReason r);
+
+inline constexpr double kGuideStallTime = 2.0;  // [s]
 
 struct GuideStats {
   int plans = 0;                // PlanGuidePath calls
@@ -47,6 +50,7 @@ struct GuideState {
   std::unique_ptr<PlanningSpace> space;   // the path's, for re-checks
   Vec3 path_target = Vec3::Zero();        // the target the path was planned for
   int progress = 0;                       // the follower's piece
+  double progress_s = 0;                  // when it last advanced [s]
   GuideCarrot carrot;
   // A headless plan waiting for its latency.
   std::shared_ptr<const GuidePath> pending;

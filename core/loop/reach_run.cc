@@ -54,7 +54,6 @@ void SetReachMode(ReachMode m, PlannerParams* p) {
       SetWholeBodyMode(p);
       p->guide = GuideMode::kGlobal;
       p->limit_nullspace_below = 0.8;
-      p->guide_gain = 100;
       break;
   }
 }

@@ -94,6 +94,8 @@ void Simulation::SetGuidePath(std::shared_ptr<const GuidePath> path) {
 void Simulation::InstallGuidePath(std::shared_ptr<const GuidePath> path, const Vec3& target) {
   GuideState& g = *guide_;
   g.progress = 0;
+  g.progress_s = time_;
+  g.carrot.at_end = false;
   g.minimum_events = memory_.local_minimum_events;
   g.checked_world = world_.spheres();
   g.path_target = target;
@@ -112,6 +114,8 @@ GuideReplanReason Simulation::GuideReplanNeeded() {
   if (!g.path) return moved ? GuideReplanReason::kTargetMoved : GuideReplanReason::kNoPath;
   if (moved) return GuideReplanReason::kTargetMoved;
   if (memory_.local_minimum_events > g.minimum_events) return GuideReplanReason::kLocalMinimum;
+  if (!g.carrot.at_end && time_ - g.progress_s > kGuideStallTime)
+    return GuideReplanReason::kLocalMinimum;
   // An obstacle moved: is what is left of the path still clear? (checked every 20 cycles)
   if (cycle_ % 20 == 0 && !SameObstacles(g.checked_world, world_.spheres())) {
     g.checked_world = world_.spheres();
@@ -191,6 +195,7 @@ const GuideCarrot* Simulation::GuideCycle() {
   FollowerOptions fo;
   fo.lookahead = params_.guide_lookahead;
   const Carrot c = FollowPath(p.waypoints, p.tip_curve, p.metric, reading_.q, g.progress, fo);
+  if (c.piece > g.progress) g.progress_s = time_;
   g.progress = c.piece;
   g.carrot.q = c.q;
   g.carrot.at_end = c.at_end;

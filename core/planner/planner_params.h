@@ -52,7 +52,7 @@ struct PlannerParams {
   GuideMode guide = GuideMode::kNone;
   double guide_margin = 0.01;           // body clearance of every state on the path [m]
   double guide_lookahead = 0.02;        // carrot this far ahead along the path (path metric) [m]
-  double guide_gain = 20.0;             // actuator-space pull toward the carrot [1/s]
+  double guide_gain = 100.0;            // actuator-space pull toward the carrot [1/s]
   double guide_replan_distance = 0.01;  // replan when the target moved this far [m]
   double guide_latency = 0.05;  // headless runs apply a plan this long after its request [s]
   int guide_iterations = 4000;  // search iterations per plan (headless: the only bound)

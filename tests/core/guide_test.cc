@@ -286,12 +286,17 @@ TEST_F(GuideTest, NoPathReasons) {
     const GuidePath p = PlanGuidePath(model_, planner_, params, start_, target, field);
     EXPECT_EQ(p.status, GuideStatus::kNoClearGoal) << p.message;
   }
-  {  // a search cut short: no path within the budget
-    const ReachTask task = GenerateReachTask(model_, planner_, start_, 2);
-    const SphereClearance field(model_, task.obstacles);
+  {  // a search cut short: no path within the budget (on the first task that a straight
+     // motion to a goal does not solve)
     GuideParams cut = params;
     cut.max_iterations = 1;
-    const GuidePath p = PlanGuidePath(model_, planner_, cut, start_, task.target, field);
+    GuidePath p;
+    for (std::uint64_t seed = 2; seed < 40; ++seed) {
+      const ReachTask task = GenerateReachTask(model_, planner_, start_, seed);
+      const SphereClearance field(model_, task.obstacles);
+      p = PlanGuidePath(model_, planner_, cut, start_, task.target, field);
+      if (!p.found()) break;
+    }
     EXPECT_EQ(p.status, GuideStatus::kNoPathInTime) << p.message;
     EXPECT_NE(p.message.find("no path found within"), std::string::npos) << p.message;
     EXPECT_TRUE(p.waypoints.empty());
