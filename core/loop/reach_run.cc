@@ -54,6 +54,7 @@ void SetReachMode(ReachMode m, PlannerParams* p) {
       SetWholeBodyMode(p);
       p->guide = GuideMode::kGlobal;
       p->limit_nullspace_below = 0.8;
+      p->escape = EscapeMode::kNone;  // a stall replans instead of circulating
       break;
   }
 }

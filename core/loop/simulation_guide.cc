@@ -127,12 +127,25 @@ GuideReplanReason Simulation::GuideReplanNeeded() {
   return g.reason == GuideReplanReason::kObstacleOnPath ? g.reason : GuideReplanReason::kNone;
 }
 
+// The planner's parameters the guide plans with: with the limit field in the null space below
+// a fraction f of the strain limits, the path keeps every tendon within 0.95 f of its limit, so
+// that along it the limit field never holds the tip back (docs/CONVENTIONS.md, Global guide).
+static PlannerParams GuidePlanningParams(const RobotModel& model, const PlannerParams& p) {
+  PlannerParams out = p;
+  if (!(p.limit_nullspace_below > 0)) return out;
+  double zeta = 1;
+  for (int s = 0; s < model.num_segments(); ++s) zeta = std::min(zeta, StrainLimit(model, p, s));
+  out.zeta = 0.95 * p.limit_nullspace_below * zeta;
+  return out;
+}
+
 void Simulation::PlanGuide(GuideReplanReason reason) {
   GuideState& g = *guide_;
   const std::unique_ptr<ClearanceField> field = MakeClearanceField(scenario_.robot, world_);
+  const PlannerParams planning = GuidePlanningParams(scenario_.robot, params_);
   const std::uint64_t seed =
       scenario_.sim.seed * 1000003ULL + static_cast<std::uint64_t>(g.stats.plans + 1);
-  auto path = std::make_shared<GuidePath>(PlanGuidePath(scenario_.robot, params_,
+  auto path = std::make_shared<GuidePath>(PlanGuidePath(scenario_.robot, planning,
                                                         MakeGuideParams(params_, seed), reading_.q,
                                                         world_.target(), *field));
   ++g.stats.plans;
