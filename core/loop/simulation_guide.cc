@@ -111,7 +111,9 @@ void Simulation::InstallGuidePath(std::shared_ptr<const GuidePath> path, const V
 GuideReplanReason Simulation::GuideReplanNeeded() {
   GuideState& g = *guide_;
   const bool moved = (world_.target() - g.path_target).norm() > params_.guide_replan_distance;
-  if (!g.path) return moved ? GuideReplanReason::kTargetMoved : GuideReplanReason::kNoPath;
+  if (!g.path)
+    return moved && g.stats.plans > 0 ? GuideReplanReason::kTargetMoved
+                                      : GuideReplanReason::kNoPath;
   if (moved) return GuideReplanReason::kTargetMoved;
   if (memory_.local_minimum_events > g.minimum_events) return GuideReplanReason::kLocalMinimum;
   if (!g.carrot.at_end && time_ - g.progress_s > kGuideStallTime)
