@@ -11,6 +11,7 @@
 #include "core/geometry/geometry_scene.h"
 #include "core/model/kinematics.h"
 #include "core/model/robot_model.h"
+#include "core/planner/guided_attraction.h"
 #include "core/planner/planner_params.h"
 
 namespace tendril {
@@ -41,6 +42,8 @@ struct PlannerInput {
   const GeometryScene* scene = nullptr;
   SceneQueryScratch* scene_scratch = nullptr;
   double dt = 0.001;  // cycle period; makes the stiff limit field exact over a cycle
+  // With params.guide global: the guide's carrot the attraction follows (null: eq. 7's).
+  const GuideCarrot* guide = nullptr;
 };
 
 inline constexpr int kMaxFixedPsps = kMaxSegments * 10;
