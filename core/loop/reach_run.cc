@@ -18,14 +18,16 @@ const char* ReachModeName(ReachMode m) {
       return "nullspace";
     case ReachMode::kGuided:
       return "guided-wholebody";
+    case ReachMode::kWholeBodyNullLimit:
+      return "pf-wholebody-nslimit";
   }
   return "?";
 }
 
 const std::vector<ReachMode>& AllReachModes() {
-  static const std::vector<ReachMode> modes = {ReachMode::kPaper, ReachMode::kWholeBody,
-                                               ReachMode::kHardLimit, ReachMode::kNullSpace,
-                                               ReachMode::kGuided};
+  static const std::vector<ReachMode> modes = {
+      ReachMode::kPaper,     ReachMode::kWholeBody, ReachMode::kHardLimit,
+      ReachMode::kNullSpace, ReachMode::kGuided,    ReachMode::kWholeBodyNullLimit};
   return modes;
 }
 
@@ -55,6 +57,11 @@ void SetReachMode(ReachMode m, PlannerParams* p) {
       p->guide = GuideMode::kGlobal;
       p->limit_nullspace_below = 0.8;
       p->escape = EscapeMode::kNone;  // a stall replans instead of circulating
+      break;
+    case ReachMode::kWholeBodyNullLimit:
+      p->method = PlannerMethod::kPotentialField;
+      SetWholeBodyMode(p);
+      p->limit_nullspace_below = 0.8;
       break;
   }
 }

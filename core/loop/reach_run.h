@@ -12,8 +12,9 @@
 
 namespace tendril {
 
-enum class ReachMode { kPaper, kWholeBody, kHardLimit, kNullSpace, kGuided };
-// "pf-paper", "pf-wholebody", "hardlimit", "nullspace", "guided-wholebody".
+enum class ReachMode { kPaper, kWholeBody, kHardLimit, kNullSpace, kGuided, kWholeBodyNullLimit };
+// "pf-paper", "pf-wholebody", "hardlimit", "nullspace", "guided-wholebody",
+// "pf-wholebody-nslimit" (whole-body mode with the limit field in the null space, no guide).
 const char* ReachModeName(ReachMode m);
 const std::vector<ReachMode>& AllReachModes();
 // Sets the method and the options of mode `m` (the other parameters stay).

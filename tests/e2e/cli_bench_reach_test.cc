@@ -59,7 +59,7 @@ TEST(CliBenchReach, AShardWritesItsTasksAndMergesWithOthersIntoOneTable) {
   EXPECT_NE(s1.out.find("task 2 (1/1 of shard 1/2)"), std::string::npos) << s1.out;
   EXPECT_NE(s1.out.find("| guided-wholebody | "), std::string::npos) << s1.out;
   const std::string la = Read(a);
-  EXPECT_EQ(std::count(la.begin(), la.end(), '\n'), 5) << la;
+  EXPECT_EQ(std::count(la.begin(), la.end(), '\n'), 6) << la;
   EXPECT_NE(la.find("{\"task\":2,\"mode\":\"pf-paper\""), std::string::npos) << la;
   EXPECT_NE(la.find("{\"task\":2,\"mode\":\"guided-wholebody\""), std::string::npos) << la;
   EXPECT_EQ(la.find("\"task\":1,"), std::string::npos) << la;
@@ -71,7 +71,7 @@ TEST(CliBenchReach, AShardWritesItsTasksAndMergesWithOthersIntoOneTable) {
                       "\"final_error_mm\":40,\"time_to_reach_s\":-1,\"plan_ms\":[]}\n";
   const Result merged = Tendril("bench --reach-merge " + a + " " + b);
   ASSERT_EQ(merged.code, 0) << merged.out;
-  EXPECT_NE(merged.out.find("7 task runs from 2 files"), std::string::npos) << merged.out;
+  EXPECT_NE(merged.out.find("8 task runs from 2 files"), std::string::npos) << merged.out;
   EXPECT_NE(merged.out.find("| guided-wholebody | "), std::string::npos) << merged.out;
   // hardlimit: this shard's task 2 and the other's 1 and 3.
   EXPECT_NE(merged.out.find("| hardlimit | "), std::string::npos) << merged.out;
