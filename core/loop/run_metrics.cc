@@ -5,6 +5,7 @@
 
 #include "core/geometry/arc.h"
 #include "core/model/closest_point.h"
+#include "core/planner/scene_repulsion.h"
 
 namespace tendril {
 
@@ -66,28 +67,16 @@ bool RunMetrics::AddSphere(const KinematicsWorkspace& kin, const Obstacle& ob) {
 
 bool RunMetrics::AddScene(const KinematicsWorkspace& kin, const GeometryScene& scene,
                           SceneQueryScratch* scratch) {
-  // Only obstacles that can lower a minimum or touch are asked for; when the hits overflow,
-  // the nearest one found bounds a tighter query.
+  // Only an obstacle that can lower a minimum or touch is asked for.
   bool contact = false;
   for (int s = 0; s < model_.num_segments(); ++s) {
     const double body = model_.segments[s].body_radius;
-    const Arc arc = SegmentArc(kin, s, body);
-    double cutoff = std::max({min_clearance, min_backbone_distance - body, 1e-12});
-    int n = 0;
-    for (;;) {
-      n = scene.QueryArc(arc, cutoff, &scratch->geometry, scratch->hits, kMaxSceneHits);
-      if (n < kMaxSceneHits) break;
-      double nearest = cutoff;
-      for (int h = 0; h < n; ++h) nearest = std::min(nearest, scratch->hits[h].distance);
-      if (!(nearest < cutoff)) break;
-      cutoff = std::max(nearest + 1e-12, 1e-12);
-    }
-    for (int h = 0; h < n; ++h) {
-      const double d = scratch->hits[h].distance;
-      min_clearance = std::min(min_clearance, d);
-      min_backbone_distance = std::min(min_backbone_distance, d + body);
-      contact = contact || d < 0;
-    }
+    const double cutoff = std::max({min_clearance, min_backbone_distance - body, 1e-12});
+    GeometryHit hit;
+    if (!NearestSceneHit(scene, SegmentArc(kin, s, body), cutoff, scratch, &hit)) continue;
+    min_clearance = std::min(min_clearance, hit.distance);
+    min_backbone_distance = std::min(min_backbone_distance, hit.distance + body);
+    contact = contact || hit.distance < 0;
   }
   return contact;
 }

@@ -35,6 +35,24 @@ double SceneSlowdownAtPsp(const PlannerParams& params, const PlannerInput& in, i
   return f;
 }
 
+bool NearestSceneHit(const GeometryScene& scene, const Arc& arc, double cutoff,
+                     SceneQueryScratch* scratch, GeometryHit* nearest) {
+  for (;;) {
+    const int n = scene.QueryArc(arc, cutoff, &scratch->geometry, scratch->hits, kMaxSceneHits);
+    int best = -1;
+    for (int h = 0; h < n; ++h) {
+      if (best < 0 || scratch->hits[h].distance < scratch->hits[best].distance) best = h;
+    }
+    if (best < 0) return false;
+    // All obstacles below the cutoff were reported: the best of them is the nearest.
+    if (n < kMaxSceneHits || !(scratch->hits[best].distance < cutoff)) {
+      *nearest = scratch->hits[best];
+      return true;
+    }
+    cutoff = scratch->hits[best].distance + 1e-12;  // some were dropped: ask again, tighter
+  }
+}
+
 namespace {
 
 // One closest point (hit on segment s) acting: repulsion, slowdown, diagnostics.

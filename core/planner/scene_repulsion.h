@@ -4,6 +4,7 @@
 // from PlanStep; allocation-free (the hits go into the input's SceneQueryScratch).
 #pragma once
 
+#include "core/geometry/arc.h"
 #include "core/model/kinematics.h"
 #include "core/model/robot_model.h"
 #include "core/planner/planner.h"
@@ -35,5 +36,11 @@ void AddSceneClosestPsps(const RobotModel& model, const PlannerParams& params,
                          const PlannerInput& in, const KinematicsWorkspace& kin, int per_segment,
                          bool surface, double reach, const SceneClosestSums& sums,
                          PlannerOutput* out);
+
+// The nearest scene obstacle to the tube `arc` if its surface distance is below `cutoff`: its
+// hit into *nearest, true if found. Overflowing hits make the nearest one found bound a tighter
+// query, so the result is the minimum over every obstacle. Allocation-free.
+bool NearestSceneHit(const GeometryScene& scene, const Arc& arc, double cutoff,
+                     SceneQueryScratch* scratch, GeometryHit* nearest);
 
 }  // namespace tendril

@@ -8,6 +8,16 @@ namespace {
 constexpr size_t kSpareObstacles = 8;
 }  // namespace
 
+std::unique_ptr<GeometryScene> SceneOfObstacles(const std::vector<WorldObstacle>& obstacles,
+                                                double t) {
+  Scenario sc;
+  sc.obstacles = obstacles;
+  World world(sc);
+  world.Advance(t);
+  if (!world.scene()) return nullptr;
+  return std::move(world.scene_);
+}
+
 World::World() : scene_(std::make_unique<GeometryScene>()) {}
 
 World::World(const Scenario& scenario)

@@ -18,6 +18,12 @@
 
 namespace tendril {
 
+// A GeometryScene of the non-sphere obstacles of `obstacles` where they are at time t [s],
+// committed (allocates; for a planner outside the cycle, e.g. the global guide's clearance).
+// Scene ids count those obstacles in order. Null if there are none.
+std::unique_ptr<GeometryScene> SceneOfObstacles(const std::vector<WorldObstacle>& obstacles,
+                                                double t);
+
 class World {
  public:
   World();
@@ -69,6 +75,7 @@ class World {
   Scenario ToScenario(const Scenario& base, double t) const;
 
  private:
+  friend std::unique_ptr<GeometryScene> SceneOfObstacles(const std::vector<WorldObstacle>&, double);
   void Reserve();
   // Rebuilds the scene from obstacles_ (allocates: construction, Add, Remove).
   void BuildScene();

@@ -9,6 +9,8 @@
 
 #include "core/alloc/alloc_counter.h"
 #include "core/base/config_error.h"
+#include "core/geometry/arc.h"
+#include "core/guide/scene_clearance.h"
 #include "core/loop/simulation.h"
 #include "core/record/recording.h"
 #include "core/record/replay_verify.h"
@@ -261,6 +263,50 @@ TEST(ObstacleKinds, APointCloudRunReplaysToTheBit) {
   const VerifyResult r = VerifyRecording(rec, parts);
   EXPECT_EQ(r.cycles, 1500);
   EXPECT_EQ(r.mismatches, 0) << "first at cycle " << r.first_mismatch << ": " << r.first_detail;
+}
+
+TEST(ObstacleKinds, TheGuidesClearanceOfEveryKindIsTheExactMinimum) {
+  WriteFile("tetra.obj", kTetra);
+  const Scenario sc = Load(
+      "  - {center: [0.08, 0, 0.2], radius: 0.01}\n"
+      "  - {mesh: tetra.obj, scale: 0.05, pose: [-0.06, 0.02, 0.25, 0.3, 0, 0]}\n"
+      "  - {box: {size: [0.02, 0.03, 0.04]}, pose: [0.0, -0.07, 0.15, 0, 0.4, 0]}\n"
+      "  - {points: [[0.05, 0.05, 0.33], [0.06, 0.05, 0.3]], radius: 0.002}\n");
+  std::unique_ptr<GeometryScene> scene = SceneOfObstacles(sc.obstacles, 0);
+  ASSERT_TRUE(scene);
+  ASSERT_EQ(scene->size(), 3);
+  const GeometryScene& ref = *scene;
+  SceneClearance field(sc.robot, {sc.obstacles[0].PlanningSphere(0)}, std::move(scene));
+  EXPECT_EQ(field.num_obstacles(), 4);
+  SphereClearance sphere_only(sc.robot, {sc.obstacles[0].PlanningSphere(0)});
+  GeometryScratch scratch;
+  for (int k = 0; k < 20; ++k) {
+    // Bends of every segment in turn, toward every side.
+    VecQ q = sc.initial_q;
+    const int s = k % 3;
+    q[TendonIndex(s, k % 3)] -= 0.002 * (1 + k % 7);
+    KinematicsWorkspace kin;
+    UpdateKinematics(sc.robot, q, &kin);
+    int expect_index = -1;
+    double expect = sphere_only.Clearance(kin, &expect_index);
+    for (int seg = 0; seg < sc.robot.num_segments(); ++seg) {
+      const Arc arc = SegmentArc(kin, seg, sc.robot.segments[seg].body_radius);
+      for (int id = 0; id < ref.size(); ++id) {
+        GeometryHit hit;
+        if (ref.ArcObstacleDistance(arc, id, 1e9, &scratch, &hit, false) && hit.distance < expect) {
+          expect = hit.distance;
+          expect_index = 1 + id;
+        }
+      }
+    }
+    int index = -2;
+    EXPECT_NEAR(field.Clearance(q, &index), expect, 1e-9) << k;
+    EXPECT_EQ(index, expect_index) << k;
+  }
+  // A point: the nearest of the box's faces.
+  int index = -2;
+  EXPECT_NEAR(field.PointClearance(Vec3(0, -0.07, 0.25), &index), 0.25 - 0.15 - 0.02 * 1.0, 0.01);
+  EXPECT_EQ(index, 2);
 }
 
 }  // namespace
