@@ -1,6 +1,6 @@
 // The guide's view of the world (docs/CONVENTIONS.md, Global guide): the one place where the
-// live World becomes a ClearanceField. Today every obstacle is its planning sphere
-// (SphereClearance); a geometry engine can back it here later.
+// live World becomes a ClearanceField: its spheres, and every other kind through a GeometryScene
+// of its own (SceneClearance; exact, docs/ARCHITECTURE.md, Distances).
 #pragma once
 
 #include <memory>
@@ -11,7 +11,8 @@
 
 namespace tendril {
 
-// The obstacles of `world` as of its last Advance. `model` must outlive the result.
+// The obstacles of `world` as of its last Advance (allocates: outside the 1 kHz cycle). `model`
+// must outlive the result. Nearest-obstacle indices are SceneClearance's (spheres first).
 std::unique_ptr<ClearanceField> MakeClearanceField(const RobotModel& model, const World& world);
 
 }  // namespace tendril

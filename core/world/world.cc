@@ -111,6 +111,7 @@ void World::PlaceInScene(int i, int id, double t) {
 }
 
 void World::Advance(double t, const Vec3* measured, int num_measured) {
+  advanced_to_ = t;
   const size_t n = obstacles_.size();
   spheres_.clear();  // within the reserve
   for (size_t b = 0; b < n; ++b) {

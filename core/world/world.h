@@ -44,6 +44,7 @@ class World {
   // The world obstacle of scene obstacle `id`.
   int SceneObstacle(int id) const { return scene_owner_[id]; }
   const Vec3& target() const { return target_; }  // as of the last Advance
+  double time() const { return advanced_to_; }    // t of the last Advance [s] (0 before)
 
   // Any time, without advancing.
   Vec3 TargetAt(double t) const { return target_motion_.At(t); }
@@ -86,6 +87,7 @@ class World {
   TargetSpec target_motion_;
   std::vector<Obstacle> spheres_;  // capacity kept above obstacles_.size()
   Vec3 target_ = Vec3::Zero();
+  double advanced_to_ = 0;
   std::unique_ptr<GeometryScene> scene_;
   int scene_count_ = 0;
   std::vector<int> scene_id_;       // per obstacle: its scene id, -1 for a sphere

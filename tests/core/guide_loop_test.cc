@@ -102,6 +102,30 @@ TEST(GuideLoop, TrapTheReactivePlannerDoesNotSolveTheGuidedOneDoes) {
   EXPECT_GT(guided.min_clearance, 0.0);
 }
 
+// The guide sees every obstacle kind: the trap's spheres as boxes around them (cubes whose
+// inscribed sphere is the sphere: larger, with corners) are planned around, without contact.
+TEST(GuideLoop, TheGuidePlansAroundBoxesAsAroundSpheres) {
+  Scenario sc = Task(kTrapTask, ReachMode::kGuided);
+  ASSERT_FALSE(sc.obstacles.empty());
+  for (WorldObstacle& o : sc.obstacles) {
+    ASSERT_EQ(o.kind, ObstacleKind::kSphere);
+    o.kind = ObstacleKind::kBox;
+    o.size = Vec3::Constant(2 * o.radius);
+  }
+  Simulation sim(sc);
+  std::string error;
+  ASSERT_TRUE(sim.Start(&error)) << error;
+  ASSERT_NE(sim.world().scene(), nullptr);
+  const std::unique_ptr<ClearanceField> field = MakeClearanceField(sc.robot, sim.world());
+  EXPECT_EQ(field->num_obstacles(), static_cast<int>(sc.obstacles.size()));
+  const ReachOutcome guided = RunReach(sc);
+  std::printf("trap with boxes: guided %.1f mm, clearance %.1f mm, %d plans\n",
+              guided.final_error * 1e3, guided.min_clearance * 1e3, guided.plans);
+  EXPECT_TRUE(guided.reached);
+  EXPECT_FALSE(guided.contact);
+  EXPECT_GT(guided.min_clearance, 0.0);
+}
+
 TEST(GuideLoop, ReplansWhenAnObstacleIsMovedOntoThePath) {
   Scenario sc = Task(kReplanTask, ReachMode::kGuided, 10.0);
   Simulation sim(sc);
