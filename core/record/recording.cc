@@ -164,10 +164,13 @@ bool RecordingWriter::Open(const std::string& path, const Simulation& sim, std::
 void RecordingWriter::WriteRecord(unsigned char type) {
   const unsigned len = static_cast<unsigned>(buf_.size());
   const unsigned crc = Crc32(buf_.data(), buf_.size());
+  std::unique_lock<std::mutex> io;  // held while the drain thread may run
   if (!ring_.empty()) {
     if (RingPush(type, len, crc)) return;
-    // The ring is full: write it out here (in order), then this record directly.
-    std::lock_guard<std::mutex> lock(io_mutex_);
+    // The ring is full (or the record is larger than the ring): write the ring out here, in
+    // order, then this record directly, all under io_mutex_ so the drain thread's fwrite and
+    // fflush cannot come between them.
+    io = std::unique_lock<std::mutex>(io_mutex_);
     ++ring_overflows_;
     RingDrainLocked();
   }

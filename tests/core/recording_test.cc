@@ -15,6 +15,13 @@
 namespace tendril {
 namespace {
 
+// A file name of this process only: ctest runs the tests of one executable as parallel
+// processes, and other builds of the repository share the temporary directory, so a fixed
+// name can be rewritten under a test by another one while it reads it back.
+std::string TempPath(const std::string& name) {
+  return ::testing::TempDir() + "/tendril-" + std::to_string(::getpid()) + "-" + name;
+}
+
 // ring_bytes > 0: through the background writer's ring of that size.
 std::string Record(double duration, const std::string& path, size_t ring_bytes = 0,
                    long long* ring_overflows = nullptr) {
@@ -43,7 +50,7 @@ std::string Slurp(const std::string& path) {
 }
 
 TEST(Recording, RoundTripsEveryCycle) {
-  const std::string path = Record(0.5, ::testing::TempDir() + "/a.trec");
+  const std::string path = Record(0.5, TempPath("a.trec"));
   const Recording rec = LoadRecording(path);
   EXPECT_FALSE(rec.truncated);
   EXPECT_EQ(rec.header.robot, "paper-sim");
@@ -55,17 +62,17 @@ TEST(Recording, RoundTripsEveryCycle) {
   EXPECT_EQ(rec.cycles[0].obstacles.size(), 2u);
   EXPECT_NEAR(rec.cycles[499].time, 0.499, 1e-12);
   // The header carries the scenario as a loadable file.
-  const std::string yaml = ::testing::TempDir() + "/from_rec.yaml";
+  const std::string yaml = TempPath("from_rec.yaml");
   std::ofstream(yaml) << rec.header.scenario_yaml;
   EXPECT_EQ(LoadScenario(yaml).name, "a1-moving-obstacles");
 }
 
 TEST(Recording, TruncatedFileReadsUpToItsLastWholeCycle) {
-  const std::string path = Record(0.2, ::testing::TempDir() + "/b.trec");
+  const std::string path = Record(0.2, TempPath("b.trec"));
   const std::string bytes = Slurp(path);
   const Recording full = LoadRecording(path);
   for (size_t cut : {bytes.size() - 1, bytes.size() - 7, bytes.size() / 2}) {
-    const std::string cut_path = ::testing::TempDir() + "/cut.trec";
+    const std::string cut_path = TempPath("cut.trec");
     std::ofstream(cut_path, std::ios::binary) << bytes.substr(0, cut);
     const Recording rec = LoadRecording(cut_path);
     EXPECT_TRUE(rec.truncated);
@@ -79,14 +86,14 @@ TEST(Recording, TruncatedFileReadsUpToItsLastWholeCycle) {
 }
 
 TEST(Recording, RejectsForeignAndCorruptFiles) {
-  const std::string foreign = ::testing::TempDir() + "/foreign.trec";
+  const std::string foreign = TempPath("foreign.trec");
   std::ofstream(foreign) << "name: not a recording\n";
   EXPECT_THROW(LoadRecording(foreign), ConfigError);
-  EXPECT_THROW(LoadRecording(::testing::TempDir() + "/does-not-exist.trec"), ConfigError);
-  const std::string path = Record(0.1, ::testing::TempDir() + "/c.trec");
+  EXPECT_THROW(LoadRecording(TempPath("does-not-exist.trec")), ConfigError);
+  const std::string path = Record(0.1, TempPath("c.trec"));
   std::string bytes = Slurp(path);
   bytes[bytes.size() / 2] ^= 0x5A;  // flip bits in the middle of a record
-  const std::string bad = ::testing::TempDir() + "/flipped.trec";
+  const std::string bad = TempPath("flipped.trec");
   std::ofstream(bad, std::ios::binary) << bytes;
   try {
     LoadRecording(bad);
@@ -97,8 +104,8 @@ TEST(Recording, RejectsForeignAndCorruptFiles) {
 }
 
 TEST(Recording, SameScenarioAndSeedGiveBitIdenticalFiles) {
-  const std::string a = Record(1.0, ::testing::TempDir() + "/d1.trec");
-  const std::string b = Record(1.0, ::testing::TempDir() + "/d2.trec");
+  const std::string a = Record(1.0, TempPath("d1.trec"));
+  const std::string b = Record(1.0, TempPath("d2.trec"));
   EXPECT_EQ(Slurp(a), Slurp(b));
 }
 
@@ -106,12 +113,18 @@ TEST(Recording, SameScenarioAndSeedGiveBitIdenticalFiles) {
 // recorder's own thread: the file holds the same bytes, also when the ring fills up and the
 // caller has to write it out itself.
 TEST(Recording, BackgroundWritesGiveTheSameBytes) {
-  const std::string direct = Slurp(Record(1.0, ::testing::TempDir() + "/bg0.trec"));
+  const std::string direct = Slurp(Record(1.0, TempPath("bg0.trec")));
   long long overflows = -1;
-  EXPECT_EQ(Slurp(Record(1.0, ::testing::TempDir() + "/bg1.trec", 1 << 20, &overflows)), direct);
+  EXPECT_EQ(Slurp(Record(1.0, TempPath("bg1.trec"), 1 << 20, &overflows)), direct);
   EXPECT_EQ(overflows, 0);
-  EXPECT_EQ(Slurp(Record(1.0, ::testing::TempDir() + "/bg2.trec", 1000, &overflows)), direct);
+  EXPECT_EQ(Slurp(Record(1.0, TempPath("bg2.trec"), 1000, &overflows)), direct);
   EXPECT_GT(overflows, 0);  // a 1000-byte ring holds two cycles
+  // A 16 KiB ring (about 40 cycles) wraps around some 25 times while the drain thread writes;
+  // whether it also overflows depends on the scheduler, the bytes must not.
+  EXPECT_EQ(Slurp(Record(1.0, TempPath("bg3.trec"), 16 << 10)), direct);
+  // Every cycle (394 bytes) is larger than a 300-byte ring: each one is written directly.
+  EXPECT_EQ(Slurp(Record(1.0, TempPath("bg4.trec"), 300, &overflows)), direct);
+  EXPECT_GE(overflows, 1000);
 }
 
 // A GUI session as the worker records it: `n1` cycles of a1-moving-obstacles (paper-sim, 15
@@ -170,7 +183,7 @@ RecordSpan ScenarioRecord(const std::string& bytes) {
 }
 
 std::string WriteBytes(const std::string& name, const std::string& bytes) {
-  const std::string path = ::testing::TempDir() + "/" + name;
+  const std::string path = TempPath(name);
   std::ofstream(path, std::ios::binary) << bytes;
   return path;
 }
@@ -182,7 +195,7 @@ std::string WithVersion(std::string bytes, unsigned version) {
 
 TEST(Recording, ScenarioSwitchToAnotherDofReadsBackEveryCycle) {
   std::vector<VecQ> written;
-  const std::string path = RecordTwoScenarios(::testing::TempDir() + "/two.trec", &written);
+  const std::string path = RecordTwoScenarios(TempPath("two.trec"), &written);
   const Recording rec = LoadRecording(path);
   EXPECT_FALSE(rec.truncated);
   EXPECT_EQ(rec.header.version, kRecordingVersion);
@@ -221,7 +234,7 @@ TEST(Recording, ScenarioSwitchToAnotherDofReadsBackEveryCycle) {
 TEST(Recording, FaultsOfARestartedSimulationAreRecorded) {
   // A GUI reset replaces the simulation with a fresh one of the same scenario: its first fault
   // must reach the file although the old simulation had raised more.
-  const std::string path = ::testing::TempDir() + "/restart.trec";
+  const std::string path = TempPath("restart.trec");
   auto sim = std::make_unique<Simulation>(LoadScenario("a1-moving-obstacles"));
   ASSERT_TRUE(sim->Start(nullptr));
   RecordingWriter w;
@@ -247,7 +260,7 @@ TEST(Recording, FaultsOfARestartedSimulationAreRecorded) {
 }
 
 TEST(Recording, ParameterChangesReadBackExactlyAndHoldWithinTheirPart) {
-  const std::string path = ::testing::TempDir() + "/params.trec";
+  const std::string path = TempPath("params.trec");
   auto sim = std::make_unique<Simulation>(LoadScenario("a1-moving-obstacles"));
   const PlannerParams original = sim->scenario().planner;
   ASSERT_TRUE(sim->Start(nullptr));
@@ -294,7 +307,7 @@ TEST(Recording, ScenarioIndexOfSkipsPartsWithoutCycles) {
 }
 
 TEST(Recording, EventsKnowHowManyCyclesPrecedeThem) {
-  const Recording rec = LoadRecording(RecordTwoScenarios(::testing::TempDir() + "/ev.trec"));
+  const Recording rec = LoadRecording(RecordTwoScenarios(TempPath("ev.trec")));
   ASSERT_EQ(rec.events.size(), 2u);
   EXPECT_EQ(rec.events[0].kind, "drag");
   EXPECT_EQ(rec.events[0].cycle_index, 11u);  // written after the 11th cycle
@@ -305,7 +318,7 @@ TEST(Recording, EventsKnowHowManyCyclesPrecedeThem) {
 
 TEST(Recording, CycleOfTheWrongDofIsAClearError) {
   // Without its scenario record, the prototype's cycles claim to be paper-sim's.
-  const std::string bytes = Slurp(RecordTwoScenarios(::testing::TempDir() + "/nodof.trec"));
+  const std::string bytes = Slurp(RecordTwoScenarios(TempPath("nodof.trec")));
   const RecordSpan sr = ScenarioRecord(bytes);
   const std::string path =
       WriteBytes("no-scenario-record.trec", bytes.substr(0, sr.begin) + bytes.substr(sr.end));
@@ -323,7 +336,7 @@ TEST(Recording, CycleOfTheWrongDofIsAClearError) {
 }
 
 TEST(Recording, TruncatedInsideTheScenarioRecordKeepsTheCyclesBeforeIt) {
-  const std::string bytes = Slurp(RecordTwoScenarios(::testing::TempDir() + "/cutsc.trec"));
+  const std::string bytes = Slurp(RecordTwoScenarios(TempPath("cutsc.trec")));
   const RecordSpan sr = ScenarioRecord(bytes);
   for (size_t cut : {sr.begin + 3, (sr.begin + sr.end) / 2, sr.end - 1}) {
     const Recording rec = LoadRecording(WriteBytes("cut-scenario.trec", bytes.substr(0, cut)));
@@ -341,7 +354,7 @@ TEST(Recording, TruncatedInsideTheScenarioRecordKeepsTheCyclesBeforeIt) {
 }
 
 TEST(Recording, CorruptScenarioRecordIsRejected) {
-  std::string bytes = Slurp(RecordTwoScenarios(::testing::TempDir() + "/badsc.trec"));
+  std::string bytes = Slurp(RecordTwoScenarios(TempPath("badsc.trec")));
   const RecordSpan sr = ScenarioRecord(bytes);
   bytes[(sr.begin + sr.end) / 2] ^= 0x5A;
   try {
@@ -354,8 +367,8 @@ TEST(Recording, CorruptScenarioRecordIsRejected) {
 
 TEST(Recording, ReadsVersion1Files) {
   // Version 1 had the same layout without scenario records.
-  const std::string v2 = Slurp(Record(0.2, ::testing::TempDir() + "/v2.trec"));
-  const Recording now = LoadRecording(::testing::TempDir() + "/v2.trec");
+  const std::string v2 = Slurp(Record(0.2, TempPath("v2.trec")));
+  const Recording now = LoadRecording(TempPath("v2.trec"));
   const Recording old = LoadRecording(WriteBytes("v1.trec", WithVersion(v2, 1)));
   EXPECT_EQ(old.header.version, 1u);
   EXPECT_EQ(old.header.scenario, "a1-moving-obstacles");
@@ -368,7 +381,7 @@ TEST(Recording, ReadsVersion1Files) {
   EXPECT_EQ(old.events[0].cycle_index, 11u);
 
   // Version 1 knows no scenario records, and later versions are refused by name.
-  const std::string two = Slurp(RecordTwoScenarios(::testing::TempDir() + "/v1two.trec"));
+  const std::string two = Slurp(RecordTwoScenarios(TempPath("v1two.trec")));
   EXPECT_THROW(LoadRecording(WriteBytes("v1-with-scenario.trec", WithVersion(two, 1))),
                ConfigError);
   try {
@@ -404,7 +417,7 @@ void ExpectSameScenario(const Scenario& got, const Scenario& want) {
 }
 
 TEST(Recording, RecordedScenariosLoadBack) {
-  const Recording rec = LoadRecording(RecordTwoScenarios(::testing::TempDir() + "/load.trec"));
+  const Recording rec = LoadRecording(RecordTwoScenarios(TempPath("load.trec")));
   ASSERT_EQ(rec.scenarios.size(), 2u);
   const Scenario a = LoadRecordedScenario(rec.scenarios[0]);
   const Scenario e = LoadRecordedScenario(rec.scenarios[1]);
@@ -471,7 +484,7 @@ TEST(Recording, DeviceLinkCountsReadBackAfterTheirCycle) {
   sc.sim.duration = 0.05;
   Simulation sim(sc);
   ASSERT_TRUE(sim.Start(nullptr));
-  const std::string path = ::testing::TempDir() + "/link.trec";
+  const std::string path = TempPath("link.trec");
   RecordingWriter w;
   std::string error;
   ASSERT_TRUE(w.Open(path, sim, &error)) << error;
@@ -514,11 +527,11 @@ TEST(Recording, DeviceLinkCountsReadBackAfterTheirCycle) {
   EXPECT_DOUBLE_EQ(got.tracker_age_ms, -1);
   EXPECT_EQ(rec.cycles.size(), static_cast<size_t>(sim.TotalCycles()));
 
-  EXPECT_TRUE(LoadRecording(Record(0.05, ::testing::TempDir() + "/nolink.trec")).links.empty());
+  EXPECT_TRUE(LoadRecording(Record(0.05, TempPath("nolink.trec"))).links.empty());
 }
 
 TEST(Recording, LinkRecordsWithMoreValuesLoadAndBrokenOnesAreRefused) {
-  const std::string base = Slurp(Record(0.02, ::testing::TempDir() + "/linkx.trec"));
+  const std::string base = Slurp(Record(0.02, TempPath("linkx.trec")));
   // A later build's record with two values more: the known ones are read, the rest skipped.
   std::string longer;
   Append<double>(&longer, 0.5);
