@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <memory>
@@ -15,12 +16,25 @@
 namespace tendril {
 namespace {
 
-// A file name of this process only: ctest runs the tests of one executable as parallel
-// processes, and other builds of the repository share the temporary directory, so a fixed
-// name can be rewritten under a test by another one while it reads it back.
-std::string TempPath(const std::string& name) {
-  return ::testing::TempDir() + "/tendril-" + std::to_string(::getpid()) + "-" + name;
+// A file in a directory of this process only: ctest runs the tests of one executable as
+// parallel processes, and other builds of the repository share the temporary directory, so a
+// fixed name can be rewritten under a test by another one while it reads it back. The
+// directory goes when the tests end (TempFiles).
+std::string TempDirOfThisProcess() {
+  return ::testing::TempDir() + "/tendril-recording-" + std::to_string(::getpid());
 }
+
+std::string TempPath(const std::string& name) {
+  std::filesystem::create_directories(TempDirOfThisProcess());
+  return TempDirOfThisProcess() + "/" + name;
+}
+
+class TempFiles : public ::testing::Environment {
+ public:
+  void TearDown() override { std::filesystem::remove_all(TempDirOfThisProcess()); }
+};
+[[maybe_unused]] ::testing::Environment* const kTempFiles =
+    ::testing::AddGlobalTestEnvironment(new TempFiles);
 
 // ring_bytes > 0: through the background writer's ring of that size.
 std::string Record(double duration, const std::string& path, size_t ring_bytes = 0,
