@@ -75,6 +75,7 @@ PlannerWorker::PlannerWorker(const Scenario& scenario, const WorkerOptions& opti
       initial_(scenario),
       paused_(options.paused),
       stats_(options.rate_hz) {
+  sim_->set_external_guide(true);  // the guide thread plans (guide_thread.h)
   events_.reserve(options_.max_events + 1);
   Publish();
 }
@@ -90,6 +91,7 @@ bool PlannerWorker::Start(std::string* error) {
     recorder_.StartBackgroundWrites(options_.record_ring_bytes, options_.record_drain_s);
   }
   Publish();
+  guide_thread_.Start();
   stop_.store(false);
   thread_ = std::thread([this] { Run(); });
   return true;
@@ -98,6 +100,7 @@ bool PlannerWorker::Start(std::string* error) {
 void PlannerWorker::Stop() {
   stop_.store(true);
   if (thread_.joinable()) thread_.join();
+  guide_thread_.Stop();
   if (sim_) link_recorder_.Final(DeviceOf(*sim_), sim_->time(), &recorder_);
   if (sim_) sim_->Stop();
   plant_.Close();
@@ -163,6 +166,7 @@ void PlannerWorker::Run() {
     StepSimulation();
     const double cycle_us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
     stats_.Record(wake, lateness, cycle_us);
+    GuideBetweenCycles();
 
     if (changed || publish_due || wake - last_publish >= publish_period) {
       publish_due = !TryPublish();
@@ -186,6 +190,9 @@ void PlannerWorker::ApplyCommand(WorkerCommand* cmd) {
     link_recorder_.Final(DeviceOf(*sim_), sim_->time(), &recorder_);
     sim_->Stop();
     sim_ = std::make_unique<Simulation>(next);
+    sim_->set_external_guide(true);
+    ++guide_generation_;  // a plan for the old simulation is dropped when it arrives
+    guide_next_request_s_ = 0;
     plant_.Close();  // a restart runs on the simulated plant
     std::string error;
     if (!sim_->Start(&error)) sim_->Hold("plant-start", error);

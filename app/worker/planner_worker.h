@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "app/plant/link_record.h"
+#include "app/worker/guide_thread.h"
 #include "app/worker/loop_stats.h"
 #include "app/worker/snapshot_pool.h"
 #include "app/worker/worker_plant.h"
@@ -71,6 +72,12 @@ class PlannerWorker {
   void Event(const std::string& name, const std::string& detail);
   std::shared_ptr<const Scenario> LiveScenario() const;
 
+  // The global guide between cycles (worker_guide.cc): results adopted, requests handed out.
+  void GuideBetweenCycles();
+  void RequestGuide();
+  void AdoptGuide(const GuideResult& result);
+  void FillGuide(Snapshot* s) const;
+
   // Snapshot building (snapshot_builder.cc): a pooled snapshot filled in named parts.
   std::shared_ptr<const Snapshot> MakeSnapshot(uint64_t seq);
   void FillSnapshot(uint64_t seq, Snapshot* s);
@@ -104,6 +111,15 @@ class PlannerWorker {
   bool memory_locked_ = false;
   long long lock_misses_ = 0;  // sync points skipped because the UI held the lock
   uint64_t publish_seq_ = 0;
+  // The global guide (worker thread only).
+  GuideThread guide_thread_;
+  uint64_t guide_generation_ = 0;  // increases with every new Simulation
+  bool guide_in_flight_ = false;
+  double guide_next_request_s_ = 0;  // simulated time [s]
+  int guide_plans_ = 0, guide_failures_ = 0;
+  double guide_last_ms_ = 0;
+  char guide_message_[96] = {};
+  uint64_t guide_path_seq_ = 0;
 
   SnapshotPool pool_{4, 64};  // before latest_: destroyed after it
 

@@ -23,6 +23,7 @@ void PlannerWorker::FillSnapshot(uint64_t seq, Snapshot* s) {
   FillDiagnostics(s);
   FillPlant(s);
   FillStatus(s);
+  FillGuide(s);
 }
 
 void PlannerWorker::FillState(Snapshot* s) {

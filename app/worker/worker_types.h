@@ -3,6 +3,7 @@
 // Plain data only; no GL, no GLFW, no ImGui.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -92,6 +93,22 @@ struct HoldReason {
 // What the operator does to leave a HOLD caused by `fault` (docs/DEVICES.md, Fault table).
 const char* RearmHint(const char* fault);
 
+// The worker's global guide as the UI shows it (docs/CONVENTIONS.md, Global guide: in the loop).
+// Fixed capacity, so that a publication allocates nothing.
+struct GuideView {
+  static constexpr int kMaxTipPoints = 256;
+  bool active = false;     // the parameters say guide: global
+  bool planning = false;   // a request is with the guide thread
+  bool following = false;  // a path is in effect
+  int plans = 0;           // results the worker received
+  int failures = 0;        // of them, without a path or refused by the re-check
+  double last_plan_ms = 0;
+  char message[96] = {};  // the last result: "plan: 42 waypoints" or why there is no path
+  uint64_t path_seq = 0;  // changes with the path in effect
+  int tip_points = 0;     // of tip_curve; a longer curve is subsampled
+  std::array<Vec3, kMaxTipPoints> tip_curve;  // the path's tip positions, world [m]
+};
+
 // Planner -> UI: everything the UI draws, copied out of the simulation at one instant.
 struct Snapshot {
   uint64_t seq = 0;              // increases with every publication
@@ -151,6 +168,7 @@ struct Snapshot {
   std::vector<FaultEvent> events;  // most recent last (HOLD causes and operator actions)
   uint64_t events_seq = 0;         // changes whenever `events` does
   WorkerTiming timing;
+  GuideView guide;
 };
 
 }  // namespace tendril::app

@@ -89,6 +89,8 @@ const std::vector<GuideEvent>& Simulation::guide_events() const { return guide_-
 
 void Simulation::SetGuidePath(std::shared_ptr<const GuidePath> path) {
   InstallGuidePath(std::move(path), world_.target());
+  guide_->reason =
+      GuideReplanReason::kNone;  // as an applied headless plan; the next cycle rechecks
 }
 
 void Simulation::InstallGuidePath(std::shared_ptr<const GuidePath> path, const Vec3& target) {

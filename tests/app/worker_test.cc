@@ -11,6 +11,8 @@
 
 #include "app/worker/planner_worker.h"
 #include "core/alloc/alloc_counter.h"
+#include "core/guide/reach_task.h"
+#include "core/loop/reach_run.h"
 
 namespace tendril::app {
 namespace {
@@ -544,6 +546,72 @@ TEST(PlannerWorkerTest, CyclesAllocateNothingWhileRecordingAndPublishing) {
   const Recording rec = LoadRecording(o.record_path);
   EXPECT_FALSE(rec.truncated);
   EXPECT_GE(static_cast<long long>(rec.cycles.size()), loops1 - 1);
+}
+
+// A reach-benchmark task (as tests/core/guide_loop_test.cc) in guided mode, for the worker.
+Scenario GuidedTask(std::uint64_t seed) {
+  const Scenario base = ReachBaseScenario();
+  Scenario sc =
+      ReachTaskScenario(base, GenerateReachTask(base.robot, base.planner, base.initial_q, seed));
+  SetReachMode(ReachMode::kGuided, &sc.planner);
+  return sc;
+}
+
+// With guide: global the worker plans on its guide thread (docs/CONVENTIONS.md, Global guide: in
+// the loop) and the arm reaches a target that the reactive planner alone does not (the trap task).
+TEST(PlannerWorkerGuide, PlansOnItsGuideThreadAndReaches) {
+  PlannerWorker worker(GuidedTask(1000003), WorkerOptions());
+  std::string error;
+  ASSERT_TRUE(worker.Start(&error)) << error;
+  worker.Submit([](WorkerCommand* c) { c->speed = 4.0; });
+  const SnapPtr s = WaitFor(
+      worker, [](const Snapshot& s) { return s.guide.following && s.tip_error < kReachTolerance; },
+      300000ms);
+  worker.Stop();
+  std::printf("guided worker: %d plans, last %.1f ms, reached at %.1f s: %s\n", s->guide.plans,
+              s->guide.last_plan_ms, s->time_s, s->guide.message);
+  EXPECT_TRUE(s->guide.active);
+  EXPECT_TRUE(s->guide.following);
+  EXPECT_GE(s->guide.plans, 1);
+  EXPECT_GT(s->guide.tip_points, 1);
+  EXPECT_LE(s->guide.tip_points, GuideView::kMaxTipPoints);
+  EXPECT_LT(s->tip_error, kReachTolerance);
+  EXPECT_EQ(s->collisions, 0);
+}
+
+// An obstacle the operator drops onto the path makes the worker plan again.
+TEST(PlannerWorkerGuide, ReplansWhenAnObstacleIsDroppedOntoThePath) {
+  PlannerWorker worker(GuidedTask(1000002), WorkerOptions());
+  std::string error;
+  ASSERT_TRUE(worker.Start(&error)) << error;
+  const SnapPtr first = WaitFor(
+      worker, [](const Snapshot& s) { return s.guide.following; }, 300000ms);
+  ASSERT_TRUE(first->guide.following);
+  // Onto the tip's way, halfway along the path, away from the arm and the target.
+  int k = first->guide.tip_points / 2;
+  for (; k < first->guide.tip_points; ++k) {
+    const Vec3& p = first->guide.tip_curve[k];
+    if ((p - first->tip).norm() > 0.03 && (p - first->target).norm() > 0.03) break;
+  }
+  ASSERT_LT(k, first->guide.tip_points);
+  std::vector<WorldObstacle> obs = first->obstacles;
+  ASSERT_FALSE(obs.empty());
+  obs[0].center = first->guide.tip_curve[k];
+  obs[0].velocity = Vec3::Zero();
+  const uint64_t moved = worker.Submit([&](WorkerCommand* c) { c->obstacles = obs; });
+  const SnapPtr after = WaitFor(
+      worker,
+      [&](const Snapshot& s) {
+        return s.applied_command >= moved && s.guide.plans > first->guide.plans &&
+               s.guide.path_seq != first->guide.path_seq && s.guide.following;
+      },
+      300000ms);
+  worker.Stop();
+  std::printf("replan: %d -> %d plans: %s\n", first->guide.plans, after->guide.plans,
+              after->guide.message);
+  EXPECT_GT(after->guide.plans, first->guide.plans);
+  EXPECT_NE(after->guide.path_seq, first->guide.path_seq);
+  EXPECT_TRUE(after->guide.following);
 }
 
 // Not a check (no timed assertions): the loop's timing over 20 s headless, with a recording
