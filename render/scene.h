@@ -46,6 +46,7 @@ struct SceneObstacle {
   double influence_radius = 0;  // rho0: translucent shell at radius + rho0; 0 hides it [m]
   Color color{0.75f, 0.12f, 0.12f, 1.0f};
   Color shell_color{0.9f, 0.4f, 0.3f, 0.18f};
+  int owner = -1;  // the caller's id of what this draws (the app: its world obstacle), -1 none
 };
 
 // A mesh from assets/ placed in the world (base plate, motor housing, environment).
@@ -55,6 +56,7 @@ struct SceneMesh {
   Color color{0.6f, 0.62f, 0.65f, 1.0f};
   // Drawn when the mesh is missing or corrupt: a box of this size centred at pose [m].
   Vec3 fallback_box{0.1, 0.1, 0.02};
+  int owner = -1;  // the caller's id of what this draws (the app: its world obstacle), -1 none
 };
 
 // A backbone point that feels the obstacles, and its repulsive velocity (drawn as an arrow).

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 
 namespace tendril::app {
 
@@ -126,6 +127,14 @@ void DrawMetricsWindow(const Snapshot& s, const FrameStats& frames, const TimePl
               s.run_min_clearance < 1e8 ? s.run_min_clearance * 1e3 : NAN, s.max_strain,
               s.limit_violations);
   ImGui::Text("w(x) %.3f   repulsions %d", s.w, s.active_repulsions);
+  // What the planner plans on (README.md, "Homing and the backbone observer").
+  const SnapshotEstimate& e = s.estimate;
+  if (std::strcmp(e.mode, "model") == 0) {
+    ImGui::Text("estimate: model (encoders)");
+  } else {
+    ImGui::Text("estimate: %s  tip innovation %.2f mm", e.mode, e.innovation.norm() * 1e3);
+    ImGui::Text("  offset sigma %.3f mm  model off %.2f mm", e.sigma * 1e3, e.disagreement * 1e3);
+  }
   if (s.local_minimum || s.local_minimum_events > 0) {
     const ImVec4 amber(1.0f, 0.7f, 0.2f, 1.0f);
     ImGui::TextColored(amber, "local minimum: %s%s  (events %lld)", s.local_minimum ? "now" : "no",

@@ -69,15 +69,18 @@ render::Scene BuildGuiScene(const Snapshot& s, const WorldEdit& world, const Vis
 
   // Highlights: hovered objects lighter, the selection in amber.
   const PickId hover = interaction.hover(), sel = interaction.selected();
-  for (int i = 0; i < static_cast<int>(scene.obstacles.size()); ++i) {
-    render::SceneObstacle& o = scene.obstacles[i];
-    const PickId id{PickKind::kObstacle, i};
+  // Every part of an obstacle (a point set's points, a mesh) by the world obstacle it draws.
+  auto highlight = [&](int owner, render::Color* color) {
+    if (owner < 0) return;
+    const PickId id{PickKind::kObstacle, owner};
     if (id == sel) {
-      o.color = kSelected;
+      *color = kSelected;
     } else if (id == hover) {
-      o.color = Highlight(o.color, 0.45f);
+      *color = Highlight(*color, 0.45f);
     }
-  }
+  };
+  for (render::SceneObstacle& o : scene.obstacles) highlight(o.owner, &o.color);
+  for (render::SceneMesh& m : scene.meshes) highlight(m.owner, &m.color);
   const PickId target{PickKind::kTarget, 0};
   if (target == sel) {
     scene.target_color = kSelected;
@@ -94,8 +97,9 @@ void DrawOverlay(const ViewProjection& vp, const WorldEdit& world, const VisTogg
   const PickId hover = interaction.hover();
   if (hover.kind != PickKind::kNone && hover != interaction.selected()) {
     const Vec3 c = Interaction::CenterOf(world, hover);
-    const double r = hover.kind == PickKind::kObstacle ? world.obstacles[hover.index].radius
-                                                       : world.target_pick_radius;
+    const double r = hover.kind == PickKind::kObstacle
+                         ? Interaction::PickBall(world.obstacles[hover.index]).radius
+                         : world.target_pick_radius;
     if (const std::optional<Vec2> px = ProjectToPixel(vp, c)) {
       const float rp = static_cast<float>(r / WorldPerPixel(vp, c)) + 3.0f;
       dl->AddCircle(ImVec2(px->x(), px->y()), rp, IM_COL32(255, 255, 255, 200), 32, 2.0f);

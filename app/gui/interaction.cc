@@ -35,14 +35,21 @@ Scenario ScenarioOnScreen(const Snapshot& s, const WorldEdit& edit) {
   return sc;
 }
 
+Obstacle Interaction::PickBall(const WorldObstacle& o) {
+  // Every kind by the ball around it, where the edit has it (centre refers to its `time`).
+  return o.PlanningSphere(o.time);
+}
+
 Vec3 Interaction::CenterOf(const WorldEdit& world, PickId id) {
-  if (id.kind == PickKind::kObstacle) return world.obstacles[id.index].center;
+  if (id.kind == PickKind::kObstacle) return PickBall(world.obstacles[id.index]).center;
   return world.target_now;
 }
 
 void Interaction::MoveTo(WorldEdit* world, PickId id, const Vec3& center) {
   if (id.kind == PickKind::kObstacle) {
-    world->obstacles[id.index].center = center;
+    // By the displacement of its handle point: a capsule or point set whose frame origin is not
+    // its middle moves without a jump.
+    world->obstacles[id.index].center += center - CenterOf(*world, id);
   } else if (id.kind == PickKind::kTarget) {
     // The path moves with the target: shift its anchor (and a line's end) by the same amount.
     const Vec3 delta = center - world->target_now;
@@ -69,7 +76,10 @@ PickId Interaction::PickAt(const ViewProjection& vp, const Vec2& pixel,
   // Keep small things pickable: at least 6 px of radius.
   const double min_r = 6 * WorldPerPixel(vp, world.target_now);
   spheres.push_back({world.target_now, std::max(world.target_pick_radius, min_r)});
-  for (const WorldObstacle& o : world.obstacles) spheres.push_back({o.center, o.radius});
+  for (const WorldObstacle& o : world.obstacles) {
+    const Obstacle ball = PickBall(o);
+    spheres.push_back({ball.center, ball.radius});
+  }
   const SphereHit hit = NearestSphere(PixelRay(vp, pixel), spheres);
   PickId id;
   if (hit.index == 0) id.kind = PickKind::kTarget;

@@ -80,8 +80,12 @@ class Interaction {
   // Drops since the last call.
   std::vector<DropEvent> TakeDrops();
 
-  // The picked object's centre in `world` (target: its current position).
+  // The ball an obstacle is picked, outlined and dragged by (its planning sphere: the sphere
+  // itself, a ball around every other kind), world [m].
+  static Obstacle PickBall(const WorldObstacle& o);
+  // The point handles and drags refer to: an obstacle's pick ball centre, the target.
   static Vec3 CenterOf(const WorldEdit& world, PickId id);
+  // Puts the object's CenterOf point at `center`: an obstacle is shifted by the difference.
   static void MoveTo(WorldEdit* world, PickId id, const Vec3& center);
 
  private:

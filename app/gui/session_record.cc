@@ -64,8 +64,13 @@ void WriteWorldAndArm(JsonWriter& w, const SessionRecord& rec) {
   for (size_t b = 0; b < s.obstacles.size(); ++b) {
     const WorldObstacle& o = s.obstacles[b];
     w.BeginObject();
+    w.Field("kind", ObstacleKindName(o.kind));
     w.Key("center").Vector(o.center, 3);
     w.Field("radius", o.radius);
+    // The ball it is picked and dragged by (Interaction::PickBall), for a test's clicks.
+    const Obstacle ball = Interaction::PickBall(o);
+    w.Key("pick_center").Vector(ball.center, 3);
+    w.Field("pick_radius", ball.radius);
     w.Key("velocity").Vector(o.velocity, 3);
     Pixel(w, rec.view, o.center);
     if (b < s.obstacle_clearance.size()) w.Field("clearance_m", s.obstacle_clearance[b]);
@@ -82,6 +87,11 @@ void WriteWorldAndArm(JsonWriter& w, const SessionRecord& rec) {
   w.Field("tip_error_m", s.tip_error).Field("min_clearance_m", s.min_clearance);
   w.Field("run_min_clearance_m", s.run_min_clearance).Field("collisions", s.collisions);
   w.Field("active_repulsions", s.active_repulsions).Field("w", s.w);
+  w.Key("estimate").BeginObject();
+  w.Field("mode", s.estimate.mode);
+  w.Key("innovation").Vector(s.estimate.innovation, 3);
+  w.Field("sigma", s.estimate.sigma).Field("disagreement", s.estimate.disagreement);
+  w.EndObject();
   w.Key("psp_repulsion_max_mps");
   double vmax = 0;
   for (const PspDiagnostics& p : s.psps) vmax = std::max(vmax, p.v_rep.norm());

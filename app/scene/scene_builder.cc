@@ -25,22 +25,24 @@ const render::Color kSceneObstacleColor{0.75f, 0.12f, 0.12f, 1.0f};
 
 // The drawing of an obstacle that is not a sphere: a mesh or box at its pose (as a scene mesh),
 // a point set's points as small balls, a capsule as its bounding sphere. No rho0 band yet.
-void AddSceneKind(const WorldObstacle& o, render::Scene* scene) {
+// Every part drawn is tagged with `owner` (the obstacle's index in the inputs).
+void AddSceneKind(const WorldObstacle& o, int owner, render::Scene* scene) {
   const Iso3 pose = o.PoseAt(o.time);
   switch (o.kind) {
     case ObstacleKind::kSphere:
       break;
     case ObstacleKind::kMesh:  // drawn at scale 1 (the renderer's meshes are in metres)
-      scene->meshes.push_back({o.mesh, pose, kSceneObstacleColor, Vec3::Constant(0.01)});
+      scene->meshes.push_back({o.mesh, pose, kSceneObstacleColor, Vec3::Constant(0.01), owner});
       break;
     case ObstacleKind::kBox:
-      scene->meshes.push_back({"", pose, kSceneObstacleColor, o.size});
+      scene->meshes.push_back({"", pose, kSceneObstacleColor, o.size, owner});
       break;
     case ObstacleKind::kCapsule: {
       render::SceneObstacle so;
       const Obstacle ball = o.PlanningSphere(o.time);
       so.center = ball.center;
       so.radius = ball.radius;
+      so.owner = owner;
       scene->obstacles.push_back(so);
       break;
     }
@@ -52,6 +54,7 @@ void AddSceneKind(const WorldObstacle& o, render::Scene* scene) {
         render::SceneObstacle so;
         so.center = pose * (*o.points)[i];
         so.radius = std::max(o.radius, 0.0015);
+        so.owner = owner;
         scene->obstacles.push_back(so);
       }
       break;
@@ -243,11 +246,13 @@ render::Scene BuildScene(const RobotModel& model, const VecQ& q, const SceneInpu
   }
 
   // Obstacles with their rho0 shells; PSPs with their repulsive velocities.
-  for (const WorldObstacle& ob : in.obstacles) {
+  for (int i = 0; i < static_cast<int>(in.obstacles.size()); ++i) {
+    const WorldObstacle& ob = in.obstacles[i];
     if (ob.kind == ObstacleKind::kSphere) {
       scene.obstacles.push_back(ToSceneObstacle(ob, in.params.rho0));
+      scene.obstacles.back().owner = i;
     } else {
-      AddSceneKind(ob, &scene);
+      AddSceneKind(ob, i, &scene);
     }
   }
   const std::vector<Obstacle> obstacles = PlanningObstacles(in);

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "app/worker/worker_loop.h"
+#include "core/estimate/observer_estimator.h"
 #include "devices/prototype_plant.h"
 
 namespace tendril::app {
@@ -17,9 +18,32 @@ const devices::PrototypePlant* DeviceOf(const Simulation& sim) {
   return dynamic_cast<const devices::PrototypePlant*>(&sim.plant());
 }
 
+// The simulation of `scenario`, planning on the scenario's estimator (`sim: {estimate: ...}`)
+// as `tendril run` does (README.md, "Homing and the backbone observer").
+std::unique_ptr<Simulation> MakeSimulation(const Scenario& scenario) {
+  auto sim = std::make_unique<Simulation>(scenario);
+  sim->SetEstimator(MakeStateEstimator(scenario.sim.estimate, sim->robot()));
+  return sim;
+}
+
 bool HasWork(const WorkerCommand& c) {
   return c.target || c.obstacles || c.params || c.paused || c.steps > 0 || c.reset || c.speed ||
          c.hold || c.rearm || c.load || c.plant;
+}
+
+// The first index at which `set` no longer holds the world's obstacle (another kind or shape),
+// or the end of the shorter list.
+int FirstChangedObstacle(const World& world, const std::vector<WorldObstacle>& set) {
+  const int n = std::min(world.num_obstacles(), static_cast<int>(set.size()));
+  for (int i = 0; i < n; ++i) {
+    const WorldObstacle& w = world.obstacles()[i];
+    const WorldObstacle& o = set[i];
+    if (w.kind != o.kind || w.shape != o.shape || w.points != o.points || w.a != o.a ||
+        w.b != o.b || w.size != o.size || w.rpy != o.rpy) {
+      return i;
+    }
+  }
+  return n;
 }
 
 }  // namespace
@@ -71,7 +95,7 @@ Vec3 TargetMotion::At(double t) const {
 
 PlannerWorker::PlannerWorker(const Scenario& scenario, const WorkerOptions& options)
     : options_(options),
-      sim_(std::make_unique<Simulation>(scenario)),
+      sim_(MakeSimulation(scenario)),
       initial_(scenario),
       paused_(options.paused),
       stats_(options.rate_hz) {
@@ -185,7 +209,7 @@ void PlannerWorker::ApplyCommand(WorkerCommand* cmd) {
     }
     link_recorder_.Final(DeviceOf(*sim_), sim_->time(), &recorder_);
     sim_->Stop();
-    sim_ = std::make_unique<Simulation>(next);
+    sim_ = MakeSimulation(next);
     plant_.Close();  // a restart runs on the simulated plant
     std::string error;
     if (!sim_->Start(&error)) sim_->Hold("plant-start", error);
@@ -237,7 +261,9 @@ void PlannerWorker::ApplyObstacles(const std::vector<WorldObstacle>& set, bool d
   // or stays put while the operator holds it (a step of a drag).
   World& world = sim_->world();
   const double now = sim_->time();
-  while (world.num_obstacles() > static_cast<int>(set.size())) {
+  // By the world's obstacle index: from the first that is no longer the same geometry (a
+  // delete in the middle shifts the rest) the world's are replaced by the set's.
+  while (world.num_obstacles() > FirstChangedObstacle(world, set)) {
     world.Remove(world.num_obstacles() - 1);
   }
   for (int i = 0; i < static_cast<int>(set.size()); ++i) {

@@ -63,14 +63,20 @@ void PlannerWorker::FillWorld(Snapshot* s) {
   s->min_clearance = 1e9;
   s->obstacles.resize(n);
   s->obstacle_clearance.resize(n);
+  // The planner's spheres are the sphere-kind obstacles in order (World::spheres): obstacle b
+  // is sphere `sphere` of them, and only the first `tracked` spheres are measured.
+  int sphere = 0;
   for (int b = 0; b < n; ++b) {
     WorldObstacle& st = s->obstacles[b];
     const WorldObstacle& src = world.obstacles()[b];
     st = src;  // copy-assigned into the slot: the mesh name reuses its storage
     st.center = src.At(sim.time());
     st.time = sim.time();
-    if (b < tracked && b < static_cast<int>(sim.obstacles().size())) {
-      st.center = sim.obstacles()[b].center;
+    if (src.kind == ObstacleKind::kSphere) {
+      if (sphere < tracked && sphere < static_cast<int>(sim.obstacles().size())) {
+        st.center = sim.obstacles()[sphere].center;
+      }
+      ++sphere;
     }
     const double c =
         BodyObstacleDistance(sim.robot(), snapshot_kin_, st.PlanningSphere(sim.time())).surface;
@@ -106,6 +112,14 @@ void PlannerWorker::FillDiagnostics(Snapshot* s) const {
   s->collisions = m.collisions;
   s->max_strain = m.max_strain;
   s->limit_violations = m.limit_violations;
+  s->estimate = SnapshotEstimate();
+  if (const StateEstimator* e = sim.estimator()) {
+    const EstimateReport r = e->report();
+    s->estimate.mode = e->Name();
+    s->estimate.innovation = r.innovation;
+    s->estimate.sigma = r.sigma;
+    s->estimate.disagreement = r.disagreement;
+  }
 }
 
 void PlannerWorker::FillPlant(Snapshot* s) const {

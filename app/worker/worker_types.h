@@ -93,6 +93,15 @@ struct HoldReason {
 const char* RearmHint(const char* fault);
 
 // Planner -> UI: everything the UI draws, copied out of the simulation at one instant.
+// What the planner plans on (README.md, "Homing and the backbone observer"): the model's state
+// or an estimator's, and the estimator's last report. Fixed size: filled every publication.
+struct SnapshotEstimate {
+  const char* mode = "model";      // the estimator's Name() (static storage), "model" for none
+  Vec3 innovation = Vec3::Zero();  // the last tracker frame's tip innovation, world [m]
+  double sigma = 0;                // sqrt of the mean variance of the estimated offsets [m]
+  double disagreement = 0;         // the last frame's distance from the model's tip [m]
+};
+
 struct Snapshot {
   uint64_t seq = 0;              // increases with every publication
   uint64_t applied_command = 0;  // last Submit() number this state reflects
@@ -130,6 +139,7 @@ struct Snapshot {
   long long collisions = 0;
   double max_strain = 0;
   long long limit_violations = 0;
+  SnapshotEstimate estimate;
 
   std::string plant = "sim";  // the plant the planner drives
   std::string plant_devices;  // its serial devices ("" for the simulator)

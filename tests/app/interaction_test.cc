@@ -122,6 +122,77 @@ TEST(InteractionTest, DraggingALineTargetMovesItsPath) {
   EXPECT_NEAR((world.target.end - Vec3(0.05, 0, 0.32)).norm(), 0, 1e-12);
 }
 
+// A mixed scene by the world's obstacle index: a capsule whose frame origin is far from its
+// body, a sphere, and a point set off its origin. Each is picked under the mouse and a drag
+// moves it by the drag's displacement (no jump to its frame origin).
+WorldEdit MixedWorld() {
+  WorldEdit w = World();
+  w.obstacles.clear();
+  WorldObstacle capsule;
+  capsule.kind = ObstacleKind::kCapsule;
+  capsule.center = Vec3(-0.2, 0.0, 0.1);  // frame origin, well off the capsule
+  capsule.a = Vec3(0.1, 0.0, 0.2);
+  capsule.b = Vec3(0.1, 0.0, 0.25);
+  capsule.radius = 0.01;
+  w.obstacles.push_back(capsule);
+  w.obstacles.push_back(WorldObstacle::Sphere(Vec3(0.1, 0.0, 0.3), 0.015));
+  WorldObstacle cloud;
+  cloud.kind = ObstacleKind::kPointSet;
+  cloud.center = Vec3(0.0, 0.0, 0.0);
+  cloud.radius = 0.003;
+  cloud.points = std::make_shared<const std::vector<Vec3>>(
+      std::vector<Vec3>{Vec3(0.15, 0.0, 0.45), Vec3(0.17, 0.0, 0.45), Vec3(0.16, 0.0, 0.47)});
+  w.obstacles.push_back(cloud);
+  return w;
+}
+
+TEST(InteractionTest, MixedSceneHoversEachKindByWorldIndex) {
+  const ViewProjection vp = View();
+  WorldEdit world = MixedWorld();
+  Interaction ix;
+  bool consumed = false;
+  for (int i = 0; i < 3; ++i) {
+    const Vec3 ball = Interaction::PickBall(world.obstacles[i]).center;
+    ix.Update(vp, At(*ProjectToPixel(vp, ball)), &world, &consumed);
+    EXPECT_EQ(ix.hover(), (PickId{PickKind::kObstacle, i})) << "obstacle " << i;
+  }
+  // The capsule's frame origin is empty space.
+  ix.Update(vp, At(*ProjectToPixel(vp, world.obstacles[0].center)), &world, &consumed);
+  EXPECT_EQ(ix.hover().kind, PickKind::kNone);
+}
+
+TEST(InteractionTest, DraggingACapsuleOrPointSetMovesItByTheDisplacement) {
+  const ViewProjection vp = View();
+  for (int i : {0, 2}) {
+    WorldEdit world = MixedWorld();
+    const WorldEdit before = world;
+    Interaction ix;
+    bool consumed = false;
+    const Vec3 ball0 = Interaction::PickBall(world.obstacles[i]).center;
+    const Vec2 press = *ProjectToPixel(vp, ball0);
+    ix.Update(vp, At(press, true), &world, &consumed);
+    ASSERT_EQ(ix.selected(), (PickId{PickKind::kObstacle, i}));
+    // A press without motion moves nothing.
+    ix.Update(vp, At(press, false, true), &world, &consumed);
+    EXPECT_NEAR((world.obstacles[i].center - before.obstacles[i].center).norm(), 0, 1e-12);
+    const Vec2 to = press + Vec2(40, 25);
+    ix.Update(vp, At(to, false, true), &world, &consumed);
+    ix.Update(vp, At(to, false, false, true), &world, &consumed);
+    const Vec3 ball1 = Interaction::PickBall(world.obstacles[i]).center;
+    // The body is under the cursor, moved rigidly by what the ball moved.
+    EXPECT_NEAR((*ProjectToPixel(vp, ball1) - to).norm(), 0, 1e-6) << "obstacle " << i;
+    EXPECT_NEAR(((world.obstacles[i].center - before.obstacles[i].center) - (ball1 - ball0)).norm(),
+                0, 1e-12);
+    EXPECT_GT((ball1 - ball0).norm(), 0.01);
+    // The others stay where they were.
+    for (int j = 0; j < 3; ++j) {
+      if (j != i) {
+        EXPECT_EQ(world.obstacles[j].center, before.obstacles[j].center);
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace tendril::app
 

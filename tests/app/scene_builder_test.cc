@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include "app/gui/gui_scene.h"
 #include "core/model/kinematics.h"
 #include "core/planner/planner.h"
 #include "core/world/scenario.h"
@@ -71,6 +72,56 @@ TEST(SceneBuilder, PspArrowsAreThePlannersInEitherDistanceMode) {
   const double backbone_v = PlannerAt(s, s.in.params).psps[4].v_rep.norm();
   const double surface_v = PlannerAt(s, surface).psps[4].v_rep.norm();
   EXPECT_GT(surface_v, 1.5 * backbone_v);
+}
+
+// A mixed world drawn in the GUI: each drawn part knows its world obstacle, and the selection
+// and hover colour exactly that obstacle's parts (a point set's points, a box) and no other.
+TEST(SceneBuilder, GuiHighlightsTheWorldObstacleOfEveryKind) {
+  Snapshot s;
+  s.scenario = std::make_shared<const Scenario>(LoadScenario("a1-moving-obstacles"));
+  s.q = s.scenario->initial_q;
+  s.params = s.scenario->planner;
+  WorldEdit world;
+  WorldObstacle box;
+  box.kind = ObstacleKind::kBox;
+  box.center = Vec3(0.2, 0.0, 0.1);
+  box.size = Vec3(0.02, 0.02, 0.02);
+  WorldObstacle cloud;
+  cloud.kind = ObstacleKind::kPointSet;
+  cloud.radius = 0.002;
+  cloud.points = std::make_shared<const std::vector<Vec3>>(
+      std::vector<Vec3>{Vec3(0.1, 0, 0.2), Vec3(0.1, 0.01, 0.2), Vec3(0.1, 0.02, 0.2)});
+  world.obstacles = {box, WorldObstacle::Sphere(Vec3(0.1, 0.1, 0.3), 0.01), cloud,
+                     WorldObstacle::Sphere(Vec3(-0.1, 0.1, 0.3), 0.01)};
+  VisToggles vis;
+  Interaction ix;
+  const render::Scene plain = BuildGuiScene(s, world, vis, ix);
+  int parts[4] = {0, 0, 0, 0};
+  for (const render::SceneObstacle& o : plain.obstacles) {
+    ASSERT_GE(o.owner, 0);
+    ++parts[o.owner];
+  }
+  for (const render::SceneMesh& m : plain.meshes) {
+    if (m.owner >= 0) ++parts[m.owner];
+  }
+  EXPECT_EQ(parts[0], 1);  // the box
+  EXPECT_EQ(parts[1], 1);
+  EXPECT_EQ(parts[2], 3);  // every point
+  EXPECT_EQ(parts[3], 1);
+  for (int sel : {1, 2, 3, 0}) {
+    ix.Select({PickKind::kObstacle, sel});
+    const render::Scene lit = BuildGuiScene(s, world, vis, ix);
+    ASSERT_EQ(lit.obstacles.size(), plain.obstacles.size());
+    ASSERT_EQ(lit.meshes.size(), plain.meshes.size());
+    for (size_t i = 0; i < lit.obstacles.size(); ++i) {
+      EXPECT_EQ(lit.obstacles[i].color != plain.obstacles[i].color, lit.obstacles[i].owner == sel)
+          << "selected " << sel << ", part " << i;
+    }
+    for (size_t i = 0; i < lit.meshes.size(); ++i) {
+      EXPECT_EQ(lit.meshes[i].color != plain.meshes[i].color, lit.meshes[i].owner == sel)
+          << "selected " << sel << ", mesh " << i;
+    }
+  }
 }
 
 }  // namespace

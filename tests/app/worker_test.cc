@@ -151,6 +151,39 @@ TEST(PlannerWorkerTest, DroppedObstacleIsWhereTheUiPutItAndThePlannerReacts) {
   ExpectConsistent(*later);
 }
 
+// Obstacles by the world's index in a mixed scene: deleting the capsule between two spheres
+// removes the capsule (not the last obstacle), and the snapshot lists each where it is.
+TEST(PlannerWorkerTest, DeletingAnObstacleInAMixedSceneRemovesThatOne) {
+  Scenario sc = A1();
+  ASSERT_GE(sc.obstacles.size(), 2u);
+  WorldObstacle capsule;
+  capsule.kind = ObstacleKind::kCapsule;
+  capsule.center = Vec3(0.3, 0.3, 0.1);  // far from the arm
+  capsule.a = Vec3(0, 0, 0);
+  capsule.b = Vec3(0, 0, 0.05);
+  capsule.radius = 0.01;
+  sc.obstacles.insert(sc.obstacles.begin() + 1, capsule);
+  PlannerWorker worker(sc, WorkerOptions());
+  std::string error;
+  ASSERT_TRUE(worker.Start(&error)) << error;
+  const SnapPtr before = WaitFor(worker, [](const Snapshot& s) { return s.time_s > 0.02; });
+  ASSERT_EQ(before->obstacles.size(), sc.obstacles.size());
+  EXPECT_EQ(before->obstacles[1].kind, ObstacleKind::kCapsule);
+  EXPECT_EQ(before->obstacles[1].center, capsule.center);
+
+  std::vector<WorldObstacle> obs = before->obstacles;
+  obs.erase(obs.begin() + 1);
+  const uint64_t id = worker.Submit([&](WorkerCommand* c) { c->obstacles = obs; });
+  const SnapPtr after = WaitFor(worker, [&](const Snapshot& s) { return s.applied_command >= id; });
+  worker.Stop();
+  ASSERT_EQ(after->obstacles.size(), obs.size());
+  for (size_t i = 0; i < obs.size(); ++i) {
+    EXPECT_EQ(after->obstacles[i].kind, ObstacleKind::kSphere) << i;
+    EXPECT_EQ(after->obstacles[i].radius, obs[i].radius) << i;
+  }
+  ExpectConsistent(*after);
+}
+
 // A moving obstacle the operator holds stays put while the simulation runs; dropped, it moves
 // on at its velocity from the drop; a reset starts the world as edited (from t = 0).
 TEST(PlannerWorkerTest, HeldObstacleStaysAndMovesOnFromTheDrop) {

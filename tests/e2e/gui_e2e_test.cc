@@ -284,6 +284,130 @@ TEST_F(GuiE2eTest, DragObstacleWithRealXEvents) {
   EXPECT_LT(best, 1e-6) << "the recording does not show the obstacle at its drop";
 }
 
+// Scene colours in a screenshot: an obstacle's red (kSceneObstacleColor, shaded) and the
+// selection's amber (gui_scene.cc kSelected, shaded), anywhere within 3 px of (x, y).
+bool Near(const render::Image& img, const Vec2& at, const std::function<bool(const uint8_t*)>& is) {
+  for (int dy = -3; dy <= 3; ++dy) {
+    for (int dx = -3; dx <= 3; ++dx) {
+      const int x = static_cast<int>(std::lround(at.x())) + dx;
+      const int y = static_cast<int>(std::lround(at.y())) + dy;
+      if (x >= 0 && y >= 0 && x < img.width && y < img.height && is(img.At(x, y))) return true;
+    }
+  }
+  return false;
+}
+bool ObstacleRed(const uint8_t* p) { return p[0] > 60 && p[0] > 3 * p[1] && p[0] > 3 * p[2]; }
+bool SelectedAmber(const uint8_t* p) {
+  return p[0] > 100 && p[1] > 0.65 * p[0] && p[2] < 0.4 * p[1];
+}
+
+// Obstacles of other kinds by the world's index (a mesh in tube-reach, a 10,000-point cloud in
+// cloud-10k): drawn where the state dump says they are, and a drag of the one under the mouse
+// moves it by the drag's displacement (its ball follows the cursor; it does not jump to its
+// frame origin). Looks at the window's own screenshots (F12) before and after the drag.
+TEST_F(GuiE2eTest, MeshAndPointSetAreDrawnAndDraggedWhereTheyAre) {
+  for (const std::string scenario : {"tube-reach", "cloud-10k"}) {
+    SCOPED_TRACE(scenario);
+    const std::string state = dir_ + "/" + scenario + ".json";
+    const std::string shots = dir_ + "/" + scenario;
+    ASSERT_EQ(mkdir(shots.c_str(), 0755), 0);
+    app_ = Spawn({TENDRIL_BINARY, "gui", "--scenario", scenario, "--dump-state", state,
+                  "--screenshot-dir", shots, "--size", "1280x800", "--paused"},
+                 {"DISPLAY=" + display_, "XDG_CONFIG_HOME=" + dir_, "ASAN_OPTIONS=detect_leaks=0"},
+                 dir_ + "/" + scenario + ".log");
+    ASSERT_TRUE(WaitUntil([&] { return Exists(state); }, 30s)) << "no state dump; see " << dir_;
+    const std::string win = XdoOut("search --sync --name Tendril");
+    ASSERT_FALSE(win.empty());
+    Xdo("mousemove 640 780");
+    Xdo("windowfocus --sync " + win);
+    Xdo("key 1");  // front view
+    std::this_thread::sleep_for(700ms);
+    Xdo("mousemove 3 3");  // off the scene: nothing hovered in the picture
+    std::this_thread::sleep_for(200ms);
+    Xdo("key F12");
+    YAML::Node s0;
+    ASSERT_TRUE(WaitUntil(
+        [&] {
+          s0 = ReadState(state);
+          return s0 && s0["screenshots"] && s0["screenshots"].size() == 1;
+        },
+        10s))
+        << "no screenshot; log in " << dir_;
+    const ViewProjection vp = ViewOf(s0);
+    const YAML::Node o0 = s0["obstacles"][0];
+    const Vec3 c0 = V3(o0["center"]), ball0 = V3(o0["pick_center"]);
+    render::Image before;
+    std::string error;
+    ASSERT_TRUE(ReadPng(s0["screenshots"][0].as<std::string>(), &before, &error)) << error;
+    const Vec2 press = *ProjectToPixel(vp, ball0);
+    if (scenario == "tube-reach") {  // the tube's wall in front of its middle
+      EXPECT_TRUE(Near(before, press, ObstacleRed)) << "no tube at " << press.transpose();
+    }
+    int red = 0;
+    for (int y = 0; y < before.height; ++y) {
+      for (int x = 0; x < before.width; ++x) red += ObstacleRed(before.At(x, y));
+    }
+    EXPECT_GT(red, 500) << "obstacles not drawn";
+
+    // Drag it 90 px right and 40 px up on its view plane, in steps.
+    const Vec2 drop = press + Vec2(90, -40);
+    auto move = [&](const Vec2& p) {
+      Xdo("mousemove --window " + win + " " + std::to_string(std::lround(p.x())) + " " +
+          std::to_string(std::lround(p.y())));
+    };
+    move(press);
+    std::this_thread::sleep_for(300ms);
+    Xdo("mousedown 1");
+    std::this_thread::sleep_for(300ms);
+    for (int i = 1; i <= 8; ++i) {
+      move(press + (drop - press) * (i / 8.0));
+      std::this_thread::sleep_for(80ms);
+    }
+    std::this_thread::sleep_for(300ms);
+    Xdo("mouseup 1");
+    std::this_thread::sleep_for(300ms);
+    Xdo("key F12");
+    YAML::Node s1;
+    ASSERT_TRUE(WaitUntil(
+        [&] {
+          s1 = ReadState(state);
+          return s1 && s1["screenshots"].size() == 2 && s1["drops"] && s1["drops"].size() == 1;
+        },
+        10s))
+        << "no drop or screenshot; log in " << dir_;
+    Xdo("key ctrl+q");
+    EXPECT_EQ(WaitExit(app_, 15s), 0) << "log in " << dir_;
+    app_ = -1;
+
+    const YAML::Node d = s1["drops"][0];
+    EXPECT_EQ(d["kind"].as<std::string>(), "obstacle");
+    EXPECT_EQ(d["index"].as<int>(), 0);
+    const YAML::Node o1 = s1["obstacles"][0];
+    EXPECT_EQ(o1["kind"].as<std::string>(), o0["kind"].as<std::string>());
+    const Vec3 c1 = V3(o1["center"]), ball1 = V3(o1["pick_center"]);
+    const Ray ray = PixelRay(vp, drop);
+    const std::optional<double> t = RayPlane(ray, ball0, ViewForward(vp));
+    ASSERT_TRUE(t);
+    EXPECT_LT((ball1 - ray.At(*t)).norm(), 1.5e-3) << "its ball is not under the drop";
+    // Rigidly by the displacement: the frame origin moved exactly as the ball did.
+    EXPECT_LT(((c1 - c0) - (ball1 - ball0)).norm(), 1e-9);
+    EXPECT_GT((ball1 - ball0).norm(), 5e-3);
+
+    // Drawn where it went, in the selection's colour.
+    render::Image after;
+    ASSERT_TRUE(ReadPng(s1["screenshots"][1].as<std::string>(), &after, &error)) << error;
+    if (scenario == "tube-reach") {
+      EXPECT_TRUE(Near(after, *ProjectToPixel(vp, ball1), SelectedAmber))
+          << "the dragged tube is not drawn at " << ProjectToPixel(vp, ball1)->transpose();
+    }
+    int amber = 0;
+    for (int y = 0; y < after.height; ++y) {
+      for (int x = 0; x < after.width; ++x) amber += SelectedAmber(after.At(x, y));
+    }
+    EXPECT_GT(amber, 300) << "the dragged obstacle is not drawn selected";
+  }
+}
+
 // A GUI session recorded with --record replays in the window: the playhead shows the recorded
 // cycles bit for bit, steps and jumps to events with real key presses, and plays.
 TEST_F(GuiE2eTest, RecordedGuiSessionReplaysOnATimeline) {
