@@ -109,6 +109,16 @@ MetricsPanelData KeyMetricsOf(const Snapshot& s) {
   return d;
 }
 
+// The worker's global guide (docs/CONVENTIONS.md, Global guide: in the loop): state, plans and
+// the last planning time.
+static void DrawGuideMetrics(const GuideView& g) {
+  if (!g.active) return;
+  const char* state = g.planning ? "planning" : g.following ? "following" : "no path";
+  ImGui::Text("guide: %s  plans %d (failed %d)  last %.1f ms", state, g.plans, g.failures,
+              g.last_plan_ms);
+  if (g.message[0]) ImGui::TextWrapped("  %s", g.message);
+}
+
 void DrawMetricsWindow(const Snapshot& s, const FrameStats& frames, const TimePlots& plots) {
   const ImGuiViewport* vp = ImGui::GetMainViewport();
   ImGui::SetNextWindowPos(ImVec2(vp->Size.x - kMetricsWindowWidth - 8, 64), ImGuiCond_FirstUseEver);
@@ -131,6 +141,7 @@ void DrawMetricsWindow(const Snapshot& s, const FrameStats& frames, const TimePl
     ImGui::TextColored(amber, "local minimum: %s%s  (events %lld)", s.local_minimum ? "now" : "no",
                        s.escaping ? ", escaping" : "", s.local_minimum_events);
   }
+  DrawGuideMetrics(s.guide);
   if (s.q.size() >= 6) {
     ImGui::Text("base xyz %.3f %.3f %.3f m", s.q[0], s.q[1], s.q[2]);
     ImGui::Text("base rpy %.1f %.1f %.1f deg", s.q[3] * 180 / M_PI, s.q[4] * 180 / M_PI,
