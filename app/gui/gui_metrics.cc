@@ -114,8 +114,8 @@ MetricsPanelData KeyMetricsOf(const Snapshot& s) {
 static void DrawGuideMetrics(const GuideView& g) {
   if (!g.active) return;
   const char* state = g.planning ? "planning" : g.following ? "following" : "no path";
-  ImGui::Text("guide: %s  plans %d (failed %d)  last %.1f ms", state, g.plans, g.failures,
-              g.last_plan_ms);
+  ImGui::Text("guide: %s  plans %d (failed %d)", state, g.plans, g.failures);
+  ImGui::Text("  last plan %.1f ms", g.last_plan_ms);
   if (g.message[0]) ImGui::TextWrapped("  %s", g.message);
 }
 
