@@ -408,6 +408,7 @@ void GuiApp::Frame() {
   ctx_.renderer().Draw(scene, view_.camera(), w, h);
   DrawSliceLegend(scene, w, h);
   DrawOverlay(view_.Matrices(w, h), world_, vis_, interaction_);
+  DrawEstimateGhost(view_.Matrices(w, h), s);
   ctx_.imgui().EndFrame();
 
   const double elapsed = t0 - start_time_;

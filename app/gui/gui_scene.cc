@@ -90,6 +90,21 @@ render::Scene BuildGuiScene(const Snapshot& s, const WorldEdit& world, const Vis
   return scene;
 }
 
+void DrawEstimateGhost(const ViewProjection& vp, const Snapshot& s) {
+  // Over the scene (the backbone runs inside the drawn body, which would hide it in depth).
+  if (s.estimated_backbone.size() < 2) return;
+  ImDrawList* dl = ImGui::GetBackgroundDrawList();
+  const ImU32 color = IM_COL32(25, 165, 240, 220);
+  std::optional<Vec2> prev = ProjectToPixel(vp, s.estimated_backbone[0]);
+  for (size_t i = 1; i < s.estimated_backbone.size(); ++i) {
+    const std::optional<Vec2> next = ProjectToPixel(vp, s.estimated_backbone[i]);
+    if (prev && next) {
+      dl->AddLine(ImVec2(prev->x(), prev->y()), ImVec2(next->x(), next->y()), color, 2.0f);
+    }
+    prev = next;
+  }
+}
+
 void DrawOverlay(const ViewProjection& vp, const WorldEdit& world, const VisToggles& vis,
                  const Interaction& interaction) {
   ImDrawList* dl = ImGui::GetBackgroundDrawList();

@@ -21,5 +21,8 @@ render::Scene BuildGuiScene(const Snapshot& s, const WorldEdit& world, const Vis
                             const Interaction& interaction);
 void DrawOverlay(const ViewProjection& vp, const WorldEdit& world, const VisToggles& vis,
                  const Interaction& interaction);
+// The estimator's belief of the backbone (Snapshot::estimated_backbone), when the planner plans
+// on one (README.md, "Homing and the backbone observer"): a blue ghost line over the arm.
+void DrawEstimateGhost(const ViewProjection& vp, const Snapshot& s);
 
 }  // namespace tendril::app

@@ -46,6 +46,10 @@ void PlannerWorker::FillState(Snapshot* s) {
   s->target_motion = target_motion_;
   s->samples_per_segment = options_.samples_per_segment;
   SampleBackbone(kin, options_.samples_per_segment, &s->backbone);
+  s->estimated_backbone.clear();  // keeps its capacity
+  if (const StateEstimator* e = sim.estimator()) {
+    SampleBackbone(e->kinematics(), options_.samples_per_segment, &s->estimated_backbone);
+  }
   s->segment_ends.clear();
   for (int i = 0; i < robot.num_segments(); ++i) s->segment_ends.push_back(PointFrame(kin, i, 1.0));
   const PlannerOutput& out = sim.planner_output();

@@ -140,6 +140,7 @@ struct Snapshot {
   double max_strain = 0;
   long long limit_violations = 0;
   SnapshotEstimate estimate;
+  std::vector<Vec3> estimated_backbone;  // the estimator's belief, sampled as `backbone`; or empty
 
   std::string plant = "sim";  // the plant the planner drives
   std::string plant_devices;  // its serial devices ("" for the simulator)

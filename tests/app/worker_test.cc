@@ -184,6 +184,31 @@ TEST(PlannerWorkerTest, DeletingAnObstacleInAMixedSceneRemovesThatOne) {
   ExpectConsistent(*after);
 }
 
+// `sim: {estimate: observer}` works in the GUI's worker as in `tendril run`: the planner plans on
+// the observer, and the snapshot carries its report and its backbone; without it, the model.
+TEST(PlannerWorkerTest, PlansOnTheScenariosEstimator) {
+  for (EstimateMode mode : {EstimateMode::kModel, EstimateMode::kObserver}) {
+    Scenario sc = A1();
+    sc.sim.estimate = mode;
+    PlannerWorker worker(sc, WorkerOptions());
+    std::string error;
+    ASSERT_TRUE(worker.Start(&error)) << error;
+    const SnapPtr s = WaitFor(worker, [](const Snapshot& s) { return s.time_s > 0.05; });
+    worker.Stop();
+    EXPECT_STREQ(s->estimate.mode, EstimateModeName(mode));
+    if (mode == EstimateMode::kObserver) {
+      EXPECT_GT(s->estimate.sigma, 0.0);
+      ASSERT_EQ(s->estimated_backbone.size(), s->backbone.size());
+      // The ideal plant: the observer's belief is the encoders' body to well under a millimetre.
+      EXPECT_LT((s->estimated_backbone.back() - s->backbone.back()).norm(), 1e-3);
+    } else {
+      EXPECT_EQ(s->estimate.sigma, 0.0);
+      EXPECT_TRUE(s->estimated_backbone.empty());
+    }
+    ExpectConsistent(*s);
+  }
+}
+
 // A moving obstacle the operator holds stays put while the simulation runs; dropped, it moves
 // on at its velocity from the drop; a reset starts the world as edited (from t = 0).
 TEST(PlannerWorkerTest, HeldObstacleStaysAndMovesOnFromTheDrop) {
