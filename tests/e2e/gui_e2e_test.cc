@@ -349,8 +349,8 @@ TEST_F(GuiE2eTest, MeshAndPointSetAreDrawnAndDraggedWhereTheyAre) {
     }
     EXPECT_GT(red, 500) << "obstacles not drawn";
 
-    // Drag it 90 px right and 40 px up on its view plane, in steps.
-    const Vec2 drop = press + Vec2(90, -40);
+    // Drag it 120 px right and 60 px down on its view plane (clear of the panels), in steps.
+    const Vec2 drop = press + Vec2(120, 60);
     auto move = [&](const Vec2& p) {
       Xdo("mousemove --window " + win + " " + std::to_string(std::lround(p.x())) + " " +
           std::to_string(std::lround(p.y())));
@@ -367,14 +367,22 @@ TEST_F(GuiE2eTest, MeshAndPointSetAreDrawnAndDraggedWhereTheyAre) {
     Xdo("mouseup 1");
     std::this_thread::sleep_for(300ms);
     Xdo("key F12");
+    // Where its ball should be: on the drop pixel's ray, in the view plane through its start.
+    const Ray ray = PixelRay(vp, drop);
+    const std::optional<double> t = RayPlane(ray, ball0, ViewForward(vp));
+    ASSERT_TRUE(t);
+    const Vec3 expected = ray.At(*t);
+    // The dump shows the worker's world, which takes the drop a few frames later (10k points
+    // draw slowly on llvmpipe): wait for it.
     YAML::Node s1;
-    ASSERT_TRUE(WaitUntil(
+    WaitUntil(
         [&] {
           s1 = ReadState(state);
-          return s1 && s1["screenshots"].size() == 2 && s1["drops"] && s1["drops"].size() == 1;
+          return s1 && s1["screenshots"].size() == 2 && s1["drops"] && s1["drops"].size() == 1 &&
+                 (V3(s1["obstacles"][0]["pick_center"]) - expected).norm() < 1.5e-3;
         },
-        10s))
-        << "no drop or screenshot; log in " << dir_;
+        10s);
+    ASSERT_TRUE(s1 && s1["drops"] && s1["drops"].size() == 1) << "no drop; log in " << dir_;
     Xdo("key ctrl+q");
     EXPECT_EQ(WaitExit(app_, 15s), 0) << "log in " << dir_;
     app_ = -1;
@@ -385,10 +393,7 @@ TEST_F(GuiE2eTest, MeshAndPointSetAreDrawnAndDraggedWhereTheyAre) {
     const YAML::Node o1 = s1["obstacles"][0];
     EXPECT_EQ(o1["kind"].as<std::string>(), o0["kind"].as<std::string>());
     const Vec3 c1 = V3(o1["center"]), ball1 = V3(o1["pick_center"]);
-    const Ray ray = PixelRay(vp, drop);
-    const std::optional<double> t = RayPlane(ray, ball0, ViewForward(vp));
-    ASSERT_TRUE(t);
-    EXPECT_LT((ball1 - ray.At(*t)).norm(), 1.5e-3) << "its ball is not under the drop";
+    EXPECT_LT((ball1 - expected).norm(), 1.5e-3) << "its ball is not under the drop";
     // Rigidly by the displacement: the frame origin moved exactly as the ball did.
     EXPECT_LT(((c1 - c0) - (ball1 - ball0)).norm(), 1e-9);
     EXPECT_GT((ball1 - ball0).norm(), 5e-3);
