@@ -56,7 +56,7 @@ void GuideThread::Run() {
     lock.unlock();  // the request stays put while it is planned: TryRequest refuses meanwhile
     auto result = std::make_unique<GuideResult>();
     result->generation = r.generation;
-    result->world = r.world.spheres();
+    TakePlaces(r.world, &result->world);
     GuideParams gp;
     gp.margin = r.params.guide_margin;
     gp.time_budget = kWorkerGuideBudget;
@@ -65,9 +65,8 @@ void GuideThread::Run() {
     auto path = std::make_shared<GuidePath>();
     try {
       const std::unique_ptr<ClearanceField> field = MakeClearanceField(r.scenario->robot, r.world);
-      *path =
-          PlanGuidePath(r.scenario->robot, WorkerGuidePlanningParams(r.scenario->robot, r.params),
-                        gp, r.start, r.target, *field);
+      *path = PlanGuidePath(r.scenario->robot, GuidePlanningParams(r.scenario->robot, r.params), gp,
+                            r.start, r.target, *field);
     } catch (const std::exception& e) {
       path->message = e.what();
     }
@@ -76,15 +75,6 @@ void GuideThread::Run() {
     request_.reset();
     result_ = std::move(result);
   }
-}
-
-PlannerParams WorkerGuidePlanningParams(const RobotModel& model, const PlannerParams& p) {
-  PlannerParams out = p;
-  if (!(p.limit_nullspace_below > 0)) return out;
-  double zeta = 1;
-  for (int s = 0; s < model.num_segments(); ++s) zeta = std::min(zeta, StrainLimit(model, p, s));
-  out.zeta = 0.95 * p.limit_nullspace_below * zeta;
-  return out;
 }
 
 }  // namespace tendril::app

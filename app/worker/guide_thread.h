@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/guide/global_guide.h"
+#include "core/loop/guide_clearance.h"
 #include "core/world/scenario.h"
 #include "core/world/world.h"
 
@@ -33,7 +34,7 @@ struct GuideRequest {
 
 struct GuideResult {
   std::shared_ptr<const GuidePath> path;
-  std::vector<Obstacle> world;  // the obstacles it was planned for
+  ObstaclePlaces world;  // where the obstacles were when it was planned
   std::uint64_t generation = 0;
 };
 
@@ -61,9 +62,5 @@ class GuideThread {
   bool stop_ = false;
   std::thread thread_;
 };
-
-// The planner's parameters the guide plans with (as the headless guide does: the strain limit
-// tightened below limit_nullspace_below; docs/CONVENTIONS.md, Global guide).
-PlannerParams WorkerGuidePlanningParams(const RobotModel& model, const PlannerParams& p);
 
 }  // namespace tendril::app

@@ -10,25 +10,6 @@
 #include "core/loop/guide_clearance.h"
 
 namespace tendril::app {
-namespace {
-
-// A failed plan is asked for again after this long, plans at most this often [simulated s]
-// (as the headless guide does).
-constexpr double kRetryInterval = 1.0;
-constexpr double kMinRequestInterval = 0.1;
-// The re-check refuses a late path only when an obstacle comes nearer than this fraction of the
-// margin (as the headless guide does).
-constexpr double kRecheckFraction = 0.5;
-
-bool SameObstacles(const std::vector<Obstacle>& a, const std::vector<Obstacle>& b) {
-  if (a.size() != b.size()) return false;
-  for (size_t i = 0; i < a.size(); ++i) {
-    if (a[i].center != b[i].center || a[i].radius != b[i].radius) return false;
-  }
-  return true;
-}
-
-}  // namespace
 
 void PlannerWorker::GuideBetweenCycles() {
   if (sim_->params().guide != GuideMode::kGlobal) return;
@@ -56,7 +37,7 @@ void PlannerWorker::RequestGuide() {
   request->generation = guide_generation_;
   if (!guide_thread_.TryRequest(&request)) return;  // busy or locked: asked again next cycle
   guide_in_flight_ = true;
-  guide_next_request_s_ = sim_->time() + kMinRequestInterval;
+  guide_next_request_s_ = sim_->time() + kGuideMinPlanInterval;
 }
 
 void PlannerWorker::AdoptGuide(const GuideResult& result) {
@@ -65,14 +46,14 @@ void PlannerWorker::AdoptGuide(const GuideResult& result) {
   guide_last_ms_ = path.plan_ms;
   if (!path.found()) {
     ++guide_failures_;
-    guide_next_request_s_ = sim_->time() + kRetryInterval;
+    guide_next_request_s_ = sim_->time() + kGuideRetryInterval;
     if (std::strcmp(guide_message_, path.message.c_str()) != 0) Event("guide", path.message);
     std::snprintf(guide_message_, sizeof guide_message_, "%s", path.message.c_str());
     return;
   }
   // The world moved while the plan was on its way: adopt the path only if it is still clear.
-  if (!SameObstacles(result.world, sim_->world().spheres())) {
-    const double margin = kRecheckFraction * sim_->params().guide_margin;
+  if (!SamePlaces(result.world, sim_->world())) {
+    const double margin = kGuideRecheckFraction * sim_->params().guide_margin;
     const std::unique_ptr<ClearanceField> field = MakeClearanceField(sim_->robot(), sim_->world());
     const PlanningSpace space(sim_->robot(), sim_->params(), path.waypoints.front());
     if (FirstBlockedMotion(space, *field, path.waypoints, margin, 0.1 * margin) >= 0) {

@@ -1,8 +1,47 @@
 #include "core/loop/guide_clearance.h"
 
+#include <algorithm>
+
 #include "core/guide/scene_clearance.h"
 
 namespace tendril {
+
+void TakePlaces(const World& world, ObstaclePlaces* out) {
+  out->spheres = world.spheres();
+  out->frames.clear();
+  for (const WorldObstacle& o : world.obstacles()) {
+    if (o.kind == ObstacleKind::kSphere) continue;
+    out->frames.push_back(o.At(world.time()));
+    out->frames.push_back(o.rpy);
+  }
+}
+
+bool SamePlaces(const ObstaclePlaces& places, const World& world) {
+  const std::vector<Obstacle>& s = world.spheres();
+  if (places.spheres.size() != s.size()) return false;
+  for (size_t i = 0; i < s.size(); ++i) {
+    if (places.spheres[i].center != s[i].center || places.spheres[i].radius != s[i].radius)
+      return false;
+  }
+  size_t k = 0;
+  for (const WorldObstacle& o : world.obstacles()) {
+    if (o.kind == ObstacleKind::kSphere) continue;
+    if (k + 2 > places.frames.size() || places.frames[k] != o.At(world.time()) ||
+        places.frames[k + 1] != o.rpy)
+      return false;
+    k += 2;
+  }
+  return k == places.frames.size();
+}
+
+PlannerParams GuidePlanningParams(const RobotModel& model, const PlannerParams& p) {
+  PlannerParams out = p;
+  if (!(p.limit_nullspace_below > 0)) return out;
+  double zeta = 1;
+  for (int s = 0; s < model.num_segments(); ++s) zeta = std::min(zeta, StrainLimit(model, p, s));
+  out.zeta = 0.95 * p.limit_nullspace_below * zeta;
+  return out;
+}
 
 std::unique_ptr<ClearanceField> MakeClearanceField(const RobotModel& model, const World& world) {
   if (!world.scene()) return std::make_unique<SphereClearance>(model, world.spheres());

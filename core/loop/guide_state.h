@@ -10,6 +10,7 @@
 #include "core/base/types.h"
 #include "core/guide/global_guide.h"
 #include "core/guide/planning_space.h"
+#include "core/loop/guide_clearance.h"
 #include "core/planner/guided_attraction.h"
 #include "core/planner/planner.h"
 
@@ -56,14 +57,14 @@ struct GuideState {
   std::shared_ptr<const GuidePath> pending;
   double pending_apply_s = 0;
   Vec3 pending_target = Vec3::Zero();
-  std::vector<Obstacle> pending_world;  // the obstacles it was planned for
+  ObstaclePlaces pending_world;  // where the obstacles were when it was planned
   GuideReplanReason pending_reason = GuideReplanReason::kNone;
   // When the next plan may start [s] (after a failure: a retry interval).
   double next_plan_s = 0;
-  long long minimum_events = 0;         // the detector's events when the path was planned
-  std::vector<Obstacle> checked_world;  // obstacles the path was last checked against
-  std::string last_message;             // of the last failure (events only on change)
-  bool external = false;                // an outside thread plans and calls SetGuidePath
+  long long minimum_events = 0;  // the detector's events when the path was planned
+  ObstaclePlaces checked_world;  // where they were when the path was last checked
+  std::string last_message;      // of the last failure (events only on change)
+  bool external = false;         // an outside thread plans and calls SetGuidePath
   GuideReplanReason reason = GuideReplanReason::kNoPath;
   GuideStats stats;
   std::vector<GuideEvent> events;

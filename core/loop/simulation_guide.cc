@@ -12,21 +12,6 @@
 namespace tendril {
 namespace {
 
-// A failed plan is retried after this long, unless a trigger other than "no path" fires [s].
-constexpr double kRetryInterval = 1.0;
-// Plans start at most this often [s].
-constexpr double kMinPlanInterval = 0.1;
-// A re-check refuses a path only when an obstacle comes nearer than this fraction of the margin.
-constexpr double kRecheckFraction = 0.5;
-
-bool SameObstacles(const std::vector<Obstacle>& a, const std::vector<Obstacle>& b) {
-  if (a.size() != b.size()) return false;
-  for (size_t i = 0; i < a.size(); ++i) {
-    if (a[i].center != b[i].center || a[i].radius != b[i].radius) return false;
-  }
-  return true;
-}
-
 GuideParams MakeGuideParams(const PlannerParams& p, std::uint64_t seed) {
   GuideParams g;
   g.margin = p.guide_margin;
@@ -99,7 +84,7 @@ void Simulation::InstallGuidePath(std::shared_ptr<const GuidePath> path, const V
   g.progress_s = time_;
   g.carrot.at_end = false;
   g.minimum_events = memory_.local_minimum_events;
-  g.checked_world = world_.spheres();
+  TakePlaces(world_, &g.checked_world);
   g.path_target = target;
   if (!path || !path->found() || path->waypoints.empty()) {
     g.path.reset();
@@ -121,26 +106,14 @@ GuideReplanReason Simulation::GuideReplanNeeded() {
   if (!g.carrot.at_end && time_ - g.progress_s > kGuideStallTime)
     return GuideReplanReason::kLocalMinimum;
   // An obstacle moved: is what is left of the path still clear? (checked every 20 cycles)
-  if (cycle_ % 20 == 0 && !SameObstacles(g.checked_world, world_.spheres())) {
-    g.checked_world = world_.spheres();
+  if (cycle_ % 20 == 0 && !SamePlaces(g.checked_world, world_)) {
+    TakePlaces(world_, &g.checked_world);
     const std::unique_ptr<ClearanceField> field = MakeClearanceField(scenario_.robot, world_);
     if (BlockedFrom(*g.space, *field, *g.path, g.progress,
-                    kRecheckFraction * params_.guide_margin) >= 0)
+                    kGuideRecheckFraction * params_.guide_margin) >= 0)
       return GuideReplanReason::kObstacleOnPath;
   }
   return g.reason == GuideReplanReason::kObstacleOnPath ? g.reason : GuideReplanReason::kNone;
-}
-
-// The planner's parameters the guide plans with: with the limit field in the null space below
-// a fraction f of the strain limits, the path keeps every tendon within 0.95 f of its limit, so
-// that along it the limit field never holds the tip back (docs/CONVENTIONS.md, Global guide).
-static PlannerParams GuidePlanningParams(const RobotModel& model, const PlannerParams& p) {
-  PlannerParams out = p;
-  if (!(p.limit_nullspace_below > 0)) return out;
-  double zeta = 1;
-  for (int s = 0; s < model.num_segments(); ++s) zeta = std::min(zeta, StrainLimit(model, p, s));
-  out.zeta = 0.95 * p.limit_nullspace_below * zeta;
-  return out;
 }
 
 void Simulation::PlanGuide(GuideReplanReason reason) {
@@ -156,11 +129,11 @@ void Simulation::PlanGuide(GuideReplanReason reason) {
   if (reason != GuideReplanReason::kNoPath) ++g.stats.replans;
   g.stats.plan_ms.push_back(path->plan_ms);
   if (path->plan_ms > 1e3 * params_.guide_latency) ++g.stats.over_budget;
-  g.next_plan_s = time_ + std::max(kMinPlanInterval, params_.guide_latency);
+  g.next_plan_s = time_ + std::max(kGuideMinPlanInterval, params_.guide_latency);
   g.minimum_events = memory_.local_minimum_events;
   if (!path->found()) {
     ++g.stats.failures;
-    g.next_plan_s = time_ + kRetryInterval;
+    g.next_plan_s = time_ + kGuideRetryInterval;
     g.path_target = world_.target();  // retried on a target move or after the interval
     if (path->message != g.last_message) g.events.push_back({time_, "no-path", path->message});
     g.last_message = path->message;
@@ -174,7 +147,7 @@ void Simulation::PlanGuide(GuideReplanReason reason) {
   g.pending = std::move(path);
   g.pending_apply_s = time_ + params_.guide_latency;
   g.pending_target = world_.target();
-  g.pending_world = world_.spheres();
+  TakePlaces(world_, &g.pending_world);
   g.pending_reason = reason;
 }
 
@@ -183,10 +156,10 @@ void Simulation::ApplyPendingGuide() {
   std::shared_ptr<const GuidePath> path = std::move(g.pending);
   g.pending.reset();
   // The world moved while the plan was on its way: use it only if it is still clear.
-  if (!SameObstacles(g.pending_world, world_.spheres())) {
+  if (!SamePlaces(g.pending_world, world_)) {
     const std::unique_ptr<ClearanceField> field = MakeClearanceField(scenario_.robot, world_);
     const PlanningSpace space(scenario_.robot, params_, path->waypoints.front());
-    if (BlockedFrom(space, *field, *path, 0, kRecheckFraction * params_.guide_margin) >= 0) {
+    if (BlockedFrom(space, *field, *path, 0, kGuideRecheckFraction * params_.guide_margin) >= 0) {
       g.events.push_back({time_, "stale", "the plan's path is blocked in the world of now"});
       g.reason = GuideReplanReason::kStale;
       return;

@@ -27,7 +27,10 @@ World::World(const Scenario& scenario)
 }
 
 World::World(const World& other)
-    : obstacles_(other.obstacles_), target_motion_(other.target_motion_), target_(other.target_) {
+    : obstacles_(other.obstacles_),
+      target_motion_(other.target_motion_),
+      target_(other.target_),
+      advanced_to_(other.advanced_to_) {
   Reserve();
   spheres_ = other.spheres_;
   BuildScene();
@@ -38,6 +41,7 @@ World& World::operator=(const World& other) {
   obstacles_ = other.obstacles_;
   target_motion_ = other.target_motion_;
   target_ = other.target_;
+  advanced_to_ = other.advanced_to_;
   Reserve();
   spheres_ = other.spheres_;
   BuildScene();

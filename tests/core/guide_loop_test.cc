@@ -102,16 +102,21 @@ TEST(GuideLoop, TrapTheReactivePlannerDoesNotSolveTheGuidedOneDoes) {
   EXPECT_GT(guided.min_clearance, 0.0);
 }
 
+// A task's obstacles as boxes around their spheres (cubes whose inscribed sphere is
+// the sphere).
+void MakeBoxes(Scenario* sc) {
+  for (WorldObstacle& o : sc->obstacles) {
+    o.kind = ObstacleKind::kBox;
+    o.size = Vec3::Constant(2 * o.radius);
+  }
+}
+
 // The guide sees every obstacle kind: the trap's spheres as boxes around them (cubes whose
 // inscribed sphere is the sphere: larger, with corners) are planned around, without contact.
 TEST(GuideLoop, TheGuidePlansAroundBoxesAsAroundSpheres) {
   Scenario sc = Task(kTrapTask, ReachMode::kGuided);
   ASSERT_FALSE(sc.obstacles.empty());
-  for (WorldObstacle& o : sc.obstacles) {
-    ASSERT_EQ(o.kind, ObstacleKind::kSphere);
-    o.kind = ObstacleKind::kBox;
-    o.size = Vec3::Constant(2 * o.radius);
-  }
+  MakeBoxes(&sc);
   Simulation sim(sc);
   std::string error;
   ASSERT_TRUE(sim.Start(&error)) << error;
@@ -126,8 +131,10 @@ TEST(GuideLoop, TheGuidePlansAroundBoxesAsAroundSpheres) {
   EXPECT_GT(guided.min_clearance, 0.0);
 }
 
-TEST(GuideLoop, ReplansWhenAnObstacleIsMovedOntoThePath) {
+// An obstacle (a sphere, or a box) moved onto the path makes the guide replan around it.
+void ReplansWhenMovedOntoThePath(bool boxes) {
   Scenario sc = Task(kReplanTask, ReachMode::kGuided, 10.0);
+  if (boxes) MakeBoxes(&sc);
   Simulation sim(sc);
   std::string error;
   ASSERT_TRUE(sim.Start(&error)) << error;
@@ -161,6 +168,10 @@ TEST(GuideLoop, ReplansWhenAnObstacleIsMovedOntoThePath) {
   StepUntil(&sim, [] { return false; });
   EXPECT_EQ(sim.metrics().collision_cycles, 0);
 }
+
+TEST(GuideLoop, ReplansWhenAnObstacleIsMovedOntoThePath) { ReplansWhenMovedOntoThePath(false); }
+
+TEST(GuideLoop, ReplansWhenABoxIsMovedOntoThePath) { ReplansWhenMovedOntoThePath(true); }
 
 TEST(GuideLoop, TargetInsideAnObstacleIsANoPathEventAndTheArmStaysClear) {
   Scenario sc = ReachBaseScenario();
