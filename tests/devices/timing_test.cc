@@ -141,7 +141,7 @@ void ReplyJitterAloneNeverHolds(double seconds) {
 
 TEST(DevicesTimingThreaded, ReplyJitterAloneNeverHolds) { ReplyJitterAloneNeverHolds(4.0); }
 
-// The 60 s, as a measurement: --gtest_also_run_disabled_tests
+// The 60 s run of docs/DEVICES.md, Timing, as a measurement: --gtest_also_run_disabled_tests
 // --gtest_filter='*ReplyJitterAloneNeverHoldsMinute'.
 TEST(DevicesTimingThreaded, DISABLED_ReplyJitterAloneNeverHoldsMinute) {
   ReplyJitterAloneNeverHolds(60.0);
