@@ -207,18 +207,7 @@ void AddClosestPointPsps(const RobotModel& model, const PlannerParams& params,
       out.min_rho = std::min(out.min_rho, rho);
       if (rho <= 0) ++out.penetrating;
       if (!repel) continue;
-      ++out.active_repulsions;
-      if (out.num_closest_diag < kMaxClosestDiagnostics) {
-        PspDiagnostics& d = out.closest_psps[out.num_closest_diag++];
-        d.segment = s;
-        d.xi = cp.xi;
-        d.position = cp.position;
-        d.min_rho = rho;
-        d.active = 1;
-        d.v_rep = v_rep;
-        d.damping = damping;
-      }
-      ++out.num_closest_psps;
+      RecordClosestPsp(s, cp.xi, cp.position, rho, v_rep, damping, &out);
     }
   }
 }

@@ -6,6 +6,7 @@
 #include <algorithm>
 
 #include "core/model/robot_model.h"
+#include "core/planner/planner.h"
 #include "core/planner/planner_params.h"
 
 namespace tendril {
@@ -20,6 +21,24 @@ inline void ZeroLockedColumns(const RobotModel& model, Jac3* J) {
   for (int i = 0; i < kBaseDof; ++i) {
     if (model.base_locked[i]) J->col(i).setZero();
   }
+}
+
+// Counts one closest-point PSP that acted this cycle and keeps its diagnostics while there is
+// room (kMaxClosestDiagnostics); the sphere and the scene paths both report through it.
+inline void RecordClosestPsp(int segment, double xi, const Vec3& position, double rho,
+                             const Vec3& v_rep, double damping, PlannerOutput* out) {
+  ++out->active_repulsions;
+  if (out->num_closest_diag < kMaxClosestDiagnostics) {
+    PspDiagnostics& d = out->closest_psps[out->num_closest_diag++];
+    d.segment = segment;
+    d.xi = xi;
+    d.position = position;
+    d.min_rho = rho;
+    d.active = 1;
+    d.v_rep = v_rep;
+    d.damping = damping;
+  }
+  ++out->num_closest_psps;
 }
 
 // Slowdown factor of one (point, obstacle) pair: the attractive velocity of the point v_a

@@ -76,18 +76,7 @@ void ActAtClosestPoint(const RobotModel& model, const PlannerParams& params,
   out->min_rho = std::min(out->min_rho, rho);
   if (rho <= 0) ++out->penetrating;
   if (!repel) return;
-  ++out->active_repulsions;
-  if (out->num_closest_diag < kMaxClosestDiagnostics) {
-    PspDiagnostics& d = out->closest_psps[out->num_closest_diag++];
-    d.segment = s;
-    d.xi = hit.xi;
-    d.position = hit.backbone_point;
-    d.min_rho = rho;
-    d.active = 1;
-    d.v_rep = v_rep;
-    d.damping = damping;
-  }
-  ++out->num_closest_psps;
+  RecordClosestPsp(s, hit.xi, hit.backbone_point, rho, v_rep, damping, out);
 }
 
 }  // namespace
