@@ -85,7 +85,8 @@ struct Renderer::Impl {
   RenderOptions options;
   ShaderProgram lit, colored;
   GpuMesh sphere, cylinder, cone, box;
-  std::vector<std::unique_ptr<GpuMesh>> tubes;  // one per arm segment, reused every frame
+  std::vector<std::unique_ptr<GpuMesh>> tubes;       // one per arm segment, reused every frame
+  std::vector<std::unique_ptr<GpuMesh>> path_tubes;  // one per tube path, reused every frame
   GpuColored lines, slice, overlay;
   std::map<std::string, CachedMesh> mesh_cache;
   // Multisampled offscreen buffer; resolved into the caller's framebuffer.
@@ -244,6 +245,39 @@ struct Renderer::Impl {
     }
   }
 
+  // The tube paths of one kind: opaque ones with the opaque scene, translucent ones after the
+  // translucent pass (front faces only, depth not written, so the arm shows through a ghost).
+  void DrawTubePaths(const Scene& scene, bool translucent) {
+    if (path_tubes.size() < scene.tube_paths.size()) path_tubes.resize(scene.tube_paths.size());
+    bool any = false;
+    for (size_t i = 0; i < scene.tube_paths.size(); ++i) {
+      const SceneTubePath& p = scene.tube_paths[i];
+      if (p.points.size() < 2 || (p.color[3] < 1.0f) != translucent) continue;
+      if (!any) {
+        any = true;
+        lit.Use();
+        glUniformMatrix4fv(lit.Uniform("u_view_projection"), 1, GL_FALSE, view_projection.data());
+        if (translucent) {
+          glEnable(GL_BLEND);
+          glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+          glDepthMask(GL_FALSE);
+          glEnable(GL_CULL_FACE);
+        }
+      }
+      if (!path_tubes[i]) path_tubes[i] = std::make_unique<GpuMesh>();
+      path_tubes[i]->Upload(MakeTube(p.points, p.radius, 12), GL_STREAM_DRAW);
+      DrawLit(*path_tubes[i], Mat4f::Identity(), p.color);
+      if (p.end_ball_radius > 0) {
+        DrawLit(sphere, SphereAt(p.points.back(), p.end_ball_radius), p.color);
+      }
+    }
+    if (any && translucent) {
+      glDisable(GL_CULL_FACE);
+      glDepthMask(GL_TRUE);
+      glDisable(GL_BLEND);
+    }
+  }
+
   void DrawLines(const Scene& scene) {
     std::vector<ColoredVertex> v;
     if (scene.show_ground) {
@@ -381,7 +415,9 @@ void Renderer::Draw(const Scene& scene, const Camera& camera, int width, int hei
   im.view_projection = (camera.Projection(double(width) / height) * camera.View()).cast<float>();
   im.DrawLines(scene);
   im.DrawOpaque(scene, camera);
+  im.DrawTubePaths(scene, /*translucent=*/false);
   im.DrawTranslucent(scene, camera);
+  im.DrawTubePaths(scene, /*translucent=*/true);
 
   // Resolve into the caller's framebuffer, then draw screen-space overlays there.
   if (msaa) {

@@ -31,6 +31,16 @@ struct ScenePolyline {
   Color color{0.1f, 0.1f, 0.1f, 1.0f};
 };
 
+// A polyline drawn as a shaded tube (a GL 3.3 core line is one pixel wide at any zoom): the
+// global guide's planned tip path and its ghost arms. Drawn translucent when color's alpha < 1
+// (after the opaque scene, without writing depth), opaque otherwise.
+struct SceneTubePath {
+  std::vector<Vec3> points;    // [m, world]
+  double radius = 0.0015;      // tube radius [m]
+  double end_ball_radius = 0;  // a ball at the last point (0: none) [m]
+  Color color{0.55f, 0.2f, 0.85f, 1.0f};
+};
+
 // An arrow from `origin` to `origin + vector` (both world [m]; builders scale velocities).
 struct SceneArrow {
   Vec3 origin = Vec3::Zero();
@@ -97,6 +107,7 @@ struct Scene {
   double target_radius = 0.006;
   Color target_color{0.1f, 0.75f, 0.2f, 1.0f};
   ScenePolyline target_path;
+  std::vector<SceneTubePath> tube_paths;  // the guide's path and ghost arms
   std::vector<ScenePsp> psps;
   FieldSlice slice;
   bool show_ground = true;

@@ -221,6 +221,7 @@ int ReplayFrames(const ReplayOptions& opt, const Recording& rec,
     in.target = c.target;
     in.params = rec.ParamsAt(i, sc->planner);
     in.obstacles = RecordedObstacles(c.obstacles, sc->obstacles);
+    AddRecordedGuide(rec, i, &in);  // the guide's path in effect, if any
     if (!framed) camera = FrameCamera(sc->robot, c.q, in), framed = true;
     const render::Scene scene = BuildScene(sc->robot, c.q, in, style);
     MetricsPanelData panel;

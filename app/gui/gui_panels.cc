@@ -393,6 +393,9 @@ void DrawViewPanel(VisToggles* vis, PanelActions* out) {
   ImGui::Checkbox("axes", &vis->axes);
   ImGui::SameLine();
   ImGui::Checkbox("target path", &vis->target_path);
+  ImGui::Checkbox("guide path", &vis->guide_path);
+  Tip("The global guide's planned path (guide: global): the tip's curve and ghost arms at a few "
+      "of its waypoints");
   for (ViewPreset p : {ViewPreset::kFront, ViewPreset::kSide, ViewPreset::kTop, ViewPreset::kIso}) {
     if (ImGui::Button(ViewPresetName(p))) out->preset = p;
     ImGui::SameLine();

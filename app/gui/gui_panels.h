@@ -23,6 +23,7 @@ struct VisToggles {
   bool tendons = true;
   bool handles = true;
   bool target_path = true;
+  bool guide_path = true;  // the global guide's path in effect: tip curve and ghost arms
   bool ground = true;
   bool axes = true;
 };

@@ -29,6 +29,12 @@ const render::Color kSelected(0.98f, 0.8f, 0.1f, 1.0f);
 
 }  // namespace
 
+void AddSnapshotGuide(const GuideView& g, SceneInputs* in) {
+  if (!g.following) return;
+  in->guide_tip_curve.assign(g.tip_curve.begin(), g.tip_curve.begin() + g.tip_points);
+  in->guide_ghosts.assign(g.ghost_q.begin(), g.ghost_q.begin() + g.ghosts);
+}
+
 SceneStyle GuiSceneStyle(const VisToggles& vis) {
   SceneStyle style;
   style.tendons = vis.tendons;
@@ -58,6 +64,7 @@ SceneInputs GuiSceneInputs(const Snapshot& s, const WorldEdit& world, const VisT
   in.params = s.params;
   // The planner's own PSPs and repulsive velocities (eq. 8) of this snapshot.
   for (const PspDiagnostics& p : s.psps) in.psps.push_back({p.segment, p.position, p.v_rep});
+  if (vis.guide_path) AddSnapshotGuide(s.guide, &in);
   return in;
 }
 

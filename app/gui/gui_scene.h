@@ -16,6 +16,9 @@ namespace tendril::app {
 SceneStyle GuiSceneStyle(const VisToggles& vis);
 void ApplyToggles(const VisToggles& vis, render::Scene* scene);
 
+// The guide's path in effect of a snapshot (its tip curve and ghost arms), when it follows one.
+void AddSnapshotGuide(const GuideView& g, SceneInputs* in);
+
 SceneInputs GuiSceneInputs(const Snapshot& s, const WorldEdit& world, const VisToggles& vis);
 render::Scene BuildGuiScene(const Snapshot& s, const WorldEdit& world, const VisToggles& vis,
                             const Interaction& interaction);

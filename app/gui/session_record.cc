@@ -92,6 +92,14 @@ void WriteWorldAndArm(JsonWriter& w, const SessionRecord& rec) {
   w.Key("innovation").Vector(s.estimate.innovation, 3);
   w.Field("sigma", s.estimate.sigma).Field("disagreement", s.estimate.disagreement);
   w.EndObject();
+  // The global guide (docs/CONVENTIONS.md, Global guide: in the loop), as the Metrics panel.
+  w.Key("guide").BeginObject();
+  w.Field("active", s.guide.active).Field("planning", s.guide.planning);
+  w.Field("following", s.guide.following).Field("plans", s.guide.plans);
+  w.Field("failures", s.guide.failures).Field("last_plan_ms", s.guide.last_plan_ms);
+  w.Field("message", std::string(s.guide.message));
+  w.Field("tip_points", s.guide.tip_points).Field("ghosts", s.guide.ghosts);
+  w.EndObject();
   w.Key("psp_repulsion_max_mps");
   double vmax = 0;
   for (const PspDiagnostics& p : s.psps) vmax = std::max(vmax, p.v_rep.norm());

@@ -186,6 +186,8 @@ SceneInputs ReplayApp::InputsAt(size_t cycle, const Scenario& sc) const {
     }
     in.target_path.push_back(c.target);
   }
+  // The guide's path in effect at this cycle (record type 9), as the GUI drew it.
+  if (vis_.guide_path) AddRecordedGuide(rec_, cycle, &in);
   return in;
 }
 
@@ -356,6 +358,14 @@ void ReplayApp::DrawInfo(const RecordedCycle& c, const Scenario& sc) {
   if (!c.obstacles.empty()) ImGui::Text("min rho     %.2f mm", c.min_rho * 1e3);
   ImGui::Text("w(x)        %.4g", c.w);
   ImGui::Text("repulsions  %d", c.active_repulsions);
+  if (p.guide == GuideMode::kGlobal) {
+    const RecordedGuidePath* g = rec_.GuidePathAt(shown_);
+    if (g) {
+      ImGui::Text("guide       path of %zu waypoints", g->waypoints.size());
+    } else {
+      ImGui::Text("guide       no path");
+    }
+  }
   ImGui::Text("tip    (%.4f, %.4f, %.4f) m", c.tip.x(), c.tip.y(), c.tip.z());
   ImGui::Text("target (%.4f, %.4f, %.4f) m", c.target.x(), c.target.y(), c.target.z());
   ImGui::Text("base   (%.4f, %.4f, %.4f) m", c.q[0], c.q[1], c.q[2]);
@@ -427,6 +437,8 @@ void ReplayApp::DumpState() {
     w.Key("target").BeginArray();
     for (int i = 0; i < 3; ++i) w.Exact(c.target[i]);
     w.EndArray();
+    const RecordedGuidePath* guide = rec_.GuidePathAt(shown_);
+    w.Field("guide_waypoints", guide ? guide->waypoints.size() : size_t{0});
     const int e = timeline_.CurrentEvent();
     w.Key("event");
     if (e < 0) {

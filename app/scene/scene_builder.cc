@@ -131,6 +131,27 @@ void BuildSlice(const SceneInputs& in, const std::vector<Obstacle>& obstacles,
 
 }  // namespace
 
+void AddGuideGhosts(const std::vector<VecQ>& waypoints, SceneInputs* in) {
+  const int n = static_cast<int>(waypoints.size());
+  int last = -1;
+  for (int k = 0; k < kGuideGhosts && n > 1; ++k) {
+    // Evenly spaced after the start, the last the goal (as GuideView::GhostWaypoint).
+    const int i = static_cast<int>(static_cast<long long>(k + 1) * (n - 1) / kGuideGhosts);
+    if (i == last) continue;
+    last = i;
+    in->guide_ghosts.push_back(waypoints[i]);
+  }
+}
+
+void AddRecordedGuide(const Recording& rec, size_t cycle, SceneInputs* in) {
+  in->guide_tip_curve.clear();
+  in->guide_ghosts.clear();
+  if (const RecordedGuidePath* g = rec.GuidePathAt(cycle)) {
+    in->guide_tip_curve = g->tip_curve;
+    AddGuideGhosts(g->waypoints, in);
+  }
+}
+
 // Where the sphere of `spheres[b]` came from: the same obstacle at that instant, with the
 // mesh of the b-th obstacle of `specs`.
 std::vector<WorldObstacle> RecordedObstacles(const std::vector<Obstacle>& spheres,
@@ -191,6 +212,12 @@ SceneInputs InputsFromSimulation(const Simulation& sim, const std::vector<Vec3>&
   const PlannerOutput& out = sim.planner_output();
   for (int a = 0; a < out.num_psps; ++a) {
     in.psps.push_back({out.psps[a].segment, out.psps[a].position, out.psps[a].v_rep});
+  }
+  if (sim.params().guide == GuideMode::kGlobal) {
+    if (const std::shared_ptr<const GuidePath> path = sim.guide_path()) {
+      in.guide_tip_curve = path->tip_curve;
+      AddGuideGhosts(path->waypoints, &in);
+    }
   }
   return in;
 }
@@ -278,6 +305,8 @@ render::Scene BuildScene(const RobotModel& model, const VecQ& q, const SceneInpu
   scene.target_path.points = in.target_path;
   scene.target_path.color = {0.1f, 0.6f, 0.2f, 1};
 
+  AddGuidePath(model, in, style.samples_per_segment, &scene);
+
   if (style.slice != SlicePlane::kNone) {
     const Vec3 center = in.has_target ? in.target : ws.frame_o[model.num_segments()];
     const double half_size =
@@ -285,6 +314,33 @@ render::Scene BuildScene(const RobotModel& model, const VecQ& q, const SceneInpu
     BuildSlice(in, obstacles, style, half_size, center, &scene.slice);
   }
   return scene;
+}
+
+void AddGuidePath(const RobotModel& model, const SceneInputs& in, int samples_per_segment,
+                  render::Scene* scene) {
+  if (in.guide_tip_curve.size() >= 2) {
+    render::SceneTubePath tip;
+    tip.points = in.guide_tip_curve;
+    tip.radius = 0.0015;
+    tip.end_ball_radius = 0.003;
+    tip.color = {0.62f, 0.22f, 0.88f, 1.0f};
+    scene->tube_paths.push_back(std::move(tip));
+  }
+  const int m = std::max(2, samples_per_segment / 2);
+  KinematicsWorkspace ws;
+  for (const VecQ& q : in.guide_ghosts) {
+    if (q.size() != model.dof()) continue;
+    UpdateKinematics(model, q, &ws);
+    render::SceneTubePath ghost;
+    ghost.radius = 0.3 * model.segments[0].body_radius;
+    ghost.end_ball_radius = 1.5 * ghost.radius;
+    ghost.color = {0.5f, 0.3f, 0.88f, 0.45f};
+    ghost.points.push_back(PointPosition(ws, 0, 0.0));
+    for (int i = 0; i < model.num_segments(); ++i) {
+      for (int k = 1; k <= m; ++k) ghost.points.push_back(PointPosition(ws, i, double(k) / m));
+    }
+    scene->tube_paths.push_back(std::move(ghost));
+  }
 }
 
 render::Camera FrameCamera(const RobotModel& model, const VecQ& q, const SceneInputs& in) {

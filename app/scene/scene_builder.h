@@ -9,6 +9,7 @@
 #include "core/model/robot_model.h"
 #include "core/planner/planner.h"
 #include "core/planner/planner_params.h"
+#include "core/record/recording.h"
 #include "core/world/obstacle.h"
 #include "core/world/scenario.h"
 #include "render/camera.h"
@@ -33,6 +34,11 @@ struct SceneInputs {
   PlannerParams params;           // gains of the field slice and the PSPs
   // The planner's PSPs; when empty, PlannerPsps computes them from q, params and obstacles.
   std::vector<PspInput> psps;
+  // The global guide's path in effect (docs/CONVENTIONS.md, Global guide: in the loop): its tip
+  // positions, drawn as a tube, and a few of its waypoints, drawn as translucent ghost arms
+  // (thin backbones). Both empty: no path.
+  std::vector<Vec3> guide_tip_curve;  // world [m]
+  std::vector<VecQ> guide_ghosts;     // actuator states [m, rad]
 };
 
 enum class SlicePlane { kNone, kXY, kXZ, kYZ };
@@ -54,6 +60,18 @@ struct SceneStyle {
 
 render::Scene BuildScene(const RobotModel& model, const VecQ& q, const SceneInputs& in,
                          const SceneStyle& style);
+
+// Ghost arms drawn of a guide path: kGuideGhosts of its waypoints, evenly spaced after the start,
+// the last its goal (GuideView::GhostWaypoint picks the same for the GUI's snapshots).
+inline constexpr int kGuideGhosts = 4;
+void AddGuideGhosts(const std::vector<VecQ>& waypoints, SceneInputs* in);
+// The guide's path in effect at `cycle` of a recording (record type 9), as the GUI drew it then.
+void AddRecordedGuide(const Recording& rec, size_t cycle, SceneInputs* in);
+
+// The guide's path of `in` as tube paths of `scene`: the tip curve (opaque, a ball at its goal)
+// and a ghost arm per guide_ghosts entry. BuildScene calls it.
+void AddGuidePath(const RobotModel& model, const SceneInputs& in, int samples_per_segment,
+                  render::Scene* scene);
 
 // A camera that frames the arm (at its full length) and the obstacles.
 render::Camera FrameCamera(const RobotModel& model, const VecQ& q, const SceneInputs& in);

@@ -9,6 +9,26 @@
 
 namespace tendril::app {
 
+namespace {
+
+// The guide's ghost arms (GuideView::ghost_q) of the path in effect, copied only when it changes
+// (FillGuide has set path_seq and following).
+void FillGuideGhosts(const Simulation& sim, GuideView* g) {
+  if (g->ghost_seq == g->path_seq) return;  // the ghosts of this path are in place
+  g->ghost_seq = g->path_seq;
+  g->ghosts = 0;
+  const std::shared_ptr<const GuidePath> path = sim.guide_path();
+  if (!g->following || !path) return;
+  const int n = static_cast<int>(path->waypoints.size());
+  for (int k = 0; k < GuideView::kMaxGhosts && n > 1; ++k) {
+    const int i = GuideView::GhostWaypoint(k, GuideView::kMaxGhosts, n);
+    if (g->ghosts > 0 && i == GuideView::GhostWaypoint(k - 1, GuideView::kMaxGhosts, n)) continue;
+    g->ghost_q[g->ghosts++] = path->waypoints[i];  // fixed capacity: no allocation
+  }
+}
+
+}  // namespace
+
 std::shared_ptr<const Snapshot> PlannerWorker::MakeSnapshot(uint64_t seq) {
   Snapshot* s = pool_.Acquire();
   if (!s) return nullptr;
@@ -24,6 +44,7 @@ void PlannerWorker::FillSnapshot(uint64_t seq, Snapshot* s) {
   FillPlant(s);
   FillStatus(s);
   FillGuide(s);
+  FillGuideGhosts(*sim_, &s->guide);
 }
 
 void PlannerWorker::FillState(Snapshot* s) {

@@ -127,6 +127,8 @@ void Simulation::Step() {
   in.scene_scratch = scene_scratch_.get();
   in.dt = dt;
   in.guide = carrot;
+  has_carrot_ = carrot != nullptr;
+  if (carrot) last_carrot_ = *carrot;  // fixed capacity: no allocation
   PlanStep(scenario_.robot, params_, in, &ws_, &memory_);
   const auto t1 = std::chrono::steady_clock::now();
   last_cycle_us_ = std::chrono::duration<double, std::micro>(t1 - t0).count();

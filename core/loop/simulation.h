@@ -99,6 +99,10 @@ class Simulation {
   GuideReplanReason guide_replan_reason() const;
   const GuideStats& guide_stats() const;
   const std::vector<GuideEvent>& guide_events() const;
+  // The carrot the last Step handed PlanStep (null: none, the attraction was eq. 7's): what a
+  // recording keeps of the guide so that `replay --verify` re-plans guided cycles
+  // (docs/CONVENTIONS.md, Recordings).
+  const GuideCarrot* guide_carrot() const { return has_carrot_ ? &last_carrot_ : nullptr; }
 
  private:
   void UpdateWorld();
@@ -127,6 +131,8 @@ class Simulation {
   int plant_switches_ = 0;
   std::unique_ptr<StateEstimator> estimator_;
   std::unique_ptr<GuideState> guide_;
+  GuideCarrot last_carrot_;  // a copy: the guide's own may change between cycles
+  bool has_carrot_ = false;
 };
 
 // Tendon deceleration used to ramp velocities to zero in HOLD [m/s^2].

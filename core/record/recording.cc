@@ -17,10 +17,12 @@ namespace {
 constexpr char kMagic[8] = {'T', 'E', 'N', 'D', 'R', 'I', 'L', 'R'};
 constexpr unsigned char kCycleRecord = 1;
 constexpr unsigned char kEventRecord = 2;
-constexpr unsigned char kScenarioRecord = 3;  // version 2
-constexpr unsigned char kParamsRecord = 4;    // version 2
-constexpr unsigned char kLinkRecord = 6;      // version 2, device plants only
-constexpr unsigned char kEstimateRecord = 8;  // version 2, runs with an estimator only
+constexpr unsigned char kScenarioRecord = 3;   // version 2
+constexpr unsigned char kParamsRecord = 4;     // version 2
+constexpr unsigned char kLinkRecord = 6;       // version 2, device plants only
+constexpr unsigned char kEstimateRecord = 8;   // version 2, runs with an estimator only
+constexpr unsigned char kGuidePathRecord = 9;  // version 2, guided runs only
+constexpr unsigned char kCarrotRecord = 10;    // version 2, guided runs only
 constexpr unsigned kMaxRecordBytes = 1u << 24;
 
 template <typename T>
@@ -103,6 +105,24 @@ const RecordedEstimate* Recording::EstimateAt(size_t cycle) const {
   return it != estimates.end() && it->cycle == cycle ? &*it : nullptr;
 }
 
+const RecordedCarrot* Recording::CarrotAt(size_t cycle) const {
+  const auto it = std::lower_bound(carrots.begin(), carrots.end(), cycle,
+                                   [](const RecordedCarrot& c, size_t i) { return c.cycle < i; });
+  return it != carrots.end() && it->cycle == cycle ? &*it : nullptr;
+}
+
+const RecordedGuidePath* Recording::GuidePathAt(size_t cycle) const {
+  const auto after =
+      std::upper_bound(guide_paths.begin(), guide_paths.end(), cycle,
+                       [](size_t c, const RecordedGuidePath& p) { return c < p.first_cycle; });
+  if (after == guide_paths.begin()) return nullptr;
+  const RecordedGuidePath& latest = *(after - 1);
+  // A path of an earlier part is not this part's (its first cycle writes its own).
+  const size_t part_first = scenarios.empty() ? 0 : scenarios[ScenarioIndexOf(cycle)].first_cycle;
+  if (latest.first_cycle < part_first || latest.waypoints.empty()) return nullptr;
+  return &latest;
+}
+
 const PlannerParams& Recording::ParamsAt(size_t cycle, const PlannerParams& part_params) const {
   const size_t part_first = scenarios.empty() ? 0 : scenarios[ScenarioIndexOf(cycle)].first_cycle;
   const auto after =
@@ -157,6 +177,7 @@ bool RecordingWriter::Open(const std::string& path, const Simulation& sim, std::
   buf_.reserve(4096);
   faults_seen_ = sim.faults().size();
   guide_events_seen_ = sim.guide_events().size();
+  guide_path_written_.reset();
   cycles_ = 0;
   return !std::ferror(file_);
 }
@@ -200,6 +221,7 @@ void RecordingWriter::WriteCycle(const Simulation& sim) {
   if (!file_) return;
   WriteFaults(sim);
   WriteGuideEvents(sim);
+  WriteGuidePath(sim);
   const PlantReading& r = sim.reading();
   const PlannerOutput& out = sim.planner_output();
   buf_.clear();
@@ -221,6 +243,7 @@ void RecordingWriter::WriteCycle(const Simulation& sim) {
   Put<unsigned char>(&buf_, sim.holding() ? 1 : 0);
   WriteRecord(kCycleRecord);
   WriteEstimate(sim);
+  WriteCarrot(sim);
   if (++cycles_ % 100 == 0 && ring_.empty()) Flush();  // else the drain thread flushes
 }
 
@@ -238,6 +261,41 @@ void RecordingWriter::WriteEstimate(const Simulation& sim) {
   Put<double>(&buf_, r.sigma);
   Put<unsigned char>(&buf_, e->mismatch() ? 1 : 0);
   WriteRecord(kEstimateRecord);
+}
+
+void RecordingWriter::WriteGuidePath(const Simulation& sim) {
+  // In effect: the Simulation's path while the parameters say guide: global (GuideCycle).
+  if (sim.params().guide != GuideMode::kGlobal && !guide_path_written_) return;
+  std::shared_ptr<const GuidePath> path =
+      sim.params().guide == GuideMode::kGlobal ? sim.guide_path() : nullptr;
+  if (path == guide_path_written_) return;
+  guide_path_written_ = path;
+  // A new path: a rare event, and the only record whose buffer may grow past a cycle's.
+  const int n = path ? static_cast<int>(std::min<size_t>(path->waypoints.size(), 65535)) : 0;
+  const int dof = n > 0 ? static_cast<int>(path->waypoints[0].size()) : 0;
+  buf_.clear();
+  Put<double>(&buf_, sim.time());
+  Put<unsigned short>(&buf_, static_cast<unsigned short>(n));
+  Put<unsigned short>(&buf_, static_cast<unsigned short>(dof));
+  for (int k = 0; k < n; ++k) {
+    for (int i = 0; i < dof; ++i) Put<double>(&buf_, path->waypoints[k][i]);
+  }
+  for (int k = 0; k < n; ++k) {
+    for (int i = 0; i < 3; ++i) Put<double>(&buf_, path->tip_curve[k][i]);
+  }
+  WriteRecord(kGuidePathRecord);
+}
+
+void RecordingWriter::WriteCarrot(const Simulation& sim) {
+  const GuideCarrot* c = sim.guide_carrot();
+  if (!c) return;
+  buf_.clear();
+  Put<double>(&buf_, sim.reading().time_s);
+  Put<unsigned short>(&buf_, static_cast<unsigned short>(c->q.size()));
+  for (int i = 0; i < 3; ++i) Put<double>(&buf_, c->tip[i]);
+  for (int i = 0; i < c->q.size(); ++i) Put<double>(&buf_, c->q[i]);
+  Put<unsigned char>(&buf_, c->at_end ? 1 : 0);
+  WriteRecord(kCarrotRecord);
 }
 
 void RecordingWriter::WriteEvent(double time, const std::string& kind, const std::string& detail) {
@@ -580,6 +638,52 @@ bool ReadEstimate(Cursor* c, Recording* rec) {
   return true;
 }
 
+// A guide path record: the path in effect from the next cycle on, with its part's dof.
+bool ReadGuidePath(Cursor* c, Recording* rec) {
+  RecordedGuidePath p;
+  unsigned short n = 0, dof = 0;
+  if (!(c->Get(&p.time) && c->Get(&n) && c->Get(&dof))) return false;
+  if (n > 0 && dof != rec->scenarios.back().dof) return false;
+  p.waypoints.assign(n, VecQ::Zero(dof));
+  p.tip_curve.assign(n, Vec3::Zero());
+  for (VecQ& q : p.waypoints) {
+    for (int i = 0; i < dof; ++i) {
+      if (!c->Get(&q[i])) return false;
+    }
+  }
+  for (Vec3& x : p.tip_curve) {
+    for (int i = 0; i < 3; ++i) {
+      if (!c->Get(&x[i])) return false;
+    }
+  }
+  if (!c->done()) return false;
+  p.first_cycle = rec->cycles.size();
+  rec->guide_paths.push_back(std::move(p));
+  return true;
+}
+
+// A carrot record: belongs to the cycle read last, whose dof it must have.
+bool ReadCarrot(Cursor* c, Recording* rec) {
+  if (rec->cycles.empty()) return false;
+  RecordedCarrot r;
+  r.cycle = rec->cycles.size() - 1;
+  double time = 0;
+  unsigned short n = 0;
+  if (!(c->Get(&time) && c->Get(&n)) || n != rec->cycles.back().q.size()) return false;
+  for (int i = 0; i < 3; ++i) {
+    if (!c->Get(&r.carrot.tip[i])) return false;
+  }
+  r.carrot.q.resize(n);
+  for (int i = 0; i < n; ++i) {
+    if (!c->Get(&r.carrot.q[i])) return false;
+  }
+  unsigned char at_end = 0;
+  if (!(c->Get(&at_end) && c->done())) return false;
+  r.carrot.at_end = at_end != 0;
+  rec->carrots.push_back(std::move(r));
+  return true;
+}
+
 // One record's payload by its type; false if malformed or of a type this version lacks.
 bool ReadRecord(unsigned char type, Cursor* c, const RecordPlace& at, Recording* rec) {
   const bool v2 = rec->header.version >= 2;
@@ -589,6 +693,8 @@ bool ReadRecord(unsigned char type, Cursor* c, const RecordPlace& at, Recording*
   if (type == kParamsRecord && v2) return ReadParams(c, at, rec);
   if (type == kLinkRecord && v2) return ReadLink(c, rec);
   if (type == kEstimateRecord && v2) return ReadEstimate(c, rec);
+  if (type == kGuidePathRecord && v2) return ReadGuidePath(c, rec);
+  if (type == kCarrotRecord && v2) return ReadCarrot(c, rec);
   return false;
 }
 

@@ -15,13 +15,16 @@
 // the rest; see docs/DEVICES.md, Timing), 8 estimate (only in runs whose planner planned on an
 // estimator, right after its cycle: [f64 time][u16 n][n f64: the state the planner used][3 f64
 // tip innovation][f64 model disagreement][f64 offset sigma][u8 mismatch]; README.md, "Homing
-// and the backbone observer"). Version 1 files have the same layout without scenario and
-// parameter records.
+// and the backbone observer"), 9 guide path and 10 guide carrot (only in runs with `guide:
+// global`; docs/CONVENTIONS.md, Recordings: the path in effect whenever it changes, before the
+// cycle it is first in effect for, and right after each cycle the carrot PlanStep followed).
+// Version 1 files have the same layout without scenario and parameter records.
 #pragma once
 
 #include <atomic>
 #include <condition_variable>
 #include <cstdio>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -108,16 +111,37 @@ struct RecordedEstimate {
   bool mismatch = false;
 };
 
+// The global guide's path in effect from cycle `first_cycle` on (record type 9), until the next
+// such record or the next part; no waypoints: none in effect (not found yet, or the guide off).
+struct RecordedGuidePath {
+  size_t first_cycle = 0;       // index in Recording::cycles
+  double time = 0;              // simulation time when it was written [s]
+  std::vector<VecQ> waypoints;  // actuator states, start first [m, rad]
+  std::vector<Vec3> tip_curve;  // the tip at each waypoint, world [m]
+};
+
+// The carrot PlanStep followed in one cycle (record type 10): what `replay --verify` hands it.
+struct RecordedCarrot {
+  size_t cycle = 0;  // index in Recording::cycles
+  GuideCarrot carrot;
+};
+
 struct Recording {
   RecordingHeader header;
   std::vector<RecordedScenario> scenarios;  // [0] is the header's; later ones follow "load" events
   std::vector<RecordedCycle> cycles;
   std::vector<RecordedEvent> events;
-  std::vector<RecordedParams> params;       // changes within the parts, in file order
-  std::vector<RecordedLink> links;          // device plants only, in file order
-  std::vector<RecordedEstimate> estimates;  // in cycle order; empty unless an estimator ran
+  std::vector<RecordedParams> params;          // changes within the parts, in file order
+  std::vector<RecordedLink> links;             // device plants only, in file order
+  std::vector<RecordedEstimate> estimates;     // in cycle order; empty unless an estimator ran
+  std::vector<RecordedGuidePath> guide_paths;  // in file order; empty unless guided
+  std::vector<RecordedCarrot> carrots;         // in cycle order; empty unless guided
   // The estimate recorded with `cycle`, or null.
   const RecordedEstimate* EstimateAt(size_t cycle) const;
+  // The carrot `cycle` followed, or null (no guide then, or a file written before carrots were).
+  const RecordedCarrot* CarrotAt(size_t cycle) const;
+  // The guide's path in effect at `cycle` within its part, or null when there was none.
+  const RecordedGuidePath* GuidePathAt(size_t cycle) const;
   bool truncated = false;  // the file ended inside a record (crash or kill); the rest is intact
   std::string warning;
 
@@ -171,6 +195,10 @@ class RecordingWriter {
   void WriteRecord(unsigned char type);
   void WriteFaults(const Simulation& sim);    // those of `sim` not written yet, as events
   void WriteEstimate(const Simulation& sim);  // the cycle's estimate, if an estimator ran
+  // The guide's path in effect when it differs from the last written (record type 9), and the
+  // carrot of the cycle (type 10); unguided runs write neither.
+  void WriteGuidePath(const Simulation& sim);
+  void WriteCarrot(const Simulation& sim);
   // The global guide's events of `sim` not written yet, as events "guide-plan", "guide-no-path"
   // and "guide-stale" (docs/CONVENTIONS.md, Recordings).
   void WriteGuideEvents(const Simulation& sim);
@@ -184,6 +212,7 @@ class RecordingWriter {
   std::vector<unsigned char> buf_;
   size_t faults_seen_ = 0;
   size_t guide_events_seen_ = 0;
+  std::shared_ptr<const GuidePath> guide_path_written_;  // held: no other path reuses its address
   long long cycles_ = 0;
 
   std::vector<unsigned char> ring_;   // empty: direct writes

@@ -60,7 +60,11 @@ VerifyResult VerifyRecording(const Recording& rec, const std::vector<Scenario>& 
     in.scene = world->scene();
     in.scene_scratch = scene_scratch.get();
     in.dt = sc.sim.dt;
-    PlanStep(sc.robot, rec.ParamsAt(i, sc.planner), in, ws.get(), &memory);
+    // A guided cycle (record type 10): the attraction followed this carrot.
+    const RecordedCarrot* carrot = rec.CarrotAt(i);
+    in.guide = carrot ? &carrot->carrot : nullptr;
+    const PlannerParams& params = rec.ParamsAt(i, sc.planner);
+    PlanStep(sc.robot, params, in, ws.get(), &memory);
     const PlannerOutput& out = ws->out;
     ++result.cycles;
 
@@ -82,6 +86,10 @@ VerifyResult VerifyRecording(const Recording& rec, const std::vector<Scenario>& 
       if (result.mismatches++ == 0) {
         result.first_mismatch = static_cast<long long>(i);
         result.first_detail = what;
+        if (params.guide == GuideMode::kGlobal && rec.carrots.empty()) {
+          result.first_detail +=
+              " (a guided run without carrot records: written before they were recorded)";
+        }
       }
     }
   }
