@@ -575,6 +575,171 @@ TEST_F(GuiE2eTest, RecordedGuiSessionReplaysOnATimeline) {
   EXPECT_GT(distinct, 40) << "the replay screenshot is nearly flat";
 }
 
+// The guide's tip path as drawn (scene_builder.cc AddGuidePath: purple, shaded): blue over red
+// over green, unlike the obstacles (red), the arm's segments, the PSP arrows (magenta, red over
+// blue) and the panels (blue over green).
+bool GuidePurple(const uint8_t* p) {
+  return p[2] > 110 && p[2] > 1.15 * p[0] && p[0] > 0.45 * p[2] && p[0] > 1.8 * p[1];
+}
+int CountPixels(const render::Image& img, const std::function<bool(const uint8_t*)>& is) {
+  int n = 0;
+  for (int i = 0; i < img.width * img.height; ++i) n += is(&img.rgba[4 * i]);
+  return n;
+}
+
+// A guided scene (guide: global, whole-body mode): the target is dragged with real X events from
+// the tip to a point behind an obstacle. The worker's guide thread plans, the path appears in
+// the view (tip curve and ghost arms), the arm follows it to the target without contact, and the
+// session's recording re-plans to the bit (its carrots are in it) and holds the path.
+TEST_F(GuiE2eTest, GuidedReachBehindAnObstacleAfterATargetDrag) {
+  const std::string scenario = dir_ + "/guided-drag.yaml";
+  {
+    std::ofstream f(scenario);
+    f << "name: guided-drag\nrobot: paper-sim\n"
+         "planner: {method: pf, k: 5.0, eta: 3.0e-7, rho0: 0.025, sigma: 0.04167, mu: 0.25,\n"
+         "  psp_per_segment: 3, distance_from: surface, psp_mode: closest,\n"
+         "  slowdown: {clearance: 0.02, min_scale: 0.1}, escape: none,\n"
+         "  limit_nullspace_below: 0.8, guide: global}\n"
+         "sim: {dt: 0.001, duration: 60.0, seed: 1}\n"
+         "initial:\n  base: [0, 0, 0, 0, 0, 0]\n"
+         "  tendons: [[0.11895, 0.12035, 0.1207], [0.12, 0.11951, 0.12049],"
+         " [0.11965, 0.12021, 0.12014]]\n"
+         "target: {at_tip: true}\n"
+         "obstacles:\n  - {center: [0.07, 0.0119, 0.345], radius: 0.015}\n";
+  }
+  const std::string state = dir_ + "/state.json";
+  const std::string record = dir_ + "/guided.trec";
+  app_ = Spawn(
+      {TENDRIL_BINARY, "gui", "--scenario", scenario, "--paused", "--slice", "none", "--dump-state",
+       state, "--record", record, "--screenshot-dir", dir_, "--size", "1280x800"},
+      {"DISPLAY=" + display_, "XDG_CONFIG_HOME=" + dir_, "ASAN_OPTIONS=detect_leaks=0"},
+      dir_ + "/app.log");
+  ASSERT_TRUE(WaitUntil([&] { return Exists(state); }, 30s)) << "no state dump; see " << dir_;
+  const std::string win = XdoOut("search --sync --name Tendril");
+  ASSERT_FALSE(win.empty());
+  Xdo("mousemove 640 780");
+  Xdo("windowfocus --sync " + win);
+  Xdo("key 1");  // front view: looking along +y, the drag moves the target in x and z
+  std::this_thread::sleep_for(700ms);
+  Xdo("mousemove 3 3");  // nothing hovered in the picture
+  std::this_thread::sleep_for(200ms);
+  Xdo("key F12");
+  YAML::Node s0;
+  ASSERT_TRUE(WaitUntil(
+      [&] {
+        s0 = ReadState(state);
+        return s0 && s0["screenshots"] && s0["screenshots"].size() == 1;
+      },
+      10s))
+      << "no screenshot; log in " << dir_;
+  const ViewProjection vp = ViewOf(s0);
+  const Vec3 target0 = V3(s0["target"]["position"]);
+  // Behind the obstacle as seen from the tip, on the view plane through the target.
+  const Vec3 f = ViewForward(vp);
+  const Vec3 goal(0.11, 0.0119, 0.32);
+  const Vec3 aim = goal - (goal - target0).dot(f) * f;
+  const Vec2 press = *ProjectToPixel(vp, target0), drop = *ProjectToPixel(vp, aim);
+  auto move = [&](const Vec2& p) {
+    Xdo("mousemove --window " + win + " " + std::to_string(std::lround(p.x())) + " " +
+        std::to_string(std::lround(p.y())));
+  };
+  move(press);
+  std::this_thread::sleep_for(300ms);
+  Xdo("mousedown 1");
+  std::this_thread::sleep_for(300ms);
+  for (int i = 1; i <= 8; ++i) {
+    move(press + (drop - press) * (i / 8.0));
+    std::this_thread::sleep_for(80ms);
+  }
+  std::this_thread::sleep_for(300ms);
+  Xdo("mouseup 1");
+  YAML::Node s1;
+  ASSERT_TRUE(WaitUntil(
+      [&] {
+        s1 = ReadState(state);
+        return s1 && s1["drops"] && s1["drops"].size() == 1;
+      },
+      10s))
+      << "no drop; log in " << dir_;
+  EXPECT_EQ(s1["drops"][0]["kind"].as<std::string>(), "target");
+  move(Vec2(3, 3));
+  Xdo("key p");  // run
+  // The guide plans, the arm follows its path to the target.
+  YAML::Node s2;
+  const bool reached = WaitUntil(
+      [&] {
+        s2 = ReadState(state);
+        return s2 && s2["guide"] && s2["guide"]["plans"].as<int>(0) > 0 &&
+               s2["guide"]["following"].as<bool>(false) && s2["tip_error_m"].as<double>(1) <= 0.005;
+      },
+      15s);
+  Xdo("key F12");
+  YAML::Node s3;
+  WaitUntil(
+      [&] {
+        s3 = ReadState(state);
+        return s3 && s3["screenshots"] && s3["screenshots"].size() == 2;
+      },
+      10s);
+  Xdo("key ctrl+q");
+  EXPECT_EQ(WaitExit(app_, 20s), 0) << "log in " << dir_;
+  app_ = -1;
+  ASSERT_TRUE(reached) << "not reached: tip error " << s2["tip_error_m"] << ", guide "
+                       << s2["guide"] << "; log in " << dir_;
+  EXPECT_LT((V3(s2["target"]["position"]) - aim).norm(), 2e-3) << "the target is not at the drop";
+  EXPECT_GT(s2["guide"]["tip_points"].as<int>(), 1);
+  EXPECT_GT(s2["guide"]["ghosts"].as<int>(), 0);
+  EXPECT_GT(s2["run_min_clearance_m"].as<double>(), 0.0) << "the arm touched the obstacle";
+  EXPECT_EQ(s2["collisions"].as<long long>(), 0);
+
+  // The path is drawn: the guide's purple appears in the picture once there is a path.
+  ASSERT_TRUE(s3 && s3["screenshots"].size() == 2) << "no second screenshot; log in " << dir_;
+  render::Image before, after;
+  std::string error;
+  ASSERT_TRUE(ReadPng(s3["screenshots"][0].as<std::string>(), &before, &error)) << error;
+  ASSERT_TRUE(ReadPng(s3["screenshots"][1].as<std::string>(), &after, &error)) << error;
+  EXPECT_GT(CountPixels(after, GuidePurple), CountPixels(before, GuidePurple) + 150)
+      << "no guide path in " << s3["screenshots"][1];
+
+  // The recording holds the path and the carrots: the guided session re-plans to the bit.
+  const Recording rec = LoadRecording(record);
+  EXPECT_FALSE(rec.guide_paths.empty());
+  EXPECT_FALSE(rec.carrots.empty());
+  const std::string verify = dir_ + "/verify.json";
+  const int verify_rc = std::system(
+      (std::string(TENDRIL_BINARY) + " replay " + record + " --verify > " + verify + " 2>&1")
+          .c_str());
+  EXPECT_EQ(WEXITSTATUS(verify_rc), 0) << "see " << verify;
+  EXPECT_EQ(ReadState(verify)["mismatches"].as<long long>(-1), 0) << "see " << verify;
+
+  // The replay draws the path in effect at the playhead (its last cycle: the arm at the target).
+  const std::string replay_state = dir_ + "/replay.json", shot = dir_ + "/replay.png";
+  const double end_s = rec.cycles.back().time;
+  app_ =
+      Spawn({TENDRIL_BINARY, "replay", record, "--paused", "--at", std::to_string(end_s),
+             "--dump-state", replay_state, "--size", "1280x800", "--screenshot-at", "1.0:" + shot},
+            {"DISPLAY=" + display_, "XDG_CONFIG_HOME=" + dir_, "ASAN_OPTIONS=detect_leaks=0"},
+            dir_ + "/replay.log");
+  YAML::Node r;
+  EXPECT_TRUE(WaitUntil(
+      [&] {
+        r = ReadState(replay_state);
+        return Exists(shot) && r && r["frames"].as<long long>(0) > 2;
+      },
+      20s))
+      << "no replay screenshot; log in " << dir_;
+  const std::string replay_win = XdoOut("search --sync --name 'Tendril replay'");
+  Xdo("mousemove 640 300");
+  Xdo("windowfocus --sync " + replay_win);
+  Xdo("key ctrl+q");
+  EXPECT_EQ(WaitExit(app_, 20s), 0) << "the replay did not quit; log in " << dir_;
+  app_ = -1;
+  EXPECT_GT(r["guide_waypoints"].as<int>(0), 1) << "no guide path at the replay's playhead";
+  render::Image replayed;
+  ASSERT_TRUE(ReadPng(shot, &replayed, &error)) << error;
+  EXPECT_GT(CountPixels(replayed, GuidePurple), 150) << "no guide path drawn in " << shot;
+}
+
 // The Plant panel with the prototype's devices (`tendril emulate` on ptys, as with real ones):
 // it shows the links' counts and ages, and when a drive faults it opens and says which fault
 // held the system, what the drive said, when, and how to re-arm; the screenshot shows it.
