@@ -133,7 +133,7 @@ void BuildSlice(const SceneInputs& in, const std::vector<Obstacle>& obstacles,
 
 void AddGuideGhosts(const std::vector<VecQ>& waypoints, SceneInputs* in) {
   const int n = static_cast<int>(waypoints.size());
-  int last = -1;
+  int last = 0;  // the start is where the arm was: no ghost
   for (int k = 0; k < kGuideGhosts && n > 1; ++k) {
     // Evenly spaced after the start, the last the goal (as GuideView::GhostWaypoint).
     const int i = static_cast<int>(static_cast<long long>(k + 1) * (n - 1) / kGuideGhosts);

@@ -22,7 +22,9 @@ void FillGuideGhosts(const Simulation& sim, GuideView* g) {
   const int n = static_cast<int>(path->waypoints.size());
   for (int k = 0; k < GuideView::kMaxGhosts && n > 1; ++k) {
     const int i = GuideView::GhostWaypoint(k, GuideView::kMaxGhosts, n);
-    if (g->ghosts > 0 && i == GuideView::GhostWaypoint(k - 1, GuideView::kMaxGhosts, n)) continue;
+    if (i == 0 || (k > 0 && i == GuideView::GhostWaypoint(k - 1, GuideView::kMaxGhosts, n))) {
+      continue;  // the start (where the arm was), or the previous ghost's waypoint again
+    }
     g->ghost_q[g->ghosts++] = path->waypoints[i];  // fixed capacity: no allocation
   }
 }

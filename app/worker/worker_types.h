@@ -115,7 +115,8 @@ struct GuideView {
   std::array<VecQ, kMaxGhosts> ghost_q;  // actuator states [m, rad]
   // Index of ghost k (of `count`) among a path's `n` waypoints: evenly spaced after the start,
   // the last the path's goal (as app/scene's AddGuideGhosts picks them for replays and
-  // screenshots). Consecutive ghosts may repeat an index on a short path.
+  // screenshots). On a short path an index may be 0 (the start) or repeat the previous one:
+  // such a ghost is left out.
   static int GhostWaypoint(int k, int count, int n) {
     return n <= 1 || count <= 0 ? 0
                                 : static_cast<int>(static_cast<long long>(k + 1) * (n - 1) / count);

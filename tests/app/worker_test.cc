@@ -633,6 +633,12 @@ TEST(PlannerWorkerGuide, PlansOnItsGuideThreadAndReaches) {
   EXPECT_GE(s->guide.plans, 1);
   EXPECT_GT(s->guide.tip_points, 1);
   EXPECT_LE(s->guide.tip_points, GuideView::kMaxTipPoints);
+  // Ghost arms of the path, the last at its goal: where the tip curve ends.
+  ASSERT_GT(s->guide.ghosts, 0);
+  EXPECT_LT((TipPosition(s->scenario->robot, s->guide.ghost_q[s->guide.ghosts - 1]) -
+             s->guide.tip_curve[s->guide.tip_points - 1])
+                .norm(),
+            1e-9);
   EXPECT_LT(s->tip_error, kReachTolerance);
   EXPECT_EQ(s->collisions, 0);
 }
