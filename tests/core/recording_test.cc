@@ -574,5 +574,60 @@ TEST(Recording, LinkRecordsWithMoreValuesLoadAndBrokenOnesAreRefused) {
   }
 }
 
+// Guide records (types 9 and 10): a path of another dof than its part's, a carrot before any
+// cycle or of another dof, and a cut one are malformed, named by type; an empty path (none in
+// effect) is fine. Unguided runs have none (their files are as before).
+TEST(Recording, GuideRecordsOfTheWrongShapeAreRefused) {
+  const std::string base = Slurp(Record(0.02, TempPath("guide.trec")));
+  EXPECT_TRUE(LoadRecording(TempPath("guide.trec")).guide_paths.empty());
+  EXPECT_TRUE(LoadRecording(TempPath("guide.trec")).carrots.empty());
+  auto path_record = [](int n, int dof) {
+    std::string p;
+    Append<double>(&p, 0.5);
+    Append<unsigned short>(&p, static_cast<unsigned short>(n));
+    Append<unsigned short>(&p, static_cast<unsigned short>(dof));
+    for (int i = 0; i < n * (dof + 3); ++i) Append<double>(&p, 0.001 * i);
+    return p;
+  };
+  const Recording ok = LoadRecording(WriteBytes(
+      "guideok.trec", base + Framed(9, path_record(2, 15)) + Framed(9, path_record(0, 0))));
+  ASSERT_EQ(ok.guide_paths.size(), 2u);
+  ASSERT_EQ(ok.guide_paths[0].waypoints.size(), 2u);
+  EXPECT_EQ(ok.guide_paths[0].waypoints[1][14], 0.001 * 29);
+  EXPECT_EQ(ok.guide_paths[0].tip_curve[1][2], 0.001 * 35);
+  EXPECT_TRUE(ok.guide_paths[1].waypoints.empty());
+  auto refused = [&](const std::string& name, const std::string& bytes, int type) {
+    try {
+      LoadRecording(WriteBytes(name, bytes));
+      ADD_FAILURE() << name << " accepted";
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("malformed (type " + std::to_string(type) + ")"),
+                std::string::npos)
+          << e.what();
+    }
+  };
+  refused("guidedof.trec", base + Framed(9, path_record(2, 9)), 9);
+  std::string cut = path_record(2, 15);
+  cut.resize(cut.size() - 8);
+  refused("guidecut.trec", base + Framed(9, cut), 9);
+  auto carrot_record = [](int dof) {
+    std::string c;
+    Append<double>(&c, 0.5);
+    Append<unsigned short>(&c, static_cast<unsigned short>(dof));
+    for (int i = 0; i < 3 + dof; ++i) Append<double>(&c, 0.01 * i);
+    Append<unsigned char>(&c, 1);
+    return c;
+  };
+  const Recording with_carrot =
+      LoadRecording(WriteBytes("carrotok.trec", base + Framed(10, carrot_record(15))));
+  ASSERT_EQ(with_carrot.carrots.size(), 1u);
+  EXPECT_EQ(with_carrot.carrots[0].cycle, with_carrot.cycles.size() - 1);
+  EXPECT_TRUE(with_carrot.carrots[0].carrot.at_end);
+  EXPECT_EQ(with_carrot.carrots[0].carrot.q[0], 0.03);
+  ASSERT_NE(with_carrot.CarrotAt(with_carrot.cycles.size() - 1), nullptr);
+  EXPECT_EQ(with_carrot.CarrotAt(0), nullptr);
+  refused("carrotdof.trec", base + Framed(10, carrot_record(9)), 10);
+}
+
 }  // namespace
 }  // namespace tendril
