@@ -134,7 +134,11 @@ bool DriveLink::Rearm(std::string* error) {
 }
 
 void DriveLink::Run() {
-  RaiseThreadPriority(20);  // best effort; see realtime.h
+  const LinkThreadSetup rt = PrepareLinkThread();  // best effort; see realtime.h
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    snap_.realtime = rt.scheduled;
+  }
   double last = Now();
   auto next = Clock::now();
   while (running_) {
@@ -262,6 +266,9 @@ DriveLink::ExchangeResult DriveLink::ExchangeDrive(int j, int32_t rpm, uint32_t*
     bool ok = false;
     Step next = Step::kDone;
     const double step_start = Now();
+    // No reply is awaited past the moment the oldest drive state reaches stale_limit: the
+    // budget check comes then, not a reply timeout later (docs/DEVICES.md, Timing).
+    bus_.SetWaitLimit(FreshnessDeadline());
     switch (step) {
       case Step::kWriteTarget:
         ok = bus_.Write(node, kTargetVelocity, 0, static_cast<uint32_t>(rpm), error);
@@ -278,6 +285,7 @@ DriveLink::ExchangeResult DriveLink::ExchangeDrive(int j, int32_t rpm, uint32_t*
       case Step::kDone:
         break;
     }
+    bus_.SetWaitLimit(Clock::time_point::max());
     NoteHostStall(step_start, Now(), ok);
     if (ok) {
       if (step != Step::kWriteTarget) fresh_at_s_[j] = Now();  // the drive's state, read back
@@ -303,6 +311,8 @@ void DriveLink::ExchangeStage(CycleState* cs) {
   const DriveConfig& cfg = model_.drives;
   cs->exchange_start = Now();
   std::string error;
+  // A thread that woke late finds a crossed budget before it waits for anything.
+  CheckFreshness();
   for (int j = 0; j < 3; ++j) {
     if (quick_stop_request_) break;  // decided meanwhile: stop first, exchange next period
     // The line must be clear of a late reply before the next request; wait no longer than the
@@ -325,7 +335,9 @@ void DriveLink::ExchangeStage(CycleState* cs) {
       stale_reported_[j] = false;
       if (StatusFault(sw)) {
         uint32_t code = 0;
-        bus_.Read(node, kErrorCode, 0, &code, &error);
+        const double read_start = Now();
+        const bool read = bus_.Read(node, kErrorCode, 0, &code, &error);
+        NoteHostStall(read_start, Now(), read);
         char buf[64];
         std::snprintf(buf, sizeof buf, "EPOS4 node %d: fault, statusword 0x%04X, error code 0x%04X",
                       node, sw, code);
@@ -356,12 +368,15 @@ bool DriveLink::Settle() {
 }
 
 void DriveLink::NoteHostStall(double start, double end, bool answered) {
-  // This thread was not running (docs/DEVICES.md, Timing) when an answered request took longer
-  // than the reply timeout, when a wait woke more than kStallOvershootMs after its deadline, or
-  // when an operation began that long after the previous one ended (nothing runs between them).
+  // This thread was not running (docs/DEVICES.md, Timing) when an answered request took
+  // kStallOvershootMs longer than the reply timeout (the reply was there; nobody read it), when
+  // a wait for bytes returned that much later than asked, or when an operation began that long
+  // after the previous one ended (nothing runs between them). Each compares this thread's own
+  // clock readings around something that should have been short; intended waits (a late reply
+  // waited out, a deadline already passed) count nothing.
   const double overshoot_ms = bus_.TakeWaitOvershoot() * 1e3;
   double ms = overshoot_ms > kStallOvershootMs ? overshoot_ms : 0;
-  if (answered && (end - start) * 1e3 > bus_.reply_timeout() * 1e3) {
+  if (answered && (end - start) * 1e3 > bus_.reply_timeout() * 1e3 + kStallOvershootMs) {
     ms = std::max(ms, (end - start) * 1e3);
   }
   if (last_mark_s_ >= 0 && (start - last_mark_s_) * 1e3 > kStallOvershootMs) {
@@ -376,7 +391,13 @@ void DriveLink::NoteHostStall(double start, double end, bool answered) {
 }
 
 DriveLink::Clock::time_point DriveLink::FreshnessDeadline() const {
-  const double oldest = *std::min_element(fresh_at_s_.begin(), fresh_at_s_.end());
+  // Drives already reported stale are past their budget (the quick stop is out); the others'
+  // budgets still run. None left: no limit, waits take their full time.
+  double oldest = -1;
+  for (int j = 0; j < 3; ++j) {
+    if (!stale_reported_[j] && (oldest < 0 || fresh_at_s_[j] < oldest)) oldest = fresh_at_s_[j];
+  }
+  if (oldest < 0) return Clock::time_point::max();
   return t0_ + std::chrono::duration_cast<Clock::duration>(
                    std::chrono::duration<double>(oldest + model_.drives.stale_limit));
 }

@@ -49,11 +49,13 @@ class DriveLink {
     // drive's state got before it was refreshed (while not held) [ms].
     uint64_t late_replies = 0, lost_replies = 0, missed_exchanges = 0, retried_exchanges = 0;
     double max_state_age_ms = 0;
-    // Host stalls: exchange steps whose reply was read but that took longer than the reply
-    // timeout, or whose wait woke over 10 ms after its deadline, which only a link thread that
-    // was not scheduled explains; the longest [ms].
+    // Host stalls: exchange steps whose reply was read but that took over 10 ms longer than
+    // the reply timeout, waits for bytes that returned over 10 ms later than asked, or gaps that
+    // long between bus operations, which only a link thread that was not scheduled explains;
+    // the longest [ms].
     uint64_t host_stalls = 0;
     double host_stall_max_ms = 0;
+    bool realtime = false;  // the drive thread runs under SCHED_FIFO (realtime.h)
     std::array<double, 3> fresh_at_s = {-1, -1, -1};  // each drive's last complete exchange
     char last_miss[112] = "";                         // what the last missed exchange said
   };
@@ -112,14 +114,15 @@ class DriveLink {
   // Budget check after every exchange: a drive without fresh state for stale_limit, or with
   // max_missed misses in a row, is a drive timeout (quick stop of all three).
   void CheckFreshness();
-  // Counts a host stall: an answered step that took longer than the reply timeout, a wait
-  // that woke more than kStallOvershootMs after its deadline, or a gap that long between two
-  // bus operations.
+  // Counts a host stall: an answered step that took kStallOvershootMs longer than the reply
+  // timeout, a wait for bytes that returned that much later than asked, or a gap that long
+  // between two bus operations.
   void NoteHostStall(double start, double end, bool answered);
   // SettleOutstanding within the freshness budget, timed for host stalls.
   bool Settle();
   static constexpr double kStallOvershootMs = 10;
-  // The time by which the oldest drive state reaches stale_limit.
+  // The time by which the oldest drive state not yet reported stale reaches stale_limit
+  // (time_point::max() when every drive is).
   Clock::time_point FreshnessDeadline() const;
   // Quick stop of all three drives, from this thread (latched until re-arm).
   void StopAllDrives();

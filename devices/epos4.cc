@@ -59,12 +59,16 @@ Epos4Bus::Wait Epos4Bus::ReadFrame(Clock::time_point deadline, Msv2Frame* frame,
       if (r == Msv2Decoder::Result::kFrame) return Wait::kFrame;
       continue;
     }
-    const auto left = std::chrono::duration<double>(deadline - Clock::now()).count();
-    if (left <= 0) {
-      wait_overshoot_s_ = std::max(wait_overshoot_s_, -left);  // woke this late
-      return Wait::kNone;
+    const auto wait_start = Clock::now();
+    const auto left = std::chrono::duration<double>(deadline - wait_start).count();
+    if (left <= 0) return Wait::kNone;
+    const int wait_ms = std::max(1, static_cast<int>(left * 1000));
+    const int n = port_.Read(buf, sizeof buf, wait_ms, error);
+    if (n == 0) {
+      // Timed out: it should have returned after wait_ms; later is the thread not running.
+      const double waited = std::chrono::duration<double>(Clock::now() - wait_start).count();
+      wait_overshoot_s_ = std::max(wait_overshoot_s_, waited - wait_ms * 1e-3);
     }
-    const int n = port_.Read(buf, sizeof buf, std::max(1, static_cast<int>(left * 1000)), error);
     if (n < 0) return Wait::kLink;
     std::copy(buf, buf + n, rx_);
     rx_pos_ = 0;
@@ -112,7 +116,8 @@ bool Epos4Bus::Transact(uint8_t opcode, const std::vector<uint8_t>& data, Msv2Fr
   const auto sent = Clock::now();
   const size_t expected = opcode == kMsv2ReadObject ? 8 : 4;
   const auto deadline =
-      sent + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s_));
+      std::min(wait_limit_, sent + std::chrono::duration_cast<Clock::duration>(
+                                       std::chrono::duration<double>(timeout_s_)));
   while (true) {
     const Wait w = ReadFrame(deadline, reply, error);
     if (w == Wait::kFrame) {
@@ -136,7 +141,11 @@ bool Epos4Bus::Transact(uint8_t opcode, const std::vector<uint8_t>& data, Msv2Fr
       return false;
     }
     failure_ = Failure::kTimeout;
-    *error = "no reply within " + std::to_string(static_cast<int>(timeout_s_ * 1000)) + " ms";
+    const double waited = std::chrono::duration<double>(Clock::now() - sent).count();
+    *error = waited + 1e-3 < timeout_s_
+                 ? "no reply within the freshness budget (" +
+                       std::to_string(static_cast<int>(waited * 1000)) + " ms)"
+                 : "no reply within " + std::to_string(static_cast<int>(timeout_s_ * 1000)) + " ms";
     // Still on its way, perhaps: no other request before it came or the late window passed.
     outstanding_ = true;
     outstanding_size_ = expected;

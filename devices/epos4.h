@@ -77,8 +77,10 @@ class Epos4Bus {
   // was sent; then the reply is taken to be lost [s].
   double late_window() const { return timeout_s_ + kLateMargin; }
   double reply_timeout() const { return timeout_s_; }
-  // How much later than its deadline the latest wait that timed out woke, at most, since the
-  // last call (a thread that was not scheduled) [s]; resets it.
+  // How much later than asked the longest wait for bytes that timed out returned, since the
+  // last call: a thread that was not scheduled when its poll ended [s]; resets it. Only waits
+  // that blocked count: a deadline that had already passed when the wait began is not a late
+  // wake (docs/DEVICES.md, Timing: host stalls).
   double TakeWaitOvershoot() {
     const double o = wait_overshoot_s_;
     wait_overshoot_s_ = 0;
@@ -93,6 +95,10 @@ class Epos4Bus {
   // drive period's exchange uses none: there the budget decides (docs/DEVICES.md, Timing).
   void SetRetries(int n) { retries_ = n; }
   bool outstanding() const { return outstanding_; }
+  // No reply is awaited past `limit` (the drive link's freshness budget): a request whose reply
+  // has not come by then fails as a timeout and stays outstanding. Clock::time_point::max()
+  // (the default): the reply timeout alone.
+  void SetWaitLimit(std::chrono::steady_clock::time_point limit) { wait_limit_ = limit; }
   // Waits (at most until `until`) for the reply of a request that timed out; true when the line
   // is clear, i.e. no reply is outstanding any more.
   bool SettleOutstanding(std::chrono::steady_clock::time_point until);
@@ -123,6 +129,7 @@ class Epos4Bus {
   size_t rx_pos_ = 0, rx_len_ = 0;
   uint64_t late_replies_ = 0, lost_replies_ = 0;
   double wait_overshoot_s_ = 0;
+  Clock::time_point wait_limit_ = Clock::time_point::max();
 };
 
 }  // namespace tendril::devices

@@ -49,7 +49,10 @@ bool NdiTracker::NextItem(double timeout, NdiStreamAssembler::Item* item, std::s
           Where() + ": no reply within " + std::to_string(static_cast<int>(timeout * 1000)) + " ms";
       return false;
     }
-    const int n = port_.Read(buf, sizeof buf, std::max(1, static_cast<int>(left * 1000)), error);
+    const int wait_ms = std::max(1, static_cast<int>(left * 1000));
+    const auto wait_start = Clock::now();
+    const int n = port_.Read(buf, sizeof buf, wait_ms, error);
+    if (n == 0) wait_overshoot_s_ = std::max(wait_overshoot_s_, Since(wait_start) - wait_ms * 1e-3);
     if (n < 0) {
       *link_down = true;
       return false;

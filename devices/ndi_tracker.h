@@ -46,6 +46,13 @@ class NdiTracker {
   // Startup transcript: one line per command and reply.
   const std::vector<std::string>& log() const { return log_; }
   uint64_t corrupt_replies() const { return assembler_.corrupt_items(); }
+  // How much later than asked the longest wait for bytes that timed out returned, since the
+  // last call: the thread was not running when its poll ended [s]; resets it.
+  double TakeWaitOvershoot() {
+    const double o = wait_overshoot_s_;
+    wait_overshoot_s_ = 0;
+    return o;
+  }
 
   // Sends one command and waits for its ASCII reply body (CRC checked). False on timeout,
   // corruption or link loss, with *error naming the command and what came back.
@@ -66,6 +73,7 @@ class NdiTracker {
   NdiStreamAssembler assembler_;
   std::vector<uint8_t> handles_;
   std::vector<std::string> log_;
+  double wait_overshoot_s_ = 0;
 };
 
 }  // namespace tendril::devices

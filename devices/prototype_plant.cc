@@ -285,6 +285,9 @@ LinkStats PrototypePlant::stats() const {
     s.tracker_late_replies = t.late_replies;
     s.tracker_lost_replies = t.lost_replies;
     if (t.pose_at_s >= 0) s.tracker_age_ms = (Now() - t.pose_at_s) * 1e3;
+    s.tracker_host_stalls = t.host_stalls;
+    s.tracker_host_stall_max_ms = t.host_stall_max_ms;
+    s.realtime = t.realtime;
   }
   if (drives_) {
     const auto d = drives_->Get();
@@ -298,6 +301,7 @@ LinkStats PrototypePlant::stats() const {
     s.drive_max_state_age_ms = d.max_state_age_ms;
     s.drive_host_stalls = d.host_stalls;
     s.drive_host_stall_max_ms = d.host_stall_max_ms;
+    s.realtime = s.realtime && d.realtime;
     s.drive_newest_fresh_s = *std::max_element(d.fresh_at_s.begin(), d.fresh_at_s.end());
     const double oldest = *std::min_element(d.fresh_at_s.begin(), d.fresh_at_s.end());
     if (oldest >= 0) s.drive_state_age_ms = (Now() - oldest) * 1e3;

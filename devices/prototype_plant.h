@@ -71,6 +71,12 @@ struct LinkStats {
   // not scheduled (a loaded machine), not a drive that was late; the longest [ms].
   uint64_t drive_host_stalls = 0;
   double drive_host_stall_max_ms = 0;
+  // The same for the tracker link's thread: its sleep, a wait for bytes, or its work between
+  // polls that ran over 10 ms longer than it should have (docs/DEVICES.md, Timing).
+  uint64_t tracker_host_stalls = 0;
+  double tracker_host_stall_max_ms = 0;
+  // Both link threads run under SCHED_FIFO (docs/DEVICES.md, Decisions: Threads).
+  bool realtime = false;
 };
 
 class PrototypePlant : public Plant {

@@ -68,6 +68,21 @@ bool RaiseThreadPriority(int priority) {
   return pthread_setschedparam(pthread_self(), SCHED_FIFO, &p) == 0;
 }
 
+LinkThreadSetup PrepareLinkThread() {
+  LinkThreadSetup setup;
+  TightenTimerSlack();
+  setup.scheduled = RaiseThreadPriority(kLinkThreadPriority);
+  std::string why;
+  setup.memory_locked = LockProcessMemory(&why);
+  return setup;
+}
+
+void UseNormalScheduling() {
+  sched_param p{};
+  p.sched_priority = 0;
+  pthread_setschedparam(pthread_self(), SCHED_OTHER, &p);
+}
+
 void TightenTimerSlack() {
 #if defined(__linux__)
   prctl(PR_SET_TIMERSLACK, 1UL, 0, 0, 0);

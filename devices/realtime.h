@@ -12,6 +12,24 @@ namespace tendril::devices {
 // process may not (no CAP_SYS_NICE, or a restrictive RLIMIT_RTPRIO).
 bool RaiseThreadPriority(int priority);
 
+// The device link threads' SCHED_FIFO priority: above the planner worker's (10, `tendril gui
+// --realtime-priority`), so a planner cycle never delays the reading of a reply
+// (docs/DEVICES.md, Decisions: Threads).
+inline constexpr int kLinkThreadPriority = 20;
+
+struct LinkThreadSetup {
+  bool scheduled = false;      // SCHED_FIFO at kLinkThreadPriority granted
+  bool memory_locked = false;  // the process's memory is locked (LockProcessMemory)
+};
+// For a thread that talks to a device (drive and tracker links): 1 us timer slack, SCHED_FIFO
+// at kLinkThreadPriority and the process's memory locked, each when permitted.
+LinkThreadSetup PrepareLinkThread();
+
+// SCHED_OTHER for the calling thread: for threads that stand in for a device (the emulators),
+// which must not borrow the host's priority, also when the thread that created them had a
+// real-time policy (a new thread inherits it).
+void UseNormalScheduling();
+
 // Wakes the calling thread within about 1 us of its sleep deadlines instead of the default
 // 50 us timer slack (Linux; elsewhere nothing).
 void TightenTimerSlack();

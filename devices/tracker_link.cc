@@ -1,6 +1,7 @@
 #include "devices/tracker_link.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 
 #include "devices/realtime.h"
@@ -73,8 +74,13 @@ void TrackerLink::Event(PlantFault fault, const std::string& detail, double now)
 }
 
 void TrackerLink::Run() {
-  RaiseThreadPriority(20);  // best effort; see realtime.h
+  const LinkThreadSetup rt = PrepareLinkThread();  // best effort; see realtime.h
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    snap_.realtime = rt.scheduled;
+  }
   RunState st;
+  constexpr auto kSleep = std::chrono::milliseconds(4);
   while (running_) {
     if (!tracker_.connected()) {
       Reconnect(&st);
@@ -85,7 +91,8 @@ void TrackerLink::Run() {
     std::string detail;
     int code = -1;
     const auto result = tracker_.Poll(&frame, &detail, &code);
-    const double reply_s = std::chrono::duration<double>(Clock::now() - sent).count();
+    const auto replied = Clock::now();
+    const double reply_s = std::chrono::duration<double>(replied - sent).count();
     const PollAction action = OnPollResult(result, frame, detail, reply_s, &st);
     bool drop = action == PollAction::kDrop;
     if (action == PollAction::kRestart) {
@@ -93,8 +100,26 @@ void TrackerLink::Run() {
       if (!tracker_.RestartTracking(&error)) drop = true;
     }
     if (drop) DropLink(&st);
-    std::this_thread::sleep_for(std::chrono::milliseconds(4));
+    // Host stalls, from this thread's own clock (docs/DEVICES.md, Timing): a poll's wait that
+    // returned late, the judging of its result (microseconds of work; not a restart or a drop,
+    // which talk to the device), and the sleep.
+    const auto sleep_start = Clock::now();
+    double stall = tracker_.TakeWaitOvershoot();
+    if (action == PollAction::kNone) {
+      stall = std::max(stall, std::chrono::duration<double>(sleep_start - replied).count());
+    }
+    std::this_thread::sleep_for(kSleep);
+    stall =
+        std::max(stall, std::chrono::duration<double>(Clock::now() - sleep_start - kSleep).count());
+    NoteHostStall(stall);
   }
+}
+
+void TrackerLink::NoteHostStall(double overshoot_s) {
+  if (overshoot_s <= kStallOvershoot) return;
+  std::lock_guard<std::mutex> lock(mu_);
+  ++snap_.host_stalls;
+  snap_.host_stall_max_ms = std::max(snap_.host_stall_max_ms, overshoot_s * 1e3);
 }
 
 void TrackerLink::Reconnect(RunState* st) {

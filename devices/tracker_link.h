@@ -40,9 +40,17 @@ class TrackerLink {
     uint64_t frames = 0, corrupt = 0, reconnects = 0;
     // BX replies that took longer than kLateReply, and polls with no reply at all.
     uint64_t late_replies = 0, lost_replies = 0;
+    // Host stalls (docs/DEVICES.md, Timing): the thread's 4 ms sleep, a wait for bytes, or its
+    // work between a poll's end and the next sleep ran over kStallOvershoot later than it
+    // should have, which only a thread that was not scheduled explains; the longest [ms].
+    uint64_t host_stalls = 0;
+    double host_stall_max_ms = 0;
+    bool realtime = false;  // the tracker thread runs under SCHED_FIFO (realtime.h)
   };
   // A BX reply slower than this is counted as late (a 40 Hz frame is 25 ms) [s].
   static constexpr double kLateReply = 0.03;
+  // A wait or a stretch of work this much longer than it should have taken is a host stall [s].
+  static constexpr double kStallOvershoot = 0.01;
 
   TrackerLink(const RobotModel& model, NdiTrackerOptions options, Clock::time_point t0);
   ~TrackerLink();
@@ -67,6 +75,8 @@ class TrackerLink {
   PollAction OnPollResult(NdiTracker::PollResult result, const NdiFrame& frame,
                           const std::string& detail, double reply_s, RunState* st);
   void DropLink(RunState* st);
+  // Counts a host stall of `overshoot_s` when it is over kStallOvershoot.
+  void NoteHostStall(double overshoot_s);
   void OnFrame(const NdiFrame& f, double now);
   void Event(PlantFault fault, const std::string& detail, double now);
   double Now() const;

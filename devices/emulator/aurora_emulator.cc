@@ -110,8 +110,10 @@ void AuroraEmulator::Stop() {
 }
 
 void AuroraEmulator::Run() {
-  // A device answers on its own hardware; here it needs the CPU promptly (best effort).
-  devices::RaiseThreadPriority(20);
+  // A device answers on its own hardware: the emulator does not borrow the host's real-time
+  // priority (also not one inherited from a thread that created it), so what the links measure
+  // is the host's own scheduling (docs/DEVICES.md, Decisions: Threads).
+  devices::UseNormalScheduling();
   uint8_t buf[512];
   bool was_unplugged = false;
   while (running_) {

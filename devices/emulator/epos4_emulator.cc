@@ -78,8 +78,10 @@ void Epos4Emulator::SendDueReplies(double now) {
 }
 
 void Epos4Emulator::Run() {
-  // A device answers on its own hardware; here it needs the CPU promptly (best effort).
-  devices::RaiseThreadPriority(20);
+  // A device answers on its own hardware: the emulator does not borrow the host's real-time
+  // priority (also not one inherited from a thread that created it), so what the links measure
+  // is the host's own scheduling (docs/DEVICES.md, Decisions: Threads).
+  devices::UseNormalScheduling();
   uint8_t buf[512];
   while (running_) {
     // Wait for requests, but not past the time the next reply is due.

@@ -23,8 +23,11 @@ using emulator::EmulatorFault;
 
 class TimedRig {
  public:
-  explicit TimedRig(emulator::PrototypeEmulatorOptions eo = {})
-      : model_(LoadRobotModel("prototype")), eo_(eo) {}
+  // reply_timeout > 0 replaces the robot file's (the in-process emulators' floor is 50 ms).
+  explicit TimedRig(emulator::PrototypeEmulatorOptions eo = {}, double reply_timeout = 0)
+      : model_(LoadRobotModel("prototype")), eo_(eo) {
+    if (reply_timeout > 0) model_.drives.reply_timeout = reply_timeout;
+  }
   bool Start(std::string* error) {
     emu_ = std::make_unique<emulator::PrototypeEmulator>(model_, eo_);
     if (!emu_->Start(error)) return false;
@@ -177,6 +180,50 @@ TEST(DevicesTimingThreaded, SilenceOf60msHoldsWithin100msAndStopsEveryDrive) {
       "after the silence began: %s\n",
       PlantFaultName(e.fault), (e.detected_at_s - last_good_bound) * 1e3,
       (e.hold_at_s - last_good_bound) * 1e3, e.detail.c_str());
+}
+
+// Drive replies lost (motor-timeout) with the 50 ms reply timeout of the in-process emulators:
+// the HOLD comes when the oldest drive state reaches stale_limit, not a reply timeout later (a
+// retried step's wait ran 35 ms past it), and the waits after the quick stop are intended, not
+// host stalls. Three injections, at whatever phase of the drive period they land.
+TEST(DevicesTimingThreaded, LostRepliesHoldAtTheStaleLimitWithoutHostStalls) {
+  TimedRig rig({}, 0.05);
+  std::string error;
+  ASSERT_TRUE(rig.Start(&error)) << error;
+  const double limit = rig.model().drives.stale_limit;
+  for (int i = 0; i < 3; ++i) {
+    rig.Swing(0.2 + 0.013 * i);
+    ASSERT_FALSE(rig.plant().held()) << rig.Why();
+    // Every good reply came before this (the emulator drops all replies from here on).
+    const double injected = rig.plant().Now();
+    rig.emu().SetFault(EmulatorFault::kMotorTimeout, true);
+    rig.Swing(0.3);
+    rig.emu().SetFault(EmulatorFault::kMotorTimeout, false);
+    ASSERT_TRUE(rig.plant().held()) << "no HOLD with every drive reply lost";
+    devices::PlantEvent e;
+    for (const devices::PlantEvent& ev : rig.plant().events()) {
+      if (ev.caused_hold) e = ev;  // the latest HOLD's
+    }
+    EXPECT_EQ(e.fault, PlantFault::kDriveTimeout) << e.detail;
+    // From the link's own timestamps; 10 ms for the thread's wake-up.
+    EXPECT_BUDGET(EXPECT_LE(e.detected_at_s - injected, limit + 0.01) << e.detail);
+    const devices::LinkStats s = rig.plant().stats();
+    // Host stalls need a thread that was not scheduled: with SCHED_FIFO (granted to root) and
+    // a normal build, none in this short run.
+    if (s.realtime) EXPECT_BUDGET(EXPECT_EQ(s.drive_host_stalls, 0u) << s.drive_host_stall_max_ms);
+    std::printf(
+        "[ timing   ] motor-timeout %d: detected %.1f ms after injection (limit %.0f), "
+        "%llu host stalls (longest %.0f ms): %s\n",
+        i, (e.detected_at_s - injected) * 1e3, limit * 1e3,
+        static_cast<unsigned long long>(s.drive_host_stalls), s.drive_host_stall_max_ms,
+        e.detail.c_str());
+    bool rearmed = false;
+    for (int k = 0; k < 40 && !rearmed; ++k) {
+      rearmed = rig.plant().Rearm(&error);
+      if (!rearmed) rig.Rest(0.05);
+    }
+    ASSERT_TRUE(rearmed) << error;
+  }
 }
 
 // A 30 ms burst is shorter than the budget: counted, not held.
