@@ -42,7 +42,7 @@ bool DriveLink::Start(const std::string& path, std::string* error) {
   }
   bus_.SetRetries(0);  // the drive period: no retries, the freshness budget decides
   {
-    std::lock_guard<std::mutex> lock(mu_);
+    std::lock_guard<PiMutex> lock(mu_);
     if (!homed_) {
       home_counts_ = counts;
       const double L = model_.segments[0].normal_length;
@@ -89,24 +89,24 @@ void DriveLink::Stop() {
 }
 
 void DriveLink::SetRequested(const Vec3& v) {
-  std::lock_guard<std::mutex> lock(mu_);
+  std::lock_guard<PiMutex> lock(mu_);
   requested_ = v;
   requested_at_s_ = Now();
 }
 
 DriveLink::Snapshot DriveLink::Get() const {
-  std::lock_guard<std::mutex> lock(mu_);
+  std::lock_guard<PiMutex> lock(mu_);
   return snap_;
 }
 
 void DriveLink::Rehome(const Vec3& lengths) {
-  std::lock_guard<std::mutex> lock(mu_);
+  std::lock_guard<PiMutex> lock(mu_);
   home_lengths_ += lengths - snap_.lengths;
   snap_.lengths = lengths;
 }
 
 std::vector<LinkEvent> DriveLink::TakeEvents() {
-  std::lock_guard<std::mutex> lock(mu_);
+  std::lock_guard<PiMutex> lock(mu_);
   std::vector<LinkEvent> out;
   out.swap(events_);
   return out;
@@ -115,7 +115,7 @@ std::vector<LinkEvent> DriveLink::TakeEvents() {
 void DriveLink::Event(PlantFault fault, const std::string& detail, double /*cycle_start*/) {
   // Stamped when detected (a timeout is known only after the wait), not at the cycle start.
   const double now = Now();
-  std::lock_guard<std::mutex> lock(mu_);
+  std::lock_guard<PiMutex> lock(mu_);
   snap_.last_event_s = now;
   if (events_.size() < 64) events_.push_back({fault, detail, now});
 }
@@ -128,7 +128,7 @@ bool DriveLink::Rearm(std::string* error) {
   }
   const RearmState s = rearm_state_.exchange(RearmState::kIdle);
   if (s == RearmState::kDone) return true;
-  std::lock_guard<std::mutex> lock(mu_);
+  std::lock_guard<PiMutex> lock(mu_);
   *error = s == RearmState::kFailed ? rearm_error_ : "drives: re-arm timed out";
   return false;
 }
@@ -136,7 +136,7 @@ bool DriveLink::Rearm(std::string* error) {
 void DriveLink::Run() {
   const LinkThreadSetup rt = PrepareLinkThread();  // best effort; see realtime.h
   {
-    std::lock_guard<std::mutex> lock(mu_);
+    std::lock_guard<PiMutex> lock(mu_);
     snap_.realtime = rt.scheduled;
   }
   double last = Now();
@@ -185,7 +185,7 @@ void DriveLink::RearmStage(double now) {
   }
   bus_.SetRetries(0);
   const double fresh = Now();
-  std::lock_guard<std::mutex> lock(mu_);
+  std::lock_guard<PiMutex> lock(mu_);
   if (ok) {
     quick_stop_request_ = false;  // requested by the fault that is now reset
     snap_.applied.setZero();
@@ -211,7 +211,7 @@ DriveLink::CycleState DriveLink::TargetStage(double now, double dt) {
   Vec3 target;
   bool stall_event = false;
   {
-    std::lock_guard<std::mutex> lock(mu_);
+    std::lock_guard<PiMutex> lock(mu_);
     const bool stalled = now - requested_at_s_ > options_.stall_timeout;
     stall_event = stalled && !stalled_ && !hold_;
     stalled_ = stalled;
@@ -348,7 +348,7 @@ void DriveLink::ExchangeStage(CycleState* cs) {
       cs->all_ok = false;
       ++missed_in_row_[j];
       last_miss_ = error;
-      std::lock_guard<std::mutex> lock(mu_);
+      std::lock_guard<PiMutex> lock(mu_);
       ++snap_.missed_exchanges;
       std::snprintf(snap_.last_miss, sizeof snap_.last_miss, "%s", error.c_str());
     } else {
@@ -407,7 +407,7 @@ void DriveLink::CheckFreshness() {
   const double now = Now();
   bool held = hold_ || quick_stop_request_;
   {
-    std::lock_guard<std::mutex> lock(mu_);
+    std::lock_guard<PiMutex> lock(mu_);
     held = held || snap_.quick_stopped;
     snap_.late_replies = bus_.late_replies();
     snap_.lost_replies = bus_.lost_replies();
@@ -446,7 +446,7 @@ void DriveLink::CheckFreshness() {
 
 void DriveLink::PublishStage(const CycleState& cs) {
   const DriveConfig& cfg = model_.drives;
-  std::lock_guard<std::mutex> lock(mu_);
+  std::lock_guard<PiMutex> lock(mu_);
   snap_.applied = cs.applied;
   snap_.motor_commands += cs.sent;
   if (cs.all_ok) {
@@ -472,7 +472,7 @@ void DriveLink::PublishStage(const CycleState& cs) {
 void DriveLink::StopAllDrives() {
   last_mark_s_ = -1;  // its requests are not timed as host stalls
   {
-    std::lock_guard<std::mutex> lock(mu_);
+    std::lock_guard<PiMutex> lock(mu_);
     snap_.applied.setZero();
     snap_.quick_stopped = true;
     snap_.all_enabled = false;

@@ -17,6 +17,7 @@
 #include "core/model/robot_model.h"
 #include "devices/epos4.h"
 #include "devices/tracker_link.h"
+#include "devices/realtime.h"
 
 namespace tendril::devices {
 
@@ -153,7 +154,7 @@ class DriveLink {
   double last_stall_at_s_ = -1, last_stall_ms_ = 0;  // the latest host stall (drive thread)
   double last_mark_s_ = -1;  // when the last bus operation ended (-1: not timed)
 
-  mutable std::mutex mu_;
+  mutable PiMutex mu_;  // priority inheritance: shared with normal threads (realtime.h)
   Snapshot snap_;
   Vec3 requested_ = Vec3::Zero();
   double requested_at_s_ = -1;

@@ -59,7 +59,7 @@ bool PrototypePlant::Start(std::string* error) {
   }
   tracker_->TakeEvents();
   {
-    std::lock_guard<std::mutex> lock(mu_);
+    std::lock_guard<PiMutex> lock(mu_);
     held_ = false;
     hold_status_ = PlantStatus();
     hold_event_ = -1;
@@ -86,18 +86,18 @@ bool PrototypePlant::HomeFromTip(const char* when, std::string* error) {
     const std::string prefix = "homing refused: ";
     if (why.compare(0, prefix.size(), prefix) == 0) why.erase(0, prefix.size());
     *error = std::string(buf) + " from the encoders' model tip): " + why;
-    std::lock_guard<std::mutex> lock(mu_);
+    std::lock_guard<PiMutex> lock(mu_);
     homing_ = std::move(h);
     return false;
   }
   drives_->Rehome(h.q.segment<3>(TendonIndex(0, 0)));
-  std::lock_guard<std::mutex> lock(mu_);
+  std::lock_guard<PiMutex> lock(mu_);
   homing_ = std::move(h);
   return true;
 }
 
 HomingResult PrototypePlant::last_homing() const {
-  std::lock_guard<std::mutex> lock(mu_);
+  std::lock_guard<PiMutex> lock(mu_);
   return homing_;
 }
 
@@ -143,7 +143,7 @@ void PrototypePlant::Monitor() {
   const TrackerLink::Snapshot t = tracker_->Get();
   const DriveLink::Snapshot d = drives_->Get();
   const double now = Now();
-  std::lock_guard<std::mutex> lock(mu_);
+  std::lock_guard<PiMutex> lock(mu_);
   for (const auto& e : tracker_events) Latch(e.fault, e.detail, e.at_s);
   for (const auto& e : drive_events) Latch(e.fault, e.detail, e.at_s);
   // Frame age: no accepted frame for max_frame_age. Replies still coming -> stale counter.
@@ -184,7 +184,7 @@ PlantStatus PrototypePlant::Read(PlantReading* reading) {
   reading->tip_time_s = t.pose_at_s;
   reading->num_tracked_obstacles = fresh && t.obstacle_valid ? 1 : 0;
   reading->tracked_obstacles[0] = t.obstacle;
-  std::lock_guard<std::mutex> lock(mu_);
+  std::lock_guard<PiMutex> lock(mu_);
   return held_ ? hold_status_ : PlantStatus();
 }
 
@@ -204,7 +204,7 @@ PlantStatus PrototypePlant::Command(const VecQ& qdot, double /*dt*/) {
   }
   if (!bad.empty()) {
     drives_->SetRequested(Vec3::Zero());
-    std::lock_guard<std::mutex> lock(mu_);
+    std::lock_guard<PiMutex> lock(mu_);
     Latch(PlantFault::kBadCommand, bad, Now());
     return hold_status_;
   }
@@ -212,7 +212,7 @@ PlantStatus PrototypePlant::Command(const VecQ& qdot, double /*dt*/) {
   const double vmax = model_.limits.tendon_speed;
   for (int j = 0; j < 3; ++j) v[j] = std::clamp(v[j], -vmax, vmax);
   drives_->SetRequested(v);
-  std::lock_guard<std::mutex> lock(mu_);
+  std::lock_guard<PiMutex> lock(mu_);
   return held_ ? hold_status_ : PlantStatus();
 }
 
@@ -225,7 +225,7 @@ bool PrototypePlant::Rearm(std::string* error) {
   const TrackerLink::Snapshot t = tracker_->Get();
   double cleared_after = 0;
   {
-    std::lock_guard<std::mutex> lock(mu_);
+    std::lock_guard<PiMutex> lock(mu_);
     cleared_after = fault_cleared_after_s_;
   }
   if (!t.valid || t.pose_at_s <= cleared_after ||
@@ -240,7 +240,7 @@ bool PrototypePlant::Rearm(std::string* error) {
   if (!drives_->Rearm(error)) return false;
   drives_->TakeEvents();
   tracker_->TakeEvents();
-  std::lock_guard<std::mutex> lock(mu_);
+  std::lock_guard<PiMutex> lock(mu_);
   held_ = false;
   hold_status_ = PlantStatus();
   hold_event_ = -1;
@@ -251,27 +251,27 @@ bool PrototypePlant::Rearm(std::string* error) {
 void PrototypePlant::EStop() {
   if (!drives_) return;
   drives_->QuickStopAll();
-  std::lock_guard<std::mutex> lock(mu_);
+  std::lock_guard<PiMutex> lock(mu_);
   Latch(PlantFault::kBadCommand, "e-stop by operator", Now());
 }
 
 bool PrototypePlant::held() const {
-  std::lock_guard<std::mutex> lock(mu_);
+  std::lock_guard<PiMutex> lock(mu_);
   return held_;
 }
 
 std::vector<PlantEvent> PrototypePlant::events() const {
-  std::lock_guard<std::mutex> lock(mu_);
+  std::lock_guard<PiMutex> lock(mu_);
   return events_;
 }
 
 size_t PrototypePlant::event_count() const {
-  std::lock_guard<std::mutex> lock(mu_);
+  std::lock_guard<PiMutex> lock(mu_);
   return events_.size();
 }
 
 int PrototypePlant::holds_reached() const {
-  std::lock_guard<std::mutex> lock(mu_);
+  std::lock_guard<PiMutex> lock(mu_);
   return holds_reached_;
 }
 

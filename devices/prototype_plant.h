@@ -15,6 +15,7 @@
 #include "core/model/robot_model.h"
 #include "devices/drive_link.h"
 #include "devices/tracker_link.h"
+#include "devices/realtime.h"
 
 namespace tendril::devices {
 
@@ -122,7 +123,7 @@ class PrototypePlant : public Plant {
   std::unique_ptr<DriveLink> drives_;
   bool started_ = false;
 
-  mutable std::mutex mu_;
+  mutable PiMutex mu_;  // priority inheritance: shared with normal threads (realtime.h)
   bool held_ = false;
   PlantStatus hold_status_;
   std::vector<PlantEvent> events_;

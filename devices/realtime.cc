@@ -62,6 +62,16 @@ bool TryLockMemory(std::string* why) {
 
 }  // namespace
 
+PiMutex::PiMutex() {
+  pthread_mutexattr_t attr;
+  pthread_mutexattr_init(&attr);
+  pthread_mutexattr_setprotocol(&attr, PTHREAD_PRIO_INHERIT);  // where unsupported: a plain one
+  pthread_mutex_init(&m_, &attr);
+  pthread_mutexattr_destroy(&attr);
+}
+
+PiMutex::~PiMutex() { pthread_mutex_destroy(&m_); }
+
 bool RaiseThreadPriority(int priority) {
   sched_param p{};
   p.sched_priority = priority;

@@ -4,6 +4,8 @@
 // bursts of work.
 #pragma once
 
+#include <pthread.h>
+
 #include <string>
 
 namespace tendril::devices {
@@ -16,6 +18,10 @@ bool RaiseThreadPriority(int priority);
 // --realtime-priority`), so a planner cycle never delays the reading of a reply
 // (docs/DEVICES.md, Decisions: Threads).
 inline constexpr int kLinkThreadPriority = 20;
+// The planner's SCHED_FIFO priority on a device plant (`tendril run`'s loop, the GUI's worker by
+// default): below the links', above every normal thread, so that a loaded machine does not
+// starve the commands (the drive link ramps to zero after 100 ms without one).
+inline constexpr int kPlannerThreadPriority = 10;
 
 struct LinkThreadSetup {
   bool scheduled = false;      // SCHED_FIFO at kLinkThreadPriority granted
@@ -41,5 +47,25 @@ void TightenTimerSlack();
 // terabytes). False with *why otherwise. Process-wide; the first call decides and later calls
 // return its result.
 bool LockProcessMemory(std::string* why);
+
+// A mutex with priority inheritance (PTHREAD_PRIO_INHERIT), for state a link thread shares with
+// normal-priority threads (the planner's Read and Command, the UI's stats): a holder that is
+// preempted inside its few microseconds is raised to the waiting link thread's priority instead
+// of keeping it off its line for as long as a loaded machine takes to run the holder again (up
+// to 100 ms seen on 2 cores at load 8; docs/DEVICES.md, Timing). BasicLockable, for
+// std::lock_guard.
+class PiMutex {
+ public:
+  PiMutex();
+  ~PiMutex();
+  PiMutex(const PiMutex&) = delete;
+  PiMutex& operator=(const PiMutex&) = delete;
+  void lock() { pthread_mutex_lock(&m_); }
+  void unlock() { pthread_mutex_unlock(&m_); }
+  bool try_lock() { return pthread_mutex_trylock(&m_) == 0; }
+
+ private:
+  pthread_mutex_t m_;
+};
 
 }  // namespace tendril::devices

@@ -40,7 +40,7 @@ bool TrackerLink::Start(const std::string& path, std::string* error) {
   path_ = path;
   if (!tracker_.Connect(path, error)) return false;
   {
-    std::lock_guard<std::mutex> lock(mu_);
+    std::lock_guard<PiMutex> lock(mu_);
     snap_.connected = true;
   }
   running_ = true;
@@ -55,12 +55,12 @@ void TrackerLink::Stop() {
 }
 
 TrackerLink::Snapshot TrackerLink::Get() const {
-  std::lock_guard<std::mutex> lock(mu_);
+  std::lock_guard<PiMutex> lock(mu_);
   return snap_;
 }
 
 std::vector<LinkEvent> TrackerLink::TakeEvents() {
-  std::lock_guard<std::mutex> lock(mu_);
+  std::lock_guard<PiMutex> lock(mu_);
   std::vector<LinkEvent> out;
   out.swap(events_);
   return out;
@@ -76,7 +76,7 @@ void TrackerLink::Event(PlantFault fault, const std::string& detail, double now)
 void TrackerLink::Run() {
   const LinkThreadSetup rt = PrepareLinkThread();  // best effort; see realtime.h
   {
-    std::lock_guard<std::mutex> lock(mu_);
+    std::lock_guard<PiMutex> lock(mu_);
     snap_.realtime = rt.scheduled;
   }
   RunState st;
@@ -117,7 +117,7 @@ void TrackerLink::Run() {
 
 void TrackerLink::NoteHostStall(double overshoot_s) {
   if (overshoot_s <= kStallOvershoot) return;
-  std::lock_guard<std::mutex> lock(mu_);
+  std::lock_guard<PiMutex> lock(mu_);
   ++snap_.host_stalls;
   snap_.host_stall_max_ms = std::max(snap_.host_stall_max_ms, overshoot_s * 1e3);
 }
@@ -130,7 +130,7 @@ void TrackerLink::Reconnect(RunState* st) {
   }
   std::string error;
   const bool ok = tracker_.Connect(path_, &error);
-  std::lock_guard<std::mutex> lock(mu_);
+  std::lock_guard<PiMutex> lock(mu_);
   snap_.connected = ok;
   if (ok) {
     ++snap_.reconnects;
@@ -148,7 +148,7 @@ TrackerLink::PollAction TrackerLink::OnPollResult(NdiTracker::PollResult result,
                                                   double reply_s, RunState* st) {
   const double now = Now();
   PollAction action = PollAction::kNone;
-  std::lock_guard<std::mutex> lock(mu_);
+  std::lock_guard<PiMutex> lock(mu_);
   if (result != NdiTracker::PollResult::kTimeout && result != NdiTracker::PollResult::kLinkDown) {
     snap_.reply_at_s = now;
     st->timeouts = 0;
@@ -190,7 +190,7 @@ void TrackerLink::DropLink(RunState* st) {
   tracker_.Disconnect();
   st->retry_at = Now() + st->backoff;
   st->timeouts = 0;
-  std::lock_guard<std::mutex> lock(mu_);
+  std::lock_guard<PiMutex> lock(mu_);
   snap_.connected = false;
 }
 

@@ -13,6 +13,7 @@
 #include "core/loop/plant.h"
 #include "core/model/robot_model.h"
 #include "devices/ndi_tracker.h"
+#include "devices/realtime.h"
 
 namespace tendril::devices {
 
@@ -89,7 +90,7 @@ class TrackerLink {
   std::thread thread_;
   std::atomic<bool> running_{false};
 
-  mutable std::mutex mu_;
+  mutable PiMutex mu_;  // priority inheritance: shared with normal threads (realtime.h)
   Snapshot snap_;
   std::vector<LinkEvent> events_;
   bool have_frame_ = false;

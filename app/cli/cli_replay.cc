@@ -65,6 +65,8 @@ void WriteLinkInfo(JsonWriter& w, const Recording& rec) {
   w.Field("drive_max_state_age_ms", l.drive_max_state_age_ms);
   w.Field("tracker_late_replies", l.tracker_late_replies);
   w.Field("tracker_lost_replies", l.tracker_lost_replies);
+  w.Field("drive_host_stalls", l.drive_host_stalls);
+  w.Field("tracker_host_stalls", l.tracker_host_stalls);
   w.Field("tracker_frames", l.tracker_frames).Field("motor_commands", l.motor_commands);
   w.EndObject();
 }

@@ -355,6 +355,9 @@ bool RunCycles(const RunOptions& opt, const Scenario& sc, PlantSession* session,
   const long long total = sim->TotalCycles();
   const bool tty = isatty(STDERR_FILENO);
   int last_pct = -1;
+  // Real time on a device plant: a normal thread can wait 100 ms for a CPU on a loaded machine,
+  // as long as the drive link allows between commands (docs/DEVICES.md, Decisions: Threads).
+  session->PreparePlannerThread();
   const auto wall0 = std::chrono::steady_clock::now();
   std::string error;
   for (long long c = 0; c < total; ++c) {

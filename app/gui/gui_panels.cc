@@ -160,6 +160,9 @@ void GuiPanels::DrawLink(const Snapshot& s) {
   ImGui::Text("tracker replies: late %lld  lost %lld", s.tracker_late_replies,
               s.tracker_lost_replies);
   Tip("Late: a BX reply slower than 30 ms. Lost: a poll without reply.");
+  ImGui::Text("host stalls: drive link %lld  tracker link %lld", s.drive_host_stalls,
+              s.tracker_host_stalls);
+  Tip("A link's own thread was not scheduled for over 10 ms (a loaded machine), not a device.");
   // Near the limit in orange; not while held, when the stopped drives are not all read.
   const bool drive_old = !s.holding && s.drive_state_age_ms > 0.75 * s.drive_stale_limit_ms;
   const ImVec4 warn(1, 0.7f, 0.3f, 1), normal = ImGui::GetStyleColorVec4(ImGuiCol_Text);

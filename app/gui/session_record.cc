@@ -163,6 +163,8 @@ void WriteLinkAndHold(JsonWriter& w, const SessionRecord& rec) {
   w.Field("drive_missed_exchanges", s.drive_missed_exchanges);
   w.Field("tracker_late_replies", s.tracker_late_replies);
   w.Field("tracker_lost_replies", s.tracker_lost_replies);
+  w.Field("drive_host_stalls", s.drive_host_stalls);
+  w.Field("tracker_host_stalls", s.tracker_host_stalls);
   w.Field("tracker_frame_age_ms", s.tracker_age_ms);
   w.Field("drive_state_age_ms", s.drive_state_age_ms);
   w.Field("drive_max_state_age_ms", s.drive_max_state_age_ms);

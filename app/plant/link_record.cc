@@ -16,6 +16,8 @@ RecordedLink ToRecordedLink(const devices::LinkStats& s, double time) {
   l.drive_max_state_age_ms = s.drive_max_state_age_ms;
   l.drive_state_age_ms = s.drive_state_age_ms;
   l.tracker_age_ms = s.tracker_age_ms;
+  l.drive_host_stalls = static_cast<long long>(s.drive_host_stalls);
+  l.tracker_host_stalls = static_cast<long long>(s.tracker_host_stalls);
   return l;
 }
 

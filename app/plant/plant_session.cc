@@ -5,6 +5,8 @@
 #include <limits>
 #include <thread>
 
+#include "devices/realtime.h"
+
 namespace tendril::app {
 namespace {
 
@@ -157,6 +159,12 @@ double PlantSession::PlantTime() const { return device_ ? device_->Now() : 0; }
 Vec3 PlantSession::TrueTip(const Simulation& sim) const {
   if (emulator_) return emulator_->arm().Sample().tip;  // the physical truth
   return sim.reading().tip;
+}
+
+bool PlantSession::PreparePlannerThread() const {
+  if (!realtime()) return false;
+  devices::TightenTimerSlack();
+  return devices::RaiseThreadPriority(devices::kPlannerThreadPriority);
 }
 
 void PlantSession::BeforeStep(Simulation& sim) {
@@ -337,6 +345,9 @@ void PlantSession::WriteFields(JsonWriter& w) const {
     w.Field("drive_host_stall_max_ms", last_stats_.drive_host_stall_max_ms);
     w.Field("tracker_late_replies", static_cast<long long>(last_stats_.tracker_late_replies));
     w.Field("tracker_lost_replies", static_cast<long long>(last_stats_.tracker_lost_replies));
+    w.Field("tracker_host_stalls", static_cast<long long>(last_stats_.tracker_host_stalls));
+    w.Field("tracker_host_stall_max_ms", last_stats_.tracker_host_stall_max_ms);
+    w.Field("realtime", last_stats_.realtime);
     if (emulator_) w.Field("tracker_device", emulator_->tracker_path());
     if (emulator_) w.Field("motors_device", emulator_->motors_path());
     w.EndObject();

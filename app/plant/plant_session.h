@@ -39,6 +39,9 @@ class PlantSession {
   std::unique_ptr<Plant> TakePlant();
   // Device plants run in real time: the caller paces cycles at the scenario's dt.
   bool realtime() const { return kind_ != Kind::kSim; }
+  // For the thread that plans on a device plant, once: 1 us timer slack and SCHED_FIFO at
+  // devices::kPlannerThreadPriority (best effort; false when refused). Nothing for `sim`.
+  bool PreparePlannerThread() const;
   void BeforeStep(Simulation& sim);
   void AfterStep(Simulation& sim);
   void Close();

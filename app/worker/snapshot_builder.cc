@@ -137,6 +137,7 @@ void PlannerWorker::FillPlant(Snapshot* s) const {
   s->plant_time_s = 0;
   s->drive_late_replies = s->drive_lost_replies = s->drive_missed_exchanges = 0;
   s->tracker_late_replies = s->tracker_lost_replies = 0;
+  s->drive_host_stalls = s->tracker_host_stalls = 0;
   s->drive_state_age_ms = -1;
   s->drive_max_state_age_ms = 0;
   s->drive_stale_limit_ms = sim.robot().drives.stale_limit * 1e3;
@@ -154,6 +155,8 @@ void PlannerWorker::FillPlant(Snapshot* s) const {
     s->drive_missed_exchanges = static_cast<long long>(st.drive_missed_exchanges);
     s->tracker_late_replies = static_cast<long long>(st.tracker_late_replies);
     s->tracker_lost_replies = static_cast<long long>(st.tracker_lost_replies);
+    s->drive_host_stalls = static_cast<long long>(st.drive_host_stalls);
+    s->tracker_host_stalls = static_cast<long long>(st.tracker_host_stalls);
     s->drive_state_age_ms = st.drive_state_age_ms;
     s->drive_max_state_age_ms = st.drive_max_state_age_ms;
     s->plant_time_s = device->Now();

@@ -170,6 +170,8 @@ struct Snapshot {
   // and the oldest seen while not held, and the HOLD limit on it [ms].
   long long drive_late_replies = 0, drive_lost_replies = 0, drive_missed_exchanges = 0;
   long long tracker_late_replies = 0, tracker_lost_replies = 0;
+  // Host stalls per link: its own thread was not scheduled (docs/DEVICES.md, Timing).
+  long long drive_host_stalls = 0, tracker_host_stalls = 0;
   double drive_state_age_ms = -1, drive_max_state_age_ms = 0, drive_stale_limit_ms = 0;
   double plant_time_s = 0;
   bool holding = false;

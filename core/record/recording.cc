@@ -269,7 +269,7 @@ void RecordingWriter::WriteParams(double time, const PlannerParams& params) {
 namespace {
 
 // RecordedLink's values in file order (RecordingWriter::WriteLink, ReadLink): append only.
-constexpr int kLinkValues = 11;
+constexpr int kLinkValues = 13;
 void LinkValues(const RecordedLink& l, double v[kLinkValues]) {
   const double values[kLinkValues] = {static_cast<double>(l.drive_late_replies),
                                       static_cast<double>(l.drive_lost_replies),
@@ -281,7 +281,9 @@ void LinkValues(const RecordedLink& l, double v[kLinkValues]) {
                                       static_cast<double>(l.motor_commands),
                                       l.drive_max_state_age_ms,
                                       l.drive_state_age_ms,
-                                      l.tracker_age_ms};
+                                      l.tracker_age_ms,
+                                      static_cast<double>(l.drive_host_stalls),
+                                      static_cast<double>(l.tracker_host_stalls)};
   std::copy(values, values + kLinkValues, v);
 }
 
@@ -298,6 +300,10 @@ void SetLinkValue(int i, double x, RecordedLink* l) {
     l->drive_state_age_ms = x;
   } else if (i == 10) {
     l->tracker_age_ms = x;
+  } else if (i == 11) {
+    l->drive_host_stalls = static_cast<long long>(x);
+  } else if (i == 12) {
+    l->tracker_host_stalls = static_cast<long long>(x);
   }
 }
 

@@ -76,7 +76,9 @@ struct RecordedLink {
   double drive_max_state_age_ms = 0;  // the oldest drive state seen while armed
   double drive_state_age_ms = -1;     // the oldest drive state then (-1: none)
   double tracker_age_ms = -1;         // the newest tracker frame's age then (-1: none)
-  size_t cycle_index = 0;             // cycles in the file before this record
+  // Host stalls per link (appended later: 0 in older recordings).
+  long long drive_host_stalls = 0, tracker_host_stalls = 0;
+  size_t cycle_index = 0;  // cycles in the file before this record
 };
 
 // A scenario a part of the recording ran under: the header's, then one per "load" event.

@@ -514,6 +514,8 @@ TEST(Recording, DeviceLinkCountsReadBackAfterTheirCycle) {
   link.drive_max_state_age_ms = 74.5;
   link.drive_state_age_ms = 21.25;
   link.tracker_age_ms = -1;
+  link.drive_host_stalls = 2;
+  link.tracker_host_stalls = 1;
   for (long long c = 0; c < sim.TotalCycles(); ++c) {
     sim.Step();
     w.WriteCycle(sim);
@@ -539,6 +541,8 @@ TEST(Recording, DeviceLinkCountsReadBackAfterTheirCycle) {
   EXPECT_DOUBLE_EQ(got.drive_max_state_age_ms, 74.5);
   EXPECT_DOUBLE_EQ(got.drive_state_age_ms, 21.25);
   EXPECT_DOUBLE_EQ(got.tracker_age_ms, -1);
+  EXPECT_EQ(got.drive_host_stalls, 2);
+  EXPECT_EQ(got.tracker_host_stalls, 1);
   EXPECT_EQ(rec.cycles.size(), static_cast<size_t>(sim.TotalCycles()));
 
   EXPECT_TRUE(LoadRecording(Record(0.05, TempPath("nolink.trec"))).links.empty());
@@ -549,13 +553,24 @@ TEST(Recording, LinkRecordsWithMoreValuesLoadAndBrokenOnesAreRefused) {
   // A later build's record with two values more: the known ones are read, the rest skipped.
   std::string longer;
   Append<double>(&longer, 0.5);
-  Append<unsigned short>(&longer, 13);
-  for (int i = 0; i < 13; ++i) Append<double>(&longer, 10.0 + i);
+  Append<unsigned short>(&longer, 15);
+  for (int i = 0; i < 15; ++i) Append<double>(&longer, 10.0 + i);
   const Recording rec = LoadRecording(WriteBytes("linklong.trec", base + Framed(6, longer)));
   ASSERT_EQ(rec.links.size(), 1u);
   EXPECT_EQ(rec.links[0].drive_late_replies, 10);
   EXPECT_EQ(rec.links[0].motor_commands, 17);
   EXPECT_DOUBLE_EQ(rec.links[0].tracker_age_ms, 20.0);
+  EXPECT_EQ(rec.links[0].tracker_host_stalls, 22);
+  // An earlier build's record, without the host stalls (11 values): read, the stalls 0.
+  std::string older;
+  Append<double>(&older, 0.5);
+  Append<unsigned short>(&older, 11);
+  for (int i = 0; i < 11; ++i) Append<double>(&older, 10.0 + i);
+  const Recording old = LoadRecording(WriteBytes("linkold.trec", base + Framed(6, older)));
+  ASSERT_EQ(old.links.size(), 1u);
+  EXPECT_DOUBLE_EQ(old.links[0].tracker_age_ms, 20.0);
+  EXPECT_EQ(old.links[0].drive_host_stalls, 0);
+  EXPECT_EQ(old.links[0].tracker_host_stalls, 0);
   // A count that is not a number, or fewer bytes than it says: malformed, named as such.
   std::string nan;
   Append<double>(&nan, 0.5);
