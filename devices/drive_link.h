@@ -16,8 +16,8 @@
 
 #include "core/model/robot_model.h"
 #include "devices/epos4.h"
-#include "devices/tracker_link.h"
 #include "devices/realtime.h"
+#include "devices/tracker_link.h"
 
 namespace tendril::devices {
 

@@ -14,8 +14,8 @@
 #include "core/loop/plant.h"
 #include "core/model/robot_model.h"
 #include "devices/drive_link.h"
-#include "devices/tracker_link.h"
 #include "devices/realtime.h"
+#include "devices/tracker_link.h"
 
 namespace tendril::devices {
 
