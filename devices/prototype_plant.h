@@ -14,6 +14,7 @@
 #include "core/loop/plant.h"
 #include "core/model/robot_model.h"
 #include "devices/drive_link.h"
+#include "devices/realtime.h"
 #include "devices/tracker_link.h"
 
 namespace tendril::devices {
@@ -71,6 +72,12 @@ struct LinkStats {
   // not scheduled (a loaded machine), not a drive that was late; the longest [ms].
   uint64_t drive_host_stalls = 0;
   double drive_host_stall_max_ms = 0;
+  // The same for the tracker link's thread: its sleep, a wait for bytes, or its work between
+  // polls that ran over 10 ms longer than it should have (docs/DEVICES.md, Timing).
+  uint64_t tracker_host_stalls = 0;
+  double tracker_host_stall_max_ms = 0;
+  // Both link threads run under SCHED_FIFO (docs/DEVICES.md, Decisions: Threads).
+  bool realtime = false;
 };
 
 class PrototypePlant : public Plant {
@@ -116,7 +123,7 @@ class PrototypePlant : public Plant {
   std::unique_ptr<DriveLink> drives_;
   bool started_ = false;
 
-  mutable std::mutex mu_;
+  mutable PiMutex mu_;  // priority inheritance: shared with normal threads (realtime.h)
   bool held_ = false;
   PlantStatus hold_status_;
   std::vector<PlantEvent> events_;

@@ -4,6 +4,8 @@
 // bursts of work.
 #pragma once
 
+#include <pthread.h>
+
 #include <string>
 
 namespace tendril::devices {
@@ -11,6 +13,28 @@ namespace tendril::devices {
 // SCHED_FIFO at `priority` (1..99) for the calling thread; false (and no change) when the
 // process may not (no CAP_SYS_NICE, or a restrictive RLIMIT_RTPRIO).
 bool RaiseThreadPriority(int priority);
+
+// The device link threads' SCHED_FIFO priority: above the planner worker's (10, `tendril gui
+// --realtime-priority`), so a planner cycle never delays the reading of a reply
+// (docs/DEVICES.md, Decisions: Threads).
+inline constexpr int kLinkThreadPriority = 20;
+// The planner's SCHED_FIFO priority on a device plant (`tendril run`'s loop, the GUI's worker by
+// default): below the links', above every normal thread, so that a loaded machine does not
+// starve the commands (the drive link ramps to zero after 100 ms without one).
+inline constexpr int kPlannerThreadPriority = 10;
+
+struct LinkThreadSetup {
+  bool scheduled = false;      // SCHED_FIFO at kLinkThreadPriority granted
+  bool memory_locked = false;  // the process's memory is locked (LockProcessMemory)
+};
+// For a thread that talks to a device (drive and tracker links): 1 us timer slack, SCHED_FIFO
+// at kLinkThreadPriority and the process's memory locked, each when permitted.
+LinkThreadSetup PrepareLinkThread();
+
+// SCHED_OTHER for the calling thread: for threads that stand in for a device (the emulators),
+// which must not borrow the host's priority, also when the thread that created them had a
+// real-time policy (a new thread inherits it).
+void UseNormalScheduling();
 
 // Wakes the calling thread within about 1 us of its sleep deadlines instead of the default
 // 50 us timer slack (Linux; elsewhere nothing).
@@ -23,5 +47,25 @@ void TightenTimerSlack();
 // terabytes). False with *why otherwise. Process-wide; the first call decides and later calls
 // return its result.
 bool LockProcessMemory(std::string* why);
+
+// A mutex with priority inheritance (PTHREAD_PRIO_INHERIT), for state a link thread shares with
+// normal-priority threads (the planner's Read and Command, the UI's stats): a holder that is
+// preempted inside its few microseconds is raised to the waiting link thread's priority instead
+// of keeping it off its line for as long as a loaded machine takes to run the holder again (up
+// to 100 ms seen on 2 cores at load 8; docs/DEVICES.md, Timing). BasicLockable, for
+// std::lock_guard.
+class PiMutex {
+ public:
+  PiMutex();
+  ~PiMutex();
+  PiMutex(const PiMutex&) = delete;
+  PiMutex& operator=(const PiMutex&) = delete;
+  void lock() { pthread_mutex_lock(&m_); }
+  void unlock() { pthread_mutex_unlock(&m_); }
+  bool try_lock() { return pthread_mutex_trylock(&m_) == 0; }
+
+ private:
+  pthread_mutex_t m_;
+};
 
 }  // namespace tendril::devices
