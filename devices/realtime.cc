@@ -87,7 +87,8 @@ LinkThreadSetup PrepareLinkThread() {
   return setup;
 }
 
-void UseNormalScheduling() {
+void UseDeviceScheduling() {
+  if (RaiseThreadPriority(kEmulatedDevicePriority)) return;
   sched_param p{};
   p.sched_priority = 0;
   pthread_setschedparam(pthread_self(), SCHED_OTHER, &p);

@@ -31,10 +31,16 @@ struct LinkThreadSetup {
 // at kLinkThreadPriority and the process's memory locked, each when permitted.
 LinkThreadSetup PrepareLinkThread();
 
-// SCHED_OTHER for the calling thread: for threads that stand in for a device (the emulators),
-// which must not borrow the host's priority, also when the thread that created them had a
-// real-time policy (a new thread inherits it).
-void UseNormalScheduling();
+// The emulators' SCHED_FIFO priority: a real device answers on its own hardware whatever the
+// host's load, so a thread that stands in for one runs above every normal thread (a build on the
+// same cores must not make the "device" late), yet below the planner and the links, whose CPU it
+// must never take (docs/DEVICES.md, Decisions: Threads).
+inline constexpr int kEmulatedDevicePriority = 1;
+
+// For threads that stand in for a device (the emulators): SCHED_FIFO at kEmulatedDevicePriority
+// when permitted, SCHED_OTHER otherwise, also when the thread that created them had a higher
+// real-time priority (a new thread inherits it).
+void UseDeviceScheduling();
 
 // Wakes the calling thread within about 1 us of its sleep deadlines instead of the default
 // 50 us timer slack (Linux; elsewhere nothing).

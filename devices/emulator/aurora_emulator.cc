@@ -110,10 +110,11 @@ void AuroraEmulator::Stop() {
 }
 
 void AuroraEmulator::Run() {
-  // A device answers on its own hardware: the emulator does not borrow the host's real-time
-  // priority (also not one inherited from a thread that created it), so what the links measure
-  // is the host's own scheduling (docs/DEVICES.md, Decisions: Threads).
-  devices::UseNormalScheduling();
+  // A device answers on its own hardware whatever the host's load: the emulator runs above
+  // normal threads but below the planner and the links, never at a real-time priority inherited
+  // from the thread that created it, so what the links measure is the host's own scheduling
+  // (docs/DEVICES.md, Decisions: Threads).
+  devices::UseDeviceScheduling();
   uint8_t buf[512];
   bool was_unplugged = false;
   while (running_) {

@@ -78,10 +78,11 @@ void Epos4Emulator::SendDueReplies(double now) {
 }
 
 void Epos4Emulator::Run() {
-  // A device answers on its own hardware: the emulator does not borrow the host's real-time
-  // priority (also not one inherited from a thread that created it), so what the links measure
-  // is the host's own scheduling (docs/DEVICES.md, Decisions: Threads).
-  devices::UseNormalScheduling();
+  // A device answers on its own hardware whatever the host's load: the emulator runs above
+  // normal threads but below the planner and the links, never at a real-time priority inherited
+  // from the thread that created it, so what the links measure is the host's own scheduling
+  // (docs/DEVICES.md, Decisions: Threads).
+  devices::UseDeviceScheduling();
   uint8_t buf[512];
   while (running_) {
     // Wait for requests, but not past the time the next reply is due.
