@@ -18,6 +18,7 @@
 #include "app/worker/snapshot_pool.h"
 #include "app/worker/worker_plant.h"
 #include "app/worker/worker_types.h"
+#include "core/geometry/geometry_scene.h"
 #include "core/model/kinematics.h"
 #include "core/record/recording.h"
 
@@ -83,6 +84,7 @@ class PlannerWorker {
   void FillSnapshot(uint64_t seq, Snapshot* s);
   void FillState(Snapshot* s);              // time, command echo, q, tip, target
   void FillWorld(Snapshot* s);              // obstacles now and the body's clearance to each
+  void FillSceneClearance(Snapshot* s);     // FillWorld: the exact clearance of non-spheres
   void FillDiagnostics(Snapshot* s) const;  // strains, planner outputs, run metrics
   void FillPlant(Snapshot* s) const;        // plant name, devices and link statistics
   void FillStatus(Snapshot* s) const;       // hold, pause, speed, events, timing
@@ -130,7 +132,10 @@ class PlannerWorker {
   mutable std::mutex snapshot_mutex_;
   std::shared_ptr<const Snapshot> latest_;
 
-  KinematicsWorkspace snapshot_kin_;  // the snapshot's kinematics pass
+  KinematicsWorkspace snapshot_kin_;     // the snapshot's kinematics pass
+  GeometryScratch snapshot_geometry_;    // the snapshot's exact clearances (FillSceneClearance)
+  std::vector<double> scene_clearance_;  // per scene obstacle, last computed [m]
+  uint64_t scene_clearance_next_ = 0;    // the next one in turn
   RecordingWriter recorder_;
   LinkRecorder link_recorder_;  // device plants: their link counts into the recording
   WorkerPlant plant_;           // worker thread only (opened in Start, closed in Stop)

@@ -125,17 +125,26 @@ void World::Advance(double t, const Vec3* measured, int num_measured) {
     if (static_cast<int>(b) < num_measured) spheres_.back().center = measured[b];
   }
   // The scene: the moving obstacles every cycle, all of them after an edit.
+  PlaceSceneObstacles(t, /*moving=*/true);
+  target_ = target_motion_.At(t);
+}
+
+void World::PlaceScene(double t) {
+  if (!scene_placed_) PlaceSceneObstacles(t, /*moving=*/false);
+}
+
+void World::PlaceSceneObstacles(double t, bool moving) {
   bool changed = false;
-  for (size_t i = 0; i < n && scene_count_ > 0; ++i) {
+  for (size_t i = 0; i < obstacles_.size() && scene_count_ > 0; ++i) {
     const int id = scene_id_[i];
     if (id < 0) continue;
-    if (scene_placed_ && obstacles_[i].motion() != ObstacleMotion::kConstantVelocity) continue;
+    const bool moves = moving && obstacles_[i].motion() == ObstacleMotion::kConstantVelocity;
+    if (scene_placed_ && !moves) continue;
     PlaceInScene(static_cast<int>(i), id, t);
     changed = true;
   }
   if (changed) scene_->Commit();
   scene_placed_ = true;
-  target_ = target_motion_.At(t);
 }
 
 void World::Move(int i, const Vec3& position, double now) {
@@ -161,6 +170,7 @@ void World::SetDragged(int i, bool dragged, double now) {
 }
 
 void World::SetRadius(int i, double radius) {
+  if (obstacles_[i].radius == radius) return;  // every edit sets it: no rebuild for nothing
   obstacles_[i].radius = radius;
   // A point set's radius is fixed at its construction: rebuilt (an edit, outside the cycle).
   if (obstacles_[i].kind == ObstacleKind::kPointSet) BuildScene();

@@ -11,8 +11,11 @@
 
 #include "app/worker/planner_worker.h"
 #include "core/alloc/alloc_counter.h"
+#include "core/geometry/arc.h"
 #include "core/guide/reach_task.h"
 #include "core/loop/reach_run.h"
+#include "core/loop/run_metrics.h"
+#include "core/world/world.h"
 
 namespace tendril::app {
 namespace {
@@ -184,6 +187,65 @@ TEST(PlannerWorkerTest, DeletingAnObstacleInAMixedSceneRemovesThatOne) {
     EXPECT_EQ(after->obstacles[i].radius, obs[i].radius) << i;
   }
   ExpectConsistent(*after);
+}
+
+// The body's exact distance to every scene obstacle of `obstacles` at time t, by a scene of
+// its own: what the snapshot's clearance must say.
+std::vector<double> ExactClearances(const Snapshot& s) {
+  const RobotModel& robot = s.scenario->robot;
+  KinematicsWorkspace kin;
+  UpdateKinematics(robot, s.q, &kin);
+  const std::unique_ptr<GeometryScene> scene = SceneOfObstacles(s.obstacles, s.time_s);
+  std::vector<double> out;
+  GeometryScratch scratch;
+  for (int id = 0; scene && id < scene->size(); ++id) {
+    double best = 1e9;
+    for (int seg = 0; seg < robot.num_segments(); ++seg) {
+      GeometryHit hit;
+      const Arc arc = SegmentArc(kin, seg, robot.segments[seg].body_radius);
+      if (scene->ArcObstacleDistance(arc, id, 1e9, &scratch, &hit, /*broad_phase=*/false)) {
+        best = std::min(best, hit.distance);
+      }
+    }
+    out.push_back(best);
+  }
+  return out;
+}
+
+// The arm stands inside tube-reach's tube: its clearance is the distance to the tube's wall
+// (positive), not to the ball around the tube (the arm is inside that: negative). A tube moved
+// while paused is measured where it now is.
+TEST(PlannerWorkerTest, ClearanceToAMeshIsItsExactDistance) {
+  WorkerOptions opt;
+  opt.paused = true;
+  PlannerWorker worker(LoadScenario("tube-reach"), opt);
+  std::string error;
+  ASSERT_TRUE(worker.Start(&error)) << error;
+  SnapPtr s = WaitFor(worker, [](const Snapshot& s) { return s.seq > 0; });
+  ASSERT_EQ(s->obstacles.size(), 1u);
+  ASSERT_EQ(s->obstacles[0].kind, ObstacleKind::kMesh);
+  KinematicsWorkspace kin;
+  UpdateKinematics(s->scenario->robot, s->q, &kin);
+  const double ball =
+      BodyObstacleDistance(s->scenario->robot, kin, s->obstacles[0].PlanningSphere(s->time_s))
+          .surface;
+  EXPECT_LT(ball, 0);
+  EXPECT_GT(s->obstacle_clearance[0], 0.005);
+  EXPECT_NEAR(s->obstacle_clearance[0], ExactClearances(*s)[0], 1e-9);
+  EXPECT_EQ(s->min_clearance, s->obstacle_clearance[0]);
+
+  std::vector<WorldObstacle> obs = s->obstacles;
+  obs[0].center += Vec3(0.01, 0, 0);  // toward the arm on one side, 1 cm
+  const uint64_t n = worker.Submit([&](WorkerCommand* c) { c->obstacles = obs; });
+  const SnapPtr applied =
+      WaitFor(worker, [&](const Snapshot& x) { return x.applied_command >= n; });
+  // The scene's clearances are refreshed every few snapshots (one obstacle here).
+  const SnapPtr moved =
+      WaitFor(worker, [&](const Snapshot& x) { return x.seq >= applied->seq + 8; });
+  worker.Stop();
+  ASSERT_EQ(moved->cycle, s->cycle);  // still paused
+  EXPECT_LT(moved->obstacle_clearance[0], s->obstacle_clearance[0] - 0.005);
+  EXPECT_NEAR(moved->obstacle_clearance[0], ExactClearances(*moved)[0], 1e-9);
 }
 
 // `sim: {estimate: observer}` works in the GUI's worker as in `tendril run`: the planner plans on
@@ -561,7 +623,14 @@ TEST(PlannerWorkerTest, CyclesAllocateNothingWhileRecordingAndPublishing) {
     worker_allocations.store(ThreadAllocationCount(), std::memory_order_relaxed);
     worker_loops.fetch_add(1, std::memory_order_relaxed);
   };
-  PlannerWorker worker(A1(), o);
+  // With a box beside the arm: the snapshots' exact scene clearance allocates nothing either.
+  Scenario sc = A1();
+  WorldObstacle box;
+  box.kind = ObstacleKind::kBox;
+  box.center = Vec3(0.12, 0.12, 0.15);
+  box.size = Vec3(0.03, 0.03, 0.03);
+  sc.obstacles.push_back(box);
+  PlannerWorker worker(sc, o);
   std::string error;
   ASSERT_TRUE(worker.Start(&error)) << error;
 
