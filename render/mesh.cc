@@ -1,6 +1,9 @@
 #include "render/mesh.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <map>
 
 namespace tendril::render {
 
@@ -144,6 +147,69 @@ MeshData MakeTube(const std::vector<Vec3>& points, double radius, int slices) {
     if (i > 0) Stitch(&m, (i - 1) * (slices + 1), i * (slices + 1), slices);
   }
   return m;
+}
+
+}  // namespace tendril::render
+
+namespace tendril::render {
+
+MeshData MakeCapsule(double length, double radius, int slices, int stacks) {
+  // The sphere's rings from the north pole, the upper half lifted by `length`; the equator twice
+  // (lifted and not), so that the band between them is the cylinder.
+  MeshData m;
+  const int half = std::max(1, stacks / 2);
+  int rows = 0;
+  for (int i = 0; i <= 2 * half; ++i) {
+    for (int lifted = 1; lifted >= 0; --lifted) {
+      if ((i < half && !lifted) || (i > half && lifted)) continue;
+      const float t = kPi * i / (2 * half);
+      const float z = lifted ? static_cast<float>(length) : 0.f;
+      for (int k = 0; k <= slices; ++k) {
+        const float a = 2 * kPi * k / slices;
+        const Eigen::Vector3f n(std::sin(t) * std::cos(a), std::sin(t) * std::sin(a), std::cos(t));
+        m.positions.push_back(static_cast<float>(radius) * n + Eigen::Vector3f(0, 0, z));
+        m.normals.push_back(n);
+      }
+      ++rows;
+    }
+  }
+  for (int r = 0; r + 1 < rows; ++r) {
+    Stitch(&m, (r + 1) * (slices + 1), r * (slices + 1), slices);
+  }
+  return m;
+}
+
+MeshData OffsetMesh(const MeshData& mesh, const Eigen::Vector3f& scale, float offset) {
+  // Positions within a micrometre share one normal: the area-weighted sum of their triangles'.
+  std::map<std::array<long long, 3>, int> weld;
+  std::vector<int> group(mesh.positions.size());
+  std::vector<Eigen::Vector3f> normal;
+  for (size_t i = 0; i < mesh.positions.size(); ++i) {
+    const Eigen::Vector3f p = mesh.positions[i].cwiseProduct(scale);
+    const std::array<long long, 3> key = {std::llround(p.x() * 1e6), std::llround(p.y() * 1e6),
+                                          std::llround(p.z() * 1e6)};
+    const auto [it, added] = weld.emplace(key, static_cast<int>(normal.size()));
+    if (added) normal.push_back(Eigen::Vector3f::Zero());
+    group[i] = it->second;
+  }
+  for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+    const uint32_t i0 = mesh.indices[t], i1 = mesh.indices[t + 1], i2 = mesh.indices[t + 2];
+    const Eigen::Vector3f p0 = mesh.positions[i0].cwiseProduct(scale);
+    Eigen::Vector3f n = (mesh.positions[i1].cwiseProduct(scale) - p0)
+                            .cross(mesh.positions[i2].cwiseProduct(scale) - p0);
+    // Oriented as the file's normals say (outward), whatever the winding.
+    if (n.dot(mesh.normals[i0] + mesh.normals[i1] + mesh.normals[i2]) < 0) n = -n;
+    for (uint32_t i : {i0, i1, i2}) normal[group[i]] += n;
+  }
+  MeshData out;
+  out.indices = mesh.indices;
+  for (size_t i = 0; i < mesh.positions.size(); ++i) {
+    Eigen::Vector3f n = normal[group[i]];
+    n = n.norm() > 0 ? Eigen::Vector3f(n.normalized()) : mesh.normals[i];
+    out.positions.push_back(mesh.positions[i].cwiseProduct(scale) + offset * n);
+    out.normals.push_back(n);
+  }
+  return out;
 }
 
 }  // namespace tendril::render

@@ -27,6 +27,13 @@ MeshData MakeCylinder(int slices);
 MeshData MakeCone(int slices);
 // Axis-aligned box with half extents `half`, centred at the origin.
 MeshData MakeBox(const Eigen::Vector3f& half);
+// Capsule of `radius` around the z axis from z = 0 to z = length (hemispherical ends).
+MeshData MakeCapsule(double length, double radius, int slices, int stacks);
+// `mesh` scaled by `scale` with every vertex pushed `offset` along its normal, the normals being
+// averaged over the triangles that share a position (so that flat-shaded files do not crack
+// open): an approximation of the surface at distance `offset`, for drawing (exact for a
+// sphere, a little inside the true offset at sharp edges and corners).
+MeshData OffsetMesh(const MeshData& mesh, const Eigen::Vector3f& scale, float offset);
 // Tube of `radius` along `points` (at least 2), with rotation-minimising frames.
 MeshData MakeTube(const std::vector<Vec3>& points, double radius, int slices);
 

@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <iostream>
 #include <map>
 #include <vector>
@@ -25,7 +26,12 @@ struct CachedMesh {
   std::unique_ptr<GpuMesh> gpu;  // null when the file could not be loaded
   Vec3f center = Vec3f::Zero();
   float radius = 1;
+  MeshData data;  // kept for the offset surfaces of rho0 bands
 };
+
+using Vec4f = Eigen::Vector4f;
+const Vec4f kNoClip(0, 0, 0, 1);
+constexpr float kCutAwayAlpha = 0.22f;  // the near half of a mesh that encloses the arm
 
 // Model matrix mapping the unit z-axis primitive onto the segment from `origin` along `dir`.
 Mat4f AlongAxis(const Vec3& origin, const Vec3& dir, double radius, double length) {
@@ -88,6 +94,8 @@ struct Renderer::Impl {
   std::vector<std::unique_ptr<GpuMesh>> tubes;  // one per arm segment, reused every frame
   GpuColored lines, slice, overlay;
   std::map<std::string, CachedMesh> mesh_cache;
+  std::map<std::string, std::unique_ptr<GpuMesh>> band_cache;  // by path, scale and offset
+  std::vector<std::unique_ptr<GpuMesh>> capsule_meshes;        // rebuilt every frame
   // Multisampled offscreen buffer; resolved into the caller's framebuffer.
   GLuint msaa_fbo = 0, msaa_color = 0, msaa_depth = 0;
   int msaa_width = 0, msaa_height = 0, samples = 0;
@@ -151,7 +159,125 @@ struct Renderer::Impl {
     cached.radius = std::max(1e-6f, 0.5f * bounds.diagonal().norm());
     cached.gpu = std::make_unique<GpuMesh>();
     cached.gpu->Upload(data);
+    cached.data = std::move(data);
     return cached;
+  }
+
+  // The rho0 band of a file mesh: its surface offset by m.influence_radius (OffsetMesh: the
+  // vertices pushed out along their averaged normals, an approximation for drawing), in the
+  // mesh frame [m]; null when the file did not load.
+  const GpuMesh* BandMesh(const SceneMesh& m) {
+    const CachedMesh& cached = Mesh(m.path);
+    if (!cached.gpu) return nullptr;
+    char key[96];
+    std::snprintf(key, sizeof key, "|%.9g|%.9g|%.9g|%.9g", m.scale.x(), m.scale.y(), m.scale.z(),
+                  m.influence_radius);
+    std::unique_ptr<GpuMesh>& band = band_cache[m.path + key];
+    if (!band) {
+      if (band_cache.size() > 32) {  // rho0 or a scale edited many times: start over
+        band_cache.clear();
+        return BandMesh(m);
+      }
+      band = std::make_unique<GpuMesh>();
+      band->Upload(
+          OffsetMesh(cached.data, m.scale.cast<float>(), static_cast<float>(m.influence_radius)));
+    }
+    return band.get();
+  }
+
+  void SetClip(const Vec4f& plane) { glUniform4fv(lit.Uniform("u_clip"), 1, plane.data()); }
+
+  // The plane through a mesh's middle facing the camera; `keep_far` keeps the half behind it
+  // (the cut-away mesh's opaque part), else the half in front of it.
+  Vec4f CutPlane(const SceneMesh& m, const Camera& camera, bool keep_far) {
+    const CachedMesh* cached = m.path.empty() ? nullptr : &Mesh(m.path);
+    const Vec3 local = cached && cached->gpu
+                           ? Vec3(cached->center.cast<double>().cwiseProduct(m.scale))
+                           : Vec3::Zero();
+    const Vec3 c = m.pose * local;
+    Vec3 n = (c - camera.Eye()).normalized();
+    if (!keep_far) n = -n;
+    return Vec4f(n.x(), n.y(), n.z(), -n.dot(c));
+  }
+
+  // A mesh obstacle, a base part or a box (the fallback), opaque, as scene.meshes has it.
+  void DrawSceneMesh(const SceneMesh& m, const Color& color) {
+    const CachedMesh* cached = m.path.empty() ? nullptr : &Mesh(m.path);
+    if (cached && cached->gpu) {
+      DrawLit(*cached->gpu, Scaled(m.pose, m.scale), color);
+    } else {
+      DrawLit(box, Scaled(m.pose, m.fallback_box), color);
+    }
+  }
+
+  // The capsule of `radius` around a..b, uploaded into capsule_meshes[slot].
+  void DrawCapsule(size_t slot, const Vec3& a, const Vec3& b, double radius, const Color& color) {
+    if (capsule_meshes.size() <= slot) capsule_meshes.resize(slot + 1);
+    if (!capsule_meshes[slot]) capsule_meshes[slot] = std::make_unique<GpuMesh>();
+    const double length = (b - a).norm();
+    capsule_meshes[slot]->Upload(MakeCapsule(length, radius, 32, 16), GL_STREAM_DRAW);
+    Eigen::Affine3d t = Eigen::Affine3d::Identity();
+    t.translate(a);
+    if (length > 1e-12) t.rotate(Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), b - a));
+    DrawLit(*capsule_meshes[slot], t.matrix().cast<float>(), color);
+  }
+
+  // The rho0 bands of the kinds that are not spheres (meshes, boxes, capsules; point sets are
+  // spheres with shell_union) and the translucent near halves of cut-away meshes, front faces
+  // only. Inside DrawTranslucent: blending on, depth writes off.
+  void DrawKindBands(const Scene& scene, const Camera& camera) {
+    lit.Use();
+    glEnable(GL_CULL_FACE);
+    for (const SceneMesh& m : scene.meshes) {
+      if (!(m.influence_radius > 0)) continue;
+      // Only the far half of an enclosing mesh's band: the near one would veil the arm.
+      SetClip(m.cut_away ? CutPlane(m, camera, true) : kNoClip);
+      const GpuMesh* band = m.path.empty() ? nullptr : BandMesh(m);
+      if (band) {
+        DrawLit(*band, Scaled(m.pose, Vec3::Ones()), m.shell_color);
+      } else {  // a box: the box grown by rho0 (its rounded edges drawn square)
+        DrawLit(box, Scaled(m.pose, m.fallback_box + Vec3::Constant(2 * m.influence_radius)),
+                m.shell_color);
+      }
+    }
+    for (const SceneMesh& m : scene.meshes) {
+      if (!m.cut_away) continue;
+      SetClip(CutPlane(m, camera, false));
+      Color c = m.color;
+      c[3] = kCutAwayAlpha;
+      DrawSceneMesh(m, c);
+    }
+    SetClip(kNoClip);
+    size_t slot = scene.capsules.size();  // after the opaque pass' slots
+    for (const SceneCapsule& cap : scene.capsules) {
+      if (cap.influence_radius > 0) {
+        DrawCapsule(slot++, cap.a, cap.b, cap.radius + cap.influence_radius, cap.shell_color);
+      }
+    }
+    glDisable(GL_CULL_FACE);
+  }
+
+  // The shells of a point set's balls as the one surface of their union: nearest first with
+  // depth writes, so that each pixel gets the front-most shell only (one translucent layer).
+  // Last in the translucent pass, as it writes depth.
+  void DrawUnionShells(const Scene& scene, const Camera& camera) {
+    std::vector<const SceneObstacle*> shells;
+    for (const SceneObstacle& ob : scene.obstacles) {
+      if (ob.shell_union && ob.influence_radius > 0) shells.push_back(&ob);
+    }
+    if (shells.empty()) return;
+    const Vec3 eye = camera.Eye();
+    std::sort(shells.begin(), shells.end(), [&](const SceneObstacle* a, const SceneObstacle* b) {
+      return (a->center - eye).squaredNorm() < (b->center - eye).squaredNorm();
+    });
+    lit.Use();
+    glEnable(GL_CULL_FACE);
+    glDepthMask(GL_TRUE);
+    for (const SceneObstacle* ob : shells) {
+      DrawLit(sphere, SphereAt(ob->center, ob->radius + ob->influence_radius), ob->shell_color);
+    }
+    glDepthMask(GL_FALSE);
+    glDisable(GL_CULL_FACE);
   }
 
   void DrawLit(const GpuMesh& mesh, const Mat4f& model, const Color& color) {
@@ -180,6 +306,7 @@ struct Renderer::Impl {
     glUniform3fv(lit.Uniform("u_eye"), 1, eye.data());
     const Vec3f key = Vec3f(0.4f, -0.3f, 1.0f).normalized();
     glUniform3fv(lit.Uniform("u_key_direction"), 1, key.data());
+    SetClip(kNoClip);
 
     // World axes at the origin: x red, y green, z blue.
     if (scene.show_axes) {
@@ -191,14 +318,16 @@ struct Renderer::Impl {
     }
     // Base assembly, environment and obstacle meshes; a box where a mesh is missing (or none
     // is named: a box obstacle).
+    // A mesh that encloses the arm: here only its half behind its middle (DrawKindBands adds
+    // the near half translucent).
     for (const SceneMesh& m : scene.meshes) {
-      const CachedMesh* cached = m.path.empty() ? nullptr : &Mesh(m.path);
-      if (cached && cached->gpu) {
-        Eigen::Affine3d t(m.pose.matrix());
-        DrawLit(*cached->gpu, t.matrix().cast<float>(), m.color);
-      } else {
-        DrawLit(box, Scaled(m.pose, m.fallback_box), m.color);
-      }
+      if (m.cut_away) SetClip(CutPlane(m, camera, true));
+      DrawSceneMesh(m, m.color);
+      if (m.cut_away) SetClip(kNoClip);
+    }
+    for (size_t i = 0; i < scene.capsules.size(); ++i) {
+      const SceneCapsule& cap = scene.capsules[i];
+      DrawCapsule(i, cap.a, cap.b, cap.radius, cap.color);
     }
     // Arm: a tube per segment, a rounded tip, rings at the segment ends.
     if (tubes.size() < scene.segments.size()) tubes.resize(scene.segments.size());
@@ -296,7 +425,7 @@ struct Renderer::Impl {
     }
     std::vector<const SceneObstacle*> shells;
     for (const SceneObstacle& ob : scene.obstacles) {
-      if (ob.influence_radius > 0) shells.push_back(&ob);
+      if (ob.influence_radius > 0 && !ob.shell_union) shells.push_back(&ob);
     }
     const Vec3 eye = camera.Eye();
     std::sort(shells.begin(), shells.end(), [&](const SceneObstacle* a, const SceneObstacle* b) {
@@ -308,6 +437,8 @@ struct Renderer::Impl {
       DrawLit(sphere, SphereAt(ob->center, ob->radius + ob->influence_radius), ob->shell_color);
     }
     glDisable(GL_CULL_FACE);
+    DrawKindBands(scene, camera);
+    DrawUnionShells(scene, camera);
     glDepthMask(GL_TRUE);
     glDisable(GL_BLEND);
   }

@@ -47,6 +47,19 @@ struct SceneObstacle {
   Color color{0.75f, 0.12f, 0.12f, 1.0f};
   Color shell_color{0.9f, 0.4f, 0.3f, 0.18f};
   int owner = -1;  // the caller's id of what this draws (the app: its world obstacle), -1 none
+  // One of a set of balls (a point set's points): their shells are drawn as the one surface of
+  // their union (one translucent layer), not as overlapping shells.
+  bool shell_union = false;
+};
+
+// A capsule obstacle: the segment from a to b swept by a ball of `radius`.
+struct SceneCapsule {
+  Vec3 a = Vec3::Zero(), b = Vec3::Zero();  // [m, world]
+  double radius = 0.01;                     // [m]
+  double influence_radius = 0;  // rho0: translucent capsule of radius + rho0; 0 hides it [m]
+  Color color{0.75f, 0.12f, 0.12f, 1.0f};
+  Color shell_color{0.9f, 0.4f, 0.3f, 0.18f};
+  int owner = -1;  // as SceneObstacle::owner
 };
 
 // A mesh from assets/ placed in the world (base plate, motor housing, environment).
@@ -57,6 +70,12 @@ struct SceneMesh {
   // Drawn when the mesh is missing or corrupt: a box of this size centred at pose [m].
   Vec3 fallback_box{0.1, 0.1, 0.02};
   int owner = -1;  // the caller's id of what this draws (the app: its world obstacle), -1 none
+  Vec3 scale = Vec3::Ones();    // the file's units to metres, per axis (not the fallback box)
+  double influence_radius = 0;  // rho0: translucent surface offset by it; 0 hides it [m]
+  Color shell_color{0.9f, 0.4f, 0.3f, 0.18f};
+  // It encloses the arm (a tube around it): the half nearer the camera is drawn translucent
+  // (cut away), so that the arm inside stays visible.
+  bool cut_away = false;
 };
 
 // A backbone point that feels the obstacles, and its repulsive velocity (drawn as an arrow).
@@ -92,6 +111,7 @@ struct Scene {
   std::vector<SceneRing> rings;
   std::vector<ScenePolyline> tendons;  // optional tendon paths
   std::vector<SceneObstacle> obstacles;
+  std::vector<SceneCapsule> capsules;
   bool has_target = false;
   Vec3 target = Vec3::Zero();
   double target_radius = 0.006;

@@ -26,8 +26,10 @@ in vec3 v_normal;
 uniform vec4 u_color;
 uniform vec3 u_eye;
 uniform vec3 u_key_direction;  // toward the key light, unit
+uniform vec4 u_clip;  // cut away where dot(u_clip, (world, 1)) < 0; (0, 0, 0, 1) keeps all
 out vec4 frag_color;
 void main() {
+  if (dot(u_clip, vec4(v_world, 1.0)) < 0.0) discard;
   vec3 n = normalize(v_normal);
   vec3 v = normalize(u_eye - v_world);
   if (dot(n, v) < 0.0) n = -n;  // two-sided (shells, open meshes)

@@ -367,6 +367,8 @@ void GuiApp::WriteRecord(const Snapshot& s, const ViewProjection& vp) {
   rec.swap_ms_mean = swap_.mean_ms();
   rec.gl = window_->Description();
   rec.screenshots = screenshots_;
+  rec.widgets = panels_.widgets();
+  rec.panel_error = panels_.add_error();
   std::string error;
   if (!WriteSessionRecord(options_.dump_state, rec, &error)) {
     std::cerr << "tendril gui: " << error << "\n";
@@ -396,6 +398,7 @@ void GuiApp::Frame() {
 
   PanelActions actions;
   panels_.DrawRunBar(s, &actions);
+  world_.eye = view_.camera().Eye();  // new obstacles go in front of the arm, toward it
   panels_.DrawControls(s, &world_, &interaction_, &vis_, &actions);
   DrawMetricsWindow(s, frames_, plots_);
   Apply(actions, s);

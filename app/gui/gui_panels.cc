@@ -36,6 +36,11 @@ bool DragVec3(const char* label, Vec3* v, double speed, const char* tip) {
 
 GuiPanels::GuiPanels() { scenarios_ = ListScenarios(); }
 
+void GuiPanels::Remember(const char* name) {
+  const ImVec2 lo = ImGui::GetItemRectMin(), hi = ImGui::GetItemRectMax();
+  widgets_[name] = {lo.x, lo.y, hi.x, hi.y};
+}
+
 void GuiPanels::DrawRunBar(const Snapshot& s, PanelActions* out) {
   const ImGuiViewport* vp = ImGui::GetMainViewport();
   ImGui::SetNextWindowPos(ImVec2(vp->Pos.x + 8, vp->Pos.y + 6), ImGuiCond_Always);
@@ -99,7 +104,9 @@ void GuiPanels::DrawControls(const Snapshot& s, WorldEdit* world, Interaction* i
   ImGui::SetNextWindowSize(ImVec2(330, 720), ImGuiCond_FirstUseEver);
   ImGui::Begin("Controls");
   if (ImGui::CollapsingHeader("Scenario", ImGuiTreeNodeFlags_DefaultOpen)) DrawScenario(s, out);
-  if (ImGui::CollapsingHeader("Planner", ImGuiTreeNodeFlags_DefaultOpen)) DrawPlanner(s, out);
+  const bool planner_open = ImGui::CollapsingHeader("Planner", ImGuiTreeNodeFlags_DefaultOpen);
+  Remember("planner-header");
+  if (planner_open) DrawPlanner(s, out);
   if (ImGui::CollapsingHeader("World", ImGuiTreeNodeFlags_DefaultOpen)) {
     DrawWorld(s, world, interaction, out);
   }
@@ -334,22 +341,76 @@ void GuiPanels::DrawWorld(const Snapshot& s, WorldEdit* world, Interaction* inte
   }
 
   ImGui::Separator();
+  DrawObstacles(s, world, interaction, out);
+  DrawAddObstacle(s, world, interaction, out);
+  ImGui::TextDisabled(
+      "Click to select, drag to move (Shift: depth),\n"
+      "handles: along x/y/z, arrows/PgUp/PgDn: nudge");
+}
+
+namespace {
+
+const char* const kKindLabels[] = {"sphere", "capsule", "box", "mesh", "point set"};
+
+// The fields of the selected obstacle that its kind has; true if one changed.
+bool DrawObstacleFields(WorldObstacle* o) {
+  bool edited =
+      DragVec3("centre", &o->center, 0.001,
+               o->kind == ObstacleKind::kSphere ? "Obstacle centre now [m]"
+                                                : "Origin of the obstacle's frame now [m]");
+  switch (o->kind) {
+    case ObstacleKind::kSphere:
+      edited |=
+          DragDouble("radius", &o->radius, 0.0005, 0.001, 0.2, "%.4f", "Radius of the sphere [m]");
+      break;
+    case ObstacleKind::kCapsule:
+      edited |= DragDouble("radius", &o->radius, 0.0005, 0.001, 0.2, "%.4f",
+                           "Radius around the capsule's axis [m]");
+      break;
+    case ObstacleKind::kBox: {
+      Vec3 size = o->size;
+      if (DragVec3("size", &size, 0.001, "Edge lengths of the box in its frame [m]") &&
+          size.minCoeff() >= 0) {
+        o->size = size;
+        edited = true;
+      }
+      break;
+    }
+    case ObstacleKind::kMesh:
+      ImGui::TextWrapped("%s  (scale %.4g, %d triangles)", o->mesh.c_str(), o->scale,
+                         o->shape ? o->shape->num_triangles() : 0);
+      break;
+    case ObstacleKind::kPointSet:
+      ImGui::Text("%d points", o->points ? static_cast<int>(o->points->size()) : 0);
+      edited |= DragDouble("point radius", &o->radius, 0.0005, 0.0, 0.05, "%.4f",
+                           "Radius of every point of the set [m]");
+      break;
+  }
+  edited |= DragVec3("velocity", &o->velocity, 0.0005, "Constant velocity [m/s]");
+  return edited;
+}
+
+}  // namespace
+
+void GuiPanels::DrawObstacles(const Snapshot& s, WorldEdit* world, Interaction* interaction,
+                              PanelActions* out) {
   const PickId sel = interaction->selected();
   for (int i = 0; i < static_cast<int>(world->obstacles.size()); ++i) {
     WorldObstacle& o = world->obstacles[i];
     ImGui::PushID(i);
-    char label[64];
+    char label[80];
     const double clearance =
         i < static_cast<int>(s.obstacle_clearance.size()) ? s.obstacle_clearance[i] : std::nan("");
-    std::snprintf(label, sizeof label, "obstacle %d  (%.1f mm)", i + 1, clearance * 1e3);
+    std::snprintf(label, sizeof label, "obstacle %d %s  (%.1f mm)", i + 1,
+                  kKindLabels[static_cast<int>(o.kind)], clearance * 1e3);
     const bool is_sel = sel.kind == PickKind::kObstacle && sel.index == i;
     if (ImGui::Selectable(label, is_sel)) interaction->Select({PickKind::kObstacle, i});
+    Tip("Body surface to obstacle surface now (exact for every kind)");
     if (is_sel) {
-      out->world_edited |= DragVec3("centre", &o.center, 0.001, "Obstacle centre now [m]");
-      out->world_edited |= DragDouble("radius", &o.radius, 0.0005, 0.001, 0.2, "%.4f",
-                                      "Radius of the obstacle's planning sphere [m]");
-      out->world_edited |= DragVec3("velocity", &o.velocity, 0.0005, "Constant velocity [m/s]");
-      if (ImGui::Button("Delete (Del)")) {
+      out->world_edited |= DrawObstacleFields(&o);
+      const bool del = ImGui::Button("Delete (Del)");
+      Remember("delete-obstacle");
+      if (del) {
         world->obstacles.erase(world->obstacles.begin() + i);
         interaction->Validate(*world);
         out->world_edited = true;
@@ -359,18 +420,57 @@ void GuiPanels::DrawWorld(const Snapshot& s, WorldEdit* world, Interaction* inte
     }
     ImGui::PopID();
   }
-  if (ImGui::Button("Add obstacle")) {
-    WorldObstacle o;
-    o.center = world->target_now + Vec3(0.0, 0.06, 0.0);
-    o.radius = 0.01;
-    world->obstacles.push_back(o);
-    interaction->Select({PickKind::kObstacle, static_cast<int>(world->obstacles.size()) - 1});
-    out->world_edited = true;
+}
+
+void GuiPanels::DrawAddObstacle(const Snapshot& s, WorldEdit* world, Interaction* interaction,
+                                PanelActions* out) {
+  // One button per kind; the sizes and the file of the next one under them.
+  NewObstacleSpec& spec = new_obstacle_;
+  const char* names[] = {"add-sphere", "add-capsule", "add-box", "add-mesh", "add-points"};
+  const char* buttons[] = {"+sphere", "+capsule", "+box", "+mesh", "+points"};
+  ImGui::TextUnformatted("Add");
+  std::optional<ObstacleKind> add;
+  for (int k = 0; k < 5; ++k) {
+    ImGui::SameLine();
+    if (ImGui::SmallButton(buttons[k])) add = static_cast<ObstacleKind>(k);
+    Remember(names[k]);
+    Tip("A new obstacle of this kind in front of the arm, clear of it by rho0 + 1 cm, of the\n"
+        "size (and file) below; drag it where you want it");
   }
-  Tip("A new 10 mm obstacle 6 cm beside the target; drag it where you want it");
-  ImGui::TextDisabled(
-      "Click to select, drag to move (Shift: depth),\n"
-      "handles: along x/y/z, arrows/PgUp/PgDn: nudge");
+  if (add) {
+    spec.kind = *add;
+    spec.file = new_obstacle_file_;
+    std::optional<WorldObstacle> o = MakeNewObstacle(spec, &add_error_);
+    if (o) {
+      add_error_.clear();
+      PlaceInFrontOfArm(s, world->eye, s.params.rho0 + 0.01, &*o);
+      world->obstacles.push_back(std::move(*o));
+      interaction->Select({PickKind::kObstacle, static_cast<int>(world->obstacles.size()) - 1});
+      out->world_edited = true;
+    }
+  }
+  if (!add_error_.empty()) {
+    ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1, 0.4f, 0.35f, 1));
+    ImGui::TextWrapped("%s", add_error_.c_str());
+    ImGui::PopStyleColor();
+  }
+  if (ImGui::TreeNode("new obstacle: size and file")) {
+    DragDouble("radius##new", &spec.radius, 0.0005, 0.0005, 0.2, "%.4f",
+               "Sphere and capsule radius [m]");
+    DragDouble("point radius##new", &spec.point_radius, 0.0005, 0.0, 0.05, "%.4f",
+               "A point set's every point [m]");
+    DragDouble("length##new", &spec.length, 0.001, 0.001, 0.5, "%.4f",
+               "Capsule: between the centres of its ends, vertical [m]");
+    DragVec3("box size##new", &spec.size, 0.001, "Box: edge lengths [m]");
+    ImGui::SetNextItemWidth(200);
+    ImGui::InputTextWithHint("file##new", "mesh.obj or cloud.xyz", new_obstacle_file_,
+                             sizeof new_obstacle_file_);
+    Tip("Mesh (any format assimp reads) or point file (.xyz, ASCII .ply): a path relative to\n"
+        "the working directory or to assets/");
+    DragDouble("mesh scale##new", &spec.scale, 0.001, 1e-4, 1e3, "%.4g",
+               "The mesh file's units to metres");
+    ImGui::TreePop();
+  }
 }
 
 void DrawViewPanel(VisToggles* vis, PanelActions* out) {
@@ -382,7 +482,7 @@ void DrawViewPanel(VisToggles* vis, PanelActions* out) {
   ImGui::Checkbox("slice arrows", &vis->slice_arrows);
   ImGui::SameLine();
   ImGui::Checkbox("shells", &vis->shells);
-  Tip("Translucent shells at radius + rho0: the obstacles' influence");
+  Tip("Translucent bands at rho0 from every obstacle's surface: its influence");
   ImGui::Checkbox("PSPs", &vis->psps);
   ImGui::SameLine();
   ImGui::Checkbox("tendons", &vis->tendons);

@@ -4,6 +4,8 @@
 // PanelActions; they never talk to the worker or the window.
 #pragma once
 
+#include <array>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -61,11 +63,20 @@ class GuiPanels {
                     PanelActions* out);
   // A status line (last save / screenshot / error) shown in the run bar.
   void SetStatus(const std::string& status) { status_ = status; }
+  // Named widgets' window-pixel rectangles as last drawn (for --dump-state), and the obstacle
+  // form's last error ("" when the last Add worked).
+  const std::map<std::string, std::array<float, 4>>& widgets() const { return widgets_; }
+  const std::string& add_error() const { return add_error_; }
 
  private:
   void DrawScenario(const Snapshot& s, PanelActions* out);
   void DrawPlanner(const Snapshot& s, PanelActions* out);
   void DrawWorld(const Snapshot& s, WorldEdit* world, Interaction* interaction, PanelActions* out);
+  // The obstacle list with the selection's fields, and the form that adds one of any kind.
+  void DrawObstacles(const Snapshot& s, WorldEdit* world, Interaction* interaction,
+                     PanelActions* out);
+  void DrawAddObstacle(const Snapshot& s, WorldEdit* world, Interaction* interaction,
+                       PanelActions* out);
   void DrawPlant(const Snapshot& s, PanelActions* out);
   void DrawLink(const Snapshot& s);
   void DrawHoldReason(const Snapshot& s);
@@ -81,6 +92,12 @@ class GuiPanels {
   uint64_t params_seen_snapshot_ = 0;
   int params_idle_frames_ = 1000;
   float speed_ = 1.0f;
+  NewObstacleSpec new_obstacle_;
+  char new_obstacle_file_[256] = "";
+  std::string add_error_;  // why the last Add failed, shown under the form
+  std::map<std::string, std::array<float, 4>> widgets_;
+  // Remembers the last ImGui item's rectangle as widgets_[name].
+  void Remember(const char* name);
   std::string status_;
 };
 

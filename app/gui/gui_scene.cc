@@ -46,6 +46,8 @@ void ApplyToggles(const VisToggles& vis, render::Scene* scene) {
   scene->show_axes = vis.axes;
   if (!vis.shells) {
     for (render::SceneObstacle& o : scene->obstacles) o.influence_radius = 0;
+    for (render::SceneMesh& m : scene->meshes) m.influence_radius = 0;
+    for (render::SceneCapsule& c : scene->capsules) c.influence_radius = 0;
   }
 }
 
@@ -81,6 +83,7 @@ render::Scene BuildGuiScene(const Snapshot& s, const WorldEdit& world, const Vis
   };
   for (render::SceneObstacle& o : scene.obstacles) highlight(o.owner, &o.color);
   for (render::SceneMesh& m : scene.meshes) highlight(m.owner, &m.color);
+  for (render::SceneCapsule& c : scene.capsules) highlight(c.owner, &c.color);
   const PickId target{PickKind::kTarget, 0};
   if (target == sel) {
     scene.target_color = kSelected;

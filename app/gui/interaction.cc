@@ -1,6 +1,14 @@
 #include "app/gui/interaction.h"
 
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <filesystem>
+
+#include "core/world/obstacle_files.h"
+#include "core/world/scenario_obstacles.h"
 #include "core/world/world.h"
+#include "render/mesh_loader.h"
 
 namespace tendril::app {
 namespace {
@@ -10,6 +18,126 @@ DragMode AxisMode(int axis) {
 }
 
 }  // namespace
+
+namespace {
+
+// `name` as given if it exists, else in assets/ if it is there; absolute (a saved scenario then
+// finds it from anywhere).
+std::string ResolveObstacleFile(const std::string& name) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::path p(name);
+  if (!fs::exists(p, ec) && p.is_relative()) p = render::AssetPath(name);
+  return fs::exists(p, ec) ? fs::absolute(p, ec).lexically_normal().string() : name;
+}
+
+bool Positive(double v, const char* what, std::string* error) {
+  if (std::isfinite(v) && v > 0) return true;
+  *error = std::string(what) + " must be > 0";
+  return false;
+}
+
+// The file part of the form: a mesh's triangles or a point set's points, or *error.
+bool LoadObstacleFile(const NewObstacleSpec& spec, WorldObstacle* o, std::string* error) {
+  if (spec.file.empty()) {
+    *error = spec.kind == ObstacleKind::kMesh ? "give a mesh file (OBJ, STL, PLY, ...)"
+                                              : "give a point file (.xyz or ASCII .ply)";
+    return false;
+  }
+  const std::string path = ResolveObstacleFile(spec.file);
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    *error = spec.file + ": no such file";
+    return false;
+  }
+  try {  // the loaders' ConfigError says file:line and what is wrong
+    if (spec.kind == ObstacleKind::kMesh) {
+      o->mesh = path;
+      o->scale = spec.scale;
+      o->shape = LoadTriangleMesh(path, spec.scale);
+    } else {
+      o->points_file = path;
+      o->points =
+          std::make_shared<const std::vector<Vec3>>(LoadPointFile(path, kDefaultPointCapacity));
+      if (o->points->empty()) {
+        *error = spec.file + ": no points";
+        return false;
+      }
+    }
+  } catch (const std::exception& e) {
+    *error = e.what();
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+std::optional<WorldObstacle> MakeNewObstacle(const NewObstacleSpec& spec, std::string* error) {
+  WorldObstacle o;
+  o.kind = spec.kind;
+  switch (spec.kind) {
+    case ObstacleKind::kSphere:
+      if (!Positive(spec.radius, "radius", error)) return std::nullopt;
+      o.radius = spec.radius;
+      break;
+    case ObstacleKind::kCapsule:
+      if (!Positive(spec.radius, "radius", error) || !Positive(spec.length, "length", error)) {
+        return std::nullopt;
+      }
+      o.radius = spec.radius;
+      o.a = Vec3(0, 0, -0.5 * spec.length);
+      o.b = Vec3(0, 0, 0.5 * spec.length);
+      break;
+    case ObstacleKind::kBox:
+      if (!Positive(spec.size.minCoeff(), "every edge", error)) return std::nullopt;
+      o.size = spec.size;
+      break;
+    case ObstacleKind::kMesh:
+      if (!Positive(spec.scale, "scale", error)) return std::nullopt;
+      if (!LoadObstacleFile(spec, &o, error)) return std::nullopt;
+      break;
+    case ObstacleKind::kPointSet:
+      if (!(spec.point_radius >= 0)) {
+        *error = "point radius must be >= 0";
+        return std::nullopt;
+      }
+      o.radius = spec.point_radius;
+      if (!LoadObstacleFile(spec, &o, error)) return std::nullopt;
+      break;
+  }
+  return o;
+}
+
+void PlaceInFrontOfArm(const Snapshot& s, const Vec3& eye, double gap, WorldObstacle* o) {
+  if (!s.scenario) return;
+  const RobotModel& robot = s.scenario->robot;
+  const int per = std::max(1, s.samples_per_segment);
+  const int nseg = robot.num_segments();
+  // Level with the middle of the last segment (where the arm works), toward the camera.
+  const int mid =
+      std::min<int>(static_cast<int>(s.backbone.size()) - 1, (nseg - 1) * per + per / 2);
+  const Vec3 anchor = s.backbone.empty() ? s.tip : s.backbone[std::max(0, mid)];
+  Vec3 dir = eye - anchor;
+  dir.z() = 0;
+  dir = dir.norm() > 1e-9 ? Vec3(dir.normalized()) : Vec3::UnitX();
+  // The ball's centre relative to the obstacle's frame origin.
+  o->time = s.time_s;
+  const Obstacle ball0 = o->PlanningSphere(o->time);
+  const Vec3 offset = ball0.center - o->center;
+  // Out along dir until the ball is `gap` clear of every sampled point of the body.
+  auto clearance = [&](const Vec3& c) {
+    double d = 1e9;
+    for (size_t k = 0; k < s.backbone.size(); ++k) {
+      const int seg = std::min(nseg - 1, static_cast<int>(k) / per);
+      d = std::min(d, (s.backbone[k] - c).norm() - ball0.radius - robot.segments[seg].body_radius);
+    }
+    return d;
+  };
+  double distance = ball0.radius + gap;
+  for (int i = 0; i < 200 && clearance(anchor + distance * dir) < gap; ++i) distance += 0.005;
+  o->center = anchor + distance * dir - offset;
+}
 
 Scenario ScenarioOnScreen(const Snapshot& s, const WorldEdit& edit) {
   // The world on screen at the snapshot's time, written re-referenced so that now becomes t = 0.

@@ -5,6 +5,8 @@
 // worker, the window or GL.
 #pragma once
 
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "app/gui/picking.h"
@@ -29,7 +31,28 @@ struct WorldEdit {
   TargetMotion target;                // mode and path; position is the path's anchor
   Vec3 target_now = Vec3::Zero();     // where the target is drawn [m]
   double target_pick_radius = 0.008;  // [m]
+  Vec3 eye = Vec3(1, -1, 1);          // the camera, where new obstacles are put toward [m]
 };
+
+// The Controls panel's "Add obstacle" form: what kind, and its file and size.
+struct NewObstacleSpec {
+  ObstacleKind kind = ObstacleKind::kSphere;
+  std::string file;                  // kMesh: a mesh file (assimp); kPointSet: .xyz or ASCII .ply
+  double scale = 1;                  // kMesh: the file's units to metres
+  double radius = 0.01;              // kSphere, kCapsule [m]
+  double point_radius = 0.002;       // kPointSet: every point's radius [m]
+  double length = 0.04;              // kCapsule: between the ends' centres, vertical [m]
+  Vec3 size = Vec3::Constant(0.03);  // kBox: edge lengths [m]
+};
+
+// The obstacle the form describes, its file loaded (a path relative to the working directory,
+// else to assets/), at the origin; nullopt with *error ("file:line: what is wrong", or which
+// field is wrong) when the file is missing, empty or unreadable or a size is not positive.
+std::optional<WorldObstacle> MakeNewObstacle(const NewObstacleSpec& spec, std::string* error);
+
+// Puts a new obstacle in front of the arm: level with the middle of its last segment, toward
+// `eye` (the camera; horizontally), with the ball around it `gap` [m] clear of the body of `s`.
+void PlaceInFrontOfArm(const Snapshot& s, const Vec3& eye, double gap, WorldObstacle* o);
 
 // What is on screen as a scenario (for "Save scenario"): the arm as it is in `s`, the target and
 // obstacles where `world` has them now (with their velocities and the target's line), the live

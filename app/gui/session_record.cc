@@ -150,6 +150,14 @@ void WriteEventsAndScreenshots(JsonWriter& w, const SessionRecord& rec) {
   w.Key("screenshots").BeginArray();
   for (const std::string& f : rec.screenshots) w.Value(f);
   w.EndArray();
+  w.Key("widgets").BeginObject();
+  for (const auto& [name, r] : rec.widgets) {
+    w.Key(name).BeginArray();
+    for (float v : r) w.Value(static_cast<double>(v));
+    w.EndArray();
+  }
+  w.EndObject();
+  w.Field("panel_error", rec.panel_error);
 }
 
 // The device links' budget and why the system holds, as the Plant panel shows them

@@ -4,6 +4,8 @@
 // read it; nothing reads it back into the app.
 #pragma once
 
+#include <array>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -28,6 +30,10 @@ struct SessionRecord {
   long long frames = 0;
   std::string gl;  // renderer description
   std::vector<std::string> screenshots;
+  // Panel widgets by name with their window-pixel rectangles (x0, y0, x1, y1), for a test's
+  // clicks (GuiPanels::widgets), and the panel's last error (e.g. a mesh that did not load).
+  std::map<std::string, std::array<float, 4>> widgets;
+  std::string panel_error;
 };
 
 // Writes `record` to `path` (through path.tmp and a rename). False with *error on failure.

@@ -21,44 +21,92 @@ render::SceneObstacle ToSceneObstacle(const WorldObstacle& o, double influence_r
 }
 
 constexpr size_t kMaxDrawnPoints = 1500;  // a larger point set is drawn every k-th point
+constexpr size_t kMaxPointShells = 400;   // and its rho0 band by this many of its balls
 const render::Color kSceneObstacleColor{0.75f, 0.12f, 0.12f, 1.0f};
 
-// The drawing of an obstacle that is not a sphere: a mesh or box at its pose (as a scene mesh),
-// a point set's points as small balls, a capsule as its bounding sphere. No rho0 band yet.
-// Every part drawn is tagged with `owner` (the obstacle's index in the inputs).
-void AddSceneKind(const WorldObstacle& o, int owner, render::Scene* scene) {
+// True if a point of the arm's drawn backbone lies inside the world box of mesh `o` grown by
+// `margin`: it encloses the arm (a tube around it, or about to) and is drawn cut away.
+bool EnclosesArm(const WorldObstacle& o, const Iso3& pose, double margin,
+                 const render::Scene& scene) {
+  if (!o.shape || o.shape->num_triangles() == 0) return false;
+  const Aabb& local = o.shape->box();
+  Eigen::AlignedBox3d world;
+  for (int k = 0; k < 8; ++k) {
+    world.extend(pose * Vec3(k & 1 ? local.hi.x() : local.lo.x(),
+                             k & 2 ? local.hi.y() : local.lo.y(),
+                             k & 4 ? local.hi.z() : local.lo.z()));
+  }
+  world.min() -= Vec3::Constant(margin);
+  world.max() += Vec3::Constant(margin);
+  for (const render::SceneSegment& seg : scene.segments) {
+    for (const Vec3& p : seg.backbone) {
+      if (world.contains(p)) return true;
+    }
+  }
+  return false;
+}
+
+// A point set's points as small balls (every k-th of a large one); its rho0 band as the union
+// of the shells of at most kMaxPointShells of them (a sparser subset: the shells are wide).
+void AddPointSet(const WorldObstacle& o, const Iso3& pose, int owner, double rho0,
+                 render::Scene* scene) {
+  if (!o.points) return;
+  const size_t n = o.points->size();
+  const size_t stride = std::max<size_t>(1, (n + kMaxDrawnPoints - 1) / kMaxDrawnPoints);
+  const size_t drawn = (n + stride - 1) / stride;
+  const size_t shell_every = std::max<size_t>(1, (drawn + kMaxPointShells - 1) / kMaxPointShells);
+  for (size_t i = 0, k = 0; i < n; i += stride, ++k) {
+    render::SceneObstacle so;
+    so.center = pose * (*o.points)[i];
+    so.radius = std::max(o.radius, 0.0015);
+    so.influence_radius = k % shell_every == 0 ? rho0 : 0;
+    so.shell_union = true;
+    so.owner = owner;
+    scene->obstacles.push_back(so);
+  }
+}
+
+// The drawing of an obstacle that is not a sphere, with its rho0 band (render::SceneMesh,
+// SceneCapsule and SceneObstacle influence_radius): a mesh (scaled as the scenario says) or box
+// at its pose, a capsule, a point set's points. A mesh around the arm is drawn cut away. Every
+// part drawn is tagged with `owner` (the obstacle's index in the inputs).
+void AddSceneKind(const WorldObstacle& o, int owner, double rho0, render::Scene* scene) {
   const Iso3 pose = o.PoseAt(o.time);
   switch (o.kind) {
     case ObstacleKind::kSphere:
       break;
-    case ObstacleKind::kMesh:  // drawn at scale 1 (the renderer's meshes are in metres)
-      scene->meshes.push_back({o.mesh, pose, kSceneObstacleColor, Vec3::Constant(0.01), owner});
-      break;
-    case ObstacleKind::kBox:
-      scene->meshes.push_back({"", pose, kSceneObstacleColor, o.size, owner});
-      break;
-    case ObstacleKind::kCapsule: {
-      render::SceneObstacle so;
-      const Obstacle ball = o.PlanningSphere(o.time);
-      so.center = ball.center;
-      so.radius = ball.radius;
-      so.owner = owner;
-      scene->obstacles.push_back(so);
-      break;
-    }
-    case ObstacleKind::kPointSet: {
-      if (!o.points) break;
-      const size_t n = o.points->size();
-      const size_t stride = (n + kMaxDrawnPoints - 1) / kMaxDrawnPoints;
-      for (size_t i = 0; i < n; i += std::max<size_t>(1, stride)) {
-        render::SceneObstacle so;
-        so.center = pose * (*o.points)[i];
-        so.radius = std::max(o.radius, 0.0015);
-        so.owner = owner;
-        scene->obstacles.push_back(so);
+    case ObstacleKind::kMesh:
+    case ObstacleKind::kBox: {
+      render::SceneMesh m;
+      m.pose = pose;
+      m.color = kSceneObstacleColor;
+      m.owner = owner;
+      m.influence_radius = rho0;
+      if (o.kind == ObstacleKind::kMesh) {
+        m.path = o.mesh;
+        m.scale = Vec3::Constant(o.scale);
+        m.fallback_box = Vec3::Constant(0.01);
+        m.cut_away = EnclosesArm(o, pose, rho0, *scene);
+      } else {
+        m.fallback_box = o.size;
       }
+      scene->meshes.push_back(m);
       break;
     }
+    case ObstacleKind::kCapsule: {
+      render::SceneCapsule c;
+      c.a = pose * o.a;
+      c.b = pose * o.b;
+      c.radius = o.radius;
+      c.influence_radius = rho0;
+      c.color = kSceneObstacleColor;
+      c.owner = owner;
+      scene->capsules.push_back(c);
+      break;
+    }
+    case ObstacleKind::kPointSet:
+      AddPointSet(o, pose, owner, rho0, scene);
+      break;
   }
 }
 
@@ -252,7 +300,7 @@ render::Scene BuildScene(const RobotModel& model, const VecQ& q, const SceneInpu
       scene.obstacles.push_back(ToSceneObstacle(ob, in.params.rho0));
       scene.obstacles.back().owner = i;
     } else {
-      AddSceneKind(ob, i, &scene);
+      AddSceneKind(ob, i, in.params.rho0, &scene);
     }
   }
   const std::vector<Obstacle> obstacles = PlanningObstacles(in);
@@ -297,7 +345,12 @@ render::Camera FrameCamera(const RobotModel& model, const VecQ& q, const SceneIn
   box.extend(base + Vec3(-0.3 * reach, -0.3 * reach, -0.1));
   box.extend(base + Vec3(0.3 * reach, 0.3 * reach, reach));
   box.extend(ws.frame_o[model.num_segments()]);
-  for (const WorldObstacle& ob : in.obstacles) box.extend(ob.center);
+  // Every obstacle whole: the ball around it (a tube standing over the arm is framed to its top).
+  for (const WorldObstacle& ob : in.obstacles) {
+    const Obstacle ball = ob.PlanningSphere(ob.time);
+    box.extend(ball.center - Vec3::Constant(ball.radius));
+    box.extend(ball.center + Vec3::Constant(ball.radius));
+  }
   if (in.has_target) box.extend(in.target);
   render::Camera cam;
   cam.target = box.center();

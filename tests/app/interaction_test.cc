@@ -4,6 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+
+#include "core/loop/run_metrics.h"
+#include "core/world/scenario.h"
+
 namespace tendril::app {
 namespace {
 
@@ -190,6 +196,95 @@ TEST(InteractionTest, DraggingACapsuleOrPointSetMovesItByTheDisplacement) {
         EXPECT_EQ(world.obstacles[j].center, before.obstacles[j].center);
       }
     }
+  }
+}
+
+// The panel's Add: every kind is made from its form; a missing, empty or broken file says why
+// (never a crash), and a size that is not positive is refused.
+TEST(NewObstacleTest, EveryKindOrAClearError) {
+  std::string error;
+  for (ObstacleKind kind : {ObstacleKind::kSphere, ObstacleKind::kCapsule, ObstacleKind::kBox}) {
+    NewObstacleSpec spec;
+    spec.kind = kind;
+    const std::optional<WorldObstacle> o = MakeNewObstacle(spec, &error);
+    ASSERT_TRUE(o) << error;
+    EXPECT_EQ(o->kind, kind);
+    EXPECT_GT(o->PlanningSphere(0).radius, 0.005);
+  }
+  NewObstacleSpec mesh;
+  mesh.kind = ObstacleKind::kMesh;
+  mesh.file = "obstacle_rock.obj";  // found in assets/
+  mesh.scale = 0.5;
+  std::optional<WorldObstacle> rock = MakeNewObstacle(mesh, &error);
+  ASSERT_TRUE(rock) << error;
+  ASSERT_TRUE(rock->shape);
+  EXPECT_GT(rock->shape->num_triangles(), 10);
+  EXPECT_EQ(rock->scale, 0.5);
+  EXPECT_TRUE(std::filesystem::path(rock->mesh).is_absolute());
+
+  NewObstacleSpec cloud;
+  cloud.kind = ObstacleKind::kPointSet;
+  cloud.file = "cloud-10k.xyz";
+  const std::optional<WorldObstacle> points = MakeNewObstacle(cloud, &error);
+  ASSERT_TRUE(points) << error;
+  EXPECT_EQ(points->points->size(), 10000u);
+
+  const std::string dir = ::testing::TempDir();
+  const std::string empty = dir + "/new_obstacle_empty.obj";
+  std::ofstream(empty).close();
+  const std::string junk = dir + "/new_obstacle_junk.xyz";
+  std::ofstream(junk) << "1 2\nnot a point\n";
+  struct Case {
+    ObstacleKind kind;
+    std::string file;
+    std::string says;
+  };
+  for (const Case& c :
+       {Case{ObstacleKind::kMesh, "", "give a mesh file"},
+        Case{ObstacleKind::kMesh, "no/such/mesh.obj", "no such file"},
+        Case{ObstacleKind::kMesh, empty, "new_obstacle_empty.obj:0: cannot read mesh"},
+        Case{ObstacleKind::kPointSet, "no-such.xyz", "no such file"},
+        Case{ObstacleKind::kPointSet, junk, "new_obstacle_junk.xyz:1: expected"}}) {
+    NewObstacleSpec spec;
+    spec.kind = c.kind;
+    spec.file = c.file;
+    error.clear();
+    EXPECT_FALSE(MakeNewObstacle(spec, &error)) << c.file;
+    EXPECT_NE(error.find(c.says), std::string::npos) << c.file << ": " << error;
+  }
+  NewObstacleSpec flat;
+  flat.kind = ObstacleKind::kBox;
+  flat.size = Vec3(0.02, 0, 0.02);
+  EXPECT_FALSE(MakeNewObstacle(flat, &error));
+  EXPECT_NE(error.find("> 0"), std::string::npos) << error;
+}
+
+// A new obstacle of any kind lands on the camera's side of the arm, clear of its body.
+TEST(NewObstacleTest, PlacedInFrontOfTheArmNotOnIt) {
+  Snapshot s;
+  s.scenario = std::make_shared<const Scenario>(LoadScenario("a1-moving-obstacles"));
+  s.q = s.scenario->initial_q;
+  s.samples_per_segment = 12;
+  const RobotModel& robot = s.scenario->robot;
+  KinematicsWorkspace kin;
+  UpdateKinematics(robot, s.q, &kin);
+  SampleBackbone(kin, s.samples_per_segment, &s.backbone);
+  s.tip = s.backbone.back();
+  const Vec3 eye = s.tip + Vec3(0.3, -0.5, 0.2);
+  std::string error;
+  NewObstacleSpec big;
+  big.kind = ObstacleKind::kBox;
+  big.size = Vec3(0.08, 0.05, 0.12);
+  NewObstacleSpec capsule;
+  capsule.kind = ObstacleKind::kCapsule;
+  for (const NewObstacleSpec& spec : {NewObstacleSpec(), capsule, big}) {
+    std::optional<WorldObstacle> o = MakeNewObstacle(spec, &error);
+    ASSERT_TRUE(o) << error;
+    PlaceInFrontOfArm(s, eye, 0.03, &*o);
+    const Obstacle ball = o->PlanningSphere(o->time);
+    EXPECT_GT(BodyObstacleDistance(robot, kin, ball).surface, 0.03 - 1e-3);
+    EXPECT_LT(BodyObstacleDistance(robot, kin, ball).surface, 0.05);  // near it, not far off
+    EXPECT_GT((ball.center - s.tip).dot(eye - s.tip), 0);             // on the camera's side
   }
 }
 

@@ -124,5 +124,75 @@ TEST(SceneBuilder, GuiHighlightsTheWorldObstacleOfEveryKind) {
   }
 }
 
+// Every kind is drawn with its rho0 band (docs/ARCHITECTURE.md, Distances: rho0 from the
+// surface), a mesh at its scenario's scale; only a mesh around the arm is drawn cut away.
+TEST(SceneBuilder, EveryKindHasItsRho0BandAndAMeshItsScale) {
+  Scenario sc = LoadScenario("tube-reach");
+  ASSERT_EQ(sc.obstacles.size(), 1u);
+  SceneInputs in;
+  in.params = sc.planner;
+  in.obstacles = sc.obstacles;  // the tube around the arm's tip
+  WorldObstacle box;
+  box.kind = ObstacleKind::kBox;
+  box.center = Vec3(0.2, 0, 0.1);
+  box.size = Vec3(0.02, 0.03, 0.04);
+  WorldObstacle capsule;
+  capsule.kind = ObstacleKind::kCapsule;
+  capsule.center = Vec3(-0.2, 0, 0.1);
+  capsule.b = Vec3(0, 0, 0.05);
+  WorldObstacle rock = sc.obstacles[0];  // the tube again, half size, far from the arm
+  rock.center = Vec3(0.3, 0.3, 0);
+  rock.scale = 0.5;
+  WorldObstacle cloud;
+  cloud.kind = ObstacleKind::kPointSet;
+  cloud.radius = 0.002;
+  cloud.points = std::make_shared<const std::vector<Vec3>>(
+      std::vector<Vec3>{Vec3(0.1, 0.2, 0.2), Vec3(0.1, 0.21, 0.2)});
+  in.obstacles.insert(in.obstacles.end(), {box, capsule, rock, cloud});
+  SceneStyle style;
+  style.slice = SlicePlane::kNone;
+  const render::Scene scene = BuildScene(sc.robot, sc.initial_q, in, style);
+  const double rho0 = sc.planner.rho0;
+  int meshes = 0;
+  for (const render::SceneMesh& m : scene.meshes) {
+    if (m.owner < 0) continue;  // the base
+    ++meshes;
+    EXPECT_EQ(m.influence_radius, rho0) << m.owner;
+    EXPECT_EQ(m.cut_away, m.owner == 0) << m.owner;  // the tube at the tip, not the far one
+    EXPECT_EQ(m.scale, Vec3::Constant(m.owner == 3 ? 0.5 : 1.0)) << m.owner;
+  }
+  EXPECT_EQ(meshes, 3);
+  ASSERT_EQ(scene.capsules.size(), 1u);
+  EXPECT_EQ(scene.capsules[0].influence_radius, rho0);
+  EXPECT_LT((scene.capsules[0].b - scene.capsules[0].a - capsule.b).norm(), 1e-12);
+  int shells = 0;
+  for (const render::SceneObstacle& o : scene.obstacles) {
+    if (o.owner == 4) shells += o.shell_union && o.influence_radius == rho0;
+  }
+  EXPECT_GE(shells, 1);
+}
+
+// The home view frames every obstacle whole: tube-reach's tube, standing over the tip, to its top.
+TEST(SceneBuilder, FrameCameraShowsTheWholeTube) {
+  const Scenario sc = LoadScenario("tube-reach");
+  SceneInputs in;
+  in.params = sc.planner;
+  in.obstacles = sc.obstacles;
+  const render::Camera cam = FrameCamera(sc.robot, sc.initial_q, in);
+  const WorldObstacle& tube = sc.obstacles[0];
+  const Aabb& box = tube.shape->box();
+  for (int k = 0; k < 8; ++k) {
+    const Vec3 corner =
+        tube.PoseAt(0) * Vec3(k & 1 ? box.hi.x() : box.lo.x(), k & 2 ? box.hi.y() : box.lo.y(),
+                              k & 4 ? box.hi.z() : box.lo.z());
+    Eigen::Vector2d px;
+    ASSERT_TRUE(cam.Project(corner, 1280, 720, &px)) << k;
+    EXPECT_GT(px.y(), 0) << k;
+    EXPECT_LT(px.y(), 720) << k;
+    EXPECT_GT(px.x(), 0) << k;
+    EXPECT_LT(px.x(), 1280) << k;
+  }
+}
+
 }  // namespace
 }  // namespace tendril::app
