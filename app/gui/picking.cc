@@ -118,6 +118,9 @@ int PickAxisHandle(const ViewProjection& vp, const Vec2& pixel, const Vec3& cent
   for (int a = 0; a < 3; ++a) {
     const std::optional<Vec2> e = ProjectToPixel(vp, center + length * Vec3::Unit(a));
     if (!e) continue;
+    // A handle seen end-on (along the view) is a dot on the centre: not a handle there, or a
+    // click on the object would start an axis drag toward the camera.
+    if ((*e - *c).norm() < 2 * tolerance_px) continue;
     // Ignore the part next to the centre, where the three handles overlap.
     const Vec2 from = *c + 0.25 * (*e - *c);
     const double d = PixelDistanceToSegment(pixel, from, *e);

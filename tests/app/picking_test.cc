@@ -98,6 +98,21 @@ TEST(PickingTest, AxisDragMovesOnlyAlongTheAxis) {
   EXPECT_EQ(PickAxisHandle(vp, c_px + Vec2(300, 300), center, 0.05, 6), -1);
 }
 
+// A handle that points at the camera is a dot on the object's centre: a click there selects and
+// drags the object on the view plane, not along that handle toward the camera.
+TEST(PickingTest, AHandleSeenEndOnIsNotPicked) {
+  ViewProjection vp;
+  vp.view = LookAt(Vec3(0.0, -0.8, 0.3), Vec3(0, 0, 0.3), Vec3::UnitZ());  // along +y
+  vp.width = 1280;
+  vp.height = 800;
+  vp.projection = Perspective(0.7854, 1280.0 / 800.0, 0.01, 20.0);
+  const Vec3 center(0.0, 0.0, 0.3);
+  const Vec2 c_px = *ProjectToPixel(vp, center);
+  EXPECT_EQ(PickAxisHandle(vp, c_px + Vec2(1, 1), center, 0.05, 7), -1);
+  const Vec2 z_end = *ProjectToPixel(vp, center + 0.05 * Vec3::UnitZ());
+  EXPECT_EQ(PickAxisHandle(vp, c_px + 0.8 * (z_end - c_px), center, 0.05, 7), 2);
+}
+
 TEST(PickingTest, DepthModifierMovesAlongTheViewDirection) {
   const ViewProjection vp = TestView();
   const Vec3 center(0.0, 0.0, 0.25);

@@ -14,6 +14,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <functional>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -109,8 +110,11 @@ class GuiE2eTest : public ::testing::Test {
     if (!Have("xdotool")) GTEST_SKIP() << "xdotool is not installed (Debian package xdotool)";
     char tmpl[] = "/tmp/tendril-e2e-XXXXXX";
     dir_ = mkdtemp(tmpl);
-    // A free display number: no socket and no lock file.
-    for (int n = 91; n < 160; ++n) {
+    // A free display number: no socket and no lock file; from TENDRIL_E2E_DISPLAY if set (to
+    // keep parallel runs of several checkouts apart).
+    const char* first = std::getenv("TENDRIL_E2E_DISPLAY");
+    const int from = first ? std::atoi(first) : 91;
+    for (int n = from; n < from + 70; ++n) {
       if (!Exists("/tmp/.X11-unix/X" + std::to_string(n)) &&
           !Exists("/tmp/.X" + std::to_string(n) + "-lock")) {
         display_ = ":" + std::to_string(n);
@@ -411,6 +415,130 @@ TEST_F(GuiE2eTest, MeshAndPointSetAreDrawnAndDraggedWhereTheyAre) {
     }
     EXPECT_GT(amber, 300) << "the dragged obstacle is not drawn selected";
   }
+}
+
+// The Controls panel adds a box in front of the arm (clear of it), a drag moves it like any
+// obstacle, and its Delete button removes that one: real clicks on the panel's widgets, found by
+// the rectangles the state dump gives.
+TEST_F(GuiE2eTest, AddDragAndDeleteABoxFromThePanel) {
+  const std::string state = dir_ + "/state.json";
+  app_ = Spawn({TENDRIL_BINARY, "gui", "--scenario", "a1-moving-obstacles", "--dump-state", state,
+                "--size", "1280x800", "--paused"},
+               {"DISPLAY=" + display_, "XDG_CONFIG_HOME=" + dir_, "ASAN_OPTIONS=detect_leaks=0"},
+               dir_ + "/app.log");
+  ASSERT_TRUE(WaitUntil([&] { return Exists(state); }, 30s)) << "no state dump; see " << dir_;
+  const std::string win = XdoOut("search --sync --name Tendril");
+  ASSERT_FALSE(win.empty());
+  Xdo("mousemove 640 780");
+  Xdo("windowfocus --sync " + win);
+  Xdo("key 1");  // front view
+  auto move = [&](const Vec2& p) {
+    Xdo("mousemove --window " + win + " " + std::to_string(std::lround(p.x())) + " " +
+        std::to_string(std::lround(p.y())));
+  };
+  auto click = [&](const Vec2& p) {
+    move(p);
+    std::this_thread::sleep_for(250ms);
+    Xdo("mousedown 1");
+    std::this_thread::sleep_for(120ms);
+    Xdo("mouseup 1");
+    std::this_thread::sleep_for(300ms);
+  };
+  // The middle of a widget the dump names, if it is on screen.
+  auto widget = [](const YAML::Node& s, const std::string& name) -> std::optional<Vec2> {
+    const YAML::Node r = s["widgets"][name];
+    if (!r || r.size() != 4) return std::nullopt;
+    const Vec2 lo(r[0].as<double>(), r[1].as<double>()), hi(r[2].as<double>(), r[3].as<double>());
+    if (lo.y() < 0 || hi.y() > 795 || hi.x() <= lo.x()) return std::nullopt;
+    return 0.5 * (lo + hi);
+  };
+
+  // The Planner section folded, so that the World section's buttons are in view.
+  YAML::Node s0;
+  ASSERT_TRUE(
+      WaitUntil([&] { return (s0 = ReadState(state)) && widget(s0, "planner-header"); }, 10s))
+      << "no planner header in the dump; log in " << dir_;
+  click(*widget(s0, "planner-header"));
+  ASSERT_TRUE(WaitUntil([&] { return (s0 = ReadState(state)) && widget(s0, "add-box"); }, 10s))
+      << "no add-box button on screen; log in " << dir_;
+  std::this_thread::sleep_for(600ms);  // a dump with the folded layout and the front view
+  s0 = ReadState(state);
+  const size_t n0 = s0["obstacles"].size();
+  ASSERT_GE(n0, 1u);
+
+  click(*widget(s0, "add-box"));
+  YAML::Node s1;
+  ASSERT_TRUE(WaitUntil(
+      [&] {
+        s1 = ReadState(state);
+        return s1 && s1["obstacles"].size() == n0 + 1 &&
+               s1["obstacles"][n0]["kind"].as<std::string>() == "box" &&
+               s1["obstacles"][n0]["clearance_m"];
+      },
+      10s))
+      << "no box added; log in " << dir_;
+  EXPECT_EQ(s1["panel_error"].as<std::string>(), "");
+  const YAML::Node box = s1["obstacles"][n0];
+  // In front of the arm (toward the camera), not on it: its exact clearance is positive.
+  const ViewProjection vp = ViewOf(s1);
+  const Vec3 tip = V3(s1["tip"]), eye = V3(s1["view"]["eye"]);
+  const Vec3 ball0 = V3(box["pick_center"]), c0 = V3(box["center"]);
+  EXPECT_GT(box["clearance_m"].as<double>(), 0.01);
+  EXPECT_GT((ball0 - tip).dot(eye - tip), 0);
+
+  // Drag it 100 px right and 50 px up on its view plane.
+  const Vec2 press = *ProjectToPixel(vp, ball0);
+  const Vec2 drop = press + Vec2(100, -50);
+  move(press);
+  std::this_thread::sleep_for(300ms);
+  Xdo("mousedown 1");
+  std::this_thread::sleep_for(300ms);
+  for (int i = 1; i <= 8; ++i) {
+    move(press + (drop - press) * (i / 8.0));
+    std::this_thread::sleep_for(80ms);
+  }
+  std::this_thread::sleep_for(300ms);
+  Xdo("mouseup 1");
+  const Ray ray = PixelRay(vp, drop);
+  const std::optional<double> t = RayPlane(ray, ball0, ViewForward(vp));
+  ASSERT_TRUE(t);
+  const Vec3 expected = ray.At(*t);
+  YAML::Node s2;
+  WaitUntil(
+      [&] {
+        s2 = ReadState(state);
+        return s2 && s2["drops"] && s2["drops"].size() == 1 && s2["obstacles"].size() == n0 + 1 &&
+               (V3(s2["obstacles"][n0]["pick_center"]) - expected).norm() < 1.5e-3;
+      },
+      10s);
+  ASSERT_TRUE(s2 && s2["drops"] && s2["drops"].size() == 1) << "no drop; log in " << dir_;
+  EXPECT_EQ(s2["drops"][0]["index"].as<int>(), static_cast<int>(n0));
+  const Vec3 ball1 = V3(s2["obstacles"][n0]["pick_center"]);
+  EXPECT_LT((ball1 - expected).norm(), 1.5e-3) << "the box is not under the drop";
+  EXPECT_LT(((V3(s2["obstacles"][n0]["center"]) - c0) - (ball1 - ball0)).norm(), 1e-9);
+  EXPECT_EQ(s2["obstacles"][n0]["kind"].as<std::string>(), "box");
+
+  // Delete it with the panel's button (the dragged box is selected): the others stay.
+  ASSERT_TRUE(
+      WaitUntil([&] { return (s2 = ReadState(state)) && widget(s2, "delete-obstacle"); }, 10s))
+      << "no Delete button; log in " << dir_;
+  click(*widget(s2, "delete-obstacle"));
+  YAML::Node s3;
+  ASSERT_TRUE(WaitUntil(
+      [&] {
+        s3 = ReadState(state);
+        return s3 && s3["obstacles"].size() == n0;
+      },
+      10s))
+      << "the box was not deleted; log in " << dir_;
+  for (size_t i = 0; i < n0; ++i) {
+    EXPECT_EQ(s3["obstacles"][i]["kind"].as<std::string>(),
+              s0["obstacles"][i]["kind"].as<std::string>());
+    EXPECT_LT((V3(s3["obstacles"][i]["center"]) - V3(s0["obstacles"][i]["center"])).norm(), 1e-9);
+  }
+  Xdo("key ctrl+q");
+  EXPECT_EQ(WaitExit(app_, 15s), 0) << "log in " << dir_;
+  app_ = -1;
 }
 
 // A GUI session recorded with --record replays in the window: the playhead shows the recorded
