@@ -21,13 +21,12 @@ render::SceneObstacle ToSceneObstacle(const WorldObstacle& o, double influence_r
 }
 
 constexpr size_t kMaxDrawnPoints = 1500;  // a larger point set is drawn every k-th point
-constexpr size_t kMaxPointShells = 400;   // and its rho0 band by this many of its balls
+constexpr size_t kMaxPointShells = 150;   // and its rho0 band by this many of its balls
 const render::Color kSceneObstacleColor{0.75f, 0.12f, 0.12f, 1.0f};
 
-// True if a point of the arm's drawn backbone lies inside the world box of mesh `o` grown by
-// `margin`: it encloses the arm (a tube around it, or about to) and is drawn cut away.
-bool EnclosesArm(const WorldObstacle& o, const Iso3& pose, double margin,
-                 const render::Scene& scene) {
+// True if a point of the arm's drawn backbone lies inside the world box of mesh `o`: it
+// encloses the arm (a tube around it) and is drawn cut away.
+bool EnclosesArm(const WorldObstacle& o, const Iso3& pose, const render::Scene& scene) {
   if (!o.shape || o.shape->num_triangles() == 0) return false;
   const Aabb& local = o.shape->box();
   Eigen::AlignedBox3d world;
@@ -36,8 +35,6 @@ bool EnclosesArm(const WorldObstacle& o, const Iso3& pose, double margin,
                              k & 2 ? local.hi.y() : local.lo.y(),
                              k & 4 ? local.hi.z() : local.lo.z()));
   }
-  world.min() -= Vec3::Constant(margin);
-  world.max() += Vec3::Constant(margin);
   for (const render::SceneSegment& seg : scene.segments) {
     for (const Vec3& p : seg.backbone) {
       if (world.contains(p)) return true;
@@ -86,7 +83,7 @@ void AddSceneKind(const WorldObstacle& o, int owner, double rho0, render::Scene*
         m.path = o.mesh;
         m.scale = Vec3::Constant(o.scale);
         m.fallback_box = Vec3::Constant(0.01);
-        m.cut_away = EnclosesArm(o, pose, rho0, *scene);
+        m.cut_away = EnclosesArm(o, pose, *scene);
       } else {
         m.fallback_box = o.size;
       }

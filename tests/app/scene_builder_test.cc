@@ -131,7 +131,8 @@ TEST(SceneBuilder, EveryKindHasItsRho0BandAndAMeshItsScale) {
   ASSERT_EQ(sc.obstacles.size(), 1u);
   SceneInputs in;
   in.params = sc.planner;
-  in.obstacles = sc.obstacles;  // the tube around the arm's tip
+  in.obstacles = sc.obstacles;
+  in.obstacles[0].center.z() -= 0.03;  // the tube lowered over the arm's tip
   WorldObstacle box;
   box.kind = ObstacleKind::kBox;
   box.center = Vec3(0.2, 0, 0.1);

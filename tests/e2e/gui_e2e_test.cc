@@ -367,7 +367,9 @@ TEST_F(GuiE2eTest, MeshAndPointSetAreDrawnAndDraggedWhereTheyAre) {
       move(press + (drop - press) * (i / 8.0));
       std::this_thread::sleep_for(80ms);
     }
-    std::this_thread::sleep_for(300ms);
+    // A frame of 10k points takes most of a second on llvmpipe: let one see the last move
+    // before the release, or the drop lands a step short.
+    std::this_thread::sleep_for(1500ms);
     Xdo("mouseup 1");
     std::this_thread::sleep_for(300ms);
     Xdo("key F12");
@@ -398,8 +400,9 @@ TEST_F(GuiE2eTest, MeshAndPointSetAreDrawnAndDraggedWhereTheyAre) {
     EXPECT_EQ(o1["kind"].as<std::string>(), o0["kind"].as<std::string>());
     const Vec3 c1 = V3(o1["center"]), ball1 = V3(o1["pick_center"]);
     EXPECT_LT((ball1 - expected).norm(), 1.5e-3) << "its ball is not under the drop";
-    // Rigidly by the displacement: the frame origin moved exactly as the ball did.
-    EXPECT_LT(((c1 - c0) - (ball1 - ball0)).norm(), 1e-9);
+    // Rigidly by the displacement: the frame origin moved exactly as the ball did (to the
+    // dump's 9 significant digits, four numbers of ~0.3 m).
+    EXPECT_LT(((c1 - c0) - (ball1 - ball0)).norm(), 4e-9);
     EXPECT_GT((ball1 - ball0).norm(), 5e-3);
 
     // Drawn where it went, in the selection's colour.
