@@ -116,8 +116,8 @@ PlannerTiming Replay(const std::string& name, const Scenario& sc, const PlannerP
       PlanStep(sc.robot, params, in, &ws, &memory);
       const auto t1 = std::chrono::steady_clock::now();
       const double us = std::chrono::duration<double, std::micro>(t1 - t0).count();
-      metrics.Add(r.q, ws.kin, r.tip, r.target, in.obstacles, in.num_obstacles, rec.dt, us,
-                  nullptr, in.scene, scratch.get());
+      metrics.Add(r.q, ws.kin, r.tip, r.target, in.obstacles, in.num_obstacles, rec.dt, us, nullptr,
+                  in.scene, scratch.get());
       const auto s1 = std::chrono::steady_clock::now();
       if (pass == 0) continue;  // warm-up
       samples.push_back(us);
@@ -291,6 +291,14 @@ void AddBenchCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--seed", opt->reach.seed, "Reach benchmark: task seed")->capture_default_str();
   cmd->add_option("--shard", opt->reach.shard,
                   "Reach benchmark: run only shard I of K (tasks k with k % K == I - 1)");
+  cmd->add_option("--task", opt->reach.task,
+                  "Reach benchmark: run only task K of 1..N (details of each run on stderr)");
+  cmd->add_option("--mode", opt->reach.mode,
+                  "Reach benchmark: run only this mode (pf-paper, pf-wholebody, hardlimit, "
+                  "nullspace, guided-wholebody, pf-wholebody-nslimit)");
+  cmd->add_option("--save-scenario", opt->reach.save_scenario,
+                  "Reach benchmark, with --task K: write the task's scenario (in the first mode "
+                  "run) to FILE, for tendril run --scenario FILE");
   cmd->add_option("--reach-merge", opt->reach.merge,
                   "Reach benchmark: join the JSON lines of shards into one table")
       ->expected(1, -1);
@@ -300,8 +308,10 @@ void AddBenchCommand(CLI::App& app, int* exit_code) {
       ->capture_default_str();
   cmd->callback([cmd, opt, exit_code] {
     const bool reach = cmd->count("--reach") > 0 || !opt->reach.merge.empty();
-    if (!reach && (cmd->count("--seed") || cmd->count("--shard"))) {
-      std::cerr << "tendril bench: --seed and --shard belong to --reach N\n";
+    if (!reach && (cmd->count("--seed") || cmd->count("--shard") || cmd->count("--task") ||
+                   cmd->count("--mode") || cmd->count("--save-scenario"))) {
+      std::cerr << "tendril bench: --seed, --shard, --task, --mode and --save-scenario belong to "
+                   "--reach N\n";
       *exit_code = kExitUsage;
       return;
     }

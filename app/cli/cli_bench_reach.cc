@@ -1,7 +1,8 @@
-// `tendril bench --reach N [--seed S] [--shard I/K] [--json FILE]` and `--reach-merge FILES...`
-// (docs/CONVENTIONS.md, Global guide: reach benchmark). Task k (1..N) of seed S is
-// GenerateReachTask's task S * 1000000 + k from wholebody-demo's start; shard I/K runs the tasks
-// with k % K == I - 1. Each task runs in every mode for 20 s; one JSON line per task and mode.
+// `tendril bench --reach N [--seed S] [--shard I/K | --task K] [--mode M] [--json FILE]
+// [--save-scenario FILE]` and `--reach-merge FILES...` (docs/CONVENTIONS.md, Global guide: reach
+// benchmark). Task k (1..N) of seed S is GenerateReachTask's task S * 1000000 + k from
+// wholebody-demo's start; shard I/K runs the tasks with k % K == I - 1, --task K only task K.
+// Each task runs in every mode (or --mode's) for 20 s; one JSON line per task and mode.
 #include "app/cli/cli_bench_reach.h"
 
 #include <algorithm>
@@ -216,10 +217,23 @@ int Merge(const ReachBenchOptions& opt) {
   return kExitOk;
 }
 
-ReachRecord RunOne(const Scenario& base, const ReachTask& task, long long k, ReachMode mode) {
+Scenario ModeScenario(const Scenario& base, const ReachTask& task, ReachMode mode) {
   Scenario sc = ReachTaskScenario(base, task);
   SetReachMode(mode, &sc.planner);
-  const ReachOutcome o = RunReach(sc);
+  return sc;
+}
+
+ReachRecord RunOne(const Scenario& base, const ReachTask& task, long long k, ReachMode mode,
+                   bool verbose) {
+  const ReachOutcome o = RunReach(ModeScenario(base, task, mode));
+  if (verbose) {  // --task: what a single run needs to be understood
+    std::fprintf(stderr,
+                 "task %lld %s: %s, final error %.2f mm, min clearance %.2f mm, plans %d "
+                 "(replans %d, failures %d)%s%s\n",
+                 k, ReachModeName(mode), o.reached ? "reached" : "missed", o.final_error * 1e3,
+                 o.min_clearance * 1e3, o.plans, o.replans, o.failures,
+                 o.guide_message.empty() ? "" : ", last: ", o.guide_message.c_str());
+  }
   ReachRecord r;
   r.task = k;
   r.mode = ReachModeName(mode);
@@ -229,6 +243,47 @@ ReachRecord RunOne(const Scenario& base, const ReachTask& task, long long k, Rea
   r.time_to_reach_s = o.time_to_reach;
   r.plan_ms = o.plan_ms;
   return r;
+}
+
+// The modes to run: all, or --mode's (false: *error says why).
+bool SelectModes(const std::string& name, std::vector<ReachMode>* modes, std::string* error) {
+  std::string names;
+  for (ReachMode m : AllReachModes()) {
+    if (name.empty() || name == ReachModeName(m)) modes->push_back(m);
+    names += std::string(names.empty() ? "" : ", ") + ReachModeName(m);
+  }
+  if (!modes->empty()) return true;
+  *error = "--mode must be one of " + names + ", got '" + name + "'";
+  return false;
+}
+
+// --task and --save-scenario against N and --shard (false: *error says why).
+bool CheckTaskOptions(const ReachBenchOptions& opt, std::string* error) {
+  if (opt.task != 0 && (opt.task < 1 || opt.task > opt.tasks)) {
+    *error =
+        "--task must be in 1.." + std::to_string(opt.tasks) + ", got " + std::to_string(opt.task);
+    return false;
+  }
+  if (opt.task != 0 && !opt.shard.empty()) {
+    *error = "--task and --shard exclude each other";
+    return false;
+  }
+  if (!opt.save_scenario.empty() && opt.task == 0) {
+    *error = "--save-scenario needs --task K";
+    return false;
+  }
+  return true;
+}
+
+// --save-scenario: task K's scenario in the first selected mode, for `tendril run --scenario`.
+bool SaveTaskScenario(const ReachBenchOptions& opt, const Scenario& sc) {
+  std::ofstream out(opt.save_scenario);
+  out << "# reach benchmark task " << opt.task << " of seed " << opt.seed << " (" << sc.name
+      << ")\n"
+      << ScenarioToYaml(sc);
+  if (out) return true;
+  std::cerr << "tendril bench: cannot write '" << opt.save_scenario << "'\n";
+  return false;
 }
 
 }  // namespace
@@ -245,7 +300,9 @@ int ReachBench(const ReachBenchOptions& opt) {
   }
   int shard = 1, shards = 1;
   std::string error;
-  if (!opt.shard.empty() && !ParseShard(opt.shard, &shard, &shards, &error)) {
+  std::vector<ReachMode> modes;
+  if ((!opt.shard.empty() && !ParseShard(opt.shard, &shard, &shards, &error)) ||
+      !SelectModes(opt.mode, &modes, &error) || !CheckTaskOptions(opt, &error)) {
     std::cerr << "tendril bench: " << error << "\n";
     return kExitUsage;
   }
@@ -261,13 +318,19 @@ int ReachBench(const ReachBenchOptions& opt) {
   const Scenario base = ReachBaseScenario();
   std::vector<ReachRecord> records;
   long long done = 0, mine = 0;
-  for (long long k = 1; k <= opt.tasks; ++k) mine += (k % shards == shard - 1);
+  auto selected = [&](long long k) {
+    return opt.task != 0 ? k == opt.task : k % shards == shard - 1;
+  };
+  for (long long k = 1; k <= opt.tasks; ++k) mine += selected(k);
   for (long long k = 1; k <= opt.tasks; ++k) {
-    if (k % shards != shard - 1) continue;
+    if (!selected(k)) continue;
     const std::uint64_t seed = static_cast<std::uint64_t>(opt.seed) * 1000000ULL + k;
     const ReachTask task = GenerateReachTask(base.robot, base.planner, base.initial_q, seed);
-    for (ReachMode m : AllReachModes()) {
-      records.push_back(RunOne(base, task, k, m));
+    if (!opt.save_scenario.empty() &&
+        !SaveTaskScenario(opt, ModeScenario(base, task, modes.front())))
+      return kExitUsage;
+    for (ReachMode m : modes) {
+      records.push_back(RunOne(base, task, k, m, opt.task != 0));
       if (file.is_open()) WriteRecord(file, records.back());
       if (lines_to_stdout) WriteRecord(std::cout, records.back());
       file.flush();

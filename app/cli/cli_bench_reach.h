@@ -13,6 +13,9 @@ struct ReachBenchOptions {
   std::string shard;      // "I/K" or ""
   std::string json_file;  // per-task JSON lines ("" : none; "-" : stdout instead of the table)
   std::vector<std::string> merge;  // shard files to merge instead of running
+  long long task = 0;              // --task K: only task K of 1..N (0: every task of the shard)
+  std::string mode;                // --mode NAME: only this mode ("": all)
+  std::string save_scenario;       // --save-scenario FILE: task K's scenario in the mode
 };
 
 // Runs (or merges) and prints the table; returns the exit code.

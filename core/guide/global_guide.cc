@@ -148,6 +148,12 @@ void QuietOmpl() {
   std::call_once(once, [] { ompl::msg::setLogLevel(ompl::msg::LOG_ERROR); });
 }
 
+// "obstacle K": K counts from 1 in the field's (the world's) order, as the GUI's Obstacles list,
+// its Metrics and the CSV's obsK columns number them (docs/CONVENTIONS.md, Global guide: no path).
+std::string ObstacleName(int index) {
+  return index < 0 ? std::string("an obstacle") : "obstacle " + std::to_string(index + 1);
+}
+
 GuidePath Fail(GuidePath path, GuideStatus status, int obstacle, std::string message) {
   path.status = status;
   path.obstacle = obstacle;
@@ -162,9 +168,8 @@ bool TargetInObstacle(const RobotModel& model, const GuideParams& params, const 
   const double need = model.segments.back().body_radius + params.margin;
   const double d = field.PointClearance(target, &nearest);
   if (d >= need) return false;
-  const char* what = d < 0 ? "target inside obstacle %.0f" : "target within %.1f mm of obstacle";
-  std::string m =
-      d < 0 ? Format(what, nearest) : Format(what, need * 1e3) + " " + std::to_string(nearest);
+  std::string m = d < 0 ? "target inside " + ObstacleName(nearest)
+                        : Format("target within %.1f mm of ", need * 1e3) + ObstacleName(nearest);
   *path = Fail(std::move(*path), GuideStatus::kTargetInObstacle, nearest, m);
   return true;
 }
@@ -229,8 +234,8 @@ bool PrepareStart(const PlanningSpace& space, const ClearanceField& field,
                   EscapeStart(space, field, params, start, c_start, escape, &path->evaluations);
   if (path->escaped) return true;
   *path = Fail(std::move(*path), GuideStatus::kStartInCollision, nearest,
-               Format("start %.1f mm from obstacle", c_start * 1e3) + " " +
-                   std::to_string(nearest) + Format(", margin %.1f mm", params.margin * 1e3));
+               Format("start %.1f mm from ", c_start * 1e3) + ObstacleName(nearest) +
+                   Format(", margin %.1f mm", params.margin * 1e3));
   return false;
 }
 
@@ -373,6 +378,7 @@ GuidePath PlanGuidePath(const RobotModel& model, const PlannerParams& params_pla
   const PlanningSpace space(model, params_planner, start, params.space);
   GuidePath path;
   path.metric = space.weights();
+  path.target = target;
   auto finish = [&](GuidePath p) {
     p.plan_ms = MsSince(t0);
     return p;
@@ -399,8 +405,8 @@ GuidePath PlanGuidePath(const RobotModel& model, const PlannerParams& params_pla
                               goals.best_tip_error * 1e3)));
   if (goals.goals.empty())
     return finish(Fail(std::move(path), GuideStatus::kNoClearGoal, goals.blocking_obstacle,
-                       "every configuration reaching the target is within the margin of obstacle " +
-                           std::to_string(goals.blocking_obstacle)));
+                       "every configuration reaching the target is within the margin of " +
+                           ObstacleName(goals.blocking_obstacle)));
 
   // 3. Search, then shorten in the time left.
   const StateMap map(space);

@@ -52,6 +52,7 @@ struct GuidePath {
   GuideStatus status = GuideStatus::kNoPathInTime;
   int obstacle = -1;            // the obstacle a status names, or -1
   std::string message;          // "no path: target inside obstacle 2" and the like
+  Vec3 target = Vec3::Zero();   // the tip target it was planned for [m]
   std::vector<VecQ> waypoints;  // start first, a goal configuration last
   bool escaped = false;         // the start was nearer than the margin; waypoint 1 backs away
   std::vector<Vec3> tip_curve;  // tip position of every waypoint, world frame [m]

@@ -1,13 +1,27 @@
 #include "core/guide/scene_clearance.h"
 
+#include <stdexcept>
+#include <string>
+
 #include "core/geometry/arc.h"
 #include "core/planner/scene_repulsion.h"
 
 namespace tendril {
 
 SceneClearance::SceneClearance(const RobotModel& model, std::vector<Obstacle> spheres,
-                               std::unique_ptr<const GeometryScene> scene)
-    : model_(model), spheres_(model, std::move(spheres)), scene_(std::move(scene)) {}
+                               std::unique_ptr<const GeometryScene> scene, std::vector<int> names)
+    : model_(model),
+      spheres_(model, std::move(spheres)),
+      scene_(std::move(scene)),
+      names_(std::move(names)) {
+  if (!names_.empty() && static_cast<int>(names_.size()) != num_obstacles())
+    throw std::invalid_argument("SceneClearance: " + std::to_string(names_.size()) + " names for " +
+                                std::to_string(num_obstacles()) + " obstacles");
+}
+
+int SceneClearance::Name(int index) const {
+  return index < 0 || names_.empty() ? index : names_[index];
+}
 
 int SceneClearance::num_obstacles() const {
   return spheres_.num_obstacles() + (scene_ ? scene_->size() : 0);
@@ -30,7 +44,7 @@ double SceneClearance::Clearance(const VecQ& q, int* nearest) const {
       }
     }
   }
-  if (nearest) *nearest = index;
+  if (nearest) *nearest = Name(index);
   return best;
 }
 
@@ -46,7 +60,7 @@ double SceneClearance::PointClearance(const Vec3& p, int* nearest) const {
       index = spheres_.num_obstacles() + hit.obstacle;
     }
   }
-  if (nearest) *nearest = index;
+  if (nearest) *nearest = Name(index);
   return best;
 }
 

@@ -44,9 +44,19 @@ PlannerParams GuidePlanningParams(const RobotModel& model, const PlannerParams& 
 }
 
 std::unique_ptr<ClearanceField> MakeClearanceField(const RobotModel& model, const World& world) {
+  // Every obstacle a sphere: SphereClearance's indices are the world's.
   if (!world.scene()) return std::make_unique<SphereClearance>(model, world.spheres());
-  return std::make_unique<SceneClearance>(model, world.spheres(),
-                                          SceneOfObstacles(world.obstacles(), world.time()));
+  // SceneClearance counts the spheres first, then the scene's (the other kinds, in order): its
+  // nearest index is mapped back to the world's.
+  std::vector<int> names;
+  const std::vector<WorldObstacle>& obstacles = world.obstacles();
+  for (int pass = 0; pass < 2; ++pass) {
+    for (int i = 0; i < static_cast<int>(obstacles.size()); ++i) {
+      if ((obstacles[i].kind == ObstacleKind::kSphere) == (pass == 0)) names.push_back(i);
+    }
+  }
+  return std::make_unique<SceneClearance>(
+      model, world.spheres(), SceneOfObstacles(obstacles, world.time()), std::move(names));
 }
 
 }  // namespace tendril

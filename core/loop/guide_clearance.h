@@ -39,7 +39,7 @@ inline constexpr double kGuideMinPlanInterval = 0.1;
 inline constexpr double kGuideRecheckFraction = 0.5;
 
 // The obstacles of `world` as of its last Advance (allocates: outside the 1 kHz cycle). `model`
-// must outlive the result. Nearest-obstacle indices are SceneClearance's (spheres first).
+// must outlive the result. Nearest-obstacle indices are the world's (World::obstacles()).
 std::unique_ptr<ClearanceField> MakeClearanceField(const RobotModel& model, const World& world);
 
 }  // namespace tendril

@@ -73,7 +73,10 @@ const GuideStats& Simulation::guide_stats() const { return guide_->stats; }
 const std::vector<GuideEvent>& Simulation::guide_events() const { return guide_->events; }
 
 void Simulation::SetGuidePath(std::shared_ptr<const GuidePath> path) {
-  InstallGuidePath(std::move(path), world_.target());
+  // The target the path was planned for, not the one of now: a target that moved while the plan
+  // was on its way still triggers the replan (guide_replan_distance) from where the path goes.
+  const Vec3 target = path ? path->target : world_.target();
+  InstallGuidePath(std::move(path), target);
   guide_->reason =
       GuideReplanReason::kNone;  // as an applied headless plan; the next cycle rechecks
 }
@@ -190,6 +193,7 @@ const GuideCarrot* Simulation::GuideCycle() {
   g.carrot.q = c.q;
   g.carrot.at_end = c.at_end;
   g.carrot.tip = c.at_end ? world_.target() : c.tip;
+  g.carrot.goal_tip = p.tip_curve.back();
   return &g.carrot;
 }
 

@@ -672,6 +672,49 @@ TEST(PlannerWorkerGuide, ReplansWhenAnObstacleIsDroppedOntoThePath) {
   EXPECT_TRUE(after->guide.following);
 }
 
+// The GUI's default scenario has the guide on: the worker's guide thread plans and the arm
+// reaches a target placed behind the demo's static obstacle (the end of the scenario's target
+// line, straight behind obstacle 2 as seen from the start), clear of every obstacle.
+TEST(PlannerWorkerGuide, DefaultScenarioReachesATargetBehindAnObstacle) {
+  const Scenario demo = LoadScenario("wholebody-demo");
+  ASSERT_EQ(demo.planner.guide, GuideMode::kGlobal);
+  ASSERT_TRUE(demo.target.has_end);
+  ASSERT_EQ(demo.obstacles.size(), 2u);
+  const Vec3 tip0 = TipPosition(demo.robot, demo.initial_q);
+  const Vec3 behind = demo.target.end;
+  const Vec3 obstacle = demo.obstacles[1].center;  // static, between the start and `behind`
+  ASSERT_LT((obstacle - tip0).cross(behind - tip0).norm() / (behind - tip0).norm(), 1e-3);
+  ASSERT_LT((obstacle - tip0).norm(), (behind - tip0).norm());
+  PlannerWorker worker(demo, WorkerOptions());
+  std::string error;
+  ASSERT_TRUE(worker.Start(&error)) << error;
+  TargetMotion still;
+  still.mode = TargetMode::kStatic;
+  still.position = behind;
+  const uint64_t placed = worker.Submit([&](WorkerCommand* c) {
+    c->target = still;
+    c->speed = 4.0;
+  });
+  const SnapPtr s = WaitFor(
+      worker,
+      [&](const Snapshot& s) {
+        return s.applied_command >= placed && s.guide.following && s.tip_error < kReachTolerance;
+      },
+      300000ms);
+  worker.Stop();
+  std::printf(
+      "demo, target behind obstacle 2: %d plans (%d failed), tip error %.2f mm at %.1f s, "
+      "run clearance %.1f mm: %s\n",
+      s->guide.plans, s->guide.failures, s->tip_error * 1e3, s->time_s, s->run_min_clearance * 1e3,
+      s->guide.message);
+  EXPECT_GE(s->guide.plans, 1);
+  EXPECT_TRUE(s->guide.following);
+  EXPECT_LT(s->tip_error, kReachTolerance);
+  EXPECT_LT((s->target - behind).norm(), 1e-12);
+  EXPECT_EQ(s->collisions, 0);
+  EXPECT_GT(s->run_min_clearance, 0.0);
+}
+
 // Not a check (no timed assertions): the loop's timing over 20 s headless, with a recording
 // and a reader, for the README's Threads paragraph. Run it with
 //   tendril_worker_tests --gtest_also_run_disabled_tests --gtest_filter=*Timing*

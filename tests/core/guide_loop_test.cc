@@ -22,7 +22,8 @@ namespace tendril {
 namespace {
 
 TEST(GuideLoop, GuideNoneIgnoresTheCarrot) {
-  const Scenario sc = LoadScenario("wholebody-demo");
+  Scenario sc = LoadScenario("wholebody-demo");
+  sc.planner.guide = GuideMode::kNone;
   PlannerWorkspace a(sc.robot, 4), b(sc.robot, 4);
   const Obstacle ob{Vec3(0.03, 0.01, 0.3), 0.01};
   PlannerInput in;
@@ -45,6 +46,51 @@ TEST(GuideLoop, GuideNoneIgnoresTheCarrot) {
   // The tip is pulled toward the carrot (+y), not the target (+x).
   EXPECT_GT(b.out.v_att.y(), 0.1);
   EXPECT_NEAR(b.out.v_att.x(), 0, 1e-12);
+}
+
+// The final approach (docs/CONVENTIONS.md, Global guide: in the planner): at the path's end, near
+// the target, the body's pull toward the goal configuration keeps the part that moves the tip;
+// elsewhere, and when the path's goal is no longer at the target, it stays in the null space.
+TEST(GuideLoop, FinalApproachPullsTheBodyInFullOnlyNearAGoalAtTheTarget) {
+  const Scenario sc = LoadScenario("wholebody-demo");
+  const RobotModel& model = sc.robot;
+  const VecQ& q = sc.initial_q;
+  KinematicsWorkspace kin;
+  UpdateKinematics(model, q, &kin);
+  Jac3 Je;
+  Vec3 tip;
+  PointJacobian(model, kin, model.num_segments() - 1, 1.0, &tip, &Je);
+  for (int i = 0; i < kBaseDof; ++i) {
+    if (model.base_locked[i]) Je.col(i).setZero();
+  }
+  GuideCarrot carrot;
+  carrot.q = q;
+  carrot.q[TendonIndex(0, 0)] += 0.002;  // a goal configuration a little away
+  carrot.tip = tip + Vec3(0.002, 0, 0);  // the target
+  carrot.goal_tip = carrot.tip;
+  Vec3 v_att;
+  VecQ q_att(model.dof()), tmp(model.dof());
+  auto tip_motion = [&] {  // of the attraction, less eq. 7's own part
+    GuidedAttraction(model, sc.planner, q, tip, carrot, Je, &v_att, &q_att, &tmp);
+    return (Je * q_att - v_att).norm();
+  };
+  const double body_pull_at_tip = (Je * (sc.planner.guide_gain * (carrot.q - q))).norm();
+  ASSERT_GT(body_pull_at_tip, 1e-3);
+  carrot.at_end = false;  // following: the body's pull does not move the tip
+  EXPECT_LT(tip_motion(), 1e-2 * body_pull_at_tip);
+  carrot.at_end = true;  // the final approach: it does, in full
+  EXPECT_DOUBLE_EQ(FinalApproachWeight(tip, carrot), 1.0);
+  EXPECT_GT(tip_motion(), 0.9 * body_pull_at_tip);
+  carrot.goal_tip = carrot.tip + Vec3(0, 0.005, 0);  // the target moved since the plan
+  EXPECT_EQ(FinalApproachWeight(tip, carrot), 0.0);
+  EXPECT_LT(tip_motion(), 1e-2 * body_pull_at_tip);
+  carrot.goal_tip = carrot.tip;
+  carrot.tip = tip + Vec3(0.03, 0, 0);  // still 3 cm to go
+  carrot.goal_tip = carrot.tip;
+  EXPECT_EQ(FinalApproachWeight(tip, carrot), 0.0);
+  carrot.tip = tip + Vec3(0.015, 0, 0);  // halfway into the fade
+  carrot.goal_tip = carrot.tip;
+  EXPECT_NEAR(FinalApproachWeight(tip, carrot), 0.5, 1e-9);
 }
 
 TEST(GuideLoop, GuideKeysRoundTripAndOldFilesStayTheSame) {
@@ -100,6 +146,48 @@ TEST(GuideLoop, TrapTheReactivePlannerDoesNotSolveTheGuidedOneDoes) {
   EXPECT_TRUE(guided.reached);
   EXPECT_FALSE(guided.contact);
   EXPECT_GT(guided.min_clearance, 0.0);
+}
+
+// The no-path message names the obstacle by the world's order (as the GUI and the scenario file
+// list them), also when a box comes before the sphere that holds the target: SceneClearance
+// counts the spheres first, and its index is mapped back.
+TEST(GuideLoop, NoPathNamesTheObstacleInTheWorldsOrder) {
+  Scenario sc = ReachBaseScenario();
+  SetReachMode(ReachMode::kGuided, &sc.planner);
+  const Vec3 target = sc.target.position + Vec3(0.04, 0.0, -0.01);
+  sc.target.position = target;
+  WorldObstacle box = WorldObstacle::Sphere(Vec3(0.1, 0.1, 0.1), 0.01);
+  box.kind = ObstacleKind::kBox;
+  box.size = Vec3::Constant(0.02);
+  sc.obstacles = {box, WorldObstacle::Sphere(Vec3(-0.1, 0.1, 0.1), 0.01), box,
+                  WorldObstacle::Sphere(target, 0.01)};
+  sc.obstacles[2].center = Vec3(0.1, -0.1, 0.1);
+  World world(sc);
+  world.Advance(0);
+  ASSERT_NE(world.scene(), nullptr);
+  const std::unique_ptr<ClearanceField> field = MakeClearanceField(sc.robot, world);
+  int nearest = -1;
+  EXPECT_LT(field->PointClearance(target, &nearest), 0.0);
+  EXPECT_EQ(nearest, 3);
+  EXPECT_LT(field->PointClearance(Vec3(0.1, -0.1, 0.1), &nearest), 0.0);
+  EXPECT_EQ(nearest, 2);  // the second box
+  const GuidePath p =
+      PlanGuidePath(sc.robot, sc.planner, GuideParams(), sc.initial_q, target, *field);
+  EXPECT_EQ(p.status, GuideStatus::kTargetInObstacle);
+  EXPECT_EQ(p.obstacle, 3);
+  EXPECT_EQ(p.message, "no path: target inside obstacle 4");
+}
+
+// Task 63 of seed 1 (1000063), one of the reach benchmark's five near misses before the final
+// approach: an obstacle within rho0 of the body at the goal balanced eq. 7's attraction 6.6 mm
+// short of the target. The goal configuration's full pull holds the tip at the target.
+TEST(GuideLoop, FinalApproachReachesATargetWithAnObstacleNearTheGoal) {
+  const ReachOutcome guided = RunReach(Task(1000063, ReachMode::kGuided));
+  std::printf("near miss 63: guided %.2f mm, clearance %.1f mm, %d plans\n",
+              guided.final_error * 1e3, guided.min_clearance * 1e3, guided.plans);
+  EXPECT_TRUE(guided.reached);
+  EXPECT_LT(guided.final_error, 0.003);
+  EXPECT_FALSE(guided.contact);
 }
 
 // A task's obstacles as boxes around their spheres (cubes whose inscribed sphere is
@@ -187,7 +275,7 @@ TEST(GuideLoop, TargetInsideAnObstacleIsANoPathEventAndTheArmStaysClear) {
   StepUntil(&sim, [] { return false; });
   ASSERT_FALSE(sim.guide_events().empty());
   EXPECT_EQ(sim.guide_events().front().kind, "no-path");
-  EXPECT_EQ(sim.guide_events().front().detail, "no path: target inside obstacle 1");
+  EXPECT_EQ(sim.guide_events().front().detail, "no path: target inside obstacle 2");
   EXPECT_EQ(sim.guide_path(), nullptr);
   EXPECT_GE(sim.guide_stats().failures, 1);
   EXPECT_EQ(sim.guide_replan_reason(), GuideReplanReason::kNoPath);

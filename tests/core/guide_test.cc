@@ -249,14 +249,14 @@ TEST_F(GuideTest, NoPathReasons) {
     EXPECT_NE(p.message.find("target outside the workspace"), std::string::npos) << p.message;
   }
   const Vec3 target = tip + Vec3(0.08, 0.02, -0.05);
-  {  // inside obstacle 1
+  {  // inside the second obstacle: index 1, named as the GUI numbers it (from 1)
     Obstacle on;
     on.center = target + Vec3(0.005, 0, 0);
     const SphereClearance field(model_, {far, on});
     const GuidePath p = PlanGuidePath(model_, planner_, params, start_, target, field);
     EXPECT_EQ(p.status, GuideStatus::kTargetInObstacle);
     EXPECT_EQ(p.obstacle, 1);
-    EXPECT_EQ(p.message, "no path: target inside obstacle 1");
+    EXPECT_EQ(p.message, "no path: target inside obstacle 2");
   }
   {  // the start touches obstacle 0
     Obstacle touching;

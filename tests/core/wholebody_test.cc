@@ -224,10 +224,14 @@ TEST(WholeBody, ShippedScenariosStateTheirMode) {
   EXPECT_EQ(demo.planner.distance_from, DistanceFrom::kSurface);
   EXPECT_EQ(demo.planner.psp_mode, PspMode::kClosest);
   EXPECT_GT(demo.planner.slowdown_clearance, 0);
-  EXPECT_EQ(demo.planner.escape, EscapeMode::kCirculate);
+  // The GUI's default scenario follows the global guide as the reach benchmark's guided mode.
+  EXPECT_EQ(demo.planner.escape, EscapeMode::kNone);
+  EXPECT_EQ(demo.planner.guide, GuideMode::kGlobal);
+  EXPECT_EQ(demo.planner.limit_nullspace_below, 0.8);
   for (const char* name :
        {"a1-moving-obstacles", "a2-base-obstacle", "b-moving-target", "e-prototype-line"}) {
     const Scenario sc = LoadScenario(name);
+    EXPECT_EQ(sc.planner.guide, GuideMode::kNone) << name;
     EXPECT_EQ(sc.planner.distance_from, DistanceFrom::kBackbone) << name;
     EXPECT_EQ(sc.planner.psp_mode, PspMode::kFixed) << name;
     EXPECT_EQ(sc.planner.slowdown_clearance, 0) << name;

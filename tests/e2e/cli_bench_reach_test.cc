@@ -35,7 +35,12 @@ TEST(CliBenchReach, BadArgumentsExitTwoWithAMessage) {
       {"bench --reach 3 --shard 1/", "--shard must be I/K"},
       {"bench --reach 3 --shard x", "--shard must be I/K"},
       {"bench --reach 3 --seed -1", "--seed must be >= 0"},
-      {"bench --shard 1/2", "--seed and --shard belong to --reach N"},
+      {"bench --shard 1/2", "--shard, --task, --mode and --save-scenario belong to --reach N"},
+      {"bench --task 2", "--shard, --task, --mode and --save-scenario belong to --reach N"},
+      {"bench --reach 3 --task 4", "--task must be in 1..3, got 4"},
+      {"bench --reach 3 --task 2 --shard 1/2", "--task and --shard exclude each other"},
+      {"bench --reach 3 --save-scenario x.yaml", "--save-scenario needs --task K"},
+      {"bench --reach 3 --mode fast", "--mode must be one of pf-paper"},
       {"bench --reach 3 --json /nonexistent-dir/x.jsonl", "cannot write"},
       {"bench --reach-merge /nonexistent-file", "cannot read"},
   };

@@ -182,10 +182,12 @@ TEST(ReplayCli, RejectsBadWindowOptions) {
   EXPECT_NE(out.find("--screenshots DIR"), std::string::npos) << out;
 }
 
-// `replay --verify`: the recorded run re-planned cycle by cycle, every output identical.
+// `replay --verify`: the recorded run re-planned cycle by cycle, every output identical. A
+// whole-body scenario without the guide (wholebody-demo follows the guide, whose path is not
+// recorded: docs/CONVENTIONS.md, Global guide: in the loop).
 TEST(ReplayCli, VerifyReproducesARecordedRun) {
   const std::string rec = ::testing::TempDir() + "/verify_cli.trec";
-  ASSERT_EQ(Tendril("run --scenario wholebody-demo --duration 5 --record " + rec), 0);
+  ASSERT_EQ(Tendril("run --scenario cloud-10k --duration 5 --record " + rec), 0);
   std::string out;
   ASSERT_EQ(Tendril("replay " + rec + " --verify", &out), 0) << out;
   EXPECT_NE(out.find("\"cycles\": 5000"), std::string::npos) << out;
