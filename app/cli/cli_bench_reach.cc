@@ -276,10 +276,10 @@ bool CheckTaskOptions(const ReachBenchOptions& opt, std::string* error) {
 }
 
 // --save-scenario: task K's scenario in the first selected mode, for `tendril run --scenario`.
-bool SaveTaskScenario(const ReachBenchOptions& opt, const Scenario& sc) {
+bool SaveTaskScenario(const ReachBenchOptions& opt, Scenario sc) {
+  sc.name = "reach-" + std::to_string(opt.seed) + "-" + std::to_string(opt.task);
   std::ofstream out(opt.save_scenario);
-  out << "# reach benchmark task " << opt.task << " of seed " << opt.seed << " (" << sc.name
-      << ")\n"
+  out << "# tendril bench --reach N --seed " << opt.seed << " --task " << opt.task << "\n"
       << ScenarioToYaml(sc);
   if (out) return true;
   std::cerr << "tendril bench: cannot write '" << opt.save_scenario << "'\n";

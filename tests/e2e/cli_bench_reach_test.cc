@@ -84,5 +84,27 @@ TEST(CliBenchReach, AShardWritesItsTasksAndMergesWithOthersIntoOneTable) {
   EXPECT_NE(merged.out.find(" / 3 | ", row), std::string::npos) << merged.out;
 }
 
+// One task of one mode, to study it: its outcome on stderr, and as a scenario that `run` runs
+// again to the same final error.
+TEST(CliBenchReach, OneTaskRunsAloneAndIsSavedAsAScenario) {
+  const std::string f = ::testing::TempDir() + "/reach_task.yaml";
+  const Result r = Tendril(
+      "bench --reach 3 --seed 7 --task 2 --mode guided-wholebody --json - "
+      "--save-scenario " +
+      f);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("task 2 guided-wholebody: "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("{\"task\":2,\"mode\":\"guided-wholebody\""), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("\"mode\":\"pf-paper\""), std::string::npos) << r.out;
+  const size_t at = r.out.find("\"final_error_mm\":");
+  ASSERT_NE(at, std::string::npos) << r.out;
+  const double bench_mm = std::stod(r.out.substr(at + 17));
+  const Result run = Tendril("run --scenario " + f);
+  ASSERT_EQ(run.code, 0) << run.out;
+  const size_t e = run.out.find("\"final_tip_error_m\": ");
+  ASSERT_NE(e, std::string::npos) << run.out;
+  EXPECT_NEAR(std::stod(run.out.substr(e + 21)) * 1e3, bench_mm, 1e-6) << run.out;
+}
+
 }  // namespace
 }  // namespace tendril
