@@ -35,7 +35,12 @@ TEST(CliBenchReach, BadArgumentsExitTwoWithAMessage) {
       {"bench --reach 3 --shard 1/", "--shard must be I/K"},
       {"bench --reach 3 --shard x", "--shard must be I/K"},
       {"bench --reach 3 --seed -1", "--seed must be >= 0"},
-      {"bench --shard 1/2", "--seed and --shard belong to --reach N"},
+      {"bench --shard 1/2", "--shard, --task, --mode and --save-scenario belong to --reach N"},
+      {"bench --task 2", "--shard, --task, --mode and --save-scenario belong to --reach N"},
+      {"bench --reach 3 --task 4", "--task must be in 1..3, got 4"},
+      {"bench --reach 3 --task 2 --shard 1/2", "--task and --shard exclude each other"},
+      {"bench --reach 3 --save-scenario x.yaml", "--save-scenario needs --task K"},
+      {"bench --reach 3 --mode fast", "--mode must be one of pf-paper"},
       {"bench --reach 3 --json /nonexistent-dir/x.jsonl", "cannot write"},
       {"bench --reach-merge /nonexistent-file", "cannot read"},
   };
@@ -77,6 +82,28 @@ TEST(CliBenchReach, AShardWritesItsTasksAndMergesWithOthersIntoOneTable) {
   EXPECT_NE(merged.out.find("| hardlimit | "), std::string::npos) << merged.out;
   const size_t row = merged.out.find("| hardlimit | ");
   EXPECT_NE(merged.out.find(" / 3 | ", row), std::string::npos) << merged.out;
+}
+
+// One task of one mode, to study it: its outcome on stderr, and as a scenario that `run` runs
+// again to the same final error.
+TEST(CliBenchReach, OneTaskRunsAloneAndIsSavedAsAScenario) {
+  const std::string f = ::testing::TempDir() + "/reach_task.yaml";
+  const Result r = Tendril(
+      "bench --reach 3 --seed 7 --task 2 --mode guided-wholebody --json - "
+      "--save-scenario " +
+      f);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("task 2 guided-wholebody: "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("{\"task\":2,\"mode\":\"guided-wholebody\""), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("\"mode\":\"pf-paper\""), std::string::npos) << r.out;
+  const size_t at = r.out.find("\"final_error_mm\":");
+  ASSERT_NE(at, std::string::npos) << r.out;
+  const double bench_mm = std::stod(r.out.substr(at + 17));
+  const Result run = Tendril("run --scenario " + f);
+  ASSERT_EQ(run.code, 0) << run.out;
+  const size_t e = run.out.find("\"final_tip_error_m\": ");
+  ASSERT_NE(e, std::string::npos) << run.out;
+  EXPECT_NEAR(std::stod(run.out.substr(e + 21)) * 1e3, bench_mm, 1e-6) << run.out;
 }
 
 }  // namespace
