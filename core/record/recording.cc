@@ -295,6 +295,7 @@ void RecordingWriter::WriteCarrot(const Simulation& sim) {
   for (int i = 0; i < 3; ++i) Put<double>(&buf_, c->tip[i]);
   for (int i = 0; i < c->q.size(); ++i) Put<double>(&buf_, c->q[i]);
   Put<unsigned char>(&buf_, c->at_end ? 1 : 0);
+  for (int i = 0; i < 3; ++i) Put<double>(&buf_, c->goal_tip[i]);
   WriteRecord(kCarrotRecord);
 }
 
@@ -684,8 +685,12 @@ bool ReadCarrot(Cursor* c, Recording* rec) {
     if (!c->Get(&r.carrot.q[i])) return false;
   }
   unsigned char at_end = 0;
-  if (!(c->Get(&at_end) && c->done())) return false;
+  if (!c->Get(&at_end)) return false;
   r.carrot.at_end = at_end != 0;
+  for (int i = 0; i < 3; ++i) {
+    if (!c->Get(&r.carrot.goal_tip[i])) return false;
+  }
+  if (!c->done()) return false;
   rec->carrots.push_back(std::move(r));
   return true;
 }

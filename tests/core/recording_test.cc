@@ -631,6 +631,7 @@ TEST(Recording, GuideRecordsOfTheWrongShapeAreRefused) {
     Append<unsigned short>(&c, static_cast<unsigned short>(dof));
     for (int i = 0; i < 3 + dof; ++i) Append<double>(&c, 0.01 * i);
     Append<unsigned char>(&c, 1);
+    for (int i = 0; i < 3; ++i) Append<double>(&c, 0.2 + 0.1 * i);  // the goal's tip
     return c;
   };
   const Recording with_carrot =
@@ -639,9 +640,13 @@ TEST(Recording, GuideRecordsOfTheWrongShapeAreRefused) {
   EXPECT_EQ(with_carrot.carrots[0].cycle, with_carrot.cycles.size() - 1);
   EXPECT_TRUE(with_carrot.carrots[0].carrot.at_end);
   EXPECT_EQ(with_carrot.carrots[0].carrot.q[0], 0.03);
+  EXPECT_EQ(with_carrot.carrots[0].carrot.goal_tip[2], 0.4);
   ASSERT_NE(with_carrot.CarrotAt(with_carrot.cycles.size() - 1), nullptr);
   EXPECT_EQ(with_carrot.CarrotAt(0), nullptr);
   refused("carrotdof.trec", base + Framed(10, carrot_record(9)), 10);
+  std::string short_carrot = carrot_record(15);
+  short_carrot.resize(short_carrot.size() - 8);  // the goal's tip cut short
+  refused("carrotcut.trec", base + Framed(10, short_carrot), 10);
 }
 
 }  // namespace

@@ -1,6 +1,8 @@
 // Record -> replay -> plot, as a user runs them.
 #include <dirent.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -15,6 +17,17 @@
 
 namespace {
 
+// A directory of this process's own: ctest runs test processes side by side, and a fixed name
+// under the shared temporary directory would let two of them write the same file.
+std::string TestDir() {
+  static const std::string dir = [] {
+    const std::string d = ::testing::TempDir() + "/tendril-replay-" + std::to_string(::getpid());
+    ::mkdir(d.c_str(), 0755);
+    return d;
+  }();
+  return dir;
+}
+
 int Tendril(const std::string& args, std::string* out = nullptr) {
   const tendril::cli_testing::Result r =
       tendril::cli_testing::RunTendril(args, "env -u DISPLAY -u WAYLAND_DISPLAY ");
@@ -23,7 +36,7 @@ int Tendril(const std::string& args, std::string* out = nullptr) {
 }
 
 TEST(ReplayCli, RecordThenPlotEveryFigure) {
-  const std::string dir = ::testing::TempDir();
+  const std::string dir = TestDir();
   const std::string rec = dir + "/e.trec";
   ASSERT_EQ(Tendril("run --scenario e-prototype-line --duration 30 --record " + rec), 0);
   std::string out;
@@ -55,7 +68,7 @@ TEST(ReplayCli, RecordThenPlotEveryFigure) {
 }
 
 TEST(ReplayCli, RefusesForeignFiles) {
-  const std::string bad = ::testing::TempDir() + "/not-a-recording.trec";
+  const std::string bad = TestDir() + "/not-a-recording.trec";
   std::ofstream(bad) << "hello";
   std::string out;
   EXPECT_EQ(Tendril("replay " + bad, &out), 2);
@@ -63,7 +76,7 @@ TEST(ReplayCli, RefusesForeignFiles) {
 }
 
 TEST(ReplayCli, RendersFramesHeadless) {
-  const std::string dir = ::testing::TempDir();
+  const std::string dir = TestDir();
   const std::string rec = dir + "/a1.trec";
   ASSERT_EQ(Tendril("run --scenario a1-moving-obstacles --duration 2 --record " + rec), 0);
   std::string out;
@@ -108,7 +121,7 @@ int CountFiles(const std::string& dir) {
 }
 
 TEST(ReplayCli, RecordingThatSwitchesScenarioReplaysAndPlotsEachPart) {
-  const std::string dir = ::testing::TempDir();
+  const std::string dir = TestDir();
   const std::string rec = RecordSwitch(dir + "/switch.trec");
   std::string out;
   ASSERT_EQ(Tendril("replay " + rec + " --info", &out), 0) << out;
@@ -140,7 +153,7 @@ TEST(ReplayCli, RecordingThatSwitchesScenarioReplaysAndPlotsEachPart) {
 // One command per paper figure: `plot --scenario` runs the scenario and records exactly what
 // `run --record` records (same bytes), then plots it.
 TEST(ReplayCli, PlotOfAScenarioRecordsTheSameRunAsRun) {
-  const std::string dir = ::testing::TempDir();
+  const std::string dir = TestDir();
   const std::string a = dir + "/plot_run.trec", b = dir + "/run_run.trec";
   std::string out;
   ASSERT_EQ(Tendril("plot --scenario a1-moving-obstacles --figure distances --record " + a +
@@ -167,7 +180,7 @@ TEST(ReplayCli, PlotOfAScenarioRecordsTheSameRunAsRun) {
 
 // The window's options are checked before any window opens.
 TEST(ReplayCli, RejectsBadWindowOptions) {
-  const std::string rec = ::testing::TempDir() + "/opts.trec";
+  const std::string rec = TestDir() + "/opts.trec";
   ASSERT_EQ(Tendril("run --scenario a1-moving-obstacles --duration 0.2 --record " + rec), 0);
   std::string out;
   EXPECT_NE(Tendril("replay " + rec + " --at -1", &out), 0) << out;
@@ -182,12 +195,12 @@ TEST(ReplayCli, RejectsBadWindowOptions) {
   EXPECT_NE(out.find("--screenshots DIR"), std::string::npos) << out;
 }
 
-// `replay --verify`: the recorded run re-planned cycle by cycle, every output identical. A
-// whole-body scenario without the guide (wholebody-demo follows the guide, whose path is not
-// recorded: docs/CONVENTIONS.md, Global guide: in the loop).
+// `replay --verify`: the recorded run re-planned cycle by cycle, every output identical. The
+// GUI's default scenario follows the global guide: the recording keeps the path in effect and
+// each cycle's carrot (docs/CONVENTIONS.md, Recordings), which the verify hands to the planner.
 TEST(ReplayCli, VerifyReproducesARecordedRun) {
-  const std::string rec = ::testing::TempDir() + "/verify_cli.trec";
-  ASSERT_EQ(Tendril("run --scenario cloud-10k --duration 5 --record " + rec), 0);
+  const std::string rec = TestDir() + "/verify_cli.trec";
+  ASSERT_EQ(Tendril("run --scenario wholebody-demo --duration 5 --record " + rec), 0);
   std::string out;
   ASSERT_EQ(Tendril("replay " + rec + " --verify", &out), 0) << out;
   EXPECT_NE(out.find("\"cycles\": 5000"), std::string::npos) << out;
