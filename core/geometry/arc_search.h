@@ -128,13 +128,14 @@ inline double ArcBoxTightBound(const ArcSampling& sampling, const Aabb& box, dou
 }
 
 // Minimises dist(x(sigma)) over the arc, where dist(x) -> SurfacePoint is the primitive's exact
-// signed distance. Returns false when the minimum is provably >= stop - kArcTolerance;
-// otherwise *best is within kArcTolerance of the minimum. `sampling` is SampleArc(arc). Only
+// signed distance. Returns false when the minimum is provably >= stop - tolerance; otherwise
+// *best is within `tolerance` of the minimum. `sampling` is SampleArc(arc). Only
 // the pieces whose balls come within stop of `box` (a box around the primitive) are searched,
 // and only their end samples are evaluated.
 template <class Dist>
 bool MinimiseOnArc(const Arc& arc, const ArcSampling& sampling, const Aabb& box, const Dist& dist,
-                   double stop, ArcSearchScratch* scratch, ArcEval* best) {
+                   double stop, ArcSearchScratch* scratch, ArcEval* best,
+                   double tolerance = kArcTolerance) {
   using Interval = ArcSearchScratch::Interval;
   ArcEval* ev = scratch->evals;
   Interval* stack = scratch->intervals;
@@ -159,7 +160,7 @@ bool MinimiseOnArc(const Arc& arc, const ArcSampling& sampling, const Aabb& box,
     ev[k].x = sampling.x[k];
     evaluate(k);
   };
-  auto limit = [&] { return std::min(stop, best_f) - kArcTolerance; };
+  auto limit = [&] { return std::min(stop, best_f) - tolerance; };
   if (sampling.pieces == 0) sample(0);
   int top = 0;
   for (int k = 0; k < sampling.pieces; ++k) {

@@ -1,5 +1,7 @@
 #include "core/geometry/geometry_scene.h"
 
+#include <atomic>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -16,6 +18,13 @@ void CheckSize(double r, const char* what) {
 }
 void CheckPose(const Iso3& pose) {
   if (!pose.matrix().allFinite()) throw std::invalid_argument("pose is not finite");
+}
+
+// Scene states are numbered across all scenes, so that a memo never mistakes one scene for
+// another that took its address (the process's one counter; starts above 0, "nothing known").
+std::uint64_t NextGeneration() {
+  static std::atomic<std::uint64_t> counter{0};
+  return ++counter;
 }
 
 GeometryHit MakeHit(const Arc& arc, int id, int primitive, const ArcEval& e) {
@@ -186,6 +195,7 @@ void GeometryScene::Commit() {
   }
   scene_bvh_.Build(scene_boxes_.data(), n);
   dirty_ = false;
+  generation_ = NextGeneration();
 }
 
 namespace {
@@ -222,18 +232,20 @@ void VisitNearestFirst(const Bvh& bvh, GeometryScratch::Entry* stack, const Boun
 }  // namespace
 
 bool GeometryScene::MeshDistance(const Obstacle& o, int id, const Arc& world_arc, double stop,
-                                 GeometryScratch* s, bool broad_phase, GeometryHit* hit) const {
+                                 GeometryScratch* s, bool broad_phase, double tolerance,
+                                 GeometryHit* hit) const {
   const TriangleMesh& mesh = *o.mesh;
   const Arc arc = TransformArc(o.pose_inv, world_arc);
   SampleArc(arc, &s->local);
   ArcEval best, cand;
   int best_t = -1;
   auto try_triangle = [&](int t) {
-    const double limit = stop - kArcTolerance;
+    const double limit = stop - tolerance;
     if (ArcBoxLowerBound(s->local, mesh.triangle_box(t)) >= limit) return;
     const Vec3 &a = mesh.vertex(t, 0), &b = mesh.vertex(t, 1), &c = mesh.vertex(t, 2);
     auto dist = [&](const Vec3& x) { return PointTriangleDistance(x, a, b, c); };
-    if (MinimiseOnArc(arc, s->local, mesh.triangle_box(t), dist, stop, &s->search, &cand)) {
+    if (MinimiseOnArc(arc, s->local, mesh.triangle_box(t), dist, stop, &s->search, &cand,
+                      tolerance)) {
       best = cand;
       best_t = t;
       stop = cand.s.distance;
@@ -244,10 +256,10 @@ bool GeometryScene::MeshDistance(const Obstacle& o, int id, const Arc& world_arc
   } else {
     const Bvh& bvh = mesh.bvh();
     auto bound = [&](int node) {
-      return ArcBoxTightBound(s->local, bvh.node(node).box, stop - kArcTolerance);
+      return ArcBoxTightBound(s->local, bvh.node(node).box, stop - tolerance);
     };
     VisitNearestFirst(
-        bvh, s->inner, bound, [&] { return stop - kArcTolerance; }, try_triangle);
+        bvh, s->inner, bound, [&] { return stop - tolerance; }, try_triangle);
   }
   if (best_t < 0) return false;
   // Back to the world frame.
@@ -295,7 +307,7 @@ bool GeometryScene::ArcObstacleDistance(const Arc& arc, int id, double cutoff, G
 }
 
 bool GeometryScene::ObstacleDistance(const Arc& arc, int id, double stop, GeometryScratch* s,
-                                     bool broad_phase, GeometryHit* hit) const {
+                                     bool broad_phase, GeometryHit* hit, double tolerance) const {
   const Obstacle& o = obstacles_[id];
   const ArcSampling& sampling = s->world;
   ArcEval e;
@@ -307,16 +319,16 @@ bool GeometryScene::ObstacleDistance(const Arc& arc, int id, double stop, Geomet
       break;
     case ShapeKind::kCapsule: {
       auto dist = [&](const Vec3& x) { return PointCapsuleDistance(x, o.a, o.b, o.radius); };
-      found = MinimiseOnArc(arc, sampling, o.box, dist, stop, &s->search, &e);
+      found = MinimiseOnArc(arc, sampling, o.box, dist, stop, &s->search, &e, tolerance);
       break;
     }
     case ShapeKind::kBox: {
       auto dist = [&](const Vec3& x) { return PointBoxDistance(x, o.half, o.pose, o.pose_inv); };
-      found = MinimiseOnArc(arc, sampling, o.box, dist, stop, &s->search, &e);
+      found = MinimiseOnArc(arc, sampling, o.box, dist, stop, &s->search, &e, tolerance);
       break;
     }
     case ShapeKind::kMesh:
-      return MeshDistance(o, id, arc, stop, s, broad_phase, hit);
+      return MeshDistance(o, id, arc, stop, s, broad_phase, tolerance, hit);
     case ShapeKind::kPointSet:
       return PointSetDistance(o, id, arc, sampling, stop, s, broad_phase, hit);
   }
@@ -350,6 +362,92 @@ int GeometryScene::QueryArc(const Arc& arc, double cutoff, GeometryScratch* s, G
     }
   }
   return count;
+}
+
+bool GeometryScene::NearestObstacle(const Arc& arc, double cutoff, GeometryScratch* s,
+                                    GeometryHit* hit, double tolerance) const {
+  if (dirty_) throw std::logic_error("GeometryScene: query before Commit()");
+  const int root = scene_bvh_.root();
+  if (root < 0) return false;
+  SampleArc(arc, &s->world);
+  double stop = cutoff + arc.radius;
+  bool found = false;
+  auto bound = [&](int node) { return ArcBoxLowerBound(s->world, scene_bvh_.node(node).box); };
+  auto leaf = [&](int item) {
+    const int id = scene_ids_[item];
+    if (ArcBoxLowerBound(s->world, obstacles_[id].box) >= stop) return;
+    GeometryHit h;
+    if (ObstacleDistance(arc, id, stop, s, true, &h, tolerance)) {
+      *hit = h;
+      found = true;
+      stop = h.distance + arc.radius;
+    }
+  };
+  VisitNearestFirst(
+      scene_bvh_, s->outer, bound, [&] { return stop; }, leaf);
+  return found;
+}
+
+double MemoDisplacement(const ArcMemo& memo, const Arc& arc) {
+  double m = 0;
+  for (int k = 0; k <= kMemoSamples; ++k) {
+    const double sigma = arc.length * k / kMemoSamples;
+    m = std::max(m, (arc.Point(sigma) - memo.x[k]).squaredNorm());
+  }
+  const double h = 1.0 / kMemoSamples;
+  const double curve = 0.125 * h * h * (memo.bend + arc.kappa * arc.length * arc.length);
+  // Plus a rounding margin far above the samples' own error.
+  return std::sqrt(m) + curve + std::abs(arc.radius - memo.radius) + 1e-12;
+}
+
+bool GeometryScene::ProvablyClear(const ArcMemo& memo, const Arc& arc, double cutoff) const {
+  if (memo.generation != generation_ || dirty_) return false;
+  if (!(memo.lower > cutoff)) return false;  // cheap test before the displacement
+  return memo.lower - MemoDisplacement(memo, arc) >= cutoff;
+}
+
+bool GeometryScene::SurelyNear(const ArcMemo& memo, const Arc& arc, double cutoff) const {
+  if (memo.generation != generation_ || dirty_ || !(memo.upper < cutoff)) return false;
+  return memo.upper + MemoDisplacement(memo, arc) < cutoff;
+}
+
+void GeometryScene::Remember(const Arc& arc, double lower, double upper, ArcMemo* memo) const {
+  memo->generation = generation_;
+  memo->lower = lower;
+  memo->upper = upper;
+  memo->radius = arc.radius;
+  memo->bend = arc.kappa * arc.length * arc.length;
+  for (int k = 0; k <= kMemoSamples; ++k) memo->x[k] = arc.Point(arc.length * k / kMemoSamples);
+}
+
+bool GeometryScene::ProbeClear(const Arc& arc, double cutoff, double margin, GeometryScratch* s,
+                               ArcMemo* memo) const {
+  if (ProvablyClear(*memo, arc, cutoff)) return true;
+  if (SurelyNear(*memo, arc, cutoff)) return false;  // a probe could not prove it clear
+  GeometryHit h;
+  const double upto = cutoff + margin;
+  const bool near = NearestObstacle(arc, upto, s, &h, kProbeTolerance);
+  const double found = near ? h.distance : upto;
+  Remember(arc, found - kProbeTolerance - kMemoSlack,
+           near ? h.distance : std::numeric_limits<double>::infinity(), memo);
+  return memo->lower >= cutoff;
+}
+
+int GeometryScene::QueryArcCoherent(const Arc& arc, double cutoff, double margin,
+                                    GeometryScratch* s, GeometryHit* hits, int max_hits,
+                                    ArcMemo* memo) const {
+  if (ProbeClear(arc, cutoff, margin, s, memo)) return 0;
+  const int n = QueryArc(arc, cutoff, s, hits, max_hits);
+  if (n == max_hits) {
+    memo->generation = 0;  // some may have been dropped: nothing known
+  } else if (n == 0) {
+    Remember(arc, cutoff - kMemoSlack, std::numeric_limits<double>::infinity(), memo);
+  } else {
+    double nearest = hits[0].distance;  // the nearest of all: the others are beyond the cutoff
+    for (int h = 1; h < n; ++h) nearest = std::min(nearest, hits[h].distance);
+    Remember(arc, nearest - kMemoSlack, nearest, memo);
+  }
+  return n;
 }
 
 int GeometryScene::QueryPoint(const Vec3& p, double radius, double cutoff, GeometryScratch* s,

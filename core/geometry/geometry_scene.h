@@ -7,6 +7,7 @@
 // per-caller GeometryScratch.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -30,6 +31,28 @@ struct GeometryHit {
   Vec3 normal = Vec3::Zero();  // unit, from the obstacle toward the backbone (0 if undefined)
 };
 
+// What an earlier query learnt about one tube (a segment's body), for the next cycle's query of the
+// same segment (docs/ARCHITECTURE.md, Distances: coherence): in scene state `generation`, every
+// obstacle's surface was at least `lower` from the tube through x[] of radius `radius`.
+inline constexpr int kMemoSamples = 16;
+// A search's result is within kArcTolerance above the minimum; a memo's bound is the result less
+// twice that, which covers rounding too [m].
+inline constexpr double kMemoSlack = 2 * kArcTolerance;
+// The tolerance of the probes that renew memos: they only bound, so they can stop early [m].
+inline constexpr double kProbeTolerance = 1e-5;
+struct ArcMemo {
+  std::uint64_t generation = 0;  // GeometryScene::generation() it holds for; 0: nothing known
+  double lower = 0;              // [m]
+  double upper = 0;              // some obstacle's surface at most this far [m] (inf: unknown)
+  double radius = 0;             // body radius [m]
+  double bend = 0;               // kappa * length^2 of the arc [m]
+  Vec3 x[kMemoSamples + 1];      // backbone points at xi = k / kMemoSamples [m]
+};
+// An upper bound of how far any point of the tube `arc` lies from the memo's tube [m]: the
+// largest distance of the samples at equal xi, plus the bound (bend_a + bend_b) h^2 / 8 of the
+// difference's second derivative between them, plus the change of radius.
+double MemoDisplacement(const ArcMemo& memo, const Arc& arc);
+
 struct GeometryScratch {
   struct Entry {
     int node = 0;
@@ -39,6 +62,8 @@ struct GeometryScratch {
   ArcSearchScratch search;
   Entry outer[2 * Bvh::kMaxDepth];
   Entry inner[2 * Bvh::kMaxDepth];
+  // The planner's closest-point queries, one per segment (QueryArcCoherent).
+  ArcMemo segment_memo[kMaxSegments];
 };
 
 class GeometryScene {
@@ -68,6 +93,28 @@ class GeometryScene {
   // ones are dropped). Requires Commit() after the last change (std::logic_error otherwise).
   int QueryArc(const Arc& arc, double cutoff, GeometryScratch* scratch, GeometryHit* hits,
                int max_hits) const;
+  // QueryArc's result, the same hits bit for bit, often without its search: `memo` holds what
+  // the queries of this tube's segment learnt before (ProbeClear).
+  int QueryArcCoherent(const Arc& arc, double cutoff, double margin, GeometryScratch* scratch,
+                       GeometryHit* hits, int max_hits, ArcMemo* memo) const;
+  // True if every obstacle's surface is provably at least `cutoff` from the tube: by `memo`
+  // (the tube moved less since than the memo's bound allows), or else by a search up to
+  // cutoff + margin to kProbeTolerance, which renews *memo (unless the memo shows an obstacle
+  // surely within cutoff). False: something may be within cutoff.
+  bool ProbeClear(const Arc& arc, double cutoff, double margin, GeometryScratch* scratch,
+                  ArcMemo* memo) const;
+  // True if `memo` alone proves every obstacle's surface at least `cutoff` from the tube `arc`.
+  bool ProvablyClear(const ArcMemo& memo, const Arc& arc, double cutoff) const;
+  // Renews *memo for `arc`: every obstacle's surface at least `lower` from it, and one at most
+  // `upper` (infinity: not known).
+  void Remember(const Arc& arc, double lower, double upper, ArcMemo* memo) const;
+  // The nearest obstacle to the tube if its surface is closer than cutoff (its hit into *hit,
+  // within `tolerance` of the minimum), each obstacle searched below the nearest found so far.
+  bool NearestObstacle(const Arc& arc, double cutoff, GeometryScratch* scratch, GeometryHit* hit,
+                       double tolerance = kArcTolerance) const;
+  // Changes with every Commit(), unique among all scenes of the process.
+  std::uint64_t generation() const { return generation_; }
+
   // The same for the ball of radius `radius` at p.
   int QueryPoint(const Vec3& p, double radius, double cutoff, GeometryScratch* scratch,
                  GeometryHit* hits, int max_hits) const;
@@ -93,9 +140,11 @@ class GeometryScene {
   Obstacle& Get(int id, ShapeKind kind, const char* what);
   // stop: in backbone-to-surface distance; s->world holds SampleArc(arc).
   bool ObstacleDistance(const Arc& arc, int id, double stop, GeometryScratch* s, bool broad_phase,
-                        GeometryHit* hit) const;
+                        GeometryHit* hit, double tolerance = kArcTolerance) const;
   bool MeshDistance(const Obstacle& o, int id, const Arc& arc, double stop, GeometryScratch* s,
-                    bool broad_phase, GeometryHit* hit) const;
+                    bool broad_phase, double tolerance, GeometryHit* hit) const;
+  // True if the memo says that some obstacle is certainly within cutoff of the tube.
+  bool SurelyNear(const ArcMemo& memo, const Arc& arc, double cutoff) const;
   bool PointSetDistance(const Obstacle& o, int id, const Arc& arc, const ArcSampling& sampling,
                         double stop, GeometryScratch* s, bool broad_phase, GeometryHit* hit) const;
 
@@ -104,6 +153,7 @@ class GeometryScene {
   std::vector<int> scene_ids_;
   Bvh scene_bvh_;
   bool dirty_ = false;
+  std::uint64_t generation_ = 0;
 };
 
 }  // namespace tendril

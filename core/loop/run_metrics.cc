@@ -89,7 +89,10 @@ bool RunMetrics::AddScene(const KinematicsWorkspace& kin, const GeometryScene& s
     const double body = model_.segments[s].body_radius;
     const double cutoff = std::max({min_clearance, min_backbone_distance - body, 1e-12});
     GeometryHit hit;
-    if (!NearestSceneHit(scene, SegmentArc(kin, s, body), cutoff, scratch, &hit)) continue;
+    if (!NearestSceneHitCoherent(scene, SegmentArc(kin, s, body), cutoff, kCoherenceMargin, scratch,
+                                 &scene_memo_[s], &hit)) {
+      continue;
+    }
     min_clearance = std::min(min_clearance, hit.distance);
     min_backbone_distance = std::min(min_backbone_distance, hit.distance + body);
     contact = contact || hit.distance < 0;

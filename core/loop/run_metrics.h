@@ -76,7 +76,8 @@ class RunMetrics {
   int history_ = 0;
   double jerk_sq_ = 0;
   long long jerk_n_ = 0;
-  CycleTimeHistogram cycle_us_;  // constant memory, whatever the run's length
+  CycleTimeHistogram cycle_us_;       // constant memory, whatever the run's length
+  ArcMemo scene_memo_[kMaxSegments];  // what each segment's last scene query learnt
 };
 
 }  // namespace tendril

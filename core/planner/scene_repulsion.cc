@@ -1,6 +1,7 @@
 #include "core/planner/scene_repulsion.h"
 
 #include <cmath>
+#include <limits>
 
 #include "core/geometry/arc.h"
 #include "core/planner/psp_terms.h"
@@ -53,6 +54,18 @@ bool NearestSceneHit(const GeometryScene& scene, const Arc& arc, double cutoff,
   }
 }
 
+bool NearestSceneHitCoherent(const GeometryScene& scene, const Arc& arc, double cutoff,
+                             double margin, SceneQueryScratch* scratch, ArcMemo* memo,
+                             GeometryHit* nearest) {
+  if (scene.ProbeClear(arc, cutoff, margin, &scratch->geometry, memo)) return false;
+  if (!NearestSceneHit(scene, arc, cutoff, scratch, nearest)) {
+    scene.Remember(arc, cutoff - kMemoSlack, std::numeric_limits<double>::infinity(), memo);
+    return false;
+  }
+  scene.Remember(arc, nearest->distance - kMemoSlack, nearest->distance, memo);
+  return true;
+}
+
 namespace {
 
 // One closest point (hit on segment s) acting: repulsion, slowdown, diagnostics.
@@ -91,7 +104,9 @@ void AddSceneClosestPsps(const RobotModel& model, const PlannerParams& params,
   for (int s = 0; s < model.num_segments(); ++s) {
     const double body = surface ? model.segments[s].body_radius : 0.0;
     const Arc arc = SegmentArc(kin, s, body);
-    const int n = in.scene->QueryArc(arc, reach, &scratch.geometry, scratch.hits, kMaxSceneHits);
+    const int n =
+        in.scene->QueryArcCoherent(arc, reach, kCoherenceMargin, &scratch.geometry, scratch.hits,
+                                   kMaxSceneHits, &scratch.geometry.segment_memo[s]);
     for (int h = 0; h < n; ++h) {
       const GeometryHit& hit = scratch.hits[h];
       // Skip points that coincide with a fixed PSP (or the previous segment's tip).

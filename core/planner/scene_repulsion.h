@@ -43,4 +43,16 @@ void AddSceneClosestPsps(const RobotModel& model, const PlannerParams& params,
 bool NearestSceneHit(const GeometryScene& scene, const Arc& arc, double cutoff,
                      SceneQueryScratch* scratch, GeometryHit* nearest);
 
+// NearestSceneHit without a search when `memo` proves the tube clear of cutoff
+// (GeometryScene::QueryArcCoherent); the same result. Renews *memo: on a miss from a second
+// query up to cutoff + margin.
+bool NearestSceneHitCoherent(const GeometryScene& scene, const Arc& arc, double cutoff,
+                             double margin, SceneQueryScratch* scratch, ArcMemo* memo,
+                             GeometryHit* nearest);
+
+// How far beyond its cutoff a query that found nothing looks, so that the cycles after it can
+// skip theirs while the body moves less than what it found [m] (docs/ARCHITECTURE.md,
+// Distances: coherence).
+inline constexpr double kCoherenceMargin = 0.002;
+
 }  // namespace tendril
