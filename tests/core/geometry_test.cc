@@ -550,5 +550,160 @@ TEST(GeometryScene, RefusesBadInput) {
   EXPECT_THROW(scene.SetPose(id, Iso3::Identity()), std::invalid_argument);  // not a box
 }
 
+// --- Coherence between cycles (docs/ARCHITECTURE.md, Distances: coherence) -------------------
+
+// The largest distance between the two backbones at equal xi, densely sampled, plus the change of
+// radius: what MemoDisplacement must bound.
+double BruteDisplacement(const Arc& a, const Arc& b) {
+  double m = 0;
+  for (int k = 0; k <= 4000; ++k) {
+    const double xi = k / 4000.0;
+    m = std::max(m, (a.Point(xi * a.length) - b.Point(xi * b.length)).norm());
+  }
+  return m + std::abs(a.radius - b.radius);
+}
+
+// The arc after a small motion: its base moved and turned, its bend and length changed.
+Arc Moved(std::mt19937& rng, const Arc& a, double step) {
+  std::normal_distribution<double> n(0, 1);
+  Arc b = a;
+  b.origin += RandomVec(rng, step);
+  const Vec3 w = RandomVec(rng, 10 * step);  // a small rotation [rad]
+  const Eigen::AngleAxisd R(w.norm(), w.norm() > 0 ? Vec3(w.normalized()) : Vec3(Vec3::UnitZ()));
+  b.axis = (R * a.axis).normalized();
+  b.bend = (R * a.bend - (R * a.bend).dot(b.axis) * b.axis).normalized();
+  b.kappa = std::max(0.0, a.kappa + 100 * step * n(rng));
+  if (a.length > 0) b.length = std::max(0.01, a.length + step * n(rng));
+  return b;
+}
+
+TEST(GeometryCoherence, DisplacementBoundsEveryBodyPoint) {
+  std::mt19937 rng(21);
+  GeometryScene scene;
+  scene.AddSphere(Vec3::Zero(), 0.01);
+  scene.Commit();
+  for (int i = 0; i < 300; ++i) {
+    const Arc a = RandomArc(rng, i);
+    // Small motions, large ones, and an unrelated arc.
+    const Arc b = i % 7 == 6 ? RandomArc(rng, i + 1) : Moved(rng, a, i % 3 == 0 ? 1e-5 : 3e-3);
+    ArcMemo memo;
+    scene.Remember(a, 0, 1, &memo);
+    const double bound = MemoDisplacement(memo, b);
+    const double brute = BruteDisplacement(a, b);
+    EXPECT_GE(bound, brute) << i;
+    // Tight: the sampling's curvature term is all it adds.
+    const double h = 1.0 / kMemoSamples;
+    const double curve =
+        0.125 * h * h * (a.kappa * a.length * a.length + b.kappa * b.length * b.length);
+    EXPECT_LE(bound, brute + curve + 1e-9) << i;
+  }
+}
+
+// A scene of every kind, a tube mesh among them, for the coherent queries.
+GeometryScene* CoherenceScene(std::mt19937& rng, std::shared_ptr<TriangleMesh>* tube) {
+  std::vector<Vec3> v;
+  std::vector<std::array<int, 3>> t;
+  constexpr int kAround = 60, kAlong = 10;
+  for (int i = 0; i <= kAlong; ++i) {
+    for (int j = 0; j < kAround; ++j) {
+      const double ph = 2 * M_PI * j / kAround;
+      v.emplace_back(0.05 * std::cos(ph), 0.05 * std::sin(ph), -0.05 + 0.2 * i / kAlong);
+    }
+  }
+  for (int i = 0; i < kAlong; ++i) {
+    for (int j = 0; j < kAround; ++j) {
+      const int a = i * kAround + j, b = i * kAround + (j + 1) % kAround;
+      t.push_back({a, a + kAround, b});
+      t.push_back({b, a + kAround, b + kAround});
+    }
+  }
+  *tube = std::make_shared<TriangleMesh>(v, t);
+  auto* scene = new GeometryScene;
+  scene->AddMesh(*tube, Iso3::Identity());
+  // Between the tube's axis and its wall: about 2 cm from a body on the axis.
+  scene->AddSphere(Vec3(0.04, 0, 0.10), 0.006);
+  scene->AddCapsule(Vec3(-0.04, -0.02, 0.02), Vec3(-0.04, 0.02, 0.03), 0.004);
+  Iso3 pose = RandomPose(rng, 0);
+  pose.translation() = Vec3(0, 0.04, 0.06);
+  scene->AddBox(Vec3(0.01, 0.02, 0.005), pose);
+  const int id = scene->AddPointSet(50, 0.002);
+  std::vector<Vec3> pts;
+  for (int k = 0; k < 50; ++k) pts.push_back(Vec3(0, -0.04, 0.09) + RandomVec(rng, 0.005));
+  scene->SetPoints(id, pts.data(), 50);
+  scene->Commit();
+  return scene;
+}
+
+bool SameHit(const GeometryHit& a, const GeometryHit& b) {
+  return a.obstacle == b.obstacle && a.primitive == b.primitive && a.distance == b.distance &&
+         a.sigma == b.sigma && a.normal == b.normal && a.body_point == b.body_point;
+}
+
+TEST(GeometryCoherence, CoherentQueriesEqualPlainQueriesBitForBit) {
+  std::mt19937 rng(22);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::shared_ptr<TriangleMesh> tube;
+  std::unique_ptr<GeometryScene> scene(CoherenceScene(rng, &tube));
+  auto plain = std::make_unique<GeometryScratch>();
+  auto coherent = std::make_unique<GeometryScratch>();
+  GeometryHit a[16], b[16];
+  int skipped = 0, with_hits = 0, total = 0;
+  for (int run = 0; run < 6; ++run) {
+    // A segment wandering inside the tube, past the other obstacles, through some of them.
+    Arc arc;
+    // Run 4 starts in contact with the sphere.
+    arc.origin = run == 4 ? Vec3(0.03, 0, 0) : Vec3(0.01 * u(rng), 0.01 * u(rng), -0.02);
+    arc.axis = Vec3(0.1 * u(rng), 0.1 * u(rng), 1).normalized();
+    arc.bend = arc.axis.unitOrthogonal();
+    arc.kappa = 3;
+    arc.length = 0.1;
+    arc.radius = 0.0134;
+    ArcMemo memo;
+    const double cutoff = run % 2 ? 0.025 : 0.01;
+    for (int c = 0; c < 150; ++c, ++total) {
+      arc = Moved(rng, arc, c % 50 == 49 ? 5e-3 : 2e-5);
+      if (c == 75 && run == 3) {  // the tube moves: the memo no longer holds
+        Iso3 pose = Iso3::Identity();
+        pose.translation() = Vec3(0.004, 0, 0);
+        scene->SetPose(0, pose);
+        scene->Commit();
+      }
+      const int n = scene->QueryArc(arc, cutoff, plain.get(), a, 16);
+      ArcMemo before = memo;
+      const int m = scene->QueryArcCoherent(arc, cutoff, 0.002, coherent.get(), b, 16, &memo);
+      if (scene->ProvablyClear(before, arc, cutoff)) ++skipped;
+      ASSERT_EQ(n, m) << "run " << run << " cycle " << c;
+      for (int k = 0; k < n; ++k) EXPECT_TRUE(SameHit(a[k], b[k])) << run << " " << c;
+      if (n > 0) ++with_hits;
+    }
+  }
+  EXPECT_GT(skipped, total / 10);  // the memos did skip searches
+  EXPECT_GT(with_hits, 20);       // and the arcs did come near
+  EXPECT_LT(skipped + with_hits, total + 1);
+}
+
+TEST(GeometryCoherence, ProbesAndSkipsAllocateNothing) {
+  std::mt19937 rng(23);
+  std::shared_ptr<TriangleMesh> tube;
+  std::unique_ptr<GeometryScene> scene(CoherenceScene(rng, &tube));
+  auto s = std::make_unique<GeometryScratch>();
+  Arc arc;
+  arc.origin = Vec3(0, 0, 0.01);
+  arc.kappa = 2;
+  arc.length = 0.08;
+  arc.radius = 0.0134;
+  GeometryHit hits[16];
+  ArcMemo memo;
+  const long long before = ThreadAllocationCount();
+  int n = 0;
+  for (int c = 0; c < 20; ++c) {
+    arc.origin.z() += 1e-4;
+    n += scene->QueryArcCoherent(arc, 0.005, 0.002, s.get(), hits, 16, &memo);
+  }
+  EXPECT_EQ(ThreadAllocationCount() - before, 0);
+  EXPECT_EQ(n, 0);
+  EXPECT_GT(memo.lower, 0.005);  // everything is over 1.5 cm from the body
+}
+
 }  // namespace
 }  // namespace tendril
