@@ -244,6 +244,30 @@ TEST(ObstacleKinds, TheTubeIsReachedWithoutContact) {
   EXPECT_GT(sim.world().target().z(), 0.42);  // the target is deep in the tube
 }
 
+// The run metrics skip most of their mesh searches (docs/ARCHITECTURE.md, Distances: coherence);
+// their clearance must still be the exact minimum over every cycle's body.
+TEST(ObstacleKinds, TheTubesClearanceIsTheExactMinimumOverTheCycles) {
+  Simulation sim(LoadScenario("tube-reach"));
+  ASSERT_TRUE(sim.Start(nullptr));
+  const RobotModel& robot = sim.scenario().robot;
+  auto scratch = std::make_unique<GeometryScratch>();
+  KinematicsWorkspace kin;
+  double expect = 1e9;
+  for (int c = 0; c < 2500; ++c) {
+    sim.Step();
+    UpdateKinematics(robot, sim.reading().q, &kin);
+    for (int s = 0; s < robot.num_segments(); ++s) {
+      GeometryHit h;
+      const Arc arc = SegmentArc(kin, s, robot.segments[s].body_radius);
+      if (sim.world().scene()->NearestObstacle(arc, 1e9, scratch.get(), &h)) {
+        expect = std::min(expect, h.distance);
+      }
+    }
+  }
+  EXPECT_LT(expect, 0.04);
+  EXPECT_NEAR(sim.metrics().min_clearance, expect, 2 * kArcTolerance);
+}
+
 TEST(ObstacleKinds, APointCloudRunReplaysToTheBit) {
   const std::string path = Dir() + "/cloud.trec";
   Simulation sim(LoadScenario("cloud-10k"));
