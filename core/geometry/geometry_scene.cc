@@ -389,6 +389,9 @@ bool GeometryScene::NearestObstacle(const Arc& arc, double cutoff, GeometryScrat
 }
 
 double MemoDisplacement(const ArcMemo& memo, const Arc& arc) {
+  if (arc.length == 0 && memo.length == 0) {  // two balls
+    return (arc.origin - memo.x[0]).norm() + std::abs(arc.radius - memo.radius) + 1e-12;
+  }
   double m = 0;
   for (int k = 0; k <= kMemoSamples; ++k) {
     const double sigma = arc.length * k / kMemoSamples;
@@ -417,6 +420,11 @@ void GeometryScene::Remember(const Arc& arc, double lower, double upper, ArcMemo
   memo->upper = upper;
   memo->radius = arc.radius;
   memo->bend = arc.kappa * arc.length * arc.length;
+  memo->length = arc.length;
+  if (arc.length == 0) {
+    for (int k = 0; k <= kMemoSamples; ++k) memo->x[k] = arc.origin;
+    return;
+  }
   for (int k = 0; k <= kMemoSamples; ++k) memo->x[k] = arc.Point(arc.length * k / kMemoSamples);
 }
 

@@ -46,6 +46,7 @@ struct ArcMemo {
   double upper = 0;              // some obstacle's surface at most this far [m] (inf: unknown)
   double radius = 0;             // body radius [m]
   double bend = 0;               // kappa * length^2 of the arc [m]
+  double length = 0;             // of the arc (0: a ball) [m]
   Vec3 x[kMemoSamples + 1];      // backbone points at xi = k / kMemoSamples [m]
 };
 // An upper bound of how far any point of the tube `arc` lies from the memo's tube [m]: the
@@ -62,8 +63,11 @@ struct GeometryScratch {
   ArcSearchScratch search;
   Entry outer[2 * Bvh::kMaxDepth];
   Entry inner[2 * Bvh::kMaxDepth];
-  // The planner's closest-point queries, one per segment (QueryArcCoherent).
+  // The planner's closest-point queries, one per segment, and its fixed PSPs' ball queries, by
+  // segment and xi (QueryArcCoherent).
+  static constexpr int kPspSlotsPerSegment = 11;
   ArcMemo segment_memo[kMaxSegments];
+  ArcMemo psp_memo[kMaxSegments * kPspSlotsPerSegment];
 };
 
 class GeometryScene {

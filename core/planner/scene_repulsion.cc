@@ -1,5 +1,6 @@
 #include "core/planner/scene_repulsion.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -12,7 +13,13 @@ int AddSceneRepulsionAtPsp(const PlannerParams& params, const PlannerInput& in, 
                            double cutoff, PspDiagnostics* d, int* penetrating) {
   if (!in.scene) return 0;
   SceneQueryScratch& s = *in.scene_scratch;
-  const int n = in.scene->QueryPoint(d->position, body, cutoff, &s.geometry, s.hits, kMaxSceneHits);
+  // The PSP's memo slot: by segment and xi (any slot would be correct; these rarely collide).
+  constexpr int kSlots = GeometryScratch::kPspSlotsPerSegment;
+  const int slot = d->segment * kSlots +
+                   std::clamp(static_cast<int>(std::lround(d->xi * (kSlots - 1))), 0, kSlots - 1);
+  const int n =
+      in.scene->QueryArcCoherent(PointArc(d->position, body), cutoff, kCoherenceMargin, &s.geometry,
+                                 s.hits, kMaxSceneHits, &s.geometry.psp_memo[slot]);
   for (int h = 0; h < n; ++h) {
     const double rho = s.hits[h].distance;
     d->min_rho = std::min(d->min_rho, rho);

@@ -649,7 +649,7 @@ TEST(GeometryCoherence, CoherentQueriesEqualPlainQueriesBitForBit) {
   GeometryHit a[16], b[16];
   int skipped = 0, with_hits = 0, total = 0;
   for (int run = 0; run < 6; ++run) {
-    // A segment wandering inside the tube, past the other obstacles, through some of them.
+    // A segment (or a ball) wandering inside the tube, past the other obstacles, through some.
     Arc arc;
     // Run 4 starts in contact with the sphere.
     arc.origin = run == 4 ? Vec3(0.03, 0, 0) : Vec3(0.01 * u(rng), 0.01 * u(rng), -0.02);
@@ -658,6 +658,7 @@ TEST(GeometryCoherence, CoherentQueriesEqualPlainQueriesBitForBit) {
     arc.kappa = 3;
     arc.length = 0.1;
     arc.radius = 0.0134;
+    if (run == 5) arc.length = 0;  // a PSP's ball
     ArcMemo memo;
     const double cutoff = run % 2 ? 0.025 : 0.01;
     for (int c = 0; c < 150; ++c, ++total) {
@@ -678,7 +679,7 @@ TEST(GeometryCoherence, CoherentQueriesEqualPlainQueriesBitForBit) {
     }
   }
   EXPECT_GT(skipped, total / 10);  // the memos did skip searches
-  EXPECT_GT(with_hits, 20);       // and the arcs did come near
+  EXPECT_GT(with_hits, 20);        // and the arcs did come near
   EXPECT_LT(skipped + with_hits, total + 1);
 }
 
