@@ -104,11 +104,16 @@ void ReplyJitterAloneNeverHolds(double seconds) {
   const devices::LinkStats s = rig.plant().stats();
   const bool held = rig.plant().held();
   if (held) {
-    EXPECT_GT(s.drive_host_stalls, 0u) << "held without a host stall: " << rig.Why();
-    EXPECT_GT(s.drive_host_stall_max_ms, rig.model().drives.reply_timeout * 1e3) << rig.Why();
+    // Under ThreadSanitizer every exchange runs several times slower without any one wait
+    // returning late, so the dense jitter can add up past the stale limit with no host stall to
+    // name: there the HOLD is only printed (tests/devices/wall_clock.h).
+    EXPECT_BUDGET(EXPECT_GT(s.drive_host_stalls, 0u) << "held without a host stall: " << rig.Why());
+    EXPECT_BUDGET(EXPECT_GT(s.drive_host_stall_max_ms, rig.model().drives.reply_timeout * 1e3)
+                  << rig.Why());
     for (const devices::PlantEvent& e : rig.plant().events()) {
       if (e.fault != PlantFault::kDriveTimeout) continue;
-      EXPECT_NE(e.detail.find("host's link thread stalled"), std::string::npos) << e.detail;
+      EXPECT_BUDGET(EXPECT_NE(e.detail.find("host's link thread stalled"), std::string::npos)
+                    << e.detail);
     }
     std::printf("[ timing   ] held after a host stall of %.0f ms: %s\n", s.drive_host_stall_max_ms,
                 rig.Why().c_str());
