@@ -145,6 +145,26 @@ class GuiE2eTest : public ::testing::Test {
     return std::system(
         ("export DISPLAY=" + display_ + "; xdotool " + args + " >/dev/null 2>&1").c_str());
   }
+  // Moves the pointer to pixel `p` of window `win`.
+  void MoveTo(const std::string& win, const Vec2& p) {
+    Xdo("mousemove --window " + win + " " + std::to_string(std::lround(p.x())) + " " +
+        std::to_string(std::lround(p.y())));
+  }
+  // A real mouse drag with X events: to `press`, button down, eight steps to `drop`, a pause of
+  // `before_release` (for the last move to be drawn and taken), button up.
+  void Drag(const std::string& win, const Vec2& press, const Vec2& drop,
+            std::chrono::milliseconds before_release = std::chrono::milliseconds(300)) {
+    MoveTo(win, press);
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    Xdo("mousedown 1");
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    for (int i = 1; i <= 8; ++i) {
+      MoveTo(win, press + (drop - press) * (i / 8.0));
+      std::this_thread::sleep_for(std::chrono::milliseconds(80));
+    }
+    std::this_thread::sleep_for(before_release);
+    Xdo("mouseup 1");
+  }
   // The first output line of xdotool (e.g. a window id).
   std::string XdoOut(const std::string& args) {
     FILE* p =
@@ -199,23 +219,8 @@ TEST_F(GuiE2eTest, DragObstacleWithRealXEvents) {
   const Vec3 aim = tip0 - (tip0 - c0).dot(f) * f + 0.02 * right;
   const Vec2 press = *ProjectToPixel(vp, c0);
   const Vec2 drop = *ProjectToPixel(vp, aim);
-  const int px = static_cast<int>(std::lround(press.x())),
-            py = static_cast<int>(std::lround(press.y()));
-  const int dx = static_cast<int>(std::lround(drop.x())),
-            dy = static_cast<int>(std::lround(drop.y()));
-
   // Real X events: move, press, move in steps, release.
-  Xdo("mousemove --window " + win + " " + std::to_string(px) + " " + std::to_string(py));
-  std::this_thread::sleep_for(300ms);
-  Xdo("mousedown 1");
-  std::this_thread::sleep_for(300ms);
-  for (int i = 1; i <= 8; ++i) {
-    const int x = px + (dx - px) * i / 8, y = py + (dy - py) * i / 8;
-    Xdo("mousemove --window " + win + " " + std::to_string(x) + " " + std::to_string(y));
-    std::this_thread::sleep_for(80ms);
-  }
-  std::this_thread::sleep_for(300ms);
-  Xdo("mouseup 1");
+  Drag(win, press, drop);
   std::this_thread::sleep_for(700ms);
   const YAML::Node s1 = ReadState(state);
   ASSERT_TRUE(s1["drops"] && s1["drops"].size() >= 1) << "no drop recorded; log in " << dir_;
@@ -245,9 +250,10 @@ TEST_F(GuiE2eTest, DragObstacleWithRealXEvents) {
   const YAML::Node d = s1["drops"][0];
   EXPECT_EQ(d["kind"].as<std::string>(), "obstacle");
   EXPECT_EQ(d["index"].as<int>(), 0);
-  EXPECT_NEAR(d["drop_pixel"][0].as<double>(), dx, 1.0);
-  EXPECT_NEAR(d["drop_pixel"][1].as<double>(), dy, 1.0);
-  const Ray ray = PixelRay(vp, Vec2(dx, dy));
+  const Vec2 released(std::lround(drop.x()), std::lround(drop.y()));  // xdotool's whole pixels
+  EXPECT_NEAR(d["drop_pixel"][0].as<double>(), released.x(), 1.0);
+  EXPECT_NEAR(d["drop_pixel"][1].as<double>(), released.y(), 1.0);
+  const Ray ray = PixelRay(vp, released);
   const std::optional<double> t = RayPlane(ray, c0, f);
   ASSERT_TRUE(t);
   const Vec3 expected = ray.At(*t);
@@ -355,22 +361,9 @@ TEST_F(GuiE2eTest, MeshAndPointSetAreDrawnAndDraggedWhereTheyAre) {
 
     // Drag it 120 px right and 60 px down on its view plane (clear of the panels), in steps.
     const Vec2 drop = press + Vec2(120, 60);
-    auto move = [&](const Vec2& p) {
-      Xdo("mousemove --window " + win + " " + std::to_string(std::lround(p.x())) + " " +
-          std::to_string(std::lround(p.y())));
-    };
-    move(press);
-    std::this_thread::sleep_for(300ms);
-    Xdo("mousedown 1");
-    std::this_thread::sleep_for(300ms);
-    for (int i = 1; i <= 8; ++i) {
-      move(press + (drop - press) * (i / 8.0));
-      std::this_thread::sleep_for(80ms);
-    }
     // A frame of 10k points takes most of a second on llvmpipe: let one see the last move
     // before the release, or the drop lands a step short.
-    std::this_thread::sleep_for(1500ms);
-    Xdo("mouseup 1");
+    Drag(win, press, drop, 1500ms);
     std::this_thread::sleep_for(300ms);
     Xdo("key F12");
     // Where its ball should be: on the drop pixel's ray, in the view plane through its start.
@@ -435,12 +428,8 @@ TEST_F(GuiE2eTest, AddDragAndDeleteABoxFromThePanel) {
   Xdo("mousemove 640 780");
   Xdo("windowfocus --sync " + win);
   Xdo("key 1");  // front view
-  auto move = [&](const Vec2& p) {
-    Xdo("mousemove --window " + win + " " + std::to_string(std::lround(p.x())) + " " +
-        std::to_string(std::lround(p.y())));
-  };
   auto click = [&](const Vec2& p) {
-    move(p);
+    MoveTo(win, p);
     std::this_thread::sleep_for(250ms);
     Xdo("mousedown 1");
     std::this_thread::sleep_for(120ms);
@@ -492,16 +481,7 @@ TEST_F(GuiE2eTest, AddDragAndDeleteABoxFromThePanel) {
   // Drag it 100 px right and 50 px up on its view plane.
   const Vec2 press = *ProjectToPixel(vp, ball0);
   const Vec2 drop = press + Vec2(100, -50);
-  move(press);
-  std::this_thread::sleep_for(300ms);
-  Xdo("mousedown 1");
-  std::this_thread::sleep_for(300ms);
-  for (int i = 1; i <= 8; ++i) {
-    move(press + (drop - press) * (i / 8.0));
-    std::this_thread::sleep_for(80ms);
-  }
-  std::this_thread::sleep_for(300ms);
-  Xdo("mouseup 1");
+  Drag(win, press, drop);
   const Ray ray = PixelRay(vp, drop);
   const std::optional<double> t = RayPlane(ray, ball0, ViewForward(vp));
   ASSERT_TRUE(t);
@@ -770,20 +750,7 @@ TEST_F(GuiE2eTest, GuidedReachBehindAnObstacleAfterATargetDrag) {
   const Vec3 goal(0.11, 0.0119, 0.32);
   const Vec3 aim = goal - (goal - target0).dot(f) * f;
   const Vec2 press = *ProjectToPixel(vp, target0), drop = *ProjectToPixel(vp, aim);
-  auto move = [&](const Vec2& p) {
-    Xdo("mousemove --window " + win + " " + std::to_string(std::lround(p.x())) + " " +
-        std::to_string(std::lround(p.y())));
-  };
-  move(press);
-  std::this_thread::sleep_for(300ms);
-  Xdo("mousedown 1");
-  std::this_thread::sleep_for(300ms);
-  for (int i = 1; i <= 8; ++i) {
-    move(press + (drop - press) * (i / 8.0));
-    std::this_thread::sleep_for(80ms);
-  }
-  std::this_thread::sleep_for(300ms);
-  Xdo("mouseup 1");
+  Drag(win, press, drop);
   YAML::Node s1;
   ASSERT_TRUE(WaitUntil(
       [&] {
@@ -793,7 +760,7 @@ TEST_F(GuiE2eTest, GuidedReachBehindAnObstacleAfterATargetDrag) {
       10s))
       << "no drop; log in " << dir_;
   EXPECT_EQ(s1["drops"][0]["kind"].as<std::string>(), "target");
-  move(Vec2(3, 3));
+  MoveTo(win, Vec2(3, 3));
   Xdo("key p");  // run
   // The guide plans, the arm follows its path to the target.
   YAML::Node s2;
