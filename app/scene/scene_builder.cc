@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/guide/ghost_waypoints.h"
 #include "core/loop/simulation.h"
 
 namespace tendril::app {
@@ -177,15 +178,9 @@ void BuildSlice(const SceneInputs& in, const std::vector<Obstacle>& obstacles,
 }  // namespace
 
 void AddGuideGhosts(const std::vector<VecQ>& waypoints, SceneInputs* in) {
-  const int n = static_cast<int>(waypoints.size());
-  int last = 0;  // the start is where the arm was: no ghost
-  for (int k = 0; k < kGuideGhosts && n > 1; ++k) {
-    // Evenly spaced after the start, the last the goal (as GuideView::GhostWaypoint).
-    const int i = static_cast<int>(static_cast<long long>(k + 1) * (n - 1) / kGuideGhosts);
-    if (i == last) continue;
-    last = i;
-    in->guide_ghosts.push_back(waypoints[i]);
-  }
+  int index[kGuideGhosts];
+  const int ghosts = GhostWaypoints(static_cast<int>(waypoints.size()), kGuideGhosts, index);
+  for (int k = 0; k < ghosts; ++k) in->guide_ghosts.push_back(waypoints[index[k]]);
 }
 
 void AddRecordedGuide(const Recording& rec, size_t cycle, SceneInputs* in) {

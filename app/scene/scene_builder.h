@@ -62,7 +62,7 @@ render::Scene BuildScene(const RobotModel& model, const VecQ& q, const SceneInpu
                          const SceneStyle& style);
 
 // Ghost arms drawn of a guide path: kGuideGhosts of its waypoints, evenly spaced after the start,
-// the last its goal (GuideView::GhostWaypoint picks the same for the GUI's snapshots).
+// the last its goal (core/guide/ghost_waypoints.h, as for the GUI's snapshots).
 inline constexpr int kGuideGhosts = 4;
 void AddGuideGhosts(const std::vector<VecQ>& waypoints, SceneInputs* in);
 // The guide's path in effect at `cycle` of a recording (record type 9), as the GUI drew it then.

@@ -7,6 +7,7 @@
 
 #include "app/worker/planner_worker.h"
 #include "core/geometry/arc.h"
+#include "core/guide/ghost_waypoints.h"
 #include "core/loop/run_metrics.h"
 #include "devices/prototype_plant.h"
 
@@ -22,13 +23,11 @@ void FillGuideGhosts(const Simulation& sim, GuideView* g) {
   g->ghosts = 0;
   const std::shared_ptr<const GuidePath> path = sim.guide_path();
   if (!g->following || !path) return;
-  const int n = static_cast<int>(path->waypoints.size());
-  for (int k = 0; k < GuideView::kMaxGhosts && n > 1; ++k) {
-    const int i = GuideView::GhostWaypoint(k, GuideView::kMaxGhosts, n);
-    if (i == 0 || (k > 0 && i == GuideView::GhostWaypoint(k - 1, GuideView::kMaxGhosts, n))) {
-      continue;  // the start (where the arm was), or the previous ghost's waypoint again
-    }
-    g->ghost_q[g->ghosts++] = path->waypoints[i];  // fixed capacity: no allocation
+  int index[GuideView::kMaxGhosts];
+  g->ghosts =
+      GhostWaypoints(static_cast<int>(path->waypoints.size()), GuideView::kMaxGhosts, index);
+  for (int k = 0; k < g->ghosts; ++k) {
+    g->ghost_q[k] = path->waypoints[index[k]];  // fixed capacity: no allocation
   }
 }
 

@@ -107,20 +107,12 @@ struct GuideView {
   uint64_t path_seq = 0;  // changes with the path in effect
   int tip_points = 0;     // of tip_curve; a longer curve is subsampled
   std::array<Vec3, kMaxTipPoints> tip_curve;  // the path's tip positions, world [m]
-  // A few of the path's waypoints, drawn as ghost arms (GhostWaypoint picks them); copied when
-  // path_seq changes (ghost_seq is the path they belong to).
+  // A few of the path's waypoints, drawn as ghost arms (core/guide/ghost_waypoints.h picks them);
+  // copied when path_seq changes (ghost_seq is the path they belong to).
   static constexpr int kMaxGhosts = 4;
   uint64_t ghost_seq = 0;
   int ghosts = 0;
   std::array<VecQ, kMaxGhosts> ghost_q;  // actuator states [m, rad]
-  // Index of ghost k (of `count`) among a path's `n` waypoints: evenly spaced after the start,
-  // the last the path's goal (as app/scene's AddGuideGhosts picks them for replays and
-  // screenshots). On a short path an index may be 0 (the start) or repeat the previous one:
-  // such a ghost is left out.
-  static int GhostWaypoint(int k, int count, int n) {
-    return n <= 1 || count <= 0 ? 0
-                                : static_cast<int>(static_cast<long long>(k + 1) * (n - 1) / count);
-  }
 };
 
 // Planner -> UI: everything the UI draws, copied out of the simulation at one instant.

@@ -6,6 +6,7 @@
 #include "app/gui/gui_scene.h"
 #include "app/scene/scene_builder.h"
 #include "app/worker/worker_types.h"
+#include "core/guide/ghost_waypoints.h"
 
 namespace tendril::app {
 namespace {
@@ -22,10 +23,12 @@ TEST(GuideScene, GhostsAreEvenlySpacedAfterTheStartAndEndAtTheGoal) {
   AddGuideGhosts(Waypoints(101), &in);
   ASSERT_EQ(in.guide_ghosts.size(), static_cast<size_t>(kGuideGhosts));
   const int want[] = {25, 50, 75, 100};
+  int worker[GuideView::kMaxGhosts];
+  ASSERT_EQ(GhostWaypoints(101, GuideView::kMaxGhosts, worker), GuideView::kMaxGhosts);
   for (int k = 0; k < kGuideGhosts; ++k) {
     EXPECT_EQ(in.guide_ghosts[k][0], want[k]);
     // The worker picks the same waypoints for the GUI's snapshots.
-    EXPECT_EQ(GuideView::GhostWaypoint(k, GuideView::kMaxGhosts, 101), want[k]);
+    EXPECT_EQ(worker[k], want[k]);
   }
   // A short path: no waypoint twice, the goal last; a single waypoint: nothing to show.
   SceneInputs short_path;
