@@ -145,6 +145,27 @@ class GuiE2eTest : public ::testing::Test {
     return std::system(
         ("export DISPLAY=" + display_ + "; xdotool " + args + " >/dev/null 2>&1").c_str());
   }
+  // Focuses window `win`, switches to the front view (key 1), moves the pointer off the scene
+  // (nothing hovered in the picture) and takes the session's first screenshot (F12): the state
+  // dump that shows it, or nothing after 10 s.
+  std::optional<YAML::Node> FrontViewShot(const std::string& win, const std::string& state) {
+    Xdo("mousemove 640 780");
+    Xdo("windowfocus --sync " + win);
+    Xdo("key 1");
+    std::this_thread::sleep_for(std::chrono::milliseconds(700));
+    Xdo("mousemove 3 3");
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    Xdo("key F12");
+    YAML::Node s0;
+    const bool shot = WaitUntil(
+        [&] {
+          s0 = ReadState(state);
+          return s0 && s0["screenshots"] && s0["screenshots"].size() == 1;
+        },
+        std::chrono::seconds(10));
+    if (!shot) return std::nullopt;
+    return s0;
+  }
   // Moves the pointer to pixel `p` of window `win`.
   void MoveTo(const std::string& win, const Vec2& p) {
     Xdo("mousemove --window " + win + " " + std::to_string(std::lround(p.x())) + " " +
@@ -328,21 +349,9 @@ TEST_F(GuiE2eTest, MeshAndPointSetAreDrawnAndDraggedWhereTheyAre) {
     ASSERT_TRUE(WaitUntil([&] { return Exists(state); }, 30s)) << "no state dump; see " << dir_;
     const std::string win = XdoOut("search --sync --name Tendril");
     ASSERT_FALSE(win.empty());
-    Xdo("mousemove 640 780");
-    Xdo("windowfocus --sync " + win);
-    Xdo("key 1");  // front view
-    std::this_thread::sleep_for(700ms);
-    Xdo("mousemove 3 3");  // off the scene: nothing hovered in the picture
-    std::this_thread::sleep_for(200ms);
-    Xdo("key F12");
-    YAML::Node s0;
-    ASSERT_TRUE(WaitUntil(
-        [&] {
-          s0 = ReadState(state);
-          return s0 && s0["screenshots"] && s0["screenshots"].size() == 1;
-        },
-        10s))
-        << "no screenshot; log in " << dir_;
+    const std::optional<YAML::Node> shot = FrontViewShot(win, state);
+    ASSERT_TRUE(shot) << "no screenshot; log in " << dir_;
+    const YAML::Node s0 = *shot;
     const ViewProjection vp = ViewOf(s0);
     const YAML::Node o0 = s0["obstacles"][0];
     const Vec3 c0 = V3(o0["center"]), ball0 = V3(o0["pick_center"]);
@@ -728,21 +737,10 @@ TEST_F(GuiE2eTest, GuidedReachBehindAnObstacleAfterATargetDrag) {
   ASSERT_TRUE(WaitUntil([&] { return Exists(state); }, 30s)) << "no state dump; see " << dir_;
   const std::string win = XdoOut("search --sync --name Tendril");
   ASSERT_FALSE(win.empty());
-  Xdo("mousemove 640 780");
-  Xdo("windowfocus --sync " + win);
-  Xdo("key 1");  // front view: looking along +y, the drag moves the target in x and z
-  std::this_thread::sleep_for(700ms);
-  Xdo("mousemove 3 3");  // nothing hovered in the picture
-  std::this_thread::sleep_for(200ms);
-  Xdo("key F12");
-  YAML::Node s0;
-  ASSERT_TRUE(WaitUntil(
-      [&] {
-        s0 = ReadState(state);
-        return s0 && s0["screenshots"] && s0["screenshots"].size() == 1;
-      },
-      10s))
-      << "no screenshot; log in " << dir_;
+  // Front view: looking along +y, the drag moves the target in x and z.
+  const std::optional<YAML::Node> front = FrontViewShot(win, state);
+  ASSERT_TRUE(front) << "no screenshot; log in " << dir_;
+  const YAML::Node s0 = *front;
   const ViewProjection vp = ViewOf(s0);
   const Vec3 target0 = V3(s0["target"]["position"]);
   // Behind the obstacle as seen from the tip, on the view plane through the target.
