@@ -286,7 +286,18 @@ DriveLink::ExchangeResult DriveLink::ExchangeDrive(int j, int32_t rpm, uint32_t*
         break;
     }
     bus_.SetWaitLimit(Clock::time_point::max());
-    NoteHostStall(step_start, Now(), ok);
+    const double step_end = Now();
+    NoteHostStall(step_start, step_end, ok);
+    const auto failure = ok ? Epos4Bus::Failure::kNone : bus_.failure();
+    Trace(j,
+          step == Step::kWriteTarget    ? TraceKind::kWrite
+          : step == Step::kReadPosition ? TraceKind::kRead
+                                        : TraceKind::kStatus,
+          step_start, step_end,
+          ok                                         ? TraceOutcome::kOk
+          : failure == Epos4Bus::Failure::kTimeout   ? TraceOutcome::kNoReply
+          : failure == Epos4Bus::Failure::kMalformed ? TraceOutcome::kMalformed
+                                                     : TraceOutcome::kFailed);
     if (ok) {
       if (step != Step::kWriteTarget) fresh_at_s_[j] = Now();  // the drive's state, read back
       step = next;
@@ -337,7 +348,10 @@ void DriveLink::ExchangeStage(CycleState* cs) {
         uint32_t code = 0;
         const double read_start = Now();
         const bool read = bus_.Read(node, kErrorCode, 0, &code, &error);
-        NoteHostStall(read_start, Now(), read);
+        const double read_end = Now();
+        NoteHostStall(read_start, read_end, read);
+        Trace(j, TraceKind::kErrorRead, read_start, read_end,
+              read ? TraceOutcome::kOk : TraceOutcome::kFailed);
         char buf[64];
         std::snprintf(buf, sizeof buf, "EPOS4 node %d: fault, statusword 0x%04X, error code 0x%04X",
                       node, sw, code);
@@ -363,8 +377,55 @@ void DriveLink::ExchangeStage(CycleState* cs) {
 bool DriveLink::Settle() {
   const double start = Now();
   const bool clear = bus_.SettleOutstanding(FreshnessDeadline());
-  NoteHostStall(start, Now(), false);
+  const double end = Now();
+  NoteHostStall(start, end, false);
+  // Only a real wait for a late reply is worth a line in the timeline.
+  if (end - start > 0.0005 || !clear) {
+    Trace(-1, TraceKind::kSettle, start, end, clear ? TraceOutcome::kOk : TraceOutcome::kNoReply);
+  }
   return clear;
+}
+
+void DriveLink::Trace(int drive, TraceKind kind, double start, double end, TraceOutcome outcome) {
+  TraceEntry& e = trace_[trace_count_++ % kTraceSize];
+  e.start_s = start;
+  e.end_s = end;
+  e.drive = static_cast<int8_t>(drive);
+  e.kind = kind;
+  e.outcome = outcome;
+}
+
+void DriveLink::FormatTrace(double since, char* out, size_t n) const {
+  // "n3 W 3.1, n3 R 2.9, gap 4.0, settle 12.5, n1 W 43.2, n2 R 1.0 no reply" [ms]: each step
+  // since `since`, the gaps over 1 ms between them (the thread not on the bus: its period's
+  // sleep, computing, or not scheduled).
+  static constexpr const char* kKind[] = {"W", "R", "S", "settle", "0x603F"};
+  static constexpr const char* kOutcome[] = {"", " no reply", " malformed", " failed"};
+  const uint64_t first = trace_count_ > kTraceSize ? trace_count_ - kTraceSize : 0;
+  size_t used = 0;
+  double prev_end = since;
+  bool cut = false;
+  for (uint64_t i = first; i < trace_count_; ++i) {
+    const TraceEntry& e = trace_[i % kTraceSize];
+    if (e.end_s <= since) continue;
+    if (i == first && first > 0 && e.start_s > since) cut = true;  // older steps overwritten
+    char item[64];
+    int len = 0;
+    const double gap_ms = (e.start_s - prev_end) * 1e3;
+    if (gap_ms > 1.0) len = std::snprintf(item, sizeof item, "gap %.1f, ", gap_ms);
+    const size_t kind = static_cast<size_t>(e.kind);
+    if (e.drive >= 0) {
+      len += std::snprintf(item + len, sizeof item - len, "n%d ", model_.drives.node_ids[e.drive]);
+    }
+    std::snprintf(item + len, sizeof item - len, "%s %.1f%s", kKind[kind],
+                  (e.end_s - e.start_s) * 1e3, kOutcome[static_cast<size_t>(e.outcome)]);
+    const int w = std::snprintf(out + used, n - used, "%s%s%s", used ? ", " : "",
+                                cut ? "(earlier steps not kept) " : "", item);
+    cut = false;
+    if (w < 0 || used + static_cast<size_t>(w) >= n) break;
+    used += static_cast<size_t>(w);
+    prev_end = e.end_s;
+  }
 }
 
 void DriveLink::NoteHostStall(double start, double end, bool answered) {
@@ -432,13 +493,19 @@ void DriveLink::CheckFreshness() {
       std::snprintf(stall, sizeof stall, "; the host's link thread stalled %.0f ms",
                     last_stall_ms_);
     }
-    char buf[288];
+    // Where the time went since the drive's last good reply: the bus steps and the gaps
+    // between them, in ms (docs/DEVICES.md, Timing: the timeline).
+    char timeline[640] = "";
+    FormatTrace(fresh_at_s_[j], timeline, sizeof timeline);
+    char buf[1024];
     std::snprintf(buf, sizeof buf,
                   "EPOS4 node %d: no fresh state for %.0f ms (%d exchange%s missed in a row, "
-                  "%llu late and %llu lost replies on the line%s); last: %s",
+                  "%llu late and %llu lost replies on the line%s); last: %s; since its last "
+                  "good reply [ms]: %s",
                   cfg.node_ids[j], age * 1e3, missed_in_row_[j], missed_in_row_[j] == 1 ? "" : "s",
                   static_cast<unsigned long long>(bus_.late_replies()),
-                  static_cast<unsigned long long>(bus_.lost_replies()), stall, last_miss_.c_str());
+                  static_cast<unsigned long long>(bus_.lost_replies()), stall, last_miss_.c_str(),
+                  timeline);
     Event(PlantFault::kDriveTimeout, buf, now);
     quick_stop_request_ = true;
   }

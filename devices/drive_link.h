@@ -8,6 +8,7 @@
 #include <array>
 #include <atomic>
 #include <chrono>
+#include <cstdint>
 #include <functional>
 #include <mutex>
 #include <string>
@@ -133,6 +134,20 @@ class DriveLink {
   static constexpr int kSequenceRetries = 2;
   void Event(PlantFault fault, const std::string& detail, double now);
   double Now() const;
+  // The timeline of the last bus steps (docs/DEVICES.md, Timing: the timeline), kept so that a
+  // drive timeout can say where the time since the stale drive's last good reply went.
+  enum class TraceKind : uint8_t { kWrite, kRead, kStatus, kSettle, kErrorRead };
+  enum class TraceOutcome : uint8_t { kOk, kNoReply, kMalformed, kFailed };
+  struct TraceEntry {
+    double start_s = 0, end_s = 0;
+    int8_t drive = -1;
+    TraceKind kind = TraceKind::kWrite;
+    TraceOutcome outcome = TraceOutcome::kOk;
+  };
+  static constexpr int kTraceSize = 32;
+  void Trace(int drive, TraceKind kind, double start, double end, TraceOutcome outcome);
+  // Appends the steps that ended after `since` to `out` (at most `n` chars), oldest first.
+  void FormatTrace(double since, char* out, size_t n) const;
 
   const RobotModel& model_;
   const DriveLinkOptions options_;
@@ -152,7 +167,9 @@ class DriveLink {
   uint64_t host_stalls_ = 0;
   double host_stall_max_ms_ = 0;
   double last_stall_at_s_ = -1, last_stall_ms_ = 0;  // the latest host stall (drive thread)
-  double last_mark_s_ = -1;  // when the last bus operation ended (-1: not timed)
+  double last_mark_s_ = -1;                     // when the last bus operation ended (-1: not timed)
+  std::array<TraceEntry, kTraceSize> trace_{};  // a ring, owned by the drive thread
+  uint64_t trace_count_ = 0;
 
   mutable PiMutex mu_;  // priority inheritance: shared with normal threads (realtime.h)
   Snapshot snap_;

@@ -21,6 +21,42 @@ namespace {
 using devices::PrototypePlant;
 using emulator::EmulatorFault;
 
+// A drive-timeout's detail ends with the timeline since the stale drive's last good reply
+// (docs/DEVICES.md, Timing: the timeline): steps "n2 R 3.1", waits "settle 20.0", gaps over
+// 1 ms "gap 4.0", each in ms. Together they account for the age the detail names, less the
+// unlisted gaps under 1 ms and the check after the last step; here the replies are lost, so the
+// last step waited for one that never came.
+void ExpectTimelineAccountsForTheAge(const std::string& detail) {
+  double age_ms = -1;
+  const size_t at = detail.find("no fresh state for ");
+  ASSERT_NE(at, std::string::npos) << detail;
+  age_ms = std::stod(detail.substr(at + 19));
+  const std::string key = "since its last good reply [ms]: ";
+  const size_t tl = detail.find(key);
+  ASSERT_NE(tl, std::string::npos) << detail;
+  const std::string timeline = detail.substr(tl + key.size());
+  double sum_ms = 0;
+  int steps = 0;
+  size_t pos = 0;
+  while (pos < timeline.size()) {
+    size_t end = timeline.find(", ", pos);
+    if (end == std::string::npos) end = timeline.size();
+    const std::string item = timeline.substr(pos, end - pos);
+    // The number is the last token but an outcome ("no reply", "malformed", "failed").
+    size_t num_end = item.find(" no reply");
+    if (num_end == std::string::npos) num_end = item.size();
+    const size_t num_start = item.rfind(' ', num_end - 1);
+    ASSERT_NE(num_start, std::string::npos) << item;
+    sum_ms += std::stod(item.substr(num_start + 1, num_end - num_start - 1));
+    if (item[0] == 'n') ++steps;
+    pos = end + 2;
+  }
+  EXPECT_GT(steps, 0) << timeline;
+  EXPECT_NE(timeline.find("no reply"), std::string::npos) << timeline;
+  EXPECT_LE(sum_ms, age_ms + 0.5) << detail;
+  EXPECT_GE(sum_ms, age_ms - 3.0 - 1.0 * steps) << detail;
+}
+
 class TimedRig {
  public:
   // reply_timeout > 0 replaces the robot file's (the in-process emulators' floor is 50 ms).
@@ -210,6 +246,7 @@ TEST(DevicesTimingThreaded, LostRepliesHoldAtTheStaleLimitWithoutHostStalls) {
       if (ev.caused_hold) e = ev;  // the latest HOLD's
     }
     EXPECT_EQ(e.fault, PlantFault::kDriveTimeout) << e.detail;
+    ExpectTimelineAccountsForTheAge(e.detail);
     // From the link's own timestamps; 10 ms for the thread's wake-up.
     EXPECT_BUDGET(EXPECT_LE(e.detected_at_s - injected, limit + 0.01) << e.detail);
     const devices::LinkStats s = rig.plant().stats();
