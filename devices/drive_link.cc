@@ -216,6 +216,7 @@ DriveLink::CycleState DriveLink::TargetStage(double now, double dt) {
     stall_event = stalled && !stalled_ && !hold_;
     stalled_ = stalled;
     target = (hold_ || stalled || snap_.quick_stopped) ? Vec3::Zero() : requested_;
+    cs.held = hold_ || snap_.quick_stopped;
     cs.applied = snap_.applied;
     cs.lengths = snap_.lengths;
   }
@@ -234,7 +235,10 @@ DriveLink::CycleState DriveLink::TargetStage(double now, double dt) {
   bool breach = false;
   for (int j = 0; j < 3; ++j) {
     const double t = std::clamp(target[j], -vmax, vmax);
-    cs.applied[j] += std::clamp(t - cs.applied[j], -dv, dv);  // slew limit, also the HOLD ramp
+    // Slew limit (also the ramp after a planner stall). HOLD sends zero at once: the drives'
+    // own profile deceleration, set to max_accel at enable, is the ramp (docs/DEVICES.md,
+    // Fault table), so zero is commanded within the fault table's 100 ms.
+    cs.applied[j] = cs.held ? 0.0 : cs.applied[j] + std::clamp(t - cs.applied[j], -dv, dv);
     // Tendon limits, enforced here again: into a limit is zeroed, away from it allowed. The
     // check looks ahead by two periods and the motor's response, so the arm stops at the limit.
     const double ahead = cs.lengths[j] + cs.applied[j] * lookahead;
@@ -258,11 +262,16 @@ DriveLink::CycleState DriveLink::TargetStage(double now, double dt) {
   return cs;
 }
 
-DriveLink::ExchangeResult DriveLink::ExchangeDrive(int j, int32_t rpm, uint32_t* counts,
+DriveLink::ExchangeResult DriveLink::ExchangeDrive(int j, CycleState* cs, uint32_t* counts,
                                                    uint16_t* sw, std::string* error) {
   const auto node = static_cast<uint8_t>(model_.drives.node_ids[j]);
   bool retried = false;
-  for (Step step = Step::kWriteTarget; step != Step::kDone;) {
+  // A held drive that acknowledged its zero in this period needs no second write.
+  const Step first = cs->held && cs->zero_tried[j] && zero_acked_at_s_[j] >= 0 ? Step::kReadPosition
+                                                                               : Step::kWriteTarget;
+  for (Step step = first; step != Step::kDone;) {
+    if (step != Step::kWriteTarget) HoldNow(cs);
+    const int32_t rpm = TendonSpeedToRpm(model_.drives, cs->applied[j]);
     bool ok = false;
     Step next = Step::kDone;
     const double step_start = Now();
@@ -300,6 +309,12 @@ DriveLink::ExchangeResult DriveLink::ExchangeDrive(int j, int32_t rpm, uint32_t*
                                                      : TraceOutcome::kFailed);
     if (ok) {
       if (step != Step::kWriteTarget) fresh_at_s_[j] = Now();  // the drive's state, read back
+      // When a zero setpoint first reached the drive (the standstill command of a HOLD).
+      if (step == Step::kWriteTarget) {
+        zero_acked_at_s_[j] = rpm != 0                  ? -1.0
+                              : zero_acked_at_s_[j] < 0 ? step_end
+                                                        : zero_acked_at_s_[j];
+      }
       step = next;
       continue;
     }
@@ -324,6 +339,7 @@ void DriveLink::ExchangeStage(CycleState* cs) {
   std::string error;
   // A thread that woke late finds a crossed budget before it waits for anything.
   CheckFreshness();
+  HoldNow(cs);
   for (int j = 0; j < 3; ++j) {
     if (quick_stop_request_) break;  // decided meanwhile: stop first, exchange next period
     // The line must be clear of a late reply before the next request; wait no longer than the
@@ -336,8 +352,8 @@ void DriveLink::ExchangeStage(CycleState* cs) {
     const auto node = static_cast<uint8_t>(cfg.node_ids[j]);
     uint32_t c = 0;
     uint16_t sw = 0;
-    const ExchangeResult r =
-        ExchangeDrive(j, TendonSpeedToRpm(cfg, cs->applied[j]), &c, &sw, &error);
+    HoldNow(cs);
+    const ExchangeResult r = ExchangeDrive(j, cs, &c, &sw, &error);
     if (r == ExchangeResult::kOk) {
       ++cs->sent;
       cs->counts[j] = static_cast<int32_t>(c);
@@ -371,6 +387,30 @@ void DriveLink::ExchangeStage(CycleState* cs) {
       quick_stop_request_ = true;
     }
     CheckFreshness();
+  }
+}
+
+void DriveLink::HoldNow(CycleState* cs) {
+  // Zero goes to every drive that has not acknowledged one yet, at once: at the start of a
+  // held period and between two bus steps when a HOLD comes during one, not at each drive's
+  // turn (docs/DEVICES.md, Fault table). One try per drive and period.
+  if (hold_) cs->held = true;
+  if (!cs->held) return;
+  std::string error;
+  for (int k = 0; k < 3; ++k) {
+    cs->applied[k] = 0;
+    if (zero_acked_at_s_[k] >= 0 || cs->zero_tried[k]) continue;
+    cs->zero_tried[k] = true;
+    if (!Settle()) return;
+    const auto node = static_cast<uint8_t>(model_.drives.node_ids[k]);
+    const double start = Now();
+    bus_.SetWaitLimit(FreshnessDeadline());
+    const bool ok = bus_.Write(node, kTargetVelocity, 0, 0, &error);
+    bus_.SetWaitLimit(Clock::time_point::max());
+    const double end = Now();
+    NoteHostStall(start, end, ok);
+    Trace(k, TraceKind::kWrite, start, end, ok ? TraceOutcome::kOk : TraceOutcome::kNoReply);
+    if (ok) zero_acked_at_s_[k] = end;
   }
 }
 
@@ -528,11 +568,20 @@ void DriveLink::PublishStage(const CycleState& cs) {
     any = true;
   }
   if (any) snap_.measured_at_s = cs.now;
+  // Zero since every drive acknowledged a zero setpoint (or a quick stop went out).
   const bool zero = cs.applied.isZero(0.0);
+  double zero_at = -1;
+  for (int j = 0; j < 3 && zero; ++j) {
+    if (zero_acked_at_s_[j] < 0) {
+      zero_at = -1;
+      break;
+    }
+    zero_at = std::max(zero_at, zero_acked_at_s_[j]);
+  }
   if (!zero) {
     snap_.zero_since_s = -1;
-  } else if (snap_.zero_since_s < 0) {
-    snap_.zero_since_s = cs.now;
+  } else if (snap_.zero_since_s < 0 && zero_at >= 0) {
+    snap_.zero_since_s = zero_at;
   }
 }
 

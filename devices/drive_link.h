@@ -103,6 +103,8 @@ class DriveLink {
     std::array<bool, 3> measured = {false, false, false};
     uint64_t sent = 0;
     bool all_ok = true;
+    bool held = false;  // HOLD or quick stop: zero at once, no ramp
+    std::array<bool, 3> zero_tried = {false, false, false};  // HoldNow wrote zero this period
     double exchange_start = 0;
   };
   void Run();
@@ -111,7 +113,7 @@ class DriveLink {
   CycleState TargetStage(double now, double dt);
   void ExchangeStage(CycleState* cs);
   void PublishStage(const CycleState& cs);
-  ExchangeResult ExchangeDrive(int j, int32_t rpm, uint32_t* counts, uint16_t* sw,
+  ExchangeResult ExchangeDrive(int j, CycleState* cs, uint32_t* counts, uint16_t* sw,
                                std::string* error);
   // Budget check after every exchange: a drive without fresh state for stale_limit, or with
   // max_missed misses in a row, is a drive timeout (quick stop of all three).
@@ -122,6 +124,8 @@ class DriveLink {
   void NoteHostStall(double start, double end, bool answered);
   // SettleOutstanding within the freshness budget, timed for host stalls.
   bool Settle();
+  // A HOLD seen during the period: zero setpoints to every drive still moving, at once.
+  void HoldNow(CycleState* cs);
   static constexpr double kStallOvershootMs = 10;
   // The time by which the oldest drive state not yet reported stale reaches stale_limit
   // (time_point::max() when every drive is).
@@ -162,6 +166,8 @@ class DriveLink {
   std::array<double, 3> fresh_at_s_ = {0, 0, 0};
   std::array<int, 3> missed_in_row_ = {0, 0, 0};
   std::array<bool, 3> stale_reported_ = {false, false, false};
+  // When each drive first acknowledged the zero setpoint it still has (-1: moving).
+  std::array<double, 3> zero_acked_at_s_ = {-1, -1, -1};
   std::string last_miss_;
   uint64_t retries_ = 0;  // steps sent again after a late or lost reply
   uint64_t host_stalls_ = 0;

@@ -380,8 +380,19 @@ void Epos4Emulator::UpdateMotor(int i) {
     rpm = std::clamp<double>(d.target_rpm, -static_cast<double>(d.max_rpm),
                              static_cast<double>(d.max_rpm));
   }
+  // Profile velocity mode ramps to a new target at the profile acceleration (0x6083) or, when
+  // slowing down, the profile deceleration (0x6084); a quick stop at its own deceleration
+  // (0x6085); a drive in fault or disabled stops at once (docs/DEVICES.md, Timing).
+  double ramp = 0;
+  if (d.state == State::kEnabled) {
+    const double from = applied_rpm_[i];
+    const bool slower = std::abs(rpm) < std::abs(from) || rpm * from < 0;
+    ramp = slower ? d.decel : d.accel;
+  } else if (d.state == State::kQuickStop) {
+    ramp = d.quick_stop_decel;
+  }
   applied_rpm_[i] = rpm;
-  arm_->SetMotorSetpoint(i, rpm);
+  arm_->SetMotorSetpoint(i, rpm, ramp);
 }
 
 }  // namespace tendril::emulator

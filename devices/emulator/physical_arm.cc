@@ -33,17 +33,40 @@ double PhysicalArm::Now() const {
   return std::chrono::duration<double>(Clock::now() - t0_).count();
 }
 
+namespace {
+
+// Exact step over h of v' = (d(t) - v) / tau with the demand d(t) = d0 + r t, and x' = v:
+// v(t) = d(t) - r tau + (v0 - d0 + r tau) e^(-t/tau). Returns the distance (rpm * s).
+double RampStep(double h, double tau, double d0, double r, double* v) {
+  const double a = std::exp(-h / tau);
+  const double c0 = *v - d0 + r * tau;
+  const double turns = d0 * h + 0.5 * r * h * h - r * tau * h + c0 * tau * (1 - a);
+  *v = d0 + r * h - r * tau + c0 * a;
+  return turns;
+}
+
+}  // namespace
+
 void PhysicalArm::AdvanceLocked(Clock::time_point now) {
   const double dt = std::chrono::duration<double>(now - last_).count();
   if (dt <= 0) return;
   last_ = now;
-  // Exact step of v' = (setpoint - v) / tau and x' = v over dt.
-  const double a = std::exp(-dt / tau_);
+  // The demand ramps to the setpoint (a linear piece, then constant), the motor follows it;
+  // each piece stepped exactly.
   for (int i = 0; i < 3; ++i) {
-    const double v0 = rpm_[i], c = setpoint_[i];
-    const double turns = c * dt + (v0 - c) * tau_ * (1 - a);  // in rpm * s
+    const double c = setpoint_[i];
+    double& d = demand_[i];
+    if (ramp_[i] <= 0) d = c;
+    double turns = 0, left = dt;
+    if (d != c) {
+      const double r = c > d ? ramp_[i] : -ramp_[i];
+      const double h = std::min(left, (c - d) / r);
+      turns += RampStep(h, tau_, d, r, &rpm_[i]);
+      d = h < left ? c : d + r * h;
+      left -= h;
+    }
+    if (left > 0) turns += RampStep(left, tau_, d, 0, &rpm_[i]);
     counts_[i] += turns / 60.0 * model_.drives.counts_per_turn;
-    rpm_[i] = c + (v0 - c) * a;
   }
   obstacle_ += obstacle_velocity_ * dt;
 }
@@ -77,10 +100,11 @@ ArmTruth PhysicalArm::Sample() {
   return t;
 }
 
-void PhysicalArm::SetMotorSetpoint(int i, double rpm) {
+void PhysicalArm::SetMotorSetpoint(int i, double rpm, double ramp_rpm_s) {
   std::lock_guard<std::mutex> lock(mu_);
   AdvanceLocked(Clock::now());
   setpoint_[i] = rpm;
+  ramp_[i] = std::max(0.0, ramp_rpm_s);
 }
 
 void PhysicalArm::SetObstacle(const Vec3& world, const Vec3& velocity) {

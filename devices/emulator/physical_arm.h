@@ -35,8 +35,11 @@ class PhysicalArm {
 
   // Advances the motors to now and returns the state.
   ArmTruth Sample();
-  // Motor speed setpoint (what the drive's velocity loop tracks) [rpm]; i in 0..2.
-  void SetMotorSetpoint(int i, double rpm);
+  // Motor speed setpoint [rpm]; i in 0..2. As an EPOS4 in profile velocity mode does, the
+  // drive's demand speed moves to it at `ramp_rpm_s` (its profile acceleration when speeding
+  // up, its deceleration when slowing down; 0: at once), and the velocity loop tracks the
+  // demand (first order, motor_tau_s) (docs/DEVICES.md, Timing: the profile ramp).
+  void SetMotorSetpoint(int i, double rpm, double ramp_rpm_s = 0);
   void SetObstacle(const Vec3& world, const Vec3& velocity = Vec3::Zero());
   double Now() const;
   const RobotModel& model() const { return model_; }
@@ -55,6 +58,8 @@ class PhysicalArm {
   std::array<double, 3> counts_{};
   std::array<double, 3> rpm_{};
   std::array<double, 3> setpoint_{};
+  std::array<double, 3> demand_{};  // the profile generator's speed, ramping to setpoint_ [rpm]
+  std::array<double, 3> ramp_{};    // its rate [rpm/s]; 0: the demand is the setpoint
   Vec3 obstacle_ = Vec3(0.04, 0.0, 0.10);
   Vec3 obstacle_velocity_ = Vec3::Zero();
   // The realistic arm (under mu_): each tendon's side of the friction play band, and scratch.

@@ -122,7 +122,14 @@ TEST_P(DevicesPlantThreaded, FaultHoldsAndOnlyRearmResumes) {
   const double hold_ms = (e->hold_at_s - e->detected_at_s) * 1000;
   EXPECT_BUDGET(EXPECT_LE(detect_ms, 100.0) << e->detail);
   EXPECT_GE(e->hold_at_s, 0.0);
-  EXPECT_BUDGET(EXPECT_LE(hold_ms, 100.0));
+  // Zero velocity acknowledged by every drive soon after the HOLD: it sends zero to all three
+  // at once and the drives' profile deceleration ramps (docs/DEVICES.md, Fault table), about
+  // 10 ms of bus writes; the setpoint ramp on the host it replaced took 16-52 ms. Detection and
+  // this together stay inside the fault table's 100 ms (printed; the margin is a few ms for the
+  // stale frames, too little to assert on a shared machine).
+  std::printf("[ timing   ] %s: detected %.1f ms, zero velocity at every drive %.1f ms after it\n",
+              EmulatorFaultName(fc.fault), detect_ms, hold_ms);
+  EXPECT_BUDGET(EXPECT_LE(hold_ms, 35.0) << e->detail);
 
   // No motion after HOLD, though the planner still asks for it. Also when the drives stopped
   // answering: their quick stops go out at once (each reply awaited 5 ms, not a full timeout),
