@@ -266,9 +266,9 @@ DriveLink::ExchangeResult DriveLink::ExchangeDrive(int j, CycleState* cs, uint32
                                                    uint16_t* sw, std::string* error) {
   const auto node = static_cast<uint8_t>(model_.drives.node_ids[j]);
   bool retried = false;
-  // A held drive that acknowledged its zero in this period needs no second write.
-  const Step first = cs->held && cs->zero_tried[j] && zero_acked_at_s_[j] >= 0 ? Step::kReadPosition
-                                                                               : Step::kWriteTarget;
+  // A held drive that HoldNow wrote zero to in this period is not written again until the next
+  // (answered or not: a silent drive costs one reply timeout per period, not two).
+  const Step first = cs->held && cs->zero_tried[j] ? Step::kReadPosition : Step::kWriteTarget;
   for (Step step = first; step != Step::kDone;) {
     if (step != Step::kWriteTarget) HoldNow(cs);
     const int32_t rpm = TendonSpeedToRpm(model_.drives, cs->applied[j]);
