@@ -12,6 +12,7 @@
 #include "core/planner/param_table.h"
 #include "core/planner/psp_terms.h"
 #include "core/planner/scene_repulsion.h"
+#include "core/planner/sphere_candidates.h"
 
 namespace tendril {
 namespace {
@@ -91,7 +92,12 @@ PlannerWorkspace::PlannerWorkspace(const RobotModel& model, int max_obstacles)
 void PlannerWorkspace::Reserve(int max_obstacles) {
   if (max_obstacles <= max_obstacles_) return;
   max_obstacles_ = max_obstacles;
-  out.rho.assign(static_cast<size_t>(kMaxFixedPsps) * max_obstacles_, kInf);
+  const size_t rows = static_cast<size_t>(kMaxSegments) * max_obstacles_;
+  spheres.capacity = max_obstacles_;
+  spheres.near.assign(rows, 0);
+  spheres.near_bound.assign(rows, kInf);
+  spheres.far.assign(rows, 0);
+  spheres.psp_rho.assign(max_obstacles_, kInf);
 }
 
 double PseudoInverseApply(const Jac3& J, const Vec3& v, const PlannerParams& params, VecQ* out,
@@ -167,11 +173,12 @@ struct PspSetup {
 };
 
 // Closest-point PSPs (psp_mode: closest): for every segment and every obstacle within reach
-// (bounding-sphere test first), the arc's closest point to the obstacle repels from it and
-// feeds the slowdown.
+// (its near spheres, then the bounding-sphere test), the arc's closest point to the obstacle
+// repels from it and feeds the slowdown.
 void AddClosestPointPsps(const RobotModel& model, const PlannerParams& params,
                          const PlannerInput& in, const KinematicsWorkspace& kin,
-                         const PspSetup& setup, CycleSums* sums_ptr, PlannerOutput* out_ptr) {
+                         const PspSetup& setup, const SphereCandidates& spheres,
+                         CycleSums* sums_ptr, PlannerOutput* out_ptr) {
   CycleSums& sums = *sums_ptr;
   PlannerOutput& out = *out_ptr;
   const double reach = setup.reach;
@@ -179,9 +186,11 @@ void AddClosestPointPsps(const RobotModel& model, const PlannerParams& params,
   const int m = setup.per_segment;
   for (int s = 0; s < model.num_segments(); ++s) {
     const double body = setup.BodyRadius(model, s);
-    for (int b = 0; b < in.num_obstacles; ++b) {
-      const Obstacle& ob = in.obstacles[b];
-      if (SegmentDistanceBound(kin, s, ob.center) - ob.radius - body >= reach) continue;
+    const size_t row = static_cast<size_t>(s) * spheres.capacity;
+    for (int k = 0; k < spheres.near_count[s]; ++k) {
+      // The bound is SegmentDistanceBound - radius, the same test as without the broad phase.
+      if (spheres.near_bound[row + k] - body >= reach) continue;
+      const Obstacle& ob = in.obstacles[spheres.near[row + k]];
       const ArcClosestPoint cp = ClosestPointOnSegment(kin, s, ob.center);
       const double rho = cp.distance - ob.radius - body;
       if (rho >= reach) continue;
@@ -232,11 +241,45 @@ void ResetOutput(int n, int num_obstacles, PlannerOutput* out) {
   out->v_escape.setZero();
 }
 
+// The spheres' terms at the fixed PSP d of segment s (body radius `body`): rho to every near
+// sphere (into spheres->psp_rho, in their order), its min_rho, penetrations and the repulsion
+// of those within rho0 (eq. 8). The far spheres are beyond reach, so they can only be its
+// nearest when nothing near is within reach; only then are they measured.
+void SphereTermsAtPsp(const PlannerParams& params, const PlannerInput& in, int s, double body,
+                      double reach, SphereCandidates* spheres, PspDiagnostics* d_ptr,
+                      int* penetrating) {
+  PspDiagnostics& d = *d_ptr;
+  const size_t row = static_cast<size_t>(s) * spheres->capacity;
+  const int* near = spheres->near.data() + row;
+  double* rho_k = spheres->psp_rho.data();
+  for (int k = 0; k < spheres->near_count[s]; ++k) {
+    const Obstacle& ob = in.obstacles[near[k]];
+    // One square root per pair; the direction only for pairs within rho0.
+    const Vec3 diff = d.position - ob.center;
+    const double len = diff.norm();
+    const double rho = len - ob.radius - body;
+    rho_k[k] = rho;
+    d.min_rho = std::min(d.min_rho, rho);
+    if (rho <= 0) ++*penetrating;
+    if (rho < params.rho0) {
+      d.v_rep += Repulsion(params, rho, len > 0 ? Vec3(diff / len) : Vec3(Vec3::UnitZ()));
+      ++d.active;
+    }
+  }
+  if (d.min_rho <= reach) return;
+  const int* far = spheres->far.data() + row;
+  for (int k = 0; k < spheres->far_count[s]; ++k) {
+    const Obstacle& ob = in.obstacles[far[k]];
+    d.min_rho = std::min(d.min_rho, (d.position - ob.center).norm() - ob.radius - body);
+  }
+}
+
 // 2-3. Repulsion at every fixed PSP from every obstacle within rho0 (eqs. 8-9), and the
-// slowdown of the points within the slowdown clearance.
+// slowdown of the points within the slowdown clearance; the spheres are each segment's near
+// and far candidates (docs/ARCHITECTURE.md, Distances: the sphere broad phase).
 void AddFixedPsps(const RobotModel& model, const PlannerParams& params, const PlannerInput& in,
                   const KinematicsWorkspace& kin, const Jac3& Je, const PspSetup& setup,
-                  int max_obstacles, CycleSums* sums_ptr, PlannerOutput* out_ptr) {
+                  SphereCandidates* spheres, CycleSums* sums_ptr, PlannerOutput* out_ptr) {
   CycleSums& sums = *sums_ptr;
   PlannerOutput& out = *out_ptr;
   const double reach = setup.reach;
@@ -254,20 +297,7 @@ void AddFixedPsps(const RobotModel& model, const PlannerParams& params, const Pl
       d.active = 0;
       d.v_rep.setZero();
       d.damping = 0;
-      double* rho_row = out.rho.data() + static_cast<size_t>(out.num_psps) * max_obstacles;
-      for (int b = 0; b < in.num_obstacles; ++b) {
-        // One square root per pair; the direction only for pairs within rho0.
-        const Vec3 diff = d.position - in.obstacles[b].center;
-        const double len = diff.norm();
-        const double rho = len - in.obstacles[b].radius - body;
-        rho_row[b] = rho;
-        d.min_rho = std::min(d.min_rho, rho);
-        if (rho <= 0) ++out.penetrating;
-        if (rho < params.rho0) {
-          d.v_rep += Repulsion(params, rho, len > 0 ? Vec3(diff / len) : Vec3(Vec3::UnitZ()));
-          ++d.active;
-        }
-      }
+      SphereTermsAtPsp(params, in, s, body, reach, spheres, &d, &out.penetrating);
       const int scene_hits = AddSceneRepulsionAtPsp(params, in, body, reach, &d, &out.penetrating);
       out.min_rho = std::min(out.min_rho, d.min_rho);
       ++out.num_psps;
@@ -287,11 +317,13 @@ void AddFixedPsps(const RobotModel& model, const PlannerParams& params, const Pl
       }
       if (slowdown) {
         const Vec3 v_a = is_tip ? out.v_att : Vec3(*J * sums.q_att);
-        for (int b = 0; b < in.num_obstacles; ++b) {
-          if (rho_row[b] >= params.slowdown_clearance) continue;
+        const int* near = spheres->near.data() + static_cast<size_t>(s) * spheres->capacity;
+        const double* rho_k = spheres->psp_rho.data();
+        for (int k = 0; k < spheres->near_count[s]; ++k) {
+          if (rho_k[k] >= params.slowdown_clearance) continue;
           Vec3 nrm;
-          ObstacleDistance(d.position, in.obstacles[b], body, &nrm);
-          sums.slowdown = std::min(sums.slowdown, SlowdownFactor(params, rho_row[b], nrm, v_a));
+          ObstacleDistance(d.position, in.obstacles[near[k]], body, &nrm);
+          sums.slowdown = std::min(sums.slowdown, SlowdownFactor(params, rho_k[k], nrm, v_a));
         }
         if (scene_hits > 0) {
           sums.slowdown = std::min(sums.slowdown, SceneSlowdownAtPsp(params, in, scene_hits, v_a));
@@ -423,11 +455,14 @@ void PlanStep(const RobotModel& model, const PlannerParams& params, const Planne
                      &sums.tmp);
   }
 
-  // 2-3. Repulsion, at the fixed PSPs and (psp_mode closest) the closest points.
+  // 2-3. Repulsion, at the fixed PSPs and (psp_mode closest) the closest points, from the
+  // spheres near each segment (docs/ARCHITECTURE.md, Distances: the sphere broad phase).
   const PspSetup setup(params);
-  AddFixedPsps(model, params, in, kin, Je, setup, ws->max_obstacles(), &sums, &out);
+  FindSphereCandidates(model, kin, setup.surface, setup.reach, in.obstacles, in.num_obstacles,
+                       ws->sphere_broad_phase, &ws->spheres);
+  AddFixedPsps(model, params, in, kin, Je, setup, &ws->spheres, &sums, &out);
   if (params.psp_mode == PspMode::kClosest) {
-    AddClosestPointPsps(model, params, in, kin, setup, &sums, &out);
+    AddClosestPointPsps(model, params, in, kin, setup, ws->spheres, &sums, &out);
     AddSceneClosestPsps(model, params, in, kin, setup.per_segment, setup.surface, setup.reach,
                         {&sums.q_att, &sums.q_rep, &sums.tmp, &sums.J, &sums.slowdown}, &out);
   }

@@ -81,10 +81,27 @@ struct PlannerOutput {
   int active_repulsions = 0;     // (PSP, obstacle) pairs within rho0 (scene ones included)
   int penetrating = 0;           // pairs with rho <= 0 (collisions at PSPs)
   double min_rho = 0;            // over all pairs [m]
-  // rho of every (PSP, obstacle) pair, row-major [psp * num_obstacles + obstacle].
-  std::vector<double> rho;
   int num_obstacles = 0;
   bool valid = false;  // false if the result was not finite (qdot is zeroed)
+};
+
+// The sphere obstacles that can matter to each segment in one cycle (docs/ARCHITECTURE.md,
+// Distances: the sphere broad phase), found once per cycle by PlanStep and read by the
+// fixed-PSP and the closest-point loops. Sized by PlannerWorkspace::Reserve.
+struct SphereCandidates {
+  // Segment s's near spheres (possibly within reach of it): near[s * capacity + k] for
+  // k < near_count[s], increasing obstacle indices, with near_bound[...] =
+  // SegmentDistanceBound(kin, s, centre) - radius [m].
+  std::vector<int> near;
+  std::vector<double> near_bound;
+  std::array<int, kMaxSegments> near_count{};
+  // Its far spheres (beyond reach, but one may be the nearest of a PSP with nothing in reach):
+  // far[s * capacity + k] for k < far_count[s], increasing indices.
+  std::vector<int> far;
+  std::array<int, kMaxSegments> far_count{};
+  int capacity = 0;
+  // One fixed PSP's rho to each near sphere of its segment (its slowdown reads them) [m].
+  std::vector<double> psp_rho;
 };
 
 // Preallocated per-caller scratch (one per thread).
@@ -98,6 +115,10 @@ class PlannerWorkspace {
 
   KinematicsWorkspace kin;
   PlannerOutput out;
+  SphereCandidates spheres;
+  // false: every sphere is a candidate of every segment, so the loops visit every pair (the
+  // reference the broad phase is tested against; the output is the same bit for bit).
+  bool sphere_broad_phase = true;
 
  private:
   int dof_;
