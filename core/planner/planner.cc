@@ -97,6 +97,7 @@ void PlannerWorkspace::Reserve(int max_obstacles) {
   spheres.near.assign(rows, 0);
   spheres.near_bound.assign(rows, kInf);
   spheres.far.assign(rows, 0);
+  spheres.near_point_distance.assign(rows, kInf);
   spheres.psp_rho.assign(max_obstacles_, kInf);
 }
 
@@ -187,10 +188,20 @@ void AddClosestPointPsps(const RobotModel& model, const PlannerParams& params,
   for (int s = 0; s < model.num_segments(); ++s) {
     const double body = setup.BodyRadius(model, s);
     const size_t row = static_cast<size_t>(s) * spheres.capacity;
+    // Every point of the arc is within half the PSP spacing (arc length, so also in space) of
+    // the base or a fixed PSP: none is nearer to a centre than their smallest distance less that
+    // (docs/ARCHITECTURE.md, Distances: the sphere broad phase).
+    const bool points_bound = spheres.broad_phase && spheres.psps_measured[s] == m;
+    const double half_spacing = 0.5 * kin.shape[s].s / m;
     for (int k = 0; k < spheres.near_count[s]; ++k) {
       // The bound is SegmentDistanceBound - radius, the same test as without the broad phase.
       if (spheres.near_bound[row + k] - body >= reach) continue;
       const Obstacle& ob = in.obstacles[spheres.near[row + k]];
+      // No closest point within reach: the search would find rho >= reach and skip it.
+      if (points_bound && spheres.near_point_distance[row + k] - half_spacing - ob.radius - body >=
+                              reach + kSphereBoundSlack) {
+        continue;
+      }
       const ArcClosestPoint cp = ClosestPointOnSegment(kin, s, ob.center);
       const double rho = cp.distance - ob.radius - body;
       if (rho >= reach) continue;
@@ -251,13 +262,16 @@ void SphereTermsAtPsp(const PlannerParams& params, const PlannerInput& in, int s
   PspDiagnostics& d = *d_ptr;
   const size_t row = static_cast<size_t>(s) * spheres->capacity;
   const int* near = spheres->near.data() + row;
+  double* point_distance = spheres->near_point_distance.data() + row;
   double* rho_k = spheres->psp_rho.data();
+  ++spheres->psps_measured[s];
   for (int k = 0; k < spheres->near_count[s]; ++k) {
     const Obstacle& ob = in.obstacles[near[k]];
     // One square root per pair; the direction only for pairs within rho0.
     const Vec3 diff = d.position - ob.center;
     const double len = diff.norm();
     const double rho = len - ob.radius - body;
+    point_distance[k] = std::min(point_distance[k], len);
     rho_k[k] = rho;
     d.min_rho = std::min(d.min_rho, rho);
     if (rho <= 0) ++*penetrating;

@@ -99,6 +99,11 @@ struct SphereCandidates {
   // far[s * capacity + k] for k < far_count[s], increasing indices.
   std::vector<int> far;
   std::array<int, kMaxSegments> far_count{};
+  // Each near sphere's smallest centre distance from the segment's base and its fixed PSPs,
+  // once psps_measured[s] of them are in (bounds the closest-point search) [m].
+  std::vector<double> near_point_distance;
+  std::array<int, kMaxSegments> psps_measured{};
+  bool broad_phase = true;  // as last found (false: the all-pairs reference)
   int capacity = 0;
   // One fixed PSP's rho to each near sphere of its segment (its slowdown reads them) [m].
   std::vector<double> psp_rho;

@@ -11,11 +11,13 @@ void FindSphereCandidates(const RobotModel& model, const KinematicsWorkspace& ki
                           double reach, const Obstacle* obstacles, int num_obstacles,
                           bool broad_phase, SphereCandidates* c) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
+  c->broad_phase = broad_phase;
   for (int s = 0; s < kin.num_segments; ++s) {
     const size_t row = static_cast<size_t>(s) * c->capacity;
     int* near = c->near.data() + row;
     double* bound = c->near_bound.data() + row;
     int* far = c->far.data() + row;
+    double* point_distance = c->near_point_distance.data() + row;
     // bound[b] <= |p - centre| - radius <= bound[b] + arc length for every point p of the arc
     // (each is within half the arc length of the bounding sphere's centre), so every point has
     // a sphere at most `nearest` + arc length away (less its radius).
@@ -36,6 +38,7 @@ void FindSphereCandidates(const RobotModel& model, const KinematicsWorkspace& ki
       if (!(lb > near_below)) {
         near[n] = b;
         bound[n] = lb;
+        point_distance[n] = (kin.frame_o[s] - obstacles[b].center).norm();
         ++n;
       } else if (lb <= far_below) {
         far[f++] = b;
@@ -43,6 +46,7 @@ void FindSphereCandidates(const RobotModel& model, const KinematicsWorkspace& ki
     }
     c->near_count[s] = n;
     c->far_count[s] = f;
+    c->psps_measured[s] = 0;
   }
 }
 
