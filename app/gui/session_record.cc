@@ -1,5 +1,6 @@
 #include "app/gui/session_record.h"
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -73,7 +74,10 @@ void WriteWorldAndArm(JsonWriter& w, const SessionRecord& rec) {
     w.Field("pick_radius", ball.radius);
     w.Key("velocity").Vector(o.velocity, 3);
     Pixel(w, rec.view, o.center);
-    if (b < s.obstacle_clearance.size()) w.Field("clearance_m", s.obstacle_clearance[b]);
+    // Not yet measured (NaN, for a few milliseconds after an add): left out.
+    if (b < s.obstacle_clearance.size() && !std::isnan(s.obstacle_clearance[b])) {
+      w.Field("clearance_m", s.obstacle_clearance[b]);
+    }
     w.EndObject();
   }
   w.EndArray();

@@ -116,6 +116,7 @@ bool PlannerWorker::Start(std::string* error) {
   }
   Publish();
   guide_thread_.Start();
+  clearance_thread_.Start();
   stop_.store(false);
   thread_ = std::thread([this] { Run(); });
   return true;
@@ -125,6 +126,7 @@ void PlannerWorker::Stop() {
   stop_.store(true);
   if (thread_.joinable()) thread_.join();
   guide_thread_.Stop();
+  clearance_thread_.Stop();
   if (sim_) link_recorder_.Final(DeviceOf(*sim_), sim_->time(), &recorder_);
   if (sim_) sim_->Stop();
   plant_.Close();

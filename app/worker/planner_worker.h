@@ -13,12 +13,12 @@
 #include <thread>
 
 #include "app/plant/link_record.h"
+#include "app/worker/clearance_thread.h"
 #include "app/worker/guide_thread.h"
 #include "app/worker/loop_stats.h"
 #include "app/worker/snapshot_pool.h"
 #include "app/worker/worker_plant.h"
 #include "app/worker/worker_types.h"
-#include "core/geometry/geometry_scene.h"
 #include "core/model/kinematics.h"
 #include "core/record/recording.h"
 
@@ -84,7 +84,7 @@ class PlannerWorker {
   void FillSnapshot(uint64_t seq, Snapshot* s);
   void FillState(Snapshot* s);              // time, command echo, q, tip, target
   void FillWorld(Snapshot* s);              // obstacles now and the body's clearance to each
-  void FillSceneClearance(Snapshot* s);     // FillWorld: the exact clearance of non-spheres
+  void FillSceneClearance(Snapshot* s);     // FillWorld: the non-spheres' from their thread
   void FillDiagnostics(Snapshot* s) const;  // strains, planner outputs, run metrics
   void FillPlant(Snapshot* s) const;        // plant name, devices and link statistics
   void FillStatus(Snapshot* s) const;       // hold, pause, speed, events, timing
@@ -132,10 +132,10 @@ class PlannerWorker {
   mutable std::mutex snapshot_mutex_;
   std::shared_ptr<const Snapshot> latest_;
 
-  KinematicsWorkspace snapshot_kin_;     // the snapshot's kinematics pass
-  GeometryScratch snapshot_geometry_;    // the snapshot's exact clearances (FillSceneClearance)
-  std::vector<double> scene_clearance_;  // per scene obstacle, last computed [m]
-  uint64_t scene_clearance_next_ = 0;    // the next one in turn
+  KinematicsWorkspace snapshot_kin_;  // the snapshot's kinematics pass
+  // The scene obstacles' exact clearances, measured on their own thread (FillSceneClearance).
+  ClearanceThread clearance_thread_;
+  ClearanceResult scene_clearance_;  // the last measurement taken from it
   RecordingWriter recorder_;
   LinkRecorder link_recorder_;  // device plants: their link counts into the recording
   WorkerPlant plant_;           // worker thread only (opened in Start, closed in Stop)

@@ -6,7 +6,6 @@
 #include <limits>
 
 #include "app/worker/planner_worker.h"
-#include "core/geometry/arc.h"
 #include "core/guide/ghost_waypoints.h"
 #include "core/loop/run_metrics.h"
 #include "devices/prototype_plant.h"
@@ -117,70 +116,44 @@ void PlannerWorker::FillWorld(Snapshot* s) {
   FillSceneClearance(s);
 }
 
-namespace {
-
-// The exact distance of the arm's body to scene obstacle `id` (docs/ARCHITECTURE.md,
-// Distances): the nearest over the segments' arcs; +inf when farther than kFar.
-double ExactSceneClearance(const RobotModel& robot, const KinematicsWorkspace& kin,
-                           const GeometryScene& scene, int id, GeometryScratch* scratch) {
-  constexpr double kFar = 1.0;  // [m]: bounds the search
-  double best = kFar;
-  bool found = false;
-  for (int seg = 0; seg < robot.num_segments(); ++seg) {
-    const Arc arc = SegmentArc(kin, seg, robot.segments[seg].body_radius);
-    GeometryHit hit;
-    if (scene.ArcObstacleDistance(arc, id, best, scratch, &hit)) {
-      best = hit.distance;
-      found = true;
-    }
-  }
-  return found ? best : std::numeric_limits<double>::infinity();
-}
-
-}  // namespace
-
 void PlannerWorker::FillSceneClearance(Snapshot* s) {
   // Every other kind: the exact distance of the world's GeometryScene, as the planner and the
-  // metrics measure it, not the distance to the ball around it. An arm inside a 21,000-triangle
-  // tube costs about 0.9 ms per obstacle, ten cycles: so not every obstacle in every snapshot.
-  // Every kSceneClearanceStride-th snapshot (62.5 Hz) refreshes the obstacles the operator
-  // drags, or else the next one in turn; after an add or delete all of them. The others keep
-  // their last value. Edits while paused are placed first. No allocation but after an edit.
-  constexpr uint64_t kSceneClearanceStride = 4;
-  World& world = sim_->world();
-  world.PlaceScene(sim_->time());
+  // metrics measure it, not the distance to the ball around it. Searching it costs hundreds of
+  // microseconds with the arm inside tube-reach's tube, so it is measured on the clearance
+  // thread (clearance_thread.h): this snapshot carries the last measurement of the same scene
+  // layout and hands its own state over for the next one. No allocation but after an edit.
+  const World& world = sim_->world();
   const GeometryScene* scene = world.scene();
-  const int n = scene ? scene->size() : 0;
-  const bool rebuilt = static_cast<int>(scene_clearance_.size()) != n;
-  if (rebuilt) scene_clearance_.assign(n, std::numeric_limits<double>::infinity());
-  if (n > 0 && (rebuilt || s->seq % kSceneClearanceStride == 0)) {
-    const RobotModel& robot = sim_->robot();
-    bool any_dragged = false;
-    for (int id = 0; id < n && !rebuilt; ++id) {
-      if (world.obstacles()[world.SceneObstacle(id)].dragged) {
-        scene_clearance_[id] =
-            ExactSceneClearance(robot, snapshot_kin_, *scene, id, &snapshot_geometry_);
-        any_dragged = true;
-      }
-    }
-    for (int id = 0; id < n && (rebuilt || !any_dragged); ++id) {
-      const int next = rebuilt ? id : static_cast<int>(scene_clearance_next_++ % n);
-      scene_clearance_[next] =
-          ExactSceneClearance(robot, snapshot_kin_, *scene, next, &snapshot_geometry_);
-      if (!rebuilt) break;
-    }
-  }
-  for (int id = 0; id < n; ++id) {
+  clearance_thread_.TryTakeResult(&scene_clearance_);
+  const bool current = scene && scene_clearance_.layout == scene->layout() &&
+                       scene_clearance_.clearance.size() == s->obstacles.size();
+  s->clearance_seq = current ? scene_clearance_.seq : 0;
+  for (int id = 0; scene && id < scene->size(); ++id) {
     const int b = world.SceneObstacle(id);
-    double c = scene_clearance_[id];
-    if (!std::isfinite(c)) {  // farther than a metre: the ball around it says enough
+    double c = current ? scene_clearance_.clearance[b] : std::nan("");
+    if (std::isinf(c)) {  // farther than kClearanceFar: the ball around it says enough
       c = BodyObstacleDistance(sim_->robot(), snapshot_kin_,
                                s->obstacles[b].PlanningSphere(s->time_s))
               .surface;
     }
     s->obstacle_clearance[b] = c;
-    s->min_clearance = std::min(s->min_clearance, c);
+    if (!std::isnan(c)) s->min_clearance = std::min(s->min_clearance, c);
   }
+  if (!scene) return;
+  const uint64_t layout = scene->layout();
+  clearance_thread_.TryRequest([&](ClearanceRequest* r) {
+    r->seq = s->seq;
+    r->layout = layout;
+    r->scenario = s->scenario;
+    r->time = s->time_s;
+    r->q = s->q;
+    r->centers.resize(s->obstacles.size());  // within the capacity but after an add
+    r->radii.resize(s->obstacles.size());
+    for (size_t b = 0; b < s->obstacles.size(); ++b) {
+      r->centers[b] = s->obstacles[b].center;
+      r->radii[b] = s->obstacles[b].radius;
+    }
+  });
 }
 
 void PlannerWorker::FillDiagnostics(Snapshot* s) const {

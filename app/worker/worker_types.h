@@ -143,13 +143,17 @@ struct Snapshot {
   std::vector<Iso3> segment_ends;        // world frame of each segment's end (z along the tangent)
   std::vector<PspDiagnostics> psps;      // with repulsive velocities v_rep [m/s]
   std::vector<WorldObstacle> obstacles;  // as of time_s
-  std::vector<double> obstacle_clearance;  // body surface to obstacle surface, per obstacle [m]
+  // Body surface to obstacle surface, per obstacle [m]: spheres in this snapshot's state; every
+  // other kind exactly, measured off the cycle in the state of snapshot `clearance_seq` (a few
+  // milliseconds earlier; NaN until its first measurement after an add or delete).
+  std::vector<double> obstacle_clearance;
+  uint64_t clearance_seq = 0;
   std::vector<double> tendon_strain;  // signed (l - L) / (zeta L), 3 per segment; |.| > 1 violates
 
   double w = 0;               // w(x) (eq. 13)
   Vec3 v_att = Vec3::Zero();  // attractive tip velocity [m/s]
   double tip_error = 0;       // |x_e - x_d| [m]
-  double min_clearance = 0;   // now, over all obstacles [m] (large when there are none)
+  double min_clearance = 0;   // over obstacle_clearance [m] (large when there are none)
   double tip_condition = 0;   // condition number of J_e J_e^T
   double tip_damping = 0;
   int active_repulsions = 0;

@@ -1,6 +1,8 @@
 #include "core/geometry/geometry_scene.h"
 
+#include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -61,6 +63,7 @@ int GeometryScene::Add(Obstacle o) {
   scene_ids_.resize(obstacles_.size());
   scene_bvh_.Reserve(size());
   dirty_ = true;
+  layout_ = NextGeneration();
   return id;
 }
 
@@ -386,6 +389,48 @@ bool GeometryScene::NearestObstacle(const Arc& arc, double cutoff, GeometryScrat
   VisitNearestFirst(
       scene_bvh_, s->outer, bound, [&] { return stop; }, leaf);
   return found;
+}
+
+ObstaclePlacement GeometryScene::Placement(int id) const {
+  const Obstacle& o = obstacles_[id];
+  ObstaclePlacement p;
+  p.a = o.a;
+  p.b = o.b;
+  p.radius = o.radius;
+  p.pose = o.pose;
+  return p;
+}
+
+double GeometryScene::Displacement(int id, const ObstaclePlacement& before) const {
+  const Obstacle& o = obstacles_[id];
+  // Plus a rounding margin far above the transforms' own error.
+  constexpr double kRounding = 1e-12;
+  switch (o.kind) {
+    case ShapeKind::kSphere:
+      return (o.a - before.a).norm() + std::abs(o.radius - before.radius) + kRounding;
+    case ShapeKind::kCapsule:  // a point of the axis moves as the ends' interpolation
+      return std::max((o.a - before.a).norm(), (o.b - before.b).norm()) +
+             std::abs(o.radius - before.radius) + kRounding;
+    case ShapeKind::kBox:
+    case ShapeKind::kMesh: {
+      // x -> (pose - before.pose) x is affine, so its norm is convex: largest at a corner of
+      // any convex set around the shape, here its box in its own frame.
+      Aabb local;
+      local.lo = -o.half;
+      local.hi = o.half;
+      if (o.kind == ShapeKind::kMesh) local = o.mesh->box();
+      double m = 0;
+      for (int k = 0; k < 8; ++k) {
+        const Vec3 c(k & 1 ? local.hi.x() : local.lo.x(), k & 2 ? local.hi.y() : local.lo.y(),
+                     k & 4 ? local.hi.z() : local.lo.z());
+        m = std::max(m, (o.pose * c - before.pose * c).squaredNorm());
+      }
+      return std::sqrt(m) + kRounding;
+    }
+    case ShapeKind::kPointSet:
+      break;
+  }
+  return std::numeric_limits<double>::infinity();
 }
 
 double MemoDisplacement(const ArcMemo& memo, const Arc& arc) {

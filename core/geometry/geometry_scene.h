@@ -54,6 +54,14 @@ struct ArcMemo {
 // difference's second derivative between them, plus the change of radius.
 double MemoDisplacement(const ArcMemo& memo, const Arc& arc);
 
+// Where one obstacle is placed (the setters' state), for bounding how far it moves later
+// (GeometryScene::Displacement).
+struct ObstaclePlacement {
+  Vec3 a = Vec3::Zero(), b = Vec3::Zero();  // sphere centre (a); capsule ends [m]
+  double radius = 0;                        // sphere, capsule [m]
+  Iso3 pose = Iso3::Identity();             // box, mesh
+};
+
 struct GeometryScratch {
   struct Entry {
     int node = 0;
@@ -118,6 +126,15 @@ class GeometryScene {
                        double tolerance = kArcTolerance) const;
   // Changes with every Commit(), unique among all scenes of the process.
   std::uint64_t generation() const { return generation_; }
+  // Changes with every Add (the ids and the shapes: kinds, box sizes, meshes, point capacities),
+  // unique among all scenes of the process; 0 for a scene without obstacles. The setters keep it.
+  std::uint64_t layout() const { return layout_; }
+  // Where obstacle `id` is now, and an upper bound of how far any point of it lies from where
+  // it was at `before` (taken in the same layout) [m]: exact for a rigid motion (the largest
+  // displacement of its local box's corners), the ends' and the radius' change for a capsule;
+  // infinity for a point set, whose points change freely.
+  ObstaclePlacement Placement(int id) const;
+  double Displacement(int id, const ObstaclePlacement& before) const;
 
   // The same for the ball of radius `radius` at p.
   int QueryPoint(const Vec3& p, double radius, double cutoff, GeometryScratch* scratch,
@@ -158,6 +175,7 @@ class GeometryScene {
   Bvh scene_bvh_;
   bool dirty_ = false;
   std::uint64_t generation_ = 0;
+  std::uint64_t layout_ = 0;
 };
 
 }  // namespace tendril

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <map>
 #include <thread>
 
 #include "app/worker/planner_worker.h"
@@ -191,7 +192,7 @@ TEST(PlannerWorkerTest, DeletingAnObstacleInAMixedSceneRemovesThatOne) {
 
 // The body's exact distance to every scene obstacle of `obstacles` at time t, by a scene of
 // its own: what the snapshot's clearance must say.
-std::vector<double> ExactClearances(const Snapshot& s) {
+std::vector<double> ExactClearances(const Snapshot& s, bool broad_phase = false) {
   const RobotModel& robot = s.scenario->robot;
   KinematicsWorkspace kin;
   UpdateKinematics(robot, s.q, &kin);
@@ -203,7 +204,7 @@ std::vector<double> ExactClearances(const Snapshot& s) {
     for (int seg = 0; seg < robot.num_segments(); ++seg) {
       GeometryHit hit;
       const Arc arc = SegmentArc(kin, seg, robot.segments[seg].body_radius);
-      if (scene->ArcObstacleDistance(arc, id, 1e9, &scratch, &hit, /*broad_phase=*/false)) {
+      if (scene->ArcObstacleDistance(arc, id, 1e9, &scratch, &hit, broad_phase)) {
         best = std::min(best, hit.distance);
       }
     }
@@ -221,7 +222,9 @@ TEST(PlannerWorkerTest, ClearanceToAMeshIsItsExactDistance) {
   PlannerWorker worker(LoadScenario("tube-reach"), opt);
   std::string error;
   ASSERT_TRUE(worker.Start(&error)) << error;
-  SnapPtr s = WaitFor(worker, [](const Snapshot& s) { return s.seq > 0; });
+  // Measured off the cycle (while paused, the state of every snapshot is the same).
+  SnapPtr s = WaitFor(worker, [](const Snapshot& s) { return s.clearance_seq > 0; });
+  ASSERT_GT(s->clearance_seq, 0u);
   ASSERT_EQ(s->obstacles.size(), 1u);
   ASSERT_EQ(s->obstacles[0].kind, ObstacleKind::kMesh);
   KinematicsWorkspace kin;
@@ -231,7 +234,7 @@ TEST(PlannerWorkerTest, ClearanceToAMeshIsItsExactDistance) {
           .surface;
   EXPECT_LT(ball, 0);
   EXPECT_GT(s->obstacle_clearance[0], 0.005);
-  EXPECT_NEAR(s->obstacle_clearance[0], ExactClearances(*s)[0], 1e-9);
+  EXPECT_NEAR(s->obstacle_clearance[0], ExactClearances(*s)[0], 1e-6);
   EXPECT_EQ(s->min_clearance, s->obstacle_clearance[0]);
 
   std::vector<WorldObstacle> obs = s->obstacles;
@@ -239,13 +242,81 @@ TEST(PlannerWorkerTest, ClearanceToAMeshIsItsExactDistance) {
   const uint64_t n = worker.Submit([&](WorkerCommand* c) { c->obstacles = obs; });
   const SnapPtr applied =
       WaitFor(worker, [&](const Snapshot& x) { return x.applied_command >= n; });
-  // The scene's clearances are refreshed every few snapshots (one obstacle here).
+  // Measured in the state of a snapshot from after the move.
   const SnapPtr moved =
-      WaitFor(worker, [&](const Snapshot& x) { return x.seq >= applied->seq + 8; });
+      WaitFor(worker, [&](const Snapshot& x) { return x.clearance_seq >= applied->seq; });
+  ASSERT_GE(moved->clearance_seq, applied->seq);
   worker.Stop();
   ASSERT_EQ(moved->cycle, s->cycle);  // still paused
   EXPECT_LT(moved->obstacle_clearance[0], s->obstacle_clearance[0] - 0.005);
-  EXPECT_NEAR(moved->obstacle_clearance[0], ExactClearances(*moved)[0], 1e-9);
+  EXPECT_NEAR(moved->obstacle_clearance[0], ExactClearances(*moved)[0], 1e-6);
+}
+
+// Every snapshot's clearance to a scene obstacle is the exact distance for the arm and the
+// obstacles of the snapshot it names (clearance_seq: measured off the cycle, a few milliseconds
+// earlier), while the arm reaches into tube-reach's tube, the operator drags the tube (a mesh)
+// back and forth and a box stands beside the arm (docs/ARCHITECTURE.md, Threads).
+TEST(PlannerWorkerTest, SceneClearanceIsExactForTheSnapshotItNamesWhileArmAndObstacleMove) {
+  Scenario sc = LoadScenario("tube-reach");
+  WorldObstacle box;
+  box.kind = ObstacleKind::kBox;
+  box.center = Vec3(-0.07, 0.0, 0.25);
+  box.size = Vec3(0.03, 0.03, 0.03);
+  sc.obstacles.push_back(box);
+  PlannerWorker worker(sc, WorkerOptions());
+  std::string error;
+  ASSERT_TRUE(worker.Start(&error)) << error;
+  worker.Submit([](WorkerCommand* c) { c->speed = 4.0; });
+  // From t = 1 s the target moves up the tube's axis: the arm moves.
+  const SnapPtr first = WaitFor(
+      worker, [](const Snapshot& s) { return s.time_s >= 1.5; }, 60000ms);
+  ASSERT_GE(first->time_s, 1.5);
+  std::map<uint64_t, SnapPtr> seen;  // every snapshot seen, by number
+  const Vec3 c0 = first->obstacles[0].center;
+  for (int i = 0; i < 240; ++i) {
+    if (i % 3 == 0) {
+      const int k = i / 3;  // the tube up to 4 mm along x and back
+      std::vector<WorldObstacle> obs = first->obstacles;
+      obs[0].center = c0 + Vec3(1e-4 * (k < 40 ? k : 80 - k), 0, 0);
+      obs[0].dragged = true;
+      worker.Submit([&](WorkerCommand* c) {
+        c->obstacles = obs;
+        c->drag = true;
+      });
+    }
+    std::this_thread::sleep_for(1ms);
+    const SnapPtr s = worker.Latest();
+    seen[s->seq] = s;
+  }
+  worker.Stop();
+  int checked = 0;
+  uint64_t lag = 0;
+  std::map<uint64_t, int> measured;  // clearance_seq -> snapshots carrying it
+  double lo = 1e9, hi = -1e9;
+  for (const auto& [seq, s] : seen) {
+    ASSERT_EQ(s->obstacles.size(), 2u);
+    if (s->clearance_seq == 0) continue;
+    ASSERT_LE(s->clearance_seq, seq);
+    lag = std::max(lag, seq - s->clearance_seq);
+    ++measured[s->clearance_seq];
+    EXPECT_EQ(s->min_clearance, std::min(s->obstacle_clearance[0], s->obstacle_clearance[1]));
+    const auto of = seen.find(s->clearance_seq);
+    if (of == seen.end()) continue;  // the measured snapshot was not among those polled
+    const std::vector<double> exact = ExactClearances(*of->second, /*broad_phase=*/true);
+    ASSERT_EQ(exact.size(), 2u);
+    for (int b = 0; b < 2; ++b) {
+      EXPECT_NEAR(s->obstacle_clearance[b], exact[b], 1e-6) << "snapshot " << seq << " " << b;
+    }
+    lo = std::min(lo, s->obstacle_clearance[0]);
+    hi = std::max(hi, s->obstacle_clearance[0]);
+    ++checked;
+  }
+  std::printf("%zu snapshots, %d checked, %zu measurements, lag up to %llu snapshots\n",
+              seen.size(), checked, measured.size(), static_cast<unsigned long long>(lag));
+  EXPECT_GT(checked, 10);
+  EXPECT_GT(measured.size(), 5u);  // refreshed all along
+  EXPECT_GT(hi - lo, 1e-4);        // the tube's clearance did change along the way
+  EXPECT_GT((seen.rbegin()->second->tip - first->tip).norm(), 1e-4);  // and the arm moved
 }
 
 // `sim: {estimate: observer}` works in the GUI's worker as in `tendril run`: the planner plans on
@@ -610,26 +681,17 @@ TEST(PlannerWorkerTest, RecordsWhatAParameterChangeChanged) {
   EXPECT_EQ(rec.ParamsAt(rec.cycles.size() - 1, A1().planner).rho0, 0.0375);
 }
 
-// The real-time path (docs/ARCHITECTURE.md, Threads): once warm, the worker thread allocates
-// nothing in its cycles, with a recording being written and a UI-like reader taking every
-// snapshot it can and holding each for a few milliseconds (so pooled snapshots are recycled
-// while others are held).
-TEST(PlannerWorkerTest, CyclesAllocateNothingWhileRecordingAndPublishing) {
+// One worker run of `sc` for CyclesAllocateNothingWhileRecordingAndPublishing.
+void ExpectCyclesAllocateNothing(const Scenario& sc, const std::string& name) {
+  SCOPED_TRACE(name);
   std::atomic<long long> worker_allocations{-1};
   std::atomic<long long> worker_loops{0};
   WorkerOptions o;
-  o.record_path = ::testing::TempDir() + "/worker_alloc.trec";
+  o.record_path = ::testing::TempDir() + "/worker_alloc_" + name + ".trec";
   o.after_cycle = [&] {
     worker_allocations.store(ThreadAllocationCount(), std::memory_order_relaxed);
     worker_loops.fetch_add(1, std::memory_order_relaxed);
   };
-  // With a box beside the arm: the snapshots' exact scene clearance allocates nothing either.
-  Scenario sc = A1();
-  WorldObstacle box;
-  box.kind = ObstacleKind::kBox;
-  box.center = Vec3(0.12, 0.12, 0.15);
-  box.size = Vec3(0.03, 0.03, 0.03);
-  sc.obstacles.push_back(box);
   PlannerWorker worker(sc, o);
   std::string error;
   ASSERT_TRUE(worker.Start(&error)) << error;
@@ -655,24 +717,47 @@ TEST(PlannerWorkerTest, CyclesAllocateNothingWhileRecordingAndPublishing) {
     }
     return worker_loops.load() >= n;
   };
-  ASSERT_TRUE(loops_reached(500));  // warm-up: every pooled snapshot filled at least once
+  const bool warm = loops_reached(500);  // warm-up: every pooled snapshot filled at least once
   const long long loops0 = worker_loops.load();
   const long long allocations0 = worker_allocations.load();
-  ASSERT_TRUE(loops_reached(loops0 + 1500));
+  const bool measured = warm && loops_reached(loops0 + 1500);
   const long long loops1 = worker_loops.load();
   const long long allocations1 = worker_allocations.load();
   const SnapPtr last = worker.Latest();
   stop.store(true);
   reader.join();
   worker.Stop();
+  ASSERT_TRUE(measured);
 
   EXPECT_EQ(allocations1 - allocations0, 0) << "over " << (loops1 - loops0) << " worker cycles";
   EXPECT_GT(reads.load(), 100);
   EXPECT_GT(last->seq, 300u);  // snapshots went out all along (250 Hz)
+  for (size_t b = 0; b < last->obstacles.size(); ++b) {
+    EXPECT_TRUE(std::isfinite(last->obstacle_clearance[b])) << b;
+  }
   // The recording was written (by its own thread) and holds every cycle that ran.
   const Recording rec = LoadRecording(o.record_path);
   EXPECT_FALSE(rec.truncated);
   EXPECT_GE(static_cast<long long>(rec.cycles.size()), loops1 - 1);
+}
+
+// The real-time path (docs/ARCHITECTURE.md, Threads): once warm, the worker thread allocates
+// nothing in its cycles, with a recording being written and a UI-like reader taking every
+// snapshot it can and holding each for a few milliseconds (so pooled snapshots are recycled
+// while others are held). With a box beside the arm, and in tube-reach's tube: the snapshots'
+// exact scene clearances allocate nothing either.
+TEST(PlannerWorkerTest, CyclesAllocateNothingWhileRecordingAndPublishing) {
+  WorldObstacle box;
+  box.kind = ObstacleKind::kBox;
+  box.center = Vec3(0.12, 0.12, 0.15);
+  box.size = Vec3(0.03, 0.03, 0.03);
+  Scenario a1 = A1();
+  a1.obstacles.push_back(box);
+  ExpectCyclesAllocateNothing(a1, "a1-box");
+  Scenario tube = LoadScenario("tube-reach");
+  box.center = Vec3(-0.07, 0.0, 0.25);
+  tube.obstacles.push_back(box);
+  ExpectCyclesAllocateNothing(tube, "tube-box");
 }
 
 // A reach-benchmark task (as tests/core/guide_loop_test.cc) in guided mode, for the worker.
