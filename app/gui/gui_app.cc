@@ -368,7 +368,7 @@ void GuiApp::WriteRecord(const Snapshot& s, const ViewProjection& vp) {
   rec.gl = window_->Description();
   rec.screenshots = screenshots_;
   rec.widgets = panels_.widgets();
-  rec.panel_error = panels_.add_error();
+  rec.panel_error = panels_.edit_error().empty() ? panels_.add_error() : panels_.edit_error();
   std::string error;
   if (!WriteSessionRecord(options_.dump_state, rec, &error)) {
     std::cerr << "tendril gui: " << error << "\n";

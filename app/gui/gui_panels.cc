@@ -379,8 +379,8 @@ bool DrawObstacleFields(WorldObstacle* o) {
       }
       break;
     }
-    case ObstacleKind::kMesh:
-      ImGui::TextWrapped("%s  (scale %.4g, %d triangles)", o->mesh.c_str(), o->scale,
+    case ObstacleKind::kMesh:  // its scale: GuiPanels::DrawMeshScale
+      ImGui::TextWrapped("%s  (%d triangles)", o->mesh.c_str(),
                          o->shape ? o->shape->num_triangles() : 0);
       break;
     case ObstacleKind::kPointSet:
@@ -398,6 +398,7 @@ bool DrawObstacleFields(WorldObstacle* o) {
 void GuiPanels::DrawObstacles(const Snapshot& s, WorldEdit* world, Interaction* interaction,
                               PanelActions* out) {
   const PickId sel = interaction->selected();
+  if (sel.kind != PickKind::kObstacle) edit_error_.clear();
   for (int i = 0; i < static_cast<int>(world->obstacles.size()); ++i) {
     WorldObstacle& o = world->obstacles[i];
     ImGui::PushID(i);
@@ -411,6 +412,17 @@ void GuiPanels::DrawObstacles(const Snapshot& s, WorldEdit* world, Interaction* 
     Tip("Body surface to obstacle surface now (exact for every kind)");
     if (is_sel) {
       out->world_edited |= DrawObstacleFields(&o);
+      if (o.kind == ObstacleKind::kMesh) {
+        out->world_edited |= DrawMeshScale(i, &o);
+      } else {
+        edit_error_.clear();  // a refused scale belongs to the mesh it was typed for
+        scale_text_for_ = -1;
+      }
+      if (!edit_error_.empty()) {
+        ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1, 0.4f, 0.35f, 1));
+        ImGui::TextWrapped("%s", edit_error_.c_str());
+        ImGui::PopStyleColor();
+      }
       const bool del = ImGui::Button("Delete (Del)");
       Remember("delete-obstacle");
       if (del) {
@@ -423,6 +435,28 @@ void GuiPanels::DrawObstacles(const Snapshot& s, WorldEdit* world, Interaction* 
     }
     ImGui::PopID();
   }
+}
+
+bool GuiPanels::DrawMeshScale(int index, WorldObstacle* o) {
+  // Filled from the obstacle when another one is selected or its scale changed; kept as typed
+  // while refused, so that the message under it refers to what is in the field.
+  if (scale_text_for_ != index || scale_text_of_ != o->scale) {
+    std::snprintf(scale_text_, sizeof scale_text_, "%.6g", o->scale);
+    scale_text_for_ = index;
+    scale_text_of_ = o->scale;
+    edit_error_.clear();
+  }
+  ImGui::SetNextItemWidth(120);
+  const bool enter = ImGui::InputText("scale", scale_text_, sizeof scale_text_,
+                                      ImGuiInputTextFlags_EnterReturnsTrue);
+  Remember("mesh-scale");
+  Tip("The mesh file's units to metres: Enter loads the file again at this scale (the planner's\n"
+      "distances, the drawing and the rho0 band follow)");
+  if (!enter) return false;
+  if (!SetMeshScaleFromText(scale_text_, o, &edit_error_)) return false;
+  edit_error_.clear();
+  scale_text_of_ = o->scale;
+  return true;
 }
 
 void GuiPanels::DrawAddObstacle(const Snapshot& s, WorldEdit* world, Interaction* interaction,

@@ -68,6 +68,8 @@ class GuiPanels {
   // form's last error ("" when the last Add worked).
   const std::map<std::string, std::array<float, 4>>& widgets() const { return widgets_; }
   const std::string& add_error() const { return add_error_; }
+  // Why the last edit of the selected obstacle was refused ("" when it was applied).
+  const std::string& edit_error() const { return edit_error_; }
 
  private:
   void DrawScenario(const Snapshot& s, PanelActions* out);
@@ -76,6 +78,8 @@ class GuiPanels {
   // The obstacle list with the selection's fields, and the form that adds one of any kind.
   void DrawObstacles(const Snapshot& s, WorldEdit* world, Interaction* interaction,
                      PanelActions* out);
+  // A mesh's scale (its file loaded again on Enter); true when it changed.
+  bool DrawMeshScale(int index, WorldObstacle* o);
   void DrawAddObstacle(const Snapshot& s, WorldEdit* world, Interaction* interaction,
                        PanelActions* out);
   void DrawPlant(const Snapshot& s, PanelActions* out);
@@ -95,7 +99,11 @@ class GuiPanels {
   float speed_ = 1.0f;
   NewObstacleSpec new_obstacle_;
   char new_obstacle_file_[256] = "";
-  std::string add_error_;  // why the last Add failed, shown under the form
+  std::string add_error_;   // why the last Add failed, shown under the form
+  std::string edit_error_;  // why the last edit of the selection failed, shown under its fields
+  char scale_text_[32] = "";
+  int scale_text_for_ = -1;   // the obstacle scale_text_ shows
+  double scale_text_of_ = 0;  // the scale it was filled from
   std::map<std::string, std::array<float, 4>> widgets_;
   // Remembers the last ImGui item's rectangle as widgets_[name].
   void Remember(const char* name);

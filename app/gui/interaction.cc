@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <filesystem>
 
@@ -73,6 +75,45 @@ bool LoadObstacleFile(const NewObstacleSpec& spec, WorldObstacle* o, std::string
 
 }  // namespace
 
+bool ValidMeshScale(double scale, std::string* error) {
+  if (std::isfinite(scale) && scale > 0 && scale <= kMaxMeshScale) return true;
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "scale must be > 0 and at most %g (the file's units to metres)",
+                kMaxMeshScale);
+  *error = buf;
+  return false;
+}
+
+bool SetMeshScale(double scale, WorldObstacle* o, std::string* error) {
+  if (o->kind != ObstacleKind::kMesh) {
+    *error = "only a mesh has a scale";
+    return false;
+  }
+  if (!ValidMeshScale(scale, error)) return false;
+  try {  // the loader's ConfigError says file:line and what is wrong
+    std::shared_ptr<const TriangleMesh> shape =
+        LoadTriangleMesh(ResolveObstacleFile(o->mesh), scale);
+    o->shape = std::move(shape);
+    o->scale = scale;
+  } catch (const std::exception& e) {
+    *error = e.what();
+    return false;
+  }
+  return true;
+}
+
+bool SetMeshScaleFromText(const std::string& text, WorldObstacle* o, std::string* error) {
+  const char* begin = text.c_str();
+  char* end = nullptr;
+  const double scale = std::strtod(begin, &end);
+  while (end && (*end == ' ' || *end == '\t')) ++end;
+  if (end == begin || !end || *end != '\0') {
+    *error = "scale: \"" + text + "\" is not a number";
+    return false;
+  }
+  return SetMeshScale(scale, o, error);
+}
+
 std::optional<WorldObstacle> MakeNewObstacle(const NewObstacleSpec& spec, std::string* error) {
   WorldObstacle o;
   o.kind = spec.kind;
@@ -94,7 +135,7 @@ std::optional<WorldObstacle> MakeNewObstacle(const NewObstacleSpec& spec, std::s
       o.size = spec.size;
       break;
     case ObstacleKind::kMesh:
-      if (!Positive(spec.scale, "scale", error)) return std::nullopt;
+      if (!ValidMeshScale(spec.scale, error)) return std::nullopt;
       if (!LoadObstacleFile(spec, &o, error)) return std::nullopt;
       break;
     case ObstacleKind::kPointSet:

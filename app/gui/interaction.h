@@ -50,6 +50,19 @@ struct NewObstacleSpec {
 // field is wrong) when the file is missing, empty or unreadable or a size is not positive.
 std::optional<WorldObstacle> MakeNewObstacle(const NewObstacleSpec& spec, std::string* error);
 
+// The largest mesh scale the panel accepts: the file's units to metres, a file in kilometres.
+inline constexpr double kMaxMeshScale = 1e3;
+// True if `scale` is a mesh scale the panel accepts (finite, > 0, at most kMaxMeshScale); else
+// false with *error saying what it must be.
+bool ValidMeshScale(double scale, std::string* error);
+// The mesh obstacle `o` at another scale: its file loaded again at `scale`, the shape a scenario
+// saved with it would load, so that the planner, the drawing and its rho0 band follow once the
+// world is sent. False with *error (the scale's rule, or the file's "file:line: what is wrong")
+// leaves *o as it was.
+bool SetMeshScale(double scale, WorldObstacle* o, std::string* error);
+// The same from the panel's text field: a number (surrounding blanks allowed), else *error.
+bool SetMeshScaleFromText(const std::string& text, WorldObstacle* o, std::string* error);
+
 // Puts a new obstacle in front of the arm: level with the middle of its last segment, toward
 // `eye` (the camera; horizontally), with the ball around it `gap` [m] clear of the body of `s`.
 void PlaceInFrontOfArm(const Snapshot& s, const Vec3& eye, double gap, WorldObstacle* o);

@@ -38,8 +38,8 @@ int FirstChangedObstacle(const World& world, const std::vector<WorldObstacle>& s
   for (int i = 0; i < n; ++i) {
     const WorldObstacle& w = world.obstacles()[i];
     const WorldObstacle& o = set[i];
-    if (w.kind != o.kind || w.shape != o.shape || w.points != o.points || w.a != o.a ||
-        w.b != o.b || w.size != o.size || w.rpy != o.rpy) {
+    if (w.kind != o.kind || w.shape != o.shape || w.scale != o.scale || w.points != o.points ||
+        w.a != o.a || w.b != o.b || w.size != o.size || w.rpy != o.rpy) {
       return i;
     }
   }

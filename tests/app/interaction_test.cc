@@ -259,6 +259,55 @@ TEST(NewObstacleTest, EveryKindOrAClearError) {
   EXPECT_NE(error.find("> 0"), std::string::npos) << error;
 }
 
+// The Controls panel's scale of a selected mesh: the file loaded again at the new scale (every
+// vertex scaled about the mesh's origin); a scale that is not a number, not positive, not finite
+// or over kMaxMeshScale, or a file that no longer loads, says why and changes nothing.
+TEST(MeshScaleEdit, LoadsTheFileAgainAtTheScaleOrSaysWhy) {
+  NewObstacleSpec spec;
+  spec.kind = ObstacleKind::kMesh;
+  spec.file = "obstacle_rock.obj";
+  std::string error;
+  std::optional<WorldObstacle> rock = MakeNewObstacle(spec, &error);
+  ASSERT_TRUE(rock) << error;
+  const std::shared_ptr<const TriangleMesh> before = rock->shape;
+  WorldObstacle edited = *rock;
+  ASSERT_TRUE(SetMeshScaleFromText(" 2.5 ", &edited, &error)) << error;
+  EXPECT_EQ(edited.scale, 2.5);
+  ASSERT_TRUE(edited.shape);
+  ASSERT_NE(edited.shape, before);
+  ASSERT_EQ(edited.shape->num_triangles(), before->num_triangles());
+  for (int t = 0; t < before->num_triangles(); t += 7) {
+    EXPECT_LT((edited.shape->vertex(t, 1) - 2.5 * before->vertex(t, 1)).norm(), 1e-12) << t;
+  }
+  // The planner's proxy (and picking) grows with it.
+  EXPECT_NEAR(edited.PlanningSphere(0).radius, 2.5 * rock->PlanningSphere(0).radius, 1e-9);
+
+  struct Case {
+    std::string text;
+    std::string says;
+  };
+  for (const Case& c : {Case{"0", "scale must be > 0"}, Case{"-1", "scale must be > 0"},
+                        Case{"nan", "scale must be > 0"}, Case{"inf", "scale must be > 0"},
+                        Case{"5000", "at most 1000"}, Case{"abc", "\"abc\" is not a number"},
+                        Case{"2x", "\"2x\" is not a number"}, Case{"", "is not a number"}}) {
+    WorldObstacle o = edited;
+    error.clear();
+    EXPECT_FALSE(SetMeshScaleFromText(c.text, &o, &error)) << c.text;
+    EXPECT_NE(error.find(c.says), std::string::npos) << c.text << ": " << error;
+    EXPECT_EQ(o.scale, 2.5) << c.text;
+    EXPECT_EQ(o.shape, edited.shape) << c.text;
+  }
+  WorldObstacle gone = edited;
+  gone.mesh = ::testing::TempDir() + "/no_such_mesh.obj";
+  EXPECT_FALSE(SetMeshScale(1.0, &gone, &error));
+  EXPECT_NE(error.find("no_such_mesh.obj"), std::string::npos) << error;
+  EXPECT_EQ(gone.shape, edited.shape);
+  WorldObstacle box;
+  box.kind = ObstacleKind::kBox;
+  EXPECT_FALSE(SetMeshScale(1.0, &box, &error));
+  EXPECT_NE(error.find("only a mesh"), std::string::npos) << error;
+}
+
 // A new obstacle of any kind lands on the camera's side of the arm, clear of its body.
 TEST(NewObstacleTest, PlacedInFrontOfTheArmNotOnIt) {
   Snapshot s;

@@ -16,6 +16,7 @@
 #include "core/guide/reach_task.h"
 #include "core/loop/reach_run.h"
 #include "core/loop/run_metrics.h"
+#include "core/world/obstacle_files.h"
 #include "core/world/world.h"
 
 namespace tendril::app {
@@ -317,6 +318,35 @@ TEST(PlannerWorkerTest, SceneClearanceIsExactForTheSnapshotItNamesWhileArmAndObs
   EXPECT_GT(measured.size(), 5u);  // refreshed all along
   EXPECT_GT(hi - lo, 1e-4);        // the tube's clearance did change along the way
   EXPECT_GT((seen.rbegin()->second->tip - first->tip).norm(), 1e-4);  // and the arm moved
+}
+
+// A mesh's scale edited in the Controls panel (the GUI loads its file again at the new scale,
+// GuiPanels::DrawMeshScale) reaches the planner like a box's size: through the obstacle set of
+// a command. tube-reach's tube at 1.1 widens by 4.5 mm around the arm; the snapshot says so.
+TEST(PlannerWorkerTest, AMeshScaleEditReachesTheWorldAndItsClearance) {
+  WorkerOptions opt;
+  opt.paused = true;
+  PlannerWorker worker(LoadScenario("tube-reach"), opt);
+  std::string error;
+  ASSERT_TRUE(worker.Start(&error)) << error;
+  const SnapPtr s = WaitFor(worker, [](const Snapshot& s) { return s.clearance_seq > 0; });
+  ASSERT_EQ(s->obstacles.size(), 1u);
+  ASSERT_GT(s->clearance_seq, 0u);
+  std::vector<WorldObstacle> obs = s->obstacles;
+  obs[0].scale = 1.1;
+  obs[0].shape = LoadTriangleMesh(obs[0].mesh, 1.1);
+  const uint64_t n = worker.Submit([&](WorkerCommand* c) { c->obstacles = obs; });
+  // A measurement in the new scene layout: of the rescaled tube.
+  const SnapPtr after = WaitFor(
+      worker, [&](const Snapshot& x) { return x.applied_command >= n && x.clearance_seq > 0; });
+  worker.Stop();
+  ASSERT_GE(after->applied_command, n);
+  ASSERT_GT(after->clearance_seq, 0u);
+  EXPECT_EQ(after->obstacles[0].scale, 1.1);
+  EXPECT_EQ(after->obstacles[0].shape, obs[0].shape);
+  EXPECT_EQ(after->scenario->obstacles[0].scale, 1.1);  // what a save writes
+  EXPECT_NEAR(after->obstacle_clearance[0], ExactClearances(*after, true)[0], 1e-6);
+  EXPECT_GT(after->obstacle_clearance[0], s->obstacle_clearance[0] + 0.003);
 }
 
 // `sim: {estimate: observer}` works in the GUI's worker as in `tendril run`: the planner plans on
