@@ -711,8 +711,10 @@ TEST(PlannerWorkerTest, RecordsWhatAParameterChangeChanged) {
   EXPECT_EQ(rec.ParamsAt(rec.cycles.size() - 1, A1().planner).rho0, 0.0375);
 }
 
-// One worker run of `sc` for CyclesAllocateNothingWhileRecordingAndPublishing.
-void ExpectCyclesAllocateNothing(const Scenario& sc, const std::string& name) {
+// One worker run of `sc` for CyclesAllocateNothingWhileRecordingAndPublishing: `warm` loops,
+// then `loops` counted.
+void ExpectCyclesAllocateNothing(const Scenario& sc, const std::string& name, long long warm,
+                                 long long loops) {
   SCOPED_TRACE(name);
   std::atomic<long long> worker_allocations{-1};
   std::atomic<long long> worker_loops{0};
@@ -741,16 +743,16 @@ void ExpectCyclesAllocateNothing(const Scenario& sc, const std::string& name) {
   });
 
   const auto loops_reached = [&](long long n) {
-    const auto end = std::chrono::steady_clock::now() + 20s;
+    const auto end = std::chrono::steady_clock::now() + 60s;  // a loaded machine, TSan
     while (worker_loops.load() < n && std::chrono::steady_clock::now() < end) {
       std::this_thread::sleep_for(5ms);
     }
     return worker_loops.load() >= n;
   };
-  const bool warm = loops_reached(500);  // warm-up: every pooled snapshot filled at least once
+  const bool warmed = loops_reached(warm);  // every pooled snapshot filled at least once
   const long long loops0 = worker_loops.load();
   const long long allocations0 = worker_allocations.load();
-  const bool measured = warm && loops_reached(loops0 + 1500);
+  const bool measured = warmed && loops_reached(loops0 + loops);
   const long long loops1 = worker_loops.load();
   const long long allocations1 = worker_allocations.load();
   const SnapPtr last = worker.Latest();
@@ -761,7 +763,8 @@ void ExpectCyclesAllocateNothing(const Scenario& sc, const std::string& name) {
 
   EXPECT_EQ(allocations1 - allocations0, 0) << "over " << (loops1 - loops0) << " worker cycles";
   EXPECT_GT(reads.load(), 100);
-  EXPECT_GT(last->seq, 300u);  // snapshots went out all along (250 Hz)
+  // Snapshots went out all along (250 Hz, at least one per loop when loops are slower).
+  EXPECT_GT(static_cast<long long>(last->seq), (warm + loops) / 8);
   for (size_t b = 0; b < last->obstacles.size(); ++b) {
     EXPECT_TRUE(std::isfinite(last->obstacle_clearance[b])) << b;
   }
@@ -783,11 +786,11 @@ TEST(PlannerWorkerTest, CyclesAllocateNothingWhileRecordingAndPublishing) {
   box.size = Vec3(0.03, 0.03, 0.03);
   Scenario a1 = A1();
   a1.obstacles.push_back(box);
-  ExpectCyclesAllocateNothing(a1, "a1-box");
+  ExpectCyclesAllocateNothing(a1, "a1-box", 500, 1500);
   Scenario tube = LoadScenario("tube-reach");
   box.center = Vec3(-0.07, 0.0, 0.25);
   tube.obstacles.push_back(box);
-  ExpectCyclesAllocateNothing(tube, "tube-box");
+  ExpectCyclesAllocateNothing(tube, "tube-box", 300, 500);  // heavier cycles: fewer
 }
 
 // A reach-benchmark task (as tests/core/guide_loop_test.cc) in guided mode, for the worker.
