@@ -55,9 +55,15 @@ bool ClearanceThread::TryTakeResult(ClearanceResult* out) {
 
 void ClearanceThread::Run() {
   std::unique_lock<std::mutex> lock(mutex_);
+  auto last_start = std::chrono::steady_clock::now() - kMinInterval;
   for (;;) {
     wake_.wait(lock, [this] { return stop_ || pending_; });
+    // At most kMinInterval apart: a displayed clearance needs no more, and an arm inside a
+    // 21,000-triangle tube costs about 0.5 ms a measurement (10 % of a core at 250 Hz). The
+    // wait takes the newest request when it ends.
+    wake_.wait_until(lock, last_start + kMinInterval, [this] { return stop_; });
     if (stop_) return;
+    last_start = std::chrono::steady_clock::now();
     Own& own = *own_;
     // Copied into the thread's own request: the vectors keep their capacity.
     own.work.seq = request_.seq;

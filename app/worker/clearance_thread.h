@@ -8,6 +8,7 @@
 // snapshot's number. Both sides only try-lock: the worker never waits for a measurement.
 #pragma once
 
+#include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <memory>
@@ -64,6 +65,7 @@ class ClearanceThread {
   bool TryTakeResult(ClearanceResult* out);
 
  private:
+  static constexpr std::chrono::milliseconds kMinInterval{16};  // about 60 Hz
   void Run();
   void Measure();  // work_ -> measured_, on the thread
 
