@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "app/cli/cli_bench_latency.h"
 #include "app/cli/cli_bench_reach.h"
 #include "app/cli/commands.h"
 #include "core/alloc/alloc_counter.h"
@@ -30,6 +31,7 @@ struct BenchOptions {
   ReachBenchOptions reach;  // --reach, --seed, --shard, --json FILE, --reach-merge
   long long cycles = 20000;
   int repeats = 3;
+  double wake_latency_s = 0;  // --wake-latency S
 };
 
 // The planner's input of one recorded cycle.
@@ -306,7 +308,14 @@ void AddBenchCommand(CLI::App& app, int* exit_code) {
       ->capture_default_str();
   cmd->add_option("--repeats", opt->repeats, "Timed passes over the recorded states")
       ->capture_default_str();
+  cmd->add_option("--wake-latency", opt->wake_latency_s,
+                  "Instead: run the planner's 1 kHz loop empty for S seconds at its priority and "
+                  "print how late this machine wakes it");
   cmd->callback([cmd, opt, exit_code] {
+    if (cmd->count("--wake-latency")) {
+      *exit_code = WakeLatencyBench(opt->wake_latency_s, cmd->count("--json") > 0);
+      return;
+    }
     const bool reach = cmd->count("--reach") > 0 || !opt->reach.merge.empty();
     if (!reach && (cmd->count("--seed") || cmd->count("--shard") || cmd->count("--task") ||
                    cmd->count("--mode") || cmd->count("--save-scenario"))) {

@@ -25,6 +25,30 @@ TEST(Cli, VersionAndHelp) {
   }
 }
 
+// `bench --wake-latency S` (docs/ARCHITECTURE.md, Threads: the machine's share): durations that
+// cannot be run are refused with exit 2; a short run reports the loop's wakes, whatever the
+// host's latency (no timing is asserted).
+TEST(Cli, BenchWakeLatency) {
+  for (const char* bad : {"0", "-1", "1e12", "nan", "x"}) {
+    const Result r = Tendril(std::string("bench --wake-latency ") + bad);
+    EXPECT_EQ(r.code, 2) << bad << ": " << r.out;
+  }
+  EXPECT_NE(Tendril("bench --wake-latency 1e12").out.find("0.1 to 3600 seconds"),
+            std::string::npos);
+  const Result r = Tendril("bench --wake-latency 0.3 --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  for (const char* key :
+       {"\"period_error_p99_us\"", "\"late_max_us\"", "\"realtime\"", "\"wakes_over_2ms_late\""}) {
+    EXPECT_NE(r.out.find(key), std::string::npos) << key << " in " << r.out;
+  }
+  // About 300 wakes of 1 ms; a host that stalls for most of the run still wakes some.
+  const size_t at = r.out.find("\"loops\": ");
+  ASSERT_NE(at, std::string::npos) << r.out;
+  const long long loops = std::stoll(r.out.substr(at + 9));
+  EXPECT_GT(loops, 30) << r.out;
+  EXPECT_LE(loops, 301) << r.out;
+}
+
 TEST(Cli, FkPrintsTheStraightArm) {
   const Result r = Tendril("fk --robot paper-sim");
   ASSERT_EQ(r.code, 0) << r.out;
