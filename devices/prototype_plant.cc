@@ -149,16 +149,13 @@ void PrototypePlant::Monitor() {
   // Frame age: no accepted frame for max_frame_age. Replies still coming -> stale counter.
   const double age = now - t.pose_at_s;
   if (age > model_.tracker.max_frame_age) {
-    char buf[160];
+    char buf[224];
     // Healthy polling answers every few ms; a reply within 30 ms means the device talks.
-    if (t.reply_at_s >= 0 && now - t.reply_at_s < 0.03) {
-      std::snprintf(buf, sizeof buf,
-                    "tracker: no new valid frame for %.0f ms (frame counter stuck at %u)",
-                    age * 1000, t.frame);
+    const bool stale = t.reply_at_s >= 0 && now - t.reply_at_s < 0.03;
+    DescribeTrackerAbsence(t, now, stale, buf, sizeof buf);
+    if (stale) {
       Latch(PlantFault::kTrackerStale, buf, now, t.pose_at_s);
     } else {
-      std::snprintf(buf, sizeof buf, "tracker: no reply for %.0f ms%s", age * 1000,
-                    t.connected ? "" : " (link down, reconnecting)");
       Latch(PlantFault::kTrackerLost, buf, now, t.pose_at_s);
     }
   }

@@ -120,6 +120,8 @@ void TrackerLink::NoteHostStall(double overshoot_s) {
   std::lock_guard<PiMutex> lock(mu_);
   ++snap_.host_stalls;
   snap_.host_stall_max_ms = std::max(snap_.host_stall_max_ms, overshoot_s * 1e3);
+  snap_.last_stall_at_s = Now();
+  snap_.last_stall_ms = overshoot_s * 1e3;
 }
 
 void TrackerLink::Reconnect(RunState* st) {
@@ -265,6 +267,22 @@ void TrackerLink::OnFrame(const NdiFrame& f, double now) {
   snap_.tip_axis = (cfg.tracker_to_base.linear() * (rot.normalized() * Vec3::UnitZ())).normalized();
   snap_.obstacle_valid = obstacle != nullptr && obstacle->valid;
   if (snap_.obstacle_valid) snap_.obstacle = cfg.tracker_to_base * (obstacle->position_mm / 1000.0);
+}
+
+void DescribeTrackerAbsence(const TrackerLink::Snapshot& t, double now, bool stale, char* out,
+                            size_t n) {
+  char stall[64] = "";
+  if (t.last_stall_at_s > t.pose_at_s) {
+    std::snprintf(stall, sizeof stall, "; the host's link thread stalled %.0f ms", t.last_stall_ms);
+  }
+  const double age_ms = (now - t.pose_at_s) * 1000;
+  if (stale) {
+    std::snprintf(out, n, "tracker: no new valid frame for %.0f ms (frame counter stuck at %u)%s",
+                  age_ms, t.frame, stall);
+  } else {
+    std::snprintf(out, n, "tracker: no reply for %.0f ms%s%s", age_ms,
+                  t.connected ? "" : " (link down, reconnecting)", stall);
+  }
 }
 
 }  // namespace tendril::devices

@@ -46,6 +46,7 @@ class TrackerLink {
     // should have, which only a thread that was not scheduled explains; the longest [ms].
     uint64_t host_stalls = 0;
     double host_stall_max_ms = 0;
+    double last_stall_at_s = -1, last_stall_ms = 0;  // the latest: when it ended, how long
     bool realtime = false;  // the tracker thread runs under SCHED_FIFO (realtime.h)
   };
   // A BX reply slower than this is counted as late (a 40 Hz frame is 25 ms) [s].
@@ -99,5 +100,12 @@ class TrackerLink {
   int consecutive_implausible_ = 0;
   bool jump_reference_ = false;  // snap_.tip may be used for the jump check
 };
+
+// What a tracker absence (no accepted frame for tracker.max_frame_age) says, into out[0..n):
+// its age, stuck counter (`stale`: replies still come) or silence, and a host stall of the
+// link's thread since the last accepted frame, which names the host, not the device
+// (docs/DEVICES.md, Timing). No allocation.
+void DescribeTrackerAbsence(const TrackerLink::Snapshot& t, double now, bool stale, char* out,
+                            size_t n);
 
 }  // namespace tendril::devices

@@ -9,6 +9,7 @@
 
 #include "devices/emulator/pty.h"
 #include "devices/epos4.h"
+#include "devices/tracker_link.h"
 
 namespace tendril {
 namespace {
@@ -51,6 +52,28 @@ TEST(DevicesHostStall, AReplyIsNotAwaitedPastTheWaitLimit) {
   EXPECT_NE(error.find("freshness budget"), std::string::npos) << error;
   // Well before the 10 s reply timeout, however slow the machine.
   EXPECT_LT(std::chrono::duration<double>(Clock::now() - start).count(), 5.0);
+}
+
+// A tracker absence names a host stall of the link's thread that came after the last accepted
+// frame (the device may have answered; the host did not read it), and not an older one.
+TEST(DevicesHostStall, ATrackerAbsenceNamesAStallSinceTheLastFrame) {
+  devices::TrackerLink::Snapshot t;
+  t.pose_at_s = 7.0;
+  t.connected = true;
+  t.frame = 42;
+  char buf[224];
+  t.last_stall_at_s = 7.14;
+  t.last_stall_ms = 146;
+  devices::DescribeTrackerAbsence(t, 7.15, /*stale=*/false, buf, sizeof buf);
+  EXPECT_STREQ(buf, "tracker: no reply for 150 ms; the host's link thread stalled 146 ms");
+  devices::DescribeTrackerAbsence(t, 7.15, /*stale=*/true, buf, sizeof buf);
+  EXPECT_STREQ(buf,
+               "tracker: no new valid frame for 150 ms (frame counter stuck at 42); the host's "
+               "link thread stalled 146 ms");
+  t.last_stall_at_s = 6.5;  // before the last frame: not this absence's cause
+  t.connected = false;
+  devices::DescribeTrackerAbsence(t, 7.15, /*stale=*/false, buf, sizeof buf);
+  EXPECT_STREQ(buf, "tracker: no reply for 150 ms (link down, reconnecting)");
 }
 
 }  // namespace
