@@ -1,5 +1,6 @@
 #include "app/plant/plant_session.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
@@ -22,6 +23,9 @@ struct PlantSession::Injection {
   double at_s = 0, duration_s = 0.5;
   bool active = false, done = false;
   double injected_at_s = -1, detected_at_s = -1, hold_at_s = -1;
+  // For an absence (frames stale or lost), the last good frame: a frame already on its way
+  // when the fault was set still arrives good, and the fault's onset is after it.
+  double last_good_s = -1;
   std::string detected_as, detail;
 };
 
@@ -224,6 +228,7 @@ void PlantSession::AfterStep(Simulation& sim) {
     for (const auto& e : device_events_) {
       if (e.detected_at_s + 1e-3 < injected_plant) continue;
       inj.detected_at_s = e.detected_at_s - plant_offset_;
+      if (e.last_good_s >= 0) inj.last_good_s = e.last_good_s - plant_offset_;
       inj.detected_as = PlantFaultName(e.fault);
       inj.detail = e.detail;
       break;
@@ -249,6 +254,7 @@ void PlantSession::AfterStep(Simulation& sim) {
         seen.detected_at_s = at;
         seen.detected_as = PlantFaultName(e.fault);
         seen.detail = e.detail;
+        seen.last_good_s = e.last_good_s >= 0 ? e.last_good_s - plant_offset_ : -1;
       }
     }
     seen_faults_.push_back(seen);
@@ -301,6 +307,14 @@ void PlantSession::WriteFaults(JsonWriter& w, const Simulation& sim) const {
     inj.hold_at_s >= 0 ? w.Value(inj.hold_at_s) : w.Null();
     w.Key("detection_ms");
     inj.detected_at_s >= 0 ? w.Value(1000 * (inj.detected_at_s - inj.injected_at_s)) : w.Null();
+    // From the onset to zero velocity at every drive (docs/DEVICES.md, Fault table): from the
+    // injection, or from the last good frame when that came later.
+    const double onset = std::max(inj.injected_at_s, inj.last_good_s);
+    w.Key("last_good_s");
+    inj.last_good_s >= 0 ? w.Value(inj.last_good_s) : w.Null();
+    w.Key("zero_velocity_ms");
+    inj.hold_at_s >= 0 && inj.injected_at_s >= 0 ? w.Value(1000 * (inj.hold_at_s - onset))
+                                                 : w.Null();
     w.Field("detected_as", inj.detected_as).Field("detail", inj.detail);
     w.EndObject();
   }
@@ -319,6 +333,13 @@ void PlantSession::WriteFaults(JsonWriter& w, const Simulation& sim) const {
     w.BeginObject().Field("name", f.name).Key("injected_at_s").Null();
     w.Field("detected_at_s", seen.detected_at_s).Key("hold_at_s");
     seen.hold_at_s >= 0 ? w.Value(seen.hold_at_s) : w.Null();
+    // Nobody knows the onset of a fault nobody injected: from the last good frame of an
+    // absence, else from its detection.
+    const double onset = seen.last_good_s >= 0 ? seen.last_good_s : seen.detected_at_s;
+    w.Key("last_good_s");
+    seen.last_good_s >= 0 ? w.Value(seen.last_good_s) : w.Null();
+    w.Key("zero_velocity_ms");
+    seen.hold_at_s >= 0 ? w.Value(1000 * (seen.hold_at_s - onset)) : w.Null();
     w.Field("detected_as", seen.detected_as.empty() ? f.name : seen.detected_as);
     w.Field("detail", seen.detail.empty() ? f.detail : seen.detail).EndObject();
   }

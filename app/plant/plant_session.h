@@ -85,6 +85,7 @@ class PlantSession {
   struct SeenFault {
     double detected_at_s = -1, hold_at_s = -1;
     std::string detected_as, detail;
+    double last_good_s = -1;  // an absence's last good frame (-1: not an absence)
   };
   std::vector<SeenFault> seen_faults_;
 };

@@ -108,6 +108,9 @@ TEST(CliDevices, PrototypePlantReportsHoldForEveryFaultKind) {
     EXPECT_TRUE(Has(r.out, "\"ended_in_hold\": true")) << fault << ": " << r.out;
     EXPECT_TRUE(Has(r.out, "\"hold_at_s\": ")) << fault << ": " << r.out;
     EXPECT_FALSE(Has(r.out, "\"hold_at_s\": null")) << fault << ": " << r.out;
+    // The onset to zero velocity at every drive, reported with the fault.
+    EXPECT_TRUE(Has(r.out, "\"zero_velocity_ms\": ")) << fault << ": " << r.out;
+    EXPECT_FALSE(Has(r.out, "\"zero_velocity_ms\": null")) << fault << ": " << r.out;
     EXPECT_FALSE(Has(r.out, "\"detected_at_s\": null")) << fault << ": " << r.out;
   }
 }
