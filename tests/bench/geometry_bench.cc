@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "core/geometry/geometry_scene.h"
+#include "tests/core/tube_mesh.h"
 
 namespace tendril {
 namespace {
@@ -79,24 +80,7 @@ std::vector<Vec3> Cloud(const ArmArcs& arm) {
 
 // A tube of radius 9 cm around the z axis from z = -0.1 to 0.5 m: 100 around x 100 along.
 std::shared_ptr<TriangleMesh> Tube() {
-  constexpr int kAround = 100, kAlong = 100;
-  std::vector<Vec3> v;
-  std::vector<std::array<int, 3>> t;
-  for (int i = 0; i <= kAlong; ++i) {
-    for (int j = 0; j < kAround; ++j) {
-      const double ph = 2 * M_PI * j / kAround;
-      v.emplace_back(kTubeRadius * std::cos(ph), kTubeRadius * std::sin(ph),
-                     -0.1 + 0.6 * i / kAlong);
-    }
-  }
-  for (int i = 0; i < kAlong; ++i) {
-    for (int j = 0; j < kAround; ++j) {
-      const int a = i * kAround + j, b = i * kAround + (j + 1) % kAround;
-      t.push_back({a, a + kAround, b});
-      t.push_back({b, a + kAround, b + kAround});
-    }
-  }
-  return std::make_shared<TriangleMesh>(v, t);
+  return testing_meshes::CylinderTube(kTubeRadius, -0.1, 0.6, 100, 100);
 }
 
 std::vector<Vec3> Spheres(const ArmArcs& arm, std::vector<double>* radii) {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/alloc/alloc_counter.h"
+#include "tests/core/tube_mesh.h"
 
 namespace tendril {
 namespace {
@@ -29,23 +30,7 @@ Iso3 Turned(const Iso3& pose, std::mt19937& rng, double step) {
 
 // A tube of radius 5 cm around the z axis from z = -0.05 to 0.25 m, 60 around x 15 along.
 std::shared_ptr<TriangleMesh> Tube() {
-  std::vector<Vec3> v;
-  std::vector<std::array<int, 3>> t;
-  constexpr int kAround = 60, kAlong = 15;
-  for (int i = 0; i <= kAlong; ++i) {
-    for (int j = 0; j < kAround; ++j) {
-      const double ph = 2 * M_PI * j / kAround;
-      v.emplace_back(0.05 * std::cos(ph), 0.05 * std::sin(ph), -0.05 + 0.3 * i / kAlong);
-    }
-  }
-  for (int i = 0; i < kAlong; ++i) {
-    for (int j = 0; j < kAround; ++j) {
-      const int a = i * kAround + j, b = i * kAround + (j + 1) % kAround;
-      t.push_back({a, a + kAround, b});
-      t.push_back({b, a + kAround, b + kAround});
-    }
-  }
-  return std::make_shared<TriangleMesh>(v, t);
+  return testing_meshes::CylinderTube(0.05, -0.05, 0.3, 60, 15);
 }
 
 // Every point of a moved obstacle lies within Displacement of where it was: the mesh's

@@ -8,6 +8,7 @@
 
 #include "core/alloc/alloc_counter.h"
 #include "core/geometry/geometry_scene.h"
+#include "tests/core/tube_mesh.h"
 
 namespace tendril {
 namespace {
@@ -601,23 +602,7 @@ TEST(GeometryCoherence, DisplacementBoundsEveryBodyPoint) {
 
 // A scene of every kind, a tube mesh among them, for the coherent queries.
 GeometryScene* CoherenceScene(std::mt19937& rng, std::shared_ptr<TriangleMesh>* tube) {
-  std::vector<Vec3> v;
-  std::vector<std::array<int, 3>> t;
-  constexpr int kAround = 60, kAlong = 10;
-  for (int i = 0; i <= kAlong; ++i) {
-    for (int j = 0; j < kAround; ++j) {
-      const double ph = 2 * M_PI * j / kAround;
-      v.emplace_back(0.05 * std::cos(ph), 0.05 * std::sin(ph), -0.05 + 0.2 * i / kAlong);
-    }
-  }
-  for (int i = 0; i < kAlong; ++i) {
-    for (int j = 0; j < kAround; ++j) {
-      const int a = i * kAround + j, b = i * kAround + (j + 1) % kAround;
-      t.push_back({a, a + kAround, b});
-      t.push_back({b, a + kAround, b + kAround});
-    }
-  }
-  *tube = std::make_shared<TriangleMesh>(v, t);
+  *tube = testing_meshes::CylinderTube(0.05, -0.05, 0.2, 60, 10);
   auto* scene = new GeometryScene;
   scene->AddMesh(*tube, Iso3::Identity());
   // Between the tube's axis and its wall: about 2 cm from a body on the axis.
