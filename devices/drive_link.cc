@@ -262,59 +262,71 @@ DriveLink::CycleState DriveLink::TargetStage(double now, double dt) {
   return cs;
 }
 
+template <class Op>
+bool DriveLink::TimedStep(int drive, TraceKind kind, Op&& op, double* end) {
+  const double start = Now();
+  // No reply is awaited past the moment the oldest drive state reaches stale_limit: the
+  // budget check comes then, not a reply timeout later (docs/DEVICES.md, Timing).
+  bus_.SetWaitLimit(FreshnessDeadline());
+  const bool ok = op();
+  bus_.SetWaitLimit(Clock::time_point::max());
+  *end = Now();
+  NoteHostStall(start, *end, ok);
+  const Epos4Bus::Failure f = ok ? Epos4Bus::Failure::kNone : bus_.failure();
+  Trace(drive, kind, start, *end,
+        ok                                   ? TraceOutcome::kOk
+        : f == Epos4Bus::Failure::kTimeout   ? TraceOutcome::kNoReply
+        : f == Epos4Bus::Failure::kMalformed ? TraceOutcome::kMalformed
+                                             : TraceOutcome::kFailed);
+  return ok;
+}
+
+void DriveLink::NoteSetpointAcked(int j, int32_t rpm, double at) {
+  if (rpm != 0) {
+    zero_acked_at_s_[j] = -1;
+  } else if (zero_acked_at_s_[j] < 0) {
+    zero_acked_at_s_[j] = at;  // the first zero since it moved: the standstill command
+  }
+}
+
 DriveLink::ExchangeResult DriveLink::ExchangeDrive(int j, CycleState* cs, uint32_t* counts,
                                                    uint16_t* sw, std::string* error) {
   const auto node = static_cast<uint8_t>(model_.drives.node_ids[j]);
   bool retried = false;
-  // A held drive that HoldNow wrote zero to in this period is not written again until the next
-  // (answered or not: a silent drive costs one reply timeout per period, not two).
-  const Step first = cs->held && cs->zero_tried[j] ? Step::kReadPosition : Step::kWriteTarget;
-  for (Step step = first; step != Step::kDone;) {
-    if (step != Step::kWriteTarget) HoldNow(cs);
+  for (Step step = Step::kWriteTarget; step != Step::kDone;) {
+    HoldNow(cs);
+    // A held drive that HoldNow wrote zero to in this period is not written again until the next
+    // (answered or not: a silent drive costs one reply timeout per period, not two).
+    if (step == Step::kWriteTarget && cs->held && cs->zero_tried[j]) step = Step::kReadPosition;
     const int32_t rpm = TendonSpeedToRpm(model_.drives, cs->applied[j]);
     bool ok = false;
+    double end = 0;
     Step next = Step::kDone;
-    const double step_start = Now();
-    // No reply is awaited past the moment the oldest drive state reaches stale_limit: the
-    // budget check comes then, not a reply timeout later (docs/DEVICES.md, Timing).
-    bus_.SetWaitLimit(FreshnessDeadline());
     switch (step) {
       case Step::kWriteTarget:
-        ok = bus_.Write(node, kTargetVelocity, 0, static_cast<uint32_t>(rpm), error);
+        ok = TimedStep(
+            j, TraceKind::kWrite,
+            [&] { return bus_.Write(node, kTargetVelocity, 0, static_cast<uint32_t>(rpm), error); },
+            &end);
+        if (ok) NoteSetpointAcked(j, rpm, end);
         next = Step::kReadPosition;
         break;
       case Step::kReadPosition:
-        ok = bus_.Read(node, kPositionActual, 0, counts, error);
+        ok = TimedStep(
+            j, TraceKind::kRead, [&] { return bus_.Read(node, kPositionActual, 0, counts, error); },
+            &end);
         next = Step::kReadStatus;
         break;
       case Step::kReadStatus:
-        ok = bus_.Statusword(node, sw, error);
+        ok = TimedStep(
+            j, TraceKind::kStatus, [&] { return bus_.Statusword(node, sw, error); }, &end);
         next = Step::kDone;
         break;
       case Step::kDone:
         break;
     }
-    bus_.SetWaitLimit(Clock::time_point::max());
-    const double step_end = Now();
-    NoteHostStall(step_start, step_end, ok);
-    const auto failure = ok ? Epos4Bus::Failure::kNone : bus_.failure();
-    Trace(j,
-          step == Step::kWriteTarget    ? TraceKind::kWrite
-          : step == Step::kReadPosition ? TraceKind::kRead
-                                        : TraceKind::kStatus,
-          step_start, step_end,
-          ok                                         ? TraceOutcome::kOk
-          : failure == Epos4Bus::Failure::kTimeout   ? TraceOutcome::kNoReply
-          : failure == Epos4Bus::Failure::kMalformed ? TraceOutcome::kMalformed
-                                                     : TraceOutcome::kFailed);
     if (ok) {
-      if (step != Step::kWriteTarget) fresh_at_s_[j] = Now();  // the drive's state, read back
-      // When a zero setpoint first reached the drive (the standstill command of a HOLD).
-      if (step == Step::kWriteTarget) {
-        zero_acked_at_s_[j] = rpm != 0                  ? -1.0
-                              : zero_acked_at_s_[j] < 0 ? step_end
-                                                        : zero_acked_at_s_[j];
-      }
+      if (step != Step::kWriteTarget) fresh_at_s_[j] = end;  // the drive's state, read back
       step = next;
       continue;
     }
@@ -339,7 +351,6 @@ void DriveLink::ExchangeStage(CycleState* cs) {
   std::string error;
   // A thread that woke late finds a crossed budget before it waits for anything.
   CheckFreshness();
-  HoldNow(cs);
   for (int j = 0; j < 3; ++j) {
     if (quick_stop_request_) break;  // decided meanwhile: stop first, exchange next period
     // The line must be clear of a late reply before the next request; wait no longer than the
@@ -352,7 +363,6 @@ void DriveLink::ExchangeStage(CycleState* cs) {
     const auto node = static_cast<uint8_t>(cfg.node_ids[j]);
     uint32_t c = 0;
     uint16_t sw = 0;
-    HoldNow(cs);
     const ExchangeResult r = ExchangeDrive(j, cs, &c, &sw, &error);
     if (r == ExchangeResult::kOk) {
       ++cs->sent;
@@ -362,12 +372,10 @@ void DriveLink::ExchangeStage(CycleState* cs) {
       stale_reported_[j] = false;
       if (StatusFault(sw)) {
         uint32_t code = 0;
-        const double read_start = Now();
-        const bool read = bus_.Read(node, kErrorCode, 0, &code, &error);
-        const double read_end = Now();
-        NoteHostStall(read_start, read_end, read);
-        Trace(j, TraceKind::kErrorRead, read_start, read_end,
-              read ? TraceOutcome::kOk : TraceOutcome::kFailed);
+        double end = 0;
+        TimedStep(
+            j, TraceKind::kErrorRead, [&] { return bus_.Read(node, kErrorCode, 0, &code, &error); },
+            &end);
         char buf[64];
         std::snprintf(buf, sizeof buf, "EPOS4 node %d: fault, statusword 0x%04X, error code 0x%04X",
                       node, sw, code);
@@ -391,9 +399,9 @@ void DriveLink::ExchangeStage(CycleState* cs) {
 }
 
 void DriveLink::HoldNow(CycleState* cs) {
-  // Zero goes to every drive that has not acknowledged one yet, at once: at the start of a
-  // held period and between two bus steps when a HOLD comes during one, not at each drive's
-  // turn (docs/DEVICES.md, Fault table). One try per drive and period.
+  // Zero goes to every drive that has not acknowledged one yet, at once: before each bus step
+  // of a held period (so also between two steps when a HOLD comes during one), not at each
+  // drive's turn (docs/DEVICES.md, Fault table). One try per drive and period.
   if (hold_) cs->held = true;
   if (!cs->held) return;
   std::string error;
@@ -403,14 +411,12 @@ void DriveLink::HoldNow(CycleState* cs) {
     cs->zero_tried[k] = true;
     if (!Settle()) return;
     const auto node = static_cast<uint8_t>(model_.drives.node_ids[k]);
-    const double start = Now();
-    bus_.SetWaitLimit(FreshnessDeadline());
-    const bool ok = bus_.Write(node, kTargetVelocity, 0, 0, &error);
-    bus_.SetWaitLimit(Clock::time_point::max());
-    const double end = Now();
-    NoteHostStall(start, end, ok);
-    Trace(k, TraceKind::kWrite, start, end, ok ? TraceOutcome::kOk : TraceOutcome::kNoReply);
-    if (ok) zero_acked_at_s_[k] = end;
+    double end = 0;
+    if (TimedStep(
+            k, TraceKind::kWrite, [&] { return bus_.Write(node, kTargetVelocity, 0, 0, &error); },
+            &end)) {
+      NoteSetpointAcked(k, 0, end);
+    }
   }
 }
 

@@ -126,6 +126,9 @@ class DriveLink {
   bool Settle();
   // A HOLD seen during the period: zero setpoints to every drive still moving, at once.
   void HoldNow(CycleState* cs);
+  // A drive answered setpoint `rpm` at `at`: the first zero since it moved is its standstill
+  // command (zero_acked_at_s_).
+  void NoteSetpointAcked(int j, int32_t rpm, double at);
   static constexpr double kStallOvershootMs = 10;
   // The time by which the oldest drive state not yet reported stale reaches stale_limit
   // (time_point::max() when every drive is).
@@ -150,6 +153,10 @@ class DriveLink {
   };
   static constexpr int kTraceSize = 32;
   void Trace(int drive, TraceKind kind, double start, double end, TraceOutcome outcome);
+  // One bus operation `op` (returns whether it was answered) of drive `drive` (-1: none): its
+  // wait capped at the freshness budget, timed for host stalls, traced; *end when it ended.
+  template <class Op>
+  bool TimedStep(int drive, TraceKind kind, Op&& op, double* end);
   // Appends the steps that ended after `since` to `out` (at most `n` chars), oldest first.
   void FormatTrace(double since, char* out, size_t n) const;
 
