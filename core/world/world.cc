@@ -129,10 +129,6 @@ void World::Advance(double t, const Vec3* measured, int num_measured) {
   target_ = target_motion_.At(t);
 }
 
-void World::PlaceScene(double t) {
-  if (!scene_placed_) PlaceSceneObstacles(t, /*moving=*/false);
-}
-
 void World::PlaceSceneObstacles(double t, bool moving) {
   bool changed = false;
   for (size_t i = 0; i < obstacles_.size() && scene_count_ > 0; ++i) {

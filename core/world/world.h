@@ -37,10 +37,6 @@ class World {
   // target. Obstacles the plant measures itself (`measured`, world frame [m]) replace the
   // centres of the first ones (those that are spheres).
   void Advance(double t, const Vec3* measured = nullptr, int num_measured = 0);
-  // Puts the scene obstacles that edits moved since the last Advance where they are at time t
-  // (what the next Advance does first), so that scene() answers queries between cycles, e.g.
-  // while paused; spheres and target stay as of the last Advance. No allocation.
-  void PlaceScene(double t);
   // The sphere obstacles in obstacle order, as of the last Advance (the paper's planning input).
   const std::vector<Obstacle>& spheres() const { return spheres_; }
   // The obstacles of every other kind, as of the last Advance; null if there are none.
