@@ -24,8 +24,14 @@ if(TENDRIL_SANITIZE)
   add_link_options(-fsanitize=${TENDRIL_SANITIZE})
 endif()
 
-# Where shipped config/ and assets/ are found, and the version recordings carry.
-add_compile_definitions(TENDRIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TENDRIL_VERSION="${PROJECT_VERSION}")
+# The version recordings carry. Where shipped config/ and assets/ are found (TENDRIL_SOURCE_DIR)
+# is defined only on the files that need it (tendril_source_dir()), so that the checkout's path
+# is not part of every object's compile line and a second checkout reuses compiler caches.
+add_compile_definitions(TENDRIL_VERSION="${PROJECT_VERSION}")
+function(tendril_source_dir)
+  set_property(SOURCE ${ARGN} DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR} APPEND PROPERTY
+    COMPILE_DEFINITIONS TENDRIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endfunction()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)

@@ -28,6 +28,7 @@ set_tests_properties(tendril_structure PROPERTIES LABELS "unit;structure")
 if(NOT TENDRIL_CORE_ONLY)
   file(GLOB TENDRIL_RENDER_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/render/*.cc)
   add_executable(tendril_render_tests ${TENDRIL_RENDER_TEST_SOURCES})
+  tendril_source_dir(render/renderer_test.cc)
   target_link_libraries(tendril_render_tests PRIVATE tendril_headless GTest::gtest_main)
   gtest_discover_tests(tendril_render_tests PROPERTIES "LABELS;unit;LABELS;render" DISCOVERY_TIMEOUT 60)
 
