@@ -13,12 +13,12 @@
 
 #include "app/cli/cli_parse.h"
 #include "app/cli/commands.h"
-#include "app/cli/run_summary.h"
 #include "app/headless/sim_frames.h"
 #include "app/plant/link_record.h"
 #include "app/plant/plant_session.h"
 #include "core/base/config_error.h"
 #include "core/estimate/observer_estimator.h"
+#include "core/loop/run_summary.h"
 #include "core/loop/simulation.h"
 #include "core/record/recording.h"
 

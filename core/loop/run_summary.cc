@@ -1,8 +1,8 @@
-#include "app/cli/run_summary.h"
+#include "core/loop/run_summary.h"
 
 #include "core/base/json_writer.h"
 
-namespace tendril::app {
+namespace tendril {
 namespace {
 
 // The global guide's counts and events (docs/CONVENTIONS.md, Global guide: in the loop).
@@ -66,4 +66,4 @@ void WriteRunSummary(std::ostream& os, const Simulation& sim, const RunSummaryEx
   w.EndObject();
 }
 
-}  // namespace tendril::app
+}  // namespace tendril

@@ -1,4 +1,5 @@
-// The JSON summary of a run (docs/CONVENTIONS.md, Command line).
+// The JSON summary of a run (docs/CONVENTIONS.md, Command line): what `tendril run` prints and
+// what the Python module's Simulation.run() returns (docs/PYTHON.md).
 #pragma once
 
 #include <functional>
@@ -7,7 +8,7 @@
 #include "core/base/json_writer.h"
 #include "core/loop/simulation.h"
 
-namespace tendril::app {
+namespace tendril {
 
 // Optional parts a plant adds: its own `faults` array, and more fields at the end.
 struct RunSummaryExtras {
@@ -18,4 +19,4 @@ struct RunSummaryExtras {
 void WriteRunSummary(std::ostream& os, const Simulation& sim,
                      const RunSummaryExtras* extras = nullptr);
 
-}  // namespace tendril::app
+}  // namespace tendril
