@@ -13,6 +13,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(TENDRIL_WERROR "Treat warnings as errors" OFF)
 option(TENDRIL_CORE_ONLY "Build only tendril_core and its tests (no GL needed)" OFF)
 option(TENDRIL_BENCHMARKS "Build the Google Benchmark suite" ON)
+option(TENDRIL_PYTHON "Build the tendril Python module into <build>/python (docs/PYTHON.md)" ON)
 set(TENDRIL_SANITIZE "" CACHE STRING "Sanitizers: '', 'address,undefined' or 'thread'")
 
 add_compile_options(-Wall -Wextra)
@@ -59,8 +60,17 @@ function(tendril_layer name kind)
   file(APPEND ${TENDRIL_LAYERS_FILE} "${name} ${folder} : ${deps}\n")
 endfunction()
 
+# The Python module and its tests use Debian's interpreter (python3-numpy, python3-distributed and
+# python3-pytest are installed for it), not whichever python3 comes first on PATH.
+if(TENDRIL_PYTHON AND NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python of the module and its tests")
+endif()
+
 add_subdirectory(core)
 add_subdirectory(devices)
+if(TENDRIL_PYTHON)
+  add_subdirectory(python)
+endif()
 if(NOT TENDRIL_CORE_ONLY)
   add_subdirectory(render)
   add_subdirectory(platform)

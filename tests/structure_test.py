@@ -12,7 +12,7 @@ import re
 import sys
 
 INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"', re.M)
-SOURCE_ROOTS = ("core", "devices", "render", "platform", "app")
+SOURCE_ROOTS = ("core", "devices", "render", "platform", "app", "python")
 
 
 def load_layers(path):

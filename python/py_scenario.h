@@ -1,0 +1,25 @@
+// The Python Scenario (a scenario file, editable before a Simulation copies it) and the dict
+// form of a PlannerOutput, shared by plan_step and Simulation.
+#pragma once
+
+#include <pybind11/pybind11.h>
+
+#include "core/planner/planner.h"
+#include "core/world/scenario.h"
+
+namespace tendril::py {
+
+struct PyScenario {
+  Scenario sc;
+};
+
+// Scenario (py_scenario.cc).
+void BindScenarioClass(pybind11::module_& m);
+// Every field of `o` (qdot, w, min_rho, the PSPs' diagnostics, ...).
+pybind11::dict PlannerOutputDict(const PlannerOutput& o);
+// An obstacle as a dict: kind, center, radius, velocity, and the kind's data.
+pybind11::dict ObstacleDict(const WorldObstacle& o);
+// A static sphere, or one moving at `velocity` (None: static), checked.
+WorldObstacle SphereFrom(pybind11::handle center, double radius, pybind11::handle velocity);
+
+}  // namespace tendril::py
