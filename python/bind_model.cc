@@ -181,8 +181,9 @@ void BindModel(pyb::module_& m) {
         "Backbone points (per_segment * segments + 1, 3), base first [m].");
   m.def(
       "jacobian",
-      [](const PyRobot& r, pyb::handle q, int segment, double xi) {
-        return PointJacobianOf(r, q, segment, xi)[1];
+      [](const PyRobot& r, pyb::handle q, int segment, double xi) -> pyb::object {
+        const pyb::tuple position_and_jacobian = PointJacobianOf(r, q, segment, xi);
+        return position_and_jacobian[1];
       },
       pyb::arg("robot"), pyb::arg("q"), pyb::arg("segment") = -1, pyb::arg("xi") = 1.0,
       "Positional Jacobian (3, dof) of the backbone point at xi of `segment` (default: the tip).");

@@ -65,6 +65,15 @@ if(NOT TENDRIL_CORE_ONLY)
     DISCOVERY_TIMEOUT 60)
 endif()
 
+# The Python module's pytest suite (tests/python, docs/PYTHON.md): against the tendril executable.
+# Label "python", not "unit": scripts/test.sh runs it as a stage of its own.
+if(TENDRIL_PYTHON AND NOT TENDRIL_CORE_ONLY)
+  add_test(NAME tendril_python COMMAND ${Python3_EXECUTABLE} -m pytest -p no:cacheprovider -q
+           ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(tendril_python PROPERTIES LABELS "python" TIMEOUT 1800
+    ENVIRONMENT "PYTHONPATH=$<TARGET_FILE_DIR:tendril_python>;TENDRIL_BIN=$<TARGET_FILE:tendril>")
+endif()
+
 if(TENDRIL_BENCHMARKS)
   find_package(benchmark REQUIRED)
   file(GLOB TENDRIL_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cc)

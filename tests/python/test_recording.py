@@ -1,0 +1,65 @@
+"""read_recording against `tendril run --record` and its --csv of the same run."""
+import csv
+
+import numpy as np
+import pytest
+
+import tendril
+
+
+@pytest.fixture(scope="module")
+def recorded(cli, tmp_path_factory):
+    folder = tmp_path_factory.mktemp("recording")
+    rec, table = folder / "a1.tendrilrec", folder / "a1.csv"
+    summary = cli("run", "--scenario", "a1-moving-obstacles", "--duration", "3", "--record",
+                  str(rec), "--csv", str(table), json_out=True)
+    with open(table) as f:
+        rows = list(csv.DictReader(f))
+    return rec, rows, summary
+
+
+def test_cycles_and_values_equal_the_run(recorded):
+    path, rows, summary = recorded
+    r = tendril.read_recording(str(path))
+    n = summary["cycles"]
+    assert n == 3000 and len(r["t"]) == n == len(rows)
+    assert not r["truncated"]
+    assert r["header"]["scenario"] == "a1-moving-obstacles" and r["header"]["dof"] == 15
+    assert r["q"].shape == (n, 15) and r["tip"].shape == (n, 3)
+    assert r["obstacles"].shape == (n, 2, 4)
+    names = tendril.Robot.load("paper-sim").actuator_names()
+    csv_q = np.array([[float(row[k]) for k in names] for row in rows])
+    csv_tip = np.array([[float(row["tip_" + a]) for a in "xyz"] for row in rows])
+    csv_w = np.array([float(row["w"]) for row in rows])
+    # the CSV has 9 significant digits
+    np.testing.assert_allclose(r["q"], csv_q, rtol=1e-8, atol=1e-12)
+    np.testing.assert_allclose(r["tip"], csv_tip, rtol=1e-8, atol=1e-12)
+    np.testing.assert_allclose(r["w"], csv_w, rtol=1e-8, atol=1e-12)
+    np.testing.assert_allclose(r["t"], [float(row["time"]) for row in rows], atol=1e-6)
+    robot = tendril.Robot.load(r["header"]["robot"])
+    np.testing.assert_allclose(tendril.fk_many(robot, r["q"]), r["tip"], atol=1e-12)
+    # the recorded scenario loads back
+    sc = tendril.Scenario.from_yaml(r["header"]["scenario_yaml"], "recording")
+    assert sc.name == "a1-moving-obstacles"
+
+
+def test_a_file_cut_short_reads_to_its_last_whole_cycle(recorded, tmp_path):
+    path, _, _ = recorded
+    whole = tendril.read_recording(str(path))
+    data = path.read_bytes()
+    cut = tmp_path / "cut.tendrilrec"
+    cut.write_bytes(data[: len(data) * 2 // 3 + 5])
+    r = tendril.read_recording(str(cut))
+    assert r["truncated"] and r["warning"]
+    n = len(r["t"])
+    assert 0 < n < len(whole["t"])
+    np.testing.assert_array_equal(r["q"], whole["q"][:n])
+
+
+def test_foreign_and_missing_files_raise(tmp_path):
+    foreign = tmp_path / "foreign.tendrilrec"
+    foreign.write_bytes(b"not a recording at all\n" * 10)
+    with pytest.raises(tendril.ConfigError, match="foreign.tendrilrec"):
+        tendril.read_recording(str(foreign))
+    with pytest.raises(tendril.ConfigError, match="missing.tendrilrec"):
+        tendril.read_recording(str(tmp_path / "missing.tendrilrec"))
