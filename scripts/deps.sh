@@ -10,6 +10,7 @@ packages=(
   libglfw3-dev libosmesa6-dev libassimp-dev libimgui-dev python3-glad
   xvfb xauth xdotool
   clang libclang-rt-14-dev
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-distributed
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -8,7 +8,7 @@ cd "$root"
 seconds=${1:-20}
 mkdir -p build
 CC=clang CXX=clang++ cmake -S . -B build/fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DTENDRIL_FUZZ=ON -DTENDRIL_CORE_ONLY=ON -DTENDRIL_BENCHMARKS=OFF \
+  -DTENDRIL_FUZZ=ON -DTENDRIL_CORE_ONLY=ON -DTENDRIL_BENCHMARKS=OFF -DTENDRIL_PYTHON=OFF \
   -DTENDRIL_SANITIZE=address,undefined >build/fuzz.configure.log 2>&1 || {
   cat build/fuzz.configure.log >&2; exit 1; }
 cmake --build build/fuzz -j"$(nproc)" --target fuzz_ndi fuzz_msv2 fuzz_robot_yaml

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The whole test suite, from a fresh clone: Debian packages, a -Werror Release build with all
 # tests and benchmarks built, the unit tests again under AddressSanitizer + UBSan, and the
-# threaded tests under ThreadSanitizer, and the protocol parsers under libFuzzer for a bounded time.
+# threaded tests under ThreadSanitizer, and the protocol parsers under libFuzzer for a bounded time;
+# the Python module's pytest suite after the release tests.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
@@ -10,18 +11,29 @@ mkdir -p build
 
 echo "== release build (-Werror)"
 scripts/build.sh build/release -DCMAKE_BUILD_TYPE=Release -DTENDRIL_WERROR=ON
-(cd build/release && ctest --output-on-failure -j2 --timeout 600)
+(cd build/release && ctest --output-on-failure -j2 --timeout 600 -LE python)
+
+echo "== Python module (pytest: tests/python)"
+python=$(sed -n 's/^Python3_EXECUTABLE:FILEPATH=//p' build/release/CMakeCache.txt)
+rc=0
+PYTHONPATH=build/release/python TENDRIL_BIN=build/release/app/tendril \
+  "${python:-python3}" -m pytest -p no:cacheprovider -q tests/python || rc=$?
+case $rc in
+  0) ;;
+  5) echo "tendril: pytest collected no tests in tests/python" >&2; exit 1 ;;
+  *) echo "tendril: pytest failed (exit code $rc)" >&2; exit 1 ;;
+esac
 
 echo "== AddressSanitizer + UBSan"
 scripts/build.sh build/asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTENDRIL_WERROR=ON \
-  -DTENDRIL_SANITIZE=address,undefined -DTENDRIL_BENCHMARKS=OFF
+  -DTENDRIL_SANITIZE=address,undefined -DTENDRIL_BENCHMARKS=OFF -DTENDRIL_PYTHON=OFF
 (cd build/asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
   LSAN_OPTIONS=suppressions=$root/tests/lsan.supp \
   ctest --output-on-failure -j2 -L unit --timeout 900)
 
 echo "== ThreadSanitizer (threaded tests: planner worker, device links and emulators)"
 cmake -S . -B build/tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTENDRIL_WERROR=ON \
-  -DTENDRIL_SANITIZE=thread -DTENDRIL_BENCHMARKS=OFF >build/tsan.configure.log 2>&1 ||
+  -DTENDRIL_SANITIZE=thread -DTENDRIL_BENCHMARKS=OFF -DTENDRIL_PYTHON=OFF >build/tsan.configure.log 2>&1 ||
   { cat build/tsan.configure.log >&2; exit 1; }
 cmake --build build/tsan -j"$(nproc)" --target tendril_devices_tests tendril_worker_tests
 (cd build/tsan && TSAN_OPTIONS=halt_on_error=1 ctest --output-on-failure -L threaded \
