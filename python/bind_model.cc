@@ -103,9 +103,9 @@ pyb::tuple PointJacobianOf(const PyRobot& r, pyb::handle q_obj, int segment, dou
 Array FkMany(const PyRobot& r, pyb::handle Q_obj) {
   const RobotModel& m = *r.model;
   const long shape[2] = {-1, m.dof()};
-  const Array Q = CheckedArray(
-      Q_obj, "Q", 2, shape,
-      "k configurations of robot '" + m.name + "''s " + std::to_string(m.dof()) + " actuators");
+  const Array Q = CheckedArray(Q_obj, "Q", 2, shape, [&] {
+    return "k configurations of robot '" + m.name + "''s " + std::to_string(m.dof()) + " actuators";
+  });
   const pyb::ssize_t k = Q.shape(0);
   Array out({k, static_cast<pyb::ssize_t>(3)});
   const double* in = Q.data();

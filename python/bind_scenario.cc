@@ -79,7 +79,8 @@ std::vector<Obstacle> ToSpheres(pyb::handle obj, const char* name) {
   std::vector<Obstacle> out;
   if (obj.is_none()) return out;
   const long shape[2] = {-1, 4};
-  const Array a = CheckedArray(obj, name, 2, shape, "rows x, y, z, radius [m]");
+  const Array a =
+      CheckedArray(obj, name, 2, shape, [] { return std::string("rows x, y, z, radius [m]"); });
   for (pyb::ssize_t i = 0; i < a.shape(0); ++i) {
     const double* r = a.data() + 4 * i;
     if (!(r[3] > 0))

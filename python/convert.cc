@@ -32,26 +32,28 @@ std::string ShapeOf(const pyb::array& a) {
 }  // namespace
 
 Array CheckedArray(pyb::handle obj, const char* name, int ndim, const long* shape,
-                   const std::string& what) {
-  const std::string expected = "an array of real numbers of shape " + ShapeText(ndim, shape) +
-                               (what.empty() ? "" : " (" + what + ")");
+                   const std::function<std::string()>& what) {
+  const auto expected = [&] {
+    return "an array of real numbers of shape " + ShapeText(ndim, shape) +
+           (what ? " (" + what() + ")" : std::string());
+  };
   if (obj.is_none())
-    throw pyb::type_error(std::string(name) + ": expected " + expected + ", got None");
+    throw pyb::type_error(std::string(name) + ": expected " + expected() + ", got None");
   pyb::array raw = pyb::array::ensure(obj);
   if (!raw) {
     PyErr_Clear();
-    throw pyb::type_error(std::string(name) + ": expected " + expected + ", got " +
+    throw pyb::type_error(std::string(name) + ": expected " + expected() + ", got " +
                           std::string(pyb::str(pyb::type::handle_of(obj).attr("__name__"))));
   }
   const char kind = raw.dtype().kind();
   if (kind != 'f' && kind != 'i' && kind != 'u') {
-    throw pyb::type_error(std::string(name) + ": expected " + expected + ", got dtype " +
+    throw pyb::type_error(std::string(name) + ": expected " + expected() + ", got dtype " +
                           std::string(pyb::str(raw.dtype())));
   }
   bool shape_ok = raw.ndim() == ndim;
   for (int i = 0; shape_ok && i < ndim; ++i) shape_ok = shape[i] < 0 || raw.shape(i) == shape[i];
   if (!shape_ok) {
-    throw pyb::value_error(std::string(name) + ": expected " + expected + ", got shape " +
+    throw pyb::value_error(std::string(name) + ": expected " + expected() + ", got shape " +
                            ShapeOf(raw));
   }
   Array a = Array::ensure(raw);
@@ -69,9 +71,9 @@ Array CheckedArray(pyb::handle obj, const char* name, int ndim, const long* shap
 
 VecQ ToQ(const RobotModel& model, pyb::handle obj, const char* name) {
   const long shape[1] = {model.dof()};
-  const Array a =
-      CheckedArray(obj, name, 1, shape,
-                   "robot '" + model.name + "' has " + std::to_string(model.dof()) + " actuators");
+  const Array a = CheckedArray(obj, name, 1, shape, [&] {
+    return "robot '" + model.name + "' has " + std::to_string(model.dof()) + " actuators";
+  });
   VecQ q(model.dof());
   std::memcpy(q.data(), a.data(), sizeof(double) * model.dof());
   return q;
@@ -79,7 +81,7 @@ VecQ ToQ(const RobotModel& model, pyb::handle obj, const char* name) {
 
 Vec3 ToVec3(pyb::handle obj, const char* name) {
   const long shape[1] = {3};
-  const Array a = CheckedArray(obj, name, 1, shape, "x, y, z");
+  const Array a = CheckedArray(obj, name, 1, shape, [] { return std::string("x, y, z"); });
   return Vec3(a.data()[0], a.data()[1], a.data()[2]);
 }
 

@@ -6,6 +6,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <functional>
 #include <string>
 
 #include "core/base/types.h"
@@ -17,9 +18,10 @@ namespace pyb = pybind11;
 using Array = pyb::array_t<double, pyb::array::c_style | pyb::array::forcecast>;
 
 // `obj` as a C-contiguous float64 array of `ndim` dimensions whose sizes are `shape` (-1: any),
-// its entries finite. `name` and `what` ("the robot's dof") name it in the message.
+// its entries finite. `name` and `what()` ("robot 'x' has 15 actuators", asked only for a
+// message) name it in the message.
 Array CheckedArray(pyb::handle obj, const char* name, int ndim, const long* shape,
-                   const std::string& what = "");
+                   const std::function<std::string()>& what = nullptr);
 // An actuator vector of `model` (shape (dof,)).
 VecQ ToQ(const RobotModel& model, pyb::handle obj, const char* name = "q");
 // A point or vector in 3-D (shape (3,)).
