@@ -3,6 +3,7 @@
 add_subdirectory(base)
 add_subdirectory(alloc)
 add_subdirectory(model)
+add_subdirectory(teleop)
 add_subdirectory(geometry)
 add_subdirectory(planner)
 add_subdirectory(world)
