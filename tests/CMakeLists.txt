@@ -3,7 +3,7 @@
 file(GLOB TENDRIL_CORE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cc)
 add_executable(tendril_core_tests ${TENDRIL_CORE_TEST_SOURCES})
 target_link_libraries(tendril_core_tests PRIVATE tendril_record tendril_geometry tendril_guide
-                      tendril_estimate tendril_alloc_counter GTest::gtest_main)
+                      tendril_estimate tendril_teleop tendril_alloc_counter GTest::gtest_main)
 gtest_discover_tests(tendril_core_tests PROPERTIES "LABELS;unit;LABELS;core" DISCOVERY_TIMEOUT 60)
 
 # Devices: protocol bytes, and (suites named *Threaded*) the clients against the emulators on
@@ -11,7 +11,7 @@ gtest_discover_tests(tendril_core_tests PROPERTIES "LABELS;unit;LABELS;core" DIS
 # (gtest_discover_tests in CMake 3.25 flattens a LABELS list).
 file(GLOB TENDRIL_DEVICES_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/devices/*.cc)
 add_executable(tendril_devices_tests ${TENDRIL_DEVICES_TEST_SOURCES})
-target_link_libraries(tendril_devices_tests PRIVATE tendril_emulator tendril_alloc_counter
+target_link_libraries(tendril_devices_tests PRIVATE tendril_emulator tendril_input tendril_alloc_counter
                       GTest::gtest_main)
 gtest_discover_tests(tendril_devices_tests TEST_FILTER "-*Threaded*"
   PROPERTIES "LABELS;unit;LABELS;devices" DISCOVERY_TIMEOUT 60)
