@@ -20,7 +20,8 @@ constexpr std::array<int, static_cast<int>(Key::kCount)> kGlfwKeys = {
     GLFW_KEY_F,      GLFW_KEY_W,       GLFW_KEY_A,         GLFW_KEY_D,     GLFW_KEY_E,
     GLFW_KEY_X,      GLFW_KEY_Y,       GLFW_KEY_Z,         GLFW_KEY_1,     GLFW_KEY_2,
     GLFW_KEY_3,      GLFW_KEY_4,       GLFW_KEY_EQUAL,     GLFW_KEY_MINUS, GLFW_KEY_F12,
-    GLFW_KEY_END};
+    GLFW_KEY_END,    GLFW_KEY_I,       GLFW_KEY_J,         GLFW_KEY_K,     GLFW_KEY_L,
+    GLFW_KEY_U,      GLFW_KEY_O};
 
 int g_windows = 0;  // glfwInit / glfwTerminate pairing
 
@@ -140,6 +141,20 @@ std::optional<JoystickState> GlfwWindow::Joystick() const {
     if (js.num_axes > 1) js.axes[1] = -js.axes[1];
     if (js.num_axes > 3) js.axes[3] = -js.axes[3];
     return js;
+  }
+  return std::nullopt;
+}
+
+std::optional<GamepadState> GlfwWindow::Gamepad() const {
+  for (int jid = GLFW_JOYSTICK_1; jid <= GLFW_JOYSTICK_LAST; ++jid) {
+    GLFWgamepadstate st;
+    if (!glfwJoystickIsGamepad(jid) || !glfwGetGamepadState(jid, &st)) continue;
+    GamepadState g;
+    const char* name = glfwGetGamepadName(jid);
+    g.name = name ? name : "gamepad";
+    for (int i = 0; i < 6; ++i) g.axes[i] = st.axes[i];
+    for (int i = 0; i < 15; ++i) g.buttons[i] = st.buttons[i] == GLFW_PRESS;
+    return g;
   }
   return std::nullopt;
 }

@@ -55,6 +55,12 @@ enum class Key {
   kMinus,
   kF12,
   kEnd,
+  kI,
+  kJ,
+  kK,
+  kL,
+  kU,
+  kO,
   kCount
 };
 
@@ -63,6 +69,15 @@ struct JoystickState {
   std::string name;
   std::array<float, 6> axes{};  // left x, left y, right x, right y, and two more if present
   int num_axes = 0;
+};
+
+// The first gamepad that GLFW knows in the standard layout (glfwGetGamepadState): axes left x,
+// left y, right x, right y (y down-positive, as GLFW gives them), left and right trigger (-1
+// released); the 15 buttons A, B, X, Y, bumpers, Back, Start, Guide, thumbs, d-pad.
+struct GamepadState {
+  std::string name;
+  std::array<float, 6> axes{};
+  std::array<bool, 15> buttons{};
 };
 
 class GlfwWindow : public GlContext {
@@ -96,6 +111,7 @@ class GlfwWindow : public GlContext {
   bool ShiftDown() const;
   bool AltDown() const;
   std::optional<JoystickState> Joystick() const;
+  std::optional<GamepadState> Gamepad() const;
   // "GL_RENDERER, GL_VERSION".
   std::string Description() const override;
 

@@ -8,6 +8,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libompl-dev libfcl-dev
   libglfw3-dev libosmesa6-dev libassimp-dev libimgui-dev python3-glad
+  libspnav-dev libx11-dev
   xvfb xauth xdotool
   clang libclang-rt-14-dev
 )

@@ -1,14 +1,18 @@
 // `tendril emulate prototype`: the emulated prototype on two pseudo-terminals (an NDI Aurora and
 // three EPOS4 on one line) until Ctrl+C, for `tendril run --plant prototype --tracker PTY
-// --motors PTY` or any other client.
+// --motors PTY` or any other client. `tendril emulate spacenavd`: a fake SpaceMouse daemon for
+// `tendril gui` (docs/TELEOP.md, The fake daemon).
 #include <cmath>
 #include <csignal>
+#include <fstream>
 #include <iostream>
+#include <sstream>
 #include <thread>
 
 #include "app/cli/commands.h"
 #include "core/base/config_error.h"
 #include "core/world/scenario.h"
+#include "devices/emulator/fake_spacenavd.h"
 #include "devices/emulator/prototype_emulator.h"
 
 namespace tendril::app {
@@ -24,6 +28,8 @@ struct EmulateOptions {
                          // first obstacle
   std::vector<std::string> faults;  // NAME@T: switched on T seconds after start
   double duration = 0;              // 0: until Ctrl+C
+  std::string socket;               // spacenavd: where to listen
+  std::string script;               // spacenavd: events to play
 };
 
 // A device fault switched on at `on_at` and, when it has a duration, off at `off_at`.
@@ -111,9 +117,65 @@ void ServeUntilStopped(const EmulateOptions& opt, emulator::PrototypeEmulator* e
   }
 }
 
+// The fake spacenavd at --socket, playing --script (or idle) until its end, --duration or Ctrl+C.
+int RunFakeSpacenavd(const EmulateOptions& opt) {
+  std::vector<emulator::ScriptEvent> events;
+  std::string error;
+  if (!opt.script.empty()) {
+    std::ifstream f(opt.script);
+    std::stringstream text;
+    text << f.rdbuf();
+    if (!f) {
+      std::cerr << "tendril emulate: --script " << opt.script << ": cannot read\n";
+      return kExitUsage;
+    }
+    if (!emulator::ParseSpacenavdScript(text.str(), &events, &error)) {
+      std::cerr << "tendril emulate: " << opt.script << ": " << error << "\n";
+      return kExitUsage;
+    }
+  }
+  const std::string path = opt.socket.empty() ? "/tmp/tendril-spnav.sock" : opt.socket;
+  emulator::FakeSpacenavd daemon;
+  if (!daemon.Start(path, &error)) {
+    std::cerr << "tendril emulate: " << error << "\n";
+    return kExitFault;
+  }
+  std::cerr << "fake spacenavd on " << path << "\n  SPNAV_SOCKET=" << path
+            << " tendril gui\nCtrl+C to stop.\n";
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  const auto t0 = std::chrono::steady_clock::now();
+  size_t next = 0;
+  while (!g_stop) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    for (; next < events.size() && events[next].t <= t; ++next) {
+      const emulator::ScriptEvent& e = events[next];
+      if (e.kind == emulator::ScriptEvent::kMotion) {
+        daemon.Motion({e.motion[0], e.motion[1], e.motion[2]},
+                      {e.motion[3], e.motion[4], e.motion[5]});
+      } else if (e.kind == emulator::ScriptEvent::kButton) {
+        daemon.Button(e.button, e.pressed);
+      } else if (e.kind == emulator::ScriptEvent::kStop) {
+        daemon.Stop();
+      } else if (e.kind == emulator::ScriptEvent::kStart && !daemon.Start(path, &error)) {
+        std::cerr << "tendril emulate: " << error << "\n";
+        return kExitFault;
+      } else if (e.kind == emulator::ScriptEvent::kEnd) {
+        g_stop = 1;
+      }
+    }
+    if (opt.duration > 0 && t >= opt.duration) break;
+  }
+  daemon.Stop();
+  return kExitOk;
+}
+
 int RunEmulate(const EmulateOptions& opt) {
+  if (opt.what == "spacenavd") return RunFakeSpacenavd(opt);
   if (opt.what != "prototype") {
-    std::cerr << "tendril emulate: unknown device set '" << opt.what << "' (prototype)\n";
+    std::cerr << "tendril emulate: unknown device set '" << opt.what
+              << "' (prototype, spacenavd)\n";
     return kExitUsage;
   }
   RobotModel model;
@@ -150,8 +212,9 @@ int RunEmulate(const EmulateOptions& opt) {
 void AddEmulateCommand(CLI::App& app, int* exit_code) {
   auto opt = std::make_shared<EmulateOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "emulate", "Emulate the prototype's devices on pseudo-terminals until Ctrl+C");
-  cmd->add_option("what", opt->what, "Device set: prototype")->required();
+      "emulate",
+      "Emulate the prototype's devices on pseudo-terminals, or a SpaceMouse daemon, until Ctrl+C");
+  cmd->add_option("what", opt->what, "Device set: prototype | spacenavd")->required();
   cmd->add_option("--robot", opt->robot, "Robot file with drives and tracker")
       ->capture_default_str();
   cmd->add_option("--scenario", opt->scenario,
@@ -160,6 +223,10 @@ void AddEmulateCommand(CLI::App& app, int* exit_code) {
                   "Switch a device fault on at NAME@T, or on for D seconds with NAME@T+D "
                   "(repeatable)");
   cmd->add_option("--duration", opt->duration, "Stop after this many seconds (0: Ctrl+C)");
+  cmd->add_option("--socket", opt->socket,
+                  "spacenavd: the AF_UNIX socket to serve (default /tmp/tendril-spnav.sock)");
+  cmd->add_option("--script", opt->script,
+                  "spacenavd: events to play, 'T motion X Y Z RX RY RZ' | 'T button B press' ...");
   cmd->callback([opt, exit_code] { *exit_code = RunEmulate(*opt); });
 }
 

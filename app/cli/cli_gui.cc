@@ -48,6 +48,10 @@ void AddGuiCommand(CLI::App& app, int* exit_code) {
       ->check(CLI::IsMember({"none", "xy", "xz", "yz"}))
       ->capture_default_str();
   cmd->add_option("--msaa", opt->msaa, "MSAA samples (default 4; 0 on software GL)");
+  cmd->add_flag("!--no-spacemouse", opt->spacemouse,
+                "Do not look for a SpaceMouse (spacenavd; docs/TELEOP.md)");
+  cmd->add_flag("--spacemouse-orbit", opt->spacemouse_orbit,
+                "The SpaceMouse cap's rotations orbit the camera");
   cmd->callback([opt, size, no_vsync, plant, screenshot_at, exit_code] {
     std::string error;
     if (*plant == "prototype" && (opt->tracker.empty() || opt->motors.empty())) {

@@ -14,6 +14,7 @@
 #include "app/gui/gui_scene.h"
 #include "app/gui/interaction.h"
 #include "app/gui/session_record.h"
+#include "app/gui/teleop_input.h"
 #include "app/gui/view_controller.h"
 #include "app/worker/planner_worker.h"
 #include "core/base/config_error.h"
@@ -28,13 +29,13 @@ namespace tendril::app {
 namespace {
 
 constexpr double kNudgeMetres = 0.002;  // arrow keys; Shift: x5
-constexpr double kGamepadSpeed = 0.02;  // full stick [m/s]
-constexpr double kGamepadDeadzone = 0.15;
-constexpr double kRecordPeriod = 0.5;  // session record [s]
+constexpr double kRecordPeriod = 0.5;   // session record [s]
 
 class GuiApp {
  public:
-  explicit GuiApp(const GuiOptions& options) : options_(options) {}
+  explicit GuiApp(const GuiOptions& options)
+      : options_(options),
+        teleop_(TeleopInputOptions{options.spacemouse, options.spacemouse_orbit}) {}
   int Run();
 
  private:
@@ -43,7 +44,7 @@ class GuiApp {
   void SyncWorld(const Snapshot& s);
   void HandleMouse(const ViewProjection& vp);
   void HandleKeys(const Snapshot& s, const ViewProjection& vp);
-  void HandleJoystick();
+  void HandleTeleop(const ViewProjection& vp, const Snapshot& s);
   void Apply(const PanelActions& a, const Snapshot& s);
   // The world as edited to the worker; `continuous`: one step of an ongoing motion (gamepad).
   void SendWorld(bool target, bool continuous = false);
@@ -74,7 +75,7 @@ class GuiApp {
   bool want_screenshot_ = false;
   std::string screenshot_path_;
   double screenshot_at_s_ = -1;
-  Vec3 gamepad_velocity_ = Vec3::Zero();
+  TeleopInput teleop_;
   double start_time_ = 0;
   double last_frame_start_ = 0;
   double last_record_ = -1;
@@ -268,23 +269,24 @@ void GuiApp::HandleKeys(const Snapshot& s, const ViewProjection& vp) {
   }
 }
 
-void GuiApp::HandleJoystick() {
-  // The first gamepad drives the target's velocity in gamepad mode: left stick x/y, right y: z.
-  if (world_.target.mode != TargetMode::kVelocity) return;
-  const std::optional<JoystickState> js = window_->Joystick();
-  Vec3 v = Vec3::Zero();
-  if (js) {
-    auto axis = [&](int i) {
-      const double a = i < js->num_axes ? js->axes[i] : 0.0;
-      return std::abs(a) < kGamepadDeadzone ? 0.0 : a;
-    };
-    v = kGamepadSpeed * Vec3(axis(0), axis(1), axis(3));
+void GuiApp::HandleTeleop(const ViewProjection& vp, const Snapshot& s) {
+  // SpaceMouse, gamepad and jog keys through the teleop layer (docs/TELEOP.md). The target they
+  // move is sent as a drag of the target: the recording marks the motion's start and its stop.
+  const bool keys_free = !ImGui::GetIO().WantCaptureKeyboard;
+  const TeleopFrame f =
+      teleop_.Update(window_->Time(), window_, keys_free, vp, s, world_.target_now);
+  if (f.hold) {
+    const bool hold = !s.holding;
+    worker_->Submit([hold](WorkerCommand* c) { (hold ? c->hold : c->rearm) = true; });
   }
-  if ((v - gamepad_velocity_).norm() < 1e-4) return;
-  gamepad_velocity_ = v;
-  world_.target.position = world_.target_now;
-  world_.target.velocity = v;
-  SendWorld(true, v.norm() > 0);  // the stick at rest ends the motion: one event
+  if (!f.orbit_pixels.isZero(0)) view_.OrbitPixels(f.orbit_pixels.x(), f.orbit_pixels.y());
+  const bool mouse_has_target =
+      interaction_.dragging() && interaction_.selected().kind == PickKind::kTarget;
+  if (mouse_has_target || (!f.out.active && !f.out.stopped)) return;
+  world_.target.mode = TargetMode::kStatic;
+  world_.target.position = f.out.target;
+  world_.target_now = f.out.target;
+  SendWorld(true, f.out.active);  // the stop is the drop: one event
 }
 
 void GuiApp::Apply(const PanelActions& a, const Snapshot& s) {
@@ -369,6 +371,7 @@ void GuiApp::WriteRecord(const Snapshot& s, const ViewProjection& vp) {
   rec.screenshots = screenshots_;
   rec.widgets = panels_.widgets();
   rec.panel_error = panels_.edit_error().empty() ? panels_.add_error() : panels_.edit_error();
+  rec.teleop = &teleop_.view();
   std::string error;
   if (!WriteSessionRecord(options_.dump_state, rec, &error)) {
     std::cerr << "tendril gui: " << error << "\n";
@@ -394,13 +397,14 @@ void GuiApp::Frame() {
   const ViewProjection vp = view_.Matrices(w, h);
   HandleMouse(vp);
   HandleKeys(s, vp);
-  HandleJoystick();
+  HandleTeleop(vp, s);
 
   PanelActions actions;
   panels_.DrawRunBar(s, &actions);
   world_.eye = view_.camera().Eye();  // new obstacles go in front of the arm, toward it
   panels_.DrawControls(s, &world_, &interaction_, &vis_, &actions);
   DrawMetricsWindow(s, frames_, plots_);
+  teleop_.DrawPanel(s);
   Apply(actions, s);
 
   // Scene from the snapshot (arm) and the UI-side world (what the operator is editing).

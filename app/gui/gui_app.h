@@ -29,6 +29,8 @@ struct GuiOptions {
   int realtime_priority = 10;     // SCHED_FIFO priority of the planner thread (0 = normal)
   std::string slice = "xz";       // field slice: none | xy | xz | yz
   int msaa = -1;                  // MSAA samples; -1 = 4, or 0 on a software rasteriser
+  bool spacemouse = true;         // look for spacenavd (docs/TELEOP.md)
+  bool spacemouse_orbit = false;  // the cap's rotations orbit the camera
 };
 
 // Runs the GUI until the window closes or Ctrl+Q; returns the process exit code.

@@ -198,6 +198,27 @@ void WriteLinkAndHold(JsonWriter& w, const SessionRecord& rec) {
 
 }  // namespace
 
+// The teleop devices as the Input panel shows them (docs/TELEOP.md).
+void WriteTeleop(JsonWriter& w, const SessionRecord& rec) {
+  if (!rec.teleop) return;
+  const TeleopView& t = *rec.teleop;
+  w.Key("teleop").BeginObject();
+  w.Key("spacemouse").BeginObject();
+  w.Field("connected", t.spacemouse_connected).Field("device", t.spacemouse_device);
+  w.Field("status", t.spacemouse_status).Field("engaged", t.spacemouse_engaged);
+  w.Field("state", std::string(teleop::ChannelStateName(t.spacemouse_state)));
+  w.Key("axes").Vector(t.spacemouse_axes, 3);
+  w.EndObject();
+  w.Key("gamepad").BeginObject();
+  w.Field("name", t.gamepad).Field("engaged", t.gamepad_engaged);
+  w.Field("state", std::string(teleop::ChannelStateName(t.gamepad_state)));
+  w.EndObject();
+  w.Field("jog_state", std::string(teleop::ChannelStateName(t.jog_state)));
+  w.Field("at_limit", t.at_limit).Field("bound_radius", t.bound_radius);
+  w.Key("bound_center").Vector(t.bound_center, 3);
+  w.EndObject();
+}
+
 bool WriteSessionRecord(const std::string& path, const SessionRecord& rec, std::string* error) {
   const Snapshot& s = *rec.snapshot;
   std::ostringstream os;
@@ -212,6 +233,7 @@ bool WriteSessionRecord(const std::string& path, const SessionRecord& rec, std::
   WriteTiming(w, rec);
   WriteLinkAndHold(w, rec);
   WriteEventsAndScreenshots(w, rec);
+  WriteTeleop(w, rec);
   w.EndObject();
   os << "\n";
 

@@ -11,6 +11,7 @@
 
 #include "app/gui/interaction.h"
 #include "app/gui/picking.h"
+#include "app/gui/teleop_input.h"
 #include "app/worker/worker_types.h"
 
 namespace tendril::app {
@@ -34,6 +35,7 @@ struct SessionRecord {
   // clicks (GuiPanels::widgets), and the panel's last error (e.g. a mesh that did not load).
   std::map<std::string, std::array<float, 4>> widgets;
   std::string panel_error;
+  const TeleopView* teleop = nullptr;  // the Input panel's devices and states
 };
 
 // Writes `record` to `path` (through path.tmp and a rename). False with *error on failure.

@@ -79,14 +79,16 @@ void FakeSpacenavd::Stop() {
   const char c = 0;
   (void)!write(wake_[1], &c, 1);
   thread_.join();
+  // The listening socket goes first: a client that sees its connection close and reconnects at
+  // once must find no daemon (a listening socket would queue the connection unanswered).
+  close(listen_fd_);
+  unlink(path_.c_str());
   std::lock_guard<std::mutex> lock(mutex_);
   for (Client& c : clients_) close(c.fd);
   clients_.clear();
-  close(listen_fd_);
   close(wake_[0]);
   close(wake_[1]);
   listen_fd_ = wake_[0] = wake_[1] = -1;
-  unlink(path_.c_str());
 }
 
 int FakeSpacenavd::clients() const {

@@ -88,7 +88,7 @@ void SpaceMouse::Run() {
     if (r < 0) continue;  // EINTR
     if (r == 0) continue;
     if ((p.revents & (POLLHUP | POLLERR | POLLNVAL)) || !ReadEvents()) {
-      Disconnect("spacenavd went away; reconnecting");
+      Disconnect("SpaceMouse disconnected: spacenavd went away; reconnecting");
     }
   }
   if (open_) Disconnect("stopped");

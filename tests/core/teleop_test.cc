@@ -10,6 +10,7 @@
 
 #include "core/model/kinematics.h"
 #include "core/model/robot_model.h"
+#include "core/teleop/device_mapping.h"
 
 namespace tendril::teleop {
 namespace {
@@ -305,6 +306,49 @@ TEST(Teleop, TheBoundIsTheLongestArmThatTheTendonsAllow) {
     }
     EXPECT_LE((TipPosition(model, qc) - b.center).norm(), b.radius + 1e-12) << corner;
   }
+}
+
+}  // namespace
+}  // namespace tendril::teleop
+
+namespace tendril::teleop {
+namespace {
+
+TEST(TeleopDevices, GamepadSticksAndTriggersMapToTheViewFrame) {
+  GamepadInput pad;
+  pad.axes[GamepadInput::kLeftTrigger] = pad.axes[GamepadInput::kRightTrigger] = -1;  // released
+  EXPECT_TRUE(GamepadAxes(pad).isZero(0));
+  pad.axes[GamepadInput::kLeftX] = 0.5f;
+  pad.axes[GamepadInput::kLeftY] = -1.0f;  // GLFW: stick pushed up is -1
+  EXPECT_EQ(GamepadAxes(pad), Vec3(0.5, 1.0, 0.0));
+  pad = GamepadInput();
+  pad.axes[GamepadInput::kLeftTrigger] = -1;
+  pad.axes[GamepadInput::kRightTrigger] = 1;  // fully pulled: away from the viewer
+  EXPECT_EQ(GamepadAxes(pad), Vec3(0, 0, -1));
+  pad.axes[GamepadInput::kRightY] = -1;  // right stick up too: still a full deflection
+  EXPECT_EQ(GamepadAxes(pad), Vec3(0, 0, -1));
+  pad.axes[GamepadInput::kRightTrigger] = -1;
+  pad.axes[GamepadInput::kLeftTrigger] = 1;
+  pad.axes[GamepadInput::kRightY] = 0;
+  EXPECT_EQ(GamepadAxes(pad), Vec3(0, 0, 1));  // the left trigger pulls it toward the viewer
+  pad.axes[GamepadInput::kLeftX] = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_EQ(GamepadAxes(pad).x(), 0);
+  pad.buttons[GamepadInput::kLeftBumper] = true;
+  pad.buttons[GamepadInput::kStart] = true;
+  EXPECT_TRUE(GamepadClutch(pad));
+  EXPECT_TRUE(GamepadHold(pad));
+}
+
+TEST(TeleopDevices, JogKeysGiveFullDeflectionsThatOppositeKeysCancel) {
+  JogKeys k;
+  EXPECT_TRUE(JogAxes(k).isZero(0));
+  k.right = k.up = k.away = true;
+  EXPECT_EQ(JogAxes(k), Vec3(1, 1, -1));
+  k.left = true;
+  EXPECT_EQ(JogAxes(k), Vec3(0, 1, -1));
+  k = JogKeys();
+  k.toward = k.down = true;
+  EXPECT_EQ(JogAxes(k), Vec3(0, -1, 1));
 }
 
 }  // namespace

@@ -121,7 +121,7 @@ TEST_F(SpaceMouseThreaded, SurvivesTheDaemonRestarting) {
   daemon.reset();  // the daemon dies
   ASSERT_TRUE(WaitFor([&] { return !mouse.State().connected; }, 2s));
   input::SpaceMouseState s = mouse.State();
-  EXPECT_EQ(s.status, "spacenavd went away; reconnecting");
+  EXPECT_EQ(s.status, "SpaceMouse disconnected: spacenavd went away; reconnecting");
   EXPECT_EQ(s.translation, (std::array<int, 3>{0, 0, 0})) << "the last motion must not persist";
 
   daemon = std::make_unique<emulator::FakeSpacenavd>();
