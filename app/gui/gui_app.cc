@@ -416,6 +416,7 @@ void GuiApp::Frame() {
   DrawSliceLegend(scene, w, h);
   DrawOverlay(view_.Matrices(w, h), world_, vis_, interaction_);
   DrawEstimateGhost(view_.Matrices(w, h), s);
+  teleop_.DrawOverlay(view_.Matrices(w, h), s, world_.target_now);
   ctx_.imgui().EndFrame();
 
   const double elapsed = t0 - start_time_;

@@ -2,7 +2,9 @@
 
 #include <imgui.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <optional>
 
 #include "core/model/kinematics.h"
 #include "platform/glfw_window.h"
@@ -205,6 +207,29 @@ void TeleopInput::DrawPanel(const Snapshot& s) {
     ImGui::ProgressBar(frac, ImVec2(-1, 0), label);
   }
   ImGui::End();
+}
+
+void TeleopInput::DrawOverlay(const ViewProjection& vp, const Snapshot& s,
+                              const Vec3& target_now) const {
+  ImDrawList* dl = ImGui::GetBackgroundDrawList();
+  if (view_.at_limit) {
+    // The bound's silhouette: a circle of its projected radius about its projected centre.
+    const std::optional<Vec2> c = ProjectToPixel(vp, view_.bound_center);
+    if (c) {
+      const float r =
+          static_cast<float>(view_.bound_radius / WorldPerPixel(vp, view_.bound_center));
+      dl->AddCircle(ImVec2(c->x(), c->y()), r, IM_COL32(255, 150, 40, 220), 96, 2.5f);
+    }
+  }
+  if (!teleop_.moving() || s.obstacle_clearance.empty()) return;
+  if (const std::optional<Vec2> p = ProjectToPixel(vp, target_now)) {
+    char label[40];
+    std::snprintf(label, sizeof(label), "%.1f mm", 1e3 * s.min_clearance);
+    const ImU32 color =
+        s.min_clearance < 0.01 ? IM_COL32(255, 90, 60, 255) : IM_COL32(255, 255, 255, 230);
+    dl->AddText(ImVec2(static_cast<float>(p->x()) + 12, static_cast<float>(p->y()) - 18), color,
+                label);
+  }
 }
 
 }  // namespace tendril::app

@@ -56,6 +56,9 @@ class TeleopInput {
                      const Snapshot& s, const Vec3& target_now);
   // The Input panel (an ImGui window of its own).
   void DrawPanel(const Snapshot& s);
+  // Over the view: the workspace bound's outline while the target is held on it, and the nearest
+  // clearance beside the target while a device moves it.
+  void DrawOverlay(const ViewProjection& vp, const Snapshot& s, const Vec3& target_now) const;
 
   const TeleopView& view() const { return view_; }
   teleop::Teleop& teleop() { return teleop_; }
