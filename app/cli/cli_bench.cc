@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "app/cli/cli_bench_arms.h"
 #include "app/cli/cli_bench_latency.h"
 #include "app/cli/cli_bench_reach.h"
 #include "app/cli/commands.h"
@@ -29,6 +30,7 @@ struct BenchOptions {
   std::string scenario = "a1-moving-obstacles";
   bool json = false;
   ReachBenchOptions reach;  // --reach, --seed, --shard, --json FILE, --reach-merge
+  ArmsBenchOptions arms;    // --arms, --preset (and --seed)
   long long cycles = 20000;
   int repeats = 3;
   double wake_latency_s = 0;  // --wake-latency S
@@ -304,6 +306,11 @@ void AddBenchCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--reach-merge", opt->reach.merge,
                   "Reach benchmark: join the JSON lines of shards into one table")
       ->expected(1, -1);
+  cmd->add_option("--arms", opt->arms.per_size,
+                  "Defaults benchmark: N random reachable targets on random arms of each size "
+                  "of 1-5 segments (50-250 mm), fixed base, no tuned key");
+  cmd->add_option("--preset", opt->arms.preset, "Defaults benchmark: planner preset arm | paper")
+      ->capture_default_str();
   cmd->add_option("--cycles", opt->cycles, "Recorded states replayed per planner")
       ->capture_default_str();
   cmd->add_option("--repeats", opt->repeats, "Timed passes over the recorded states")
@@ -314,6 +321,17 @@ void AddBenchCommand(CLI::App& app, int* exit_code) {
   cmd->callback([cmd, opt, exit_code] {
     if (cmd->count("--wake-latency")) {
       *exit_code = WakeLatencyBench(opt->wake_latency_s, cmd->count("--json") > 0);
+      return;
+    }
+    if (cmd->count("--arms")) {
+      opt->arms.seed = opt->reach.seed;
+      opt->arms.json = cmd->count("--json") > 0;
+      *exit_code = ArmsBench(opt->arms);
+      return;
+    }
+    if (cmd->count("--preset")) {
+      std::cerr << "tendril bench: --preset belongs to --arms N\n";
+      *exit_code = kExitUsage;
       return;
     }
     const bool reach = cmd->count("--reach") > 0 || !opt->reach.merge.empty();

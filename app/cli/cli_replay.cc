@@ -21,6 +21,7 @@
 #include "app/scene/scene_builder.h"
 #include "core/base/config_error.h"
 #include "core/base/json_writer.h"
+#include "core/loop/run_metrics.h"
 #include "core/record/recording.h"
 #include "core/record/replay_verify.h"
 #include "core/world/scenario.h"
@@ -178,6 +179,32 @@ int ReplayWindow(const ReplayOptions& opt, const TimedScreenshot& shot, const Re
 
 // --screenshots DIR: a headless frame every --every recorded seconds, each cycle drawn with its
 // part's robot and meshes.
+// The panel's strain and clearance of recorded cycle `c`: the strain of its q, and its body's
+// clearance to the recorded spheres as `run` measures it (BodyObstacleDistance). A part with
+// other kinds of obstacles shows n/a and the recorded min rho (the planner's closest PSP).
+void RecordedStrainAndClearance(const RobotModel& robot, const RecordedCycle& c,
+                                const Scenario& part, MetricsPanelData* panel) {
+  panel->max_tendon_strain = MaxTendonStrain(robot, c.q);
+  panel->has_obstacles = !c.obstacles.empty();
+  if (c.obstacles.empty()) return;
+  const bool spheres =
+      std::all_of(part.obstacles.begin(), part.obstacles.end(),
+                  [](const WorldObstacle& o) { return o.kind == ObstacleKind::kSphere; });
+  if (!spheres || part.obstacles.size() != c.obstacles.size()) {
+    char note[64];
+    std::snprintf(note, sizeof note, "min rho    %.2f mm", 1e3 * c.min_rho);
+    panel->notes.push_back(note);
+    return;
+  }
+  KinematicsWorkspace kin;
+  UpdateKinematics(robot, c.q, &kin);
+  double clearance = RunMetrics::kNotMeasured;
+  for (const Obstacle& ob : c.obstacles) {
+    clearance = std::min(clearance, BodyObstacleDistance(robot, kin, ob).surface);
+  }
+  panel->min_clearance_m = clearance;
+}
+
 int ReplayFrames(const ReplayOptions& opt, const Recording& rec,
                  const std::vector<Scenario>& scenarios) {
   ScreenshotOptions so;
@@ -229,9 +256,10 @@ int ReplayFrames(const ReplayOptions& opt, const Recording& rec,
     MetricsPanelData panel;
     panel.title = "Tendril replay";
     panel.scenario = sc->name;
-    panel.planner = PlannerMethodName(in.params.method);
+    panel.planner = PlannerLabel(in.params);
     panel.time_s = c.time;
     panel.tip_error_m = (c.tip - c.target).norm();
+    RecordedStrainAndClearance(sc->robot, c, *sc, &panel);
     panel.has_slice = scene.slice.visible;
     panel.slice_min = scene.slice.value_min;
     panel.slice_max = scene.slice.value_max;

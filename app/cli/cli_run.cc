@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -19,6 +20,7 @@
 #include "app/plant/plant_session.h"
 #include "core/base/config_error.h"
 #include "core/estimate/observer_estimator.h"
+#include "core/loop/reach_verdict.h"
 #include "core/loop/simulation.h"
 #include "core/record/recording.h"
 
@@ -424,6 +426,12 @@ int RunScenario(const RunOptions& opt) {
   };
   WriteRunSummary(std::cout, sim, &extras);
   if (outcome.exit_code != kExitOk) std::cerr << "tendril run: " << outcome.reason << "\n";
+  const ReachVerdict verdict = JudgeReach(sim);
+  if (verdict.judged && !verdict.reached) {
+    std::fprintf(stderr,
+                 "tendril run: warning: target not reached (%.1f mm off, tolerance %.1f mm): %s\n",
+                 1e3 * verdict.error, 1e3 * verdict.tolerance, verdict.reason);
+  }
   return outcome.exit_code;
 }
 

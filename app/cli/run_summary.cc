@@ -1,6 +1,7 @@
 #include "app/cli/run_summary.h"
 
 #include "core/base/json_writer.h"
+#include "core/loop/reach_verdict.h"
 
 namespace tendril::app {
 namespace {
@@ -34,14 +35,19 @@ void WriteRunSummary(std::ostream& os, const Simulation& sim, const RunSummaryEx
   w.Field("robot", sim.robot().name);
   w.Field("cycles", m.cycles);
   w.Field("duration_s", sim.time());
-  const bool any_obstacle = sim.world().num_obstacles() > 0;
+  // null where nothing was measured: no obstacle, or only empty point sets.
   w.Key("min_clearance_m");
-  any_obstacle ? w.Value(m.min_clearance) : w.Null();
+  m.HasClearance() ? w.Value(m.min_clearance) : w.Null();
   w.Key("min_backbone_distance_m");
-  any_obstacle ? w.Value(m.min_backbone_distance) : w.Null();
+  m.HasClearance() ? w.Value(m.min_backbone_distance) : w.Null();
   w.Field("collisions", m.collisions);
   w.Field("collision_time_s", m.collision_cycles * sim.scenario().sim.dt);
   w.Field("final_tip_error_m", m.final_tip_error);
+  const ReachVerdict verdict = JudgeReach(sim);
+  w.Key("target_reached");
+  verdict.judged ? w.Value(verdict.reached) : w.Null();
+  w.Field("reach_tolerance_m", verdict.tolerance);
+  if (verdict.judged && !verdict.reached) w.Field("miss_reason", verdict.reason);
   w.Field("max_tip_error_m", m.max_tip_error);
   w.Field("max_tendon_strain", m.max_strain);
   w.Field("limit_violations", m.limit_violations);

@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <cstring>
 
+#include "core/loop/run_metrics.h"
+
 namespace tendril::app {
 
 void TimePlots::Add(std::vector<Series>* set, size_t i, const std::string& label, float v) {
@@ -100,10 +102,12 @@ double FrameStats::Percentile(double p) const {
 MetricsPanelData KeyMetricsOf(const Snapshot& s) {
   MetricsPanelData d;
   d.scenario = s.scenario ? s.scenario->name : "";
-  d.planner = PlannerMethodName(s.params.method);
+  d.planner = PlannerLabel(s.params);
   d.time_s = s.time_s;
   d.tip_error_m = s.tip_error;
-  if (!s.obstacles.empty()) d.min_clearance_m = s.min_clearance;
+  d.has_obstacles = !s.obstacles.empty();
+  if (s.min_clearance < RunMetrics::kNotMeasured) d.min_clearance_m = s.min_clearance;
+  if (!s.tendon_strain.empty()) d.max_tendon_strain = 0;
   for (double e : s.tendon_strain) d.max_tendon_strain = std::max(d.max_tendon_strain, std::abs(e));
   d.collisions = static_cast<int>(s.collisions);
   if (s.holding) d.notes.push_back("HOLD");
@@ -133,9 +137,23 @@ void DrawMetricsWindow(const Snapshot& s, const FrameStats& frames, const TimePl
               t.realtime ? "SCHED_FIFO" : "normal prio", frames.last_ms(), frames.Percentile(0.99));
   ImGui::Separator();
   DrawKeyMetrics(KeyMetricsOf(s));
-  ImGui::Text("run: min clearance %.2f mm  max strain %.3f  limit cycles %lld",
-              s.run_min_clearance < 1e8 ? s.run_min_clearance * 1e3 : NAN, s.max_strain,
-              s.limit_violations);
+  // The run summary's target_reached and miss reason (docs/CONVENTIONS.md, Command line).
+  if (!s.reach.judged) {
+    ImGui::TextUnformatted("target moving");
+  } else if (s.reach.reached) {
+    ImGui::TextColored(ImVec4(0.4f, 0.9f, 0.4f, 1), "target reached (within %.1f mm)",
+                       1e3 * s.reach.tolerance);
+  } else {
+    ImGui::TextColored(ImVec4(1, 0.7f, 0.3f, 1), "target not reached, %.1f mm off",
+                       1e3 * s.reach.error);
+    ImGui::TextWrapped("likely %s", s.reach.reason);
+  }
+  char run_clearance[32] = "n/a";
+  if (s.run_min_clearance < RunMetrics::kNotMeasured) {
+    std::snprintf(run_clearance, sizeof run_clearance, "%.2f mm", 1e3 * s.run_min_clearance);
+  }
+  ImGui::Text("run: min clearance %s  max strain %.3f  limit cycles %lld", run_clearance,
+              s.max_strain, s.limit_violations);
   ImGui::Text("w(x) %.3f   repulsions %d", s.w, s.active_repulsions);
   // What the planner plans on (README.md, "Homing and the backbone observer").
   const SnapshotEstimate& e = s.estimate;

@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "core/planner/param_table.h"
+#include "core/planner/planner_presets.h"
 
 namespace tendril::app {
 namespace {
@@ -304,6 +305,13 @@ void GuiPanels::DrawPlanner(const Snapshot& s, PanelActions* out) {
   ImGui::Text("slowdown x%.2f   local minimum: %s%s   events %lld", s.slowdown_scale,
               s.local_minimum ? "YES" : "no", s.escaping ? " (escaping)" : "",
               s.local_minimum_events);
+  if (changed && p.guide == GuideMode::kGlobal && params_.guide != GuideMode::kGlobal) {
+    // Switching the guide on brings its companions, as `guide: global` in a file does; a
+    // limit field already in the null space keeps its fraction.
+    GuideCompanions kept;
+    kept.limit_nullspace_below_set = p.limit_nullspace_below > 0;
+    ApplyGuideCompanions(kept, &p);
+  }
   if (changed) {
     params_ = p;
     params_idle_frames_ = 0;

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/base/json_writer.h"
+#include "core/loop/run_metrics.h"
 
 namespace tendril::app {
 namespace {
@@ -88,8 +89,12 @@ void WriteWorldAndArm(JsonWriter& w, const SessionRecord& rec) {
   w.EndObject();
   w.Key("tip").Vector(s.tip, 3);
   w.Key("q").Vector(s.q, static_cast<int>(s.q.size()));
-  w.Field("tip_error_m", s.tip_error).Field("min_clearance_m", s.min_clearance);
-  w.Field("run_min_clearance_m", s.run_min_clearance).Field("collisions", s.collisions);
+  // null, not the "none yet" value, where no clearance was measured.
+  w.Field("tip_error_m", s.tip_error).Key("min_clearance_m");
+  s.min_clearance < RunMetrics::kNotMeasured ? w.Value(s.min_clearance) : w.Null();
+  w.Key("run_min_clearance_m");
+  s.run_min_clearance < RunMetrics::kNotMeasured ? w.Value(s.run_min_clearance) : w.Null();
+  w.Field("collisions", s.collisions);
   w.Field("active_repulsions", s.active_repulsions).Field("w", s.w);
   w.Key("estimate").BeginObject();
   w.Field("mode", s.estimate.mode);

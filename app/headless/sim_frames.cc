@@ -13,12 +13,11 @@ constexpr size_t kMaxTrailPoints = 4000;
 MetricsPanelData PanelFromSimulation(const Simulation& sim) {
   MetricsPanelData d;
   d.scenario = sim.scenario().name;
-  d.planner = PlannerMethodName(sim.params().method);
+  d.planner = PlannerLabel(sim.params());
   d.time_s = sim.time();
   d.tip_error_m = (sim.reading().tip - sim.target()).norm();
-  if (sim.world().num_obstacles() > 0 && sim.metrics().cycles > 0) {
-    d.min_clearance_m = sim.metrics().min_clearance;
-  }
+  d.has_obstacles = sim.world().num_obstacles() > 0;
+  if (sim.metrics().HasClearance()) d.min_clearance_m = sim.metrics().min_clearance;
   d.max_tendon_strain = MaxTendonStrain(sim.robot(), sim.reading().q);
   d.collisions = static_cast<int>(sim.metrics().collisions);
   if (sim.holding()) d.notes.push_back("HOLD");

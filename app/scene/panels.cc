@@ -2,11 +2,18 @@
 
 #include <imgui.h>
 
+#include <cmath>
 #include <cstdio>
 
 #include "render/renderer.h"
 
 namespace tendril::app {
+
+std::string PlannerLabel(const PlannerParams& p) {
+  std::string label = PlannerMethodName(p.method);
+  if (p.guide == GuideMode::kGlobal) label += ", guided (global path)";
+  return label;
+}
 
 void DrawMetricsPanel(const MetricsPanelData& d) {
   ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_Always);
@@ -25,8 +32,17 @@ void DrawKeyMetrics(const MetricsPanelData& d) {
   if (!d.planner.empty()) ImGui::Text("planner    %s", d.planner.c_str());
   ImGui::Text("time       %.3f s", d.time_s);
   if (d.tip_error_m >= 0) ImGui::Text("tip error  %.2f mm", 1e3 * d.tip_error_m);
-  if (d.min_clearance_m >= 0) ImGui::Text("clearance  %.2f mm", 1e3 * d.min_clearance_m);
-  ImGui::Text("strain     %.2f", d.max_tendon_strain);
+  // A quantity that does not exist reads n/a, never a number (docs/CONVENTIONS.md, Command line).
+  if (d.has_obstacles && std::isfinite(d.min_clearance_m)) {
+    ImGui::Text("clearance  %.2f mm", 1e3 * d.min_clearance_m);
+  } else if (d.has_obstacles) {
+    ImGui::TextUnformatted("clearance  n/a");
+  }
+  if (std::isfinite(d.max_tendon_strain)) {
+    ImGui::Text("strain     %.2f", d.max_tendon_strain);
+  } else {
+    ImGui::TextUnformatted("strain     n/a");
+  }
   if (d.collisions > 0) {
     ImGui::TextColored(ImVec4(1, 0.3f, 0.3f, 1), "collisions %d", d.collisions);
   }

@@ -89,7 +89,7 @@ void PlannerWorker::FillWorld(Snapshot* s) {
   const World& world = sim.world();
   const int n = world.num_obstacles();
   const int tracked = sim.reading().num_tracked_obstacles;
-  s->min_clearance = 1e9;
+  s->min_clearance = RunMetrics::kNotMeasured;
   s->obstacles.resize(n);
   s->obstacle_clearance.resize(n);
   // The planner's spheres are the sphere-kind obstacles in order (World::spheres): obstacle b
@@ -171,6 +171,7 @@ void PlannerWorker::FillDiagnostics(Snapshot* s) const {
   s->w = out.w;
   s->v_att = out.v_att;
   s->tip_error = (s->tip - s->target).norm();
+  s->reach = JudgeReach(sim);
   s->tip_condition = out.tip_condition;
   s->tip_damping = out.tip_damping;
   s->active_repulsions = out.active_repulsions;

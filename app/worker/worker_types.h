@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "core/loop/reach_verdict.h"
 #include "core/loop/simulation.h"
 #include "core/planner/planner.h"
 #include "core/planner/planner_params.h"
@@ -153,6 +154,7 @@ struct Snapshot {
   double w = 0;               // w(x) (eq. 13)
   Vec3 v_att = Vec3::Zero();  // attractive tip velocity [m/s]
   double tip_error = 0;       // |x_e - x_d| [m]
+  ReachVerdict reach;         // whether the target is reached, and if not the likely reason
   double min_clearance = 0;   // over obstacle_clearance [m] (large when there are none)
   double tip_condition = 0;   // condition number of J_e J_e^T
   double tip_damping = 0;

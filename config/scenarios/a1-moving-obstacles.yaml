@@ -3,7 +3,7 @@
 name: a1-moving-obstacles
 description: Two obstacles cross near the tip of the three-segment arm; the target is static.
 robot: paper-sim
-planner: {method: pf, k: 5.0, eta: 3.0e-7, rho0: 0.025, sigma: 0.04167, mu: 2.5, psp_per_segment: 3,
+planner: {preset: paper, method: pf, k: 5.0, eta: 3.0e-7, rho0: 0.025, sigma: 0.04167, mu: 2.5, psp_per_segment: 3,
           distance_from: backbone, psp_mode: fixed, escape: none}
 sim: {dt: 0.001, duration: 20.0, seed: 1}
 initial:

@@ -3,7 +3,7 @@
 name: a2-base-obstacle
 description: An obstacle sweeps past the bottom segment; the base moves, the tip holds.
 robot: paper-sim
-planner: {method: pf, k: 5.0, eta: 3.0e-7, rho0: 0.025, sigma: 0.04167, mu: 2.5, psp_per_segment: 3,
+planner: {preset: paper, method: pf, k: 5.0, eta: 3.0e-7, rho0: 0.025, sigma: 0.04167, mu: 2.5, psp_per_segment: 3,
           distance_from: backbone, psp_mode: fixed, escape: none}
 sim: {dt: 0.001, duration: 20.0, seed: 1}
 initial:

@@ -6,7 +6,7 @@
 name: b-moving-target
 description: The target moves 0.2 m along +x past two static obstacles.
 robot: paper-sim
-planner: {method: pf, k: 5.0, eta: 3.0e-7, rho0: 0.025, sigma: 0.04167, mu: 0.25, psp_per_segment: 3,
+planner: {preset: paper, method: pf, k: 5.0, eta: 3.0e-7, rho0: 0.025, sigma: 0.04167, mu: 0.25, psp_per_segment: 3,
           distance_from: backbone, psp_mode: fixed, escape: none}
 sim: {dt: 0.001, duration: 200.0, seed: 1}
 initial:

@@ -6,7 +6,7 @@
 name: e-prototype-line
 description: The prototype's tip follows a straight line past an obstacle marked by a coil.
 robot: prototype
-planner: {method: pf, k: 0.1, eta: 2.0e-9, rho0: 0.025, sigma: 0.0004, mu: 2.5, psp_per_segment: 1,
+planner: {preset: paper, method: pf, k: 0.1, eta: 2.0e-9, rho0: 0.025, sigma: 0.0004, mu: 2.5, psp_per_segment: 1,
           distance_from: backbone, psp_mode: fixed, escape: none}
 sim: {dt: 0.001, duration: 90.0, seed: 1}
 initial:

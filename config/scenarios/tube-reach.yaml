@@ -4,7 +4,7 @@
 name: tube-reach
 description: Whole-body - the tip reaches 6 cm into a tube mesh without touching its wall.
 robot: paper-sim
-planner: {method: pf, k: 5.0, eta: 3.0e-7, rho0: 0.025, sigma: 0.04167, mu: 0.25, psp_per_segment: 3,
+planner: {preset: paper, method: pf, k: 5.0, eta: 3.0e-7, rho0: 0.025, sigma: 0.04167, mu: 0.25, psp_per_segment: 3,
           distance_from: surface, psp_mode: closest, slowdown: {clearance: 0.02, min_scale: 0.1},
           escape: circulate, escape_speed: 0.01}
 sim: {dt: 0.001, duration: 12.0, seed: 1}

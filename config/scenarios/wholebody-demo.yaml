@@ -10,7 +10,7 @@
 name: wholebody-demo
 description: Whole-body safety - an obstacle between PSPs, then a target behind an obstacle.
 robot: paper-sim
-planner: {method: pf, k: 5.0, eta: 3.0e-7, rho0: 0.025, sigma: 0.04167, mu: 0.25, psp_per_segment: 3,
+planner: {preset: paper, method: pf, k: 5.0, eta: 3.0e-7, rho0: 0.025, sigma: 0.04167, mu: 0.25, psp_per_segment: 3,
           distance_from: surface, psp_mode: closest, slowdown: {clearance: 0.02, min_scale: 0.1},
           escape: none, escape_speed: 0.01, limit_nullspace_below: 0.8, guide: global}
 sim: {dt: 0.001, duration: 40.0, seed: 1}

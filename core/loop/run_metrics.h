@@ -49,8 +49,12 @@ class RunMetrics {
            SceneQueryScratch* scratch = nullptr);
 
   long long cycles = 0;
-  double min_clearance = 1e9;
-  double min_backbone_distance = 1e9;
+  // Until a distance was measured (no obstacle, or only empty point sets), both are
+  // kNotMeasured and HasClearance() is false: report "n/a" or null, never the number.
+  static constexpr double kNotMeasured = 1e9;
+  double min_clearance = kNotMeasured;
+  double min_backbone_distance = kNotMeasured;
+  bool HasClearance() const { return min_clearance < kNotMeasured; }
   long long collisions = 0;        // contact events (entering contact)
   long long collision_cycles = 0;  // cycles in contact
   double final_tip_error = 0;

@@ -143,8 +143,13 @@ void Simulation::PlanGuide(GuideReplanReason reason) {
     return;
   }
   g.last_message.clear();
+  // "path found: 42 waypoints" for the first path (or the first after none was found), which
+  // the reason's name "no-path" would make read like a failure; a replan names its reason.
+  const std::string why = reason == GuideReplanReason::kNoPath
+                              ? std::string("path found")
+                              : std::string(GuideReplanReasonName(reason)) + ", new path";
   g.events.push_back({time_, "plan",
-                      std::string(GuideReplanReasonName(reason)) + ": " +
+                      why + ": " +
                           Format("%.0f waypoints, %.1f ms",
                                  static_cast<double>(path->waypoints.size()), path->plan_ms)});
   g.pending = std::move(path);

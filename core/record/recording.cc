@@ -72,7 +72,7 @@ std::string ScenarioDescription(const Scenario& sc) {
   h << "robot: " << sc.robot.name << "\nscenario: " << sc.name
     << "\nplanner: " << PlannerMethodName(sc.planner.method) << "\ndof: " << sc.robot.dof()
     << "\ndt: " << sc.sim.dt << "\nscenario_yaml: |\n";
-  std::istringstream yaml(ScenarioToYaml(sc));
+  std::istringstream yaml(ScenarioToYaml(sc, ScenarioText::kRecorded));
   for (std::string line; std::getline(yaml, line);) h << "  " << line << "\n";
   return h.str();
 }
@@ -136,7 +136,8 @@ const PlannerParams& Recording::ParamsAt(size_t cycle, const PlannerParams& part
 }
 
 Scenario LoadRecordedScenario(const RecordedScenario& s) {
-  Scenario sc = LoadScenarioFromYaml(s.yaml, "recorded scenario '" + s.name + "'");
+  Scenario sc =
+      LoadScenarioFromYaml(s.yaml, "recorded scenario '" + s.name + "'", ScenarioText::kRecorded);
   if (sc.robot.dof() != s.dof) {
     throw ConfigError("recorded scenario '" + s.name + "': robot '" + sc.robot.name + "' has " +
                       std::to_string(sc.robot.dof()) + " actuators here, the recording " +

@@ -13,6 +13,7 @@
 #include "core/base/yaml_reader.h"
 #include "core/model/kinematics.h"
 #include "core/planner/param_table.h"
+#include "core/planner/planner_presets.h"
 #include "core/world/scenario_obstacles.h"
 
 namespace tendril {
@@ -60,9 +61,11 @@ void ParsePlannerRow(const YamlReader& r, const YAML::Node& m, const ParamRow& r
 }
 
 // The planner section (docs/CONVENTIONS.md, Scenario and robot files): every row of the
-// planner table, validated against its range.
-void ParsePlanner(const YamlReader& r, const YAML::Node& n, PlannerParams* p) {
-  r.CheckKeys(n, "planner", PlannerKeys(nullptr));
+// planner table, validated against its range, over *p as it is.
+void ParsePlannerRows(const YamlReader& r, const YAML::Node& n, PlannerParams* p) {
+  std::vector<std::string> keys = PlannerKeys(nullptr);
+  keys.push_back("preset");
+  r.CheckKeys(n, "planner", keys);
   for (const std::string& group : PlannerKeys(nullptr)) {
     const std::vector<std::string> members = PlannerKeys(group.c_str());
     if (!members.empty() && n[group]) r.CheckKeys(n[group], group, members);
@@ -73,6 +76,36 @@ void ParsePlanner(const YamlReader& r, const YAML::Node& n, PlannerParams* p) {
     else if (const YAML::Node g = n[row.group])
       ParsePlannerRow(r, g, row, p);
   }
+}
+
+// The `preset` key of the planner section `n` (may be null), or `fallback`.
+PlannerPreset ParsePreset(const YamlReader& r, const YAML::Node& n, PlannerPreset fallback) {
+  if (!n || !n.IsMap() || !n["preset"]) return fallback;
+  const std::string name = r.String(n, "preset");
+  PlannerPreset preset;
+  if (!ParsePlannerPreset(name, &preset)) {
+    r.Fail(n["preset"], "'preset' must be arm or paper, got '" + name + "'");
+  }
+  return preset;
+}
+
+// The planner section of a scenario for `robot`: the preset's parameters (the arm preset when
+// the file names none; docs/CONVENTIONS.md, Scenario and robot files), the file's rows over
+// them, then the global guide's companion settings the file left unset.
+PlannerParams ParsePlanner(const YamlReader& r, const YAML::Node& n, const RobotModel& robot,
+                           ScenarioText text) {
+  const PlannerPreset fallback =
+      text == ScenarioText::kRecorded ? PlannerPreset::kPaper : PlannerPreset::kArm;
+  PlannerParams p = PresetParams(ParsePreset(r, n, fallback), robot);
+  if (n) ParsePlannerRows(r, n, &p);
+  if (text == ScenarioText::kFile) {
+    GuideCompanions set;
+    set.limit_nullspace_below_set = n && n["limit_nullspace_below"];
+    set.escape_set = n && n["escape"];
+    const std::string conflict = ApplyGuideCompanions(set, &p);
+    if (!conflict.empty()) r.Fail(n["guide"], conflict);
+  }
+  return p;
 }
 
 std::string ResolveRobot(const std::string& scenario_file, const std::string& robot) {
@@ -149,7 +182,7 @@ void ParseRobot(const YamlReader& r, const YAML::Node& root, const std::string& 
 }
 
 void ParseSim(const YamlReader& r, const YAML::Node& s, SimSettings* sim) {
-  r.CheckKeys(s, "sim", {"dt", "duration", "seed", "tracker_noise", "estimate"});
+  r.CheckKeys(s, "sim", {"dt", "duration", "seed", "tracker_noise", "estimate", "reach_tolerance"});
   sim->dt = r.Number(s, "dt", sim->dt);
   if (!(sim->dt > 0) || sim->dt > 0.1) r.Fail(s["dt"], "'dt' must be in (0, 0.1] s");
   sim->duration = r.Number(s, "duration", sim->duration);
@@ -159,6 +192,10 @@ void ParseSim(const YamlReader& r, const YAML::Node& s, SimSettings* sim) {
   sim->seed = static_cast<unsigned long long>(seed);
   sim->tracker_noise = r.Number(s, "tracker_noise", 0.0);
   if (sim->tracker_noise < 0) r.Fail(s["tracker_noise"], "'tracker_noise' must be >= 0");
+  sim->reach_tolerance = r.Number(s, "reach_tolerance", sim->reach_tolerance);
+  if (!(sim->reach_tolerance > 0)) {
+    r.Fail(s["reach_tolerance"], "'reach_tolerance' must be > 0 m");
+  }
   const std::string estimate = r.String(s, "estimate", "model");
   if (!ParseEstimateMode(estimate, &sim->estimate)) {
     r.Fail(s["estimate"], "'estimate' must be model or observer, not '" + estimate + "'");
@@ -225,13 +262,13 @@ TargetSpec ParseTarget(const YamlReader& r, const YAML::Node& root, const RobotM
 }
 
 // The scenario in `root`, parsed from the file (or text) `path`.
-Scenario ParseScenario(const YAML::Node& root, const std::string& path) {
+Scenario ParseScenario(const YAML::Node& root, const std::string& path, ScenarioText text) {
   const YamlReader r(path);
   r.CheckKeys(root, "scenario",
               {"name", "description", "robot", "planner", "sim", "initial", "target", "obstacles"});
   Scenario sc;
   ParseRobot(r, root, path, &sc);
-  if (const YAML::Node p = root["planner"]) ParsePlanner(r, p, &sc.planner);
+  sc.planner = ParsePlanner(r, root["planner"], sc.robot, text);
   if (const YAML::Node s = root["sim"]) ParseSim(r, s, &sc.sim);
   sc.initial_q = ParseInitialState(r, root, sc.robot);
   sc.target = ParseTarget(r, root, sc.robot, sc.initial_q);
@@ -262,29 +299,35 @@ Scenario LoadScenario(const std::string& name_or_path) {
     for (const auto& n : ListScenarios()) known += (known.empty() ? "" : ", ") + n;
     throw ConfigError(path + ": no such scenario file (shipped scenarios: " + known + ")");
   }
-  Scenario sc = ParseScenario(YamlReader::LoadFile(path), path);
+  Scenario sc = ParseScenario(YamlReader::LoadFile(path), path, ScenarioText::kFile);
   sc.file = path;
   return sc;
 }
 
-Scenario LoadScenarioFromYaml(const std::string& text, const std::string& origin) {
-  return ParseScenario(YamlReader::LoadString(text, origin), origin);
+Scenario LoadScenarioFromYaml(const std::string& text, const std::string& origin,
+                              ScenarioText reading) {
+  return ParseScenario(YamlReader::LoadString(text, origin), origin, reading);
 }
 
-std::string PlannerParamsToYaml(const PlannerParams& p) {
+std::string PlannerParamsToYaml(const PlannerParams& p, ScenarioText text) {
   // Exact: a recording's parameters are the ones the planner ran with, to the last bit. Rows
   // written "unless default" keep the recordings of the paper's scenarios as they were; a map
-  // (slowdown) is written whole when any of its rows is.
+  // (slowdown) is written whole when any of its rows is. A file's map starts from the paper
+  // preset and names the guide's companion limit_nullspace_below, so that reading it as a file
+  // gives the same parameters.
   const std::vector<ParamRow>& table = PlannerParamTable();
-  auto written = [&p](const ParamRow& row) {
-    return row.write == ParamWrite::kAlways || !row.IsDefault(p);
+  const bool file = text == ScenarioText::kFile;
+  auto written = [&p, file](const ParamRow& row) {
+    const bool companion =
+        file && p.guide == GuideMode::kGlobal && row.real == &PlannerParams::limit_nullspace_below;
+    return row.write == ParamWrite::kAlways || !row.IsDefault(p) || companion;
   };
   auto same_group = [&table](size_t i, size_t j) {
     return table[i].group && table[j].group && !std::strcmp(table[i].group, table[j].group);
   };
   std::ostringstream os;
-  const char* sep = "";
-  os << "{";
+  const char* sep = file ? ", " : "";
+  os << (file ? "{preset: paper" : "{");
   for (size_t i = 0; i < table.size(); ++i) {
     const ParamRow& row = table[i];
     if (!row.group) {
@@ -311,24 +354,31 @@ std::string PlannerParamsToYaml(const PlannerParams& p) {
 
 PlannerParams PlannerParamsFromYaml(const std::string& text, const std::string& origin) {
   const YAML::Node n = YamlReader::LoadString(text, origin);
+  const YamlReader r(origin);
+  if (ParsePreset(r, n, PlannerPreset::kPaper) != PlannerPreset::kPaper) {
+    r.Fail(n["preset"], "'preset: arm' needs the scenario's robot; give the parameters");
+  }
   PlannerParams p;
-  ParsePlanner(YamlReader(origin), n, &p);
+  ParsePlannerRows(r, n, &p);
   return p;
 }
 
-std::string ScenarioToYaml(const Scenario& sc) {
+std::string ScenarioToYaml(const Scenario& sc, ScenarioText text) {
   std::ostringstream os;
   os.precision(10);
   auto vec = [&os](const Vec3& v) { os << "[" << v.x() << ", " << v.y() << ", " << v.z() << "]"; };
   const PlannerParams& p = sc.planner;
   os << "name: " << sc.name << "\n";
   os << "robot: " << (sc.robot_name.empty() ? sc.robot.name : sc.robot_name) << "\n";
-  os << "planner: " << PlannerParamsToYaml(p) << "\n";
+  os << "planner: " << PlannerParamsToYaml(p, text) << "\n";
   os << "sim: {dt: " << sc.sim.dt << ", duration: " << sc.sim.duration << ", seed: " << sc.sim.seed
      << ", tracker_noise: " << sc.sim.tracker_noise;
   // Written only when not the default: the paper's scenarios' recordings stay as they were.
   if (sc.sim.estimate != EstimateMode::kModel) {
     os << ", estimate: " << EstimateModeName(sc.sim.estimate);
+  }
+  if (sc.sim.reach_tolerance != SimSettings{}.reach_tolerance) {
+    os << ", reach_tolerance: " << sc.sim.reach_tolerance;
   }
   os << "}\n";
   os << "initial:\n  base: [";

@@ -39,6 +39,7 @@ struct SimSettings {
   unsigned long long seed = 1;  // noise seed
   double tracker_noise = 0;     // standard deviation of the measured tip per axis [m]
   EstimateMode estimate = EstimateMode::kModel;
+  double reach_tolerance = 0.005;  // a static target is reached within this final tip error [m]
 };
 
 struct Scenario {
@@ -53,6 +54,12 @@ struct Scenario {
   std::vector<WorldObstacle> obstacles;  // as of t = 0 (`time` 0), as the file says
 };
 
+// How a scenario's text is read and written (docs/CONVENTIONS.md, Scenario and robot files): a
+// file's planner map starts from its `preset` (arm when none is named) and gets the global
+// guide's companion settings; a recording's (its header, scenario and parameter records) is
+// exact over Table I (the paper preset), as the paper's recordings always held it.
+enum class ScenarioText { kFile, kRecorded };
+
 // name: config/scenarios/<name>.yaml; anything with '/' or ending in .yaml is a path.
 std::string ScenarioPath(const std::string& name_or_path);
 // Throws ConfigError "file:line: what is wrong".
@@ -60,14 +67,18 @@ Scenario LoadScenario(const std::string& name_or_path);
 // The same from the text of a scenario file (e.g. one carried by a recording). `origin` names
 // the text in errors ("origin:line: what is wrong"); a relative robot path is looked up as for
 // a file at `origin`, then as given. The result's `file` is "".
-Scenario LoadScenarioFromYaml(const std::string& text, const std::string& origin);
-// The planner parameters as a YAML flow map (a scenario's `planner:` value), and back; the
-// reader throws ConfigError "origin:line: ..." like LoadScenario.
-std::string PlannerParamsToYaml(const PlannerParams& params);
+Scenario LoadScenarioFromYaml(const std::string& text, const std::string& origin,
+                              ScenarioText reading = ScenarioText::kFile);
+// The planner parameters as a YAML flow map (a scenario's `planner:` value), and back (read as
+// a recording's, over Table I); the reader throws ConfigError "origin:line: ..." like
+// LoadScenario.
+std::string PlannerParamsToYaml(const PlannerParams& params,
+                                ScenarioText text = ScenarioText::kRecorded);
 PlannerParams PlannerParamsFromYaml(const std::string& text, const std::string& origin);
 
-// Writes a scenario file that LoadScenario reads back to the same scenario.
-std::string ScenarioToYaml(const Scenario& scenario);
+// Writes a scenario file that LoadScenario reads back to the same scenario (kFile), or the text
+// a recording carries, read back with ScenarioText::kRecorded (kRecorded).
+std::string ScenarioToYaml(const Scenario& scenario, ScenarioText text = ScenarioText::kFile);
 // Names of the scenarios shipped in config/scenarios.
 std::vector<std::string> ListScenarios();
 
