@@ -4,6 +4,7 @@ file(GLOB TENDRIL_CORE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR
 add_executable(tendril_core_tests ${TENDRIL_CORE_TEST_SOURCES})
 target_link_libraries(tendril_core_tests PRIVATE tendril_record tendril_geometry tendril_guide
                       tendril_estimate tendril_alloc_counter GTest::gtest_main)
+tendril_source_dir(core/keys_doc_test.cc)  # reads docs/KEYS.md
 gtest_discover_tests(tendril_core_tests PROPERTIES "LABELS;unit;LABELS;core" DISCOVERY_TIMEOUT 60)
 
 # Devices: protocol bytes, and (suites named *Threaded*) the clients against the emulators on
@@ -24,6 +25,10 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME tendril_structure COMMAND ${Python3_EXECUTABLE}
   ${CMAKE_CURRENT_SOURCE_DIR}/structure_test.py ${PROJECT_SOURCE_DIR} ${TENDRIL_LAYERS_FILE})
 set_tests_properties(tendril_structure PROPERTIES LABELS "unit;structure")
+# Every relative link and anchor of README.md and docs/*.md resolves.
+add_test(NAME tendril_docs_links COMMAND ${Python3_EXECUTABLE}
+  ${CMAKE_CURRENT_SOURCE_DIR}/docs_links_test.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(tendril_docs_links PROPERTIES LABELS "unit;structure")
 
 if(NOT TENDRIL_CORE_ONLY)
   file(GLOB TENDRIL_RENDER_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/render/*.cc)

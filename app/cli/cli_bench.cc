@@ -21,12 +21,14 @@
 #include "core/base/json_writer.h"
 #include "core/loop/run_metrics.h"
 #include "core/loop/simulation.h"
+#include "core/world/scenario_overrides.h"
 
 namespace tendril::app {
 namespace {
 
 struct BenchOptions {
   std::string scenario = "a1-moving-obstacles";
+  std::vector<std::string> sets;  // --set KEY=VALUE
   bool json = false;
   ReachBenchOptions reach;  // --reach, --seed, --shard, --json FILE, --reach-merge
   long long cycles = 20000;
@@ -216,7 +218,7 @@ void PrintJson(const Recording& rec, const std::vector<PlannerTiming>& ts, long 
 int Bench(const BenchOptions& opt) {
   Scenario sc;
   try {
-    sc = LoadScenario(opt.scenario);
+    sc = LoadScenario(opt.scenario, opt.sets);
   } catch (const ConfigError& e) {
     std::cerr << "tendril bench: " << e.what() << "\n";
     return kExitUsage;
@@ -284,6 +286,7 @@ void AddBenchCommand(CLI::App& app, int* exit_code) {
       "bench", "Planner cycle timings over a recorded run, side by side with the paper's Table II");
   cmd->add_option("--scenario", opt->scenario, "Scenario name in config/scenarios, or a file")
       ->capture_default_str();
+  AddSetOption(cmd, &opt->sets);
   cmd->add_option("--json", opt->reach.json_file,
                   "Print JSON instead of the table; with --reach: write the per-task JSON lines "
                   "to FILE ('-': to stdout instead of the table)")

@@ -19,6 +19,7 @@ void AddGuiCommand(CLI::App& app, int* exit_code) {
   CLI::App* cmd = app.add_subcommand("gui", "Open the interactive window (needs a display)");
   cmd->add_option("--scenario", opt->scenario, "Scenario name in config/scenarios, or a file")
       ->capture_default_str();
+  AddSetOption(cmd, &opt->sets);
   cmd->add_flag("--paused", opt->paused, "Start with the simulation paused");
   cmd->add_option("--rate", opt->rate_hz, "Planner rate [Hz]")
       ->check(CLI::Range(10.0, 20000.0))

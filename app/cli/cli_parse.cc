@@ -4,7 +4,18 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "app/cli/commands.h"
+
 namespace tendril::app {
+
+void AddSetOption(CLI::App* cmd, std::vector<std::string>* sets) {
+  cmd->add_option("--set", *sets,
+                  "KEY=VALUE: a scenario key over the file's, e.g. --set planner.sigma=0.004 "
+                  "--set sim.duration=5 (repeatable; validated as in the file)")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+      ->type_name("KEY=VALUE");
+}
 
 bool ParseDoubles(const std::string& what, const std::string& text, std::vector<double>* values,
                   std::string* error) {

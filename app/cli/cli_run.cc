@@ -21,12 +21,14 @@
 #include "core/estimate/observer_estimator.h"
 #include "core/loop/simulation.h"
 #include "core/record/recording.h"
+#include "core/world/scenario_overrides.h"
 
 namespace tendril::app {
 namespace {
 
 struct RunOptions {
   std::string scenario;
+  std::vector<std::string> sets;  // --set KEY=VALUE
   std::string planner;
   double duration = 0;
   std::string csv;
@@ -194,7 +196,7 @@ bool ApplyRobotOverrides(const RunOptions& opt, Scenario* sc) {
 bool LoadRunScenario(const RunOptions& opt, Scenario* sc, int* rc) {
   *rc = kExitUsage;
   try {
-    *sc = LoadScenario(opt.scenario);
+    *sc = LoadScenario(opt.scenario, opt.sets);
   } catch (const ConfigError& e) {
     std::cerr << "tendril run: " << e.what() << "\n";
     return false;
@@ -434,6 +436,7 @@ void AddRunCommand(CLI::App& app, int* exit_code) {
   CLI::App* cmd = app.add_subcommand("run", "Run a scenario headless and print a JSON summary");
   cmd->add_option("--scenario", opt->scenario, "Scenario name in config/scenarios, or a file")
       ->required();
+  AddSetOption(cmd, &opt->sets);
   cmd->add_option("--planner", opt->planner, "pf | hardlimit | nullspace (default: the file's)");
   cmd->add_option("--duration", opt->duration, "Simulated duration [s] (default: the file's)");
   cmd->add_option("--csv", opt->csv, "Write the per-cycle series to this CSV file");

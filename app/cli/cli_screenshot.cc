@@ -14,6 +14,7 @@
 #include "core/base/json_writer.h"
 #include "core/loop/simulation.h"
 #include "core/world/scenario.h"
+#include "core/world/scenario_overrides.h"
 #include "platform/png_io.h"
 
 namespace tendril::app {
@@ -25,6 +26,7 @@ struct ScreenshotCli {
   double time = 0;
   std::string times;  // "t1,t2,...": a montage of frames, two per row (the paper's Figs. 3-5)
   std::string scenario;
+  std::vector<std::string> sets;  // --set KEY=VALUE, with --scenario
   std::string robot = "paper-sim";
   std::string q;
   std::vector<std::string> obstacles;  // "x,y,z,r" each
@@ -119,7 +121,7 @@ int RunScenarioScreenshot(const ScreenshotCli& cli, ScreenshotOptions options,
                           const SceneStyle& style, const ViewOverride& view) {
   Scenario sc;
   try {
-    sc = LoadScenario(cli.scenario);
+    sc = LoadScenario(cli.scenario, cli.sets);
   } catch (const ConfigError& e) {
     return Fail(e.what(), kExitUsage);
   }
@@ -175,6 +177,9 @@ int RunScreenshot(const ScreenshotCli& cli) {
   }
   ViewOverride view;
   if (!ParseView(cli.view, &view, &error)) return Fail(error, kExitUsage);
+  if (cli.scenario.empty() && !cli.sets.empty()) {
+    return Fail("--set sets scenario keys: it needs --scenario", kExitUsage);
+  }
   if (!cli.scenario.empty()) return RunScenarioScreenshot(cli, options, style, view);
   RobotModel model;
   try {
@@ -236,6 +241,7 @@ void AddScreenshotCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--times", cli->times,
                   "t1,t2,...: a montage of frames at these times, two per row [s]");
   cmd->add_option("--scenario", cli->scenario, "Scenario name in config/scenarios, or a file");
+  AddSetOption(cmd, &cli->sets);
   cmd->add_option("--robot", cli->robot, "Robot name in config/robots, or a YAML file")
       ->capture_default_str();
   cmd->add_option("--q", cli->q, "Actuator vector x,y,z,roll,pitch,yaw,l11,... [m, rad]");

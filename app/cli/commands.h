@@ -20,5 +20,7 @@ void AddReplayCommand(CLI::App& app, int* exit_code);
 void AddPlotCommand(CLI::App& app, int* exit_code);
 void AddBenchCommand(CLI::App& app, int* exit_code);
 void AddEmulateCommand(CLI::App& app, int* exit_code);
+// `--set KEY=VALUE`, repeatable: scenario keys over the file's (docs/USER_GUIDE.md, Quick sweeps).
+void AddSetOption(CLI::App* cmd, std::vector<std::string>* sets);
 
 }  // namespace tendril::app

@@ -18,6 +18,7 @@
 #include "app/worker/planner_worker.h"
 #include "core/base/config_error.h"
 #include "core/base/exit_codes.h"
+#include "core/world/scenario_overrides.h"
 #include "platform/glfw_window.h"
 #include "platform/imgui_layer.h"
 #include "platform/png_io.h"
@@ -38,7 +39,7 @@ class GuiApp {
   int Run();
 
  private:
-  bool Init();
+  bool Init();  // false with init_exit_ set
   void Frame();
   void SyncWorld(const Snapshot& s);
   void HandleMouse(const ViewProjection& vp);
@@ -79,14 +80,16 @@ class GuiApp {
   double last_frame_start_ = 0;
   double last_record_ = -1;
   std::shared_ptr<const Snapshot> snap_;
+  int init_exit_ = kExitFault;
 };
 
 bool GuiApp::Init() {
   Scenario sc;
   try {
-    sc = LoadScenario(options_.scenario);
+    sc = LoadScenario(options_.scenario, options_.sets);
   } catch (const ConfigError& e) {
     std::cerr << "tendril gui: " << e.what() << "\n";
+    init_exit_ = kExitUsage;  // a bad file or --set, as for run (docs/CONVENTIONS.md, Exit codes)
     return false;
   }
   std::string error;
@@ -132,7 +135,7 @@ bool GuiApp::Init() {
 }
 
 int GuiApp::Run() {
-  if (!Init()) return kExitFault;
+  if (!Init()) return init_exit_;
   while (!window_->ShouldClose()) Frame();
   // Clean exit: the worker stops before the window and GL go away.
   worker_->Stop();

@@ -13,6 +13,7 @@ namespace tendril::app {
 
 struct GuiOptions {
   std::string scenario = "wholebody-demo";  // the whole-body mode
+  std::vector<std::string> sets;            // --set KEY=VALUE on the first scenario
   bool paused = false;
   double rate_hz = 1000;        // planner rate
   std::string dump_state;       // JSON session record (every 0.5 s and at exit)

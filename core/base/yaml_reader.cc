@@ -1,5 +1,7 @@
 #include "core/base/yaml_reader.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -28,7 +30,14 @@ YAML::Node YamlReader::LoadString(const std::string& text, const std::string& or
   }
 }
 
+void YamlReader::AddOrigin(const YAML::Node& node, std::string label) {
+  origins_.push_back({node, std::move(label)});
+}
+
 std::string YamlReader::Where(const YAML::Node& node) const {
+  for (const Origin& o : origins_) {
+    if (o.node.is(node)) return o.label;
+  }
   std::ostringstream os;
   int line = node.Mark().line;
   os << file_ << ":" << (line >= 0 ? line + 1 : 1);
@@ -39,19 +48,61 @@ void YamlReader::Fail(const YAML::Node& node, const std::string& message) const 
   throw ConfigError(Where(node) + ": " + message);
 }
 
+std::string YamlReader::Nearest(const std::string& word,
+                                const std::vector<std::string>& candidates) {
+  // Levenshtein distance, case-insensitive; a candidate within a third of the word's length
+  // (at least 1, at most 3 edits) is a likely typo.
+  auto lower = [](char c) {
+    return static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  };
+  auto distance = [&lower](const std::string& a, const std::string& b) {
+    std::vector<size_t> row(b.size() + 1);
+    for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+    for (size_t i = 1; i <= a.size(); ++i) {
+      size_t diag = row[0];
+      row[0] = i;
+      for (size_t j = 1; j <= b.size(); ++j) {
+        const size_t up = row[j];
+        row[j] =
+            std::min({row[j] + 1, row[j - 1] + 1, diag + (lower(a[i - 1]) != lower(b[j - 1]))});
+        diag = up;
+      }
+    }
+    return row[b.size()];
+  };
+  const size_t limit = std::min<size_t>(3, std::max<size_t>(1, word.size() / 3));
+  std::string best;
+  size_t best_d = limit + 1;
+  for (const std::string& c : candidates) {
+    const size_t d = distance(word, c);
+    if (d < best_d) {
+      best_d = d;
+      best = c;
+    }
+  }
+  return best;
+}
+
 void YamlReader::CheckKeys(const YAML::Node& map, const std::string& what,
-                           const std::vector<std::string>& allowed) const {
-  if (!map.IsMap()) Fail(map, "'" + what + "' must be a mapping");
+                           const std::vector<std::string>& allowed, const std::string& form) const {
+  if (!map.IsMap()) {
+    std::string shape = form;
+    if (shape.empty()) {
+      for (const auto& a : allowed) shape += (shape.empty() ? "{" : ", ") + a + ": ...";
+      shape += "}";
+    }
+    Fail(map, "'" + what + "' must be a mapping, " + shape);
+  }
   for (const auto& kv : map) {
     if (!kv.first.IsScalar()) Fail(kv.first, "keys in " + what + " must be plain names");
     const std::string key = kv.first.Scalar();
-    bool ok = false;
-    for (const auto& a : allowed) ok = ok || a == key;
-    if (!ok) {
-      std::string list;
-      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      Fail(kv.first, "unknown key '" + key + "' in " + what + " (expected one of: " + list + ")");
-    }
+    if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
+    std::string list;
+    for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+    const std::string near = Nearest(key, allowed);
+    Fail(kv.first, "unknown key '" + key + "' in " + what +
+                       (near.empty() ? "" : ": did you mean '" + near + "'?") +
+                       " (expected one of: " + list + ")");
   }
 }
 
@@ -125,7 +176,10 @@ std::string YamlReader::String(const YAML::Node& map, const std::string& key,
 std::vector<double> YamlReader::Numbers(const YAML::Node& node, const std::string& what,
                                         size_t n) const {
   if (!node.IsSequence())
-    Fail(node, "'" + what + "' must be a list of " + std::to_string(n) + " numbers");
+    Fail(node, "'" + what + "' must be a list of " + std::to_string(n) + " numbers" +
+                   (n == 3   ? ", [x, y, z]"
+                    : n == 6 ? ", [x, y, z, roll, pitch, yaw]"
+                             : ""));
   if (node.size() != n) {
     Fail(node, "'" + what + "' must have " + std::to_string(n) + " entries, got " +
                    std::to_string(node.size()));

@@ -25,9 +25,15 @@ class YamlReader {
   [[noreturn]] void Fail(const YAML::Node& node, const std::string& message) const;
   std::string Where(const YAML::Node& node) const;
 
-  // Rejects keys of `map` that are not in `allowed`, and non-map nodes.
+  // Errors at `node` (a value or key put in by --set) name `label` instead of file:line.
+  void AddOrigin(const YAML::Node& node, std::string label);
+
+  // Rejects keys of `map` that are not in `allowed` (naming the nearest allowed key), and
+  // non-map nodes (showing the expected form, `form` or one built from `allowed`).
   void CheckKeys(const YAML::Node& map, const std::string& what,
-                 const std::vector<std::string>& allowed) const;
+                 const std::vector<std::string>& allowed, const std::string& form = "") const;
+  // The entry of `candidates` nearest to `word` by edit distance, if it is a likely typo of it.
+  static std::string Nearest(const std::string& word, const std::vector<std::string>& candidates);
 
   // Required / optional scalars. Numbers must be finite; `key` is reported in errors.
   double Number(const YAML::Node& map, const std::string& key) const;
@@ -47,7 +53,12 @@ class YamlReader {
                              std::array<double, 3> fallback) const;
 
  private:
+  struct Origin {
+    YAML::Node node;
+    std::string label;
+  };
   std::string file_;
+  std::vector<Origin> origins_;
 };
 
 }  // namespace tendril

@@ -1,8 +1,13 @@
 #include "core/model/robot_model.h"
 
+#include <dirent.h>
+#include <sys/stat.h>
+
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <stdexcept>
+#include <vector>
 
 #include "core/base/yaml_reader.h"
 
@@ -185,8 +190,40 @@ std::string RobotPath(const std::string& name_or_path) {
   return is_path ? name_or_path : ConfigDir() + "/robots/" + name_or_path + ".yaml";
 }
 
+namespace {
+
+// A robot name that names no shipped robot: where it looked, what is shipped, and how to give a
+// file of one's own (docs/KEYS.md, Names and paths).
+[[noreturn]] void FailNoRobot(const std::string& name, const std::string& path) {
+  std::vector<std::string> names;
+  const std::string dir = ConfigDir() + "/robots";
+  if (DIR* d = opendir(dir.c_str())) {
+    while (dirent* e = readdir(d)) {
+      const std::string f = e->d_name;
+      if (f.size() > 5 && f.compare(f.size() - 5, 5, ".yaml") == 0)
+        names.push_back(f.substr(0, f.size() - 5));
+    }
+    closedir(d);
+  }
+  std::sort(names.begin(), names.end());
+  std::string list;
+  for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+  throw ConfigError("no robot named '" + name + "' (looked for " + path +
+                    "; shipped robots: " + list + "); a robot file of your own is given by its " +
+                    "path ending in .yaml, e.g. '" + name + ".yaml' (a scenario's relative path " +
+                    "is tried next to the scenario first)");
+}
+
+}  // namespace
+
 RobotModel LoadRobotModel(const std::string& name_or_path) {
   const std::string path = RobotPath(name_or_path);
+  const std::string shipped = ConfigDir() + "/robots/";
+  struct stat st;
+  if (path.rfind(shipped, 0) == 0 && path.size() > shipped.size() + 5 &&
+      stat(path.c_str(), &st) != 0) {
+    FailNoRobot(path.substr(shipped.size(), path.size() - shipped.size() - 5), path);
+  }
   const YAML::Node root = YamlReader::LoadFile(path);
   const YamlReader r(path);
   r.CheckKeys(

@@ -14,6 +14,7 @@
 #include "core/model/kinematics.h"
 #include "core/planner/param_table.h"
 #include "core/world/scenario_obstacles.h"
+#include "core/world/scenario_overrides.h"
 
 namespace tendril {
 namespace {
@@ -224,9 +225,8 @@ TargetSpec ParseTarget(const YamlReader& r, const YAML::Node& root, const RobotM
   return target;
 }
 
-// The scenario in `root`, parsed from the file (or text) `path`.
-Scenario ParseScenario(const YAML::Node& root, const std::string& path) {
-  const YamlReader r(path);
+// The scenario in `root`, parsed from the file (or text) `path` by `r`.
+Scenario ParseScenario(const YAML::Node& root, const std::string& path, const YamlReader& r) {
   r.CheckKeys(root, "scenario",
               {"name", "description", "robot", "planner", "sim", "initial", "target", "obstacles"});
   Scenario sc;
@@ -255,20 +255,26 @@ bool ParseEstimateMode(const std::string& name, EstimateMode* mode) {
   return false;
 }
 
-Scenario LoadScenario(const std::string& name_or_path) {
+Scenario LoadScenario(const std::string& name_or_path) { return LoadScenario(name_or_path, {}); }
+
+Scenario LoadScenario(const std::string& name_or_path, const std::vector<std::string>& sets) {
   const std::string path = ScenarioPath(name_or_path);
   if (!FileExists(path)) {
     std::string known;
     for (const auto& n : ListScenarios()) known += (known.empty() ? "" : ", ") + n;
-    throw ConfigError(path + ": no such scenario file (shipped scenarios: " + known + ")");
+    throw ConfigError(path + ": no such scenario file (shipped scenarios: " + known +
+                      "; a file of your own is given by its path ending in .yaml)");
   }
-  Scenario sc = ParseScenario(YamlReader::LoadFile(path), path);
+  YamlReader r(path);
+  const YAML::Node root = YamlReader::LoadFile(path);
+  ApplyOverrides(sets, root, &r);
+  Scenario sc = ParseScenario(root, path, r);
   sc.file = path;
   return sc;
 }
 
 Scenario LoadScenarioFromYaml(const std::string& text, const std::string& origin) {
-  return ParseScenario(YamlReader::LoadString(text, origin), origin);
+  return ParseScenario(YamlReader::LoadString(text, origin), origin, YamlReader(origin));
 }
 
 std::string PlannerParamsToYaml(const PlannerParams& p) {

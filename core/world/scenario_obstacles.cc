@@ -1,5 +1,6 @@
 #include "core/world/scenario_obstacles.h"
 
+#include <algorithm>
 #include <filesystem>
 
 #include "core/world/obstacle_files.h"
@@ -71,7 +72,7 @@ WorldObstacle ParseBox(const YamlReader& r, const YAML::Node& o) {
   WorldObstacle ob;
   ob.kind = ObstacleKind::kBox;
   const YAML::Node box = o["box"];
-  r.CheckKeys(box, "box", {"size"});
+  r.CheckKeys(box, "box", {"size"}, "{size: [x, y, z]}");
   ob.size = ToVec3(r.Vec3(box, "size"));
   if ((ob.size.array() < 0).any()) r.Fail(box["size"], "box 'size' must be >= 0");
   ParsePoseAndMotion(r, o, &ob);
@@ -83,7 +84,7 @@ WorldObstacle ParseCapsule(const YamlReader& r, const YAML::Node& o) {
   WorldObstacle ob;
   ob.kind = ObstacleKind::kCapsule;
   const YAML::Node c = o["capsule"];
-  r.CheckKeys(c, "capsule", {"a", "b", "radius"});
+  r.CheckKeys(c, "capsule", {"a", "b", "radius"}, "{a: [x, y, z], b: [x, y, z], radius: r}");
   ob.a = ToVec3(r.Vec3(c, "a"));
   ob.b = ToVec3(r.Vec3(c, "b"));
   ob.radius = NonNegative(r, c, "radius", ob.radius);
@@ -126,6 +127,30 @@ WorldObstacle ParsePoints(const YamlReader& r, const YAML::Node& o) {
   return ob;
 }
 
+// The forms an obstacle takes (docs/KEYS.md, Obstacles).
+constexpr char kObstacleForms[] =
+    "one of {center: [x, y, z], radius: r}, {box: {size: [x, y, z]}}, "
+    "{capsule: {a: [x, y, z], b: [x, y, z], radius: r}}, {mesh: file}, {points: file}";
+
+// An obstacle with none of the keys that name a kind: its unknown key is named with the
+// nearest known one (`centre` -> 'center'), else the kinds are listed.
+[[noreturn]] void FailWithoutKind(const YamlReader& r, const YAML::Node& o) {
+  const std::vector<std::string> known = {"center", "box",  "capsule",  "mesh",  "points",
+                                          "radius", "pose", "velocity", "scale", "capacity"};
+  for (const auto& kv : o) {
+    if (!kv.first.IsScalar()) continue;
+    const std::string key = kv.first.Scalar();
+    if (std::find(known.begin(), known.end(), key) != known.end()) continue;
+    const std::string near = YamlReader::Nearest(key, known);
+    r.Fail(kv.first, "unknown key '" + key + "' in obstacle" +
+                         (near.empty() ? "" : ": did you mean '" + near + "'?") +
+                         " (an obstacle is " + kObstacleForms + ")");
+  }
+  r.Fail(o, std::string(
+                "an obstacle needs 'center' (a sphere), 'box', 'capsule', 'mesh' or 'points': ") +
+                kObstacleForms);
+}
+
 }  // namespace
 
 std::vector<WorldObstacle> ParseObstacles(const YamlReader& r, const YAML::Node& root) {
@@ -134,7 +159,7 @@ std::vector<WorldObstacle> ParseObstacles(const YamlReader& r, const YAML::Node&
   if (!obs) return out;
   if (!obs.IsSequence()) r.Fail(obs, "'obstacles' must be a list");
   for (const auto& o : obs) {
-    if (!o.IsMap()) r.Fail(o, "an obstacle must be a map");
+    if (!o.IsMap()) r.Fail(o, std::string("an obstacle must be a mapping, ") + kObstacleForms);
     if (o["center"]) {
       out.push_back(ParseSphere(r, o));
     } else if (o["box"]) {
@@ -146,7 +171,7 @@ std::vector<WorldObstacle> ParseObstacles(const YamlReader& r, const YAML::Node&
     } else if (o["mesh"]) {
       out.push_back(ParseMesh(r, o));
     } else {
-      r.Fail(o, "an obstacle needs 'center' (a sphere), 'box', 'capsule', 'mesh' or 'points'");
+      FailWithoutKind(r, o);
     }
   }
   return out;
