@@ -59,6 +59,11 @@ Recording Slice(const Recording& rec, const Part& part) {
     e.cycle_index -= part.begin;
     out.events.push_back(e);
   }
+  for (RecordedObstacleTable t : rec.tables) {
+    if (t.first_cycle < part.begin || t.first_cycle >= part.end) continue;
+    t.first_cycle -= part.begin;
+    out.tables.push_back(std::move(t));
+  }
   out.truncated = rec.truncated && last;
   out.warning = out.truncated ? rec.warning : "";
   return out;
@@ -182,8 +187,10 @@ int Plot(const PlotOptions& opt) {
   }
   PlotSpec shown = plot;
   if (figure == Figure::kDistances) {
-    // Distances are to the obstacle's centre; its influence begins at rho0 from its surface.
-    const double r = rec.cycles[0].obstacles[0].radius;
+    // Distances are to the obstacle's centre; its influence begins at rho0 from its surface
+    // (a sphere's radius; other kinds' distances are to their frame's origin).
+    const std::vector<WorldObstacle> start = rec.ObstaclesAt(0);
+    const double r = !start.empty() && start[0].kind == ObstacleKind::kSphere ? start[0].radius : 0;
     shown.references.push_back({sc.planner.rho0 + r, "influence (rho0 + r)"});
   }
   if (!opt.csv.empty() && !WritePlotCsv(plot, opt.csv, &error)) {

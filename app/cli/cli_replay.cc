@@ -21,6 +21,7 @@
 #include "app/scene/scene_builder.h"
 #include "core/base/config_error.h"
 #include "core/base/json_writer.h"
+#include "core/record/recorded_world.h"
 #include "core/record/recording.h"
 #include "core/record/replay_verify.h"
 #include "core/world/scenario.h"
@@ -205,6 +206,7 @@ int ReplayFrames(const ReplayOptions& opt, const Recording& rec,
   int index = 0;
   size_t part = rec.scenarios.size();  // none yet
   const Scenario* sc = nullptr;
+  RecordedWorld recorded_world;  // every kind, by id, as the planner saw it
   for (size_t i = 0; i < rec.cycles.size(); ++i) {
     const RecordedCycle& c = rec.cycles[i];
     // Each cycle is drawn with its part's robot and meshes. A new part (a load) starts its own
@@ -222,7 +224,7 @@ int ReplayFrames(const ReplayOptions& opt, const Recording& rec,
     if (c.time + 1e-9 < next && i + 1 != rec.cycles.size()) continue;
     in.target = c.target;
     in.params = rec.ParamsAt(i, sc->planner);
-    in.obstacles = RecordedObstacles(c.obstacles, sc->obstacles);
+    in.obstacles = recorded_world.At(rec, i, *sc);
     AddRecordedGuide(rec, i, &in);  // the guide's path in effect, if any
     if (!framed) camera = FrameCamera(sc->robot, c.q, in), framed = true;
     const render::Scene scene = BuildScene(sc->robot, c.q, in, style);

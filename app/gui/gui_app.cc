@@ -149,10 +149,15 @@ void GuiApp::SyncWorld(const Snapshot& s) {
   const PickId dragged = interaction_.dragging() ? interaction_.selected() : PickId();
   if (applied) {
     // Take the planner's world, except what the operator is dragging right now.
+    // The dragged one is found by its id (docs/ARCHITECTURE.md, The obstacle table).
     std::vector<WorldObstacle> obs = s.obstacles;
-    if (dragged.kind == PickKind::kObstacle && dragged.index < static_cast<int>(obs.size()) &&
+    if (dragged.kind == PickKind::kObstacle &&
         dragged.index < static_cast<int>(world_.obstacles.size())) {
-      obs[dragged.index] = world_.obstacles[dragged.index];
+      const WorldObstacle& held = world_.obstacles[dragged.index];
+      for (WorldObstacle& o : obs) {
+        if (o.id == held.id && held.id >= 0) o = held;
+      }
+      if (held.id < 0 && dragged.index < static_cast<int>(obs.size())) obs[dragged.index] = held;
     }
     world_.obstacles = std::move(obs);
     if (dragged.kind != PickKind::kTarget) {

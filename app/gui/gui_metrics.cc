@@ -30,7 +30,8 @@ void TimePlots::Push(const Snapshot& s, double frame_ms) {
   if (clearance_.size() > s.obstacle_clearance.size())
     clearance_.resize(s.obstacle_clearance.size());
   for (size_t b = 0; b < s.obstacle_clearance.size(); ++b) {
-    Add(&clearance_, b, "obstacle " + std::to_string(b + 1) + " [mm]",
+    const int id = b < s.obstacles.size() ? s.obstacles[b].id : static_cast<int>(b);
+    Add(&clearance_, b, "obstacle " + std::to_string(id + 1) + " [mm]",
         static_cast<float>(s.obstacle_clearance[b] * 1e3));
   }
   for (size_t seg = 0; seg * 3 < s.tendon_strain.size(); ++seg) {

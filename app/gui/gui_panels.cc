@@ -405,8 +405,14 @@ void GuiPanels::DrawObstacles(const Snapshot& s, WorldEdit* world, Interaction* 
     char label[80];
     const double clearance =
         i < static_cast<int>(s.obstacle_clearance.size()) ? s.obstacle_clearance[i] : std::nan("");
-    std::snprintf(label, sizeof label, "obstacle %d %s  (%.1f mm)", i + 1,
-                  kKindLabels[static_cast<int>(o.kind)], clearance * 1e3);
+    // Named by its stable id (docs/ARCHITECTURE.md, The obstacle table), as the recording, the
+    // plots and the events name it; a new one has none until the planner took it.
+    if (o.id >= 0) {
+      std::snprintf(label, sizeof label, "obstacle %d %s  (%.1f mm)", o.id + 1,
+                    kKindLabels[static_cast<int>(o.kind)], clearance * 1e3);
+    } else {
+      std::snprintf(label, sizeof label, "new %s", kKindLabels[static_cast<int>(o.kind)]);
+    }
     const bool is_sel = sel.kind == PickKind::kObstacle && sel.index == i;
     if (ImGui::Selectable(label, is_sel)) interaction->Select({PickKind::kObstacle, i});
     Tip("Body surface to obstacle surface now (exact for every kind)");

@@ -16,6 +16,7 @@
 #include "app/scene/scene_builder.h"
 #include "core/base/exit_codes.h"
 #include "core/base/json_writer.h"
+#include "core/record/recorded_world.h"
 #include "platform/png_io.h"
 #include "render/image.h"
 
@@ -73,6 +74,7 @@ class ReplayApp {
   void BuildOverview();
 
   const Recording& rec_;
+  mutable RecordedWorld recorded_world_;  // the recorded obstacles' geometry, loaded once
   const std::vector<Scenario>& parts_;
   ReplayGuiOptions options_;
   ReplayTimeline timeline_;
@@ -174,7 +176,7 @@ SceneInputs ReplayApp::InputsAt(size_t cycle, const Scenario& sc) const {
   in.params = rec_.ParamsAt(cycle, sc.planner);
   in.has_target = true;
   in.target = c.target;
-  in.obstacles = RecordedObstacles(c.obstacles, sc.obstacles);
+  in.obstacles = recorded_world_.At(rec_, cycle, sc);
   if (vis_.target_path) {
     // The target's trail so far, within this cycle's scenario.
     const size_t part_first = rec_.scenarios[rec_.ScenarioIndexOf(cycle)].first_cycle;

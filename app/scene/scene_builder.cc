@@ -192,14 +192,13 @@ void AddRecordedGuide(const Recording& rec, size_t cycle, SceneInputs* in) {
   }
 }
 
-// Where the sphere of `spheres[b]` came from: the same obstacle at that instant, with the
-// mesh of the b-th obstacle of `specs`.
-std::vector<WorldObstacle> RecordedObstacles(const std::vector<Obstacle>& spheres,
-                                             const std::vector<WorldObstacle>& specs) {
+std::vector<WorldObstacle> PlannedSpheres(const std::vector<Obstacle>& spheres,
+                                          const std::vector<WorldObstacle>& specs) {
   std::vector<WorldObstacle> out;
   for (size_t b = 0; b < spheres.size(); ++b) {
     out.push_back(WorldObstacle::Sphere(spheres[b].center, spheres[b].radius,
                                         b < specs.size() ? specs[b].mesh : ""));
+    out.back().id = spheres[b].id;
   }
   return out;
 }
@@ -239,7 +238,7 @@ SceneInputs InputsFromSimulation(const Simulation& sim, const std::vector<Vec3>&
   for (const WorldObstacle& o : sim.world().obstacles()) {
     if (o.kind == ObstacleKind::kSphere) sphere_specs.push_back(o);
   }
-  in.obstacles = RecordedObstacles(sim.obstacles(), sphere_specs);
+  in.obstacles = PlannedSpheres(sim.obstacles(), sphere_specs);
   for (int i = 0; i < sim.world().num_obstacles(); ++i) {
     if (sim.world().obstacles()[i].kind != ObstacleKind::kSphere) {
       in.obstacles.push_back(sim.world().ObstacleAt(i, sim.time()));

@@ -76,9 +76,10 @@ void AddGuidePath(const RobotModel& model, const SceneInputs& in, int samples_pe
 // A camera that frames the arm (at its full length) and the obstacles.
 render::Camera FrameCamera(const RobotModel& model, const VecQ& q, const SceneInputs& in);
 
-// Recorded obstacle spheres with the meshes of their scenario's obstacles (by index).
-std::vector<WorldObstacle> RecordedObstacles(const std::vector<Obstacle>& spheres,
-                                             const std::vector<WorldObstacle>& specs);
+// The planner's spheres as obstacles (with their ids) drawn with the meshes of `specs`, the
+// world's sphere obstacles in the same order. A recording's obstacles: RecordedWorld.
+std::vector<WorldObstacle> PlannedSpheres(const std::vector<Obstacle>& spheres,
+                                          const std::vector<WorldObstacle>& specs);
 
 // The planner's fixed PSPs at state `q` with their repulsive velocities (eq. 8), as PlanStep
 // computes them: what a scene shows when no planner output comes with it (replays, screenshots).

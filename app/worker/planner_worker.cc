@@ -31,19 +31,10 @@ bool HasWork(const WorkerCommand& c) {
          c.hold || c.rearm || c.load || c.plant;
 }
 
-// The first index at which `set` no longer holds the world's obstacle (another kind or shape),
-// or the end of the shorter list.
-int FirstChangedObstacle(const World& world, const std::vector<WorldObstacle>& set) {
-  const int n = std::min(world.num_obstacles(), static_cast<int>(set.size()));
-  for (int i = 0; i < n; ++i) {
-    const WorldObstacle& w = world.obstacles()[i];
-    const WorldObstacle& o = set[i];
-    if (w.kind != o.kind || w.shape != o.shape || w.scale != o.scale || w.points != o.points ||
-        w.a != o.a || w.b != o.b || w.size != o.size || w.rpy != o.rpy) {
-      return i;
-    }
-  }
-  return n;
+// Whether `o` has the geometry (kind and shape) of the world's obstacle `w`.
+bool SameGeometry(const WorldObstacle& w, const WorldObstacle& o) {
+  return w.kind == o.kind && w.shape == o.shape && w.scale == o.scale && w.points == o.points &&
+         w.a == o.a && w.b == o.b && w.size == o.size && w.rpy == o.rpy;
 }
 
 }  // namespace
@@ -270,19 +261,29 @@ void PlannerWorker::ApplyObstacles(const std::vector<WorldObstacle>& set, bool d
   // or stays put while the operator holds it (a step of a drag).
   World& world = sim_->world();
   const double now = sim_->time();
-  // By the world's obstacle index: from the first that is no longer the same geometry (a
-  // delete in the middle shifts the rest) the world's are replaced by the set's.
-  while (world.num_obstacles() > FirstChangedObstacle(world, set)) {
-    world.Remove(world.num_obstacles() - 1);
-  }
-  for (int i = 0; i < static_cast<int>(set.size()); ++i) {
-    const WorldObstacle& o = set[i];
-    if (i == world.num_obstacles()) {
-      WorldObstacle added = o;
-      added.time = now;
-      added.dragged = false;
-      world.Add(added);
+  // By id (docs/ARCHITECTURE.md, The obstacle table): the world's obstacles the set lacks are
+  // deleted, those it holds edited in place (replaced if their geometry changed), and the set's
+  // new ones (no id, or an id already seen in the set) added at the end with ids of their own.
+  for (int i = world.num_obstacles() - 1; i >= 0; --i) {
+    const int id = world.obstacles()[i].id;
+    if (std::none_of(set.begin(), set.end(), [id](const WorldObstacle& o) { return o.id == id; })) {
+      world.Remove(i);
     }
+  }
+  std::vector<int> seen;
+  for (const WorldObstacle& o : set) {
+    const bool repeated = std::find(seen.begin(), seen.end(), o.id) != seen.end();
+    int i = o.id >= 0 && !repeated ? world.IndexOf(o.id) : -1;
+    WorldObstacle edited = o;
+    edited.time = now;
+    edited.dragged = false;
+    if (i < 0) {
+      if (repeated) edited.id = -1;
+      i = world.Add(edited);
+    } else if (!SameGeometry(world.obstacles()[i], o)) {
+      world.Replace(i, edited);
+    }
+    seen.push_back(world.obstacles()[i].id);
     world.SetDragged(i, false, now);
     world.Move(i, o.center, now);
     world.SetVelocity(i, o.velocity, now);
@@ -291,11 +292,14 @@ void PlannerWorker::ApplyObstacles(const std::vector<WorldObstacle>& set, bool d
     world.SetMesh(i, o.mesh);
   }
   if (drag) return;
+  // Each obstacle by its id, kind and size, and where it is.
   std::string where;
-  for (const WorldObstacle& o : set) {
+  for (const WorldObstacle& o : world.obstacles()) {
     char buf[96];
-    std::snprintf(buf, sizeof buf, "%s(%.4f, %.4f, %.4f) r %.4f", where.empty() ? "" : "; ",
-                  o.center.x(), o.center.y(), o.center.z(), o.radius);
+    std::snprintf(buf, sizeof buf, "%s#%d ", where.empty() ? "" : "; ", o.id);
+    where += buf + o.Describe();
+    std::snprintf(buf, sizeof buf, " at (%.4f, %.4f, %.4f)", o.center.x(), o.center.y(),
+                  o.center.z());
     where += buf;
   }
   Event("obstacles", where.empty() ? "none" : where);

@@ -88,12 +88,13 @@ void PlannerWorker::FillWorld(Snapshot* s) {
   const Simulation& sim = *sim_;
   const World& world = sim.world();
   const int n = world.num_obstacles();
-  const int tracked = sim.reading().num_tracked_obstacles;
+  const int tracked = world.num_measured();
   s->min_clearance = 1e9;
   s->obstacles.resize(n);
   s->obstacle_clearance.resize(n);
   // The planner's spheres are the sphere-kind obstacles in order (World::spheres): obstacle b
-  // is sphere `sphere` of them, and only the first `tracked` spheres are measured.
+  // is sphere `sphere` of them, and only the first `tracked` spheres are measured (the one rule,
+  // World::Advance's).
   int sphere = 0;
   for (int b = 0; b < n; ++b) {
     WorldObstacle& st = s->obstacles[b];

@@ -25,6 +25,17 @@ Vec3 TangentNear(const Vec3& n, const Vec3& preferred) {
 
 }  // namespace
 
+void FindEscapeObstacle(const Obstacle* obstacles, int num_obstacles, PlannerMemory* m) {
+  const int i = m->escape_obstacle;
+  if (i < 0 || (i < num_obstacles && obstacles[i].id == m->escape_id)) return;  // where it was
+  // Moved, or gone (an index past the obstacles, which ends the escape). Obstacles without ids
+  // are known by their place only.
+  m->escape_obstacle = num_obstacles;
+  for (int b = 0; b < num_obstacles && m->escape_id >= 0; ++b) {
+    if (obstacles[b].id == m->escape_id) m->escape_obstacle = b;
+  }
+}
+
 EscapeState UpdateEscape(const PlannerParams& p, const EscapeInput& in, PlannerMemory* m) {
   const double err = (in.tip - in.target).norm();
   const bool stalled = in.repulsion_active && err > p.escape_goal_tolerance &&
@@ -88,6 +99,7 @@ void StartEscape(const RobotModel& model, const KinematicsWorkspace& kin, const 
         best_cp = cp;
         m->escape_segment = s;
         m->escape_obstacle = b;
+        m->escape_id = obstacles[b].id;
       }
     }
   }

@@ -27,6 +27,11 @@ struct EscapeState {
   bool escaping = false;  // an escape is in progress
 };
 
+// Finds the escape's obstacle in this cycle's `obstacles` by its id (an obstacle deleted or
+// added before it moves its index); one that is gone is marked so that UpdateEscape ends the
+// escape. Call before UpdateEscape.
+void FindEscapeObstacle(const Obstacle* obstacles, int num_obstacles, PlannerMemory* memory);
+
 // Advances the detector by one cycle; ends a finished escape.
 EscapeState UpdateEscape(const PlannerParams& params, const EscapeInput& in, PlannerMemory* memory);
 

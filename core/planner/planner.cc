@@ -378,6 +378,7 @@ void Escape(const RobotModel& model, const PlannerParams& params, const PlannerI
   e.repulsion_active = out.active_repulsions > 0;
   e.num_obstacles = in.num_obstacles;
   e.dt = in.dt;
+  FindEscapeObstacle(in.obstacles, in.num_obstacles, memory);
   const EscapeState st = UpdateEscape(params, e, memory);
   if (st.start) {
     StartEscape(model, kin, in.obstacles, in.num_obstacles, sums.q_att, memory);

@@ -20,6 +20,9 @@ namespace tendril {
 struct Obstacle {
   Vec3 center = Vec3::Zero();  // world frame [m]
   double radius = 0.01;        // [m]
+  // The world obstacle's stable id (docs/ARCHITECTURE.md, The obstacle table); -1: none given,
+  // the obstacle is known by its place in the array only.
+  int id = -1;
 };
 
 // What a cycle's exact queries against a GeometryScene use (docs/ARCHITECTURE.md, Distances):
@@ -137,8 +140,11 @@ struct PlannerMemory {
   double window_start_error = -1;  // tip error at its start (< 0: not started) [m]
   bool local_minimum = false;
   long long local_minimum_events = 0;  // rising edges of local_minimum
-  // Circulation: the obstacle escaped from and the fixed field direction B around it.
+  // Circulation: the obstacle escaped from (its index in this cycle's obstacles, found again
+  // by its id each cycle, so that deleting an earlier one does not change it) and the fixed
+  // field direction B around it.
   int escape_obstacle = -1;
+  int escape_id = -1;
   int escape_segment = -1;
   Vec3 escape_axis = Vec3::Zero();
   Vec3 escape_center = Vec3::Zero();  // the obstacle's centre when the escape started [m]

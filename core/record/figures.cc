@@ -33,8 +33,24 @@ bool ParseFigure(const std::string& name, Figure* f) {
 
 namespace {
 
+// Every obstacle id of the recording, increasing, and the obstacles of the sampled cycles.
+std::vector<int> ObstacleIds(const Recording& rec, size_t stride,
+                             std::vector<std::vector<WorldObstacle>>* sampled) {
+  std::vector<int> ids;
+  for (size_t i = 0; i < rec.cycles.size(); i += stride) {
+    sampled->push_back(rec.ObstaclesAt(i));
+    for (const WorldObstacle& o : sampled->back()) {
+      if (std::find(ids.begin(), ids.end(), o.id) == ids.end()) ids.push_back(o.id);
+    }
+  }
+  std::sort(ids.begin(), ids.end());
+  return ids;
+}
+
 // Fig. 6b: closest distance from each obstacle to the arm's body (backbone) and to the target,
-// centre distances as in the paper, with the influence distance rho0 marked.
+// centre distances as in the paper (a non-sphere's from its frame's origin), with the
+// influence distance rho0 marked. Every obstacle of every kind, named by its id as the GUI
+// names it ("obstacle <id + 1>").
 PlotSpec DistancesFigure(const Recording& rec, const RobotModel& robot, size_t stride) {
   PlotSpec p;
   const size_t n = rec.cycles.size();
@@ -42,21 +58,24 @@ PlotSpec DistancesFigure(const Recording& rec, const RobotModel& robot, size_t s
   p.title = "Obstacle distances (Fig. 6b)";
   p.x_label = "time [s]";
   p.y_label = "distance [m]";
-  const size_t nobs = n ? rec.cycles[0].obstacles.size() : 0;
+  std::vector<std::vector<WorldObstacle>> sampled;
+  const std::vector<int> ids = ObstacleIds(rec, stride, &sampled);
+  const size_t nobs = ids.size();
   for (size_t b = 0; b < nobs; ++b) {
-    const std::string tag = nobs > 1 ? " " + std::to_string(b + 1) : "";
+    const std::string tag = nobs > 1 ? " " + std::to_string(ids[b] + 1) : "";
     PlotSeries body{"obstacle" + tag + " to body", {}, {}, kPalette[(2 * b) % 9], false};
     PlotSeries target{"obstacle" + tag + " to target", {}, {}, kPalette[(2 * b + 1) % 9], true};
-    for (size_t i = 0; i < n; i += stride) {
+    for (size_t i = 0, k = 0; i < n; i += stride, ++k) {
       const RecordedCycle& c = rec.cycles[i];
-      if (b >= c.obstacles.size()) continue;
+      const auto o = std::find_if(sampled[k].begin(), sampled[k].end(),
+                                  [&](const WorldObstacle& w) { return w.id == ids[b]; });
+      if (o == sampled[k].end()) continue;
       UpdateKinematics(robot, c.q, &kin);
-      Obstacle centre = c.obstacles[b];
-      centre.radius = 0;
+      const Obstacle centre{o->center, 0, o->id};
       body.x.push_back(c.time);
       body.y.push_back(BodyObstacleDistance(robot, kin, centre).backbone);
       target.x.push_back(c.time);
-      target.y.push_back((c.obstacles[b].center - c.target).norm());
+      target.y.push_back((o->center - c.target).norm());
     }
     p.series.push_back(std::move(body));
     p.series.push_back(std::move(target));
@@ -112,13 +131,28 @@ PlotSpec TipFigure(const Recording& rec, size_t stride) {
   }
   p.series = {std::move(target), std::move(tip)};
   if (n) {
-    for (size_t b = 0; b < rec.cycles[0].obstacles.size(); ++b) {
-      const Obstacle& o = rec.cycles[0].obstacles[b];
+    // Where each obstacle started, seen from above: a sphere's outline, another kind's
+    // planning sphere when its shape is known, else a cross at its frame's origin.
+    const std::vector<WorldObstacle> start = rec.ObstaclesAt(0);
+    for (size_t b = 0; b < start.size(); ++b) {
+      const WorldObstacle& w = start[b];
+      const bool known = w.kind == ObstacleKind::kSphere || w.kind == ObstacleKind::kCapsule ||
+                         w.kind == ObstacleKind::kBox;
+      const Obstacle o = known ? w.PlanningSphere(w.time) : Obstacle{w.center, 0.005, w.id};
       PlotSeries ring{b == 0 ? "obstacle (start)" : "", {}, {}, 0xFF202020, false};
-      for (int k = 0; k <= 48; ++k) {
-        const double a = 2 * M_PI * k / 48;
-        ring.x.push_back(o.center.x() + o.radius * std::cos(a));
-        ring.y.push_back(o.center.y() + o.radius * std::sin(a));
+      if (known) {
+        for (int k = 0; k <= 48; ++k) {
+          const double a = 2 * M_PI * k / 48;
+          ring.x.push_back(o.center.x() + o.radius * std::cos(a));
+          ring.y.push_back(o.center.y() + o.radius * std::sin(a));
+        }
+      } else {
+        for (const double s : {-1.0, 1.0, 0.0, 0.0, 0.0}) {
+          ring.x.push_back(o.center.x() + s * o.radius);
+          ring.y.push_back(o.center.y());
+        }
+        ring.y.back() += o.radius;
+        ring.y[ring.y.size() - 2] -= o.radius;
       }
       p.series.push_back(std::move(ring));
     }

@@ -10,6 +10,7 @@
 
 #include "core/base/config_error.h"
 #include "core/base/yaml_reader.h"
+#include "core/record/record_fields.h"
 
 namespace tendril {
 namespace {
@@ -23,6 +24,7 @@ constexpr unsigned char kLinkRecord = 6;       // version 2, device plants only
 constexpr unsigned char kEstimateRecord = 8;   // version 2, runs with an estimator only
 constexpr unsigned char kGuidePathRecord = 9;  // version 2, guided runs only
 constexpr unsigned char kCarrotRecord = 10;    // version 2, guided runs only
+constexpr unsigned char kTableRecord = 11;     // version 2, worlds not of spheres in order only
 constexpr unsigned kMaxRecordBytes = 1u << 24;
 
 template <typename T>
@@ -30,13 +32,6 @@ void Put(std::vector<unsigned char>* b, T v) {
   const size_t at = b->size();
   b->resize(at + sizeof(T));
   std::memcpy(b->data() + at, &v, sizeof(T));
-}
-
-void PutString(std::vector<unsigned char>* b, const std::string& s) {
-  Put<unsigned>(b, static_cast<unsigned>(s.size()));
-  const size_t at = b->size();
-  b->resize(at + s.size());
-  if (!s.empty()) std::memcpy(b->data() + at, s.data(), s.size());
 }
 
 // Bounds-checked reader over one record's payload.
@@ -50,14 +45,9 @@ class Cursor {
     i_ += sizeof(T);
     return true;
   }
-  bool GetString(std::string* s) {
-    unsigned len = 0;
-    if (!Get(&len) || len > n_ - i_) return false;
-    s->assign(reinterpret_cast<const char*>(p_ + i_), len);
-    i_ += len;
-    return true;
-  }
   bool done() const { return i_ == n_; }
+  // The rest of the payload, for a record read by its field list (record_fields.h).
+  record::PayloadIn Fields() const { return record::PayloadIn(p_ + i_, n_ - i_); }
 
  private:
   const unsigned char* p_;
@@ -88,6 +78,62 @@ RecordedScenario ParseDescription(const YAML::Node& d) {
 }
 
 bool PossibleDof(int dof) { return dof >= kBaseDof + 3 && dof <= kMaxDof; }
+
+// What the writer hands the field lists (record_fields.h): the simulation's values, by
+// reference, named as the records' read side (RecordedCycle, RecordedEvent) names them.
+struct CycleOut {
+  double time;
+  const VecQ& q;
+  const VecQ& qdot;
+  const Vec3& tip;
+  const Vec3& target;
+  const std::vector<Obstacle>& obstacles;
+  double w;
+  double min_rho;
+  int active_repulsions;
+  bool hold;
+};
+struct EventOut {
+  double time;
+  const std::string& kind;
+  const std::string& detail;
+};
+struct TextOut {
+  double time;
+  std::string text;
+};
+struct TextIn {
+  double time = 0;
+  std::string text;
+};
+struct EstimateOut {
+  double time;
+  const VecQ& q;
+  const Vec3& innovation;
+  double disagreement;
+  double sigma;
+  bool mismatch;
+};
+struct CarrotOut {
+  double time;
+  const GuideCarrot& carrot;
+};
+struct CarrotIn {
+  double time = 0;
+  GuideCarrot carrot;
+};
+struct GuidePathOut {
+  double time;
+  unsigned short n, dof;
+  const std::vector<VecQ>& waypoints;
+  const std::vector<Vec3>& tip_curve;
+};
+struct GuidePathIn {
+  double time = 0;
+  unsigned short n = 0, dof = 0;
+  std::vector<VecQ> waypoints;
+  std::vector<Vec3> tip_curve;
+};
 
 }  // namespace
 
@@ -121,6 +167,42 @@ const RecordedGuidePath* Recording::GuidePathAt(size_t cycle) const {
   const size_t part_first = scenarios.empty() ? 0 : scenarios[ScenarioIndexOf(cycle)].first_cycle;
   if (latest.first_cycle < part_first || latest.waypoints.empty()) return nullptr;
   return &latest;
+}
+
+const RecordedObstacleTable* Recording::TableAt(size_t cycle) const {
+  const auto after =
+      std::upper_bound(tables.begin(), tables.end(), cycle,
+                       [](size_t c, const RecordedObstacleTable& t) { return c < t.first_cycle; });
+  if (after == tables.begin()) return nullptr;
+  const RecordedObstacleTable& latest = *(after - 1);
+  // A table of an earlier part is not this part's (a part that needs one writes its own).
+  const size_t part_first = scenarios.empty() ? 0 : scenarios[ScenarioIndexOf(cycle)].first_cycle;
+  return latest.first_cycle < part_first ? nullptr : &latest;
+}
+
+std::vector<WorldObstacle> Recording::ObstaclesAt(size_t cycle) const {
+  std::vector<WorldObstacle> out;
+  if (cycle >= cycles.size()) return out;
+  const RecordedCycle& c = cycles[cycle];
+  const RecordedObstacleTable* table = TableAt(cycle);
+  if (!table) {
+    for (size_t b = 0; b < c.obstacles.size(); ++b) {
+      out.push_back(WorldObstacle::Sphere(c.obstacles[b].center, c.obstacles[b].radius));
+      out.back().id = static_cast<int>(b);
+      out.back().time = c.time;
+    }
+    return out;
+  }
+  // Where the table put them (a moving one changes the table every cycle, so it is this
+  // cycle's), the spheres where the cycle planned them.
+  out = table->obstacles;
+  size_t sphere = 0;
+  for (WorldObstacle& o : out) {
+    if (o.kind != ObstacleKind::kSphere) continue;
+    if (sphere < c.obstacles.size()) o.center = c.obstacles[sphere].center;
+    ++sphere;
+  }
+  return out;
 }
 
 const PlannerParams& Recording::ParamsAt(size_t cycle, const PlannerParams& part_params) const {
@@ -178,6 +260,8 @@ bool RecordingWriter::Open(const std::string& path, const Simulation& sim, std::
   faults_seen_ = sim.faults().size();
   guide_events_seen_ = sim.guide_events().size();
   guide_path_written_.reset();
+  table_written_.clear();
+  table_due_ = false;
   cycles_ = 0;
   return !std::ferror(file_);
 }
@@ -222,44 +306,63 @@ void RecordingWriter::WriteCycle(const Simulation& sim) {
   WriteFaults(sim);
   WriteGuideEvents(sim);
   WriteGuidePath(sim);
+  WriteObstacleTable(sim);
   const PlantReading& r = sim.reading();
   const PlannerOutput& out = sim.planner_output();
+  const CycleOut cycle{
+      r.time_s, r.q,         sim.commanded_qdot(),  r.tip,        sim.target(), sim.obstacles(),
+      out.w,    out.min_rho, out.active_repulsions, sim.holding()};
   buf_.clear();
-  Put<double>(&buf_, r.time_s);
-  Put<unsigned short>(&buf_, static_cast<unsigned short>(r.q.size()));
-  for (int i = 0; i < r.q.size(); ++i) Put<double>(&buf_, r.q[i]);
-  const VecQ& qdot = sim.commanded_qdot();
-  for (int i = 0; i < r.q.size(); ++i) Put<double>(&buf_, qdot[i]);
-  for (int i = 0; i < 3; ++i) Put<double>(&buf_, r.tip[i]);
-  for (int i = 0; i < 3; ++i) Put<double>(&buf_, sim.target()[i]);
-  Put<unsigned short>(&buf_, static_cast<unsigned short>(sim.obstacles().size()));
-  for (const Obstacle& o : sim.obstacles()) {
-    for (int i = 0; i < 3; ++i) Put<double>(&buf_, o.center[i]);
-    Put<double>(&buf_, o.radius);
-  }
-  Put<double>(&buf_, out.w);
-  Put<double>(&buf_, out.min_rho);
-  Put<int>(&buf_, out.active_repulsions);
-  Put<unsigned char>(&buf_, sim.holding() ? 1 : 0);
+  record::PayloadOut payload(&buf_);
+  record::CycleFields(payload, cycle);
   WriteRecord(kCycleRecord);
   WriteEstimate(sim);
   WriteCarrot(sim);
   if (++cycles_ % 100 == 0 && ring_.empty()) Flush();  // else the drain thread flushes
 }
 
+void RecordingWriter::WriteObstacleTable(const Simulation& sim) {
+  const World& world = sim.world();
+  const std::vector<WorldObstacle>& obstacles = world.obstacles();
+  // Needed once the world is more than the cycle's spheres with ids 0, 1, ...; from then on
+  // in this part every change is written (an older table would otherwise stay in effect).
+  bool needed = !table_written_.empty();
+  for (size_t i = 0; i < obstacles.size() && !needed; ++i) {
+    needed = obstacles[i].kind != ObstacleKind::kSphere || obstacles[i].id != static_cast<int>(i);
+  }
+  if (!needed) return;
+  const double t = world.time();
+  buf_.clear();
+  record::PayloadOut payload(&buf_);
+  payload.Num(t);
+  payload.Num<unsigned short>(static_cast<unsigned short>(obstacles.size()));
+  size_t sphere = 0;
+  for (const WorldObstacle& o : obstacles) {
+    // Where the planner saw it: a sphere as planned (measured ones where they were).
+    Vec3 center = o.At(t);
+    if (o.kind == ObstacleKind::kSphere && sphere < world.spheres().size()) {
+      center = world.spheres()[sphere++].center;
+    }
+    record::ObstacleFields(payload, o, center);
+  }
+  const size_t head = sizeof(double);  // the time changes every cycle; the rest may not
+  const bool same = buf_.size() - head == table_written_.size() &&
+                    std::equal(buf_.begin() + head, buf_.end(), table_written_.begin());
+  if (same && !table_due_) return;
+  table_written_.assign(buf_.begin() + head, buf_.end());  // grows only with the world
+  table_due_ = false;
+  WriteRecord(kTableRecord);
+}
+
 void RecordingWriter::WriteEstimate(const Simulation& sim) {
   const StateEstimator* e = sim.estimator();
   if (!e) return;
-  const VecQ& q = e->estimate();
   const EstimateReport r = e->report();
+  const EstimateOut estimate{sim.reading().time_s, e->estimate(), r.innovation,
+                             r.disagreement,       r.sigma,       e->mismatch()};
   buf_.clear();
-  Put<double>(&buf_, sim.reading().time_s);
-  Put<unsigned short>(&buf_, static_cast<unsigned short>(q.size()));
-  for (int i = 0; i < q.size(); ++i) Put<double>(&buf_, q[i]);
-  for (int i = 0; i < 3; ++i) Put<double>(&buf_, r.innovation[i]);
-  Put<double>(&buf_, r.disagreement);
-  Put<double>(&buf_, r.sigma);
-  Put<unsigned char>(&buf_, e->mismatch() ? 1 : 0);
+  record::PayloadOut payload(&buf_);
+  record::EstimateFields(payload, estimate);
   WriteRecord(kEstimateRecord);
 }
 
@@ -273,55 +376,53 @@ void RecordingWriter::WriteGuidePath(const Simulation& sim) {
   // A new path: a rare event, and the only record whose buffer may grow past a cycle's.
   const int n = path ? static_cast<int>(std::min<size_t>(path->waypoints.size(), 65535)) : 0;
   const int dof = n > 0 ? static_cast<int>(path->waypoints[0].size()) : 0;
+  static const std::vector<VecQ> kNoWaypoints;
+  static const std::vector<Vec3> kNoTips;
+  const GuidePathOut out{sim.time(), static_cast<unsigned short>(n),
+                         static_cast<unsigned short>(dof), path ? path->waypoints : kNoWaypoints,
+                         path ? path->tip_curve : kNoTips};
   buf_.clear();
-  Put<double>(&buf_, sim.time());
-  Put<unsigned short>(&buf_, static_cast<unsigned short>(n));
-  Put<unsigned short>(&buf_, static_cast<unsigned short>(dof));
-  for (int k = 0; k < n; ++k) {
-    for (int i = 0; i < dof; ++i) Put<double>(&buf_, path->waypoints[k][i]);
-  }
-  for (int k = 0; k < n; ++k) {
-    for (int i = 0; i < 3; ++i) Put<double>(&buf_, path->tip_curve[k][i]);
-  }
+  record::PayloadOut payload(&buf_);
+  record::GuidePathFields(payload, out);
   WriteRecord(kGuidePathRecord);
 }
 
 void RecordingWriter::WriteCarrot(const Simulation& sim) {
   const GuideCarrot* c = sim.guide_carrot();
   if (!c) return;
+  const CarrotOut carrot{sim.reading().time_s, *c};
   buf_.clear();
-  Put<double>(&buf_, sim.reading().time_s);
-  Put<unsigned short>(&buf_, static_cast<unsigned short>(c->q.size()));
-  for (int i = 0; i < 3; ++i) Put<double>(&buf_, c->tip[i]);
-  for (int i = 0; i < c->q.size(); ++i) Put<double>(&buf_, c->q[i]);
-  Put<unsigned char>(&buf_, c->at_end ? 1 : 0);
-  for (int i = 0; i < 3; ++i) Put<double>(&buf_, c->goal_tip[i]);
+  record::PayloadOut payload(&buf_);
+  record::CarrotFields(payload, carrot);
   WriteRecord(kCarrotRecord);
 }
 
 void RecordingWriter::WriteEvent(double time, const std::string& kind, const std::string& detail) {
   if (!file_) return;
   buf_.clear();
-  Put<double>(&buf_, time);
-  PutString(&buf_, kind);
-  PutString(&buf_, detail);
+  record::PayloadOut payload(&buf_);
+  const EventOut event{time, kind, detail};
+  record::EventFields(payload, event);
   WriteRecord(kEventRecord);
 }
 
 void RecordingWriter::WriteScenario(const Simulation& sim) {
   if (!file_) return;
+  const TextOut text{sim.time(), ScenarioDescription(sim.scenario())};
   buf_.clear();
-  Put<double>(&buf_, sim.time());
-  PutString(&buf_, ScenarioDescription(sim.scenario()));
+  record::PayloadOut payload(&buf_);
+  record::TextFields(payload, text);
   WriteRecord(kScenarioRecord);
+  table_written_.clear();  // a new part: no table in effect
   Restarted(sim);
 }
 
 void RecordingWriter::WriteParams(double time, const PlannerParams& params) {
   if (!file_) return;
+  const TextOut text{time, PlannerParamsToYaml(params)};
   buf_.clear();
-  Put<double>(&buf_, time);
-  PutString(&buf_, PlannerParamsToYaml(params));
+  record::PayloadOut payload(&buf_);
+  record::TextFields(payload, text);
   WriteRecord(kParamsRecord);
 }
 
@@ -383,6 +484,7 @@ void RecordingWriter::Restarted(const Simulation& sim) {
   if (!file_) return;
   faults_seen_ = 0;  // a new simulation: its faults count from its start
   guide_events_seen_ = 0;
+  table_due_ = !table_written_.empty();  // its world, even if it looks like the last table
   WriteFaults(sim);
   WriteGuideEvents(sim);
 }
@@ -537,47 +639,61 @@ struct RecordPlace {
 // The readers of RecordingWriter's records, one per Write*; false if the payload is malformed.
 bool ReadCycle(Cursor* c, const RecordPlace& at, Recording* rec) {
   RecordedCycle cy;
-  unsigned short n = 0, nobs = 0;
-  bool ok = c->Get(&cy.time) && c->Get(&n);
+  record::PayloadIn in = c->Fields();
+  record::CycleFields(in, cy);
   const RecordedScenario& part = rec->scenarios.back();
-  if (ok && n != part.dof) {
-    throw ConfigError(at.Where() + " is a cycle of " + std::to_string(n) +
+  if (in.ok() && cy.q.size() != part.dof) {
+    throw ConfigError(at.Where() + " is a cycle of " + std::to_string(cy.q.size()) +
                       " actuators, but its scenario '" + part.name + "' (robot '" + part.robot +
                       "') has " + std::to_string(part.dof));
   }
-  cy.q.resize(n);
-  cy.qdot.resize(n);
-  for (int k = 0; ok && k < n; ++k) ok = c->Get(&cy.q[k]);
-  for (int k = 0; ok && k < n; ++k) ok = c->Get(&cy.qdot[k]);
-  for (int k = 0; ok && k < 3; ++k) ok = c->Get(&cy.tip[k]);
-  for (int k = 0; ok && k < 3; ++k) ok = c->Get(&cy.target[k]);
-  ok = ok && c->Get(&nobs);
-  cy.obstacles.resize(ok ? nobs : 0);
-  for (Obstacle& o : cy.obstacles) {
-    for (int k = 0; ok && k < 3; ++k) ok = c->Get(&o.center[k]);
-    ok = ok && c->Get(&o.radius);
-  }
-  unsigned char hold = 0;
-  ok = ok && c->Get(&cy.w) && c->Get(&cy.min_rho) && c->Get(&cy.active_repulsions) &&
-       c->Get(&hold) && c->done();
-  cy.hold = hold != 0;
-  if (ok) rec->cycles.push_back(std::move(cy));
-  return ok;
+  if (!in.done()) return false;
+  rec->cycles.push_back(std::move(cy));
+  return true;
 }
 
 bool ReadEvent(Cursor* c, Recording* rec) {
   RecordedEvent ev;
-  const bool ok =
-      c->Get(&ev.time) && c->GetString(&ev.kind) && c->GetString(&ev.detail) && c->done();
+  record::PayloadIn in = c->Fields();
+  record::EventFields(in, ev);
   ev.cycle_index = rec->cycles.size();
-  if (ok) rec->events.push_back(std::move(ev));
-  return ok;
+  if (!in.done()) return false;
+  rec->events.push_back(std::move(ev));
+  return true;
+}
+
+// An obstacle table: in effect from the next cycle on. Ids are unique (they name obstacles).
+bool ReadTable(Cursor* c, Recording* rec) {
+  RecordedObstacleTable t;
+  record::PayloadIn in = c->Fields();
+  in.Num(t.time);
+  in.List(t.obstacles,
+          [](record::PayloadIn& io, WorldObstacle& o) { record::ObstacleFields(io, o, o.center); });
+  if (!in.done() || !std::isfinite(t.time)) return false;
+  for (size_t i = 0; i < t.obstacles.size(); ++i) {
+    const WorldObstacle& o = t.obstacles[i];
+    if (o.id < 0 || !o.center.allFinite() || !o.velocity.allFinite() || !o.rpy.allFinite() ||
+        !std::isfinite(o.radius) || !(o.scale > 0) || !o.size.allFinite() || !o.a.allFinite() ||
+        !o.b.allFinite()) {
+      return false;
+    }
+    for (size_t j = 0; j < i; ++j) {
+      if (t.obstacles[j].id == o.id) return false;
+    }
+  }
+  for (WorldObstacle& o : t.obstacles) o.time = t.time;
+  t.first_cycle = rec->cycles.size();
+  rec->tables.push_back(std::move(t));
+  return true;
 }
 
 bool ReadScenario(Cursor* c, const RecordPlace& at, Recording* rec) {
-  double time = 0;
-  std::string text;
-  if (!(c->Get(&time) && c->GetString(&text) && c->done())) return false;
+  TextIn t;
+  record::PayloadIn in = c->Fields();
+  record::TextFields(in, t);
+  if (!in.done()) return false;
+  const double time = t.time;
+  const std::string& text = t.text;
   RecordedScenario s;
   try {
     s = ParseDescription(YAML::Load(text));
@@ -596,8 +712,12 @@ bool ReadScenario(Cursor* c, const RecordPlace& at, Recording* rec) {
 
 bool ReadParams(Cursor* c, const RecordPlace& at, Recording* rec) {
   RecordedParams p;
-  std::string text;
-  if (!(c->Get(&p.time) && c->GetString(&text) && c->done())) return false;
+  TextIn t;
+  record::PayloadIn in = c->Fields();
+  record::TextFields(in, t);
+  if (!in.done()) return false;
+  p.time = t.time;
+  const std::string& text = t.text;
   try {
     p.params = PlannerParamsFromYaml(text, at.Where() + " (planner parameters)");
   } catch (const ConfigError& e) {
@@ -629,41 +749,23 @@ bool ReadEstimate(Cursor* c, Recording* rec) {
   if (rec->cycles.empty()) return false;
   RecordedEstimate e;
   e.cycle = rec->cycles.size() - 1;
-  unsigned short n = 0;
-  if (!(c->Get(&e.time) && c->Get(&n)) || n != rec->cycles.back().q.size()) return false;
-  e.q.resize(n);
-  for (int i = 0; i < n; ++i) {
-    if (!c->Get(&e.q[i])) return false;
-  }
-  unsigned char mismatch = 0;
-  if (!(c->Get(&e.innovation[0]) && c->Get(&e.innovation[1]) && c->Get(&e.innovation[2]) &&
-        c->Get(&e.disagreement) && c->Get(&e.sigma) && c->Get(&mismatch) && c->done())) {
-    return false;
-  }
-  e.mismatch = mismatch != 0;
+  record::PayloadIn in = c->Fields();
+  record::EstimateFields(in, e);
+  if (!in.done() || e.q.size() != rec->cycles.back().q.size()) return false;
   rec->estimates.push_back(std::move(e));
   return true;
 }
 
 // A guide path record: the path in effect from the next cycle on, with its part's dof.
 bool ReadGuidePath(Cursor* c, Recording* rec) {
+  GuidePathIn g;
+  record::PayloadIn in = c->Fields();
+  record::GuidePathFields(in, g);
+  if (!in.done() || (g.n > 0 && g.dof != rec->scenarios.back().dof)) return false;
   RecordedGuidePath p;
-  unsigned short n = 0, dof = 0;
-  if (!(c->Get(&p.time) && c->Get(&n) && c->Get(&dof))) return false;
-  if (n > 0 && dof != rec->scenarios.back().dof) return false;
-  p.waypoints.assign(n, VecQ::Zero(dof));
-  p.tip_curve.assign(n, Vec3::Zero());
-  for (VecQ& q : p.waypoints) {
-    for (int i = 0; i < dof; ++i) {
-      if (!c->Get(&q[i])) return false;
-    }
-  }
-  for (Vec3& x : p.tip_curve) {
-    for (int i = 0; i < 3; ++i) {
-      if (!c->Get(&x[i])) return false;
-    }
-  }
-  if (!c->done()) return false;
+  p.time = g.time;
+  p.waypoints = std::move(g.waypoints);
+  p.tip_curve = std::move(g.tip_curve);
   p.first_cycle = rec->cycles.size();
   rec->guide_paths.push_back(std::move(p));
   return true;
@@ -674,23 +776,11 @@ bool ReadCarrot(Cursor* c, Recording* rec) {
   if (rec->cycles.empty()) return false;
   RecordedCarrot r;
   r.cycle = rec->cycles.size() - 1;
-  double time = 0;
-  unsigned short n = 0;
-  if (!(c->Get(&time) && c->Get(&n)) || n != rec->cycles.back().q.size()) return false;
-  for (int i = 0; i < 3; ++i) {
-    if (!c->Get(&r.carrot.tip[i])) return false;
-  }
-  r.carrot.q.resize(n);
-  for (int i = 0; i < n; ++i) {
-    if (!c->Get(&r.carrot.q[i])) return false;
-  }
-  unsigned char at_end = 0;
-  if (!c->Get(&at_end)) return false;
-  r.carrot.at_end = at_end != 0;
-  for (int i = 0; i < 3; ++i) {
-    if (!c->Get(&r.carrot.goal_tip[i])) return false;
-  }
-  if (!c->done()) return false;
+  CarrotIn in_carrot;
+  record::PayloadIn in = c->Fields();
+  record::CarrotFields(in, in_carrot);
+  if (!in.done() || in_carrot.carrot.q.size() != rec->cycles.back().q.size()) return false;
+  r.carrot = std::move(in_carrot.carrot);
   rec->carrots.push_back(std::move(r));
   return true;
 }
@@ -706,6 +796,7 @@ bool ReadRecord(unsigned char type, Cursor* c, const RecordPlace& at, Recording*
   if (type == kEstimateRecord && v2) return ReadEstimate(c, rec);
   if (type == kGuidePathRecord && v2) return ReadGuidePath(c, rec);
   if (type == kCarrotRecord && v2) return ReadCarrot(c, rec);
+  if (type == kTableRecord && v2) return ReadTable(c, rec);
   return false;
 }
 

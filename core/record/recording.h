@@ -18,6 +18,11 @@
 // and the backbone observer"), 9 guide path and 10 guide carrot (only in runs with `guide:
 // global`; docs/CONVENTIONS.md, Recordings: the path in effect whenever it changes, before the
 // cycle it is first in effect for, and right after each cycle the carrot PlanStep followed).
+// 11 obstacle table (only when the world is not just the cycle's spheres numbered in order: an
+// obstacle of another kind, or ids that are not 0, 1, ...; docs/CONVENTIONS.md, Recordings):
+// [f64 time][u16 n][n obstacles, record_fields.h ObstacleFields], the world as the planner saw
+// it, written before the cycle it is first true for whenever it changed, and again after a
+// reset; the cycle's spheres are its sphere-kind obstacles in order.
 // Version 1 files have the same layout without scenario and parameter records.
 #pragma once
 
@@ -32,6 +37,7 @@
 
 #include "core/loop/simulation.h"
 #include "core/planner/planner.h"
+#include "core/world/obstacle.h"
 
 namespace tendril {
 
@@ -122,6 +128,15 @@ struct RecordedGuidePath {
   std::vector<Vec3> tip_curve;  // the tip at each waypoint, world [m]
 };
 
+// The world's obstacles in effect from cycle `first_cycle` on (record type 11), until the next
+// table or the next part: every kind, with ids, poses and shape numbers but no triangles or
+// points (shape and points are null: see ObstacleFields).
+struct RecordedObstacleTable {
+  size_t first_cycle = 0;  // index in Recording::cycles
+  double time = 0;
+  std::vector<WorldObstacle> obstacles;
+};
+
 // The carrot PlanStep followed in one cycle (record type 10): what `replay --verify` hands it.
 struct RecordedCarrot {
   size_t cycle = 0;  // index in Recording::cycles
@@ -138,6 +153,13 @@ struct Recording {
   std::vector<RecordedEstimate> estimates;     // in cycle order; empty unless an estimator ran
   std::vector<RecordedGuidePath> guide_paths;  // in file order; empty unless guided
   std::vector<RecordedCarrot> carrots;         // in cycle order; empty unless guided
+  std::vector<RecordedObstacleTable> tables;   // in file order; empty for spheres numbered in order
+  // The obstacle table in effect at `cycle` within its part, or null (its spheres are then the
+  // whole world, obstacle b having id b).
+  const RecordedObstacleTable* TableAt(size_t cycle) const;
+  // Every obstacle of `cycle` by id, as the planner saw it: the table's (with the cycle's
+  // spheres where they were), else the cycle's spheres with ids 0, 1, ... No shape or points.
+  std::vector<WorldObstacle> ObstaclesAt(size_t cycle) const;
   // The estimate recorded with `cycle`, or null.
   const RecordedEstimate* EstimateAt(size_t cycle) const;
   // The carrot `cycle` followed, or null (no guide then, or a file written before carrots were).
@@ -201,6 +223,8 @@ class RecordingWriter {
   // carrot of the cycle (type 10); unguided runs write neither.
   void WriteGuidePath(const Simulation& sim);
   void WriteCarrot(const Simulation& sim);
+  // The obstacle table (record type 11) when the world needs one and it changed.
+  void WriteObstacleTable(const Simulation& sim);
   // The global guide's events of `sim` not written yet, as events "guide-plan", "guide-no-path"
   // and "guide-stale" (docs/CONVENTIONS.md, Recordings).
   void WriteGuideEvents(const Simulation& sim);
@@ -216,6 +240,8 @@ class RecordingWriter {
   size_t guide_events_seen_ = 0;
   std::shared_ptr<const GuidePath> guide_path_written_;  // held: no other path reuses its address
   long long cycles_ = 0;
+  std::vector<unsigned char> table_written_;  // the last table's payload after its time
+  bool table_due_ = false;                    // write the table before the next cycle
 
   std::vector<unsigned char> ring_;   // empty: direct writes
   std::atomic<size_t> ring_head_{0};  // bytes ever pushed (written by the caller)

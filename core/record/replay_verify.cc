@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "core/planner/planner.h"
+#include "core/record/recorded_world.h"
 #include "core/world/world.h"
 
 namespace tendril {
@@ -23,9 +24,14 @@ VerifyResult VerifyRecording(const Recording& rec, const std::vector<Scenario>& 
 
   std::unique_ptr<PlannerWorkspace> ws;
   PlannerMemory memory;
-  // Obstacles of other kinds than the sphere are not in the cycles: they move as the part's
-  // scenario says, on the simulation's clock (cycles since the last restart times dt).
+  // Obstacles of other kinds than the sphere: as the obstacle table in effect recorded them
+  // (record type 11, the scene the planner saw), else, in recordings without tables, as the
+  // part's scenario says, on the simulation's clock (cycles since the last restart times dt).
   std::unique_ptr<World> world;
+  std::unique_ptr<World> table_world;
+  const RecordedObstacleTable* table_built = nullptr;
+  RecordedWorld geometry;
+  std::vector<Obstacle> spheres;
   auto scene_scratch = std::make_unique<SceneQueryScratch>();
   size_t clock_start = 0;
   size_t part = parts.size();  // none yet
@@ -48,6 +54,25 @@ VerifyResult VerifyRecording(const Recording& rec, const std::vector<Scenario>& 
       clock_start = i;
     }
     world->Advance(static_cast<long long>(i - clock_start) * sc.sim.dt);
+    const GeometryScene* scene = world->scene();
+    spheres = c.obstacles;
+    if (const RecordedObstacleTable* table = rec.TableAt(i)) {
+      if (table != table_built) {
+        // Where the planner saw them at the table's time, as it was placed then.
+        Scenario recorded;
+        recorded.obstacles = table->obstacles;
+        geometry.AttachGeometry(sc, &recorded.obstacles);
+        table_world = std::make_unique<World>(recorded);
+        table_world->Advance(table->time);
+        table_built = table;
+      }
+      scene = table_world->scene();
+      // The spheres by their ids (what the escape follows).
+      size_t sphere = 0;
+      for (const WorldObstacle& o : table->obstacles) {
+        if (o.kind == ObstacleKind::kSphere && sphere < spheres.size()) spheres[sphere++].id = o.id;
+      }
+    }
 
     PlannerInput in;
     in.q = &c.q;
@@ -55,9 +80,9 @@ VerifyResult VerifyRecording(const Recording& rec, const std::vector<Scenario>& 
     if (const RecordedEstimate* e = rec.EstimateAt(i)) in.q = &e->q;
     in.tip_measured = c.tip;
     in.target = c.target;
-    in.obstacles = c.obstacles.data();
-    in.num_obstacles = static_cast<int>(c.obstacles.size());
-    in.scene = world->scene();
+    in.obstacles = spheres.data();
+    in.num_obstacles = static_cast<int>(spheres.size());
+    in.scene = scene;
     in.scene_scratch = scene_scratch.get();
     in.dt = sc.sim.dt;
     // A guided cycle (record type 10): the attraction followed this carrot.

@@ -1,6 +1,7 @@
 #include "core/world/obstacle.h"
 
 #include <algorithm>
+#include <cstdio>
 
 #include "core/model/kinematics.h"
 
@@ -30,7 +31,7 @@ Iso3 WorldObstacle::PoseAt(double t) const {
 }
 
 Obstacle WorldObstacle::PlanningSphere(double t) const {
-  if (kind == ObstacleKind::kSphere) return {At(t), radius};
+  if (kind == ObstacleKind::kSphere) return {At(t), radius, id};
   // A ball around the obstacle in its frame, moved with its pose.
   Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
   auto grow = [&lo, &hi](const Vec3& p, double r) {
@@ -60,9 +61,33 @@ Obstacle WorldObstacle::PlanningSphere(double t) const {
       }
       break;
   }
-  if (!(lo.array() <= hi.array()).all()) return {At(t), 0};
+  if (!(lo.array() <= hi.array()).all()) return {At(t), 0, id};
   const Vec3 mid = 0.5 * (lo + hi);
-  return {PoseAt(t) * mid, 0.5 * (hi - lo).norm()};
+  return {PoseAt(t) * mid, 0.5 * (hi - lo).norm(), id};
+}
+
+std::string WorldObstacle::Describe() const {
+  char text[160];
+  switch (kind) {
+    case ObstacleKind::kSphere:
+      std::snprintf(text, sizeof text, "sphere r %.4f", radius);
+      break;
+    case ObstacleKind::kCapsule:
+      std::snprintf(text, sizeof text, "capsule r %.4f length %.4f", radius, (b - a).norm());
+      break;
+    case ObstacleKind::kBox:
+      std::snprintf(text, sizeof text, "box %.4f x %.4f x %.4f", size.x(), size.y(), size.z());
+      break;
+    case ObstacleKind::kMesh:
+      std::snprintf(text, sizeof text, "mesh '%s' x %g (%d triangles)", mesh.c_str(), scale,
+                    shape ? shape->num_triangles() : 0);
+      break;
+    case ObstacleKind::kPointSet:
+      std::snprintf(text, sizeof text, "points %d r %.4f",
+                    points ? static_cast<int>(points->size()) : 0, radius);
+      break;
+  }
+  return text;
 }
 
 }  // namespace tendril

@@ -27,6 +27,9 @@ enum class ObstacleMotion {
 };
 
 struct WorldObstacle {
+  // Its stable id in the world's obstacle table (docs/ARCHITECTURE.md, The obstacle table):
+  // given by the World, kept across edits, deletes, resets and recordings; -1 until then.
+  int id = -1;
   ObstacleKind kind = ObstacleKind::kSphere;
   // Where the obstacle is at `time`, world frame [m]: the sphere's centre; for every other kind
   // the origin of its frame (the translation of its pose; 0 unless the file gives a pose).
@@ -76,8 +79,11 @@ struct WorldObstacle {
   }
   // Its frame at time t (world from obstacle): rotation from rpy, translation At(t).
   Iso3 PoseAt(double t) const;
-  // The planner's proxy at time t: the sphere itself; for the other kinds a sphere around the
-  // obstacle (for picking and overviews; the planner uses their exact geometry).
+  // Its kind and size in words, e.g. "sphere r 0.0100", "box 0.0400 x 0.0200 x 0.0100",
+  // "mesh 'a.stl' x 0.001" (events and logs name obstacles by id and this).
+  std::string Describe() const;
+  // The planner's proxy at time t (with its id): the sphere itself; for the other kinds a sphere
+  // around the obstacle (for picking and overviews; the planner uses their exact geometry).
   Obstacle PlanningSphere(double t) const;
 };
 

@@ -1,5 +1,7 @@
 #include "core/world/world.h"
 
+#include <algorithm>
+
 namespace tendril {
 
 namespace {
@@ -22,6 +24,7 @@ World::World() : scene_(std::make_unique<GeometryScene>()) {}
 
 World::World(const Scenario& scenario)
     : obstacles_(scenario.obstacles), target_motion_(scenario.target) {
+  AssignObstacleIds(&obstacles_, &next_id_);
   Reserve();
   BuildScene();
 }
@@ -30,7 +33,9 @@ World::World(const World& other)
     : obstacles_(other.obstacles_),
       target_motion_(other.target_motion_),
       target_(other.target_),
-      advanced_to_(other.advanced_to_) {
+      advanced_to_(other.advanced_to_),
+      next_id_(other.next_id_),
+      num_measured_(other.num_measured_) {
   Reserve();
   spheres_ = other.spheres_;
   BuildScene();
@@ -42,6 +47,8 @@ World& World::operator=(const World& other) {
   target_motion_ = other.target_motion_;
   target_ = other.target_;
   advanced_to_ = other.advanced_to_;
+  next_id_ = other.next_id_;
+  num_measured_ = other.num_measured_;
   Reserve();
   spheres_ = other.spheres_;
   BuildScene();
@@ -54,6 +61,24 @@ void World::Reserve() {
   if (spheres_.capacity() < obstacles_.size() + 1) {
     spheres_.reserve(obstacles_.size() + kSpareObstacles);
   }
+}
+
+void AssignObstacleIds(std::vector<WorldObstacle>* obstacles, int* next_id) {
+  std::vector<WorldObstacle>& obs = *obstacles;
+  for (const WorldObstacle& o : obs) *next_id = std::max(*next_id, o.id + 1);
+  for (size_t i = 0; i < obs.size(); ++i) {
+    WorldObstacle& o = obs[i];
+    bool taken = false;
+    for (size_t j = 0; j < i && !taken && o.id >= 0; ++j) taken = obs[j].id == o.id;
+    if (o.id < 0 || taken) o.id = (*next_id)++;
+  }
+}
+
+int World::IndexOf(int id) const {
+  for (size_t i = 0; i < obstacles_.size(); ++i) {
+    if (obstacles_[i].id == id) return static_cast<int>(i);
+  }
+  return -1;
 }
 
 void World::BuildScene() {
@@ -122,8 +147,11 @@ void World::Advance(double t, const Vec3* measured, int num_measured) {
     const WorldObstacle& o = obstacles_[b];
     if (o.kind != ObstacleKind::kSphere) continue;
     spheres_.push_back(o.PlanningSphere(t));
-    if (static_cast<int>(b) < num_measured) spheres_.back().center = measured[b];
+    if (static_cast<int>(spheres_.size()) <= num_measured) {
+      spheres_.back().center = measured[spheres_.size() - 1];
+    }
   }
+  num_measured_ = std::min(num_measured, static_cast<int>(spheres_.size()));
   // The scene: the moving obstacles every cycle, all of them after an edit.
   PlaceSceneObstacles(t, /*moving=*/true);
   target_ = target_motion_.At(t);
@@ -175,6 +203,7 @@ void World::SetRadius(int i, double radius) {
 
 int World::Add(const WorldObstacle& obstacle) {
   obstacles_.push_back(obstacle);
+  AssignObstacleIds(&obstacles_, &next_id_);
   Reserve();
   if (obstacle.kind != ObstacleKind::kSphere) BuildScene();
   scene_id_.resize(obstacles_.size(), -1);
@@ -191,6 +220,16 @@ void World::Remove(int i) {
     for (int& owner : scene_owner_) owner -= owner > i ? 1 : 0;
   }
   if (spheres_.size() > obstacles_.size()) spheres_.resize(obstacles_.size());
+}
+
+void World::Replace(int i, const WorldObstacle& obstacle) {
+  const int id = obstacles_[i].id;
+  const bool in_scene =
+      obstacles_[i].kind != ObstacleKind::kSphere || obstacle.kind != ObstacleKind::kSphere;
+  obstacles_[i] = obstacle;
+  obstacles_[i].id = id;
+  if (in_scene) BuildScene();
+  scene_placed_ = false;
 }
 
 void World::SetTargetPosition(const Vec3& position) {

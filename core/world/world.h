@@ -24,6 +24,11 @@ namespace tendril {
 std::unique_ptr<GeometryScene> SceneOfObstacles(const std::vector<WorldObstacle>& obstacles,
                                                 double t);
 
+// Gives each obstacle of `obstacles` without an id, or with one an earlier one has, the next
+// free id from *next_id (raised above every id there): scenario obstacles without ids get 0,
+// 1, ... in file order (docs/ARCHITECTURE.md, The obstacle table).
+void AssignObstacleIds(std::vector<WorldObstacle>* obstacles, int* next_id);
+
 class World {
  public:
   World();
@@ -35,10 +40,12 @@ class World {
 
   // The planner's input at time t [s]: the spheres, the scene of the other kinds and the
   // target. Obstacles the plant measures itself (`measured`, world frame [m]) replace the
-  // centres of the first ones (those that are spheres).
+  // centres of the first sphere obstacles: measured[k] is spheres()[k] (num_measured() of them).
   void Advance(double t, const Vec3* measured = nullptr, int num_measured = 0);
   // The sphere obstacles in obstacle order, as of the last Advance (the paper's planning input).
   const std::vector<Obstacle>& spheres() const { return spheres_; }
+  // How many of spheres() the last Advance took from the plant's measurements (the first ones).
+  int num_measured() const { return num_measured_; }
   // The obstacles of every other kind, as of the last Advance; null if there are none.
   const GeometryScene* scene() const { return scene_count_ > 0 ? scene_.get() : nullptr; }
   // The world obstacle of scene obstacle `id`.
@@ -51,6 +58,9 @@ class World {
   const TargetSpec& target_motion() const { return target_motion_; }
   int num_obstacles() const { return static_cast<int>(obstacles_.size()); }
   const std::vector<WorldObstacle>& obstacles() const { return obstacles_; }
+  // The index in obstacles() of the obstacle whose stable id is `id`; -1 if there is none.
+  // Ids are unique within the world, kept by every edit, and never reused by Add.
+  int IndexOf(int id) const;
   // Obstacle i described at time t (center = where it is then).
   WorldObstacle ObstacleAt(int i, double t) const { return obstacles_[i].AsOf(t); }
 
@@ -63,16 +73,20 @@ class World {
   void SetDragged(int i, bool dragged, double now);
   void SetRadius(int i, double radius);
   void SetMesh(int i, const std::string& mesh) { obstacles_[i].mesh = mesh; }
-  // Adds `obstacle` as described (at its own `time`); returns its index.
+  // Adds `obstacle` as described (at its own `time`); returns its index. It keeps its id if it
+  // has one no other obstacle has (a recorded or restored obstacle), else gets a new one.
   int Add(const WorldObstacle& obstacle);
   void Remove(int i);
+  // Obstacle i becomes `obstacle` (another kind or shape), keeping its id and place.
+  void Replace(int i, const WorldObstacle& obstacle);
   // The target follows `motion` on the world's clock (a scenario's own target motion).
   void SetTarget(const TargetSpec& motion) { target_motion_ = motion; }
   // The target stays at `position`.
   void SetTargetPosition(const Vec3& position);
 
-  // A scenario whose world at t = 0 is this world at time t (re-referenced: t becomes 0); the
-  // rest comes from `base`. Saving what is on screen uses t = now, a reset t = 0.
+  // A scenario whose world at t = 0 is this world at time t (re-referenced: t becomes 0; the
+  // obstacles keep their ids); the rest comes from `base`. Saving what is on screen uses t = now, a
+  // reset t = 0.
   Scenario ToScenario(const Scenario& base, double t) const;
 
  private:
@@ -97,6 +111,8 @@ class World {
   std::vector<int> scene_owner_;    // per scene id: the obstacle
   std::vector<Vec3> point_buffer_;  // a point set moved into the world frame
   bool scene_placed_ = false;       // every scene obstacle placed since the last edit
+  int next_id_ = 0;                 // above every id given so far
+  int num_measured_ = 0;
 };
 
 }  // namespace tendril

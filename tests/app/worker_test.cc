@@ -6,6 +6,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <functional>
 #include <map>
 #include <thread>
@@ -16,6 +18,8 @@
 #include "core/guide/reach_task.h"
 #include "core/loop/reach_run.h"
 #include "core/loop/run_metrics.h"
+#include "core/record/recorded_world.h"
+#include "core/record/recording.h"
 #include "core/world/obstacle_files.h"
 #include "core/world/world.h"
 
@@ -791,6 +795,83 @@ TEST(PlannerWorkerTest, CyclesAllocateNothingWhileRecordingAndPublishing) {
   box.center = Vec3(-0.07, 0.0, 0.25);
   tube.obstacles.push_back(box);
   ExpectCyclesAllocateNothing(tube, "tube-box", 300, 500);  // heavier cycles: fewer
+}
+
+// A GUI-like session that drags a mesh and a box, recorded: what the replay draws for each
+// cycle (RecordedWorld, as `tendril replay` builds its frames) is the session's world, obstacle
+// for obstacle by id, pose for pose (docs/CONVENTIONS.md, Recordings: the obstacle table).
+TEST(PlannerWorkerTest, ARecordedDragOfAMeshAndABoxReplaysPoseForPose) {
+  Scenario sc = LoadScenario("tube-reach");
+  ASSERT_EQ(sc.obstacles.size(), 1u);
+  ASSERT_EQ(sc.obstacles[0].kind, ObstacleKind::kMesh);
+  WorldObstacle box;
+  box.kind = ObstacleKind::kBox;
+  box.center = Vec3(0.12, 0.12, 0.15);
+  box.rpy = Vec3(0, 0.3, 0.2);
+  box.size = Vec3(0.03, 0.02, 0.01);
+  sc.obstacles.push_back(box);
+  std::string dir = ::testing::TempDir() + "/worker-drag-XXXXXX";
+  ASSERT_NE(mkdtemp(dir.data()), nullptr);
+  WorkerOptions o;
+  o.record_path = dir + "/drag.trec";
+  PlannerWorker worker(sc, o);
+  std::string error;
+  ASSERT_TRUE(worker.Start(&error)) << error;
+  SnapPtr s = WaitFor(worker, [](const Snapshot& x) { return x.time_s > 0.02; });
+  std::vector<SnapPtr> seen;
+  for (int step = 0; step < 8; ++step) {
+    std::vector<WorldObstacle> obs = s->obstacles;
+    WorldObstacle& held = obs[step % 2];  // the mesh, then the box, ...
+    held.center += Vec3(0.002, -0.001, 0.0005 * step);
+    held.dragged = true;
+    const bool drop = step >= 6;
+    const uint64_t id = worker.Submit([&](WorkerCommand* c) {
+      c->obstacles = obs;
+      c->drag = !drop;
+    });
+    const SnapPtr applied =
+        WaitFor(worker, [&](const Snapshot& x) { return x.applied_command >= id; });
+    s = WaitFor(worker, [&](const Snapshot& x) { return x.cycle >= applied->cycle + 5; });
+    seen.push_back(s);
+  }
+  worker.Stop();
+
+  const Recording rec = LoadRecording(o.record_path);
+  ASSERT_FALSE(rec.tables.empty());
+  const Scenario part = LoadRecordedScenario(rec.scenarios[0]);
+  RecordedWorld replay;
+  for (const SnapPtr& snap : seen) {
+    const size_t i = static_cast<size_t>(snap->cycle) - 1;  // the cycle the snapshot shows
+    ASSERT_LT(i, rec.cycles.size());
+    EXPECT_NEAR(rec.cycles[i].time, snap->time_s, 1.5e-3);
+    const std::vector<WorldObstacle> drawn = replay.At(rec, i, part);
+    ASSERT_EQ(drawn.size(), snap->obstacles.size());
+    for (size_t b = 0; b < drawn.size(); ++b) {
+      const WorldObstacle& live = snap->obstacles[b];
+      EXPECT_EQ(drawn[b].id, live.id);
+      EXPECT_EQ(drawn[b].kind, live.kind);
+      EXPECT_EQ(drawn[b].center, live.center) << "cycle " << i << " obstacle " << b;
+      EXPECT_EQ(drawn[b].rpy, live.rpy);
+      EXPECT_EQ(drawn[b].size, live.size);
+      EXPECT_EQ(drawn[b].scale, live.scale);
+      if (live.kind == ObstacleKind::kMesh) {
+        ASSERT_TRUE(drawn[b].shape);
+        EXPECT_EQ(drawn[b].shape->num_triangles(), live.shape->num_triangles());
+        EXPECT_EQ(drawn[b].shape->box().hi, live.shape->box().hi);
+      }
+    }
+  }
+  EXPECT_TRUE(replay.warning().empty()) << replay.warning();
+  // The drops are described by kind and size, each obstacle by its id.
+  int described = 0;
+  for (const RecordedEvent& e : rec.events) {
+    if (e.kind != "obstacles") continue;
+    EXPECT_NE(e.detail.find("#0 mesh"), std::string::npos) << e.detail;
+    EXPECT_NE(e.detail.find("#1 box 0.0300 x 0.0200 x 0.0100"), std::string::npos) << e.detail;
+    ++described;
+  }
+  EXPECT_GE(described, 1);
+  std::filesystem::remove_all(dir);
 }
 
 // A reach-benchmark task (as tests/core/guide_loop_test.cc) in guided mode, for the worker.

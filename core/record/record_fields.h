@@ -1,0 +1,229 @@
+// The field lists of the recording's records (docs/CONVENTIONS.md, Recordings): one function
+// template per record type names its fields in file order, and drives both the writer
+// (PayloadOut, over const data) and the reader (PayloadIn, over the record's payload), so a
+// field's place is written once. Internal to core/record; the byte sink (framing, CRC, file)
+// is recording.cc's and does not see these.
+#pragma once
+
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "core/base/types.h"
+#include "core/planner/planner.h"
+#include "core/world/obstacle.h"
+
+namespace tendril::record {
+
+// Appends fields to a payload buffer (reserved by its owner: no allocation once it has grown).
+class PayloadOut {
+ public:
+  explicit PayloadOut(std::vector<unsigned char>* b) : b_(b) {}
+  template <typename T>
+  void Num(const T& v) {
+    const size_t at = b_->size();
+    b_->resize(at + sizeof(T));
+    std::memcpy(b_->data() + at, &v, sizeof(T));
+  }
+  void Flag(const bool& v) { Num<unsigned char>(v ? 1 : 0); }
+  void V3(const Vec3& v) {
+    for (int i = 0; i < 3; ++i) Num<double>(v[i]);
+  }
+  void Str(const std::string& s) {
+    Num<unsigned>(static_cast<unsigned>(s.size()));
+    const size_t at = b_->size();
+    b_->resize(at + s.size());
+    if (!s.empty()) std::memcpy(b_->data() + at, s.data(), s.size());
+  }
+  // A vector with its u16 length first; Values: one of the same length, values only.
+  void Vector(const VecQ& v) {
+    Num<unsigned short>(static_cast<unsigned short>(v.size()));
+    Values(v, v);
+  }
+  void Values(const VecQ& v, const VecQ& /*sized_as*/) {
+    for (int i = 0; i < v.size(); ++i) Num<double>(v[i]);
+  }
+  // A u16 length alone (the values follow later in the record).
+  void Size(const VecQ& v) { Num<unsigned short>(static_cast<unsigned short>(v.size())); }
+  // Reader-side sizing of a list whose length came earlier; nothing to write.
+  template <typename V, typename T>
+  void Resize(const V& /*v*/, size_t /*n*/, const T& /*init*/) {}
+  void Kind(const ObstacleKind& k) { Num<unsigned char>(static_cast<unsigned char>(k)); }
+  // u16 count, then each element's fields.
+  template <typename T, typename Fields>
+  void List(const std::vector<T>& items, Fields fields) {
+    Num<unsigned short>(static_cast<unsigned short>(items.size()));
+    for (const T& x : items) fields(*this, x);
+  }
+  bool ok() const { return true; }
+
+ private:
+  std::vector<unsigned char>* b_;
+};
+
+// Reads fields from one record's payload, bounds-checked; ok() is false once one was missing
+// or invalid, and done() whether the payload was used up exactly.
+class PayloadIn {
+ public:
+  PayloadIn(const unsigned char* p, size_t n) : p_(p), n_(n) {}
+  template <typename T>
+  void Num(T& v) {
+    if (!ok_ || n_ - i_ < sizeof(T)) {
+      ok_ = false;
+      return;
+    }
+    std::memcpy(&v, p_ + i_, sizeof(T));
+    i_ += sizeof(T);
+  }
+  void Flag(bool& v) {
+    unsigned char x = 0;
+    Num(x);
+    v = x != 0;
+  }
+  void V3(Vec3& v) {
+    for (int i = 0; i < 3; ++i) Num(v[i]);
+  }
+  void Str(std::string& s) {
+    unsigned len = 0;
+    Num(len);
+    if (!ok_ || len > n_ - i_) {
+      ok_ = false;
+      return;
+    }
+    s.assign(reinterpret_cast<const char*>(p_ + i_), len);
+    i_ += len;
+  }
+  void Vector(VecQ& v) {
+    unsigned short n = 0;
+    Num(n);
+    v.resize(ok_ ? n : 0);
+    for (int i = 0; i < v.size(); ++i) Num(v[i]);
+  }
+  void Values(VecQ& v, const VecQ& sized_as) {
+    v.resize(sized_as.size());
+    for (int i = 0; i < v.size(); ++i) Num(v[i]);
+  }
+  void Size(VecQ& v) {
+    unsigned short n = 0;
+    Num(n);
+    v.resize(ok_ ? n : 0);
+  }
+  template <typename V, typename T>
+  void Resize(V& v, size_t n, const T& init) {
+    v.assign(ok_ ? n : 0, init);
+  }
+  void Kind(ObstacleKind& k) {
+    unsigned char x = 0;
+    Num(x);
+    if (x > static_cast<unsigned char>(ObstacleKind::kPointSet)) ok_ = false;
+    k = static_cast<ObstacleKind>(ok_ ? x : 0);
+  }
+  template <typename T, typename Fields>
+  void List(std::vector<T>& items, Fields fields) {
+    unsigned short n = 0;
+    Num(n);
+    items.resize(ok_ ? n : 0);
+    for (T& x : items) fields(*this, x);
+  }
+  bool ok() const { return ok_; }
+  bool done() const { return ok_ && i_ == n_; }
+
+ private:
+  const unsigned char* p_;
+  size_t n_;
+  size_t i_ = 0;
+  bool ok_ = true;
+};
+
+// Record type 1, a cycle: what the planner saw and did. C is RecordedCycle, or the writer's
+// CycleOut view of the simulation.
+template <typename Io, typename C>
+void CycleFields(Io& io, C& c) {
+  io.Num(c.time);
+  io.Vector(c.q);
+  io.Values(c.qdot, c.q);
+  io.V3(c.tip);
+  io.V3(c.target);
+  io.List(c.obstacles, [](Io& o, auto& s) {
+    o.V3(s.center);
+    o.Num(s.radius);
+  });
+  io.Num(c.w);
+  io.Num(c.min_rho);
+  io.Num(c.active_repulsions);
+  io.Flag(c.hold);
+}
+
+// Record type 2, an event.
+template <typename Io, typename E>
+void EventFields(Io& io, E& e) {
+  io.Num(e.time);
+  io.Str(e.kind);
+  io.Str(e.detail);
+}
+
+// Record types 3 (scenario) and 4 (planner parameters): the time and a YAML text.
+template <typename Io, typename T>
+void TextFields(Io& io, T& t) {
+  io.Num(t.time);
+  io.Str(t.text);
+}
+
+// Record type 8, the estimate of the cycle before it. E is RecordedEstimate or EstimateOut.
+template <typename Io, typename E>
+void EstimateFields(Io& io, E& e) {
+  io.Num(e.time);
+  io.Vector(e.q);
+  io.V3(e.innovation);
+  io.Num(e.disagreement);
+  io.Num(e.sigma);
+  io.Flag(e.mismatch);
+}
+
+// Record type 10, the carrot of the cycle before it. C has `time` and a GuideCarrot `carrot`.
+template <typename Io, typename C>
+void CarrotFields(Io& io, C& c) {
+  io.Num(c.time);
+  io.Size(c.carrot.q);
+  io.V3(c.carrot.tip);
+  io.Values(c.carrot.q, c.carrot.q);
+  io.Flag(c.carrot.at_end);
+  io.V3(c.carrot.goal_tip);
+}
+
+// Record type 9, a guide path: `n` waypoints of `dof` values, then their tips. P has time,
+// n, dof (u16 each), waypoints and tip_curve (at least n of each).
+template <typename Io, typename P>
+void GuidePathFields(Io& io, P& p) {
+  io.Num(p.time);
+  io.Num(p.n);
+  io.Num(p.dof);
+  io.Resize(p.waypoints, p.n, VecQ::Zero(p.dof));
+  io.Resize(p.tip_curve, p.n, Vec3::Zero());
+  for (int k = 0; k < p.n; ++k) io.Values(p.waypoints[k], p.waypoints[k]);
+  for (int k = 0; k < p.n; ++k) io.V3(p.tip_curve[k]);
+}
+
+// One obstacle of record type 11 (the obstacle table, docs/CONVENTIONS.md, Recordings): its
+// id, kind, whether it is held, where it is (`center`: a sphere's centre as the planner saw
+// it, else its frame's origin), how it moves, its shape's numbers and its file (a mesh kind's
+// geometry or a sphere's drawing: `mesh`; a point set's: `points_file`). The triangles and
+// points themselves are not recorded: they come from the file, or from the part's scenario
+// obstacle of the same id.
+template <typename Io, typename O, typename V>
+void ObstacleFields(Io& io, O& o, V& center) {
+  io.Num(o.id);
+  io.Kind(o.kind);
+  io.Flag(o.dragged);
+  io.V3(center);
+  io.V3(o.velocity);
+  io.V3(o.rpy);
+  io.Num(o.radius);
+  io.V3(o.size);
+  io.V3(o.a);
+  io.V3(o.b);
+  io.Num(o.scale);
+  io.Str(o.kind == ObstacleKind::kPointSet ? o.points_file : o.mesh);
+}
+
+}  // namespace tendril::record
