@@ -8,8 +8,23 @@
 
 namespace tendril::devices {
 
+double WindowSpeedCap(const RobotModel& model, const DriveLinkOptions& options) {
+  // The fastest tendon speed v whose travel to the window's limit, v (horizon + 20 ms of motor
+  // response) + margin, and quick stop after it, v^2 / (2 * 4 max_accel) (0x6085 is four times
+  // the profile deceleration), fit in max_runaway (docs/DEVICES.md, Decisions).
+  const double a = 1.0 / (2 * 4 * model.drives.max_accel);
+  const double b = options.window_horizon + 0.02;
+  const double c = options.window_margin - options.max_runaway;
+  const double v = c < 0 ? (-b + std::sqrt(b * b - 4 * a * c)) / (2 * a) : 0.0;
+  return std::min(model.limits.tendon_speed, v);
+}
+
 DriveLink::DriveLink(const RobotModel& model, DriveLinkOptions options, Clock::time_point t0)
-    : model_(model), options_(options), t0_(t0), bus_(model.drives.reply_timeout) {}
+    : model_(model),
+      options_(options),
+      t0_(t0),
+      bus_(model.drives.reply_timeout),
+      window_speed_(WindowSpeedCap(model, options)) {}
 
 DriveLink::~DriveLink() { Stop(); }
 
@@ -29,6 +44,9 @@ uint32_t AccelRpmPerS(const RobotModel& m) {
 bool DriveLink::Start(const std::string& path, std::string* error) {
   if (!bus_.Open(path, model_.drives.baud, error)) return false;
   bus_.SetRetries(kSequenceRetries);
+  // The enable sequence (also at re-arm) puts the position-limit window around the drive.
+  bus_.SetPositionWindow(static_cast<int32_t>(
+      std::ceil(options_.window_margin / TendonMetersPerCount(model_.drives))));
   Vec3 counts;
   for (int j = 0; j < 3; ++j) {
     const auto node = static_cast<uint8_t>(model_.drives.node_ids[j]);
@@ -39,6 +57,9 @@ bool DriveLink::Start(const std::string& path, std::string* error) {
       return false;
     }
     counts[j] = static_cast<int32_t>(c);
+    window_counts_[j] = counts[j];
+    window_counts_at_s_[j] = Now();
+    window_sent_v_[j] = 0;
   }
   bus_.SetRetries(0);  // the drive period: no retries, the freshness budget decides
   {
@@ -228,7 +249,7 @@ DriveLink::CycleState DriveLink::TargetStage(double now, double dt) {
           now);
   }
   const DriveConfig& cfg = model_.drives;
-  const double vmax = model_.limits.tendon_speed;
+  const double vmax = window_speed_;  // limits.tendon_speed, or less for the window
   const double dv = cfg.max_accel * std::max(dt, 0.0);
   const SegmentSpec& seg = model_.segments[0];
   const double lookahead = 2 * std::max(dt, options_.period) + 0.02;
@@ -289,32 +310,70 @@ void DriveLink::NoteSetpointAcked(int j, int32_t rpm, double at) {
   }
 }
 
+int32_t DriveLink::WindowLimit(int j, const CycleState& cs, uint8_t* sub) const {
+  const double mpc = TendonMetersPerCount(model_.drives);
+  const double v = cs.applied[j];
+  // Where the drive is now, from its last position read and the velocity it was moving at.
+  const double at = window_counts_[j] + window_sent_v_[j] / mpc * (cs.now - window_counts_at_s_[j]);
+  // Ahead by the travel in the horizon at the faster of the old and new velocity.
+  const double speed =
+      std::max(std::abs(v), v * window_sent_v_[j] > 0 ? std::abs(window_sent_v_[j]) : 0.0);
+  const double lead = (speed * options_.window_horizon + options_.window_margin) / mpc;
+  // A positive motor turn lengthens its tendon (docs/DEVICES.md, Units): counts grow with it.
+  *sub = v > 0 ? kMaxPositionLimit : kMinPositionLimit;
+  const double limit = v > 0 ? std::ceil(at + lead) : std::floor(at - lead);
+  return static_cast<int32_t>(std::clamp(limit, -2147483647.0, 2147483647.0));
+}
+
 DriveLink::ExchangeResult DriveLink::ExchangeDrive(int j, CycleState* cs, uint32_t* counts,
                                                    uint16_t* sw, std::string* error) {
   const auto node = static_cast<uint8_t>(model_.drives.node_ids[j]);
   bool retried = false;
-  for (Step step = Step::kWriteTarget; step != Step::kDone;) {
+  for (Step step = Step::kWriteWindow; step != Step::kDone;) {
     HoldNow(cs);
+    const int32_t rpm = TendonSpeedToRpm(model_.drives, cs->applied[j]);
+    // No motion, no window to move: the last one still bounds the drive.
+    if (step == Step::kWriteWindow && (cs->held || rpm == 0)) step = Step::kWriteTarget;
     // A held drive that HoldNow wrote zero to in this period is not written again until the next
     // (answered or not: a silent drive costs one reply timeout per period, not two).
     if (step == Step::kWriteTarget && cs->held && cs->zero_tried[j]) step = Step::kReadPosition;
-    const int32_t rpm = TendonSpeedToRpm(model_.drives, cs->applied[j]);
     bool ok = false;
     double end = 0;
     Step next = Step::kDone;
     switch (step) {
+      case Step::kWriteWindow: {
+        // The limit ahead goes out before the setpoint that moves towards it.
+        uint8_t sub = 0;
+        const int32_t limit = WindowLimit(j, *cs, &sub);
+        ok = TimedStep(
+            j, TraceKind::kWrite,
+            [&] {
+              return bus_.Write(node, kSoftwarePositionLimit, sub, static_cast<uint32_t>(limit),
+                                error);
+            },
+            &end);
+        next = Step::kWriteTarget;
+        break;
+      }
       case Step::kWriteTarget:
         ok = TimedStep(
             j, TraceKind::kWrite,
             [&] { return bus_.Write(node, kTargetVelocity, 0, static_cast<uint32_t>(rpm), error); },
             &end);
-        if (ok) NoteSetpointAcked(j, rpm, end);
+        if (ok) {
+          NoteSetpointAcked(j, rpm, end);
+          window_sent_v_[j] = cs->applied[j];
+        }
         next = Step::kReadPosition;
         break;
       case Step::kReadPosition:
         ok = TimedStep(
             j, TraceKind::kRead, [&] { return bus_.Read(node, kPositionActual, 0, counts, error); },
             &end);
+        if (ok) {
+          window_counts_[j] = static_cast<int32_t>(*counts);
+          window_counts_at_s_[j] = end;
+        }
         next = Step::kReadStatus;
         break;
       case Step::kReadStatus:
@@ -376,9 +435,13 @@ void DriveLink::ExchangeStage(CycleState* cs) {
         TimedStep(
             j, TraceKind::kErrorRead, [&] { return bus_.Read(node, kErrorCode, 0, &code, &error); },
             &end);
-        char buf[64];
-        std::snprintf(buf, sizeof buf, "EPOS4 node %d: fault, statusword 0x%04X, error code 0x%04X",
-                      node, sw, code);
+        char buf[160];
+        std::snprintf(buf, sizeof buf,
+                      "EPOS4 node %d: fault, statusword 0x%04X, error code 0x%04X%s", node, sw,
+                      code,
+                      code == kSoftwarePositionLimitError
+                          ? " (software position limit: the window was not moved on in time)"
+                          : "");
         Event(PlantFault::kDriveFault, buf, cs->now);
         quick_stop_request_ = true;
       }

@@ -26,10 +26,26 @@ struct DriveLinkOptions {
   double period = 0.005;        // control period of the drive thread [s]
   double stall_timeout = 0.1;   // no Command for this long -> ramp to zero [s]
   double limit_margin = 0.002;  // beyond the tendon limit by this much -> quick stop [m]
+  // The position-limit window (docs/DEVICES.md, Decisions: the position-limit window): every
+  // period a moving drive's software position limit (0x607D) is put ahead of it by its travel
+  // in window_horizon plus window_margin, so that on a dead line it stops by itself within
+  // max_runaway of tendon travel after its last command; the tendon speed is capped so that
+  // the travel to the limit and the quick stop after it fit in max_runaway.
+  // The horizon covers the fault table's stale limit (90 ms) and the part of a drive period
+  // between a drive's window write and its position read: a drive whose state is never older
+  // than the stale limit never runs into its window.
+  double window_horizon = 0.11;  // [s]
+  double window_margin = 5e-5;   // [m]
+  double max_runaway = 5e-4;     // [m]
   // Tendon lengths at the encoder positions found by the first Start (homing) [m]; zero means
   // the straight arm (every tendon at its normal length).
   Vec3 home_lengths = Vec3::Zero();
 };
+
+// The tendon speed the position-limit window allows: at most limits.tendon_speed, less when
+// the travel to the window's limit and the quick stop after it would not fit in max_runaway
+// (docs/DEVICES.md, Decisions: the position-limit window) [m/s].
+double WindowSpeedCap(const RobotModel& model, const DriveLinkOptions& options);
 
 class DriveLink {
  public:
@@ -78,6 +94,8 @@ class DriveLink {
   // Fault reset and re-enable of every drive that is not enabled; waits for the thread.
   bool Rearm(std::string* error);
   Snapshot Get() const;
+  // The tendon speed the position-limit window allows (at most limits.tendon_speed) [m/s].
+  double window_speed() const { return window_speed_; }
   // Homing (README.md, "Homing and the backbone observer"): the tendons are `lengths` at the
   // encoder positions of the newest snapshot; later lengths follow the encoder increments.
   void Rehome(const Vec3& lengths);
@@ -94,7 +112,7 @@ class DriveLink {
   // and tendon limits), quick stop (when asked), exchange with each drive, publish.
   enum class RearmState { kIdle, kRequested, kDone, kFailed };
   // The steps of one drive's exchange, in bus order.
-  enum class Step { kWriteTarget, kReadPosition, kReadStatus, kDone };
+  enum class Step { kWriteWindow, kWriteTarget, kReadPosition, kReadStatus, kDone };
   enum class ExchangeResult { kOk, kMissed, kFailed };
   struct CycleState {
     double now = 0, dt = 0;
@@ -126,6 +144,9 @@ class DriveLink {
   bool Settle();
   // A HOLD seen during the period: zero setpoints to every drive still moving, at once.
   void HoldNow(CycleState* cs);
+  // The software position limit ahead of drive j moving at cs->applied[j], from its last
+  // position read extrapolated to now [counts]; *sub the limit's subindex.
+  int32_t WindowLimit(int j, const CycleState& cs, uint8_t* sub) const;
   // A drive answered setpoint `rpm` at `at`: the first zero since it moved is its standstill
   // command (zero_acked_at_s_).
   void NoteSetpointAcked(int j, int32_t rpm, double at);
@@ -176,6 +197,11 @@ class DriveLink {
   // When each drive first acknowledged the zero setpoint it still has (-1: moving).
   std::array<double, 3> zero_acked_at_s_ = {-1, -1, -1};
   std::string last_miss_;
+  // Owned by the drive thread: each drive's last position read and when, and the tendon
+  // velocity it last acknowledged, for the position-limit window.
+  std::array<double, 3> window_counts_ = {0, 0, 0}, window_counts_at_s_ = {0, 0, 0};
+  std::array<double, 3> window_sent_v_ = {0, 0, 0};
+  double window_speed_ = 0;
   uint64_t retries_ = 0;  // steps sent again after a late or lost reply
   uint64_t host_stalls_ = 0;
   double host_stall_max_ms_ = 0;

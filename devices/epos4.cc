@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 
 namespace tendril::devices {
@@ -236,6 +237,21 @@ void Epos4Bus::DiscardLateReplies(double seconds) {
   port_.Flush();
 }
 
+bool Epos4Bus::WindowAroundPosition(uint8_t node, std::string* error) {
+  if (window_counts_ <= 0) return true;
+  uint32_t raw = 0;
+  if (!Read(node, kPositionActual, 0, &raw, error)) return false;
+  const int64_t at = static_cast<int32_t>(raw);
+  const auto clamp32 = [](int64_t v) {
+    return static_cast<uint32_t>(
+        static_cast<int32_t>(std::clamp<int64_t>(v, INT32_MIN + 1, INT32_MAX - 1)));
+  };
+  return Write(node, kSoftwarePositionLimit, kMinPositionLimit, clamp32(at - window_counts_),
+               error) &&
+         Write(node, kSoftwarePositionLimit, kMaxPositionLimit, clamp32(at + window_counts_),
+               error);
+}
+
 bool Epos4Bus::EnableVelocityMode(uint8_t node, uint32_t max_rpm, uint32_t accel_rpm_s,
                                   std::string* error) {
   uint16_t sw = 0;
@@ -254,9 +270,9 @@ bool Epos4Bus::EnableVelocityMode(uint8_t node, uint32_t max_rpm, uint32_t accel
       Write(node, kProfileDeceleration, 0, accel_rpm_s, error) &&
       Write(node, kQuickStopDeceleration, 0, 4 * accel_rpm_s, error) &&
       Write(node, kAbortConnectionOption, 0, 3, error) &&  // quick stop on host loss
-      Write(node, kTargetVelocity, 0, 0, error) && Write(node, kControlword, 0, 0x06, error) &&
-      Write(node, kControlword, 0, 0x07, error) && Write(node, kControlword, 0, 0x0F, error) &&
-      Statusword(node, &sw, error);
+      WindowAroundPosition(node, error) && Write(node, kTargetVelocity, 0, 0, error) &&
+      Write(node, kControlword, 0, 0x06, error) && Write(node, kControlword, 0, 0x07, error) &&
+      Write(node, kControlword, 0, 0x0F, error) && Statusword(node, &sw, error);
   if (!ok) return false;
   if (!StatusEnabled(sw)) {
     char buf[8];

@@ -27,11 +27,18 @@ inline constexpr uint16_t kQuickStopDeceleration = 0x6085;
 inline constexpr uint16_t kMaxProfileVelocity = 0x607F;
 inline constexpr uint16_t kAbortConnectionOption = 0x6007;
 inline constexpr uint16_t kErrorCode = 0x603F;
+// Software position limit: sub 1 min, sub 2 max position [counts]; an enabled drive whose
+// position leaves the window faults with 0x8A82 after a quick stop (docs/DEVICES.md, Decisions:
+// the position-limit window).
+inline constexpr uint16_t kSoftwarePositionLimit = 0x607D;
+inline constexpr uint8_t kMinPositionLimit = 1, kMaxPositionLimit = 2;
+inline constexpr uint16_t kSoftwarePositionLimitError = 0x8A82;
 inline constexpr int8_t kProfileVelocityMode = 3;
 
 inline bool StatusEnabled(uint16_t sw) { return (sw & 0x6F) == 0x27; }
 inline bool StatusQuickStop(uint16_t sw) { return (sw & 0x6F) == 0x07; }
-inline bool StatusFault(uint16_t sw) { return (sw & 0x4F) == 0x08; }
+// Fault, or fault reaction active (0x0F: the drive is quick-stopping on its way to fault).
+inline bool StatusFault(uint16_t sw) { return (sw & 0x4F) == 0x08 || (sw & 0x4F) == 0x0F; }
 
 // Tendon <-> motor units through gear ratio, pulley radius and encoder resolution.
 double TendonMetersPerCount(const DriveConfig& d);
@@ -56,7 +63,11 @@ class Epos4Bus {
 
   // Profile velocity mode with the given limits, target 0, quick stop on host loss, then
   // shutdown -> switch on -> enable; a faulted drive gets a fault reset first.
+  // With a position window set (SetPositionWindow), the software position limits (0x607D) are
+  // put that far either side of the position actual before the drive is enabled.
   bool EnableVelocityMode(uint8_t node, uint32_t max_rpm, uint32_t accel_rpm_s, std::string* error);
+  // Half width of the position-limit window the enable sequence sets [counts]; 0: none.
+  void SetPositionWindow(int32_t half_counts) { window_counts_ = half_counts; }
   // Controlword quick stop (0x02): the drive decelerates on its quick stop ramp. Its reply is
   // awaited for at most `reply_wait_s` (0: the bus's reply timeout).
   bool QuickStop(uint8_t node, std::string* error, double reply_wait_s = 0);
@@ -111,6 +122,8 @@ class Epos4Bus {
   enum class Wait { kFrame, kNone, kCorrupt, kLink };
   Wait ReadFrame(Clock::time_point deadline, Msv2Frame* frame, std::string* error);
   std::string Name(uint8_t node, uint16_t index) const;
+  // Software position limits window_counts_ either side of the position actual (none if 0).
+  bool WindowAroundPosition(uint8_t node, std::string* error);
 
   double timeout_s_;
   SerialPort port_;
@@ -125,6 +138,7 @@ class Epos4Bus {
   Clock::time_point outstanding_until_{};
   bool urgent_ = false;
   int retries_ = 0;
+  int32_t window_counts_ = 0;
   uint8_t rx_[64];  // bytes read from the port, decoded from rx_pos_ to rx_len_
   size_t rx_pos_ = 0, rx_len_ = 0;
   uint64_t late_replies_ = 0, lost_replies_ = 0;

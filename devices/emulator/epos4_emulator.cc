@@ -47,6 +47,28 @@ Epos4Emulator::Epos4Emulator(PhysicalArm* arm, Epos4Options options)
   for (int i = 0; i < 3; ++i) drives_[i].node = static_cast<uint8_t>(options_.node_ids[i]);
   for (auto& f : inject_) f = 0;
   for (auto& r : applied_rpm_) r = 0;
+  for (auto& e : error_code_) e = 0;
+}
+
+Vec3 Epos4Emulator::tendons_at_last_request() const {
+  std::lock_guard<std::mutex> lock(heard_mu_);
+  return heard_tendons_;
+}
+
+void Epos4Emulator::CheckLimits(int i, double counts, double rpm) {
+  Drive& d = drives_[i];
+  // maxon's firmware checks the position actual against 0x607D in every mode; outside it the
+  // drive sets error 0x8A82 (software position limit error) and its fault reaction quick-stops
+  // on 0x6085 before it goes to fault (docs/DEVICES.md, Decisions: the position-limit window).
+  if (d.state == State::kEnabled && (counts < d.min_limit || counts > d.max_limit)) {
+    d.state = State::kFaultReaction;
+    d.error_code = 0x8A82;
+    UpdateMotor(i);
+  } else if (d.state == State::kFaultReaction && std::abs(rpm) < 1.0) {
+    d.state = State::kFault;
+    UpdateMotor(i);
+  }
+  error_code_[i] = d.error_code;
 }
 
 Epos4Emulator::~Epos4Emulator() { Stop(); }
@@ -98,12 +120,15 @@ void Epos4Emulator::Run() {
     }
     const int n = pty_.Read(buf, sizeof buf, wait_ms);
     const double now = arm_->Now();
+    const ArmTruth truth = arm_->Sample();
     for (int i = 0; i < 3; ++i) {
       Drive& d = drives_[i];
+      CheckLimits(i, truth.counts[i], truth.velocity_rpm[i]);
       const uint16_t code = inject_[i].exchange(0);
       if (code != 0) {
         d.state = State::kFault;
         d.error_code = code;
+        error_code_[i] = code;
         UpdateMotor(i);
       }
       // Host gone: the drive reacts as its abort connection option (0x6007) says.
@@ -178,6 +203,11 @@ void Epos4Emulator::OnFrame(uint8_t opcode, const std::vector<uint8_t>& data) {
   if (d == nullptr) return;  // no such node behind the gateway: no answer
   frame_node_index_ = i;
   d->last_request_s = arm_->Now();
+  {
+    const Vec3 tendons = arm_->Sample().tendons;
+    std::lock_guard<std::mutex> lock(heard_mu_);
+    heard_tendons_ = tendons;
+  }
   const uint16_t index = static_cast<uint16_t>(data[1] | data[2] << 8);
   const uint8_t sub = data[3];
   // Silent: requests still reach the drive (it acts on them) but no reply comes back.
@@ -239,6 +269,8 @@ uint16_t Epos4Emulator::Statusword(const Drive& d) const {
       return 0x0237;
     case State::kQuickStop:
       return 0x0217;
+    case State::kFaultReaction:
+      return 0x021F;
     case State::kFault:
       return 0x0218;
   }
@@ -248,6 +280,7 @@ uint16_t Epos4Emulator::Statusword(const Drive& d) const {
 void Epos4Emulator::Controlword(Drive* d, uint16_t cw) {
   const bool reset_edge = (cw & 0x80) && !(d->controlword & 0x80);
   d->controlword = cw;
+  if (d->state == State::kFaultReaction) return;  // runs to kFault by itself
   if (d->state == State::kFault) {
     if (reset_edge) {
       d->state = State::kSwitchOnDisabled;
@@ -275,6 +308,13 @@ void Epos4Emulator::Controlword(Drive* d, uint16_t cw) {
 
 uint32_t Epos4Emulator::ReadObject(Drive* d, uint16_t index, uint8_t sub, uint32_t* value) {
   const int i = static_cast<int>(d - drives_.data());
+  if (index == 0x607D) {
+    if (sub > 2) return kNoObject;
+    *value = sub == 0   ? 2u
+             : sub == 1 ? static_cast<uint32_t>(d->min_limit)
+                        : static_cast<uint32_t>(d->max_limit);
+    return 0;
+  }
   if (sub != 0 && index != 0x1018) return kNoObject;
   switch (index) {
     case 0x1000:
@@ -332,6 +372,12 @@ uint32_t Epos4Emulator::ReadObject(Drive* d, uint16_t index, uint8_t sub, uint32
 }
 
 uint32_t Epos4Emulator::WriteObject(Drive* d, uint16_t index, uint8_t sub, uint32_t value) {
+  if (index == 0x607D) {
+    if (sub == 0) return kReadOnly;
+    if (sub > 2) return kNoObject;
+    (sub == 1 ? d->min_limit : d->max_limit) = static_cast<int32_t>(value);
+    return 0;
+  }
   if (sub != 0) return kNoObject;
   switch (index) {
     case 0x6040:
@@ -388,7 +434,7 @@ void Epos4Emulator::UpdateMotor(int i) {
     const double from = applied_rpm_[i];
     const bool slower = std::abs(rpm) < std::abs(from) || rpm * from < 0;
     ramp = slower ? d.decel : d.accel;
-  } else if (d.state == State::kQuickStop) {
+  } else if (d.state == State::kQuickStop || d.state == State::kFaultReaction) {
     ramp = d.quick_stop_decel;
   }
   applied_rpm_[i] = rpm;

@@ -6,8 +6,10 @@
 
 #include <array>
 #include <atomic>
+#include <climits>
 #include <cstdint>
 #include <deque>
+#include <mutex>
 #include <random>
 #include <string>
 #include <thread>
@@ -49,6 +51,9 @@ class Epos4Emulator {
   void InjectFault(int index, uint16_t error_code) { inject_[index] = error_code; }
 
   uint64_t requests() const { return requests_; }
+  // The error code (0x603F) of drive i, and the arm's tendons when the last request was heard.
+  uint16_t error_code(int i) const { return error_code_[i]; }
+  Vec3 tendons_at_last_request() const;
   uint64_t bad_frames() const { return bad_frames_; }
   uint64_t delayed_replies() const { return delayed_replies_; }
   // Motor setpoints as the drives apply them [rpm] (0 when not enabled in velocity mode).
@@ -61,6 +66,7 @@ class Epos4Emulator {
     kSwitchedOn,
     kEnabled,
     kQuickStop,
+    kFaultReaction,  // quick stop on 0x6085 after an error, then kFault
     kFault
   };
   struct Drive {
@@ -74,7 +80,12 @@ class Epos4Emulator {
     uint16_t abort_option = 0;
     uint16_t error_code = 0;
     double last_request_s = 0;
+    // Software position limit 0x607D [counts]; the defaults (the whole range) check nothing.
+    int32_t min_limit = INT32_MIN, max_limit = INT32_MAX;
   };
+  // Faults an enabled drive outside its software position limits (0x8A82, via quick stop), and
+  // ends the fault reaction at standstill.
+  void CheckLimits(int i, double counts, double rpm);
 
   void Run();
   void Receive(const uint8_t* buf, size_t n, double now);
@@ -103,6 +114,9 @@ class Epos4Emulator {
   std::array<std::atomic<double>, 3> applied_rpm_{};
   std::array<std::atomic<uint16_t>, 3> inject_{};
   std::atomic<uint64_t> requests_{0}, bad_frames_{0};
+  std::array<std::atomic<uint16_t>, 3> error_code_{};
+  mutable std::mutex heard_mu_;
+  Vec3 heard_tendons_ = Vec3::Zero();
 
   // Owned by the emulator thread.
   std::array<Drive, 3> drives_{};

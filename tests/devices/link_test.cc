@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <thread>
 
 #include "devices/emulator/prototype_emulator.h"
@@ -146,6 +147,61 @@ TEST(DevicesLinkThreaded, Epos4EnableVelocityModeMovesTheMotor) {
   ASSERT_TRUE(bus.Statusword(2, &sw, &error));
   EXPECT_TRUE(devices::StatusFault(sw));
   ASSERT_TRUE(bus.EnableVelocityMode(2, 6000, 20000, &error)) << error;
+}
+
+// The position-limit window on one drive (docs/DEVICES.md, Decisions): the enable sequence puts
+// 0x607D either side of the drive; a drive driven past its max limit quick-stops on 0x6085
+// (fault reaction active, statusword 0x..1F), then faults with 0x8A82, short of where it would
+// have gone; the fault reset and enable put the window around it again.
+TEST(DevicesLinkThreaded, Epos4SoftwarePositionLimitStopsTheDrive) {
+  const RobotModel model = Prototype();
+  emulator::PrototypeEmulatorOptions eo;
+  eo.epos.link_watchdog_s = 1e9;
+  emulator::PrototypeEmulator emu(model, eo);
+  std::string error;
+  ASSERT_TRUE(emu.Start(&error)) << error;
+  devices::Epos4Bus bus(0.05);
+  ASSERT_TRUE(bus.Open(emu.motors_path(), 115200, &error)) << error;
+  bus.SetPositionWindow(1000);
+  ASSERT_TRUE(bus.EnableVelocityMode(1, 6000, 20000, &error)) << error;
+  uint32_t min = 0, max = 0, at = 0;
+  ASSERT_TRUE(
+      bus.Read(1, devices::kSoftwarePositionLimit, devices::kMinPositionLimit, &min, &error));
+  ASSERT_TRUE(
+      bus.Read(1, devices::kSoftwarePositionLimit, devices::kMaxPositionLimit, &max, &error));
+  ASSERT_TRUE(bus.Read(1, devices::kPositionActual, 0, &at, &error));
+  EXPECT_EQ(static_cast<int32_t>(min), static_cast<int32_t>(at) - 1000);
+  EXPECT_EQ(static_cast<int32_t>(max), static_cast<int32_t>(at) + 1000);
+  // 0.1 mm ahead at 5 mm/s: reached in 20 ms; 0.3 s of motion would be 1.5 mm.
+  const double mpc = devices::TendonMetersPerCount(model.drives);
+  const auto limit = static_cast<int32_t>(static_cast<int32_t>(at) + 1e-4 / mpc);
+  ASSERT_TRUE(bus.Write(1, devices::kSoftwarePositionLimit, devices::kMaxPositionLimit,
+                        static_cast<uint32_t>(limit), &error));
+  const int32_t rpm = devices::TendonSpeedToRpm(model.drives, 0.005);
+  ASSERT_TRUE(bus.Write(1, devices::kTargetVelocity, 0, static_cast<uint32_t>(rpm), &error));
+  uint16_t sw = 0;
+  bool saw_reaction = false;
+  for (int k = 0; k < 100 && !devices::StatusFault(sw); ++k) {
+    ASSERT_TRUE(bus.Statusword(1, &sw, &error)) << error;
+  }
+  saw_reaction = (sw & 0x4F) == 0x0F;
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_TRUE(bus.Statusword(1, &sw, &error)) << error;
+  EXPECT_EQ(sw & 0x4F, 0x08) << std::hex << sw;  // fault, after the fault reaction
+  uint32_t code = 0;
+  ASSERT_TRUE(bus.Read(1, devices::kErrorCode, 0, &code, &error)) << error;
+  EXPECT_EQ(code, devices::kSoftwarePositionLimitError);
+  ASSERT_TRUE(bus.Read(1, devices::kPositionActual, 0, &at, &error));
+  const double past = (static_cast<int32_t>(at) - limit) * mpc;
+  EXPECT_GT(past, 0.0);
+  EXPECT_LT(past, 2e-4) << "the drive ran on past its limit";
+  std::printf("[ window   ] limit reached: %s, stopped %.3f mm past it\n",
+              saw_reaction ? "fault reaction seen" : "fault", past * 1e3);
+  // Re-enable: the window is put around the drive where it stands.
+  ASSERT_TRUE(bus.EnableVelocityMode(1, 6000, 20000, &error)) << error;
+  ASSERT_TRUE(
+      bus.Read(1, devices::kSoftwarePositionLimit, devices::kMaxPositionLimit, &max, &error));
+  EXPECT_EQ(static_cast<int32_t>(max), static_cast<int32_t>(at) + 1000);
 }
 
 }  // namespace

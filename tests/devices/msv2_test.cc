@@ -25,6 +25,15 @@ TEST(DevicesMsv2, DataDleIsDoubled) {
                    0xD1, 0x1A}));
 }
 
+TEST(DevicesMsv2, SoftwarePositionLimitWriteBytes) {
+  // Write 0x607D:02 (max position limit) = -12345 counts on node 1: opcode 0x68, 4 words, the
+  // value as INT32 little-endian; CRC over 0x0468, 0x7D01, 0x0260, 0xCFC7, 0xFFFF, 0x0000.
+  EXPECT_EQ(
+      Msv2Encode(kMsv2WriteObject,
+                 Msv2WriteObjectData(1, 0x607D, 2, static_cast<uint32_t>(-12345))),
+      (Bytes{0x90, 0x02, 0x68, 0x04, 0x01, 0x7D, 0x60, 0x02, 0xC7, 0xCF, 0xFF, 0xFF, 0x58, 0x69}));
+}
+
 TEST(DevicesMsv2, CrcMatchesHandComputedValue) {
   const Bytes d = {0x01, 0x41, 0x60, 0x00};
   EXPECT_EQ(Msv2Crc(0x60, 2, d.data()), 0xD122);

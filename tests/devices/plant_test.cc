@@ -214,7 +214,9 @@ TEST(DevicesPlantSafetyThreaded, TenfoldVelocityIsClampedAndSlewLimited) {
   Rig rig(LoadRobotModel("prototype"));
   rig.Start();
   if (HasFatalFailure()) return;
-  const double vmax = rig.model().limits.tendon_speed;
+  // The position-limit window's cap (docs/DEVICES.md, Decisions), below limits.tendon_speed.
+  const double vmax = devices::WindowSpeedCap(rig.model(), {});
+  EXPECT_LT(vmax, rig.model().limits.tendon_speed);
   const Vec3 l0 = rig.Tendons();
   rig.Loop(0.02, rig.Qdot(10 * vmax, 0, 0));
   // After 20 ms the slew limit (0.2 m/s^2) allows at most 4 mm/s.
@@ -234,13 +236,14 @@ TEST(DevicesPlantSafetyThreaded, TendonLimitBlocksMotionIntoItAllowsAway) {
   rig.Start();
   if (HasFatalFailure()) return;
   const double lmin = m.segments[0].MinLength();
-  rig.Loop(0.6, rig.Qdot(-0.01, 0.005, 0.005));
+  // At the window's speed cap (about 3.4 mm/s) the limit is 0.7 s away.
+  rig.Loop(1.2, rig.Qdot(-0.01, 0.005, 0.005));
   const double stopped = rig.Tendons()[0];
   EXPECT_GT(stopped, lmin - 0.0005) << rig.Why();
   EXPECT_LT(stopped, lmin + 0.0005);
   rig.Loop(0.2, rig.Qdot(-0.01, 0.0, 0.0));
   EXPECT_NEAR(rig.Tendons()[0], stopped, 1e-4);  // still blocked
-  rig.Loop(0.2, rig.Qdot(0.01, 0.0, 0.0));
+  rig.Loop(0.4, rig.Qdot(0.01, 0.0, 0.0));
   EXPECT_GT(rig.Tendons()[0], stopped + 0.0008);  // away from the limit is allowed
   EXPECT_FALSE(rig.plant().held()) << rig.Why();
 }
@@ -256,8 +259,9 @@ TEST(DevicesPlantSafetyThreaded, PlannerStallRampsToZero) {
   ASSERT_FALSE(events.empty());
   EXPECT_EQ(events[0].fault, PlantFault::kBadCommand) << events[0].detail;
   // 100 ms without a command, found at the end of the drive period then running: a paced line
-  // takes about 25 ms for three drives (docs/DEVICES.md, Timing).
-  EXPECT_BUDGET(EXPECT_LE(events[0].detected_at_s - stall_start, 0.135));
+  // takes about 31 ms for three moving drives, each with its position-limit window write
+  // (docs/DEVICES.md, Timing).
+  EXPECT_BUDGET(EXPECT_LE(events[0].detected_at_s - stall_start, 0.145));
   const Vec3 l = rig.Tendons();
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   EXPECT_LT((rig.Tendons() - l).norm(), 2e-5);

@@ -6,12 +6,15 @@
 // link threads.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <thread>
 
 #include "devices/emulator/prototype_emulator.h"
+#include "devices/epos4.h"
 #include "devices/prototype_plant.h"
 #include "tests/devices/wall_clock.h"
 
@@ -280,6 +283,42 @@ TEST(DevicesTimingThreaded, SilenceOf30msIsCountedNotHeld) {
   rig.Swing(0.3);
   EXPECT_BUDGET(EXPECT_FALSE(rig.plant().held()) << rig.Why());
   EXPECT_GT(rig.plant().stats().drive_lost_replies, 0u);
+}
+
+// A drive line pulled in the middle of a motion, for good (docs/DEVICES.md, Decisions: the
+// position-limit window): the host's quick stops cannot reach the drives, and their 0x6007
+// watchdog is switched off here, so only the software position limit the host moved ahead of
+// each drive stops it. Every drive comes to rest within 0.5 mm of tendon travel after the last
+// request it heard, in fault 0x8A82. At three phases of the drive period.
+TEST(DevicesTimingThreaded, PulledLineStopsEveryDriveWithinHalfAMillimetre) {
+  for (int i = 0; i < 3; ++i) {
+    emulator::PrototypeEmulatorOptions eo;
+    eo.epos.link_watchdog_s = 1e9;
+    TimedRig rig(eo);
+    std::string error;
+    ASSERT_TRUE(rig.Start(&error)) << error;
+    rig.Swing(0.3 + 0.011 * i);
+    ASSERT_FALSE(rig.plant().held()) << rig.Why();
+    std::array<double, 3> rpm{};
+    for (int j = 0; j < 3; ++j) rpm[j] = rig.emu().epos().applied_rpm(j);
+    rig.emu().SetFault(EmulatorFault::kMotorSilence, true);
+    rig.Swing(0.5);
+    const Vec3 heard = rig.emu().epos().tendons_at_last_request();
+    const Vec3 after = rig.emu().arm().Sample().tendons;
+    rig.Swing(0.1);
+    const Vec3 later = rig.emu().arm().Sample().tendons;
+    for (int j = 0; j < 3; ++j) {
+      EXPECT_NE(rpm[j], 0.0) << "drive " << j << " was not moving when the line was pulled";
+      EXPECT_LE(std::abs(after[j] - heard[j]), 5e-4) << "drive " << j;
+      EXPECT_NEAR(later[j], after[j], 1e-6) << "drive " << j << " still moving";
+      EXPECT_EQ(rig.emu().epos().error_code(j), devices::kSoftwarePositionLimitError) << j;
+    }
+    std::printf(
+        "[ timing   ] pulled line %d: setpoints %.0f %.0f %.0f rpm, travel after the last request "
+        "%.3f %.3f %.3f mm\n",
+        i, rpm[0], rpm[1], rpm[2], std::abs(after[0] - heard[0]) * 1e3,
+        std::abs(after[1] - heard[1]) * 1e3, std::abs(after[2] - heard[2]) * 1e3);
+  }
 }
 
 }  // namespace
