@@ -225,6 +225,7 @@ struct RunOutputs {
   double next_frame = 0;  // the first frame shows the first cycle
   int frame_index = 0;
   LinkRecorder links;  // device plants: the link counts into the recording
+  bool recording_failure_told = false;
   // On a plant that is not the model: the planner's belief against the true body, worst cycle.
   bool has_truth = false;
   BeliefError worst_belief;
@@ -348,6 +349,13 @@ std::unique_ptr<Simulation> StartRunSimulation(const RunOptions& opt, const Scen
   return sim;
 }
 
+// A failed recording is told at once, once; the run goes on (exit code 4 at its end).
+void TellRecordingFailure(const RecordingWriter& recorder, long long cycles_run, RunOutputs* out) {
+  if (out->recording_failure_told || !recorder.failed()) return;
+  out->recording_failure_told = true;
+  std::cerr << "tendril run: " << DescribeRecordingFailure(recorder.sink(), cycles_run) << "\n";
+}
+
 // Every cycle of the run (device plants in real time, one cycle per dt), with its CSV row,
 // recording and frames and a progress bar on a terminal. False (exit 3) if a frame fails.
 bool RunCycles(const RunOptions& opt, const Scenario& sc, PlantSession* session, Simulation* sim,
@@ -371,6 +379,7 @@ bool RunCycles(const RunOptions& opt, const Scenario& sc, PlantSession* session,
     if (out->csv.is_open()) WriteCsvRow(out->csv, *sim);
     recorder->WriteCycle(*sim);
     out->links.AfterCycle(session->device(), sim->time(), recorder);
+    TellRecordingFailure(*recorder, c + 1, out);
     AccountBelief(*sim, out);
     if (out->frames) {
       out->frames->Observe(*sim);
@@ -410,7 +419,8 @@ int RunScenario(const RunOptions& opt) {
   out.links.Final(session.device(), sim.time(), &recorder);
   sim.Stop();
   session.Close();
-  recorder.Close();
+  recorder.Close();  // its last flush may fail too
+  TellRecordingFailure(recorder, recorder.cycles_written(), &out);
   RunSummaryExtras extras;
   extras.faults = [&](JsonWriter& w) { session.WriteFaults(w, sim); };
   const RunOutcome outcome = Outcome(sim, session);
@@ -424,6 +434,7 @@ int RunScenario(const RunOptions& opt) {
   };
   WriteRunSummary(std::cout, sim, &extras);
   if (outcome.exit_code != kExitOk) std::cerr << "tendril run: " << outcome.reason << "\n";
+  if (outcome.exit_code == kExitOk && recorder.failed()) return kExitRecordingFailed;
   return outcome.exit_code;
 }
 

@@ -162,27 +162,30 @@ unsigned Crc32(const unsigned char* data, size_t n) {
 
 bool RecordingWriter::Open(const std::string& path, const Simulation& sim, std::string* error) {
   Close();
-  file_ = std::fopen(path.c_str(), "wb");
-  if (!file_) {
-    if (error) *error = path + ": cannot create recording: " + std::strerror(errno);
-    return false;
-  }
+  if (!sink_.Open(path, error)) return false;
+  file_ = &sink_;
   const std::string header =
       std::string("build: tendril ") + TENDRIL_VERSION + "\n" + ScenarioDescription(sim.scenario());
-  std::fwrite(kMagic, 1, sizeof kMagic, file_);
-  const unsigned version = kRecordingVersion, len = static_cast<unsigned>(header.size());
-  std::fwrite(&version, sizeof version, 1, file_);
-  std::fwrite(&len, sizeof len, 1, file_);
-  std::fwrite(header.data(), 1, header.size(), file_);
+  std::vector<unsigned char> head(kMagic, kMagic + sizeof kMagic);
+  Put<unsigned>(&head, kRecordingVersion);
+  Put<unsigned>(&head, static_cast<unsigned>(header.size()));
+  head.insert(head.end(), header.begin(), header.end());
+  if (!sink_.WriteHeader(head.data(), head.size())) {
+    if (error) *error = path + ": cannot write the recording's header: " + sink_.reason();
+    file_ = nullptr;
+    return false;
+  }
   buf_.reserve(4096);
+  rec_.reserve(4096);
   faults_seen_ = sim.faults().size();
   guide_events_seen_ = sim.guide_events().size();
   guide_path_written_.reset();
   cycles_ = 0;
-  return !std::ferror(file_);
+  return true;
 }
 
 void RecordingWriter::WriteRecord(unsigned char type) {
+  if (sink_.failed()) return;  // the file is closed at its last whole record
   const unsigned len = static_cast<unsigned>(buf_.size());
   const unsigned crc = Crc32(buf_.data(), buf_.size());
   std::unique_lock<std::mutex> io;  // held while the drain thread may run
@@ -195,10 +198,12 @@ void RecordingWriter::WriteRecord(unsigned char type) {
     ++ring_overflows_;
     RingDrainLocked();
   }
-  std::fputc(type, file_);
-  std::fwrite(&len, sizeof len, 1, file_);
-  std::fwrite(buf_.data(), 1, buf_.size(), file_);
-  std::fwrite(&crc, sizeof crc, 1, file_);
+  rec_.clear();
+  rec_.push_back(type);
+  Put<unsigned>(&rec_, len);
+  rec_.insert(rec_.end(), buf_.begin(), buf_.end());
+  Put<unsigned>(&rec_, crc);
+  sink_.WriteRecords(rec_.data(), rec_.size(), type == kCycleRecord ? 1 : 0);
 }
 
 void RecordingWriter::WriteFaults(const Simulation& sim) {
@@ -388,13 +393,13 @@ void RecordingWriter::Restarted(const Simulation& sim) {
 }
 
 void RecordingWriter::Flush() {
-  if (file_ && ring_.empty()) std::fflush(file_);
+  if (file_ && ring_.empty()) sink_.Flush();
 }
 
 void RecordingWriter::Close() {
   if (!file_) return;
   StopBackgroundWrites();
-  std::fclose(file_);
+  sink_.Close();
   file_ = nullptr;
 }
 
@@ -448,14 +453,27 @@ void RecordingWriter::RingDrainLocked() {
   const size_t n = ring_.size();
   const size_t head = ring_head_.load(std::memory_order_acquire);
   size_t tail = ring_tail_.load(std::memory_order_relaxed);
+  // Record by record, so that the sink knows the cycles among them; one that wraps around the
+  // ring's end is joined in rec_ first.
   while (tail != head) {
+    const auto at = [&](size_t k) { return ring_[(tail + k) % n]; };
+    const unsigned len = static_cast<unsigned>(at(1)) | static_cast<unsigned>(at(2)) << 8 |
+                         static_cast<unsigned>(at(3)) << 16 | static_cast<unsigned>(at(4)) << 24;
+    const size_t size = 1 + 4 + static_cast<size_t>(len) + 4;
+    const long long cycles = at(0) == kCycleRecord ? 1 : 0;
     const size_t off = tail % n;
-    const size_t chunk = std::min(head - tail, n - off);
-    std::fwrite(ring_.data() + off, 1, chunk, file_);
-    tail += chunk;
+    if (off + size <= n) {
+      sink_.WriteRecords(ring_.data() + off, size, cycles);
+    } else {
+      rec_.assign(ring_.begin() + static_cast<std::ptrdiff_t>(off), ring_.end());
+      rec_.insert(rec_.end(), ring_.begin(),
+                  ring_.begin() + static_cast<std::ptrdiff_t>(size - (n - off)));
+      sink_.WriteRecords(rec_.data(), size, cycles);
+    }
+    tail += size;
   }
   ring_tail_.store(tail, std::memory_order_release);
-  std::fflush(file_);
+  sink_.Flush();
 }
 
 void RecordingWriter::DrainLoop(double period_s) {

@@ -23,7 +23,6 @@
 
 #include <atomic>
 #include <condition_variable>
-#include <cstdio>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -32,6 +31,7 @@
 
 #include "core/loop/simulation.h"
 #include "core/planner/planner.h"
+#include "core/record/record_sink.h"
 
 namespace tendril {
 
@@ -164,6 +164,14 @@ class RecordingWriter {
   // Creates `path` and writes the header of `sim`'s scenario. False with *error on failure.
   bool Open(const std::string& path, const Simulation& sim, std::string* error);
   bool is_open() const { return file_ != nullptr; }
+  // The recording failed (docs/CONVENTIONS.md, Recordings: failures): the file was cut back to
+  // its last whole record and closed, and later records are dropped; the run goes on. Any
+  // thread may ask; failure() and cycles_in_file() are then final.
+  bool failed() const { return sink_.failed(); }
+  const std::string& failure() const { return sink_.reason(); }
+  long long cycles_in_file() const { return sink_.cycles_in_file(); }
+  const std::string& path() const { return sink_.path(); }
+  const RecordSink& sink() const { return sink_; }
   // Appends the cycle `sim` just ran, and any fault events new since the last call.
   void WriteCycle(const Simulation& sim);
   void WriteEvent(double time, const std::string& kind, const std::string& detail);
@@ -210,7 +218,9 @@ class RecordingWriter {
   void DrainLoop(double period_s);
   void StopBackgroundWrites();
 
-  std::FILE* file_ = nullptr;
+  RecordSink sink_;               // the file: every write checked (record_sink.h)
+  RecordSink* file_ = nullptr;    // &sink_ while open
+  std::vector<unsigned char> rec_;  // a whole record for the sink: framing and payload
   std::vector<unsigned char> buf_;
   size_t faults_seen_ = 0;
   size_t guide_events_seen_ = 0;
