@@ -20,5 +20,7 @@ void AddReplayCommand(CLI::App& app, int* exit_code);
 void AddPlotCommand(CLI::App& app, int* exit_code);
 void AddBenchCommand(CLI::App& app, int* exit_code);
 void AddEmulateCommand(CLI::App& app, int* exit_code);
+// `serve`: the planner without a window on the network interface (docs/INTERFACE.md).
+void AddServeCommand(CLI::App& app, int* exit_code);
 
 }  // namespace tendril::app

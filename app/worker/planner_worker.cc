@@ -302,7 +302,11 @@ void PlannerWorker::ApplyObstacles(const std::vector<WorldObstacle>& set, bool d
 }
 
 void PlannerWorker::ApplyTarget(const TargetMotion& motion, bool drag) {
+  // A motion without a (finite) start starts where the target is now: the network's twists
+  // and their watchdog's stop continue the target without a jump (docs/INTERFACE.md, Watchdog).
+  const Vec3 now = sim_->world().TargetAt(sim_->time());
   target_motion_ = motion;
+  if (!target_motion_.position.allFinite()) target_motion_.position = now;
   target_motion_start_ = sim_->time();
   // The scenario's own motion runs on the world's clock; the others are set every step.
   if (target_motion_.mode == TargetMode::kScenario) sim_->world().SetTarget(initial_.target);

@@ -1,0 +1,200 @@
+"""The Python client against a real `tendril serve` over loopback (docs/INTERFACE.md)."""
+
+import math
+import os
+import time
+
+import pytest
+import zmq
+
+from conftest import Server
+from tendril_client import CommandError, TendrilClient, write_keypair
+
+
+def dist(a, b):
+    return math.sqrt(sum((x - y) ** 2 for x, y in zip(a, b)))
+
+
+def test_states_carry_the_wire_format(server):
+    with server.client() as c:
+        s = c.next_state(timeout=3)
+        assert s is not None
+        for key in ("v", "seq", "t", "q", "tip", "target", "tip_error_m", "min_clearance_m",
+                    "holding", "feedback"):
+            assert key in s
+        assert s["v"] == 1 and len(s["tip"]) == 3 and len(s["feedback"]) == 3
+        s2 = c.next_state(timeout=1)
+        assert s2["seq"] > s["seq"] and s2["t"] >= s["t"]
+
+
+def test_set_target_moves_target_and_tip(server):
+    with server.client() as c:
+        start = c.next_state(timeout=3)
+        goal = [start["tip"][0] + 0.01, start["tip"][1], start["tip"][2] - 0.005]
+        r = c.set_target(goal)
+        assert r["ok"] and r["seq"] > 0
+        s = c.wait_applied(r["seq"])
+        assert dist(s["target"], goal) < 1e-9
+        reached = c.wait_for(lambda s: dist(s["tip"], goal) < 0.002, timeout=5)
+        assert reached is not None
+
+
+def test_twist_moves_then_watchdog_stops(server):
+    with server.client() as c:
+        c.next_state(timeout=3)
+        for _ in range(20):  # 0.2 s at 2 cm/s along +y
+            c.twist([0, 0.02, 0], ttl=0.1)
+            time.sleep(0.01)
+        moving = c.next_state()
+        time.sleep(0.3)
+        a = c.next_state()
+        time.sleep(0.2)
+        b = c.next_state()
+        assert moving["target"][1] > 0.0119 + 0.002
+        assert dist(a["target"], b["target"]) < 1e-9  # stopped, not held
+        assert not b["holding"]
+        # the target did not run on for more than ttl + 50 ms after the last twist
+        assert a["target"][1] - moving["target"][1] < 0.02 * 0.15 + 1e-3
+
+
+def test_errors_are_answered_and_the_run_goes_on(server):
+    with server.client() as c:
+        before = c.next_state(timeout=3)
+        cases = [
+            (b"{not json", "malformed"),
+            (b"[1, 2]", "one JSON object"),
+            (b'{"cmd": "set_target", "position": [0, 0, 0], "speed": 1}', "unknown key 'speed'"),
+            (b'{"cmd": "fly"}', "unknown command 'fly'"),
+            (b'{"cmd": "set_target", "position": [0, 1e999, 0]}', "finite"),
+            (b'{"cmd": "set_target", "position": [0, 99, 0]}', "within"),
+            (b'{"cmd": "set_params", "params": {"rho0": -1}}', "rho0"),
+            (b'{"cmd": "set_params", "params": {"nope": 1}}', "unknown parameter 'nope'"),
+            (b'{"cmd": "add_obstacle", "obstacle": {"mesh": "/etc/passwd"}}', "no files"),
+            (b'{"cmd": "load_scenario", "name": "../../etc/x"}', "not a path"),
+            (b'{"cmd": "move_obstacle", "index": 99, "center": [0, 0, 0]}', "there are"),
+            (b"x" * (70 * 1024), "over the limit"),
+        ]
+        for text, expected in cases:
+            r = c.request_raw(text, check=False)
+            assert r["ok"] is False, text[:60]
+            assert expected in r["error"], (text[:60], r["error"])
+        after = c.next_state()
+        assert after["t"] > before["t"] and not after["holding"]
+        assert c.request("ping")["ok"]
+
+
+def test_obstacles_by_index_add_remove_and_get_world(server):
+    with server.client() as c:
+        c.next_state(timeout=3)
+        world = c.get_world()
+        assert len(world["obstacles"]) == 2
+        r = c.add_obstacle({"center": [0.2, 0.2, 0.2], "radius": 0.005})
+        s = c.wait_applied(r["seq"])
+        assert s["obstacles"] == 3
+        r = c.remove_obstacle(index=0)
+        s = c.wait_applied(r["seq"])
+        assert s["obstacles"] == 2
+        w = c.get_world()
+        assert [0.2, 0.2, 0.2] in [o["center"] for o in w["obstacles"] if "center" in o]
+        with pytest.raises(CommandError):
+            c.remove_obstacle(index=5)
+
+
+def test_an_obstacle_moved_from_outside_is_avoided(server):
+    with server.client() as c:
+        s = c.next_state(timeout=3)
+        tip = s["tip"]
+        c.remove_obstacle(index=1)
+        # 18 mm beside the tip (centre), inside rho0 of the 10 mm sphere's surface: pushed away
+        center = [tip[0], tip[1] + 0.018, tip[2]]
+        r = c.move_obstacle(index=0, center=center)
+        c.wait_applied(r["seq"])
+        s = c.wait_for(lambda s: s["t"] > 0, timeout=1)
+        pushes = []
+        for s in c.states(timeout=1):
+            pushes.append(s)
+            if len(pushes) >= 100:
+                break
+        last = pushes[-1]
+        assert all(p["min_clearance_m"] > 0 for p in pushes)
+        # the tip moved away from the obstacle, and the feedback points away from it too
+        assert dist(last["tip"], center) > dist(tip, center) + 1e-4
+        assert last["feedback"][1] < 0 or pushes[0]["feedback"][1] < 0
+
+
+def test_two_clients_and_one_that_vanishes(server):
+    a, b = server.client(), server.client()
+    ghost = zmq.Context().socket(zmq.REQ)
+    ghost.connect("tcp://127.0.0.1:%d" % (server.port + 1))
+    ghost.send(b'{"cmd": "ping"}')
+    ghost.close(linger=0)  # gone before its reply
+    try:
+        ra = a.set_target([0.03, 0.0119, 0.3587])
+        rb = b.request("ping")
+        assert ra["ok"] and rb["ok"]
+        assert a.next_state(timeout=2) is not None and b.next_state(timeout=2) is not None
+        assert b.wait_applied(ra["seq"]) is not None
+    finally:
+        a.close()
+        b.close()
+
+
+def test_hold_rearm_pause_step_and_events(server):
+    with server.client(events=True) as c:
+        c.next_state(timeout=3)
+        c.hold()
+        assert c.wait_for(lambda s: s["holding"], timeout=2)["hold"]["fault"] == "operator-hold"
+        c.rearm()
+        assert c.wait_for(lambda s: not s["holding"], timeout=2) is not None
+        c.pause()
+        s = c.wait_for(lambda s: s["paused"], timeout=2)
+        r = c.step(5)
+        s2 = c.wait_applied(r["seq"])
+        time.sleep(0.1)
+        s3 = c.next_state()
+        assert s3["cycle"] - s["cycle"] == 5
+        names = []
+        while True:
+            e = c.next_event(timeout=0.5)
+            if e is None:
+                break
+            names.append(e["name"])
+        assert "pause" in names and "rearm" in names
+
+
+def test_sigint_shuts_down_cleanly():
+    s = Server()
+    with s.client() as c:
+        assert c.next_state(timeout=3) is not None
+    assert s.stop() == 0
+    assert "stopped (held)" in s.stdout_tail
+
+
+def test_curve_server_admits_only_allowlisted_clients(tmp_path):
+    server_pub = write_keypair(str(tmp_path / "server.key"))
+    client_pub = write_keypair(str(tmp_path / "client.key"))
+    write_keypair(str(tmp_path / "stranger.key"))
+    (tmp_path / "allow.txt").write_text("# lab master\n%s\n" % client_pub)
+    s = Server("--allow-remote", "--server-key", str(tmp_path / "server.key"),
+               "--client-keys", str(tmp_path / "allow.txt"))
+    try:
+        with s.client(curve_keys=str(tmp_path / "client.key"), server_key=server_pub) as c:
+            assert c.request("ping")["ok"]
+            assert c.next_state(timeout=3) is not None
+        with s.client(curve_keys=str(tmp_path / "stranger.key"), server_key=server_pub,
+                      timeout=0.5) as c:
+            with pytest.raises(TimeoutError):
+                c.request("ping")
+    finally:
+        assert s.stop() == 0
+
+
+def test_remote_bind_without_keys_is_refused():
+    import subprocess
+    from conftest import tendril_binary
+    p = subprocess.run([tendril_binary(), "serve", "--listen", "192.0.2.1:5560", "--quit-after", "1"],
+                       capture_output=True, text=True, timeout=20)
+    assert p.returncode == 2 and "allow-remote" in p.stderr
+    p = subprocess.run([tendril_binary(), "serve", "--listen", "192.0.2.1:5560", "--allow-remote",
+                        "--quit-after", "1"], capture_output=True, text=True, timeout=20)
+    assert p.returncode == 2 and "refusing to start" in p.stderr
