@@ -261,6 +261,8 @@ bool ParseCommand(std::string_view text, ParsedCommand* out, std::string* error)
     Fail("unknown command '" + cmd.substr(0, 64) + "' (known: " + list + ")");
   } catch (const Invalid& e) {
     *error = e.message;
+  } catch (const json::out_of_range& e) {
+    *error = std::string("not a finite number (a number out of the double's range): ") + e.what();
   } catch (const json::exception& e) {
     *error = std::string("malformed JSON: ") + e.what();
   } catch (const std::exception& e) {

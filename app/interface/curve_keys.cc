@@ -72,8 +72,8 @@ bool LoadClientKeys(const std::string& path, std::vector<std::string>* keys, std
   std::vector<std::string> lines;
   if (!ReadLines(path, &lines, error)) return false;
   for (size_t i = 0; i < lines.size(); ++i) {
-    std::string t = Trim(lines[i].substr(0, lines[i].find('#')));
-    if (t.empty()) continue;
+    std::string t = Trim(lines[i]);
+    if (t.empty() || t[0] == '#') continue;  // Z85 has '#' too: only whole-line comments
     std::string v;
     if (KeyLine(t, "secret-key", &v)) {
       *error = path + ":" + std::to_string(i + 1) + ": a secret key in the client allowlist";

@@ -2,8 +2,9 @@
 // its key pair as Z85 text in the czmq certificate style:
 //   public-key = "<40 characters>"
 //   secret-key = "<40 characters>"
-// The allowlist holds one client public key (Z85, 40 characters) per line; '#' starts a comment,
-// and a line `public-key = "..."` (a client's czmq certificate pasted in) is read too.
+// The allowlist holds one client public key (Z85, 40 characters) per line; a line starting with '#'
+// is a comment (Z85 itself has '#'), and a line `public-key = "..."` (a client's czmq certificate
+// pasted in) is read too.
 #pragma once
 
 #include <string>

@@ -189,8 +189,9 @@ class TendrilClient:
         return topic.decode(), json.loads(body)
 
     def next_state(self, timeout=1.0):
-        """The next state (a dict), or None after `timeout` seconds. Events that arrive in
-        between are kept for next_event()."""
+        """The next state in order (a dict), or None after `timeout` seconds; the socket keeps
+        about 0.4 s of them (see latest_state()). Events that arrive in between are kept for
+        next_event()."""
         deadline = time.monotonic() + timeout
         while True:
             left = deadline - time.monotonic()
@@ -202,6 +203,20 @@ class TendrilClient:
             if got[0] == "state":
                 return got[1]
             self._events.append(got[1])
+
+    def latest_state(self, timeout=1.0):
+        """The newest state: the queued ones are skipped (their events kept); waits up to
+        `timeout` seconds when none is queued. None when nothing came."""
+        newest = None
+        while True:
+            got = self._receive(0)
+            if got is None:
+                break
+            if got[0] == "state":
+                newest = got[1]
+            else:
+                self._events.append(got[1])
+        return newest if newest is not None else self.next_state(timeout)
 
     def next_event(self, timeout=1.0):
         """The next event (a dict; needs events=True), or None after `timeout` seconds."""

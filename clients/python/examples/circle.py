@@ -40,7 +40,7 @@ def main():
             # the circle starts at the tip: centre one radius to -x
             arm.set_target([cx - a.radius + a.radius * math.cos(ang),
                             cy + a.radius * math.sin(ang), cz])
-            s = arm.next_state(timeout=0.1)
+            s = arm.latest_state(timeout=0.1)
             if s is not None:
                 worst = max(worst, s["tip_error_m"])
                 if t >= next_print:

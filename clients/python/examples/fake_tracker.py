@@ -39,7 +39,7 @@ def main():
             if x > tx + a.span / 2:
                 break
             arm.move_obstacle(index=a.index, center=[x, ty + a.offset, tz])
-            s = arm.next_state(timeout=0.1)
+            s = arm.latest_state(timeout=0.1)
             if s is not None and s["min_clearance_m"] is not None:
                 c = s["min_clearance_m"]
                 closest = c if closest is None else min(closest, c)

@@ -34,8 +34,8 @@ class Server:
         line = self.proc.stdout.readline()
         m = re.search(r"state tcp://127\.0\.0\.1:(\d+) commands tcp://127\.0\.0\.1:(\d+)", line)
         if not m:
-            err = self.proc.stderr.read() if self.proc.poll() is not None else ""
             self.proc.kill()
+            err = self.proc.communicate(timeout=10)[1]
             raise RuntimeError("tendril serve did not announce its ports: %r %r" % (line, err))
         self.port = int(m.group(1))
         assert int(m.group(2)) == self.port + 1
