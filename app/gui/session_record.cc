@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/base/json_writer.h"
+#include "core/loop/run_metrics.h"
 
 namespace tendril::app {
 namespace {
@@ -88,8 +89,12 @@ void WriteWorldAndArm(JsonWriter& w, const SessionRecord& rec) {
   w.EndObject();
   w.Key("tip").Vector(s.tip, 3);
   w.Key("q").Vector(s.q, static_cast<int>(s.q.size()));
-  w.Field("tip_error_m", s.tip_error).Field("min_clearance_m", s.min_clearance);
-  w.Field("run_min_clearance_m", s.run_min_clearance).Field("collisions", s.collisions);
+  // null, not the "none yet" value, where no clearance was measured.
+  w.Field("tip_error_m", s.tip_error).Key("min_clearance_m");
+  s.min_clearance < RunMetrics::kNotMeasured ? w.Value(s.min_clearance) : w.Null();
+  w.Key("run_min_clearance_m");
+  s.run_min_clearance < RunMetrics::kNotMeasured ? w.Value(s.run_min_clearance) : w.Null();
+  w.Field("collisions", s.collisions);
   w.Field("active_repulsions", s.active_repulsions).Field("w", s.w);
   w.Key("estimate").BeginObject();
   w.Field("mode", s.estimate.mode);
@@ -198,6 +203,27 @@ void WriteLinkAndHold(JsonWriter& w, const SessionRecord& rec) {
 
 }  // namespace
 
+// The teleop devices as the Input panel shows them (docs/TELEOP.md).
+void WriteTeleop(JsonWriter& w, const SessionRecord& rec) {
+  if (!rec.teleop) return;
+  const TeleopView& t = *rec.teleop;
+  w.Key("teleop").BeginObject();
+  w.Key("spacemouse").BeginObject();
+  w.Field("connected", t.spacemouse_connected).Field("device", t.spacemouse_device);
+  w.Field("status", t.spacemouse_status).Field("engaged", t.spacemouse_engaged);
+  w.Field("state", std::string(teleop::ChannelStateName(t.spacemouse_state)));
+  w.Key("axes").Vector(t.spacemouse_axes, 3);
+  w.EndObject();
+  w.Key("gamepad").BeginObject();
+  w.Field("name", t.gamepad).Field("engaged", t.gamepad_engaged);
+  w.Field("state", std::string(teleop::ChannelStateName(t.gamepad_state)));
+  w.EndObject();
+  w.Field("jog_state", std::string(teleop::ChannelStateName(t.jog_state)));
+  w.Field("at_limit", t.at_limit).Field("bound_radius", t.bound_radius);
+  w.Key("bound_center").Vector(t.bound_center, 3);
+  w.EndObject();
+}
+
 bool WriteSessionRecord(const std::string& path, const SessionRecord& rec, std::string* error) {
   const Snapshot& s = *rec.snapshot;
   std::ostringstream os;
@@ -212,6 +238,7 @@ bool WriteSessionRecord(const std::string& path, const SessionRecord& rec, std::
   WriteTiming(w, rec);
   WriteLinkAndHold(w, rec);
   WriteEventsAndScreenshots(w, rec);
+  WriteTeleop(w, rec);
   w.EndObject();
   os << "\n";
 
