@@ -218,8 +218,8 @@ class RecordingWriter {
   void DrainLoop(double period_s);
   void StopBackgroundWrites();
 
-  RecordSink sink_;               // the file: every write checked (record_sink.h)
-  RecordSink* file_ = nullptr;    // &sink_ while open
+  RecordSink sink_;                 // the file: every write checked (record_sink.h)
+  RecordSink* file_ = nullptr;      // &sink_ while open
   std::vector<unsigned char> rec_;  // a whole record for the sink: framing and payload
   std::vector<unsigned char> buf_;
   size_t faults_seen_ = 0;
