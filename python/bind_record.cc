@@ -32,11 +32,13 @@ pyb::dict Cycles(const Recording& rec) {
   auto t = Filled({n}, 0), w = Filled({n}, 0), rho = Filled({n}, 0);
   auto q = Filled({n, dof}, NAN), qdot = Filled({n, dof}, NAN);
   auto tip = Filled({n, 3}, 0), target = Filled({n, 3}, 0), obs = Filled({n, k, 4}, NAN);
-  pyb::array_t<int> active(n), nobs(n), part(n);
+  pyb::array_t<int> active(n), nobs(n), part(n), ids({n, k});
   pyb::array_t<bool> hold(n);
   double *pt = t.mutable_data(), *pw = w.mutable_data(), *prho = rho.mutable_data();
   double *pq = q.mutable_data(), *pqd = qdot.mutable_data(), *ptip = tip.mutable_data();
   double *ptg = target.mutable_data(), *pob = obs.mutable_data();
+  const RecordedObstacleTable* ids_of = nullptr;
+  std::vector<int> sphere_ids;
   for (pyb::ssize_t i = 0; i < n; ++i) {
     const RecordedCycle& c = rec.cycles[i];
     pt[i] = c.time;
@@ -50,6 +52,23 @@ pyb::dict Cycles(const Recording& rec) {
       double* o = pob + (i * k + j) * 4;
       std::memcpy(o, c.obstacles[j].center.data(), 24);
       o[3] = c.obstacles[j].radius;
+    }
+    // The spheres' stable ids: the table's sphere-kind obstacles in order, else 0, 1, ...
+    const RecordedObstacleTable* table = rec.TableAt(i);
+    if (table != ids_of) {
+      ids_of = table;
+      sphere_ids.clear();
+      if (table)
+        for (const WorldObstacle& o : table->obstacles)
+          if (o.kind == ObstacleKind::kSphere) sphere_ids.push_back(o.id);
+    }
+    for (pyb::ssize_t j = 0; j < k; ++j) {
+      const bool present = j < static_cast<pyb::ssize_t>(c.obstacles.size());
+      ids.mutable_data()[i * k + j] =
+          !present
+              ? -1
+              : (table ? (j < static_cast<pyb::ssize_t>(sphere_ids.size()) ? sphere_ids[j] : -1)
+                       : static_cast<int>(j));
     }
     active.mutable_data()[i] = c.active_repulsions;
     nobs.mutable_data()[i] = static_cast<int>(c.obstacles.size());
@@ -66,6 +85,7 @@ pyb::dict Cycles(const Recording& rec) {
       tip.attr("__sub__")(target), pyb::arg("axis") = 1);
   d["obstacles"] = obs;
   d["num_obstacles"] = nobs;
+  d["obstacle_ids"] = ids;
   d["w"] = w;
   d["min_rho"] = rho;
   d["active_repulsions"] = active;
@@ -113,6 +133,17 @@ pyb::dict ReadRecording(const std::string& path) {
     parts.append(p);
   }
   d["parts"] = parts;
+  pyb::list tables;
+  for (const RecordedObstacleTable& t : rec.tables) {
+    pyb::dict td;
+    td["first_cycle"] = t.first_cycle;
+    td["time"] = t.time;
+    pyb::list obstacles;
+    for (const WorldObstacle& o : t.obstacles) obstacles.append(ObstacleDict(o));
+    td["obstacles"] = obstacles;
+    tables.append(td);
+  }
+  d["obstacle_tables"] = tables;
   d["truncated"] = rec.truncated;
   d["warning"] = rec.warning;
   return d;

@@ -187,11 +187,13 @@ void BindScenario(pyb::module_& m) {
             return DescribeParamChanges(p, after);
           },
           "'k 5 -> 2.5, ...': what differs from this to `after`.")
-      .def("to_yaml", &PlannerParamsToYaml, "A scenario's `planner:` flow map.")
+      .def(
+          "to_yaml", [](const PlannerParams& p) { return PlannerParamsToYaml(p); },
+          "A scenario's `planner:` flow map, every number exact.")
       .def_static("from_yaml", &PlannerParamsFromYaml, pyb::arg("text"),
                   pyb::arg("origin") = "<string>")
       .def("__repr__", [](const PlannerParams& p) {
-        return "<tendril.PlannerParams " + PlannerParamsToYaml(p) + ">";
+        return "<tendril.PlannerParams " + PlannerParamsToYaml(p, ScenarioText::kFile) + ">";
       });
 
   m.def(

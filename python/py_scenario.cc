@@ -21,6 +21,7 @@ void CheckIndex(const Scenario& sc, int i) {
 
 pyb::dict ObstacleDict(const WorldObstacle& o) {
   pyb::dict d;
+  d["id"] = o.id;
   d["kind"] = ObstacleKindName(o.kind);
   d["center"] = FromVec3(o.center);
   d["radius"] = o.radius;
@@ -56,10 +57,13 @@ void BindScenarioClass(pyb::module_& m) {
           "'file:line: what is wrong'.")
       .def_static(
           "from_yaml",
-          [](const std::string& text, const std::string& origin) {
-            return PyScenario{LoadScenarioFromYaml(text, origin)};
+          [](const std::string& text, const std::string& origin, bool recorded) {
+            return PyScenario{LoadScenarioFromYaml(
+                text, origin, recorded ? ScenarioText::kRecorded : ScenarioText::kFile)};
           },
-          pyb::arg("text"), pyb::arg("origin") = "<string>")
+          pyb::arg("text"), pyb::arg("origin") = "<string>", pyb::arg("recorded") = false,
+          "A scenario from a file's text; recorded=True for the text a recording carries "
+          "(read_recording's header['scenario_yaml'], a part's 'yaml').")
       .def(
           "to_yaml", [](const PyScenario& s) { return ScenarioToYaml(s.sc); },
           "The scenario as a file that Scenario.load reads back to the same scenario.")

@@ -39,7 +39,7 @@ def test_cycles_and_values_equal_the_run(recorded):
     robot = tendril.Robot.load(r["header"]["robot"])
     np.testing.assert_allclose(tendril.fk_many(robot, r["q"]), r["tip"], atol=1e-12)
     # the recorded scenario loads back
-    sc = tendril.Scenario.from_yaml(r["header"]["scenario_yaml"], "recording")
+    sc = tendril.Scenario.from_yaml(r["header"]["scenario_yaml"], "recording", recorded=True)
     assert sc.name == "a1-moving-obstacles"
 
 
@@ -63,3 +63,18 @@ def test_foreign_and_missing_files_raise(tmp_path):
         tendril.read_recording(str(foreign))
     with pytest.raises(tendril.ConfigError, match="missing.tendrilrec"):
         tendril.read_recording(str(tmp_path / "missing.tendrilrec"))
+
+
+def test_obstacle_ids_and_tables(recorded, cli, tmp_path):
+    path, _, _ = recorded
+    r = tendril.read_recording(str(path))
+    assert r["obstacle_tables"] == []  # a1: two spheres numbered in order
+    assert (r["obstacle_ids"] == [0, 1]).all()
+    tube = tmp_path / "tube.tendrilrec"
+    cli("run", "--scenario", "tube-reach", "--duration", "0.2", "--record", str(tube))
+    t = tendril.read_recording(str(tube))
+    assert len(t["t"]) == 200
+    kinds = {o["kind"] for o in t["obstacle_tables"][0]["obstacles"]}
+    assert kinds - {"sphere"}  # the tube is a mesh, known by its table
+    ids = [o["id"] for o in t["obstacle_tables"][0]["obstacles"]]
+    assert len(set(ids)) == len(ids)

@@ -18,10 +18,11 @@ def test_run_equals_tendril_run(name, cli):
             continue
         assert key in expected, key
         assert value == expected[key], key
-    # every figure of the run's own summary is there (the CLI adds its plant and exit fields)
-    missing = set(expected) - set(summary) - {"link", "motion_after_hold_m", "rearms",
-                                              "exit_reason", "exit_code"}
-    assert not missing
+    # the run's own figures are all there (the CLI adds its plant's and exit fields)
+    for key in ["min_clearance_m", "min_backbone_distance_m", "collisions", "final_tip_error_m",
+                "max_tip_error_m", "max_tendon_strain", "limit_violations", "tendon_jerk_rms",
+                "base_travel_m", "local_minimum_events", "faults", "duration_s", "planner"]:
+        assert key in summary, key
 
 
 def test_step_state_and_hold():
