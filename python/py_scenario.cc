@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "core/base/config_error.h"
+#include "core/world/scenario_overrides.h"
 #include "python/bindings.h"
 #include "python/convert.h"
 
@@ -51,10 +52,14 @@ void BindScenarioClass(pyb::module_& m) {
                           "A scenario file (robot, planner parameters, start, target, obstacles); "
                           "a Simulation copies it.")
       .def_static(
-          "load", [](const std::string& name) { return PyScenario{LoadScenario(name)}; },
-          pyb::arg("name_or_path"),
-          "A scenario of config/scenarios by name, or a file. Raises tendril.ConfigError "
-          "'file:line: what is wrong'.")
+          "load",
+          [](const std::string& name, const std::vector<std::string>& sets) {
+            return PyScenario{sets.empty() ? LoadScenario(name) : LoadScenario(name, sets)};
+          },
+          pyb::arg("name_or_path"), pyb::arg("set") = std::vector<std::string>(),
+          "A scenario of config/scenarios by name, or a file; set: 'KEY=VALUE' settings as "
+          "`tendril run --set` takes them. Raises tendril.ConfigError 'file:line: what is wrong' "
+          "(or '--set TEXT: ...').")
       .def_static(
           "from_yaml",
           [](const std::string& text, const std::string& origin, bool recorded) {

@@ -123,3 +123,10 @@ def test_plan_step_equals_the_simulations_first_cycle():
 def test_plants_other_than_sim_are_refused():
     with pytest.raises(ValueError, match="only 'sim'"):
         tendril.Simulation(tendril.Scenario.load("a1-moving-obstacles"), plant="prototype")
+
+
+def test_load_with_settings_as_the_command_lines_set():
+    sc = tendril.Scenario.load("a1-moving-obstacles", set=["planner.sigma=0.004", "sim.duration=5"])
+    assert sc.param("sigma") == 0.004 and sc.duration == 5
+    with pytest.raises(tendril.ConfigError, match="--set"):
+        tendril.Scenario.load("a1-moving-obstacles", set=["planner.sigma=-1"])
