@@ -7,7 +7,7 @@
 namespace tendril {
 
 bool ProjectLimitField(const RobotModel& model, const PlannerParams& params, const VecQ& q,
-                       const Jac3& Je, VecQ* qdot_limit, VecQ* tmp) {
+                       const Jac3& Je, VecQ* qdot_limit, VecQ* tmp, bool guided) {
   const double f = params.limit_nullspace_below;
   if (!(f > 0)) return false;
   for (int s = 0; s < model.num_segments(); ++s) {
@@ -16,6 +16,10 @@ bool ProjectLimitField(const RobotModel& model, const PlannerParams& params, con
     for (int j = 0; j < 3; ++j) {
       if (std::abs(q[TendonIndex(s, j)] - L) >= f * zeta * L) return false;
     }
+  }
+  if (guided) {
+    qdot_limit->setZero();
+    return true;
   }
   const Vec3 Jl = Je * *qdot_limit;
   PseudoInverseApply(Je, Jl, params, tmp);

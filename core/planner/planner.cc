@@ -492,7 +492,8 @@ void PlanStep(const RobotModel& model, const PlannerParams& params, const Planne
   out.w = 1 - std::exp(-params.mu * err.norm());
   const double limit_weight = params.method == PlannerMethod::kNullSpace ? 1.0 : out.w;
   LimitField(model, params, q, in.dt, limit_weight, &out.qdot_limit);
-  ProjectLimitField(model, params, q, Je, &out.qdot_limit, &sums.tmp);
+  ProjectLimitField(model, params, q, Je, &out.qdot_limit, &sums.tmp,
+                    in.guide && params.guide == GuideMode::kGlobal);
 
   if (memory) Escape(model, params, in, kin, Je, memory, &sums, &out);
   Combine(model, params, q, in.dt, Je, &sums, &out);

@@ -59,7 +59,11 @@ int ReachedAtMu(double mu, int tasks) {
     sc.planner.mu = mu;
     const ReachOutcome o = RunReach(sc);
     reached += o.reached;
-    if (!o.reached) std::printf("mu %g: task %d missed, %.1f mm\n", mu, k, 1e3 * o.final_error);
+    if (!o.reached) {
+      std::printf("mu %g: task %d missed, %.1f mm (plans %d, failures %d%s%s)\n", mu, k,
+                  1e3 * o.final_error, o.plans, o.failures, o.guide_message.empty() ? "" : ": ",
+                  o.guide_message.c_str());
+    }
   }
   return reached;
 }
