@@ -3,6 +3,8 @@
 #include <cstdio>
 
 #include "core/loop/run_metrics.h"
+#include "core/model/kinematics.h"
+#include "core/planner/psp_terms.h"
 
 namespace tendril {
 namespace {
@@ -33,6 +35,18 @@ void MissReason(const Simulation& sim, char* reason, size_t n) {
     std::snprintf(reason, n, "obstacle: %d repulsions hold the body off at the end%s",
                   out.active_repulsions,
                   sim.planner_memory().local_minimum ? " (a local minimum)" : "");
+    return;
+  }
+  // Eq. 15's equilibrium: the limit field's tip velocity J_e qdot_lim balances the attraction.
+  Jac3 Je;
+  PointJacobian(robot, sim.kinematics(), robot.num_segments() - 1, 1.0, nullptr, &Je);
+  ZeroLockedColumns(robot, &Je);
+  const double field_tip_speed = (Je * out.qdot_limit).norm();
+  if (field_tip_speed >= 0.5 * out.v_att.norm() && out.v_att.norm() > 0) {
+    std::snprintf(reason, n,
+                  "limit field: its pull on the tip balances the attraction (eq. 15's "
+                  "equilibrium; the planner's preset arm, or limit_nullspace_below: 0.8 and "
+                  "mu: 0.25, reach it)");
     return;
   }
   const double strain = MaxTendonStrain(robot, q);
