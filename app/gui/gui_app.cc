@@ -167,7 +167,7 @@ void GuiApp::SyncWorld(const Snapshot& s) {
   interaction_.Validate(world_);
   // A new scenario (once the worker has loaded it): frame it in a new home view.
   if (need_home_ && s.applied_command >= home_after_command_) {
-    view_.SetHome(FrameCamera(s.scenario->robot, s.q, GuiSceneInputs(s, world_, vis_)));
+    view_.SetHome(GuiHomeCamera(s, world_, vis_));
     need_home_ = false;
   }
 }
@@ -371,6 +371,8 @@ void GuiApp::WriteRecord(const Snapshot& s, const ViewProjection& vp) {
   rec.gl = window_->Description();
   rec.screenshots = screenshots_;
   rec.widgets = panels_.widgets();
+  rec.widget_panels = panels_.rects()->item_panels();
+  rec.panels = panels_.rects()->panels();
   rec.panel_error = panels_.edit_error().empty() ? panels_.add_error() : panels_.edit_error();
   std::string error;
   if (!WriteSessionRecord(options_.dump_state, rec, &error)) {
@@ -403,7 +405,7 @@ void GuiApp::Frame() {
   panels_.DrawRunBar(s, &actions);
   world_.eye = view_.camera().Eye();  // new obstacles go in front of the arm, toward it
   panels_.DrawControls(s, &world_, &interaction_, &vis_, &actions);
-  DrawMetricsWindow(s, frames_, plots_);
+  DrawMetricsWindow(s, frames_, plots_, panels_.rects());
   Apply(actions, s);
 
   // Scene from the snapshot (arm) and the UI-side world (what the operator is editing).

@@ -64,7 +64,8 @@ void TimePlots::Draw() const {
       std::snprintf(overlay, sizeof overlay, "%s: %.2f", s.label.c_str(), last);
       const float a = auto_range ? std::min(lo, mn) : lo;
       const float b = auto_range ? std::max(hi, mx * 1.1f) : hi;
-      ImGui::PlotLines("##plot", s.values.data(), n, offset, overlay, a, b, ImVec2(0, 48));
+      ImGui::PlotLines("##plot", s.values.data(), n, offset, overlay, a, b,
+                       ImVec2(ImGui::GetContentRegionAvail().x, 48));
     }
   };
   ImGui::TextDisabled("obstacle to body surface distance (Fig. 6b), last %.0f s",
@@ -120,22 +121,32 @@ static void DrawGuideMetrics(const GuideView& g) {
   if (g.message[0]) ImGui::TextWrapped("  %s", g.message);
 }
 
-void DrawMetricsWindow(const Snapshot& s, const FrameStats& frames, const TimePlots& plots) {
+void DrawMetricsWindow(const Snapshot& s, const FrameStats& frames, const TimePlots& plots,
+                       WidgetRects* rects) {
   const ImGuiViewport* vp = ImGui::GetMainViewport();
   ImGui::SetNextWindowPos(ImVec2(vp->Size.x - kMetricsWindowWidth - 8, 64), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSize(ImVec2(kMetricsWindowWidth, 720), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSize(ImVec2(kMetricsWindowWidth, std::max(200.0f, vp->Size.y - 72)),
+                           ImGuiCond_FirstUseEver);
   ImGui::Begin("Metrics");
+  rects->Panel("metrics");
+  ImGui::PushTextWrapPos(0.0f);  // a long line wraps at the panel's edge instead of being cut
   const WorkerTiming& t = s.timing;
   ImGui::Text("planner %.0f Hz (of %.0f)  cycle %.1f us", t.achieved_hz, t.rate_hz, t.cycle_us);
+  rects->Item("metrics-rate");
   ImGui::Text("period error p99 %.0f us  max %.0f us", t.period_error_p99_us,
               t.period_error_max_us);
-  ImGui::Text("overruns %lld  %s  frame %.1f ms (p99 %.1f)", t.overruns,
-              t.realtime ? "SCHED_FIFO" : "normal prio", frames.last_ms(), frames.Percentile(0.99));
+  rects->Item("metrics-period");
+  ImGui::Text("overruns %lld  %s", t.overruns, t.realtime ? "SCHED_FIFO" : "normal prio");
+  rects->Item("metrics-overruns");
+  ImGui::Text("UI frame %.1f ms (p99 %.1f ms)", frames.last_ms(), frames.Percentile(0.99));
+  rects->Item("metrics-frame");
   ImGui::Separator();
   DrawKeyMetrics(KeyMetricsOf(s));
-  ImGui::Text("run: min clearance %.2f mm  max strain %.3f  limit cycles %lld",
-              s.run_min_clearance < 1e8 ? s.run_min_clearance * 1e3 : NAN, s.max_strain,
-              s.limit_violations);
+  ImGui::Text("run: min clearance %.2f mm",
+              s.run_min_clearance < 1e8 ? s.run_min_clearance * 1e3 : NAN);
+  rects->Item("metrics-run-clearance");
+  ImGui::Text("run: max strain %.3f  limit cycles %lld", s.max_strain, s.limit_violations);
+  rects->Item("metrics-run");
   ImGui::Text("w(x) %.3f   repulsions %d", s.w, s.active_repulsions);
   // What the planner plans on (README.md, "Homing and the backbone observer").
   const SnapshotEstimate& e = s.estimate;
@@ -163,9 +174,13 @@ void DrawMetricsWindow(const Snapshot& s, const FrameStats& frames, const TimePl
       const float frac = static_cast<float>(std::clamp(0.5 + 0.5 * e, 0.0, 1.0));
       const bool near = std::abs(e) > 0.9;
       if (near) ImGui::PushStyleColor(ImGuiCol_PlotHistogram, ImVec4(0.9f, 0.2f, 0.2f, 1));
-      char label[48];
-      std::snprintf(label, sizeof label, "l%zu%zu %+.2f", i / 3 + 1, i % 3 + 1, e);
-      ImGui::ProgressBar(frac, ImVec2(-1, 14), label);
+      // The name and value left of the bar, not over its fill (where they were unreadable).
+      const std::string name = "strain-l" + std::to_string(i / 3 + 1) + std::to_string(i % 3 + 1);
+      ImGui::Text("l%zu%zu %+.2f", i / 3 + 1, i % 3 + 1, e);
+      rects->Item(name);
+      ImGui::SameLine(ImGui::CalcTextSize("l00 +0.000").x + ImGui::GetStyle().ItemSpacing.x);
+      ImGui::ProgressBar(frac, ImVec2(-1, 14), "");
+      rects->Item(name + "-bar");
       if (near) ImGui::PopStyleColor();
     }
   }
@@ -175,6 +190,7 @@ void DrawMetricsWindow(const Snapshot& s, const FrameStats& frames, const TimePl
       ImGui::TextWrapped("%.2f s  %s  %s", it->time_s, it->name.c_str(), it->detail.c_str());
     }
   }
+  ImGui::PopTextWrapPos();
   ImGui::End();
 }
 

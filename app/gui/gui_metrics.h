@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "app/gui/widget_rects.h"
 #include "app/scene/panels.h"
 #include "app/worker/worker_types.h"
 
@@ -58,6 +59,7 @@ inline constexpr int kMetricsWindowWidth = 340;
 // The key numbers of a snapshot, as the headless frames show them.
 MetricsPanelData KeyMetricsOf(const Snapshot& s);
 
-void DrawMetricsWindow(const Snapshot& s, const FrameStats& frames, const TimePlots& plots);
+void DrawMetricsWindow(const Snapshot& s, const FrameStats& frames, const TimePlots& plots,
+                       WidgetRects* rects);
 
 }  // namespace tendril::app

@@ -2,9 +2,12 @@
 
 #include <imgui.h>
 
+#include <algorithm>
+#include <cfloat>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 
 #include "core/planner/param_table.h"
 
@@ -32,14 +35,29 @@ bool DragVec3(const char* label, Vec3* v, double speed, const char* tip) {
   return changed;
 }
 
+// The labels right of the Controls panel's fields (without ImGui's "##id" suffixes): the
+// panel is as wide as its fields and the widest of them, so that no label is cut.
+float ControlsLabelWidth() {
+  std::vector<const char*> labels = {"speed [m/s]", "line end",     "radius [m]", "normal",
+                                     "centre",      "point radius", "velocity",   "scale",
+                                     "length",      "box size",     "mesh scale", "field slice",
+                                     "target"};
+  for (const ParamRow& row : PlannerParamTable()) {
+    if (row.gui.section != GuiSection::kHidden && !(row.choice && row.choice->checkbox))
+      labels.push_back(row.gui.label ? row.gui.label : row.name);
+  }
+  float width = 0;
+  for (const char* l : labels) width = std::max(width, ImGui::CalcTextSize(l, nullptr, true).x);
+  return width;
+}
+
+constexpr float kControlsFieldWidth = 170;  // the value part of every field [px]
+
 }  // namespace
 
 GuiPanels::GuiPanels() { scenarios_ = ListScenarios(); }
 
-void GuiPanels::Remember(const char* name) {
-  const ImVec2 lo = ImGui::GetItemRectMin(), hi = ImGui::GetItemRectMax();
-  widgets_[name] = {lo.x, lo.y, hi.x, hi.y};
-}
+void GuiPanels::Remember(const char* name) { rects_.Item(name); }
 
 void GuiPanels::DrawRunBar(const Snapshot& s, PanelActions* out) {
   const ImGuiViewport* vp = ImGui::GetMainViewport();
@@ -48,6 +66,7 @@ void GuiPanels::DrawRunBar(const Snapshot& s, PanelActions* out) {
   const ImGuiWindowFlags flags = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize |
                                  ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoMove;
   ImGui::Begin("##runbar", nullptr, flags);
+  rects_.Panel("runbar");
   // HOLD / e-stop: red while armed, green re-arm while holding. Space does the same.
   if (!s.holding) {
     ImGui::PushStyleColor(ImGuiCol_Button, ImVec4(0.75f, 0.1f, 0.1f, 1));
@@ -87,6 +106,7 @@ void GuiPanels::DrawRunBar(const Snapshot& s, PanelActions* out) {
                        : s.paused ? ImVec4(1, 0.85f, 0.3f, 1)
                                   : ImVec4(0.4f, 1, 0.5f, 1);
   ImGui::TextColored(color, "%s  t = %.2f s", state, s.time_s);
+  Remember("runbar-state");
   if (s.holding && s.hold.fault[0]) {
     ImGui::SameLine();
     ImGui::TextColored(ImVec4(1, 0.5f, 0.4f, 1), "HOLD: %s %s", s.hold.fault, s.hold.detail);
@@ -100,9 +120,21 @@ void GuiPanels::DrawRunBar(const Snapshot& s, PanelActions* out) {
 
 void GuiPanels::DrawControls(const Snapshot& s, WorldEdit* world, Interaction* interaction,
                              VisToggles* vis, PanelActions* out) {
+  // As wide as a field and the widest label, as tall as the window leaves (docs/USER_GUIDE.md,
+  // The GUI: readable at 1280 x 800 and up); a narrower saved layout is widened.
+  const ImGuiViewport* vp = ImGui::GetMainViewport();
+  const ImGuiStyle& style = ImGui::GetStyle();
+  const float label_w = ControlsLabelWidth() + style.ItemInnerSpacing.x;
+  const float width =
+      kControlsFieldWidth + label_w + 2 * style.WindowPadding.x + style.ScrollbarSize + 8;
+  const float height = std::max(200.0f, vp->Size.y - 64 - 8);
   ImGui::SetNextWindowPos(ImVec2(8, 64), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSize(ImVec2(330, 720), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSize(ImVec2(width, height), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSizeConstraints(ImVec2(width, 200), ImVec2(FLT_MAX, FLT_MAX));
   ImGui::Begin("Controls");
+  rects_.Panel("controls");
+  ImGui::PushItemWidth(-label_w);
+  ImGui::PushTextWrapPos(0.0f);  // status lines wrap at the panel's edge instead of being cut
   if (ImGui::CollapsingHeader("Scenario", ImGuiTreeNodeFlags_DefaultOpen)) DrawScenario(s, out);
   const bool planner_open = ImGui::CollapsingHeader("Planner", ImGuiTreeNodeFlags_DefaultOpen);
   Remember("planner-header");
@@ -122,6 +154,8 @@ void GuiPanels::DrawControls(const Snapshot& s, WorldEdit* world, Interaction* i
     DrawPlant(s, out);
   }
   if (ImGui::CollapsingHeader("View")) DrawViewPanel(vis, out);
+  ImGui::PopTextWrapPos();
+  ImGui::PopItemWidth();
   ImGui::End();
 }
 
@@ -211,23 +245,43 @@ void GuiPanels::DrawHoldReason(const Snapshot& s) {
 
 void GuiPanels::DrawScenario(const Snapshot& s, PanelActions* out) {
   ImGui::Text("%s  (%s)", s.scenario->name.c_str(), s.scenario->robot.name.c_str());
+  Remember("scenario-name");
+  if (s.scenario.get() != shown_scenario_) {
+    // The drop-down names the scenario loaded, or none when it is not a shipped one.
+    shown_scenario_ = s.scenario.get();
+    scenario_index_ = -1;
+    std::error_code ec;
+    for (int i = 0; i < static_cast<int>(scenarios_.size()); ++i) {
+      if (!s.scenario->file.empty() &&
+          std::filesystem::equivalent(ScenarioPath(scenarios_[i]), s.scenario->file, ec)) {
+        scenario_index_ = i;
+      }
+    }
+  }
   if (!scenarios_.empty()) {
-    scenario_index_ = std::clamp(scenario_index_, 0, static_cast<int>(scenarios_.size()) - 1);
+    scenario_index_ = std::min(scenario_index_, static_cast<int>(scenarios_.size()) - 1);
+    const std::string preview =
+        scenario_index_ >= 0 ? scenarios_[scenario_index_] : "(a file) choose one to load";
     ImGui::SetNextItemWidth(200);
-    if (ImGui::BeginCombo("##scenarios", scenarios_[scenario_index_].c_str())) {
+    if (ImGui::BeginCombo("##scenarios", preview.c_str())) {
       for (int i = 0; i < static_cast<int>(scenarios_.size()); ++i) {
         if (ImGui::Selectable(scenarios_[i].c_str(), i == scenario_index_)) scenario_index_ = i;
       }
       ImGui::EndCombo();
     }
+    Remember("scenario-combo");
     ImGui::SameLine();
+    ImGui::BeginDisabled(scenario_index_ < 0);
     if (ImGui::Button("Load")) out->load_scenario = scenarios_[scenario_index_];
+    ImGui::EndDisabled();
+    Remember("scenario-load");
     Tip("Load a shipped scenario from config/scenarios (restarts the run)");
   }
   ImGui::SetNextItemWidth(200);
   ImGui::InputTextWithHint("##loadpath", "file.yaml", load_path_, sizeof load_path_);
   ImGui::SameLine();
   if (ImGui::Button("Open") && load_path_[0]) out->load_scenario = load_path_;
+  Remember("scenario-open");
   Tip("Load a scenario file by path");
   if (!save_path_[0])
     std::snprintf(save_path_, sizeof save_path_, "%s-edited.yaml", s.scenario->name.c_str());
@@ -235,6 +289,7 @@ void GuiPanels::DrawScenario(const Snapshot& s, PanelActions* out) {
   ImGui::InputText("##savepath", save_path_, sizeof save_path_);
   ImGui::SameLine();
   if (ImGui::Button("Save")) out->save_path = save_path_;
+  Remember("scenario-save");
   Tip("Save what is on screen (arm state, target, obstacles, parameters) as a scenario file");
 }
 
@@ -242,7 +297,15 @@ namespace {
 
 // One row of the planner table (core/planner/param_table.h) as its widget, with the row's
 // tooltip; true if the operator changed it.
-bool DrawParamRow(const ParamRow& row, PlannerParams* p) {
+bool DrawParamRowWidget(const ParamRow& row, PlannerParams* p);
+
+bool DrawParamRow(const ParamRow& row, PlannerParams* p, WidgetRects* rects) {
+  const bool changed = DrawParamRowWidget(row, p);
+  rects->Item(std::string("param-") + (row.group ? std::string(row.group) + "." : "") + row.key);
+  return changed;
+}
+
+bool DrawParamRowWidget(const ParamRow& row, PlannerParams* p) {
   const ParamGui& g = row.gui;
   const char* label = g.label ? g.label : row.name;
   bool changed = false;
@@ -278,10 +341,10 @@ bool DrawParamRow(const ParamRow& row, PlannerParams* p) {
   return changed;
 }
 
-bool DrawParamSection(GuiSection section, PlannerParams* p) {
+bool DrawParamSection(GuiSection section, PlannerParams* p, WidgetRects* rects) {
   bool changed = false;
   for (const ParamRow& row : PlannerParamTable()) {
-    if (row.gui.section == section) changed |= DrawParamRow(row, p);
+    if (row.gui.section == section) changed |= DrawParamRow(row, p, rects);
   }
   return changed;
 }
@@ -293,17 +356,26 @@ void GuiPanels::DrawPlanner(const Snapshot& s, PanelActions* out) {
   if (params_idle_frames_ > 30 || s.scenario.get() == nullptr) params_ = s.params;
   ++params_idle_frames_;
   PlannerParams p = params_;
-  bool changed = DrawParamSection(GuiSection::kPaper, &p);
+  bool changed = DrawParamSection(GuiSection::kPaper, &p, &rects_);
   ImGui::Text("w(x) = %.3f   cond(J J^T) = %.1f   lambda = %.4f", s.w, s.tip_condition,
               s.tip_damping);
+  Remember("planner-status");
 
-  // Whole-body options (beyond the paper; defaults reproduce it).
+  // Whole-body options (beyond the paper; defaults reproduce it). Open from the start where the
+  // window is tall enough for them and the World section below (1080 px, not 800).
   ImGui::Separator();
-  ImGui::TextDisabled("whole body (beyond the paper)");
-  changed |= DrawParamSection(GuiSection::kWholeBody, &p);
-  ImGui::Text("slowdown x%.2f   local minimum: %s%s   events %lld", s.slowdown_scale,
-              s.local_minimum ? "YES" : "no", s.escaping ? " (escaping)" : "",
-              s.local_minimum_events);
+  const bool tall = ImGui::GetMainViewport()->Size.y >= 1000;
+  const bool whole_body =
+      ImGui::TreeNodeEx("whole body (beyond the paper)", tall ? ImGuiTreeNodeFlags_DefaultOpen : 0);
+  Remember("wholebody-header");
+  if (whole_body) {
+    changed |= DrawParamSection(GuiSection::kWholeBody, &p, &rects_);
+    ImGui::Text("slowdown x%.2f   local minimum: %s%s   events %lld", s.slowdown_scale,
+                s.local_minimum ? "YES" : "no", s.escaping ? " (escaping)" : "",
+                s.local_minimum_events);
+    Remember("wholebody-status");
+    ImGui::TreePop();
+  }
   if (changed) {
     params_ = p;
     params_idle_frames_ = 0;
@@ -317,7 +389,9 @@ void GuiPanels::DrawWorld(const Snapshot& s, WorldEdit* world, Interaction* inte
   TargetMotion& t = world->target;
   int mode = static_cast<int>(t.mode);
   const char* modes[] = {"scenario", "static", "line", "circle", "gamepad"};
-  if (ImGui::Combo("target", &mode, modes, 5)) {
+  const bool mode_changed = ImGui::Combo("target", &mode, modes, 5);
+  Remember("target-mode");
+  if (mode_changed) {
     const TargetMode m = static_cast<TargetMode>(mode);
     if (m != t.mode) {
       t.mode = m;
@@ -347,8 +421,9 @@ void GuiPanels::DrawWorld(const Snapshot& s, WorldEdit* world, Interaction* inte
   DrawObstacles(s, world, interaction, out);
   DrawAddObstacle(s, world, interaction, out);
   ImGui::TextDisabled(
-      "Click to select, drag to move (Shift: depth),\n"
-      "handles: along x/y/z, arrows/PgUp/PgDn: nudge");
+      "Click to select, drag to move (Shift: depth), handles: along x/y/z, arrows/PgUp/PgDn: "
+      "nudge");
+  Remember("world-hint");
 }
 
 namespace {
@@ -409,6 +484,7 @@ void GuiPanels::DrawObstacles(const Snapshot& s, WorldEdit* world, Interaction* 
                   kKindLabels[static_cast<int>(o.kind)], clearance * 1e3);
     const bool is_sel = sel.kind == PickKind::kObstacle && sel.index == i;
     if (ImGui::Selectable(label, is_sel)) interaction->Select({PickKind::kObstacle, i});
+    Remember(("obstacle-" + std::to_string(i + 1)).c_str());
     Tip("Body surface to obstacle surface now (exact for every kind)");
     if (is_sel) {
       out->world_edited |= DrawObstacleFields(&o);
@@ -467,8 +543,12 @@ void GuiPanels::DrawAddObstacle(const Snapshot& s, WorldEdit* world, Interaction
   const char* buttons[] = {"+sphere", "+capsule", "+box", "+mesh", "+points"};
   ImGui::TextUnformatted("Add");
   std::optional<ObstacleKind> add;
+  // A button goes on the line while it fits, else starts the next one.
+  const ImGuiStyle& style = ImGui::GetStyle();
+  const float right = ImGui::GetWindowPos().x + ImGui::GetWindowContentRegionMax().x;
   for (int k = 0; k < 5; ++k) {
-    ImGui::SameLine();
+    const float w = ImGui::CalcTextSize(buttons[k]).x + 2 * style.FramePadding.x;
+    if (ImGui::GetItemRectMax().x + style.ItemSpacing.x + w <= right) ImGui::SameLine();
     if (ImGui::SmallButton(buttons[k])) add = static_cast<ObstacleKind>(k);
     Remember(names[k]);
     Tip("A new obstacle of this kind in front of the arm, clear of it by rho0 + 1 cm, of the\n"

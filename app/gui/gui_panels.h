@@ -12,6 +12,7 @@
 
 #include "app/gui/interaction.h"
 #include "app/gui/view_controller.h"
+#include "app/gui/widget_rects.h"
 #include "app/scene/scene_builder.h"
 #include "app/worker/worker_types.h"
 
@@ -66,7 +67,10 @@ class GuiPanels {
   void SetStatus(const std::string& status) { status_ = status; }
   // Named widgets' window-pixel rectangles as last drawn (for --dump-state), and the obstacle
   // form's last error ("" when the last Add worked).
-  const std::map<std::string, std::array<float, 4>>& widgets() const { return widgets_; }
+  const std::map<std::string, std::array<float, 4>>& widgets() const { return rects_.items(); }
+  // Every panel's rectangle and its widgets' (the Metrics window records into it too).
+  WidgetRects* rects() { return &rects_; }
+  const WidgetRects& rects() const { return rects_; }
   const std::string& add_error() const { return add_error_; }
   // Why the last edit of the selected obstacle was refused ("" when it was applied).
   const std::string& edit_error() const { return edit_error_; }
@@ -87,7 +91,8 @@ class GuiPanels {
   void DrawHoldReason(const Snapshot& s);
 
   std::vector<std::string> scenarios_;
-  int scenario_index_ = 0;
+  int scenario_index_ = 0;                    // -1: the loaded scenario is not a shipped one
+  const Scenario* shown_scenario_ = nullptr;  // the scenario the drop-down was set for
   char load_path_[256] = "";
   char save_path_[256] = "";
   char tracker_dev_[128] = "/dev/ttyUSB0";
@@ -104,8 +109,8 @@ class GuiPanels {
   char scale_text_[32] = "";
   int scale_text_for_ = -1;   // the obstacle scale_text_ shows
   double scale_text_of_ = 0;  // the scale it was filled from
-  std::map<std::string, std::array<float, 4>> widgets_;
-  // Remembers the last ImGui item's rectangle as widgets_[name].
+  WidgetRects rects_;
+  // Remembers the last ImGui item's rectangle as rects_'s item `name`.
   void Remember(const char* name);
   std::string status_;
 };

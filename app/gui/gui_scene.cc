@@ -151,4 +151,33 @@ void DrawOverlay(const ViewProjection& vp, const WorldEdit& world, const VisTogg
   }
 }
 
+render::Camera GuiHomeCamera(const Snapshot& s, const WorldEdit& world, const VisToggles& vis) {
+  const SceneInputs in = GuiSceneInputs(s, world, vis);
+  render::Camera cam = FrameCamera(s.scenario->robot, s.q, in);
+  const SceneStyle style = GuiSceneStyle(vis);
+  if (style.slice == SlicePlane::kNone || !in.has_target) return cam;
+  // FrameCamera fits a ball around cam.target; the slice (a square of half side h around the
+  // target, as BuildScene draws it) lies in the ball of radius h sqrt(2) around the target. The
+  // view is framed on the smallest ball holding both.
+  const double fit = 1.12 / std::sin(0.5 * cam.fov_y);
+  const double r = cam.distance / fit;
+  const double h =
+      style.slice_half_size > 0 ? style.slice_half_size : 0.45 * s.scenario->robot.NominalLength();
+  const double rs = h * std::sqrt(2.0);
+  const Vec3 c = cam.target;
+  const Vec3 d = in.target - c;
+  const double gap = d.norm();
+  if (gap + rs <= r) return cam;  // already inside
+  if (gap + r <= rs) {
+    cam.target = in.target;
+    cam.distance = fit * rs;
+    return cam;
+  }
+  const double radius = 0.5 * (gap + r + rs);
+  const Vec3 center = c + (radius - r) / gap * d;
+  cam.target = center;
+  cam.distance = fit * radius;
+  return cam;
+}
+
 }  // namespace tendril::app

@@ -20,6 +20,9 @@ void ApplyToggles(const VisToggles& vis, render::Scene* scene);
 void AddSnapshotGuide(const GuideView& g, SceneInputs* in);
 
 SceneInputs GuiSceneInputs(const Snapshot& s, const WorldEdit& world, const VisToggles& vis);
+// The home view: FrameCamera's (the arm at full length, every obstacle whole) widened so that
+// the field slice through the target, when drawn, is in the picture too.
+render::Camera GuiHomeCamera(const Snapshot& s, const WorldEdit& world, const VisToggles& vis);
 render::Scene BuildGuiScene(const Snapshot& s, const WorldEdit& world, const VisToggles& vis,
                             const Interaction& interaction);
 void DrawOverlay(const ViewProjection& vp, const WorldEdit& world, const VisToggles& vis,

@@ -169,6 +169,22 @@ void WriteEventsAndScreenshots(JsonWriter& w, const SessionRecord& rec) {
     w.EndArray();
   }
   w.EndObject();
+  w.Key("widget_panels").BeginObject();
+  for (const auto& [name, panel] : rec.widget_panels) w.Field(name, panel);
+  w.EndObject();
+  w.Key("panels").BeginObject();
+  for (const auto& [name, p] : rec.panels) {
+    w.Key(name).BeginObject();
+    w.Key("rect").BeginArray();
+    for (float v : p.rect) w.Value(static_cast<double>(v));
+    w.EndArray();
+    w.Key("visible").BeginArray();
+    for (float v : p.visible) w.Value(static_cast<double>(v));
+    w.EndArray();
+    w.Field("scrolls", p.scrolls);
+    w.EndObject();
+  }
+  w.EndObject();
   w.Field("panel_error", rec.panel_error);
 }
 

@@ -11,6 +11,7 @@
 
 #include "app/gui/interaction.h"
 #include "app/gui/picking.h"
+#include "app/gui/widget_rects.h"
 #include "app/worker/worker_types.h"
 
 namespace tendril::app {
@@ -33,6 +34,9 @@ struct SessionRecord {
   // Panel widgets by name with their window-pixel rectangles (x0, y0, x1, y1), for a test's
   // clicks (GuiPanels::widgets), and the panel's last error (e.g. a mesh that did not load).
   std::map<std::string, std::array<float, 4>> widgets;
+  // Which panel each widget is in, and the panels' rectangles (WidgetRects), for the layout test.
+  std::map<std::string, std::string> widget_panels;
+  std::map<std::string, PanelRect> panels;
   std::string panel_error;
 };
 
