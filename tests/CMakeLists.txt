@@ -53,7 +53,7 @@ if(NOT TENDRIL_CORE_ONLY)
 
   # The tendril executable as a user runs it: subcommands, files, exit codes.
   file(GLOB TENDRIL_CLI_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/e2e/*.cc)
-  list(FILTER TENDRIL_CLI_TEST_SOURCES EXCLUDE REGEX ".*/gui_e2e_test\\.cc$")
+  list(FILTER TENDRIL_CLI_TEST_SOURCES EXCLUDE REGEX ".*/gui_.*e2e_test\\.cc$")
   add_executable(tendril_cli_tests ${TENDRIL_CLI_TEST_SOURCES})
   target_link_libraries(tendril_cli_tests PRIVATE tendril_platform tendril_record GTest::gtest_main)
   target_compile_definitions(tendril_cli_tests PRIVATE TENDRIL_BINARY="$<TARGET_FILE:tendril>")
@@ -61,7 +61,8 @@ if(NOT TENDRIL_CORE_ONLY)
   gtest_discover_tests(tendril_cli_tests PROPERTIES "LABELS;unit;LABELS;app" DISCOVERY_TIMEOUT 60)
 
   # The GUI end to end under Xvfb with xdotool: not "unit" (no sanitizer runs of a GL app).
-  add_executable(tendril_gui_e2e_tests ${CMAKE_CURRENT_SOURCE_DIR}/e2e/gui_e2e_test.cc)
+  add_executable(tendril_gui_e2e_tests ${CMAKE_CURRENT_SOURCE_DIR}/e2e/gui_e2e_test.cc
+                 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/gui_layout_e2e_test.cc)
   target_link_libraries(tendril_gui_e2e_tests PRIVATE tendril_gui GTest::gtest_main)
   target_compile_definitions(tendril_gui_e2e_tests PRIVATE TENDRIL_BINARY="$<TARGET_FILE:tendril>")
   add_dependencies(tendril_gui_e2e_tests tendril)

@@ -373,6 +373,7 @@ void GuiApp::WriteRecord(const Snapshot& s, const ViewProjection& vp) {
   rec.widgets = panels_.widgets();
   rec.widget_panels = panels_.rects()->item_panels();
   rec.panels = panels_.rects()->panels();
+  rec.scenario_choice = panels_.scenario_choice();
   rec.panel_error = panels_.edit_error().empty() ? panels_.add_error() : panels_.edit_error();
   std::string error;
   if (!WriteSessionRecord(options_.dump_state, rec, &error)) {

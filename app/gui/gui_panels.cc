@@ -260,10 +260,10 @@ void GuiPanels::DrawScenario(const Snapshot& s, PanelActions* out) {
   }
   if (!scenarios_.empty()) {
     scenario_index_ = std::min(scenario_index_, static_cast<int>(scenarios_.size()) - 1);
-    const std::string preview =
+    scenario_preview_ =
         scenario_index_ >= 0 ? scenarios_[scenario_index_] : "(a file) choose one to load";
     ImGui::SetNextItemWidth(200);
-    if (ImGui::BeginCombo("##scenarios", preview.c_str())) {
+    if (ImGui::BeginCombo("##scenarios", scenario_preview_.c_str())) {
       for (int i = 0; i < static_cast<int>(scenarios_.size()); ++i) {
         if (ImGui::Selectable(scenarios_[i].c_str(), i == scenario_index_)) scenario_index_ = i;
       }

@@ -72,6 +72,8 @@ class GuiPanels {
   WidgetRects* rects() { return &rects_; }
   const WidgetRects& rects() const { return rects_; }
   const std::string& add_error() const { return add_error_; }
+  // What the scenario drop-down shows (the loaded scenario's name when it is a shipped one).
+  const std::string& scenario_choice() const { return scenario_preview_; }
   // Why the last edit of the selected obstacle was refused ("" when it was applied).
   const std::string& edit_error() const { return edit_error_; }
 
@@ -93,6 +95,7 @@ class GuiPanels {
   std::vector<std::string> scenarios_;
   int scenario_index_ = 0;                    // -1: the loaded scenario is not a shipped one
   const Scenario* shown_scenario_ = nullptr;  // the scenario the drop-down was set for
+  std::string scenario_preview_;
   char load_path_[256] = "";
   char save_path_[256] = "";
   char tracker_dev_[128] = "/dev/ttyUSB0";

@@ -185,6 +185,7 @@ void WriteEventsAndScreenshots(JsonWriter& w, const SessionRecord& rec) {
     w.EndObject();
   }
   w.EndObject();
+  w.Field("scenario_choice", rec.scenario_choice);
   w.Field("panel_error", rec.panel_error);
 }
 

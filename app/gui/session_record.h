@@ -37,6 +37,7 @@ struct SessionRecord {
   // Which panel each widget is in, and the panels' rectangles (WidgetRects), for the layout test.
   std::map<std::string, std::string> widget_panels;
   std::map<std::string, PanelRect> panels;
+  std::string scenario_choice;  // what the scenario drop-down shows
   std::string panel_error;
 };
 

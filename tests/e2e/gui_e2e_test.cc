@@ -23,69 +23,19 @@
 #include "app/gui/picking.h"
 #include "core/record/recording.h"
 #include "platform/png_io.h"
+#include "tests/e2e/gui_process.h"
 
 namespace tendril::app {
 namespace {
 
 using namespace std::chrono_literals;
 
-bool Have(const std::string& tool) {
-  return std::system(("command -v " + tool + " >/dev/null 2>&1").c_str()) == 0;
-}
-
-bool Exists(const std::string& path) {
-  struct stat st;
-  return stat(path.c_str(), &st) == 0;
-}
-
-// fork + exec with extra environment; returns the child's pid.
-pid_t Spawn(const std::vector<std::string>& argv, const std::vector<std::string>& env,
-            const std::string& log) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    for (const std::string& e : env) putenv(const_cast<char*>(e.c_str()));
-    if (!log.empty()) {
-      freopen(log.c_str(), "w", stderr);
-      freopen(log.c_str(), "a", stdout);
-    }
-    std::vector<char*> args;
-    for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
-    execvp(args[0], args.data());
-    _exit(127);
-  }
-  return pid;
-}
-
-// Waits for `pid` up to `timeout`; returns its exit code, or -1 (killed) on timeout.
-int WaitExit(pid_t pid, std::chrono::milliseconds timeout) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  int status = 0;
-  while (std::chrono::steady_clock::now() < end) {
-    if (waitpid(pid, &status, WNOHANG) == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : -2;
-    std::this_thread::sleep_for(20ms);
-  }
-  kill(pid, SIGKILL);
-  waitpid(pid, &status, 0);
-  return -1;
-}
-
-bool WaitUntil(const std::function<bool()>& pred, std::chrono::milliseconds timeout) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < end) {
-    if (pred()) return true;
-    std::this_thread::sleep_for(50ms);
-  }
-  return pred();
-}
-
-YAML::Node ReadState(const std::string& path) {
-  try {
-    return YAML::LoadFile(path);  // JSON is YAML
-  } catch (const std::exception&) {
-    return YAML::Node();
-  }
-}
+using gui_testing::Exists;
+using gui_testing::Have;
+using gui_testing::ReadState;
+using gui_testing::Spawn;
+using gui_testing::WaitExit;
+using gui_testing::WaitUntil;
 
 Vec3 V3(const YAML::Node& n) {
   return Vec3(n[0].as<double>(), n[1].as<double>(), n[2].as<double>());
@@ -110,19 +60,9 @@ class GuiE2eTest : public ::testing::Test {
     if (!Have("xdotool")) GTEST_SKIP() << "xdotool is not installed (Debian package xdotool)";
     char tmpl[] = "/tmp/tendril-e2e-XXXXXX";
     dir_ = mkdtemp(tmpl);
-    // A free display number: no socket and no lock file; from TENDRIL_E2E_DISPLAY if set (to
-    // keep parallel runs of several checkouts apart).
-    const char* first = std::getenv("TENDRIL_E2E_DISPLAY");
-    const int from = first ? std::atoi(first) : 91;
-    for (int n = from; n < from + 70; ++n) {
-      if (!Exists("/tmp/.X11-unix/X" + std::to_string(n)) &&
-          !Exists("/tmp/.X" + std::to_string(n) + "-lock")) {
-        display_ = ":" + std::to_string(n);
-        socket_ = "/tmp/.X11-unix/X" + std::to_string(n);
-        break;
-      }
-    }
+    display_ = gui_testing::FreeDisplay();
     ASSERT_FALSE(display_.empty());
+    socket_ = gui_testing::DisplaySocket(display_);
     xvfb_ = Spawn({"Xvfb", display_, "-screen", "0", "1280x800x24", "-nolisten", "tcp"}, {},
                   dir_ + "/xvfb.log");
     ASSERT_TRUE(WaitUntil([&] { return Exists(socket_); }, 10s)) << "Xvfb did not start";
