@@ -1,6 +1,6 @@
 #!/bin/sh
-# Remakes the paper's figures in docs/figures (README "Reproducing the paper's figures"), each
-# with one tendril command: headless (OSMesa), deterministic, about a minute on two cores.
+# Remakes the paper's figures in docs/figures (docs/PAPER.md, Reproducing the paper's figures),
+# each with one tendril command: headless (OSMesa), deterministic, about a minute on two cores.
 set -eu
 cd "$(dirname "$0")/.."
 T=${TENDRIL:-build/release/app/tendril}

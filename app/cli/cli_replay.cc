@@ -21,6 +21,8 @@
 #include "app/scene/scene_builder.h"
 #include "core/base/config_error.h"
 #include "core/base/json_writer.h"
+#include "core/loop/run_metrics.h"
+#include "core/record/recorded_world.h"
 #include "core/record/recording.h"
 #include "core/record/replay_verify.h"
 #include "core/world/scenario.h"
@@ -178,6 +180,32 @@ int ReplayWindow(const ReplayOptions& opt, const TimedScreenshot& shot, const Re
 
 // --screenshots DIR: a headless frame every --every recorded seconds, each cycle drawn with its
 // part's robot and meshes.
+// The panel's strain and clearance of recorded cycle `c`: the strain of its q, and its body's
+// clearance to the recorded spheres as `run` measures it (BodyObstacleDistance). A part with
+// other kinds of obstacles shows n/a and the recorded min rho (the planner's closest PSP).
+void RecordedStrainAndClearance(const RobotModel& robot, const RecordedCycle& c,
+                                const Scenario& part, MetricsPanelData* panel) {
+  panel->max_tendon_strain = MaxTendonStrain(robot, c.q);
+  panel->has_obstacles = !c.obstacles.empty();
+  if (c.obstacles.empty()) return;
+  const bool spheres =
+      std::all_of(part.obstacles.begin(), part.obstacles.end(),
+                  [](const WorldObstacle& o) { return o.kind == ObstacleKind::kSphere; });
+  if (!spheres || part.obstacles.size() != c.obstacles.size()) {
+    char note[64];
+    std::snprintf(note, sizeof note, "min rho    %.2f mm", 1e3 * c.min_rho);
+    panel->notes.push_back(note);
+    return;
+  }
+  KinematicsWorkspace kin;
+  UpdateKinematics(robot, c.q, &kin);
+  double clearance = RunMetrics::kNotMeasured;
+  for (const Obstacle& ob : c.obstacles) {
+    clearance = std::min(clearance, BodyObstacleDistance(robot, kin, ob).surface);
+  }
+  panel->min_clearance_m = clearance;
+}
+
 int ReplayFrames(const ReplayOptions& opt, const Recording& rec,
                  const std::vector<Scenario>& scenarios) {
   ScreenshotOptions so;
@@ -205,6 +233,7 @@ int ReplayFrames(const ReplayOptions& opt, const Recording& rec,
   int index = 0;
   size_t part = rec.scenarios.size();  // none yet
   const Scenario* sc = nullptr;
+  RecordedWorld recorded_world;  // every kind, by id, as the planner saw it
   for (size_t i = 0; i < rec.cycles.size(); ++i) {
     const RecordedCycle& c = rec.cycles[i];
     // Each cycle is drawn with its part's robot and meshes. A new part (a load) starts its own
@@ -222,16 +251,17 @@ int ReplayFrames(const ReplayOptions& opt, const Recording& rec,
     if (c.time + 1e-9 < next && i + 1 != rec.cycles.size()) continue;
     in.target = c.target;
     in.params = rec.ParamsAt(i, sc->planner);
-    in.obstacles = RecordedObstacles(c.obstacles, sc->obstacles);
+    in.obstacles = recorded_world.At(rec, i, *sc);
     AddRecordedGuide(rec, i, &in);  // the guide's path in effect, if any
     if (!framed) camera = FrameCamera(sc->robot, c.q, in), framed = true;
     const render::Scene scene = BuildScene(sc->robot, c.q, in, style);
     MetricsPanelData panel;
     panel.title = "Tendril replay";
     panel.scenario = sc->name;
-    panel.planner = PlannerMethodName(in.params.method);
+    panel.planner = PlannerLabel(in.params);
     panel.time_s = c.time;
     panel.tip_error_m = (c.tip - c.target).norm();
+    RecordedStrainAndClearance(sc->robot, c, *sc, &panel);
     panel.has_slice = scene.slice.visible;
     panel.slice_min = scene.slice.value_min;
     panel.slice_max = scene.slice.value_max;

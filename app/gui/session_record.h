@@ -11,6 +11,7 @@
 
 #include "app/gui/interaction.h"
 #include "app/gui/picking.h"
+#include "app/gui/teleop_input.h"
 #include "app/gui/widget_rects.h"
 #include "app/worker/worker_types.h"
 
@@ -39,6 +40,7 @@ struct SessionRecord {
   std::map<std::string, PanelRect> panels;
   std::string scenario_choice;  // what the scenario drop-down shows
   std::string panel_error;
+  const TeleopView* teleop = nullptr;  // the Input panel's devices and states
 };
 
 // Writes `record` to `path` (through path.tmp and a rename). False with *error on failure.

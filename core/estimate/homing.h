@@ -1,6 +1,6 @@
-// Homing from the tracker (README.md, "Homing and the backbone observer"): the tendon lengths
-// whose constant-curvature tip matches a tracked tip pose (position and the coil's axis, the
-// backbone tangent at the tip; docs/CONVENTIONS.md, Kinematics).
+// Homing from the tracker (docs/USER_GUIDE.md, Homing and the backbone observer): the tendon
+// lengths whose constant-curvature tip matches a tracked tip pose (position and the coil's axis,
+// the backbone tangent at the tip; docs/CONVENTIONS.md, Kinematics).
 //
 // One segment: the axis fixes the bending angle theta and direction phi, the position then fixes
 // the arc length in closed form; a few Gauss-Newton steps on the weighted residual refine it.

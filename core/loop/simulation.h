@@ -56,9 +56,9 @@ class Simulation {
   int plant_switches() const { return plant_switches_; }
 
   // The planner plans on `estimator`'s state instead of the encoders' (sim.estimate: observer;
-  // README.md, "Homing and the backbone observer"); null: on the encoders'. Set before Start or
-  // between cycles; the estimator is reset at Start, at a plant switch and at every re-arm, and
-  // its latched mismatch HOLDs ("model-mismatch").
+  // docs/USER_GUIDE.md, Homing and the backbone observer); null: on the encoders'. Set before
+  // Start or between cycles; the estimator is reset at Start, at a plant switch and at every
+  // re-arm, and its latched mismatch HOLDs ("model-mismatch").
   void SetEstimator(std::unique_ptr<StateEstimator> estimator);
   const StateEstimator* estimator() const { return estimator_.get(); }
 

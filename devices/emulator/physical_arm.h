@@ -1,8 +1,8 @@
 // The emulated prototype's physics: a single-segment arm whose three tendons are wound on
 // motor pulleys (first-order motor velocity response), plus the obstacle that carries the
 // tracker's second coil. Thread-safe: both device emulators query and drive it. A robot file with
-// a `plant_model` block makes the arm move like the RealisticPlant (README.md, "A plant that is
-// not the model"): friction play, slack and stretch between the motors and the backbone, and
+// a `plant_model` block makes the arm move like the RealisticPlant (docs/USER_GUIDE.md, A plant
+// that is not the model): friction play, slack and stretch between the motors and the backbone, and
 // gravity sag; the tracker then sees that true body's tip.
 #pragma once
 

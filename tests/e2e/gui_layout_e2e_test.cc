@@ -11,15 +11,13 @@
 #include <string>
 
 #include "app/gui/picking.h"
-#include "tests/e2e/gui_process.h"
+#include "tests/e2e/gui_e2e_fixture.h"
 
 namespace tendril::app {
 namespace {
 
 using namespace std::chrono_literals;
-using gui_testing::ReadState;
-using gui_testing::WaitExit;
-using gui_testing::WaitUntil;
+using namespace e2e;
 
 std::array<double, 4> Rect(const YAML::Node& n) {
   return {n[0].as<double>(), n[1].as<double>(), n[2].as<double>(), n[3].as<double>()};
@@ -28,19 +26,17 @@ std::array<double, 4> Rect(const YAML::Node& n) {
 class GuiLayoutTest : public ::testing::TestWithParam<std::array<int, 2>> {
  protected:
   void SetUp() override {
-    if (!gui_testing::Have("Xvfb")) GTEST_SKIP() << "Xvfb is not installed (Debian package xvfb)";
+    if (!Have("Xvfb")) GTEST_SKIP() << "Xvfb is not installed (Debian package xvfb)";
     const std::string tmp = std::getenv("TMPDIR") ? std::getenv("TMPDIR") : "/tmp";
     std::string tmpl = tmp + "/tendril-layout-XXXXXX";
     dir_ = mkdtemp(tmpl.data());
-    display_ = gui_testing::FreeDisplay();
+    display_ = FreeDisplay();
     ASSERT_FALSE(display_.empty());
     const auto [w, h] = GetParam();
     size_ = std::to_string(w) + "x" + std::to_string(h);
-    xvfb_ =
-        gui_testing::Spawn({"Xvfb", display_, "-screen", "0", size_ + "x24", "-nolisten", "tcp"},
-                           {}, dir_ + "/xvfb.log");
-    ASSERT_TRUE(
-        WaitUntil([&] { return gui_testing::Exists(gui_testing::DisplaySocket(display_)); }, 10s))
+    xvfb_ = Spawn({"Xvfb", display_, "-screen", "0", size_ + "x24", "-nolisten", "tcp"}, {},
+                  dir_ + "/xvfb.log");
+    ASSERT_TRUE(WaitUntil([&] { return Exists("/tmp/.X11-unix/X" + display_.substr(1)); }, 10s))
         << "Xvfb did not start";
   }
   void TearDown() override {
@@ -53,12 +49,12 @@ class GuiLayoutTest : public ::testing::TestWithParam<std::array<int, 2>> {
   // Runs the GUI on `scenario` for a few seconds; its last state dump (after the home view).
   YAML::Node RunGui(const std::string& scenario, const std::string& name) {
     const std::string state = dir_ + "/" + name + ".json";
-    const pid_t app = gui_testing::Spawn(
-        {TENDRIL_BINARY, "gui", "--scenario", scenario, "--size", size_, "--quit-after", "4",
-         "--dump-state", state, "--screenshot-at", "3.5:" + dir_ + "/" + name + ".png"},
-        {"DISPLAY=" + display_, "XDG_CONFIG_HOME=" + dir_ + "/" + name,
-         "ASAN_OPTIONS=detect_leaks=0"},
-        dir_ + "/" + name + ".log");
+    const pid_t app =
+        Spawn({TENDRIL_BINARY, "gui", "--scenario", scenario, "--size", size_, "--quit-after", "4",
+               "--dump-state", state, "--screenshot-at", "3.5:" + dir_ + "/" + name + ".png"},
+              {"DISPLAY=" + display_, "XDG_CONFIG_HOME=" + dir_ + "/" + name,
+               "ASAN_OPTIONS=detect_leaks=0"},
+              dir_ + "/" + name + ".log");
     EXPECT_EQ(WaitExit(app, 60s), 0) << "see " << dir_ << "/" << name << ".log";
     return ReadState(state);
   }
@@ -115,16 +111,7 @@ TEST_P(GuiLayoutTest, NothingIsCutAndTheSliceIsFramed) {
     }
   }
   // The field slice (xz through the target, half side 0.45 of paper-sim's 0.36 m) is framed.
-  const ViewProjection vp = [&] {
-    ViewProjection p;
-    p.width = s["view"]["width"].as<int>();
-    p.height = s["view"]["height"].as<int>();
-    for (int i = 0; i < 16; ++i) {
-      p.view(i / 4, i % 4) = s["view"]["view"][i].as<double>();
-      p.projection(i / 4, i % 4) = s["view"]["projection"][i].as<double>();
-    }
-    return p;
-  }();
+  const ViewProjection vp = ViewOf(s);
   const YAML::Node t = s["target"]["position"];
   const Vec3 target(t[0].as<double>(), t[1].as<double>(), t[2].as<double>());
   const double h = 0.45 * 0.36;
