@@ -29,9 +29,9 @@ struct PrototypePlantOptions {
   // emulators in the same process share the cores with the planner and the UI, so their replies
   // may come later than a real EPOS4's (docs/DEVICES.md, Decisions: Reply timeout).
   double reply_timeout_floor = 0;
-  // Home from the tracker at Start and at every Rearm (README.md, "Homing and the backbone
-  // observer"): the tendon lengths fitted to the tracked tip pose replace the encoders' belief
-  // (drives.home_lengths plus increments); a poor fit refuses to start or to re-arm.
+  // Home from the tracker at Start and at every Rearm (docs/USER_GUIDE.md, Homing and the
+  // backbone observer): the tendon lengths fitted to the tracked tip pose replace the encoders'
+  // belief (drives.home_lengths plus increments); a poor fit refuses to start or to re-arm.
   bool home_from_tracker = true;
 };
 

@@ -129,8 +129,8 @@ bool CheckRunSize(const RunOptions& opt, const Scenario& sc, std::string* error)
   return true;
 }
 
-// The run's outcome for the summary and the exit code (README, exit codes): a run that ends in
-// HOLD, or had faults it was not re-armed from, is a runtime fault (3).
+// The run's outcome for the summary and the exit code (docs/CONVENTIONS.md, Exit codes): a run
+// that ends in HOLD, or had faults it was not re-armed from, is a runtime fault (3).
 struct RunOutcome {
   bool ended_in_hold = false;
   int faults = 0;

@@ -173,7 +173,7 @@ void GuiApp::SyncWorld(const Snapshot& s) {
   interaction_.Validate(world_);
   // A new scenario (once the worker has loaded it): frame it in a new home view.
   if (need_home_ && s.applied_command >= home_after_command_) {
-    view_.SetHome(FrameCamera(s.scenario->robot, s.q, GuiSceneInputs(s, world_, vis_)));
+    view_.SetHome(GuiHomeCamera(s, world_, vis_));
     need_home_ = false;
   }
 }
@@ -378,6 +378,9 @@ void GuiApp::WriteRecord(const Snapshot& s, const ViewProjection& vp) {
   rec.gl = window_->Description();
   rec.screenshots = screenshots_;
   rec.widgets = panels_.widgets();
+  rec.widget_panels = panels_.rects()->item_panels();
+  rec.panels = panels_.rects()->panels();
+  rec.scenario_choice = panels_.scenario_choice();
   rec.panel_error = panels_.edit_error().empty() ? panels_.add_error() : panels_.edit_error();
   rec.teleop = &teleop_.view();
   std::string error;
@@ -411,7 +414,7 @@ void GuiApp::Frame() {
   panels_.DrawRunBar(s, &actions);
   world_.eye = view_.camera().Eye();  // new obstacles go in front of the arm, toward it
   panels_.DrawControls(s, &world_, &interaction_, &vis_, &actions);
-  DrawMetricsWindow(s, frames_, plots_);
+  DrawMetricsWindow(s, frames_, plots_, panels_.rects());
   teleop_.DrawPanel(s);
   Apply(actions, s);
 

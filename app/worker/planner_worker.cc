@@ -19,7 +19,7 @@ const devices::PrototypePlant* DeviceOf(const Simulation& sim) {
 }
 
 // The simulation of `scenario`, planning on the scenario's estimator (`sim: {estimate: ...}`)
-// as `tendril run` does (README.md, "Homing and the backbone observer").
+// as `tendril run` does (docs/USER_GUIDE.md, Homing and the backbone observer).
 std::unique_ptr<Simulation> MakeSimulation(const Scenario& scenario) {
   auto sim = std::make_unique<Simulation>(scenario);
   sim->SetEstimator(MakeStateEstimator(scenario.sim.estimate, sim->robot()));

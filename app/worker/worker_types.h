@@ -117,8 +117,8 @@ struct GuideView {
 };
 
 // Planner -> UI: everything the UI draws, copied out of the simulation at one instant.
-// What the planner plans on (README.md, "Homing and the backbone observer"): the model's state
-// or an estimator's, and the estimator's last report. Fixed size: filled every publication.
+// What the planner plans on (docs/USER_GUIDE.md, Homing and the backbone observer): the model's
+// state or an estimator's, and the estimator's last report. Fixed size: filled every publication.
 struct SnapshotEstimate {
   const char* mode = "model";      // the estimator's Name() (static storage), "model" for none
   Vec3 innovation = Vec3::Zero();  // the last tracker frame's tip innovation, world [m]

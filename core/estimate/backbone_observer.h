@@ -1,8 +1,8 @@
-// The backbone observer (README.md, "Homing and the backbone observer"): an extended Kalman filter
-// on the constant-curvature model (docs/CONVENTIONS.md, Kinematics) that estimates the tendon
-// lengths the backbone really has (the effective actuator state the planner should use for its
-// PSPs and Jacobians) from the encoders (motor-side lengths, every cycle) and the tracker's tip
-// frames (position and coil axis, with their timestamps).
+// The backbone observer (docs/USER_GUIDE.md, Homing and the backbone observer): an extended
+// Kalman filter on the constant-curvature model (docs/CONVENTIONS.md, Kinematics) that estimates
+// the tendon lengths the backbone really has (the effective actuator state the planner should use
+// for its PSPs and Jacobians) from the encoders (motor-side lengths, every cycle) and the tracker's
+// tip frames (position and coil axis, with their timestamps).
 //
 // Model: the tendon lengths the backbone has are m(q) + delta. m(q) is the robot file's plant
 // model on the encoders' stream q (`plant_model`: the friction play band run on q, slack,

@@ -1,6 +1,6 @@
 // The global guide (docs/CONVENTIONS.md, Global guide): a collision-free path in the actuator
 // space from the current state to a configuration whose tip is at the target, planned with
-// OMPL's RRTConnect (README, Global guide: why RRTConnect) and shortened in the time left.
+// OMPL's RRTConnect (docs/USER_GUIDE.md, Global guide: why RRTConnect), shortened in the time left.
 // Every state on the path, between waypoints too, is at least `margin` from every obstacle.
 #pragma once
 

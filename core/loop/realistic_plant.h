@@ -1,5 +1,5 @@
-// A simulated arm that is not the planner's model (README.md, "A plant that is not the model";
-// docs/CONVENTIONS.md, Scenario and robot files: `plant_model`). The motors move exactly as in
+// A simulated arm that is not the planner's model (docs/USER_GUIDE.md, A plant that is not the
+// model; docs/KEYS.md, Robot file: `plant_model`). The motors move exactly as in
 // SimulatedPlant (speed limits, tendon bounds), and the encoders read the motor side; between a
 // motor and the backbone each tendon passes, in this order,
 //   1. friction with hysteresis: a play (backlash) band of half-width b, the tendon side follows

@@ -1,5 +1,5 @@
-// State estimation in the loop (README.md, "A plant that is not the model" and "Homing and the
-// backbone observer"): the robot file's plant_model makes `sim` a plant that is not the
+// State estimation in the loop (docs/USER_GUIDE.md, A plant that is not the model, and Homing and
+// the backbone observer): the robot file's plant_model makes `sim` a plant that is not the
 // planner's model and the run's metrics use its true body; the backbone observer, when the
 // planner plans on it, is closer to the true body than the model alone; a persistent
 // disagreement between tracker and model latches HOLD ("model-mismatch").
