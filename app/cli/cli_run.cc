@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <new>
 #include <thread>
@@ -19,6 +20,7 @@
 #include "app/plant/plant_session.h"
 #include "core/base/config_error.h"
 #include "core/estimate/observer_estimator.h"
+#include "core/geometry/arc.h"
 #include "core/loop/simulation.h"
 #include "core/record/recording.h"
 
@@ -51,8 +53,9 @@ void WriteCsvHeader(std::ostream& os, const Simulation& sim) {
       os << ",l" << (i - kBaseDof) / 3 + 1 << (i - kBaseDof) % 3 + 1;
   }
   os << ",tip_x,tip_y,tip_z,target_x,target_y,target_z,tip_error";
-  for (size_t b = 0; b < sim.obstacles().size(); ++b) {
-    os << ",obs" << b + 1 << "_body_m,obs" << b + 1 << "_target_m";
+  // Every obstacle of every kind, in world order, named by its id as the GUI names it.
+  for (const WorldObstacle& o : sim.world().obstacles()) {
+    os << ",obs" << o.id + 1 << "_body_m,obs" << o.id + 1 << "_target_m";
   }
   os << ",w,slowdown,local_minimum,escaping,hold\n";
 }
@@ -71,9 +74,31 @@ void WriteCsvRow(std::ostream& os, const Simulation& sim) {
   for (int i = 0; i < 3; ++i) num(r.tip[i]);
   for (int i = 0; i < 3; ++i) num(sim.target()[i]);
   num((r.tip - sim.target()).norm());
-  for (const Obstacle& ob : sim.obstacles()) {
-    num(BodyObstacleDistance(sim.robot(), sim.kinematics(), ob).surface);
-    num((ob.center - sim.target()).norm() - ob.radius);
+  // The spheres as planned; every other kind by its exact distance (its scene's) to the
+  // body's surface and from its frame's origin to the target.
+  const World& world = sim.world();
+  size_t sphere = 0;
+  int scene_id = 0;  // the scene holds the other kinds in world order (World::BuildScene)
+  static GeometryScratch scratch;  // large; the CLI writes rows from one thread
+  for (int i = 0; i < world.num_obstacles(); ++i) {
+    const WorldObstacle& o = world.obstacles()[i];
+    if (o.kind == ObstacleKind::kSphere) {
+      const Obstacle& ob = sim.obstacles()[sphere++];
+      num(BodyObstacleDistance(sim.robot(), sim.kinematics(), ob).surface);
+      num((ob.center - sim.target()).norm() - ob.radius);
+      continue;
+    }
+    double body = std::numeric_limits<double>::infinity();
+    for (int seg = 0; seg < sim.robot().num_segments() && world.scene(); ++seg) {
+      GeometryHit hit;
+      const Arc arc = SegmentArc(sim.kinematics(), seg, sim.robot().segments[seg].body_radius);
+      if (world.scene()->ArcObstacleDistance(arc, scene_id, 1e9, &scratch, &hit)) {
+        body = std::min(body, hit.distance);
+      }
+    }
+    ++scene_id;
+    num(body);
+    num((o.At(world.time()) - sim.target()).norm());
   }
   const PlannerOutput& po = sim.planner_output();
   num(po.w);

@@ -65,6 +65,7 @@ void WriteWorldAndArm(JsonWriter& w, const SessionRecord& rec) {
   for (size_t b = 0; b < s.obstacles.size(); ++b) {
     const WorldObstacle& o = s.obstacles[b];
     w.BeginObject();
+    w.Field("id", o.id);  // stable (docs/ARCHITECTURE.md, The obstacle table)
     w.Field("kind", ObstacleKindName(o.kind));
     w.Key("center").Vector(o.center, 3);
     w.Field("radius", o.radius);

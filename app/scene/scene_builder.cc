@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 #include "core/guide/ghost_waypoints.h"
 #include "core/loop/simulation.h"
+#include "core/world/world.h"
 
 namespace tendril::app {
 
@@ -205,7 +207,8 @@ std::vector<WorldObstacle> PlannedSpheres(const std::vector<Obstacle>& spheres,
 
 std::vector<Obstacle> PlanningObstacles(const SceneInputs& in) {
   std::vector<Obstacle> out;
-  // The spheres: the field slice and the PSP arrows know no other kind yet.
+  // The spheres: the field slice knows no other kind yet (the PSP arrows take the others
+  // through their scene, PlannerPsps).
   for (const WorldObstacle& ob : in.obstacles) {
     if (ob.kind == ObstacleKind::kSphere) out.push_back({ob.center, ob.radius});
   }
@@ -214,14 +217,28 @@ std::vector<Obstacle> PlanningObstacles(const SceneInputs& in) {
 
 std::vector<PspInput> PlannerPsps(const RobotModel& model, const VecQ& q,
                                   const PlannerParams& params,
-                                  const std::vector<Obstacle>& obstacles) {
+                                  const std::vector<Obstacle>& obstacles,
+                                  const std::vector<WorldObstacle>& others) {
   // The fixed PSPs' repulsion depends on q, the obstacles and the parameters only: the tip,
-  // the target and the planner's memory do not enter it.
+  // the target and the planner's memory do not enter it. Every other kind through its scene,
+  // as the planner sees it (each where `others` describes it).
+  std::vector<WorldObstacle> placed;
+  for (const WorldObstacle& o : others) {
+    if (o.kind == ObstacleKind::kSphere) continue;
+    placed.push_back(o);
+    placed.back().center = o.At(o.time);
+    placed.back().velocity = Vec3::Zero();
+    placed.back().time = 0;
+  }
+  const std::unique_ptr<GeometryScene> scene = SceneOfObstacles(placed, 0);
+  auto scratch = std::make_unique<SceneQueryScratch>();
   PlannerWorkspace ws(model, static_cast<int>(obstacles.size()));
   PlannerInput pin;
   pin.q = &q;
   pin.obstacles = obstacles.data();
   pin.num_obstacles = static_cast<int>(obstacles.size());
+  pin.scene = scene.get();
+  pin.scene_scratch = scene ? scratch.get() : nullptr;
   pin.tip_measured = pin.target = Vec3::Zero();  // no attraction: not needed here
   PlanStep(model, params, pin, &ws, nullptr);
   std::vector<PspInput> out;
@@ -324,7 +341,7 @@ render::Scene BuildScene(const RobotModel& model, const VecQ& q, const SceneInpu
   const std::vector<Obstacle> obstacles = PlanningObstacles(in);
   if (style.psps) {
     const std::vector<PspInput> psps =
-        in.psps.empty() ? PlannerPsps(model, q, in.params, obstacles) : in.psps;
+        in.psps.empty() ? PlannerPsps(model, q, in.params, obstacles, in.obstacles) : in.psps;
     for (const PspInput& in_psp : psps) {
       render::ScenePsp psp;
       psp.position = in_psp.position;

@@ -83,9 +83,12 @@ std::vector<WorldObstacle> PlannedSpheres(const std::vector<Obstacle>& spheres,
 
 // The planner's fixed PSPs at state `q` with their repulsive velocities (eq. 8), as PlanStep
 // computes them: what a scene shows when no planner output comes with it (replays, screenshots).
+// `obstacles`: the spheres; the other kinds of `others` (each at its own `time`) repel through
+// their GeometryScene.
 std::vector<PspInput> PlannerPsps(const RobotModel& model, const VecQ& q,
                                   const PlannerParams& params,
-                                  const std::vector<Obstacle>& obstacles);
+                                  const std::vector<Obstacle>& obstacles,
+                                  const std::vector<WorldObstacle>& others = {});
 
 // The planner's obstacle list (sphere proxies) of `in`.
 std::vector<Obstacle> PlanningObstacles(const SceneInputs& in);

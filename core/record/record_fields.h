@@ -49,6 +49,12 @@ class PayloadOut {
   template <typename V, typename T>
   void Resize(const V& /*v*/, size_t /*n*/, const T& /*init*/) {}
   void Kind(const ObstacleKind& k) { Num<unsigned char>(static_cast<unsigned char>(k)); }
+  // Fields in file order, each by its type: numbers as they are, bool as u8, Vec3 as 3 f64,
+  // strings and VecQ with their lengths first, ObstacleKind as u8.
+  template <typename... F>
+  void Fields(const F&... f) {
+    (Field(f), ...);
+  }
   // u16 count, then each element's fields.
   template <typename T, typename Fields>
   void List(const std::vector<T>& items, Fields fields) {
@@ -58,6 +64,16 @@ class PayloadOut {
   bool ok() const { return true; }
 
  private:
+  template <typename T>
+  void Field(const T& v) {
+    Num(v);
+  }
+  void Field(const bool& v) { Flag(v); }
+  void Field(const Vec3& v) { V3(v); }
+  void Field(const std::string& s) { Str(s); }
+  void Field(const VecQ& v) { Vector(v); }
+  void Field(const ObstacleKind& k) { Kind(k); }
+
   std::vector<unsigned char>* b_;
 };
 
@@ -118,6 +134,10 @@ class PayloadIn {
     if (x > static_cast<unsigned char>(ObstacleKind::kPointSet)) ok_ = false;
     k = static_cast<ObstacleKind>(ok_ ? x : 0);
   }
+  template <typename... F>
+  void Fields(F&... f) {
+    (Field(f), ...);
+  }
   template <typename T, typename Fields>
   void List(std::vector<T>& items, Fields fields) {
     unsigned short n = 0;
@@ -129,6 +149,16 @@ class PayloadIn {
   bool done() const { return ok_ && i_ == n_; }
 
  private:
+  template <typename T>
+  void Field(T& v) {
+    Num(v);
+  }
+  void Field(bool& v) { Flag(v); }
+  void Field(Vec3& v) { V3(v); }
+  void Field(std::string& s) { Str(s); }
+  void Field(VecQ& v) { Vector(v); }
+  void Field(ObstacleKind& k) { Kind(k); }
+
   const unsigned char* p_;
   size_t n_;
   size_t i_ = 0;
@@ -139,65 +169,47 @@ class PayloadIn {
 // CycleOut view of the simulation.
 template <typename Io, typename C>
 void CycleFields(Io& io, C& c) {
-  io.Num(c.time);
-  io.Vector(c.q);
+  io.Fields(c.time, c.q);
   io.Values(c.qdot, c.q);
-  io.V3(c.tip);
-  io.V3(c.target);
-  io.List(c.obstacles, [](Io& o, auto& s) {
-    o.V3(s.center);
-    o.Num(s.radius);
-  });
-  io.Num(c.w);
-  io.Num(c.min_rho);
-  io.Num(c.active_repulsions);
-  io.Flag(c.hold);
+  io.Fields(c.tip, c.target);
+  io.List(c.obstacles, [](Io& o, auto& s) { o.Fields(s.center, s.radius); });
+  io.Fields(c.w, c.min_rho, c.active_repulsions, c.hold);
 }
 
 // Record type 2, an event.
 template <typename Io, typename E>
 void EventFields(Io& io, E& e) {
-  io.Num(e.time);
-  io.Str(e.kind);
-  io.Str(e.detail);
+  io.Fields(e.time, e.kind, e.detail);
 }
 
 // Record types 3 (scenario) and 4 (planner parameters): the time and a YAML text.
 template <typename Io, typename T>
 void TextFields(Io& io, T& t) {
-  io.Num(t.time);
-  io.Str(t.text);
+  io.Fields(t.time, t.text);
 }
 
 // Record type 8, the estimate of the cycle before it. E is RecordedEstimate or EstimateOut.
 template <typename Io, typename E>
 void EstimateFields(Io& io, E& e) {
-  io.Num(e.time);
-  io.Vector(e.q);
-  io.V3(e.innovation);
-  io.Num(e.disagreement);
-  io.Num(e.sigma);
-  io.Flag(e.mismatch);
+  io.Fields(e.time, e.q, e.innovation, e.disagreement, e.sigma, e.mismatch);
 }
 
-// Record type 10, the carrot of the cycle before it. C has `time` and a GuideCarrot `carrot`.
+// Record type 10, the carrot of the cycle before it. C has `time` and a GuideCarrot `carrot`:
+// its actuator count comes before the tip, its values after.
 template <typename Io, typename C>
 void CarrotFields(Io& io, C& c) {
-  io.Num(c.time);
+  io.Fields(c.time);
   io.Size(c.carrot.q);
-  io.V3(c.carrot.tip);
+  io.Fields(c.carrot.tip);
   io.Values(c.carrot.q, c.carrot.q);
-  io.Flag(c.carrot.at_end);
-  io.V3(c.carrot.goal_tip);
+  io.Fields(c.carrot.at_end, c.carrot.goal_tip);
 }
 
 // Record type 9, a guide path: `n` waypoints of `dof` values, then their tips. P has time,
 // n, dof (u16 each), waypoints and tip_curve (at least n of each).
 template <typename Io, typename P>
 void GuidePathFields(Io& io, P& p) {
-  io.Num(p.time);
-  io.Num(p.n);
-  io.Num(p.dof);
+  io.Fields(p.time, p.n, p.dof);
   io.Resize(p.waypoints, p.n, VecQ::Zero(p.dof));
   io.Resize(p.tip_curve, p.n, Vec3::Zero());
   for (int k = 0; k < p.n; ++k) io.Values(p.waypoints[k], p.waypoints[k]);
@@ -212,18 +224,9 @@ void GuidePathFields(Io& io, P& p) {
 // obstacle of the same id.
 template <typename Io, typename O, typename V>
 void ObstacleFields(Io& io, O& o, V& center) {
-  io.Num(o.id);
-  io.Kind(o.kind);
-  io.Flag(o.dragged);
-  io.V3(center);
-  io.V3(o.velocity);
-  io.V3(o.rpy);
-  io.Num(o.radius);
-  io.V3(o.size);
-  io.V3(o.a);
-  io.V3(o.b);
-  io.Num(o.scale);
-  io.Str(o.kind == ObstacleKind::kPointSet ? o.points_file : o.mesh);
+  io.Fields(o.id, o.kind, o.dragged, center, o.velocity, o.rpy, o.radius, o.size, o.a, o.b,
+            o.scale);
+  io.Fields(o.kind == ObstacleKind::kPointSet ? o.points_file : o.mesh);
 }
 
 }  // namespace tendril::record
