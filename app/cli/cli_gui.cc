@@ -19,6 +19,7 @@ void AddGuiCommand(CLI::App& app, int* exit_code) {
   CLI::App* cmd = app.add_subcommand("gui", "Open the interactive window (needs a display)");
   cmd->add_option("--scenario", opt->scenario, "Scenario name in config/scenarios, or a file")
       ->capture_default_str();
+  AddSetOption(cmd, &opt->sets);
   cmd->add_flag("--paused", opt->paused, "Start with the simulation paused");
   cmd->add_option("--rate", opt->rate_hz, "Planner rate [Hz]")
       ->check(CLI::Range(10.0, 20000.0))
@@ -48,6 +49,10 @@ void AddGuiCommand(CLI::App& app, int* exit_code) {
       ->check(CLI::IsMember({"none", "xy", "xz", "yz"}))
       ->capture_default_str();
   cmd->add_option("--msaa", opt->msaa, "MSAA samples (default 4; 0 on software GL)");
+  cmd->add_flag("!--no-spacemouse", opt->spacemouse,
+                "Do not look for a SpaceMouse (spacenavd; docs/TELEOP.md)");
+  cmd->add_flag("--spacemouse-orbit", opt->spacemouse_orbit,
+                "The SpaceMouse cap's rotations orbit the camera");
   cmd->callback([opt, size, no_vsync, plant, screenshot_at, exit_code] {
     std::string error;
     if (*plant == "prototype" && (opt->tracker.empty() || opt->motors.empty())) {

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -13,20 +14,23 @@
 
 #include "app/cli/cli_parse.h"
 #include "app/cli/commands.h"
-#include "app/cli/run_summary.h"
 #include "app/headless/sim_frames.h"
 #include "app/plant/link_record.h"
 #include "app/plant/plant_session.h"
 #include "core/base/config_error.h"
 #include "core/estimate/observer_estimator.h"
+#include "core/loop/reach_verdict.h"
+#include "core/loop/run_summary.h"
 #include "core/loop/simulation.h"
 #include "core/record/recording.h"
+#include "core/world/scenario_overrides.h"
 
 namespace tendril::app {
 namespace {
 
 struct RunOptions {
   std::string scenario;
+  std::vector<std::string> sets;  // --set KEY=VALUE
   std::string planner;
   double duration = 0;
   std::string csv;
@@ -194,7 +198,7 @@ bool ApplyRobotOverrides(const RunOptions& opt, Scenario* sc) {
 bool LoadRunScenario(const RunOptions& opt, Scenario* sc, int* rc) {
   *rc = kExitUsage;
   try {
-    *sc = LoadScenario(opt.scenario);
+    *sc = LoadScenario(opt.scenario, opt.sets);
   } catch (const ConfigError& e) {
     std::cerr << "tendril run: " << e.what() << "\n";
     return false;
@@ -434,6 +438,12 @@ int RunScenario(const RunOptions& opt) {
   };
   WriteRunSummary(std::cout, sim, &extras);
   if (outcome.exit_code != kExitOk) std::cerr << "tendril run: " << outcome.reason << "\n";
+  const ReachVerdict verdict = JudgeReach(sim);
+  if (verdict.judged && !verdict.reached) {
+    std::fprintf(stderr,
+                 "tendril run: warning: target not reached (%.1f mm off, tolerance %.1f mm): %s\n",
+                 1e3 * verdict.error, 1e3 * verdict.tolerance, verdict.reason);
+  }
   if (outcome.exit_code == kExitOk && recorder.failed()) return kExitRecordingFailed;
   return outcome.exit_code;
 }
@@ -445,6 +455,7 @@ void AddRunCommand(CLI::App& app, int* exit_code) {
   CLI::App* cmd = app.add_subcommand("run", "Run a scenario headless and print a JSON summary");
   cmd->add_option("--scenario", opt->scenario, "Scenario name in config/scenarios, or a file")
       ->required();
+  AddSetOption(cmd, &opt->sets);
   cmd->add_option("--planner", opt->planner, "pf | hardlimit | nullspace (default: the file's)");
   cmd->add_option("--duration", opt->duration, "Simulated duration [s] (default: the file's)");
   cmd->add_option("--csv", opt->csv, "Write the per-cycle series to this CSV file");
