@@ -12,6 +12,19 @@ echo "== release build (-Werror)"
 scripts/build.sh build/release -DCMAKE_BUILD_TYPE=Release -DTENDRIL_WERROR=ON
 (cd build/release && ctest --output-on-failure -j2 --timeout 600)
 
+echo "== Python client (pytest against tendril serve on loopback)"
+# pytest's exit code: 0 all passed; 1 failures, 5 no test collected (a broken test path), any
+# other an internal or usage error: all but 0 fail the suite.
+set +e
+TENDRIL_BIN="$root/build/release/app/tendril" python3 -m pytest -q -p no:cacheprovider \
+  clients/python/tests
+pytest_rc=$?
+set -e
+if [ "$pytest_rc" -ne 0 ]; then
+  echo "pytest failed with exit code $pytest_rc (5: no tests collected)" >&2
+  exit 1
+fi
+
 echo "== AddressSanitizer + UBSan"
 scripts/build.sh build/asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTENDRIL_WERROR=ON \
   -DTENDRIL_SANITIZE=address,undefined -DTENDRIL_BENCHMARKS=OFF
@@ -27,6 +40,6 @@ cmake --build build/tsan -j"$(nproc)" --target tendril_devices_tests tendril_wor
 (cd build/tsan && TSAN_OPTIONS=halt_on_error=1 ctest --output-on-failure -L threaded \
   --timeout 900)
 
-echo "== libFuzzer (bounded): NDI BX/TX, MSV2 and robot YAML parsers"
+echo "== libFuzzer (bounded): NDI BX/TX, MSV2, robot YAML and interface command parsers"
 scripts/fuzz.sh "${TENDRIL_FUZZ_SECONDS:-15}"
 echo "== all tests passed"

@@ -43,7 +43,7 @@ if(NOT TENDRIL_CORE_ONLY)
   file(GLOB TENDRIL_APP_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cc)
   list(FILTER TENDRIL_APP_TEST_SOURCES EXCLUDE REGEX ".*/worker_test\\.cc$")
   add_executable(tendril_app_tests ${TENDRIL_APP_TEST_SOURCES})
-  target_link_libraries(tendril_app_tests PRIVATE tendril_replay GTest::gtest_main)
+  target_link_libraries(tendril_app_tests PRIVATE tendril_replay tendril_interface GTest::gtest_main)
   gtest_discover_tests(tendril_app_tests PROPERTIES "LABELS;unit;LABELS;app" DISCOVERY_TIMEOUT 60)
 
   # The tendril executable as a user runs it: subcommands, files, exit codes.

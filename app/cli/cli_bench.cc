@@ -15,6 +15,7 @@
 
 #include "app/cli/cli_bench_latency.h"
 #include "app/cli/cli_bench_reach.h"
+#include "app/cli/cli_bench_stream.h"
 #include "app/cli/commands.h"
 #include "core/alloc/alloc_counter.h"
 #include "core/base/config_error.h"
@@ -32,6 +33,7 @@ struct BenchOptions {
   long long cycles = 20000;
   int repeats = 3;
   double wake_latency_s = 0;  // --wake-latency S
+  double stream_seconds = 5;  // --stream: each timed part's length
 };
 
 // The planner's input of one recorded cycle.
@@ -311,7 +313,17 @@ void AddBenchCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--wake-latency", opt->wake_latency_s,
                   "Instead: run the planner's 1 kHz loop empty for S seconds at its priority and "
                   "print how late this machine wakes it");
+  cmd->add_flag("--stream",
+                "Instead: measure the network interface on loopback (docs/INTERFACE.md, Numbers)");
+  cmd->add_option("--stream-seconds", opt->stream_seconds,
+                  "--stream: length of the publication and 1,000 requests/s parts [s]")
+      ->capture_default_str();
   cmd->callback([cmd, opt, exit_code] {
+    if (cmd->count("--stream")) {
+      const std::string sc = cmd->count("--scenario") ? opt->scenario : "a1-moving-obstacles";
+      *exit_code = StreamBench(sc, opt->stream_seconds, cmd->count("--json") > 0);
+      return;
+    }
     if (cmd->count("--wake-latency")) {
       *exit_code = WakeLatencyBench(opt->wake_latency_s, cmd->count("--json") > 0);
       return;

@@ -48,6 +48,12 @@ void AddGuiCommand(CLI::App& app, int* exit_code) {
       ->check(CLI::IsMember({"none", "xy", "xz", "yz"}))
       ->capture_default_str();
   cmd->add_option("--msaa", opt->msaa, "MSAA samples (default 4; 0 on software GL)");
+  cmd->add_option("--listen", opt->listen,
+                  "Serve the network interface on HOST:PORT (docs/INTERFACE.md; e.g. "
+                  "127.0.0.1:5560, loopback only)");
+  cmd->add_option("--state-rate", opt->state_rate_hz, "--listen: state publications per second")
+      ->check(CLI::Range(1.0, 1000.0))
+      ->capture_default_str();
   cmd->callback([opt, size, no_vsync, plant, screenshot_at, exit_code] {
     std::string error;
     if (*plant == "prototype" && (opt->tracker.empty() || opt->motors.empty())) {

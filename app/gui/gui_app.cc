@@ -2,6 +2,7 @@
 
 #include <imgui.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -9,6 +10,7 @@
 #include <iostream>
 
 #include "app/gui/gui_context.h"
+#include "app/gui/gui_interface_panel.h"
 #include "app/gui/gui_metrics.h"
 #include "app/gui/gui_panels.h"
 #include "app/gui/gui_scene.h"
@@ -56,6 +58,7 @@ class GuiApp {
   GuiContext ctx_;
   GlfwWindow* window_ = nullptr;  // ctx_'s
   std::unique_ptr<PlannerWorker> worker_;
+  std::unique_ptr<InterfaceServer> interface_;  // --listen (docs/INTERFACE.md)
   ViewController view_;
   Interaction interaction_;
   GuiPanels panels_;
@@ -111,6 +114,7 @@ bool GuiApp::Init() {
   wopt.overrun_hold_ms = options_.overrun_hold_ms;
   wopt.realtime_priority = options_.realtime_priority;
   wopt.record_path = options_.record;
+  if (!options_.listen.empty()) wopt.publish_hz = std::max(wopt.publish_hz, options_.state_rate_hz);
   worker_ = std::make_unique<PlannerWorker>(sc, wopt);
   if (options_.plant != "sim") {
     // Applied at the top of the first cycle, while the arm is still at rest.
@@ -119,6 +123,22 @@ bool GuiApp::Init() {
       c->plant_tracker = options_.tracker;
       c->plant_motors = options_.motors;
     });
+  }
+  if (!options_.listen.empty()) {
+    InterfaceOptions io;
+    io.state_rate_hz = options_.state_rate_hz;
+    if (!ParseListenAddress(options_.listen, &io.host, &io.port, &error)) {
+      std::cerr << "tendril gui: --listen " << error << "\n";
+      return false;
+    }
+    interface_ = std::make_unique<InterfaceServer>(worker_.get(), io);
+    if (!interface_->Start(&error)) {
+      std::cerr << "tendril gui: " << error << "\n";
+      return false;
+    }
+    std::cout << "tendril gui: listening: state tcp://" << io.host << ":"
+              << interface_->state_port() << " commands tcp://" << io.host << ":"
+              << interface_->command_port() << std::endl;
   }
   if (!worker_->Start(&error)) {
     std::cerr << "tendril gui: plant: " << error << "\n";
@@ -134,7 +154,8 @@ bool GuiApp::Init() {
 int GuiApp::Run() {
   if (!Init()) return kExitFault;
   while (!window_->ShouldClose()) Frame();
-  // Clean exit: the worker stops before the window and GL go away.
+  // Clean exit: the interface and the worker stop before the window and GL go away.
+  if (interface_) interface_->Stop();
   worker_->Stop();
   if (!options_.dump_state.empty()) {
     snap_ = worker_->Latest();
@@ -401,6 +422,7 @@ void GuiApp::Frame() {
   world_.eye = view_.camera().Eye();  // new obstacles go in front of the arm, toward it
   panels_.DrawControls(s, &world_, &interaction_, &vis_, &actions);
   DrawMetricsWindow(s, frames_, plots_);
+  if (interface_) DrawInterfaceWindow(interface_->Status(), w, h);
   Apply(actions, s);
 
   // Scene from the snapshot (arm) and the UI-side world (what the operator is editing).

@@ -29,6 +29,9 @@ struct GuiOptions {
   int realtime_priority = 10;     // SCHED_FIFO priority of the planner thread (0 = normal)
   std::string slice = "xz";       // field slice: none | xy | xz | yz
   int msaa = -1;                  // MSAA samples; -1 = 4, or 0 on a software rasteriser
+  // The network interface (docs/INTERFACE.md): HOST:PORT, or "" for none.
+  std::string listen;
+  double state_rate_hz = 250;
 };
 
 // Runs the GUI until the window closes or Ctrl+Q; returns the process exit code.

@@ -129,6 +129,12 @@ class Client {
     (void)zmq::recv_multipart(sub_, std::back_inserter(frames));
     return frames.size() == 2 ? json::parse(frames[1].to_string()) : json(nullptr);
   }
+  // The newest state: what queued is skipped; waits for one when none did.
+  json Latest() {
+    json newest = nullptr;
+    for (json s = State(0); s.is_object(); s = State(0)) newest = s;
+    return newest.is_object() ? newest : State();
+  }
   // The first state that reflects command number `seq`.
   json Applied(uint64_t seq) {
     const auto deadline = Clock::now() + std::chrono::seconds(3);
@@ -175,10 +181,10 @@ TEST(Serve, SetTargetAndTwistMoveTheTargetAndTheWatchdogStopsIt) {
   const double z_moving = s["target"][2].get<double>();
   EXPECT_GT(z_moving, 0.3587 + 0.002);  // moved about 3 mm
   // The watchdog: 150 ms after the last twist, the target no longer moves.
-  while (Clock::now() < silence + std::chrono::milliseconds(150)) c.State();
-  const json a = c.State();
+  std::this_thread::sleep_until(silence + std::chrono::milliseconds(150));
+  const json a = c.Latest();
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  const json b = c.State();
+  const json b = c.Latest();
   ASSERT_TRUE(a.is_object() && b.is_object());
   EXPECT_EQ(a["target"], b["target"]);
   EXPECT_LT(a["target"][2].get<double>() - z_moving, 0.01 * 0.15 + 1e-4);
@@ -189,7 +195,9 @@ TEST(Serve, BadMessagesAreAnsweredWithErrorsWhileTheRunGoesOn) {
   Served served("--scenario a1-moving-obstacles");
   ASSERT_GT(served.port(), 0);
   Client c(served.port());
-  const json before = c.State(5000);
+  ASSERT_TRUE(c.State(5000).is_object());
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  const json before = c.Latest();
   ASSERT_TRUE(before.is_object());
   const std::pair<std::string, std::string> cases[] = {
       {"{\"cmd\": ", "malformed JSON"},
@@ -207,7 +215,8 @@ TEST(Serve, BadMessagesAreAnsweredWithErrorsWhileTheRunGoesOn) {
     EXPECT_NE(r["error"].get<std::string>().find(expected), std::string::npos)
         << r["error"] << " for " << text.substr(0, 60);
   }
-  const json after = c.State();
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  const json after = c.Latest();
   ASSERT_TRUE(after.is_object());
   EXPECT_GT(after["t"].get<double>(), before["t"].get<double>());
   EXPECT_FALSE(after["holding"].get<bool>());
@@ -223,7 +232,9 @@ TEST(Serve, BeyondTheRateLimitRepliesAreBusyNotLost) {
     const json r = c.Request(R"({"cmd": "ping"})");
     ASSERT_FALSE(r.contains("timeout"));
     (r["ok"].get<bool>() ? ok : busy) += 1;
-    if (!r["ok"].get<bool>()) EXPECT_EQ(r["error"], "busy");
+    if (!r["ok"].get<bool>()) {
+      EXPECT_EQ(r["error"], "busy");
+    }
   }
   EXPECT_GT(busy, 0);
   EXPECT_GE(ok, 10);  // the burst of a tenth of a second

@@ -18,7 +18,10 @@ from tendril_client import TendrilClient  # noqa: E402
 def tendril_binary():
     path = os.environ.get("TENDRIL_BIN", os.path.join(REPO, "build", "release", "app", "tendril"))
     if not os.path.exists(path):
-        pytest.skip("no tendril binary at %s (set TENDRIL_BIN)" % path)
+        # scripts/test.sh names the binary: missing then is a failure, not a skip
+        if "TENDRIL_BIN" in os.environ:
+            pytest.fail("TENDRIL_BIN=%s does not exist" % path)
+        pytest.skip("no tendril binary at %s (build it, or set TENDRIL_BIN)" % path)
     return path
 
 
