@@ -9,6 +9,7 @@ packages=(
   libompl-dev libfcl-dev
   libzmq3-dev cppzmq-dev nlohmann-json3-dev python3-zmq python3-pytest
   libglfw3-dev libosmesa6-dev libassimp-dev libimgui-dev python3-glad
+  libspnav-dev libx11-dev
   xvfb xauth xdotool
   clang libclang-rt-14-dev
 )

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -13,20 +14,23 @@
 
 #include "app/cli/cli_parse.h"
 #include "app/cli/commands.h"
-#include "app/cli/run_summary.h"
 #include "app/headless/sim_frames.h"
 #include "app/plant/link_record.h"
 #include "app/plant/plant_session.h"
 #include "core/base/config_error.h"
 #include "core/estimate/observer_estimator.h"
+#include "core/loop/reach_verdict.h"
+#include "core/loop/run_summary.h"
 #include "core/loop/simulation.h"
 #include "core/record/recording.h"
+#include "core/world/scenario_overrides.h"
 
 namespace tendril::app {
 namespace {
 
 struct RunOptions {
   std::string scenario;
+  std::vector<std::string> sets;  // --set KEY=VALUE
   std::string planner;
   double duration = 0;
   std::string csv;
@@ -194,7 +198,7 @@ bool ApplyRobotOverrides(const RunOptions& opt, Scenario* sc) {
 bool LoadRunScenario(const RunOptions& opt, Scenario* sc, int* rc) {
   *rc = kExitUsage;
   try {
-    *sc = LoadScenario(opt.scenario);
+    *sc = LoadScenario(opt.scenario, opt.sets);
   } catch (const ConfigError& e) {
     std::cerr << "tendril run: " << e.what() << "\n";
     return false;
@@ -225,6 +229,7 @@ struct RunOutputs {
   double next_frame = 0;  // the first frame shows the first cycle
   int frame_index = 0;
   LinkRecorder links;  // device plants: the link counts into the recording
+  bool recording_failure_told = false;
   // On a plant that is not the model: the planner's belief against the true body, worst cycle.
   bool has_truth = false;
   BeliefError worst_belief;
@@ -348,6 +353,13 @@ std::unique_ptr<Simulation> StartRunSimulation(const RunOptions& opt, const Scen
   return sim;
 }
 
+// A failed recording is told at once, once; the run goes on (exit code 4 at its end).
+void TellRecordingFailure(const RecordingWriter& recorder, long long cycles_run, RunOutputs* out) {
+  if (out->recording_failure_told || !recorder.failed()) return;
+  out->recording_failure_told = true;
+  std::cerr << "tendril run: " << DescribeRecordingFailure(recorder.sink(), cycles_run) << "\n";
+}
+
 // Every cycle of the run (device plants in real time, one cycle per dt), with its CSV row,
 // recording and frames and a progress bar on a terminal. False (exit 3) if a frame fails.
 bool RunCycles(const RunOptions& opt, const Scenario& sc, PlantSession* session, Simulation* sim,
@@ -371,6 +383,7 @@ bool RunCycles(const RunOptions& opt, const Scenario& sc, PlantSession* session,
     if (out->csv.is_open()) WriteCsvRow(out->csv, *sim);
     recorder->WriteCycle(*sim);
     out->links.AfterCycle(session->device(), sim->time(), recorder);
+    TellRecordingFailure(*recorder, c + 1, out);
     AccountBelief(*sim, out);
     if (out->frames) {
       out->frames->Observe(*sim);
@@ -410,7 +423,8 @@ int RunScenario(const RunOptions& opt) {
   out.links.Final(session.device(), sim.time(), &recorder);
   sim.Stop();
   session.Close();
-  recorder.Close();
+  recorder.Close();  // its last flush may fail too
+  TellRecordingFailure(recorder, recorder.cycles_written(), &out);
   RunSummaryExtras extras;
   extras.faults = [&](JsonWriter& w) { session.WriteFaults(w, sim); };
   const RunOutcome outcome = Outcome(sim, session);
@@ -424,6 +438,13 @@ int RunScenario(const RunOptions& opt) {
   };
   WriteRunSummary(std::cout, sim, &extras);
   if (outcome.exit_code != kExitOk) std::cerr << "tendril run: " << outcome.reason << "\n";
+  const ReachVerdict verdict = JudgeReach(sim);
+  if (verdict.judged && !verdict.reached) {
+    std::fprintf(stderr,
+                 "tendril run: warning: target not reached (%.1f mm off, tolerance %.1f mm): %s\n",
+                 1e3 * verdict.error, 1e3 * verdict.tolerance, verdict.reason);
+  }
+  if (outcome.exit_code == kExitOk && recorder.failed()) return kExitRecordingFailed;
   return outcome.exit_code;
 }
 
@@ -434,6 +455,7 @@ void AddRunCommand(CLI::App& app, int* exit_code) {
   CLI::App* cmd = app.add_subcommand("run", "Run a scenario headless and print a JSON summary");
   cmd->add_option("--scenario", opt->scenario, "Scenario name in config/scenarios, or a file")
       ->required();
+  AddSetOption(cmd, &opt->sets);
   cmd->add_option("--planner", opt->planner, "pf | hardlimit | nullspace (default: the file's)");
   cmd->add_option("--duration", opt->duration, "Simulated duration [s] (default: the file's)");
   cmd->add_option("--csv", opt->csv, "Write the per-cycle series to this CSV file");

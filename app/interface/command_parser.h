@@ -41,10 +41,12 @@ enum class CommandKind {
 };
 const char* CommandName(CommandKind kind);
 
-// An obstacle addressed by index (0-based, in the state's order) or by name.
+// An obstacle addressed by index (0-based, in the world's order), by its stable id in the
+// obstacle table (docs/ARCHITECTURE.md, The obstacle table) or by name ("sphere-3").
 struct ObstacleRef {
-  int index = -1;    // -1: by name
-  std::string name;  // "" : by index
+  int index = -1;    // -1: not by index
+  int id = -1;       // -1: not by id
+  std::string name;  // "": not by name
 };
 
 // One parameter edit: the table's row and the value (a number, or a choice's index).

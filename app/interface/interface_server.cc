@@ -54,6 +54,13 @@ int Resolve(const ObstacleRef& ref, const std::vector<WorldObstacle>& set, std::
              " obstacles";
     return -1;
   }
+  if (ref.id >= 0) {
+    for (int i = 0; i < n; ++i) {
+      if (set[i].id == ref.id) return i;
+    }
+    *error = "no obstacle with 'obstacle_id' " + std::to_string(ref.id);
+    return -1;
+  }
   std::string names;
   for (int i = 0; i < n; ++i) {
     const std::string name = ObstacleDisplayName(set[i], i);

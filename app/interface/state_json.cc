@@ -40,6 +40,7 @@ json Nearest(const Snapshot& s) {
   }
   const Vec3 dir = (c - from).norm() > 0 ? Vec3((c - from).normalized()) : Vec3::Zero();
   return json{{"index", best},
+              {"obstacle_id", s.obstacles[best].id},
               {"name", ObstacleDisplayName(s.obstacles[best], best)},
               {"distance_m", s.obstacle_clearance[best]},
               {"direction", Vec(dir)}};
@@ -78,7 +79,8 @@ json FromYaml(const YAML::Node& n) {
 }  // namespace
 
 std::string ObstacleDisplayName(const WorldObstacle& o, int index) {
-  return std::string(ObstacleKindName(o.kind)) + "-" + std::to_string(index);
+  const std::string kind = ObstacleKindName(o.kind);
+  return o.id >= 0 ? kind + "-" + std::to_string(o.id) : kind + "-i" + std::to_string(index);
 }
 
 std::string StateJson(const Snapshot& s, uint64_t seq) {
@@ -86,6 +88,8 @@ std::string StateJson(const Snapshot& s, uint64_t seq) {
   for (int i = 0; i < s.q.size(); ++i) q.push_back(s.q[i]);
   json base = json::array();
   for (int i = 0; i < kBaseDof && i < s.q.size(); ++i) base.push_back(s.q[i]);
+  json ids = json::array();
+  for (const WorldObstacle& o : s.obstacles) ids.push_back(o.id);
   const PspDiagnostics* tip = TipPsp(s.psps.data(), static_cast<int>(s.psps.size()));
   json j = {
       {"v", kInterfaceSchemaVersion},
@@ -103,6 +107,7 @@ std::string StateJson(const Snapshot& s, uint64_t seq) {
       {"min_clearance_m", s.obstacles.empty() ? json(nullptr) : Num(s.min_clearance)},
       {"nearest", Nearest(s)},
       {"obstacles", static_cast<int>(s.obstacles.size())},
+      {"obstacle_ids", ids},
       {"w", s.w},
       {"repulsion", Vec(tip != nullptr ? tip->v_rep : Vec3::Zero())},
       {"feedback", Vec(TipFeedback(s.params, s.psps.data(), static_cast<int>(s.psps.size())))},
