@@ -313,7 +313,7 @@ std::string InterfaceServer::Execute(const ParsedCommand& c, uint64_t* seq) {
       m.mode = TargetMode::kStatic;
       m.position = c.position;
       twist_deadline_ = -1;
-      *seq = worker_->Submit([&](WorkerCommand* w) { w->target = m; });
+      *seq = Submit([&](WorkerCommand* w) { w->target = m; });
       return "";
     }
     case CommandKind::kTwist: {
@@ -324,7 +324,7 @@ std::string InterfaceServer::Execute(const ParsedCommand& c, uint64_t* seq) {
       m.position = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
       m.velocity = c.linear;
       twist_deadline_ = WallSeconds() + c.ttl;
-      *seq = worker_->Submit([&](WorkerCommand* w) {
+      *seq = Submit([&](WorkerCommand* w) {
         w->target = m;
         w->drag = true;
       });
@@ -340,7 +340,7 @@ std::string InterfaceServer::Execute(const ParsedCommand& c, uint64_t* seq) {
       if (c.kind != CommandKind::kAddObstacle && Resolve(c.obstacle, snap->obstacles, &error) < 0) {
         return error;
       }
-      *seq = worker_->Submit([&](WorkerCommand* w) {
+      *seq = Submit([&](WorkerCommand* w) {
         if (!w->obstacles) w->obstacles = snap->obstacles;
         std::vector<WorldObstacle>& set = *w->obstacles;
         if (c.kind == CommandKind::kAddObstacle) {
@@ -364,22 +364,22 @@ std::string InterfaceServer::Execute(const ParsedCommand& c, uint64_t* seq) {
       return error;
     }
     case CommandKind::kHold:
-      *seq = worker_->Submit([](WorkerCommand* w) { w->hold = true; });
+      *seq = Submit([](WorkerCommand* w) { w->hold = true; });
       return "";
     case CommandKind::kRearm:
-      *seq = worker_->Submit([](WorkerCommand* w) { w->rearm = true; });
+      *seq = Submit([](WorkerCommand* w) { w->rearm = true; });
       return "";
     case CommandKind::kPause:
     case CommandKind::kResume: {
       const bool paused = c.kind == CommandKind::kPause;
-      *seq = worker_->Submit([&](WorkerCommand* w) { w->paused = paused; });
+      *seq = Submit([&](WorkerCommand* w) { w->paused = paused; });
       return "";
     }
     case CommandKind::kStep:
-      *seq = worker_->Submit([&](WorkerCommand* w) { w->steps += c.steps; });
+      *seq = Submit([&](WorkerCommand* w) { w->steps += c.steps; });
       return "";
     case CommandKind::kSetParams:
-      *seq = worker_->Submit([&](WorkerCommand* w) {
+      *seq = Submit([&](WorkerCommand* w) {
         if (!w->params) w->params = snap->params;
         ApplyParamEdits(c.params, &*w->params);
       });
@@ -392,7 +392,7 @@ std::string InterfaceServer::Execute(const ParsedCommand& c, uint64_t* seq) {
         return std::string("load_scenario: ") + e.what();
       }
       twist_deadline_ = -1;
-      *seq = worker_->Submit([&](WorkerCommand* w) { w->load = sc; });
+      *seq = Submit([&](WorkerCommand* w) { w->load = sc; });
       return "";
     }
     case CommandKind::kGetWorld:
@@ -405,6 +405,13 @@ std::string InterfaceServer::Execute(const ParsedCommand& c, uint64_t* seq) {
   return "";
 }
 
+uint64_t InterfaceServer::Submit(const std::function<void(WorkerCommand*)>& edit) {
+  return worker_->Submit([&](WorkerCommand* w) {
+    edit(w);
+    w->source = options_.source;
+  });
+}
+
 void InterfaceServer::Watchdog() {
   if (twist_deadline_ < 0 || WallSeconds() < twist_deadline_) return;
   // The twists stopped coming: the target stops where it is (not a HOLD).
@@ -412,7 +419,7 @@ void InterfaceServer::Watchdog() {
   TargetMotion m;
   m.mode = TargetMode::kStatic;
   m.position = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
-  worker_->Submit([&](WorkerCommand* w) { w->target = m; });
+  Submit([&](WorkerCommand* w) { w->target = m; });
   PublishEvent("interface", "watchdog", "no twist within its ttl: the target stops",
                options_.source);
   std::lock_guard<std::mutex> lock(status_mutex_);

@@ -9,6 +9,7 @@
 #include <atomic>
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -79,6 +80,8 @@ class InterfaceServer {
   void PublishEvent(const std::string& kind, const std::string& name, const std::string& detail,
                     const std::string& source);
   void Watchdog();
+  // worker_->Submit with the command's source set (recorded with its events).
+  uint64_t Submit(const std::function<void(WorkerCommand*)>& edit);
   void NoteError(const std::string& error);
 
   PlannerWorker* worker_;

@@ -194,6 +194,7 @@ void PlannerWorker::Run() {
 }
 
 void PlannerWorker::ApplyCommand(WorkerCommand* cmd) {
+  command_source_.swap(cmd->source);
   if (cmd->load || cmd->reset) {
     // Restart: a new simulation from the initial state, with the world as loaded or as edited.
     Scenario next = cmd->load ? *cmd->load : sim_->world().ToScenario(sim_->scenario(), 0);
@@ -254,6 +255,7 @@ void PlannerWorker::ApplyCommand(WorkerCommand* cmd) {
     if (!rearmed.empty()) Event("rearm", rearmed);
   }
   scenario_copy_.reset();
+  command_source_.clear();
 }
 
 void PlannerWorker::ApplyObstacles(const std::vector<WorldObstacle>& set, bool drag) {
@@ -356,10 +358,12 @@ void PlannerWorker::StepSimulation() {
 }
 
 void PlannerWorker::Event(const std::string& name, const std::string& detail) {
-  events_.push_back({name, detail, sim_->time()});
+  // A command from outside the window says so: "target: static at (...) [network]".
+  const std::string text = command_source_.empty() ? detail : detail + " [" + command_source_ + "]";
+  events_.push_back({name, text, sim_->time()});
   ++events_seq_;
   if (static_cast<int>(events_.size()) > options_.max_events) events_.erase(events_.begin());
-  recorder_.WriteEvent(sim_->time(), name, detail);
+  recorder_.WriteEvent(sim_->time(), name, text);
 }
 
 std::shared_ptr<const Scenario> PlannerWorker::LiveScenario() const {

@@ -103,6 +103,7 @@ class PlannerWorker {
   double speed_ = 1;
   double step_credit_ = 0;
   uint64_t applied_command_ = 0;
+  std::string command_source_;  // ApplyCommand: the command's source, added to its events
   mutable std::shared_ptr<const Scenario> scenario_copy_;  // refreshed when the world changes
   std::vector<FaultEvent> events_;
   uint64_t events_seq_ = 0;  // changes with events_

@@ -63,6 +63,9 @@ struct WorkerCommand {
   std::optional<std::string> plant;
   std::string plant_tracker, plant_motors;
   std::shared_ptr<const Scenario> load;  // replace the scenario and restart
+  // Who sent it, recorded with the events it causes ("" the window; "network" the network
+  // interface, docs/INTERFACE.md, Recording). Of merged edits, the last sender that set it.
+  std::string source;
 };
 
 // Timing of the worker loop, measured on the steady clock.

@@ -274,6 +274,10 @@ TEST(Serve, SigintHoldsClosesTheRecordingAndItVerifies) {
   EXPECT_NE(rest.find("stopped (held)"), std::string::npos) << rest;
   const auto v = tendril::cli_testing::RunTendril("replay " + rec + " --verify");
   EXPECT_EQ(v.code, 0) << v.out;
+  // The commands from outside are in the recording with their source.
+  const auto info = tendril::cli_testing::RunTendril("replay " + rec + " --info");
+  EXPECT_NE(info.out.find("static at (0.0300, 0.0150, 0.3550) [network]"), std::string::npos)
+      << info.out.substr(0, 2000);
 }
 
 }  // namespace

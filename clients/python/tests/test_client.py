@@ -104,6 +104,18 @@ def test_obstacles_by_index_add_remove_and_get_world(server):
         assert [0.2, 0.2, 0.2] in [o["center"] for o in w["obstacles"] if "center" in o]
         with pytest.raises(CommandError):
             c.remove_obstacle(index=5)
+        # by stable id and by name: the ids survive the removal of obstacle 0
+        ids = s["obstacle_ids"]
+        assert len(ids) == 2 and len(set(ids)) == 2
+        r = c.request("move_obstacle", obstacle_id=ids[1], center=[0.21, 0.2, 0.2])
+        c.wait_applied(r["seq"])
+        r = c.move_obstacle(name="sphere-%d" % ids[1], velocity=[0, 0, 0.001])
+        s = c.wait_applied(r["seq"])
+        assert s["obstacle_ids"] == ids
+        w = c.get_world()
+        assert w["obstacles"][1]["velocity"] == [0, 0, 0.001]
+        err = c.request("remove_obstacle", check=False, obstacle_id=12345)
+        assert not err["ok"] and "12345" in err["error"]
 
 
 def test_an_obstacle_moved_from_outside_is_avoided(server):
@@ -161,13 +173,17 @@ def test_hold_rearm_pause_step_and_events(server):
         time.sleep(0.1)
         s3 = c.latest_state()
         assert s3["cycle"] - s["cycle"] == 5
-        names = []
+        events = []
         while True:
             e = c.next_event(timeout=0.5)
             if e is None:
                 break
-            names.append(e["name"])
+            events.append(e)
+        names = [e["name"] for e in events]
         assert "pause" in names and "rearm" in names
+        # the worker's events of commands from outside name their source (and so the recording)
+        pause = [e for e in events if e["name"] == "pause"][0]
+        assert pause["kind"] == "worker" and pause["detail"].endswith("[network]")
 
 
 def test_sigint_shuts_down_cleanly():
