@@ -12,6 +12,7 @@ packages=(
   libspnav-dev libx11-dev
   xvfb xauth xdotool
   clang libclang-rt-14-dev
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-distributed
 )
 missing=()
 for p in "${packages[@]}"; do
