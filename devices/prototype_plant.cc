@@ -5,12 +5,34 @@
 #include <cstdio>
 #include <thread>
 
+#include "core/model/tendon_routing.h"
+
 namespace tendril::devices {
 namespace {
 
 RobotModel WithReplyTimeoutFloor(RobotModel model, double floor_s) {
   model.drives.reply_timeout = std::max(model.drives.reply_timeout, floor_s);
   return model;
+}
+
+// The drive link's tendon lengths are motor-side: a motor at length l pulls its tendon by L - l.
+// With a `routing` block the planner's lengths are those pulls through the routing
+// (docs/CALIBRATION.md, The model); without one they are the motor lengths themselves.
+Vec3 PlannerFromMotor(const RobotModel& m, const Vec3& motor) {
+  if (m.routing.empty()) return motor;
+  const double L = m.segments[0].normal_length;
+  VecQ pulls(3), q;
+  for (int j = 0; j < 3; ++j) pulls[j] = L - motor[j];
+  if (!LengthsFromPulls(m, m.routing, pulls, false, m.NeutralQ(), &q)) return motor;
+  return q.segment<3>(TendonIndex(0, 0));
+}
+
+Vec3 MotorFromPlanner(const RobotModel& m, const Vec3& planner) {
+  if (m.routing.empty()) return planner;
+  VecQ q = m.NeutralQ(), pulls;
+  q.segment<3>(TendonIndex(0, 0)) = planner;
+  PullsFromLengths(m, m.routing, q, &pulls);
+  return Vec3::Constant(m.segments[0].normal_length) - pulls.head<3>();
 }
 
 }  // namespace
@@ -73,7 +95,7 @@ bool PrototypePlant::HomeFromTip(const char* when, std::string* error) {
   const TrackerLink::Snapshot t = tracker_->Get();
   const DriveLink::Snapshot d = drives_->Get();
   VecQ prior = model_.NeutralQ();
-  for (int j = 0; j < 3; ++j) prior[TendonIndex(0, j)] = d.lengths[j];
+  prior.segment<3>(TendonIndex(0, 0)) = PlannerFromMotor(model_, d.lengths);
   TipPose pose;
   pose.position = t.tip;
   pose.axis = t.tip_axis;
@@ -90,7 +112,7 @@ bool PrototypePlant::HomeFromTip(const char* when, std::string* error) {
     homing_ = std::move(h);
     return false;
   }
-  drives_->Rehome(h.q.segment<3>(TendonIndex(0, 0)));
+  drives_->Rehome(MotorFromPlanner(model_, h.q.segment<3>(TendonIndex(0, 0))));
   std::lock_guard<PiMutex> lock(mu_);
   homing_ = std::move(h);
   return true;
@@ -172,10 +194,14 @@ PlantStatus PrototypePlant::Read(PlantReading* reading) {
   const DriveLink::Snapshot d = drives_->Get();
   reading->time_s = Now();
   reading->q = model_.NeutralQ();
-  for (int j = 0; j < 3; ++j) reading->q[TendonIndex(0, j)] = d.lengths[j];
+  reading->q.segment<3>(TendonIndex(0, 0)) = PlannerFromMotor(model_, d.lengths);
   const bool fresh = t.valid && reading->time_s - t.pose_at_s <= model_.tracker.max_frame_age;
   reading->tip_measured = fresh;
   reading->tip = t.tip;
+  // The coil is `tip_marker_offset` beyond the backbone's end (docs/CALIBRATION.md).
+  if (model_.tracker.tip_marker_offset != 0) {
+    reading->tip -= model_.tracker.tip_marker_offset * t.tip_axis;
+  }
   reading->tip_axis_measured = fresh;
   reading->tip_axis = t.tip_axis;
   reading->tip_time_s = t.pose_at_s;
@@ -204,6 +230,11 @@ PlantStatus PrototypePlant::Command(const VecQ& qdot, double /*dt*/) {
     std::lock_guard<PiMutex> lock(mu_);
     Latch(PlantFault::kBadCommand, bad, Now());
     return hold_status_;
+  }
+  // The routing is linear in the lengths: the motors' rates are its difference quotient.
+  if (!model_.routing.empty()) {
+    const Vec3 n = model_.NeutralQ().segment<3>(TendonIndex(0, 0));
+    v = MotorFromPlanner(model_, n + v) - MotorFromPlanner(model_, n);
   }
   // Velocity clamp here; slew limit, HOLD ramp and tendon limits in the drive thread.
   const double vmax = model_.limits.tendon_speed;

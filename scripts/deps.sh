@@ -7,6 +7,7 @@ packages=(
   libeigen3-dev libyaml-cpp-dev libcli11-dev libstb-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libompl-dev libfcl-dev
+  libceres-dev
   libglfw3-dev libosmesa6-dev libassimp-dev libimgui-dev python3-glad
   xvfb xauth xdotool
   clang libclang-rt-14-dev

@@ -2,7 +2,7 @@
 # ASan/UBSan), threaded (also run under TSan), e2e (the GUI under Xvfb).
 file(GLOB TENDRIL_CORE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cc)
 add_executable(tendril_core_tests ${TENDRIL_CORE_TEST_SOURCES})
-target_link_libraries(tendril_core_tests PRIVATE tendril_record tendril_geometry tendril_guide
+target_link_libraries(tendril_core_tests PRIVATE tendril_calibrate tendril_record tendril_geometry tendril_guide
                       tendril_estimate tendril_alloc_counter GTest::gtest_main)
 gtest_discover_tests(tendril_core_tests PROPERTIES "LABELS;unit;LABELS;core" DISCOVERY_TIMEOUT 60)
 
@@ -50,7 +50,7 @@ if(NOT TENDRIL_CORE_ONLY)
   file(GLOB TENDRIL_CLI_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/e2e/*.cc)
   list(FILTER TENDRIL_CLI_TEST_SOURCES EXCLUDE REGEX ".*/gui_e2e_test\\.cc$")
   add_executable(tendril_cli_tests ${TENDRIL_CLI_TEST_SOURCES})
-  target_link_libraries(tendril_cli_tests PRIVATE tendril_platform tendril_record GTest::gtest_main)
+  target_link_libraries(tendril_cli_tests PRIVATE tendril_platform tendril_calibrate GTest::gtest_main)
   target_compile_definitions(tendril_cli_tests PRIVATE TENDRIL_BINARY="$<TARGET_FILE:tendril>")
   add_dependencies(tendril_cli_tests tendril)
   gtest_discover_tests(tendril_cli_tests PROPERTIES "LABELS;unit;LABELS;app" DISCOVERY_TIMEOUT 60)

@@ -3,7 +3,7 @@
 file(GLOB TENDRIL_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 list(FILTER TENDRIL_CLI_SOURCES EXCLUDE REGEX ".*/main\\.cc$")
 tendril_layer(tendril_cli STATIC SOURCES ${TENDRIL_CLI_SOURCES}
-              DEPS tendril_replay tendril_worker tendril_headless tendril_alloc_counter EXTERNAL CLI11::CLI11)
+              DEPS tendril_replay tendril_worker tendril_headless tendril_calibrate tendril_alloc_counter EXTERNAL CLI11::CLI11)
 # tendril_alloc_counter's objects (the counting operator new) are archived into tendril_cli.
 add_executable(tendril main.cc)
 target_link_libraries(tendril PRIVATE tendril_cli)

@@ -24,6 +24,23 @@ bool ParseDoubles(const std::string& what, const std::string& text, std::vector<
   return true;
 }
 
+bool ParseTendonColumns(const RobotModel& model, const std::string& text,
+                        std::vector<std::string>* names, std::string* error) {
+  names->clear();
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    if (!item.empty()) names->push_back(item);
+  }
+  const size_t n = 3 * static_cast<size_t>(model.num_segments());
+  if (names->size() != n) {
+    *error = "--columns: " + std::to_string(names->size()) + " names for " + std::to_string(n) +
+             " tendons (3 per segment, segment 1 first)";
+    return false;
+  }
+  return true;
+}
+
 bool ParseSize(const std::string& text, int* width, int* height, std::string* error) {
   const size_t x = text.find('x');
   char* end = nullptr;

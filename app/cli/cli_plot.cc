@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "app/cli/cli_parse.h"
+#include "app/cli/cli_plot_calibration.h"
 #include "app/cli/commands.h"
 #include "app/cli/recording_load.h"
 #include "app/headless/plot_render.h"
@@ -133,6 +134,9 @@ struct PlotOptions {
   std::string out;
   std::string csv;
   std::string size = "1200x800";
+  std::string calibration;  // a calibrated robot file: plot it against --data instead
+  std::string data;
+  std::string columns;
 };
 
 int Plot(const PlotOptions& opt) {
@@ -147,6 +151,10 @@ int Plot(const PlotOptions& opt) {
   if (!ParseSize(opt.size, &w, &h, &error)) {
     std::cerr << "tendril plot: " << error << "\n";
     return kExitUsage;
+  }
+  if (!opt.calibration.empty()) {
+    CalibrationPlotOptions c{opt.calibration, opt.data, opt.columns, opt.out, opt.csv, w, h};
+    return PlotCalibration(c);
   }
   if (opt.out.empty() && opt.csv.empty()) {
     std::cerr << "tendril plot: give --out F.png and/or --csv F.csv\n";
@@ -214,6 +222,10 @@ void AddPlotCommand(CLI::App& app, int* exit_code) {
   plot->add_option("--out", p->out, "PNG to write");
   plot->add_option("--csv", p->csv, "Also export the plotted series as CSV");
   plot->add_option("--size", p->size, "Image size WxH")->capture_default_str();
+  plot->add_option("--calibration", p->calibration,
+                   "Calibrated robot file: its tip against --data's (docs/CALIBRATION.md)");
+  plot->add_option("--data", p->data, "With --calibration: a calibration CSV");
+  plot->add_option("--columns", p->columns, "With --calibration: the CSV's actuator columns");
   plot->callback([p, exit_code] { *exit_code = Plot(*p); });
 }
 

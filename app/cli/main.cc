@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   AddPlotCommand(app, &exit_code);
   AddBenchCommand(app, &exit_code);
   AddEmulateCommand(app, &exit_code);
+  AddCalibrateCommand(app, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/model/tendon_routing.h"
+
 namespace tendril {
 namespace {
 
@@ -10,22 +12,27 @@ namespace {
 constexpr int kTensionPasses = 3;
 constexpr int kSagPasses = 3;
 
-double DeadBand(double e, double half_width) {
-  const double m = std::max(0.0, std::abs(e) - half_width);
-  return e < 0 ? -m : m;
-}
-
 }  // namespace
 
 void EffectiveTendons(const RobotModel& model, const VecQ& tendon_q, VecQ* effective_q) {
   const PlantModelConfig& pm = model.plant_model;
   *effective_q = tendon_q;
+  // With a true routing the motors pull by the model's routing and the arm bends by its own,
+  // each tendon through its own slack (docs/CALIBRATION.md, The model).
+  VecQ routed = tendon_q;
+  if (!pm.routing.empty()) {
+    VecQ pulls;
+    PullsFromLengths(model, model.routing, tendon_q, &pulls);
+    if (!LengthsFromPulls(model, pm.routing, pulls, true, tendon_q, &routed)) routed = tendon_q;
+  }
   for (int i = 0; i < model.num_segments(); ++i) {
     const SegmentSpec& spec = model.segments[i];
     Vec3 rest;
     for (int j = 0; j < 3; ++j) {
-      rest[j] =
-          spec.normal_length + DeadBand(tendon_q[TendonIndex(i, j)] - spec.normal_length, pm.slack);
+      const int t = TendonIndex(i, j);
+      rest[j] = pm.routing.empty()
+                    ? spec.normal_length + DeadBand(tendon_q[t] - spec.normal_length, pm.slack)
+                    : routed[t];
     }
     Vec3 l = rest;
     if (pm.tendon_stiffness > 0) {

@@ -49,10 +49,13 @@ void ParseDrives(const YamlReader& r, const YAML::Node& n, DriveConfig* d) {
   }
 }
 
+double NonNegative(const YamlReader& r, const YAML::Node& n, const std::string& key,
+                   double fallback);
+
 void ParseTracker(const YamlReader& r, const YAML::Node& n, TrackerConfig* t) {
   r.CheckKeys(n, "tracker",
               {"baud", "to_base", "tip_tool", "obstacle_tool", "obstacle_radius", "max_frame_age",
-               "max_rms_mm", "max_jump"});
+               "max_rms_mm", "max_jump", "tip_marker_offset"});
   t->baud = r.Integer(n, "baud", t->baud);
   if (const YAML::Node tb = n["to_base"]) {
     // Tracker frame -> robot world frame: p_world = R * p_tracker + translation.
@@ -76,6 +79,46 @@ void ParseTracker(const YamlReader& r, const YAML::Node& n, TrackerConfig* t) {
   t->max_frame_age = r.PositiveNumber(n, "max_frame_age", t->max_frame_age);
   t->max_rms_mm = r.PositiveNumber(n, "max_rms_mm", t->max_rms_mm);
   t->max_jump = r.PositiveNumber(n, "max_jump", t->max_jump);
+  t->tip_marker_offset = r.Number(n, "tip_marker_offset", t->tip_marker_offset);
+  if (std::abs(t->tip_marker_offset) > 0.1) {
+    r.Fail(n["tip_marker_offset"], "'tip_marker_offset' must be within +-0.1 m");
+  }
+}
+
+// `routing`: one entry per tendon in tendon order (segment 1's three, then segment 2's, ...), each
+// with the tendon's angle [rad] and distance [m] in every segment it passes through (docs/
+// CALIBRATION.md, The model).
+void ParseRouting(const YamlReader& r, const YAML::Node& n, int num_segments,
+                  std::vector<TendonRoute>* routes) {
+  if (!n.IsSequence() || n.size() != static_cast<size_t>(3 * num_segments)) {
+    r.Fail(n, "'routing' must list " + std::to_string(3 * num_segments) +
+                  " tendons (3 per segment, segment 1 first)");
+  }
+  routes->clear();
+  for (size_t t = 0; t < n.size(); ++t) {
+    const YAML::Node e = n[t];
+    r.CheckKeys(e, "routing entry", {"angle", "distance", "zero_offset", "slack"});
+    const size_t passes = t / 3 + 1;
+    if (!e["angle"] || !e["distance"]) {
+      r.Fail(e, "routing: tendon " + std::to_string(t + 1) + " needs 'angle' and 'distance' (" +
+                    std::to_string(passes) + " each, one per segment it passes)");
+    }
+    const auto a = r.Numbers(e["angle"], "angle", passes);
+    const auto d = r.Numbers(e["distance"], "distance", passes);
+    TendonRoute route;
+    for (size_t k = 0; k < passes; ++k) {
+      if (!(d[k] > 0 && d[k] < 1)) r.Fail(e["distance"], "routing: 'distance' must be in (0, 1) m");
+      route.angle[k] = a[k];
+      route.distance[k] = d[k];
+    }
+    route.zero_offset = r.Number(e, "zero_offset", 0.0);
+    if (std::abs(route.zero_offset) > 0.05) {
+      r.Fail(e["zero_offset"], "routing: 'zero_offset' must be within +-0.05 m");
+    }
+    route.slack = NonNegative(r, e, "slack", 0.0);
+    if (route.slack > 0.01) r.Fail(e["slack"], "routing: 'slack' is at most 0.01 m");
+    routes->push_back(route);
+  }
 }
 
 double NonNegative(const YamlReader& r, const YAML::Node& n, const std::string& key,
@@ -85,10 +128,14 @@ double NonNegative(const YamlReader& r, const YAML::Node& n, const std::string& 
   return v;
 }
 
-void ParsePlantModel(const YamlReader& r, const YAML::Node& n, PlantModelConfig* p) {
+void ParsePlantModel(const YamlReader& r, const YAML::Node& n, int num_segments,
+                     PlantModelConfig* p) {
   r.CheckKeys(n, "plant_model",
               {"tendon_stiffness", "pretension", "slack", "backlash", "bending_stiffness",
-               "mass_per_length", "gravity", "tracker_axis_noise"});
+               "mass_per_length", "gravity", "tracker_axis_noise", "routing"});
+  if (const YAML::Node routing = n["routing"]) {
+    ParseRouting(r, routing, num_segments, &p->routing);
+  }
   p->tendon_stiffness = NonNegative(r, n, "tendon_stiffness", p->tendon_stiffness);
   p->pretension = NonNegative(r, n, "pretension", p->pretension);
   if (p->pretension > 0 && p->tendon_stiffness == 0) {
@@ -168,6 +215,11 @@ void RobotModel::Validate() const {
     }
     if (!(s.body_radius >= 0)) throw std::invalid_argument(where + "body_radius must be >= 0");
   }
+  for (const auto* routes : {&routing, &plant_model.routing}) {
+    if (!routes->empty() && routes->size() != static_cast<size_t>(3 * num_segments())) {
+      throw std::invalid_argument("routing must have 3 tendons per segment");
+    }
+  }
   if (!(limits.tendon_speed > 0 && limits.base_linear_speed > 0 && limits.base_angular_speed > 0)) {
     throw std::invalid_argument("limits must be > 0");
   }
@@ -189,9 +241,9 @@ RobotModel LoadRobotModel(const std::string& name_or_path) {
   const std::string path = RobotPath(name_or_path);
   const YAML::Node root = YamlReader::LoadFile(path);
   const YamlReader r(path);
-  r.CheckKeys(
-      root, "robot",
-      {"name", "segments", "base", "limits", "drives", "tracker", "plant_model", "estimation"});
+  r.CheckKeys(root, "robot",
+              {"name", "segments", "base", "limits", "drives", "tracker", "plant_model",
+               "estimation", "routing", "calibration"});
 
   RobotModel m;
   m.name = r.String(root, "name");
@@ -257,7 +309,17 @@ RobotModel LoadRobotModel(const std::string& name_or_path) {
     if (!IsBaud(m.tracker.baud))
       r.Fail(t, "tracker: unsupported 'baud' " + std::to_string(m.tracker.baud));
   }
-  if (const YAML::Node p = root["plant_model"]) ParsePlantModel(r, p, &m.plant_model);
+  if (const YAML::Node p = root["plant_model"]) {
+    ParsePlantModel(r, p, m.num_segments(), &m.plant_model);
+  }
+  if (const YAML::Node routing = root["routing"]) {
+    ParseRouting(r, routing, m.num_segments(), &m.routing);
+  }
+  // `calibration` is the record `tendril calibrate` writes (data, date, figures); it does not
+  // change the model (docs/CALIBRATION.md, The written robot file).
+  if (const YAML::Node cal = root["calibration"]) {
+    if (!cal.IsMap()) r.Fail(cal, "'calibration' must be a map");
+  }
   if (const YAML::Node e = root["estimation"]) ParseEstimation(r, e, &m.estimation);
   try {
     m.Validate();

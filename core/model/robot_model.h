@@ -22,6 +22,18 @@ struct SegmentSpec {
   double MaxLength() const { return (1.0 + max_strain) * normal_length; }
 };
 
+// How one tendon runs from its motor through the segments to its anchor at the end of its own
+// segment (docs/CALIBRATION.md, The model). Tendon t = 3 i + j (segment i, tendon j, 0-based)
+// passes through segments 0..i; entries beyond i are unused.
+struct TendonRoute {
+  // Angle around the backbone from segment k's base-frame x-axis [rad], and distance from the
+  // backbone [m], in each segment k the tendon passes through.
+  std::array<double, kMaxSegments> angle{};
+  std::array<double, kMaxSegments> distance{};
+  double zero_offset = 0;  // actuator reading at which the tendon has its nominal length [m]
+  double slack = 0;        // half-width of the tendon's dead band around that reading [m]
+};
+
 // Actuator speed limits of the simulated plant (and of the drives' velocity clamp).
 struct ActuatorLimits {
   double tendon_speed = 0.02;       // [m/s]
@@ -55,6 +67,8 @@ struct TrackerConfig {
   double max_frame_age = 0.08;              // frame older than this -> fault [s]
   double max_rms_mm = 2.0;                  // higher RMS error -> implausible pose [mm]
   double max_jump = 0.03;                   // tip moving more than this between frames [m]
+  // The tip coil's offset from the backbone's end along the last segment's tangent [m].
+  double tip_marker_offset = 0;
 };
 
 // How the simulated arm differs from the constant-curvature model (robot file key `plant_model`;
@@ -69,10 +83,14 @@ struct PlantModelConfig {
   double mass_per_length = 0;        // backbone mass per length [kg/m]; 0: no gravity sag
   Vec3 gravity = Vec3(0, 0, -9.81);  // world [m/s^2]
   double tracker_axis_noise = 0;     // 1 sigma of the tracked tip axis per component [rad]
+  // The arm's true tendon routing, zero offsets and per-tendon slack (one route per tendon); when
+  // set, the plant moves its motors by the model's routing and bends by this one, with this slack
+  // in place of `slack` (docs/CALIBRATION.md). Empty: tendons act per segment as the model says.
+  std::vector<TendonRoute> routing;
 
   // True when the plant is the constant-curvature model (nothing set).
   bool Ideal() const {
-    return tendon_stiffness == 0 && slack == 0 && backlash == 0 &&
+    return tendon_stiffness == 0 && slack == 0 && backlash == 0 && routing.empty() &&
            (bending_stiffness == 0 || mass_per_length == 0);
   }
   // True when the gravity sag of the backbone is modelled.
@@ -106,6 +124,9 @@ struct RobotModel {
   TrackerConfig tracker;
   PlantModelConfig plant_model;
   EstimationConfig estimation;
+  // One route per tendon (3 per segment, segment order) from the file's `routing` block; empty:
+  // the default routing (RoutingOrDefault in core/model/tendon_routing.h).
+  std::vector<TendonRoute> routing;
 
   int num_segments() const { return static_cast<int>(segments.size()); }
   int dof() const { return 3 * num_segments() + kBaseDof; }

@@ -6,9 +6,19 @@
 #include "core/model/kinematics.h"
 
 namespace tendril::emulator {
+namespace {
+
+// The arm's motors pull their tendons by L - l whatever the host believes its routing to be: the
+// host's `routing` is not the arm's (its truth is `plant_model.routing`, docs/CALIBRATION.md).
+RobotModel WithoutHostRouting(RobotModel m) {
+  m.routing.clear();
+  return m;
+}
+
+}  // namespace
 
 PhysicalArm::PhysicalArm(const RobotModel& model, const Vec3& initial, double motor_tau_s)
-    : model_(model),
+    : model_(WithoutHostRouting(model)),
       initial_(initial),
       tau_(motor_tau_s),
       t0_(Clock::now()),
@@ -88,6 +98,7 @@ ArmTruth PhysicalArm::Sample() {
   if (!model_.plant_model.Ideal()) {
     std::lock_guard<std::mutex> lock(mu_);
     RealisticTipLocked(t.tendons, &t);
+    AddMarkerOffset(&t);
     return t;
   }
   VecQ q = model_.NeutralQ();
@@ -97,7 +108,15 @@ ArmTruth PhysicalArm::Sample() {
   const Iso3 tip = PointFrame(ws, model_.num_segments() - 1, 1.0);
   t.tip = tip.translation();
   t.tip_axis = tip.linear().col(2);
+  AddMarkerOffset(&t);
   return t;
+}
+
+// The tracked coil sits `tip_marker_offset` beyond the backbone's end along its tangent.
+void PhysicalArm::AddMarkerOffset(ArmTruth* t) const {
+  if (model_.tracker.tip_marker_offset != 0) {
+    t->tip += model_.tracker.tip_marker_offset * t->tip_axis;
+  }
 }
 
 void PhysicalArm::SetMotorSetpoint(int i, double rpm, double ramp_rpm_s) {

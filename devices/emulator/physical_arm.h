@@ -49,6 +49,8 @@ class PhysicalArm {
   // The true tip and axis for motor-side tendon lengths (RealisticPlant's body); under mu_.
   void RealisticTipLocked(const Vec3& motor_tendons, ArmTruth* t);
 
+  void AddMarkerOffset(ArmTruth* t) const;
+
   const RobotModel model_;
   const Vec3 initial_;
   const double tau_;

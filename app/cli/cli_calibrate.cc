@@ -1,0 +1,215 @@
+// `tendril calibrate`: fits the robot model (tendon routing, zero offsets, slack, registration,
+// tip marker) to tracked data and writes a robot file; `--predict` writes the model's tip for each
+// row of a data file (docs/CALIBRATION.md).
+#include <ctime>
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include "app/cli/cli_parse.h"
+#include "app/cli/commands.h"
+#include "core/base/config_error.h"
+#include "core/calibrate/calibration_fit.h"
+#include "core/calibrate/calibration_model.h"
+#include "core/calibrate/calibration_report.h"
+#include "core/model/robot_writer.h"
+
+namespace tendril::app {
+namespace {
+
+struct CalibrateOptions {
+  std::vector<std::string> data;
+  std::vector<std::string> validate;
+  std::string columns;
+  std::string robot;
+  std::string segments;
+  double tendon_radius = 0;
+  double body_radius = 0;
+  std::string out;
+  std::string predict;
+  double recording_period = 0.02;
+  bool json = false;
+  bool no_slack = false;
+};
+
+bool EndsWith(const std::string& s, const std::string& tail) {
+  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+}
+
+// The start model: a robot file, or segments of the given lengths with the default routing.
+RobotModel StartModel(const CalibrateOptions& o) {
+  if (!o.robot.empty()) return LoadRobotModel(o.robot);
+  std::vector<double> lengths;
+  std::string error;
+  if (!ParseDoubles("--segments", o.segments, &lengths, &error)) throw ConfigError(error);
+  if (lengths.empty()) throw ConfigError("give --robot START.yaml or --segments L1,L2,...");
+  if (!(o.tendon_radius > 0)) throw ConfigError("--segments needs --tendon-radius D > 0 (mm)");
+  RobotModel m;
+  m.name = "calibrated";
+  for (double L : lengths) {
+    if (!(L > 0)) throw ConfigError("--segments: lengths must be > 0 mm");
+    SegmentSpec s;
+    s.normal_length = L * 1e-3;
+    s.tendon_radius = o.tendon_radius * 1e-3;
+    s.body_radius = o.body_radius > 0 ? o.body_radius * 1e-3 : s.tendon_radius;
+    m.segments.push_back(s);
+  }
+  m.base_locked.fill(true);
+  try {
+    m.Validate();
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(std::string("--segments: ") + e.what());
+  }
+  return m;
+}
+
+std::vector<std::string> Columns(const CalibrateOptions& o, const RobotModel& m) {
+  std::vector<std::string> c;
+  std::string error;
+  if (!ParseTendonColumns(m, o.columns, &c, &error)) throw ConfigError(error);
+  return c;
+}
+
+void Read(const std::string& file, const std::vector<std::string>& columns, const RobotModel& m,
+          double period, CalibrationData* data) {
+  if (EndsWith(file, ".csv")) {
+    ReadCalibrationCsv(file, columns, data);
+  } else {
+    ReadCalibrationRecording(file, m, period, data);
+  }
+}
+
+std::string UtcNow() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof(buf), "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+int Predict(const CalibrateOptions& o) {
+  const RobotModel m = LoadRobotModel(o.robot);
+  const std::vector<std::string> columns = Columns(o, m);
+  CalibrationData data;
+  ReadCalibrationCsv(o.predict, columns, &data, false);
+  for (const std::string& s : data.skipped) std::cerr << "tendril calibrate: skipped " << s << "\n";
+  const CalibrationParams params(m);
+  std::ofstream out(o.out);
+  if (!out) throw ConfigError(o.out + ": cannot write");
+  out << "tip_x,tip_y,tip_z\n";
+  size_t next_skip = 0;
+  auto nan_rows_before = [&](int line) {
+    while (next_skip < data.skipped_lines.size() && data.skipped_lines[next_skip] < line) {
+      out << "nan,nan,nan\n";
+      ++next_skip;
+    }
+  };
+  char buf[96];
+  for (const CalibrationRow& row : data.rows) {
+    nan_rows_before(row.line);
+    Vec3 tip;
+    if (!PredictTrackerTip(params, params.values(), row.pulls, m.base_pose, &tip)) {
+      out << "nan,nan,nan\n";
+      continue;
+    }
+    std::snprintf(buf, sizeof(buf), "%.6f,%.6f,%.6f\n", tip[0] * 1e3, tip[1] * 1e3, tip[2] * 1e3);
+    out << buf;
+  }
+  nan_rows_before(1 << 30);
+  std::cerr << "tendril calibrate: " << data.rows.size() << " predictions written to " << o.out
+            << "\n";
+  return kExitOk;
+}
+
+int Calibrate(const CalibrateOptions& o) {
+  if (o.out.empty()) throw ConfigError("give --out CAL.yaml (or PRED.csv with --predict)");
+  if (!o.predict.empty()) {
+    if (o.robot.empty()) throw ConfigError("--predict needs --robot CAL.yaml");
+    return Predict(o);
+  }
+  if (o.data.empty()) throw ConfigError("give at least one --data TRAIN.csv");
+  if (!o.robot.empty() && !o.segments.empty()) {
+    throw ConfigError("give --robot or --segments, not both");
+  }
+  const RobotModel start = StartModel(o);
+  const std::vector<std::string> columns = Columns(o, start);
+  CalibrationData train, validate;
+  for (const std::string& f : o.data) Read(f, columns, start, o.recording_period, &train);
+  for (const std::string& f : o.validate) Read(f, columns, start, o.recording_period, &validate);
+  for (const auto* d : {&train, &validate}) {
+    for (const std::string& s : d->skipped) std::cerr << "tendril calibrate: skipped " << s << "\n";
+  }
+  const CalibrationParams layout(start);
+  CheckCalibrationData(train, 3 * start.num_segments(), static_cast<size_t>(layout.size()), 0.001,
+                       columns);
+  if (!o.validate.empty() && validate.rows.empty()) {
+    throw ConfigError("--validate: no usable rows");
+  }
+  CalibrationOptions co;
+  co.fit_slack = !o.no_slack;
+  CalibrationResult result = FitCalibration(start, train, co);
+  result.model.name = start.name + "-calibrated";
+  ResidualStats val_start, val;
+  CalibrationReportInput in;
+  in.result = &result;
+  in.train_files = train.files;
+  in.validate_files = validate.files;
+  in.skipped_rows = train.skipped.size() + validate.skipped.size();
+  in.date = UtcNow();
+  if (!validate.rows.empty()) {
+    val_start = EvaluateResiduals(result.start, start, validate);
+    val = EvaluateResiduals(result.fitted, start, validate);
+    in.validate_start = &val_start;
+    in.validate = &val;
+  }
+  {
+    std::ofstream out(o.out);
+    if (!out) throw ConfigError(o.out + ": cannot write");
+    out << "# Calibrated from " << start.name << " by tendril calibrate (docs/CALIBRATION.md).\n";
+    WriteRobotModel(result.model, out, CalibrationYamlBlock(in));
+    if (!out) throw ConfigError(o.out + ": write failed");
+  }
+  // The written file must load as every command loads it.
+  LoadRobotModel(o.out);
+  if (o.json) {
+    WriteCalibrationJson(in, std::cout);
+  } else {
+    WriteCalibrationText(in, std::cout);
+    std::cout << "wrote " << o.out << "\n";
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+void AddCalibrateCommand(CLI::App& app, int* exit_code) {
+  auto o = std::make_shared<CalibrateOptions>();
+  CLI::App* c = app.add_subcommand(
+      "calibrate", "Fit tendon routing, offsets, slack and registration to tracked tip data");
+  c->add_option("--data", o->data, "Training data: CSV or a Tendril recording (repeatable)");
+  c->add_option("--validate", o->validate, "Held-out data for the report (repeatable)");
+  c->add_option("--columns", o->columns,
+                "Actuator columns in tendon order (segment 1's three first), mm, + pulls");
+  c->add_option("--robot", o->robot, "Start robot file (fit) or calibrated file (--predict)");
+  c->add_option("--segments", o->segments, "Without --robot: segment lengths L1,L2,... [mm]");
+  c->add_option("--tendon-radius", o->tendon_radius, "With --segments: tendon distance [mm]");
+  c->add_option("--body-radius", o->body_radius, "With --segments: body radius [mm]");
+  c->add_option("--out", o->out, "Calibrated robot file to write (PRED.csv with --predict)");
+  c->add_option("--predict", o->predict, "Write the model's tip for each row of this CSV");
+  c->add_option("--recording-period", o->recording_period,
+                "Rows from a recording: one per this much session time [s]")
+      ->capture_default_str();
+  c->add_flag("--json", o->json, "Report as JSON");
+  c->add_flag("--no-slack", o->no_slack, "Hold the tendons' slack at the start file's");
+  c->callback([o, exit_code] {
+    try {
+      *exit_code = Calibrate(*o);
+    } catch (const std::exception& e) {
+      std::cerr << "tendril calibrate: " << e.what() << "\n";
+      *exit_code = kExitUsage;
+    }
+  });
+}
+
+}  // namespace tendril::app

@@ -1,0 +1,103 @@
+#include "app/cli/cli_plot_calibration.h"
+
+#include <iostream>
+#include <map>
+
+#include "app/cli/cli_parse.h"
+#include "app/headless/plot_render.h"
+#include "core/base/config_error.h"
+#include "core/base/exit_codes.h"
+#include "core/calibrate/calibration_data.h"
+#include "core/calibrate/calibration_fit.h"
+#include "core/record/figures.h"
+
+namespace tendril::app {
+namespace {
+
+constexpr unsigned kPalette[] = {0xFFB07A1F, 0xFF0E7FFF, 0xFF2CA02C, 0xFF2827D6, 0xFFBD6794,
+                                 0xFF4B568C, 0xFFC277E3, 0xFF7F7F7F, 0xFF22BDBC, 0xFFCFBE17};
+
+std::string ResidualsPath(const std::string& out) {
+  const size_t dot = out.rfind(".png");
+  return (dot == std::string::npos ? out : out.substr(0, dot)) + "-residuals.png";
+}
+
+}  // namespace
+
+int PlotCalibration(const CalibrationPlotOptions& o) {
+  if (o.data.empty() || o.out.empty()) {
+    std::cerr << "tendril plot: --calibration needs --data DATA.csv and --out F.png\n";
+    return kExitUsage;
+  }
+  RobotModel robot;
+  CalibrationData data;
+  try {
+    robot = LoadRobotModel(o.robot);
+    std::vector<std::string> columns;
+    std::string error;
+    if (!ParseTendonColumns(robot, o.columns, &columns, &error)) throw ConfigError(error);
+    ReadCalibrationCsv(o.data, columns, &data);
+  } catch (const ConfigError& e) {
+    std::cerr << "tendril plot: " << e.what() << "\n";
+    return kExitUsage;
+  }
+  for (const std::string& s : data.skipped) std::cerr << "tendril plot: skipped " << s << "\n";
+  if (data.rows.empty()) {
+    std::cerr << "tendril plot: " << o.data << ": no usable rows\n";
+    return kExitUsage;
+  }
+  const CalibrationParams params(robot);
+  const ResidualStats stats = EvaluateResiduals(params, robot, data);
+
+  PlotSpec tips;
+  tips.title = "Tip: measured (solid) and calibrated model (dashed), tracker frame";
+  tips.x_label = "row";
+  tips.y_label = "tip [mm]";
+  const char* axes[] = {"x", "y", "z"};
+  for (int a = 0; a < 3; ++a) {
+    PlotSeries measured{std::string("measured ") + axes[a], {}, {}, kPalette[a], false};
+    PlotSeries model{std::string("model ") + axes[a], {}, {}, kPalette[a], true};
+    for (size_t i = 0; i < data.rows.size(); ++i) {
+      measured.x.push_back(static_cast<double>(i));
+      measured.y.push_back(data.rows[i].tip[a] * 1e3);
+      model.x.push_back(static_cast<double>(i));
+      model.y.push_back(stats.predicted[i][a] * 1e3);
+    }
+    tips.series.push_back(std::move(measured));
+    tips.series.push_back(std::move(model));
+  }
+  PlotSpec res;
+  res.title = "Tip residual |measured - model| per row, by pattern";
+  res.x_label = "row";
+  res.y_label = "residual [mm]";
+  std::map<std::string, size_t> series_of;
+  for (size_t i = 0; i < data.rows.size(); ++i) {
+    const std::string label = data.rows[i].label.empty() ? "(unlabelled)" : data.rows[i].label;
+    auto it = series_of.find(label);
+    if (it == series_of.end()) {
+      it = series_of.emplace(label, res.series.size()).first;
+      res.series.push_back({label, {}, {}, kPalette[res.series.size() % 10], false});
+    }
+    res.series[it->second].x.push_back(static_cast<double>(i));
+    res.series[it->second].y.push_back(stats.residual[i].norm() * 1e3);
+  }
+  res.references.push_back({stats.rmse * 1e3, "RMSE"});
+  res.references.push_back({stats.p95 * 1e3, "95th percentile"});
+  std::string error;
+  if (!o.csv.empty() && !WritePlotCsv(res, o.csv, &error)) {
+    std::cerr << "tendril plot: " << error << "\n";
+    return kExitFault;
+  }
+  const std::string res_path = ResidualsPath(o.out);
+  if (!RenderPlotPng(tips, o.width, o.height, o.out, &error) ||
+      !RenderPlotPng(res, o.width, o.height, res_path, &error)) {
+    std::cerr << "tendril plot: " << error << "\n";
+    return kExitFault;
+  }
+  std::cout << "{\"figure\": \"calibration\", \"out\": [\"" << o.out << "\", \"" << res_path
+            << "\"], \"rows\": " << data.rows.size() << ", \"rmse_mm\": " << stats.rmse * 1e3
+            << ", \"patterns\": " << res.series.size() << "}\n";
+  return kExitOk;
+}
+
+}  // namespace tendril::app

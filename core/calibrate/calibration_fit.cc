@@ -1,0 +1,298 @@
+#include "core/calibrate/calibration_fit.h"
+
+#include <ceres/ceres.h>
+
+#include <Eigen/SVD>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <memory>
+
+#include "core/calibrate/calibration_model.h"
+
+namespace tendril {
+namespace {
+
+// One row's tip residual (predicted - measured, tracker frame, mm) over every scalar parameter.
+struct TipCost {
+  const CalibrationParams* layout;
+  const CalibrationRow* row;
+  std::array<double, 6> base;
+  template <typename T>
+  bool operator()(T const* const* p, T* r) const {
+    auto P = [&](int i) -> const T& { return p[i][0]; };
+    T tip[3];
+    if (!PredictTrackerTipT<T>(*layout, P, row->pulls, base, tip)) return false;
+    for (int k = 0; k < 3; ++k) r[k] = (tip[k] - row->tip[k]) * 1000.0;
+    return true;
+  }
+};
+
+struct PriorCost {
+  double start, inv_sigma;
+  template <typename T>
+  bool operator()(const T* p, T* r) const {
+    r[0] = (p[0] - start) * inv_sigma;
+    return true;
+  }
+};
+
+// The rigid registration (tracker -> world) that best maps the measured tips onto the start
+// model's world tips (Kabsch), written into `params`' registration entries; kept only when it
+// fits better than the start file's.
+void RegisterRigidly(const RobotModel& robot, const CalibrationData& data,
+                     CalibrationParams* params, double start_rmse) {
+  CalibrationParams world = *params;
+  for (int a = 0; a < 3; ++a)
+    world.values()[world.rotation(a)] = world.values()[world.translation(a)] = 0;
+  std::vector<Vec3> w, m;
+  for (const CalibrationRow& row : data.rows) {
+    Vec3 tip;
+    if (!PredictTrackerTip(world, world.values(), row.pulls, robot.base_pose, &tip)) continue;
+    w.push_back(tip);
+    m.push_back(row.tip);
+  }
+  if (w.size() < 3) return;
+  Vec3 wc = Vec3::Zero(), mc = Vec3::Zero();
+  for (size_t i = 0; i < w.size(); ++i) {
+    wc += w[i];
+    mc += m[i];
+  }
+  wc /= static_cast<double>(w.size());
+  mc /= static_cast<double>(w.size());
+  Mat3 H = Mat3::Zero();
+  for (size_t i = 0; i < w.size(); ++i) H += (m[i] - mc) * (w[i] - wc).transpose();
+  const Eigen::JacobiSVD<Mat3> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Mat3 D = Mat3::Identity();
+  D(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0 ? -1 : 1;
+  const Mat3 R = svd.matrixV() * D * svd.matrixU().transpose();
+  const Vec3 t = wc - R * mc;
+  CalibrationParams trial = *params;
+  const Eigen::AngleAxisd aa(R);
+  const Vec3 rv = aa.angle() * aa.axis();
+  for (int a = 0; a < 3; ++a) {
+    trial.values()[trial.rotation(a)] = rv[a];
+    trial.values()[trial.translation(a)] = t[a];
+  }
+  if (EvaluateResiduals(trial, robot, data).rmse < start_rmse) *params = trial;
+}
+
+// The order in which parameters claim what the data can tell: registration and marker, then
+// zero offsets, angles, distances, slack, and segment lengths last.
+int Priority(ParamKind k) {
+  switch (k) {
+    case ParamKind::kRotation:
+    case ParamKind::kTranslation:
+      return 0;
+    case ParamKind::kMarker:
+      return 1;
+    case ParamKind::kOffset:
+      return 2;
+    case ParamKind::kAngle:
+      return 3;
+    case ParamKind::kDistance:
+      return 4;
+    case ParamKind::kSlack:
+      return 5;
+    case ParamKind::kLength:
+      return 6;
+  }
+  return 7;
+}
+
+// Parameters the data cannot identify at the start: a Jacobian column with no effect, or one in
+// the span (within `tol`, columns normalised) of those claimed before it (Gram-Schmidt in
+// Priority order).
+std::vector<HeldParam> Unidentifiable(ceres::Problem* problem,
+                                      const std::vector<ceres::ResidualBlockId>& data_blocks,
+                                      const std::vector<double*>& blocks,
+                                      const CalibrationParams& params, double tol,
+                                      const std::vector<bool>& held_already) {
+  ceres::Problem::EvaluateOptions eo;
+  eo.parameter_blocks = blocks;
+  eo.residual_blocks = data_blocks;
+  eo.apply_loss_function = false;
+  ceres::CRSMatrix crs;
+  double cost = 0;
+  problem->Evaluate(eo, &cost, nullptr, nullptr, &crs);
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
+  for (int r = 0; r < crs.num_rows; ++r) {
+    for (int k = crs.rows[r]; k < crs.rows[r + 1]; ++k) J(r, crs.cols[k]) = crs.values[k];
+  }
+  std::vector<int> order(params.size());
+  for (int i = 0; i < params.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return Priority(params.info()[a].kind) < Priority(params.info()[b].kind);
+  });
+  std::vector<Eigen::VectorXd> basis;
+  std::vector<HeldParam> held;
+  for (int i : order) {
+    if (held_already[i]) continue;
+    Eigen::VectorXd v = J.col(i);
+    const double norm = v.norm();
+    if (!(norm > 1e-12)) {
+      held.push_back({i, "no effect on the tip in this data"});
+      continue;
+    }
+    v /= norm;
+    for (int pass = 0; pass < 2; ++pass) {
+      for (const Eigen::VectorXd& b : basis) v -= b.dot(v) * b;
+    }
+    if (v.norm() < tol) {
+      const ParamInfo& p = params.info()[i];
+      held.push_back({i, p.kind == ParamKind::kLength
+                             ? "confounded with the mean zero offset of its tendons"
+                             : "not separable from the parameters fitted before it in this data"});
+      continue;
+    }
+    basis.push_back(v / v.norm());
+  }
+  return held;
+}
+
+}  // namespace
+
+ResidualStats EvaluateResiduals(const CalibrationParams& params, const RobotModel& robot,
+                                const CalibrationData& data) {
+  ResidualStats s;
+  std::map<std::string, std::pair<double, size_t>> by_label;
+  Vec3 mean = Vec3::Zero();
+  std::vector<double> norms;
+  double sum2 = 0;
+  for (const CalibrationRow& row : data.rows) {
+    Vec3 tip = Vec3::Constant(std::nan(""));
+    PredictTrackerTip(params, params.values(), row.pulls, robot.base_pose, &tip);
+    const Vec3 r = row.tip - tip;
+    s.predicted.push_back(tip);
+    s.residual.push_back(r);
+    mean += r;
+    norms.push_back(r.norm());
+    sum2 += r.squaredNorm();
+    auto& l = by_label[row.label];
+    l.first += r.squaredNorm();
+    ++l.second;
+  }
+  s.rows = data.rows.size();
+  if (s.rows == 0) return s;
+  const double n = static_cast<double>(s.rows);
+  mean /= n;
+  s.rmse = std::sqrt(sum2 / n);
+  double centred = 0;
+  for (const Vec3& r : s.residual) centred += (r - mean).squaredNorm();
+  s.rmse_mean_removed = std::sqrt(centred / n);
+  std::sort(norms.begin(), norms.end());
+  auto pct = [&](double f) { return norms[static_cast<size_t>(std::round(f * (n - 1)))]; };
+  s.p50 = pct(0.5);
+  s.p95 = pct(0.95);
+  s.max = norms.back();
+  for (const auto& [label, v] : by_label) {
+    s.worst.push_back({label, v.second, std::sqrt(v.first / static_cast<double>(v.second))});
+  }
+  std::sort(s.worst.begin(), s.worst.end(),
+            [](const auto& a, const auto& b) { return a.rmse > b.rmse; });
+  if (s.worst.size() > 5) s.worst.resize(5);
+  return s;
+}
+
+CalibrationResult FitCalibration(const RobotModel& start, const CalibrationData& data,
+                                 const CalibrationOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  CalibrationResult res{
+      CalibrationParams(start), CalibrationParams(start), {}, {}, 0, 0, "", false, {}, {}, start};
+  res.train_start = EvaluateResiduals(res.start, start, data);
+  CalibrationParams& p = res.fitted;
+  RegisterRigidly(start, data, &p, res.train_start.rmse);
+
+  ceres::Problem::Options po;
+  ceres::Problem problem(po);
+  std::vector<double*> blocks;
+  for (int i = 0; i < p.size(); ++i) {
+    blocks.push_back(&p.values()[i]);
+    problem.AddParameterBlock(blocks.back(), 1);
+  }
+  std::vector<ceres::ResidualBlockId> data_blocks;
+  for (const CalibrationRow& row : data.rows) {
+    auto* cost =
+        new ceres::DynamicAutoDiffCostFunction<TipCost, 8>(new TipCost{&p, &row, start.base_pose});
+    for (int i = 0; i < p.size(); ++i) cost->AddParameterBlock(1);
+    cost->SetNumResiduals(3);
+    data_blocks.push_back(
+        problem.AddResidualBlock(cost, new ceres::HuberLoss(options.huber_mm), blocks));
+  }
+  std::vector<bool> held(p.size(), false);
+  // The gauge: turning every tendon about the backbone is turning the arm in the registration,
+  // so tendon 1's angle in segment 1 defines the base frame's x-axis.
+  res.held.push_back({p.angle(0, 0), "defines the base frame's x-axis (the registration turns)"});
+  held[p.angle(0, 0)] = true;
+  if (!options.fit_slack) {
+    for (int t = 0; t < 3 * p.num_segments(); ++t) {
+      res.held.push_back({p.slack(t), "slack held (--no-slack)"});
+      held[p.slack(t)] = true;
+    }
+  }
+  for (const HeldParam& h :
+       Unidentifiable(&problem, data_blocks, blocks, p, options.identifiability, held)) {
+    res.held.push_back(h);
+    held[h.index] = true;
+  }
+  for (int i = 0; i < p.size(); ++i) {
+    const ParamInfo& info = p.info()[i];
+    if (held[i]) {
+      problem.SetParameterBlockConstant(blocks[i]);
+      continue;
+    }
+    problem.SetParameterLowerBound(blocks[i], 0, info.lower);
+    problem.SetParameterUpperBound(blocks[i], 0, info.upper);
+    p.values()[i] = std::clamp(p.values()[i], info.lower, info.upper);
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PriorCost, 1, 1>(
+                                 new PriorCost{res.start.values()[i], 1.0 / info.prior_sigma}),
+                             nullptr, blocks[i]);
+  }
+
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = options.max_iterations;
+  so.num_threads = 1;
+  so.function_tolerance = 1e-10;
+  so.parameter_tolerance = 1e-10;
+  so.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  res.iterations = static_cast<int>(summary.iterations.size());
+  res.converged = summary.termination_type == ceres::CONVERGENCE;
+  res.solver_report = summary.BriefReport();
+
+  // Standard deviations: the covariance of the free parameters, scaled by the residuals' variance.
+  res.stddev.assign(p.size(), std::nan(""));
+  res.train = EvaluateResiduals(p, start, data);
+  const int free = static_cast<int>(std::count(held.begin(), held.end(), false));
+  const double dof = 3.0 * static_cast<double>(data.rows.size()) - free;
+  if (dof > 0) {
+    double sum2 = 0;
+    for (const Vec3& r : res.train.residual) sum2 += r.squaredNorm() * 1e6;
+    const double s2 = sum2 / dof;
+    ceres::Covariance::Options co;
+    co.algorithm_type = ceres::DENSE_SVD;
+    co.null_space_rank = -1;
+    co.num_threads = 1;
+    ceres::Covariance cov(co);
+    std::vector<std::pair<const double*, const double*>> pairs;
+    for (int i = 0; i < p.size(); ++i) {
+      if (!held[i]) pairs.emplace_back(blocks[i], blocks[i]);
+    }
+    if (cov.Compute(pairs, &problem)) {
+      for (int i = 0; i < p.size(); ++i) {
+        if (held[i]) continue;
+        double c = 0;
+        cov.GetCovarianceBlock(blocks[i], blocks[i], &c);
+        res.stddev[i] = std::sqrt(std::max(0.0, c) * s2);
+      }
+    }
+  }
+  res.model = p.ToModel(start);
+  res.fit_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return res;
+}
+
+}  // namespace tendril

@@ -1,0 +1,68 @@
+// Fitting the calibration parameters to data with Ceres (docs/CALIBRATION.md, The solver):
+// identifiability analysis at the start, a rigid registration to start from, Levenberg-Marquardt
+// with a Huber loss, bounds and weak priors from the start file, and standard deviations from the
+// covariance.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/calibrate/calibration_data.h"
+#include "core/calibrate/calibration_params.h"
+
+namespace tendril {
+
+struct CalibrationOptions {
+  double huber_mm = 1.0;     // Huber loss scale on each tip residual component [mm]
+  int max_iterations = 200;  // Levenberg-Marquardt iterations
+  // A parameter whose Jacobian column, normalised, lies within this distance of the span of the
+  // columns kept before it is held at its start (not identifiable from this data).
+  double identifiability = 1e-4;
+  bool fit_slack = true;  // false: slack held at the start
+};
+
+struct HeldParam {
+  int index = 0;
+  std::string reason;
+};
+
+// Tip residuals of a data set under a model: per row |measured - predicted| [m] and the vector.
+struct ResidualStats {
+  size_t rows = 0;
+  double rmse = 0;                   // sqrt(mean |r|^2) [m]
+  double rmse_mean_removed = 0;      // the same after subtracting the mean residual vector [m]
+  double p50 = 0, p95 = 0, max = 0;  // of |r| [m]
+  struct Pattern {
+    std::string label;
+    size_t rows = 0;
+    double rmse = 0;  // [m]
+  };
+  std::vector<Pattern> worst;   // patterns by label, worst first (at most 5)
+  std::vector<Vec3> residual;   // measured - predicted per row, tracker frame [m]
+  std::vector<Vec3> predicted;  // model tip per row, tracker frame [m]
+};
+
+struct CalibrationResult {
+  CalibrationParams start;
+  CalibrationParams fitted;
+  std::vector<double> stddev;  // per parameter; NaN when held or not estimable
+  std::vector<HeldParam> held;
+  int iterations = 0;
+  double fit_seconds = 0;
+  std::string solver_report;  // Ceres' one-line summary
+  bool converged = false;
+  ResidualStats train_start;  // the start model on the training data
+  ResidualStats train;
+  RobotModel model;  // the start robot with the fitted values
+};
+
+// Fits `start`'s parameters to `data` (at least one row per ... checked by CheckCalibrationData).
+CalibrationResult FitCalibration(const RobotModel& start, const CalibrationData& data,
+                                 const CalibrationOptions& options = {});
+
+// The residuals of `data` under `params` (rows the model cannot evaluate count as NaN-free zeros
+// and are not expected: tendons that span every segment's shape).
+ResidualStats EvaluateResiduals(const CalibrationParams& params, const RobotModel& robot,
+                                const CalibrationData& data);
+
+}  // namespace tendril
