@@ -3,7 +3,8 @@
 file(GLOB TENDRIL_CORE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cc)
 add_executable(tendril_core_tests ${TENDRIL_CORE_TEST_SOURCES})
 target_link_libraries(tendril_core_tests PRIVATE tendril_calibrate tendril_record tendril_geometry tendril_guide
-                      tendril_estimate tendril_alloc_counter GTest::gtest_main)
+                      tendril_estimate tendril_teleop tendril_alloc_counter GTest::gtest_main)
+tendril_source_dir(core/keys_doc_test.cc)  # reads docs/KEYS.md
 gtest_discover_tests(tendril_core_tests PROPERTIES "LABELS;unit;LABELS;core" DISCOVERY_TIMEOUT 60)
 
 # Devices: protocol bytes, and (suites named *Threaded*) the clients against the emulators on
@@ -11,7 +12,7 @@ gtest_discover_tests(tendril_core_tests PROPERTIES "LABELS;unit;LABELS;core" DIS
 # (gtest_discover_tests in CMake 3.25 flattens a LABELS list).
 file(GLOB TENDRIL_DEVICES_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/devices/*.cc)
 add_executable(tendril_devices_tests ${TENDRIL_DEVICES_TEST_SOURCES})
-target_link_libraries(tendril_devices_tests PRIVATE tendril_emulator tendril_alloc_counter
+target_link_libraries(tendril_devices_tests PRIVATE tendril_emulator tendril_input tendril_alloc_counter
                       GTest::gtest_main)
 gtest_discover_tests(tendril_devices_tests TEST_FILTER "-*Threaded*"
   PROPERTIES "LABELS;unit;LABELS;devices" DISCOVERY_TIMEOUT 60)
@@ -24,6 +25,10 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME tendril_structure COMMAND ${Python3_EXECUTABLE}
   ${CMAKE_CURRENT_SOURCE_DIR}/structure_test.py ${PROJECT_SOURCE_DIR} ${TENDRIL_LAYERS_FILE})
 set_tests_properties(tendril_structure PROPERTIES LABELS "unit;structure")
+# Every relative link and anchor of README.md and docs/*.md resolves.
+add_test(NAME tendril_docs_links COMMAND ${Python3_EXECUTABLE}
+  ${CMAKE_CURRENT_SOURCE_DIR}/docs_links_test.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(tendril_docs_links PROPERTIES LABELS "unit;structure")
 
 if(NOT TENDRIL_CORE_ONLY)
   file(GLOB TENDRIL_RENDER_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/render/*.cc)
@@ -48,16 +53,20 @@ if(NOT TENDRIL_CORE_ONLY)
 
   # The tendril executable as a user runs it: subcommands, files, exit codes.
   file(GLOB TENDRIL_CLI_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/e2e/*.cc)
-  list(FILTER TENDRIL_CLI_TEST_SOURCES EXCLUDE REGEX ".*/gui_e2e_test\\.cc$")
+  list(FILTER TENDRIL_CLI_TEST_SOURCES EXCLUDE REGEX ".*/(gui|teleop)_e2e_test\\.cc$")
   add_executable(tendril_cli_tests ${TENDRIL_CLI_TEST_SOURCES})
-  target_link_libraries(tendril_cli_tests PRIVATE tendril_platform tendril_calibrate GTest::gtest_main)
+  find_package(cppzmq REQUIRED)
+  find_package(nlohmann_json 3 REQUIRED)
+  target_link_libraries(tendril_cli_tests PRIVATE tendril_platform tendril_record tendril_calibrate cppzmq
+                        nlohmann_json::nlohmann_json GTest::gtest_main)
   target_compile_definitions(tendril_cli_tests PRIVATE TENDRIL_BINARY="$<TARGET_FILE:tendril>")
   add_dependencies(tendril_cli_tests tendril)
   gtest_discover_tests(tendril_cli_tests PROPERTIES "LABELS;unit;LABELS;app" DISCOVERY_TIMEOUT 60)
 
   # The GUI end to end under Xvfb with xdotool: not "unit" (no sanitizer runs of a GL app).
-  add_executable(tendril_gui_e2e_tests ${CMAKE_CURRENT_SOURCE_DIR}/e2e/gui_e2e_test.cc)
-  target_link_libraries(tendril_gui_e2e_tests PRIVATE tendril_gui GTest::gtest_main)
+  add_executable(tendril_gui_e2e_tests ${CMAKE_CURRENT_SOURCE_DIR}/e2e/gui_e2e_test.cc
+                 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/teleop_e2e_test.cc)
+  target_link_libraries(tendril_gui_e2e_tests PRIVATE tendril_gui tendril_emulator GTest::gtest_main)
   target_compile_definitions(tendril_gui_e2e_tests PRIVATE TENDRIL_BINARY="$<TARGET_FILE:tendril>")
   add_dependencies(tendril_gui_e2e_tests tendril)
   # Serial: each picks a free X display by looking for its socket, which two at once can race for.

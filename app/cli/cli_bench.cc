@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "app/cli/cli_bench_arms.h"
 #include "app/cli/cli_bench_latency.h"
 #include "app/cli/cli_bench_reach.h"
 #include "app/cli/commands.h"
@@ -21,14 +22,17 @@
 #include "core/base/json_writer.h"
 #include "core/loop/run_metrics.h"
 #include "core/loop/simulation.h"
+#include "core/world/scenario_overrides.h"
 
 namespace tendril::app {
 namespace {
 
 struct BenchOptions {
   std::string scenario = "a1-moving-obstacles";
+  std::vector<std::string> sets;  // --set KEY=VALUE
   bool json = false;
   ReachBenchOptions reach;  // --reach, --seed, --shard, --json FILE, --reach-merge
+  ArmsBenchOptions arms;    // --arms, --preset (and --seed)
   long long cycles = 20000;
   int repeats = 3;
   double wake_latency_s = 0;  // --wake-latency S
@@ -216,7 +220,7 @@ void PrintJson(const Recording& rec, const std::vector<PlannerTiming>& ts, long 
 int Bench(const BenchOptions& opt) {
   Scenario sc;
   try {
-    sc = LoadScenario(opt.scenario);
+    sc = LoadScenario(opt.scenario, opt.sets);
   } catch (const ConfigError& e) {
     std::cerr << "tendril bench: " << e.what() << "\n";
     return kExitUsage;
@@ -284,6 +288,7 @@ void AddBenchCommand(CLI::App& app, int* exit_code) {
       "bench", "Planner cycle timings over a recorded run, side by side with the paper's Table II");
   cmd->add_option("--scenario", opt->scenario, "Scenario name in config/scenarios, or a file")
       ->capture_default_str();
+  AddSetOption(cmd, &opt->sets);
   cmd->add_option("--json", opt->reach.json_file,
                   "Print JSON instead of the table; with --reach: write the per-task JSON lines "
                   "to FILE ('-': to stdout instead of the table)")
@@ -304,6 +309,11 @@ void AddBenchCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--reach-merge", opt->reach.merge,
                   "Reach benchmark: join the JSON lines of shards into one table")
       ->expected(1, -1);
+  cmd->add_option("--arms", opt->arms.per_size,
+                  "Defaults benchmark: N random reachable targets on random arms of each size "
+                  "of 1-5 segments (50-250 mm), fixed base, no tuned key");
+  cmd->add_option("--preset", opt->arms.preset, "Defaults benchmark: planner preset arm | paper")
+      ->capture_default_str();
   cmd->add_option("--cycles", opt->cycles, "Recorded states replayed per planner")
       ->capture_default_str();
   cmd->add_option("--repeats", opt->repeats, "Timed passes over the recorded states")
@@ -314,6 +324,17 @@ void AddBenchCommand(CLI::App& app, int* exit_code) {
   cmd->callback([cmd, opt, exit_code] {
     if (cmd->count("--wake-latency")) {
       *exit_code = WakeLatencyBench(opt->wake_latency_s, cmd->count("--json") > 0);
+      return;
+    }
+    if (cmd->count("--arms")) {
+      opt->arms.seed = opt->reach.seed;
+      opt->arms.json = cmd->count("--json") > 0;
+      *exit_code = ArmsBench(opt->arms);
+      return;
+    }
+    if (cmd->count("--preset")) {
+      std::cerr << "tendril bench: --preset belongs to --arms N\n";
+      *exit_code = kExitUsage;
       return;
     }
     const bool reach = cmd->count("--reach") > 0 || !opt->reach.merge.empty();

@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "core/planner/param_table.h"
+#include "core/planner/planner_presets.h"
 
 namespace tendril::app {
 namespace {
@@ -304,6 +305,13 @@ void GuiPanels::DrawPlanner(const Snapshot& s, PanelActions* out) {
   ImGui::Text("slowdown x%.2f   local minimum: %s%s   events %lld", s.slowdown_scale,
               s.local_minimum ? "YES" : "no", s.escaping ? " (escaping)" : "",
               s.local_minimum_events);
+  if (changed && p.guide == GuideMode::kGlobal && params_.guide != GuideMode::kGlobal) {
+    // Switching the guide on brings its companions, as `guide: global` in a file does; a
+    // limit field already in the null space keeps its fraction.
+    GuideCompanions kept;
+    kept.limit_nullspace_below_set = p.limit_nullspace_below > 0;
+    ApplyGuideCompanions(kept, &p);
+  }
   if (changed) {
     params_ = p;
     params_idle_frames_ = 0;
@@ -405,8 +413,14 @@ void GuiPanels::DrawObstacles(const Snapshot& s, WorldEdit* world, Interaction* 
     char label[80];
     const double clearance =
         i < static_cast<int>(s.obstacle_clearance.size()) ? s.obstacle_clearance[i] : std::nan("");
-    std::snprintf(label, sizeof label, "obstacle %d %s  (%.1f mm)", i + 1,
-                  kKindLabels[static_cast<int>(o.kind)], clearance * 1e3);
+    // Named by its stable id (docs/ARCHITECTURE.md, The obstacle table), as the recording, the
+    // plots and the events name it; a new one has none until the planner took it.
+    if (o.id >= 0) {
+      std::snprintf(label, sizeof label, "obstacle %d %s  (%.1f mm)", o.id + 1,
+                    kKindLabels[static_cast<int>(o.kind)], clearance * 1e3);
+    } else {
+      std::snprintf(label, sizeof label, "new %s", kKindLabels[static_cast<int>(o.kind)]);
+    }
     const bool is_sel = sel.kind == PickKind::kObstacle && sel.index == i;
     if (ImGui::Selectable(label, is_sel)) interaction->Select({PickKind::kObstacle, i});
     Tip("Body surface to obstacle surface now (exact for every kind)");
