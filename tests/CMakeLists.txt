@@ -2,7 +2,7 @@
 # ASan/UBSan), threaded (also run under TSan), e2e (the GUI under Xvfb).
 file(GLOB TENDRIL_CORE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cc)
 add_executable(tendril_core_tests ${TENDRIL_CORE_TEST_SOURCES})
-target_link_libraries(tendril_core_tests PRIVATE tendril_record tendril_geometry tendril_guide
+target_link_libraries(tendril_core_tests PRIVATE tendril_calibrate tendril_record tendril_geometry tendril_guide
                       tendril_estimate tendril_teleop tendril_alloc_counter GTest::gtest_main)
 tendril_source_dir(core/keys_doc_test.cc)  # reads docs/KEYS.md
 gtest_discover_tests(tendril_core_tests PROPERTIES "LABELS;unit;LABELS;core" DISCOVERY_TIMEOUT 60)
@@ -57,7 +57,7 @@ if(NOT TENDRIL_CORE_ONLY)
   add_executable(tendril_cli_tests ${TENDRIL_CLI_TEST_SOURCES})
   find_package(cppzmq REQUIRED)
   find_package(nlohmann_json 3 REQUIRED)
-  target_link_libraries(tendril_cli_tests PRIVATE tendril_platform tendril_record cppzmq
+  target_link_libraries(tendril_cli_tests PRIVATE tendril_platform tendril_record tendril_calibrate cppzmq
                         nlohmann_json::nlohmann_json GTest::gtest_main)
   target_compile_definitions(tendril_cli_tests PRIVATE TENDRIL_BINARY="$<TARGET_FILE:tendril>")
   add_dependencies(tendril_cli_tests tendril)
