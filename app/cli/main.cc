@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   AddBenchCommand(app, &exit_code);
   AddEmulateCommand(app, &exit_code);
   AddServeCommand(app, &exit_code);
+  AddCalibrateCommand(app, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

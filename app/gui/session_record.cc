@@ -66,6 +66,7 @@ void WriteWorldAndArm(JsonWriter& w, const SessionRecord& rec) {
   for (size_t b = 0; b < s.obstacles.size(); ++b) {
     const WorldObstacle& o = s.obstacles[b];
     w.BeginObject();
+    w.Field("id", o.id);  // stable (docs/ARCHITECTURE.md, The obstacle table)
     w.Field("kind", ObstacleKindName(o.kind));
     w.Key("center").Vector(o.center, 3);
     w.Field("radius", o.radius);
@@ -174,6 +175,23 @@ void WriteEventsAndScreenshots(JsonWriter& w, const SessionRecord& rec) {
     w.EndArray();
   }
   w.EndObject();
+  w.Key("widget_panels").BeginObject();
+  for (const auto& [name, panel] : rec.widget_panels) w.Field(name, panel);
+  w.EndObject();
+  w.Key("panels").BeginObject();
+  for (const auto& [name, p] : rec.panels) {
+    w.Key(name).BeginObject();
+    w.Key("rect").BeginArray();
+    for (float v : p.rect) w.Value(static_cast<double>(v));
+    w.EndArray();
+    w.Key("visible").BeginArray();
+    for (float v : p.visible) w.Value(static_cast<double>(v));
+    w.EndArray();
+    w.Field("scrolls", p.scrolls);
+    w.EndObject();
+  }
+  w.EndObject();
+  w.Field("scenario_choice", rec.scenario_choice);
   w.Field("panel_error", rec.panel_error);
 }
 

@@ -70,10 +70,13 @@ int Integer(const json& j, const char* key, int lo, int hi) {
 
 ObstacleRef Ref(const json& j) {
   ObstacleRef ref;
-  const bool by_index = j.contains("index"), by_name = j.contains("name");
-  if (by_index == by_name) Fail("give the obstacle's 'index' or its 'name' (one of them)");
-  if (by_index) {
+  const int given = (j.contains("index") ? 1 : 0) + (j.contains("obstacle_id") ? 1 : 0) +
+                    (j.contains("name") ? 1 : 0);
+  if (given != 1) Fail("give the obstacle's 'index', 'obstacle_id' or 'name' (one of them)");
+  if (j.contains("index")) {
     ref.index = Integer(j, "index", 0, 1 << 20);
+  } else if (j.contains("obstacle_id")) {
+    ref.id = Integer(j, "obstacle_id", 0, 1 << 30);
   } else {
     const json& n = j.at("name");
     if (!n.is_string() || n.get<std::string>().empty()) Fail("'name': expected a non-empty string");
@@ -156,9 +159,11 @@ const Entry kCommands[] = {
     {"twist", CommandKind::kTwist, {"cmd", "id", "linear", "ttl"}},
     {"move_obstacle",
      CommandKind::kMoveObstacle,
-     {"cmd", "id", "index", "name", "center", "velocity"}},
+     {"cmd", "id", "index", "obstacle_id", "name", "center", "velocity"}},
     {"add_obstacle", CommandKind::kAddObstacle, {"cmd", "id", "obstacle"}},
-    {"remove_obstacle", CommandKind::kRemoveObstacle, {"cmd", "id", "index", "name"}},
+    {"remove_obstacle",
+     CommandKind::kRemoveObstacle,
+     {"cmd", "id", "index", "obstacle_id", "name"}},
     {"hold", CommandKind::kHold, {"cmd", "id"}},
     {"rearm", CommandKind::kRearm, {"cmd", "id"}},
     {"pause", CommandKind::kPause, {"cmd", "id"}},

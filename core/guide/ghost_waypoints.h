@@ -1,5 +1,5 @@
-// Which waypoints of a guide path are drawn as ghost arms (README.md, the global guide's path in
-// the 3-D view): one choice for the GUI's snapshots, replays and headless frames alike.
+// Which waypoints of a guide path are drawn as ghost arms (docs/USER_GUIDE.md, Global guide: its
+// path in the 3-D view): one choice for the GUI's snapshots, replays and headless frames alike.
 #pragma once
 
 namespace tendril {

@@ -1,6 +1,6 @@
-// The global guide's path in a frame (README.md, Global guide; render/scene.h SceneTubePath):
-// the tip curve as an opaque purple tube and the ghost arms as translucent thin backbones, both
-// where they project, and nothing there without a path.
+// The global guide's path in a frame (docs/USER_GUIDE.md, Global guide; render/scene.h
+// SceneTubePath): the tip curve as an opaque purple tube and the ghost arms as translucent thin
+// backbones, both where they project, and nothing there without a path.
 #include <gtest/gtest.h>
 
 #include <algorithm>
