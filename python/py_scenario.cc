@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "core/base/config_error.h"
+#include "core/world/scenario_overrides.h"
 #include "python/bindings.h"
 #include "python/convert.h"
 
@@ -21,6 +22,7 @@ void CheckIndex(const Scenario& sc, int i) {
 
 pyb::dict ObstacleDict(const WorldObstacle& o) {
   pyb::dict d;
+  d["id"] = o.id;
   d["kind"] = ObstacleKindName(o.kind);
   d["center"] = FromVec3(o.center);
   d["radius"] = o.radius;
@@ -50,16 +52,23 @@ void BindScenarioClass(pyb::module_& m) {
                           "A scenario file (robot, planner parameters, start, target, obstacles); "
                           "a Simulation copies it.")
       .def_static(
-          "load", [](const std::string& name) { return PyScenario{LoadScenario(name)}; },
-          pyb::arg("name_or_path"),
-          "A scenario of config/scenarios by name, or a file. Raises tendril.ConfigError "
-          "'file:line: what is wrong'.")
+          "load",
+          [](const std::string& name, const std::vector<std::string>& sets) {
+            return PyScenario{sets.empty() ? LoadScenario(name) : LoadScenario(name, sets)};
+          },
+          pyb::arg("name_or_path"), pyb::arg("set") = std::vector<std::string>(),
+          "A scenario of config/scenarios by name, or a file; set: 'KEY=VALUE' settings as "
+          "`tendril run --set` takes them. Raises tendril.ConfigError 'file:line: what is wrong' "
+          "(or '--set TEXT: ...').")
       .def_static(
           "from_yaml",
-          [](const std::string& text, const std::string& origin) {
-            return PyScenario{LoadScenarioFromYaml(text, origin)};
+          [](const std::string& text, const std::string& origin, bool recorded) {
+            return PyScenario{LoadScenarioFromYaml(
+                text, origin, recorded ? ScenarioText::kRecorded : ScenarioText::kFile)};
           },
-          pyb::arg("text"), pyb::arg("origin") = "<string>")
+          pyb::arg("text"), pyb::arg("origin") = "<string>", pyb::arg("recorded") = false,
+          "A scenario from a file's text; recorded=True for the text a recording carries "
+          "(read_recording's header['scenario_yaml'], a part's 'yaml').")
       .def(
           "to_yaml", [](const PyScenario& s) { return ScenarioToYaml(s.sc); },
           "The scenario as a file that Scenario.load reads back to the same scenario.")
