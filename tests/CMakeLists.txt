@@ -2,10 +2,18 @@
 # ASan/UBSan), threaded (also run under TSan), e2e (the GUI under Xvfb).
 file(GLOB TENDRIL_CORE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cc)
 add_executable(tendril_core_tests ${TENDRIL_CORE_TEST_SOURCES})
-target_link_libraries(tendril_core_tests PRIVATE tendril_calibrate tendril_record tendril_geometry tendril_guide
+target_link_libraries(tendril_core_tests PRIVATE tendril_record tendril_geometry tendril_guide
                       tendril_estimate tendril_teleop tendril_alloc_counter GTest::gtest_main)
 tendril_source_dir(core/keys_doc_test.cc)  # reads docs/KEYS.md
 gtest_discover_tests(tendril_core_tests PROPERTIES "LABELS;unit;LABELS;core" DISCOVERY_TIMEOUT 60)
+
+# Calibration (docs/CALIBRATION.md): the routing maps, the Ceres fit on synthetic data, bad data.
+file(GLOB TENDRIL_CALIBRATE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/calibrate/*.cc)
+add_executable(tendril_calibrate_tests ${TENDRIL_CALIBRATE_TEST_SOURCES})
+target_link_libraries(tendril_calibrate_tests PRIVATE tendril_calibrate tendril_alloc_counter
+                      GTest::gtest_main)
+gtest_discover_tests(tendril_calibrate_tests PROPERTIES "LABELS;unit;LABELS;core"
+  DISCOVERY_TIMEOUT 60)
 
 # Devices: protocol bytes, and (suites named *Threaded*) the clients against the emulators on
 # pseudo-terminals with their threads: one ctest entry, serial, labelled for the TSan pass

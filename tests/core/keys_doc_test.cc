@@ -100,8 +100,7 @@ TEST(KeysDoc, EveryRobotKeyIsInTheReference) {
     ExpectDocumented(m, AllowedKeys(RobotError(head + m + ": {zzzz: 1}\n")));
   }
   ExpectDocumented("to_base", AllowedKeys(RobotError(head + "tracker: {to_base: {zzzz: 1}}\n")));
-  ExpectDocumented("routing",
-                   AllowedKeys(RobotError(head + "routing: [{zzzz: 1}, {}, {}]\n")));
+  ExpectDocumented("routing", AllowedKeys(RobotError(head + "routing: [{zzzz: 1}, {}, {}]\n")));
 }
 
 }  // namespace
