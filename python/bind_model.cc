@@ -103,9 +103,9 @@ pyb::tuple PointJacobianOf(const PyRobot& r, pyb::handle q_obj, int segment, dou
 Array FkMany(const PyRobot& r, pyb::handle Q_obj) {
   const RobotModel& m = *r.model;
   const long shape[2] = {-1, m.dof()};
-  const Array Q = CheckedArray(
-      Q_obj, "Q", 2, shape,
-      "k configurations of robot '" + m.name + "''s " + std::to_string(m.dof()) + " actuators");
+  const Array Q = CheckedArray(Q_obj, "Q", 2, shape, [&] {
+    return "k configurations of robot '" + m.name + "''s " + std::to_string(m.dof()) + " actuators";
+  });
   const pyb::ssize_t k = Q.shape(0);
   Array out({k, static_cast<pyb::ssize_t>(3)});
   const double* in = Q.data();
@@ -181,8 +181,9 @@ void BindModel(pyb::module_& m) {
         "Backbone points (per_segment * segments + 1, 3), base first [m].");
   m.def(
       "jacobian",
-      [](const PyRobot& r, pyb::handle q, int segment, double xi) {
-        return PointJacobianOf(r, q, segment, xi)[1];
+      [](const PyRobot& r, pyb::handle q, int segment, double xi) -> pyb::object {
+        const pyb::tuple position_and_jacobian = PointJacobianOf(r, q, segment, xi);
+        return position_and_jacobian[1];
       },
       pyb::arg("robot"), pyb::arg("q"), pyb::arg("segment") = -1, pyb::arg("xi") = 1.0,
       "Positional Jacobian (3, dof) of the backbone point at xi of `segment` (default: the tip).");

@@ -1,7 +1,7 @@
-// What the planner is told about the arm's configuration (README.md, "Homing and the backbone
-// observer"): by default the encoders' actuator state (the model), or an estimator's state (the
-// backbone observer in core/estimate) that the Simulation asks every cycle. The interface lives
-// here so that the loop does not depend on core/estimate (docs/ARCHITECTURE.md, Layers).
+// What the planner is told about the arm's configuration (docs/USER_GUIDE.md, Homing and the
+// backbone observer): by default the encoders' actuator state (the model), or an estimator's state
+// (the backbone observer in core/estimate) that the Simulation asks every cycle. The interface
+// lives here so that the loop does not depend on core/estimate (docs/ARCHITECTURE.md, Layers).
 #pragma once
 
 #include "core/base/types.h"

@@ -26,8 +26,8 @@ struct TargetSpec {
   TargetSpec Rebased(double t) const;
 };
 
-// What the planner plans on (README.md, "Homing and the backbone observer"): the encoders' state
-// through the constant-curvature model, or the backbone observer's estimate.
+// What the planner plans on (docs/USER_GUIDE.md, Homing and the backbone observer): the encoders'
+// state through the constant-curvature model, or the backbone observer's estimate.
 enum class EstimateMode { kModel, kObserver };
 const char* EstimateModeName(EstimateMode mode);
 // "model" or "observer"; false for anything else.

@@ -990,7 +990,7 @@ TEST(PlannerWorkerGuide, DefaultScenarioReachesATargetBehindAnObstacle) {
 }
 
 // Not a check (no timed assertions): the loop's timing over 20 s headless, with a recording
-// and a reader, for the README's Threads paragraph. Run it with
+// and a reader, for docs/USER_GUIDE.md's Threads paragraph. Run it with
 //   tendril_worker_tests --gtest_also_run_disabled_tests --gtest_filter=*Timing*
 TEST(PlannerWorkerTiming, DISABLED_TwentySecondsHeadless) {
   WorkerOptions o;
