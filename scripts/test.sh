@@ -14,10 +14,13 @@ scripts/build.sh build/release -DCMAKE_BUILD_TYPE=Release -DTENDRIL_WERROR=ON
 (cd build/release && ctest --output-on-failure -j2 --timeout 600 -LE python)
 
 echo "== Python module (pytest: tests/python)"
+# Debian's interpreter (the one python3-numpy, python3-zmq and pytest are installed for), as the
+# module's build found it; not whatever python3 comes first on PATH.
 python=$(sed -n 's/^Python3_EXECUTABLE:FILEPATH=//p' build/release/CMakeCache.txt)
+python=${python:-/usr/bin/python3}
 rc=0
 PYTHONPATH=build/release/python TENDRIL_BIN=build/release/app/tendril \
-  "${python:-python3}" -m pytest -p no:cacheprovider -q tests/python || rc=$?
+  "$python" -m pytest -p no:cacheprovider -q tests/python || rc=$?
 case $rc in
   0) ;;
   5) echo "tendril: pytest collected no tests in tests/python" >&2; exit 1 ;;
@@ -28,7 +31,7 @@ echo "== Python client (pytest against tendril serve on loopback)"
 # pytest's exit code: 0 all passed; 1 failures, 5 no test collected (a broken test path), any
 # other an internal or usage error: all but 0 fail the suite.
 set +e
-TENDRIL_BIN="$root/build/release/app/tendril" python3 -m pytest -q -p no:cacheprovider \
+TENDRIL_BIN="$root/build/release/app/tendril" "$python" -m pytest -q -p no:cacheprovider \
   clients/python/tests
 pytest_rc=$?
 set -e
