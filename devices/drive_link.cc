@@ -120,17 +120,30 @@ void DriveLink::Event(PlantFault fault, const std::string& detail, double /*cycl
   if (events_.size() < 64) events_.push_back({fault, detail, now});
 }
 
-bool DriveLink::Rearm(std::string* error) {
+void DriveLink::RequestRearm() {
+  rearm_requested_s_ = Now();
   rearm_state_ = RearmState::kRequested;
-  const auto until = Clock::now() + std::chrono::seconds(2);
-  while (rearm_state_ == RearmState::kRequested && Clock::now() < until) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+}
+
+RearmProgress DriveLink::PollRearm(std::string* error) {
+  RearmState s = rearm_state_.load();
+  if (s == RearmState::kRequested && Now() - rearm_requested_s_ > kRearmTimeout) {
+    // Withdrawn unless the drive thread took it up meanwhile (then it is kRunning or done).
+    if (rearm_state_.compare_exchange_strong(s, RearmState::kIdle)) {
+      *error = "drives: re-arm timed out";
+      return RearmProgress::kRefused;
+    }
   }
-  const RearmState s = rearm_state_.exchange(RearmState::kIdle);
-  if (s == RearmState::kDone) return true;
+  if (s == RearmState::kRequested || s == RearmState::kRunning) return RearmProgress::kPending;
+  if (s == RearmState::kIdle) {
+    *error = "drives: no re-arm requested";
+    return RearmProgress::kRefused;
+  }
+  rearm_state_ = RearmState::kIdle;
+  if (s == RearmState::kDone) return RearmProgress::kDone;
   std::lock_guard<PiMutex> lock(mu_);
-  *error = s == RearmState::kFailed ? rearm_error_ : "drives: re-arm timed out";
-  return false;
+  *error = rearm_error_;
+  return RearmProgress::kRefused;
 }
 
 void DriveLink::Run() {
@@ -173,6 +186,8 @@ bool DriveLink::Cycle(double now, double dt) {
 }
 
 void DriveLink::RearmStage(double now) {
+  RearmState requested = RearmState::kRequested;
+  if (!rearm_state_.compare_exchange_strong(requested, RearmState::kRunning)) return;  // withdrawn
   last_mark_s_ = -1;  // the enable sequence is not timed as host stalls
   // Fault reset and enable, from this thread, which owns the bus.
   const auto& ids = model_.drives.node_ids;

@@ -75,8 +75,12 @@ class DriveLink {
   // While held the target is zero, whatever is requested.
   void SetHold(bool on) { hold_ = on; }
   void QuickStopAll() { quick_stop_request_ = true; }
-  // Fault reset and re-enable of every drive that is not enabled; waits for the thread.
-  bool Rearm(std::string* error);
+  // Fault reset and re-enable of every drive that is not enabled, by the drive thread at its
+  // next period: RequestRearm asks and returns at once, PollRearm says whether it is done (kRefused
+  // with *error when it failed, or after kRearmTimeout without the thread taking it up).
+  void RequestRearm();
+  RearmProgress PollRearm(std::string* error);
+  static constexpr double kRearmTimeout = 2.0;  // [s]
   Snapshot Get() const;
   // Homing (README.md, "Homing and the backbone observer"): the tendons are `lengths` at the
   // encoder positions of the newest snapshot; later lengths follow the encoder increments.
@@ -92,7 +96,7 @@ class DriveLink {
  private:
   // One drive period in stages: re-arm (when asked), target (request, HOLD, stall, clamp, slew
   // and tendon limits), quick stop (when asked), exchange with each drive, publish.
-  enum class RearmState { kIdle, kRequested, kDone, kFailed };
+  enum class RearmState { kIdle, kRequested, kRunning, kDone, kFailed };
   // The steps of one drive's exchange, in bus order.
   enum class Step { kWriteTarget, kReadPosition, kReadStatus, kDone };
   enum class ExchangeResult { kOk, kMissed, kFailed };
@@ -169,6 +173,7 @@ class DriveLink {
   std::atomic<bool> hook_set_{false};
   std::atomic<bool> running_{false}, hold_{false}, quick_stop_request_{false};
   std::atomic<RearmState> rearm_state_{RearmState::kIdle};
+  double rearm_requested_s_ = 0;  // the requesting thread's
   // Owned by the drive thread: each drive's last complete exchange and misses in a row.
   std::array<double, 3> fresh_at_s_ = {0, 0, 0};
   std::array<int, 3> missed_in_row_ = {0, 0, 0};

@@ -213,11 +213,12 @@ PlantStatus PrototypePlant::Command(const VecQ& qdot, double /*dt*/) {
   return held_ ? hold_status_ : PlantStatus();
 }
 
-bool PrototypePlant::Rearm(std::string* error) {
-  if (!started_) {
-    *error = "prototype plant: not started";
-    return false;
-  }
+void PrototypePlant::RequestRearm() {
+  auto refuse = [this](const std::string& why) {
+    rearm_error_ = why;
+    rearming_ = Rearming::kRefused;
+  };
+  if (!started_) return refuse("prototype plant: not started");
   Monitor();
   const TrackerLink::Snapshot t = tracker_->Get();
   double cleared_after = 0;
@@ -227,14 +228,32 @@ bool PrototypePlant::Rearm(std::string* error) {
   }
   if (!t.valid || t.pose_at_s <= cleared_after ||
       Now() - t.pose_at_s > model_.tracker.max_frame_age) {
-    *error = std::string("tracker: no valid frame since the last fault") +
-             (t.connected ? "" : " (reconnecting)");
-    return false;
+    return refuse(std::string("tracker: no valid frame since the last fault") +
+                  (t.connected ? "" : " (reconnecting)"));
   }
   drives_->SetRequested(Vec3::Zero());
   // The arm may have moved while held (friction, an operator's hand): home again first.
-  if (options_.home_from_tracker && !HomeFromTip("re-arm", error)) return false;
-  if (!drives_->Rearm(error)) return false;
+  std::string error;
+  if (options_.home_from_tracker && !HomeFromTip("re-arm", &error)) return refuse(error);
+  drives_->RequestRearm();
+  rearming_ = Rearming::kDrives;
+}
+
+RearmProgress PrototypePlant::PollRearm(std::string* error) {
+  if (rearming_ == Rearming::kIdle) {
+    if (!held()) return RearmProgress::kDone;
+    *error = "no re-arm requested";
+    return RearmProgress::kRefused;
+  }
+  if (rearming_ == Rearming::kRefused) {
+    rearming_ = Rearming::kIdle;
+    *error = rearm_error_;
+    return RearmProgress::kRefused;
+  }
+  const RearmProgress drives = drives_->PollRearm(error);
+  if (drives == RearmProgress::kPending) return drives;
+  rearming_ = Rearming::kIdle;
+  if (drives == RearmProgress::kRefused) return drives;
   drives_->TakeEvents();
   tracker_->TakeEvents();
   std::lock_guard<PiMutex> lock(mu_);
@@ -242,7 +261,7 @@ bool PrototypePlant::Rearm(std::string* error) {
   hold_status_ = PlantStatus();
   hold_event_ = -1;
   drives_->SetHold(false);
-  return true;
+  return RearmProgress::kDone;
 }
 
 void PrototypePlant::EStop() {
@@ -270,6 +289,11 @@ size_t PrototypePlant::event_count() const {
 int PrototypePlant::holds_reached() const {
   std::lock_guard<PiMutex> lock(mu_);
   return holds_reached_;
+}
+
+bool PrototypePlant::link_stats(LinkStats* stats) const {
+  *stats = this->stats();
+  return true;
 }
 
 LinkStats PrototypePlant::stats() const {

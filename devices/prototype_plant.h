@@ -2,7 +2,7 @@
 // three EPOS4 drives pull the tendons, an Aurora measures the tip coil and the obstacle coil. Every
 // fault latches HOLD: tendon velocities ramp to zero at the drives' maximum deceleration, the
 // drives stay enabled (unless the fault needs a quick stop), the event is logged, and nothing moves
-// again until Rearm(). The watchdogs run in the drive thread too, so a stalled planner is covered.
+// again until a re-arm. The watchdogs run in the drive thread too, so a stalled planner is covered.
 #pragma once
 
 #include <memory>
@@ -47,39 +47,6 @@ struct PlantEvent {
   bool caused_hold = false;  // the first event of a HOLD; later ones happened while held
 };
 
-struct LinkStats {
-  uint64_t tracker_frames = 0;
-  uint64_t crc_errors = 0;
-  uint64_t motor_commands = 0;
-  uint64_t reconnects = 0;
-  // Latency: the drive period's bus exchange (last, and slowest since start) and the age of the
-  // newest tracker pose when the stats were taken (-1: none yet) [ms].
-  double drive_exchange_ms = 0;
-  double drive_exchange_max_ms = 0;
-  double tracker_age_ms = -1;
-  // Timing budget per link (docs/DEVICES.md, Timing): replies after the reply timeout, requests
-  // never answered; drive exchanges skipped for either, and the oldest drive state seen.
-  uint64_t drive_late_replies = 0, drive_lost_replies = 0, drive_missed_exchanges = 0;
-  uint64_t drive_retried_exchanges = 0;
-  uint64_t tracker_late_replies = 0, tracker_lost_replies = 0;
-  double drive_max_state_age_ms = 0;
-  // The newest of the three drives' last complete exchanges (plant clock, -1: none) [s].
-  double drive_newest_fresh_s = -1;
-  // The age of the oldest drive's state when the stats were taken (-1: none yet) [ms]; HOLD at
-  // drives.stale_limit (docs/DEVICES.md, Timing).
-  double drive_state_age_ms = -1;
-  // Drive exchange steps answered but slower than the reply timeout: the host's link thread was
-  // not scheduled (a loaded machine), not a drive that was late; the longest [ms].
-  uint64_t drive_host_stalls = 0;
-  double drive_host_stall_max_ms = 0;
-  // The same for the tracker link's thread: its sleep, a wait for bytes, or its work between
-  // polls that ran over 10 ms longer than it should have (docs/DEVICES.md, Timing).
-  uint64_t tracker_host_stalls = 0;
-  double tracker_host_stall_max_ms = 0;
-  // Both link threads run under SCHED_FIFO (docs/DEVICES.md, Decisions: Threads).
-  bool realtime = false;
-};
-
 class PrototypePlant : public Plant {
  public:
   PrototypePlant(const RobotModel& model, PrototypePlantOptions options);
@@ -91,13 +58,17 @@ class PrototypePlant : public Plant {
   PlantStatus Read(PlantReading* reading) override;
   PlantStatus Command(const VecQ& qdot, double dt) override;
   bool measures_model_tip() const override { return false; }
+  bool link_stats(LinkStats* stats) const override;
+  double clock_s() const override { return Now(); }
+  bool held() const override;
 
-  // Operator re-arm: needs a valid tracker frame after the last fault and every drive enabled
-  // (fault reset done here). False with *error saying what is still wrong.
-  bool Rearm(std::string* error);
-  // Quick stop of all axes within one drive period, latched until Rearm().
+  // Operator re-arm, as a request: needs a valid tracker frame after the last fault and a good
+  // homing fit (checked at the request; a refusal is PollRearm's), then every drive fault-reset
+  // and enabled by the drive thread while PollRearm says kPending.
+  void RequestRearm() override;
+  RearmProgress PollRearm(std::string* error) override;
+  // Quick stop of all axes within one drive period, latched until a re-arm.
   void EStop();
-  bool held() const;
   double Now() const;
   std::vector<PlantEvent> events() const;
   // How many events events() would return, and whether any has its HOLD time yet: lets a
@@ -131,6 +102,10 @@ class PrototypePlant : public Plant {
   int holds_reached_ = 0;             // HOLDs whose standstill time is known
   double fault_cleared_after_s_ = 0;  // re-arm needs a frame newer than this
   HomingResult homing_;
+  // The re-arm request (the caller's thread only): the drives work on it, or it was refused.
+  enum class Rearming { kIdle, kDrives, kRefused };
+  Rearming rearming_ = Rearming::kIdle;
+  std::string rearm_error_;
 };
 
 }  // namespace tendril::devices

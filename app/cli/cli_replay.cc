@@ -58,16 +58,7 @@ void WriteLinkInfo(JsonWriter& w, const Recording& rec) {
   }
   const RecordedLink& l = rec.links.back();
   w.BeginObject().Field("at_s", l.time).Field("cycle", l.cycle_index);
-  w.Field("drive_late_replies", l.drive_late_replies);
-  w.Field("drive_lost_replies", l.drive_lost_replies);
-  w.Field("drive_missed_exchanges", l.drive_missed_exchanges);
-  w.Field("drive_retried_exchanges", l.drive_retried_exchanges);
-  w.Field("drive_max_state_age_ms", l.drive_max_state_age_ms);
-  w.Field("tracker_late_replies", l.tracker_late_replies);
-  w.Field("tracker_lost_replies", l.tracker_lost_replies);
-  w.Field("drive_host_stalls", l.drive_host_stalls);
-  w.Field("tracker_host_stalls", l.tracker_host_stalls);
-  w.Field("tracker_frames", l.tracker_frames).Field("motor_commands", l.motor_commands);
+  WriteLinkStatsFields(w, l.stats, /*recorded_only=*/true);
   w.EndObject();
 }
 
@@ -99,7 +90,7 @@ void PrintInfo(const Recording& rec, const std::vector<Scenario>& scenarios) {
   w.Key("event_list").BeginArray();
   for (const RecordedEvent& e : rec.events) {
     w.BeginObject().Field("at_s", e.time).Field("cycle", e.cycle_index);
-    w.Field("kind", e.kind).Field("detail", e.detail);
+    w.Field("kind", e.name).Field("detail", e.detail);
     w.EndObject();
   }
   w.EndArray();

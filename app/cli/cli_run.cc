@@ -141,7 +141,7 @@ RunOutcome Outcome(const Simulation& sim, const PlantSession& session) {
   o.faults = static_cast<int>(sim.faults().size());
   o.rearms = session.rearms();
   if (o.ended_in_hold) {
-    const std::string first = sim.faults().empty() ? "" : sim.faults().back().name;
+    const std::string first = sim.faults().empty() ? "" : sim.faults().back().name();
     o.reason = "ended in HOLD" + (first.empty() ? std::string() : " (" + first + ")");
     o.exit_code = kExitFault;
   } else if (o.faults > 0 && o.rearms == 0) {

@@ -14,7 +14,10 @@ void WriteGuide(JsonWriter& w, const Simulation& sim) {
   w.Field("over_budget", g.over_budget);
   w.Key("events").BeginArray();
   for (const GuideEvent& e : sim.guide_events()) {
-    w.BeginObject().Field("kind", e.kind).Field("detail", e.detail).Field("at_s", e.time_s);
+    w.BeginObject()
+        .Field("kind", GuideEventName(e.kind))
+        .Field("detail", e.detail)
+        .Field("at_s", e.time_s);
     w.EndObject();
   }
   w.EndArray();
@@ -55,8 +58,8 @@ void WriteRunSummary(std::ostream& os, const Simulation& sim, const RunSummaryEx
     extras->faults(w);
   } else {
     w.Key("faults").BeginArray();
-    for (const FaultEvent& f : sim.faults()) {
-      w.BeginObject().Field("name", f.name).Field("detail", f.detail).Field("at_s", f.time_s);
+    for (const LoggedEvent& f : sim.faults()) {
+      w.BeginObject().Field("name", f.name()).Field("detail", f.detail).Field("at_s", f.time_s);
       w.EndObject();
     }
     w.EndArray();

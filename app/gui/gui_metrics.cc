@@ -172,7 +172,7 @@ void DrawMetricsWindow(const Snapshot& s, const FrameStats& frames, const TimePl
   if (ImGui::CollapsingHeader("Plots", ImGuiTreeNodeFlags_DefaultOpen)) plots.Draw();
   if (ImGui::CollapsingHeader("Events")) {
     for (auto it = s.events.rbegin(); it != s.events.rend(); ++it) {
-      ImGui::TextWrapped("%.2f s  %s  %s", it->time_s, it->name.c_str(), it->detail.c_str());
+      ImGui::TextWrapped("%.2f s  %s  %s", it->time_s, it->name(), it->detail.c_str());
     }
   }
   ImGui::End();

@@ -87,9 +87,10 @@ void GuiPanels::DrawRunBar(const Snapshot& s, PanelActions* out) {
                        : s.paused ? ImVec4(1, 0.85f, 0.3f, 1)
                                   : ImVec4(0.4f, 1, 0.5f, 1);
   ImGui::TextColored(color, "%s  t = %.2f s", state, s.time_s);
-  if (s.holding && s.hold.fault[0]) {
+  if (s.holding && s.hold.cause != HoldCause::kNone) {
     ImGui::SameLine();
-    ImGui::TextColored(ImVec4(1, 0.5f, 0.4f, 1), "HOLD: %s %s", s.hold.fault, s.hold.detail);
+    ImGui::TextColored(ImVec4(1, 0.5f, 0.4f, 1), "HOLD: %s %s", HoldCauseName(s.hold.cause),
+                       s.hold.detail);
   }
   if (!status_.empty()) {
     ImGui::SameLine();
@@ -113,7 +114,7 @@ void GuiPanels::DrawControls(const Snapshot& s, WorldEdit* world, Interaction* i
   // A fault's HOLD opens the Plant panel and scrolls to it (not for the operator's own HOLD): it
   // says why and how to re-arm.
   const bool fault_hold =
-      s.holding && s.hold.fault[0] && std::strcmp(s.hold.fault, "operator-hold") != 0;
+      s.holding && s.hold.cause != HoldCause::kNone && s.hold.cause != HoldCause::kOperatorHold;
   const bool hold_began = fault_hold && !was_fault_hold_;
   was_fault_hold_ = fault_hold;
   if (hold_began) ImGui::SetNextItemOpen(true);
@@ -146,7 +147,7 @@ void GuiPanels::DrawPlant(const Snapshot& s, PanelActions* out) {
     out->plant_motors = motors_dev_;
   }
   for (auto it = s.events.rbegin(); it != s.events.rend(); ++it) {
-    if (it->name == "plant" || it->name == "plant-switch") {
+    if (it->kind == EventKind::kPlant) {
       ImGui::TextWrapped("%.2f s  %s", it->time_s, it->detail.c_str());
       break;
     }
@@ -155,31 +156,33 @@ void GuiPanels::DrawPlant(const Snapshot& s, PanelActions* out) {
 
 // Counts and ages of the device links against their budget (docs/DEVICES.md, Timing).
 void GuiPanels::DrawLink(const Snapshot& s) {
-  ImGui::Text("tracker %lld frames (%.1f Hz)  CRC errors %lld", s.tracker_frames,
-              s.tracker_frames / s.plant_time_s, s.crc_errors);
-  ImGui::Text("drives %lld commands (%.0f Hz)  reconnects %lld", s.motor_commands,
-              s.motor_commands / s.plant_time_s, s.reconnects);
-  ImGui::Text("drive replies: late %lld  lost %lld  skipped %lld", s.drive_late_replies,
-              s.drive_lost_replies, s.drive_missed_exchanges);
+  const LinkStats& l = s.link;
+  auto n = [](uint64_t count) { return static_cast<unsigned long long>(count); };
+  ImGui::Text("tracker %llu frames (%.1f Hz)  CRC errors %llu", n(l.tracker_frames),
+              l.tracker_frames / s.plant_time_s, n(l.crc_errors));
+  ImGui::Text("drives %llu commands (%.0f Hz)  reconnects %llu", n(l.motor_commands),
+              l.motor_commands / s.plant_time_s, n(l.reconnects));
+  ImGui::Text("drive replies: late %llu  lost %llu  skipped %llu", n(l.drive_late_replies),
+              n(l.drive_lost_replies), n(l.drive_missed_exchanges));
   Tip("Late: the reply came after drives.reply_timeout and was discarded. Lost: no reply\n"
       "within the late window. Either skips that drive's exchange for one period; HOLD comes\n"
       "only when a drive's state gets older than drives.stale_limit.");
-  ImGui::Text("tracker replies: late %lld  lost %lld", s.tracker_late_replies,
-              s.tracker_lost_replies);
+  ImGui::Text("tracker replies: late %llu  lost %llu", n(l.tracker_late_replies),
+              n(l.tracker_lost_replies));
   Tip("Late: a BX reply slower than 30 ms. Lost: a poll without reply.");
-  ImGui::Text("host stalls: drive link %lld  tracker link %lld", s.drive_host_stalls,
-              s.tracker_host_stalls);
+  ImGui::Text("host stalls: drive link %llu  tracker link %llu", n(l.drive_host_stalls),
+              n(l.tracker_host_stalls));
   Tip("A link's own thread was not scheduled for over 10 ms (a loaded machine), not a device.");
   // Near the limit in orange; not while held, when the stopped drives are not all read.
-  const bool drive_old = !s.holding && s.drive_state_age_ms > 0.75 * s.drive_stale_limit_ms;
+  const bool drive_old = !s.holding && l.drive_state_age_ms > 0.75 * s.drive_stale_limit_ms;
   const ImVec4 warn(1, 0.7f, 0.3f, 1), normal = ImGui::GetStyleColorVec4(ImGuiCol_Text);
   ImGui::TextColored(drive_old ? warn : normal, "drive state age %.0f ms  max %.0f  HOLD %.0f",
-                     s.drive_state_age_ms, s.drive_max_state_age_ms, s.drive_stale_limit_ms);
+                     l.drive_state_age_ms, l.drive_max_state_age_ms, s.drive_stale_limit_ms);
   Tip("Age of the oldest of the three drives' last complete exchange; max: the oldest seen\n"
       "while armed; HOLD: drives.stale_limit in the robot file [ms].");
-  ImGui::Text("tracker frame age %.1f ms", s.tracker_age_ms);
+  ImGui::Text("tracker frame age %.1f ms", l.tracker_age_ms);
   Tip("Time since the newest accepted tracker frame (HOLD at tracker.max_frame_age).");
-  ImGui::Text("drive exchange %.1f ms (max %.1f)", s.drive_exchange_ms, s.drive_exchange_max_ms);
+  ImGui::Text("drive exchange %.1f ms (max %.1f)", l.drive_exchange_ms, l.drive_exchange_max_ms);
   Tip("Setpoint, encoder and statusword of all three drives in one drive period.");
 }
 
@@ -190,18 +193,19 @@ void GuiPanels::DrawHoldReason(const Snapshot& s) {
     return;
   }
   const ImVec4 red(1, 0.45f, 0.4f, 1);
-  if (s.hold.fault[0]) {
-    ImGui::TextColored(red, "HOLD: %s at t = %.2f s", s.hold.fault, s.hold.detected_s);
+  if (s.hold.cause != HoldCause::kNone) {
+    ImGui::TextColored(red, "HOLD: %s at t = %.2f s", HoldCauseName(s.hold.cause),
+                       s.hold.detected_s);
     Tip("The fault that latched the HOLD and when the planner saw it (simulated time).");
     ImGui::TextWrapped("%s", s.hold.detail);
   } else {
     ImGui::TextColored(red, "HOLD");
   }
-  ImGui::TextWrapped("To re-arm: %s", RearmHint(s.hold.fault));
+  ImGui::TextWrapped("To re-arm: %s", RearmHint(s.hold.cause));
   // A refused re-arm says what is still wrong.
   for (auto it = s.events.rbegin(); it != s.events.rend(); ++it) {
     if (it->time_s < s.hold.detected_s) break;
-    if (it->name == "rearm") {
+    if (it->kind == EventKind::kRearm) {
       ImGui::TextColored(ImVec4(1, 0.7f, 0.3f, 1), "%.2f s  re-arm %s", it->time_s,
                          it->detail.c_str());
       break;
@@ -316,8 +320,7 @@ void GuiPanels::DrawWorld(const Snapshot& s, WorldEdit* world, Interaction* inte
   // Target motion.
   TargetMotion& t = world->target;
   int mode = static_cast<int>(t.mode);
-  const char* modes[] = {"scenario", "static", "line", "circle", "gamepad"};
-  if (ImGui::Combo("target", &mode, modes, 5)) {
+  if (ImGui::Combo("target", &mode, TargetModeNames(), static_cast<int>(TargetMode::kCount))) {
     const TargetMode m = static_cast<TargetMode>(mode);
     if (m != t.mode) {
       t.mode = m;
@@ -352,8 +355,6 @@ void GuiPanels::DrawWorld(const Snapshot& s, WorldEdit* world, Interaction* inte
 }
 
 namespace {
-
-const char* const kKindLabels[] = {"sphere", "capsule", "box", "mesh", "point set"};
 
 // The fields of the selected obstacle that its kind has; true if one changed.
 bool DrawObstacleFields(WorldObstacle* o) {
@@ -406,7 +407,7 @@ void GuiPanels::DrawObstacles(const Snapshot& s, WorldEdit* world, Interaction* 
     const double clearance =
         i < static_cast<int>(s.obstacle_clearance.size()) ? s.obstacle_clearance[i] : std::nan("");
     std::snprintf(label, sizeof label, "obstacle %d %s  (%.1f mm)", i + 1,
-                  kKindLabels[static_cast<int>(o.kind)], clearance * 1e3);
+                  ObstacleKindLabel(o.kind), clearance * 1e3);
     const bool is_sel = sel.kind == PickKind::kObstacle && sel.index == i;
     if (ImGui::Selectable(label, is_sel)) interaction->Select({PickKind::kObstacle, i});
     Tip("Body surface to obstacle surface now (exact for every kind)");

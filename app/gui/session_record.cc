@@ -154,8 +154,8 @@ void WriteTiming(JsonWriter& w, const SessionRecord& rec) {
 void WriteEventsAndScreenshots(JsonWriter& w, const SessionRecord& rec) {
   const Snapshot& s = *rec.snapshot;
   w.Key("events").BeginArray();
-  for (const FaultEvent& e : s.events) {
-    w.BeginObject().Field("name", e.name).Field("detail", e.detail).Field("time_s", e.time_s);
+  for (const LoggedEvent& e : s.events) {
+    w.BeginObject().Field("name", e.name()).Field("detail", e.detail).Field("time_s", e.time_s);
     w.EndObject();
   }
   w.EndArray();
@@ -177,22 +177,14 @@ void WriteEventsAndScreenshots(JsonWriter& w, const SessionRecord& rec) {
 void WriteLinkAndHold(JsonWriter& w, const SessionRecord& rec) {
   const Snapshot& s = *rec.snapshot;
   w.Key("link").BeginObject();
-  w.Field("tracker_frames", s.tracker_frames).Field("motor_commands", s.motor_commands);
-  w.Field("drive_late_replies", s.drive_late_replies);
-  w.Field("drive_lost_replies", s.drive_lost_replies);
-  w.Field("drive_missed_exchanges", s.drive_missed_exchanges);
-  w.Field("tracker_late_replies", s.tracker_late_replies);
-  w.Field("tracker_lost_replies", s.tracker_lost_replies);
-  w.Field("drive_host_stalls", s.drive_host_stalls);
-  w.Field("tracker_host_stalls", s.tracker_host_stalls);
-  w.Field("tracker_frame_age_ms", s.tracker_age_ms);
-  w.Field("drive_state_age_ms", s.drive_state_age_ms);
-  w.Field("drive_max_state_age_ms", s.drive_max_state_age_ms);
+  WriteLinkStatsFields(w, s.link);
+  w.Field("tracker_frame_age_ms", s.link.tracker_age_ms);  // the name sessions had first
   w.EndObject();
   w.Key("hold").BeginObject();
-  w.Field("fault", std::string(s.hold.fault)).Field("detail", std::string(s.hold.detail));
+  w.Field("fault", std::string(HoldCauseName(s.hold.cause)))
+      .Field("detail", std::string(s.hold.detail));
   w.Field("detected_s", s.hold.detected_s);
-  w.Field("rearm_hint", std::string(s.holding ? RearmHint(s.hold.fault) : ""));
+  w.Field("rearm_hint", std::string(s.holding ? RearmHint(s.hold.cause) : ""));
   w.EndObject();
 }
 

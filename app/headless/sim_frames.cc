@@ -22,7 +22,9 @@ MetricsPanelData PanelFromSimulation(const Simulation& sim) {
   d.max_tendon_strain = MaxTendonStrain(sim.robot(), sim.reading().q);
   d.collisions = static_cast<int>(sim.metrics().collisions);
   if (sim.holding()) d.notes.push_back("HOLD");
-  for (const FaultEvent& f : sim.faults()) d.notes.push_back("fault " + f.name + ": " + f.detail);
+  for (const LoggedEvent& f : sim.faults()) {
+    d.notes.push_back(std::string("fault ") + f.name() + ": " + f.detail);
+  }
   return d;
 }
 

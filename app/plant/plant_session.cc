@@ -11,8 +11,21 @@
 namespace tendril::app {
 namespace {
 
-constexpr const char* kPlannerNan = "planner-nan";
-constexpr const char* kPlannerStall = "planner-stall";
+// The faults --fault plays on the planner's side (the device emulators play the others).
+enum class PlannerFault { kNone, kNan, kStall };
+struct PlannerFaultName {
+  PlannerFault fault;
+  const char* name;
+};
+constexpr PlannerFaultName kPlannerFaults[] = {{PlannerFault::kNan, "planner-nan"},
+                                               {PlannerFault::kStall, "planner-stall"}};
+
+PlannerFault ParsePlannerFault(const std::string& name) {
+  for (const PlannerFaultName& f : kPlannerFaults) {
+    if (name == f.name) return f.fault;
+  }
+  return PlannerFault::kNone;
+}
 
 }  // namespace
 
@@ -20,6 +33,7 @@ struct PlantSession::Injection {
   std::string name;
   bool device = false;  // an emulator fault (else a planner fault)
   emulator::EmulatorFault fault{};
+  PlannerFault planner = PlannerFault::kNone;
   double at_s = 0, duration_s = 0.5;
   bool active = false, done = false;
   double injected_at_s = -1, detected_at_s = -1, hold_at_s = -1;
@@ -41,6 +55,11 @@ class PlantSession::InjectingPlant : public Plant {
   PlantStatus Read(PlantReading* r) override { return inner_->Read(r); }
   const TrueBody* true_body() const override { return inner_->true_body(); }
   bool measures_model_tip() const override { return inner_->measures_model_tip(); }
+  bool link_stats(LinkStats* stats) const override { return inner_->link_stats(stats); }
+  double clock_s() const override { return inner_->clock_s(); }
+  bool held() const override { return inner_->held(); }
+  void RequestRearm() override { inner_->RequestRearm(); }
+  RearmProgress PollRearm(std::string* error) override { return inner_->PollRearm(error); }
   PlantStatus Command(const VecQ& qdot, double dt) override {
     if (stall_s_ > 0) {
       std::this_thread::sleep_for(std::chrono::duration<double>(stall_s_));
@@ -66,8 +85,7 @@ std::vector<std::string> FaultNames() {
   for (int i = 0; i < static_cast<int>(emulator::EmulatorFault::kCount); ++i) {
     out.push_back(emulator::EmulatorFaultName(static_cast<emulator::EmulatorFault>(i)));
   }
-  out.push_back(kPlannerNan);
-  out.push_back(kPlannerStall);
+  for (const PlannerFaultName& f : kPlannerFaults) out.push_back(f.name);
   return out;
 }
 
@@ -121,7 +139,8 @@ bool PlantSession::Open(const PlantSessionOptions& options, const Scenario& sc, 
       return false;
     }
     inj.device = emulator::ParseEmulatorFault(inj.name, &inj.fault);
-    if (!inj.device && inj.name != kPlannerNan && inj.name != kPlannerStall) {
+    inj.planner = ParsePlannerFault(inj.name);
+    if (!inj.device && inj.planner == PlannerFault::kNone) {
       std::string names;
       for (const auto& n : FaultNames()) names += (names.empty() ? "" : ", ") + n;
       *error = "--fault: unknown fault '" + inj.name + "' (" + names + ")";
@@ -131,7 +150,7 @@ bool PlantSession::Open(const PlantSessionOptions& options, const Scenario& sc, 
       *error = "--fault " + inj.name + " is played by the device emulators: use --plant emulator";
       return false;
     }
-    if (inj.name == kPlannerStall && kind_ == Kind::kSim) {
+    if (inj.planner == PlannerFault::kStall && kind_ == Kind::kSim) {
       *error = "--fault planner-stall needs a real-time plant (--plant emulator)";
       return false;
     }
@@ -158,8 +177,6 @@ bool PlantSession::Open(const PlantSessionOptions& options, const Scenario& sc, 
 
 std::unique_ptr<Plant> PlantSession::TakePlant() { return std::move(plant_); }
 
-double PlantSession::PlantTime() const { return device_ ? device_->Now() : 0; }
-
 Vec3 PlantSession::TrueTip(const Simulation& sim) const {
   if (emulator_) return emulator_->arm().Sample().tip;  // the physical truth
   return sim.reading().tip;
@@ -174,7 +191,7 @@ bool PlantSession::PreparePlannerThread() const {
 void PlantSession::BeforeStep(Simulation& sim) {
   const double t = sim.time();
   if (!offset_known_) {
-    plant_offset_ = PlantTime() - t;
+    plant_offset_ = sim.plant().clock_s() - t;
     offset_known_ = true;
   }
   for (Injection& inj : injections_) {
@@ -182,13 +199,13 @@ void PlantSession::BeforeStep(Simulation& sim) {
       inj.active = true;
       inj.injected_at_s = t;
       if (inj.device) emulator_->SetFault(inj.fault, true);
-      if (inj.name == kPlannerNan) injector_->SetNan(true);
-      if (inj.name == kPlannerStall) injector_->Stall(inj.duration_s);
+      if (inj.planner == PlannerFault::kNan) injector_->SetNan(true);
+      if (inj.planner == PlannerFault::kStall) injector_->Stall(inj.duration_s);
     } else if (inj.active && t >= inj.at_s + inj.duration_s) {
       inj.active = false;
       inj.done = true;
       if (inj.device) emulator_->SetFault(inj.fault, false);
-      if (inj.name == kPlannerNan) injector_->SetNan(false);
+      if (inj.planner == PlannerFault::kNan) injector_->SetNan(false);
     }
   }
   // The operator re-arms once every fault has been gone for rearm_after seconds.
@@ -199,14 +216,12 @@ void PlantSession::BeforeStep(Simulation& sim) {
       any_active = any_active || inj.active;
       if (inj.done) last_clear = std::max(last_clear, inj.at_s + inj.duration_s);
     }
-    if (!any_active && t >= last_clear + options_.rearm_after) {
-      std::string error;
-      if (!device_ || device_->Rearm(&error)) {
-        sim.Rearm();
-        hold_reached_at_ = -1;
-        ++rearms_;
-      }
-    }
+    if (!any_active && t >= last_clear + options_.rearm_after) rearm_.Request(&sim);
+  }
+  // A refused re-arm is asked again next cycle while the conditions hold.
+  if (rearm_.pending() && rearm_.Poll(&sim) == Rearm::State::kDone) {
+    hold_reached_at_ = -1;
+    ++rearms_;
   }
 }
 
@@ -234,10 +249,10 @@ void PlantSession::AfterStep(Simulation& sim) {
       break;
     }
     if (inj.detected_at_s < 0) {
-      for (const FaultEvent& f : sim.faults()) {
+      for (const LoggedEvent& f : sim.faults()) {
         if (f.time_s + 1e-9 < inj.injected_at_s) continue;
         inj.detected_at_s = f.time_s;
-        inj.detected_as = f.name;
+        inj.detected_as = f.name();
         inj.detail = f.detail;
         break;
       }
@@ -246,8 +261,8 @@ void PlantSession::AfterStep(Simulation& sim) {
   // Faults the run met without an injection (a real device): the device's own detection time
   // of the event that caused the HOLD, else the time the run saw it.
   while (seen_faults_.size() < sim.faults().size()) {
-    const FaultEvent& f = sim.faults()[seen_faults_.size()];
-    SeenFault seen{f.time_s, -1, f.name, f.detail};
+    const LoggedEvent& f = sim.faults()[seen_faults_.size()];
+    SeenFault seen{f.time_s, -1, f.name(), f.detail};
     for (const auto& e : device_events_) {
       const double at = e.detected_at_s - plant_offset_;
       if (e.caused_hold && at <= f.time_s + 1e-3) {
@@ -289,7 +304,7 @@ void PlantSession::AfterStep(Simulation& sim) {
   } else {
     hold_reached_at_ = -1;
   }
-  if (device_) last_stats_ = device_->stats();
+  sim.plant().link_stats(&last_stats_);
 }
 
 void PlantSession::Close() {
@@ -321,7 +336,7 @@ void PlantSession::WriteFaults(JsonWriter& w, const Simulation& sim) const {
   // Faults nobody injected (a real device, or a planner NaN of its own), as whole as the
   // injected ones: detection by the device, HOLD when the velocities reached zero.
   for (size_t i = 0; i < sim.faults().size(); ++i) {
-    const FaultEvent& f = sim.faults()[i];
+    const LoggedEvent& f = sim.faults()[i];
     bool injected = false;
     for (const Injection& inj : injections_) {
       injected = injected || (inj.injected_at_s >= 0 && f.time_s + 1e-9 >= inj.injected_at_s &&
@@ -330,7 +345,7 @@ void PlantSession::WriteFaults(JsonWriter& w, const Simulation& sim) const {
     if (injected) continue;
     const SeenFault seen =
         i < seen_faults_.size() ? seen_faults_[i] : SeenFault{f.time_s, -1, "", ""};
-    w.BeginObject().Field("name", f.name).Key("injected_at_s").Null();
+    w.BeginObject().Field("name", f.name()).Key("injected_at_s").Null();
     w.Field("detected_at_s", seen.detected_at_s).Key("hold_at_s");
     seen.hold_at_s >= 0 ? w.Value(seen.hold_at_s) : w.Null();
     // Nobody knows the onset of a fault nobody injected: from the last good frame of an
@@ -340,7 +355,7 @@ void PlantSession::WriteFaults(JsonWriter& w, const Simulation& sim) const {
     seen.last_good_s >= 0 ? w.Value(seen.last_good_s) : w.Null();
     w.Key("zero_velocity_ms");
     seen.hold_at_s >= 0 ? w.Value(1000 * (seen.hold_at_s - onset)) : w.Null();
-    w.Field("detected_as", seen.detected_as.empty() ? f.name : seen.detected_as);
+    w.Field("detected_as", seen.detected_as.empty() ? std::string(f.name()) : seen.detected_as);
     w.Field("detail", seen.detail.empty() ? f.detail : seen.detail).EndObject();
   }
   w.EndArray();
@@ -350,25 +365,7 @@ void PlantSession::WriteFields(JsonWriter& w) const {
   w.Key("link");
   if (device_) {
     w.BeginObject();
-    w.Field("tracker_frames", static_cast<long long>(last_stats_.tracker_frames));
-    w.Field("crc_errors", static_cast<long long>(last_stats_.crc_errors));
-    w.Field("motor_commands", static_cast<long long>(last_stats_.motor_commands));
-    w.Field("reconnects", static_cast<long long>(last_stats_.reconnects));
-    w.Field("drive_exchange_ms", last_stats_.drive_exchange_ms);
-    w.Field("drive_exchange_max_ms", last_stats_.drive_exchange_max_ms);
-    w.Field("tracker_age_ms", last_stats_.tracker_age_ms);
-    w.Field("drive_late_replies", static_cast<long long>(last_stats_.drive_late_replies));
-    w.Field("drive_lost_replies", static_cast<long long>(last_stats_.drive_lost_replies));
-    w.Field("drive_missed_exchanges", static_cast<long long>(last_stats_.drive_missed_exchanges));
-    w.Field("drive_retried_exchanges", static_cast<long long>(last_stats_.drive_retried_exchanges));
-    w.Field("drive_max_state_age_ms", last_stats_.drive_max_state_age_ms);
-    w.Field("drive_host_stalls", static_cast<long long>(last_stats_.drive_host_stalls));
-    w.Field("drive_host_stall_max_ms", last_stats_.drive_host_stall_max_ms);
-    w.Field("tracker_late_replies", static_cast<long long>(last_stats_.tracker_late_replies));
-    w.Field("tracker_lost_replies", static_cast<long long>(last_stats_.tracker_lost_replies));
-    w.Field("tracker_host_stalls", static_cast<long long>(last_stats_.tracker_host_stalls));
-    w.Field("tracker_host_stall_max_ms", last_stats_.tracker_host_stall_max_ms);
-    w.Field("realtime", last_stats_.realtime);
+    WriteLinkStatsFields(w, last_stats_);
     if (emulator_) w.Field("tracker_device", emulator_->tracker_path());
     if (emulator_) w.Field("motors_device", emulator_->motors_path());
     w.EndObject();

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "app/plant/plant_factory.h"
+#include "app/plant/rearm.h"
 #include "core/base/json_writer.h"
 #include "core/loop/simulation.h"
 #include "devices/emulator/prototype_emulator.h"
@@ -59,7 +60,6 @@ class PlantSession {
   struct Injection;
   class InjectingPlant;
 
-  double PlantTime() const;
   Vec3 TrueTip(const Simulation& sim) const;
 
   Kind kind_ = Kind::kSim;
@@ -75,8 +75,9 @@ class PlantSession {
   double hold_reached_at_ = -1;
   Vec3 hold_tip_ = Vec3::Zero();
   double motion_after_hold_ = 0;
-  devices::LinkStats last_stats_;
+  LinkStats last_stats_;
   int rearms_ = 0;
+  Rearm rearm_;  // --rearm-after's operator, while the plant works on it
   // The device plant's events, copied when their count or HOLD times change (not every cycle).
   std::vector<devices::PlantEvent> device_events_;
   size_t device_event_count_ = 0;

@@ -31,7 +31,7 @@ constexpr float kTimelineHeight = 225;  // the timeline window at the bottom [px
 std::vector<TimelineEvent> TimelineEvents(const Recording& rec) {
   std::vector<TimelineEvent> out;
   for (const RecordedEvent& e : rec.events) {
-    out.push_back({e.cycle_index, e.time, e.kind + (e.detail.empty() ? "" : ": " + e.detail)});
+    out.push_back({e.cycle_index, e.time, e.name + (e.detail.empty() ? "" : ": " + e.detail)});
   }
   return out;
 }

@@ -5,18 +5,13 @@
 #include <cstdio>
 
 #include "app/worker/worker_loop.h"
+#include "core/base/enum_table.h"
 #include "core/estimate/observer_estimator.h"
-#include "devices/prototype_plant.h"
 
 namespace tendril::app {
 namespace {
 
 using Clock = LoopStats::Clock;
-
-// The device plant `sim` drives (null for the simulated plant).
-const devices::PrototypePlant* DeviceOf(const Simulation& sim) {
-  return dynamic_cast<const devices::PrototypePlant*>(&sim.plant());
-}
 
 // The simulation of `scenario`, planning on the scenario's estimator (`sim: {estimate: ...}`)
 // as `tendril run` does (README.md, "Homing and the backbone observer").
@@ -48,20 +43,36 @@ int FirstChangedObstacle(const World& world, const std::vector<WorldObstacle>& s
 
 }  // namespace
 
-const char* TargetModeName(TargetMode mode) {
-  switch (mode) {
-    case TargetMode::kScenario:
-      return "scenario";
-    case TargetMode::kStatic:
-      return "static";
-    case TargetMode::kLine:
-      return "line";
-    case TargetMode::kCircle:
-      return "circle";
-    case TargetMode::kVelocity:
-      return "gamepad";
+namespace {
+
+struct TargetModeRow {
+  TargetMode mode;
+  const char* name;
+};
+constexpr int kTargetModes = static_cast<int>(TargetMode::kCount);
+constexpr TargetModeRow kTargetModeRows[kTargetModes] = {{TargetMode::kScenario, "scenario"},
+                                                         {TargetMode::kStatic, "static"},
+                                                         {TargetMode::kLine, "line"},
+                                                         {TargetMode::kCircle, "circle"},
+                                                         {TargetMode::kVelocity, "gamepad"}};
+static_assert(RowsInEnumOrder(kTargetModeRows, &TargetModeRow::mode),
+              "kTargetModeRows: one row per TargetMode, in enum order");
+
+struct TargetModeNameList {
+  const char* names[kTargetModes];
+  constexpr TargetModeNameList() : names() {
+    for (int i = 0; i < kTargetModes; ++i) names[i] = kTargetModeRows[i].name;
   }
-  return "?";
+};
+constexpr TargetModeNameList kTargetModeNames;
+
+}  // namespace
+
+const char* const* TargetModeNames() { return kTargetModeNames.names; }
+
+const char* TargetModeName(TargetMode mode) {
+  const int i = static_cast<int>(mode);
+  return i >= 0 && i < kTargetModes ? kTargetModeRows[i].name : "?";
 }
 
 Vec3 TargetMotion::At(double t) const {
@@ -88,6 +99,7 @@ Vec3 TargetMotion::At(double t) const {
       return position + std::max(0.0, t) * velocity;
     case TargetMode::kScenario:
     case TargetMode::kStatic:
+    case TargetMode::kCount:
       break;
   }
   return position;
@@ -127,7 +139,7 @@ void PlannerWorker::Stop() {
   if (thread_.joinable()) thread_.join();
   guide_thread_.Stop();
   clearance_thread_.Stop();
-  if (sim_) link_recorder_.Final(DeviceOf(*sim_), sim_->time(), &recorder_);
+  if (sim_) link_recorder_.Final(sim_->plant(), sim_->time(), &recorder_);
   if (sim_) sim_->Stop();
   plant_.Close();
   recorder_.Close();
@@ -149,7 +161,7 @@ void PlannerWorker::Run() {
   realtime_ = rt.scheduled;
   memory_locked_ = rt.memory_locked;
   if (options_.realtime_priority > 0) {
-    Event(realtime_ ? "realtime" : "realtime-unavailable",
+    Event(realtime_ ? EventKind::kRealtime : EventKind::kRealtimeUnavailable,
           realtime_ ? "SCHED_FIFO priority " + std::to_string(options_.realtime_priority)
                     : "SCHED_FIFO refused; running at normal priority");
   }
@@ -164,7 +176,7 @@ void PlannerWorker::Run() {
     const Clock::duration lateness = clock.lateness();
     if (options_.overrun_hold_ms > 0 &&
         std::chrono::duration<double, std::milli>(lateness).count() > options_.overrun_hold_ms) {
-      sim_->Hold("overrun",
+      sim_->Hold(HoldCause::kOverrun,
                  "planner cycle woke " +
                      std::to_string(std::chrono::duration<double, std::milli>(lateness).count()) +
                      " ms late");
@@ -186,6 +198,10 @@ void PlannerWorker::Run() {
       changed = true;
       ApplyCommand(&cmd);
       cmd = WorkerCommand();
+    }
+    if (rearm_.pending()) {
+      PollRearm();
+      changed = changed || !rearm_.pending();
     }
 
     const Clock::time_point t0 = Clock::now();
@@ -213,7 +229,7 @@ void PlannerWorker::ApplyCommand(WorkerCommand* cmd) {
       next.initial_q = initial_.initial_q;
       next.planner = sim_->params();
     }
-    link_recorder_.Final(DeviceOf(*sim_), sim_->time(), &recorder_);
+    link_recorder_.Final(sim_->plant(), sim_->time(), &recorder_);
     sim_->Stop();
     sim_ = MakeSimulation(next);
     sim_->set_external_guide(true);
@@ -221,12 +237,14 @@ void PlannerWorker::ApplyCommand(WorkerCommand* cmd) {
     guide_next_request_s_ = 0;
     plant_.Close();  // a restart runs on the simulated plant
     std::string error;
-    if (!sim_->Start(&error)) sim_->Hold("plant-start", error);
+    rearm_ = Rearm();  // a request for the old plant is dropped
+    if (!sim_->Start(&error)) sim_->Hold(HoldCause::kPlantStart, error);
     target_motion_start_ = 0;
     step_credit_ = 0;
     faults_seen_ = 0;
+    holds_seen_ = 0;
     stats_.Reset();
-    Event(cmd->load ? "load" : "reset", sim_->scenario().name);
+    Event(cmd->load ? EventKind::kLoad : EventKind::kReset, sim_->scenario().name);
     // The recording names the scenario the next cycles run under (a reset keeps the robot).
     if (cmd->load) {
       recorder_.WriteScenario(*sim_);
@@ -237,30 +255,32 @@ void PlannerWorker::ApplyCommand(WorkerCommand* cmd) {
   if (cmd->params) {
     const std::string change = DescribeParamChanges(sim_->params(), *cmd->params);
     sim_->params() = *cmd->params;
-    Event("param", change);
+    Event(EventKind::kParam, change);
     recorder_.WriteParams(sim_->time(), sim_->params());
   }
   const bool world_edit = cmd->obstacles || cmd->target;
   if (world_edit && cmd->drag && !dragging_) {
-    Event("drag", cmd->target ? "the operator drags the target" : "the operator drags an obstacle");
+    Event(EventKind::kDrag,
+          cmd->target ? "the operator drags the target" : "the operator drags an obstacle");
   }
   if (world_edit) dragging_ = cmd->drag;
   if (cmd->obstacles) ApplyObstacles(*cmd->obstacles, cmd->drag);
   if (cmd->target) ApplyTarget(*cmd->target, cmd->drag);
   if (cmd->paused && *cmd->paused != paused_) {
     paused_ = *cmd->paused;
-    Event(paused_ ? "pause" : "resume", "");
+    Event(paused_ ? EventKind::kPause : EventKind::kResume, "");
   }
   pending_steps_ += cmd->steps;
   if (cmd->speed) speed_ = std::clamp(*cmd->speed, 0.05, 4.0);
-  if (cmd->hold) sim_->Hold("operator-hold", "HOLD / e-stop pressed by the operator");
+  if (cmd->hold) sim_->Hold(HoldCause::kOperatorHold, "HOLD / e-stop pressed by the operator");
   if (cmd->plant) {
-    link_recorder_.Final(DeviceOf(*sim_), sim_->time(), &recorder_);  // the old plant's last counts
-    Event("plant", plant_.Switch(sim_.get(), *cmd));
+    link_recorder_.Final(sim_->plant(), sim_->time(), &recorder_);  // the old plant's last counts
+    rearm_ = Rearm();  // a request for the old plant is dropped
+    Event(EventKind::kPlant, plant_.Switch(sim_.get(), *cmd));
   }
   if (cmd->rearm) {
-    const std::string rearmed = plant_.Rearm(sim_.get());
-    if (!rearmed.empty()) Event("rearm", rearmed);
+    rearm_.Request(sim_.get());
+    PollRearm();  // the simulated plant is done at once
   }
   scenario_copy_.reset();
 }
@@ -298,7 +318,7 @@ void PlannerWorker::ApplyObstacles(const std::vector<WorldObstacle>& set, bool d
                   o.center.x(), o.center.y(), o.center.z(), o.radius);
     where += buf;
   }
-  Event("obstacles", where.empty() ? "none" : where);
+  Event(EventKind::kObstacles, where.empty() ? "none" : where);
 }
 
 void PlannerWorker::ApplyTarget(const TargetMotion& motion, bool drag) {
@@ -312,7 +332,7 @@ void PlannerWorker::ApplyTarget(const TargetMotion& motion, bool drag) {
   char buf[96];
   std::snprintf(buf, sizeof buf, "%s at (%.4f, %.4f, %.4f)", TargetModeName(target_motion_.mode),
                 p.x(), p.y(), p.z());
-  Event("target", buf);
+  Event(EventKind::kTarget, buf);
 }
 
 void PlannerWorker::StepSimulation() {
@@ -334,24 +354,39 @@ void PlannerWorker::StepSimulation() {
     }
     sim_->Step();
     recorder_.WriteCycle(*sim_);
-    link_recorder_.AfterCycle(DeviceOf(*sim_), sim_->time(), &recorder_);
+    link_recorder_.AfterCycle(sim_->plant(), sim_->time(), &recorder_);
   }
   // Faults the simulation raised (HOLD causes) become events.
-  const std::vector<FaultEvent>& faults = sim_->faults();
-  for (; faults_seen_ < faults.size(); ++faults_seen_) {
-    hold_.Set(faults[faults_seen_]);  // the simulation logs a fault only when it starts a HOLD
-    events_.push_back(faults[faults_seen_]);
-    ++events_seq_;
-    if (static_cast<int>(events_.size()) > options_.max_events) events_.erase(events_.begin());
-  }
-  if (!sim_->holding() && hold_.fault[0]) hold_.Clear();  // re-armed
+  const std::vector<LoggedEvent>& faults = sim_->faults();
+  for (; faults_seen_ < faults.size(); ++faults_seen_) LogEvent(faults[faults_seen_]);
+  UpdateHoldReason();
 }
 
-void PlannerWorker::Event(const std::string& name, const std::string& detail) {
-  events_.push_back({name, detail, sim_->time()});
+void PlannerWorker::UpdateHoldReason() {
+  if (sim_->holding() && sim_->hold_count() != holds_seen_) {
+    holds_seen_ = sim_->hold_count();
+    hold_.Set(sim_->hold());
+  }
+  if (!sim_->holding() && hold_.cause != HoldCause::kNone) hold_.Clear();  // re-armed
+}
+
+void PlannerWorker::PollRearm() {
+  const Rearm::State state = rearm_.Poll(sim_.get());
+  if (state == Rearm::State::kDone || state == Rearm::State::kRefused) {
+    Event(EventKind::kRearm, rearm_.message());
+  }
+  UpdateHoldReason();
+}
+
+void PlannerWorker::LogEvent(LoggedEvent event) {
+  events_.push_back(std::move(event));
   ++events_seq_;
   if (static_cast<int>(events_.size()) > options_.max_events) events_.erase(events_.begin());
-  recorder_.WriteEvent(sim_->time(), name, detail);
+}
+
+void PlannerWorker::Event(EventKind kind, const std::string& detail) {
+  LogEvent({kind, HoldCause::kNone, detail, sim_->time()});
+  recorder_.WriteEvent(sim_->time(), kind, detail);
 }
 
 std::shared_ptr<const Scenario> PlannerWorker::LiveScenario() const {

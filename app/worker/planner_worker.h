@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "app/plant/link_record.h"
+#include "app/plant/rearm.h"
 #include "app/worker/clearance_thread.h"
 #include "app/worker/guide_thread.h"
 #include "app/worker/loop_stats.h"
@@ -70,7 +71,10 @@ class PlannerWorker {
   void StepSimulation();
   void Publish();     // before the thread runs
   bool TryPublish();  // in the thread: false (nothing published) when the UI holds the lock
-  void Event(const std::string& name, const std::string& detail);
+  void Event(EventKind kind, const std::string& detail);
+  void LogEvent(LoggedEvent event);  // into events_ (no recording)
+  void PollRearm();                  // between cycles: the re-arm request's progress
+  void UpdateHoldReason();           // hold_ from the simulation's current HOLD
   std::shared_ptr<const Scenario> LiveScenario() const;
 
   // The global guide between cycles (worker_guide.cc): results adopted, requests handed out.
@@ -104,10 +108,11 @@ class PlannerWorker {
   double step_credit_ = 0;
   uint64_t applied_command_ = 0;
   mutable std::shared_ptr<const Scenario> scenario_copy_;  // refreshed when the world changes
-  std::vector<FaultEvent> events_;
+  std::vector<LoggedEvent> events_;
   uint64_t events_seq_ = 0;  // changes with events_
   size_t faults_seen_ = 0;
-  HoldReason hold_;  // the fault that latched the current HOLD
+  HoldReason hold_;     // the cause that latched the current HOLD
+  int holds_seen_ = 0;  // sim_->hold_count() when hold_ was set
   LoopStats stats_;
   bool realtime_ = false;  // SCHED_FIFO granted
   bool memory_locked_ = false;
@@ -139,6 +144,7 @@ class PlannerWorker {
   RecordingWriter recorder_;
   LinkRecorder link_recorder_;  // device plants: their link counts into the recording
   WorkerPlant plant_;           // worker thread only (opened in Start, closed in Stop)
+  Rearm rearm_;                 // the operator's re-arm while the plant works on it
 
   std::atomic<bool> stop_{false};
   std::thread thread_;

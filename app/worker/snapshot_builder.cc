@@ -8,7 +8,6 @@
 #include "app/worker/planner_worker.h"
 #include "core/guide/ghost_waypoints.h"
 #include "core/loop/run_metrics.h"
-#include "devices/prototype_plant.h"
 
 namespace tendril::app {
 
@@ -197,36 +196,9 @@ void PlannerWorker::FillPlant(Snapshot* s) const {
   const Simulation& sim = *sim_;
   s->plant = sim.plant().Name();
   s->plant_devices = plant_.devices();
-  s->tracker_frames = s->crc_errors = s->motor_commands = s->reconnects = 0;
-  s->drive_exchange_ms = s->drive_exchange_max_ms = 0;
-  s->tracker_age_ms = -1;
-  s->plant_time_s = 0;
-  s->drive_late_replies = s->drive_lost_replies = s->drive_missed_exchanges = 0;
-  s->tracker_late_replies = s->tracker_lost_replies = 0;
-  s->drive_host_stalls = s->tracker_host_stalls = 0;
-  s->drive_state_age_ms = -1;
-  s->drive_max_state_age_ms = 0;
+  if (!sim.plant().link_stats(&s->link)) s->link = LinkStats();
+  s->plant_time_s = sim.plant().clock_s();
   s->drive_stale_limit_ms = sim.robot().drives.stale_limit * 1e3;
-  if (const auto* device = dynamic_cast<const devices::PrototypePlant*>(&sim.plant())) {
-    const devices::LinkStats st = device->stats();
-    s->tracker_frames = static_cast<long long>(st.tracker_frames);
-    s->crc_errors = static_cast<long long>(st.crc_errors);
-    s->motor_commands = static_cast<long long>(st.motor_commands);
-    s->reconnects = static_cast<long long>(st.reconnects);
-    s->drive_exchange_ms = st.drive_exchange_ms;
-    s->drive_exchange_max_ms = st.drive_exchange_max_ms;
-    s->tracker_age_ms = st.tracker_age_ms;
-    s->drive_late_replies = static_cast<long long>(st.drive_late_replies);
-    s->drive_lost_replies = static_cast<long long>(st.drive_lost_replies);
-    s->drive_missed_exchanges = static_cast<long long>(st.drive_missed_exchanges);
-    s->tracker_late_replies = static_cast<long long>(st.tracker_late_replies);
-    s->tracker_lost_replies = static_cast<long long>(st.tracker_lost_replies);
-    s->drive_host_stalls = static_cast<long long>(st.drive_host_stalls);
-    s->tracker_host_stalls = static_cast<long long>(st.tracker_host_stalls);
-    s->drive_state_age_ms = st.drive_state_age_ms;
-    s->drive_max_state_age_ms = st.drive_max_state_age_ms;
-    s->plant_time_s = device->Now();
-  }
 }
 
 void PlannerWorker::FillStatus(Snapshot* s) const {

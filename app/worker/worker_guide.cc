@@ -47,7 +47,8 @@ void PlannerWorker::AdoptGuide(const GuideResult& result) {
   if (!path.found()) {
     ++guide_failures_;
     guide_next_request_s_ = sim_->time() + kGuideRetryInterval;
-    if (std::strcmp(guide_message_, path.message.c_str()) != 0) Event("guide", path.message);
+    if (std::strcmp(guide_message_, path.message.c_str()) != 0)
+      Event(EventKind::kGuide, path.message);
     std::snprintf(guide_message_, sizeof guide_message_, "%s", path.message.c_str());
     return;
   }
@@ -59,7 +60,7 @@ void PlannerWorker::AdoptGuide(const GuideResult& result) {
     if (FirstBlockedMotion(space, *field, path.waypoints, margin, 0.1 * margin) >= 0) {
       ++guide_failures_;
       std::snprintf(guide_message_, sizeof guide_message_, "stale: the path is blocked now");
-      Event("guide", guide_message_);
+      Event(EventKind::kGuide, guide_message_);
       return;
     }
   }
@@ -67,7 +68,7 @@ void PlannerWorker::AdoptGuide(const GuideResult& result) {
   ++guide_path_seq_;
   std::snprintf(guide_message_, sizeof guide_message_, "plan: %d waypoints, %.1f ms",
                 static_cast<int>(path.waypoints.size()), path.plan_ms);
-  Event("guide", guide_message_);
+  Event(EventKind::kGuide, guide_message_);
 }
 
 void PlannerWorker::FillGuide(Snapshot* s) const {

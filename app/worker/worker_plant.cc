@@ -25,15 +25,6 @@ std::string WorkerPlant::Switch(Simulation* sim, const WorkerCommand& cmd) {
   return "switched to " + to + (devices_.empty() ? "" : " (" + devices_ + ")") + "; re-arm to move";
 }
 
-std::string WorkerPlant::Rearm(Simulation* sim) {
-  auto* device = dynamic_cast<devices::PrototypePlant*>(&sim->plant());
-  std::string why;
-  if (device && device->held() && !device->Rearm(&why)) return "refused by the devices: " + why;
-  if (!sim->holding()) return "";
-  sim->Rearm();
-  return "motion re-armed by the operator";
-}
-
 void WorkerPlant::Close() {
   emulator_.reset();
   devices_.clear();

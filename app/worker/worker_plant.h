@@ -1,7 +1,7 @@
 // The worker's plant handling (docs/ARCHITECTURE.md, Threads): switching the plant a
 // Simulation drives, between cycles and only at rest, through the plant factory
-// (app/plant/plant_factory.h), owning the device emulators while the plant is "emulator", and
-// the operator's re-arm. Worker thread only.
+// (app/plant/plant_factory.h), and owning the device emulators while the plant is "emulator".
+// The operator's re-arm is app/plant/rearm.h. Worker thread only.
 #pragma once
 
 #include <memory>
@@ -18,9 +18,6 @@ class WorkerPlant {
   // Returns the "plant" event's detail (what happened, or why it was refused; the old plant
   // keeps running then).
   std::string Switch(Simulation* sim, const WorkerCommand& cmd);
-  // Leaves HOLD: the devices first (they re-arm only with healthy links), then the planner.
-  // Returns the "rearm" event's detail, empty when there was nothing to re-arm.
-  std::string Rearm(Simulation* sim);
   // The simulation that drove the devices is gone (a restart runs on the simulated plant):
   // the emulators stop.
   void Close();

@@ -25,7 +25,11 @@ enum class TargetMode {
   kLine,      // back and forth between `position` and `end`
   kCircle,    // around `position` with `radius`, in the plane normal to `axis`
   kVelocity,  // integrates `velocity` (gamepad), starting from `position`
+  kCount
 };
+// The modes' names in events and the GUI's list, [i] for the mode of value i (one table:
+// planner_worker.cc).
+const char* const* TargetModeNames();
 const char* TargetModeName(TargetMode mode);
 
 struct TargetMotion {
@@ -82,16 +86,15 @@ struct WorkerTiming {
 };
 
 // Why the system holds, in fixed buffers so that a publication copies it without allocating
-// (docs/ARCHITECTURE.md, Threads): the fault that latched the HOLD as the simulation logged it.
+// (docs/ARCHITECTURE.md, Threads): the cause that latched the HOLD as the simulation logged it.
+// Its name and re-arm hint are the cause table's (HoldCauseName, RearmHint: core/loop/events.h).
 struct HoldReason {
-  char fault[32] = "";  // "" when not holding, or held without a fault (a plant switch)
+  HoldCause cause = HoldCause::kNone;  // kNone when not holding, or held after a start
   char detail[192] = "";
   double detected_s = -1;  // simulated time the planner saw it [s]
-  void Set(const FaultEvent& e);
+  void Set(const LoggedEvent& e);
   void Clear();
 };
-// What the operator does to leave a HOLD caused by `fault` (docs/DEVICES.md, Fault table).
-const char* RearmHint(const char* fault);
 
 // The worker's global guide as the UI shows it (docs/CONVENTIONS.md, Global guide: in the loop).
 // Fixed capacity, so that a publication allocates nothing.
@@ -171,25 +174,17 @@ struct Snapshot {
 
   std::string plant = "sim";  // the plant the planner drives
   std::string plant_devices;  // its serial devices ("" for the simulator)
-  // Device links (prototype or emulator): counts since the plant started, on its clock.
-  long long tracker_frames = 0, crc_errors = 0, motor_commands = 0, reconnects = 0;
-  double drive_exchange_ms = 0, drive_exchange_max_ms = 0;  // drive period's bus exchange
-  double tracker_age_ms = -1;                               // newest pose's age (-1: none)
-  // The timing budget per link (docs/DEVICES.md, Timing): replies after the reply timeout and
-  // requests never answered, drive exchanges skipped; the oldest drive's state now (-1: none)
-  // and the oldest seen while not held, and the HOLD limit on it [ms].
-  long long drive_late_replies = 0, drive_lost_replies = 0, drive_missed_exchanges = 0;
-  long long tracker_late_replies = 0, tracker_lost_replies = 0;
-  // Host stalls per link: its own thread was not scheduled (docs/DEVICES.md, Timing).
-  long long drive_host_stalls = 0, tracker_host_stalls = 0;
-  double drive_state_age_ms = -1, drive_max_state_age_ms = 0, drive_stale_limit_ms = 0;
+  // Device links (prototype or emulator): counts since the plant started, on its clock; all
+  // defaults for the simulated plant. The HOLD limit on the drive state's age [ms].
+  LinkStats link;
+  double drive_stale_limit_ms = 0;
   double plant_time_s = 0;
   bool holding = false;
   HoldReason hold;  // while holding
   bool paused = false;
   double speed = 1;
-  std::vector<FaultEvent> events;  // most recent last (HOLD causes and operator actions)
-  uint64_t events_seq = 0;         // changes whenever `events` does
+  std::vector<LoggedEvent> events;  // most recent last (HOLD causes and operator actions)
+  uint64_t events_seq = 0;          // changes whenever `events` does
   WorkerTiming timing;
   GuideView guide;
 };

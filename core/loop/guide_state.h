@@ -10,6 +10,7 @@
 #include "core/base/types.h"
 #include "core/guide/global_guide.h"
 #include "core/guide/planning_space.h"
+#include "core/loop/events.h"
 #include "core/loop/guide_clearance.h"
 #include "core/planner/guided_attraction.h"
 #include "core/planner/planner.h"
@@ -42,7 +43,7 @@ struct GuideStats {
 // A guide event of the run: a plan, a replan and its reason, or a no-path state.
 struct GuideEvent {
   double time_s = 0;
-  std::string kind;    // "plan", "no-path", "stale"
+  EventKind kind = EventKind::kGuidePlan;  // kGuidePlan, kGuideNoPath, kGuideStale
   std::string detail;  // "target-moved: 42 waypoints, 12.3 ms", "no path: target inside ..."
 };
 

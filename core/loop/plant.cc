@@ -2,26 +2,14 @@
 
 namespace tendril {
 
-const char* PlantFaultName(PlantFault f) {
-  switch (f) {
-    case PlantFault::kNone:
-      return "none";
-    case PlantFault::kTrackerLost:
-      return "tracker-lost";
-    case PlantFault::kTrackerInvalid:
-      return "tracker-invalid";
-    case PlantFault::kTrackerStale:
-      return "tracker-stale";
-    case PlantFault::kDriveTimeout:
-      return "drive-timeout";
-    case PlantFault::kDriveFault:
-      return "drive-fault";
-    case PlantFault::kBadCommand:
-      return "bad-command";
-    case PlantFault::kLimit:
-      return "limit";
-  }
-  return "unknown";
-}
+// Every plant fault is the hold cause of the same value (ToHoldCause).
+static_assert(ToHoldCause(PlantFault::kNone) == HoldCause::kNone);
+static_assert(ToHoldCause(PlantFault::kTrackerLost) == HoldCause::kTrackerLost);
+static_assert(ToHoldCause(PlantFault::kTrackerInvalid) == HoldCause::kTrackerInvalid);
+static_assert(ToHoldCause(PlantFault::kTrackerStale) == HoldCause::kTrackerStale);
+static_assert(ToHoldCause(PlantFault::kDriveTimeout) == HoldCause::kDriveTimeout);
+static_assert(ToHoldCause(PlantFault::kDriveFault) == HoldCause::kDriveFault);
+static_assert(ToHoldCause(PlantFault::kBadCommand) == HoldCause::kBadCommand);
+static_assert(ToHoldCause(PlantFault::kLimit) == HoldCause::kLimit);
 
 }  // namespace tendril

@@ -13,6 +13,8 @@
 #include <string>
 
 #include "core/base/types.h"
+#include "core/loop/events.h"
+#include "core/loop/link_stats.h"
 
 namespace tendril {
 
@@ -35,6 +37,8 @@ struct PlantReading {
   std::array<Vec3, kMaxTrackedObstacles> tracked_obstacles{};
 };
 
+// A plant's faults: the first HoldCauses, with the same values (ToHoldCause), so their names are
+// the cause table's (core/loop/events.h).
 enum class PlantFault {
   kNone = 0,
   kTrackerLost,     // no frames for too long, link closed
@@ -46,7 +50,11 @@ enum class PlantFault {
   kLimit,           // hard tendon limit breached
 };
 
-const char* PlantFaultName(PlantFault f);
+constexpr HoldCause ToHoldCause(PlantFault f) { return static_cast<HoldCause>(f); }
+inline const char* PlantFaultName(PlantFault f) { return HoldCauseName(ToHoldCause(f)); }
+
+// A re-arm request's progress (Plant::PollRearm).
+enum class RearmProgress { kPending, kDone, kRefused };
 
 struct PlantStatus {
   PlantFault fault = PlantFault::kNone;
@@ -73,6 +81,21 @@ class Plant {
   // false for an arm that is not the model, whose scenario `at_tip` targets then start at the
   // tip it measured (README.md, "Homing and the backbone observer").
   virtual bool measures_model_tip() const { return true; }
+
+  // What the worker and `tendril run` need of a device plant, so that they never ask which
+  // plant it is (docs/ARCHITECTURE.md, Threads). The defaults are a plant without devices.
+  // The device links' counters; false (and *stats untouched) for a plant without links.
+  virtual bool link_stats(LinkStats* /*stats*/) const { return false; }
+  // The plant's own clock [s] (a device plant's, since it was built); 0 without one.
+  virtual double clock_s() const { return 0; }
+  // The plant latched a HOLD of its own that only a re-arm clears.
+  virtual bool held() const { return false; }
+  // Re-arm as a request (docs/ARCHITECTURE.md, Threads: re-arm): RequestRearm starts leaving the
+  // plant's own HOLD (checks, fault reset, re-enable, done by the plant's threads) and returns at
+  // once; the caller polls PollRearm between cycles until it is not kPending (kRefused with
+  // *error saying what is still wrong). Never blocks.
+  virtual void RequestRearm() {}
+  virtual RearmProgress PollRearm(std::string* /*error*/) { return RearmProgress::kDone; }
 };
 
 }  // namespace tendril

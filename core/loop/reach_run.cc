@@ -109,7 +109,7 @@ ReachOutcome RunReach(const Scenario& sc) {
   o.failures = g.failures;
   o.plan_ms = g.plan_ms;
   for (const GuideEvent& e : sim.guide_events())
-    if (e.kind == "no-path") o.guide_message = e.detail;
+    if (e.kind == EventKind::kGuideNoPath) o.guide_message = e.detail;
   return o;
 }
 

@@ -63,9 +63,12 @@ void Simulation::UpdateWorld() {
   world_.Advance(time_, reading_.tracked_obstacles.data(), reading_.num_tracked_obstacles);
 }
 
-void Simulation::Hold(const std::string& name, const std::string& detail) {
-  if (!holding_) faults_.push_back({name, detail, time_});
+void Simulation::Hold(HoldCause cause, const std::string& detail) {
+  if (holding_) return;
   holding_ = true;
+  hold_ = {EventKind::kFault, cause, detail, time_};
+  ++hold_count_;
+  if (HoldCauseTable()[static_cast<int>(cause)].fault) faults_.push_back(hold_);
 }
 
 void Simulation::Rearm() {
@@ -99,16 +102,17 @@ bool Simulation::SwitchPlant(std::unique_ptr<Plant> next, std::string* error) {
   reading_ = r;
   if (estimator_) estimator_->Reset(reading_);
   ++plant_switches_;
-  // Stopped, with the new state read back; motion waits for the operator.
-  faults_.push_back({"plant-switch", from + " -> " + plant_->Name(), time_});
-  holding_ = true;
+  // Stopped, with the new state read back; motion waits for the operator. The switch is the
+  // caller's event (EventKind::kPlant), not a fault; it replaces the cause of a HOLD already on.
+  holding_ = false;
+  Hold(HoldCause::kPlantSwitch, from + " -> " + plant_->Name());
   return true;
 }
 
 void Simulation::Step() {
   const double dt = scenario_.sim.dt;
   const PlantStatus rs = plant_->Read(&reading_);
-  if (!rs.ok()) Hold(PlantFaultName(rs.fault), rs.detail);
+  if (!rs.ok()) Hold(ToHoldCause(rs.fault), rs.detail);
   UpdateWorld();
 
   const GuideCarrot* carrot = GuideCycle();  // before t0: a headless plan is not the cycle's
@@ -117,7 +121,8 @@ void Simulation::Step() {
   in.q = &reading_.q;
   if (estimator_) {
     in.q = &estimator_->Update(reading_);
-    if (estimator_->mismatch()) Hold("model-mismatch", estimator_->mismatch_reason());
+    if (estimator_->mismatch() && !holding_)
+      Hold(HoldCause::kModelMismatch, estimator_->mismatch_reason());
   }
   in.tip_measured = reading_.tip;
   in.target = world_.target();
@@ -132,7 +137,8 @@ void Simulation::Step() {
   PlanStep(scenario_.robot, params_, in, &ws_, &memory_);
   const auto t1 = std::chrono::steady_clock::now();
   last_cycle_us_ = std::chrono::duration<double, std::micro>(t1 - t0).count();
-  if (!ws_.out.valid) Hold("planner-nan", "planner produced a non-finite velocity; zeroed");
+  if (!ws_.out.valid)
+    Hold(HoldCause::kPlannerNan, "planner produced a non-finite velocity; zeroed");
 
   if (holding_) {
     // Ramp every velocity toward zero at the hold deceleration, from no more than the tendon
@@ -149,7 +155,7 @@ void Simulation::Step() {
     command_ = ws_.out.qdot;
   }
   const PlantStatus cs = plant_->Command(command_, dt);
-  if (!cs.ok()) Hold(PlantFaultName(cs.fault), cs.detail);
+  if (!cs.ok()) Hold(ToHoldCause(cs.fault), cs.detail);
 
   metrics_.Add(reading_.q, ws_.kin, reading_.tip, world_.target(), world_.spheres().data(),
                static_cast<int>(world_.spheres().size()), dt, last_cycle_us_, plant_->true_body(),

@@ -18,12 +18,6 @@
 
 namespace tendril {
 
-struct FaultEvent {
-  std::string name;  // e.g. "tracker-lost", "planner-nan"
-  std::string detail;
-  double time_s = 0;
-};
-
 class Simulation {
  public:
   // Runs `scenario` against `plant` (when null, the plant the robot file asks for: MakeModelPlant,
@@ -44,21 +38,28 @@ class Simulation {
 
   // HOLD: tendon velocities ramp to zero; motion resumes only after Rearm().
   bool holding() const { return holding_; }
-  void Hold(const std::string& name, const std::string& detail);
+  // Latches HOLD for `cause` unless already holding; a cause that is a fault
+  // (HoldCauseRow::fault) is logged in faults().
+  void Hold(HoldCause cause, const std::string& detail);
   void Rearm();
-  const std::vector<FaultEvent>& faults() const { return faults_; }
+  // The faults that began a HOLD (kind EventKind::kFault), oldest first.
+  const std::vector<LoggedEvent>& faults() const { return faults_; }
+  // The current (or last) HOLD: its cause, detail and time; hold_count() changes with it.
+  const LoggedEvent& hold() const { return hold_; }
+  int hold_count() const { return hold_count_; }
 
   // Replaces the plant between cycles (docs/ARCHITECTURE.md, Threads). Refused unless the arm is at
   // rest (HOLD ramped to zero, or never moved); the new plant is started and its state read back
-  // before the old one is stopped, and the system stays in HOLD until the operator re-arms. On
-  // failure the old plant keeps running and *error says why.
+  // before the old one is stopped, and the system stays in HOLD (HoldCause::kPlantSwitch, not a
+  // fault) until the operator re-arms. On failure the old plant keeps running and *error says
+  // why.
   bool SwitchPlant(std::unique_ptr<Plant> next, std::string* error);
   int plant_switches() const { return plant_switches_; }
 
   // The planner plans on `estimator`'s state instead of the encoders' (sim.estimate: observer;
   // README.md, "Homing and the backbone observer"); null: on the encoders'. Set before Start or
   // between cycles; the estimator is reset at Start, at a plant switch and at every re-arm, and
-  // its latched mismatch HOLDs ("model-mismatch").
+  // its latched mismatch HOLDs (HoldCause::kModelMismatch).
   void SetEstimator(std::unique_ptr<StateEstimator> estimator);
   const StateEstimator* estimator() const { return estimator_.get(); }
 
@@ -126,7 +127,9 @@ class Simulation {
   double time_ = 0;
   long long cycle_ = 0;
   bool holding_ = false;
-  std::vector<FaultEvent> faults_;
+  std::vector<LoggedEvent> faults_;
+  LoggedEvent hold_;
+  int hold_count_ = 0;
   double last_cycle_us_ = 0;
   int plant_switches_ = 0;
   std::unique_ptr<StateEstimator> estimator_;

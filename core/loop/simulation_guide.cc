@@ -138,12 +138,13 @@ void Simulation::PlanGuide(GuideReplanReason reason) {
     ++g.stats.failures;
     g.next_plan_s = time_ + kGuideRetryInterval;
     g.path_target = world_.target();  // retried on a target move or after the interval
-    if (path->message != g.last_message) g.events.push_back({time_, "no-path", path->message});
+    if (path->message != g.last_message)
+      g.events.push_back({time_, EventKind::kGuideNoPath, path->message});
     g.last_message = path->message;
     return;
   }
   g.last_message.clear();
-  g.events.push_back({time_, "plan",
+  g.events.push_back({time_, EventKind::kGuidePlan,
                       std::string(GuideReplanReasonName(reason)) + ": " +
                           Format("%.0f waypoints, %.1f ms",
                                  static_cast<double>(path->waypoints.size()), path->plan_ms)});
@@ -163,7 +164,8 @@ void Simulation::ApplyPendingGuide() {
     const std::unique_ptr<ClearanceField> field = MakeClearanceField(scenario_.robot, world_);
     const PlanningSpace space(scenario_.robot, params_, path->waypoints.front());
     if (BlockedFrom(space, *field, *path, 0, kGuideRecheckFraction * params_.guide_margin) >= 0) {
-      g.events.push_back({time_, "stale", "the plan's path is blocked in the world of now"});
+      g.events.push_back(
+          {time_, EventKind::kGuideStale, "the plan's path is blocked in the world of now"});
       g.reason = GuideReplanReason::kStale;
       return;
     }

@@ -31,7 +31,7 @@ class StateEstimator {
   virtual const VecQ& estimate() const = 0;
   virtual const KinematicsWorkspace& kinematics() const = 0;
   // True once the measurements have disagreed with the model beyond tolerance for long enough
-  // (latched until Reset); the Simulation then HOLDs with "model-mismatch" and this reason.
+  // (latched until Reset); the Simulation then HOLDs (HoldCause::kModelMismatch) with this reason.
   virtual bool mismatch() const = 0;
   virtual const char* mismatch_reason() const = 0;
   virtual EstimateReport report() const = 0;

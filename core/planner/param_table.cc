@@ -103,6 +103,12 @@ const ParamChoice kMethod{"planner method",
                           nullptr,
                           GetChoice<PlannerMethod, &PlannerParams::method>,
                           SetChoice<PlannerMethod, &PlannerParams::method>};
+}  // namespace
+
+const ParamChoice& PlannerMethodChoice() { return kMethod; }
+
+namespace {
+
 const ParamChoice kDistanceFrom{nullptr,
                                 {"backbone", "surface"},
                                 {"backbone (paper)", "surface"},

@@ -73,5 +73,8 @@ struct ParamRow {
 
 // Every field of PlannerParams once, in the order the writer writes them.
 const std::vector<ParamRow>& PlannerParamTable();
+// The `method` row's choice: the one list of planner method names (PlannerMethodName and
+// ParsePlannerMethod read it).
+const ParamChoice& PlannerMethodChoice();
 
 }  // namespace tendril

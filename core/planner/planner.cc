@@ -30,15 +30,9 @@ double ObstacleDistance(const Vec3& x, const Obstacle& b, double body_radius, Ve
 }  // namespace
 
 const char* PlannerMethodName(PlannerMethod m) {
-  switch (m) {
-    case PlannerMethod::kPotentialField:
-      return "pf";
-    case PlannerMethod::kHardLimit:
-      return "hardlimit";
-    case PlannerMethod::kNullSpace:
-      return "nullspace";
-  }
-  return "?";
+  const std::vector<const char*>& names = PlannerMethodChoice().names;
+  const size_t i = static_cast<size_t>(m);
+  return i < names.size() ? names[i] : "?";
 }
 
 void SetPaperMode(PlannerParams* p) {
@@ -67,15 +61,14 @@ std::string DescribeParamChanges(const PlannerParams& a, const PlannerParams& b)
 }
 
 bool ParsePlannerMethod(const std::string& name, PlannerMethod* m) {
-  if (name == "pf")
-    *m = PlannerMethod::kPotentialField;
-  else if (name == "hardlimit")
-    *m = PlannerMethod::kHardLimit;
-  else if (name == "nullspace")
-    *m = PlannerMethod::kNullSpace;
-  else
-    return false;
-  return true;
+  const std::vector<const char*>& names = PlannerMethodChoice().names;
+  for (size_t i = 0; i < names.size(); ++i) {
+    if (name == names[i]) {
+      *m = static_cast<PlannerMethod>(i);
+      return true;
+    }
+  }
+  return false;
 }
 
 double StrainLimit(const RobotModel& model, const PlannerParams& params, int segment) {

@@ -204,8 +204,8 @@ void RecordingWriter::WriteRecord(unsigned char type) {
 void RecordingWriter::WriteFaults(const Simulation& sim) {
   const auto& faults = sim.faults();
   for (; faults_seen_ < faults.size(); ++faults_seen_) {
-    const FaultEvent& f = faults[faults_seen_];
-    WriteEvent(f.time_s, "fault", f.name + ": " + f.detail);
+    const LoggedEvent& f = faults[faults_seen_];
+    WriteEvent(f.time_s, EventKind::kFault, std::string(f.name()) + ": " + f.detail);
   }
 }
 
@@ -213,7 +213,7 @@ void RecordingWriter::WriteGuideEvents(const Simulation& sim) {
   const auto& events = sim.guide_events();
   for (; guide_events_seen_ < events.size(); ++guide_events_seen_) {
     const GuideEvent& e = events[guide_events_seen_];
-    WriteEvent(e.time_s, "guide-" + e.kind, e.detail);
+    WriteEvent(e.time_s, e.kind, e.detail);
   }
 }
 
@@ -299,11 +299,11 @@ void RecordingWriter::WriteCarrot(const Simulation& sim) {
   WriteRecord(kCarrotRecord);
 }
 
-void RecordingWriter::WriteEvent(double time, const std::string& kind, const std::string& detail) {
+void RecordingWriter::WriteEvent(double time, EventKind kind, const std::string& detail) {
   if (!file_) return;
   buf_.clear();
   Put<double>(&buf_, time);
-  PutString(&buf_, kind);
+  PutString(&buf_, EventKindName(kind));
   PutString(&buf_, detail);
   WriteRecord(kEventRecord);
 }
@@ -325,57 +325,15 @@ void RecordingWriter::WriteParams(double time, const PlannerParams& params) {
   WriteRecord(kParamsRecord);
 }
 
-namespace {
-
-// RecordedLink's values in file order (RecordingWriter::WriteLink, ReadLink): append only.
-constexpr int kLinkValues = 13;
-void LinkValues(const RecordedLink& l, double v[kLinkValues]) {
-  const double values[kLinkValues] = {static_cast<double>(l.drive_late_replies),
-                                      static_cast<double>(l.drive_lost_replies),
-                                      static_cast<double>(l.drive_missed_exchanges),
-                                      static_cast<double>(l.drive_retried_exchanges),
-                                      static_cast<double>(l.tracker_late_replies),
-                                      static_cast<double>(l.tracker_lost_replies),
-                                      static_cast<double>(l.tracker_frames),
-                                      static_cast<double>(l.motor_commands),
-                                      l.drive_max_state_age_ms,
-                                      l.drive_state_age_ms,
-                                      l.tracker_age_ms,
-                                      static_cast<double>(l.drive_host_stalls),
-                                      static_cast<double>(l.tracker_host_stalls)};
-  std::copy(values, values + kLinkValues, v);
-}
-
-void SetLinkValue(int i, double x, RecordedLink* l) {
-  long long* counts[] = {&l->drive_late_replies,     &l->drive_lost_replies,
-                         &l->drive_missed_exchanges, &l->drive_retried_exchanges,
-                         &l->tracker_late_replies,   &l->tracker_lost_replies,
-                         &l->tracker_frames,         &l->motor_commands};
-  if (i < 8) {
-    *counts[i] = static_cast<long long>(x);
-  } else if (i == 8) {
-    l->drive_max_state_age_ms = x;
-  } else if (i == 9) {
-    l->drive_state_age_ms = x;
-  } else if (i == 10) {
-    l->tracker_age_ms = x;
-  } else if (i == 11) {
-    l->drive_host_stalls = static_cast<long long>(x);
-  } else if (i == 12) {
-    l->tracker_host_stalls = static_cast<long long>(x);
-  }
-}
-
-}  // namespace
-
 void RecordingWriter::WriteLink(const RecordedLink& link) {
   if (!file_) return;
   buf_.clear();
   Put<double>(&buf_, link.time);
-  Put<unsigned short>(&buf_, static_cast<unsigned short>(kLinkValues));
-  double v[kLinkValues];
-  LinkValues(link, v);
-  for (double x : v) Put<double>(&buf_, x);
+  // The recorded fields in their file order (core/loop/link_stats.h): append only.
+  int n = 0;
+  const LinkStatsRow* const* rows = RecordedLinkRows(&n);
+  Put<unsigned short>(&buf_, static_cast<unsigned short>(n));
+  for (int i = 0; i < n; ++i) Put<double>(&buf_, rows[i]->Get(link.stats));
   WriteRecord(kLinkRecord);
 }
 
@@ -568,7 +526,8 @@ bool ReadCycle(Cursor* c, const RecordPlace& at, Recording* rec) {
 bool ReadEvent(Cursor* c, Recording* rec) {
   RecordedEvent ev;
   const bool ok =
-      c->Get(&ev.time) && c->GetString(&ev.kind) && c->GetString(&ev.detail) && c->done();
+      c->Get(&ev.time) && c->GetString(&ev.name) && c->GetString(&ev.detail) && c->done();
+  ParseEventKind(ev.name, &ev.kind);
   ev.cycle_index = rec->cycles.size();
   if (ok) rec->events.push_back(std::move(ev));
   return ok;
@@ -613,10 +572,12 @@ bool ReadLink(Cursor* c, Recording* rec) {
   RecordedLink link;
   unsigned short n = 0;
   if (!(c->Get(&link.time) && c->Get(&n))) return false;
+  int known = 0;
+  const LinkStatsRow* const* rows = RecordedLinkRows(&known);
   for (int i = 0; i < n; ++i) {
     double x = 0;
     if (!c->Get(&x) || !std::isfinite(x)) return false;
-    SetLinkValue(i, x, &link);
+    if (i < known) rows[i]->Set(x, &link.stats);
   }
   if (!c->done()) return false;
   link.cycle_index = rec->cycles.size();

@@ -11,7 +11,7 @@
 // under it), 4 planner parameters (version 2: the operator changed them; payload [f64 time]
 // [u32 length][a scenario's `planner:` flow map, every number exact]), 6 device link counts
 // (device plants only, once a simulated second and when the plant stops; payload [f64 time]
-// [u16 n][n f64 values in RecordedLink's order], a reader takes the values it knows and skips
+// [u16 n][n f64 values in RecordedLinkRows()'s order], a reader takes the values it knows and skips
 // the rest; see docs/DEVICES.md, Timing), 8 estimate (only in runs whose planner planned on an
 // estimator, right after its cycle: [f64 time][u16 n][n f64: the state the planner used][3 f64
 // tip innovation][f64 model disagreement][f64 offset sigma][u8 mismatch]; README.md, "Homing
@@ -64,7 +64,8 @@ struct RecordedCycle {
 
 struct RecordedEvent {
   double time = 0;
-  std::string kind;  // "fault", "drag", "param", "plant", ...
+  EventKind kind = EventKind::kUnknown;  // kUnknown: a name this build does not know
+  std::string name;                      // as in the file: EventKindName(kind) if known
   std::string detail;
   size_t cycle_index = 0;  // cycles in the file before this event
 };
@@ -73,14 +74,9 @@ struct RecordedEvent {
 // plant started, and the ages then.
 struct RecordedLink {
   double time = 0;  // simulation time [s]
-  long long drive_late_replies = 0, drive_lost_replies = 0, drive_missed_exchanges = 0;
-  long long drive_retried_exchanges = 0, tracker_late_replies = 0, tracker_lost_replies = 0;
-  long long tracker_frames = 0, motor_commands = 0;
-  double drive_max_state_age_ms = 0;  // the oldest drive state seen while armed
-  double drive_state_age_ms = -1;     // the oldest drive state then (-1: none)
-  double tracker_age_ms = -1;         // the newest tracker frame's age then (-1: none)
-  // Host stalls per link (appended later: 0 in older recordings).
-  long long drive_host_stalls = 0, tracker_host_stalls = 0;
+  // The fields a recording keeps (LinkStatsRow::record; later ones are defaults in older
+  // recordings, the others always).
+  LinkStats stats;
   size_t cycle_index = 0;  // cycles in the file before this record
 };
 
@@ -166,7 +162,7 @@ class RecordingWriter {
   bool is_open() const { return file_ != nullptr; }
   // Appends the cycle `sim` just ran, and any fault events new since the last call.
   void WriteCycle(const Simulation& sim);
-  void WriteEvent(double time, const std::string& kind, const std::string& detail);
+  void WriteEvent(double time, EventKind kind, const std::string& detail);
   // Records that the cycles from now on run `sim`, a new simulation of another scenario (after a
   // "load"): writes its scenario (as the header describes the first) and the faults it raised
   // so far; later faults are taken from `sim` with each WriteCycle.

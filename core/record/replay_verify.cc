@@ -16,7 +16,7 @@ VerifyResult VerifyRecording(const Recording& rec, const std::vector<Scenario>& 
   std::vector<size_t> restarts;
   for (const RecordedScenario& s : rec.scenarios) restarts.push_back(s.first_cycle);
   for (const RecordedEvent& e : rec.events) {
-    if (e.kind == "reset") restarts.push_back(e.cycle_index);
+    if (e.kind == EventKind::kReset) restarts.push_back(e.cycle_index);
   }
   std::sort(restarts.begin(), restarts.end());
   size_t next_restart = 0;

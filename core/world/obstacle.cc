@@ -2,24 +2,39 @@
 
 #include <algorithm>
 
+#include "core/base/enum_table.h"
 #include "core/model/kinematics.h"
 
 namespace tendril {
 
+namespace {
+
+// Every kind once, row i for the kind of value i.
+struct ObstacleKindRow {
+  ObstacleKind kind;
+  const char* name;
+  const char* label;
+};
+constexpr ObstacleKindRow kKindRows[] = {{ObstacleKind::kSphere, "sphere", "sphere"},
+                                         {ObstacleKind::kCapsule, "capsule", "capsule"},
+                                         {ObstacleKind::kBox, "box", "box"},
+                                         {ObstacleKind::kMesh, "mesh", "mesh"},
+                                         {ObstacleKind::kPointSet, "points", "point set"}};
+constexpr int kKinds = static_cast<int>(sizeof kKindRows / sizeof kKindRows[0]);
+static_assert(RowsInEnumOrder(kKindRows, &ObstacleKindRow::kind),
+              "kKindRows: one row per ObstacleKind, in enum order");
+static_assert(static_cast<int>(ObstacleKind::kPointSet) == kKinds - 1, "a kind without a row");
+
+}  // namespace
+
 const char* ObstacleKindName(ObstacleKind kind) {
-  switch (kind) {
-    case ObstacleKind::kSphere:
-      return "sphere";
-    case ObstacleKind::kCapsule:
-      return "capsule";
-    case ObstacleKind::kBox:
-      return "box";
-    case ObstacleKind::kMesh:
-      return "mesh";
-    case ObstacleKind::kPointSet:
-      return "points";
-  }
-  return "?";
+  const int i = static_cast<int>(kind);
+  return i >= 0 && i < kKinds ? kKindRows[i].name : "?";
+}
+
+const char* ObstacleKindLabel(ObstacleKind kind) {
+  const int i = static_cast<int>(kind);
+  return i >= 0 && i < kKinds ? kKindRows[i].label : "?";
 }
 
 Iso3 WorldObstacle::PoseAt(double t) const {

@@ -17,7 +17,8 @@ namespace tendril {
 
 // The geometry's kind; each has its data below and its place in World::SyncScene.
 enum class ObstacleKind { kSphere, kCapsule, kBox, kMesh, kPointSet };
-const char* ObstacleKindName(ObstacleKind kind);
+const char* ObstacleKindName(ObstacleKind kind);   // in files and messages ("points")
+const char* ObstacleKindLabel(ObstacleKind kind);  // in the GUI ("point set")
 
 // How an obstacle moves.
 enum class ObstacleMotion {

@@ -16,6 +16,7 @@
 #include "core/guide/reach_task.h"
 #include "core/loop/reach_run.h"
 #include "core/loop/run_metrics.h"
+#include "core/loop/simulated_plant.h"
 #include "core/world/obstacle_files.h"
 #include "core/world/world.h"
 
@@ -491,6 +492,85 @@ TEST(PlannerWorkerTest, HoldStopsMotionUntilRearmed) {
   EXPECT_GT((moving->q - b->q).norm(), 1e-6);
 }
 
+// A plant that holds by itself and takes `polls` polls to re-arm, or refuses.
+class SlowRearmPlant : public SimulatedPlant {
+ public:
+  SlowRearmPlant(const RobotModel& m, const VecQ& q, int polls, bool refuse)
+      : SimulatedPlant(m, q), polls_(polls), refuse_(refuse) {}
+  bool held() const override { return held_; }
+  void RequestRearm() override {
+    ++requests;
+    left_ = polls_;
+  }
+  RearmProgress PollRearm(std::string* error) override {
+    ++polled;
+    if (left_-- > 0) return RearmProgress::kPending;
+    if (refuse_) {
+      *error = "no valid frame";
+      return RearmProgress::kRefused;
+    }
+    held_ = false;
+    return RearmProgress::kDone;
+  }
+  int requests = 0, polled = 0;
+
+ private:
+  int polls_, left_ = 0;
+  bool refuse_;
+  bool held_ = true;
+};
+
+// Re-arm is one request polled between cycles (app/plant/rearm.h): the simulation stays held
+// and keeps stepping while the plant works on it; it leaves HOLD only once the plant is done.
+TEST(RearmTest, ARequestIsPolledBetweenCyclesUntilThePlantIsDone) {
+  const Scenario sc = A1();
+  auto owned = std::make_unique<SlowRearmPlant>(sc.robot, sc.initial_q, 5, false);
+  SlowRearmPlant* plant = owned.get();
+  Simulation sim(sc, std::move(owned));
+  ASSERT_TRUE(sim.Start(nullptr));
+  sim.Hold(HoldCause::kDriveFault, "drive 2 fault");
+  Rearm rearm;
+  rearm.Request(&sim);
+  rearm.Request(&sim);  // a second press while pending asks nothing new
+  EXPECT_EQ(plant->requests, 1);
+  int cycles = 0;
+  Rearm::State state = Rearm::State::kPending;
+  while (state == Rearm::State::kPending && cycles < 100) {
+    EXPECT_TRUE(sim.holding());
+    sim.Step();
+    ++cycles;
+    state = rearm.Poll(&sim);
+  }
+  EXPECT_EQ(state, Rearm::State::kDone);
+  EXPECT_EQ(cycles, 6);  // five pending polls, then done: one poll per cycle
+  EXPECT_FALSE(sim.holding());
+  EXPECT_FALSE(rearm.pending());
+  EXPECT_EQ(rearm.message(), "motion re-armed by the operator");
+  EXPECT_EQ(rearm.Poll(&sim), Rearm::State::kIdle);
+
+  // Refused: still held, the reason in the message; a plant that is not held is not asked.
+  auto refusing = std::make_unique<SlowRearmPlant>(sc.robot, sc.initial_q, 1, true);
+  SlowRearmPlant* r = refusing.get();
+  Simulation held(sc, std::move(refusing));
+  ASSERT_TRUE(held.Start(nullptr));
+  held.Hold(HoldCause::kTrackerLost, "no frames");
+  rearm.Request(&held);
+  EXPECT_EQ(rearm.Poll(&held), Rearm::State::kPending);
+  EXPECT_EQ(rearm.Poll(&held), Rearm::State::kRefused);
+  EXPECT_TRUE(held.holding());
+  EXPECT_EQ(rearm.message(), "refused by the devices: no valid frame");
+  EXPECT_EQ(r->polled, 2);
+
+  Simulation plain(sc);  // the simulated plant never holds by itself
+  ASSERT_TRUE(plain.Start(nullptr));
+  rearm.Request(&plain);
+  EXPECT_EQ(rearm.Poll(&plain), Rearm::State::kNothing);
+  plain.Hold(HoldCause::kOperatorHold, "stop");
+  rearm.Request(&plain);
+  EXPECT_EQ(rearm.Poll(&plain), Rearm::State::kDone);
+  EXPECT_FALSE(plain.holding());
+}
+
 TEST(PlannerWorkerTest, ConcurrentProducersAndConsumersStopCleanly) {
   PlannerWorker worker(A1(), WorkerOptions());
   std::string error;
@@ -576,15 +656,15 @@ TEST(PlannerWorkerTest, SwitchesToTheEmulatedPrototypeOnlyAtRest) {
   const SnapPtr later = WaitFor(
       worker, [&](const Snapshot& s) { return s.time_s > armed->time_s + 1.0; }, 8000ms);
   EXPECT_GT((later->q - armed->q).norm(), 1e-4) << "no motion through the serial links";
-  EXPECT_GT(later->tracker_frames, 20);  // ~40 Hz tracker over more than a second
-  EXPECT_GT(later->motor_commands, later->tracker_frames);
+  EXPECT_GT(later->link.tracker_frames, 20u);  // ~40 Hz tracker over more than a second
+  EXPECT_GT(later->link.motor_commands, later->link.tracker_frames);
   worker.Stop();
 
   PlannerWorker three(A1(), o);
   ASSERT_TRUE(three.Start(&error)) << error;
   three.Submit([](WorkerCommand* c) { c->plant = "emulator"; });
   const SnapPtr refused = WaitFor(three, [](const Snapshot& s) {
-    return !s.events.empty() && s.events.back().name == "plant";
+    return !s.events.empty() && s.events.back().kind == EventKind::kPlant;
   });
   EXPECT_EQ(refused->plant, "sim");
   ASSERT_FALSE(refused->events.empty());
@@ -603,38 +683,40 @@ TEST(PlannerWorkerTest, SnapshotsCarryTheLinkAndWhyItHolds) {
   std::string error;
   ASSERT_TRUE(worker.Start(&error)) << error;
   const SnapPtr sim = worker.Latest();
-  EXPECT_EQ(sim->drive_state_age_ms, -1);  // the simulated plant has no links
-  EXPECT_EQ(sim->hold.fault[0], 0);
+  EXPECT_EQ(sim->link.drive_state_age_ms, -1);  // the simulated plant has no links
+  EXPECT_EQ(sim->hold.cause, HoldCause::kNone);
   worker.Submit([](WorkerCommand* c) { c->hold = true; });
-  const SnapPtr stopped = WaitFor(worker, [](const Snapshot& s) { return s.hold.fault[0] != 0; });
+  const SnapPtr stopped =
+      WaitFor(worker, [](const Snapshot& s) { return s.hold.cause != HoldCause::kNone; });
   ASSERT_TRUE(stopped->holding);
-  EXPECT_STREQ(stopped->hold.fault, "operator-hold");
+  EXPECT_EQ(stopped->hold.cause, HoldCause::kOperatorHold);
   EXPECT_GE(stopped->hold.detected_s, sim->time_s);
   EXPECT_LE(stopped->hold.detected_s, stopped->time_s);
-  EXPECT_NE(std::string(RearmHint(stopped->hold.fault)).find("RE-ARM"), std::string::npos);
+  EXPECT_NE(std::string(RearmHint(stopped->hold.cause)).find("RE-ARM"), std::string::npos);
   // HOLD ramps to zero; then the switch, which leaves the system held.
   std::this_thread::sleep_for(300ms);
   worker.Submit([](WorkerCommand* c) { c->plant = "emulator"; });
   const SnapPtr sw = WaitFor(
-      worker, [](const Snapshot& s) { return s.plant != "sim" && s.drive_state_age_ms >= 0; },
+      worker, [](const Snapshot& s) { return s.plant != "sim" && s.link.drive_state_age_ms >= 0; },
       20000ms);
   ASSERT_NE(sw->plant, "sim") << (sw->events.empty() ? "" : sw->events.back().detail);
   EXPECT_TRUE(sw->holding);
-  EXPECT_STREQ(sw->hold.fault, "plant-switch");  // the switch logs itself as the HOLD's cause
+  EXPECT_EQ(sw->hold.cause, HoldCause::kPlantSwitch);  // the HOLD's cause, not a fault
+  for (const LoggedEvent& e : sw->events) EXPECT_NE(e.cause, HoldCause::kPlantSwitch);
   EXPECT_NE(std::string(sw->hold.detail).find("prototype"), std::string::npos) << sw->hold.detail;
   EXPECT_DOUBLE_EQ(sw->drive_stale_limit_ms, sc.robot.drives.stale_limit * 1e3);
   worker.Submit([](WorkerCommand* c) { c->rearm = true; });
   const SnapPtr armed = WaitFor(
       worker, [](const Snapshot& s) { return !s.holding; }, 20000ms);
   ASSERT_FALSE(armed->holding) << (armed->events.empty() ? "" : armed->events.back().detail);
-  EXPECT_EQ(armed->hold.fault[0], 0);
+  EXPECT_EQ(armed->hold.cause, HoldCause::kNone);
   EXPECT_EQ(armed->hold.detected_s, -1);
   const SnapPtr later = WaitFor(
       worker, [&](const Snapshot& s) { return s.time_s > armed->time_s + 1.2; }, 20000ms);
-  EXPECT_GT(later->tracker_frames, 0);
-  EXPECT_GE(later->tracker_age_ms, 0);
-  EXPECT_GE(later->drive_state_age_ms, 0);
-  EXPECT_GT(later->drive_max_state_age_ms, 0);
+  EXPECT_GT(later->link.tracker_frames, 0u);
+  EXPECT_GE(later->link.tracker_age_ms, 0);
+  EXPECT_GE(later->link.drive_state_age_ms, 0);
+  EXPECT_GT(later->link.drive_max_state_age_ms, 0);
   worker.Stop();
 
   const Recording rec = LoadRecording(o.record_path);
@@ -642,11 +724,11 @@ TEST(PlannerWorkerTest, SnapshotsCarryTheLinkAndWhyItHolds) {
   ASSERT_GE(rec.links.size(), 2u);
   EXPECT_GE(rec.links.front().time, sw->time_s);
   const RecordedLink& last = rec.links.back();
-  EXPECT_GE(last.tracker_frames, later->tracker_frames);
-  EXPECT_GE(last.motor_commands, later->motor_commands);
+  EXPECT_GE(last.stats.tracker_frames, later->link.tracker_frames);
+  EXPECT_GE(last.stats.motor_commands, later->link.motor_commands);
   EXPECT_EQ(last.cycle_index, rec.cycles.size());
   for (size_t i = 1; i < rec.links.size(); ++i) {
-    EXPECT_GE(rec.links[i].motor_commands, rec.links[i - 1].motor_commands);
+    EXPECT_GE(rec.links[i].stats.motor_commands, rec.links[i - 1].stats.motor_commands);
   }
 }
 
@@ -686,7 +768,7 @@ TEST(PlannerWorkerTest, RecordsTheScenarioItLoads) {
   EXPECT_EQ(rec.scenarios[1].time, 0.0);
   bool load_event = false;
   for (const RecordedEvent& e : rec.events) {
-    if (e.kind != "load") continue;
+    if (e.kind != EventKind::kLoad) continue;
     load_event = true;
     EXPECT_EQ(e.cycle_index, first);
     EXPECT_EQ(e.detail, "e-prototype-line");
@@ -700,7 +782,7 @@ TEST(PlannerWorkerTest, RecordsWhatAParameterChangeChanged) {
   const Recording rec = RecordWorker("worker_param.trec", [&](WorkerCommand* c) { c->params = p; });
   std::string detail;
   for (const RecordedEvent& e : rec.events) {
-    if (e.kind == "param") detail = e.detail;
+    if (e.kind == EventKind::kParam) detail = e.detail;
   }
   EXPECT_EQ(detail, "rho0 0.025 -> 0.0375");
   // And the values themselves, from the cycle after the change on.

@@ -169,7 +169,7 @@ TEST(EstimateLoop, PersistentModelMismatchLatchesHold) {
   for (int i = 0; i < 400; ++i) bad->Step();
   ASSERT_TRUE(bad->holding());
   ASSERT_FALSE(bad->faults().empty());
-  EXPECT_EQ(bad->faults().back().name, "model-mismatch");
+  EXPECT_EQ(bad->faults().back().cause, HoldCause::kModelMismatch);
   EXPECT_NE(bad->faults().back().detail.find("mismatch"), std::string::npos)
       << bad->faults().back().detail;
   // Latched: it stays, and after a re-arm it latches again while the disagreement persists.

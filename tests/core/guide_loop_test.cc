@@ -247,7 +247,7 @@ void ReplansWhenMovedOntoThePath(bool boxes) {
   EXPECT_GE(sim.guide_stats().replans, 1);
   const std::vector<GuideEvent>& ev = sim.guide_events();
   EXPECT_TRUE(std::any_of(ev.begin(), ev.end(), [](const GuideEvent& e) {
-    return e.kind == "plan" && e.detail.rfind("obstacle-on-path", 0) == 0;
+    return e.kind == EventKind::kGuidePlan && e.detail.rfind("obstacle-on-path", 0) == 0;
   }));
   // The new path is clear of the moved obstacle.
   const std::unique_ptr<ClearanceField> field = MakeClearanceField(sc.robot, sim.world());
@@ -274,7 +274,7 @@ TEST(GuideLoop, TargetInsideAnObstacleIsANoPathEventAndTheArmStaysClear) {
   ASSERT_TRUE(sim.Start(&error)) << error;
   StepUntil(&sim, [] { return false; });
   ASSERT_FALSE(sim.guide_events().empty());
-  EXPECT_EQ(sim.guide_events().front().kind, "no-path");
+  EXPECT_EQ(sim.guide_events().front().kind, EventKind::kGuideNoPath);
   EXPECT_EQ(sim.guide_events().front().detail, "no path: target inside obstacle 2");
   EXPECT_EQ(sim.guide_path(), nullptr);
   EXPECT_GE(sim.guide_stats().failures, 1);

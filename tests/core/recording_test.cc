@@ -51,7 +51,7 @@ std::string Record(double duration, const std::string& path, size_t ring_bytes =
   for (long long c = 0; c < sim.TotalCycles(); ++c) {
     sim.Step();
     w.WriteCycle(sim);
-    if (c == 10) w.WriteEvent(sim.time(), "drag", "obstacle 1 to (0.1, 0, 0.3)");
+    if (c == 10) w.WriteEvent(sim.time(), EventKind::kDrag, "obstacle 1 to (0.1, 0, 0.3)");
   }
   if (ring_overflows) *ring_overflows = w.ring_overflows();
   w.Close();
@@ -72,7 +72,7 @@ TEST(Recording, RoundTripsEveryCycle) {
   EXPECT_EQ(rec.header.dof, 15);
   ASSERT_EQ(rec.cycles.size(), 500u);
   ASSERT_EQ(rec.events.size(), 1u);
-  EXPECT_EQ(rec.events[0].kind, "drag");
+  EXPECT_EQ(rec.events[0].kind, EventKind::kDrag);
   EXPECT_EQ(rec.cycles[0].obstacles.size(), 2u);
   EXPECT_NEAR(rec.cycles[499].time, 0.499, 1e-12);
   // The header carries the scenario as a loadable file.
@@ -157,13 +157,13 @@ std::string RecordTwoScenarios(const std::string& path, std::vector<VecQ>* q = n
       sim->Stop();
       sim = std::make_unique<Simulation>(LoadScenario("e-prototype-line"));
       EXPECT_TRUE(sim->Start(nullptr));
-      w.WriteEvent(sim->time(), "load", "e-prototype-line");
+      w.WriteEvent(sim->time(), EventKind::kLoad, "e-prototype-line");
       w.WriteScenario(*sim);
     }
     sim->Step();
     w.WriteCycle(*sim);
     if (q) q->push_back(sim->reading().q);
-    if (c == 10) w.WriteEvent(sim->time(), "drag", "obstacle 1 to (0.1, 0, 0.3)");
+    if (c == 10) w.WriteEvent(sim->time(), EventKind::kDrag, "obstacle 1 to (0.1, 0, 0.3)");
   }
   w.Close();
   return path;
@@ -254,8 +254,8 @@ TEST(Recording, FaultsOfARestartedSimulationAreRecorded) {
   RecordingWriter w;
   std::string error;
   ASSERT_TRUE(w.Open(path, *sim, &error)) << error;
-  for (const char* name : {"first", "second"}) {
-    sim->Hold(name, "before the reset");
+  for (HoldCause cause : {HoldCause::kOperatorHold, HoldCause::kOverrun}) {
+    sim->Hold(cause, "before the reset");
     sim->Rearm();
     sim->Step();
     w.WriteCycle(*sim);
@@ -263,13 +263,14 @@ TEST(Recording, FaultsOfARestartedSimulationAreRecorded) {
   sim = std::make_unique<Simulation>(LoadScenario("a1-moving-obstacles"));
   ASSERT_TRUE(sim->Start(nullptr));
   w.Restarted(*sim);
-  sim->Hold("after", "the reset");
+  sim->Hold(HoldCause::kPlannerNan, "the reset");
   sim->Step();
   w.WriteCycle(*sim);
   w.Close();
   const Recording rec = LoadRecording(path);
   ASSERT_EQ(rec.events.size(), 3u);
-  EXPECT_EQ(rec.events[2].detail, "after: the reset");
+  EXPECT_EQ(rec.events[2].detail, "planner-nan: the reset");
+  EXPECT_EQ(rec.events[2].kind, EventKind::kFault);
   EXPECT_EQ(rec.events[2].cycle_index, 2u);
 }
 
@@ -323,9 +324,9 @@ TEST(Recording, ScenarioIndexOfSkipsPartsWithoutCycles) {
 TEST(Recording, EventsKnowHowManyCyclesPrecedeThem) {
   const Recording rec = LoadRecording(RecordTwoScenarios(TempPath("ev.trec")));
   ASSERT_EQ(rec.events.size(), 2u);
-  EXPECT_EQ(rec.events[0].kind, "drag");
+  EXPECT_EQ(rec.events[0].kind, EventKind::kDrag);
   EXPECT_EQ(rec.events[0].cycle_index, 11u);  // written after the 11th cycle
-  EXPECT_EQ(rec.events[1].kind, "load");
+  EXPECT_EQ(rec.events[1].kind, EventKind::kLoad);
   EXPECT_EQ(rec.events[1].cycle_index, static_cast<size_t>(kCyclesBefore));
   EXPECT_EQ(rec.events[1].cycle_index, rec.scenarios[1].first_cycle);
 }
@@ -358,7 +359,7 @@ TEST(Recording, TruncatedInsideTheScenarioRecordKeepsTheCyclesBeforeIt) {
     EXPECT_EQ(rec.cycles.size(), static_cast<size_t>(kCyclesBefore)) << cut;
     EXPECT_EQ(rec.scenarios.size(), 1u) << cut;
     ASSERT_EQ(rec.events.size(), 2u) << cut;  // the drag and the load before it
-    EXPECT_EQ(rec.events[1].kind, "load");
+    EXPECT_EQ(rec.events[1].kind, EventKind::kLoad);
   }
   // Cut right after it: the new scenario is known, none of its cycles.
   const Recording rec = LoadRecording(WriteBytes("cut-after.trec", bytes.substr(0, sr.end + 2)));
@@ -503,19 +504,19 @@ TEST(Recording, DeviceLinkCountsReadBackAfterTheirCycle) {
   std::string error;
   ASSERT_TRUE(w.Open(path, sim, &error)) << error;
   RecordedLink link;
-  link.drive_late_replies = 107;
-  link.drive_lost_replies = 1;
-  link.drive_missed_exchanges = 3;
-  link.drive_retried_exchanges = 104;
-  link.tracker_late_replies = 2;
-  link.tracker_lost_replies = 5;
-  link.tracker_frames = 812;
-  link.motor_commands = 2400;
-  link.drive_max_state_age_ms = 74.5;
-  link.drive_state_age_ms = 21.25;
-  link.tracker_age_ms = -1;
-  link.drive_host_stalls = 2;
-  link.tracker_host_stalls = 1;
+  link.stats.drive_late_replies = 107;
+  link.stats.drive_lost_replies = 1;
+  link.stats.drive_missed_exchanges = 3;
+  link.stats.drive_retried_exchanges = 104;
+  link.stats.tracker_late_replies = 2;
+  link.stats.tracker_lost_replies = 5;
+  link.stats.tracker_frames = 812;
+  link.stats.motor_commands = 2400;
+  link.stats.drive_max_state_age_ms = 74.5;
+  link.stats.drive_state_age_ms = 21.25;
+  link.stats.tracker_age_ms = -1;
+  link.stats.drive_host_stalls = 2;
+  link.stats.tracker_host_stalls = 1;
   for (long long c = 0; c < sim.TotalCycles(); ++c) {
     sim.Step();
     w.WriteCycle(sim);
@@ -530,19 +531,19 @@ TEST(Recording, DeviceLinkCountsReadBackAfterTheirCycle) {
   const RecordedLink& got = rec.links[0];
   EXPECT_EQ(got.cycle_index, 20u);
   EXPECT_DOUBLE_EQ(got.time, link.time);
-  EXPECT_EQ(got.drive_late_replies, 107);
-  EXPECT_EQ(got.drive_lost_replies, 1);
-  EXPECT_EQ(got.drive_missed_exchanges, 3);
-  EXPECT_EQ(got.drive_retried_exchanges, 104);
-  EXPECT_EQ(got.tracker_late_replies, 2);
-  EXPECT_EQ(got.tracker_lost_replies, 5);
-  EXPECT_EQ(got.tracker_frames, 812);
-  EXPECT_EQ(got.motor_commands, 2400);
-  EXPECT_DOUBLE_EQ(got.drive_max_state_age_ms, 74.5);
-  EXPECT_DOUBLE_EQ(got.drive_state_age_ms, 21.25);
-  EXPECT_DOUBLE_EQ(got.tracker_age_ms, -1);
-  EXPECT_EQ(got.drive_host_stalls, 2);
-  EXPECT_EQ(got.tracker_host_stalls, 1);
+  EXPECT_EQ(got.stats.drive_late_replies, 107u);
+  EXPECT_EQ(got.stats.drive_lost_replies, 1u);
+  EXPECT_EQ(got.stats.drive_missed_exchanges, 3u);
+  EXPECT_EQ(got.stats.drive_retried_exchanges, 104u);
+  EXPECT_EQ(got.stats.tracker_late_replies, 2u);
+  EXPECT_EQ(got.stats.tracker_lost_replies, 5u);
+  EXPECT_EQ(got.stats.tracker_frames, 812u);
+  EXPECT_EQ(got.stats.motor_commands, 2400u);
+  EXPECT_DOUBLE_EQ(got.stats.drive_max_state_age_ms, 74.5);
+  EXPECT_DOUBLE_EQ(got.stats.drive_state_age_ms, 21.25);
+  EXPECT_DOUBLE_EQ(got.stats.tracker_age_ms, -1);
+  EXPECT_EQ(got.stats.drive_host_stalls, 2u);
+  EXPECT_EQ(got.stats.tracker_host_stalls, 1u);
   EXPECT_EQ(rec.cycles.size(), static_cast<size_t>(sim.TotalCycles()));
 
   EXPECT_TRUE(LoadRecording(Record(0.05, TempPath("nolink.trec"))).links.empty());
@@ -557,10 +558,10 @@ TEST(Recording, LinkRecordsWithMoreValuesLoadAndBrokenOnesAreRefused) {
   for (int i = 0; i < 15; ++i) Append<double>(&longer, 10.0 + i);
   const Recording rec = LoadRecording(WriteBytes("linklong.trec", base + Framed(6, longer)));
   ASSERT_EQ(rec.links.size(), 1u);
-  EXPECT_EQ(rec.links[0].drive_late_replies, 10);
-  EXPECT_EQ(rec.links[0].motor_commands, 17);
-  EXPECT_DOUBLE_EQ(rec.links[0].tracker_age_ms, 20.0);
-  EXPECT_EQ(rec.links[0].tracker_host_stalls, 22);
+  EXPECT_EQ(rec.links[0].stats.drive_late_replies, 10u);
+  EXPECT_EQ(rec.links[0].stats.motor_commands, 17u);
+  EXPECT_DOUBLE_EQ(rec.links[0].stats.tracker_age_ms, 20.0);
+  EXPECT_EQ(rec.links[0].stats.tracker_host_stalls, 22u);
   // An earlier build's record, without the host stalls (11 values): read, the stalls 0.
   std::string older;
   Append<double>(&older, 0.5);
@@ -568,9 +569,9 @@ TEST(Recording, LinkRecordsWithMoreValuesLoadAndBrokenOnesAreRefused) {
   for (int i = 0; i < 11; ++i) Append<double>(&older, 10.0 + i);
   const Recording old = LoadRecording(WriteBytes("linkold.trec", base + Framed(6, older)));
   ASSERT_EQ(old.links.size(), 1u);
-  EXPECT_DOUBLE_EQ(old.links[0].tracker_age_ms, 20.0);
-  EXPECT_EQ(old.links[0].drive_host_stalls, 0);
-  EXPECT_EQ(old.links[0].tracker_host_stalls, 0);
+  EXPECT_DOUBLE_EQ(old.links[0].stats.tracker_age_ms, 20.0);
+  EXPECT_EQ(old.links[0].stats.drive_host_stalls, 0u);
+  EXPECT_EQ(old.links[0].stats.tracker_host_stalls, 0u);
   // A count that is not a number, or fewer bytes than it says: malformed, named as such.
   std::string nan;
   Append<double>(&nan, 0.5);

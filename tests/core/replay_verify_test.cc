@@ -27,7 +27,7 @@ Recording RecordSession(const std::string& path, bool record_params = true) {
   for (int c = 0; c < 1500; ++c) {
     if (c == 500) {
       sim->params().k = 2.0;  // the operator softens the attraction
-      w.WriteEvent(sim->time(), "param", "k 5 -> 2");
+      w.WriteEvent(sim->time(), EventKind::kParam, "k 5 -> 2");
       if (record_params) w.WriteParams(sim->time(), sim->params());
     }
     if (c == 1000) {
@@ -35,7 +35,7 @@ Recording RecordSession(const std::string& path, bool record_params = true) {
       again.planner = sim->params();
       sim = std::make_unique<Simulation>(again);
       EXPECT_TRUE(sim->Start(nullptr));
-      w.WriteEvent(sim->time(), "reset", again.name);
+      w.WriteEvent(sim->time(), EventKind::kReset, again.name);
       w.Restarted(*sim);
     }
     sim->Step();
@@ -99,7 +99,7 @@ GuidedRun RecordGuided(const std::string& name) {
     if (c == 1500) {
       sim = std::make_unique<Simulation>(sc);
       EXPECT_TRUE(sim->Start(nullptr));
-      w.WriteEvent(sim->time(), "reset", sc.name);
+      w.WriteEvent(sim->time(), EventKind::kReset, sc.name);
       w.Restarted(*sim);
     }
     sim->Step();

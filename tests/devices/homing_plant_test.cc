@@ -12,6 +12,7 @@
 #include "core/world/scenario.h"
 #include "devices/emulator/prototype_emulator.h"
 #include "devices/prototype_plant.h"
+#include "tests/devices/rearm_wait.h"
 
 namespace tendril {
 namespace {
@@ -135,7 +136,7 @@ TEST(HomingPlantThreaded, AtTipTargetsUseTheMeasuredTipAndRearmHomesAgain) {
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   bool rearmed = false;
   for (int i = 0; i < 40 && !rearmed; ++i) {
-    rearmed = plant.Rearm(&error);
+    rearmed = RearmAndWait(plant, &error);
     if (!rearmed) std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   ASSERT_TRUE(rearmed) << error;

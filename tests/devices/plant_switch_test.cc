@@ -29,7 +29,7 @@ void RunFor(Simulation* sim, double seconds) {
 
 // HOLD and wait until the ramp has brought every velocity to zero.
 void HoldUntilAtRest(Simulation* sim) {
-  sim->Hold("operator", "stop before switching plants");
+  sim->Hold(HoldCause::kOperatorHold, "stop before switching plants");
   for (int i = 0; i < 2000 && sim->commanded_qdot().cwiseAbs().maxCoeff() > 0; ++i) sim->Step();
   ASSERT_EQ(sim->commanded_qdot().cwiseAbs().maxCoeff(), 0.0);
 }

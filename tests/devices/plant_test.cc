@@ -11,6 +11,7 @@
 
 #include "devices/emulator/prototype_emulator.h"
 #include "devices/prototype_plant.h"
+#include "tests/devices/rearm_wait.h"
 #include "tests/devices/wall_clock.h"
 
 namespace tendril {
@@ -149,7 +150,7 @@ TEST_P(DevicesPlantThreaded, FaultHoldsAndOnlyRearmResumes) {
   std::string error;
   bool rearmed = false;
   for (int i = 0; i < 40 && !rearmed; ++i) {
-    rearmed = rig.plant().Rearm(&error);
+    rearmed = RearmAndWait(rig.plant(), &error);
     if (!rearmed) rig.Loop(0.05, rig.Qdot(0, 0, 0));
   }
   ASSERT_TRUE(rearmed) << error;
@@ -277,7 +278,7 @@ TEST(DevicesPlantSafetyThreaded, EStopQuickStopsAndLatches) {
   EXPECT_LT((rig.Tendons() - l).norm(), 2e-5);
   EXPECT_TRUE(rig.plant().held()) << rig.Why();
   std::string error;
-  ASSERT_TRUE(rig.plant().Rearm(&error)) << error;
+  ASSERT_TRUE(RearmAndWait(rig.plant(), &error)) << error;
   const Vec3 before = rig.Tendons();
   rig.Loop(0.15, rig.Motion());
   EXPECT_GT(rig.Tendons()[0] - before[0], 0.0003);

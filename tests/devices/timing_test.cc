@@ -13,6 +13,7 @@
 
 #include "devices/emulator/prototype_emulator.h"
 #include "devices/prototype_plant.h"
+#include "tests/devices/rearm_wait.h"
 #include "tests/devices/wall_clock.h"
 
 namespace tendril {
@@ -261,7 +262,7 @@ TEST(DevicesTimingThreaded, LostRepliesHoldAtTheStaleLimitWithoutHostStalls) {
         e.detail.c_str());
     bool rearmed = false;
     for (int k = 0; k < 40 && !rearmed; ++k) {
-      rearmed = rig.plant().Rearm(&error);
+      rearmed = RearmAndWait(rig.plant(), &error);
       if (!rearmed) rig.Rest(0.05);
     }
     ASSERT_TRUE(rearmed) << error;

@@ -300,8 +300,8 @@ TEST_F(GuiE2eTest, DragObstacleWithRealXEvents) {
   // One drag, two events: where it started and where it was dropped, not one per frame.
   int drags = 0, drops = 0;
   for (const RecordedEvent& e : rec.events) {
-    drags += e.kind == "drag";
-    drops += e.kind == "obstacles";
+    drags += e.kind == EventKind::kDrag;
+    drops += e.kind == EventKind::kObstacles;
   }
   EXPECT_EQ(drags, 1);
   EXPECT_EQ(drops, 1);
@@ -561,7 +561,7 @@ TEST_F(GuiE2eTest, RecordedGuiSessionReplaysOnATimeline) {
   ASSERT_GT(rec.cycles.size(), 1200u) << "log in " << dir_;
   size_t pause_cycle = 0;
   for (const RecordedEvent& e : rec.events) {
-    if (e.kind == "pause") pause_cycle = e.cycle_index;
+    if (e.kind == EventKind::kPause) pause_cycle = e.cycle_index;
   }
   ASSERT_GT(pause_cycle, 0u) << "no pause event in the recording";
   // The planner re-run on the recorded inputs gives what it gave during the session, to the bit.

@@ -101,7 +101,7 @@ std::string RecordSwitch(const std::string& path) {
       sim->Stop();
       sim = std::make_unique<Simulation>(LoadScenario("e-prototype-line"));
       EXPECT_TRUE(sim->Start(&error)) << error;
-      w.WriteEvent(sim->time(), "load", "e-prototype-line");
+      w.WriteEvent(sim->time(), EventKind::kLoad, "e-prototype-line");
       w.WriteScenario(*sim);
     }
     sim->Step();
