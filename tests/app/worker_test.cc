@@ -475,7 +475,8 @@ TEST(PlannerWorkerTest, HoldStopsMotionUntilRearmed) {
   const SnapPtr held = WaitFor(worker, [](const Snapshot& s) { return s.holding; });
   ASSERT_TRUE(held->holding);
   ASSERT_FALSE(held->events.empty());
-  EXPECT_EQ(held->events.back().name, "operator-hold");
+  EXPECT_EQ(held->events.back().cause, HoldCause::kOperatorHold);
+  EXPECT_STREQ(held->events.back().name(), "operator-hold");
   // Velocities ramp to zero (0.5 m/s^2 from at most 0.02 m/s: 40 ms); then q stays put.
   const SnapPtr a =
       WaitFor(worker, [&](const Snapshot& s) { return s.time_s > held->time_s + 0.1; });
@@ -488,7 +489,7 @@ TEST(PlannerWorkerTest, HoldStopsMotionUntilRearmed) {
       WaitFor(worker, [&](const Snapshot& s) { return s.time_s > armed->time_s + 0.1; });
   worker.Stop();
   EXPECT_FALSE(moving->holding);
-  EXPECT_EQ(moving->events.back().name, "rearm");
+  EXPECT_EQ(moving->events.back().kind, EventKind::kRearm);
   EXPECT_GT((moving->q - b->q).norm(), 1e-6);
 }
 

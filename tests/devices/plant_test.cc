@@ -186,7 +186,7 @@ TEST(DevicesPlantLatencyThreaded, ReportsDriveExchangeAndPoseAge) {
   Rig rig(LoadRobotModel("prototype"));
   rig.Start();
   rig.Loop(0.5, rig.Motion());
-  const devices::LinkStats s = rig.plant().stats();
+  const LinkStats s = rig.plant().stats();
   EXPECT_GT(s.motor_commands, 0u);
   EXPECT_GT(s.drive_exchange_ms, 0.0);
   // Nine transactions, each within the reply timeout.

@@ -138,7 +138,7 @@ void ReplyJitterAloneNeverHolds(double seconds) {
   ASSERT_TRUE(rig.Start(&error)) << error;
   rig.emu().SetFault(EmulatorFault::kReplyJitter, true);
   rig.Swing(seconds);
-  const devices::LinkStats s = rig.plant().stats();
+  const LinkStats s = rig.plant().stats();
   const bool held = rig.plant().held();
   if (held) {
     // Under ThreadSanitizer every exchange runs several times slower without any one wait
@@ -250,7 +250,7 @@ TEST(DevicesTimingThreaded, LostRepliesHoldAtTheStaleLimitWithoutHostStalls) {
     ExpectTimelineAccountsForTheAge(e.detail);
     // From the link's own timestamps; 10 ms for the thread's wake-up.
     EXPECT_BUDGET(EXPECT_LE(e.detected_at_s - injected, limit + 0.01) << e.detail);
-    const devices::LinkStats s = rig.plant().stats();
+    const LinkStats s = rig.plant().stats();
     // Host stalls need a thread that was not scheduled: with SCHED_FIFO (granted to root) and
     // a normal build, none in this short run.
     if (s.realtime) EXPECT_BUDGET(EXPECT_EQ(s.drive_host_stalls, 0u) << s.drive_host_stall_max_ms);
