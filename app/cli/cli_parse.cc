@@ -4,7 +4,18 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "app/cli/commands.h"
+
 namespace tendril::app {
+
+void AddSetOption(CLI::App* cmd, std::vector<std::string>* sets) {
+  cmd->add_option("--set", *sets,
+                  "KEY=VALUE: a scenario key over the file's, e.g. --set planner.sigma=0.004 "
+                  "--set sim.duration=5 (repeatable; validated as in the file)")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+      ->type_name("KEY=VALUE");
+}
 
 bool ParseDoubles(const std::string& what, const std::string& text, std::vector<double>* values,
                   std::string* error) {
@@ -20,6 +31,23 @@ bool ParseDoubles(const std::string& what, const std::string& text, std::vector<
       return false;
     }
     values->push_back(v);
+  }
+  return true;
+}
+
+bool ParseTendonColumns(const RobotModel& model, const std::string& text,
+                        std::vector<std::string>* names, std::string* error) {
+  names->clear();
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    if (!item.empty()) names->push_back(item);
+  }
+  const size_t n = 3 * static_cast<size_t>(model.num_segments());
+  if (names->size() != n) {
+    *error = "--columns: " + std::to_string(names->size()) + " names for " + std::to_string(n) +
+             " tendons (3 per segment, segment 1 first)";
+    return false;
   }
   return true;
 }

@@ -4,29 +4,35 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <new>
 #include <thread>
 
 #include "app/cli/cli_parse.h"
 #include "app/cli/commands.h"
-#include "app/cli/run_summary.h"
 #include "app/headless/sim_frames.h"
 #include "app/plant/link_record.h"
 #include "app/plant/plant_session.h"
 #include "core/base/config_error.h"
 #include "core/estimate/observer_estimator.h"
+#include "core/geometry/arc.h"
+#include "core/loop/reach_verdict.h"
+#include "core/loop/run_summary.h"
 #include "core/loop/simulation.h"
 #include "core/record/recording.h"
+#include "core/world/scenario_overrides.h"
 
 namespace tendril::app {
 namespace {
 
 struct RunOptions {
   std::string scenario;
+  std::vector<std::string> sets;  // --set KEY=VALUE
   std::string planner;
   double duration = 0;
   std::string csv;
@@ -51,8 +57,9 @@ void WriteCsvHeader(std::ostream& os, const Simulation& sim) {
       os << ",l" << (i - kBaseDof) / 3 + 1 << (i - kBaseDof) % 3 + 1;
   }
   os << ",tip_x,tip_y,tip_z,target_x,target_y,target_z,tip_error";
-  for (size_t b = 0; b < sim.obstacles().size(); ++b) {
-    os << ",obs" << b + 1 << "_body_m,obs" << b + 1 << "_target_m";
+  // Every obstacle of every kind, in world order, named by its id as the GUI names it.
+  for (const WorldObstacle& o : sim.world().obstacles()) {
+    os << ",obs" << o.id + 1 << "_body_m,obs" << o.id + 1 << "_target_m";
   }
   os << ",w,slowdown,local_minimum,escaping,hold\n";
 }
@@ -71,9 +78,31 @@ void WriteCsvRow(std::ostream& os, const Simulation& sim) {
   for (int i = 0; i < 3; ++i) num(r.tip[i]);
   for (int i = 0; i < 3; ++i) num(sim.target()[i]);
   num((r.tip - sim.target()).norm());
-  for (const Obstacle& ob : sim.obstacles()) {
-    num(BodyObstacleDistance(sim.robot(), sim.kinematics(), ob).surface);
-    num((ob.center - sim.target()).norm() - ob.radius);
+  // The spheres as planned; every other kind by its exact distance (its scene's) to the
+  // body's surface and from its frame's origin to the target.
+  const World& world = sim.world();
+  size_t sphere = 0;
+  int scene_id = 0;  // the scene holds the other kinds in world order (World::BuildScene)
+  static GeometryScratch scratch;  // large; the CLI writes rows from one thread
+  for (int i = 0; i < world.num_obstacles(); ++i) {
+    const WorldObstacle& o = world.obstacles()[i];
+    if (o.kind == ObstacleKind::kSphere) {
+      const Obstacle& ob = sim.obstacles()[sphere++];
+      num(BodyObstacleDistance(sim.robot(), sim.kinematics(), ob).surface);
+      num((ob.center - sim.target()).norm() - ob.radius);
+      continue;
+    }
+    double body = std::numeric_limits<double>::infinity();
+    for (int seg = 0; seg < sim.robot().num_segments() && world.scene(); ++seg) {
+      GeometryHit hit;
+      const Arc arc = SegmentArc(sim.kinematics(), seg, sim.robot().segments[seg].body_radius);
+      if (world.scene()->ArcObstacleDistance(arc, scene_id, 1e9, &scratch, &hit)) {
+        body = std::min(body, hit.distance);
+      }
+    }
+    ++scene_id;
+    num(body);
+    num((o.At(world.time()) - sim.target()).norm());
   }
   const PlannerOutput& po = sim.planner_output();
   num(po.w);
@@ -125,8 +154,8 @@ bool CheckRunSize(const RunOptions& opt, const Scenario& sc, std::string* error)
   return true;
 }
 
-// The run's outcome for the summary and the exit code (README, exit codes): a run that ends in
-// HOLD, or had faults it was not re-armed from, is a runtime fault (3).
+// The run's outcome for the summary and the exit code (docs/CONVENTIONS.md, Exit codes): a run
+// that ends in HOLD, or had faults it was not re-armed from, is a runtime fault (3).
 struct RunOutcome {
   bool ended_in_hold = false;
   int faults = 0;
@@ -194,7 +223,7 @@ bool ApplyRobotOverrides(const RunOptions& opt, Scenario* sc) {
 bool LoadRunScenario(const RunOptions& opt, Scenario* sc, int* rc) {
   *rc = kExitUsage;
   try {
-    *sc = LoadScenario(opt.scenario);
+    *sc = LoadScenario(opt.scenario, opt.sets);
   } catch (const ConfigError& e) {
     std::cerr << "tendril run: " << e.what() << "\n";
     return false;
@@ -225,6 +254,7 @@ struct RunOutputs {
   double next_frame = 0;  // the first frame shows the first cycle
   int frame_index = 0;
   LinkRecorder links;  // device plants: the link counts into the recording
+  bool recording_failure_told = false;
   // On a plant that is not the model: the planner's belief against the true body, worst cycle.
   bool has_truth = false;
   BeliefError worst_belief;
@@ -348,6 +378,13 @@ std::unique_ptr<Simulation> StartRunSimulation(const RunOptions& opt, const Scen
   return sim;
 }
 
+// A failed recording is told at once, once; the run goes on (exit code 4 at its end).
+void TellRecordingFailure(const RecordingWriter& recorder, long long cycles_run, RunOutputs* out) {
+  if (out->recording_failure_told || !recorder.failed()) return;
+  out->recording_failure_told = true;
+  std::cerr << "tendril run: " << DescribeRecordingFailure(recorder.sink(), cycles_run) << "\n";
+}
+
 // Every cycle of the run (device plants in real time, one cycle per dt), with its CSV row,
 // recording and frames and a progress bar on a terminal. False (exit 3) if a frame fails.
 bool RunCycles(const RunOptions& opt, const Scenario& sc, PlantSession* session, Simulation* sim,
@@ -371,6 +408,7 @@ bool RunCycles(const RunOptions& opt, const Scenario& sc, PlantSession* session,
     if (out->csv.is_open()) WriteCsvRow(out->csv, *sim);
     recorder->WriteCycle(*sim);
     out->links.AfterCycle(session->device(), sim->time(), recorder);
+    TellRecordingFailure(*recorder, c + 1, out);
     AccountBelief(*sim, out);
     if (out->frames) {
       out->frames->Observe(*sim);
@@ -410,7 +448,8 @@ int RunScenario(const RunOptions& opt) {
   out.links.Final(session.device(), sim.time(), &recorder);
   sim.Stop();
   session.Close();
-  recorder.Close();
+  recorder.Close();  // its last flush may fail too
+  TellRecordingFailure(recorder, recorder.cycles_written(), &out);
   RunSummaryExtras extras;
   extras.faults = [&](JsonWriter& w) { session.WriteFaults(w, sim); };
   const RunOutcome outcome = Outcome(sim, session);
@@ -424,6 +463,13 @@ int RunScenario(const RunOptions& opt) {
   };
   WriteRunSummary(std::cout, sim, &extras);
   if (outcome.exit_code != kExitOk) std::cerr << "tendril run: " << outcome.reason << "\n";
+  const ReachVerdict verdict = JudgeReach(sim);
+  if (verdict.judged && !verdict.reached) {
+    std::fprintf(stderr,
+                 "tendril run: warning: target not reached (%.1f mm off, tolerance %.1f mm): %s\n",
+                 1e3 * verdict.error, 1e3 * verdict.tolerance, verdict.reason);
+  }
+  if (outcome.exit_code == kExitOk && recorder.failed()) return kExitRecordingFailed;
   return outcome.exit_code;
 }
 
@@ -434,6 +480,7 @@ void AddRunCommand(CLI::App& app, int* exit_code) {
   CLI::App* cmd = app.add_subcommand("run", "Run a scenario headless and print a JSON summary");
   cmd->add_option("--scenario", opt->scenario, "Scenario name in config/scenarios, or a file")
       ->required();
+  AddSetOption(cmd, &opt->sets);
   cmd->add_option("--planner", opt->planner, "pf | hardlimit | nullspace (default: the file's)");
   cmd->add_option("--duration", opt->duration, "Simulated duration [s] (default: the file's)");
   cmd->add_option("--csv", opt->csv, "Write the per-cycle series to this CSV file");

@@ -2,6 +2,7 @@
 
 #include <imgui.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -9,15 +10,18 @@
 #include <iostream>
 
 #include "app/gui/gui_context.h"
+#include "app/gui/gui_interface_panel.h"
 #include "app/gui/gui_metrics.h"
 #include "app/gui/gui_panels.h"
 #include "app/gui/gui_scene.h"
 #include "app/gui/interaction.h"
 #include "app/gui/session_record.h"
+#include "app/gui/teleop_input.h"
 #include "app/gui/view_controller.h"
 #include "app/worker/planner_worker.h"
 #include "core/base/config_error.h"
 #include "core/base/exit_codes.h"
+#include "core/world/scenario_overrides.h"
 #include "platform/glfw_window.h"
 #include "platform/imgui_layer.h"
 #include "platform/png_io.h"
@@ -28,22 +32,22 @@ namespace tendril::app {
 namespace {
 
 constexpr double kNudgeMetres = 0.002;  // arrow keys; Shift: x5
-constexpr double kGamepadSpeed = 0.02;  // full stick [m/s]
-constexpr double kGamepadDeadzone = 0.15;
-constexpr double kRecordPeriod = 0.5;  // session record [s]
+constexpr double kRecordPeriod = 0.5;   // session record [s]
 
 class GuiApp {
  public:
-  explicit GuiApp(const GuiOptions& options) : options_(options) {}
+  explicit GuiApp(const GuiOptions& options)
+      : options_(options),
+        teleop_(TeleopInputOptions{options.spacemouse, options.spacemouse_orbit}) {}
   int Run();
 
  private:
-  bool Init();
+  bool Init();  // false with init_exit_ set
   void Frame();
   void SyncWorld(const Snapshot& s);
   void HandleMouse(const ViewProjection& vp);
   void HandleKeys(const Snapshot& s, const ViewProjection& vp);
-  void HandleJoystick();
+  void HandleTeleop(const ViewProjection& vp, const Snapshot& s);
   void Apply(const PanelActions& a, const Snapshot& s);
   // The world as edited to the worker; `continuous`: one step of an ongoing motion (gamepad).
   void SendWorld(bool target, bool continuous = false);
@@ -56,6 +60,7 @@ class GuiApp {
   GuiContext ctx_;
   GlfwWindow* window_ = nullptr;  // ctx_'s
   std::unique_ptr<PlannerWorker> worker_;
+  std::unique_ptr<InterfaceServer> interface_;  // --listen (docs/INTERFACE.md)
   ViewController view_;
   Interaction interaction_;
   GuiPanels panels_;
@@ -74,19 +79,21 @@ class GuiApp {
   bool want_screenshot_ = false;
   std::string screenshot_path_;
   double screenshot_at_s_ = -1;
-  Vec3 gamepad_velocity_ = Vec3::Zero();
+  TeleopInput teleop_;
   double start_time_ = 0;
   double last_frame_start_ = 0;
   double last_record_ = -1;
   std::shared_ptr<const Snapshot> snap_;
+  int init_exit_ = kExitFault;
 };
 
 bool GuiApp::Init() {
   Scenario sc;
   try {
-    sc = LoadScenario(options_.scenario);
+    sc = LoadScenario(options_.scenario, options_.sets);
   } catch (const ConfigError& e) {
     std::cerr << "tendril gui: " << e.what() << "\n";
+    init_exit_ = kExitUsage;  // a bad file or --set, as for run (docs/CONVENTIONS.md, Exit codes)
     return false;
   }
   std::string error;
@@ -111,6 +118,7 @@ bool GuiApp::Init() {
   wopt.overrun_hold_ms = options_.overrun_hold_ms;
   wopt.realtime_priority = options_.realtime_priority;
   wopt.record_path = options_.record;
+  if (!options_.listen.empty()) wopt.publish_hz = std::max(wopt.publish_hz, options_.state_rate_hz);
   worker_ = std::make_unique<PlannerWorker>(sc, wopt);
   if (options_.plant != "sim") {
     // Applied at the top of the first cycle, while the arm is still at rest.
@@ -119,6 +127,24 @@ bool GuiApp::Init() {
       c->plant_tracker = options_.tracker;
       c->plant_motors = options_.motors;
     });
+  }
+  if (!options_.listen.empty()) {
+    InterfaceOptions io;
+    io.state_rate_hz = options_.state_rate_hz;
+    if (!ParseListenAddress(options_.listen, &io.host, &io.port, &error)) {
+      std::cerr << "tendril gui: --listen " << error << "\n";
+      init_exit_ = kExitUsage;
+      return false;
+    }
+    interface_ = std::make_unique<InterfaceServer>(worker_.get(), io);
+    if (!interface_->Start(&error)) {
+      std::cerr << "tendril gui: " << error << "\n";
+      init_exit_ = kExitUsage;
+      return false;
+    }
+    std::cout << "tendril gui: listening: state tcp://" << io.host << ":"
+              << interface_->state_port() << " commands tcp://" << io.host << ":"
+              << interface_->command_port() << std::endl;
   }
   if (!worker_->Start(&error)) {
     std::cerr << "tendril gui: plant: " << error << "\n";
@@ -132,9 +158,10 @@ bool GuiApp::Init() {
 }
 
 int GuiApp::Run() {
-  if (!Init()) return kExitFault;
+  if (!Init()) return init_exit_;
   while (!window_->ShouldClose()) Frame();
-  // Clean exit: the worker stops before the window and GL go away.
+  // Clean exit: the interface and the worker stop before the window and GL go away.
+  if (interface_) interface_->Stop();
   worker_->Stop();
   if (!options_.dump_state.empty()) {
     snap_ = worker_->Latest();
@@ -149,10 +176,15 @@ void GuiApp::SyncWorld(const Snapshot& s) {
   const PickId dragged = interaction_.dragging() ? interaction_.selected() : PickId();
   if (applied) {
     // Take the planner's world, except what the operator is dragging right now.
+    // The dragged one is found by its id (docs/ARCHITECTURE.md, The obstacle table).
     std::vector<WorldObstacle> obs = s.obstacles;
-    if (dragged.kind == PickKind::kObstacle && dragged.index < static_cast<int>(obs.size()) &&
+    if (dragged.kind == PickKind::kObstacle &&
         dragged.index < static_cast<int>(world_.obstacles.size())) {
-      obs[dragged.index] = world_.obstacles[dragged.index];
+      const WorldObstacle& held = world_.obstacles[dragged.index];
+      for (WorldObstacle& o : obs) {
+        if (o.id == held.id && held.id >= 0) o = held;
+      }
+      if (held.id < 0 && dragged.index < static_cast<int>(obs.size())) obs[dragged.index] = held;
     }
     world_.obstacles = std::move(obs);
     if (dragged.kind != PickKind::kTarget) {
@@ -164,7 +196,7 @@ void GuiApp::SyncWorld(const Snapshot& s) {
   interaction_.Validate(world_);
   // A new scenario (once the worker has loaded it): frame it in a new home view.
   if (need_home_ && s.applied_command >= home_after_command_) {
-    view_.SetHome(FrameCamera(s.scenario->robot, s.q, GuiSceneInputs(s, world_, vis_)));
+    view_.SetHome(GuiHomeCamera(s, world_, vis_));
     need_home_ = false;
   }
 }
@@ -268,23 +300,24 @@ void GuiApp::HandleKeys(const Snapshot& s, const ViewProjection& vp) {
   }
 }
 
-void GuiApp::HandleJoystick() {
-  // The first gamepad drives the target's velocity in gamepad mode: left stick x/y, right y: z.
-  if (world_.target.mode != TargetMode::kVelocity) return;
-  const std::optional<JoystickState> js = window_->Joystick();
-  Vec3 v = Vec3::Zero();
-  if (js) {
-    auto axis = [&](int i) {
-      const double a = i < js->num_axes ? js->axes[i] : 0.0;
-      return std::abs(a) < kGamepadDeadzone ? 0.0 : a;
-    };
-    v = kGamepadSpeed * Vec3(axis(0), axis(1), axis(3));
+void GuiApp::HandleTeleop(const ViewProjection& vp, const Snapshot& s) {
+  // SpaceMouse, gamepad and jog keys through the teleop layer (docs/TELEOP.md). The target they
+  // move is sent as a drag of the target: the recording marks the motion's start and its stop.
+  const bool keys_free = !ImGui::GetIO().WantCaptureKeyboard;
+  const TeleopFrame f =
+      teleop_.Update(window_->Time(), window_, keys_free, vp, s, world_.target_now);
+  if (f.hold) {
+    const bool hold = !s.holding;
+    worker_->Submit([hold](WorkerCommand* c) { (hold ? c->hold : c->rearm) = true; });
   }
-  if ((v - gamepad_velocity_).norm() < 1e-4) return;
-  gamepad_velocity_ = v;
-  world_.target.position = world_.target_now;
-  world_.target.velocity = v;
-  SendWorld(true, v.norm() > 0);  // the stick at rest ends the motion: one event
+  if (!f.orbit_pixels.isZero(0)) view_.OrbitPixels(f.orbit_pixels.x(), f.orbit_pixels.y());
+  const bool mouse_has_target =
+      interaction_.dragging() && interaction_.selected().kind == PickKind::kTarget;
+  if (mouse_has_target || (!f.out.active && !f.out.stopped)) return;
+  world_.target.mode = TargetMode::kStatic;
+  world_.target.position = f.out.target;
+  world_.target_now = f.out.target;
+  SendWorld(true, f.out.active);  // the stop is the drop: one event
 }
 
 void GuiApp::Apply(const PanelActions& a, const Snapshot& s) {
@@ -368,7 +401,11 @@ void GuiApp::WriteRecord(const Snapshot& s, const ViewProjection& vp) {
   rec.gl = window_->Description();
   rec.screenshots = screenshots_;
   rec.widgets = panels_.widgets();
+  rec.widget_panels = panels_.rects()->item_panels();
+  rec.panels = panels_.rects()->panels();
+  rec.scenario_choice = panels_.scenario_choice();
   rec.panel_error = panels_.edit_error().empty() ? panels_.add_error() : panels_.edit_error();
+  rec.teleop = &teleop_.view();
   std::string error;
   if (!WriteSessionRecord(options_.dump_state, rec, &error)) {
     std::cerr << "tendril gui: " << error << "\n";
@@ -394,13 +431,15 @@ void GuiApp::Frame() {
   const ViewProjection vp = view_.Matrices(w, h);
   HandleMouse(vp);
   HandleKeys(s, vp);
-  HandleJoystick();
+  HandleTeleop(vp, s);
 
   PanelActions actions;
   panels_.DrawRunBar(s, &actions);
   world_.eye = view_.camera().Eye();  // new obstacles go in front of the arm, toward it
   panels_.DrawControls(s, &world_, &interaction_, &vis_, &actions);
-  DrawMetricsWindow(s, frames_, plots_);
+  DrawMetricsWindow(s, frames_, plots_, panels_.rects());
+  teleop_.DrawPanel(s);
+  if (interface_) DrawInterfaceWindow(interface_->Status(), w, h);
   Apply(actions, s);
 
   // Scene from the snapshot (arm) and the UI-side world (what the operator is editing).
@@ -412,6 +451,7 @@ void GuiApp::Frame() {
   DrawSliceLegend(scene, w, h);
   DrawOverlay(view_.Matrices(w, h), world_, vis_, interaction_);
   DrawEstimateGhost(view_.Matrices(w, h), s);
+  teleop_.DrawOverlay(view_.Matrices(w, h), s, world_.target_now);
   ctx_.imgui().EndFrame();
 
   const double elapsed = t0 - start_time_;

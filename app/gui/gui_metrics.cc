@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <cstring>
 
+#include "core/loop/run_metrics.h"
+
 namespace tendril::app {
 
 void TimePlots::Add(std::vector<Series>* set, size_t i, const std::string& label, float v) {
@@ -30,7 +32,8 @@ void TimePlots::Push(const Snapshot& s, double frame_ms) {
   if (clearance_.size() > s.obstacle_clearance.size())
     clearance_.resize(s.obstacle_clearance.size());
   for (size_t b = 0; b < s.obstacle_clearance.size(); ++b) {
-    Add(&clearance_, b, "obstacle " + std::to_string(b + 1) + " [mm]",
+    const int id = b < s.obstacles.size() ? s.obstacles[b].id : static_cast<int>(b);
+    Add(&clearance_, b, "obstacle " + std::to_string(id + 1) + " [mm]",
         static_cast<float>(s.obstacle_clearance[b] * 1e3));
   }
   for (size_t seg = 0; seg * 3 < s.tendon_strain.size(); ++seg) {
@@ -64,7 +67,8 @@ void TimePlots::Draw() const {
       std::snprintf(overlay, sizeof overlay, "%s: %.2f", s.label.c_str(), last);
       const float a = auto_range ? std::min(lo, mn) : lo;
       const float b = auto_range ? std::max(hi, mx * 1.1f) : hi;
-      ImGui::PlotLines("##plot", s.values.data(), n, offset, overlay, a, b, ImVec2(0, 48));
+      ImGui::PlotLines("##plot", s.values.data(), n, offset, overlay, a, b,
+                       ImVec2(ImGui::GetContentRegionAvail().x, 48));
     }
   };
   ImGui::TextDisabled("obstacle to body surface distance (Fig. 6b), last %.0f s",
@@ -100,10 +104,12 @@ double FrameStats::Percentile(double p) const {
 MetricsPanelData KeyMetricsOf(const Snapshot& s) {
   MetricsPanelData d;
   d.scenario = s.scenario ? s.scenario->name : "";
-  d.planner = PlannerMethodName(s.params.method);
+  d.planner = PlannerLabel(s.params);
   d.time_s = s.time_s;
   d.tip_error_m = s.tip_error;
-  if (!s.obstacles.empty()) d.min_clearance_m = s.min_clearance;
+  d.has_obstacles = !s.obstacles.empty();
+  if (s.min_clearance < RunMetrics::kNotMeasured) d.min_clearance_m = s.min_clearance;
+  if (!s.tendon_strain.empty()) d.max_tendon_strain = 0;
   for (double e : s.tendon_strain) d.max_tendon_strain = std::max(d.max_tendon_strain, std::abs(e));
   d.collisions = static_cast<int>(s.collisions);
   if (s.holding) d.notes.push_back("HOLD");
@@ -120,24 +126,49 @@ static void DrawGuideMetrics(const GuideView& g) {
   if (g.message[0]) ImGui::TextWrapped("  %s", g.message);
 }
 
-void DrawMetricsWindow(const Snapshot& s, const FrameStats& frames, const TimePlots& plots) {
+void DrawMetricsWindow(const Snapshot& s, const FrameStats& frames, const TimePlots& plots,
+                       WidgetRects* rects) {
   const ImGuiViewport* vp = ImGui::GetMainViewport();
   ImGui::SetNextWindowPos(ImVec2(vp->Size.x - kMetricsWindowWidth - 8, 64), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSize(ImVec2(kMetricsWindowWidth, 720), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSize(ImVec2(kMetricsWindowWidth, std::max(200.0f, vp->Size.y - 72)),
+                           ImGuiCond_FirstUseEver);
   ImGui::Begin("Metrics");
+  rects->Panel("metrics");
+  ImGui::PushTextWrapPos(0.0f);  // a long line wraps at the panel's edge instead of being cut
   const WorkerTiming& t = s.timing;
   ImGui::Text("planner %.0f Hz (of %.0f)  cycle %.1f us", t.achieved_hz, t.rate_hz, t.cycle_us);
+  rects->Item("metrics-rate");
   ImGui::Text("period error p99 %.0f us  max %.0f us", t.period_error_p99_us,
               t.period_error_max_us);
-  ImGui::Text("overruns %lld  %s  frame %.1f ms (p99 %.1f)", t.overruns,
-              t.realtime ? "SCHED_FIFO" : "normal prio", frames.last_ms(), frames.Percentile(0.99));
+  rects->Item("metrics-period");
+  ImGui::Text("overruns %lld  %s", t.overruns, t.realtime ? "SCHED_FIFO" : "normal prio");
+  rects->Item("metrics-overruns");
+  ImGui::Text("UI frame %.1f ms (p99 %.1f ms)", frames.last_ms(), frames.Percentile(0.99));
+  rects->Item("metrics-frame");
   ImGui::Separator();
   DrawKeyMetrics(KeyMetricsOf(s));
-  ImGui::Text("run: min clearance %.2f mm  max strain %.3f  limit cycles %lld",
-              s.run_min_clearance < 1e8 ? s.run_min_clearance * 1e3 : NAN, s.max_strain,
-              s.limit_violations);
+  // The run summary's target_reached and miss reason (docs/CONVENTIONS.md, Command line).
+  if (!s.reach.judged) {
+    ImGui::TextUnformatted("target moving");
+  } else if (s.reach.reached) {
+    ImGui::TextColored(ImVec4(0.4f, 0.9f, 0.4f, 1), "target reached (within %.1f mm)",
+                       1e3 * s.reach.tolerance);
+  } else {
+    ImGui::TextColored(ImVec4(1, 0.7f, 0.3f, 1), "target not reached, %.1f mm off",
+                       1e3 * s.reach.error);
+    ImGui::TextWrapped("likely %s", s.reach.reason);
+  }
+  rects->Item("metrics-reach");
+  char run_clearance[32] = "n/a";
+  if (s.run_min_clearance < RunMetrics::kNotMeasured) {
+    std::snprintf(run_clearance, sizeof run_clearance, "%.2f mm", 1e3 * s.run_min_clearance);
+  }
+  ImGui::Text("run: min clearance %s", run_clearance);
+  rects->Item("metrics-run-clearance");
+  ImGui::Text("run: max strain %.3f  limit cycles %lld", s.max_strain, s.limit_violations);
+  rects->Item("metrics-run");
   ImGui::Text("w(x) %.3f   repulsions %d", s.w, s.active_repulsions);
-  // What the planner plans on (README.md, "Homing and the backbone observer").
+  // What the planner plans on (docs/USER_GUIDE.md, Homing and the backbone observer).
   const SnapshotEstimate& e = s.estimate;
   if (std::strcmp(e.mode, "model") == 0) {
     ImGui::Text("estimate: model (encoders)");
@@ -163,9 +194,13 @@ void DrawMetricsWindow(const Snapshot& s, const FrameStats& frames, const TimePl
       const float frac = static_cast<float>(std::clamp(0.5 + 0.5 * e, 0.0, 1.0));
       const bool near = std::abs(e) > 0.9;
       if (near) ImGui::PushStyleColor(ImGuiCol_PlotHistogram, ImVec4(0.9f, 0.2f, 0.2f, 1));
-      char label[48];
-      std::snprintf(label, sizeof label, "l%zu%zu %+.2f", i / 3 + 1, i % 3 + 1, e);
-      ImGui::ProgressBar(frac, ImVec2(-1, 14), label);
+      // The name and value left of the bar, not over its fill (where they were unreadable).
+      const std::string name = "strain-l" + std::to_string(i / 3 + 1) + std::to_string(i % 3 + 1);
+      ImGui::Text("l%zu%zu %+.2f", i / 3 + 1, i % 3 + 1, e);
+      rects->Item(name);
+      ImGui::SameLine(ImGui::CalcTextSize("l00 +0.000").x + ImGui::GetStyle().ItemSpacing.x);
+      ImGui::ProgressBar(frac, ImVec2(-1, 14), "");
+      rects->Item(name + "-bar");
       if (near) ImGui::PopStyleColor();
     }
   }
@@ -175,6 +210,7 @@ void DrawMetricsWindow(const Snapshot& s, const FrameStats& frames, const TimePl
       ImGui::TextWrapped("%.2f s  %s  %s", it->time_s, it->name(), it->detail.c_str());
     }
   }
+  ImGui::PopTextWrapPos();
   ImGui::End();
 }
 

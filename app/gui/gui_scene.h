@@ -20,12 +20,15 @@ void ApplyToggles(const VisToggles& vis, render::Scene* scene);
 void AddSnapshotGuide(const GuideView& g, SceneInputs* in);
 
 SceneInputs GuiSceneInputs(const Snapshot& s, const WorldEdit& world, const VisToggles& vis);
+// The home view: FrameCamera's (the arm at full length, every obstacle whole) widened so that
+// the field slice through the target, when drawn, is in the picture too.
+render::Camera GuiHomeCamera(const Snapshot& s, const WorldEdit& world, const VisToggles& vis);
 render::Scene BuildGuiScene(const Snapshot& s, const WorldEdit& world, const VisToggles& vis,
                             const Interaction& interaction);
 void DrawOverlay(const ViewProjection& vp, const WorldEdit& world, const VisToggles& vis,
                  const Interaction& interaction);
 // The estimator's belief of the backbone (Snapshot::estimated_backbone), when the planner plans
-// on one (README.md, "Homing and the backbone observer"): a blue ghost line over the arm.
+// on one (docs/USER_GUIDE.md, Homing and the backbone observer): a blue ghost line over the arm.
 void DrawEstimateGhost(const ViewProjection& vp, const Snapshot& s);
 
 }  // namespace tendril::app

@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 #include "core/guide/ghost_waypoints.h"
 #include "core/loop/simulation.h"
+#include "core/world/world.h"
 
 namespace tendril::app {
 
@@ -192,21 +194,21 @@ void AddRecordedGuide(const Recording& rec, size_t cycle, SceneInputs* in) {
   }
 }
 
-// Where the sphere of `spheres[b]` came from: the same obstacle at that instant, with the
-// mesh of the b-th obstacle of `specs`.
-std::vector<WorldObstacle> RecordedObstacles(const std::vector<Obstacle>& spheres,
-                                             const std::vector<WorldObstacle>& specs) {
+std::vector<WorldObstacle> PlannedSpheres(const std::vector<Obstacle>& spheres,
+                                          const std::vector<WorldObstacle>& specs) {
   std::vector<WorldObstacle> out;
   for (size_t b = 0; b < spheres.size(); ++b) {
     out.push_back(WorldObstacle::Sphere(spheres[b].center, spheres[b].radius,
                                         b < specs.size() ? specs[b].mesh : ""));
+    out.back().id = spheres[b].id;
   }
   return out;
 }
 
 std::vector<Obstacle> PlanningObstacles(const SceneInputs& in) {
   std::vector<Obstacle> out;
-  // The spheres: the field slice and the PSP arrows know no other kind yet.
+  // The spheres: the field slice knows no other kind yet (the PSP arrows take the others
+  // through their scene, PlannerPsps).
   for (const WorldObstacle& ob : in.obstacles) {
     if (ob.kind == ObstacleKind::kSphere) out.push_back({ob.center, ob.radius});
   }
@@ -215,14 +217,28 @@ std::vector<Obstacle> PlanningObstacles(const SceneInputs& in) {
 
 std::vector<PspInput> PlannerPsps(const RobotModel& model, const VecQ& q,
                                   const PlannerParams& params,
-                                  const std::vector<Obstacle>& obstacles) {
+                                  const std::vector<Obstacle>& obstacles,
+                                  const std::vector<WorldObstacle>& others) {
   // The fixed PSPs' repulsion depends on q, the obstacles and the parameters only: the tip,
-  // the target and the planner's memory do not enter it.
+  // the target and the planner's memory do not enter it. Every other kind through its scene,
+  // as the planner sees it (each where `others` describes it).
+  std::vector<WorldObstacle> placed;
+  for (const WorldObstacle& o : others) {
+    if (o.kind == ObstacleKind::kSphere) continue;
+    placed.push_back(o);
+    placed.back().center = o.At(o.time);
+    placed.back().velocity = Vec3::Zero();
+    placed.back().time = 0;
+  }
+  const std::unique_ptr<GeometryScene> scene = SceneOfObstacles(placed, 0);
+  auto scratch = std::make_unique<SceneQueryScratch>();
   PlannerWorkspace ws(model, static_cast<int>(obstacles.size()));
   PlannerInput pin;
   pin.q = &q;
   pin.obstacles = obstacles.data();
   pin.num_obstacles = static_cast<int>(obstacles.size());
+  pin.scene = scene.get();
+  pin.scene_scratch = scene ? scratch.get() : nullptr;
   pin.tip_measured = pin.target = Vec3::Zero();  // no attraction: not needed here
   PlanStep(model, params, pin, &ws, nullptr);
   std::vector<PspInput> out;
@@ -239,7 +255,7 @@ SceneInputs InputsFromSimulation(const Simulation& sim, const std::vector<Vec3>&
   for (const WorldObstacle& o : sim.world().obstacles()) {
     if (o.kind == ObstacleKind::kSphere) sphere_specs.push_back(o);
   }
-  in.obstacles = RecordedObstacles(sim.obstacles(), sphere_specs);
+  in.obstacles = PlannedSpheres(sim.obstacles(), sphere_specs);
   for (int i = 0; i < sim.world().num_obstacles(); ++i) {
     if (sim.world().obstacles()[i].kind != ObstacleKind::kSphere) {
       in.obstacles.push_back(sim.world().ObstacleAt(i, sim.time()));
@@ -325,7 +341,7 @@ render::Scene BuildScene(const RobotModel& model, const VecQ& q, const SceneInpu
   const std::vector<Obstacle> obstacles = PlanningObstacles(in);
   if (style.psps) {
     const std::vector<PspInput> psps =
-        in.psps.empty() ? PlannerPsps(model, q, in.params, obstacles) : in.psps;
+        in.psps.empty() ? PlannerPsps(model, q, in.params, obstacles, in.obstacles) : in.psps;
     for (const PspInput& in_psp : psps) {
       render::ScenePsp psp;
       psp.position = in_psp.position;

@@ -14,7 +14,7 @@ namespace {
 using Clock = LoopStats::Clock;
 
 // The simulation of `scenario`, planning on the scenario's estimator (`sim: {estimate: ...}`)
-// as `tendril run` does (README.md, "Homing and the backbone observer").
+// as `tendril run` does (docs/USER_GUIDE.md, Homing and the backbone observer).
 std::unique_ptr<Simulation> MakeSimulation(const Scenario& scenario) {
   auto sim = std::make_unique<Simulation>(scenario);
   sim->SetEstimator(MakeStateEstimator(scenario.sim.estimate, sim->robot()));
@@ -26,19 +26,10 @@ bool HasWork(const WorkerCommand& c) {
          c.hold || c.rearm || c.load || c.plant;
 }
 
-// The first index at which `set` no longer holds the world's obstacle (another kind or shape),
-// or the end of the shorter list.
-int FirstChangedObstacle(const World& world, const std::vector<WorldObstacle>& set) {
-  const int n = std::min(world.num_obstacles(), static_cast<int>(set.size()));
-  for (int i = 0; i < n; ++i) {
-    const WorldObstacle& w = world.obstacles()[i];
-    const WorldObstacle& o = set[i];
-    if (w.kind != o.kind || w.shape != o.shape || w.scale != o.scale || w.points != o.points ||
-        w.a != o.a || w.b != o.b || w.size != o.size || w.rpy != o.rpy) {
-      return i;
-    }
-  }
-  return n;
+// Whether `o` has the geometry (kind and shape) of the world's obstacle `w`.
+bool SameGeometry(const WorldObstacle& w, const WorldObstacle& o) {
+  return w.kind == o.kind && w.shape == o.shape && w.scale == o.scale && w.points == o.points &&
+         w.a == o.a && w.b == o.b && w.size == o.size && w.rpy == o.rpy;
 }
 
 }  // namespace
@@ -219,6 +210,7 @@ void PlannerWorker::Run() {
 }
 
 void PlannerWorker::ApplyCommand(WorkerCommand* cmd) {
+  command_source_.swap(cmd->source);
   if (cmd->load || cmd->reset) {
     // Restart: a new simulation from the initial state, with the world as loaded or as edited.
     Scenario next = cmd->load ? *cmd->load : sim_->world().ToScenario(sim_->scenario(), 0);
@@ -283,6 +275,7 @@ void PlannerWorker::ApplyCommand(WorkerCommand* cmd) {
     PollRearm();  // the simulated plant is done at once
   }
   scenario_copy_.reset();
+  command_source_.clear();
 }
 
 void PlannerWorker::ApplyObstacles(const std::vector<WorldObstacle>& set, bool drag) {
@@ -290,19 +283,29 @@ void PlannerWorker::ApplyObstacles(const std::vector<WorldObstacle>& set, bool d
   // or stays put while the operator holds it (a step of a drag).
   World& world = sim_->world();
   const double now = sim_->time();
-  // By the world's obstacle index: from the first that is no longer the same geometry (a
-  // delete in the middle shifts the rest) the world's are replaced by the set's.
-  while (world.num_obstacles() > FirstChangedObstacle(world, set)) {
-    world.Remove(world.num_obstacles() - 1);
-  }
-  for (int i = 0; i < static_cast<int>(set.size()); ++i) {
-    const WorldObstacle& o = set[i];
-    if (i == world.num_obstacles()) {
-      WorldObstacle added = o;
-      added.time = now;
-      added.dragged = false;
-      world.Add(added);
+  // By id (docs/ARCHITECTURE.md, The obstacle table): the world's obstacles the set lacks are
+  // deleted, those it holds edited in place (replaced if their geometry changed), and the set's
+  // new ones (no id, or an id already seen in the set) added at the end with ids of their own.
+  for (int i = world.num_obstacles() - 1; i >= 0; --i) {
+    const int id = world.obstacles()[i].id;
+    if (std::none_of(set.begin(), set.end(), [id](const WorldObstacle& o) { return o.id == id; })) {
+      world.Remove(i);
     }
+  }
+  std::vector<int> seen;
+  for (const WorldObstacle& o : set) {
+    const bool repeated = std::find(seen.begin(), seen.end(), o.id) != seen.end();
+    int i = o.id >= 0 && !repeated ? world.IndexOf(o.id) : -1;
+    WorldObstacle edited = o;
+    edited.time = now;
+    edited.dragged = false;
+    if (i < 0) {
+      if (repeated) edited.id = -1;
+      i = world.Add(edited);
+    } else if (!SameGeometry(world.obstacles()[i], o)) {
+      world.Replace(i, edited);
+    }
+    seen.push_back(world.obstacles()[i].id);
     world.SetDragged(i, false, now);
     world.Move(i, o.center, now);
     world.SetVelocity(i, o.velocity, now);
@@ -311,18 +314,25 @@ void PlannerWorker::ApplyObstacles(const std::vector<WorldObstacle>& set, bool d
     world.SetMesh(i, o.mesh);
   }
   if (drag) return;
+  // Each obstacle by its id, kind and size, and where it is.
   std::string where;
-  for (const WorldObstacle& o : set) {
+  for (const WorldObstacle& o : world.obstacles()) {
     char buf[96];
-    std::snprintf(buf, sizeof buf, "%s(%.4f, %.4f, %.4f) r %.4f", where.empty() ? "" : "; ",
-                  o.center.x(), o.center.y(), o.center.z(), o.radius);
+    std::snprintf(buf, sizeof buf, "%s#%d ", where.empty() ? "" : "; ", o.id);
+    where += buf + o.Describe();
+    std::snprintf(buf, sizeof buf, " at (%.4f, %.4f, %.4f)", o.center.x(), o.center.y(),
+                  o.center.z());
     where += buf;
   }
   Event(EventKind::kObstacles, where.empty() ? "none" : where);
 }
 
 void PlannerWorker::ApplyTarget(const TargetMotion& motion, bool drag) {
+  // A motion without a (finite) start starts where the target is now: the network's twists
+  // and their watchdog's stop continue the target without a jump (docs/INTERFACE.md, Watchdog).
+  const Vec3 now = sim_->world().TargetAt(sim_->time());
   target_motion_ = motion;
+  if (!target_motion_.position.allFinite()) target_motion_.position = now;
   target_motion_start_ = sim_->time();
   // The scenario's own motion runs on the world's clock; the others are set every step.
   if (target_motion_.mode == TargetMode::kScenario) sim_->world().SetTarget(initial_.target);
@@ -385,8 +395,10 @@ void PlannerWorker::LogEvent(LoggedEvent event) {
 }
 
 void PlannerWorker::Event(EventKind kind, const std::string& detail) {
-  LogEvent({kind, HoldCause::kNone, detail, sim_->time()});
-  recorder_.WriteEvent(sim_->time(), kind, detail);
+  // A command from outside the window says so: "target: static at (...) [network]".
+  const std::string text = command_source_.empty() ? detail : detail + " [" + command_source_ + "]";
+  LogEvent({kind, HoldCause::kNone, text, sim_->time()});
+  recorder_.WriteEvent(sim_->time(), kind, text);
 }
 
 std::shared_ptr<const Scenario> PlannerWorker::LiveScenario() const {

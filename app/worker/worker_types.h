@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "core/loop/reach_verdict.h"
 #include "core/loop/simulation.h"
 #include "core/planner/planner.h"
 #include "core/planner/planner_params.h"
@@ -66,6 +67,9 @@ struct WorkerCommand {
   std::optional<std::string> plant;
   std::string plant_tracker, plant_motors;
   std::shared_ptr<const Scenario> load;  // replace the scenario and restart
+  // Who sent it, recorded with the events it causes ("" the window; "network" the network
+  // interface, docs/INTERFACE.md, Recording). Of merged edits, the last sender that set it.
+  std::string source;
 };
 
 // Timing of the worker loop, measured on the steady clock.
@@ -119,8 +123,8 @@ struct GuideView {
 };
 
 // Planner -> UI: everything the UI draws, copied out of the simulation at one instant.
-// What the planner plans on (README.md, "Homing and the backbone observer"): the model's state
-// or an estimator's, and the estimator's last report. Fixed size: filled every publication.
+// What the planner plans on (docs/USER_GUIDE.md, Homing and the backbone observer): the model's
+// state or an estimator's, and the estimator's last report. Fixed size: filled every publication.
 struct SnapshotEstimate {
   const char* mode = "model";      // the estimator's Name() (static storage), "model" for none
   Vec3 innovation = Vec3::Zero();  // the last tracker frame's tip innovation, world [m]
@@ -156,6 +160,7 @@ struct Snapshot {
   double w = 0;               // w(x) (eq. 13)
   Vec3 v_att = Vec3::Zero();  // attractive tip velocity [m/s]
   double tip_error = 0;       // |x_e - x_d| [m]
+  ReachVerdict reach;         // whether the target is reached, and if not the likely reason
   double min_clearance = 0;   // over obstacle_clearance [m] (large when there are none)
   double tip_condition = 0;   // condition number of J_e J_e^T
   double tip_damping = 0;

@@ -371,6 +371,7 @@ void Escape(const RobotModel& model, const PlannerParams& params, const PlannerI
   e.repulsion_active = out.active_repulsions > 0;
   e.num_obstacles = in.num_obstacles;
   e.dt = in.dt;
+  FindEscapeObstacle(in.obstacles, in.num_obstacles, memory);
   const EscapeState st = UpdateEscape(params, e, memory);
   if (st.start) {
     StartEscape(model, kin, in.obstacles, in.num_obstacles, sums.q_att, memory);
@@ -485,7 +486,8 @@ void PlanStep(const RobotModel& model, const PlannerParams& params, const Planne
   out.w = 1 - std::exp(-params.mu * err.norm());
   const double limit_weight = params.method == PlannerMethod::kNullSpace ? 1.0 : out.w;
   LimitField(model, params, q, in.dt, limit_weight, &out.qdot_limit);
-  ProjectLimitField(model, params, q, Je, &out.qdot_limit, &sums.tmp);
+  ProjectLimitField(model, params, q, Je, &out.qdot_limit, &sums.tmp,
+                    in.guide && params.guide == GuideMode::kGlobal);
 
   if (memory) Escape(model, params, in, kin, Je, memory, &sums, &out);
   Combine(model, params, q, in.dt, Je, &sums, &out);
