@@ -5,6 +5,7 @@ add_executable(tendril_core_tests ${TENDRIL_CORE_TEST_SOURCES})
 target_link_libraries(tendril_core_tests PRIVATE tendril_record tendril_geometry tendril_guide
                       tendril_estimate tendril_teleop tendril_alloc_counter GTest::gtest_main)
 tendril_source_dir(core/keys_doc_test.cc)  # reads docs/KEYS.md
+tendril_source_dir(core/events_test.cc)
 gtest_discover_tests(tendril_core_tests PROPERTIES "LABELS;unit;LABELS;core" DISCOVERY_TIMEOUT 60)
 
 # Calibration (docs/CALIBRATION.md): the routing maps, the Ceres fit on synthetic data, bad data.

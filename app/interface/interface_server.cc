@@ -443,16 +443,16 @@ void InterfaceServer::PublishWorkerEvents(const Snapshot& s) {
   // The events after the last one published (the snapshot keeps the most recent few).
   size_t first = 0;
   for (size_t i = s.events.size(); i-- > 0;) {
-    if (s.events[i].time_s == last_event_time_ && s.events[i].name == last_event_name_) {
+    if (s.events[i].time_s == last_event_time_ && s.events[i].name() == last_event_name_) {
       first = i + 1;
       break;
     }
   }
   for (size_t i = first; i < s.events.size(); ++i) {
-    const FaultEvent& e = s.events[i];
-    PublishEvent("worker", e.name, e.detail, "worker");
+    const LoggedEvent& e = s.events[i];
+    PublishEvent("worker", e.name(), e.detail, "worker");
     last_event_time_ = e.time_s;
-    last_event_name_ = e.name;
+    last_event_name_ = e.name();
   }
 }
 

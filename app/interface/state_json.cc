@@ -113,7 +113,7 @@ std::string StateJson(const Snapshot& s, uint64_t seq) {
       {"feedback", Vec(TipFeedback(s.params, s.psps.data(), static_cast<int>(s.psps.size())))},
       {"holding", s.holding},
       {"hold",
-       {{"fault", s.holding ? s.hold.fault : ""}, {"detail", s.holding ? s.hold.detail : ""}}},
+       {{"fault", s.holding ? HoldCauseName(s.hold.cause) : ""}, {"detail", s.holding ? s.hold.detail : ""}}},
       {"paused", s.paused},
       {"guide",
        {{"active", s.guide.active},

@@ -24,7 +24,7 @@ void MissReason(const Simulation& sim, char* reason, size_t n) {
   }
   if (sim.params().guide == GuideMode::kGlobal && !sim.guide_path()) {
     for (auto it = sim.guide_events().rbegin(); it != sim.guide_events().rend(); ++it) {
-      if (it->kind == "no-path") {
+      if (it->kind == EventKind::kGuideNoPath) {
         std::snprintf(reason, n, "no path: %s", it->detail.c_str());
         return;
       }

@@ -176,10 +176,10 @@ void CycleFields(Io& io, C& c) {
   io.Fields(c.w, c.min_rho, c.active_repulsions, c.hold);
 }
 
-// Record type 2, an event.
+// Record type 2, an event: its kind by name (EventKindName, core/loop/events.h).
 template <typename Io, typename E>
 void EventFields(Io& io, E& e) {
-  io.Fields(e.time, e.kind, e.detail);
+  io.Fields(e.time, e.name, e.detail);
 }
 
 // Record types 3 (scenario) and 4 (planner parameters): the time and a YAML text.

@@ -16,6 +16,7 @@
 #include "devices/emulator/prototype_emulator.h"
 #include "devices/epos4.h"
 #include "devices/prototype_plant.h"
+#include "tests/devices/rearm_wait.h"
 #include "tests/devices/wall_clock.h"
 
 namespace tendril {
@@ -140,7 +141,7 @@ void ReplyJitterAloneNeverHolds(double seconds) {
   ASSERT_TRUE(rig.Start(&error)) << error;
   rig.emu().SetFault(EmulatorFault::kReplyJitter, true);
   rig.Swing(seconds);
-  const devices::LinkStats s = rig.plant().stats();
+  const LinkStats s = rig.plant().stats();
   const bool held = rig.plant().held();
   if (held) {
     // Under ThreadSanitizer every exchange runs several times slower without any one wait
@@ -252,7 +253,7 @@ TEST(DevicesTimingThreaded, LostRepliesHoldAtTheStaleLimitWithoutHostStalls) {
     ExpectTimelineAccountsForTheAge(e.detail);
     // From the link's own timestamps; 10 ms for the thread's wake-up.
     EXPECT_BUDGET(EXPECT_LE(e.detected_at_s - injected, limit + 0.01) << e.detail);
-    const devices::LinkStats s = rig.plant().stats();
+    const LinkStats s = rig.plant().stats();
     // Host stalls need a thread that was not scheduled: with SCHED_FIFO (granted to root) and
     // a normal build, none in this short run.
     if (s.realtime) EXPECT_BUDGET(EXPECT_EQ(s.drive_host_stalls, 0u) << s.drive_host_stall_max_ms);
@@ -264,7 +265,7 @@ TEST(DevicesTimingThreaded, LostRepliesHoldAtTheStaleLimitWithoutHostStalls) {
         e.detail.c_str());
     bool rearmed = false;
     for (int k = 0; k < 40 && !rearmed; ++k) {
-      rearmed = rig.plant().Rearm(&error);
+      rearmed = RearmAndWait(rig.plant(), &error);
       if (!rearmed) rig.Rest(0.05);
     }
     ASSERT_TRUE(rearmed) << error;
