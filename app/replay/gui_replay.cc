@@ -349,9 +349,10 @@ void ReplayApp::DrawInfo(const RecordedCycle& c, const Scenario& sc) {
   ImGui::Text("robot %s, %d segments", sc.robot.name.c_str(), sc.robot.num_segments());
   // The parameters this cycle ran with (the operator may have changed them).
   const PlannerParams& p = rec_.ParamsAt(shown_, sc.planner);
-  ImGui::Text("planner %s%s%s", PlannerMethodName(p.method),
+  ImGui::Text("planner %s%s%s%s", PlannerMethodName(p.method),
               p.distance_from == DistanceFrom::kSurface ? ", surface" : "",
-              p.psp_mode == PspMode::kClosest ? ", closest PSPs" : "");
+              p.psp_mode == PspMode::kClosest ? ", closest PSPs" : "",
+              p.guide == GuideMode::kGlobal ? ", guided (global path)" : "");
   ImGui::TextDisabled("k %g  eta %.3g  rho0 %g\nsigma %g  mu %g  zeta %g", p.k, p.eta, p.rho0,
                       p.sigma, p.mu, p.zeta);
   ImGui::Separator();

@@ -48,7 +48,8 @@ void WriteReachRecord(std::ostream& os, const ReachRecord& r) {
   w.Field("reached", r.reached);
   w.Field("contact", r.contact);
   w.Field("final_error_mm", r.final_error_mm);
-  w.Field("time_to_reach_s", r.time_to_reach_s);
+  w.Key("time_to_reach_s");  // null: never within the tolerance
+  r.time_to_reach_s >= 0 ? w.Value(r.time_to_reach_s) : w.Null();
   w.Key("plan_ms").BeginArray();
   for (double v : r.plan_ms) w.Value(v);
   w.EndArray();
@@ -120,8 +121,13 @@ bool ParseReachRecord(const std::string& line, ReachRecord* r, std::string* erro
     return false;
   }
   if (!flag("reached", &r->reached) || !flag("contact", &r->contact)) return false;
-  if (!num("final_error_mm", &r->final_error_mm) || !num("time_to_reach_s", &r->time_to_reach_s))
+  if (!num("final_error_mm", &r->final_error_mm)) return false;
+  // null (or the -1 of older files): the task was never within the tolerance.
+  if (FieldText(line, "time_to_reach_s", &t) && t == "null") {
+    r->time_to_reach_s = -1;
+  } else if (!num("time_to_reach_s", &r->time_to_reach_s)) {
     return false;
+  }
   if (!FieldText(line, "plan_ms", &t)) {
     *error = "missing \"plan_ms\"";
     return false;

@@ -18,7 +18,7 @@ struct ReachRecord {
   std::string mode;    // ReachModeName
   bool reached = false, contact = false;
   double final_error_mm = 0;
-  double time_to_reach_s = -1;
+  double time_to_reach_s = -1;  // < 0: never within the tolerance (JSON null)
   std::vector<double> plan_ms;  // wall-clock time of each global plan (not reproducible) [ms]
 };
 

@@ -24,10 +24,7 @@ namespace {
 using nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
-std::string TempDir() {
-  std::string tmpl = std::string(getenv("TMPDIR") ? getenv("TMPDIR") : "/tmp") + "/serve-XXXXXX";
-  return mkdtemp(tmpl.data());
-}
+std::string TempDir() { return tendril::cli_testing::MakeTempDir("serve"); }
 
 // A running `tendril serve` with its announced ports.
 class Served {

@@ -1,10 +1,12 @@
 // Runs the `tendril` binary under test as a user would, for the CLI test suites.
 #pragma once
 
+#include <stdlib.h>
 #include <sys/wait.h>
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 
 namespace tendril::cli_testing {
@@ -25,6 +27,13 @@ inline Result RunTendril(const std::string& args, const std::string& env_prefix 
   while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
   const int status = pclose(p);
   return {WEXITSTATUS(status), out};
+}
+
+// A new folder of its own under $TMPDIR (or /tmp): TMPDIR/<prefix>-XXXXXX.
+inline std::string MakeTempDir(const std::string& prefix) {
+  const char* base = std::getenv("TMPDIR");
+  std::string tmpl = std::string(base && *base ? base : "/tmp") + "/" + prefix + "-XXXXXX";
+  return mkdtemp(tmpl.data());
 }
 
 }  // namespace tendril::cli_testing
