@@ -2,7 +2,7 @@
 # ASan/UBSan), threaded (also run under TSan), e2e (the GUI under Xvfb).
 file(GLOB TENDRIL_CORE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cc)
 add_executable(tendril_core_tests ${TENDRIL_CORE_TEST_SOURCES})
-target_link_libraries(tendril_core_tests PRIVATE tendril_record tendril_geometry tendril_guide
+target_link_libraries(tendril_core_tests PRIVATE tendril_calibrate tendril_record tendril_geometry tendril_guide
                       tendril_estimate tendril_teleop tendril_alloc_counter GTest::gtest_main)
 tendril_source_dir(core/keys_doc_test.cc)  # reads docs/KEYS.md
 gtest_discover_tests(tendril_core_tests PROPERTIES "LABELS;unit;LABELS;core" DISCOVERY_TIMEOUT 60)
@@ -48,16 +48,16 @@ if(NOT TENDRIL_CORE_ONLY)
   file(GLOB TENDRIL_APP_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cc)
   list(FILTER TENDRIL_APP_TEST_SOURCES EXCLUDE REGEX ".*/worker_test\\.cc$")
   add_executable(tendril_app_tests ${TENDRIL_APP_TEST_SOURCES})
-  target_link_libraries(tendril_app_tests PRIVATE tendril_replay GTest::gtest_main)
+  target_link_libraries(tendril_app_tests PRIVATE tendril_replay tendril_interface GTest::gtest_main)
   gtest_discover_tests(tendril_app_tests PROPERTIES "LABELS;unit;LABELS;app" DISCOVERY_TIMEOUT 60)
 
   # The tendril executable as a user runs it: subcommands, files, exit codes.
   file(GLOB TENDRIL_CLI_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/e2e/*.cc)
-  list(FILTER TENDRIL_CLI_TEST_SOURCES EXCLUDE REGEX ".*/(gui|teleop)_e2e_test\\.cc$")
+  list(FILTER TENDRIL_CLI_TEST_SOURCES EXCLUDE REGEX ".*/(gui|gui_layout|teleop)_e2e_test\\.cc$")
   add_executable(tendril_cli_tests ${TENDRIL_CLI_TEST_SOURCES})
   find_package(cppzmq REQUIRED)
   find_package(nlohmann_json 3 REQUIRED)
-  target_link_libraries(tendril_cli_tests PRIVATE tendril_platform tendril_record cppzmq
+  target_link_libraries(tendril_cli_tests PRIVATE tendril_platform tendril_record tendril_calibrate cppzmq
                         nlohmann_json::nlohmann_json GTest::gtest_main)
   target_compile_definitions(tendril_cli_tests PRIVATE TENDRIL_BINARY="$<TARGET_FILE:tendril>")
   add_dependencies(tendril_cli_tests tendril)
@@ -65,13 +65,23 @@ if(NOT TENDRIL_CORE_ONLY)
 
   # The GUI end to end under Xvfb with xdotool: not "unit" (no sanitizer runs of a GL app).
   add_executable(tendril_gui_e2e_tests ${CMAKE_CURRENT_SOURCE_DIR}/e2e/gui_e2e_test.cc
-                 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/teleop_e2e_test.cc)
+                 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/teleop_e2e_test.cc
+                 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/gui_layout_e2e_test.cc)
   target_link_libraries(tendril_gui_e2e_tests PRIVATE tendril_gui tendril_emulator GTest::gtest_main)
   target_compile_definitions(tendril_gui_e2e_tests PRIVATE TENDRIL_BINARY="$<TARGET_FILE:tendril>")
   add_dependencies(tendril_gui_e2e_tests tendril)
   # Serial: each picks a free X display by looking for its socket, which two at once can race for.
   gtest_discover_tests(tendril_gui_e2e_tests PROPERTIES "LABELS;e2e;LABELS;app" RUN_SERIAL TRUE
     DISCOVERY_TIMEOUT 60)
+endif()
+
+# The Python module's pytest suite (tests/python, docs/PYTHON.md): against the tendril executable.
+# Label "python", not "unit": scripts/test.sh runs it as a stage of its own.
+if(TENDRIL_PYTHON AND NOT TENDRIL_CORE_ONLY)
+  add_test(NAME tendril_python COMMAND ${Python3_EXECUTABLE} -m pytest -p no:cacheprovider -q
+           ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(tendril_python PROPERTIES LABELS "python" TIMEOUT 1800
+    ENVIRONMENT "PYTHONPATH=$<TARGET_FILE_DIR:tendril_python>;TENDRIL_BIN=$<TARGET_FILE:tendril>")
 endif()
 
 if(TENDRIL_BENCHMARKS)

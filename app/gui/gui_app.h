@@ -32,6 +32,9 @@ struct GuiOptions {
   int msaa = -1;                  // MSAA samples; -1 = 4, or 0 on a software rasteriser
   bool spacemouse = true;         // look for spacenavd (docs/TELEOP.md)
   bool spacemouse_orbit = false;  // the cap's rotations orbit the camera
+  // The network interface (docs/INTERFACE.md): HOST:PORT, or "" for none.
+  std::string listen;
+  double state_rate_hz = 250;
 };
 
 // Runs the GUI until the window closes or Ctrl+Q; returns the process exit code.
