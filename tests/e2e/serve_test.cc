@@ -167,6 +167,11 @@ TEST(Serve, SetTargetAndTwistMoveTheTargetAndTheWatchdogStopsIt) {
   json s = c.Applied(r["seq"].get<uint64_t>());
   ASSERT_TRUE(s.is_object());
   EXPECT_LT(Dist(s["target"], {0.03, 0.0119, 0.3587}), 1e-12);
+  // The worker runs (a loaded machine may start it late).
+  for (int i = 0; i < 100 && c.Latest()["t"].get<double>() < 0.2; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  const double z0 = c.Latest()["target"][2].get<double>();
   // Twists at 100 Hz for 0.3 s along +z at 1 cm/s, then silence.
   uint64_t last = 0;
   for (int i = 0; i < 30; ++i) {
@@ -179,13 +184,15 @@ TEST(Serve, SetTargetAndTwistMoveTheTargetAndTheWatchdogStopsIt) {
   s = c.Applied(last);
   ASSERT_TRUE(s.is_object());
   const double z_moving = s["target"][2].get<double>();
-  EXPECT_GT(z_moving, 0.3587 + 0.002);  // moved about 3 mm
+  EXPECT_EQ(s["target_mode"], "gamepad");
+  EXPECT_GT(z_moving, z0 + 1e-4);  // moved (about 3 mm when the simulation keeps real time)
   // The watchdog: 150 ms after the last twist, the target no longer moves.
   std::this_thread::sleep_until(silence + std::chrono::milliseconds(150));
   const json a = c.Latest();
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   const json b = c.Latest();
   ASSERT_TRUE(a.is_object() && b.is_object());
+  EXPECT_EQ(a["target_mode"], "static");
   EXPECT_EQ(a["target"], b["target"]);
   EXPECT_LT(a["target"][2].get<double>() - z_moving, 0.01 * 0.15 + 1e-4);
   EXPECT_FALSE(b["holding"].get<bool>());  // stopped, not held

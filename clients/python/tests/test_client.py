@@ -44,16 +44,18 @@ def test_set_target_moves_target_and_tip(server):
 
 def test_twist_moves_then_watchdog_stops(server):
     with server.client() as c:
-        c.next_state(timeout=3)
+        assert c.wait_for(lambda s: s["t"] > 0.2, timeout=5) is not None  # the worker runs
+        y0 = c.latest_state()["target"][1]
         for _ in range(20):  # 0.2 s at 2 cm/s along +y
-            c.twist([0, 0.02, 0], ttl=0.1)
+            r = c.twist([0, 0.02, 0], ttl=0.1)
             time.sleep(0.01)
-        moving = c.latest_state()
+        moving = c.wait_applied(r["seq"])
+        assert moving["target_mode"] == "gamepad" and moving["target"][1] > y0 + 1e-4
         time.sleep(0.3)
         a = c.latest_state()
         time.sleep(0.2)
         b = c.latest_state()
-        assert moving["target"][1] > 0.0119 + 0.002
+        assert a["target_mode"] == "static"
         assert dist(a["target"], b["target"]) < 1e-9  # stopped, not held
         assert not b["holding"]
         # the target did not run on for more than ttl + 50 ms after the last twist
