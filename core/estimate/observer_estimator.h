@@ -1,8 +1,8 @@
-// The backbone observer as the Simulation's StateEstimator (sim.estimate: observer; README.md,
-// "Homing and the backbone observer"): every cycle the encoders' state and, when the plant
-// delivered one, the tracker frame with its timestamp go to BackboneObserver::Update; the planner
-// plans on its estimate. Also keeps the run's innovation and covariance statistics for the run
-// summary. No allocation per cycle.
+// The backbone observer as the Simulation's StateEstimator (sim.estimate: observer;
+// docs/USER_GUIDE.md, Homing and the backbone observer): every cycle the encoders' state and, when
+// the plant delivered one, the tracker frame with its timestamp go to BackboneObserver::Update; the
+// planner plans on its estimate. Also keeps the run's innovation and covariance statistics for the
+// run summary. No allocation per cycle.
 #pragma once
 
 #include <memory>

@@ -14,8 +14,8 @@
 // [u16 n][n f64 values in RecordedLink's order], a reader takes the values it knows and skips
 // the rest; see docs/DEVICES.md, Timing), 8 estimate (only in runs whose planner planned on an
 // estimator, right after its cycle: [f64 time][u16 n][n f64: the state the planner used][3 f64
-// tip innovation][f64 model disagreement][f64 offset sigma][u8 mismatch]; README.md, "Homing
-// and the backbone observer"), 9 guide path and 10 guide carrot (only in runs with `guide:
+// tip innovation][f64 model disagreement][f64 offset sigma][u8 mismatch]; docs/USER_GUIDE.md,
+// Homing and the backbone observer), 9 guide path and 10 guide carrot (only in runs with `guide:
 // global`; docs/CONVENTIONS.md, Recordings: the path in effect whenever it changes, before the
 // cycle it is first in effect for, and right after each cycle the carrot PlanStep followed).
 // 11 obstacle table (only when the world is not just the cycle's spheres numbered in order: an
@@ -242,8 +242,8 @@ class RecordingWriter {
   void DrainLoop(double period_s);
   void StopBackgroundWrites();
 
-  RecordSink sink_;               // the file: every write checked (record_sink.h)
-  RecordSink* file_ = nullptr;    // &sink_ while open
+  RecordSink sink_;                 // the file: every write checked (record_sink.h)
+  RecordSink* file_ = nullptr;      // &sink_ while open
   std::vector<unsigned char> rec_;  // a whole record for the sink: framing and payload
   std::vector<unsigned char> buf_;
   size_t faults_seen_ = 0;

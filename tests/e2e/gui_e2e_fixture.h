@@ -103,6 +103,20 @@ inline ViewProjection ViewOf(const YAML::Node& state) {
   return vp;
 }
 
+// A free display number (":N"): no socket and no lock file; from TENDRIL_E2E_DISPLAY if set (to
+// keep parallel runs of several checkouts apart). Empty when none of 70 is free.
+inline std::string FreeDisplay() {
+  const char* first = std::getenv("TENDRIL_E2E_DISPLAY");
+  const int from = first ? std::atoi(first) : 91;
+  for (int n = from; n < from + 70; ++n) {
+    if (!Exists("/tmp/.X11-unix/X" + std::to_string(n)) &&
+        !Exists("/tmp/.X" + std::to_string(n) + "-lock")) {
+      return ":" + std::to_string(n);
+    }
+  }
+  return "";
+}
+
 class GuiE2eTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -110,19 +124,9 @@ class GuiE2eTest : public ::testing::Test {
     if (!Have("xdotool")) GTEST_SKIP() << "xdotool is not installed (Debian package xdotool)";
     char tmpl[] = "/tmp/tendril-e2e-XXXXXX";
     dir_ = mkdtemp(tmpl);
-    // A free display number: no socket and no lock file; from TENDRIL_E2E_DISPLAY if set (to
-    // keep parallel runs of several checkouts apart).
-    const char* first = std::getenv("TENDRIL_E2E_DISPLAY");
-    const int from = first ? std::atoi(first) : 91;
-    for (int n = from; n < from + 70; ++n) {
-      if (!Exists("/tmp/.X11-unix/X" + std::to_string(n)) &&
-          !Exists("/tmp/.X" + std::to_string(n) + "-lock")) {
-        display_ = ":" + std::to_string(n);
-        socket_ = "/tmp/.X11-unix/X" + std::to_string(n);
-        break;
-      }
-    }
+    display_ = FreeDisplay();
     ASSERT_FALSE(display_.empty());
+    socket_ = "/tmp/.X11-unix/X" + display_.substr(1);
     xvfb_ = Spawn({"Xvfb", display_, "-screen", "0", "1280x800x24", "-nolisten", "tcp"}, {},
                   dir_ + "/xvfb.log");
     ASSERT_TRUE(WaitUntil([&] { return Exists(socket_); }, 10s)) << "Xvfb did not start";
