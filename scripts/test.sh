@@ -13,29 +13,23 @@ echo "== release build (-Werror)"
 scripts/build.sh build/release -DCMAKE_BUILD_TYPE=Release -DTENDRIL_WERROR=ON
 (cd build/release && ctest --output-on-failure -j2 --timeout 600 -LE python)
 
-echo "== Python module (pytest: tests/python)"
+# pytest on a folder; its exit code: 0 passed, 5 collected nothing (a broken path), any other a
+# failure or an internal error: all but 0 fail the suite.
 python=$(sed -n 's/^Python3_EXECUTABLE:FILEPATH=//p' build/release/CMakeCache.txt)
-rc=0
-PYTHONPATH=build/release/python TENDRIL_BIN=build/release/app/tendril \
-  "${python:-python3}" -m pytest -p no:cacheprovider -q tests/python || rc=$?
-case $rc in
-  0) ;;
-  5) echo "tendril: pytest collected no tests in tests/python" >&2; exit 1 ;;
-  *) echo "tendril: pytest failed (exit code $rc)" >&2; exit 1 ;;
-esac
-
-echo "== Python client (pytest against tendril serve on loopback)"
-# pytest's exit code: 0 all passed; 1 failures, 5 no test collected (a broken test path), any
-# other an internal or usage error: all but 0 fail the suite.
-set +e
-TENDRIL_BIN="$root/build/release/app/tendril" python3 -m pytest -q -p no:cacheprovider \
-  clients/python/tests
-pytest_rc=$?
-set -e
-if [ "$pytest_rc" -ne 0 ]; then
-  echo "pytest failed with exit code $pytest_rc (5: no tests collected)" >&2
-  exit 1
-fi
+run_pytest() {
+  local rc=0
+  PYTHONPATH=build/release/python TENDRIL_BIN="$root/build/release/app/tendril" \
+    "${python:-python3}" -m pytest -p no:cacheprovider -q "$1" || rc=$?
+  case $rc in
+    0) ;;
+    5) echo "tendril: pytest collected no tests in $1" >&2; exit 1 ;;
+    *) echo "tendril: pytest failed in $1 (exit code $rc)" >&2; exit 1 ;;
+  esac
+}
+echo "== Python module (pytest: tests/python)"
+run_pytest tests/python
+echo "== Python client (pytest: clients/python/tests, against tendril serve on loopback)"
+run_pytest clients/python/tests
 
 echo "== AddressSanitizer + UBSan"
 scripts/build.sh build/asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTENDRIL_WERROR=ON \
