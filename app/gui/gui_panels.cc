@@ -96,6 +96,16 @@ void GuiPanels::DrawRunBar(const Snapshot& s, PanelActions* out) {
     ImGui::SameLine();
     ImGui::TextDisabled("| %s", status_.c_str());
   }
+  if (s.recording_failure[0]) {
+    // The recording stopped (docs/CONVENTIONS.md, Recordings: failures): a red banner while the
+    // run goes on; the file holds what it says.
+    ImGui::PushStyleColor(ImGuiCol_ChildBg, ImVec4(0.55f, 0.05f, 0.05f, 1));
+    ImGui::BeginChild("recording-failed", ImVec2(0, ImGui::GetTextLineHeightWithSpacing() * 1.6f));
+    ImGui::TextColored(ImVec4(1, 1, 1, 1), "RECORDING STOPPED  %s", s.recording_failure);
+    ImGui::EndChild();
+    ImGui::PopStyleColor();
+    Tip("The run goes on without a recording. Start another with --record to another file.");
+  }
   ImGui::End();
 }
 

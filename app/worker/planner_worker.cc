@@ -344,6 +344,12 @@ void PlannerWorker::StepSimulation() {
     recorder_.WriteCycle(*sim_);
     link_recorder_.AfterCycle(DeviceOf(*sim_), sim_->time(), &recorder_);
   }
+  // A failed recording is an event at once; the run goes on without it.
+  if (!recording_failure_[0] && recorder_.failed()) {
+    FormatRecordingFailure(recorder_.sink(), recorder_.cycles_written(), recording_failure_,
+                           sizeof recording_failure_);
+    Event("recording", recording_failure_);
+  }
   // Faults the simulation raised (HOLD causes) become events.
   const std::vector<FaultEvent>& faults = sim_->faults();
   for (; faults_seen_ < faults.size(); ++faults_seen_) {

@@ -137,8 +137,9 @@ class PlannerWorker {
   ClearanceThread clearance_thread_;
   ClearanceResult scene_clearance_;  // the last measurement taken from it
   RecordingWriter recorder_;
-  LinkRecorder link_recorder_;  // device plants: their link counts into the recording
-  WorkerPlant plant_;           // worker thread only (opened in Start, closed in Stop)
+  char recording_failure_[384] = {};  // set once the recording failed (Snapshot's)
+  LinkRecorder link_recorder_;        // device plants: their link counts into the recording
+  WorkerPlant plant_;                 // worker thread only (opened in Start, closed in Stop)
 
   std::atomic<bool> stop_{false};
   std::thread thread_;

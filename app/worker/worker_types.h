@@ -171,6 +171,9 @@ struct Snapshot {
   SnapshotEstimate estimate;
   std::vector<Vec3> estimated_backbone;  // the estimator's belief, sampled as `backbone`; or empty
 
+  // The recording failed (docs/CONVENTIONS.md, Recordings: failures): what `run` would print;
+  // "" while it records or none is on.
+  char recording_failure[384] = "";
   std::string plant = "sim";  // the plant the planner drives
   std::string plant_devices;  // its serial devices ("" for the simulator)
   // Device links (prototype or emulator): counts since the plant started, on its clock.

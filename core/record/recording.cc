@@ -277,8 +277,8 @@ void RecordingWriter::WriteRecord(unsigned char type) {
   if (!ring_.empty()) {
     if (RingPush(type, len, crc)) return;
     // The ring is full (or the record is larger than the ring): write the ring out here, in
-    // order, then this record directly, all under io_mutex_ so the drain thread's fwrite and
-    // fflush cannot come between them.
+    // order, then this record directly, all under io_mutex_ so the drain thread's writes and
+    // flush cannot come between them.
     io = std::unique_lock<std::mutex>(io_mutex_);
     ++ring_overflows_;
     RingDrainLocked();

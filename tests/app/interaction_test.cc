@@ -9,6 +9,7 @@
 
 #include "core/loop/run_metrics.h"
 #include "core/world/scenario.h"
+#include "tests/temp_dir.h"
 
 namespace tendril::app {
 namespace {
@@ -202,6 +203,7 @@ TEST(InteractionTest, DraggingACapsuleOrPointSetMovesItByTheDisplacement) {
 // The panel's Add: every kind is made from its form; a missing, empty or broken file says why
 // (never a crash), and a size that is not positive is refused.
 TEST(NewObstacleTest, EveryKindOrAClearError) {
+  const testing_support::TempDir tmp_dir;  // unique (tests/temp_dir.h)
   std::string error;
   for (ObstacleKind kind : {ObstacleKind::kSphere, ObstacleKind::kCapsule, ObstacleKind::kBox}) {
     NewObstacleSpec spec;
@@ -229,7 +231,7 @@ TEST(NewObstacleTest, EveryKindOrAClearError) {
   ASSERT_TRUE(points) << error;
   EXPECT_EQ(points->points->size(), 10000u);
 
-  const std::string dir = ::testing::TempDir();
+  const std::string dir = tmp_dir.path();
   const std::string empty = dir + "/new_obstacle_empty.obj";
   std::ofstream(empty).close();
   const std::string junk = dir + "/new_obstacle_junk.xyz";
@@ -263,6 +265,7 @@ TEST(NewObstacleTest, EveryKindOrAClearError) {
 // vertex scaled about the mesh's origin); a scale that is not a number, not positive, not finite
 // or over kMaxMeshScale, or a file that no longer loads, says why and changes nothing.
 TEST(MeshScaleEdit, LoadsTheFileAgainAtTheScaleOrSaysWhy) {
+  const testing_support::TempDir tmp_dir;  // unique (tests/temp_dir.h)
   NewObstacleSpec spec;
   spec.kind = ObstacleKind::kMesh;
   spec.file = "obstacle_rock.obj";
@@ -298,7 +301,7 @@ TEST(MeshScaleEdit, LoadsTheFileAgainAtTheScaleOrSaysWhy) {
     EXPECT_EQ(o.shape, edited.shape) << c.text;
   }
   WorldObstacle gone = edited;
-  gone.mesh = ::testing::TempDir() + "/no_such_mesh.obj";
+  gone.mesh = tmp_dir.File("no_such_mesh.obj");
   EXPECT_FALSE(SetMeshScale(1.0, &gone, &error));
   EXPECT_NE(error.find("no_such_mesh.obj"), std::string::npos) << error;
   EXPECT_EQ(gone.shape, edited.shape);

@@ -22,6 +22,7 @@
 #include "core/record/recording.h"
 #include "core/world/obstacle_files.h"
 #include "core/world/world.h"
+#include "tests/temp_dir.h"
 
 namespace tendril::app {
 namespace {
@@ -600,9 +601,10 @@ TEST(PlannerWorkerTest, SwitchesToTheEmulatedPrototypeOnlyAtRest) {
 // while held, the fault that latched the HOLD with its time and how to re-arm; the session's
 // recording carries the link counts, the simulated plant's none.
 TEST(PlannerWorkerTest, SnapshotsCarryTheLinkAndWhyItHolds) {
+  const testing_support::TempDir tmp_dir;  // unique (tests/temp_dir.h)
   Scenario sc = LoadScenario("e-prototype-line");
   WorkerOptions o;
-  o.record_path = ::testing::TempDir() + "/worker_link.trec";
+  o.record_path = tmp_dir.File("worker_link.trec");
   PlannerWorker worker(sc, o);
   std::string error;
   ASSERT_TRUE(worker.Start(&error)) << error;
@@ -659,8 +661,9 @@ TEST(PlannerWorkerTest, SnapshotsCarryTheLinkAndWhyItHolds) {
 // A1 run by a recording worker: 50 cycles, then `edit`, then 50 more cycles (of whatever the
 // edit made); returns what it recorded.
 Recording RecordWorker(const std::string& name, const std::function<void(WorkerCommand*)>& edit) {
+  const testing_support::TempDir tmp_dir;  // unique (tests/temp_dir.h)
   WorkerOptions o;
-  o.record_path = ::testing::TempDir() + "/" + name;
+  o.record_path = tmp_dir.File(name);
   PlannerWorker worker(A1(), o);
   std::string error;
   EXPECT_TRUE(worker.Start(&error)) << error;
@@ -720,10 +723,11 @@ TEST(PlannerWorkerTest, RecordsWhatAParameterChangeChanged) {
 void ExpectCyclesAllocateNothing(const Scenario& sc, const std::string& name, long long warm,
                                  long long loops) {
   SCOPED_TRACE(name);
+  const testing_support::TempDir tmp_dir;  // unique (tests/temp_dir.h)
   std::atomic<long long> worker_allocations{-1};
   std::atomic<long long> worker_loops{0};
   WorkerOptions o;
-  o.record_path = ::testing::TempDir() + "/worker_alloc_" + name + ".trec";
+  o.record_path = tmp_dir.File("worker_alloc_" + name + ".trec");
   o.after_cycle = [&] {
     worker_allocations.store(ThreadAllocationCount(), std::memory_order_relaxed);
     worker_loops.fetch_add(1, std::memory_order_relaxed);
@@ -993,8 +997,9 @@ TEST(PlannerWorkerGuide, DefaultScenarioReachesATargetBehindAnObstacle) {
 // and a reader, for the README's Threads paragraph. Run it with
 //   tendril_worker_tests --gtest_also_run_disabled_tests --gtest_filter=*Timing*
 TEST(PlannerWorkerTiming, DISABLED_TwentySecondsHeadless) {
+  const testing_support::TempDir tmp_dir;  // unique (tests/temp_dir.h)
   WorkerOptions o;
-  o.record_path = ::testing::TempDir() + "/worker_timing.trec";
+  o.record_path = tmp_dir.File("worker_timing.trec");
   o.realtime_priority = 10;  // as `tendril gui` asks (best effort)
   PlannerWorker worker(A1(), o);
   std::string error;

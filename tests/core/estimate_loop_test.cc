@@ -17,6 +17,7 @@
 #include "core/record/recording.h"
 #include "core/record/replay_verify.h"
 #include "core/world/scenario.h"
+#include "tests/temp_dir.h"
 
 namespace tendril {
 namespace {
@@ -211,13 +212,14 @@ namespace {
 // the replay verifies to the bit on it; without those records the recorded encoders are not what
 // the planner saw.
 TEST(EstimateLoop, ObserverRunsRecordTheirEstimateAndVerify) {
+  const testing_support::TempDir tmp_dir;  // unique (tests/temp_dir.h)
   Scenario sc = Realistic("a1-moving-obstacles", "paper-sim-realistic");
   sc.sim.estimate = EstimateMode::kObserver;
   Simulation sim(sc);
   sim.SetEstimator(MakeStateEstimator(sc.sim.estimate, sim.robot()));
   std::string error;
   ASSERT_TRUE(sim.Start(&error)) << error;
-  const std::string path = ::testing::TempDir() + "/observer_run.trec";
+  const std::string path = tmp_dir.File("observer_run.trec");
   RecordingWriter w;
   ASSERT_TRUE(w.Open(path, sim, &error)) << error;
   for (int c = 0; c < 300; ++c) {

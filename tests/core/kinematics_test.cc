@@ -8,6 +8,7 @@
 #include <random>
 
 #include "core/base/config_error.h"
+#include "tests/temp_dir.h"
 
 namespace tendril {
 namespace {
@@ -227,10 +228,11 @@ TEST(RobotModel, LoadsShippedRobots) {
 }
 
 TEST(RobotModel, RejectsNonScalarKeysAndLockedEntries) {
+  const testing_support::TempDir tmp_dir;  // unique (tests/temp_dir.h)
   // Found by fuzzing the robot loader: these escaped as uncaught yaml-cpp exceptions.
   for (const char* body :
        {"name: r\n[a, b]: 1\n", "name: r\nsegments: [{length: 0.1}]\nbase: {locked: [[x]]}\n"}) {
-    const std::string path = ::testing::TempDir() + "/robot-bad.yaml";
+    const std::string path = tmp_dir.File("robot-bad.yaml");
     std::ofstream(path) << body;
     EXPECT_THROW(LoadRobotModel(path), ConfigError) << body;
   }

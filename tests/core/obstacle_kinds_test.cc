@@ -16,11 +16,16 @@
 #include "core/record/replay_verify.h"
 #include "core/world/scenario.h"
 #include "core/world/world.h"
+#include "tests/temp_dir.h"
 
 namespace tendril {
 namespace {
 
-std::string Dir() { return ::testing::TempDir(); }
+// A folder of this process's own (tests/temp_dir.h), removed when the tests end.
+std::string Dir() {
+  static const testing_support::TempDir dir("obstacle-kinds");
+  return dir.path();
+}
 
 void WriteFile(const std::string& name, const std::string& text) {
   std::ofstream(Dir() + "/" + name) << text;

@@ -13,6 +13,7 @@
 #include "core/base/config_error.h"
 #include "core/record/recording.h"
 #include "core/world/scenario.h"
+#include "tests/temp_dir.h"
 
 namespace tendril {
 namespace {
@@ -197,7 +198,8 @@ TEST(ParamTable, AChangeOfEveryRowIsDescribedByName) {
 }
 
 TEST(ParamTable, ARecordingReplaysChangedEscapeAndRhoFloorExactly) {
-  const std::string path = ::testing::TempDir() + "/param_table.trec";
+  const testing_support::TempDir tmp_dir;  // unique (tests/temp_dir.h)
+  const std::string path = tmp_dir.File("param_table.trec");
   Simulation sim(LoadScenario("wholebody-demo"));
   ASSERT_TRUE(sim.Start(nullptr));
   RecordingWriter w;

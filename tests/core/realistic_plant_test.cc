@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/base/config_error.h"
+#include "tests/temp_dir.h"
 
 namespace tendril {
 namespace {
@@ -216,7 +217,8 @@ TEST(RealisticPlant, FactoryPicksThePlantTheRobotFileAsksFor) {
 }
 
 std::string RobotError(const std::string& block) {
-  const std::string path = ::testing::TempDir() + "/plant_model_robot.yaml";
+  const testing_support::TempDir tmp_dir;  // unique (tests/temp_dir.h)
+  const std::string path = tmp_dir.File("plant_model_robot.yaml");
   std::ofstream(path) << "name: t\nsegments:\n  - {length: 0.12}\n" << block;
   try {
     LoadRobotModel(path);

@@ -11,6 +11,7 @@
 #include "core/guide/reach_task.h"
 #include "core/loop/reach_run.h"
 #include "core/loop/simulation.h"
+#include "tests/temp_dir.h"
 
 namespace tendril {
 namespace {
@@ -52,7 +53,8 @@ std::vector<Scenario> Parts(const Recording& rec) {
 }
 
 TEST(ReplayVerify, ARecordedSessionReproducesToTheBit) {
-  const Recording rec = RecordSession(::testing::TempDir() + "/verify.trec");
+  const testing_support::TempDir tmp_dir;  // unique (tests/temp_dir.h)
+  const Recording rec = RecordSession(tmp_dir.File("verify.trec"));
   const VerifyResult r = VerifyRecording(rec, Parts(rec));
   EXPECT_EQ(r.cycles, 1500);
   EXPECT_EQ(r.mismatches, 0) << "first at cycle " << r.first_mismatch << ": " << r.first_detail;
@@ -60,7 +62,8 @@ TEST(ReplayVerify, ARecordedSessionReproducesToTheBit) {
 }
 
 TEST(ReplayVerify, ATamperedCycleIsFound) {
-  Recording rec = RecordSession(::testing::TempDir() + "/verify_tamper.trec");
+  const testing_support::TempDir tmp_dir;  // unique (tests/temp_dir.h)
+  Recording rec = RecordSession(tmp_dir.File("verify_tamper.trec"));
   rec.cycles[700].q[TendonIndex(1, 2)] += 1e-9;  // a nanometre on one tendon
   const VerifyResult r = VerifyRecording(rec, Parts(rec));
   EXPECT_EQ(r.first_mismatch, 700);
@@ -68,8 +71,9 @@ TEST(ReplayVerify, ATamperedCycleIsFound) {
 }
 
 TEST(ReplayVerify, WithoutTheParametersTheChangedPartDoesNotReproduce) {
+  const testing_support::TempDir tmp_dir;  // unique (tests/temp_dir.h)
   const Recording rec =
-      RecordSession(::testing::TempDir() + "/verify_noparams.trec", /*record_params=*/false);
+      RecordSession(tmp_dir.File("verify_noparams.trec"), /*record_params=*/false);
   const VerifyResult r = VerifyRecording(rec, Parts(rec));
   EXPECT_EQ(r.first_mismatch, 500);  // the cycles before the change still match
 }

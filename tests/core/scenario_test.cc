@@ -8,6 +8,7 @@
 
 #include "core/base/config_error.h"
 #include "core/loop/simulation.h"
+#include "tests/temp_dir.h"
 
 namespace tendril {
 namespace {
@@ -78,8 +79,9 @@ TEST(Scenario, DeterministicForAGivenSeed) {
 }
 
 TEST(Scenario, SaveAndLoadRoundTrip) {
+  const testing_support::TempDir tmp_dir;  // unique (tests/temp_dir.h)
   const Scenario sc = LoadScenario("b-moving-target");
-  const std::string path = ::testing::TempDir() + "/roundtrip.yaml";
+  const std::string path = tmp_dir.File("roundtrip.yaml");
   std::ofstream(path) << ScenarioToYaml(sc);
   const Scenario back = LoadScenario(path);
   EXPECT_EQ(back.name, sc.name);
@@ -116,7 +118,8 @@ TEST(Scenario, SaveKeepsEveryPlannerParameter) {
 
 // Writes `body` to a temporary scenario and returns the ConfigError message ("" if none).
 std::string LoadError(const std::string& body) {
-  const std::string path = ::testing::TempDir() + "/bad.yaml";
+  const testing_support::TempDir tmp_dir;  // unique (tests/temp_dir.h)
+  const std::string path = tmp_dir.File("bad.yaml");
   std::ofstream(path) << body;
   try {
     LoadScenario(path);

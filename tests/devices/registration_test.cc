@@ -9,6 +9,7 @@
 #include "core/base/config_error.h"
 #include "core/model/robot_model.h"
 #include "devices/epos4.h"
+#include "tests/temp_dir.h"
 
 namespace tendril::devices {
 namespace {
@@ -59,7 +60,8 @@ TEST(DevicesRobotConfig, PrototypeDrivesAndTracker) {
 }
 
 TEST(DevicesRobotConfig, BadDriveKeysNameFileAndLine) {
-  const std::string path = ::testing::TempDir() + "/bad_drives.yaml";
+  const testing_support::TempDir tmp_dir;  // unique (tests/temp_dir.h)
+  const std::string path = tmp_dir.File("bad_drives.yaml");
   std::ofstream(path) << "name: x\nsegments:\n  - {length: 0.12}\ndrives:\n"
                          "  node_ids: [1, 1, 2]\n";
   try {

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "tests/e2e/tendril_process.h"
+#include "tests/temp_dir.h"
 
 namespace tendril {
 namespace {
@@ -25,6 +26,7 @@ std::string Read(const std::string& path) {
 }
 
 TEST(CliBenchReach, BadArgumentsExitTwoWithAMessage) {
+  const testing_support::TempDir tmp_dir;  // unique (tests/temp_dir.h)
   struct Case {
     const char* args;
     const char* message;
@@ -49,7 +51,7 @@ TEST(CliBenchReach, BadArgumentsExitTwoWithAMessage) {
     EXPECT_EQ(r.code, 2) << c.args << "\n" << r.out;
     EXPECT_NE(r.out.find(c.message), std::string::npos) << c.args << "\n" << r.out;
   }
-  const std::string bad = ::testing::TempDir() + "/bad.jsonl";
+  const std::string bad = tmp_dir.File("bad.jsonl");
   std::ofstream(bad) << "{\"task\":1,\"mode\":\"pf-paper\"}\n";
   const Result r = Tendril("bench --reach-merge " + bad);
   EXPECT_EQ(r.code, 2);
@@ -57,7 +59,8 @@ TEST(CliBenchReach, BadArgumentsExitTwoWithAMessage) {
 }
 
 TEST(CliBenchReach, AShardWritesItsTasksAndMergesWithOthersIntoOneTable) {
-  const std::string a = ::testing::TempDir() + "/reach1.jsonl";
+  const testing_support::TempDir tmp_dir;  // unique (tests/temp_dir.h)
+  const std::string a = tmp_dir.File("reach1.jsonl");
   const Result s1 = Tendril("bench --reach 3 --seed 7 --shard 1/2 --json " + a);
   ASSERT_EQ(s1.code, 0) << s1.out;
   // Shard 1/2 of 3 tasks is task 2 alone (k % 2 == 0): one line per mode.
@@ -69,7 +72,7 @@ TEST(CliBenchReach, AShardWritesItsTasksAndMergesWithOthersIntoOneTable) {
   EXPECT_NE(la.find("{\"task\":2,\"mode\":\"guided-wholebody\""), std::string::npos) << la;
   EXPECT_EQ(la.find("\"task\":1,"), std::string::npos) << la;
   // Shard 2/2 as another machine would have written it (two tasks of one mode).
-  const std::string b = ::testing::TempDir() + "/reach2.jsonl";
+  const std::string b = tmp_dir.File("reach2.jsonl");
   std::ofstream(b) << "{\"task\":1,\"mode\":\"hardlimit\",\"reached\":true,\"contact\":false,"
                       "\"final_error_mm\":1.5,\"time_to_reach_s\":2,\"plan_ms\":[]}\n"
                       "{\"task\":3,\"mode\":\"hardlimit\",\"reached\":false,\"contact\":true,"
@@ -87,7 +90,8 @@ TEST(CliBenchReach, AShardWritesItsTasksAndMergesWithOthersIntoOneTable) {
 // One task of one mode, to study it: its outcome on stderr, and as a scenario that `run` runs
 // again to the same final error.
 TEST(CliBenchReach, OneTaskRunsAloneAndIsSavedAsAScenario) {
-  const std::string f = ::testing::TempDir() + "/reach_task.yaml";
+  const testing_support::TempDir tmp_dir;  // unique (tests/temp_dir.h)
+  const std::string f = tmp_dir.File("reach_task.yaml");
   const Result r = Tendril(
       "bench --reach 3 --seed 7 --task 2 --mode guided-wholebody --json - "
       "--save-scenario " +

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "tests/e2e/tendril_process.h"
+#include "tests/temp_dir.h"
 
 namespace tendril {
 namespace {
@@ -21,7 +22,8 @@ bool Has(const std::string& out, const std::string& what) {
 }
 
 TEST(CliDevices, EmulatorRunReportsLinkAndFaultTimes) {
-  const std::string rec = ::testing::TempDir() + "/emulator_link.trec";
+  const testing_support::TempDir tmp_dir;  // unique (tests/temp_dir.h)
+  const std::string rec = tmp_dir.File("emulator_link.trec");
   const Result r = Tendril(
       "run --scenario e-prototype-line --plant emulator --duration 1.5 "
       "--fault drive-fault@0.5+0.2 --rearm-after 0.2 --record " +
@@ -74,9 +76,9 @@ TEST(CliDevices, UnrunnableDurationsAreUsageErrors) {
   Result r = Tendril("run --scenario e-prototype-line --duration 2e5 --csv /dev/null");
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_TRUE(Has(r.out, "--csv")) << r.out;
-  r = Tendril(
-      "run --scenario e-prototype-line --duration 10 --screenshots /tmp/tendril-shots --every "
-      "1e-5");
+  const testing_support::TempDir shots("shots");
+  r = Tendril("run --scenario e-prototype-line --duration 10 --screenshots " + shots.path() +
+              " --every 1e-5");
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_TRUE(Has(r.out, "--every")) << r.out;
 }

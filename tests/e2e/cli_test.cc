@@ -7,6 +7,7 @@
 #include <string>
 
 #include "tests/e2e/tendril_process.h"
+#include "tests/temp_dir.h"
 
 namespace tendril {
 namespace {
@@ -71,7 +72,8 @@ TEST(Cli, FkRejectsBadQ) {
 }
 
 TEST(Cli, RunPrintsTheSummaryKeys) {
-  const std::string csv = ::testing::TempDir() + "/run.csv";
+  const testing_support::TempDir tmp_dir;  // unique (tests/temp_dir.h)
+  const std::string csv = tmp_dir.File("run.csv");
   const Result r = Tendril("run --scenario a1-moving-obstacles --duration 1 --csv " + csv);
   ASSERT_EQ(r.code, 0) << r.out;
   for (const char* key :
@@ -93,7 +95,8 @@ TEST(Cli, RunPrintsTheSummaryKeys) {
 }
 
 TEST(Cli, RunRefusesBadInputWithExitCodeTwo) {
-  const std::string path = ::testing::TempDir() + "/broken.yaml";
+  const testing_support::TempDir tmp_dir;  // unique (tests/temp_dir.h)
+  const std::string path = tmp_dir.File("broken.yaml");
   std::ofstream(path) << "name: x\nrobot: paper-sim\ntarget: {at_tip: true}\nsim: {dt: -1}\n";
   Result r = Tendril("run --scenario " + path);
   EXPECT_EQ(r.code, 2);

@@ -9,6 +9,7 @@
 
 #include "platform/png_io.h"
 #include "tests/e2e/tendril_process.h"
+#include "tests/temp_dir.h"
 
 namespace tendril {
 namespace {
@@ -20,7 +21,11 @@ Result Tendril(const std::string& args) {
   return cli_testing::RunTendril(args, "env -u DISPLAY -u WAYLAND_DISPLAY ");
 }
 
-std::string TempPath(const std::string& name) { return testing::TempDir() + name; }
+// In a folder of this process's own (tests/temp_dir.h), removed when the tests end.
+std::string TempPath(const std::string& name) {
+  static const testing_support::TempDir dir("screenshot-cli");
+  return dir.File(name);
+}
 
 TEST(ScreenshotCli, ScenarioFrameIsWrittenHeadless) {
   const std::string out = TempPath("tendril_a1.png");

@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <fstream>
 
+#include "tests/temp_dir.h"
+
 namespace tendril::render {
 namespace {
 
@@ -43,7 +45,8 @@ TEST(MeshLoaderTest, MissingFileNamesThePath) {
 }
 
 TEST(MeshLoaderTest, CorruptFileIsRejected) {
-  const std::string path = testing::TempDir() + "tendril_corrupt.obj";
+  const testing_support::TempDir tmp_dir;  // unique (tests/temp_dir.h)
+  const std::string path = tmp_dir.File("tendril_corrupt.obj");
   {
     std::ofstream out(path, std::ios::binary);
     out << "v 1 2\nf 1 2 3 4 5\nv nan nan nan\n\x01\x02 garbage \xff\n";
