@@ -15,11 +15,14 @@
 namespace tendril {
 namespace {
 
+using cli_testing::Result;
+using cli_testing::RunTendril;
+
 TEST(CliRecordFailure, FullDiskIsToldAtOnceAndExitsFour) {
   testing_support::TempDir dir("cli-record-failure");
   const std::string path = dir.File("a1.trec");
   // /bin/sh: SIGXFSZ ignored (so a write past the limit fails with EFBIG instead of killing the
-  // process) and a file size limit of 400 blocks (200-400 KiB): about 1,500 of 20,000 cycles.
+  // process) and a file size limit of 400 blocks (400 KiB with dash): about 1,000 of 20,000 cycles.
   const Result r = RunTendril("run --scenario a1-moving-obstacles --record " + path,
                               "trap '' XFSZ; ulimit -f 400; exec ");
   EXPECT_EQ(r.code, kExitRecordingFailed) << r.out;
