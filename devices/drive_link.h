@@ -96,7 +96,7 @@ class DriveLink {
   Snapshot Get() const;
   // The tendon speed the position-limit window allows (at most limits.tendon_speed) [m/s].
   double window_speed() const { return window_speed_; }
-  // Homing (README.md, "Homing and the backbone observer"): the tendons are `lengths` at the
+  // Homing (docs/USER_GUIDE.md, Homing and the backbone observer): the tendons are `lengths` at the
   // encoder positions of the newest snapshot; later lengths follow the encoder increments.
   void Rehome(const Vec3& lengths);
   std::vector<LinkEvent> TakeEvents();

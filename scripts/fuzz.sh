@@ -9,7 +9,7 @@ cd "$root"
 seconds=${1:-20}
 mkdir -p build
 CC=clang CXX=clang++ cmake -S . -B build/fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DTENDRIL_FUZZ=ON -DTENDRIL_CORE_ONLY=ON -DTENDRIL_BENCHMARKS=OFF \
+  -DTENDRIL_FUZZ=ON -DTENDRIL_CORE_ONLY=ON -DTENDRIL_BENCHMARKS=OFF -DTENDRIL_PYTHON=OFF \
   -DTENDRIL_SANITIZE=address,undefined >build/fuzz.configure.log 2>&1 || {
   cat build/fuzz.configure.log >&2; exit 1; }
 targets="ndi msv2 robot_yaml interface_command scenario_yaml recording points mesh"

@@ -24,7 +24,7 @@ struct LatencyResult {
 // The worker's loop without its cycle: the same priority, memory lock, clock and statistics.
 LatencyResult RunEmptyLoop(double seconds) {
   constexpr double kRateHz = 1000;
-  constexpr int kPriority = 10;  // the planner worker's (README.md, Threads)
+  constexpr int kPriority = 10;  // the planner worker's (docs/USER_GUIDE.md, Threads)
   LatencyResult r;
   const RealtimeSetup rt = PrepareRealtimeThread(kPriority, /*lock_memory=*/true);
   LoopStats stats(kRateHz);

@@ -53,6 +53,12 @@ void AddGuiCommand(CLI::App& app, int* exit_code) {
                 "Do not look for a SpaceMouse (spacenavd; docs/TELEOP.md)");
   cmd->add_flag("--spacemouse-orbit", opt->spacemouse_orbit,
                 "The SpaceMouse cap's rotations orbit the camera");
+  cmd->add_option("--listen", opt->listen,
+                  "Serve the network interface on HOST:PORT (docs/INTERFACE.md; e.g. "
+                  "127.0.0.1:5560, loopback only)");
+  cmd->add_option("--state-rate", opt->state_rate_hz, "--listen: state publications per second")
+      ->check(CLI::Range(1.0, 1000.0))
+      ->capture_default_str();
   cmd->callback([opt, size, no_vsync, plant, screenshot_at, exit_code] {
     std::string error;
     if (*plant == "prototype" && (opt->tracker.empty() || opt->motors.empty())) {

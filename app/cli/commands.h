@@ -24,5 +24,6 @@ void AddEmulateCommand(CLI::App& app, int* exit_code);
 void AddSetOption(CLI::App* cmd, std::vector<std::string>* sets);
 // `serve`: the planner without a window on the network interface (docs/INTERFACE.md).
 void AddServeCommand(CLI::App& app, int* exit_code);
+void AddCalibrateCommand(CLI::App& app, int* exit_code);
 
 }  // namespace tendril::app

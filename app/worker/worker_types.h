@@ -63,6 +63,9 @@ struct WorkerCommand {
   std::optional<std::string> plant;
   std::string plant_tracker, plant_motors;
   std::shared_ptr<const Scenario> load;  // replace the scenario and restart
+  // Who sent it, recorded with the events it causes ("" the window; "network" the network
+  // interface, docs/INTERFACE.md, Recording). Of merged edits, the last sender that set it.
+  std::string source;
 };
 
 // Timing of the worker loop, measured on the steady clock.
@@ -117,8 +120,8 @@ struct GuideView {
 };
 
 // Planner -> UI: everything the UI draws, copied out of the simulation at one instant.
-// What the planner plans on (README.md, "Homing and the backbone observer"): the model's state
-// or an estimator's, and the estimator's last report. Fixed size: filled every publication.
+// What the planner plans on (docs/USER_GUIDE.md, Homing and the backbone observer): the model's
+// state or an estimator's, and the estimator's last report. Fixed size: filled every publication.
 struct SnapshotEstimate {
   const char* mode = "model";      // the estimator's Name() (static storage), "model" for none
   Vec3 innovation = Vec3::Zero();  // the last tracker frame's tip innovation, world [m]

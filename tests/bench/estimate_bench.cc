@@ -1,6 +1,6 @@
-// One backbone observer update (README.md, "Homing and the backbone observer"): a cycle with a
-// tracker frame (the EKF correction) and one without (prediction only), on the paper's arm and
-// the prototype, with the robot file's plant model and with constant curvature only.
+// One backbone observer update (docs/USER_GUIDE.md, Homing and the backbone observer): a cycle
+// with a tracker frame (the EKF correction) and one without (prediction only), on the paper's arm
+// and the prototype, with the robot file's plant model and with constant curvature only.
 #include <benchmark/benchmark.h>
 
 #include "core/estimate/backbone_observer.h"
