@@ -143,9 +143,10 @@ class PlannerWorker {
   ClearanceThread clearance_thread_;
   ClearanceResult scene_clearance_;  // the last measurement taken from it
   RecordingWriter recorder_;
-  LinkRecorder link_recorder_;  // device plants: their link counts into the recording
-  WorkerPlant plant_;           // worker thread only (opened in Start, closed in Stop)
-  Rearm rearm_;                 // the operator's re-arm while the plant works on it
+  char recording_failure_[384] = {};  // set once the recording failed (Snapshot's)
+  LinkRecorder link_recorder_;        // device plants: their link counts into the recording
+  WorkerPlant plant_;                 // worker thread only (opened in Start, closed in Stop)
+  Rearm rearm_;                       // the operator's re-arm while the plant works on it
 
   std::atomic<bool> stop_{false};
   std::thread thread_;
