@@ -262,7 +262,7 @@ void GuiPanels::DrawScenario(const Snapshot& s, PanelActions* out) {
   if (!scenarios_.empty()) {
     scenario_index_ = std::min(scenario_index_, static_cast<int>(scenarios_.size()) - 1);
     scenario_preview_ =
-        scenario_index_ >= 0 ? scenarios_[scenario_index_] : "(a file) choose one to load";
+        scenario_index_ >= 0 ? scenarios_[scenario_index_] : "(own file)";
     ImGui::SetNextItemWidth(200);
     if (ImGui::BeginCombo("##scenarios", scenario_preview_.c_str())) {
       for (int i = 0; i < static_cast<int>(scenarios_.size()); ++i) {

@@ -137,7 +137,7 @@ TEST_P(GuiLayoutTest, TheDropDownNamesTheScenarioLoaded) {
   std::ofstream(own) << "name: mine\nrobot: paper-sim\ntarget: {at_tip: true}\n";
   s = RunGui(own, "own");
   ASSERT_TRUE(s && s["scenario_choice"]) << dir_;
-  EXPECT_EQ(s["scenario_choice"].as<std::string>().rfind("(a file)", 0), 0u)
+  EXPECT_EQ(s["scenario_choice"].as<std::string>().rfind("(own file)", 0), 0u)
       << s["scenario_choice"];
 }
 
