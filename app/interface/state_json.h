@@ -22,8 +22,8 @@ std::string StateJson(const Snapshot& s, uint64_t seq);
 std::string EventJson(uint64_t seq, double t, const std::string& kind, const std::string& name,
                       const std::string& detail, const std::string& source);
 
-// The name by which requests may address obstacle `index` of a set, and states name it:
-// "<kind>-<index>" ("sphere-0").
+// The name by which requests may address an obstacle, and states name it: its kind and its
+// stable id ("sphere-3"); "<kind>-i<index>" for one without an id yet.
 std::string ObstacleDisplayName(const WorldObstacle& o, int index);
 
 // The live world (a snapshot's scenario) as scenario JSON: the scenario file's keys, converted
