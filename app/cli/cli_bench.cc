@@ -17,6 +17,7 @@
 #include "app/cli/cli_bench_latency.h"
 #include "app/cli/cli_bench_reach.h"
 #include "app/cli/cli_bench_stream.h"
+#include "app/cli/cli_bench_teleop.h"
 #include "app/cli/commands.h"
 #include "core/alloc/alloc_counter.h"
 #include "core/base/config_error.h"
@@ -38,6 +39,7 @@ struct BenchOptions {
   int repeats = 3;
   double wake_latency_s = 0;  // --wake-latency S
   double stream_seconds = 5;  // --stream: each timed part's length
+  int teleop_events = 0;      // --teleop N
 };
 
 // The planner's input of one recorded cycle.
@@ -328,7 +330,14 @@ void AddBenchCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--stream-seconds", opt->stream_seconds,
                   "--stream: length of the publication and 1,000 requests/s parts [s]")
       ->capture_default_str();
+  cmd->add_option("--teleop", opt->teleop_events,
+                  "Instead: send N SpaceMouse events from a fake spacenavd and print how long each "
+                  "takes to reach the planner (docs/TELEOP.md, Latency)");
   cmd->callback([cmd, opt, exit_code] {
+    if (cmd->count("--teleop")) {
+      *exit_code = TeleopLatencyBench(opt->teleop_events, cmd->count("--json") > 0);
+      return;
+    }
     if (cmd->count("--stream")) {
       const std::string sc = cmd->count("--scenario") ? opt->scenario : "a1-moving-obstacles";
       *exit_code = StreamBench(sc, opt->stream_seconds, cmd->count("--json") > 0);

@@ -150,6 +150,17 @@ bool GuiApp::Init() {
     std::cerr << "tendril gui: plant: " << error << "\n";
     return false;
   }
+  // SpaceMouse events go to the planner at once, on the device's thread, not a frame later
+  // (docs/TELEOP.md, Latency); each is a step of the target's drag.
+  teleop_.SetSubmit([this](const Vec3& target) {
+    worker_->Submit([&target](WorkerCommand* c) {
+      TargetMotion t;
+      t.mode = TargetMode::kStatic;
+      t.position = target;
+      c->target = t;
+      c->drag = true;
+    });
+  });
   screenshot_at_s_ = options_.screenshot_at.at_s;
   screenshot_path_ = options_.screenshot_at.path;
   std::cerr << "tendril gui: " << sc.name << " on " << window_->Description() << "\n";
@@ -304,8 +315,7 @@ void GuiApp::HandleTeleop(const ViewProjection& vp, const Snapshot& s) {
   // SpaceMouse, gamepad and jog keys through the teleop layer (docs/TELEOP.md). The target they
   // move is sent as a drag of the target: the recording marks the motion's start and its stop.
   const bool keys_free = !ImGui::GetIO().WantCaptureKeyboard;
-  const TeleopFrame f =
-      teleop_.Update(window_->Time(), window_, keys_free, vp, s, world_.target_now);
+  const TeleopFrame f = teleop_.Update(window_, keys_free, vp, s, world_.target_now);
   if (f.hold) {
     const bool hold = !s.holding;
     worker_->Submit([hold](WorkerCommand* c) { (hold ? c->hold : c->rearm) = true; });
@@ -405,7 +415,8 @@ void GuiApp::WriteRecord(const Snapshot& s, const ViewProjection& vp) {
   rec.panels = panels_.rects()->panels();
   rec.scenario_choice = panels_.scenario_choice();
   rec.panel_error = panels_.edit_error().empty() ? panels_.add_error() : panels_.edit_error();
-  rec.teleop = &teleop_.view();
+  const TeleopView teleop = teleop_.view();
+  rec.teleop = &teleop;
   std::string error;
   if (!WriteSessionRecord(options_.dump_state, rec, &error)) {
     std::cerr << "tendril gui: " << error << "\n";

@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "core/model/kinematics.h"
+#include "core/planner/tip_feedback.h"
 #include "platform/glfw_window.h"
 
 namespace tendril::app {
@@ -42,16 +43,47 @@ TeleopInput::TeleopInput(const TeleopInputOptions& options) : options_(options) 
   jog_ch_ = teleop_.AddChannel(JogConfig());
   if (options_.spacemouse) {
     spacemouse_ = std::make_unique<input::SpaceMouse>();
+    spacemouse_->SetMotionCallback(
+        [this](const input::SpaceMouseState& ms) { OnSpaceMouseMotion(ms); });
     spacemouse_->Start("tendril");
   }
 }
 
-TeleopInput::~TeleopInput() = default;
+TeleopInput::~TeleopInput() {
+  if (spacemouse_) spacemouse_->Stop();  // before the members its callback uses go
+}
 
-TeleopFrame TeleopInput::Update(double now, GlfwWindow* window, bool keys_free,
-                                const ViewProjection& vp, const Snapshot& s,
-                                const Vec3& target_now) {
+void TeleopInput::SetSubmit(Submit submit) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  submit_ = std::move(submit);
+}
+
+TeleopView TeleopInput::view() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return view_;
+}
+
+Vec3 TeleopInput::SpaceMouseAxes(const input::SpaceMouseState& ms) const {
+  const auto a = input::ViewAxesFromTranslation(ms.translation, options_.spacemouse_full_scale);
+  return Vec3(a[0], a[1], a[2]);
+}
+
+void TeleopInput::OnSpaceMouseMotion(const input::SpaceMouseState& ms) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!submit_ || !have_frame_) return;  // the next Update takes the sample
+  const double now = input::SteadyNow();
+  last_motion_events_ = ms.motion_events;
+  view_.spacemouse_axes = SpaceMouseAxes(ms);
+  teleop_.channel(mouse_ch_).OnSample({now, view_.spacemouse_axes});
+  const teleop::TeleopOutput out = teleop_.Step(now, rot_, target_now_, bound_);
+  if (out.active) submit_(out.target);
+}
+
+TeleopFrame TeleopInput::Update(GlfwWindow* window, bool keys_free, const ViewProjection& vp,
+                                const Snapshot& s, const Vec3& target_now) {
   TeleopFrame frame;
+  std::lock_guard<std::mutex> lock(mutex_);
+  const double now = input::SteadyNow();
   teleop::Teleop& t = teleop_;
 
   // SpaceMouse: the latest cap state, button 0 the clutch, button 1 the frame.
@@ -70,12 +102,13 @@ TeleopFrame TeleopInput::Update(double now, GlfwWindow* window, bool keys_free,
       }
     }
     if (ms.connected && ms.motion_events != last_motion_events_) {
-      // Each new event is a sample at the UI's clock: the deadman then measures the device's
-      // silence on the same clock as the frames.
+      // An event the device thread did not pass on (no submit yet): a sample now.
       last_motion_events_ = ms.motion_events;
-      const auto a = input::ViewAxesFromTranslation(ms.translation, options_.spacemouse_full_scale);
-      view_.spacemouse_axes = Vec3(a[0], a[1], a[2]);
+      view_.spacemouse_axes = SpaceMouseAxes(ms);
       t.channel(mouse_ch_).OnSample({now, view_.spacemouse_axes});
+    }
+    if (ms.connected && ms.motion_t > last_orbit_t_) {
+      last_orbit_t_ = ms.motion_t;
       if (options_.spacemouse_orbit) {
         const double k = 4.0 / options_.spacemouse_full_scale;
         frame.orbit_pixels = Vec2(k * ms.rotation[1], -k * ms.rotation[0]);
@@ -127,6 +160,10 @@ TeleopFrame TeleopInput::Update(double now, GlfwWindow* window, bool keys_free,
   rot.world_from_base = BaseRotation(s.q[3], s.q[4], s.q[5]);
   const teleop::WorkspaceBound bound = teleop::WorkspaceBound::ForRobot(s.scenario->robot, s.q);
   frame.out = t.Step(now, rot, target_now, bound);
+  rot_ = rot;
+  bound_ = bound;
+  target_now_ = frame.out.active || frame.out.stopped ? frame.out.target : target_now;
+  have_frame_ = true;
 
   view_.spacemouse_engaged = t.channel(mouse_ch_).engaged();
   view_.gamepad_engaged = t.channel(pad_ch_).engaged();
@@ -154,6 +191,7 @@ void TeleopInput::DrawPanel(const Snapshot& s) {
     ImGui::End();
     return;
   }
+  std::lock_guard<std::mutex> lock(mutex_);
   teleop::Teleop& t = teleop_;
   auto device = [&](const char* label, int ch, bool found, const std::string& name,
                     const std::string& status, const Vec3& axes, teleop::ChannelState st) {
@@ -199,6 +237,12 @@ void TeleopInput::DrawPanel(const Snapshot& s) {
     ImGui::TextColored(ImVec4(1, 0.6f, 0.2f, 1), "target at the arm's reach (%.0f mm from base)",
                        1e3 * view_.bound_radius);
   }
+  // The field's push on the tip, the quantity a haptic master is sent (docs/INTERFACE.md,
+  // Feedback): 0 with no obstacle within rho0 of the tip, 1 at the attraction's strength.
+  const Vec3 push = TipFeedback(s.params, s.psps.data(), static_cast<int>(s.psps.size()));
+  char push_label[48];
+  std::snprintf(push_label, sizeof(push_label), "push on tip %.2f", push.norm());
+  ImGui::ProgressBar(static_cast<float>(push.norm()), ImVec2(-1, 0), push_label);
   if (!s.obstacle_clearance.empty()) {
     const double c = s.min_clearance;
     const float frac = static_cast<float>(std::clamp(c / 0.05, 0.0, 1.0));
@@ -211,6 +255,7 @@ void TeleopInput::DrawPanel(const Snapshot& s) {
 
 void TeleopInput::DrawOverlay(const ViewProjection& vp, const Snapshot& s,
                               const Vec3& target_now) const {
+  std::lock_guard<std::mutex> lock(mutex_);
   ImDrawList* dl = ImGui::GetBackgroundDrawList();
   if (view_.at_limit) {
     // The bound's silhouette: a circle of its projected radius about its projected centre.
@@ -221,8 +266,20 @@ void TeleopInput::DrawOverlay(const ViewProjection& vp, const Snapshot& s,
       dl->AddCircle(ImVec2(c->x(), c->y()), r, IM_COL32(255, 150, 40, 220), 96, 2.5f);
     }
   }
-  if (!teleop_.moving() || s.obstacle_clearance.empty()) return;
-  if (const std::optional<Vec2> p = ProjectToPixel(vp, target_now)) {
+  if (!teleop_.moving()) return;
+  const std::optional<Vec2> p = ProjectToPixel(vp, target_now);
+  if (!p) return;
+  // The push on the tip as an arrow from the target handle (60 px at full strength).
+  const Vec3 push = TipFeedback(s.params, s.psps.data(), static_cast<int>(s.psps.size()));
+  if (push.norm() > 1e-3) {
+    const std::optional<Vec2> q = ProjectToPixel(
+        vp, target_now + push.normalized() * WorldPerPixel(vp, target_now) * 60.0 * push.norm());
+    if (q) {
+      dl->AddLine(ImVec2(p->x(), p->y()), ImVec2(q->x(), q->y()), IM_COL32(255, 90, 60, 255), 3);
+      dl->AddCircleFilled(ImVec2(q->x(), q->y()), 4, IM_COL32(255, 90, 60, 255));
+    }
+  }
+  if (!s.obstacle_clearance.empty()) {
     char label[40];
     std::snprintf(label, sizeof(label), "%.1f mm", 1e3 * s.min_clearance);
     const ImU32 color =

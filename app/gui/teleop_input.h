@@ -5,7 +5,9 @@
 // replay and replay --verify cover teleop as they cover the mouse).
 #pragma once
 
+#include <functional>
 #include <memory>
+#include <mutex>
 #include <string>
 
 #include "app/gui/picking.h"
@@ -51,8 +53,16 @@ class TeleopInput {
   explicit TeleopInput(const TeleopInputOptions& options = TeleopInputOptions());
   ~TeleopInput();
 
-  // One UI frame at time `now` [s, the window's clock]. `keys_free`: no text field has focus.
-  TeleopFrame Update(double now, GlfwWindow* window, bool keys_free, const ViewProjection& vp,
+  // Where the SpaceMouse's events go without waiting for a UI frame: called on the device's
+  // thread with the target's new position while a motion goes on (the GUI submits it to the
+  // worker at once, a step of a drag). Without it, events wait for the next Update. Set before
+  // the first Update.
+  using Submit = std::function<void(const Vec3& target)>;
+  void SetSubmit(Submit submit);
+
+  // One UI frame (times are steady-clock seconds, input::SteadyNow). `keys_free`: no text field
+  // has focus. `window` may be null (no gamepad, no keys: a headless caller).
+  TeleopFrame Update(GlfwWindow* window, bool keys_free, const ViewProjection& vp,
                      const Snapshot& s, const Vec3& target_now);
   // The Input panel (an ImGui window of its own).
   void DrawPanel(const Snapshot& s);
@@ -60,15 +70,27 @@ class TeleopInput {
   // clearance beside the target while a device moves it.
   void DrawOverlay(const ViewProjection& vp, const Snapshot& s, const Vec3& target_now) const;
 
-  const TeleopView& view() const { return view_; }
-  teleop::Teleop& teleop() { return teleop_; }
+  // A copy of what the panel shows (the device thread updates some of it).
+  TeleopView view() const;
 
  private:
+  void OnSpaceMouseMotion(const input::SpaceMouseState& ms);  // on the SpaceMouse's thread
+  Vec3 SpaceMouseAxes(const input::SpaceMouseState& ms) const;
+
   TeleopInputOptions options_;
+  // Guards everything below that the SpaceMouse's thread touches: the teleop, the frames and
+  // bound of the last UI frame, the view.
+  mutable std::mutex mutex_;
+  Submit submit_;
+  bool have_frame_ = false;
+  teleop::FrameRotations rot_;
+  teleop::WorkspaceBound bound_;
+  Vec3 target_now_ = Vec3::Zero();
   teleop::Teleop teleop_;
   int mouse_ch_ = -1, pad_ch_ = -1, jog_ch_ = -1;
   std::unique_ptr<input::SpaceMouse> spacemouse_;
   uint64_t last_motion_events_ = 0;
+  double last_orbit_t_ = 0;
   bool pad_clutch_ = false, pad_start_ = false;
   bool had_pad_ = false;
   bool was_device_ = false, drawn_ = false;  // the panel opens when a device appears

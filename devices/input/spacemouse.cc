@@ -14,10 +14,6 @@
 namespace tendril::input {
 namespace {
 
-double Now() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-
 // Whether something accepts connections at `path`. libspnav allocates on every spnav_open and
 // does not free it when the connection fails, so it is asked only when a daemon is there.
 bool DaemonListening(const std::string& path) {
@@ -32,6 +28,10 @@ bool DaemonListening(const std::string& path) {
 }
 
 }  // namespace
+
+double SteadyNow() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
 
 std::string SpaceMouse::SocketPath() {
   const char* env = std::getenv("SPNAV_SOCKET");
@@ -139,16 +139,21 @@ bool SpaceMouse::ReadEvents() {
   if (peek == 0) return false;
   spnav_event ev;
   while (spnav_poll_event(&ev) != 0) {
-    const double t = Now();
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (ev.type == SPNAV_EVENT_MOTION) {
-      state_.translation = {ev.motion.x, ev.motion.y, ev.motion.z};
-      state_.rotation = {ev.motion.rx, ev.motion.ry, ev.motion.rz};
-      state_.motion_t = t;
-      ++state_.motion_events;
-    } else if (ev.type == SPNAV_EVENT_BUTTON) {
-      if (buttons_.size() < 256) buttons_.push_back({ev.button.bnum, ev.button.press != 0, t});
+    const double t = SteadyNow();
+    SpaceMouseState copy;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (ev.type == SPNAV_EVENT_MOTION) {
+        state_.translation = {ev.motion.x, ev.motion.y, ev.motion.z};
+        state_.rotation = {ev.motion.rx, ev.motion.ry, ev.motion.rz};
+        state_.motion_t = t;
+        ++state_.motion_events;
+        if (on_motion_) copy = state_;
+      } else if (ev.type == SPNAV_EVENT_BUTTON) {
+        if (buttons_.size() < 256) buttons_.push_back({ev.button.bnum, ev.button.press != 0, t});
+      }
     }
+    if (ev.type == SPNAV_EVENT_MOTION && on_motion_) on_motion_(copy);
   }
   return true;
 }

@@ -8,6 +8,7 @@
 #include <array>
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -43,6 +44,12 @@ class SpaceMouse {
   SpaceMouse(const SpaceMouse&) = delete;
   SpaceMouse& operator=(const SpaceMouse&) = delete;
 
+  // Called on the SpaceMouse's thread after every motion event, outside its lock, with the state
+  // as it is then: for a caller that must act on an event without waiting for its own loop (the
+  // GUI's teleop sends the target on at once). Set before Start().
+  using MotionCallback = std::function<void(const SpaceMouseState&)>;
+  void SetMotionCallback(MotionCallback callback) { on_motion_ = std::move(callback); }
+
   // Starts the thread (idempotent). `client_name` is sent to the daemon.
   void Start(const std::string& client_name = "tendril");
   void Stop();
@@ -67,7 +74,11 @@ class SpaceMouse {
   SpaceMouseState state_;
   std::vector<ButtonEvent> buttons_;
   bool open_ = false;  // libspnav's connection is open (thread only)
+  MotionCallback on_motion_;
 };
+
+// The clock of every time stamp here: steady-clock seconds.
+double SteadyNow();
 
 // A motion event's translation as deflections in [-1, 1] in the view frame's convention (x right,
 // y up, z toward the viewer): the daemon's z points away from the user, so it is negated.
