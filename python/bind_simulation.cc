@@ -133,9 +133,9 @@ void BindSimulation(pyb::module_& m) {
       .def_property_readonly("faults",
                              [](const PySimulation& s) {
                                pyb::list out;
-                               for (const FaultEvent& f : s.sim().faults()) {
+                               for (const LoggedEvent& f : s.sim().faults()) {
                                  pyb::dict d;
-                                 d["name"] = f.name;
+                                 d["name"] = f.name();
                                  d["detail"] = f.detail;
                                  d["at_s"] = f.time_s;
                                  out.append(d);
@@ -160,7 +160,9 @@ void BindSimulation(pyb::module_& m) {
           pyb::arg("per_segment") = 10, "The backbone the last cycle planned on (n, 3) [m].")
       .def(
           "hold",
-          [](PySimulation& s, const std::string& detail) { s.sim().Hold("python", detail); },
+          [](PySimulation& s, const std::string& detail) {
+            s.sim().Hold(HoldCause::kOperatorHold, detail);
+          },
           pyb::arg("detail") = "held from Python", "Latches HOLD: the command ramps to zero.")
       .def("rearm", [](PySimulation& s) { s.sim().Rearm(); })
       .def(

@@ -407,7 +407,7 @@ bool RunCycles(const RunOptions& opt, const Scenario& sc, PlantSession* session,
     session->AfterStep(*sim);
     if (out->csv.is_open()) WriteCsvRow(out->csv, *sim);
     recorder->WriteCycle(*sim);
-    out->links.AfterCycle(session->device(), sim->time(), recorder);
+    out->links.AfterCycle(sim->plant(), sim->time(), recorder);
     TellRecordingFailure(*recorder, c + 1, out);
     AccountBelief(*sim, out);
     if (out->frames) {
@@ -445,7 +445,7 @@ int RunScenario(const RunOptions& opt) {
     return kExitUsage;
   }
   if (!RunCycles(opt, sc, &session, &sim, &recorder, &out)) return kExitFault;
-  out.links.Final(session.device(), sim.time(), &recorder);
+  out.links.Final(sim.plant(), sim.time(), &recorder);
   sim.Stop();
   session.Close();
   recorder.Close();  // its last flush may fail too

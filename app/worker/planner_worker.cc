@@ -370,7 +370,7 @@ void PlannerWorker::StepSimulation() {
   if (!recording_failure_[0] && recorder_.failed()) {
     FormatRecordingFailure(recorder_.sink(), recorder_.cycles_written(), recording_failure_,
                            sizeof recording_failure_);
-    Event("recording", recording_failure_);
+    Event(EventKind::kRecording, recording_failure_);
   }
   // Faults the simulation raised (HOLD causes) become events.
   const std::vector<LoggedEvent>& faults = sim_->faults();

@@ -71,6 +71,7 @@ constexpr EventKindRow kKindRows[kKinds] = {
     {EventKind::kGuidePlan, "guide-plan"},
     {EventKind::kGuideNoPath, "guide-no-path"},
     {EventKind::kGuideStale, "guide-stale"},
+    {EventKind::kRecording, "recording"},
     {EventKind::kUnknown, "unknown"},
 };
 

@@ -64,7 +64,8 @@ enum class EventKind : uint8_t {
   kGuidePlan,  // the Simulation's own guide (GuideEvent)
   kGuideNoPath,
   kGuideStale,
-  kUnknown,  // read from a file written by a later build
+  kRecording,  // the recording failed: where, why, and which cycles the file holds
+  kUnknown,    // read from a file written by a later build
   kCount
 };
 
