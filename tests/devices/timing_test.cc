@@ -40,7 +40,7 @@ void ExpectTimelineAccountsForTheAge(const std::string& detail) {
   ASSERT_NE(tl, std::string::npos) << detail;
   const std::string timeline = detail.substr(tl + key.size());
   double sum_ms = 0;
-  int steps = 0;
+  int steps = 0, items = 0;
   size_t pos = 0;
   while (pos < timeline.size()) {
     size_t end = timeline.find(", ", pos);
@@ -53,11 +53,14 @@ void ExpectTimelineAccountsForTheAge(const std::string& detail) {
     ASSERT_NE(num_start, std::string::npos) << item;
     sum_ms += std::stod(item.substr(num_start + 1, num_end - num_start - 1));
     if (item[0] == 'n') ++steps;
+    ++items;
     pos = end + 2;
   }
   EXPECT_GT(steps, 0) << timeline;
   EXPECT_NE(timeline.find("no reply"), std::string::npos) << timeline;
-  EXPECT_LE(sum_ms, age_ms + 0.5) << detail;
+  // The age is printed to the millisecond and each item to a tenth: their rounding (0.5 ms, and
+  // 0.05 ms an item) is the slack; a period with the position-limit writes has more items.
+  EXPECT_LE(sum_ms, age_ms + 0.5 + 0.05 * items) << detail;
   EXPECT_GE(sum_ms, age_ms - 3.0 - 1.0 * steps) << detail;
 }
 
