@@ -22,6 +22,12 @@ if(TENDRIL_WERROR)
 endif()
 if(TENDRIL_SANITIZE)
   add_compile_options(-fsanitize=${TENDRIL_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  # GCC 12's -Wmaybe-uninitialized sees through the sanitizers' instrumentation into libstdc++
+  # (std::regex's NFA states, std::function) and reports what cannot happen; the Release build
+  # keeps the warning.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-Wno-maybe-uninitialized)
+  endif()
   add_link_options(-fsanitize=${TENDRIL_SANITIZE})
 endif()
 
