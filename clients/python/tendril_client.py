@@ -188,10 +188,9 @@ class TendrilClient:
         topic, body = self._sub.recv_multipart()
         return topic.decode(), json.loads(body)
 
-    def next_state(self, timeout=1.0):
-        """The next state in order (a dict), or None after `timeout` seconds; the socket keeps
-        about 0.4 s of them (see latest_state()). Events that arrive in between are kept for
-        next_event()."""
+    def _next(self, topic, timeout):
+        """The next message on `topic` within `timeout` seconds, or None; events that arrive
+        while waiting for a state are kept for next_event()."""
         deadline = time.monotonic() + timeout
         while True:
             left = deadline - time.monotonic()
@@ -200,9 +199,16 @@ class TendrilClient:
             got = self._receive(left)
             if got is None:
                 return None
-            if got[0] == "state":
+            if got[0] == topic:
                 return got[1]
-            self._events.append(got[1])
+            if got[0] == "event":
+                self._events.append(got[1])
+
+    def next_state(self, timeout=1.0):
+        """The next state in order (a dict), or None after `timeout` seconds; the socket keeps
+        about 0.4 s of them (see latest_state()). Events that arrive in between are kept for
+        next_event()."""
+        return self._next("state", timeout)
 
     def latest_state(self, timeout=1.0):
         """The newest state: the queued ones are skipped (their events kept); waits up to
@@ -222,16 +228,7 @@ class TendrilClient:
         """The next event (a dict; needs events=True), or None after `timeout` seconds."""
         if self._events:
             return self._events.pop(0)
-        deadline = time.monotonic() + timeout
-        while True:
-            left = deadline - time.monotonic()
-            if left <= 0:
-                return None
-            got = self._receive(left)
-            if got is None:
-                return None
-            if got[0] == "event":
-                return got[1]
+        return self._next("event", timeout)
 
     def states(self, timeout=1.0):
         """Iterates over states as they arrive; ends when none comes for `timeout` seconds."""
