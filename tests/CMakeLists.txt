@@ -31,8 +31,13 @@ set_tests_properties(tendril_devices_threaded PROPERTIES LABELS "unit;devices;th
 
 # The dependency direction of the layers: every #include names a folder that its target links.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
+set(TENDRIL_STRUCTURE_UNBUILT)
+if(NOT TENDRIL_PYTHON)
+  set(TENDRIL_STRUCTURE_UNBUILT --unbuilt python)
+endif()
 add_test(NAME tendril_structure COMMAND ${Python3_EXECUTABLE}
-  ${CMAKE_CURRENT_SOURCE_DIR}/structure_test.py ${PROJECT_SOURCE_DIR} ${TENDRIL_LAYERS_FILE})
+  ${CMAKE_CURRENT_SOURCE_DIR}/structure_test.py ${PROJECT_SOURCE_DIR} ${TENDRIL_LAYERS_FILE}
+  ${TENDRIL_STRUCTURE_UNBUILT})
 set_tests_properties(tendril_structure PROPERTIES LABELS "unit;structure")
 # Every relative link and anchor of README.md and docs/*.md resolves.
 add_test(NAME tendril_docs_links COMMAND ${Python3_EXECUTABLE}

@@ -5,7 +5,11 @@ Every source file belongs to the library of its folder (the deepest folder that 
 #include "path" of a project file must name a file of the same library or of a library that it
 links, directly or through others; the links themselves come from CMake (layers.txt, written by
 tendril_layer() at configure time). Also: no source file outside a library's folder, and no
-cycle. Usage: structure_test.py SOURCE_DIR LAYERS_FILE
+cycle. Usage: structure_test.py SOURCE_DIR LAYERS_FILE [--unbuilt ROOT ...]
+
+A root named after --unbuilt is a folder this build leaves out by option (python/ with
+-DTENDRIL_PYTHON=OFF, as the sanitizer builds do): its files are not checked, since no library of
+this configuration owns them.
 """
 import os
 import re
@@ -57,6 +61,13 @@ def owner(path, by_folder):
 
 def main():
     src, layers_file = sys.argv[1], sys.argv[2]
+    rest = sys.argv[3:]
+    unbuilt = set()
+    if rest:
+        if rest[0] != "--unbuilt" or len(rest) < 2:
+            print("usage: structure_test.py SOURCE_DIR LAYERS_FILE [--unbuilt ROOT ...]")
+            return 2
+        unbuilt = set(rest[1:])
     layers = load_layers(layers_file)
     if len(layers) < 5:
         print("structure: only %d layers in %s" % (len(layers), layers_file))
@@ -66,6 +77,9 @@ def main():
     errors = []
     checked = 0
     for root in SOURCE_ROOTS:
+        if root in unbuilt:
+            print("structure: %s/ not built in this configuration, not checked" % root)
+            continue
         for dirpath, _, files in os.walk(os.path.join(src, root)):
             for fn in files:
                 if not fn.endswith((".h", ".cc")):
