@@ -65,10 +65,28 @@ int Resolve(const ObstacleRef& ref, const std::vector<WorldObstacle>& set, std::
   for (int i = 0; i < n; ++i) {
     const std::string name = ObstacleDisplayName(set[i], i);
     if (name == ref.name) return i;
+    // A named obstacle answers to its kind and id as well.
+    if (set[i].id >= 0 &&
+        ref.name == std::string(ObstacleKindName(set[i].kind)) + "-" + std::to_string(set[i].id)) {
+      return i;
+    }
     names += (names.empty() ? "" : ", ") + name;
   }
   *error = "no obstacle named '" + ref.name + "' (names: " + (names.empty() ? "none" : names) + ")";
   return -1;
+}
+
+// False with *error when an obstacle of `set` has the name of `added` (names are unique).
+bool NameFree(const WorldObstacle& added, const std::vector<WorldObstacle>& set,
+              std::string* error) {
+  if (added.name.empty()) return true;
+  for (const WorldObstacle& o : set) {
+    if (o.name == added.name) {
+      *error = "'obstacle.name': an obstacle named '" + added.name + "' exists";
+      return false;
+    }
+  }
+  return true;
 }
 
 }  // namespace
@@ -340,10 +358,14 @@ std::string InterfaceServer::Execute(const ParsedCommand& c, uint64_t* seq) {
       if (c.kind != CommandKind::kAddObstacle && Resolve(c.obstacle, snap->obstacles, &error) < 0) {
         return error;
       }
+      if (c.kind == CommandKind::kAddObstacle && !NameFree(c.added, snap->obstacles, &error)) {
+        return error;
+      }
       *seq = Submit([&](WorkerCommand* w) {
         if (!w->obstacles) w->obstacles = snap->obstacles;
         std::vector<WorldObstacle>& set = *w->obstacles;
         if (c.kind == CommandKind::kAddObstacle) {
+          if (!NameFree(c.added, set, &error)) return;
           set.push_back(c.added);
           w->drag = false;
           return;

@@ -79,6 +79,7 @@ json FromYaml(const YAML::Node& n) {
 }  // namespace
 
 std::string ObstacleDisplayName(const WorldObstacle& o, int index) {
+  if (!o.name.empty()) return o.name;
   const std::string kind = ObstacleKindName(o.kind);
   return o.id >= 0 ? kind + "-" + std::to_string(o.id) : kind + "-i" + std::to_string(index);
 }
@@ -89,7 +90,11 @@ std::string StateJson(const Snapshot& s, uint64_t seq) {
   json base = json::array();
   for (int i = 0; i < kBaseDof && i < s.q.size(); ++i) base.push_back(s.q[i]);
   json ids = json::array();
-  for (const WorldObstacle& o : s.obstacles) ids.push_back(o.id);
+  json names = json::array();
+  for (size_t i = 0; i < s.obstacles.size(); ++i) {
+    ids.push_back(s.obstacles[i].id);
+    names.push_back(ObstacleDisplayName(s.obstacles[i], static_cast<int>(i)));
+  }
   const PspDiagnostics* tip = TipPsp(s.psps.data(), static_cast<int>(s.psps.size()));
   json j = {
       {"v", kInterfaceSchemaVersion},
@@ -108,12 +113,14 @@ std::string StateJson(const Snapshot& s, uint64_t seq) {
       {"nearest", Nearest(s)},
       {"obstacles", static_cast<int>(s.obstacles.size())},
       {"obstacle_ids", ids},
+      {"obstacle_names", names},
       {"w", s.w},
       {"repulsion", Vec(tip != nullptr ? tip->v_rep : Vec3::Zero())},
       {"feedback", Vec(TipFeedback(s.params, s.psps.data(), static_cast<int>(s.psps.size())))},
       {"holding", s.holding},
       {"hold",
-       {{"fault", s.holding ? HoldCauseName(s.hold.cause) : ""}, {"detail", s.holding ? s.hold.detail : ""}}},
+       {{"fault", s.holding ? HoldCauseName(s.hold.cause) : ""},
+        {"detail", s.holding ? s.hold.detail : ""}}},
       {"paused", s.paused},
       {"guide",
        {{"active", s.guide.active},

@@ -22,8 +22,9 @@ std::string StateJson(const Snapshot& s, uint64_t seq);
 std::string EventJson(uint64_t seq, double t, const std::string& kind, const std::string& name,
                       const std::string& detail, const std::string& source);
 
-// The name by which requests may address an obstacle, and states name it: its kind and its
-// stable id ("sphere-3"); "<kind>-i<index>" for one without an id yet.
+// The name by which states name an obstacle: its own name (a scenario's `name:`) if it has
+// one, else its kind and its stable id ("sphere-3"), "<kind>-i<index>" for one without an id
+// yet. Requests may address it by this name or by the kind and id.
 std::string ObstacleDisplayName(const WorldObstacle& o, int index);
 
 // The live world (a snapshot's scenario) as scenario JSON: the scenario file's keys, converted

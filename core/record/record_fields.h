@@ -229,4 +229,14 @@ void ObstacleFields(Io& io, O& o, V& center) {
   io.Fields(o.kind == ObstacleKind::kPointSet ? o.points_file : o.mesh);
 }
 
+// The names of record type 11's obstacles ("" for one without), after the list and only when
+// one has a name: a u16 count (the list's) and each name. L is the table's obstacles
+// (writing) or a list of names (reading).
+inline const std::string& NameOf(const WorldObstacle& o) { return o.name; }
+inline std::string& NameOf(std::string& name) { return name; }
+template <typename Io, typename L>
+void ObstacleNames(Io& io, L& list) {
+  io.List(list, [](Io& i, auto& x) { i.Str(NameOf(x)); });
+}
+
 }  // namespace tendril::record

@@ -73,6 +73,7 @@ std::vector<WorldObstacle> RecordedWorld::At(const Recording& rec, size_t cycle,
     if (s.kind != ObstacleKind::kSphere || sphere >= out.size()) continue;
     out[sphere].mesh = s.mesh;
     out[sphere].id = s.id;
+    out[sphere].name = s.name;
     ++sphere;
   }
   const double t = cycle < rec.cycles.size() ? rec.cycles[cycle].time : 0;

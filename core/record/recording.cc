@@ -334,7 +334,8 @@ void RecordingWriter::WriteObstacleTable(const Simulation& sim) {
   // in this part every change is written (an older table would otherwise stay in effect).
   bool needed = !table_written_.empty();
   for (size_t i = 0; i < obstacles.size() && !needed; ++i) {
-    needed = obstacles[i].kind != ObstacleKind::kSphere || obstacles[i].id != static_cast<int>(i);
+    needed = obstacles[i].kind != ObstacleKind::kSphere || obstacles[i].id != static_cast<int>(i) ||
+             !obstacles[i].name.empty();
   }
   if (!needed) return;
   const double t = world.time();
@@ -351,6 +352,10 @@ void RecordingWriter::WriteObstacleTable(const Simulation& sim) {
     }
     record::ObstacleFields(payload, o, center);
   }
+  // The names after the list, only when one has a name (older readers stop before them).
+  const bool named = std::any_of(obstacles.begin(), obstacles.end(),
+                                 [](const WorldObstacle& o) { return !o.name.empty(); });
+  if (named) record::ObstacleNames(payload, obstacles);
   const size_t head = sizeof(double);  // the time changes every cycle; the rest may not
   const bool same = buf_.size() - head == table_written_.size() &&
                     std::equal(buf_.begin() + head, buf_.end(), table_written_.begin());
@@ -648,7 +653,18 @@ bool ReadTable(Cursor* c, Recording* rec) {
   in.Num(t.time);
   in.List(t.obstacles,
           [](record::PayloadIn& io, WorldObstacle& o) { record::ObstacleFields(io, o, o.center); });
+  std::vector<std::string> names;  // none in a table of unnamed obstacles
+  if (in.ok() && !in.done()) record::ObstacleNames(in, names);
   if (!in.done() || !std::isfinite(t.time)) return false;
+  if (!names.empty() && names.size() != t.obstacles.size()) return false;
+  for (size_t i = 0; i < names.size(); ++i) {
+    std::string error;
+    if (!names[i].empty() && !ValidObstacleName(names[i], &error)) return false;
+    for (size_t j = 0; j < i && !names[i].empty(); ++j) {
+      if (names[j] == names[i]) return false;
+    }
+    t.obstacles[i].name = names[i];
+  }
   for (size_t i = 0; i < t.obstacles.size(); ++i) {
     const WorldObstacle& o = t.obstacles[i];
     if (o.id < 0 || !o.center.allFinite() || !o.velocity.allFinite() || !o.rpy.allFinite() ||

@@ -38,6 +38,35 @@ const char* ObstacleKindLabel(ObstacleKind kind) {
   return i >= 0 && i < kKinds ? kKindRows[i].label : "?";
 }
 
+bool ValidObstacleName(const std::string& name, std::string* error) {
+  if (name.empty() || name.size() > kMaxObstacleNameLength) {
+    *error = "an obstacle name has 1 to " + std::to_string(kMaxObstacleNameLength) +
+             " characters, got " + std::to_string(name.size());
+    return false;
+  }
+  for (const char c : name) {
+    const bool ok = (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') ||
+                    c == '_' || c == '.' || c == '-';
+    if (!ok) {
+      *error = "obstacle name '" + name + "': only letters, digits, '_', '.' and '-' are allowed";
+      return false;
+    }
+  }
+  // `<kind>-<n>` and `<kind>-i<n>` name unnamed obstacles by id or index: never a given name.
+  for (const ObstacleKindRow& row : kKindRows) {
+    const std::string prefix = std::string(row.name) + "-";
+    if (name.compare(0, prefix.size(), prefix) != 0) continue;
+    size_t at = prefix.size();
+    if (at < name.size() && name[at] == 'i') ++at;
+    if (at < name.size() && name.find_first_not_of("0123456789", at) == std::string::npos) {
+      *error = "obstacle name '" + name + "' is of the form <kind>-<n>, which names obstacles " +
+               "without a name: choose another";
+      return false;
+    }
+  }
+  return true;
+}
+
 Iso3 WorldObstacle::PoseAt(double t) const {
   Iso3 pose = Iso3::Identity();
   pose.linear() = BaseRotation(rpy.x(), rpy.y(), rpy.z());
@@ -102,7 +131,7 @@ std::string WorldObstacle::Describe() const {
                     points ? static_cast<int>(points->size()) : 0, radius);
       break;
   }
-  return text;
+  return name.empty() ? text : "'" + name + "' " + text;
 }
 
 }  // namespace tendril

@@ -20,6 +20,13 @@ enum class ObstacleKind { kSphere, kCapsule, kBox, kMesh, kPointSet };
 const char* ObstacleKindName(ObstacleKind kind);   // in files and messages ("points")
 const char* ObstacleKindLabel(ObstacleKind kind);  // in the GUI ("point set")
 
+// The longest obstacle name [characters].
+inline constexpr size_t kMaxObstacleNameLength = 64;
+// True if `name` may name an obstacle: 1 to kMaxObstacleNameLength characters of
+// [A-Za-z0-9_.-], and not `<kind>-<n>` or `<kind>-i<n>` (the names the network interface gives
+// obstacles without one, docs/INTERFACE.md). Else false with *error saying why.
+bool ValidObstacleName(const std::string& name, std::string* error);
+
 // How an obstacle moves.
 enum class ObstacleMotion {
   kStatic,            // stays at `center`
@@ -31,6 +38,9 @@ struct WorldObstacle {
   // Its stable id in the world's obstacle table (docs/ARCHITECTURE.md, The obstacle table):
   // given by the World, kept across edits, deletes, resets and recordings; -1 until then.
   int id = -1;
+  // Its name, "" if it has none (a scenario's optional `name:`): unique within the world, of
+  // [A-Za-z0-9_.-] and not of the form `<kind>-<n>` (ValidObstacleName); kept as the id is.
+  std::string name;
   ObstacleKind kind = ObstacleKind::kSphere;
   // Where the obstacle is at `time`, world frame [m]: the sphere's centre; for every other kind
   // the origin of its frame (the translation of its pose; 0 unless the file gives a pose).
@@ -80,8 +90,9 @@ struct WorldObstacle {
   }
   // Its frame at time t (world from obstacle): rotation from rpy, translation At(t).
   Iso3 PoseAt(double t) const;
-  // Its kind and size in words, e.g. "sphere r 0.0100", "box 0.0400 x 0.0200 x 0.0100",
-  // "mesh 'a.stl' x 0.001" (events and logs name obstacles by id and this).
+  // Its name, if it has one, and its kind and size in words, e.g. "sphere r 0.0100",
+  // "'door' box 0.0400 x 0.0200 x 0.0100", "mesh 'a.stl' x 0.001" (events and logs name
+  // obstacles by id and this).
   std::string Describe() const;
   // The planner's proxy at time t (with its id): the sphere itself; for the other kinds a sphere
   // around the obstacle (for picking and overviews; the planner uses their exact geometry).

@@ -41,7 +41,7 @@ void ParsePoseAndMotion(const YamlReader& r, const YAML::Node& o, WorldObstacle*
 }
 
 WorldObstacle ParseSphere(const YamlReader& r, const YAML::Node& o) {
-  r.CheckKeys(o, "obstacle", {"center", "radius", "velocity", "mesh"});
+  r.CheckKeys(o, "obstacle", {"center", "radius", "velocity", "mesh", "name"});
   WorldObstacle ob;
   ob.center = ToVec3(r.Vec3(o, "center"));
   ob.radius = r.Number(o, "radius", ob.radius);
@@ -52,7 +52,7 @@ WorldObstacle ParseSphere(const YamlReader& r, const YAML::Node& o) {
 }
 
 WorldObstacle ParseMesh(const YamlReader& r, const YAML::Node& o) {
-  r.CheckKeys(o, "mesh obstacle", {"mesh", "scale", "pose", "velocity"});
+  r.CheckKeys(o, "mesh obstacle", {"mesh", "scale", "pose", "velocity", "name"});
   WorldObstacle ob;
   ob.kind = ObstacleKind::kMesh;
   ob.scale = r.PositiveNumber(o, "scale", 1.0);
@@ -68,7 +68,7 @@ WorldObstacle ParseMesh(const YamlReader& r, const YAML::Node& o) {
 }
 
 WorldObstacle ParseBox(const YamlReader& r, const YAML::Node& o) {
-  r.CheckKeys(o, "box obstacle", {"box", "pose", "velocity"});
+  r.CheckKeys(o, "box obstacle", {"box", "pose", "velocity", "name"});
   WorldObstacle ob;
   ob.kind = ObstacleKind::kBox;
   const YAML::Node box = o["box"];
@@ -80,7 +80,7 @@ WorldObstacle ParseBox(const YamlReader& r, const YAML::Node& o) {
 }
 
 WorldObstacle ParseCapsule(const YamlReader& r, const YAML::Node& o) {
-  r.CheckKeys(o, "capsule obstacle", {"capsule", "pose", "velocity"});
+  r.CheckKeys(o, "capsule obstacle", {"capsule", "pose", "velocity", "name"});
   WorldObstacle ob;
   ob.kind = ObstacleKind::kCapsule;
   const YAML::Node c = o["capsule"];
@@ -105,7 +105,7 @@ std::vector<Vec3> InlinePoints(const YamlReader& r, const YAML::Node& list, int 
 }
 
 WorldObstacle ParsePoints(const YamlReader& r, const YAML::Node& o) {
-  r.CheckKeys(o, "points obstacle", {"points", "radius", "capacity", "pose", "velocity"});
+  r.CheckKeys(o, "points obstacle", {"points", "radius", "capacity", "pose", "velocity", "name"});
   WorldObstacle ob;
   ob.kind = ObstacleKind::kPointSet;
   ob.radius = NonNegative(r, o, "radius", 0.0);
@@ -135,8 +135,9 @@ constexpr char kObstacleForms[] =
 // An obstacle with none of the keys that name a kind: its unknown key is named with the
 // nearest known one (`centre` -> 'center'), else the kinds are listed.
 [[noreturn]] void FailWithoutKind(const YamlReader& r, const YAML::Node& o) {
-  const std::vector<std::string> known = {"center", "box",  "capsule",  "mesh",  "points",
-                                          "radius", "pose", "velocity", "scale", "capacity"};
+  const std::vector<std::string> known = {"center", "box",      "capsule", "mesh",
+                                          "points", "radius",   "pose",    "velocity",
+                                          "scale",  "capacity", "name"};
   for (const auto& kv : o) {
     if (!kv.first.IsScalar()) continue;
     const std::string key = kv.first.Scalar();
@@ -149,6 +150,19 @@ constexpr char kObstacleForms[] =
   r.Fail(o, std::string(
                 "an obstacle needs 'center' (a sphere), 'box', 'capsule', 'mesh' or 'points': ") +
                 kObstacleForms);
+}
+
+// The optional `name` of the last obstacle of *out: valid and not an earlier one's.
+void ParseName(const YamlReader& r, const YAML::Node& o, std::vector<WorldObstacle>* out) {
+  const YAML::Node n = o["name"];
+  if (!n) return;
+  WorldObstacle& ob = out->back();
+  ob.name = r.String(o, "name");
+  std::string error;
+  if (!ValidObstacleName(ob.name, &error)) r.Fail(n, error);
+  for (size_t i = 0; i + 1 < out->size(); ++i) {
+    if ((*out)[i].name == ob.name) r.Fail(n, "obstacle name '" + ob.name + "' is given twice");
+  }
 }
 
 }  // namespace
@@ -173,6 +187,7 @@ std::vector<WorldObstacle> ParseObstacles(const YamlReader& r, const YAML::Node&
     } else {
       FailWithoutKind(r, o);
     }
+    ParseName(r, o, &out);
   }
   return out;
 }
@@ -185,6 +200,7 @@ void WriteObstacle(std::ostream& os, const WorldObstacle& o) {
     vec(o.velocity);
   };
   os << "{";
+  if (!o.name.empty()) os << "name: \"" << o.name << "\", ";  // quoted: "1.5" stays a name
   switch (o.kind) {
     case ObstacleKind::kSphere:
       os << "center: ";

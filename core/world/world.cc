@@ -81,6 +81,13 @@ int World::IndexOf(int id) const {
   return -1;
 }
 
+int World::FindByName(const std::string& name) const {
+  for (size_t i = 0; i < obstacles_.size() && !name.empty(); ++i) {
+    if (obstacles_[i].name == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
 void World::BuildScene() {
   scene_ = std::make_unique<GeometryScene>();
   scene_id_.assign(obstacles_.size(), -1);
@@ -203,6 +210,10 @@ void World::SetRadius(int i, double radius) {
 
 int World::Add(const WorldObstacle& obstacle) {
   obstacles_.push_back(obstacle);
+  // Names stay unique (the interface refuses a taken one first): a copy's is dropped.
+  if (!obstacle.name.empty() && FindByName(obstacle.name) != num_obstacles() - 1) {
+    obstacles_.back().name.clear();
+  }
   AssignObstacleIds(&obstacles_, &next_id_);
   Reserve();
   if (obstacle.kind != ObstacleKind::kSphere) BuildScene();
@@ -224,10 +235,12 @@ void World::Remove(int i) {
 
 void World::Replace(int i, const WorldObstacle& obstacle) {
   const int id = obstacles_[i].id;
+  std::string name = obstacle.name.empty() ? obstacles_[i].name : obstacle.name;
   const bool in_scene =
       obstacles_[i].kind != ObstacleKind::kSphere || obstacle.kind != ObstacleKind::kSphere;
   obstacles_[i] = obstacle;
   obstacles_[i].id = id;
+  obstacles_[i].name = std::move(name);
   if (in_scene) BuildScene();
   scene_placed_ = false;
 }

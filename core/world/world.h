@@ -61,6 +61,8 @@ class World {
   // The index in obstacles() of the obstacle whose stable id is `id`; -1 if there is none.
   // Ids are unique within the world, kept by every edit, and never reused by Add.
   int IndexOf(int id) const;
+  // The index of the (first) obstacle named `name`; -1 if none is (or `name` is "").
+  int FindByName(const std::string& name) const;
   // Obstacle i described at time t (center = where it is then).
   WorldObstacle ObstacleAt(int i, double t) const { return obstacles_[i].AsOf(t); }
 
@@ -74,10 +76,12 @@ class World {
   void SetRadius(int i, double radius);
   void SetMesh(int i, const std::string& mesh) { obstacles_[i].mesh = mesh; }
   // Adds `obstacle` as described (at its own `time`); returns its index. It keeps its id if it
-  // has one no other obstacle has (a recorded or restored obstacle), else gets a new one.
+  // has one no other obstacle has (a recorded or restored obstacle), else gets a new one, and
+  // its name unless another obstacle has that name.
   int Add(const WorldObstacle& obstacle);
   void Remove(int i);
-  // Obstacle i becomes `obstacle` (another kind or shape), keeping its id and place.
+  // Obstacle i becomes `obstacle` (another kind or shape), keeping its id and place, and its
+  // name unless `obstacle` has one.
   void Replace(int i, const WorldObstacle& obstacle);
   // The target follows `motion` on the world's clock (a scenario's own target motion).
   void SetTarget(const TargetSpec& motion) { target_motion_ = motion; }

@@ -10,6 +10,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <string>
@@ -253,6 +254,57 @@ TEST(Serve, ARemoteBindWithoutKeysIsRefused) {
       "serve --listen 192.0.2.1:5560 --allow-remote --quit-after 1");
   EXPECT_EQ(k.code, 2) << k.out;
   EXPECT_NE(k.out.find("refusing to start"), std::string::npos) << k.out;
+}
+
+TEST(Serve, ObstaclesAreAddressedByTheirNames) {
+  // A scenario with a named sphere and an unnamed box (docs/KEYS.md, Obstacles: name).
+  const std::string scenario = TempDir() + "/named.yaml";
+  {
+    std::ofstream f(scenario);
+    f << "name: named\nrobot: paper-sim\nsim: {dt: 0.001, duration: 60}\n"
+         "target: {at_tip: true}\nobstacles:\n"
+         "  - {name: ball, center: [-0.055, 0.0319, 0.3587], radius: 0.01}\n"
+         "  - {box: {size: [0.01, 0.01, 0.01]}, pose: [0.06, 0.06, 0.3, 0, 0, 0]}\n";
+  }
+  Served served("--scenario " + scenario);
+  ASSERT_GT(served.port(), 0);
+  Client c(served.port());
+  ASSERT_TRUE(c.State(5000).is_object());
+  const json s = c.Latest();
+  EXPECT_EQ(s["obstacle_names"], json::array({"ball", "box-1"}));
+  // get_world: the name as the scenario's key.
+  json r = c.Request(R"({"cmd": "get_world"})");
+  ASSERT_TRUE(r["world"].is_object()) << r.dump();
+  EXPECT_EQ(r["world"]["obstacles"][0]["name"], "ball");
+  EXPECT_FALSE(r["world"]["obstacles"][1].contains("name"));
+  // move_obstacle by its name, and by its kind and id as well.
+  r = c.Request(R"({"cmd": "move_obstacle", "name": "ball", "center": [0.0, 0.05, 0.36]})");
+  ASSERT_TRUE(r["ok"].get<bool>()) << r.dump();
+  json a = c.Applied(r["seq"].get<uint64_t>());
+  ASSERT_TRUE(a.is_object());
+  r = c.Request(R"({"cmd": "get_world"})");
+  EXPECT_LT(Dist(r["world"]["obstacles"][0]["center"], {0.0, 0.05, 0.36}), 1e-6) << r.dump();
+  r = c.Request(R"({"cmd": "move_obstacle", "name": "sphere-0", "velocity": [0, 0, 0]})");
+  EXPECT_TRUE(r["ok"].get<bool>()) << r.dump();
+  r = c.Request(R"({"cmd": "move_obstacle", "name": "door", "velocity": [0, 0, 0]})");
+  EXPECT_FALSE(r["ok"].get<bool>());
+  EXPECT_NE(r["error"].get<std::string>().find("names: ball, box-1"), std::string::npos) << r;
+  // An added obstacle may bring a name, but not a taken or a reserved one.
+  r = c.Request(
+      R"({"cmd": "add_obstacle", "obstacle": {"name": "ball", "center": [0, 0.1, 0.3]}})");
+  EXPECT_FALSE(r["ok"].get<bool>());
+  EXPECT_NE(r["error"].get<std::string>().find("named 'ball' exists"), std::string::npos) << r;
+  r = c.Request(
+      R"({"cmd": "add_obstacle", "obstacle": {"name": "box-7", "center": [0, 0.1, 0.3]}})");
+  EXPECT_FALSE(r["ok"].get<bool>());
+  EXPECT_NE(r["error"].get<std::string>().find("<kind>-<n>"), std::string::npos) << r;
+  r = c.Request(
+      R"({"cmd": "add_obstacle", "obstacle": {"name": "late", "center": [0, 0.1, 0.3]}})");
+  ASSERT_TRUE(r["ok"].get<bool>()) << r.dump();
+  a = c.Applied(r["seq"].get<uint64_t>());
+  ASSERT_TRUE(a.is_object());
+  EXPECT_EQ(a["obstacle_names"], json::array({"ball", "box-1", "late"}));
+  EXPECT_EQ(a["obstacle_ids"], json::array({0, 1, 2}));
 }
 
 TEST(Serve, SigintHoldsClosesTheRecordingAndItVerifies) {
