@@ -277,11 +277,7 @@ void GuiApp::HandleKeys(const Snapshot& s, const ViewProjection& vp) {
   if (w.KeyPressed(Key::k4)) view_.Preset(ViewPreset::kIso);
   if (w.KeyDown(Key::kEqual)) view_.ZoomSteps(0.1);
   if (w.KeyDown(Key::kMinus)) view_.ZoomSteps(-0.1);
-  if (w.KeyPressed(Key::kDelete) && interaction_.selected().kind == PickKind::kObstacle) {
-    world_.obstacles.erase(world_.obstacles.begin() + interaction_.selected().index);
-    interaction_.Validate(world_);
-    SendWorld(false);
-  }
+  if (w.KeyPressed(Key::kDelete) && interaction_.DeleteSelected(&world_)) SendWorld(false);
 
   // Arrows: nudge the selection in the view's ground-plane directions (PgUp/PgDn: z), or orbit
   // the camera when nothing is selected.

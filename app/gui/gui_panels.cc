@@ -275,8 +275,7 @@ void GuiPanels::DrawScenario(const Snapshot& s, PanelActions* out) {
   }
   if (!scenarios_.empty()) {
     scenario_index_ = std::min(scenario_index_, static_cast<int>(scenarios_.size()) - 1);
-    scenario_preview_ =
-        scenario_index_ >= 0 ? scenarios_[scenario_index_] : "(own file)";
+    scenario_preview_ = scenario_index_ >= 0 ? scenarios_[scenario_index_] : "(own file)";
     ImGui::SetNextItemWidth(200);
     if (ImGui::BeginCombo("##scenarios", scenario_preview_.c_str())) {
       for (int i = 0; i < static_cast<int>(scenarios_.size()); ++i) {
@@ -497,19 +496,21 @@ void GuiPanels::DrawObstacles(const Snapshot& s, WorldEdit* world, Interaction* 
   for (int i = 0; i < static_cast<int>(world->obstacles.size()); ++i) {
     WorldObstacle& o = world->obstacles[i];
     ImGui::PushID(i);
-    char label[80];
+    char label[160];
     const double clearance =
         i < static_cast<int>(s.obstacle_clearance.size()) ? s.obstacle_clearance[i] : std::nan("");
     // Named by its stable id (docs/ARCHITECTURE.md, The obstacle table), as the recording, the
     // plots and the events name it; a new one has none until the planner took it.
+    // A named one shows its name too.
+    const std::string named = o.name.empty() ? "" : " '" + o.name + "'";
     if (o.id >= 0) {
-      std::snprintf(label, sizeof label, "obstacle %d %s  (%.1f mm)", o.id + 1,
-                    ObstacleKindLabel(o.kind), clearance * 1e3);
+      std::snprintf(label, sizeof label, "obstacle %d %s%s  (%.1f mm)", o.id + 1,
+                    ObstacleKindLabel(o.kind), named.c_str(), clearance * 1e3);
     } else {
-      std::snprintf(label, sizeof label, "new %s", ObstacleKindLabel(o.kind));
+      std::snprintf(label, sizeof label, "new %s%s", ObstacleKindLabel(o.kind), named.c_str());
     }
-    const bool is_sel = sel.kind == PickKind::kObstacle && sel.index == i;
-    if (ImGui::Selectable(label, is_sel)) interaction->Select({PickKind::kObstacle, i});
+    const bool is_sel = sel == ObstaclePick(*world, i);
+    if (ImGui::Selectable(label, is_sel)) interaction->Select(ObstaclePick(*world, i));
     Remember(("obstacle-" + std::to_string(i + 1)).c_str());
     Tip("Body surface to obstacle surface now (exact for every kind)");
     if (is_sel) {
@@ -528,8 +529,7 @@ void GuiPanels::DrawObstacles(const Snapshot& s, WorldEdit* world, Interaction* 
       const bool del = ImGui::Button("Delete (Del)");
       Remember("delete-obstacle");
       if (del) {
-        world->obstacles.erase(world->obstacles.begin() + i);
-        interaction->Validate(*world);
+        interaction->DeleteSelected(world);
         out->world_edited = true;
         ImGui::PopID();
         break;
@@ -588,7 +588,7 @@ void GuiPanels::DrawAddObstacle(const Snapshot& s, WorldEdit* world, Interaction
       add_error_.clear();
       PlaceInFrontOfArm(s, world->eye, s.params.rho0 + 0.01, &*o);
       world->obstacles.push_back(std::move(*o));
-      interaction->Select({PickKind::kObstacle, static_cast<int>(world->obstacles.size()) - 1});
+      interaction->Select(ObstaclePick(*world, static_cast<int>(world->obstacles.size()) - 1));
       out->world_edited = true;
     }
   }

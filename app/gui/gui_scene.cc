@@ -81,7 +81,7 @@ render::Scene BuildGuiScene(const Snapshot& s, const WorldEdit& world, const Vis
   // Every part of an obstacle (a point set's points, a mesh) by the world obstacle it draws.
   auto highlight = [&](int owner, render::Color* color) {
     if (owner < 0) return;
-    const PickId id{PickKind::kObstacle, owner};
+    const PickId id = ObstaclePick(world, owner);
     if (id == sel) {
       *color = kSelected;
     } else if (id == hover) {

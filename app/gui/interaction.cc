@@ -252,10 +252,7 @@ PickId Interaction::PickAt(const ViewProjection& vp, const Vec2& pixel,
   const SphereHit hit = NearestSphere(PixelRay(vp, pixel), spheres);
   PickId id;
   if (hit.index == 0) id.kind = PickKind::kTarget;
-  if (hit.index > 0) {
-    id.kind = PickKind::kObstacle;
-    id.index = hit.index - 1;
-  }
+  if (hit.index > 0) id = ObstaclePick(world, hit.index - 1);
   return id;
 }
 
@@ -331,14 +328,56 @@ bool Interaction::Nudge(const Vec3& delta, WorldEdit* world) {
   return true;
 }
 
+namespace {
+
+// Finds pick p's obstacle in `world` again: its row by its id, or a new one's row (taking the
+// id the planner gave it there). False when it is gone.
+bool Refind(const WorldEdit& world, PickId* p) {
+  if (p->kind != PickKind::kObstacle) return true;
+  const std::vector<WorldObstacle>& obs = world.obstacles;
+  const int n = static_cast<int>(obs.size());
+  if (p->id >= 0) {
+    for (int i = 0; i < n; ++i) {
+      if (obs[i].id == p->id) {
+        p->index = i;
+        return true;
+      }
+    }
+    return false;
+  }
+  if (p->index < 0 || p->index >= n) return false;
+  p->id = obs[p->index].id;  // stays -1 while the planner has not numbered it
+  return true;
+}
+
+}  // namespace
+
+PickId ObstaclePick(const WorldEdit& world, int index) {
+  PickId p;
+  p.kind = PickKind::kObstacle;
+  p.index = index;
+  if (index >= 0 && index < static_cast<int>(world.obstacles.size())) {
+    p.id = world.obstacles[index].id;
+  }
+  return p;
+}
+
 void Interaction::Validate(const WorldEdit& world) {
-  const int n = static_cast<int>(world.obstacles.size());
-  auto stale = [n](const PickId& id) { return id.kind == PickKind::kObstacle && id.index >= n; };
-  if (stale(selected_)) {
+  if (!Refind(world, &selected_)) {
     selected_ = PickId();
     drag_.End();
   }
-  if (stale(hover_)) hover_ = PickId();
+  if (!Refind(world, &hover_)) hover_ = PickId();
+}
+
+bool Interaction::DeleteSelected(WorldEdit* world) {
+  Validate(*world);
+  if (selected_.kind != PickKind::kObstacle) return false;
+  world->obstacles.erase(world->obstacles.begin() + selected_.index);
+  selected_ = PickId();
+  drag_.End();
+  Validate(*world);  // the hovered one may have been it, or have moved up a row
+  return true;
 }
 
 std::vector<DropEvent> Interaction::TakeDrops() {

@@ -16,11 +16,19 @@ namespace tendril::app {
 
 enum class PickKind { kNone, kTarget, kObstacle };
 
+// What is picked. An obstacle is held by its stable id (docs/ARCHITECTURE.md, The obstacle
+// table), so that deleting or adding another obstacle never moves a selection to another one;
+// `index` is its row in the WorldEdit, renewed from the id by Interaction::Validate. A new
+// obstacle the planner has not numbered yet (id -1) is held by its row until it has an id.
 struct PickId {
   PickKind kind = PickKind::kNone;
-  int index = 0;  // obstacle index
+  int index = 0;  // obstacle: its row in the WorldEdit (as of the last Validate)
+  int id = -1;    // obstacle: its stable id; -1: by `index` (a new obstacle)
+  // Two obstacle picks are the same obstacle: by id when both have one, else by row.
   bool operator==(const PickId& o) const {
-    return kind == o.kind && (kind != PickKind::kObstacle || index == o.index);
+    if (kind != o.kind) return false;
+    if (kind != PickKind::kObstacle) return true;
+    return id >= 0 && o.id >= 0 ? id == o.id : index == o.index;
   }
   bool operator!=(const PickId& o) const { return !(*this == o); }
 };
@@ -33,6 +41,9 @@ struct WorldEdit {
   double target_pick_radius = 0.008;  // [m]
   Vec3 eye = Vec3(1, -1, 1);          // the camera, where new obstacles are put toward [m]
 };
+
+// The pick of obstacle row `index` of `world`, with its id.
+PickId ObstaclePick(const WorldEdit& world, int index);
 
 // The Controls panel's "Add obstacle" form: what kind, and its file and size.
 struct NewObstacleSpec {
@@ -104,8 +115,13 @@ class Interaction {
   // Moves the selection by `delta` world metres; true when something moved.
   bool Nudge(const Vec3& delta, WorldEdit* world);
   void Select(PickId id) { selected_ = id; }
-  // After obstacles were deleted or the world replaced: drop stale ids.
+  // After obstacles were deleted or the world replaced: finds the selected and the hovered
+  // obstacle again by id (a new one by its row, taking the id the planner gave it there) and
+  // drops them when they are gone.
   void Validate(const WorldEdit& world);
+  // Deletes the selected obstacle from `world` (the Del key, the panel's button); nothing is
+  // selected after it. False when no obstacle is selected.
+  bool DeleteSelected(WorldEdit* world);
 
   PickId hover() const { return hover_; }
   PickId selected() const { return selected_; }

@@ -120,6 +120,85 @@ TEST(InteractionTest, NudgeAndStaleSelection) {
   EXPECT_EQ(ix.selected().kind, PickKind::kNone);
 }
 
+// Three obstacles with the planner's ids 0, 1, 2 in a row along x.
+WorldEdit Numbered() {
+  WorldEdit w = World();
+  w.obstacles.clear();
+  for (int i = 0; i < 3; ++i) {
+    WorldObstacle o = WorldObstacle::Sphere(Vec3(-0.1 + 0.1 * i, 0.0, 0.3), 0.02);
+    o.id = i;
+    w.obstacles.push_back(o);
+  }
+  return w;
+}
+
+TEST(InteractionTest, TheSelectionStaysOnItsObstacleWhenAnEarlierOneIsDeleted) {
+  const ViewProjection vp = View();
+  WorldEdit world = Numbered();
+  Interaction ix;
+  bool consumed = false;
+  // Click obstacle id 2 (the third row) and release.
+  const Vec2 px = *ProjectToPixel(vp, world.obstacles[2].center);
+  ix.Update(vp, At(px, true), &world, &consumed);
+  ix.Update(vp, At(px, false, false, true), &world, &consumed);
+  ASSERT_EQ(ix.selected().id, 2);
+  // Another client deletes id 0: the snapshot's world has one row fewer.
+  world.obstacles.erase(world.obstacles.begin());
+  ix.Validate(world);
+  EXPECT_EQ(ix.selected().kind, PickKind::kObstacle);
+  EXPECT_EQ(ix.selected().id, 2);
+  EXPECT_EQ(ix.selected().index, 1);
+  // A nudge moves that obstacle, not the one now in its old row or its old index.
+  EXPECT_TRUE(ix.Nudge(Vec3(0, 0, 0.01), &world));
+  EXPECT_NEAR(world.obstacles[1].center.z(), 0.31, 1e-12);
+  EXPECT_NEAR(world.obstacles[0].center.z(), 0.3, 1e-12);
+  // The selection deleted: nothing is selected, not the obstacle after it.
+  const Vec2 px0 = *ProjectToPixel(vp, world.obstacles[0].center);
+  ix.Update(vp, At(px0, true), &world, &consumed);
+  ix.Update(vp, At(px0, false, false, true), &world, &consumed);
+  ASSERT_EQ(ix.selected().id, 1);
+  EXPECT_TRUE(ix.DeleteSelected(&world));
+  ASSERT_EQ(world.obstacles.size(), 1u);
+  EXPECT_EQ(world.obstacles[0].id, 2);
+  EXPECT_EQ(ix.selected().kind, PickKind::kNone);
+  EXPECT_FALSE(ix.DeleteSelected(&world));
+  ix.Validate(world);
+  EXPECT_EQ(ix.selected().kind, PickKind::kNone);
+}
+
+TEST(InteractionTest, ANewObstacleIsSelectedByItsRowUntilThePlannerNumbersIt) {
+  WorldEdit world = Numbered();
+  WorldObstacle added = WorldObstacle::Sphere(Vec3(0.0, 0.1, 0.3), 0.02);  // no id yet
+  world.obstacles.push_back(added);
+  Interaction ix;
+  ix.Select(ObstaclePick(world, 3));
+  ix.Validate(world);
+  EXPECT_EQ(ix.selected().id, -1);
+  EXPECT_EQ(ix.selected().index, 3);
+  // The planner's world: id 0 deleted meanwhile, the new one numbered 3 at the end.
+  WorldEdit planner = Numbered();
+  planner.obstacles.erase(planner.obstacles.begin());
+  added.id = 3;
+  planner.obstacles.push_back(added);
+  world.obstacles = planner.obstacles;
+  ix.Validate(world);
+  // A new one is known by its row alone, and row 3 is gone: the selection is dropped rather
+  // than moved to another obstacle.
+  EXPECT_EQ(ix.selected().kind, PickKind::kNone);
+  // In step (no delete between): it takes its id and keeps it from then on.
+  world = Numbered();
+  world.obstacles.push_back(added);
+  world.obstacles.back().id = -1;
+  ix.Select(ObstaclePick(world, 3));
+  world.obstacles.back().id = 3;  // the snapshot that numbered it
+  ix.Validate(world);
+  EXPECT_EQ(ix.selected().id, 3);
+  world.obstacles.erase(world.obstacles.begin());
+  ix.Validate(world);
+  EXPECT_EQ(ix.selected().id, 3);
+  EXPECT_EQ(ix.selected().index, 2);
+}
+
 TEST(InteractionTest, DraggingALineTargetMovesItsPath) {
   WorldEdit world = World();
   world.target.mode = TargetMode::kLine;
