@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <limits>
 
-#include "core/model/closest_point.h"
+#include "core/planner/closest_psps.h"
 #include "core/planner/limit_projection.h"
 #include "core/planner/local_minimum.h"
 #include "core/planner/param_table.h"
@@ -18,14 +18,6 @@ namespace tendril {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-// Distance of x from obstacle b's surface, and the unit direction from its centre to x.
-double ObstacleDistance(const Vec3& x, const Obstacle& b, double body_radius, Vec3* n) {
-  const Vec3 d = x - b.center;
-  const double len = d.norm();
-  *n = len > 0 ? Vec3(d / len) : Vec3::UnitZ();
-  return len - b.radius - body_radius;
-}
 
 }  // namespace
 
@@ -166,69 +158,6 @@ struct PspSetup {
   double reach;
 };
 
-// Closest-point PSPs (psp_mode: closest): for every segment and every obstacle within reach
-// (its near spheres, then the bounding-sphere test), the arc's closest point to the obstacle
-// repels from it and feeds the slowdown.
-void AddClosestPointPsps(const RobotModel& model, const PlannerParams& params,
-                         const PlannerInput& in, const KinematicsWorkspace& kin,
-                         const PspSetup& setup, const SphereCandidates& spheres,
-                         CycleSums* sums_ptr, PlannerOutput* out_ptr) {
-  CycleSums& sums = *sums_ptr;
-  PlannerOutput& out = *out_ptr;
-  const double reach = setup.reach;
-  const bool slowdown = setup.slowdown;
-  const int m = setup.per_segment;
-  for (int s = 0; s < model.num_segments(); ++s) {
-    const double body = setup.BodyRadius(model, s);
-    const size_t row = static_cast<size_t>(s) * spheres.capacity;
-    // Every point of the arc is within half the PSP spacing (arc length, so also in space) of
-    // the base or a fixed PSP: none is nearer to a centre than their smallest distance less that
-    // (docs/ARCHITECTURE.md, Distances: the sphere broad phase).
-    const bool points_bound = spheres.broad_phase && spheres.psps_measured[s] == m;
-    const double half_spacing = 0.5 * kin.shape[s].s / m;
-    for (int k = 0; k < spheres.near_count[s]; ++k) {
-      // The bound is SegmentDistanceBound - radius, the same test as without the broad phase.
-      if (spheres.near_bound[row + k] - body >= reach) continue;
-      const Obstacle& ob = in.obstacles[spheres.near[row + k]];
-      // No closest point within reach: the search would find rho >= reach and skip it.
-      if (points_bound && spheres.near_point_distance[row + k] - half_spacing - ob.radius - body >=
-                              reach + kSphereBoundSlack) {
-        continue;
-      }
-      const ArcClosestPoint cp = ClosestPointOnSegment(kin, s, ob.center);
-      const double rho = cp.distance - ob.radius - body;
-      if (rho >= reach) continue;
-      // Skip points that coincide with a fixed PSP (or the previous segment's tip).
-      const double km = cp.xi * m;
-      if (std::abs(km - std::round(km)) < 1e-6 && (km > 0.5 || s > 0)) continue;
-      Vec3 nrm;
-      ObstacleDistance(cp.position, ob, body, &nrm);
-      const bool repel = rho < params.rho0;
-      const Vec3 v_rep = repel ? Repulsion(params, rho, nrm) : Vec3::Zero();
-      PointJacobian(model, kin, s, cp.xi, nullptr, &sums.J);
-      ZeroLockedColumns(model, &sums.J);
-      double damping = 0;
-      if (repel) {
-        damping =
-            PseudoInverseApply(sums.J, v_rep, params, &sums.tmp, nullptr, kBaseDof + 3 * (s + 1));
-        sums.q_rep += sums.tmp;
-      }
-      if (slowdown && rho < params.slowdown_clearance) {
-        const Vec3 v_a = sums.J * sums.q_att;
-        sums.slowdown = std::min(sums.slowdown, SlowdownFactor(params, rho, nrm, v_a));
-      }
-      out.min_rho = std::min(out.min_rho, rho);
-      if (rho <= 0) ++out.penetrating;
-      if (!repel) continue;
-      RecordClosestPsp(s, cp.xi, cp.position, rho, v_rep, damping, &out);
-    }
-  }
-}
-
-}  // namespace
-
-namespace {
-
 void ResetOutput(int n, int num_obstacles, PlannerOutput* out) {
   out->qdot.setZero(n);
   out->qdot_limit.setZero(n);
@@ -329,7 +258,7 @@ void AddFixedPsps(const RobotModel& model, const PlannerParams& params, const Pl
         for (int k = 0; k < spheres->near_count[s]; ++k) {
           if (rho_k[k] >= params.slowdown_clearance) continue;
           Vec3 nrm;
-          ObstacleDistance(d.position, in.obstacles[near[k]], body, &nrm);
+          SphereDistance(d.position, in.obstacles[near[k]], body, &nrm);
           sums.slowdown = std::min(sums.slowdown, SlowdownFactor(params, rho_k[k], nrm, v_a));
         }
         if (scene_hits > 0) {
@@ -470,9 +399,9 @@ void PlanStep(const RobotModel& model, const PlannerParams& params, const Planne
                        ws->sphere_broad_phase, &ws->spheres);
   AddFixedPsps(model, params, in, kin, Je, setup, &ws->spheres, &sums, &out);
   if (params.psp_mode == PspMode::kClosest) {
-    AddClosestPointPsps(model, params, in, kin, setup, ws->spheres, &sums, &out);
-    AddSceneClosestPsps(model, params, in, kin, setup.per_segment, setup.surface, setup.reach,
-                        {&sums.q_att, &sums.q_rep, &sums.tmp, &sums.J, &sums.slowdown}, &out);
+    AddClosestPsps(model, params, in, kin, ws->spheres,
+                   {setup.per_segment, setup.surface, setup.reach},
+                   {&sums.q_att, &sums.q_rep, &sums.tmp, &sums.J, &sums.slowdown}, &out);
   }
 
   // Slowdown: the attractive term shrinks as the body closes on an obstacle it moves toward.
@@ -501,7 +430,7 @@ double WorkspacePotential(const PlannerParams& p, const Vec3& x, const Vec3& tar
   double u = 0.5 * p.k * (x - target).squaredNorm();
   for (int b = 0; b < num_obstacles; ++b) {
     Vec3 nrm;
-    const double rho = std::max(ObstacleDistance(x, obstacles[b], 0, &nrm), p.rho_floor);
+    const double rho = std::max(SphereDistance(x, obstacles[b], 0, &nrm), p.rho_floor);
     if (rho < p.rho0) u += 0.5 * p.eta * std::pow(1 / rho - 1 / p.rho0, 2);
   }
   return u;
@@ -512,7 +441,7 @@ Vec3 WorkspaceVelocity(const PlannerParams& p, const Vec3& x, const Vec3& target
   Vec3 v = -p.k * (x - target);
   for (int b = 0; b < num_obstacles; ++b) {
     Vec3 nrm;
-    const double rho = ObstacleDistance(x, obstacles[b], 0, &nrm);
+    const double rho = SphereDistance(x, obstacles[b], 0, &nrm);
     if (rho < p.rho0) v += Repulsion(p, rho, nrm);
   }
   return v;

@@ -17,6 +17,15 @@ inline Vec3 Repulsion(const PlannerParams& p, double rho, const Vec3& n) {
   return p.eta * (1.0 / r - 1.0 / p.rho0) / (r * r) * n;
 }
 
+// Distance of x from sphere b's surface less `body_radius`, and in *n the unit direction from
+// its centre to x (+z at the centre).
+inline double SphereDistance(const Vec3& x, const Obstacle& b, double body_radius, Vec3* n) {
+  const Vec3 d = x - b.center;
+  const double len = d.norm();
+  *n = len > 0 ? Vec3(d / len) : Vec3::UnitZ();
+  return len - b.radius - body_radius;
+}
+
 inline void ZeroLockedColumns(const RobotModel& model, Jac3* J) {
   for (int i = 0; i < kBaseDof; ++i) {
     if (model.base_locked[i]) J->col(i).setZero();

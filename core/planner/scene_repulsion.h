@@ -1,6 +1,6 @@
 // The planner's terms from the obstacles of a GeometryScene (docs/ARCHITECTURE.md, Distances):
 // the exact body-to-obstacle distances of every non-sphere kind repel the fixed PSPs (eq. 8) and
-// the closest points of each segment, and slow the arm, exactly as a sphere's would. Called
+// slow the arm, exactly as a sphere's would (their closest-point PSPs: closest_psps.h). Called
 // from PlanStep; allocation-free (the hits go into the input's SceneQueryScratch).
 #pragma once
 
@@ -19,23 +19,6 @@ int AddSceneRepulsionAtPsp(const PlannerParams& params, const PlannerInput& in, 
 // The smallest slowdown factor of the PSP's last `num_hits` hits for its attractive velocity v_a.
 double SceneSlowdownAtPsp(const PlannerParams& params, const PlannerInput& in, int num_hits,
                           const Vec3& v_a);
-
-// What the closest-point PSPs of the scene accumulate into (PlanStep's per-cycle sums).
-struct SceneClosestSums {
-  const VecQ* q_att = nullptr;  // J_e^+ v_att
-  VecQ* q_rep = nullptr;        // sum_a J_a^+ v_a
-  VecQ* tmp = nullptr;
-  Jac3* J = nullptr;
-  double* slowdown = nullptr;  // smallest slowdown factor
-};
-// Closest-point PSPs (psp_mode: closest) of the scene: every segment's closest backbone point to
-// every scene obstacle within `reach` repels from it and feeds the slowdown. `per_segment`
-// fixed PSPs per segment (points coinciding with them are skipped); `surface`: distances from
-// the body's surface, else from the backbone.
-void AddSceneClosestPsps(const RobotModel& model, const PlannerParams& params,
-                         const PlannerInput& in, const KinematicsWorkspace& kin, int per_segment,
-                         bool surface, double reach, const SceneClosestSums& sums,
-                         PlannerOutput* out);
 
 // The nearest scene obstacle to the tube `arc` if its surface distance is below `cutoff`: its
 // hit into *nearest, true if found. Overflowing hits make the nearest one found bound a tighter
