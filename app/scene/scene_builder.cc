@@ -6,6 +6,7 @@
 
 #include "core/guide/ghost_waypoints.h"
 #include "core/loop/simulation.h"
+#include "core/planner/scene_repulsion.h"
 #include "core/world/world.h"
 
 namespace tendril::app {
@@ -126,14 +127,44 @@ Iso3 SlicePose(SlicePlane plane, const Vec3& center) {
   return pose;
 }
 
+// The non-sphere obstacles of `obstacles` where each is described (at its own `time`), as one
+// committed scene; null if there are none.
+std::unique_ptr<GeometryScene> PlacedScene(const std::vector<WorldObstacle>& obstacles) {
+  std::vector<WorldObstacle> placed;
+  for (const WorldObstacle& o : obstacles) {
+    if (o.kind == ObstacleKind::kSphere) continue;
+    placed.push_back(o);
+    placed.back().center = o.At(o.time);
+    placed.back().velocity = Vec3::Zero();
+    placed.back().time = 0;
+  }
+  return SceneOfObstacles(placed, 0);
+}
+
+// The field slice: the spheres' potential and velocity (WorkspacePotential, WorkspaceVelocity)
+// and every other kind's through its scene (AddSceneWorkspaceField), as the planner repels.
 void BuildSlice(const SceneInputs& in, const std::vector<Obstacle>& obstacles,
                 const SceneStyle& style, double half_size, const Vec3& center,
                 render::FieldSlice* fs) {
+  const std::unique_ptr<GeometryScene> scene = PlacedScene(in.obstacles);
+  auto scratch = std::make_unique<SceneQueryScratch>();
+  auto potential = [&](const PlannerParams& p, const Vec3& x, const Vec3& target) {
+    double u =
+        WorkspacePotential(p, x, target, obstacles.data(), static_cast<int>(obstacles.size()));
+    Vec3 v = Vec3::Zero();
+    if (scene) AddSceneWorkspaceField(p, *scene, x, scratch.get(), &u, &v);
+    return u;
+  };
+  auto velocity = [&](const PlannerParams& p, const Vec3& x, const Vec3& target) {
+    Vec3 v = WorkspaceVelocity(p, x, target, obstacles.data(), static_cast<int>(obstacles.size()));
+    double u = 0;
+    if (scene) AddSceneWorkspaceField(p, *scene, x, scratch.get(), &u, &v);
+    return v;
+  };
   // Without a target only the repulsive field is drawn.
   PlannerParams params = in.params;
   if (!in.has_target) params.k = 0;
   const Vec3 target = in.has_target ? in.target : center;
-  const int n_ob = obstacles.size();
   fs->visible = true;
   fs->pose = SlicePose(style.slice, center);
   fs->half_u = fs->half_v = half_size;
@@ -143,8 +174,8 @@ void BuildSlice(const SceneInputs& in, const std::vector<Obstacle>& obstacles,
     for (int iu = 0; iu < fs->nu; ++iu) {
       const Vec3 local(fs->half_u * (2.0 * iu / (fs->nu - 1) - 1),
                        fs->half_v * (2.0 * iv / (fs->nv - 1) - 1), 0);
-      fs->value[iv * fs->nu + iu] = static_cast<float>(std::log10(
-          WorkspacePotential(params, fs->pose * local, target, obstacles.data(), n_ob) + 1e-6));
+      fs->value[iv * fs->nu + iu] =
+          static_cast<float>(std::log10(potential(params, fs->pose * local, target) + 1e-6));
     }
   }
   // Legend range: the 2% and 98% quantiles, so one singular obstacle does not wash it out.
@@ -161,7 +192,7 @@ void BuildSlice(const SceneInputs& in, const std::vector<Obstacle>& obstacles,
   for (int iv = 0; iv < n; ++iv) {
     for (int iu = 0; iu < n; ++iu) {
       const Vec3 x = fs->pose * Vec3(-fs->half_u + iu * cell, -fs->half_v + iv * cell, 0);
-      Vec3 v = WorkspaceVelocity(params, x, target, obstacles.data(), n_ob);
+      Vec3 v = velocity(params, x, target);
       v -= v.dot(fs->pose.linear().col(2)) * fs->pose.linear().col(2);  // in-plane part
       samples.emplace_back(x, v);
       speeds.push_back(v.norm());
@@ -207,8 +238,7 @@ std::vector<WorldObstacle> PlannedSpheres(const std::vector<Obstacle>& spheres,
 
 std::vector<Obstacle> PlanningObstacles(const SceneInputs& in) {
   std::vector<Obstacle> out;
-  // The spheres: the field slice knows no other kind yet (the PSP arrows take the others
-  // through their scene, PlannerPsps).
+  // The spheres (the field slice and the PSP arrows take the others through their scene).
   for (const WorldObstacle& ob : in.obstacles) {
     if (ob.kind == ObstacleKind::kSphere) out.push_back({ob.center, ob.radius});
   }
@@ -222,15 +252,7 @@ std::vector<PspInput> PlannerPsps(const RobotModel& model, const VecQ& q,
   // The fixed PSPs' repulsion depends on q, the obstacles and the parameters only: the tip,
   // the target and the planner's memory do not enter it. Every other kind through its scene,
   // as the planner sees it (each where `others` describes it).
-  std::vector<WorldObstacle> placed;
-  for (const WorldObstacle& o : others) {
-    if (o.kind == ObstacleKind::kSphere) continue;
-    placed.push_back(o);
-    placed.back().center = o.At(o.time);
-    placed.back().velocity = Vec3::Zero();
-    placed.back().time = 0;
-  }
-  const std::unique_ptr<GeometryScene> scene = SceneOfObstacles(placed, 0);
+  const std::unique_ptr<GeometryScene> scene = PlacedScene(others);
   auto scratch = std::make_unique<SceneQueryScratch>();
   PlannerWorkspace ws(model, static_cast<int>(obstacles.size()));
   PlannerInput pin;

@@ -43,6 +43,19 @@ double SceneSlowdownAtPsp(const PlannerParams& params, const PlannerInput& in, i
   return f;
 }
 
+void AddSceneWorkspaceField(const PlannerParams& params, const GeometryScene& scene, const Vec3& x,
+                            SceneQueryScratch* scratch, double* potential, Vec3* velocity) {
+  const int n =
+      scene.QueryArc(PointArc(x, 0), params.rho0, &scratch->geometry, scratch->hits, kMaxSceneHits);
+  for (int h = 0; h < n; ++h) {
+    const GeometryHit& hit = scratch->hits[h];
+    if (!(hit.distance < params.rho0)) continue;
+    const double rho = std::max(hit.distance, params.rho_floor);
+    *potential += 0.5 * params.eta * std::pow(1 / rho - 1 / params.rho0, 2);
+    *velocity += Repulsion(params, hit.distance, hit.normal);
+  }
+}
+
 bool NearestSceneHit(const GeometryScene& scene, const Arc& arc, double cutoff,
                      SceneQueryScratch* scratch, GeometryHit* nearest) {
   for (;;) {

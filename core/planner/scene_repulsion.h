@@ -20,6 +20,14 @@ int AddSceneRepulsionAtPsp(const PlannerParams& params, const PlannerInput& in, 
 double SceneSlowdownAtPsp(const PlannerParams& params, const PlannerInput& in, int num_hits,
                           const Vec3& v_a);
 
+// The scene obstacles' part of the workspace field at point x, as WorkspacePotential and
+// WorkspaceVelocity (planner.h) give the spheres': every obstacle whose surface is within rho0
+// of x adds eq. 8's potential 0.5 eta (1/rho - 1/rho0)^2 (rho floored) to *potential and its
+// repulsive velocity to *velocity (the nearest kMaxSceneHits of them). For drawing (the field
+// slice), outside the cycle.
+void AddSceneWorkspaceField(const PlannerParams& params, const GeometryScene& scene, const Vec3& x,
+                            SceneQueryScratch* scratch, double* potential, Vec3* velocity);
+
 // The nearest scene obstacle to the tube `arc` if its surface distance is below `cutoff`: its
 // hit into *nearest, true if found. Overflowing hits make the nearest one found bound a tighter
 // query, so the result is the minimum over every obstacle. Allocation-free.

@@ -132,15 +132,19 @@ WorldEdit Numbered() {
   return w;
 }
 
+// A click (press and release) on obstacle row i.
+void Click(const ViewProjection& vp, int i, WorldEdit* world, Interaction* ix) {
+  bool consumed = false;
+  const Vec2 px = *ProjectToPixel(vp, world->obstacles[i].center);
+  ix->Update(vp, At(px, true), world, &consumed);
+  ix->Update(vp, At(px, false, false, true), world, &consumed);
+}
+
 TEST(InteractionTest, TheSelectionStaysOnItsObstacleWhenAnEarlierOneIsDeleted) {
   const ViewProjection vp = View();
   WorldEdit world = Numbered();
   Interaction ix;
-  bool consumed = false;
-  // Click obstacle id 2 (the third row) and release.
-  const Vec2 px = *ProjectToPixel(vp, world.obstacles[2].center);
-  ix.Update(vp, At(px, true), &world, &consumed);
-  ix.Update(vp, At(px, false, false, true), &world, &consumed);
+  Click(vp, 2, &world, &ix);  // obstacle id 2, the third row
   ASSERT_EQ(ix.selected().id, 2);
   // Another client deletes id 0: the snapshot's world has one row fewer.
   world.obstacles.erase(world.obstacles.begin());
@@ -153,9 +157,7 @@ TEST(InteractionTest, TheSelectionStaysOnItsObstacleWhenAnEarlierOneIsDeleted) {
   EXPECT_NEAR(world.obstacles[1].center.z(), 0.31, 1e-12);
   EXPECT_NEAR(world.obstacles[0].center.z(), 0.3, 1e-12);
   // The selection deleted: nothing is selected, not the obstacle after it.
-  const Vec2 px0 = *ProjectToPixel(vp, world.obstacles[0].center);
-  ix.Update(vp, At(px0, true), &world, &consumed);
-  ix.Update(vp, At(px0, false, false, true), &world, &consumed);
+  Click(vp, 0, &world, &ix);
   ASSERT_EQ(ix.selected().id, 1);
   EXPECT_TRUE(ix.DeleteSelected(&world));
   ASSERT_EQ(world.obstacles.size(), 1u);

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "app/gui/gui_scene.h"
 #include "core/model/kinematics.h"
 #include "core/planner/planner.h"
@@ -171,6 +173,59 @@ TEST(SceneBuilder, EveryKindHasItsRho0BandAndAMeshItsScale) {
     if (o.owner == 4) shells += o.shell_union && o.influence_radius == rho0;
   }
   EXPECT_GE(shells, 1);
+}
+
+// The field slice has every kind's field: a box's potential at each node is eq. 8's of the
+// node's exact distance to the box (closed form), beside the attraction.
+TEST(SceneBuilder, TheFieldSliceHasTheFieldOfABox) {
+  const Scenario sc = LoadScenario("a1-moving-obstacles");
+  SceneInputs in;
+  in.params = sc.planner;
+  in.has_target = true;
+  in.target = Vec3(0, 0, 0.3);
+  WorldObstacle box;
+  box.kind = ObstacleKind::kBox;
+  box.center = Vec3(0.03, 0, 0.3);
+  box.size = Vec3(0.02, 0.02, 0.02);
+  in.obstacles.push_back(box);
+  SceneStyle style;
+  style.psps = false;
+  style.slice = SlicePlane::kXZ;  // through the target, and so through the box
+  style.slice_half_size = 0.06;
+  style.slice_resolution = 25;
+  const render::Scene scene = BuildScene(sc.robot, sc.initial_q, in, style);
+  const render::FieldSlice& fs = scene.slice;
+  ASSERT_EQ(fs.value.size(), 25u * 25u);
+  const PlannerParams& p = in.params;
+  int near = 0;
+  for (int iv = 0; iv < fs.nv; ++iv) {
+    for (int iu = 0; iu < fs.nu; ++iu) {
+      const Vec3 local(fs.half_u * (2.0 * iu / (fs.nu - 1) - 1),
+                       fs.half_v * (2.0 * iv / (fs.nv - 1) - 1), 0);
+      const Vec3 x = fs.pose * local;
+      const Vec3 out = ((x - box.center).cwiseAbs() - 0.5 * box.size).cwiseMax(0.0);
+      const double d = out.norm();
+      if (d < 1e-3) continue;  // inside or on the surface
+      double u = 0.5 * p.k * (x - in.target).squaredNorm();
+      if (d < p.rho0) {
+        u += 0.5 * p.eta * std::pow(1 / std::max(d, p.rho_floor) - 1 / p.rho0, 2);
+        ++near;
+      }
+      EXPECT_NEAR(fs.value[iv * fs.nu + iu], std::log10(u + 1e-6), 1e-5)
+          << "node " << iu << ", " << iv;
+    }
+  }
+  EXPECT_GT(near, 20);  // the rho0 band has nodes
+  // The arrows beside the box point away from it (the attraction is weak there).
+  int away = 0, beside = 0;
+  for (const render::SceneArrow& a : fs.arrows) {
+    const Vec3 rel = a.origin - box.center;
+    if (std::abs(rel.z()) > 0.005 || rel.x() < 0.012 || rel.x() > 0.02) continue;
+    ++beside;
+    away += a.vector.x() > 0;
+  }
+  EXPECT_GT(beside, 0);
+  EXPECT_EQ(away, beside);
 }
 
 // The home view frames every obstacle whole: tube-reach's tube, standing over the tip, to its top.

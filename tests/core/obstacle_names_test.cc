@@ -2,9 +2,7 @@
 // optional `name:` of every kind, its validation with the file's line, and the name kept by the
 // world's edits, by a saved scenario and by a recording's obstacle table.
 #include <gtest/gtest.h>
-#include <stdlib.h>
 
-#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -14,16 +12,10 @@
 #include "core/record/recording.h"
 #include "core/world/scenario.h"
 #include "core/world/world.h"
+#include "tests/temp_dir.h"
 
 namespace tendril {
 namespace {
-
-std::string UniqueDir() {
-  std::string pattern = ::testing::TempDir() + "/obstacle-names-XXXXXX";
-  const char* dir = mkdtemp(pattern.data());
-  EXPECT_NE(dir, nullptr);
-  return dir ? dir : ::testing::TempDir();
-}
 
 std::string WithObstacles(const std::string& obstacles) {
   return "name: named\nrobot: paper-sim\nsim: {dt: 0.001, duration: 0.3}\n"
@@ -154,10 +146,10 @@ Recording Record(const Scenario& sc, const std::string& path, int cycles, Edit e
 }
 
 TEST(ObstacleNames, ARecordingKeepsTheNames) {
-  const std::string dir = UniqueDir();
-  const Scenario sc = LoadScenarioFromYaml(WithObstacles(kNamed), dir + "/named.yaml");
+  const testing_support::TempDir dir("obstacle-names");
+  const Scenario sc = LoadScenarioFromYaml(WithObstacles(kNamed), dir.File("named.yaml"));
   // The operator deletes the unnamed sphere and adds a named one.
-  const Recording rec = Record(sc, dir + "/named.trec", 200, [](World& w, int c, double now) {
+  const Recording rec = Record(sc, dir.File("named.trec"), 200, [](World& w, int c, double now) {
     if (c == 100) w.Remove(w.IndexOf(1));
     if (c == 150) {
       WorldObstacle o = WorldObstacle::Sphere(Vec3(0, 0.1, 0.3), 0.01);
@@ -174,16 +166,15 @@ TEST(ObstacleNames, ARecordingKeepsTheNames) {
   EXPECT_EQ(Names(recorded.At(rec, 199, sc)),
             (std::vector<std::string>{"ball", "door.left", "pipe_1", "1.5", "late"}));
   EXPECT_EQ(recorded.At(rec, 199, sc).back().id, 5);
-  std::filesystem::remove_all(dir);
 }
 
 TEST(ObstacleNames, NamedSpheresInOrderAreNamedInTheirRecording) {
   // Spheres only, ids in order: the names alone make the table (else replay would not have
   // the one added by name below); without names no table is written (AWorldOfSpheresInOrder).
-  const std::string dir = UniqueDir();
+  const testing_support::TempDir dir("obstacle-names");
   const Scenario sc = LoadScenarioFromYaml(
-      WithObstacles("  - {center: [0.06, 0.0, 0.25], radius: 0.01}\n"), dir + "/s.yaml");
-  const Recording rec = Record(sc, dir + "/s.trec", 60, [](World& w, int c, double now) {
+      WithObstacles("  - {center: [0.06, 0.0, 0.25], radius: 0.01}\n"), dir.File("s.yaml"));
+  const Recording rec = Record(sc, dir.File("s.trec"), 60, [](World& w, int c, double now) {
     if (c != 30) return;
     WorldObstacle o = WorldObstacle::Sphere(Vec3(0, 0.1, 0.3), 0.01);
     o.name = "added";
@@ -195,7 +186,6 @@ TEST(ObstacleNames, NamedSpheresInOrderAreNamedInTheirRecording) {
   RecordedWorld recorded;
   EXPECT_EQ(Names(recorded.At(rec, 10, sc)), (std::vector<std::string>{""}));
   EXPECT_EQ(Names(recorded.At(rec, 40, sc)), (std::vector<std::string>{"", "added"}));
-  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
