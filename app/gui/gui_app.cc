@@ -417,6 +417,11 @@ void GuiApp::WriteRecord(const Snapshot& s, const ViewProjection& vp) {
   rec.panel_error = panels_.edit_error().empty() ? panels_.add_error() : panels_.edit_error();
   const TeleopView teleop = teleop_.view();
   rec.teleop = &teleop;
+  InterfaceStatus interface_status;
+  if (interface_) {
+    interface_status = interface_->Status();
+    rec.interface = &interface_status;
+  }
   std::string error;
   if (!WriteSessionRecord(options_.dump_state, rec, &error)) {
     std::cerr << "tendril gui: " << error << "\n";
@@ -450,7 +455,7 @@ void GuiApp::Frame() {
   panels_.DrawControls(s, &world_, &interaction_, &vis_, &actions);
   DrawMetricsWindow(s, frames_, plots_, panels_.rects());
   teleop_.DrawPanel(s);
-  if (interface_) DrawInterfaceWindow(interface_->Status(), w, h);
+  if (interface_) DrawInterfaceWindow(interface_->Status(), w, h, panels_.rects());
   Apply(actions, s);
 
   // Scene from the snapshot (arm) and the UI-side world (what the operator is editing).

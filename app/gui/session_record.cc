@@ -234,6 +234,22 @@ void WriteTeleop(JsonWriter& w, const SessionRecord& rec) {
   w.EndObject();
 }
 
+// The network interface as the Interface panel shows it (docs/INTERFACE.md, The GUI).
+void WriteInterface(JsonWriter& w, const SessionRecord& rec) {
+  if (!rec.interface) return;
+  const InterfaceStatus& st = *rec.interface;
+  w.Key("interface").BeginObject();
+  w.Field("address", st.address).Field("curve", st.curve).Field("clients_seen", st.clients_seen);
+  w.Field("commands", st.commands).Field("errors", st.errors);
+  w.Field("publications", st.publications).Field("commands_per_s", st.commands_per_s);
+  w.Field("last_command_age_s", st.last_command_age_s).Field("twist_active", st.twist_active);
+  w.Field("watchdog_stops", st.watchdog_stops);
+  w.Key("last_errors").BeginArray();
+  for (const std::string& e : st.last_errors) w.Value(e);
+  w.EndArray();
+  w.EndObject();
+}
+
 bool WriteSessionRecord(const std::string& path, const SessionRecord& rec, std::string* error) {
   const Snapshot& s = *rec.snapshot;
   std::ostringstream os;
@@ -249,6 +265,7 @@ bool WriteSessionRecord(const std::string& path, const SessionRecord& rec, std::
   WriteLinkAndHold(w, rec);
   WriteEventsAndScreenshots(w, rec);
   WriteTeleop(w, rec);
+  WriteInterface(w, rec);
   w.EndObject();
   os << "\n";
 

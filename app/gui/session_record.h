@@ -13,6 +13,7 @@
 #include "app/gui/picking.h"
 #include "app/gui/teleop_input.h"
 #include "app/gui/widget_rects.h"
+#include "app/interface/interface_server.h"
 #include "app/worker/worker_types.h"
 
 namespace tendril::app {
@@ -40,7 +41,8 @@ struct SessionRecord {
   std::map<std::string, PanelRect> panels;
   std::string scenario_choice;  // what the scenario drop-down shows
   std::string panel_error;
-  const TeleopView* teleop = nullptr;  // the Input panel's devices and states
+  const TeleopView* teleop = nullptr;          // the Input panel's devices and states
+  const InterfaceStatus* interface = nullptr;  // the Interface panel's figures (gui --listen)
 };
 
 // Writes `record` to `path` (through path.tmp and a rename). False with *error on failure.

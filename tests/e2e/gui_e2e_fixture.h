@@ -45,8 +45,8 @@ inline pid_t Spawn(const std::vector<std::string>& argv, const std::vector<std::
   if (pid == 0) {
     for (const std::string& e : env) putenv(const_cast<char*>(e.c_str()));
     if (!log.empty()) {
-      freopen(log.c_str(), "w", stderr);
-      freopen(log.c_str(), "a", stdout);
+      // One open file for both, so that neither overwrites the other's lines.
+      if (freopen(log.c_str(), "w", stdout)) dup2(fileno(stdout), 2);
     }
     std::vector<char*> args;
     for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
@@ -141,8 +141,11 @@ class GuiE2eTest : public ::testing::Test {
       kill(xvfb_, SIGTERM);
       WaitExit(xvfb_, 5s);
     }
-    // Keep the logs and the state dump of a failure; tidy up after a pass.
-    if (!dir_.empty() && !HasFailure()) std::system(("rm -rf " + dir_).c_str());
+    // Keep the logs and the state dump of a failure (or of every test with TENDRIL_E2E_KEEP set,
+    // to look at its screenshots); tidy up after a pass.
+    if (!dir_.empty() && !HasFailure() && !std::getenv("TENDRIL_E2E_KEEP")) {
+      std::system(("rm -rf " + dir_).c_str());
+    }
   }
   // Runs xdotool on the test's display.
   int Xdo(const std::string& args) {
