@@ -22,6 +22,11 @@ inline constexpr int kLinkThreadPriority = 20;
 // default): below the links', above every normal thread, so that a loaded machine does not
 // starve the commands (the drive link ramps to zero after 100 ms without one).
 inline constexpr int kPlannerThreadPriority = 10;
+// The network interface's thread (app/interface): below the planner, above the emulators and
+// every normal thread, so that a command or a state publication does not wait behind a build or
+// the GUI's drawing (docs/INTERFACE.md, Numbers). It blocks in poll between messages, and its
+// requests are rate-limited.
+inline constexpr int kInterfaceThreadPriority = 5;
 
 struct LinkThreadSetup {
   bool scheduled = false;      // SCHED_FIFO at kLinkThreadPriority granted

@@ -14,6 +14,7 @@
 #include "core/base/config_error.h"
 #include "core/base/exit_codes.h"
 #include "core/world/scenario.h"
+#include "devices/realtime.h"
 
 namespace tendril::app {
 namespace {
@@ -82,6 +83,9 @@ int StreamBench(const std::string& scenario, double seconds, bool json) {
     std::cerr << "tendril bench: " << error << "\n";
     return kExitFault;
   }
+  // The client: a normal thread, but with 1 us timer slack, so that its 20 us polls of the
+  // snapshot add no more than they say (devices/realtime.h).
+  devices::TightenTimerSlack();
   zmq::context_t ctx;
   zmq::socket_t req(ctx, zmq::socket_type::req), sub(ctx, zmq::socket_type::sub);
   req.set(zmq::sockopt::linger, 0);
@@ -114,19 +118,32 @@ int StreamBench(const std::string& scenario, double seconds, bool json) {
   std::vector<double> interval_error;
   {
     std::vector<zmq::message_t> frames;
-    while (zmq::recv_multipart(sub, std::back_inserter(frames), zmq::recv_flags::dontwait)) {
-      frames.clear();  // drop what queued during part 1
+    zmq::pollitem_t item{sub.handle(), 0, ZMQ_POLLIN, 0};
+    // Drop what queued during part 1, to the first state that arrives on its own (at least 2 ms
+    // after the one before it): states still in the socket's buffers arrive back to back and
+    // would count as intervals of 0 ms.
+    {
+      const Clock::time_point give_up = Clock::now() + std::chrono::seconds(2);
+      Clock::time_point previous = Clock::now();
+      while (Clock::now() < give_up) {
+        if (zmq::poll(&item, 1, std::chrono::milliseconds(100)) == 0) continue;
+        frames.clear();
+        (void)zmq::recv_multipart(sub, std::back_inserter(frames));
+        const Clock::time_point now = Clock::now();
+        const bool live = Ms(now - previous) >= 2.0;
+        previous = now;
+        if (live) break;
+      }
     }
     const Clock::time_point end = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                                      std::chrono::duration<double>(seconds));
-    Clock::time_point last{};
-    zmq::pollitem_t item{sub.handle(), 0, ZMQ_POLLIN, 0};
+    Clock::time_point last = Clock::now();
     while (Clock::now() < end) {
       if (zmq::poll(&item, 1, std::chrono::milliseconds(100)) == 0) continue;
       frames.clear();
       (void)zmq::recv_multipart(sub, std::back_inserter(frames));
       const Clock::time_point now = Clock::now();
-      if (last != Clock::time_point{}) interval_error.push_back(std::abs(Ms(now - last) - 4.0));
+      interval_error.push_back(std::abs(Ms(now - last) - 4.0));
       last = now;
     }
   }

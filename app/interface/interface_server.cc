@@ -7,6 +7,7 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <thread>
 #include <zmq.hpp>
 #include <zmq_addon.hpp>
 
@@ -14,6 +15,7 @@
 #include "app/interface/state_json.h"
 #include "core/base/config_error.h"
 #include "core/world/scenario.h"
+#include "devices/realtime.h"
 
 namespace tendril::app {
 namespace {
@@ -71,10 +73,31 @@ int Resolve(const ObstacleRef& ref, const std::vector<WorldObstacle>& set, std::
   return -1;
 }
 
+// Whether a thread of this process may run at SCHED_FIFO `priority` (tried on a thread of its
+// own, which ends at once).
+bool RealtimePermitted(int priority) {
+  bool ok = false;
+  std::thread([&] { ok = devices::RaiseThreadPriority(priority); }).join();
+  return ok;
+}
+
+// The server's context: its I/O thread (which moves every message between the sockets and the
+// kernel) at the interface thread's priority where permitted, so that neither waits behind
+// normal threads. libzmq aborts when it cannot apply a scheduling option, so it is only set
+// after a thread of ours was granted the same.
+zmq::context_t MakeContext() {
+  zmq::context_t ctx(1);
+  if (RealtimePermitted(devices::kInterfaceThreadPriority)) {
+    ctx.set(zmq::ctxopt::thread_sched_policy, SCHED_FIFO);
+    ctx.set(zmq::ctxopt::thread_priority, devices::kInterfaceThreadPriority);
+  }
+  return ctx;
+}
+
 }  // namespace
 
 struct InterfaceServer::Sockets {
-  zmq::context_t context{1};
+  zmq::context_t context = MakeContext();
   zmq::socket_t pub{context, zmq::socket_type::pub};
   zmq::socket_t router{context, zmq::socket_type::router};
   zmq::socket_t zap{context, zmq::socket_type::rep};
@@ -197,6 +220,10 @@ InterfaceStatus InterfaceServer::Status() const {
 }
 
 void InterfaceServer::Run() {
+  // Best effort: 1 us timer slack and SCHED_FIFO below the planner (devices/realtime.h); where
+  // refused, a normal thread.
+  devices::TightenTimerSlack();
+  devices::RaiseThreadPriority(devices::kInterfaceThreadPriority);
   Sockets& s = *sockets_;
   const double period = 1.0 / options_.state_rate_hz;
   double next_pub = WallSeconds();
