@@ -122,6 +122,7 @@ void WriteDrops(JsonWriter& w, const SessionRecord& rec) {
   for (const RecordedDrop& d : rec.drops) {
     w.BeginObject();
     w.Field("kind", KindName(d.drop.what.kind)).Field("index", d.drop.what.index);
+    w.Field("obstacle_id", d.drop.what.id);  // -1: the target, or a new obstacle
     w.Field("mode", ModeName(d.drop.mode)).Field("time_s", d.time_s);
     w.Key("press_pixel").Vector(d.drop.press_pixel, 2);
     w.Key("drop_pixel").Vector(d.drop.drop_pixel, 2);

@@ -77,6 +77,7 @@ TEST_F(GuiE2eTest, DragObstacleWithRealXEvents) {
   const YAML::Node d = s1["drops"][0];
   EXPECT_EQ(d["kind"].as<std::string>(), "obstacle");
   EXPECT_EQ(d["index"].as<int>(), 0);
+  EXPECT_EQ(d["obstacle_id"].as<int>(), 0);  // held by its stable id
   const Vec2 released(std::lround(drop.x()), std::lround(drop.y()));  // xdotool's whole pixels
   EXPECT_NEAR(d["drop_pixel"][0].as<double>(), released.x(), 1.0);
   EXPECT_NEAR(d["drop_pixel"][1].as<double>(), released.y(), 1.0);
