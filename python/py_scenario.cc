@@ -23,6 +23,7 @@ void CheckIndex(const Scenario& sc, int i) {
 pyb::dict ObstacleDict(const WorldObstacle& o) {
   pyb::dict d;
   d["id"] = o.id;
+  if (!o.name.empty()) d["name"] = o.name;  // a scenario's name: (docs/KEYS.md)
   d["kind"] = ObstacleKindName(o.kind);
   d["center"] = FromVec3(o.center);
   d["radius"] = o.radius;

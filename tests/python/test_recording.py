@@ -78,3 +78,18 @@ def test_obstacle_ids_and_tables(recorded, cli, tmp_path):
     assert kinds - {"sphere"}  # the tube is a mesh, known by its table
     ids = [o["id"] for o in t["obstacle_tables"][0]["obstacles"]]
     assert len(set(ids)) == len(ids)
+    assert all("name" not in o for o in t["obstacle_tables"][0]["obstacles"])
+
+
+def test_obstacle_names_in_tables(cli, tmp_path):
+    # A named sphere (docs/KEYS.md, Obstacles: name): its table names it.
+    sc = tmp_path / "named.yaml"
+    sc.write_text("name: named\nrobot: paper-sim\nsim: {dt: 0.001, duration: 0.05}\n"
+                  "target: {at_tip: true}\nobstacles:\n"
+                  "  - {name: ball, center: [0.06, 0.0, 0.25], radius: 0.01}\n"
+                  "  - {center: [-0.06, 0.0, 0.25], radius: 0.01}\n")
+    rec = tmp_path / "named.tendrilrec"
+    cli("run", "--scenario", str(sc), "--record", str(rec))
+    r = tendril.read_recording(str(rec))
+    obstacles = r["obstacle_tables"][0]["obstacles"]
+    assert [o.get("name") for o in obstacles] == ["ball", None]
