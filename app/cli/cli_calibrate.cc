@@ -1,6 +1,9 @@
 // `tendril calibrate`: fits the robot model (tendon routing, zero offsets, slack, registration,
 // tip marker) to tracked data and writes a robot file; `--predict` writes the model's tip for each
 // row of a data file (docs/CALIBRATION.md).
+#include <limits.h>
+#include <stdlib.h>
+
 #include <ctime>
 #include <fstream>
 #include <iostream>
@@ -12,6 +15,7 @@
 #include "core/calibrate/calibration_fit.h"
 #include "core/calibrate/calibration_model.h"
 #include "core/calibrate/calibration_report.h"
+#include "core/calibrate/excitation_plan.h"
 #include "core/model/robot_writer.h"
 
 namespace tendril::app {
@@ -30,6 +34,9 @@ struct CalibrateOptions {
   double recording_period = 0.02;
   bool json = false;
   bool no_slack = false;
+  bool plan = false;
+  double amplitude_mm = 6;
+  double pattern_seconds = 6;
 };
 
 bool EndsWith(const std::string& s, const std::string& tail) {
@@ -66,6 +73,15 @@ RobotModel StartModel(const CalibrateOptions& o) {
 std::vector<std::string> Columns(const CalibrateOptions& o, const RobotModel& m) {
   std::vector<std::string> c;
   std::string error;
+  // Recordings name their actuators themselves: --columns is for CSV files only.
+  bool csv = !o.predict.empty();
+  for (const auto* files : {&o.data, &o.validate}) {
+    for (const std::string& f : *files) csv = csv || EndsWith(f, ".csv");
+  }
+  if (o.columns.empty() && !csv) {
+    for (int t = 0; t < 3 * m.num_segments(); ++t) c.push_back("a" + std::to_string(t + 1));
+    return c;
+  }
   if (!ParseTendonColumns(m, o.columns, &c, &error)) throw ConfigError(error);
   return c;
 }
@@ -122,8 +138,41 @@ int Predict(const CalibrateOptions& o) {
   return kExitOk;
 }
 
+// --plan: the excitation scenario for the start robot (docs/CALIBRATION.md, An excitation plan).
+int Plan(const CalibrateOptions& o) {
+  if (o.robot.empty()) throw ConfigError("--plan needs --robot R.yaml (the arm to excite)");
+  if (!(o.amplitude_mm > 0 && o.amplitude_mm <= 50)) {
+    throw ConfigError("--amplitude must be in (0, 50] mm");
+  }
+  if (!(o.pattern_seconds >= 0.5 && o.pattern_seconds <= 600)) {
+    throw ConfigError("--pattern-seconds must be in [0.5, 600] s");
+  }
+  const RobotModel robot = LoadRobotModel(o.robot);
+  // The scenario names the robot as given when it is a shipped name, else by its absolute path,
+  // so that the plan runs from any folder.
+  std::string ref = o.robot;
+  char real[PATH_MAX];
+  if (ref.find('/') != std::string::npos || EndsWith(ref, ".yaml")) {
+    if (realpath(ref.c_str(), real)) ref = real;
+  }
+  ExcitationPlanOptions po;
+  po.amplitude = o.amplitude_mm * 1e-3;
+  po.pattern_seconds = o.pattern_seconds;
+  const ExcitationPlan plan = MakeExcitationPlan(robot, ref, po);
+  std::ofstream out(o.out);
+  if (!out) throw ConfigError(o.out + ": cannot write");
+  out << plan.yaml;
+  out.close();
+  if (!out) throw ConfigError(o.out + ": write failed");
+  std::cout << "wrote " << o.out << ": " << plan.patterns << " patterns of " << plan.pattern_seconds
+            << " s at " << plan.amplitude * 1e3 << " mm (" << plan.duration
+            << " s); run it with --record and calibrate from the recording\n";
+  return kExitOk;
+}
+
 int Calibrate(const CalibrateOptions& o) {
   if (o.out.empty()) throw ConfigError("give --out CAL.yaml (or PRED.csv with --predict)");
+  if (o.plan) return Plan(o);
   if (!o.predict.empty()) {
     if (o.robot.empty()) throw ConfigError("--predict needs --robot CAL.yaml");
     return Predict(o);
@@ -202,6 +251,13 @@ void AddCalibrateCommand(CLI::App& app, int* exit_code) {
       ->capture_default_str();
   c->add_flag("--json", o->json, "Report as JSON");
   c->add_flag("--no-slack", o->no_slack, "Hold the tendons' slack at the start file's");
+  c->add_flag("--plan", o->plan,
+              "Instead: write to --out a scenario that excites --robot's tendons for calibration");
+  c->add_option("--amplitude", o->amplitude_mm, "--plan: peak pull [mm] (lowered to fit limits)")
+      ->capture_default_str();
+  c->add_option("--pattern-seconds", o->pattern_seconds,
+                "--plan: time per pattern [s] (raised to keep within the tendon speed)")
+      ->capture_default_str();
   c->callback([o, exit_code] {
     try {
       *exit_code = Calibrate(*o);

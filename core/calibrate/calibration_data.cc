@@ -1,5 +1,7 @@
 #include "core/calibrate/calibration_data.h"
 
+#include "core/world/scenario.h"
+
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -125,9 +127,24 @@ void ReadCalibrationRecording(const std::string& path, const RobotModel& robot, 
   const Iso3 to_tracker = robot.tracker.tracker_to_base.inverse();
   double next = -1e300;
   size_t part = 0;
+  // A part run from an excitation plan labels its rows with the script's patterns
+  // (docs/CALIBRATION.md, An excitation plan); other parts with the scenario's name.
+  auto script_of = [&](size_t k) {
+    ActuatorScript script;
+    if (k >= rec.scenarios.size()) return script;
+    try {
+      script = LoadScenarioFromYaml(rec.scenarios[k].yaml, path, ScenarioText::kRecorded).script;
+    } catch (const std::exception&) {
+      // Not loadable here (e.g. its robot file is elsewhere): named by the scenario.
+    }
+    return script;
+  };
+  ActuatorScript script = script_of(0);
   for (size_t c = 0; c < rec.cycles.size(); ++c) {
     const RecordedCycle& cy = rec.cycles[c];
-    while (part + 1 < rec.scenarios.size() && rec.scenarios[part + 1].first_cycle <= c) ++part;
+    while (part + 1 < rec.scenarios.size() && rec.scenarios[part + 1].first_cycle <= c) {
+      script = script_of(++part);
+    }
     if (cy.time < next) continue;
     next = cy.time + period;
     const std::string where = path + ": cycle " + std::to_string(c);
@@ -151,6 +168,9 @@ void ReadCalibrationRecording(const std::string& path, const RobotModel& robot, 
     }
     row.tip = to_tracker * coil;
     row.label = part < rec.scenarios.size() ? rec.scenarios[part].name : "";
+    if (!script.empty() && !script.LabelAt(cy.time - rec.scenarios[part].time).empty()) {
+      row.label = script.LabelAt(cy.time - rec.scenarios[part].time);
+    }
     row.time = cy.time;
     data->rows.push_back(std::move(row));
   }

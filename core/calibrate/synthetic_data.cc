@@ -7,75 +7,11 @@
 #include <random>
 #include <stdexcept>
 
+#include "core/calibrate/excitation_plan.h"
 #include "core/loop/realistic_plant.h"
 #include "core/model/tendon_routing.h"
 
 namespace tendril {
-namespace {
-
-struct Pattern {
-  std::string label;
-  std::function<void(double tau, VecQ* pulls)> at;  // tau in [0, 1]
-};
-
-// Segment i's three tendons pulled as a bend turning around the backbone, `turns` times,
-// growing from and shrinking back to straight.
-void Circle(int segment, double amplitude, double turns, double phase, double tau, VecQ* a) {
-  const double env = std::sin(M_PI * tau);
-  for (int j = 0; j < 3; ++j) {
-    (*a)[3 * segment + j] +=
-        amplitude * env * std::cos(2 * M_PI * turns * tau + phase - 2 * M_PI * j / 3);
-  }
-}
-
-std::vector<Pattern> Patterns(const SyntheticOptions& o, int num_segments) {
-  std::vector<Pattern> out;
-  const double A = o.amplitude;
-  const int n = 3 * num_segments;
-  if (o.patterns == "train") {
-    for (int t = 0; t < n; ++t) {
-      out.push_back({"tendon-" + std::to_string(t + 1),
-                     [t, A](double tau, VecQ* a) { (*a)[t] += A * std::sin(2 * M_PI * tau); }});
-    }
-    for (int i = 0; i < num_segments; ++i) {
-      out.push_back({"circle-s" + std::to_string(i + 1),
-                     [i, A](double tau, VecQ* a) { Circle(i, A, 2, 0, tau, a); }});
-    }
-    for (int i = 0; i < num_segments; ++i) {
-      for (int k = i + 1; k < num_segments; ++k) {
-        out.push_back({"pair-s" + std::to_string(i + 1) + "s" + std::to_string(k + 1),
-                       [i, k, A](double tau, VecQ* a) {
-                         Circle(i, 0.7 * A, 1, 0, tau, a);
-                         Circle(k, 0.7 * A, 2, 1.0, tau, a);
-                       }});
-      }
-    }
-  } else if (o.patterns == "validate") {
-    std::mt19937_64 rng(o.seed * 7919 + 17);
-    std::uniform_real_distribution<double> u(0, 1);
-    for (int m = 0; m < o.random_patterns; ++m) {
-      std::vector<std::array<double, 3>> terms;  // per tendon: amplitude, frequency, phase
-      for (int t = 0; t < n; ++t) {
-        terms.push_back(
-            {A * (0.3 + 0.5 * u(rng)), 1.0 + std::floor(3 * u(rng)), 2 * M_PI * u(rng)});
-      }
-      out.push_back({"mix-" + std::to_string(m + 1), [terms](double tau, VecQ* a) {
-                       const double env = std::sin(M_PI * tau);
-                       for (size_t t = 0; t < terms.size(); ++t) {
-                         (*a)[static_cast<int>(t)] +=
-                             terms[t][0] * env *
-                             std::sin(2 * M_PI * terms[t][1] * tau + terms[t][2]);
-                       }
-                     }});
-    }
-  } else {
-    throw std::invalid_argument("synthetic data: unknown pattern set '" + o.patterns +
-                                "' (train, validate)");
-  }
-  return out;
-}
-
-}  // namespace
 
 CalibrationData GenerateCalibrationData(const RobotModel& robot, const SyntheticOptions& o) {
   const int n = 3 * robot.num_segments();
@@ -96,10 +32,15 @@ CalibrationData GenerateCalibrationData(const RobotModel& robot, const Synthetic
   const int every = std::max(1, static_cast<int>(std::round(o.sample_period / o.step)));
   double time = 0;
   VecQ target, q_target, qdot;
-  for (const Pattern& p : Patterns(o, robot.num_segments())) {
+  if (o.patterns != "train" && o.patterns != "validate") {
+    throw std::invalid_argument("synthetic data: unknown pattern set '" + o.patterns +
+                                "' (train, validate)");
+  }
+  for (const ExcitationPattern& p : ExcitationPatterns(o.patterns, robot.num_segments(),
+                                                       o.amplitude, o.random_patterns, o.seed)) {
     for (int k = 1; k <= steps; ++k) {
       target = VecQ::Zero(n);
-      p.at(static_cast<double>(k) / steps, &target);
+      p.add(static_cast<double>(k) / steps, &target);
       LengthsFromPulls(robot, robot.routing, target, false, q0, &q_target);
       qdot = (q_target - plant.motor_q()) / o.step;
       plant.Command(qdot, o.step);

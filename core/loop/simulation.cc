@@ -17,6 +17,8 @@ Simulation::Simulation(const Scenario& scenario, std::unique_ptr<Plant> plant)
       scene_scratch_(std::make_unique<SceneQueryScratch>()),
       metrics_(scenario_.robot),
       command_(VecQ::Zero(scenario_.robot.dof())),
+      script_ref_(VecQ::Zero(scenario_.robot.dof())),
+      script_next_(VecQ::Zero(scenario_.robot.dof())),
       guide_(std::make_unique<GuideState>()) {
   reading_.q = scenario.initial_q;
   faults_.reserve(64);
@@ -151,6 +153,12 @@ void Simulation::Step() {
       const double v = command_[i];
       command_[i] = std::abs(v) <= dv ? 0.0 : v - std::copysign(dv, v);
     }
+  } else if (!scenario_.script.empty()) {
+    // A scripted scenario (docs/CALIBRATION.md, An excitation plan): the motors follow the
+    // script from the encoders' lengths, within the tendon speed limit; the planner still runs
+    // for its diagnostics, and a HOLD stops the script as it stops the planner.
+    FollowScript(scenario_.script, time_, dt, reading_.q, scenario_.robot.limits.tendon_speed,
+                 &script_ref_, &script_next_, &command_);
   } else {
     command_ = ws_.out.qdot;
   }

@@ -124,6 +124,7 @@ class Simulation {
   RunMetrics metrics_;
   PlantReading reading_;
   VecQ command_;
+  VecQ script_ref_, script_next_;  // the actuator script's lengths now and a cycle on
   double time_ = 0;
   long long cycle_ = 0;
   bool holding_ = false;

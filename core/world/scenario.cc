@@ -266,7 +266,8 @@ TargetSpec ParseTarget(const YamlReader& r, const YAML::Node& root, const RobotM
 Scenario ParseScenario(const YAML::Node& root, const std::string& path, ScenarioText text,
                        const YamlReader& r) {
   r.CheckKeys(root, "scenario",
-              {"name", "description", "robot", "planner", "sim", "initial", "target", "obstacles"});
+              {"name", "description", "robot", "planner", "sim", "initial", "target", "obstacles",
+               "script"});
   Scenario sc;
   ParseRobot(r, root, path, &sc);
   sc.planner = ParsePlanner(r, root["planner"], sc.robot, text);
@@ -274,6 +275,14 @@ Scenario ParseScenario(const YAML::Node& root, const std::string& path, Scenario
   sc.initial_q = ParseInitialState(r, root, sc.robot);
   sc.target = ParseTarget(r, root, sc.robot, sc.initial_q);
   sc.obstacles = ParseObstacles(r, root);
+  if (const YAML::Node script = root["script"]) {
+    sc.script = ParseActuatorScript(r, script, sc.robot, sc.initial_q);
+    if (!sc.obstacles.empty()) {
+      r.Fail(script,
+             "a script moves the arm without the planner's fields, so a scenario with a "
+             "script cannot have obstacles");
+    }
+  }
   return sc;
 }
 
@@ -413,6 +422,7 @@ std::string ScenarioToYaml(const Scenario& sc, ScenarioText text) {
     WriteObstacle(os, o);
     os << "\n";
   }
+  if (!sc.script.empty()) os << ActuatorScriptToYaml(sc.script);  // only scripted scenarios
   return os.str();
 }
 

@@ -9,6 +9,7 @@
 #include "core/model/robot_model.h"
 #include "core/planner/planner.h"
 #include "core/planner/planner_params.h"
+#include "core/world/actuator_script.h"
 #include "core/world/obstacle.h"
 
 namespace tendril {
@@ -52,6 +53,9 @@ struct Scenario {
   VecQ initial_q;
   TargetSpec target;
   std::vector<WorldObstacle> obstacles;  // as of t = 0 (`time` 0), as the file says
+  // Motor pulls that the run follows instead of the planner's fields (docs/CALIBRATION.md, An
+  // excitation plan); empty in every other scenario.
+  ActuatorScript script;
 };
 
 // How a scenario's text is read and written (docs/CONVENTIONS.md, Scenario and robot files): a

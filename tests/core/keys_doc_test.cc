@@ -87,6 +87,7 @@ TEST(KeysDoc, EveryScenarioKeyIsInTheReference) {
                         "{points: [], zzzz: 1}", "{mesh: x.obj, zzzz: 1}"}) {
     ExpectDocumented(o, AllowedKeys(ScenarioError(head + "obstacles:\n  - " + o + "\n")));
   }
+  ExpectDocumented("script", AllowedKeys(ScenarioError(head + "script: {zzzz: 1}\n")));
   // The planner section and its maps: every row of the planner table.
   ExpectDocumented("planner", AllowedKeys(ScenarioError(head + "planner: {zzzz: 1}\n")));
   for (const ParamRow& row : PlannerParamTable()) ExpectDocumented("planner row", {row.key});

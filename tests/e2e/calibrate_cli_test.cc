@@ -206,5 +206,38 @@ TEST(CalibrateCli, ARecordingOfAnEmulatedSessionIsCalibrated) {
   EXPECT_EQ(Tendril("fk --robot " + dir + "/cal.yaml").code, 0);
 }
 
+// The excitation plan on an arm off its drawing: `calibrate --plan` writes the scenario, `run`
+// plays it on that arm (its routing, offsets and slack in the plant) and records it, and the
+// recording calibrates with rows labelled by the plan's patterns.
+TEST(CalibrateCli, ThePlansRecordingCalibratesTheArm) {
+  const std::string dir = TempDir();
+  {
+    std::ofstream out(dir + "/arm.yaml");
+    WriteRobotModel(Truth(), out);
+  }
+  Result r = Tendril("calibrate --plan --robot paper-sim --amplitude 4 --pattern-seconds 3 --out " +
+                     dir + "/plan.yaml");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(Has(r.out, "15 patterns")) << r.out;
+  const std::string rec = dir + "/plan.trec";
+  r = Tendril("run --scenario " + dir + "/plan.yaml --robot " + dir + "/arm.yaml --record " + rec);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(Has(r.out, "\"limit_violations\": 0")) << r.out;
+  EXPECT_TRUE(Has(r.out, "\"collisions\": 0")) << r.out;
+  r = Tendril("calibrate --data " + rec + " --robot paper-sim --recording-period 0.05 --out " +
+              dir + "/cal.yaml --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const double train = JsonNumber(r.out, "train", "rmse_mm");
+  const double start = JsonNumber(r.out, "train_start", "rmse_mm");
+  EXPECT_LT(train, 0.25 * start) << r.out;
+  EXPECT_TRUE(Has(r.out, "\"label\": \"tendon-") || Has(r.out, "\"label\": \"circle-") ||
+              Has(r.out, "\"label\": \"pair-"))
+      << r.out;
+  // A plan needs the arm it is for.
+  r = Tendril("calibrate --plan --out " + dir + "/p2.yaml");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(Has(r.out, "--plan needs --robot")) << r.out;
+}
+
 }  // namespace
 }  // namespace tendril
