@@ -8,7 +8,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libompl-dev libfcl-dev
   libzmq3-dev cppzmq-dev nlohmann-json3-dev python3-zmq python3-pytest
-  libceres-dev
+  libceres-dev libzstd-dev
   libglfw3-dev libosmesa6-dev libassimp-dev libimgui-dev python3-glad
   libspnav-dev libx11-dev
   xvfb xauth xdotool

@@ -6,6 +6,7 @@ target_link_libraries(tendril_core_tests PRIVATE tendril_record tendril_geometry
                       tendril_estimate tendril_teleop tendril_alloc_counter GTest::gtest_main)
 tendril_source_dir(core/keys_doc_test.cc)  # reads docs/KEYS.md
 tendril_source_dir(core/events_test.cc)
+tendril_source_dir(core/recording_blocks_test.cc)  # reads a checked-in version 2 file
 gtest_discover_tests(tendril_core_tests PROPERTIES "LABELS;unit;LABELS;core" DISCOVERY_TIMEOUT 60)
 
 # Calibration (docs/CALIBRATION.md): the routing maps, the Ceres fit on synthetic data, bad data.

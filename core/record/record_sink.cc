@@ -9,6 +9,8 @@
 #include <cstdio>
 #include <cstring>
 
+#include "core/record/block_codec.h"
+
 namespace tendril {
 namespace {
 
@@ -20,8 +22,19 @@ uint32_t Le32(const unsigned char* p) {
 
 }  // namespace
 
-bool RecordSink::Open(const std::string& path, std::string* error) {
+RecordSink::RecordSink() = default;
+RecordSink::~RecordSink() { Close(); }
+
+bool RecordSink::Open(const std::string& path, std::string* error, RecordingFormat format) {
   Close();
+  compressed_ = format == RecordingFormat::kCompressed;
+  block_.clear();
+  block_cycles_ = 0;
+  if (compressed_ && !encoder_) {
+    encoder_ = std::make_unique<record::BlockEncoder>();
+    block_.reserve(record::kBlockBytes + 64 * 1024);
+    encoded_.reserve(record::kBlockBytes / 2);
+  }
   path_ = path;
   reason_.clear();
   failed_ = false;
@@ -62,6 +75,10 @@ bool RecordSink::WriteHeader(const void* data, size_t n) {
 void RecordSink::WriteRecords(const void* data, size_t n, long long cycles) {
   if (fd_ < 0 || failed()) return;
   const auto* p = static_cast<const unsigned char*>(data);
+  if (compressed_) {
+    AddToBlocks(p, n);
+    return;
+  }
   if (buf_.size() + n > buf_.capacity()) Flush();
   if (failed()) return;
   if (n > buf_.capacity()) {  // larger than the buffer: straight to the file
@@ -72,6 +89,33 @@ void RecordSink::WriteRecords(const void* data, size_t n, long long cycles) {
   }
   buf_.insert(buf_.end(), p, p + n);
   buffered_cycles_ += cycles;
+}
+
+void RecordSink::AddToBlocks(const unsigned char* p, size_t n) {
+  // Record by record: a block ends after its kBlockCycles-th cycle record, wherever the
+  // caller's writes begin and end.
+  for (size_t at = 0; at + 5 <= n && !failed();) {
+    const size_t end = std::min(n, at + 1 + 4 + Le32(p + at + 1) + 4);
+    block_.insert(block_.end(), p + at, p + end);
+    if (p[at] == 1) ++block_cycles_;
+    at = end;
+    if (block_cycles_ >= record::kBlockCycles || block_.size() >= record::kBlockBytes) {
+      WriteBlock();
+    }
+  }
+}
+
+void RecordSink::WriteBlock() {
+  if (block_.empty() || fd_ < 0 || failed()) return;
+  if (!encoder_->Encode(block_.data(), block_.size(), block_cycles_, &encoded_)) {
+    Fail("the block could not be compressed (zstd)");
+    return;
+  }
+  if (!WriteAll(encoded_.data(), encoded_.size())) return;
+  durable_bytes_ += static_cast<long long>(encoded_.size());
+  cycles_in_file_.fetch_add(block_cycles_, std::memory_order_release);
+  block_.clear();
+  block_cycles_ = 0;
 }
 
 void RecordSink::Flush() {
@@ -90,6 +134,7 @@ void RecordSink::Flush() {
 
 void RecordSink::Close() {
   if (fd_ < 0) return;
+  WriteBlock();
   Flush();
   if (fd_ < 0) return;  // Flush failed and closed it
   if (::close(fd_) != 0 && !failed()) {
@@ -108,6 +153,7 @@ void RecordSink::Fail(const std::string& why) {
   long long keep = durable_bytes_;
   long long cycles = cycles_in_file_.load(std::memory_order_relaxed);
   struct stat st {};
+  // Compressed, a block written in part is cut off whole (buf_ is empty then).
   if (::fstat(fd_, &st) == 0 && st.st_size > keep && !buf_.empty()) {
     // The bytes after durable_bytes_ were buf_'s first ones (a failed direct write keeps the
     // durable size: its record may be cut anywhere).
@@ -129,6 +175,8 @@ void RecordSink::Fail(const std::string& why) {
   fd_ = -1;
   buf_.clear();
   buffered_cycles_ = 0;
+  block_.clear();
+  block_cycles_ = 0;
   cycles_in_file_.store(cycles, std::memory_order_release);
   failed_.store(true, std::memory_order_release);
 }

@@ -10,6 +10,7 @@
 
 #include "core/base/config_error.h"
 #include "core/base/yaml_reader.h"
+#include "core/record/block_codec.h"
 #include "core/record/record_fields.h"
 
 namespace tendril {
@@ -243,14 +244,16 @@ unsigned Crc32(const unsigned char* data, size_t n) {
   return crc ^ 0xFFFFFFFFu;
 }
 
-bool RecordingWriter::Open(const std::string& path, const Simulation& sim, std::string* error) {
+bool RecordingWriter::Open(const std::string& path, const Simulation& sim, std::string* error,
+                           RecordingFormat format) {
   Close();
-  if (!sink_.Open(path, error)) return false;
+  if (!sink_.Open(path, error, format)) return false;
   file_ = &sink_;
   const std::string header =
       std::string("build: tendril ") + TENDRIL_VERSION + "\n" + ScenarioDescription(sim.scenario());
   std::vector<unsigned char> head(kMagic, kMagic + sizeof kMagic);
-  Put<unsigned>(&head, kRecordingVersion);
+  Put<unsigned>(&head, format == RecordingFormat::kCompressed ? kRecordingVersion
+                                                              : kUncompressedRecordingVersion);
   Put<unsigned>(&head, static_cast<unsigned>(header.size()));
   head.insert(head.end(), header.begin(), header.end());
   if (!sink_.WriteHeader(head.data(), head.size())) {
@@ -604,13 +607,17 @@ size_t ReadHeader(const std::string& path, const std::vector<unsigned char>& dat
   return kFixedBytes + hlen;
 }
 
-// Names a record in errors: "file: record 12 at byte 3456".
+// Names a record in errors: "file: record 12 at byte 3456" (version 3: "file: record 12 at
+// byte 345 of the block at byte 6789").
 struct RecordPlace {
   const std::string& path;
   long long index;
   size_t byte;
+  long long block = -1;  // the block's offset in the file (version 3)
   std::string Where() const {
-    return path + ": record " + std::to_string(index) + " at byte " + std::to_string(byte);
+    std::string w = path + ": record " + std::to_string(index) + " at byte " + std::to_string(byte);
+    if (block >= 0) w += " of the block at byte " + std::to_string(block);
+    return w;
   }
 };
 
@@ -783,35 +790,83 @@ bool ReadRecord(unsigned char type, Cursor* c, const RecordPlace& at, Recording*
 
 }  // namespace
 
-Recording LoadRecording(const std::string& path) {
-  const std::vector<unsigned char> data = ReadWholeFile(path);
-  Recording rec;
-  size_t i = ReadHeader(path, data, &rec);
+namespace {
+
+// The records in bytes [i, n) of `data`; true if they end inside a record. `block`: the
+// offset of the block they came from (version 3), -1 for a version 1 or 2 file.
+bool ReadRecords(const std::string& path, const unsigned char* data, size_t n, size_t i,
+                 long long block, long long* index, Recording* rec) {
   // Records: type, length, payload, CRC of the payload (RecordingWriter::WriteRecord).
-  for (long long index = 0; i < data.size(); ++index) {
-    if (data.size() - i < 5) {
-      rec.truncated = true;
-      break;
-    }
-    const RecordPlace at{path, index, i};
+  for (; i < n; ++*index) {
+    if (n - i < 5) return true;
+    const RecordPlace at{path, *index, i, block};
     const unsigned char type = data[i];
     unsigned len = 0;
-    std::memcpy(&len, data.data() + i + 1, 4);
+    std::memcpy(&len, data + i + 1, 4);
     if (len > kMaxRecordBytes) throw ConfigError(at.Where() + " has an impossible length");
-    if (data.size() - i - 5 < static_cast<size_t>(len) + 4) {
-      rec.truncated = true;
-      break;
-    }
-    const unsigned char* payload = data.data() + i + 5;
+    if (n - i - 5 < static_cast<size_t>(len) + 4) return true;
+    const unsigned char* payload = data + i + 5;
     unsigned crc = 0;
     std::memcpy(&crc, payload + len, 4);
     if (crc != Crc32(payload, len)) throw ConfigError(at.Where() + " fails its CRC");
     Cursor c(payload, len);
-    if (!ReadRecord(type, &c, at, &rec)) {
+    if (!ReadRecord(type, &c, at, rec)) {
       throw ConfigError(at.Where() + " is malformed (type " + std::to_string(type) + ")");
     }
     i += 5 + len + 4;
   }
+  return false;
+}
+
+// Version 3: the blocks after the header, each decoded and its records read. A cut block ends
+// the file (truncated); a corrupt one too, named by its offset.
+void ReadBlocks(const std::string& path, const std::vector<unsigned char>& data, size_t i,
+                Recording* rec) {
+  record::BlockDecoder decoder;
+  std::vector<unsigned char> raw;
+  long long index = 0;
+  while (i < data.size()) {
+    size_t size = 0;
+    std::string why;
+    const record::BlockStatus status =
+        decoder.Decode(data.data() + i, data.size() - i, &raw, &size, &why);
+    if (status == record::BlockStatus::kCut) {
+      rec->truncated = true;
+      return;
+    }
+    if (status == record::BlockStatus::kCorrupt) {
+      rec->corrupt_block_at = static_cast<long long>(i);
+      rec->warning = path + ": the block at byte " + std::to_string(i) + " " +
+                     (why == "fails its checksum" ? why : "is corrupt (" + why + ")") +
+                     "; read the " + std::to_string(rec->cycles.size()) +
+                     " whole cycles before it, none after it";
+      return;
+    }
+    // A block holds whole records only: one cut inside it is corrupt, not a crash's tail.
+    if (ReadRecords(path, raw.data(), raw.size(), 0, static_cast<long long>(i), &index, rec)) {
+      throw ConfigError(path + ": the block at byte " + std::to_string(i) +
+                        " ends inside a record");
+    }
+    i += size;
+  }
+}
+
+}  // namespace
+
+Recording LoadRecording(const std::string& path) {
+  const std::vector<unsigned char> data = ReadWholeFile(path);
+  Recording rec;
+  const size_t i = ReadHeader(path, data, &rec);
+  if (rec.header.version >= 3) {
+    ReadBlocks(path, data, i, &rec);
+    if (rec.truncated) {
+      rec.warning = path + ": recording ends inside a block (cut short?); read the " +
+                    std::to_string(rec.cycles.size()) + " whole cycles of its whole blocks";
+    }
+    return rec;
+  }
+  long long index = 0;
+  rec.truncated = ReadRecords(path, data.data(), data.size(), i, -1, &index, &rec);
   if (rec.truncated) {
     rec.warning = path + ": recording ends inside a record (cut short?); read " +
                   std::to_string(rec.cycles.size()) + " whole cycles";

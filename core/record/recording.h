@@ -23,7 +23,9 @@
 // [f64 time][u16 n][n obstacles, record_fields.h ObstacleFields], the world as the planner saw
 // it, written before the cycle it is first true for whenever it changed, and again after a
 // reset; the cycle's spheres are its sphere-kind obstacles in order.
-// Version 1 files have the same layout without scenario and parameter records.
+// Version 1 files have the same layout without scenario and parameter records. Version 3 (the
+// default) has the same records in zstd blocks after the header (core/record/block_codec.h):
+// a file cut anywhere reads back to its last whole block.
 #pragma once
 
 #include <atomic>
@@ -41,7 +43,9 @@
 
 namespace tendril {
 
-inline constexpr unsigned kRecordingVersion = 2;
+// Written by default (compressed blocks); kUncompressedRecordingVersion: records as they are.
+inline constexpr unsigned kRecordingVersion = 3;
+inline constexpr unsigned kUncompressedRecordingVersion = 2;
 
 // The file's header: the scenario the recording started with (Recording::scenarios[0]).
 struct RecordingHeader {
@@ -163,7 +167,10 @@ struct Recording {
   // The guide's path in effect at `cycle` within its part, or null when there was none.
   const RecordedGuidePath* GuidePathAt(size_t cycle) const;
   bool truncated = false;  // the file ended inside a record (crash or kill); the rest is intact
-  std::string warning;
+  // Version 3: the byte offset of a block that did not decode (bad header, zstd data or
+  // checksum), -1 if none. The records of the blocks before it are kept, none after it.
+  long long corrupt_block_at = -1;
+  std::string warning;  // set when truncated or corrupt_block_at >= 0: what was kept
 
   // Index in `scenarios` of the part that `cycle` belongs to (0 when `scenarios` is empty).
   size_t ScenarioIndexOf(size_t cycle) const;
@@ -180,7 +187,9 @@ class RecordingWriter {
   RecordingWriter& operator=(const RecordingWriter&) = delete;
 
   // Creates `path` and writes the header of `sim`'s scenario. False with *error on failure.
-  bool Open(const std::string& path, const Simulation& sim, std::string* error);
+  // kCompressed writes version 3 (zstd blocks), kUncompressed version 2.
+  bool Open(const std::string& path, const Simulation& sim, std::string* error,
+            RecordingFormat format = RecordingFormat::kCompressed);
   bool is_open() const { return file_ != nullptr; }
   // The recording failed (docs/CONVENTIONS.md, Recordings: failures): the file was cut back to
   // its last whole record and closed, and later records are dropped; the run goes on. Any
@@ -260,9 +269,11 @@ class RecordingWriter {
   std::thread drain_thread_;
 };
 
-// Loads a recording (version 1 or 2); throws ConfigError "path: what is wrong" for foreign or
+// Loads a recording (version 1, 2 or 3); throws ConfigError "path: what is wrong" for foreign or
 // corrupt files, and for cycles whose dof is not their scenario's. A truncated tail is not an
-// error: `truncated` is set and the whole records are returned.
+// error: `truncated` is set and the whole records (version 3: of the whole blocks) are
+// returned; nor is a version 3 block that does not decode: `corrupt_block_at` is set and the
+// blocks before it are returned.
 Recording LoadRecording(const std::string& path);
 
 // The scenario of a part of a recording, parsed from its YAML; throws ConfigError naming the

@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <string>
 
+#include "core/record/block_codec.h"
 #include "core/record/recording.h"
 #include "tests/temp_dir.h"
 
@@ -30,7 +31,7 @@ struct ChildResult {
 // Records a1-moving-obstacles for `cycles` cycles under a file size limit of `limit_bytes`, in a
 // child process (the limit is the process's); ring_bytes > 0: through the background writer.
 ChildResult RecordUnderSizeLimit(const std::string& path, long long limit_bytes, long long cycles,
-                                 size_t ring_bytes) {
+                                 size_t ring_bytes, RecordingFormat format) {
   int fds[2];
   EXPECT_EQ(::pipe(fds), 0);
   const pid_t pid = ::fork();
@@ -45,7 +46,7 @@ ChildResult RecordUnderSizeLimit(const std::string& path, long long limit_bytes,
     if (!sim.Start(nullptr)) ::_exit(2);
     RecordingWriter w;
     std::string error;
-    if (!w.Open(path, sim, &error)) ::_exit(3);
+    if (!w.Open(path, sim, &error, format)) ::_exit(3);
     if (ring_bytes > 0) w.StartBackgroundWrites(ring_bytes, 0.002);
     for (long long c = 0; c < cycles; ++c) {
       sim.Step();
@@ -71,11 +72,14 @@ ChildResult RecordUnderSizeLimit(const std::string& path, long long limit_bytes,
   return r;
 }
 
-void ExpectCutAtTheLastWholeRecord(size_t ring_bytes) {
+// Compressed (version 3), the file ends at its last whole block: a smaller limit for as many
+// cycles.
+void ExpectCutAtTheLastWholeRecord(size_t ring_bytes,
+                                   RecordingFormat format = RecordingFormat::kUncompressed) {
   testing_support::TempDir dir("recording-failure");
   const std::string path = dir.File("full.trec");
-  const long long limit = 200 * 1024;
-  const ChildResult r = RecordUnderSizeLimit(path, limit, 3000, ring_bytes);
+  const long long limit = format == RecordingFormat::kCompressed ? 12 * 1024 : 200 * 1024;
+  const ChildResult r = RecordUnderSizeLimit(path, limit, 3000, ring_bytes, format);
   ASSERT_EQ(r.failed, 1) << "a recording past the file size limit did not fail";
   EXPECT_EQ(r.cycles_run, 3000) << "the run stopped with its recording";
   EXPECT_STREQ(r.reason, std::strerror(EFBIG));
@@ -85,6 +89,9 @@ void ExpectCutAtTheLastWholeRecord(size_t ring_bytes) {
   EXPECT_FALSE(rec.truncated) << rec.warning;
   EXPECT_EQ(static_cast<long long>(rec.cycles.size()), r.cycles_in_file);
   EXPECT_GT(r.cycles_in_file, 100);
+  if (format == RecordingFormat::kCompressed) {
+    EXPECT_EQ(r.cycles_in_file % record::kBlockCycles, 0) << "not at a block's end";
+  }
   EXPECT_LT(r.cycles_in_file, 3000);
   EXPECT_LE(static_cast<long long>(std::filesystem::file_size(path)), limit);
   // Each cycle is the one of its index: none lost or doubled before the cut.
@@ -101,6 +108,14 @@ TEST(RecordingFailure, FileSizeLimitCutsAtTheLastWholeRecord) { ExpectCutAtTheLa
 
 TEST(RecordingFailure, FileSizeLimitCutsAtTheLastWholeRecordBackgroundWrites) {
   ExpectCutAtTheLastWholeRecord(1 << 20);
+}
+
+TEST(RecordingFailure, FileSizeLimitCutsAtTheLastWholeBlock) {
+  ExpectCutAtTheLastWholeRecord(0, RecordingFormat::kCompressed);
+}
+
+TEST(RecordingFailure, FileSizeLimitCutsAtTheLastWholeBlockBackgroundWrites) {
+  ExpectCutAtTheLastWholeRecord(1 << 20, RecordingFormat::kCompressed);
 }
 
 TEST(RecordingFailure, HeaderThatDoesNotFitFailsOpen) {

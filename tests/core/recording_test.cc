@@ -36,9 +36,11 @@ class TempFiles : public ::testing::Environment {
 [[maybe_unused]] ::testing::Environment* const kTempFiles =
     ::testing::AddGlobalTestEnvironment(new TempFiles);
 
-// ring_bytes > 0: through the background writer's ring of that size.
+// ring_bytes > 0: through the background writer's ring of that size. Uncompressed (version 2)
+// unless told: most tests here look at the records' bytes (recording_blocks_test.cc: version 3).
 std::string Record(double duration, const std::string& path, size_t ring_bytes = 0,
-                   long long* ring_overflows = nullptr) {
+                   long long* ring_overflows = nullptr,
+                   RecordingFormat format = RecordingFormat::kUncompressed) {
   Scenario sc = LoadScenario("a1-moving-obstacles");
   sc.sim.duration = duration;
   sc.sim.tracker_noise = 0.0002;
@@ -46,7 +48,7 @@ std::string Record(double duration, const std::string& path, size_t ring_bytes =
   EXPECT_TRUE(sim.Start(nullptr));
   RecordingWriter w;
   std::string error;
-  EXPECT_TRUE(w.Open(path, sim, &error)) << error;
+  EXPECT_TRUE(w.Open(path, sim, &error, format)) << error;
   if (ring_bytes > 0) w.StartBackgroundWrites(ring_bytes, 0.002);
   for (long long c = 0; c < sim.TotalCycles(); ++c) {
     sim.Step();
@@ -121,6 +123,11 @@ TEST(Recording, SameScenarioAndSeedGiveBitIdenticalFiles) {
   const std::string a = Record(1.0, TempPath("d1.trec"));
   const std::string b = Record(1.0, TempPath("d2.trec"));
   EXPECT_EQ(Slurp(a), Slurp(b));
+  // Compressed too: blocks end by record count, at one zstd level (docs/CONVENTIONS.md).
+  const RecordingFormat z = RecordingFormat::kCompressed;
+  const std::string za = Slurp(Record(1.0, TempPath("z1.trec"), 0, nullptr, z));
+  EXPECT_EQ(za, Slurp(Record(1.0, TempPath("z2.trec"), 0, nullptr, z)));
+  EXPECT_LT(za.size(), Slurp(a).size() / 2);  // tracker noise in every tip and qdot
 }
 
 // The worker's recordings (docs/ARCHITECTURE.md, Threads) go through a ring written out by the
@@ -139,6 +146,12 @@ TEST(Recording, BackgroundWritesGiveTheSameBytes) {
   // Every cycle (394 bytes) is larger than a 300-byte ring: each one is written directly.
   EXPECT_EQ(Slurp(Record(1.0, TempPath("bg4.trec"), 300, &overflows)), direct);
   EXPECT_GE(overflows, 1000);
+  // Compressed: the blocks end at the same records whichever thread writes them.
+  const RecordingFormat z = RecordingFormat::kCompressed;
+  const std::string zdirect = Slurp(Record(1.0, TempPath("bgz0.trec"), 0, nullptr, z));
+  EXPECT_EQ(Slurp(Record(1.0, TempPath("bgz1.trec"), 1 << 20, nullptr, z)), zdirect);
+  EXPECT_EQ(Slurp(Record(1.0, TempPath("bgz2.trec"), 1000, nullptr, z)), zdirect);
+  EXPECT_EQ(Slurp(Record(1.0, TempPath("bgz3.trec"), 16 << 10, nullptr, z)), zdirect);
 }
 
 // A GUI session as the worker records it: `n1` cycles of a1-moving-obstacles (paper-sim, 15
@@ -146,12 +159,13 @@ TEST(Recording, BackgroundWritesGiveTheSameBytes) {
 // `q` receives every cycle's actuator vector as written.
 constexpr long long kCyclesBefore = 120, kCyclesAfter = 80;
 
-std::string RecordTwoScenarios(const std::string& path, std::vector<VecQ>* q = nullptr) {
+std::string RecordTwoScenarios(const std::string& path, std::vector<VecQ>* q = nullptr,
+                               RecordingFormat format = RecordingFormat::kUncompressed) {
   RecordingWriter w;
   std::string error;
   auto sim = std::make_unique<Simulation>(LoadScenario("a1-moving-obstacles"));
   EXPECT_TRUE(sim->Start(nullptr));
-  EXPECT_TRUE(w.Open(path, *sim, &error)) << error;
+  EXPECT_TRUE(w.Open(path, *sim, &error, format)) << error;
   for (long long c = 0; c < kCyclesBefore + kCyclesAfter; ++c) {
     if (c == kCyclesBefore) {  // the worker's load: new simulation, event, scenario record
       sim->Stop();
@@ -212,7 +226,7 @@ TEST(Recording, ScenarioSwitchToAnotherDofReadsBackEveryCycle) {
   const std::string path = RecordTwoScenarios(TempPath("two.trec"), &written);
   const Recording rec = LoadRecording(path);
   EXPECT_FALSE(rec.truncated);
-  EXPECT_EQ(rec.header.version, kRecordingVersion);
+  EXPECT_EQ(rec.header.version, kUncompressedRecordingVersion);
   EXPECT_EQ(rec.header.scenario, "a1-moving-obstacles");  // the header stays the first part's
   EXPECT_EQ(rec.header.dof, 15);
   ASSERT_EQ(rec.scenarios.size(), 2u);
@@ -400,10 +414,10 @@ TEST(Recording, ReadsVersion1Files) {
   EXPECT_THROW(LoadRecording(WriteBytes("v1-with-scenario.trec", WithVersion(two, 1))),
                ConfigError);
   try {
-    LoadRecording(WriteBytes("v3.trec", WithVersion(v2, kRecordingVersion + 1)));
+    LoadRecording(WriteBytes("v4.trec", WithVersion(v2, kRecordingVersion + 1)));
     FAIL() << "a future version accepted";
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("version 3"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("version 4"), std::string::npos) << e.what();
   }
 }
 
