@@ -14,10 +14,14 @@ namespace tendril::record {
 namespace {
 
 constexpr unsigned char kCycleType = 1;
+constexpr unsigned char kTableType = 11;
+// The record types whose payloads go column by column: cycles, and obstacle tables (one every
+// cycle while an obstacle other than a sphere moves).
+constexpr unsigned char kMatrixTypes[kMatrices] = {kCycleType, kTableType};
 constexpr size_t kFraming = 1 + 4 + 4;  // type, length, CRC around each payload
-// Before the rearranged records: u32 k, u32 L (the matrix's records and their payload length),
-// f64 dt (the step of the q prediction; 0: none).
-constexpr size_t kPlainHead = 16;
+// Before the rearranged records: per matrix u32 k, u32 L (its records and their payload
+// length), then f64 dt (the step of the q prediction; 0: none).
+constexpr size_t kPlainHead = 8 * kMatrices + 8;
 
 uint32_t Le32(const unsigned char* p) {
   return p[0] | p[1] << 8 | p[2] << 16 | static_cast<uint32_t>(p[3]) << 24;
@@ -41,31 +45,39 @@ uint64_t Bits(double d) {
   std::memcpy(&b, &d, 8);
   return b;
 }
+size_t Le16(const unsigned char* p) { return static_cast<size_t>(p[0] | p[1] << 8); }
 
-// Where the f64 numbers of a cycle payload of length `len` are (docs/CONVENTIONS.md,
-// Recordings, record type 1): time, n q, n qdot, tip, target, m spheres (centre, radius), w,
-// min_rho. False when `p` is not laid out so (its bytes are then kept as they are).
-struct CycleLayout {
-  size_t n = 0;      // actuators
-  size_t words = 0;  // f64 numbers
-  size_t Offset(size_t w) const {
-    if (w == 0) return 0;                               // time
-    if (w <= 2 * n + 6) return 10 + 8 * (w - 1);        // q, qdot, tip, target
-    return 10 + 16 * n + 48 + 2 + 8 * (w - 2 * n - 7);  // spheres, w, min_rho
-  }
-  bool IsQ(size_t w) const { return w >= 1 && w <= n; }
-};
-
-bool LayoutOf(const unsigned char* p, size_t len, CycleLayout* out) {
+// Where the f64 numbers of a payload of length `len` are (docs/CONVENTIONS.md, Recordings):
+// a cycle's time, n q, n qdot, tip, target, m spheres (centre, radius), w and min_rho; a
+// table's time and each obstacle's 20 numbers. False when `p` is not laid out so (its bytes
+// are then kept as they are). q_count: the cycle's n (its q are words 1..n, qdot n+1..2n).
+bool LayoutOf(unsigned char type, const unsigned char* p, size_t len, std::vector<size_t>* words,
+              size_t* q_count) {
+  words->clear();
+  *q_count = 0;
   if (len < 10) return false;
-  const size_t n = p[8] | p[9] << 8;
-  const size_t at_m = 10 + 16 * n + 48;
-  if (at_m + 2 > len) return false;
-  const size_t m = p[at_m] | p[at_m + 1] << 8;
-  if (len != at_m + 2 + 32 * m + 16 + 5) return false;
-  out->n = n;
-  out->words = 1 + 2 * n + 6 + 4 * m + 2;
-  return true;
+  const size_t n = Le16(p + 8);
+  words->push_back(0);  // time
+  if (type == kCycleType) {
+    const size_t at_m = 10 + 16 * n + 48;
+    if (at_m + 2 > len) return false;
+    const size_t m = Le16(p + at_m);
+    if (len != at_m + 2 + 32 * m + 16 + 5) return false;
+    for (size_t i = 0; i < 2 * n + 6; ++i) words->push_back(10 + 8 * i);
+    for (size_t i = 0; i < 4 * m + 2; ++i) words->push_back(at_m + 2 + 8 * i);
+    *q_count = n;
+    return true;
+  }
+  size_t at = 10;  // per obstacle: i32 id, u8 kind, u8 held, 20 f64, string
+  for (size_t i = 0; i < n; ++i) {
+    if (len - at < 6 + 160 + 4) return false;
+    for (size_t j = 0; j < 20; ++j) words->push_back(at + 6 + 8 * j);
+    at += 6 + 160;
+    const size_t s = Le32(p + at);
+    if (len - at - 4 < s) return false;
+    at += 4 + s;
+  }
+  return at == len;
 }
 
 // The q prediction's step: the first two cycles' time difference to 6 digits (the scenario's
@@ -78,23 +90,32 @@ double PredictionStep(const unsigned char* first, const unsigned char* second) {
   return std::strtod(text, nullptr);
 }
 
-// The residual of word `w` of row `r` against its prediction from the rows before it (rows
-// hold the original numbers): q from the last q and qdot (q + qdot dt, exact for a simulated
-// plant), the other numbers from the last two (linear extrapolation), as u64 differences.
-uint64_t Prediction(const unsigned char* rows, size_t len, size_t r, const CycleLayout& lay,
-                    size_t w, double dt) {
-  const size_t off = lay.Offset(w);
+// The prediction of word `w` (at words[w]) of row `r` from the rows before it (rows hold the
+// original numbers): a q from the last q and qdot (q + qdot dt, exact for a simulated plant),
+// the other numbers from the last two (linear extrapolation), as u64.
+uint64_t Prediction(const unsigned char* rows, size_t len, size_t r,
+                    const std::vector<size_t>& words, size_t q_count, size_t w, double dt) {
   if (r == 0) return 0;
+  const size_t off = words[w];
   const unsigned char* prev = rows + (r - 1) * len;
-  if (dt > 0 && lay.IsQ(w)) {
+  if (dt > 0 && w >= 1 && w <= q_count) {
     const double q = AsDouble(Le64(prev + off));
-    const double qdot = AsDouble(Le64(prev + lay.Offset(w + lay.n)));
+    const double qdot = AsDouble(Le64(prev + words[w + q_count]));
     return Bits(q + qdot * dt);
   }
   const uint64_t a = Le64(prev + off);
   if (r == 1) return a;
   const uint64_t b = Le64(rows + (r - 2) * len + off);
   return 2 * a - b;
+}
+
+// The index in kMatrixTypes of a record that goes to a matrix whose length is `len` (set from
+// the first such record), or kMatrices.
+size_t MatrixOf(unsigned char type, size_t l, const size_t* len, const size_t* k) {
+  for (size_t m = 0; m < kMatrices; ++m) {
+    if (type == kMatrixTypes[m] && (k[m] == 0 || l == len[m])) return m;
+  }
+  return kMatrices;
 }
 
 }  // namespace
@@ -110,38 +131,42 @@ BlockEncoder::~BlockEncoder() { ZSTD_freeCCtx(cctx_); }
 bool BlockEncoder::Encode(const unsigned char* raw, size_t n, long long cycles,
                           std::vector<unsigned char>* out) {
   if (!cctx_) return false;
-  // The cycle records of the first one's length go to the matrix, the rest stays in order.
-  size_t k = 0, len = 0;
-  const unsigned char* first[2] = {nullptr, nullptr};
+  // Per matrix type, the records of the first one's length go to it; the rest stays in order.
+  size_t k[kMatrices] = {}, len[kMatrices] = {};
+  const unsigned char* first[kMatrices][2] = {};
   for (size_t at = 0; at + kFraming <= n;) {
     const size_t l = Le32(raw + at + 1);
-    if (raw[at] == kCycleType && (k == 0 || l == len)) {
-      if (k < 2) first[k] = raw + at + 5;
-      len = l;
-      ++k;
+    const size_t m = MatrixOf(raw[at], l, len, k);
+    if (m < kMatrices) {
+      if (k[m] < 2) first[m][k[m]] = raw + at + 5;
+      len[m] = l;
+      ++k[m];
     }
     at += kFraming + l;
   }
-  CycleLayout lay;
-  const bool words = k > 0 && LayoutOf(first[0], len, &lay);
-  const double dt = words && k > 1 ? PredictionStep(first[0], first[1]) : 0;
+  size_t matrix_bytes = 0;
+  for (size_t m = 0; m < kMatrices; ++m) matrix_bytes += k[m] * len[m];
+  const double dt = k[0] > 1 && len[0] >= 8 ? PredictionStep(first[0][0], first[0][1]) : 0;
   plain_.resize(kPlainHead + n);
   unsigned char* head = plain_.data();
-  Put32(head, static_cast<uint32_t>(k));
-  Put32(head + 4, static_cast<uint32_t>(len));
-  Put64(head + 8, Bits(dt));
-  // The matrix row by row first (its numbers as residuals), in the space the rest will take;
-  // the rest after it; then the matrix column by column into its place.
-  unsigned char* rest = head + kPlainHead + k * len;
-  std::vector<unsigned char>& rows = rows_;
-  rows.resize(k * len);
-  size_t r = 0;
+  for (size_t m = 0; m < kMatrices; ++m) {
+    Put32(head + 8 * m, static_cast<uint32_t>(k[m]));
+    Put32(head + 8 * m + 4, static_cast<uint32_t>(len[m]));
+  }
+  Put64(head + 8 * kMatrices, Bits(dt));
+  // The matrices' payloads row by row into rows_, the rest after the matrices' space; then
+  // each matrix column by column (its numbers as residuals) into its place.
+  unsigned char* rest = head + kPlainHead + matrix_bytes;
+  rows_.resize(matrix_bytes);
+  size_t row[kMatrices] = {}, base[kMatrices] = {};
+  for (size_t m = 1; m < kMatrices; ++m) base[m] = base[m - 1] + k[m - 1] * len[m - 1];
   for (size_t at = 0; at + kFraming <= n;) {
     const size_t l = Le32(raw + at + 1);
     const unsigned char* p = raw + at + 5;
-    if (raw[at] == kCycleType && l == len && r < k) {
-      std::memcpy(&rows[r * len], p, len);
-      ++r;
+    const size_t m = MatrixOf(raw[at], l, len, k);
+    if (m < kMatrices) {
+      std::memcpy(&rows_[base[m] + row[m] * l], p, l);
+      ++row[m];
       std::memcpy(rest, raw + at, 5);
       std::memcpy(rest + 5, p + l, 4);
       rest += kFraming;
@@ -151,20 +176,23 @@ bool BlockEncoder::Encode(const unsigned char* raw, size_t n, long long cycles,
     }
     at += kFraming + l;
   }
-  unsigned char* matrix = head + kPlainHead;
-  // Residuals of the original numbers (rows_ stays as it is).
-  residual_.assign(rows.begin(), rows.end());
-  if (words) {
-    for (size_t row = 0; row < k; ++row) {
-      for (size_t w = 0; w < lay.words; ++w) {
-        const size_t off = lay.Offset(w);
-        const uint64_t x = Le64(&rows[row * len + off]);
-        Put64(&residual_[row * len + off], x - Prediction(rows.data(), len, row, lay, w, dt));
+  residual_.assign(rows_.begin(), rows_.end());
+  for (size_t m = 0; m < kMatrices; ++m) {
+    const unsigned char* rows = rows_.data() + base[m];
+    unsigned char* res = residual_.data() + base[m];
+    size_t q_count = 0;
+    if (k[m] > 0 && LayoutOf(kMatrixTypes[m], rows, len[m], &words_, &q_count)) {
+      for (size_t r = 0; r < k[m]; ++r) {
+        for (size_t w = 0; w < words_.size(); ++w) {
+          const size_t off = r * len[m] + words_[w];
+          Put64(res + off, Le64(rows + off) - Prediction(rows, len[m], r, words_, q_count, w, dt));
+        }
       }
     }
-  }
-  for (size_t b = 0; b < len; ++b) {
-    for (size_t row = 0; row < k; ++row) matrix[b * k + row] = residual_[row * len + b];
+    unsigned char* matrix = head + kPlainHead + base[m];
+    for (size_t b = 0; b < len[m]; ++b) {
+      for (size_t r = 0; r < k[m]; ++r) matrix[b * k[m] + r] = res[r * len[m] + b];
+    }
   }
   const size_t plain_size = static_cast<size_t>(rest - head);
   const size_t bound = ZSTD_compressBound(plain_size);
@@ -213,54 +241,72 @@ BlockStatus BlockDecoder::Decode(const unsigned char* p, size_t avail,
     return BlockStatus::kCorrupt;
   }
   const unsigned char* head = plain_.data();
-  const size_t k = Le32(head), len = Le32(head + 4);
-  const double dt = AsDouble(Le64(head + 8));
-  // The matrix and k framings must fit in the n raw bytes.
-  if (k > n / kFraming || (k > 0 && len > (n - k * kFraming) / k)) {
-    *why = "bad block layout";
-    return BlockStatus::kCorrupt;
+  size_t k[kMatrices], len[kMatrices], base[kMatrices];
+  size_t matrix_bytes = 0, framings = 0;
+  for (size_t m = 0; m < kMatrices; ++m) {
+    k[m] = Le32(head + 8 * m);
+    len[m] = Le32(head + 8 * m + 4);
+    // The matrices and their records' framings must fit in the n raw bytes.
+    if (k[m] > n / kFraming || (k[m] > 0 && len[m] > n / k[m])) {
+      *why = "bad block layout";
+      return BlockStatus::kCorrupt;
+    }
+    base[m] = matrix_bytes;
+    matrix_bytes += k[m] * len[m];
+    framings += k[m] * kFraming;
+    if (matrix_bytes > n || framings > n - matrix_bytes) {
+      *why = "bad block layout";
+      return BlockStatus::kCorrupt;
+    }
   }
-  const unsigned char* matrix = head + kPlainHead;
-  const unsigned char* rest = matrix + k * len;
+  const double dt = AsDouble(Le64(head + 8 * kMatrices));
+  const unsigned char* rest = head + kPlainHead + matrix_bytes;
   const unsigned char* rest_end = head + plain_.size();
   // Rows back from the columns, then the numbers from their residuals in row order.
-  std::vector<unsigned char>& rows = rows_;
-  rows.resize(k * len);
-  for (size_t b = 0; b < len; ++b) {
-    for (size_t row = 0; row < k; ++row) rows[row * len + b] = matrix[b * k + row];
-  }
-  CycleLayout lay;
-  if (k > 0 && LayoutOf(rows.data(), len, &lay)) {
-    for (size_t row = 0; row < k; ++row) {
-      for (size_t w = 0; w < lay.words; ++w) {
-        const size_t off = lay.Offset(w);
-        const uint64_t res = Le64(&rows[row * len + off]);
-        Put64(&rows[row * len + off], res + Prediction(rows.data(), len, row, lay, w, dt));
+  rows_.resize(matrix_bytes);
+  for (size_t m = 0; m < kMatrices; ++m) {
+    const unsigned char* matrix = head + kPlainHead + base[m];
+    unsigned char* rows = rows_.data() + base[m];
+    for (size_t b = 0; b < len[m]; ++b) {
+      for (size_t r = 0; r < k[m]; ++r) rows[r * len[m] + b] = matrix[b * k[m] + r];
+    }
+    size_t q_count = 0;
+    if (k[m] > 0 && LayoutOf(kMatrixTypes[m], rows, len[m], &words_, &q_count)) {
+      for (size_t r = 0; r < k[m]; ++r) {
+        for (size_t w = 0; w < words_.size(); ++w) {
+          const size_t off = r * len[m] + words_[w];
+          Put64(rows + off, Le64(rows + off) + Prediction(rows, len[m], r, words_, q_count, w, dt));
+        }
       }
     }
   }
-  // The records in order: the matrix's payloads back in their framings.
+  // The records in order: the matrices' payloads back in their framings.
   raw->resize(n);
   unsigned char* out = raw->data();
   const unsigned char* out_end = out + n;
-  size_t row = 0;
+  size_t row[kMatrices] = {};
   while (rest < rest_end) {
     if (rest_end - rest < static_cast<std::ptrdiff_t>(kFraming)) break;
     const size_t l = Le32(rest + 1);
-    const bool in_matrix = rest[0] == kCycleType && l == len && row < k;
-    const size_t body = in_matrix ? 0 : l;
+    size_t m = kMatrices;
+    for (size_t i = 0; i < kMatrices; ++i) {
+      if (rest[0] == kMatrixTypes[i] && l == len[i] && row[i] < k[i]) m = i;
+    }
+    const size_t body = m < kMatrices ? 0 : l;
     if (static_cast<size_t>(rest_end - rest) - kFraming < body ||
         static_cast<size_t>(out_end - out) < kFraming + l) {
       break;
     }
     std::memcpy(out, rest, 5);
-    std::memcpy(out + 5, in_matrix ? &rows[row * len] : rest + 5, l);
+    std::memcpy(out + 5, m < kMatrices ? &rows_[base[m] + row[m] * l] : rest + 5, l);
     std::memcpy(out + 5 + l, rest + 5 + body, 4);
-    row += in_matrix;
+    if (m < kMatrices) ++row[m];
     out += kFraming + l;
     rest += kFraming + body;
   }
-  if (rest != rest_end || out != out_end || row != k) {
+  bool all_rows = true;
+  for (size_t m = 0; m < kMatrices; ++m) all_rows = all_rows && row[m] == k[m];
+  if (rest != rest_end || out != out_end || !all_rows) {
     *why = "bad block layout";
     return BlockStatus::kCorrupt;
   }

@@ -4,10 +4,11 @@
 //
 // Block: [u32 "TBLK"][u32 compressed size][u32 raw size][u32 cycle records][u32 CRC-32 of the
 // raw bytes][u32 CRC-32 of the 20 header bytes before it][compressed bytes: one zstd frame].
-// Before zstd the raw records are rearranged (EncodeBlock), losslessly: the payloads of the
-// block's cycle records of one length go column by column, their numbers as differences to a
-// prediction, which is what makes them small. The encoding depends on the records alone, so
-// the same records give the same bytes (byte-identical recordings run to run).
+// Before zstd the raw records are rearranged (BlockEncoder), losslessly: the payloads of the
+// block's cycle records of one length, and of its obstacle tables of one length, go column by
+// column, their numbers as differences to a prediction, which is what makes them small. The
+// encoding depends on the records alone, so the same records give the same bytes (byte-identical
+// recordings run to run).
 #pragma once
 
 #include <cstddef>
@@ -28,6 +29,8 @@ inline constexpr size_t kBlockBytes = size_t{1} << 20;
 // The largest raw block a reader accepts (a record is at most 16 MiB).
 inline constexpr size_t kMaxBlockRawBytes = size_t{64} << 20;
 inline constexpr int kZstdLevel = 3;
+// Record types whose payloads a block keeps column by column (cycles and obstacle tables).
+inline constexpr size_t kMatrices = 2;
 
 // Compresses blocks; owns its zstd context and buffers (sized at construction, reused).
 class BlockEncoder {
@@ -46,6 +49,7 @@ class BlockEncoder {
   std::vector<unsigned char> plain_;     // the rearranged records, before zstd
   std::vector<unsigned char> rows_;      // the matrix's payloads, row by row
   std::vector<unsigned char> residual_;  // and as residuals
+  std::vector<size_t> words_;            // where a payload's f64 numbers are
 };
 
 enum class BlockStatus {
@@ -69,6 +73,7 @@ class BlockDecoder {
   ZSTD_DCtx_s* dctx_ = nullptr;
   std::vector<unsigned char> plain_;
   std::vector<unsigned char> rows_;
+  std::vector<size_t> words_;
 };
 
 }  // namespace tendril::record

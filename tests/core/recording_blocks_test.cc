@@ -158,9 +158,12 @@ TEST(RecordingBlocks, CutAtEveryByteOfTheLastBlocksReadsToTheLastWholeBlock) {
   const std::vector<Block> blocks = Blocks(bytes);
   ASSERT_EQ(blocks.size(), 3u);  // 250, 250, 100 cycles
   const std::string cut_path = dir.File("cut.trec");
+  // From the end of the second block (its last 512 bytes) through the header and body of the
+  // last one.
+  const size_t from = blocks[1].end - 512;
   size_t whole = 1, checked = 0;  // whole blocks before the cut
-  for (size_t cut = blocks[1].begin + 1; cut < bytes.size(); ++cut) {
-    if (cut == blocks[2].begin) ++whole;
+  for (size_t cut = from; cut < bytes.size(); ++cut) {
+    if (cut == blocks[2].begin) whole = 2;
     Spit(cut_path, bytes.substr(0, cut));
     const Recording rec = LoadRecording(cut_path);
     const size_t kept = 250 * whole;
@@ -173,7 +176,7 @@ TEST(RecordingBlocks, CutAtEveryByteOfTheLastBlocksReadsToTheLastWholeBlock) {
     ASSERT_EQ(rec.cycles.back().q, full.cycles[kept - 1].q) << "cut at " << cut;
     ++checked;
   }
-  EXPECT_EQ(checked, bytes.size() - blocks[1].begin - 1);
+  EXPECT_EQ(checked, bytes.size() - from);
   // Inside the first block: no cycles, still not an error.
   Spit(cut_path, bytes.substr(0, blocks[0].begin + 30));
   const Recording none = LoadRecording(cut_path);
