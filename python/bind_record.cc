@@ -145,6 +145,7 @@ pyb::dict ReadRecording(const std::string& path) {
   }
   d["obstacle_tables"] = tables;
   d["truncated"] = rec.truncated;
+  d["corrupt_block_at"] = rec.corrupt_block_at;  // -1: none (docs/CONVENTIONS.md, Recordings)
   d["warning"] = rec.warning;
   return d;
 }

@@ -82,6 +82,7 @@ void PrintInfo(const Recording& rec, const std::vector<Scenario>& scenarios) {
   w.Field("cycles", rec.cycles.size()).Field("events", rec.events.size());
   w.Field("duration_s", duration);
   w.Field("truncated", rec.truncated);
+  if (rec.corrupt_block_at >= 0) w.Field("corrupt_block_at", rec.corrupt_block_at);
   w.Key("scenarios").BeginArray();
   for (const RecordedScenario& s : rec.scenarios) {
     w.BeginObject().Field("name", s.name).Field("robot", s.robot);

@@ -25,7 +25,9 @@ bool LoadRecordingForCommand(const std::string& cmd, const std::string& file, Re
     std::cerr << "tendril " << cmd << ": " << e.what() << "\n";
     return false;
   }
-  if (rec->truncated) std::cerr << "tendril " << cmd << ": warning: " << rec->warning << "\n";
+  if (rec->truncated || rec->corrupt_block_at >= 0) {
+    std::cerr << "tendril " << cmd << ": warning: " << rec->warning << "\n";
+  }
   if (rec->cycles.empty()) {
     std::cerr << "tendril " << cmd << ": " << file << ": the recording holds no cycles\n";
     return false;

@@ -23,7 +23,8 @@ def test_cycles_and_values_equal_the_run(recorded):
     r = tendril.read_recording(str(path))
     n = summary["cycles"]
     assert n == 3000 and len(r["t"]) == n == len(rows)
-    assert not r["truncated"]
+    assert not r["truncated"] and r["corrupt_block_at"] == -1
+    assert r["header"]["version"] == 3  # zstd blocks (docs/CONVENTIONS.md, Recordings)
     assert r["header"]["scenario"] == "a1-moving-obstacles" and r["header"]["dof"] == 15
     assert r["q"].shape == (n, 15) and r["tip"].shape == (n, 3)
     assert r["obstacles"].shape == (n, 2, 4)
@@ -52,7 +53,7 @@ def test_a_file_cut_short_reads_to_its_last_whole_cycle(recorded, tmp_path):
     r = tendril.read_recording(str(cut))
     assert r["truncated"] and r["warning"]
     n = len(r["t"])
-    assert 0 < n < len(whole["t"])
+    assert 0 < n < len(whole["t"]) and n % 250 == 0  # its whole blocks of 250 cycles
     np.testing.assert_array_equal(r["q"], whole["q"][:n])
 
 
