@@ -14,6 +14,7 @@
 #include "core/base/config_error.h"
 #include "core/record/block_codec.h"
 #include "core/record/recording.h"
+#include "tests/core/load_while_recording.h"
 #include "tests/temp_dir.h"
 
 namespace tendril {
@@ -39,13 +40,7 @@ std::string Record(const Scenario& sc, double seconds, const std::string& path,
   EXPECT_TRUE(w.Open(path, *sim, &error, format)) << error;
   const long long cycles = static_cast<long long>(seconds / sc.sim.dt + 0.5);
   for (long long c = 0; c < cycles; ++c) {
-    if (load && c == cycles / 2) {
-      sim->Stop();
-      sim = std::make_unique<Simulation>(LoadScenario("e-prototype-line"));
-      EXPECT_TRUE(sim->Start(nullptr));
-      w.WriteEvent(sim->time(), EventKind::kLoad, "e-prototype-line");
-      w.WriteScenario(*sim);
-    }
+    if (load && c == cycles / 2) testing_support::LoadWhileRecording(&sim, &w, "e-prototype-line");
     sim->Step();
     w.WriteCycle(*sim);
     if (c == 10) w.WriteEvent(sim->time(), EventKind::kDrag, "obstacle 1 to (0.1, 0, 0.3)");

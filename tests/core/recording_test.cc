@@ -12,6 +12,7 @@
 #include <memory>
 
 #include "core/base/config_error.h"
+#include "tests/core/load_while_recording.h"
 
 namespace tendril {
 namespace {
@@ -167,13 +168,7 @@ std::string RecordTwoScenarios(const std::string& path, std::vector<VecQ>* q = n
   EXPECT_TRUE(sim->Start(nullptr));
   EXPECT_TRUE(w.Open(path, *sim, &error, format)) << error;
   for (long long c = 0; c < kCyclesBefore + kCyclesAfter; ++c) {
-    if (c == kCyclesBefore) {  // the worker's load: new simulation, event, scenario record
-      sim->Stop();
-      sim = std::make_unique<Simulation>(LoadScenario("e-prototype-line"));
-      EXPECT_TRUE(sim->Start(nullptr));
-      w.WriteEvent(sim->time(), EventKind::kLoad, "e-prototype-line");
-      w.WriteScenario(*sim);
-    }
+    if (c == kCyclesBefore) testing_support::LoadWhileRecording(&sim, &w, "e-prototype-line");
     sim->Step();
     w.WriteCycle(*sim);
     if (q) q->push_back(sim->reading().q);
