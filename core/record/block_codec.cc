@@ -14,13 +14,17 @@ namespace tendril::record {
 namespace {
 
 constexpr unsigned char kCycleType = 1;
+constexpr unsigned char kEstimateType = 8;
+constexpr unsigned char kCarrotType = 10;
 constexpr unsigned char kTableType = 11;
-// The record types whose payloads go column by column: cycles, and obstacle tables (one every
-// cycle while an obstacle other than a sphere moves).
-constexpr unsigned char kMatrixTypes[kMatrices] = {kCycleType, kTableType};
+// The record types whose payloads go column by column: those that may come every cycle
+// (cycles; estimates and carrots in runs with an estimator or the guide; obstacle tables while
+// an obstacle other than a sphere moves).
+constexpr unsigned char kMatrixTypes[kMatrices] = {kCycleType, kTableType, kCarrotType,
+                                                   kEstimateType};
 constexpr size_t kFraming = 1 + 4 + 4;  // type, length, CRC around each payload
 // Before the rearranged records: per matrix u32 k, u32 L (its records and their payload
-// length), then f64 dt (the step of the q prediction; 0: none).
+// length), then f64 dt (the step of the cycles' q prediction; 0: none).
 constexpr size_t kPlainHead = 8 * kMatrices + 8;
 
 uint32_t Le32(const unsigned char* p) {
@@ -48,9 +52,10 @@ uint64_t Bits(double d) {
 size_t Le16(const unsigned char* p) { return static_cast<size_t>(p[0] | p[1] << 8); }
 
 // Where the f64 numbers of a payload of length `len` are (docs/CONVENTIONS.md, Recordings):
-// a cycle's time, n q, n qdot, tip, target, m spheres (centre, radius), w and min_rho; a
-// table's time and each obstacle's 20 numbers. False when `p` is not laid out so (its bytes
-// are then kept as they are). q_count: the cycle's n (its q are words 1..n, qdot n+1..2n).
+// a cycle's time, n q, n qdot, tip, target, m spheres (centre, radius), w and min_rho; an
+// estimate's and a carrot's; a table's time and each obstacle's 20 numbers. False when `p` is not
+// laid out so (its bytes are then kept as they are). q_count: the cycle's n (its q are words 1..n,
+// qdot n+1..2n).
 bool LayoutOf(unsigned char type, const unsigned char* p, size_t len, std::vector<size_t>* words,
               size_t* q_count) {
   words->clear();
@@ -68,7 +73,18 @@ bool LayoutOf(unsigned char type, const unsigned char* p, size_t len, std::vecto
     *q_count = n;
     return true;
   }
-  size_t at = 10;  // per obstacle: i32 id, u8 kind, u8 held, 20 f64, string
+  if (type == kEstimateType) {  // n q, innovation, disagreement, sigma, u8 mismatch
+    if (len != 10 + 8 * n + 40 + 1) return false;
+    for (size_t i = 0; i < n + 5; ++i) words->push_back(10 + 8 * i);
+    return true;
+  }
+  if (type == kCarrotType) {  // tip, n q, u8 at the end, the goal's tip
+    if (len != 10 + 24 + 8 * n + 1 + 24) return false;
+    for (size_t i = 0; i < 3 + n; ++i) words->push_back(10 + 8 * i);
+    for (size_t i = 0; i < 3; ++i) words->push_back(10 + 24 + 8 * n + 1 + 8 * i);
+    return true;
+  }
+  size_t at = 10;  // a table; per obstacle: i32 id, u8 kind, u8 held, 20 f64, string
   for (size_t i = 0; i < n; ++i) {
     if (len - at < 6 + 160 + 4) return false;
     for (size_t j = 0; j < 20; ++j) words->push_back(at + 6 + 8 * j);

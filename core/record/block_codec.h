@@ -5,8 +5,8 @@
 // Block: [u32 "TBLK"][u32 compressed size][u32 raw size][u32 cycle records][u32 CRC-32 of the
 // raw bytes][u32 CRC-32 of the 20 header bytes before it][compressed bytes: one zstd frame].
 // Before zstd the raw records are rearranged (BlockEncoder), losslessly: the payloads of the
-// block's cycle records of one length, and of its obstacle tables of one length, go column by
-// column, their numbers as differences to a prediction, which is what makes them small. The
+// block's cycle records of one length, and so of its obstacle tables, carrots and estimates, go
+// column by column, their numbers as differences to a prediction, which makes them small. The
 // encoding depends on the records alone, so the same records give the same bytes (byte-identical
 // recordings run to run).
 #pragma once
@@ -29,8 +29,9 @@ inline constexpr size_t kBlockBytes = size_t{1} << 20;
 // The largest raw block a reader accepts (a record is at most 16 MiB).
 inline constexpr size_t kMaxBlockRawBytes = size_t{64} << 20;
 inline constexpr int kZstdLevel = 3;
-// Record types whose payloads a block keeps column by column (cycles and obstacle tables).
-inline constexpr size_t kMatrices = 2;
+// Record types whose payloads a block keeps column by column (cycles, obstacle tables, guide
+// carrots, estimates).
+inline constexpr size_t kMatrices = 4;
 
 // Compresses blocks; owns its zstd context and buffers (sized at construction, reused).
 class BlockEncoder {

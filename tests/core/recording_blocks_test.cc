@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/base/config_error.h"
+#include "core/estimate/observer_estimator.h"
 #include "core/record/block_codec.h"
 #include "core/record/recording.h"
 #include "tests/core/load_while_recording.h"
@@ -34,6 +35,9 @@ void Spit(const std::string& path, const std::string& bytes) {
 std::string Record(const Scenario& sc, double seconds, const std::string& path,
                    RecordingFormat format, bool load = false) {
   auto sim = std::make_unique<Simulation>(sc);
+  if (sc.sim.estimate == EstimateMode::kObserver) {
+    sim->SetEstimator(MakeStateEstimator(sc.sim.estimate, sim->robot()));
+  }
   EXPECT_TRUE(sim->Start(nullptr));
   RecordingWriter w;
   std::string error;
@@ -140,6 +144,25 @@ TEST(RecordingBlocks, HoldTheUncompressedRecordsByteForByte) {
   EXPECT_EQ(a.scenarios[1].first_cycle, 650u);
   EXPECT_EQ(a.scenarios[1].dof, 9);
   EXPECT_EQ(a.params.size(), 1u);
+}
+
+// A guided run (a carrot every cycle, guide paths) and one planned on the backbone observer (an
+// estimate every cycle): their records column by column too, and back byte for byte.
+TEST(RecordingBlocks, CarrotsAndEstimatesRoundTripByteForByte) {
+  testing_support::TempDir dir("blocks-guided");
+  Scenario observed = LoadScenario("a1-moving-obstacles");
+  observed.sim.estimate = EstimateMode::kObserver;
+  for (const Scenario& sc : {LoadScenario("wholebody-demo"), observed}) {
+    const std::string v2 = dir.File(sc.name + ".v2.trec"), v3 = dir.File(sc.name + ".v3.trec");
+    const std::string plain = Slurp(Record(sc, 0.6, v2, RecordingFormat::kUncompressed));
+    const std::string z = Slurp(Record(sc, 0.6, v3, RecordingFormat::kCompressed));
+    EXPECT_EQ(DecodedRecords(z), plain.substr(HeaderEnd(plain))) << sc.name;
+    const Recording a = LoadRecording(v3), b = LoadRecording(v2);
+    EXPECT_EQ(a.carrots.size(), b.carrots.size()) << sc.name;
+    EXPECT_EQ(a.estimates.size(), b.estimates.size()) << sc.name;
+    EXPECT_GE(a.carrots.size() + a.estimates.size(), 500u) << sc.name;  // most cycles
+    EXPECT_LT(z.size() * 5, plain.size()) << sc.name;
+  }
 }
 
 // A file cut at any byte (kill -9, a full disk) reads back to its last whole block, says so,
