@@ -248,6 +248,11 @@ BlockStatus BlockDecoder::Decode(const unsigned char* p, size_t avail,
     *why = "no zstd context";
     return BlockStatus::kCorrupt;
   }
+  // The frame says how large it decompresses: checked before anything is allocated for it.
+  if (ZSTD_getFrameContentSize(p + kBlockHeaderBytes, z) != kPlainHead + n) {
+    *why = "zstd frame of another size";
+    return BlockStatus::kCorrupt;
+  }
   plain_.resize(kPlainHead + n);
   const size_t got =
       ZSTD_decompressDCtx(dctx_, plain_.data(), plain_.size(), p + kBlockHeaderBytes, z);

@@ -118,7 +118,7 @@ TEST(RecordingBlocks, HoldTheUncompressedRecordsByteForByte) {
       Slurp(Record(sc, 1.3, dir.File("v3.trec"), RecordingFormat::kCompressed, true));
   EXPECT_EQ(HeaderEnd(z), HeaderEnd(plain));
   EXPECT_EQ(z.substr(16, HeaderEnd(z) - 16), plain.substr(16, HeaderEnd(plain) - 16));
-  EXPECT_EQ(DecodedRecords(z), plain.substr(HeaderEnd(plain)));
+  EXPECT_TRUE(DecodedRecords(z) == plain.substr(HeaderEnd(plain)));
   // Blocks of 250 cycles, the last one what is left at close.
   const std::vector<Block> blocks = Blocks(z);
   ASSERT_EQ(blocks.size(), 6u);
@@ -147,8 +147,10 @@ TEST(RecordingBlocks, HoldTheUncompressedRecordsByteForByte) {
 }
 
 // A guided run (a carrot every cycle, guide paths) and one planned on the backbone observer (an
-// estimate every cycle): their records column by column too, and back byte for byte.
-TEST(RecordingBlocks, CarrotsAndEstimatesRoundTripByteForByte) {
+// estimate every cycle): their records column by column too, and back exactly. (The guide's
+// events carry its planning time, so two guided runs differ in those bytes: the values are
+// compared.)
+TEST(RecordingBlocks, CarrotsAndEstimatesRoundTripExactly) {
   testing_support::TempDir dir("blocks-guided");
   Scenario observed = LoadScenario("a1-moving-obstacles");
   observed.sim.estimate = EstimateMode::kObserver;
@@ -156,11 +158,23 @@ TEST(RecordingBlocks, CarrotsAndEstimatesRoundTripByteForByte) {
     const std::string v2 = dir.File(sc.name + ".v2.trec"), v3 = dir.File(sc.name + ".v3.trec");
     const std::string plain = Slurp(Record(sc, 0.6, v2, RecordingFormat::kUncompressed));
     const std::string z = Slurp(Record(sc, 0.6, v3, RecordingFormat::kCompressed));
-    EXPECT_EQ(DecodedRecords(z), plain.substr(HeaderEnd(plain))) << sc.name;
     const Recording a = LoadRecording(v3), b = LoadRecording(v2);
-    EXPECT_EQ(a.carrots.size(), b.carrots.size()) << sc.name;
-    EXPECT_EQ(a.estimates.size(), b.estimates.size()) << sc.name;
+    ExpectSameCycles(a, b, 600);
+    ASSERT_EQ(a.carrots.size(), b.carrots.size()) << sc.name;
+    for (size_t i = 0; i < a.carrots.size(); ++i) {
+      EXPECT_EQ(a.carrots[i].cycle, b.carrots[i].cycle);
+      EXPECT_EQ(a.carrots[i].carrot.q, b.carrots[i].carrot.q);
+      EXPECT_EQ(a.carrots[i].carrot.tip, b.carrots[i].carrot.tip);
+      EXPECT_EQ(a.carrots[i].carrot.goal_tip, b.carrots[i].carrot.goal_tip);
+    }
+    ASSERT_EQ(a.estimates.size(), b.estimates.size()) << sc.name;
+    for (size_t i = 0; i < a.estimates.size(); ++i) {
+      EXPECT_EQ(a.estimates[i].q, b.estimates[i].q);
+      EXPECT_EQ(a.estimates[i].innovation, b.estimates[i].innovation);
+      EXPECT_EQ(a.estimates[i].sigma, b.estimates[i].sigma);
+    }
     EXPECT_GE(a.carrots.size() + a.estimates.size(), 500u) << sc.name;  // most cycles
+    EXPECT_EQ(a.guide_paths.size(), b.guide_paths.size()) << sc.name;
     EXPECT_LT(z.size() * 5, plain.size()) << sc.name;
   }
 }
