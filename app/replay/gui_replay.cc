@@ -345,6 +345,10 @@ void ReplayApp::DrawInfo(const RecordedCycle& c, const Scenario& sc) {
   ImGui::Text("%s", options_.file.c_str());
   ImGui::TextDisabled("%s", rec_.header.build.c_str());
   if (rec_.truncated) ImGui::TextColored(ImVec4(1, 0.6f, 0.3f, 1), "cut short (crash or kill?)");
+  if (rec_.corrupt_block_at >= 0) {  // docs/CONVENTIONS.md, Recordings: blocks
+    ImGui::TextColored(ImVec4(1, 0.6f, 0.3f, 1), "damaged at byte %lld: the cycles after it lost",
+                       rec_.corrupt_block_at);
+  }
   ImGui::Text("scenario %s", sc.name.c_str());
   ImGui::Text("robot %s, %d segments", sc.robot.name.c_str(), sc.robot.num_segments());
   // The parameters this cycle ran with (the operator may have changed them).
