@@ -54,20 +54,22 @@ if(NOT TENDRIL_CORE_ONLY)
   # The worker's tests get their own executable, labelled "threaded" so that they also run
   # under ThreadSanitizer (scripts/test.sh). Two labels need LABELS twice: gtest_discover_tests
   # flattens "LABELS;unit;threaded" into LABELS unit plus a stray property "threaded".
-  add_executable(tendril_worker_tests ${CMAKE_CURRENT_SOURCE_DIR}/app/worker_test.cc)
+  add_executable(tendril_worker_tests ${CMAKE_CURRENT_SOURCE_DIR}/app/worker_test.cc
+                 ${CMAKE_CURRENT_SOURCE_DIR}/app/worker_recording_test.cc)
   target_link_libraries(tendril_worker_tests PRIVATE tendril_worker tendril_alloc_counter
                         GTest::gtest_main)
   gtest_discover_tests(tendril_worker_tests PROPERTIES "LABELS;unit;LABELS;threaded" DISCOVERY_TIMEOUT 60)
 
   file(GLOB TENDRIL_APP_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cc)
-  list(FILTER TENDRIL_APP_TEST_SOURCES EXCLUDE REGEX ".*/worker_test\\.cc$")
+  list(FILTER TENDRIL_APP_TEST_SOURCES EXCLUDE REGEX ".*/worker(_recording)?_test\\.cc$")
   add_executable(tendril_app_tests ${TENDRIL_APP_TEST_SOURCES})
   target_link_libraries(tendril_app_tests PRIVATE tendril_replay tendril_interface GTest::gtest_main)
   gtest_discover_tests(tendril_app_tests PROPERTIES "LABELS;unit;LABELS;app" DISCOVERY_TIMEOUT 60)
 
   # The tendril executable as a user runs it: subcommands, files, exit codes.
   file(GLOB TENDRIL_CLI_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/e2e/*.cc)
-  list(FILTER TENDRIL_CLI_TEST_SOURCES EXCLUDE REGEX ".*/(gui|gui_layout|teleop)_e2e_test\\.cc$")
+  list(FILTER TENDRIL_CLI_TEST_SOURCES EXCLUDE REGEX
+       ".*/(gui|gui_layout|gui_record_again|teleop)_e2e_test\\.cc$")
   add_executable(tendril_cli_tests ${TENDRIL_CLI_TEST_SOURCES})
   find_package(cppzmq REQUIRED)
   find_package(nlohmann_json 3 REQUIRED)
@@ -80,7 +82,8 @@ if(NOT TENDRIL_CORE_ONLY)
   # The GUI end to end under Xvfb with xdotool: not "unit" (no sanitizer runs of a GL app).
   add_executable(tendril_gui_e2e_tests ${CMAKE_CURRENT_SOURCE_DIR}/e2e/gui_e2e_test.cc
                  ${CMAKE_CURRENT_SOURCE_DIR}/e2e/teleop_e2e_test.cc
-                 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/gui_layout_e2e_test.cc)
+                 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/gui_layout_e2e_test.cc
+                 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/gui_record_again_e2e_test.cc)
   target_link_libraries(tendril_gui_e2e_tests PRIVATE tendril_gui tendril_emulator GTest::gtest_main)
   target_compile_definitions(tendril_gui_e2e_tests PRIVATE TENDRIL_BINARY="$<TARGET_FILE:tendril>")
   add_dependencies(tendril_gui_e2e_tests tendril)

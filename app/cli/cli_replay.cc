@@ -113,8 +113,32 @@ int Verify(const std::string& file, const Recording& rec, const std::vector<Scen
   } else {
     w.BeginObject().Field("cycle", r.first_mismatch).Field("detail", r.first_detail).EndObject();
   }
+  // A file begun mid-run (docs/CONVENTIONS.md, Recordings: failures).
+  w.Key("started_at_s");
+  if (r.started_at_s < 0) {
+    w.Null();
+  } else {
+    w.Value(r.started_at_s);
+  }
+  w.Field("unverified", r.unverified);
+  w.Key("first_unverified");
+  if (r.first_unverified < 0) {
+    w.Null();
+  } else {
+    w.BeginObject().Field("cycle", r.first_unverified);
+    w.Field("detail", r.unverified_detail).EndObject();
+  }
   w.EndObject();
   std::cout << "\n";
+  if (r.unverified > 0) {
+    std::cerr << "tendril replay: " << file
+              << ": the recording began mid-run (its first cycle at t = " << r.started_at_s
+              << " s), and the planner's memory then (the local-minimum window, "
+              << "an escape) is not in it: " << r.unverified
+              << " of its cycles before the first reset differ from a fresh planner's (first: "
+              << "cycle " << r.first_unverified << ", " << r.unverified_detail
+              << ") and cannot be verified; they are not counted as mismatches\n";
+  }
   if (r.mismatches == 0) return kExitOk;
   std::cerr << "tendril replay: " << file << ": " << r.mismatches << " of " << r.cycles
             << " cycles do not reproduce (first: cycle " << r.first_mismatch << ", "

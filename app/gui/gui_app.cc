@@ -347,6 +347,10 @@ void GuiApp::Apply(const PanelActions& a, const Snapshot& s) {
       if (a.params) c->params = a.params;
     });
   }
+  if (!a.record_to.empty()) {
+    worker_->Submit([&](WorkerCommand* c) { c->record_to = a.record_to; });
+    panels_.SetStatus("recording to " + a.record_to);
+  }
   if (a.world_edited || a.target_edited) SendWorld(a.target_edited);
   if (!a.load_scenario.empty()) LoadScenarioFile(a.load_scenario);
   if (!a.save_path.empty()) SaveScenario(a.save_path, s);

@@ -119,13 +119,25 @@ void GuiPanels::DrawRunBar(const Snapshot& s, PanelActions* out) {
   }
   if (s.recording_failure[0]) {
     // The recording stopped (docs/CONVENTIONS.md, Recordings: failures): a red banner while the
-    // run goes on; the file holds what it says.
+    // run goes on, with what the file holds on its second line (it may be wider than the
+    // window), and on its first the button that records on into another file.
+    const ImGuiStyle& style = ImGui::GetStyle();
+    const float height = ImGui::GetFrameHeightWithSpacing() +
+                         ImGui::GetTextLineHeightWithSpacing() + 2 * style.WindowPadding.y;
     ImGui::PushStyleColor(ImGuiCol_ChildBg, ImVec4(0.55f, 0.05f, 0.05f, 1));
-    ImGui::BeginChild("recording-failed", ImVec2(0, ImGui::GetTextLineHeightWithSpacing() * 1.6f));
-    ImGui::TextColored(ImVec4(1, 1, 1, 1), "RECORDING STOPPED  %s", s.recording_failure);
+    ImGui::BeginChild("recording-failed", ImVec2(0, height), false,
+                      ImGuiWindowFlags_AlwaysUseWindowPadding);
+    ImGui::AlignTextToFramePadding();
+    ImGui::TextColored(ImVec4(1, 1, 1, 1), "RECORDING STOPPED");
+    Tip("The run goes on without a recording; the file holds what the line below says.");
+    ImGui::SameLine();
+    if (auto path = record_again_.Draw(s.recording_path, &rects_)) out->record_to = *path;
+    ImGui::TextColored(ImVec4(1, 1, 1, 1), "%s", s.recording_failure);
+    Remember("recording-banner");
     ImGui::EndChild();
     ImGui::PopStyleColor();
-    Tip("The run goes on without a recording. Start another with --record to another file.");
+  } else {
+    record_again_.Reset();  // recording again (or never failed): the field closes
   }
   ImGui::End();
 }
@@ -275,8 +287,7 @@ void GuiPanels::DrawScenario(const Snapshot& s, PanelActions* out) {
   }
   if (!scenarios_.empty()) {
     scenario_index_ = std::min(scenario_index_, static_cast<int>(scenarios_.size()) - 1);
-    scenario_preview_ =
-        scenario_index_ >= 0 ? scenarios_[scenario_index_] : "(own file)";
+    scenario_preview_ = scenario_index_ >= 0 ? scenarios_[scenario_index_] : "(own file)";
     ImGui::SetNextItemWidth(200);
     if (ImGui::BeginCombo("##scenarios", scenario_preview_.c_str())) {
       for (int i = 0; i < static_cast<int>(scenarios_.size()); ++i) {

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "app/gui/interaction.h"
+#include "app/gui/record_again.h"
 #include "app/gui/view_controller.h"
 #include "app/gui/widget_rects.h"
 #include "app/scene/scene_builder.h"
@@ -50,6 +51,7 @@ struct PanelActions {
   bool reset_view = false;
   std::optional<std::string> plant;  // sim | emulator | prototype
   std::string plant_tracker, plant_motors;
+  std::string record_to;  // go on recording into this file (the banner's Record to another file)
 };
 
 // The view toggles (layers, field slice) and camera presets; also the replay's.
@@ -113,6 +115,7 @@ class GuiPanels {
   int scale_text_for_ = -1;   // the obstacle scale_text_ shows
   double scale_text_of_ = 0;  // the scale it was filled from
   WidgetRects rects_;
+  RecordAgain record_again_;  // the failed recording's banner: record to another file
   // Remembers the last ImGui item's rectangle as rects_'s item `name`.
   void Remember(const char* name);
   std::string status_;

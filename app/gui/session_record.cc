@@ -165,6 +165,10 @@ void WriteEventsAndScreenshots(JsonWriter& w, const SessionRecord& rec) {
     w.EndObject();
   }
   w.EndArray();
+  // The recording (docs/CONVENTIONS.md, Recordings: failures): its file, and what the banner
+  // says once it failed ("" while it records).
+  w.Field("recording_path", std::string(s.recording_path));
+  w.Field("recording_failure", std::string(s.recording_failure));
   w.Key("screenshots").BeginArray();
   for (const std::string& f : rec.screenshots) w.Value(f);
   w.EndArray();

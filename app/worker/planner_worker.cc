@@ -23,7 +23,7 @@ std::unique_ptr<Simulation> MakeSimulation(const Scenario& scenario) {
 
 bool HasWork(const WorkerCommand& c) {
   return c.target || c.obstacles || c.params || c.paused || c.steps > 0 || c.reset || c.speed ||
-         c.hold || c.rearm || c.load || c.plant;
+         c.hold || c.rearm || c.load || c.plant || !c.record_to.empty();
 }
 
 // Whether `o` has the geometry (kind and shape) of the world's obstacle `w`.
@@ -275,6 +275,7 @@ void PlannerWorker::ApplyCommand(WorkerCommand* cmd) {
     PollRearm();  // the simulated plant is done at once
   }
   scenario_copy_.reset();
+  if (!cmd->record_to.empty()) RecordTo(cmd->record_to);  // after the edits: the world as now
   command_source_.clear();
 }
 

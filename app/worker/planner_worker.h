@@ -72,9 +72,10 @@ class PlannerWorker {
   void Publish();     // before the thread runs
   bool TryPublish();  // in the thread: false (nothing published) when the UI holds the lock
   void Event(EventKind kind, const std::string& detail);
-  void LogEvent(LoggedEvent event);  // into events_ (no recording)
-  void PollRearm();                  // between cycles: the re-arm request's progress
-  void UpdateHoldReason();           // hold_ from the simulation's current HOLD
+  void LogEvent(LoggedEvent event);        // into events_ (no recording)
+  void PollRearm();                        // between cycles: the re-arm request's progress
+  void RecordTo(const std::string& path);  // the recording goes on in `path` (worker_recording.cc)
+  void UpdateHoldReason();                 // hold_ from the simulation's current HOLD
   std::shared_ptr<const Scenario> LiveScenario() const;
 
   // The global guide between cycles (worker_guide.cc): results adopted, requests handed out.
@@ -144,6 +145,7 @@ class PlannerWorker {
   ClearanceResult scene_clearance_;  // the last measurement taken from it
   RecordingWriter recorder_;
   char recording_failure_[384] = {};  // set once the recording failed (Snapshot's)
+  char recording_before_[384] = {};   // RecordTo: what became of the last file that recorded
   LinkRecorder link_recorder_;        // device plants: their link counts into the recording
   WorkerPlant plant_;                 // worker thread only (opened in Start, closed in Stop)
   Rearm rearm_;                       // the operator's re-arm while the plant works on it

@@ -3,6 +3,7 @@
 // so that a publication without a change of robot, world size or events allocates nothing.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 
@@ -208,6 +209,7 @@ void PlannerWorker::FillStatus(Snapshot* s) const {
   s->holding = sim_->holding();
   s->hold = hold_;  // fixed buffers: a copy, no allocation
   std::memcpy(s->recording_failure, recording_failure_, sizeof s->recording_failure);
+  std::snprintf(s->recording_path, sizeof s->recording_path, "%s", recorder_.path().c_str());
   s->paused = paused_;
   s->speed = speed_;
   if (s->events_seq != events_seq_ || s->events.size() != events_.size()) {

@@ -67,6 +67,9 @@ struct WorkerCommand {
   std::optional<std::string> plant;
   std::string plant_tracker, plant_motors;
   std::shared_ptr<const Scenario> load;  // replace the scenario and restart
+  // Record from the next cycle on to this file, a recording of its own that starts with the
+  // live world (docs/CONVENTIONS.md, Recordings: failures); "" changes nothing.
+  std::string record_to;
   // Who sent it, recorded with the events it causes ("" the window; "network" the network
   // interface, docs/INTERFACE.md, Recording). Of merged edits, the last sender that set it.
   std::string source;
@@ -180,6 +183,8 @@ struct Snapshot {
   // The recording failed (docs/CONVENTIONS.md, Recordings: failures): what `run` would print;
   // "" while it records or none is on.
   char recording_failure[384] = "";
+  // The file being recorded to, or the one that failed; "" when none was asked for.
+  char recording_path[512] = "";
   std::string plant = "sim";  // the plant the planner drives
   std::string plant_devices;  // its serial devices ("" for the simulator)
   // Device links (prototype or emulator): counts since the plant started, on its clock; all

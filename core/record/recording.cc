@@ -243,12 +243,13 @@ unsigned Crc32(const unsigned char* data, size_t n) {
   return crc ^ 0xFFFFFFFFu;
 }
 
-bool RecordingWriter::Open(const std::string& path, const Simulation& sim, std::string* error) {
+bool RecordingWriter::Open(const std::string& path, const Simulation& sim, std::string* error,
+                           const Scenario* described) {
   Close();
   if (!sink_.Open(path, error)) return false;
   file_ = &sink_;
-  const std::string header =
-      std::string("build: tendril ") + TENDRIL_VERSION + "\n" + ScenarioDescription(sim.scenario());
+  const std::string header = std::string("build: tendril ") + TENDRIL_VERSION + "\n" +
+                             ScenarioDescription(described ? *described : sim.scenario());
   std::vector<unsigned char> head(kMagic, kMagic + sizeof kMagic);
   Put<unsigned>(&head, kRecordingVersion);
   Put<unsigned>(&head, static_cast<unsigned>(header.size()));

@@ -180,7 +180,11 @@ class RecordingWriter {
   RecordingWriter& operator=(const RecordingWriter&) = delete;
 
   // Creates `path` and writes the header of `sim`'s scenario. False with *error on failure.
-  bool Open(const std::string& path, const Simulation& sim, std::string* error);
+  // A recording begun in the middle of a run (docs/CONVENTIONS.md, Recordings: failures) passes
+  // the live world as `described`: the header then names it, the world and parameters as they
+  // are now, and the cycles from the next one on follow it.
+  bool Open(const std::string& path, const Simulation& sim, std::string* error,
+            const Scenario* described = nullptr);
   bool is_open() const { return file_ != nullptr; }
   // The recording failed (docs/CONVENTIONS.md, Recordings: failures): the file was cut back to
   // its last whole record and closed, and later records are dropped; the run goes on. Any

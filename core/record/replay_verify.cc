@@ -21,6 +21,14 @@ VerifyResult VerifyRecording(const Recording& rec, const std::vector<Scenario>& 
   }
   std::sort(restarts.begin(), restarts.end());
   size_t next_restart = 0;
+  // A file that starts mid-run: its first cycle is later than a run's first (t = 0). Until the
+  // next restart the planner's memory is unknown (docs/CONVENTIONS.md, Recordings: failures).
+  size_t unknown_memory_end = 0;
+  if (!rec.cycles.empty() && !parts.empty() && rec.cycles[0].time > 0.5 * parts[0].sim.dt) {
+    result.started_at_s = rec.cycles[0].time;
+    const auto later = std::upper_bound(restarts.begin(), restarts.end(), size_t{0});
+    unknown_memory_end = later == restarts.end() ? rec.cycles.size() : *later;
+  }
 
   std::unique_ptr<PlannerWorkspace> ws;
   PlannerMemory memory;
@@ -107,7 +115,12 @@ VerifyResult VerifyRecording(const Recording& rec, const std::vector<Scenario>& 
       std::snprintf(what, sizeof what, "%d active repulsions, recorded %d", out.active_repulsions,
                     c.active_repulsions);
     }
-    if (what[0] != 0) {
+    if (what[0] != 0 && i < unknown_memory_end) {
+      if (result.unverified++ == 0) {
+        result.first_unverified = static_cast<long long>(i);
+        result.unverified_detail = what;
+      }
+    } else if (what[0] != 0) {
       if (result.mismatches++ == 0) {
         result.first_mismatch = static_cast<long long>(i);
         result.first_detail = what;

@@ -20,6 +20,14 @@ struct VerifyResult {
   long long first_mismatch = -1;  // its index in Recording::cycles, or -1
   std::string first_detail;       // what differs there
   double max_qdot_error = 0;      // largest |qdot now - qdot recorded| over non-HOLD cycles
+  // A recording begun in the middle of a run (docs/CONVENTIONS.md, Recordings: failures): the
+  // time of its first cycle, else -1. The planner's memory then (the local-minimum window, an
+  // escape) is not in the file, so its cycles up to the first restart are re-planned from a fresh
+  // memory; those that differ cannot be judged and are counted here instead of as mismatches.
+  double started_at_s = -1;
+  long long unverified = 0;
+  long long first_unverified = -1;  // its index in Recording::cycles, or -1
+  std::string unverified_detail;    // what differs there
 };
 
 // `parts[k]` is the loaded scenario of rec.scenarios[k] (LoadRecordedScenario).
