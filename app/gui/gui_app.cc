@@ -418,7 +418,9 @@ void GuiApp::WriteRecord(const Snapshot& s, const ViewProjection& vp) {
   rec.widget_panels = panels_.rects()->item_panels();
   rec.panels = panels_.rects()->panels();
   rec.scenario_choice = panels_.scenario_choice();
-  rec.panel_error = panels_.edit_error().empty() ? panels_.add_error() : panels_.edit_error();
+  rec.panel_error = !panels_.edit_error().empty()  ? panels_.edit_error()
+                    : !panels_.add_error().empty() ? panels_.add_error()
+                                                   : panels_.record_again_error();
   const TeleopView teleop = teleop_.view();
   rec.teleop = &teleop;
   std::string error;

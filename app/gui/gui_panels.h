@@ -78,6 +78,8 @@ class GuiPanels {
   const std::string& scenario_choice() const { return scenario_preview_; }
   // Why the last edit of the selected obstacle was refused ("" when it was applied).
   const std::string& edit_error() const { return edit_error_; }
+  // Why the banner's Record to another file refused the path typed ("" when it did not).
+  const std::string& record_again_error() const { return record_again_.problem(); }
 
  private:
   void DrawScenario(const Snapshot& s, PanelActions* out);

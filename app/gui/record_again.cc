@@ -69,6 +69,7 @@ std::optional<std::string> RecordAgain::Draw(const std::string& old_path, Widget
   if (!open_) {
     if (ImGui::Button("Record to another file...")) {
       open_ = true;
+      focus_ = true;
       problem_.clear();
       std::snprintf(path_, sizeof path_, "%s", NextRecordingPath(old_path).c_str());
     }
@@ -81,7 +82,10 @@ std::optional<std::string> RecordAgain::Draw(const std::string& old_path, Widget
     return start;
   }
   ImGui::SetNextItemWidth(420);
-  ImGui::InputText("##record-again-path", path_, sizeof path_);
+  // Opened with the keyboard in it and its text selected: what is typed replaces the default.
+  if (focus_) ImGui::SetKeyboardFocusHere();
+  focus_ = false;
+  ImGui::InputText("##record-again-path", path_, sizeof path_, ImGuiInputTextFlags_AutoSelectAll);
   rects->Item("record-again-path");
   if (ImGui::IsItemHovered()) {
     ImGui::SetTooltip("A new file, or a folder (the next free name beside the old file's)");

@@ -25,11 +25,14 @@ class RecordAgain {
   // with a usable one; widgets are named in `rects` ("record-again", "record-again-path",
   // "record-again-start").
   std::optional<std::string> Draw(const std::string& old_path, WidgetRects* rects);
+  // Why the last Start was refused ("" when it was not).
+  const std::string& problem() const { return problem_; }
   // The banner went away (the new recording runs): closed, for the next failure.
   void Reset() { open_ = false, problem_.clear(); }
 
  private:
   bool open_ = false;
+  bool focus_ = false;  // give the field the keyboard on the frame it opens
   char path_[512] = "";
   std::string problem_;  // why the last Start was refused
 };

@@ -13,6 +13,7 @@
 #include "core/record/recorded_world.h"
 #include "core/record/recording.h"
 #include "core/record/replay_verify.h"
+#include "tests/app/worker_wait.h"
 #include "tests/temp_dir.h"
 
 namespace tendril::app {
@@ -20,17 +21,6 @@ namespace {
 
 using namespace std::chrono_literals;
 using SnapPtr = std::shared_ptr<const Snapshot>;
-
-SnapPtr WaitFor(const PlannerWorker& w, const std::function<bool(const Snapshot&)>& pred,
-                std::chrono::milliseconds timeout = 10000ms) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  SnapPtr s = w.Latest();
-  while (!pred(*s) && std::chrono::steady_clock::now() < end) {
-    std::this_thread::sleep_for(1ms);
-    s = w.Latest();
-  }
-  return s;
-}
 
 std::vector<Scenario> Parts(const Recording& rec) {
   std::vector<Scenario> parts;
@@ -67,7 +57,8 @@ TEST(PlannerWorkerRecording, GoesOnInAnotherFileThatReplaysOnItsOwn) {
   });
   WaitFor(worker, [&](const Snapshot& x) { return x.applied_command >= id; });
   std::filesystem::remove_all(doomed);
-  s = WaitFor(worker, [](const Snapshot& x) { return x.recording_failure[0] != 0; });
+  s = WaitFor(
+      worker, [](const Snapshot& x) { return x.recording_failure[0] != 0; }, 10000ms);
   ASSERT_NE(s->recording_failure[0], 0) << "the removed folder was not noticed";
   EXPECT_EQ(std::string(s->recording_path), o.record_path);
 

@@ -23,6 +23,7 @@
 #include "core/record/recording.h"
 #include "core/world/obstacle_files.h"
 #include "core/world/world.h"
+#include "tests/app/worker_wait.h"
 #include "tests/temp_dir.h"
 
 namespace tendril::app {
@@ -32,18 +33,6 @@ using namespace std::chrono_literals;
 using SnapPtr = std::shared_ptr<const Snapshot>;
 
 Scenario A1() { return LoadScenario("a1-moving-obstacles"); }
-
-// Polls the latest snapshot until `pred` holds or `timeout` passes; returns the last one seen.
-SnapPtr WaitFor(const PlannerWorker& w, const std::function<bool(const Snapshot&)>& pred,
-                std::chrono::milliseconds timeout = 5000ms) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  SnapPtr s = w.Latest();
-  while (!pred(*s) && std::chrono::steady_clock::now() < end) {
-    std::this_thread::sleep_for(1ms);
-    s = w.Latest();
-  }
-  return s;
-}
 
 // A snapshot is self-consistent: every per-item vector matches the robot and the world.
 void ExpectConsistent(const Snapshot& s) {

@@ -190,6 +190,41 @@ class GuiE2eTest : public ::testing::Test {
     std::this_thread::sleep_for(before_release);
     Xdo("mouseup 1");
   }
+  // Runs `tendril ARGS` on the test's display (its config in the test's folder, output in
+  // `log`), waits for its state dump `state` and its window, and focuses it: the window's id,
+  // "" when it did not come up.
+  std::string StartApp(const std::vector<std::string>& args, const std::string& state,
+                       const std::string& log) {
+    std::vector<std::string> argv = {TENDRIL_BINARY};
+    argv.insert(argv.end(), args.begin(), args.end());
+    app_ = Spawn(argv,
+                 {"DISPLAY=" + display_, "XDG_CONFIG_HOME=" + dir_, "ASAN_OPTIONS=detect_leaks=0"},
+                 log);
+    if (!WaitUntil([&] { return Exists(state); }, std::chrono::seconds(30))) return "";
+    const std::string win = XdoOut("search --sync --name Tendril");
+    if (win.empty()) return "";
+    Xdo("mousemove 640 780");  // over the window (keyboard focus follows the pointer)
+    Xdo("windowfocus --sync " + win);
+    return win;
+  }
+  // The middle of a widget a state dump names, if it is on screen.
+  static std::optional<Vec2> WidgetCenter(const YAML::Node& s, const std::string& name) {
+    if (!s || !s["widgets"]) return std::nullopt;
+    const YAML::Node r = s["widgets"][name];
+    if (!r || r.size() != 4) return std::nullopt;
+    const Vec2 lo(r[0].as<double>(), r[1].as<double>()), hi(r[2].as<double>(), r[3].as<double>());
+    if (lo.y() < 0 || hi.y() > 795 || hi.x() <= lo.x()) return std::nullopt;
+    return 0.5 * (lo + hi);
+  }
+  // A left click at pixel `p` of window `win`, with the pauses a frame needs to see it.
+  void Click(const std::string& win, const Vec2& p) {
+    MoveTo(win, p);
+    std::this_thread::sleep_for(std::chrono::milliseconds(250));
+    Xdo("mousedown 1");
+    std::this_thread::sleep_for(std::chrono::milliseconds(120));
+    Xdo("mouseup 1");
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  }
   // The first output line of xdotool (e.g. a window id).
   std::string XdoOut(const std::string& args) {
     FILE* p =

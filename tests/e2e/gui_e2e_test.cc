@@ -243,22 +243,8 @@ TEST_F(GuiE2eTest, AddDragAndDeleteABoxFromThePanel) {
   Xdo("mousemove 640 780");
   Xdo("windowfocus --sync " + win);
   Xdo("key 1");  // front view
-  auto click = [&](const Vec2& p) {
-    MoveTo(win, p);
-    std::this_thread::sleep_for(250ms);
-    Xdo("mousedown 1");
-    std::this_thread::sleep_for(120ms);
-    Xdo("mouseup 1");
-    std::this_thread::sleep_for(300ms);
-  };
-  // The middle of a widget the dump names, if it is on screen.
-  auto widget = [](const YAML::Node& s, const std::string& name) -> std::optional<Vec2> {
-    const YAML::Node r = s["widgets"][name];
-    if (!r || r.size() != 4) return std::nullopt;
-    const Vec2 lo(r[0].as<double>(), r[1].as<double>()), hi(r[2].as<double>(), r[3].as<double>());
-    if (lo.y() < 0 || hi.y() > 795 || hi.x() <= lo.x()) return std::nullopt;
-    return 0.5 * (lo + hi);
-  };
+  auto click = [&](const Vec2& p) { Click(win, p); };
+  auto widget = &GuiE2eTest::WidgetCenter;
 
   // The Planner section folded, so that the World section's buttons are in view.
   YAML::Node s0;

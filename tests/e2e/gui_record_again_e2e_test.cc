@@ -12,30 +12,15 @@ namespace {
 using namespace e2e;
 using namespace std::chrono_literals;
 
-// The middle of a widget the dump names, if it is on screen.
-std::optional<Vec2> Widget(const YAML::Node& s, const std::string& name) {
-  if (!s || !s["widgets"]) return std::nullopt;
-  const YAML::Node r = s["widgets"][name];
-  if (!r || r.size() != 4) return std::nullopt;
-  const Vec2 lo(r[0].as<double>(), r[1].as<double>()), hi(r[2].as<double>(), r[3].as<double>());
-  if (lo.y() < 0 || hi.y() > 795 || hi.x() <= lo.x()) return std::nullopt;
-  return 0.5 * (lo + hi);
-}
-
 TEST_F(GuiE2eTest, AFailedRecordingGoesOnInAnotherFile) {
   const std::string state = dir_ + "/state.json";
   const std::string doomed = dir_ + "/doomed";
   std::filesystem::create_directories(doomed);
   const std::string record = doomed + "/session.trec";
-  app_ = Spawn({TENDRIL_BINARY, "gui", "--scenario", "a1-moving-obstacles", "--dump-state", state,
-                "--record", record, "--size", "1280x800"},
-               {"DISPLAY=" + display_, "XDG_CONFIG_HOME=" + dir_, "ASAN_OPTIONS=detect_leaks=0"},
-               dir_ + "/app.log");
-  ASSERT_TRUE(WaitUntil([&] { return Exists(state); }, 30s)) << "no state dump; see " << dir_;
-  const std::string win = XdoOut("search --sync --name Tendril");
-  ASSERT_FALSE(win.empty()) << "no Tendril window on " << display_;
-  Xdo("mousemove 640 780");
-  Xdo("windowfocus --sync " + win);
+  const std::string win = StartApp({"gui", "--scenario", "a1-moving-obstacles", "--dump-state",
+                                    state, "--record", record, "--size", "1280x800"},
+                                   state, dir_ + "/app.log");
+  ASSERT_FALSE(win.empty()) << "no window; see " << dir_;
   std::this_thread::sleep_for(1000ms);
 
   // The recording's folder goes: the banner says so, the run goes on.
@@ -45,35 +30,29 @@ TEST_F(GuiE2eTest, AFailedRecordingGoesOnInAnotherFile) {
       [&] {
         s = ReadState(state);
         return s && !s["recording_failure"].as<std::string>("").empty() &&
-               Widget(s, "record-again");
+               WidgetCenter(s, "record-again");
       },
       15s))
       << "no banner with its button; log in " << dir_;
   EXPECT_NE(s["recording_failure"].as<std::string>().find(record), std::string::npos);
   const double failed_at = s["time_s"].as<double>();
+  const double banner_height =
+      s["panels"]["runbar"]["rect"][3].as<double>() - s["panels"]["runbar"]["rect"][1].as<double>();
 
-  auto click = [&](const Vec2& p) {
-    MoveTo(win, p);
-    std::this_thread::sleep_for(250ms);
-    Xdo("mousedown 1");
-    std::this_thread::sleep_for(120ms);
-    Xdo("mouseup 1");
-    std::this_thread::sleep_for(300ms);
-  };
-  click(*Widget(s, "record-again"));
-  ASSERT_TRUE(
-      WaitUntil([&] { return (s = ReadState(state)) && Widget(s, "record-again-path"); }, 10s))
+  Click(win, *WidgetCenter(s, "record-again"));
+  ASSERT_TRUE(WaitUntil(
+      [&] { return (s = ReadState(state)) && WidgetCenter(s, "record-again-path"); }, 10s))
       << "no path field after the click; log in " << dir_;
-  // The default is beside the old file, whose folder is gone: type the test's folder instead.
-  click(*Widget(s, "record-again-path"));
-  Xdo("key ctrl+a");
+  // The default is beside the old file, whose folder is gone: type the test's folder instead
+  // (the field opens with the keyboard in it and its text selected).
+  std::this_thread::sleep_for(300ms);
   Xdo("type --delay 15 '" + dir_ + "'");
   std::this_thread::sleep_for(400ms);
   s = ReadState(state);
-  ASSERT_TRUE(Widget(s, "record-again-start")) << "no Start button; log in " << dir_;
-  click(*Widget(s, "record-again-start"));
+  ASSERT_TRUE(WidgetCenter(s, "record-again-start")) << "no Start button; log in " << dir_;
+  Click(win, *WidgetCenter(s, "record-again-start"));
 
-  // The banner clears; the dump names the new file, beside nothing but in the typed folder.
+  // The banner clears; the dump names the new file: the next free name in the typed folder.
   const std::string again = dir_ + "/session-2.trec";
   ASSERT_TRUE(WaitUntil(
       [&] {
@@ -82,8 +61,17 @@ TEST_F(GuiE2eTest, AFailedRecordingGoesOnInAnotherFile) {
                s["recording_path"].as<std::string>("") == again;
       },
       10s))
-      << "the banner did not clear for " << again << "; log in " << dir_;
-  EXPECT_FALSE(Widget(s, "record-again")) << "the banner's button is still there";
+      << "the banner did not clear for " << again << " (" << s["panel_error"] << "); log in "
+      << dir_;
+  // The run bar is one row again (the widgets' rectangles are the last drawn, so its height
+  // tells): shorter than with the banner by at least the banner's two rows.
+  const auto runbar_height = [](const YAML::Node& n) {
+    const YAML::Node r = n["panels"]["runbar"]["rect"];
+    return r[3].as<double>() - r[1].as<double>();
+  };
+  std::this_thread::sleep_for(700ms);
+  s = ReadState(state);
+  EXPECT_LT(runbar_height(s), banner_height - 30) << "the banner is still drawn";
   bool switch_event = false;
   for (const YAML::Node& e : s["events"]) {
     switch_event = switch_event || e["detail"].as<std::string>("").find("recording to " + again) !=
