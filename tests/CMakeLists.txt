@@ -69,7 +69,7 @@ if(NOT TENDRIL_CORE_ONLY)
   # The tendril executable as a user runs it: subcommands, files, exit codes.
   file(GLOB TENDRIL_CLI_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/e2e/*.cc)
   list(FILTER TENDRIL_CLI_TEST_SOURCES EXCLUDE REGEX
-       ".*/(gui|gui_layout|gui_record_again|teleop)_e2e_test\\.cc$")
+       ".*/(gui|gui_layout|gui_record_again|gui_replay_drag|teleop)_e2e_test\\.cc$")
   add_executable(tendril_cli_tests ${TENDRIL_CLI_TEST_SOURCES})
   find_package(cppzmq REQUIRED)
   find_package(nlohmann_json 3 REQUIRED)
@@ -83,7 +83,8 @@ if(NOT TENDRIL_CORE_ONLY)
   add_executable(tendril_gui_e2e_tests ${CMAKE_CURRENT_SOURCE_DIR}/e2e/gui_e2e_test.cc
                  ${CMAKE_CURRENT_SOURCE_DIR}/e2e/teleop_e2e_test.cc
                  ${CMAKE_CURRENT_SOURCE_DIR}/e2e/gui_layout_e2e_test.cc
-                 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/gui_record_again_e2e_test.cc)
+                 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/gui_record_again_e2e_test.cc
+                 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/gui_replay_drag_e2e_test.cc)
   target_link_libraries(tendril_gui_e2e_tests PRIVATE tendril_gui tendril_emulator GTest::gtest_main)
   target_compile_definitions(tendril_gui_e2e_tests PRIVATE TENDRIL_BINARY="$<TARGET_FILE:tendril>")
   add_dependencies(tendril_gui_e2e_tests tendril)

@@ -49,15 +49,19 @@ void Pixel(JsonWriter& w, const ViewProjection& vp, const Vec3& p) {
   }
 }
 
+}  // namespace
+
 // Camera matrices and eye, so a test can turn positions into the pixels it clicks.
-void WriteView(JsonWriter& w, const SessionRecord& rec) {
+void WriteViewJson(JsonWriter& w, const ViewProjection& vp) {
   w.Key("view").BeginObject();
-  w.Field("width", rec.view.width).Field("height", rec.view.height);
-  Matrix(w, "view", rec.view.view);
-  Matrix(w, "projection", rec.view.projection);
-  w.Key("eye").Vector(EyePosition(rec.view), 3);
+  w.Field("width", vp.width).Field("height", vp.height);
+  Matrix(w, "view", vp.view);
+  Matrix(w, "projection", vp.projection);
+  w.Key("eye").Vector(EyePosition(vp), 3);
   w.EndObject();
 }
+
+namespace {
 
 // Obstacles and target with their pixels, the arm and the planner's view of it.
 void WriteWorldAndArm(JsonWriter& w, const SessionRecord& rec) {
@@ -75,6 +79,8 @@ void WriteWorldAndArm(JsonWriter& w, const SessionRecord& rec) {
     w.Key("pick_center").Vector(ball.center, 3);
     w.Field("pick_radius", ball.radius);
     w.Key("velocity").Vector(o.velocity, 3);
+    w.Key("rpy").Vector(o.rpy, 3);
+    w.Field("scale", o.scale);
     Pixel(w, rec.view, o.center);
     // Not yet measured (NaN, for a few milliseconds after an add): left out.
     if (b < s.obstacle_clearance.size() && !std::isnan(s.obstacle_clearance[b])) {
@@ -246,7 +252,7 @@ bool WriteSessionRecord(const std::string& path, const SessionRecord& rec, std::
   w.Field("scenario", s.scenario->name).Field("time_s", s.time_s).Field("cycle", s.cycle);
   w.Field("paused", s.paused).Field("holding", s.holding).Field("gl", rec.gl);
   w.Field("plant", s.plant).Field("plant_devices", s.plant_devices);
-  WriteView(w, rec);
+  WriteViewJson(w, rec.view);
   WriteWorldAndArm(w, rec);
   WriteDrops(w, rec);
   WriteTiming(w, rec);

@@ -14,6 +14,7 @@
 #include "app/gui/teleop_input.h"
 #include "app/gui/widget_rects.h"
 #include "app/worker/worker_types.h"
+#include "core/base/json_writer.h"
 
 namespace tendril::app {
 
@@ -45,5 +46,8 @@ struct SessionRecord {
 
 // Writes `record` to `path` (through path.tmp and a rename). False with *error on failure.
 bool WriteSessionRecord(const std::string& path, const SessionRecord& record, std::string* error);
+
+// The dump's "view" (width, height, row-major view and projection, eye): also the replay's.
+void WriteViewJson(JsonWriter& w, const ViewProjection& vp);
 
 }  // namespace tendril::app

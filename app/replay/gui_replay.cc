@@ -11,6 +11,7 @@
 #include "app/gui/gui_context.h"
 #include "app/gui/gui_panels.h"
 #include "app/gui/gui_scene.h"
+#include "app/gui/session_record.h"
 #include "app/replay/replay_timeline.h"
 #include "app/scene/panels.h"
 #include "app/scene/scene_builder.h"
@@ -440,6 +441,21 @@ void ReplayApp::DumpState() {
     w.Key("target").BeginArray();
     for (int i = 0; i < 3; ++i) w.Exact(c.target[i]);
     w.EndArray();
+    // The world drawn (every kind, by id) and the camera, so that a test can compare it with
+    // the session's dump and find each obstacle's pixel in a screenshot.
+    const Scenario& sc = parts_[rec_.ScenarioIndexOf(shown_)];
+    w.Key("obstacles").BeginArray();
+    for (const WorldObstacle& o : InputsAt(shown_, sc).obstacles) {
+      w.BeginObject().Field("id", o.id).Field("kind", ObstacleKindName(o.kind));
+      w.Key("center").BeginArray();
+      for (int i = 0; i < 3; ++i) w.Exact(o.center[i]);
+      w.EndArray();
+      w.Key("rpy").Vector(o.rpy, 3);
+      w.Field("scale", o.scale);
+      w.EndObject();
+    }
+    w.EndArray();
+    WriteViewJson(w, view_.Matrices(window_->width(), window_->height()));
     const RecordedGuidePath* guide = rec_.GuidePathAt(shown_);
     w.Field("guide_waypoints", guide ? guide->waypoints.size() : size_t{0});
     const int e = timeline_.CurrentEvent();

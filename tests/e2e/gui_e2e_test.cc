@@ -121,23 +121,6 @@ TEST_F(GuiE2eTest, DragObstacleWithRealXEvents) {
   EXPECT_LT(best, 1e-6) << "the recording does not show the obstacle at its drop";
 }
 
-// Scene colours in a screenshot: an obstacle's red (kSceneObstacleColor, shaded) and the
-// selection's amber (gui_scene.cc kSelected, shaded), anywhere within 3 px of (x, y).
-bool Near(const render::Image& img, const Vec2& at, const std::function<bool(const uint8_t*)>& is) {
-  for (int dy = -3; dy <= 3; ++dy) {
-    for (int dx = -3; dx <= 3; ++dx) {
-      const int x = static_cast<int>(std::lround(at.x())) + dx;
-      const int y = static_cast<int>(std::lround(at.y())) + dy;
-      if (x >= 0 && y >= 0 && x < img.width && y < img.height && is(img.At(x, y))) return true;
-    }
-  }
-  return false;
-}
-bool ObstacleRed(const uint8_t* p) { return p[0] > 60 && p[0] > 3 * p[1] && p[0] > 3 * p[2]; }
-bool SelectedAmber(const uint8_t* p) {
-  return p[0] > 100 && p[1] > 0.65 * p[0] && p[2] < 0.4 * p[1];
-}
-
 // Obstacles of other kinds by the world's index (a mesh in tube-reach, a 10,000-point cloud in
 // cloud-10k): drawn where the state dump says they are, and a drag of the one under the mouse
 // moves it by the drag's displacement (its ball follows the cursor; it does not jump to its
