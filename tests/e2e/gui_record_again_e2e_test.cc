@@ -22,10 +22,17 @@ TEST_F(GuiE2eTest, AFailedRecordingGoesOnInAnotherFile) {
                                    state, dir_ + "/app.log");
   ASSERT_FALSE(win.empty()) << "no window; see " << dir_;
   std::this_thread::sleep_for(1000ms);
+  // The run bar's height (its last drawn rectangle): one row now, three with the banner.
+  const auto runbar_height = [](const YAML::Node& n) {
+    const YAML::Node r = n["panels"]["runbar"]["rect"];
+    return r[3].as<double>() - r[1].as<double>();
+  };
+  YAML::Node s = ReadState(state);
+  ASSERT_TRUE(s && s["panels"]) << "no panels in the dump; log in " << dir_;
+  const double one_row = runbar_height(s);
 
   // The recording's folder goes: the banner says so, the run goes on.
   std::filesystem::remove_all(doomed);
-  YAML::Node s;
   ASSERT_TRUE(WaitUntil(
       [&] {
         s = ReadState(state);
@@ -36,8 +43,8 @@ TEST_F(GuiE2eTest, AFailedRecordingGoesOnInAnotherFile) {
       << "no banner with its button; log in " << dir_;
   EXPECT_NE(s["recording_failure"].as<std::string>().find(record), std::string::npos);
   const double failed_at = s["time_s"].as<double>();
-  const double banner_height =
-      s["panels"]["runbar"]["rect"][3].as<double>() - s["panels"]["runbar"]["rect"][1].as<double>();
+  EXPECT_TRUE(WaitUntil([&] { return runbar_height(ReadState(state)) > one_row + 30; }, 5s))
+      << "the run bar did not grow by the banner";
 
   Click(win, *WidgetCenter(s, "record-again"));
   ASSERT_TRUE(WaitUntil(
@@ -63,15 +70,10 @@ TEST_F(GuiE2eTest, AFailedRecordingGoesOnInAnotherFile) {
       10s))
       << "the banner did not clear for " << again << " (" << s["panel_error"] << "); log in "
       << dir_;
-  // The run bar is one row again (the widgets' rectangles are the last drawn, so its height
-  // tells): shorter than with the banner by at least the banner's two rows.
-  const auto runbar_height = [](const YAML::Node& n) {
-    const YAML::Node r = n["panels"]["runbar"]["rect"];
-    return r[3].as<double>() - r[1].as<double>();
-  };
-  std::this_thread::sleep_for(700ms);
-  s = ReadState(state);
-  EXPECT_LT(runbar_height(s), banner_height - 30) << "the banner is still drawn";
+  // The run bar is one row again: the banner is gone (the widgets' rectangles are the last
+  // drawn, so its height tells).
+  EXPECT_TRUE(WaitUntil([&] { return runbar_height(ReadState(state)) <= one_row + 1; }, 5s))
+      << "the banner is still drawn";
   bool switch_event = false;
   for (const YAML::Node& e : s["events"]) {
     switch_event = switch_event || e["detail"].as<std::string>("").find("recording to " + again) !=
