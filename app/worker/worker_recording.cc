@@ -33,7 +33,7 @@ void PlannerWorker::RecordTo(const std::string& path) {
 
   // The header is the live world; the obstacle table follows before the first cycle.
   std::string error;
-  if (!recorder_.Open(path, *sim_, &error, LiveScenario().get())) {
+  if (!recorder_.Open(path, *sim_, &error, RecordingFormat::kCompressed, LiveScenario().get())) {
     std::snprintf(recording_failure_, sizeof recording_failure_, "recording %s",
                   error.empty() ? path.c_str() : error.c_str());
     Event(EventKind::kRecording, recording_failure_);
