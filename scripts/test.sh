@@ -35,8 +35,13 @@ echo "== Python client (pytest: clients/python/tests, against tendril serve on l
 run_pytest clients/python/tests
 
 echo "== AddressSanitizer + UBSan"
-scripts/build.sh build/asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTENDRIL_WERROR=ON \
-  -DTENDRIL_SANITIZE=address,undefined -DTENDRIL_BENCHMARKS=OFF -DTENDRIL_PYTHON=OFF
+# Only what `ctest -L unit` runs: the unit-test executables and the tendril binary that the CLI
+# tests drive (not the GUI's Xvfb suite, which is not run under the sanitizers).
+cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTENDRIL_WERROR=ON \
+  -DTENDRIL_SANITIZE=address,undefined -DTENDRIL_BENCHMARKS=OFF -DTENDRIL_PYTHON=OFF \
+  >build/asan.configure.log 2>&1 || { cat build/asan.configure.log >&2; exit 1; }
+cmake --build build/asan -j"$(nproc)" --target tendril tendril_core_tests tendril_calibrate_tests \
+  tendril_devices_tests tendril_render_tests tendril_worker_tests tendril_app_tests tendril_cli_tests
 (cd build/asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
   LSAN_OPTIONS=suppressions=$root/tests/lsan.supp \
   ctest --output-on-failure -j2 -L unit --timeout 900)
