@@ -343,6 +343,10 @@ void GuiApp::Apply(const PanelActions& a, const Snapshot& s) {
       if (a.params) c->params = a.params;
     });
   }
+  if (!a.record_to.empty()) {
+    worker_->Submit([&](WorkerCommand* c) { c->record_to = a.record_to; });
+    panels_.SetStatus("recording to " + a.record_to);
+  }
   if (a.world_edited || a.target_edited) SendWorld(a.target_edited);
   if (!a.load_scenario.empty()) LoadScenarioFile(a.load_scenario);
   if (!a.save_path.empty()) SaveScenario(a.save_path, s);
@@ -410,7 +414,9 @@ void GuiApp::WriteRecord(const Snapshot& s, const ViewProjection& vp) {
   rec.widget_panels = panels_.rects()->item_panels();
   rec.panels = panels_.rects()->panels();
   rec.scenario_choice = panels_.scenario_choice();
-  rec.panel_error = panels_.edit_error().empty() ? panels_.add_error() : panels_.edit_error();
+  rec.panel_error = !panels_.edit_error().empty()  ? panels_.edit_error()
+                    : !panels_.add_error().empty() ? panels_.add_error()
+                                                   : panels_.record_again_error();
   const TeleopView teleop = teleop_.view();
   rec.teleop = &teleop;
   InterfaceStatus interface_status;

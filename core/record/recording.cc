@@ -245,12 +245,12 @@ unsigned Crc32(const unsigned char* data, size_t n) {
 }
 
 bool RecordingWriter::Open(const std::string& path, const Simulation& sim, std::string* error,
-                           RecordingFormat format) {
+                           RecordingFormat format, const Scenario* described) {
   Close();
   if (!sink_.Open(path, error, format)) return false;
   file_ = &sink_;
-  const std::string header =
-      std::string("build: tendril ") + TENDRIL_VERSION + "\n" + ScenarioDescription(sim.scenario());
+  const std::string header = std::string("build: tendril ") + TENDRIL_VERSION + "\n" +
+                             ScenarioDescription(described ? *described : sim.scenario());
   std::vector<unsigned char> head(kMagic, kMagic + sizeof kMagic);
   Put<unsigned>(&head, format == RecordingFormat::kCompressed ? kRecordingVersion
                                                               : kUncompressedRecordingVersion);
