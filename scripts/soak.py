@@ -9,7 +9,7 @@ summary: RSS growth after the first minute, overruns per minute in the first and
 bytes recorded per minute. Exit code 0 when the RSS growth after the first minute is at most
 --max-rss-growth-mb and the app exited cleanly, 1 otherwise.
 
-Usage: scripts/soak.py [--minutes 30] [--scenario a1-moving-obstacles] [--out DIR]
+Usage: scripts/soak.py [--minutes 30] [--scenario S] [--out DIR]
 Needs Xvfb and xdotool (Debian: xvfb, xdotool), as the GUI end-to-end tests do.
 """
 import argparse
@@ -23,6 +23,23 @@ import tempfile
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+# a1-moving-obstacles' arm and target, its two spheres where they pass the arm, standing still.
+SOAK_SCENARIO = """name: soak
+description: the soak benchmark's scene (scripts/soak.py)
+robot: paper-sim
+planner: {preset: paper, method: pf, k: 5.0, eta: 3.0e-7, rho0: 0.025, sigma: 0.04167, mu: 2.5,
+          psp_per_segment: 3, distance_from: backbone, psp_mode: fixed, escape: none}
+sim: {dt: 0.001, duration: 20.0, seed: 1}
+initial:
+  base: [0, 0, 0, 0, 0, 0]
+  tendons: [[0.11895, 0.12035, 0.1207], [0.12, 0.11951, 0.12049], [0.11965, 0.12021, 0.12014]]
+target: {at_tip: true}
+obstacles:
+  - {center: [-0.025, 0.0319, 0.3587], radius: 0.01}
+  - {center: [0.047, 0.0619, 0.335], radius: 0.01}
+"""
 
 
 def free_display():
@@ -54,7 +71,9 @@ def rss_kb(pid):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--minutes", type=float, default=30)
-    ap.add_argument("--scenario", default="a1-moving-obstacles")
+    ap.add_argument("--scenario", default="",
+                    help="scenario name or file (default: a1's arm and target with its two spheres "
+                         "held still, so that the drags keep them in view for the whole run)")
     ap.add_argument("--drag-every", type=float, default=5.0, help="seconds between drags")
     ap.add_argument("--sample", type=float, default=10.0, help="seconds between samples")
     ap.add_argument("--out", default="", help="folder for the recording and samples (kept)")
@@ -70,6 +89,10 @@ def main():
         raise SystemExit("soak: %s is not built (scripts/build.sh build/release)" % a.tendril)
     out = a.out or tempfile.mkdtemp(prefix="tendril-soak-")
     os.makedirs(out, exist_ok=True)
+    if not a.scenario:
+        a.scenario = os.path.join(out, "soak.yaml")
+        with open(a.scenario, "w") as f:
+            f.write(SOAK_SCENARIO)
     display = free_display()
     env = dict(os.environ, DISPLAY=display, XDG_CONFIG_HOME=out)
     xvfb = subprocess.Popen(["Xvfb", display, "-screen", "0", "1280x800x24", "-nolisten", "tcp"],
