@@ -145,7 +145,9 @@ def main():
                 if obstacles:
                     o = obstacles[drags % len(obstacles)]
                     x, y = o["pixel"]
-                    dx, dy = (40, 20) if drags % 2 == 0 else (-40, -20)
+                    # Each obstacle back and forth: out on its odd drags, back on its even ones.
+                    out_and_back = (drags // len(obstacles)) % 2 == 0
+                    dx, dy = (40, 20) if out_and_back else (-40, -20)
                     if 420 < x < 900 and 80 < y < 560:  # clear of the panels
                         xdo("mousemove", "--window", win, str(int(x)), str(int(y)))
                         time.sleep(0.2)
