@@ -60,7 +60,7 @@ pyb::dict Cycles(const Recording& rec) {
       sphere_ids.clear();
       if (table)
         for (const WorldObstacle& o : table->obstacles)
-          if (o.kind == ObstacleKind::kSphere) sphere_ids.push_back(o.id);
+          if (o.kind() == ObstacleKind::kSphere) sphere_ids.push_back(o.id);
     }
     for (pyb::ssize_t j = 0; j < k; ++j) {
       const bool present = j < static_cast<pyb::ssize_t>(c.obstacles.size());

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "core/base/config_error.h"
+#include "core/base/overloaded.h"
 #include "core/world/scenario_overrides.h"
 #include "python/bindings.h"
 #include "python/convert.h"
@@ -24,19 +25,32 @@ pyb::dict ObstacleDict(const WorldObstacle& o) {
   pyb::dict d;
   d["id"] = o.id;
   if (!o.name.empty()) d["name"] = o.name;  // a scenario's name: (docs/KEYS.md)
-  d["kind"] = ObstacleKindName(o.kind);
+  d["kind"] = ObstacleKindName(o.kind());
   d["center"] = FromVec3(o.center);
-  d["radius"] = o.radius;
   d["velocity"] = FromVec3(o.velocity);
   d["time"] = o.time;
   d["dragged"] = o.dragged;
-  if (o.kind != ObstacleKind::kSphere) d["rpy"] = FromVec3(o.rpy);
-  if (o.kind == ObstacleKind::kBox) d["size"] = FromVec3(o.size);
-  if (o.kind == ObstacleKind::kCapsule) {
-    d["a"] = FromVec3(o.a);
-    d["b"] = FromVec3(o.b);
-  }
-  if (!o.mesh.empty()) d["mesh"] = o.mesh;
+  if (o.kind() != ObstacleKind::kSphere) d["rpy"] = FromVec3(o.rpy);
+  // The shape by the scenario file's keys (docs/KEYS.md, Obstacles).
+  std::visit(Overloaded{[&d](const SphereShape& sphere) {
+                          d["radius"] = sphere.radius;
+                          if (!sphere.draw_mesh.empty()) d["mesh"] = sphere.draw_mesh;
+                        },
+                        [&d](const CapsuleShape& capsule) {
+                          d["radius"] = capsule.radius;
+                          d["a"] = FromVec3(capsule.a);
+                          d["b"] = FromVec3(capsule.b);
+                        },
+                        [&d](const BoxShape& box) { d["size"] = FromVec3(box.size); },
+                        [&d](const MeshShape& mesh) {
+                          d["mesh"] = mesh.file;
+                          d["scale"] = mesh.scale;
+                        },
+                        [&d](const PointSetShape& set) {
+                          d["radius"] = set.radius;
+                          if (!set.file.empty()) d["points"] = set.file;
+                        }},
+             o.shape);
   return d;
 }
 

@@ -198,7 +198,8 @@ int Plot(const PlotOptions& opt) {
     // Distances are to the obstacle's centre; its influence begins at rho0 from its surface
     // (a sphere's radius; other kinds' distances are to their frame's origin).
     const std::vector<WorldObstacle> start = rec.ObstaclesAt(0);
-    const double r = !start.empty() && start[0].kind == ObstacleKind::kSphere ? start[0].radius : 0;
+    const SphereShape* sphere = start.empty() ? nullptr : std::get_if<SphereShape>(&start[0].shape);
+    const double r = sphere ? sphere->radius : 0;
     shown.references.push_back({sc.planner.rho0 + r, "influence (rho0 + r)"});
   }
   if (!opt.csv.empty() && !WritePlotCsv(plot, opt.csv, &error)) {

@@ -206,7 +206,7 @@ void RecordedStrainAndClearance(const RobotModel& robot, const RecordedCycle& c,
   if (c.obstacles.empty()) return;
   const bool spheres =
       std::all_of(part.obstacles.begin(), part.obstacles.end(),
-                  [](const WorldObstacle& o) { return o.kind == ObstacleKind::kSphere; });
+                  [](const WorldObstacle& o) { return o.kind() == ObstacleKind::kSphere; });
   if (!spheres || part.obstacles.size() != c.obstacles.size()) {
     char note[64];
     std::snprintf(note, sizeof note, "min rho    %.2f mm", 1e3 * c.min_rho);

@@ -86,7 +86,7 @@ void WriteCsvRow(std::ostream& os, const Simulation& sim) {
   static GeometryScratch scratch;  // large; the CLI writes rows from one thread
   for (int i = 0; i < world.num_obstacles(); ++i) {
     const WorldObstacle& o = world.obstacles()[i];
-    if (o.kind == ObstacleKind::kSphere) {
+    if (o.kind() == ObstacleKind::kSphere) {
       const Obstacle& ob = sim.obstacles()[sphere++];
       num(BodyObstacleDistance(sim.robot(), sim.kinematics(), ob).surface);
       num((ob.center - sim.target()).norm() - ob.radius);

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <filesystem>
 
+#include "core/base/overloaded.h"
 #include "core/planner/param_table.h"
 #include "core/planner/planner_presets.h"
 
@@ -465,36 +466,38 @@ namespace {
 bool DrawObstacleFields(WorldObstacle* o) {
   bool edited =
       DragVec3("centre", &o->center, 0.001,
-               o->kind == ObstacleKind::kSphere ? "Obstacle centre now [m]"
-                                                : "Origin of the obstacle's frame now [m]");
-  switch (o->kind) {
-    case ObstacleKind::kSphere:
-      edited |=
-          DragDouble("radius", &o->radius, 0.0005, 0.001, 0.2, "%.4f", "Radius of the sphere [m]");
-      break;
-    case ObstacleKind::kCapsule:
-      edited |= DragDouble("radius", &o->radius, 0.0005, 0.001, 0.2, "%.4f",
-                           "Radius around the capsule's axis [m]");
-      break;
-    case ObstacleKind::kBox: {
-      Vec3 size = o->size;
-      if (DragVec3("size", &size, 0.001, "Edge lengths of the box in its frame [m]") &&
-          size.minCoeff() >= 0) {
-        o->size = size;
-        edited = true;
-      }
-      break;
-    }
-    case ObstacleKind::kMesh:  // its scale: GuiPanels::DrawMeshScale
-      ImGui::TextWrapped("%s  (%d triangles)", o->mesh.c_str(),
-                         o->shape ? o->shape->num_triangles() : 0);
-      break;
-    case ObstacleKind::kPointSet:
-      ImGui::Text("%d points", o->points ? static_cast<int>(o->points->size()) : 0);
-      edited |= DragDouble("point radius", &o->radius, 0.0005, 0.0, 0.05, "%.4f",
-                           "Radius of every point of the set [m]");
-      break;
-  }
+               o->kind() == ObstacleKind::kSphere ? "Obstacle centre now [m]"
+                                                  : "Origin of the obstacle's frame now [m]");
+  edited |= std::visit(
+      Overloaded{[](SphereShape& sphere) {
+                   return DragDouble("radius", &sphere.radius, 0.0005, 0.001, 0.2, "%.4f",
+                                     "Radius of the sphere [m]");
+                 },
+                 [](CapsuleShape& capsule) {
+                   return DragDouble("radius", &capsule.radius, 0.0005, 0.001, 0.2, "%.4f",
+                                     "Radius around the capsule's axis [m]");
+                 },
+                 [](BoxShape& box) {
+                   Vec3 size = box.size;
+                   if (!DragVec3("size", &size, 0.001,
+                                 "Edge lengths of the box in its frame [m]") ||
+                       size.minCoeff() < 0) {
+                     return false;
+                   }
+                   box.size = size;
+                   return true;
+                 },
+                 [](MeshShape& mesh) {  // its scale: GuiPanels::DrawMeshScale
+                   ImGui::TextWrapped("%s  (%d triangles)", mesh.file.c_str(),
+                                      mesh.triangles ? mesh.triangles->num_triangles() : 0);
+                   return false;
+                 },
+                 [](PointSetShape& set) {
+                   ImGui::Text("%d points", set.points ? static_cast<int>(set.points->size()) : 0);
+                   return DragDouble("point radius", &set.radius, 0.0005, 0.0, 0.05, "%.4f",
+                                     "Radius of every point of the set [m]");
+                 }},
+      o->shape);
   edited |= DragVec3("velocity", &o->velocity, 0.0005, "Constant velocity [m/s]");
   return edited;
 }
@@ -517,9 +520,9 @@ void GuiPanels::DrawObstacles(const Snapshot& s, WorldEdit* world, Interaction* 
     const std::string named = o.name.empty() ? "" : " '" + o.name + "'";
     if (o.id >= 0) {
       std::snprintf(label, sizeof label, "obstacle %d %s%s  (%.1f mm)", o.id + 1,
-                    ObstacleKindLabel(o.kind), named.c_str(), clearance * 1e3);
+                    ObstacleKindLabel(o.kind()), named.c_str(), clearance * 1e3);
     } else {
-      std::snprintf(label, sizeof label, "new %s%s", ObstacleKindLabel(o.kind), named.c_str());
+      std::snprintf(label, sizeof label, "new %s%s", ObstacleKindLabel(o.kind()), named.c_str());
     }
     const bool is_sel = sel == ObstaclePick(*world, i);
     if (ImGui::Selectable(label, is_sel)) interaction->Select(ObstaclePick(*world, i));
@@ -527,7 +530,7 @@ void GuiPanels::DrawObstacles(const Snapshot& s, WorldEdit* world, Interaction* 
     Tip("Body surface to obstacle surface now (exact for every kind)");
     if (is_sel) {
       out->world_edited |= DrawObstacleFields(&o);
-      if (o.kind == ObstacleKind::kMesh) {
+      if (o.kind() == ObstacleKind::kMesh) {
         out->world_edited |= DrawMeshScale(i, &o);
       } else {
         edit_error_.clear();  // a refused scale belongs to the mesh it was typed for
@@ -552,12 +555,13 @@ void GuiPanels::DrawObstacles(const Snapshot& s, WorldEdit* world, Interaction* 
 }
 
 bool GuiPanels::DrawMeshScale(int index, WorldObstacle* o) {
+  const MeshShape& mesh = std::get<MeshShape>(o->shape);  // the caller's: a mesh
   // Filled from the obstacle when another one is selected or its scale changed; kept as typed
   // while refused, so that the message under it refers to what is in the field.
-  if (scale_text_for_ != index || scale_text_of_ != o->scale) {
-    std::snprintf(scale_text_, sizeof scale_text_, "%.6g", o->scale);
+  if (scale_text_for_ != index || scale_text_of_ != mesh.scale) {
+    std::snprintf(scale_text_, sizeof scale_text_, "%.6g", mesh.scale);
     scale_text_for_ = index;
-    scale_text_of_ = o->scale;
+    scale_text_of_ = mesh.scale;
     edit_error_.clear();
   }
   ImGui::SetNextItemWidth(120);
@@ -569,7 +573,7 @@ bool GuiPanels::DrawMeshScale(int index, WorldObstacle* o) {
   if (!enter) return false;
   if (!SetMeshScaleFromText(scale_text_, o, &edit_error_)) return false;
   edit_error_.clear();
-  scale_text_of_ = o->scale;
+  scale_text_of_ = mesh.scale;  // as SetMeshScale set it
   return true;
 }
 

@@ -39,32 +39,48 @@ bool Positive(double v, const char* what, std::string* error) {
   return false;
 }
 
-// The file part of the form: a mesh's triangles or a point set's points, or *error.
-bool LoadObstacleFile(const NewObstacleSpec& spec, WorldObstacle* o, std::string* error) {
+// The file of a mesh or point set the form gives, resolved; "" with *error when there is none.
+std::string FormFile(const NewObstacleSpec& spec, std::string* error) {
   if (spec.file.empty()) {
     *error = spec.kind == ObstacleKind::kMesh ? "give a mesh file (OBJ, STL, PLY, ...)"
                                               : "give a point file (.xyz or ASCII .ply)";
-    return false;
+    return "";
   }
   const std::string path = ResolveObstacleFile(spec.file);
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) {
     *error = spec.file + ": no such file";
+    return "";
+  }
+  return path;
+}
+
+// The file part of the form: a mesh's triangles, or *error.
+bool LoadFormMesh(const NewObstacleSpec& spec, MeshShape* mesh, std::string* error) {
+  const std::string path = FormFile(spec, error);
+  if (path.empty()) return false;
+  try {  // the loaders' ConfigError says file:line and what is wrong
+    mesh->file = path;
+    mesh->scale = spec.scale;
+    mesh->triangles = LoadTriangleMesh(path, spec.scale);
+  } catch (const std::exception& e) {
+    *error = e.what();
     return false;
   }
+  return true;
+}
+
+// The file part of the form: a point set's points, or *error.
+bool LoadFormPoints(const NewObstacleSpec& spec, PointSetShape* set, std::string* error) {
+  const std::string path = FormFile(spec, error);
+  if (path.empty()) return false;
   try {  // the loaders' ConfigError says file:line and what is wrong
-    if (spec.kind == ObstacleKind::kMesh) {
-      o->mesh = path;
-      o->scale = spec.scale;
-      o->shape = LoadTriangleMesh(path, spec.scale);
-    } else {
-      o->points_file = path;
-      o->points =
-          std::make_shared<const std::vector<Vec3>>(LoadPointFile(path, kDefaultPointCapacity));
-      if (o->points->empty()) {
-        *error = spec.file + ": no points";
-        return false;
-      }
+    set->file = path;
+    set->points =
+        std::make_shared<const std::vector<Vec3>>(LoadPointFile(path, kDefaultPointCapacity));
+    if (set->points->empty()) {
+      *error = spec.file + ": no points";
+      return false;
     }
   } catch (const std::exception& e) {
     *error = e.what();
@@ -85,16 +101,17 @@ bool ValidMeshScale(double scale, std::string* error) {
 }
 
 bool SetMeshScale(double scale, WorldObstacle* o, std::string* error) {
-  if (o->kind != ObstacleKind::kMesh) {
+  MeshShape* mesh = std::get_if<MeshShape>(&o->shape);
+  if (!mesh) {
     *error = "only a mesh has a scale";
     return false;
   }
   if (!ValidMeshScale(scale, error)) return false;
   try {  // the loader's ConfigError says file:line and what is wrong
-    std::shared_ptr<const TriangleMesh> shape =
-        LoadTriangleMesh(ResolveObstacleFile(o->mesh), scale);
-    o->shape = std::move(shape);
-    o->scale = scale;
+    std::shared_ptr<const TriangleMesh> triangles =
+        LoadTriangleMesh(ResolveObstacleFile(mesh->file), scale);
+    mesh->triangles = std::move(triangles);
+    mesh->scale = scale;
   } catch (const std::exception& e) {
     *error = e.what();
     return false;
@@ -116,36 +133,40 @@ bool SetMeshScaleFromText(const std::string& text, WorldObstacle* o, std::string
 
 std::optional<WorldObstacle> MakeNewObstacle(const NewObstacleSpec& spec, std::string* error) {
   WorldObstacle o;
-  o.kind = spec.kind;
-  switch (spec.kind) {
+  switch (spec.kind) {  // the form's choice of kind: each builds its shape
     case ObstacleKind::kSphere:
       if (!Positive(spec.radius, "radius", error)) return std::nullopt;
-      o.radius = spec.radius;
+      o.shape = SphereShape{spec.radius, ""};
       break;
     case ObstacleKind::kCapsule:
       if (!Positive(spec.radius, "radius", error) || !Positive(spec.length, "length", error)) {
         return std::nullopt;
       }
-      o.radius = spec.radius;
-      o.a = Vec3(0, 0, -0.5 * spec.length);
-      o.b = Vec3(0, 0, 0.5 * spec.length);
+      o.shape =
+          CapsuleShape{Vec3(0, 0, -0.5 * spec.length), Vec3(0, 0, 0.5 * spec.length), spec.radius};
       break;
     case ObstacleKind::kBox:
       if (!Positive(spec.size.minCoeff(), "every edge", error)) return std::nullopt;
-      o.size = spec.size;
+      o.shape = BoxShape{spec.size};
       break;
-    case ObstacleKind::kMesh:
+    case ObstacleKind::kMesh: {
       if (!ValidMeshScale(spec.scale, error)) return std::nullopt;
-      if (!LoadObstacleFile(spec, &o, error)) return std::nullopt;
+      MeshShape mesh;
+      if (!LoadFormMesh(spec, &mesh, error)) return std::nullopt;
+      o.shape = std::move(mesh);
       break;
-    case ObstacleKind::kPointSet:
+    }
+    case ObstacleKind::kPointSet: {
       if (!(spec.point_radius >= 0)) {
         *error = "point radius must be >= 0";
         return std::nullopt;
       }
-      o.radius = spec.point_radius;
-      if (!LoadObstacleFile(spec, &o, error)) return std::nullopt;
+      PointSetShape set;
+      set.radius = spec.point_radius;
+      if (!LoadFormPoints(spec, &set, error)) return std::nullopt;
+      o.shape = std::move(set);
       break;
+    }
   }
   return o;
 }

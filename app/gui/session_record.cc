@@ -71,16 +71,16 @@ void WriteWorldAndArm(JsonWriter& w, const SessionRecord& rec) {
     const WorldObstacle& o = s.obstacles[b];
     w.BeginObject();
     w.Field("id", o.id);  // stable (docs/ARCHITECTURE.md, The obstacle table)
-    w.Field("kind", ObstacleKindName(o.kind));
+    w.Field("kind", ObstacleKindName(o.kind()));
     w.Key("center").Vector(o.center, 3);
-    w.Field("radius", o.radius);
+    if (const double* radius = RadiusOf(o.shape)) w.Field("radius", *radius);  // if it has one
     // The ball it is picked and dragged by (Interaction::PickBall), for a test's clicks.
     const Obstacle ball = Interaction::PickBall(o);
     w.Key("pick_center").Vector(ball.center, 3);
     w.Field("pick_radius", ball.radius);
     w.Key("velocity").Vector(o.velocity, 3);
     w.Key("rpy").Vector(o.rpy, 3);
-    w.Field("scale", o.scale);
+    w.Field("scale", MeshScaleOf(o));
     Pixel(w, rec.view, o.center);
     // Not yet measured (NaN, for a few milliseconds after an add): left out.
     if (b < s.obstacle_clearance.size() && !std::isnan(s.obstacle_clearance[b])) {

@@ -68,8 +68,8 @@ int Resolve(const ObstacleRef& ref, const std::vector<WorldObstacle>& set, std::
     const std::string name = ObstacleDisplayName(set[i], i);
     if (name == ref.name) return i;
     // A named obstacle answers to its kind and id as well.
-    if (set[i].id >= 0 &&
-        ref.name == std::string(ObstacleKindName(set[i].kind)) + "-" + std::to_string(set[i].id)) {
+    if (set[i].id >= 0 && ref.name == std::string(ObstacleKindName(set[i].kind())) + "-" +
+                                          std::to_string(set[i].id)) {
       return i;
     }
     names += (names.empty() ? "" : ", ") + name;

@@ -80,7 +80,7 @@ json FromYaml(const YAML::Node& n) {
 
 std::string ObstacleDisplayName(const WorldObstacle& o, int index) {
   if (!o.name.empty()) return o.name;
-  const std::string kind = ObstacleKindName(o.kind);
+  const std::string kind = ObstacleKindName(o.kind());
   return o.id >= 0 ? kind + "-" + std::to_string(o.id) : kind + "-i" + std::to_string(index);
 }
 

@@ -450,12 +450,12 @@ void ReplayApp::DumpState() {
     const Scenario& sc = parts_[rec_.ScenarioIndexOf(shown_)];
     w.Key("obstacles").BeginArray();
     for (const WorldObstacle& o : InputsAt(shown_, sc).obstacles) {
-      w.BeginObject().Field("id", o.id).Field("kind", ObstacleKindName(o.kind));
+      w.BeginObject().Field("id", o.id).Field("kind", ObstacleKindName(o.kind()));
       w.Key("center").BeginArray();
       for (int i = 0; i < 3; ++i) w.Exact(o.center[i]);
       w.EndArray();
       w.Key("rpy").Vector(o.rpy, 3);
-      w.Field("scale", o.scale);
+      w.Field("scale", MeshScaleOf(o));
       w.EndObject();
     }
     w.EndArray();

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <memory>
 
+#include "core/base/overloaded.h"
 #include "core/guide/ghost_waypoints.h"
 #include "core/loop/simulation.h"
 #include "core/planner/scene_repulsion.h"
@@ -15,11 +16,12 @@ namespace {
 
 // The renderer's plain data of an obstacle (render/ knows nothing of the world): the one place
 // an obstacle becomes a SceneObstacle. A new obstacle kind draws from here.
-render::SceneObstacle ToSceneObstacle(const WorldObstacle& o, double influence_radius) {
+render::SceneObstacle ToSceneObstacle(const WorldObstacle& o, const SphereShape& sphere,
+                                      double influence_radius) {
   render::SceneObstacle so;
   so.center = o.center;
-  so.radius = o.radius;
-  so.mesh_path = o.mesh;
+  so.radius = sphere.radius;
+  so.mesh_path = sphere.draw_mesh;
   so.influence_radius = influence_radius;
   return so;
 }
@@ -30,9 +32,9 @@ const render::Color kSceneObstacleColor{0.75f, 0.12f, 0.12f, 1.0f};
 
 // True if a point of the arm's drawn backbone lies inside the world box of mesh `o`: it
 // encloses the arm (a tube around it) and is drawn cut away.
-bool EnclosesArm(const WorldObstacle& o, const Iso3& pose, const render::Scene& scene) {
-  if (!o.shape || o.shape->num_triangles() == 0) return false;
-  const Aabb& local = o.shape->box();
+bool EnclosesArm(const MeshShape& mesh, const Iso3& pose, const render::Scene& scene) {
+  if (!mesh.triangles || mesh.triangles->num_triangles() == 0) return false;
+  const Aabb& local = mesh.triangles->box();
   Eigen::AlignedBox3d world;
   for (int k = 0; k < 8; ++k) {
     world.extend(pose * Vec3(k & 1 ? local.hi.x() : local.lo.x(),
@@ -49,17 +51,17 @@ bool EnclosesArm(const WorldObstacle& o, const Iso3& pose, const render::Scene& 
 
 // A point set's points as small balls (every k-th of a large one); its rho0 band as the union
 // of the shells of at most kMaxPointShells of them (a sparser subset: the shells are wide).
-void AddPointSet(const WorldObstacle& o, const Iso3& pose, int owner, double rho0,
+void AddPointSet(const PointSetShape& set, const Iso3& pose, int owner, double rho0,
                  render::Scene* scene) {
-  if (!o.points) return;
-  const size_t n = o.points->size();
+  if (!set.points) return;
+  const size_t n = set.points->size();
   const size_t stride = std::max<size_t>(1, (n + kMaxDrawnPoints - 1) / kMaxDrawnPoints);
   const size_t drawn = (n + stride - 1) / stride;
   const size_t shell_every = std::max<size_t>(1, (drawn + kMaxPointShells - 1) / kMaxPointShells);
   for (size_t i = 0, k = 0; i < n; i += stride, ++k) {
     render::SceneObstacle so;
-    so.center = pose * (*o.points)[i];
-    so.radius = std::max(o.radius, 0.0015);
+    so.center = pose * (*set.points)[i];
+    so.radius = std::max(set.radius, 0.0015);
     so.influence_radius = k % shell_every == 0 ? rho0 : 0;
     so.shell_union = true;
     so.owner = owner;
@@ -67,48 +69,49 @@ void AddPointSet(const WorldObstacle& o, const Iso3& pose, int owner, double rho
   }
 }
 
-// The drawing of an obstacle that is not a sphere, with its rho0 band (render::SceneMesh,
-// SceneCapsule and SceneObstacle influence_radius): a mesh (scaled as the scenario says) or box
-// at its pose, a capsule, a point set's points. A mesh around the arm is drawn cut away. Every
-// part drawn is tagged with `owner` (the obstacle's index in the inputs).
-void AddSceneKind(const WorldObstacle& o, int owner, double rho0, render::Scene* scene) {
+// The drawing of an obstacle with its rho0 band (render::SceneObstacle influence_radius,
+// SceneMesh, SceneCapsule): a sphere (or its drawing mesh), a mesh (scaled as the scenario
+// says) or box at its pose, a capsule, a point set's points. A mesh around the arm is drawn cut
+// away. Every part drawn is tagged with `owner` (the obstacle's index in the inputs).
+void AddObstacle(const WorldObstacle& o, int owner, double rho0, render::Scene* scene) {
   const Iso3 pose = o.PoseAt(o.time);
-  switch (o.kind) {
-    case ObstacleKind::kSphere:
-      break;
-    case ObstacleKind::kMesh:
-    case ObstacleKind::kBox: {
-      render::SceneMesh m;
-      m.pose = pose;
-      m.color = kSceneObstacleColor;
-      m.owner = owner;
-      m.influence_radius = rho0;
-      if (o.kind == ObstacleKind::kMesh) {
-        m.path = o.mesh;
-        m.scale = Vec3::Constant(o.scale);
-        m.fallback_box = Vec3::Constant(0.01);
-        m.cut_away = EnclosesArm(o, pose, *scene);
-      } else {
-        m.fallback_box = o.size;
-      }
-      scene->meshes.push_back(m);
-      break;
-    }
-    case ObstacleKind::kCapsule: {
-      render::SceneCapsule c;
-      c.a = pose * o.a;
-      c.b = pose * o.b;
-      c.radius = o.radius;
-      c.influence_radius = rho0;
-      c.color = kSceneObstacleColor;
-      c.owner = owner;
-      scene->capsules.push_back(c);
-      break;
-    }
-    case ObstacleKind::kPointSet:
-      AddPointSet(o, pose, owner, rho0, scene);
-      break;
-  }
+  auto add_mesh = [&](render::SceneMesh m) {
+    m.pose = pose;
+    m.color = kSceneObstacleColor;
+    m.owner = owner;
+    m.influence_radius = rho0;
+    scene->meshes.push_back(m);
+  };
+  std::visit(
+      Overloaded{[&](const SphereShape& sphere) {
+                   scene->obstacles.push_back(ToSceneObstacle(o, sphere, rho0));
+                   scene->obstacles.back().owner = owner;
+                 },
+                 [&](const MeshShape& mesh) {
+                   render::SceneMesh m;
+                   m.path = mesh.file;
+                   m.scale = Vec3::Constant(mesh.scale);
+                   m.fallback_box = Vec3::Constant(0.01);
+                   m.cut_away = EnclosesArm(mesh, pose, *scene);
+                   add_mesh(m);
+                 },
+                 [&](const BoxShape& box) {
+                   render::SceneMesh m;
+                   m.fallback_box = box.size;
+                   add_mesh(m);
+                 },
+                 [&](const CapsuleShape& capsule) {
+                   render::SceneCapsule c;
+                   c.a = pose * capsule.a;
+                   c.b = pose * capsule.b;
+                   c.radius = capsule.radius;
+                   c.influence_radius = rho0;
+                   c.color = kSceneObstacleColor;
+                   c.owner = owner;
+                   scene->capsules.push_back(c);
+                 },
+                 [&](const PointSetShape& set) { AddPointSet(set, pose, owner, rho0, scene); }},
+      o.shape);
 }
 
 const render::Color kSegmentColors[] = {{0.92f, 0.52f, 0.16f, 1},
@@ -132,7 +135,7 @@ Iso3 SlicePose(SlicePlane plane, const Vec3& center) {
 std::unique_ptr<GeometryScene> PlacedScene(const std::vector<WorldObstacle>& obstacles) {
   std::vector<WorldObstacle> placed;
   for (const WorldObstacle& o : obstacles) {
-    if (o.kind == ObstacleKind::kSphere) continue;
+    if (o.kind() == ObstacleKind::kSphere) continue;
     placed.push_back(o);
     placed.back().center = o.At(o.time);
     placed.back().velocity = Vec3::Zero();
@@ -229,8 +232,10 @@ std::vector<WorldObstacle> PlannedSpheres(const std::vector<Obstacle>& spheres,
                                           const std::vector<WorldObstacle>& specs) {
   std::vector<WorldObstacle> out;
   for (size_t b = 0; b < spheres.size(); ++b) {
-    out.push_back(WorldObstacle::Sphere(spheres[b].center, spheres[b].radius,
-                                        b < specs.size() ? specs[b].mesh : ""));
+    const SphereShape* spec =
+        b < specs.size() ? std::get_if<SphereShape>(&specs[b].shape) : nullptr;
+    out.push_back(
+        WorldObstacle::Sphere(spheres[b].center, spheres[b].radius, spec ? spec->draw_mesh : ""));
     out.back().id = spheres[b].id;
   }
   return out;
@@ -240,7 +245,9 @@ std::vector<Obstacle> PlanningObstacles(const SceneInputs& in) {
   std::vector<Obstacle> out;
   // The spheres (the field slice and the PSP arrows take the others through their scene).
   for (const WorldObstacle& ob : in.obstacles) {
-    if (ob.kind == ObstacleKind::kSphere) out.push_back({ob.center, ob.radius});
+    if (const auto* sphere = std::get_if<SphereShape>(&ob.shape)) {
+      out.push_back({ob.center, sphere->radius});
+    }
   }
   return out;
 }
@@ -275,11 +282,11 @@ SceneInputs InputsFromSimulation(const Simulation& sim, const std::vector<Vec3>&
   // The spheres as planned (measured ones where they were), then every other kind.
   std::vector<WorldObstacle> sphere_specs;
   for (const WorldObstacle& o : sim.world().obstacles()) {
-    if (o.kind == ObstacleKind::kSphere) sphere_specs.push_back(o);
+    if (o.kind() == ObstacleKind::kSphere) sphere_specs.push_back(o);
   }
   in.obstacles = PlannedSpheres(sim.obstacles(), sphere_specs);
   for (int i = 0; i < sim.world().num_obstacles(); ++i) {
-    if (sim.world().obstacles()[i].kind != ObstacleKind::kSphere) {
+    if (sim.world().obstacles()[i].kind() != ObstacleKind::kSphere) {
       in.obstacles.push_back(sim.world().ObstacleAt(i, sim.time()));
     }
   }
@@ -352,13 +359,7 @@ render::Scene BuildScene(const RobotModel& model, const VecQ& q, const SceneInpu
 
   // Obstacles with their rho0 shells; PSPs with their repulsive velocities.
   for (int i = 0; i < static_cast<int>(in.obstacles.size()); ++i) {
-    const WorldObstacle& ob = in.obstacles[i];
-    if (ob.kind == ObstacleKind::kSphere) {
-      scene.obstacles.push_back(ToSceneObstacle(ob, in.params.rho0));
-      scene.obstacles.back().owner = i;
-    } else {
-      AddSceneKind(ob, i, in.params.rho0, &scene);
-    }
+    AddObstacle(in.obstacles[i], i, in.params.rho0, &scene);
   }
   const std::vector<Obstacle> obstacles = PlanningObstacles(in);
   if (style.psps) {

@@ -28,7 +28,7 @@ struct ClearanceRequest {
   double time = 0;                           // [s]
   VecQ q;
   std::vector<Vec3> centers;  // per world obstacle, at `time` [m]
-  std::vector<double> radii;  // per world obstacle [m]
+  std::vector<double> radii;  // per world obstacle, of the kinds with one (RadiusOf) [m]
 };
 
 struct ClearanceResult {

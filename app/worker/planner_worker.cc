@@ -6,6 +6,7 @@
 
 #include "app/worker/worker_loop.h"
 #include "core/base/enum_table.h"
+#include "core/base/overloaded.h"
 #include "core/estimate/observer_estimator.h"
 
 namespace tendril::app {
@@ -26,10 +27,25 @@ bool HasWork(const WorkerCommand& c) {
          c.hold || c.rearm || c.load || c.plant || !c.record_to.empty();
 }
 
-// Whether `o` has the geometry (kind and shape) of the world's obstacle `w`.
+// Whether `o` has the geometry (kind and shape) of the world's obstacle `w`, but for the radius
+// and a sphere's drawing (edited in place: World::SetRadius, World::SetDrawMesh).
 bool SameGeometry(const WorldObstacle& w, const WorldObstacle& o) {
-  return w.kind == o.kind && w.shape == o.shape && w.scale == o.scale && w.points == o.points &&
-         w.a == o.a && w.b == o.b && w.size == o.size && w.rpy == o.rpy;
+  if (w.kind() != o.kind() || w.rpy != o.rpy) return false;
+  return std::visit(
+      Overloaded{[](const SphereShape&) { return true; },
+                 [&o](const CapsuleShape& c) {
+                   const CapsuleShape& d = std::get<CapsuleShape>(o.shape);
+                   return c.a == d.a && c.b == d.b;
+                 },
+                 [&o](const BoxShape& box) { return box.size == std::get<BoxShape>(o.shape).size; },
+                 [&o](const MeshShape& mesh) {
+                   const MeshShape& other = std::get<MeshShape>(o.shape);
+                   return mesh.triangles == other.triangles && mesh.scale == other.scale;
+                 },
+                 [&o](const PointSetShape& set) {
+                   return set.points == std::get<PointSetShape>(o.shape).points;
+                 }},
+      w.shape);
 }
 
 }  // namespace
@@ -311,8 +327,10 @@ void PlannerWorker::ApplyObstacles(const std::vector<WorldObstacle>& set, bool d
     world.Move(i, o.center, now);
     world.SetVelocity(i, o.velocity, now);
     world.SetDragged(i, drag && o.dragged, now);
-    world.SetRadius(i, o.radius);
-    world.SetMesh(i, o.mesh);
+    if (const double* radius = RadiusOf(o.shape)) world.SetRadius(i, *radius);
+    if (const auto* sphere = std::get_if<SphereShape>(&o.shape)) {
+      world.SetDrawMesh(i, sphere->draw_mesh);
+    }
   }
   if (drag) return;
   // Each obstacle by its id, kind and size, and where it is.

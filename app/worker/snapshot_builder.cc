@@ -103,13 +103,13 @@ void PlannerWorker::FillWorld(Snapshot* s) {
     st = src;  // copy-assigned into the slot: the mesh name reuses its storage
     st.center = src.At(sim.time());
     st.time = sim.time();
-    if (src.kind == ObstacleKind::kSphere) {
+    if (src.kind() == ObstacleKind::kSphere) {
       if (sphere < tracked && sphere < static_cast<int>(sim.obstacles().size())) {
         st.center = sim.obstacles()[sphere].center;
       }
       ++sphere;
     }
-    if (src.kind != ObstacleKind::kSphere) continue;  // below, from the scene
+    if (src.kind() != ObstacleKind::kSphere) continue;  // below, from the scene
     const double c =
         BodyObstacleDistance(sim.robot(), snapshot_kin_, st.PlanningSphere(sim.time())).surface;
     s->obstacle_clearance[b] = c;
@@ -153,7 +153,8 @@ void PlannerWorker::FillSceneClearance(Snapshot* s) {
     r->radii.resize(s->obstacles.size());
     for (size_t b = 0; b < s->obstacles.size(); ++b) {
       r->centers[b] = s->obstacles[b].center;
-      r->radii[b] = s->obstacles[b].radius;
+      const double* radius = RadiusOf(s->obstacles[b].shape);
+      r->radii[b] = radius ? *radius : 0;  // 0: its kind has none (World::SetRadius skips it)
     }
   });
 }

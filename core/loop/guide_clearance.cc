@@ -10,7 +10,7 @@ void TakePlaces(const World& world, ObstaclePlaces* out) {
   out->spheres = world.spheres();
   out->frames.clear();
   for (const WorldObstacle& o : world.obstacles()) {
-    if (o.kind == ObstacleKind::kSphere) continue;
+    if (o.kind() == ObstacleKind::kSphere) continue;
     out->frames.push_back(o.At(world.time()));
     out->frames.push_back(o.rpy);
   }
@@ -25,7 +25,7 @@ bool SamePlaces(const ObstaclePlaces& places, const World& world) {
   }
   size_t k = 0;
   for (const WorldObstacle& o : world.obstacles()) {
-    if (o.kind == ObstacleKind::kSphere) continue;
+    if (o.kind() == ObstacleKind::kSphere) continue;
     if (k + 2 > places.frames.size() || places.frames[k] != o.At(world.time()) ||
         places.frames[k + 1] != o.rpy)
       return false;
@@ -52,7 +52,7 @@ std::unique_ptr<ClearanceField> MakeClearanceField(const RobotModel& model, cons
   const std::vector<WorldObstacle>& obstacles = world.obstacles();
   for (int pass = 0; pass < 2; ++pass) {
     for (int i = 0; i < static_cast<int>(obstacles.size()); ++i) {
-      if ((obstacles[i].kind == ObstacleKind::kSphere) == (pass == 0)) names.push_back(i);
+      if ((obstacles[i].kind() == ObstacleKind::kSphere) == (pass == 0)) names.push_back(i);
     }
   }
   return std::make_unique<SceneClearance>(

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 
+#include "core/base/overloaded.h"
 #include "core/loop/run_metrics.h"
 #include "core/model/kinematics.h"
 
@@ -136,8 +137,13 @@ PlotSpec TipFigure(const Recording& rec, size_t stride) {
     const std::vector<WorldObstacle> start = rec.ObstaclesAt(0);
     for (size_t b = 0; b < start.size(); ++b) {
       const WorldObstacle& w = start[b];
-      const bool known = w.kind == ObstacleKind::kSphere || w.kind == ObstacleKind::kCapsule ||
-                         w.kind == ObstacleKind::kBox;
+      // Known when the record holds the whole shape (not a mesh's or point set's file).
+      const bool known = std::visit(
+          Overloaded{[](const SphereShape&) { return true; },
+                     [](const CapsuleShape&) { return true; }, [](const BoxShape&) { return true; },
+                     [](const MeshShape&) { return false; },
+                     [](const PointSetShape&) { return false; }},
+          w.shape);
       const Obstacle o = known ? w.PlanningSphere(w.time) : Obstacle{w.center, 0.005, w.id};
       PlotSeries ring{b == 0 ? "obstacle (start)" : "", {}, {}, 0xFF202020, false};
       if (known) {

@@ -5,10 +5,12 @@
 // is recording.cc's and does not see these.
 #pragma once
 
+#include <cmath>
 #include <cstring>
 #include <string>
 #include <vector>
 
+#include "core/base/overloaded.h"
 #include "core/base/types.h"
 #include "core/planner/planner.h"
 #include "core/world/obstacle.h"
@@ -216,17 +218,96 @@ void GuidePathFields(Io& io, P& p) {
   for (int k = 0; k < p.n; ++k) io.V3(p.tip_curve[k]);
 }
 
-// One obstacle of record type 11 (the obstacle table, docs/CONVENTIONS.md, Recordings): its
-// id, kind, whether it is held, where it is (`center`: a sphere's centre as the planner saw
-// it, else its frame's origin), how it moves, its shape's numbers and its file (a mesh kind's
-// geometry or a sphere's drawing: `mesh`; a point set's: `points_file`). The triangles and
-// points themselves are not recorded: they come from the file, or from the part's scenario
-// obstacle of the same id.
-template <typename Io, typename O, typename V>
-void ObstacleFields(Io& io, O& o, V& center) {
-  io.Fields(o.id, o.kind, o.dragged, center, o.velocity, o.rpy, o.radius, o.size, o.a, o.b,
-            o.scale);
-  io.Fields(o.kind == ObstacleKind::kPointSet ? o.points_file : o.mesh);
+// One obstacle of record type 11 (the obstacle table, docs/CONVENTIONS.md, Recordings) as the
+// file has it: its id, kind, whether it is held, where it is (`center`: a sphere's centre as
+// the planner saw it, else its frame's origin), how it moves, every kind's shape numbers (those
+// its kind has not at these defaults) and then its file (a mesh's geometry, a sphere's drawing
+// mesh, a point set's points; "" for none). The triangles and points themselves are not
+// recorded: they come from the file, or from the part's scenario obstacle of the same id.
+struct ObstacleRow {
+  int id = -1;
+  ObstacleKind kind = ObstacleKind::kSphere;
+  bool dragged = false;
+  Vec3 center = Vec3::Zero();
+  Vec3 velocity = Vec3::Zero();
+  Vec3 rpy = Vec3::Zero();
+  double radius = 0.01;      // a sphere's, a capsule's, a point set's
+  Vec3 size = Vec3::Zero();  // a box's
+  Vec3 a = Vec3::Zero();     // a capsule's
+  Vec3 b = Vec3::Zero();
+  double scale = 1;  // a mesh's
+};
+template <typename Io, typename R, typename S>
+void ObstacleFields(Io& io, R& row, S& file) {
+  io.Fields(row.id, row.kind, row.dragged, row.center, row.velocity, row.rpy, row.radius, row.size,
+            row.a, row.b, row.scale);
+  io.Fields(file);
+}
+
+// The row of `o` with `center` (no allocation: written every cycle).
+inline ObstacleRow RowOf(const WorldObstacle& o, const Vec3& center) {
+  ObstacleRow row;
+  row.id = o.id;
+  row.kind = o.kind();
+  row.dragged = o.dragged;
+  row.center = center;
+  row.velocity = o.velocity;
+  row.rpy = o.rpy;
+  std::visit(Overloaded{[&row](const SphereShape& sphere) { row.radius = sphere.radius; },
+                        [&row](const CapsuleShape& capsule) {
+                          row.radius = capsule.radius;
+                          row.a = capsule.a;
+                          row.b = capsule.b;
+                        },
+                        [&row](const BoxShape& box) { row.size = box.size; },
+                        [&row](const MeshShape& mesh) { row.scale = mesh.scale; },
+                        [&row](const PointSetShape& set) { row.radius = set.radius; }},
+             o.shape);
+  return row;
+}
+// The file of `o` in its row ("" for a kind without one).
+inline const std::string& FileOf(const WorldObstacle& o) {
+  static const std::string kNone;
+  return std::visit(
+      Overloaded{[](const SphereShape& sphere) -> const std::string& { return sphere.draw_mesh; },
+                 [](const CapsuleShape&) -> const std::string& { return kNone; },
+                 [](const BoxShape&) -> const std::string& { return kNone; },
+                 [](const MeshShape& mesh) -> const std::string& { return mesh.file; },
+                 [](const PointSetShape& set) -> const std::string& { return set.file; }},
+      o.shape);
+}
+// The obstacle of a row read with its file (without triangles or points), at its kind's
+// shape; the numbers of other kinds are dropped. False if a number is not finite or the
+// scale not positive (a damaged record).
+inline bool ObstacleOfRow(const ObstacleRow& row, std::string file, WorldObstacle* o) {
+  if (row.id < 0 || !row.center.allFinite() || !row.velocity.allFinite() || !row.rpy.allFinite() ||
+      !std::isfinite(row.radius) || !(row.scale > 0) || !row.size.allFinite() ||
+      !row.a.allFinite() || !row.b.allFinite()) {
+    return false;
+  }
+  o->id = row.id;
+  o->dragged = row.dragged;
+  o->center = row.center;
+  o->velocity = row.velocity;
+  o->rpy = row.rpy;
+  switch (row.kind) {  // the file's u8, read checked (PayloadIn::Kind): the one switch of kinds
+    case ObstacleKind::kSphere:
+      o->shape = SphereShape{row.radius, std::move(file)};
+      break;
+    case ObstacleKind::kCapsule:
+      o->shape = CapsuleShape{row.a, row.b, row.radius};
+      break;
+    case ObstacleKind::kBox:
+      o->shape = BoxShape{row.size};
+      break;
+    case ObstacleKind::kMesh:
+      o->shape = MeshShape{std::move(file), row.scale, nullptr};
+      break;
+    case ObstacleKind::kPointSet:
+      o->shape = PointSetShape{row.radius, nullptr, std::move(file)};
+      break;
+  }
+  return true;
 }
 
 // The names of record type 11's obstacles ("" for one without), after the list and only when

@@ -199,7 +199,7 @@ std::vector<WorldObstacle> Recording::ObstaclesAt(size_t cycle) const {
   out = table->obstacles;
   size_t sphere = 0;
   for (WorldObstacle& o : out) {
-    if (o.kind != ObstacleKind::kSphere) continue;
+    if (o.kind() != ObstacleKind::kSphere) continue;
     if (sphere < c.obstacles.size()) o.center = c.obstacles[sphere].center;
     ++sphere;
   }
@@ -337,8 +337,8 @@ void RecordingWriter::WriteObstacleTable(const Simulation& sim) {
   // in this part every change is written (an older table would otherwise stay in effect).
   bool needed = !table_written_.empty();
   for (size_t i = 0; i < obstacles.size() && !needed; ++i) {
-    needed = obstacles[i].kind != ObstacleKind::kSphere || obstacles[i].id != static_cast<int>(i) ||
-             !obstacles[i].name.empty();
+    needed = obstacles[i].kind() != ObstacleKind::kSphere ||
+             obstacles[i].id != static_cast<int>(i) || !obstacles[i].name.empty();
   }
   if (!needed) return;
   const double t = world.time();
@@ -350,10 +350,11 @@ void RecordingWriter::WriteObstacleTable(const Simulation& sim) {
   for (const WorldObstacle& o : obstacles) {
     // Where the planner saw it: a sphere as planned (measured ones where they were).
     Vec3 center = o.At(t);
-    if (o.kind == ObstacleKind::kSphere && sphere < world.spheres().size()) {
+    if (o.kind() == ObstacleKind::kSphere && sphere < world.spheres().size()) {
       center = world.spheres()[sphere++].center;
     }
-    record::ObstacleFields(payload, o, center);
+    const record::ObstacleRow row = record::RowOf(o, center);
+    record::ObstacleFields(payload, row, record::FileOf(o));
   }
   // The names after the list, only when one has a name (older readers stop before them).
   const bool named = std::any_of(obstacles.begin(), obstacles.end(),
@@ -658,11 +659,16 @@ bool ReadTable(Cursor* c, Recording* rec) {
   RecordedObstacleTable t;
   record::PayloadIn in = c->Fields();
   in.Num(t.time);
-  in.List(t.obstacles,
-          [](record::PayloadIn& io, WorldObstacle& o) { record::ObstacleFields(io, o, o.center); });
+  bool rows_ok = true;
+  in.List(t.obstacles, [&rows_ok](record::PayloadIn& io, WorldObstacle& o) {
+    record::ObstacleRow row;
+    std::string file;
+    record::ObstacleFields(io, row, file);
+    rows_ok = rows_ok && (!io.ok() || record::ObstacleOfRow(row, std::move(file), &o));
+  });
   std::vector<std::string> names;  // none in a table of unnamed obstacles
   if (in.ok() && !in.done()) record::ObstacleNames(in, names);
-  if (!in.done() || !std::isfinite(t.time)) return false;
+  if (!in.done() || !rows_ok || !std::isfinite(t.time)) return false;
   if (!names.empty() && names.size() != t.obstacles.size()) return false;
   for (size_t i = 0; i < names.size(); ++i) {
     std::string error;
@@ -673,12 +679,7 @@ bool ReadTable(Cursor* c, Recording* rec) {
     t.obstacles[i].name = names[i];
   }
   for (size_t i = 0; i < t.obstacles.size(); ++i) {
-    const WorldObstacle& o = t.obstacles[i];
-    if (o.id < 0 || !o.center.allFinite() || !o.velocity.allFinite() || !o.rpy.allFinite() ||
-        !std::isfinite(o.radius) || !(o.scale > 0) || !o.size.allFinite() || !o.a.allFinite() ||
-        !o.b.allFinite()) {
-      return false;
-    }
+    const WorldObstacle& o = t.obstacles[i];  // its numbers checked by ObstacleOfRow
     for (size_t j = 0; j < i; ++j) {
       if (t.obstacles[j].id == o.id) return false;
     }

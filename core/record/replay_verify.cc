@@ -78,7 +78,8 @@ VerifyResult VerifyRecording(const Recording& rec, const std::vector<Scenario>& 
       // The spheres by their ids (what the escape follows).
       size_t sphere = 0;
       for (const WorldObstacle& o : table->obstacles) {
-        if (o.kind == ObstacleKind::kSphere && sphere < spheres.size()) spheres[sphere++].id = o.id;
+        if (o.kind() == ObstacleKind::kSphere && sphere < spheres.size())
+          spheres[sphere++].id = o.id;
       }
     }
 

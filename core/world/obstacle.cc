@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "core/base/enum_table.h"
+#include "core/base/overloaded.h"
 #include "core/model/kinematics.h"
 
 namespace tendril {
@@ -67,6 +68,24 @@ bool ValidObstacleName(const std::string& name, std::string* error) {
   return true;
 }
 
+double* RadiusOf(ObstacleShape* shape) {
+  return std::visit(Overloaded{[](SphereShape& sphere) { return &sphere.radius; },
+                               [](CapsuleShape& capsule) { return &capsule.radius; },
+                               [](BoxShape&) -> double* { return nullptr; },
+                               [](MeshShape&) -> double* { return nullptr; },
+                               [](PointSetShape& set) { return &set.radius; }},
+                    *shape);
+}
+
+const double* RadiusOf(const ObstacleShape& shape) {
+  return RadiusOf(const_cast<ObstacleShape*>(&shape));
+}
+
+double MeshScaleOf(const WorldObstacle& o) {
+  const MeshShape* mesh = std::get_if<MeshShape>(&o.shape);
+  return mesh ? mesh->scale : 1;
+}
+
 Iso3 WorldObstacle::PoseAt(double t) const {
   Iso3 pose = Iso3::Identity();
   pose.linear() = BaseRotation(rpy.x(), rpy.y(), rpy.z());
@@ -75,36 +94,32 @@ Iso3 WorldObstacle::PoseAt(double t) const {
 }
 
 Obstacle WorldObstacle::PlanningSphere(double t) const {
-  if (kind == ObstacleKind::kSphere) return {At(t), radius, id};
+  if (const auto* sphere = std::get_if<SphereShape>(&shape)) return {At(t), sphere->radius, id};
   // A ball around the obstacle in its frame, moved with its pose.
   Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
   auto grow = [&lo, &hi](const Vec3& p, double r) {
     lo = lo.cwiseMin(p - Vec3::Constant(r));
     hi = hi.cwiseMax(p + Vec3::Constant(r));
   };
-  switch (kind) {
-    case ObstacleKind::kSphere:
-      break;
-    case ObstacleKind::kCapsule:
-      grow(a, radius);
-      grow(b, radius);
-      break;
-    case ObstacleKind::kBox:
-      grow(-0.5 * size, 0);
-      grow(0.5 * size, 0);
-      break;
-    case ObstacleKind::kMesh:
-      if (shape) {
-        grow(shape->box().lo, 0);
-        grow(shape->box().hi, 0);
-      }
-      break;
-    case ObstacleKind::kPointSet:
-      if (points) {
-        for (const Vec3& p : *points) grow(p, radius);
-      }
-      break;
-  }
+  std::visit(Overloaded{[](const SphereShape&) {},
+                        [&grow](const CapsuleShape& capsule) {
+                          grow(capsule.a, capsule.radius);
+                          grow(capsule.b, capsule.radius);
+                        },
+                        [&grow](const BoxShape& box) {
+                          grow(-0.5 * box.size, 0);
+                          grow(0.5 * box.size, 0);
+                        },
+                        [&grow](const MeshShape& mesh) {
+                          if (!mesh.triangles) return;
+                          grow(mesh.triangles->box().lo, 0);
+                          grow(mesh.triangles->box().hi, 0);
+                        },
+                        [&grow](const PointSetShape& set) {
+                          if (!set.points) return;
+                          for (const Vec3& p : *set.points) grow(p, set.radius);
+                        }},
+             shape);
   if (!(lo.array() <= hi.array()).all()) return {At(t), 0, id};
   const Vec3 mid = 0.5 * (lo + hi);
   return {PoseAt(t) * mid, 0.5 * (hi - lo).norm(), id};
@@ -112,25 +127,28 @@ Obstacle WorldObstacle::PlanningSphere(double t) const {
 
 std::string WorldObstacle::Describe() const {
   char text[160];
-  switch (kind) {
-    case ObstacleKind::kSphere:
-      std::snprintf(text, sizeof text, "sphere r %.4f", radius);
-      break;
-    case ObstacleKind::kCapsule:
-      std::snprintf(text, sizeof text, "capsule r %.4f length %.4f", radius, (b - a).norm());
-      break;
-    case ObstacleKind::kBox:
-      std::snprintf(text, sizeof text, "box %.4f x %.4f x %.4f", size.x(), size.y(), size.z());
-      break;
-    case ObstacleKind::kMesh:
-      std::snprintf(text, sizeof text, "mesh '%s' x %g (%d triangles)", mesh.c_str(), scale,
-                    shape ? shape->num_triangles() : 0);
-      break;
-    case ObstacleKind::kPointSet:
-      std::snprintf(text, sizeof text, "points %d r %.4f",
-                    points ? static_cast<int>(points->size()) : 0, radius);
-      break;
-  }
+  std::visit(Overloaded{[&text](const SphereShape& sphere) {
+                          std::snprintf(text, sizeof text, "sphere r %.4f", sphere.radius);
+                        },
+                        [&text](const CapsuleShape& capsule) {
+                          std::snprintf(text, sizeof text, "capsule r %.4f length %.4f",
+                                        capsule.radius, (capsule.b - capsule.a).norm());
+                        },
+                        [&text](const BoxShape& box) {
+                          std::snprintf(text, sizeof text, "box %.4f x %.4f x %.4f", box.size.x(),
+                                        box.size.y(), box.size.z());
+                        },
+                        [&text](const MeshShape& mesh) {
+                          std::snprintf(text, sizeof text, "mesh '%s' x %g (%d triangles)",
+                                        mesh.file.c_str(), mesh.scale,
+                                        mesh.triangles ? mesh.triangles->num_triangles() : 0);
+                        },
+                        [&text](const PointSetShape& set) {
+                          std::snprintf(text, sizeof text, "points %d r %.4f",
+                                        set.points ? static_cast<int>(set.points->size()) : 0,
+                                        set.radius);
+                        }},
+             shape);
   return name.empty() ? text : "'" + name + "' " + text;
 }
 

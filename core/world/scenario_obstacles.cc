@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "core/base/overloaded.h"
 #include "core/world/obstacle_files.h"
 
 namespace tendril {
@@ -44,50 +45,52 @@ WorldObstacle ParseSphere(const YamlReader& r, const YAML::Node& o) {
   r.CheckKeys(o, "obstacle", {"center", "radius", "velocity", "mesh", "name"});
   WorldObstacle ob;
   ob.center = ToVec3(r.Vec3(o, "center"));
-  ob.radius = r.Number(o, "radius", ob.radius);
-  if (ob.radius < 0) r.Fail(o["radius"], "obstacle 'radius' must be >= 0");
+  SphereShape sphere;
+  sphere.radius = r.Number(o, "radius", sphere.radius);
+  if (sphere.radius < 0) r.Fail(o["radius"], "obstacle 'radius' must be >= 0");
   ob.velocity = ToVec3(r.Vec3(o, "velocity", {0, 0, 0}));
-  ob.mesh = r.String(o, "mesh", "");
+  sphere.draw_mesh = r.String(o, "mesh", "");
+  ob.shape = std::move(sphere);
   return ob;
 }
 
 WorldObstacle ParseMesh(const YamlReader& r, const YAML::Node& o) {
   r.CheckKeys(o, "mesh obstacle", {"mesh", "scale", "pose", "velocity", "name"});
+  MeshShape mesh;
+  mesh.scale = r.PositiveNumber(o, "scale", 1.0);
   WorldObstacle ob;
-  ob.kind = ObstacleKind::kMesh;
-  ob.scale = r.PositiveNumber(o, "scale", 1.0);
   ParsePoseAndMotion(r, o, &ob);
   const std::string name = r.String(o, "mesh");
-  ob.mesh = ResolveFile(r.file(), name);
+  mesh.file = ResolveFile(r.file(), name);
   try {
-    ob.shape = LoadTriangleMesh(ob.mesh, ob.scale);
+    mesh.triangles = LoadTriangleMesh(mesh.file, mesh.scale);
   } catch (const std::exception& e) {
     r.Fail(o["mesh"], "mesh '" + name + "': " + e.what());
   }
+  ob.shape = std::move(mesh);
   return ob;
 }
 
 WorldObstacle ParseBox(const YamlReader& r, const YAML::Node& o) {
   r.CheckKeys(o, "box obstacle", {"box", "pose", "velocity", "name"});
-  WorldObstacle ob;
-  ob.kind = ObstacleKind::kBox;
   const YAML::Node box = o["box"];
   r.CheckKeys(box, "box", {"size"}, "{size: [x, y, z]}");
-  ob.size = ToVec3(r.Vec3(box, "size"));
-  if ((ob.size.array() < 0).any()) r.Fail(box["size"], "box 'size' must be >= 0");
+  const Vec3 size = ToVec3(r.Vec3(box, "size"));
+  if ((size.array() < 0).any()) r.Fail(box["size"], "box 'size' must be >= 0");
+  WorldObstacle ob = WorldObstacle::Of(BoxShape{size});
   ParsePoseAndMotion(r, o, &ob);
   return ob;
 }
 
 WorldObstacle ParseCapsule(const YamlReader& r, const YAML::Node& o) {
   r.CheckKeys(o, "capsule obstacle", {"capsule", "pose", "velocity", "name"});
-  WorldObstacle ob;
-  ob.kind = ObstacleKind::kCapsule;
   const YAML::Node c = o["capsule"];
   r.CheckKeys(c, "capsule", {"a", "b", "radius"}, "{a: [x, y, z], b: [x, y, z], radius: r}");
-  ob.a = ToVec3(r.Vec3(c, "a"));
-  ob.b = ToVec3(r.Vec3(c, "b"));
-  ob.radius = NonNegative(r, c, "radius", ob.radius);
+  CapsuleShape capsule;
+  capsule.a = ToVec3(r.Vec3(c, "a"));
+  capsule.b = ToVec3(r.Vec3(c, "b"));
+  capsule.radius = NonNegative(r, c, "radius", capsule.radius);
+  WorldObstacle ob = WorldObstacle::Of(std::move(capsule));
   ParsePoseAndMotion(r, o, &ob);
   return ob;
 }
@@ -106,24 +109,25 @@ std::vector<Vec3> InlinePoints(const YamlReader& r, const YAML::Node& list, int 
 
 WorldObstacle ParsePoints(const YamlReader& r, const YAML::Node& o) {
   r.CheckKeys(o, "points obstacle", {"points", "radius", "capacity", "pose", "velocity", "name"});
-  WorldObstacle ob;
-  ob.kind = ObstacleKind::kPointSet;
-  ob.radius = NonNegative(r, o, "radius", 0.0);
+  PointSetShape set;
+  set.radius = NonNegative(r, o, "radius", 0.0);
   const int capacity = r.Integer(o, "capacity", kDefaultPointCapacity);
   if (capacity < 1) r.Fail(o["capacity"], "'capacity' must be >= 1");
+  WorldObstacle ob;
   ParsePoseAndMotion(r, o, &ob);
   const YAML::Node pts = o["points"];
   if (pts.IsSequence()) {
-    ob.points = std::make_shared<const std::vector<Vec3>>(InlinePoints(r, pts, capacity));
-    return ob;
+    set.points = std::make_shared<const std::vector<Vec3>>(InlinePoints(r, pts, capacity));
+  } else {
+    const std::string name = r.String(o, "points");
+    set.file = ResolveFile(r.file(), name);
+    try {
+      set.points = std::make_shared<const std::vector<Vec3>>(LoadPointFile(set.file, capacity));
+    } catch (const std::exception& e) {
+      r.Fail(pts, "points '" + name + "': " + e.what());
+    }
   }
-  const std::string name = r.String(o, "points");
-  ob.points_file = ResolveFile(r.file(), name);
-  try {
-    ob.points = std::make_shared<const std::vector<Vec3>>(LoadPointFile(ob.points_file, capacity));
-  } catch (const std::exception& e) {
-    r.Fail(pts, "points '" + name + "': " + e.what());
-  }
+  ob.shape = std::move(set);
   return ob;
 }
 
@@ -201,52 +205,52 @@ void WriteObstacle(std::ostream& os, const WorldObstacle& o) {
   };
   os << "{";
   if (!o.name.empty()) os << "name: \"" << o.name << "\", ";  // quoted: "1.5" stays a name
-  switch (o.kind) {
-    case ObstacleKind::kSphere:
-      os << "center: ";
-      vec(o.center);
-      os << ", radius: " << o.radius << ", velocity: ";
-      vec(o.velocity);
-      if (!o.mesh.empty()) os << ", mesh: " << o.mesh;
-      break;
-    case ObstacleKind::kCapsule:
-      os << "capsule: {a: ";
-      vec(o.a);
-      os << ", b: ";
-      vec(o.b);
-      os << ", radius: " << o.radius << "}";
-      pose();
-      break;
-    case ObstacleKind::kBox:
-      os << "box: {size: ";
-      vec(o.size);
-      os << "}";
-      pose();
-      break;
-    case ObstacleKind::kMesh:
-      os << "mesh: \"" << o.mesh << "\", scale: " << o.scale;
-      pose();
-      break;
-    case ObstacleKind::kPointSet:
-      os << "points: ";
-      if (!o.points_file.empty()) {
-        os << "\"" << o.points_file << "\"";
-      } else {
-        os << "[";
-        const std::vector<Vec3>& pts = *o.points;
-        for (size_t i = 0; i < pts.size(); ++i) {
-          if (i) os << ", ";
-          vec(pts[i]);
-        }
-        os << "]";
-      }
-      os << ", radius: " << o.radius;
-      if (o.points && static_cast<int>(o.points->size()) > kDefaultPointCapacity) {
-        os << ", capacity: " << o.points->size();
-      }
-      pose();
-      break;
-  }
+  std::visit(
+      Overloaded{[&](const SphereShape& sphere) {
+                   os << "center: ";
+                   vec(o.center);
+                   os << ", radius: " << sphere.radius << ", velocity: ";
+                   vec(o.velocity);
+                   if (!sphere.draw_mesh.empty()) os << ", mesh: " << sphere.draw_mesh;
+                 },
+                 [&](const CapsuleShape& capsule) {
+                   os << "capsule: {a: ";
+                   vec(capsule.a);
+                   os << ", b: ";
+                   vec(capsule.b);
+                   os << ", radius: " << capsule.radius << "}";
+                   pose();
+                 },
+                 [&](const BoxShape& box) {
+                   os << "box: {size: ";
+                   vec(box.size);
+                   os << "}";
+                   pose();
+                 },
+                 [&](const MeshShape& mesh) {
+                   os << "mesh: \"" << mesh.file << "\", scale: " << mesh.scale;
+                   pose();
+                 },
+                 [&](const PointSetShape& set) {
+                   os << "points: ";
+                   if (!set.file.empty()) {
+                     os << "\"" << set.file << "\"";
+                   } else {
+                     os << "[";
+                     const std::vector<Vec3>& pts = *set.points;
+                     for (size_t i = 0; i < pts.size(); ++i) {
+                       if (i) os << ", ";
+                       vec(pts[i]);
+                     }
+                     os << "]";
+                   }
+                   os << ", radius: " << set.radius;
+                   if (set.points && static_cast<int>(set.points->size()) > kDefaultPointCapacity) {
+                     os << ", capacity: " << set.points->size();
+                   }
+                   pose();
+                 }},
+      o.shape);
   os << "}";
 }
 

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "core/base/overloaded.h"
+
 namespace tendril {
 
 namespace {
@@ -94,27 +96,21 @@ void World::BuildScene() {
   scene_owner_.clear();
   size_t max_points = 0;
   for (size_t i = 0; i < obstacles_.size(); ++i) {
-    const WorldObstacle& o = obstacles_[i];
-    int id = -1;
-    switch (o.kind) {
-      case ObstacleKind::kSphere:
-        continue;
-      case ObstacleKind::kCapsule:
-        id = scene_->AddCapsule(o.a, o.b, o.radius);
-        break;
-      case ObstacleKind::kBox:
-        id = scene_->AddBox(o.size, Iso3::Identity());
-        break;
-      case ObstacleKind::kMesh:
-        id = scene_->AddMesh(o.shape, Iso3::Identity());
-        break;
-      case ObstacleKind::kPointSet: {
-        const int n = o.points ? static_cast<int>(o.points->size()) : 0;
-        id = scene_->AddPointSet(n, o.radius);
-        max_points = std::max(max_points, static_cast<size_t>(n));
-        break;
-      }
-    }
+    const int id = std::visit(
+        Overloaded{
+            [](const SphereShape&) { return -1; },  // the planner's spheres
+            [this](const CapsuleShape& c) { return scene_->AddCapsule(c.a, c.b, c.radius); },
+            [this](const BoxShape& box) { return scene_->AddBox(box.size, Iso3::Identity()); },
+            [this](const MeshShape& mesh) {
+              return scene_->AddMesh(mesh.triangles, Iso3::Identity());
+            },
+            [this, &max_points](const PointSetShape& set) {
+              const int n = set.points ? static_cast<int>(set.points->size()) : 0;
+              max_points = std::max(max_points, static_cast<size_t>(n));
+              return scene_->AddPointSet(n, set.radius);
+            }},
+        obstacles_[i].shape);
+    if (id < 0) continue;
     scene_id_[i] = id;
     scene_owner_.push_back(static_cast<int>(i));
   }
@@ -126,24 +122,19 @@ void World::BuildScene() {
 void World::PlaceInScene(int i, int id, double t) {
   const WorldObstacle& o = obstacles_[i];
   const Iso3 pose = o.PoseAt(t);
-  switch (o.kind) {
-    case ObstacleKind::kSphere:
-      break;
-    case ObstacleKind::kCapsule:
-      scene_->SetCapsule(id, pose * o.a, pose * o.b, o.radius);
-      break;
-    case ObstacleKind::kBox:
-    case ObstacleKind::kMesh:
-      scene_->SetPose(id, pose);
-      break;
-    case ObstacleKind::kPointSet: {
-      const std::vector<Vec3>& pts = *o.points;
-      const int n = static_cast<int>(pts.size());
-      for (int k = 0; k < n; ++k) point_buffer_[k] = pose * pts[k];
-      scene_->SetPoints(id, point_buffer_.data(), n);
-      break;
-    }
-  }
+  std::visit(Overloaded{[](const SphereShape&) {},
+                        [&](const CapsuleShape& c) {
+                          scene_->SetCapsule(id, pose * c.a, pose * c.b, c.radius);
+                        },
+                        [&](const BoxShape&) { scene_->SetPose(id, pose); },
+                        [&](const MeshShape&) { scene_->SetPose(id, pose); },
+                        [&](const PointSetShape& set) {
+                          const std::vector<Vec3>& pts = *set.points;
+                          const int n = static_cast<int>(pts.size());
+                          for (int k = 0; k < n; ++k) point_buffer_[k] = pose * pts[k];
+                          scene_->SetPoints(id, point_buffer_.data(), n);
+                        }},
+             o.shape);
 }
 
 void World::Advance(double t, const Vec3* measured, int num_measured) {
@@ -152,7 +143,7 @@ void World::Advance(double t, const Vec3* measured, int num_measured) {
   spheres_.clear();  // within the reserve
   for (size_t b = 0; b < n; ++b) {
     const WorldObstacle& o = obstacles_[b];
-    if (o.kind != ObstacleKind::kSphere) continue;
+    if (o.kind() != ObstacleKind::kSphere) continue;
     spheres_.push_back(o.PlanningSphere(t));
     if (static_cast<int>(spheres_.size()) <= num_measured) {
       spheres_.back().center = measured[spheres_.size() - 1];
@@ -201,11 +192,16 @@ void World::SetDragged(int i, bool dragged, double now) {
 }
 
 void World::SetRadius(int i, double radius) {
-  if (obstacles_[i].radius == radius) return;  // every edit sets it: no rebuild for nothing
-  obstacles_[i].radius = radius;
+  double* r = RadiusOf(&obstacles_[i].shape);
+  if (!r || *r == radius) return;  // every edit sets it: no rebuild for nothing
+  *r = radius;
   // A point set's radius is fixed at its construction: rebuilt (an edit, outside the cycle).
-  if (obstacles_[i].kind == ObstacleKind::kPointSet) BuildScene();
+  if (obstacles_[i].kind() == ObstacleKind::kPointSet) BuildScene();
   scene_placed_ = false;
+}
+
+void World::SetDrawMesh(int i, const std::string& draw_mesh) {
+  if (auto* sphere = std::get_if<SphereShape>(&obstacles_[i].shape)) sphere->draw_mesh = draw_mesh;
 }
 
 int World::Add(const WorldObstacle& obstacle) {
@@ -216,13 +212,13 @@ int World::Add(const WorldObstacle& obstacle) {
   }
   AssignObstacleIds(&obstacles_, &next_id_);
   Reserve();
-  if (obstacle.kind != ObstacleKind::kSphere) BuildScene();
+  if (obstacle.kind() != ObstacleKind::kSphere) BuildScene();
   scene_id_.resize(obstacles_.size(), -1);
   return static_cast<int>(obstacles_.size()) - 1;
 }
 
 void World::Remove(int i) {
-  const bool in_scene = obstacles_[i].kind != ObstacleKind::kSphere;
+  const bool in_scene = obstacles_[i].kind() != ObstacleKind::kSphere;
   obstacles_.erase(obstacles_.begin() + i);
   if (in_scene) {
     BuildScene();
@@ -237,7 +233,7 @@ void World::Replace(int i, const WorldObstacle& obstacle) {
   const int id = obstacles_[i].id;
   std::string name = obstacle.name.empty() ? obstacles_[i].name : obstacle.name;
   const bool in_scene =
-      obstacles_[i].kind != ObstacleKind::kSphere || obstacle.kind != ObstacleKind::kSphere;
+      obstacles_[i].kind() != ObstacleKind::kSphere || obstacle.kind() != ObstacleKind::kSphere;
   obstacles_[i] = obstacle;
   obstacles_[i].id = id;
   obstacles_[i].name = std::move(name);

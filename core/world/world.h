@@ -73,8 +73,10 @@ class World {
   void SetVelocity(int i, const Vec3& velocity, double now);
   // Holds obstacle i where it is now (a drag), or lets it move on from there (the drop).
   void SetDragged(int i, bool dragged, double now);
+  // Obstacle i's radius, if its kind has one (a sphere, a capsule, a point set's points).
   void SetRadius(int i, double radius);
-  void SetMesh(int i, const std::string& mesh) { obstacles_[i].mesh = mesh; }
+  // Obstacle i's drawing mesh, if it is a sphere ("" for the ball).
+  void SetDrawMesh(int i, const std::string& draw_mesh);
   // Adds `obstacle` as described (at its own `time`); returns its index. It keeps its id if it
   // has one no other obstacle has (a recorded or restored obstacle), else gets a new one, and
   // its name unless another obstacle has that name.

@@ -28,10 +28,7 @@ WorldEdit World() {
   w.target_now = Vec3(0.0, 0.0, 0.3);
   w.target.mode = TargetMode::kStatic;
   w.target.position = w.target_now;
-  WorldObstacle o;
-  o.center = Vec3(0.1, 0.0, 0.3);
-  o.radius = 0.02;
-  w.obstacles.push_back(o);
+  w.obstacles.push_back(WorldObstacle::Sphere(Vec3(0.1, 0.0, 0.3), 0.02));
   return w;
 }
 
@@ -216,21 +213,15 @@ TEST(InteractionTest, DraggingALineTargetMovesItsPath) {
 WorldEdit MixedWorld() {
   WorldEdit w = World();
   w.obstacles.clear();
-  WorldObstacle capsule;
-  capsule.kind = ObstacleKind::kCapsule;
-  capsule.center = Vec3(-0.2, 0.0, 0.1);  // frame origin, well off the capsule
-  capsule.a = Vec3(0.1, 0.0, 0.2);
-  capsule.b = Vec3(0.1, 0.0, 0.25);
-  capsule.radius = 0.01;
-  w.obstacles.push_back(capsule);
+  // frame origin, well off the capsule
+  w.obstacles.push_back(WorldObstacle::Of(
+      CapsuleShape{Vec3(0.1, 0.0, 0.2), Vec3(0.1, 0.0, 0.25), 0.01}, Vec3(-0.2, 0.0, 0.1)));
   w.obstacles.push_back(WorldObstacle::Sphere(Vec3(0.1, 0.0, 0.3), 0.015));
-  WorldObstacle cloud;
-  cloud.kind = ObstacleKind::kPointSet;
-  cloud.center = Vec3(0.0, 0.0, 0.0);
+  PointSetShape cloud;
   cloud.radius = 0.003;
   cloud.points = std::make_shared<const std::vector<Vec3>>(
       std::vector<Vec3>{Vec3(0.15, 0.0, 0.45), Vec3(0.17, 0.0, 0.45), Vec3(0.16, 0.0, 0.47)});
-  w.obstacles.push_back(cloud);
+  w.obstacles.push_back(WorldObstacle::Of(cloud, Vec3(0.0, 0.0, 0.0)));
   return w;
 }
 
@@ -291,7 +282,7 @@ TEST(NewObstacleTest, EveryKindOrAClearError) {
     spec.kind = kind;
     const std::optional<WorldObstacle> o = MakeNewObstacle(spec, &error);
     ASSERT_TRUE(o) << error;
-    EXPECT_EQ(o->kind, kind);
+    EXPECT_EQ(o->kind(), kind);
     EXPECT_GT(o->PlanningSphere(0).radius, 0.005);
   }
   NewObstacleSpec mesh;
@@ -300,17 +291,19 @@ TEST(NewObstacleTest, EveryKindOrAClearError) {
   mesh.scale = 0.5;
   std::optional<WorldObstacle> rock = MakeNewObstacle(mesh, &error);
   ASSERT_TRUE(rock) << error;
-  ASSERT_TRUE(rock->shape);
-  EXPECT_GT(rock->shape->num_triangles(), 10);
-  EXPECT_EQ(rock->scale, 0.5);
-  EXPECT_TRUE(std::filesystem::path(rock->mesh).is_absolute());
+  const MeshShape& rock_mesh = std::get<MeshShape>(rock->shape);
+  ASSERT_TRUE(rock_mesh.triangles);
+  EXPECT_GT(rock_mesh.triangles->num_triangles(), 10);
+  EXPECT_EQ(rock_mesh.scale, 0.5);
+  EXPECT_TRUE(std::filesystem::path(rock_mesh.file).is_absolute());
 
   NewObstacleSpec cloud;
   cloud.kind = ObstacleKind::kPointSet;
   cloud.file = "cloud-10k.xyz";
   const std::optional<WorldObstacle> points = MakeNewObstacle(cloud, &error);
   ASSERT_TRUE(points) << error;
-  EXPECT_EQ(points->points->size(), 10000u);
+  EXPECT_EQ(std::get<PointSetShape>(points->shape).points->size(), 10000u);
+  EXPECT_TRUE(std::filesystem::path(std::get<PointSetShape>(points->shape).file).is_absolute());
 
   const std::string dir = tmp_dir.path();
   const std::string empty = dir + "/new_obstacle_empty.obj";
@@ -353,15 +346,16 @@ TEST(MeshScaleEdit, LoadsTheFileAgainAtTheScaleOrSaysWhy) {
   std::string error;
   std::optional<WorldObstacle> rock = MakeNewObstacle(spec, &error);
   ASSERT_TRUE(rock) << error;
-  const std::shared_ptr<const TriangleMesh> before = rock->shape;
+  const std::shared_ptr<const TriangleMesh> before = std::get<MeshShape>(rock->shape).triangles;
   WorldObstacle edited = *rock;
   ASSERT_TRUE(SetMeshScaleFromText(" 2.5 ", &edited, &error)) << error;
-  EXPECT_EQ(edited.scale, 2.5);
-  ASSERT_TRUE(edited.shape);
-  ASSERT_NE(edited.shape, before);
-  ASSERT_EQ(edited.shape->num_triangles(), before->num_triangles());
+  const MeshShape& scaled = std::get<MeshShape>(edited.shape);
+  EXPECT_EQ(scaled.scale, 2.5);
+  ASSERT_TRUE(scaled.triangles);
+  ASSERT_NE(scaled.triangles, before);
+  ASSERT_EQ(scaled.triangles->num_triangles(), before->num_triangles());
   for (int t = 0; t < before->num_triangles(); t += 7) {
-    EXPECT_LT((edited.shape->vertex(t, 1) - 2.5 * before->vertex(t, 1)).norm(), 1e-12) << t;
+    EXPECT_LT((scaled.triangles->vertex(t, 1) - 2.5 * before->vertex(t, 1)).norm(), 1e-12) << t;
   }
   // The planner's proxy (and picking) grows with it.
   EXPECT_NEAR(edited.PlanningSphere(0).radius, 2.5 * rock->PlanningSphere(0).radius, 1e-9);
@@ -378,16 +372,16 @@ TEST(MeshScaleEdit, LoadsTheFileAgainAtTheScaleOrSaysWhy) {
     error.clear();
     EXPECT_FALSE(SetMeshScaleFromText(c.text, &o, &error)) << c.text;
     EXPECT_NE(error.find(c.says), std::string::npos) << c.text << ": " << error;
-    EXPECT_EQ(o.scale, 2.5) << c.text;
-    EXPECT_EQ(o.shape, edited.shape) << c.text;
+    EXPECT_EQ(std::get<MeshShape>(o.shape).scale, 2.5) << c.text;
+    EXPECT_EQ(std::get<MeshShape>(o.shape).triangles, scaled.triangles) << c.text;
   }
   WorldObstacle gone = edited;
-  gone.mesh = tmp_dir.File("no_such_mesh.obj");
+  std::get<MeshShape>(gone.shape).file = tmp_dir.File("no_such_mesh.obj");
   EXPECT_FALSE(SetMeshScale(1.0, &gone, &error));
   EXPECT_NE(error.find("no_such_mesh.obj"), std::string::npos) << error;
-  EXPECT_EQ(gone.shape, edited.shape);
-  WorldObstacle box;
-  box.kind = ObstacleKind::kBox;
+  EXPECT_EQ(std::get<MeshShape>(gone.shape).triangles, scaled.triangles);
+  EXPECT_EQ(std::get<MeshShape>(gone.shape).scale, 2.5);
+  WorldObstacle box = WorldObstacle::Of(BoxShape{Vec3::Constant(0.02)});
   EXPECT_FALSE(SetMeshScale(1.0, &box, &error));
   EXPECT_NE(error.find("only a mesh"), std::string::npos) << error;
 }

@@ -36,8 +36,8 @@ TEST(InterfaceParser, CommandsBecomeTheirFields) {
   EXPECT_TRUE(c.has_velocity && !c.has_center);
   c = Parse(R"({"cmd": "add_obstacle", "obstacle": {"capsule": {"a": [0, 0, 0.2],
              "b": [0, 0.1, 0.2], "radius": 0.01}}})");
-  EXPECT_EQ(c.added.kind, ObstacleKind::kCapsule);
-  EXPECT_EQ(c.added.b, Vec3(0, 0.1, 0.2));
+  ASSERT_EQ(c.added.kind(), ObstacleKind::kCapsule);
+  EXPECT_EQ(std::get<CapsuleShape>(c.added.shape).b, Vec3(0, 0.1, 0.2));
   c = Parse(R"({"cmd": "set_params", "params": {"rho0": 0.03, "method": "pf"}})");
   ASSERT_EQ(c.params.size(), 2u);
   PlannerParams p;

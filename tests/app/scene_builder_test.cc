@@ -84,15 +84,13 @@ TEST(SceneBuilder, GuiHighlightsTheWorldObstacleOfEveryKind) {
   s.q = s.scenario->initial_q;
   s.params = s.scenario->planner;
   WorldEdit world;
-  WorldObstacle box;
-  box.kind = ObstacleKind::kBox;
-  box.center = Vec3(0.2, 0.0, 0.1);
-  box.size = Vec3(0.02, 0.02, 0.02);
-  WorldObstacle cloud;
-  cloud.kind = ObstacleKind::kPointSet;
-  cloud.radius = 0.002;
-  cloud.points = std::make_shared<const std::vector<Vec3>>(
-      std::vector<Vec3>{Vec3(0.1, 0, 0.2), Vec3(0.1, 0.01, 0.2), Vec3(0.1, 0.02, 0.2)});
+  const WorldObstacle box =
+      WorldObstacle::Of(BoxShape{Vec3(0.02, 0.02, 0.02)}, Vec3(0.2, 0.0, 0.1));
+  const WorldObstacle cloud = WorldObstacle::Of(
+      PointSetShape{0.002,
+                    std::make_shared<const std::vector<Vec3>>(std::vector<Vec3>{
+                        Vec3(0.1, 0, 0.2), Vec3(0.1, 0.01, 0.2), Vec3(0.1, 0.02, 0.2)}),
+                    ""});
   world.obstacles = {box, WorldObstacle::Sphere(Vec3(0.1, 0.1, 0.3), 0.01), cloud,
                      WorldObstacle::Sphere(Vec3(-0.1, 0.1, 0.3), 0.01)};
   VisToggles vis;
@@ -135,23 +133,18 @@ TEST(SceneBuilder, EveryKindHasItsRho0BandAndAMeshItsScale) {
   in.params = sc.planner;
   in.obstacles = sc.obstacles;
   in.obstacles[0].center.z() -= 0.03;  // the tube lowered over the arm's tip
-  WorldObstacle box;
-  box.kind = ObstacleKind::kBox;
-  box.center = Vec3(0.2, 0, 0.1);
-  box.size = Vec3(0.02, 0.03, 0.04);
-  WorldObstacle capsule;
-  capsule.kind = ObstacleKind::kCapsule;
-  capsule.center = Vec3(-0.2, 0, 0.1);
-  capsule.b = Vec3(0, 0, 0.05);
+  const WorldObstacle box = WorldObstacle::Of(BoxShape{Vec3(0.02, 0.03, 0.04)}, Vec3(0.2, 0, 0.1));
+  const CapsuleShape capsule{Vec3::Zero(), Vec3(0, 0, 0.05), 0.01};
   WorldObstacle rock = sc.obstacles[0];  // the tube again, half size, far from the arm
   rock.center = Vec3(0.3, 0.3, 0);
-  rock.scale = 0.5;
-  WorldObstacle cloud;
-  cloud.kind = ObstacleKind::kPointSet;
-  cloud.radius = 0.002;
-  cloud.points = std::make_shared<const std::vector<Vec3>>(
-      std::vector<Vec3>{Vec3(0.1, 0.2, 0.2), Vec3(0.1, 0.21, 0.2)});
-  in.obstacles.insert(in.obstacles.end(), {box, capsule, rock, cloud});
+  std::get<MeshShape>(rock.shape).scale = 0.5;
+  const WorldObstacle cloud =
+      WorldObstacle::Of(PointSetShape{0.002,
+                                      std::make_shared<const std::vector<Vec3>>(std::vector<Vec3>{
+                                          Vec3(0.1, 0.2, 0.2), Vec3(0.1, 0.21, 0.2)}),
+                                      ""});
+  in.obstacles.insert(in.obstacles.end(),
+                      {box, WorldObstacle::Of(capsule, Vec3(-0.2, 0, 0.1)), rock, cloud});
   SceneStyle style;
   style.slice = SlicePlane::kNone;
   const render::Scene scene = BuildScene(sc.robot, sc.initial_q, in, style);
@@ -183,10 +176,7 @@ TEST(SceneBuilder, TheFieldSliceHasTheFieldOfABox) {
   in.params = sc.planner;
   in.has_target = true;
   in.target = Vec3(0, 0, 0.3);
-  WorldObstacle box;
-  box.kind = ObstacleKind::kBox;
-  box.center = Vec3(0.03, 0, 0.3);
-  box.size = Vec3(0.02, 0.02, 0.02);
+  const WorldObstacle box = WorldObstacle::Of(BoxShape{Vec3(0.02, 0.02, 0.02)}, Vec3(0.03, 0, 0.3));
   in.obstacles.push_back(box);
   SceneStyle style;
   style.psps = false;
@@ -203,7 +193,8 @@ TEST(SceneBuilder, TheFieldSliceHasTheFieldOfABox) {
       const Vec3 local(fs.half_u * (2.0 * iu / (fs.nu - 1) - 1),
                        fs.half_v * (2.0 * iv / (fs.nv - 1) - 1), 0);
       const Vec3 x = fs.pose * local;
-      const Vec3 out = ((x - box.center).cwiseAbs() - 0.5 * box.size).cwiseMax(0.0);
+      const Vec3 out =
+          ((x - box.center).cwiseAbs() - 0.5 * std::get<BoxShape>(box.shape).size).cwiseMax(0.0);
       const double d = out.norm();
       if (d < 1e-3) continue;  // inside or on the surface
       double u = 0.5 * p.k * (x - in.target).squaredNorm();
@@ -236,7 +227,7 @@ TEST(SceneBuilder, FrameCameraShowsTheWholeTube) {
   in.obstacles = sc.obstacles;
   const render::Camera cam = FrameCamera(sc.robot, sc.initial_q, in);
   const WorldObstacle& tube = sc.obstacles[0];
-  const Aabb& box = tube.shape->box();
+  const Aabb& box = std::get<MeshShape>(tube.shape).triangles->box();
   for (int k = 0; k < 8; ++k) {
     const Vec3 corner =
         tube.PoseAt(0) * Vec3(k & 1 ? box.hi.x() : box.lo.x(), k & 2 ? box.hi.y() : box.lo.y(),

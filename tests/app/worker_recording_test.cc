@@ -43,11 +43,8 @@ TEST(PlannerWorkerRecording, GoesOnInAnotherFileThatReplaysOnItsOwn) {
 
   // The operator adds a box and changes a parameter; then the recording's folder goes.
   std::vector<WorldObstacle> obs = s->obstacles;
-  WorldObstacle box;
-  box.kind = ObstacleKind::kBox;
-  box.center = Vec3(0.12, 0.12, 0.15);
+  WorldObstacle box = WorldObstacle::Of(BoxShape{Vec3(0.03, 0.02, 0.01)}, Vec3(0.12, 0.12, 0.15));
   box.rpy = Vec3(0, 0.3, 0.2);
-  box.size = Vec3(0.03, 0.02, 0.01);
   obs.push_back(box);
   PlannerParams params = s->params;
   params.k *= 1.5;
@@ -100,7 +97,7 @@ TEST(PlannerWorkerRecording, GoesOnInAnotherFileThatReplaysOnItsOwn) {
   ASSERT_EQ(parts.size(), 1u);
   EXPECT_EQ(parts[0].planner.k, params.k);
   ASSERT_EQ(parts[0].obstacles.size(), 2u);
-  EXPECT_EQ(parts[0].obstacles[1].kind, ObstacleKind::kBox);
+  EXPECT_EQ(parts[0].obstacles[1].kind(), ObstacleKind::kBox);
   // The first event says where it continues from, before any cycle.
   ASSERT_FALSE(rec.events.empty());
   EXPECT_EQ(rec.events[0].kind, EventKind::kRecording);
@@ -114,10 +111,10 @@ TEST(PlannerWorkerRecording, GoesOnInAnotherFileThatReplaysOnItsOwn) {
   ASSERT_EQ(drawn.size(), live.size());
   for (size_t b = 0; b < drawn.size(); ++b) {
     EXPECT_EQ(drawn[b].id, live[b].id);
-    EXPECT_EQ(drawn[b].kind, live[b].kind);
+    ASSERT_EQ(drawn[b].kind(), live[b].kind());
     EXPECT_LT((drawn[b].center - live[b].center).norm(), 1e-12) << "obstacle " << b;
-    if (live[b].kind == ObstacleKind::kMesh) {
-      ASSERT_TRUE(drawn[b].shape);
+    if (const auto* mesh = std::get_if<MeshShape>(&drawn[b].shape)) {
+      ASSERT_TRUE(mesh->triangles);
     }
   }
   EXPECT_TRUE(replay.warning().empty()) << replay.warning();

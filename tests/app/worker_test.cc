@@ -158,19 +158,15 @@ TEST(PlannerWorkerTest, DroppedObstacleIsWhereTheUiPutItAndThePlannerReacts) {
 TEST(PlannerWorkerTest, DeletingAnObstacleInAMixedSceneRemovesThatOne) {
   Scenario sc = A1();
   ASSERT_GE(sc.obstacles.size(), 2u);
-  WorldObstacle capsule;
-  capsule.kind = ObstacleKind::kCapsule;
-  capsule.center = Vec3(0.3, 0.3, 0.1);  // far from the arm
-  capsule.a = Vec3(0, 0, 0);
-  capsule.b = Vec3(0, 0, 0.05);
-  capsule.radius = 0.01;
+  const WorldObstacle capsule =  // far from the arm
+      WorldObstacle::Of(CapsuleShape{Vec3(0, 0, 0), Vec3(0, 0, 0.05), 0.01}, Vec3(0.3, 0.3, 0.1));
   sc.obstacles.insert(sc.obstacles.begin() + 1, capsule);
   PlannerWorker worker(sc, WorkerOptions());
   std::string error;
   ASSERT_TRUE(worker.Start(&error)) << error;
   const SnapPtr before = WaitFor(worker, [](const Snapshot& s) { return s.time_s > 0.02; });
   ASSERT_EQ(before->obstacles.size(), sc.obstacles.size());
-  EXPECT_EQ(before->obstacles[1].kind, ObstacleKind::kCapsule);
+  EXPECT_EQ(before->obstacles[1].kind(), ObstacleKind::kCapsule);
   EXPECT_EQ(before->obstacles[1].center, capsule.center);
 
   std::vector<WorldObstacle> obs = before->obstacles;
@@ -180,8 +176,10 @@ TEST(PlannerWorkerTest, DeletingAnObstacleInAMixedSceneRemovesThatOne) {
   worker.Stop();
   ASSERT_EQ(after->obstacles.size(), obs.size());
   for (size_t i = 0; i < obs.size(); ++i) {
-    EXPECT_EQ(after->obstacles[i].kind, ObstacleKind::kSphere) << i;
-    EXPECT_EQ(after->obstacles[i].radius, obs[i].radius) << i;
+    ASSERT_EQ(after->obstacles[i].kind(), ObstacleKind::kSphere) << i;
+    EXPECT_EQ(std::get<SphereShape>(after->obstacles[i].shape).radius,
+              std::get<SphereShape>(obs[i].shape).radius)
+        << i;
   }
   ExpectConsistent(*after);
 }
@@ -222,7 +220,7 @@ TEST(PlannerWorkerTest, ClearanceToAMeshIsItsExactDistance) {
   SnapPtr s = WaitFor(worker, [](const Snapshot& s) { return s.clearance_seq > 0; });
   ASSERT_GT(s->clearance_seq, 0u);
   ASSERT_EQ(s->obstacles.size(), 1u);
-  ASSERT_EQ(s->obstacles[0].kind, ObstacleKind::kMesh);
+  ASSERT_EQ(s->obstacles[0].kind(), ObstacleKind::kMesh);
   KinematicsWorkspace kin;
   UpdateKinematics(s->scenario->robot, s->q, &kin);
   const double ball =
@@ -254,11 +252,8 @@ TEST(PlannerWorkerTest, ClearanceToAMeshIsItsExactDistance) {
 // back and forth and a box stands beside the arm (docs/ARCHITECTURE.md, Threads).
 TEST(PlannerWorkerTest, SceneClearanceIsExactForTheSnapshotItNamesWhileArmAndObstacleMove) {
   Scenario sc = LoadScenario("tube-reach");
-  WorldObstacle box;
-  box.kind = ObstacleKind::kBox;
-  box.center = Vec3(-0.07, 0.0, 0.25);
-  box.size = Vec3(0.03, 0.03, 0.03);
-  sc.obstacles.push_back(box);
+  sc.obstacles.push_back(
+      WorldObstacle::Of(BoxShape{Vec3(0.03, 0.03, 0.03)}, Vec3(-0.07, 0.0, 0.25)));
   PlannerWorker worker(sc, WorkerOptions());
   std::string error;
   ASSERT_TRUE(worker.Start(&error)) << error;
@@ -328,8 +323,9 @@ TEST(PlannerWorkerTest, AMeshScaleEditReachesTheWorldAndItsClearance) {
   ASSERT_EQ(s->obstacles.size(), 1u);
   ASSERT_GT(s->clearance_seq, 0u);
   std::vector<WorldObstacle> obs = s->obstacles;
-  obs[0].scale = 1.1;
-  obs[0].shape = LoadTriangleMesh(obs[0].mesh, 1.1);
+  MeshShape& tube = std::get<MeshShape>(obs[0].shape);
+  tube.scale = 1.1;
+  tube.triangles = LoadTriangleMesh(tube.file, 1.1);
   const uint64_t n = worker.Submit([&](WorkerCommand* c) { c->obstacles = obs; });
   // A measurement in the new scene layout: of the rescaled tube.
   const SnapPtr after = WaitFor(
@@ -337,9 +333,9 @@ TEST(PlannerWorkerTest, AMeshScaleEditReachesTheWorldAndItsClearance) {
   worker.Stop();
   ASSERT_GE(after->applied_command, n);
   ASSERT_GT(after->clearance_seq, 0u);
-  EXPECT_EQ(after->obstacles[0].scale, 1.1);
-  EXPECT_EQ(after->obstacles[0].shape, obs[0].shape);
-  EXPECT_EQ(after->scenario->obstacles[0].scale, 1.1);  // what a save writes
+  EXPECT_EQ(std::get<MeshShape>(after->obstacles[0].shape).scale, 1.1);
+  EXPECT_EQ(std::get<MeshShape>(after->obstacles[0].shape).triangles, tube.triangles);
+  EXPECT_EQ(MeshScaleOf(after->scenario->obstacles[0]), 1.1);  // what a save writes
   EXPECT_NEAR(after->obstacle_clearance[0], ExactClearances(*after, true)[0], 1e-6);
   EXPECT_GT(after->obstacle_clearance[0], s->obstacle_clearance[0] + 0.003);
 }
@@ -586,7 +582,7 @@ TEST(PlannerWorkerTest, ConcurrentProducersAndConsumersStopCleanly) {
         t.end = s->target + Vec3(0.01, 0, 0);
         c->target = t;
         std::vector<WorldObstacle> obs = s->obstacles;
-        if (!obs.empty()) obs[0].radius = 0.008 + 0.001 * (i % 4);
+        if (!obs.empty()) *RadiusOf(&obs[0].shape) = 0.008 + 0.001 * (i % 4);
         c->obstacles = obs;
         c->speed = 0.5 + (i % 3) * 0.5;
       });
@@ -860,10 +856,7 @@ void ExpectCyclesAllocateNothing(const Scenario& sc, const std::string& name, lo
 // while others are held). With a box beside the arm, and in tube-reach's tube: the snapshots'
 // exact scene clearances allocate nothing either.
 TEST(PlannerWorkerTest, CyclesAllocateNothingWhileRecordingAndPublishing) {
-  WorldObstacle box;
-  box.kind = ObstacleKind::kBox;
-  box.center = Vec3(0.12, 0.12, 0.15);
-  box.size = Vec3(0.03, 0.03, 0.03);
+  WorldObstacle box = WorldObstacle::Of(BoxShape{Vec3(0.03, 0.03, 0.03)}, Vec3(0.12, 0.12, 0.15));
   Scenario a1 = A1();
   a1.obstacles.push_back(box);
   ExpectCyclesAllocateNothing(a1, "a1-box", 500, 1500);
@@ -879,12 +872,9 @@ TEST(PlannerWorkerTest, CyclesAllocateNothingWhileRecordingAndPublishing) {
 TEST(PlannerWorkerTest, ARecordedDragOfAMeshAndABoxReplaysPoseForPose) {
   Scenario sc = LoadScenario("tube-reach");
   ASSERT_EQ(sc.obstacles.size(), 1u);
-  ASSERT_EQ(sc.obstacles[0].kind, ObstacleKind::kMesh);
-  WorldObstacle box;
-  box.kind = ObstacleKind::kBox;
-  box.center = Vec3(0.12, 0.12, 0.15);
+  ASSERT_EQ(sc.obstacles[0].kind(), ObstacleKind::kMesh);
+  WorldObstacle box = WorldObstacle::Of(BoxShape{Vec3(0.03, 0.02, 0.01)}, Vec3(0.12, 0.12, 0.15));
   box.rpy = Vec3(0, 0.3, 0.2);
-  box.size = Vec3(0.03, 0.02, 0.01);
   sc.obstacles.push_back(box);
   std::string dir = ::testing::TempDir() + "/worker-drag-XXXXXX";
   ASSERT_NE(mkdtemp(dir.data()), nullptr);
@@ -925,15 +915,15 @@ TEST(PlannerWorkerTest, ARecordedDragOfAMeshAndABoxReplaysPoseForPose) {
     for (size_t b = 0; b < drawn.size(); ++b) {
       const WorldObstacle& live = snap->obstacles[b];
       EXPECT_EQ(drawn[b].id, live.id);
-      EXPECT_EQ(drawn[b].kind, live.kind);
+      ASSERT_EQ(drawn[b].kind(), live.kind());
       EXPECT_EQ(drawn[b].center, live.center) << "cycle " << i << " obstacle " << b;
       EXPECT_EQ(drawn[b].rpy, live.rpy);
-      EXPECT_EQ(drawn[b].size, live.size);
-      EXPECT_EQ(drawn[b].scale, live.scale);
-      if (live.kind == ObstacleKind::kMesh) {
-        ASSERT_TRUE(drawn[b].shape);
-        EXPECT_EQ(drawn[b].shape->num_triangles(), live.shape->num_triangles());
-        EXPECT_EQ(drawn[b].shape->box().hi, live.shape->box().hi);
+      EXPECT_EQ(drawn[b].Describe(), live.Describe());  // every number of the shape
+      if (const auto* mesh = std::get_if<MeshShape>(&live.shape)) {
+        const MeshShape& drawn_mesh = std::get<MeshShape>(drawn[b].shape);
+        ASSERT_TRUE(drawn_mesh.triangles);
+        EXPECT_EQ(drawn_mesh.triangles->num_triangles(), mesh->triangles->num_triangles());
+        EXPECT_EQ(drawn_mesh.triangles->box().hi, mesh->triangles->box().hi);
       }
     }
   }

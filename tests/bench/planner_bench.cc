@@ -37,7 +37,8 @@ struct SceneAt {
 };
 SceneAt PaperScene(const char* name, double t) {
   SceneAt s{LoadScenario(name), {}, Vec3::Zero()};
-  for (const WorldObstacle& o : s.sc.obstacles) s.obstacles.push_back({o.At(t), o.radius});
+  for (const WorldObstacle& o : s.sc.obstacles)
+    s.obstacles.push_back(o.PlanningSphere(t));  // spheres: {At(t), radius}
   s.target = s.sc.target.At(t);
   return s;
 }

@@ -151,7 +151,7 @@ TEST(ConfigErrors, SetOverridesTheFileAndIsValidatedLikeIt) {
   EXPECT_EQ(sc.sim.duration, 6);  // the later --set wins
   EXPECT_EQ(sc.planner.distance_from, DistanceFrom::kSurface);
   EXPECT_EQ(sc.target.position, Vec3(0.01, 0.02, 0.3));
-  EXPECT_EQ(sc.obstacles.at(0).radius, 0.02);
+  EXPECT_EQ(std::get<SphereShape>(sc.obstacles.at(0).shape).radius, 0.02);
   // A key the file does not have yet, in a map it does not have yet.
   const Scenario sd = LoadScenario(path, {"initial.base=[0, 0, 0.01, 0, 0, 0]"});
   EXPECT_EQ(sd.initial_q[2], 0.01);

@@ -156,9 +156,7 @@ TEST(GuideLoop, NoPathNamesTheObstacleInTheWorldsOrder) {
   SetReachMode(ReachMode::kGuided, &sc.planner);
   const Vec3 target = sc.target.position + Vec3(0.04, 0.0, -0.01);
   sc.target.position = target;
-  WorldObstacle box = WorldObstacle::Sphere(Vec3(0.1, 0.1, 0.1), 0.01);
-  box.kind = ObstacleKind::kBox;
-  box.size = Vec3::Constant(0.02);
+  const WorldObstacle box = WorldObstacle::Of(BoxShape{Vec3::Constant(0.02)}, Vec3(0.1, 0.1, 0.1));
   sc.obstacles = {box, WorldObstacle::Sphere(Vec3(-0.1, 0.1, 0.1), 0.01), box,
                   WorldObstacle::Sphere(target, 0.01)};
   sc.obstacles[2].center = Vec3(0.1, -0.1, 0.1);
@@ -194,8 +192,7 @@ TEST(GuideLoop, FinalApproachReachesATargetWithAnObstacleNearTheGoal) {
 // the sphere).
 void MakeBoxes(Scenario* sc) {
   for (WorldObstacle& o : sc->obstacles) {
-    o.kind = ObstacleKind::kBox;
-    o.size = Vec3::Constant(2 * o.radius);
+    o.shape = BoxShape{Vec3::Constant(2 * std::get<SphereShape>(o.shape).radius)};
   }
 }
 

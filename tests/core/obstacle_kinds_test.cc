@@ -6,6 +6,8 @@
 
 #include <cmath>
 #include <fstream>
+#include <iterator>
+#include <variant>
 
 #include "core/alloc/alloc_counter.h"
 #include "core/base/config_error.h"
@@ -71,25 +73,34 @@ TEST(ObstacleKinds, ScenarioKeysReadEveryKindAndWriteItBack) {
       "  - {points: [[1, 2, 3], [4, 5, 6]], radius: 0.002}\n");
   ASSERT_EQ(sc.obstacles.size(), 7u);
   const auto& o = sc.obstacles;
-  EXPECT_EQ(o[0].kind, ObstacleKind::kSphere);
-  EXPECT_EQ(o[1].kind, ObstacleKind::kMesh);
-  ASSERT_TRUE(o[1].shape);
-  EXPECT_EQ(o[1].shape->num_triangles(), 4);
-  EXPECT_NEAR(o[1].shape->box().hi.x(), 0.1, 1e-12);  // scaled
+  EXPECT_EQ(o[0].kind(), ObstacleKind::kSphere);
+  ASSERT_EQ(o[1].kind(), ObstacleKind::kMesh);
+  const MeshShape& mesh = std::get<MeshShape>(o[1].shape);
+  ASSERT_TRUE(mesh.triangles);
+  EXPECT_EQ(mesh.triangles->num_triangles(), 4);
+  EXPECT_NEAR(mesh.triangles->box().hi.x(), 0.1, 1e-12);  // scaled
+  EXPECT_EQ(mesh.scale, 0.1);
+  EXPECT_EQ(mesh.file, Dir() + "/tetra.obj");  // resolved next to the scenario
   EXPECT_EQ(o[1].center, Vec3(0.1, 0.2, 0.3));
   EXPECT_EQ(o[1].rpy, Vec3(0, 0, 1.5));
-  EXPECT_EQ(o[2].kind, ObstacleKind::kBox);
-  EXPECT_EQ(o[2].size, Vec3(0.1, 0.2, 0.3));
+  ASSERT_EQ(o[2].kind(), ObstacleKind::kBox);
+  EXPECT_EQ(std::get<BoxShape>(o[2].shape).size, Vec3(0.1, 0.2, 0.3));
   EXPECT_EQ(o[2].velocity, Vec3(0.01, 0, 0));
-  EXPECT_EQ(o[3].kind, ObstacleKind::kCapsule);
-  EXPECT_EQ(o[3].b, Vec3(0, 0, 0.1));
-  EXPECT_EQ(o[3].radius, 0.02);
-  ASSERT_EQ(o[4].kind, ObstacleKind::kPointSet);
-  ASSERT_EQ(o[4].points->size(), 2u);
-  EXPECT_EQ((*o[4].points)[1], Vec3(0.4, 0.5, 0.6));
-  ASSERT_EQ(o[5].points->size(), 2u);
-  EXPECT_EQ((*o[5].points)[0], Vec3(1, 2, 3));  // x y z by the header's property order
-  EXPECT_EQ((*o[6].points)[1], Vec3(4, 5, 6));
+  ASSERT_EQ(o[3].kind(), ObstacleKind::kCapsule);
+  EXPECT_EQ(std::get<CapsuleShape>(o[3].shape).b, Vec3(0, 0, 0.1));
+  EXPECT_EQ(std::get<CapsuleShape>(o[3].shape).radius, 0.02);
+  ASSERT_EQ(o[4].kind(), ObstacleKind::kPointSet);
+  const PointSetShape& xyz = std::get<PointSetShape>(o[4].shape);
+  ASSERT_EQ(xyz.points->size(), 2u);
+  EXPECT_EQ((*xyz.points)[1], Vec3(0.4, 0.5, 0.6));
+  EXPECT_EQ(xyz.radius, 0.003);
+  EXPECT_EQ(xyz.file, Dir() + "/cloud.xyz");
+  const PointSetShape& ply = std::get<PointSetShape>(o[5].shape);
+  ASSERT_EQ(ply.points->size(), 2u);
+  EXPECT_EQ((*ply.points)[0], Vec3(1, 2, 3));  // x y z by the header's property order
+  const PointSetShape& inline_set = std::get<PointSetShape>(o[6].shape);
+  EXPECT_EQ((*inline_set.points)[1], Vec3(4, 5, 6));
+  EXPECT_EQ(inline_set.file, "");
 
   // Written and read back: the same obstacles.
   const Scenario back = LoadScenarioFromYaml(ScenarioToYaml(sc), "written");
@@ -97,19 +108,51 @@ TEST(ObstacleKinds, ScenarioKeysReadEveryKindAndWriteItBack) {
   for (size_t i = 0; i < o.size(); ++i) {
     const WorldObstacle& a = o[i];
     const WorldObstacle& b = back.obstacles[i];
-    EXPECT_EQ(a.kind, b.kind) << i;
+    ASSERT_EQ(a.kind(), b.kind()) << i;
     EXPECT_EQ(a.center, b.center) << i;
     EXPECT_EQ(a.rpy, b.rpy) << i;
     EXPECT_EQ(a.velocity, b.velocity) << i;
-    EXPECT_EQ(a.size, b.size) << i;
-    EXPECT_EQ(a.radius, b.radius) << i;
-    if (a.points) {
-      EXPECT_EQ(*a.points, *b.points) << i;
+    EXPECT_EQ(a.Describe(), b.Describe()) << i;  // every shape number, in words
+    if (const auto* set = std::get_if<PointSetShape>(&a.shape)) {
+      EXPECT_EQ(*set->points, *std::get<PointSetShape>(b.shape).points) << i;
+      EXPECT_EQ(set->file, std::get<PointSetShape>(b.shape).file) << i;
     }
-    if (a.shape) {
-      EXPECT_EQ(a.shape->num_triangles(), b.shape->num_triangles()) << i;
+    if (const auto* mesh = std::get_if<MeshShape>(&a.shape)) {
+      const MeshShape& back_mesh = std::get<MeshShape>(b.shape);
+      EXPECT_EQ(mesh->triangles->num_triangles(), back_mesh.triangles->num_triangles()) << i;
+      EXPECT_EQ(mesh->file, back_mesh.file) << i;
     }
   }
+}
+
+// Each shape is its kind (the variant's alternative i is ObstacleKind i), with its name, and
+// only the kinds with a radius have one.
+TEST(ObstacleKinds, EveryShapeIsItsKind) {
+  struct Case {
+    ObstacleShape shape;
+    ObstacleKind kind;
+    const char* name;
+    bool has_radius;
+  };
+  const Case cases[] = {{SphereShape{0.02, ""}, ObstacleKind::kSphere, "sphere", true},
+                        {CapsuleShape{}, ObstacleKind::kCapsule, "capsule", true},
+                        {BoxShape{}, ObstacleKind::kBox, "box", false},
+                        {MeshShape{}, ObstacleKind::kMesh, "mesh", false},
+                        {PointSetShape{}, ObstacleKind::kPointSet, "points", true}};
+  ASSERT_EQ(std::size(cases), std::variant_size_v<ObstacleShape>);
+  for (const Case& c : cases) {
+    WorldObstacle o = WorldObstacle::Of(c.shape, Vec3(0.1, 0, 0));
+    EXPECT_EQ(o.kind(), c.kind) << c.name;
+    EXPECT_STREQ(ObstacleKindName(o.kind()), c.name);
+    EXPECT_EQ(RadiusOf(o.shape) != nullptr, c.has_radius) << c.name;
+    if (double* r = RadiusOf(&o.shape)) {
+      *r = 0.004;
+      EXPECT_EQ(*RadiusOf(o.shape), 0.004) << c.name;
+    }
+    EXPECT_EQ(MeshScaleOf(o), 1) << c.name;  // a default mesh too
+  }
+  EXPECT_EQ(WorldObstacle().kind(), ObstacleKind::kSphere);  // a default obstacle: a 1 cm ball
+  EXPECT_EQ(std::get<SphereShape>(WorldObstacle().shape).radius, 0.01);
 }
 
 TEST(ObstacleKinds, BadObstacleFilesAreRefusedWithFileAndLine) {

@@ -100,7 +100,7 @@ TEST(ObstacleNames, TheWorldKeepsANameThroughEditsAndKeepsNamesUnique) {
   w.SetDragged(0, true, 0.2);
   WorldObstacle bigger = w.obstacles()[2];
   bigger.name.clear();
-  bigger.size = Vec3(0.05, 0.05, 0.05);
+  bigger.shape = BoxShape{Vec3(0.05, 0.05, 0.05)};
   w.Replace(2, bigger);  // a new shape without a name keeps the old name
   w.Remove(1);
   EXPECT_EQ(Names(w.obstacles()), (std::vector<std::string>{"ball", "door.left", "pipe_1", "1.5"}));
@@ -121,9 +121,7 @@ TEST(ObstacleNames, TheWorldKeepsANameThroughEditsAndKeepsNamesUnique) {
 }
 
 TEST(ObstacleNames, EventsNameANamedObstacle) {
-  WorldObstacle box;
-  box.kind = ObstacleKind::kBox;
-  box.size = Vec3(0.04, 0.02, 0.01);
+  WorldObstacle box = WorldObstacle::Of(BoxShape{Vec3(0.04, 0.02, 0.01)});
   box.name = "door";
   EXPECT_EQ(box.Describe(), "'door' box 0.0400 x 0.0200 x 0.0100");
 }

@@ -67,7 +67,7 @@ TEST(ObstacleTable, IdsAreStableThroughEditsDeletesAndResets) {
   // A replaced geometry keeps its id and place, and the scene follows it.
   w.Replace(0, WorldObstacle::Sphere(Vec3(0, 0, 0.1), 0.02));
   EXPECT_EQ(Ids(w), (std::vector<int>{1, 2, 3, 4}));
-  EXPECT_EQ(w.obstacles()[0].kind, ObstacleKind::kSphere);
+  EXPECT_EQ(w.obstacles()[0].kind(), ObstacleKind::kSphere);
   w.Advance(0);
   EXPECT_EQ(w.spheres().size(), 2u);
   EXPECT_EQ(w.spheres()[0].id, 1);
@@ -98,15 +98,16 @@ TEST(ObstacleTable, TheEscapeFollowsItsObstacleByIdWhenAnEarlierOneIsDeleted) {
 struct Seen {
   ObstacleKind kind;
   Vec3 center, rpy;
-  double scale;
+  std::string shape;  // Describe(): every number of its shape, its file and triangle count
 };
 std::map<int, Seen> SeenBy(const Simulation& sim) {
   std::map<int, Seen> out;
   const World& w = sim.world();
   size_t sphere = 0;
   for (const WorldObstacle& o : w.obstacles()) {
-    const Vec3 c = o.kind == ObstacleKind::kSphere ? w.spheres()[sphere++].center : o.At(w.time());
-    out[o.id] = {o.kind, c, o.rpy, o.scale};
+    const Vec3 c =
+        o.kind() == ObstacleKind::kSphere ? w.spheres()[sphere++].center : o.At(w.time());
+    out[o.id] = {o.kind(), c, o.rpy, o.Describe()};
   }
   return out;
 }
@@ -150,12 +151,12 @@ TEST(ObstacleTable, ARecordingKeepsEveryKindAsThePlannerSawItAndVerifiesToTheBit
     for (const WorldObstacle& o : got) {
       ASSERT_EQ(seen[i].count(o.id), 1u) << "cycle " << i << " id " << o.id;
       const Seen& s = seen[i].at(o.id);
-      EXPECT_EQ(o.kind, s.kind);
+      EXPECT_EQ(o.kind(), s.kind);
       ASSERT_EQ(o.center, s.center) << "cycle " << i << " id " << o.id;
       EXPECT_EQ(o.rpy, s.rpy);
-      EXPECT_EQ(o.scale, s.scale);
-      if (o.kind == ObstacleKind::kMesh) {
-        EXPECT_TRUE(o.shape);
+      EXPECT_EQ(o.Describe(), s.shape);
+      if (const auto* mesh = std::get_if<MeshShape>(&o.shape)) {
+        EXPECT_TRUE(mesh->triangles);
       }
     }
   }
@@ -204,10 +205,75 @@ TEST(ObstacleTable, AWorldOfSpheresInOrderWritesNoTable) {
   std::filesystem::remove_all(dir);
 }
 
+// Every kind's shape goes through the obstacle table's row and back (record::RowOf and
+// record::ObstacleOfRow): its numbers exactly, its file, and its triangles or points from the
+// part's scenario; a sphere's drawing mesh too.
+TEST(ObstacleTable, ARecordingKeepsEveryShapeOfEveryKind) {
+  const std::string dir = UniqueDir();
+  std::ofstream(dir + "/tetra.obj") << kTetra;
+  std::ofstream(dir + "/cloud.xyz") << "0.1 0.2 0.25\n0.11 0.2 0.25\n";
+  const std::string text =
+      "name: every-kind\nrobot: paper-sim\nsim: {dt: 0.001, duration: 1.0}\n"
+      "target: {at_tip: true}\nobstacles:\n"
+      "  - {center: [0.06, 0.0, 0.25], radius: 0.012, mesh: obstacle_rock.obj}\n"
+      "  - {capsule: {a: [0, 0, 0], b: [0, 0.01, 0.05], radius: 0.007}, pose: [0.1, 0.1, 0.2, "
+      "0.1, 0, 0]}\n"
+      "  - {box: {size: [0.02, 0.03, 0.04]}, pose: [0.07, 0.03, 0.2, 0, 0.4, 0.2]}\n"
+      "  - {mesh: tetra.obj, scale: 0.03, pose: [-0.06, 0.02, 0.25, 0.3, 0, 0]}\n"
+      "  - {points: cloud.xyz, radius: 0.002, pose: [0, 0, 0.01, 0, 0, 0]}\n"
+      "  - {points: [[0.2, 0.2, 0.2]], radius: 0.003, name: inline_cloud}\n";
+  const Scenario sc = LoadScenarioFromYaml(text, dir + "/kinds.yaml");
+  Simulation sim(sc);
+  ASSERT_TRUE(sim.Start(nullptr));
+  RecordingWriter writer;
+  std::string error;
+  const std::string path = dir + "/kinds.trec";
+  ASSERT_TRUE(writer.Open(path, sim, &error)) << error;
+  for (int c = 0; c < 20; ++c) {
+    sim.Step();
+    writer.WriteCycle(sim);
+  }
+  writer.Close();
+  const std::vector<WorldObstacle> live = sim.world().obstacles();
+
+  const Recording rec = LoadRecording(path);
+  ASSERT_FALSE(rec.tables.empty());
+  // The table alone: each shape's numbers and file, without triangles or points.
+  const std::vector<WorldObstacle>& table = rec.tables.back().obstacles;
+  ASSERT_EQ(table.size(), live.size());
+  EXPECT_EQ(std::get<SphereShape>(table[0].shape).radius, 0.012);
+  EXPECT_EQ(std::get<SphereShape>(table[0].shape).draw_mesh, "obstacle_rock.obj");
+  EXPECT_EQ(std::get<CapsuleShape>(table[1].shape).b, Vec3(0, 0.01, 0.05));
+  EXPECT_EQ(std::get<CapsuleShape>(table[1].shape).radius, 0.007);
+  EXPECT_EQ(std::get<BoxShape>(table[2].shape).size, Vec3(0.02, 0.03, 0.04));
+  EXPECT_EQ(std::get<MeshShape>(table[3].shape).scale, 0.03);
+  auto in_dir = [&dir](const char* name) {
+    return (std::filesystem::path(dir) / name).lexically_normal().string();
+  };
+  EXPECT_EQ(std::get<MeshShape>(table[3].shape).file, in_dir("tetra.obj"));
+  EXPECT_FALSE(std::get<MeshShape>(table[3].shape).triangles);
+  EXPECT_EQ(std::get<PointSetShape>(table[4].shape).file, in_dir("cloud.xyz"));
+  EXPECT_EQ(std::get<PointSetShape>(table[5].shape).radius, 0.003);
+  EXPECT_EQ(table[5].name, "inline_cloud");
+  // With the part's scenario: the same obstacles as the live world's, shape for shape.
+  RecordedWorld recorded;
+  const std::vector<WorldObstacle> got = recorded.At(rec, rec.cycles.size() - 1, sc);
+  ASSERT_EQ(got.size(), live.size());
+  for (size_t i = 0; i < got.size(); ++i) {
+    EXPECT_EQ(got[i].id, live[i].id) << i;
+    EXPECT_EQ(got[i].kind(), live[i].kind()) << i;
+    EXPECT_EQ(got[i].Describe(), live[i].Describe()) << i;
+    EXPECT_EQ(got[i].rpy, live[i].rpy) << i;
+    EXPECT_EQ(got[i].PlanningSphere(0).radius, live[i].PlanningSphere(0).radius) << i;
+  }
+  EXPECT_EQ(*std::get<PointSetShape>(got[5].shape).points,
+            *std::get<PointSetShape>(live[5].shape).points);
+  EXPECT_TRUE(recorded.warning().empty()) << recorded.warning();
+  std::filesystem::remove_all(dir);
+}
+
 TEST(ObstacleTable, EventsDescribeEachKindBySize) {
-  WorldObstacle box;
-  box.kind = ObstacleKind::kBox;
-  box.size = Vec3(0.04, 0.02, 0.01);
+  const WorldObstacle box = WorldObstacle::Of(BoxShape{Vec3(0.04, 0.02, 0.01)});
   EXPECT_EQ(box.Describe(), "box 0.0400 x 0.0200 x 0.0100");
   EXPECT_EQ(WorldObstacle::Sphere(Vec3::Zero(), 0.01).Describe(), "sphere r 0.0100");
 }

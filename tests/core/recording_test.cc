@@ -434,9 +434,11 @@ void ExpectSameScenario(const Scenario& got, const Scenario& want) {
   ASSERT_EQ(got.obstacles.size(), want.obstacles.size());
   for (size_t b = 0; b < got.obstacles.size(); ++b) {
     EXPECT_LT((got.obstacles[b].center - want.obstacles[b].center).norm(), 1e-12);
-    EXPECT_DOUBLE_EQ(got.obstacles[b].radius, want.obstacles[b].radius);
     EXPECT_LT((got.obstacles[b].velocity - want.obstacles[b].velocity).norm(), 1e-12);
-    EXPECT_EQ(got.obstacles[b].mesh, want.obstacles[b].mesh);
+    const SphereShape& got_sphere = std::get<SphereShape>(got.obstacles[b].shape);
+    const SphereShape& want_sphere = std::get<SphereShape>(want.obstacles[b].shape);
+    EXPECT_DOUBLE_EQ(got_sphere.radius, want_sphere.radius);
+    EXPECT_EQ(got_sphere.draw_mesh, want_sphere.draw_mesh);
   }
 }
 

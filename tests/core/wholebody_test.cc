@@ -77,7 +77,7 @@ Scenario CrossingMiddleSegment(double offset) {
   UpdateKinematics(sc.robot, sc.initial_q, &kin);
   const Vec3 mid = PointPosition(kin, 1, 0.5);
   WorldObstacle ob;
-  ob.radius = 0.01;
+  ob.shape = SphereShape{0.01, ""};
   ob.center = mid + Vec3(offset, -0.06, 0);
   ob.velocity = Vec3(0, 0.01, 0);
   sc.obstacles.push_back(ob);
@@ -98,7 +98,7 @@ TEST(WholeBody, HeadOnApproachToTheTipMakesNoContact) {
   const Vec3 tip = InitialTip(sc);
   sc.target.position = tip;
   WorldObstacle ob;
-  ob.radius = 0.01;
+  ob.shape = SphereShape{0.01, ""};
   ob.center = tip + Vec3(0.08, 0, 0);
   ob.velocity = Vec3(-0.01, 0, 0);  // straight at the tip
   sc.obstacles.push_back(ob);
@@ -113,7 +113,7 @@ TEST(WholeBody, ObstacleSweepingTheBaseSegmentMakesNoContact) {
   KinematicsWorkspace kin;
   UpdateKinematics(sc.robot, sc.initial_q, &kin);
   WorldObstacle ob;
-  ob.radius = 0.01;
+  ob.shape = SphereShape{0.01, ""};
   ob.center = PointPosition(kin, 0, 0.45) + Vec3(0.016, -0.08, 0);
   ob.velocity = Vec3(0, 0.01, 0);
   sc.obstacles.push_back(ob);
@@ -188,7 +188,7 @@ Scenario Trap(EscapeMode escape) {
   const Vec3 tip = InitialTip(sc);
   sc.target.position = tip + Vec3(0.09, 0, 0);
   WorldObstacle ob;
-  ob.radius = 0.01;
+  ob.shape = SphereShape{0.01, ""};
   ob.center = tip + Vec3(0.045, 0, 0);
   sc.obstacles.push_back(ob);
   WholeBodyMode(&sc.planner, escape);

@@ -35,11 +35,11 @@ TEST(World, ReproducesTheScenarioMotionExactly) {
       ASSERT_EQ(world.target(), sc.target.At(t)) << sc.name << " t " << t;
       size_t j = 0;  // the spheres, in obstacle order (the other kinds are in the scene)
       for (size_t b = 0; b < sc.obstacles.size(); ++b) {
-        if (sc.obstacles[b].kind != ObstacleKind::kSphere) continue;
+        if (sc.obstacles[b].kind() != ObstacleKind::kSphere) continue;
         ASSERT_LT(j, world.spheres().size()) << sc.name;
         ASSERT_EQ(world.spheres()[j].center, FileObstacleAt(sc.obstacles[b], t))
             << sc.name << " obstacle " << b << " t " << t;
-        ASSERT_EQ(world.spheres()[j].radius, sc.obstacles[b].radius);
+        ASSERT_EQ(world.spheres()[j].radius, std::get<SphereShape>(sc.obstacles[b].shape).radius);
         ++j;
       }
       ASSERT_EQ(j, world.spheres().size()) << sc.name;
@@ -126,8 +126,15 @@ void ExpectSameWorld(const World& a, double t, const World& b, double s) {
     const WorldObstacle oa = a.ObstacleAt(i, t), ob = b.ObstacleAt(i, s);
     EXPECT_LT((oa.center - ob.center).norm(), 1e-9) << "obstacle " << i << " at " << t;
     EXPECT_LT((oa.velocity - ob.velocity).norm(), 1e-12) << "obstacle " << i;
-    EXPECT_EQ(oa.radius, ob.radius);
-    EXPECT_EQ(oa.mesh, ob.mesh);
+    EXPECT_EQ(oa.kind(), ob.kind());
+    EXPECT_EQ(oa.Describe(), ob.Describe());  // the shape's numbers
+    const auto* sa = std::get_if<SphereShape>(&oa.shape);
+    const auto* sb = std::get_if<SphereShape>(&ob.shape);
+    ASSERT_EQ(sa != nullptr, sb != nullptr);
+    if (sa) {
+      EXPECT_EQ(sa->radius, sb->radius);
+      EXPECT_EQ(sa->draw_mesh, sb->draw_mesh);
+    }
   }
   EXPECT_LT((a.TargetAt(t) - b.TargetAt(s)).norm(), 1e-9) << "target at " << t;
 }
