@@ -39,49 +39,32 @@ bool Positive(double v, const char* what, std::string* error) {
   return false;
 }
 
-// The file of a mesh or point set the form gives, resolved; "" with *error when there is none.
-std::string FormFile(const NewObstacleSpec& spec, std::string* error) {
+// The file part of the form: a mesh's triangles or a point set's points (of the form's point
+// radius) as o's shape, or *error.
+bool LoadFormFile(const NewObstacleSpec& spec, WorldObstacle* o, std::string* error) {
   if (spec.file.empty()) {
     *error = spec.kind == ObstacleKind::kMesh ? "give a mesh file (OBJ, STL, PLY, ...)"
                                               : "give a point file (.xyz or ASCII .ply)";
-    return "";
+    return false;
   }
   const std::string path = ResolveObstacleFile(spec.file);
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) {
     *error = spec.file + ": no such file";
-    return "";
-  }
-  return path;
-}
-
-// The file part of the form: a mesh's triangles, or *error.
-bool LoadFormMesh(const NewObstacleSpec& spec, MeshShape* mesh, std::string* error) {
-  const std::string path = FormFile(spec, error);
-  if (path.empty()) return false;
-  try {  // the loaders' ConfigError says file:line and what is wrong
-    mesh->file = path;
-    mesh->scale = spec.scale;
-    mesh->triangles = LoadTriangleMesh(path, spec.scale);
-  } catch (const std::exception& e) {
-    *error = e.what();
     return false;
   }
-  return true;
-}
-
-// The file part of the form: a point set's points, or *error.
-bool LoadFormPoints(const NewObstacleSpec& spec, PointSetShape* set, std::string* error) {
-  const std::string path = FormFile(spec, error);
-  if (path.empty()) return false;
   try {  // the loaders' ConfigError says file:line and what is wrong
-    set->file = path;
-    set->points =
+    if (spec.kind == ObstacleKind::kMesh) {
+      o->shape = MeshShape{path, spec.scale, LoadTriangleMesh(path, spec.scale)};
+      return true;
+    }
+    auto points =
         std::make_shared<const std::vector<Vec3>>(LoadPointFile(path, kDefaultPointCapacity));
-    if (set->points->empty()) {
+    if (points->empty()) {
       *error = spec.file + ": no points";
       return false;
     }
+    o->shape = PointSetShape{spec.point_radius, std::move(points), path};
   } catch (const std::exception& e) {
     *error = e.what();
     return false;
@@ -149,24 +132,17 @@ std::optional<WorldObstacle> MakeNewObstacle(const NewObstacleSpec& spec, std::s
       if (!Positive(spec.size.minCoeff(), "every edge", error)) return std::nullopt;
       o.shape = BoxShape{spec.size};
       break;
-    case ObstacleKind::kMesh: {
+    case ObstacleKind::kMesh:
       if (!ValidMeshScale(spec.scale, error)) return std::nullopt;
-      MeshShape mesh;
-      if (!LoadFormMesh(spec, &mesh, error)) return std::nullopt;
-      o.shape = std::move(mesh);
+      if (!LoadFormFile(spec, &o, error)) return std::nullopt;
       break;
-    }
-    case ObstacleKind::kPointSet: {
+    case ObstacleKind::kPointSet:
       if (!(spec.point_radius >= 0)) {
         *error = "point radius must be >= 0";
         return std::nullopt;
       }
-      PointSetShape set;
-      set.radius = spec.point_radius;
-      if (!LoadFormPoints(spec, &set, error)) return std::nullopt;
-      o.shape = std::move(set);
+      if (!LoadFormFile(spec, &o, error)) return std::nullopt;
       break;
-    }
   }
   return o;
 }

@@ -94,6 +94,24 @@ TEST(ObstacleTable, TheEscapeFollowsItsObstacleByIdWhenAnEarlierOneIsDeleted) {
   EXPECT_EQ(m.escape_obstacle, 1);  // past the obstacles, which UpdateEscape ends
 }
 
+// Starts `sim` and records `cycles` cycles of it to `path`: before(c) edits its world before
+// cycle c, after() looks at it after each.
+template <class Before, class After>
+void RecordCycles(Simulation* sim, const std::string& path, int cycles, Before before,
+                  After after) {
+  ASSERT_TRUE(sim->Start(nullptr));
+  RecordingWriter writer;
+  std::string error;
+  ASSERT_TRUE(writer.Open(path, *sim, &error)) << error;
+  for (int c = 0; c < cycles; ++c) {
+    before(c);
+    sim->Step();
+    writer.WriteCycle(*sim);
+    after();
+  }
+  writer.Close();
+}
+
 // Where each obstacle of the world was as the planner saw it in one cycle, by id.
 struct Seen {
   ObstacleKind kind;
@@ -116,14 +134,10 @@ TEST(ObstacleTable, ARecordingKeepsEveryKindAsThePlannerSawItAndVerifiesToTheBit
   const std::string dir = UniqueDir();
   const Scenario sc = ThreeKinds(dir);
   Simulation sim(sc);
-  ASSERT_TRUE(sim.Start(nullptr));
-  RecordingWriter writer;
-  std::string error;
   const std::string path = dir + "/kinds.trec";
-  ASSERT_TRUE(writer.Open(path, sim, &error)) << error;
   std::vector<std::map<int, Seen>> seen;
   int active = 0;
-  for (int c = 0; c < 900; ++c) {
+  auto edit = [&sim](int c) {
     World& w = sim.world();
     if (c == 200) {  // the operator picks up the mesh and drags it
       w.SetDragged(w.IndexOf(2), true, sim.time());
@@ -133,12 +147,11 @@ TEST(ObstacleTable, ARecordingKeepsEveryKindAsThePlannerSawItAndVerifiesToTheBit
     if (c == 400) w.SetDragged(w.IndexOf(2), false, sim.time());
     if (c == 500) w.Remove(w.IndexOf(0));  // the sphere is deleted: ids 1 and 2 stay
     if (c == 600) w.SetVelocity(w.IndexOf(1), Vec3(0, 0, 0), sim.time());  // the box stops
-    sim.Step();
-    writer.WriteCycle(sim);
+  };
+  RecordCycles(&sim, path, 900, edit, [&]() {
     seen.push_back(SeenBy(sim));
     active += sim.planner_output().active_repulsions > 0;
-  }
-  writer.Close();
+  });
   ASSERT_GT(active, 100);  // the box and the mesh repel the arm: verify has work to do
 
   const Recording rec = LoadRecording(path);
@@ -224,16 +237,9 @@ TEST(ObstacleTable, ARecordingKeepsEveryShapeOfEveryKind) {
       "  - {points: [[0.2, 0.2, 0.2]], radius: 0.003, name: inline_cloud}\n";
   const Scenario sc = LoadScenarioFromYaml(text, dir + "/kinds.yaml");
   Simulation sim(sc);
-  ASSERT_TRUE(sim.Start(nullptr));
-  RecordingWriter writer;
-  std::string error;
   const std::string path = dir + "/kinds.trec";
-  ASSERT_TRUE(writer.Open(path, sim, &error)) << error;
-  for (int c = 0; c < 20; ++c) {
-    sim.Step();
-    writer.WriteCycle(sim);
-  }
-  writer.Close();
+  RecordCycles(
+      &sim, path, 20, [](int) {}, []() {});
   const std::vector<WorldObstacle> live = sim.world().obstacles();
 
   const Recording rec = LoadRecording(path);
