@@ -53,6 +53,16 @@ bool Request(zmq::socket_t& req, const std::string& text, uint64_t* seq, bool* b
   return true;
 }
 
+// Waits up to 100 ms for the next state on `sub`; its arrival time, or false if none came.
+bool NextState(zmq::socket_t& sub, std::vector<zmq::message_t>* frames, Clock::time_point* at) {
+  zmq::pollitem_t item{sub.handle(), 0, ZMQ_POLLIN, 0};
+  if (zmq::poll(&item, 1, std::chrono::milliseconds(100)) == 0) return false;
+  frames->clear();
+  (void)zmq::recv_multipart(sub, std::back_inserter(*frames));
+  *at = Clock::now();
+  return true;
+}
+
 std::string Target(double x, double y, double z) {
   char buf[128];
   std::snprintf(buf, sizeof buf, "{\"cmd\":\"set_target\",\"position\":[%.6f,%.6f,%.6f]}", x, y, z);
@@ -118,31 +128,21 @@ int StreamBench(const std::string& scenario, double seconds, bool json) {
   std::vector<double> interval_error;
   {
     std::vector<zmq::message_t> frames;
-    zmq::pollitem_t item{sub.handle(), 0, ZMQ_POLLIN, 0};
+    Clock::time_point now;
     // Drop what queued during part 1, to the first state that arrives on its own (at least 2 ms
     // after the one before it): states still in the socket's buffers arrive back to back and
     // would count as intervals of 0 ms.
-    {
-      const Clock::time_point give_up = Clock::now() + std::chrono::seconds(2);
-      Clock::time_point previous = Clock::now();
-      while (Clock::now() < give_up) {
-        if (zmq::poll(&item, 1, std::chrono::milliseconds(100)) == 0) continue;
-        frames.clear();
-        (void)zmq::recv_multipart(sub, std::back_inserter(frames));
-        const Clock::time_point now = Clock::now();
-        const bool live = Ms(now - previous) >= 2.0;
-        previous = now;
-        if (live) break;
-      }
+    const Clock::time_point give_up = Clock::now() + std::chrono::seconds(2);
+    for (Clock::time_point previous = Clock::now(); Clock::now() < give_up;) {
+      if (!NextState(sub, &frames, &now)) continue;
+      const bool live = Ms(now - previous) >= 2.0;
+      previous = now;
+      if (live) break;
     }
     const Clock::time_point end = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                                      std::chrono::duration<double>(seconds));
-    Clock::time_point last = Clock::now();
-    while (Clock::now() < end) {
-      if (zmq::poll(&item, 1, std::chrono::milliseconds(100)) == 0) continue;
-      frames.clear();
-      (void)zmq::recv_multipart(sub, std::back_inserter(frames));
-      const Clock::time_point now = Clock::now();
+    for (Clock::time_point last = Clock::now(); Clock::now() < end;) {
+      if (!NextState(sub, &frames, &now)) continue;
       interval_error.push_back(std::abs(Ms(now - last) - 4.0));
       last = now;
     }
