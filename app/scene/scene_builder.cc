@@ -14,18 +14,6 @@ namespace tendril::app {
 
 namespace {
 
-// The renderer's plain data of an obstacle (render/ knows nothing of the world): the one place
-// an obstacle becomes a SceneObstacle. A new obstacle kind draws from here.
-render::SceneObstacle ToSceneObstacle(const WorldObstacle& o, const SphereShape& sphere,
-                                      double influence_radius) {
-  render::SceneObstacle so;
-  so.center = o.center;
-  so.radius = sphere.radius;
-  so.mesh_path = sphere.draw_mesh;
-  so.influence_radius = influence_radius;
-  return so;
-}
-
 constexpr size_t kMaxDrawnPoints = 1500;  // a larger point set is drawn every k-th point
 constexpr size_t kMaxPointShells = 150;   // and its rho0 band by this many of its balls
 const render::Color kSceneObstacleColor{0.75f, 0.12f, 0.12f, 1.0f};
@@ -69,10 +57,12 @@ void AddPointSet(const PointSetShape& set, const Iso3& pose, int owner, double r
   }
 }
 
-// The drawing of an obstacle with its rho0 band (render::SceneObstacle influence_radius,
-// SceneMesh, SceneCapsule): a sphere (or its drawing mesh), a mesh (scaled as the scenario
-// says) or box at its pose, a capsule, a point set's points. A mesh around the arm is drawn cut
-// away. Every part drawn is tagged with `owner` (the obstacle's index in the inputs).
+// The one place an obstacle becomes the renderer's draw primitives (render/ knows nothing of
+// the world: docs/ARCHITECTURE.md, Rendering), one overload per kind, each with its rho0 band
+// (render::SceneObstacle influence_radius, SceneMesh, SceneCapsule): a sphere (or its drawing
+// mesh), a mesh (scaled as the scenario says) or box at its pose, a capsule, a point set's
+// points. A mesh around the arm is drawn cut away. Every part drawn is tagged with `owner` (the
+// obstacle's index in the inputs).
 void AddObstacle(const WorldObstacle& o, int owner, double rho0, render::Scene* scene) {
   const Iso3 pose = o.PoseAt(o.time);
   auto add_mesh = [&](render::SceneMesh m) {
@@ -84,8 +74,13 @@ void AddObstacle(const WorldObstacle& o, int owner, double rho0, render::Scene* 
   };
   std::visit(
       Overloaded{[&](const SphereShape& sphere) {
-                   scene->obstacles.push_back(ToSceneObstacle(o, sphere, rho0));
-                   scene->obstacles.back().owner = owner;
+                   render::SceneObstacle so;
+                   so.center = o.center;
+                   so.radius = sphere.radius;
+                   so.mesh_path = sphere.draw_mesh;
+                   so.influence_radius = rho0;
+                   so.owner = owner;
+                   scene->obstacles.push_back(so);
                  },
                  [&](const MeshShape& mesh) {
                    render::SceneMesh m;

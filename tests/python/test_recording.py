@@ -77,6 +77,9 @@ def test_obstacle_ids_and_tables(recorded, cli, tmp_path):
     assert len(t["t"]) == 200
     kinds = {o["kind"] for o in t["obstacle_tables"][0]["obstacles"]}
     assert kinds - {"sphere"}  # the tube is a mesh, known by its table
+    # Its shape by the scenario's keys of its kind: the file and scale, no radius.
+    (mesh,) = [o for o in t["obstacle_tables"][0]["obstacles"] if o["kind"] == "mesh"]
+    assert mesh["mesh"].endswith("tube.obj") and mesh["scale"] == 1.0 and "radius" not in mesh
     ids = [o["id"] for o in t["obstacle_tables"][0]["obstacles"]]
     assert len(set(ids)) == len(ids)
     assert all("name" not in o for o in t["obstacle_tables"][0]["obstacles"])

@@ -81,6 +81,7 @@ def test_scenario_fields_and_yaml_round_trip(tmp_path):
     sc = tendril.Scenario.load("a1-moving-obstacles")
     assert sc.name == "a1-moving-obstacles" and len(sc.obstacles) == 2
     assert sc.obstacles[0]["kind"] == "sphere"
+    assert sc.obstacles[0]["radius"] > 0 and "size" not in sc.obstacles[0]
     sc.set_param("mu", 0.25)
     sc.duration = 1.5
     sc.add_sphere([0.1, 0, 0.3], 0.015, velocity=[0, 0.01, 0])
