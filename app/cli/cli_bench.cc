@@ -121,6 +121,7 @@ PlannerTiming Replay(const std::string& name, const Scenario& sc, const PlannerP
       in.num_obstacles = r.num_obstacles;
       in.scene = world.scene();
       in.scene_scratch = scratch.get();
+      in.scene_ids = world.scene_ids().data();
       in.dt = rec.dt;
       const auto t0 = std::chrono::steady_clock::now();
       PlanStep(sc.robot, params, in, &ws, &memory);

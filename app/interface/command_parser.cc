@@ -68,14 +68,21 @@ int Integer(const json& j, const char* key, int lo, int hi) {
   return static_cast<int>(n);
 }
 
+// A list index shifts when an earlier obstacle is deleted: obstacles are addressed by what
+// stays (docs/INTERFACE.md, Addressing obstacles). Checked before the unknown keys, so that the
+// answer says what to use instead.
+void RefuseIndex(const json& j, const char* what) {
+  if (!j.contains("index")) return;
+  Fail(std::string("'index' is not accepted in ") + what +
+       " (an index shifts when an earlier obstacle is deleted): give the obstacle's "
+       "'obstacle_id' or 'name'");
+}
+
 ObstacleRef Ref(const json& j) {
   ObstacleRef ref;
-  const int given = (j.contains("index") ? 1 : 0) + (j.contains("obstacle_id") ? 1 : 0) +
-                    (j.contains("name") ? 1 : 0);
-  if (given != 1) Fail("give the obstacle's 'index', 'obstacle_id' or 'name' (one of them)");
-  if (j.contains("index")) {
-    ref.index = Integer(j, "index", 0, 1 << 20);
-  } else if (j.contains("obstacle_id")) {
+  const int given = (j.contains("obstacle_id") ? 1 : 0) + (j.contains("name") ? 1 : 0);
+  if (given != 1) Fail("give the obstacle's 'obstacle_id' or 'name' (one of them)");
+  if (j.contains("obstacle_id")) {
     ref.id = Integer(j, "obstacle_id", 0, 1 << 30);
   } else {
     const json& n = j.at("name");
@@ -159,11 +166,9 @@ const Entry kCommands[] = {
     {"twist", CommandKind::kTwist, {"cmd", "id", "linear", "ttl"}},
     {"move_obstacle",
      CommandKind::kMoveObstacle,
-     {"cmd", "id", "index", "obstacle_id", "name", "center", "velocity"}},
+     {"cmd", "id", "obstacle_id", "name", "center", "velocity"}},
     {"add_obstacle", CommandKind::kAddObstacle, {"cmd", "id", "obstacle"}},
-    {"remove_obstacle",
-     CommandKind::kRemoveObstacle,
-     {"cmd", "id", "index", "obstacle_id", "name"}},
+    {"remove_obstacle", CommandKind::kRemoveObstacle, {"cmd", "id", "obstacle_id", "name"}},
     {"hold", CommandKind::kHold, {"cmd", "id"}},
     {"rearm", CommandKind::kRearm, {"cmd", "id"}},
     {"pause", CommandKind::kPause, {"cmd", "id"}},
@@ -177,6 +182,9 @@ const Entry kCommands[] = {
 };
 
 void ParseBody(const json& j, const Entry& e, ParsedCommand* out) {
+  if (e.kind == CommandKind::kMoveObstacle || e.kind == CommandKind::kRemoveObstacle) {
+    RefuseIndex(j, e.name);
+  }
   CheckKeys(j, e.name, e.keys);
   out->kind = e.kind;
   switch (e.kind) {

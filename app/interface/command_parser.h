@@ -41,10 +41,9 @@ enum class CommandKind {
 };
 const char* CommandName(CommandKind kind);
 
-// An obstacle addressed by index (0-based, in the world's order), by its stable id in the
-// obstacle table (docs/ARCHITECTURE.md, The obstacle table) or by name ("sphere-3").
+// An obstacle addressed by its stable id in the obstacle table (docs/ARCHITECTURE.md, The
+// obstacle table) or by name ("sphere-3"); never by its place in the list, which shifts.
 struct ObstacleRef {
-  int index = -1;    // -1: not by index
   int id = -1;       // -1: not by id
   std::string name;  // "": not by name
 };

@@ -50,12 +50,6 @@ std::string Reply(bool ok, uint64_t seq, const std::string& id, const std::strin
 // The obstacle a request names, in `set`; -1 with *error when there is none.
 int Resolve(const ObstacleRef& ref, const std::vector<WorldObstacle>& set, std::string* error) {
   const int n = static_cast<int>(set.size());
-  if (ref.index >= 0) {
-    if (ref.index < n) return ref.index;
-    *error = "'index' = " + std::to_string(ref.index) + ": there are " + std::to_string(n) +
-             " obstacles";
-    return -1;
-  }
   if (ref.id >= 0) {
     for (int i = 0; i < n; ++i) {
       if (set[i].id == ref.id) return i;

@@ -39,8 +39,7 @@ json Nearest(const Snapshot& s) {
     }
   }
   const Vec3 dir = (c - from).norm() > 0 ? Vec3((c - from).normalized()) : Vec3::Zero();
-  return json{{"index", best},
-              {"obstacle_id", s.obstacles[best].id},
+  return json{{"obstacle_id", s.obstacles[best].id},
               {"name", ObstacleDisplayName(s.obstacles[best], best)},
               {"distance_m", s.obstacle_clearance[best]},
               {"direction", Vec(dir)}};

@@ -129,14 +129,18 @@ class TendrilClient:
         """Moves the target at `linear` (m/s) for `ttl` seconds unless renewed (the watchdog)."""
         return self.request("twist", linear=list(linear), ttl=ttl)
 
-    def move_obstacle(self, index=None, name=None, center=None, velocity=None):
-        """Moves an obstacle (by index or name) to `center` (m; held there without a velocity)
-        and/or gives it `velocity` (m/s)."""
-        keys = {}
-        if index is not None:
-            keys["index"] = index
-        if name is not None:
-            keys["name"] = name
+    @staticmethod
+    def _obstacle_keys(obstacle_id, name):
+        """The keys that name one obstacle: its stable id or its name (never its place in the
+        list, which shifts when an earlier obstacle is removed; docs/INTERFACE.md)."""
+        if (obstacle_id is None) == (name is None):
+            raise ValueError("give the obstacle's obstacle_id or name (one of them)")
+        return {"obstacle_id": obstacle_id} if obstacle_id is not None else {"name": name}
+
+    def move_obstacle(self, obstacle_id=None, name=None, center=None, velocity=None):
+        """Moves an obstacle (by its stable id or its name) to `center` (m; held there without a
+        velocity) and/or gives it `velocity` (m/s)."""
+        keys = self._obstacle_keys(obstacle_id, name)
         if center is not None:
             keys["center"] = list(center)
         if velocity is not None:
@@ -147,9 +151,9 @@ class TendrilClient:
         """Adds an obstacle given with scenario keys, e.g. {"center": [x, y, z], "radius": r}."""
         return self.request("add_obstacle", obstacle=obstacle)
 
-    def remove_obstacle(self, index=None, name=None):
-        keys = {"index": index} if index is not None else {"name": name}
-        return self.request("remove_obstacle", **keys)
+    def remove_obstacle(self, obstacle_id=None, name=None):
+        """Removes an obstacle (by its stable id or its name)."""
+        return self.request("remove_obstacle", **self._obstacle_keys(obstacle_id, name))
 
     def hold(self):
         return self.request("hold")

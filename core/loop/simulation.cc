@@ -132,6 +132,7 @@ void Simulation::Step() {
   in.num_obstacles = static_cast<int>(world_.spheres().size());
   in.scene = world_.scene();
   in.scene_scratch = scene_scratch_.get();
+  in.scene_ids = world_.scene_ids().data();
   in.dt = dt;
   in.guide = carrot;
   has_carrot_ = carrot != nullptr;

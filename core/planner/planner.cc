@@ -299,17 +299,16 @@ void Escape(const RobotModel& model, const PlannerParams& params, const PlannerI
   e.tip_speed = (Je * (sums.q_att + sums.q_rep + out.qdot_limit)).norm();
   e.repulsion_active = out.active_repulsions > 0;
   e.num_obstacles = in.num_obstacles;
+  e.num_scene_obstacles = in.scene ? in.scene->size() : 0;
   e.dt = in.dt;
-  FindEscapeObstacle(in.obstacles, in.num_obstacles, memory);
+  FindEscapeObstacle(in, memory);
   const EscapeState st = UpdateEscape(params, e, memory);
-  if (st.start) {
-    StartEscape(model, kin, in.obstacles, in.num_obstacles, sums.q_att, memory);
-  }
+  if (st.start) StartEscape(model, kin, in, sums.q_att, memory);
   int seg = 0;
   double xi = 0;
   Vec3 nrm;
   if (st.escaping &&
-      EscapeVelocity(params, model, kin, in.obstacles, memory, &seg, &xi, &out.v_escape, &nrm)) {
+      EscapeVelocity(params, model, kin, in, memory, &seg, &xi, &out.v_escape, &nrm)) {
     // While escaping, the attraction no longer presses into the obstacle (its component along
     // -n is dropped), so the circulation slides the arm instead of fighting a balance of two
     // large terms.
@@ -319,6 +318,21 @@ void Escape(const RobotModel& model, const PlannerParams& params, const PlannerI
       PseudoInverseApply(Je, press * nrm, params, &sums.tmp);
       sums.q_att -= sums.tmp;
       out.v_att -= press * nrm;
+    }
+    // A flat face or edge does not turn its normal as the point slides, so the attraction never
+    // gains the pull along the surface that a sphere's curvature gives it: alone, escape_speed
+    // was held by the limit field within a box's face. Around the scene's kinds, the attraction
+    // that presses into the obstacle or pulls back against the circulation is turned along it
+    // (docs/CONVENTIONS.md, Planner: Local minimum).
+    if (memory->escape_in_scene && out.v_escape.norm() > 0) {
+      const Vec3 u = out.v_escape.normalized();
+      const double back = std::min(out.v_att.dot(u), 0.0);  // [m/s], <= 0
+      const double pressed = std::max(-press, 0.0);         // dropped above [m/s]
+      // Less the pull back, plus both along u.
+      const Vec3 turned = (pressed - 2 * back) * u;
+      PseudoInverseApply(Je, turned, params, &sums.tmp);
+      sums.q_att += sums.tmp;
+      out.v_att += turned;
     }
     PointJacobian(model, kin, seg, xi, nullptr, &sums.J);
     ZeroLockedColumns(model, &sums.J);

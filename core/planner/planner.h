@@ -40,10 +40,13 @@ struct PlannerInput {
   const Obstacle* obstacles = nullptr;
   int num_obstacles = 0;
   // Obstacles of every other kind (optional): exact distances to them repel the fixed and the
-  // closest-point PSPs and slow the arm like the spheres (docs/ARCHITECTURE.md, Distances).
-  // They take no part in the local-minimum escape, nor in `rho`. Both or neither.
+  // closest-point PSPs, slow the arm and are circulated by the escape like the spheres
+  // (docs/ARCHITECTURE.md, Distances). They take no part in `rho`. Both or neither.
   const GeometryScene* scene = nullptr;
   SceneQueryScratch* scene_scratch = nullptr;
+  // The stable id of each scene obstacle (scene->size() of them; null: they are known by their
+  // place in the scene only), so that the escape finds its obstacle after an edit.
+  const int* scene_ids = nullptr;
   double dt = 0.001;  // cycle period; makes the stiff limit field exact over a cycle
   // With params.guide global: the guide's carrot the attraction follows (null: eq. 7's).
   const GuideCarrot* guide = nullptr;
@@ -140,16 +143,20 @@ struct PlannerMemory {
   double window_start_error = -1;  // tip error at its start (< 0: not started) [m]
   bool local_minimum = false;
   long long local_minimum_events = 0;  // rising edges of local_minimum
-  // Circulation: the obstacle escaped from (its index in this cycle's obstacles, found again
-  // by its id each cycle, so that deleting an earlier one does not change it) and the fixed
-  // field direction B around it.
+  // Circulation: the obstacle escaped from (its index in this cycle's spheres, or with
+  // escape_in_scene in its scene, found again by its id each cycle, so that deleting an
+  // earlier one does not change it) and the fixed field direction B around it.
   int escape_obstacle = -1;
   int escape_id = -1;
+  bool escape_in_scene = false;
   int escape_segment = -1;
   Vec3 escape_axis = Vec3::Zero();
-  Vec3 escape_center = Vec3::Zero();  // the obstacle's centre when the escape started [m]
-  double escape_time = 0;             // since the escape started [s]
-  double escape_start_error = 0;      // tip error when it started [m]
+  Vec3 escape_center = Vec3::Zero();  // a sphere's centre when the escape started [m]
+  // A scene obstacle's placement and world box when the escape started.
+  ObstaclePlacement escape_placement;
+  Aabb escape_box;
+  double escape_time = 0;         // since the escape started [s]
+  double escape_start_error = 0;  // tip error when it started [m]
   void Reset() { *this = PlannerMemory(); }
 };
 

@@ -63,6 +63,7 @@ VerifyResult VerifyRecording(const Recording& rec, const std::vector<Scenario>& 
     }
     world->Advance(static_cast<long long>(i - clock_start) * sc.sim.dt);
     const GeometryScene* scene = world->scene();
+    const int* scene_ids = world->scene_ids().data();
     spheres = c.obstacles;
     if (const RecordedObstacleTable* table = rec.TableAt(i)) {
       if (table != table_built) {
@@ -75,6 +76,7 @@ VerifyResult VerifyRecording(const Recording& rec, const std::vector<Scenario>& 
         table_built = table;
       }
       scene = table_world->scene();
+      scene_ids = table_world->scene_ids().data();
       // The spheres by their ids (what the escape follows).
       size_t sphere = 0;
       for (const WorldObstacle& o : table->obstacles) {
@@ -92,6 +94,7 @@ VerifyResult VerifyRecording(const Recording& rec, const std::vector<Scenario>& 
     in.num_obstacles = static_cast<int>(spheres.size());
     in.scene = scene;
     in.scene_scratch = scene_scratch.get();
+    in.scene_ids = scene_ids;
     in.dt = sc.sim.dt;
     // A guided cycle (record type 10): the attraction followed this carrot.
     const RecordedCarrot* carrot = rec.CarrotAt(i);

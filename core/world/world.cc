@@ -92,6 +92,7 @@ void World::BuildScene() {
   scene_ = std::make_unique<GeometryScene>();
   scene_id_.assign(obstacles_.size(), -1);
   scene_owner_.clear();
+  scene_stable_id_.clear();
   size_t max_points = 0;
   for (size_t i = 0; i < obstacles_.size(); ++i) {
     const WorldObstacle& o = obstacles_[i];
@@ -117,6 +118,7 @@ void World::BuildScene() {
     }
     scene_id_[i] = id;
     scene_owner_.push_back(static_cast<int>(i));
+    scene_stable_id_.push_back(o.id);
   }
   scene_count_ = scene_->size();
   point_buffer_.resize(max_points);

@@ -50,6 +50,8 @@ class World {
   const GeometryScene* scene() const { return scene_count_ > 0 ? scene_.get() : nullptr; }
   // The world obstacle of scene obstacle `id`.
   int SceneObstacle(int id) const { return scene_owner_[id]; }
+  // The stable id of each scene obstacle, by scene id (the planner's PlannerInput::scene_ids).
+  const std::vector<int>& scene_ids() const { return scene_stable_id_; }
   const Vec3& target() const { return target_; }  // as of the last Advance
   double time() const { return advanced_to_; }    // t of the last Advance [s] (0 before)
 
@@ -111,11 +113,12 @@ class World {
   double advanced_to_ = 0;
   std::unique_ptr<GeometryScene> scene_;
   int scene_count_ = 0;
-  std::vector<int> scene_id_;       // per obstacle: its scene id, -1 for a sphere
-  std::vector<int> scene_owner_;    // per scene id: the obstacle
-  std::vector<Vec3> point_buffer_;  // a point set moved into the world frame
-  bool scene_placed_ = false;       // every scene obstacle placed since the last edit
-  int next_id_ = 0;                 // above every id given so far
+  std::vector<int> scene_id_;         // per obstacle: its scene id, -1 for a sphere
+  std::vector<int> scene_owner_;      // per scene id: the obstacle
+  std::vector<int> scene_stable_id_;  // per scene id: the obstacle's stable id
+  std::vector<Vec3> point_buffer_;    // a point set moved into the world frame
+  bool scene_placed_ = false;         // every scene obstacle placed since the last edit
+  int next_id_ = 0;                   // above every id given so far
   int num_measured_ = 0;
 };
 

@@ -65,9 +65,17 @@ TEST(InterfaceParser, BadRequestsNameWhatIsWrong) {
             std::string::npos);
   EXPECT_NE(ErrorOf(R"({"cmd": "set_params", "params": {"method": "magic"}})").find("magic"),
             std::string::npos);
-  EXPECT_NE(ErrorOf(R"({"cmd": "move_obstacle", "index": 0, "name": "x", "center": [0,0,0]})")
+  EXPECT_NE(ErrorOf(R"({"cmd": "move_obstacle", "obstacle_id": 0, "name": "x", "center": [0,0,0]})")
                 .find("one of them"),
             std::string::npos);
+  // An index shifts when an earlier obstacle is deleted: refused, saying what to give instead.
+  for (const char* by_index : {R"({"cmd": "move_obstacle", "index": 0, "center": [0, 0, 0]})",
+                               R"({"cmd": "remove_obstacle", "index": 1})",
+                               R"({"cmd": "remove_obstacle", "index": 1, "obstacle_id": 1})"}) {
+    const std::string e = ErrorOf(by_index);
+    EXPECT_NE(e.find("'index' is not accepted"), std::string::npos) << e;
+    EXPECT_NE(e.find("'obstacle_id' or 'name'"), std::string::npos) << e;
+  }
   EXPECT_NE(
       ErrorOf(R"({"cmd": "add_obstacle", "obstacle": {"points": "cloud.xyz"}})").find("no files"),
       std::string::npos);

@@ -79,19 +79,60 @@ TEST(ObstacleTable, IdsAreStableThroughEditsDeletesAndResets) {
   EXPECT_EQ(Ids(World(w.ToScenario(sc, 0.5))), (std::vector<int>{1, 2, 3, 4}));
 }
 
+// This cycle's planner input with `n` spheres.
+PlannerInput Spheres(const Obstacle* obstacles, int n) {
+  PlannerInput in;
+  in.obstacles = obstacles;
+  in.num_obstacles = n;
+  return in;
+}
+
 TEST(ObstacleTable, TheEscapeFollowsItsObstacleByIdWhenAnEarlierOneIsDeleted) {
   PlannerMemory m;
   m.escape_obstacle = 1;
   m.escape_id = 7;
   const Obstacle before[] = {{Vec3(0, 0, 0), 0.01, 3}, {Vec3(1, 0, 0), 0.01, 7}};
-  FindEscapeObstacle(before, 2, &m);
+  FindEscapeObstacle(Spheres(before, 2), &m);
   EXPECT_EQ(m.escape_obstacle, 1);
   const Obstacle after[] = {{Vec3(1, 0, 0), 0.01, 7}};  // obstacle 3 deleted
-  FindEscapeObstacle(after, 1, &m);
+  FindEscapeObstacle(Spheres(after, 1), &m);
   EXPECT_EQ(m.escape_obstacle, 0);
   const Obstacle gone[] = {{Vec3(0, 0, 0), 0.01, 3}};  // its own deleted: the escape ends
-  FindEscapeObstacle(gone, 1, &m);
+  FindEscapeObstacle(Spheres(gone, 1), &m);
   EXPECT_EQ(m.escape_obstacle, 1);  // past the obstacles, which UpdateEscape ends
+}
+
+TEST(ObstacleTable, TheEscapeFollowsASceneObstacleByIdWhenAnEarlierOneIsDeleted) {
+  GeometryScene scene;
+  scene.AddBox(Vec3(0.01, 0.01, 0.01), Iso3::Identity());
+  scene.AddCapsule(Vec3(1, 0, 0), Vec3(1, 0, 0.1), 0.01);
+  scene.Commit();
+  PlannerMemory m;
+  m.escape_obstacle = 1;
+  m.escape_id = 7;
+  m.escape_in_scene = true;
+  PlannerInput in;
+  in.scene = &scene;
+  const int before[] = {3, 7};
+  in.scene_ids = before;
+  FindEscapeObstacle(in, &m);
+  EXPECT_EQ(m.escape_obstacle, 1);
+  // A sphere with the scene index as its own index does not capture it.
+  const Obstacle sphere[] = {{Vec3(0, 0, 0), 0.01, 9}, {Vec3(1, 0, 0), 0.01, 10}};
+  in.obstacles = sphere;
+  in.num_obstacles = 2;
+  const int after[] = {8, 7};  // 3 deleted, 8 added before 7
+  in.scene_ids = after;
+  FindEscapeObstacle(in, &m);
+  EXPECT_EQ(m.escape_obstacle, 1);
+  const int moved[] = {7, 8};
+  in.scene_ids = moved;
+  FindEscapeObstacle(in, &m);
+  EXPECT_EQ(m.escape_obstacle, 0);
+  const int gone[] = {8, 3};
+  in.scene_ids = gone;
+  FindEscapeObstacle(in, &m);
+  EXPECT_EQ(m.escape_obstacle, 2);  // past the scene's obstacles, which UpdateEscape ends
 }
 
 // Where each obstacle of the world was as the planner saw it in one cycle, by id.

@@ -318,7 +318,8 @@ TEST(Serve, SigintHoldsClosesTheRecordingAndItVerifies) {
     EXPECT_TRUE(
         c.Request(R"({"cmd": "set_target", "position": [0.03, 0.015, 0.355]})")["ok"].get<bool>());
     EXPECT_TRUE(
-        c.Request(R"({"cmd": "move_obstacle", "index": 0, "center": [0.0, 0.035, 0.3587]})")["ok"]
+        c.Request(
+             R"({"cmd": "move_obstacle", "obstacle_id": 0, "center": [0.0, 0.035, 0.3587]})")["ok"]
             .get<bool>());
     for (int i = 0; i < 20; ++i) {
       c.Request(R"({"cmd": "twist", "linear": [0.005, 0, 0]})");

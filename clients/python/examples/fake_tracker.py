@@ -4,7 +4,7 @@ motion-capture system feeding a real obstacle would, and prints the arm's cleara
 the haptic feedback vector. Against `tendril serve` (docs/INTERFACE.md):
 
     tendril serve --scenario a1-moving-obstacles &
-    python3 clients/python/examples/fake_tracker.py --index 0 --speed 0.01
+    python3 clients/python/examples/fake_tracker.py --obstacle-id 0 --speed 0.01
 """
 
 import argparse
@@ -20,7 +20,8 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--host", default="127.0.0.1")
     ap.add_argument("--port", type=int, default=5560)
-    ap.add_argument("--index", type=int, default=0, help="the obstacle to move")
+    ap.add_argument("--obstacle-id", type=int, default=0,
+                    help="the stable id of the obstacle to move (the state's obstacle_ids)")
     ap.add_argument("--speed", type=float, default=0.01, help="m/s along +x")
     ap.add_argument("--offset", type=float, default=0.02, help="m beside the tip along +y")
     ap.add_argument("--span", type=float, default=0.08, help="m travelled, centred on the tip")
@@ -38,7 +39,7 @@ def main():
             x = tx - a.span / 2 + a.speed * t
             if x > tx + a.span / 2:
                 break
-            arm.move_obstacle(index=a.index, center=[x, ty + a.offset, tz])
+            arm.move_obstacle(obstacle_id=a.obstacle_id, center=[x, ty + a.offset, tz])
             s = arm.latest_state(timeout=0.1)
             if s is not None and s["min_clearance_m"] is not None:
                 c = s["min_clearance_m"]

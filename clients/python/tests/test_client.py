@@ -78,7 +78,9 @@ def test_errors_are_answered_and_the_run_goes_on(server):
             (b'{"cmd": "set_params", "params": {"nope": 1}}', "unknown parameter 'nope'"),
             (b'{"cmd": "add_obstacle", "obstacle": {"mesh": "/etc/passwd"}}', "no files"),
             (b'{"cmd": "load_scenario", "name": "../../etc/x"}', "not a path"),
-            (b'{"cmd": "move_obstacle", "index": 99, "center": [0, 0, 0]}', "there are"),
+            (b'{"cmd": "move_obstacle", "index": 0, "center": [0, 0, 0]}', "'obstacle_id' or 'name'"),
+            (b'{"cmd": "remove_obstacle", "index": 0}', "an index shifts"),
+            (b'{"cmd": "move_obstacle", "obstacle_id": 99, "center": [0, 0, 0]}', "no obstacle"),
             (b"x" * (70 * 1024), "over the limit"),
         ]
         for text, expected in cases:
@@ -91,44 +93,54 @@ def test_errors_are_answered_and_the_run_goes_on(server):
         assert c.request("ping")["ok"]
 
 
-def test_obstacles_by_index_add_remove_and_get_world(server):
+def test_obstacles_by_id_add_remove_and_get_world(server):
     with server.client() as c:
-        c.next_state(timeout=3)
+        s = c.next_state(timeout=3)
         world = c.get_world()
         assert len(world["obstacles"]) == 2
+        first, second = s["obstacle_ids"]
         r = c.add_obstacle({"center": [0.2, 0.2, 0.2], "radius": 0.005})
         s = c.wait_applied(r["seq"])
         assert s["obstacles"] == 3
-        r = c.remove_obstacle(index=0)
+        added = s["obstacle_ids"][2]
+        assert len({first, second, added}) == 3
+        # delete the first obstacle: the others move up the list, their ids stay
+        r = c.remove_obstacle(obstacle_id=first)
         s = c.wait_applied(r["seq"])
-        assert s["obstacles"] == 2
+        assert s["obstacles"] == 2 and s["obstacle_ids"] == [second, added]
         w = c.get_world()
         assert [0.2, 0.2, 0.2] in [o["center"] for o in w["obstacles"] if "center" in o]
         with pytest.raises(CommandError):
-            c.remove_obstacle(index=5)
-        # by stable id and by name: the ids survive the removal of obstacle 0
-        ids = s["obstacle_ids"]
-        assert len(ids) == 2 and len(set(ids)) == 2
-        r = c.request("move_obstacle", obstacle_id=ids[1], center=[0.21, 0.2, 0.2])
+            c.remove_obstacle(obstacle_id=first)  # gone
+        # the obstacle that was second, moved by its id, is the one that moves (now first in
+        # the list); the added one stays where it was
+        r = c.move_obstacle(obstacle_id=second, center=[0.21, 0.2, 0.2])
         c.wait_applied(r["seq"])
-        r = c.move_obstacle(name="sphere-%d" % ids[1], velocity=[0, 0, 0.001])
+        w = c.get_world()
+        assert w["obstacles"][0]["center"] == [0.21, 0.2, 0.2]
+        assert w["obstacles"][1]["center"] == [0.2, 0.2, 0.2]
+        r = c.move_obstacle(name="sphere-%d" % added, velocity=[0, 0, 0.001])
         s = c.wait_applied(r["seq"])
-        assert s["obstacle_ids"] == ids
+        assert s["obstacle_ids"] == [second, added]
         w = c.get_world()
         assert w["obstacles"][1]["velocity"] == [0, 0, 0.001]
+        assert w["obstacles"][0].get("velocity", [0, 0, 0]) != [0, 0, 0.001]
         err = c.request("remove_obstacle", check=False, obstacle_id=12345)
         assert not err["ok"] and "12345" in err["error"]
+        with pytest.raises(ValueError):
+            c.move_obstacle(center=[0, 0, 0])  # neither id nor name
 
 
 def test_an_obstacle_moved_from_outside_is_avoided(server):
     with server.client() as c:
         s = c.next_state(timeout=3)
         tip = s["tip"]
-        c.remove_obstacle(index=1)
+        first, second = s["obstacle_ids"]
+        c.remove_obstacle(obstacle_id=second)
         # 30 mm beside the tip (centre to backbone): its surface 20 mm from the tip's PSP,
         # within rho0 = 25 mm, so the field pushes the tip away along -y
         center = [tip[0], tip[1] + 0.03, tip[2]]
-        r = c.move_obstacle(index=0, center=center)
+        r = c.move_obstacle(obstacle_id=first, center=center)
         c.wait_applied(r["seq"])
         pushes = []
         for s in c.states(timeout=1):
@@ -137,7 +149,8 @@ def test_an_obstacle_moved_from_outside_is_avoided(server):
                 break
         assert len(pushes) == 150
         assert all(p["min_clearance_m"] > 0 for p in pushes)
-        assert pushes[-1]["nearest"]["index"] == 0
+        assert pushes[-1]["nearest"]["obstacle_id"] == first
+        assert "index" not in pushes[-1]["nearest"]
         # the tip moved away from the obstacle, and the feedback pointed away from it
         assert dist(pushes[-1]["tip"], center) > dist(tip, center) + 1e-4
         assert min(p["feedback"][1] for p in pushes) < -1e-3
