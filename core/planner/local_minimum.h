@@ -7,7 +7,7 @@
 // so the point orbits the obstacle toward the target side instead of dithering. Every obstacle
 // kind: the spheres in closed form, the others (boxes, capsules, meshes, point sets) by the
 // GeometryScene's closest pair, whose normal points from the obstacle's closest surface point to
-// the arm (docs/CONVENTIONS.md, Planner: the escape).
+// the arm (docs/CONVENTIONS.md, Planner: Local minimum).
 #pragma once
 
 #include "core/model/kinematics.h"
