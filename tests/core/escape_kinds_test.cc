@@ -14,6 +14,7 @@
 #include "core/loop/simulation.h"
 #include "core/planner/planner.h"
 #include "core/world/scenario.h"
+#include "tests/core/scenario_outcome.h"
 
 namespace tendril {
 namespace {
@@ -76,36 +77,10 @@ Scenario Trap(Kind k, EscapeMode escape) {
   return sc;
 }
 
-struct Outcome {
-  double min_clearance = 1e9;  // body surface to obstacle surface [m]
-  double final_error = 0;      // [m]
-  long long local_minimum_events = 0;
-  long long allocations = 0;  // inside the simulated cycles
-  bool escaped = false;       // the circulation was active at some point
-};
-
-Outcome RunTrap(const Scenario& sc) {
-  Simulation sim(sc);
-  std::string error;
-  EXPECT_TRUE(sim.Start(&error)) << error;
-  Outcome o;
-  const long long total = sim.TotalCycles();
-  for (long long c = 0; c < total; ++c) {
-    const long long before = ThreadAllocationCount();
-    sim.Step();
-    o.allocations += ThreadAllocationCount() - before;
-    o.escaped = o.escaped || sim.planner_output().escaping;
-  }
-  o.min_clearance = sim.metrics().min_clearance;
-  o.final_error = sim.metrics().final_tip_error;
-  o.local_minimum_events = sim.planner_memory().local_minimum_events;
-  return o;
-}
-
 class EscapeKinds : public ::testing::TestWithParam<Kind> {};
 
 TEST_P(EscapeKinds, WithoutEscapeTheArmStaysInFrontOfIt) {
-  const Outcome o = RunTrap(Trap(GetParam(), EscapeMode::kNone));
+  const Outcome o = RunScenario(Trap(GetParam(), EscapeMode::kNone));
   std::printf("%s trap, escape none: events %lld, final error %.4f m, min clearance %.4f m\n",
               KindName(GetParam()), o.local_minimum_events, o.final_error, o.min_clearance);
   EXPECT_GE(o.local_minimum_events, 1);
@@ -115,7 +90,7 @@ TEST_P(EscapeKinds, WithoutEscapeTheArmStaysInFrontOfIt) {
 }
 
 TEST_P(EscapeKinds, CirculationReachesTheTargetWithoutContact) {
-  const Outcome o = RunTrap(Trap(GetParam(), EscapeMode::kCirculate));
+  const Outcome o = RunScenario(Trap(GetParam(), EscapeMode::kCirculate));
   std::printf("%s trap, circulate: events %lld, final error %.4f m, min clearance %.4f m\n",
               KindName(GetParam()), o.local_minimum_events, o.final_error, o.min_clearance);
   EXPECT_GE(o.local_minimum_events, 1);

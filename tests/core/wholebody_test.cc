@@ -10,6 +10,7 @@
 #include "core/loop/simulation.h"
 #include "core/planner/planner.h"
 #include "core/world/scenario.h"
+#include "tests/core/scenario_outcome.h"
 
 namespace tendril {
 namespace {
@@ -30,16 +31,6 @@ Scenario BaseScenario(double duration) {
 
 Vec3 InitialTip(const Scenario& sc) { return TipPosition(sc.robot, sc.initial_q); }
 
-struct Outcome {
-  double min_clearance = 1e9;  // body surface to obstacle surface, dense sampling [m]
-  double final_error = 0;      // [m]
-  long long local_minimum_events = 0;
-  long long allocations = 0;  // heap allocations inside the simulated cycles
-  bool escaped = false;       // the circulation was active at some point
-};
-
-Outcome RunScenario(const Scenario& sc);
-
 // `sc` run in the paper's mode and in the whole-body mode, with the clearances printed.
 std::pair<Outcome, Outcome> BothModes(Scenario* sc, const char* what) {
   SetPaperMode(&sc->planner);
@@ -49,24 +40,6 @@ std::pair<Outcome, Outcome> BothModes(Scenario* sc, const char* what) {
   std::printf("%s: min clearance paper %.4f m, whole-body %.4f m\n", what, paper.min_clearance,
               whole.min_clearance);
   return {paper, whole};
-}
-
-Outcome RunScenario(const Scenario& sc) {
-  Simulation sim(sc);
-  std::string error;
-  EXPECT_TRUE(sim.Start(&error)) << error;
-  Outcome o;
-  const long long total = sim.TotalCycles();
-  for (long long c = 0; c < total; ++c) {
-    const long long before = ThreadAllocationCount();
-    sim.Step();
-    o.allocations += ThreadAllocationCount() - before;
-    o.escaped = o.escaped || sim.planner_output().escaping;
-  }
-  o.min_clearance = sim.metrics().min_clearance;
-  o.final_error = sim.metrics().final_tip_error;
-  o.local_minimum_events = sim.planner_memory().local_minimum_events;
-  return o;
 }
 
 // An obstacle moving along +y across the middle segment at xi = 0.5, between the fixed PSPs
