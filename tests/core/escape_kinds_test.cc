@@ -1,8 +1,8 @@
 // The local-minimum escape (escape: circulate) around every obstacle kind, not the spheres
 // only (docs/CONVENTIONS.md, Planner: Local minimum): the saddle of wholebody_test's trap with
-// a box, a capsule and a mesh in the sphere's place. Without the escape the arm stays in front
-// of the obstacle; with it the tip reaches the target without contact. The escape follows its
-// obstacle by stable id through the deletion of another and ends with its own.
+// a box, a capsule, a mesh and a point set in the sphere's place. Without the escape the arm stays
+// in front of the obstacle; with it the tip reaches the target without contact. The escape follows
+// its obstacle by stable id through the deletion of another and ends with its own.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -33,12 +33,22 @@ std::shared_ptr<const TriangleMesh> CubeMesh(double edge) {
   return std::make_shared<const TriangleMesh>(v, t);
 }
 
-enum class Kind { kBox, kCapsule, kMesh };
+enum class Kind { kBox, kCapsule, kMesh, kPointSet };
 const char* KindName(Kind k) {
-  return k == Kind::kBox ? "box" : k == Kind::kCapsule ? "capsule" : "mesh";
+  switch (k) {
+    case Kind::kBox:
+      return "box";
+    case Kind::kCapsule:
+      return "capsule";
+    case Kind::kMesh:
+      return "mesh";
+    case Kind::kPointSet:
+      return "points";
+  }
+  return "?";
 }
 
-// An obstacle of kind `k` about 20 mm across, its frame's origin at `at`.
+// An obstacle of kind `k` 20 mm across, its frame's origin at `at`.
 WorldObstacle Blocker(Kind k, const Vec3& at) {
   WorldObstacle o;
   o.center = at;
@@ -57,6 +67,16 @@ WorldObstacle Blocker(Kind k, const Vec3& at) {
       o.kind = ObstacleKind::kMesh;
       o.shape = CubeMesh(0.02);
       break;
+    case Kind::kPointSet: {  // a 5 x 5 x 5 grid of 3 mm balls filling a 20 mm cube
+      o.kind = ObstacleKind::kPointSet;
+      o.radius = 0.003;
+      auto points = std::make_shared<std::vector<Vec3>>();
+      for (int i = 0; i < 125; ++i) {
+        points->emplace_back(Vec3(i % 5, (i / 5) % 5, i / 25) * 0.0035 - Vec3::Constant(0.007));
+      }
+      o.points = points;
+      break;
+    }
   }
   return o;
 }
@@ -101,7 +121,8 @@ TEST_P(EscapeKinds, CirculationReachesTheTargetWithoutContact) {
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryKind, EscapeKinds,
-                         ::testing::Values(Kind::kBox, Kind::kCapsule, Kind::kMesh),
+                         ::testing::Values(Kind::kBox, Kind::kCapsule, Kind::kMesh,
+                                           Kind::kPointSet),
                          [](const ::testing::TestParamInfo<Kind>& i) {
                            return std::string(KindName(i.param));
                          });
