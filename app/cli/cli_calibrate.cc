@@ -35,7 +35,7 @@ struct CalibrateOptions {
   bool json = false;
   bool no_slack = false;
   bool plan = false;
-  double amplitude_mm = 6;
+  double amplitude_mm = 12;
   double pattern_seconds = 6;
 };
 

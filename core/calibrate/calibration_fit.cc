@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <memory>
 
@@ -101,14 +102,11 @@ int Priority(ParamKind k) {
   return 7;
 }
 
-// Parameters the data cannot identify at the start: a Jacobian column with no effect, or one in
-// the span (within `tol`, columns normalised) of those claimed before it (Gram-Schmidt in
-// Priority order).
-std::vector<HeldParam> Unidentifiable(ceres::Problem* problem,
-                                      const std::vector<ceres::ResidualBlockId>& data_blocks,
-                                      const std::vector<double*>& blocks,
-                                      const CalibrationParams& params, double tol,
-                                      const std::vector<bool>& held_already) {
+// The tip residuals' Jacobian [mm per SI unit] over every parameter at their current values, the
+// data alone (no priors, no robust loss).
+Eigen::MatrixXd DataJacobian(ceres::Problem* problem,
+                             const std::vector<ceres::ResidualBlockId>& data_blocks,
+                             const std::vector<double*>& blocks) {
   ceres::Problem::EvaluateOptions eo;
   eo.parameter_blocks = blocks;
   eo.residual_blocks = data_blocks;
@@ -120,6 +118,49 @@ std::vector<HeldParam> Unidentifiable(ceres::Problem* problem,
   for (int r = 0; r < crs.num_rows; ++r) {
     for (int k = crs.rows[r]; k < crs.rows[r + 1]; ++k) J(r, crs.cols[k]) = crs.values[k];
   }
+  return J;
+}
+
+// Standard deviations of the free parameters from the data alone: s2 (J^T J)^-1 over the free
+// columns, by SVD; a parameter in a direction the data does not see at all gets +inf.
+std::vector<double> DataStddev(const Eigen::MatrixXd& J, const std::vector<bool>& held, double s2) {
+  std::vector<int> cols;
+  for (int i = 0; i < static_cast<int>(held.size()); ++i) {
+    if (!held[i]) cols.push_back(i);
+  }
+  std::vector<double> sd(held.size(), std::nan(""));
+  if (cols.empty()) return sd;
+  Eigen::MatrixXd Jf(J.rows(), static_cast<Eigen::Index>(cols.size()));
+  for (size_t c = 0; c < cols.size(); ++c) Jf.col(static_cast<Eigen::Index>(c)) = J.col(cols[c]);
+  const Eigen::BDCSVD<Eigen::MatrixXd> svd(Jf, Eigen::ComputeThinV);
+  const Eigen::VectorXd& sv = svd.singularValues();
+  const Eigen::MatrixXd& V = svd.matrixV();
+  const double cut = 1e-12 * (sv.size() > 0 ? sv[0] : 0.0);
+  for (size_t c = 0; c < cols.size(); ++c) {
+    double var = 0;
+    bool blind = false;
+    for (Eigen::Index k = 0; k < sv.size(); ++k) {
+      const double v = V(static_cast<Eigen::Index>(c), k);
+      if (sv[k] > cut) {
+        var += v * v / (sv[k] * sv[k]);
+      } else if (std::abs(v) > 1e-9) {
+        blind = true;
+      }
+    }
+    sd[cols[c]] = blind ? std::numeric_limits<double>::infinity() : std::sqrt(var * s2);
+  }
+  return sd;
+}
+
+// Parameters the data cannot identify at the start: a Jacobian column with no effect, or one in
+// the span (within `tol`, columns normalised) of those claimed before it (Gram-Schmidt in
+// Priority order).
+std::vector<HeldParam> Unidentifiable(ceres::Problem* problem,
+                                      const std::vector<ceres::ResidualBlockId>& data_blocks,
+                                      const std::vector<double*>& blocks,
+                                      const CalibrationParams& params, double tol,
+                                      const std::vector<bool>& held_already) {
+  const Eigen::MatrixXd J = DataJacobian(problem, data_blocks, blocks);
   std::vector<int> order(params.size());
   for (int i = 0; i < params.size(); ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
@@ -198,8 +239,18 @@ ResidualStats EvaluateResiduals(const CalibrationParams& params, const RobotMode
 CalibrationResult FitCalibration(const RobotModel& start, const CalibrationData& data,
                                  const CalibrationOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
-  CalibrationResult res{
-      CalibrationParams(start), CalibrationParams(start), {}, {}, 0, 0, "", false, {}, {}, start};
+  CalibrationResult res{CalibrationParams(start),
+                        CalibrationParams(start),
+                        {},
+                        {},
+                        {},
+                        0,
+                        0,
+                        "",
+                        false,
+                        {},
+                        {},
+                        start};
   res.train_start = EvaluateResiduals(res.start, start, data);
   CalibrationParams& p = res.fitted;
   RegisterRigidly(start, data, &p, res.train_start.rmse);
@@ -225,6 +276,17 @@ CalibrationResult FitCalibration(const RobotModel& start, const CalibrationData&
   // so tendon 1's angle in segment 1 defines the base frame's x-axis.
   res.held.push_back({p.angle(0, 0), "defines the base frame's x-axis (the registration turns)"});
   held[p.angle(0, 0)] = true;
+  // Segment lengths: outside the slack bands a longer segment and a larger mean zero offset of
+  // its tendons give the same tips, and the last one's length moves the tip like the marker
+  // offset (they differ only at third order in its bend), so no tip data separates them well:
+  // the drawing's lengths are kept (docs/CALIBRATION.md, Parameters).
+  for (int k = 0; k < p.num_segments(); ++k) {
+    res.held.push_back({p.length(k), k + 1 == p.num_segments()
+                                         ? "confounded with the mean zero offset of its tendons "
+                                           "and with the tip marker offset"
+                                         : "confounded with the mean zero offset of its tendons"});
+    held[p.length(k)] = true;
+  }
   if (!options.fit_slack) {
     for (int t = 0; t < 3 * p.num_segments(); ++t) {
       res.held.push_back({p.slack(t), "slack held (--no-slack)"});
@@ -245,9 +307,11 @@ CalibrationResult FitCalibration(const RobotModel& start, const CalibrationData&
     problem.SetParameterLowerBound(blocks[i], 0, info.lower);
     problem.SetParameterUpperBound(blocks[i], 0, info.upper);
     p.values()[i] = std::clamp(p.values()[i], info.lower, info.upper);
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PriorCost, 1, 1>(
-                                 new PriorCost{res.start.values()[i], 1.0 / info.prior_sigma}),
-                             nullptr, blocks[i]);
+    if (options.prior_weight > 0) {
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PriorCost, 1, 1>(new PriorCost{
+                                   res.start.values()[i], options.prior_weight / info.prior_sigma}),
+                               nullptr, blocks[i]);
+    }
   }
 
   ceres::Solver::Options so;
@@ -263,31 +327,22 @@ CalibrationResult FitCalibration(const RobotModel& start, const CalibrationData&
   res.converged = summary.termination_type == ceres::CONVERGENCE;
   res.solver_report = summary.BriefReport();
 
-  // Standard deviations: the covariance of the free parameters, scaled by the residuals' variance.
-  res.stddev.assign(p.size(), std::nan(""));
+  // Standard deviations: the data's covariance of the free parameters (the priors only keep
+  // what the data does not see from wandering; they are no evidence), scaled by the residuals'
+  // variance. A parameter is identified when three of them are within the target.
   res.train = EvaluateResiduals(p, start, data);
   const int free = static_cast<int>(std::count(held.begin(), held.end(), false));
   const double dof = 3.0 * static_cast<double>(data.rows.size()) - free;
+  res.stddev.assign(p.size(), std::nan(""));
+  res.identified.assign(p.size(), false);
   if (dof > 0) {
     double sum2 = 0;
     for (const Vec3& r : res.train.residual) sum2 += r.squaredNorm() * 1e6;
-    const double s2 = sum2 / dof;
-    ceres::Covariance::Options co;
-    co.algorithm_type = ceres::DENSE_SVD;
-    co.null_space_rank = -1;
-    co.num_threads = 1;
-    ceres::Covariance cov(co);
-    std::vector<std::pair<const double*, const double*>> pairs;
+    res.stddev = DataStddev(DataJacobian(&problem, data_blocks, blocks), held, sum2 / dof);
     for (int i = 0; i < p.size(); ++i) {
-      if (!held[i]) pairs.emplace_back(blocks[i], blocks[i]);
-    }
-    if (cov.Compute(pairs, &problem)) {
-      for (int i = 0; i < p.size(); ++i) {
-        if (held[i]) continue;
-        double c = 0;
-        cov.GetCovarianceBlock(blocks[i], blocks[i], &c);
-        res.stddev[i] = std::sqrt(std::max(0.0, c) * s2);
-      }
+      const double target =
+          p.info()[i].angular() ? options.identified_angle : options.identified_length;
+      res.identified[i] = !held[i] && 3 * res.stddev[i] <= target;
     }
   }
   res.model = p.ToModel(start);

@@ -4,6 +4,7 @@
 // covariance.
 #pragma once
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,12 @@ struct CalibrationOptions {
   // columns kept before it is held at its start (not identifiable from this data).
   double identifiability = 1e-4;
   bool fit_slack = true;  // false: slack held at the start
+  // Scale of the priors around the start (1: as docs/CALIBRATION.md, Parameters; 0: none).
+  double prior_weight = 1.0;
+  // A fitted parameter counts as identified by the data when three of its standard deviations
+  // (from the data alone) are within these [m, rad]: the recovery target.
+  double identified_length = 0.0001;
+  double identified_angle = 0.5 * M_PI / 180;
 };
 
 struct HeldParam {
@@ -45,7 +52,10 @@ struct ResidualStats {
 struct CalibrationResult {
   CalibrationParams start;
   CalibrationParams fitted;
-  std::vector<double> stddev;  // per parameter; NaN when held or not estimable
+  // Per parameter, from the data alone (the priors left out), scaled by the residuals'
+  // variance; NaN when held or not estimable.
+  std::vector<double> stddev;
+  std::vector<bool> identified;  // fitted, and 3 stddev within the options' target
   std::vector<HeldParam> held;
   int iterations = 0;
   double fit_seconds = 0;

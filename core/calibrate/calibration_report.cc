@@ -1,5 +1,6 @@
 #include "core/calibrate/calibration_report.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -59,8 +60,10 @@ void StatsJson(const ResidualStats& s, JsonWriter* w) {
 
 void WriteCalibrationText(const CalibrationReportInput& in, std::ostream& out) {
   const CalibrationResult& r = *in.result;
-  out << "calibration: " << r.fitted.size() << " parameters, " << r.held.size() << " held; "
-      << r.iterations << " iterations in " << Fmt("%.2f", r.fit_seconds) << " s"
+  const long identified = std::count(r.identified.begin(), r.identified.end(), true);
+  out << "calibration: " << r.fitted.size() << " parameters, " << r.held.size() << " held, "
+      << identified << " identified to 0.1 mm / 0.5 deg (3 std dev); " << r.iterations
+      << " iterations in " << Fmt("%.2f", r.fit_seconds) << " s"
       << (r.converged ? "" : " (NOT converged)") << "\n";
   if (in.skipped_rows > 0) out << "skipped rows: " << in.skipped_rows << " (listed above)\n";
   StatsText("train", r.train_start, r.train, out);
@@ -75,7 +78,11 @@ void WriteCalibrationText(const CalibrationReportInput& in, std::ostream& out) {
                   held.empty() ? Fmt("%.4f", Shown(p, std::abs(r.stddev[i]))).c_str() : "held",
                   Unit(p));
     out << buf;
-    if (!held.empty()) out << "  (" << held << ")";
+    if (!held.empty()) {
+      out << "  (" << held << ")";
+    } else if (!r.identified[i]) {
+      out << "  (not identified: 3 std dev beyond the target)";
+    }
     out << "\n";
   }
 }
@@ -109,7 +116,12 @@ void WriteCalibrationJson(const CalibrationReportInput& in, std::ostream& out) {
     w.BeginObject().Field("name", p.name).Field("unit", std::string(Unit(p)));
     w.Field("start", Shown(p, r.start.values()[i])).Field("fitted", Shown(p, r.fitted.values()[i]));
     if (held.empty()) {
-      w.Field("stddev", Shown(p, r.stddev[i]));
+      if (std::isfinite(r.stddev[i])) {
+        w.Field("stddev", Shown(p, r.stddev[i]));
+      } else {
+        w.Key("stddev").Null();
+      }
+      w.Field("identified", static_cast<bool>(r.identified[i]));
     } else {
       w.Key("stddev").Null();
       w.Field("held", held);

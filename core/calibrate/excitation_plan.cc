@@ -22,6 +22,17 @@ void Circle(int segment, double amplitude, double turns, double phase, double ta
   }
 }
 
+// Segment i bent toward `phase` under the envelope, its distal tendons pulled with its own so
+// the segments above it stay straight (tendon j of every segment sits at the same angle in the
+// default routing): the arm above turns as one, not an S.
+void Lean(int segment, int num_segments, double amplitude, double phase, double tau, VecQ* a) {
+  const double env = std::sin(M_PI * tau);
+  for (int j = 0; j < 3; ++j) {
+    const double pull = amplitude * env * std::cos(phase - 2 * M_PI * j / 3);
+    for (int k = segment; k < num_segments; ++k) (*a)[3 * k + j] += pull;
+  }
+}
+
 }  // namespace
 
 std::vector<ExcitationPattern> ExcitationPatterns(const std::string& set, int num_segments,
@@ -44,6 +55,21 @@ std::vector<ExcitationPattern> ExcitationPatterns(const std::string& set, int nu
                        [i, k, A](double tau, VecQ* a) {
                          Circle(i, 0.7 * A, 1, 0, tau, a);
                          Circle(k, 0.7 * A, 2, 1.0, tau, a);
+                       }});
+      }
+    }
+    // Combined bends: one segment leaning while another goes around. On the straight arm the
+    // tip sees only three combinations of the nine segment shapes, so routing errors that those
+    // combinations do not show (a tendon's angle against its neighbours' distances) appear only
+    // through the bends of the other segments (docs/CALIBRATION.md, An excitation plan).
+    for (int i = 0; i < num_segments; ++i) {
+      for (int k = 0; k < num_segments; ++k) {
+        if (k == i) continue;
+        const double phase = 2 * M_PI * (0.37 * i + 0.71 * k);
+        out.push_back({"lean-s" + std::to_string(i + 1) + "-circle-s" + std::to_string(k + 1),
+                       [i, k, A, phase, num_segments](double tau, VecQ* a) {
+                         Lean(i, num_segments, A, phase, tau, a);
+                         Circle(k, A, 2, 0, tau, a);
                        }});
       }
     }
@@ -83,10 +109,11 @@ ExcitationPlan MakeExcitationPlan(const RobotModel& robot, const std::string& ro
   double band = 1e9;
   for (const SegmentSpec& s : robot.segments) band = std::min(band, s.max_strain * s.normal_length);
   plan.amplitude = std::min(o.amplitude, 0.6 * band);
-  // The fastest pattern (a circle of two turns under its envelope) pulls at about
-  // A (4 pi + pi) / T: at most 0.8 of the tendon speed limit.
+  // The fastest pull (a circle of two turns under its envelope, A (4 pi + pi) / T, on a distal
+  // tendon that also follows a leaning segment, A pi / T) moves at most 0.8 of the tendon
+  // speed limit.
   const double speed = robot.limits.tendon_speed;
-  plan.pattern_seconds = std::max(o.pattern_seconds, plan.amplitude * 5 * M_PI / (0.8 * speed));
+  plan.pattern_seconds = std::max(o.pattern_seconds, plan.amplitude * 6 * M_PI / (0.8 * speed));
   plan.pattern_seconds = std::ceil(plan.pattern_seconds / o.period) * o.period;
   const std::vector<ExcitationPattern> patterns =
       ExcitationPatterns("train", robot.num_segments(), plan.amplitude);

@@ -18,7 +18,9 @@ struct ExcitationPattern {
 };
 
 // "train": each tendon alone (a full sine of `amplitude`), each segment's circle (two turns),
-// pairs of segments (one and two turns, 0.7 of it); "validate": `random_patterns` smooth random
+// pairs of segments (one and two turns, 0.7 of it), and every segment leaning (its distal
+// tendons following, so the arm above stays straight) while each other segment circles;
+// "validate": `random_patterns` smooth random
 // mixtures of every tendon from `seed`. Every pattern starts and ends at zero pull. Throws
 // std::invalid_argument for another set name.
 std::vector<ExcitationPattern> ExcitationPatterns(const std::string& set, int num_segments,
@@ -26,7 +28,7 @@ std::vector<ExcitationPattern> ExcitationPatterns(const std::string& set, int nu
                                                   unsigned long long seed = 1);
 
 struct ExcitationPlanOptions {
-  double amplitude = 0.006;    // peak pull [m]; lowered to fit the arm's strain limits
+  double amplitude = 0.012;    // peak pull [m]; lowered to fit the arm's strain limits
   double pattern_seconds = 6;  // per pattern [s]; raised so no pull outruns the tendon speed
   double period = 0.05;        // time between script rows [s]
 };

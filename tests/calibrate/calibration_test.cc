@@ -4,9 +4,11 @@
 // data reported or refused.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <iostream>
 #include <random>
 #include <sstream>
 
@@ -218,56 +220,100 @@ RobotModel TruthArm() {
   return m;
 }
 
-TEST(Calibration, PredictsHeldOutTipsToTheNoiseFloorFromRealisticPlantData) {
-  const RobotModel truth = TruthArm();
-  SyntheticOptions so;
-  so.noise = 0.0003;
-  const CalibrationData train = GenerateCalibrationData(truth, so);
-  so.patterns = "validate";
-  so.seed = 2;
-  const CalibrationData validate = GenerateCalibrationData(truth, so);
-  // The start: the nominal drawing, the registration measured by hand to 5 cm below the base.
+// The start: the nominal drawing, the registration measured by hand to 5 cm below the base.
+RobotModel HandStart() {
   RobotModel start = LoadRobotModel("paper-sim-realistic");
   start.plant_model = PlantModelConfig();
   start.tracker.tracker_to_base = Iso3::Identity();
   start.tracker.tracker_to_base.translation() = Vec3(0, 0, -0.05);
+  return start;
+}
+
+// The truth in the calibration's layout: the plant's routing, offsets and slack, the drawing's
+// lengths and the true registration and marker.
+CalibrationParams TrueParams(const RobotModel& truth, const RobotModel& start) {
+  RobotModel m = start;
+  m.routing = truth.plant_model.routing;
+  m.tracker = truth.tracker;
+  return CalibrationParams(m);
+}
+
+TEST(Calibration, NoiseFreeDataRecoversEveryParameterExactly) {
+  // The calibration's model is the plant's (compliance, play and sag off): without noise and
+  // without the priors' pull toward the start, every fitted parameter comes back.
+  const RobotModel truth = TruthArm();
+  SyntheticOptions so;
+  so.noise = 0;
+  so.amplitude = 0.012;
+  so.sample_period = 0.2;
+  const CalibrationData train = GenerateCalibrationData(truth, so);
+  const RobotModel start = HandStart();
+  CalibrationOptions co;
+  co.prior_weight = 0;
+  const CalibrationResult r = FitCalibration(start, train, co);
+  EXPECT_TRUE(r.converged) << r.solver_report;
+  EXPECT_LT(r.train.rmse, 1e-9);
+  const CalibrationParams want = TrueParams(truth, start);
+  for (int i = 0; i < want.size(); ++i) {
+    const ParamInfo& info = want.info()[i];
+    EXPECT_NEAR(r.fitted.values()[i], want.values()[i], info.angular() ? 1e-6 * kDeg : 1e-9)
+        << info.name;
+  }
+}
+
+TEST(Calibration, RecoversTheRealisticPlantsParametersThatTheDataIdentifies) {
+  // 0.3 mm of tracker noise per axis, the 21 train patterns at 18 mm (docs/CALIBRATION.md,
+  // What it achieves), validated on 6 held-out random mixtures.
+  const RobotModel truth = TruthArm();
+  SyntheticOptions so;
+  so.noise = 0.0003;
+  so.amplitude = 0.018;
+  const CalibrationData train = GenerateCalibrationData(truth, so);
+  so.patterns = "validate";
+  so.seed = 2;
+  const CalibrationData validate = GenerateCalibrationData(truth, so);
+  const RobotModel start = HandStart();
   const CalibrationResult r = FitCalibration(start, train);
   const ResidualStats val = EvaluateResiduals(r.fitted, start, validate);
   const ResidualStats val0 = EvaluateResiduals(r.start, start, validate);
-  std::cout << "train rows " << train.rows.size() << ", fit " << r.fit_seconds << " s, "
-            << r.iterations << " iterations; validation RMSE " << val.rmse * 1e3 << " mm (start "
-            << val0.rmse * 1e3 << " mm), mean removed " << val.rmse_mean_removed * 1e3 << " mm\n";
   EXPECT_TRUE(r.converged) << r.solver_report;
-  // The parameters themselves: reported, not asserted. The tip is predicted to the noise
-  // floor, but the synthetic patterns leave near-degenerate directions (the marker against the
-  // last segment's arc length, the distal tendons' distances in proximal segments), so the
-  // recovery target of 0.1 mm and 0.5 degree is not met (docs/CALIBRATION.md).
-  const CalibrationParams& p = r.fitted;
-  double angle_err = 0, length_err = 0;
-  for (int t = 0; t < 9; ++t) {
-    const TendonRoute& want = truth.plant_model.routing[t];
-    for (int k = 0; k <= t / 3; ++k) {
-      angle_err = std::max(angle_err, std::abs(p.values()[p.angle(t, k)] - want.angle[k]));
-      length_err = std::max(length_err, std::abs(p.values()[p.distance(t, k)] - want.distance[k]));
+  const CalibrationParams want = TrueParams(truth, start);
+  int identified = 0;
+  double worst_id_angle = 0, worst_id_length = 0, worst_angle = 0, worst_length = 0;
+  for (int i = 0; i < want.size(); ++i) {
+    const ParamInfo& info = want.info()[i];
+    const double err = std::abs(r.fitted.values()[i] - want.values()[i]);
+    (info.angular() ? worst_angle : worst_length) =
+        std::max(info.angular() ? worst_angle : worst_length, err);
+    if (r.identified[i]) {
+      ++identified;
+      (info.angular() ? worst_id_angle : worst_id_length) =
+          std::max(info.angular() ? worst_id_angle : worst_id_length, err);
+      // The target for every parameter the fit reports as identified.
+      EXPECT_LT(err, info.angular() ? 0.5 * kDeg : 0.0001) << info.name;
+    } else if (std::isfinite(r.stddev[i])) {
+      // The rest are as far off as their standard deviation says, no more.
+      EXPECT_LT(err, 4 * r.stddev[i]) << info.name << ": sd " << r.stddev[i];
     }
-    length_err = std::max(length_err, std::abs(p.values()[p.slack(t)] - want.slack));
   }
-  const Iso3& reg = truth.tracker.tracker_to_base;
-  const Eigen::AngleAxisd dR(r.model.tracker.tracker_to_base.linear().transpose() * reg.linear());
-  std::cout << "largest errors: angle " << angle_err / kDeg << " deg, distance or slack "
-            << length_err * 1e3 << " mm, registration " << dR.angle() / kDeg << " deg and "
-            << (r.model.tracker.tracker_to_base.translation() - reg.translation()).norm() * 1e3
-            << " mm, marker " << std::abs(r.model.tracker.tip_marker_offset - 0.005) * 1e3
-            << " mm\n";
-  // Far better than the nominal drawing, within a few degrees and tenths of a millimetre.
-  EXPECT_LT(angle_err, 3 * kDeg);
-  EXPECT_LT(length_err, 0.001);
+  std::cout << "train rows " << train.rows.size() << ", fit " << r.fit_seconds << " s, "
+            << r.iterations << " iterations; " << identified << " of " << want.size()
+            << " identified, largest errors there " << worst_id_angle / kDeg << " deg and "
+            << worst_id_length * 1e3 << " mm, among all " << worst_angle / kDeg << " deg and "
+            << worst_length * 1e3 << " mm; validation RMSE " << val.rmse * 1e3 << " mm (start "
+            << val0.rmse * 1e3 << " mm), mean removed " << val.rmse_mean_removed * 1e3 << " mm\n";
+  // Not a vacuous list: every tendon's zero offset and slack, the registration's tilt.
+  for (int t = 0; t < 9; ++t) {
+    EXPECT_TRUE(r.identified[want.offset(t)]) << "t" << t + 1 << " offset";
+    EXPECT_TRUE(r.identified[want.slack(t)]) << "t" << t + 1 << " slack";
+  }
+  EXPECT_TRUE(r.identified[want.rotation(0)] && r.identified[want.rotation(1)]);
   // Held-out patterns: the residual is the tracker's noise (sqrt(3) sigma for |r|).
   EXPECT_LT(val.rmse, 1.15 * std::sqrt(3.0) * so.noise);
   EXPECT_GT(val0.rmse, 20 * val.rmse);
 }
 
-TEST(Calibration, WithTheUnmodelledCompliancePlayAndSagTheFitStillHalvesTheError) {
+TEST(Calibration, WithTheUnmodelledCompliancePlayAndSagTheFitStillTakesOffMostOfTheError) {
   // The whole paper-sim-realistic plant: EA 10 kN at 5 N, 0.15 mm play, EI 0.05 N m^2 sagging
   // under 0.03 kg/m, none of which the calibration models (docs/CALIBRATION.md).
   RobotModel truth = LoadRobotModel("paper-sim-realistic");
@@ -279,9 +325,7 @@ TEST(Calibration, WithTheUnmodelledCompliancePlayAndSagTheFitStillHalvesTheError
   so.patterns = "validate";
   so.seed = 2;
   const CalibrationData validate = GenerateCalibrationData(truth, so);
-  RobotModel start = LoadRobotModel("paper-sim-realistic");
-  start.plant_model = PlantModelConfig();
-  start.tracker.tracker_to_base.translation() = Vec3(0, 0, -0.05);
+  const RobotModel start = HandStart();
   const CalibrationResult r = FitCalibration(start, train);
   const ResidualStats val = EvaluateResiduals(r.fitted, start, validate);
   const ResidualStats val0 = EvaluateResiduals(r.start, start, validate);
@@ -289,7 +333,10 @@ TEST(Calibration, WithTheUnmodelledCompliancePlayAndSagTheFitStillHalvesTheError
             << val.rmse_mean_removed * 1e3 << " mm (start " << val0.rmse * 1e3 << " / "
             << val0.rmse_mean_removed * 1e3 << " mm), p95 " << val.p95 * 1e3 << " mm, fit "
             << r.fit_seconds << " s\n";
-  EXPECT_LT(val.rmse_mean_removed, 0.5 * val0.rmse_mean_removed);
+  // Six times better than the drawing; with the constant offset forgiven, the sag of the
+  // leaning patterns is what stays (docs/CALIBRATION.md, What it achieves).
+  EXPECT_LT(val.rmse, 0.2 * val0.rmse);
+  EXPECT_LT(val.rmse_mean_removed, 0.6 * val0.rmse_mean_removed);
 }
 
 TEST(CalibrationData, BadRowsAreReportedWithTheirLineAndSkipped) {

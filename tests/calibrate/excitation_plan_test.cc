@@ -56,7 +56,7 @@ TEST(ExcitationPlan, EachTendonMovesAloneWithinTheLimits) {
   o.pattern_seconds = 3;
   o.amplitude = 0.004;
   const ExcitationPlan plan = MakeExcitationPlan(robot, "paper-sim", o);
-  EXPECT_EQ(plan.patterns, 9 + 3 + 3);
+  EXPECT_EQ(plan.patterns, 9 + 3 + 3 + 6);
   const Scenario sc = LoadScenarioFromYaml(plan.yaml, "plan");
   ASSERT_FALSE(sc.script.empty());
   EXPECT_NEAR(sc.script.duration(), plan.duration, 1e-9);
@@ -95,8 +95,8 @@ TEST(ExcitationPlan, ASlowArmGetsLongerPatternsAndTheSpeedLimitHolds) {
   o.amplitude = 0.004;
   o.pattern_seconds = 2;
   const ExcitationPlan plan = MakeExcitationPlan(robot, "paper-sim", o);
-  // A (4 pi + pi) / T <= 0.8 v: T >= 23.1 s for 4 mm at 3.4 mm/s.
-  EXPECT_GE(plan.pattern_seconds, 0.004 * 5 * M_PI / (0.8 * 0.0034) - 1e-9);
+  // A (4 pi + pi + pi) / T <= 0.8 v: T >= 27.7 s for 4 mm at 3.4 mm/s.
+  EXPECT_GE(plan.pattern_seconds, 0.004 * 6 * M_PI / (0.8 * 0.0034) - 1e-9);
   Scenario sc = LoadScenarioFromYaml(plan.yaml, "plan");
   sc.robot.limits.tendon_speed = 0.0034;
   // The script's own rate is inside the cap, so the run follows it: its lengths stay within

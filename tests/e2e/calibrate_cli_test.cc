@@ -218,7 +218,7 @@ TEST(CalibrateCli, ThePlansRecordingCalibratesTheArm) {
   Result r = Tendril("calibrate --plan --robot paper-sim --amplitude 4 --pattern-seconds 3 --out " +
                      dir + "/plan.yaml");
   ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_TRUE(Has(r.out, "15 patterns")) << r.out;
+  EXPECT_TRUE(Has(r.out, "21 patterns")) << r.out;
   const std::string rec = dir + "/plan.trec";
   r = Tendril("run --scenario " + dir + "/plan.yaml --robot " + dir + "/arm.yaml --record " + rec);
   ASSERT_EQ(r.code, 0) << r.out;
