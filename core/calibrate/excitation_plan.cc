@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/world/actuator_script.h"
 #include "core/world/scenario.h"
 
 namespace tendril {
@@ -121,43 +122,38 @@ ExcitationPlan MakeExcitationPlan(const RobotModel& robot, const std::string& ro
   const int n = 3 * robot.num_segments();
   const int per = static_cast<int>(std::lround(plan.pattern_seconds / o.period));
 
+  // The script: the straight arm, then each pattern's rows. A row's label names the motion
+  // that starts from it (the script's LabelAt gives the row in effect, whose motion to the next
+  // row is under way), so the straight first row carries the first pattern's name and the last
+  // row, from which nothing starts, none.
+  ActuatorScript script;
+  script.period = o.period;
+  script.pulls.push_back(VecQ::Zero(n));
+  for (const ExcitationPattern& p : patterns) {
+    for (int k = 1; k <= per; ++k) {
+      VecQ pulls = VecQ::Zero(n);
+      p.add(static_cast<double>(k) / per, &pulls);
+      script.pulls.push_back(pulls);
+      script.labels.push_back(p.label);
+    }
+  }
+  script.labels.push_back("");
+  plan.duration = script.duration();
+
   std::ostringstream os;
   os.precision(10);
   os << "# An excitation plan for calibration data (docs/CALIBRATION.md, An excitation plan),\n"
      << "# written by tendril calibrate --plan: each tendon alone, each segment around a circle,\n"
-     << "# pairs of segments; amplitude " << plan.amplitude * 1e3 << " mm, " << plan.pattern_seconds
-     << " s per pattern. Record it (--record) with the tracker on and calibrate from the file.\n";
+     << "# pairs of segments, one segment leaning while another circles; amplitude "
+     << plan.amplitude * 1e3 << " mm, " << plan.pattern_seconds << " s per pattern.\n"
+     << "# Record it (--record) with the tracker on and calibrate from the file.\n";
   os << "name: excitation-" << robot.name << "\n";
   os << "description: calibration excitation plan for " << robot.name << "\n";
   os << "robot: " << robot_ref << "\n";
-  plan.duration = o.period * per * static_cast<double>(patterns.size());
   os << "sim: {duration: " << plan.duration + 1 << "}\n";
   os << "target: {at_tip: true}\n";
   os << "obstacles: []\n";
-  os << "script:\n  period: " << o.period << "\n  labels:\n";
-  for (size_t p = 0; p < patterns.size(); ++p) {
-    os << "    - [" << p * per + 1 << ", \"" << patterns[p].label << "\"]\n";
-  }
-  os << "  pulls:\n";
-  char buf[32];
-  VecQ pulls(n);
-  auto row = [&] {
-    os << "    - [";
-    for (int t = 0; t < n; ++t) {
-      std::snprintf(buf, sizeof(buf), "%.4f", pulls[t] * 1e3);
-      os << (t ? ", " : "") << buf;
-    }
-    os << "]\n";
-  };
-  pulls.setZero();
-  row();  // the straight arm
-  for (const ExcitationPattern& p : patterns) {
-    for (int k = 1; k <= per; ++k) {
-      pulls.setZero();
-      p.add(static_cast<double>(k) / per, &pulls);
-      row();
-    }
-  }
+  os << ActuatorScriptToYaml(script);
   plan.yaml = os.str();
   LoadScenarioFromYaml(plan.yaml, "calibrate --plan");  // throws what the reader refuses
   return plan;

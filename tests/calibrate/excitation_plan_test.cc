@@ -88,6 +88,35 @@ TEST(ExcitationPlan, EachTendonMovesAloneWithinTheLimits) {
   EXPECT_LT(run.max_strain, robot.segments[0].max_strain);  // |l - L| / L inside the band
 }
 
+TEST(ExcitationPlan, EachRowIsLabelledWithTheMotionThatStartsFromIt) {
+  const RobotModel robot = LoadRobotModel("paper-sim");
+  ExcitationPlanOptions o;
+  o.pattern_seconds = 3;
+  o.amplitude = 0.004;
+  const ExcitationPlan plan = MakeExcitationPlan(robot, "paper-sim", o);
+  const Scenario sc = LoadScenarioFromYaml(plan.yaml, "plan");
+  const std::vector<ExcitationPattern> patterns = ExcitationPatterns("train", 3, plan.amplitude);
+  const int per = static_cast<int>(std::lround(plan.pattern_seconds / o.period));
+  ASSERT_EQ(sc.script.pulls.size(), patterns.size() * per + 1);
+  // Row p * per + k is pattern p at k / per (pulls to the writer's 1e-6 mm), and its label is
+  // that of the motion from it to the next row: pattern p for k < per, the next one at k = per.
+  for (size_t p = 0; p < patterns.size(); ++p) {
+    for (int k = 0; k < per; ++k) {
+      const size_t row = p * per + k;
+      VecQ want = VecQ::Zero(9);
+      patterns[p].add(static_cast<double>(k) / per, &want);
+      EXPECT_LT((sc.script.pulls[row] - want).cwiseAbs().maxCoeff(), 1e-9) << row;
+      EXPECT_EQ(sc.script.labels[row], patterns[p].label) << row;
+      EXPECT_EQ(sc.script.LabelAt((static_cast<double>(row) + 0.5) * o.period), patterns[p].label)
+          << row;
+    }
+  }
+  EXPECT_EQ(sc.script.labels.front(), "tendon-1");  // the straight arm, tendon 1 about to move
+  EXPECT_EQ(sc.script.labels.back(), "");           // the end: nothing starts from it
+  EXPECT_EQ(sc.script.LabelAt(plan.duration + 0.5), "");
+  EXPECT_EQ(sc.script.pulls.back().cwiseAbs().maxCoeff(), 0.0);
+}
+
 TEST(ExcitationPlan, ASlowArmGetsLongerPatternsAndTheSpeedLimitHolds) {
   RobotModel robot = LoadRobotModel("paper-sim");
   robot.limits.tendon_speed = 0.0034;  // the prototype's cap with the position window

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -229,6 +230,7 @@ TEST(CalibrateCli, ThePlansRecordingCalibratesTheArm) {
   ASSERT_EQ(r.code, 0) << r.out;
   const double train = JsonNumber(r.out, "train", "rmse_mm");
   const double start = JsonNumber(r.out, "train_start", "rmse_mm");
+  std::cout << "the plan's recording: train RMSE " << train << " mm (start " << start << " mm)\n";
   EXPECT_LT(train, 0.25 * start) << r.out;
   EXPECT_TRUE(Has(r.out, "\"label\": \"tendon-") || Has(r.out, "\"label\": \"circle-") ||
               Has(r.out, "\"label\": \"pair-"))
