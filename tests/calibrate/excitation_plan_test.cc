@@ -50,12 +50,17 @@ PlanRun RunPlan(const Scenario& sc) {
   return out;
 }
 
-TEST(ExcitationPlan, EachTendonMovesAloneWithinTheLimits) {
-  const RobotModel robot = LoadRobotModel("paper-sim");
+// paper-sim's plan at 4 mm and 3 s per pattern (raised for the speed limit).
+ExcitationPlanOptions SmallPlanOptions() {
   ExcitationPlanOptions o;
   o.pattern_seconds = 3;
   o.amplitude = 0.004;
-  const ExcitationPlan plan = MakeExcitationPlan(robot, "paper-sim", o);
+  return o;
+}
+
+TEST(ExcitationPlan, EachTendonMovesAloneWithinTheLimits) {
+  const RobotModel robot = LoadRobotModel("paper-sim");
+  const ExcitationPlan plan = MakeExcitationPlan(robot, "paper-sim", SmallPlanOptions());
   EXPECT_EQ(plan.patterns, 9 + 3 + 3 + 6);
   const Scenario sc = LoadScenarioFromYaml(plan.yaml, "plan");
   ASSERT_FALSE(sc.script.empty());
@@ -89,11 +94,8 @@ TEST(ExcitationPlan, EachTendonMovesAloneWithinTheLimits) {
 }
 
 TEST(ExcitationPlan, EachRowIsLabelledWithTheMotionThatStartsFromIt) {
-  const RobotModel robot = LoadRobotModel("paper-sim");
-  ExcitationPlanOptions o;
-  o.pattern_seconds = 3;
-  o.amplitude = 0.004;
-  const ExcitationPlan plan = MakeExcitationPlan(robot, "paper-sim", o);
+  const ExcitationPlanOptions o = SmallPlanOptions();
+  const ExcitationPlan plan = MakeExcitationPlan(LoadRobotModel("paper-sim"), "paper-sim", o);
   const Scenario sc = LoadScenarioFromYaml(plan.yaml, "plan");
   const std::vector<ExcitationPattern> patterns = ExcitationPatterns("train", 3, plan.amplitude);
   const int per = static_cast<int>(std::lround(plan.pattern_seconds / o.period));
