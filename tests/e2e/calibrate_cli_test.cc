@@ -90,6 +90,11 @@ TEST(CalibrateCli, FitWritesARobotFileThatEveryCommandLoads) {
   // The parameter the data can never identify is held and named with its reason.
   EXPECT_TRUE(Has(r.out, "\"held\": \"defines the base frame's x-axis (the registration turns)\""))
       << r.out;
+  // Each fitted parameter says whether the data identifies it: the zero offsets it does.
+  EXPECT_TRUE(Has(r.out, "\"name\": \"t1.zero_offset\"")) << r.out;
+  const size_t t1 = r.out.find("\"name\": \"t1.zero_offset\"");
+  EXPECT_NE(r.out.find("\"identified\": true", t1), std::string::npos) << r.out;
+  EXPECT_LT(r.out.find("\"identified\": true", t1), r.out.find("\"name\": \"t1.slack\"")) << r.out;
   std::ifstream in(cal);
   std::stringstream text;
   text << in.rdbuf();
