@@ -181,10 +181,7 @@ std::vector<HeldParam> Unidentifiable(ceres::Problem* problem,
       for (const Eigen::VectorXd& b : basis) v -= b.dot(v) * b;
     }
     if (v.norm() < tol) {
-      const ParamInfo& p = params.info()[i];
-      held.push_back({i, p.kind == ParamKind::kLength
-                             ? "confounded with the mean zero offset of its tendons"
-                             : "not separable from the parameters fitted before it in this data"});
+      held.push_back({i, "not separable from the parameters fitted before it in this data"});
       continue;
     }
     basis.push_back(v / v.norm());

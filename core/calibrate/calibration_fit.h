@@ -1,7 +1,7 @@
 // Fitting the calibration parameters to data with Ceres (docs/CALIBRATION.md, The solver):
 // identifiability analysis at the start, a rigid registration to start from, Levenberg-Marquardt
-// with a Huber loss, bounds and weak priors from the start file, and standard deviations from the
-// covariance.
+// with a Huber loss, bounds and weak priors from the start file, standard deviations from the
+// data's covariance and which parameters the data identifies.
 #pragma once
 
 #include <cmath>
