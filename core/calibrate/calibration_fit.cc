@@ -240,6 +240,8 @@ CalibrationResult FitCalibration(const RobotModel& start, const CalibrationData&
                         CalibrationParams(start),
                         {},
                         {},
+                        0,
+                        0,
                         {},
                         0,
                         0,
@@ -332,6 +334,8 @@ CalibrationResult FitCalibration(const RobotModel& start, const CalibrationData&
   const double dof = 3.0 * static_cast<double>(data.rows.size()) - free;
   res.stddev.assign(p.size(), std::nan(""));
   res.identified.assign(p.size(), false);
+  res.identified_length = options.identified_length;
+  res.identified_angle = options.identified_angle;
   if (dof > 0) {
     double sum2 = 0;
     for (const Vec3& r : res.train.residual) sum2 += r.squaredNorm() * 1e6;

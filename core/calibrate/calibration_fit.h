@@ -56,6 +56,7 @@ struct CalibrationResult {
   // variance; NaN when held or not estimable.
   std::vector<double> stddev;
   std::vector<bool> identified;  // fitted, and 3 stddev within the options' target
+  double identified_length = 0, identified_angle = 0;  // that target [m, rad]
   std::vector<HeldParam> held;
   int iterations = 0;
   double fit_seconds = 0;

@@ -62,7 +62,8 @@ void WriteCalibrationText(const CalibrationReportInput& in, std::ostream& out) {
   const CalibrationResult& r = *in.result;
   const long identified = std::count(r.identified.begin(), r.identified.end(), true);
   out << "calibration: " << r.fitted.size() << " parameters, " << r.held.size() << " held, "
-      << identified << " identified to 0.1 mm / 0.5 deg (3 std dev); " << r.iterations
+      << identified << " identified to " << Fmt("%g", r.identified_length * 1e3) << " mm / "
+      << Fmt("%g", r.identified_angle * 180 / M_PI) << " deg (3 std dev); " << r.iterations
       << " iterations in " << Fmt("%.2f", r.fit_seconds) << " s"
       << (r.converged ? "" : " (NOT converged)") << "\n";
   if (in.skipped_rows > 0) out << "skipped rows: " << in.skipped_rows << " (listed above)\n";
@@ -158,6 +159,13 @@ std::string CalibrationYamlBlock(const CalibrationReportInput& in) {
   y << "  held: [";
   for (size_t i = 0; i < r.held.size(); ++i) {
     y << (i ? ", " : "") << r.fitted.info()[r.held[i].index].name;
+  }
+  y << "]\n  not_identified: [";  // fitted, but 3 std dev beyond the target
+  bool first = true;
+  for (int i = 0; i < r.fitted.size(); ++i) {
+    if (r.identified[i] || !HeldReason(r, i).empty()) continue;
+    y << (first ? "" : ", ") << r.fitted.info()[i].name;
+    first = false;
   }
   y << "]\n";
   return y.str();

@@ -101,6 +101,9 @@ TEST(CalibrateCli, FitWritesARobotFileThatEveryCommandLoads) {
   EXPECT_TRUE(Has(text.str(), "routing:")) << text.str();
   EXPECT_TRUE(Has(text.str(), "calibration:\n  date: ")) << text.str();
   EXPECT_TRUE(Has(text.str(), "train.csv")) << text.str();
+  EXPECT_TRUE(Has(text.str(), "  held: [t1.angle.s1, s1.length, s2.length, s3.length]\n"))
+      << text.str();
+  EXPECT_TRUE(Has(text.str(), "  not_identified: [")) << text.str();
 
   // fk, run and a headless frame load the written file.
   r = Tendril("fk --robot " + cal);
