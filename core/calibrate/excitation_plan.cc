@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/world/actuator_script.h"
 #include "core/world/scenario.h"
 
 namespace tendril {
@@ -19,6 +20,17 @@ void Circle(int segment, double amplitude, double turns, double phase, double ta
   for (int j = 0; j < 3; ++j) {
     (*a)[3 * segment + j] +=
         amplitude * env * std::cos(2 * M_PI * turns * tau + phase - 2 * M_PI * j / 3);
+  }
+}
+
+// Segment i bent toward `phase` under the envelope, its distal tendons pulled with its own so
+// the segments above it stay straight (tendon j of every segment sits at the same angle in the
+// default routing): the arm above turns as one, not an S.
+void Lean(int segment, int num_segments, double amplitude, double phase, double tau, VecQ* a) {
+  const double env = std::sin(M_PI * tau);
+  for (int j = 0; j < 3; ++j) {
+    const double pull = amplitude * env * std::cos(phase - 2 * M_PI * j / 3);
+    for (int k = segment; k < num_segments; ++k) (*a)[3 * k + j] += pull;
   }
 }
 
@@ -44,6 +56,21 @@ std::vector<ExcitationPattern> ExcitationPatterns(const std::string& set, int nu
                        [i, k, A](double tau, VecQ* a) {
                          Circle(i, 0.7 * A, 1, 0, tau, a);
                          Circle(k, 0.7 * A, 2, 1.0, tau, a);
+                       }});
+      }
+    }
+    // Combined bends: one segment leaning while another goes around. On the straight arm the
+    // tip sees only three combinations of the nine segment shapes, so routing errors that those
+    // combinations do not show (a tendon's angle against its neighbours' distances) appear only
+    // through the bends of the other segments (docs/CALIBRATION.md, An excitation plan).
+    for (int i = 0; i < num_segments; ++i) {
+      for (int k = 0; k < num_segments; ++k) {
+        if (k == i) continue;
+        const double phase = 2 * M_PI * (0.37 * i + 0.71 * k);
+        out.push_back({"lean-s" + std::to_string(i + 1) + "-circle-s" + std::to_string(k + 1),
+                       [i, k, A, phase, num_segments](double tau, VecQ* a) {
+                         Lean(i, num_segments, A, phase, tau, a);
+                         Circle(k, A, 2, 0, tau, a);
                        }});
       }
     }
@@ -83,10 +110,11 @@ ExcitationPlan MakeExcitationPlan(const RobotModel& robot, const std::string& ro
   double band = 1e9;
   for (const SegmentSpec& s : robot.segments) band = std::min(band, s.max_strain * s.normal_length);
   plan.amplitude = std::min(o.amplitude, 0.6 * band);
-  // The fastest pattern (a circle of two turns under its envelope) pulls at about
-  // A (4 pi + pi) / T: at most 0.8 of the tendon speed limit.
+  // The fastest pull (a circle of two turns under its envelope, A (4 pi + pi) / T, on a distal
+  // tendon that also follows a leaning segment, A pi / T) moves at most 0.8 of the tendon
+  // speed limit.
   const double speed = robot.limits.tendon_speed;
-  plan.pattern_seconds = std::max(o.pattern_seconds, plan.amplitude * 5 * M_PI / (0.8 * speed));
+  plan.pattern_seconds = std::max(o.pattern_seconds, plan.amplitude * 6 * M_PI / (0.8 * speed));
   plan.pattern_seconds = std::ceil(plan.pattern_seconds / o.period) * o.period;
   const std::vector<ExcitationPattern> patterns =
       ExcitationPatterns("train", robot.num_segments(), plan.amplitude);
@@ -94,43 +122,38 @@ ExcitationPlan MakeExcitationPlan(const RobotModel& robot, const std::string& ro
   const int n = 3 * robot.num_segments();
   const int per = static_cast<int>(std::lround(plan.pattern_seconds / o.period));
 
+  // The script: the straight arm, then each pattern's rows. A row's label names the motion
+  // that starts from it (the script's LabelAt gives the row in effect, whose motion to the next
+  // row is under way), so the straight first row carries the first pattern's name and the last
+  // row, from which nothing starts, none.
+  ActuatorScript script;
+  script.period = o.period;
+  script.pulls.push_back(VecQ::Zero(n));
+  for (const ExcitationPattern& p : patterns) {
+    for (int k = 1; k <= per; ++k) {
+      VecQ pulls = VecQ::Zero(n);
+      p.add(static_cast<double>(k) / per, &pulls);
+      script.pulls.push_back(pulls);
+      script.labels.push_back(p.label);
+    }
+  }
+  script.labels.push_back("");
+  plan.duration = script.duration();
+
   std::ostringstream os;
   os.precision(10);
   os << "# An excitation plan for calibration data (docs/CALIBRATION.md, An excitation plan),\n"
      << "# written by tendril calibrate --plan: each tendon alone, each segment around a circle,\n"
-     << "# pairs of segments; amplitude " << plan.amplitude * 1e3 << " mm, " << plan.pattern_seconds
-     << " s per pattern. Record it (--record) with the tracker on and calibrate from the file.\n";
+     << "# pairs of segments, one segment leaning while another circles; amplitude "
+     << plan.amplitude * 1e3 << " mm, " << plan.pattern_seconds << " s per pattern.\n"
+     << "# Record it (--record) with the tracker on and calibrate from the file.\n";
   os << "name: excitation-" << robot.name << "\n";
   os << "description: calibration excitation plan for " << robot.name << "\n";
   os << "robot: " << robot_ref << "\n";
-  plan.duration = o.period * per * static_cast<double>(patterns.size());
   os << "sim: {duration: " << plan.duration + 1 << "}\n";
   os << "target: {at_tip: true}\n";
   os << "obstacles: []\n";
-  os << "script:\n  period: " << o.period << "\n  labels:\n";
-  for (size_t p = 0; p < patterns.size(); ++p) {
-    os << "    - [" << p * per + 1 << ", \"" << patterns[p].label << "\"]\n";
-  }
-  os << "  pulls:\n";
-  char buf[32];
-  VecQ pulls(n);
-  auto row = [&] {
-    os << "    - [";
-    for (int t = 0; t < n; ++t) {
-      std::snprintf(buf, sizeof(buf), "%.4f", pulls[t] * 1e3);
-      os << (t ? ", " : "") << buf;
-    }
-    os << "]\n";
-  };
-  pulls.setZero();
-  row();  // the straight arm
-  for (const ExcitationPattern& p : patterns) {
-    for (int k = 1; k <= per; ++k) {
-      pulls.setZero();
-      p.add(static_cast<double>(k) / per, &pulls);
-      row();
-    }
-  }
+  os << ActuatorScriptToYaml(script);
   plan.yaml = os.str();
   LoadScenarioFromYaml(plan.yaml, "calibrate --plan");  // throws what the reader refuses
   return plan;
