@@ -94,6 +94,7 @@ void World::BuildScene() {
   scene_ = std::make_unique<GeometryScene>();
   scene_id_.assign(obstacles_.size(), -1);
   scene_owner_.clear();
+  scene_stable_id_.clear();
   size_t max_points = 0;
   for (size_t i = 0; i < obstacles_.size(); ++i) {
     const int id = std::visit(
@@ -113,6 +114,7 @@ void World::BuildScene() {
     if (id < 0) continue;
     scene_id_[i] = id;
     scene_owner_.push_back(static_cast<int>(i));
+    scene_stable_id_.push_back(obstacles_[i].id);
   }
   scene_count_ = scene_->size();
   point_buffer_.resize(max_points);

@@ -50,13 +50,18 @@ PlanRun RunPlan(const Scenario& sc) {
   return out;
 }
 
-TEST(ExcitationPlan, EachTendonMovesAloneWithinTheLimits) {
-  const RobotModel robot = LoadRobotModel("paper-sim");
+// paper-sim's plan at 4 mm and 3 s per pattern (raised for the speed limit).
+ExcitationPlanOptions SmallPlanOptions() {
   ExcitationPlanOptions o;
   o.pattern_seconds = 3;
   o.amplitude = 0.004;
-  const ExcitationPlan plan = MakeExcitationPlan(robot, "paper-sim", o);
-  EXPECT_EQ(plan.patterns, 9 + 3 + 3);
+  return o;
+}
+
+TEST(ExcitationPlan, EachTendonMovesAloneWithinTheLimits) {
+  const RobotModel robot = LoadRobotModel("paper-sim");
+  const ExcitationPlan plan = MakeExcitationPlan(robot, "paper-sim", SmallPlanOptions());
+  EXPECT_EQ(plan.patterns, 9 + 3 + 3 + 6);
   const Scenario sc = LoadScenarioFromYaml(plan.yaml, "plan");
   ASSERT_FALSE(sc.script.empty());
   EXPECT_NEAR(sc.script.duration(), plan.duration, 1e-9);
@@ -88,6 +93,32 @@ TEST(ExcitationPlan, EachTendonMovesAloneWithinTheLimits) {
   EXPECT_LT(run.max_strain, robot.segments[0].max_strain);  // |l - L| / L inside the band
 }
 
+TEST(ExcitationPlan, EachRowIsLabelledWithTheMotionThatStartsFromIt) {
+  const ExcitationPlanOptions o = SmallPlanOptions();
+  const ExcitationPlan plan = MakeExcitationPlan(LoadRobotModel("paper-sim"), "paper-sim", o);
+  const Scenario sc = LoadScenarioFromYaml(plan.yaml, "plan");
+  const std::vector<ExcitationPattern> patterns = ExcitationPatterns("train", 3, plan.amplitude);
+  const int per = static_cast<int>(std::lround(plan.pattern_seconds / o.period));
+  ASSERT_EQ(sc.script.pulls.size(), patterns.size() * per + 1);
+  // Row p * per + k is pattern p at k / per (pulls to the writer's 1e-6 mm), and its label is
+  // that of the motion from it to the next row: pattern p for k < per, the next one at k = per.
+  for (size_t p = 0; p < patterns.size(); ++p) {
+    for (int k = 0; k < per; ++k) {
+      const size_t row = p * per + k;
+      VecQ want = VecQ::Zero(9);
+      patterns[p].add(static_cast<double>(k) / per, &want);
+      EXPECT_LT((sc.script.pulls[row] - want).cwiseAbs().maxCoeff(), 1e-9) << row;
+      EXPECT_EQ(sc.script.labels[row], patterns[p].label) << row;
+      EXPECT_EQ(sc.script.LabelAt((static_cast<double>(row) + 0.5) * o.period), patterns[p].label)
+          << row;
+    }
+  }
+  EXPECT_EQ(sc.script.labels.front(), "tendon-1");  // the straight arm, tendon 1 about to move
+  EXPECT_EQ(sc.script.labels.back(), "");           // the end: nothing starts from it
+  EXPECT_EQ(sc.script.LabelAt(plan.duration + 0.5), "");
+  EXPECT_EQ(sc.script.pulls.back().cwiseAbs().maxCoeff(), 0.0);
+}
+
 TEST(ExcitationPlan, ASlowArmGetsLongerPatternsAndTheSpeedLimitHolds) {
   RobotModel robot = LoadRobotModel("paper-sim");
   robot.limits.tendon_speed = 0.0034;  // the prototype's cap with the position window
@@ -95,8 +126,8 @@ TEST(ExcitationPlan, ASlowArmGetsLongerPatternsAndTheSpeedLimitHolds) {
   o.amplitude = 0.004;
   o.pattern_seconds = 2;
   const ExcitationPlan plan = MakeExcitationPlan(robot, "paper-sim", o);
-  // A (4 pi + pi) / T <= 0.8 v: T >= 23.1 s for 4 mm at 3.4 mm/s.
-  EXPECT_GE(plan.pattern_seconds, 0.004 * 5 * M_PI / (0.8 * 0.0034) - 1e-9);
+  // A (4 pi + pi + pi) / T <= 0.8 v: T >= 27.7 s for 4 mm at 3.4 mm/s.
+  EXPECT_GE(plan.pattern_seconds, 0.004 * 6 * M_PI / (0.8 * 0.0034) - 1e-9);
   Scenario sc = LoadScenarioFromYaml(plan.yaml, "plan");
   sc.robot.limits.tendon_speed = 0.0034;
   // The script's own rate is inside the cap, so the run follows it: its lengths stay within

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -89,12 +90,20 @@ TEST(CalibrateCli, FitWritesARobotFileThatEveryCommandLoads) {
   // The parameter the data can never identify is held and named with its reason.
   EXPECT_TRUE(Has(r.out, "\"held\": \"defines the base frame's x-axis (the registration turns)\""))
       << r.out;
+  // Each fitted parameter says whether the data identifies it: the zero offsets it does.
+  EXPECT_TRUE(Has(r.out, "\"name\": \"t1.zero_offset\"")) << r.out;
+  const size_t t1 = r.out.find("\"name\": \"t1.zero_offset\"");
+  EXPECT_NE(r.out.find("\"identified\": true", t1), std::string::npos) << r.out;
+  EXPECT_LT(r.out.find("\"identified\": true", t1), r.out.find("\"name\": \"t1.slack\"")) << r.out;
   std::ifstream in(cal);
   std::stringstream text;
   text << in.rdbuf();
   EXPECT_TRUE(Has(text.str(), "routing:")) << text.str();
   EXPECT_TRUE(Has(text.str(), "calibration:\n  date: ")) << text.str();
   EXPECT_TRUE(Has(text.str(), "train.csv")) << text.str();
+  EXPECT_TRUE(Has(text.str(), "  held: [t1.angle.s1, s1.length, s2.length, s3.length]\n"))
+      << text.str();
+  EXPECT_TRUE(Has(text.str(), "  not_identified: [")) << text.str();
 
   // fk, run and a headless frame load the written file.
   r = Tendril("fk --robot " + cal);
@@ -218,7 +227,7 @@ TEST(CalibrateCli, ThePlansRecordingCalibratesTheArm) {
   Result r = Tendril("calibrate --plan --robot paper-sim --amplitude 4 --pattern-seconds 3 --out " +
                      dir + "/plan.yaml");
   ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_TRUE(Has(r.out, "15 patterns")) << r.out;
+  EXPECT_TRUE(Has(r.out, "21 patterns")) << r.out;
   const std::string rec = dir + "/plan.trec";
   r = Tendril("run --scenario " + dir + "/plan.yaml --robot " + dir + "/arm.yaml --record " + rec);
   ASSERT_EQ(r.code, 0) << r.out;
@@ -229,6 +238,7 @@ TEST(CalibrateCli, ThePlansRecordingCalibratesTheArm) {
   ASSERT_EQ(r.code, 0) << r.out;
   const double train = JsonNumber(r.out, "train", "rmse_mm");
   const double start = JsonNumber(r.out, "train_start", "rmse_mm");
+  std::cout << "the plan's recording: train RMSE " << train << " mm (start " << start << " mm)\n";
   EXPECT_LT(train, 0.25 * start) << r.out;
   EXPECT_TRUE(Has(r.out, "\"label\": \"tendon-") || Has(r.out, "\"label\": \"circle-") ||
               Has(r.out, "\"label\": \"pair-"))
