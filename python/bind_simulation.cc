@@ -62,10 +62,36 @@ class PySimulation {
   Simulation& sim() { return *sim_; }
   const Simulation& sim() const { return *sim_; }
 
-  void CheckObstacle(int i) const {
-    if (i < 0 || i >= sim_->world().num_obstacles())
-      throw pyb::index_error("obstacle " + std::to_string(i) + ": the world has " +
-                             std::to_string(sim_->world().num_obstacles()) + " obstacles");
+  // The world's index of the obstacle `obstacle` names: its stable id (an int, what add_sphere
+  // returns and obstacle_ids lists) or its name (a str). Ids, unlike list positions, stay with
+  // their obstacle when an earlier one is removed (docs/ARCHITECTURE.md, The obstacle table).
+  int Index(pyb::handle obstacle) const {
+    const World& w = sim_->world();
+    if (pyb::isinstance<pyb::str>(obstacle)) {
+      const std::string name = obstacle.cast<std::string>();
+      const int i = w.FindByName(name);
+      if (i < 0) throw pyb::key_error("no obstacle is named '" + name + "'");
+      return i;
+    }
+    if (!pyb::isinstance<pyb::int_>(obstacle) || pyb::isinstance<pyb::bool_>(obstacle))
+      throw pyb::type_error("obstacle: give its id (int) or its name (str)");
+    const int id = obstacle.cast<int>();
+    const int i = w.IndexOf(id);
+    if (i < 0) {
+      std::string ids;
+      for (const WorldObstacle& o : w.obstacles())
+        ids += (ids.empty() ? "" : ", ") + std::to_string(o.id);
+      throw pyb::key_error("no obstacle has id " + std::to_string(id) +
+                           " (the world's ids: " + (ids.empty() ? "none" : ids) + ")");
+    }
+    return i;
+  }
+
+  // The stable id of every obstacle, in the order of `obstacles`.
+  std::vector<int> ObstacleIds() const {
+    std::vector<int> ids;
+    for (const WorldObstacle& o : sim_->world().obstacles()) ids.push_back(o.id);
+    return ids;
   }
 
   // Every obstacle's planning sphere now, (k, 4) rows [x, y, z, radius].
@@ -129,6 +155,9 @@ void BindSimulation(pyb::module_& m) {
           "The last command [m/s, rad/s].")
       .def_property_readonly("obstacles", &PySimulation::Obstacles,
                              "Every obstacle's planning sphere now, (k, 4) [x, y, z, radius].")
+      .def_property_readonly("obstacle_ids", &PySimulation::ObstacleIds,
+                             "The stable id of each row of `obstacles` (what the obstacle "
+                             "methods take).")
       .def_property_readonly("holding", [](const PySimulation& s) { return s.sim().holding(); })
       .def_property_readonly("faults",
                              [](const PySimulation& s) {
@@ -189,40 +218,40 @@ void BindSimulation(pyb::module_& m) {
           [](PySimulation& s, const PlannerParams& p) { s.sim().params() = p; })
       .def(
           "move_obstacle",
-          [](PySimulation& s, int i, pyb::handle position) {
-            s.CheckObstacle(i);
-            s.sim().world().Move(i, ToVec3(position, "position"), s.sim().time());
+          [](PySimulation& s, pyb::handle obstacle, pyb::handle position) {
+            s.sim().world().Move(s.Index(obstacle), ToVec3(position, "position"), s.sim().time());
           },
-          pyb::arg("i"), pyb::arg("position"), "Puts obstacle i at `position` now [m].")
+          pyb::arg("obstacle"), pyb::arg("position"),
+          "Puts the obstacle (its id or name) at `position` now [m].")
       .def(
           "set_obstacle_velocity",
-          [](PySimulation& s, int i, pyb::handle velocity) {
-            s.CheckObstacle(i);
-            s.sim().world().SetVelocity(i, ToVec3(velocity, "velocity"), s.sim().time());
+          [](PySimulation& s, pyb::handle obstacle, pyb::handle velocity) {
+            s.sim().world().SetVelocity(s.Index(obstacle), ToVec3(velocity, "velocity"),
+                                        s.sim().time());
           },
-          pyb::arg("i"), pyb::arg("velocity"))
+          pyb::arg("obstacle"), pyb::arg("velocity"))
       .def(
           "set_obstacle_radius",
-          [](PySimulation& s, int i, double r) {
-            s.CheckObstacle(i);
+          [](PySimulation& s, pyb::handle obstacle, double r) {
+            const int i = s.Index(obstacle);
             if (!(r > 0) || !std::isfinite(r)) throw pyb::value_error("radius: must be > 0 [m]");
             s.sim().world().SetRadius(i, r);
           },
-          pyb::arg("i"), pyb::arg("radius"))
+          pyb::arg("obstacle"), pyb::arg("radius"))
       .def(
           "add_sphere",
           [](PySimulation& s, pyb::handle center, double radius, pyb::handle velocity) {
             WorldObstacle o = SphereFrom(center, radius, velocity);
             o.time = s.sim().time();
-            return s.sim().world().Add(o);
+            World& w = s.sim().world();
+            return w.obstacles()[w.Add(o)].id;
           },
           pyb::arg("center"), pyb::arg("radius"), pyb::arg("velocity") = pyb::none(),
-          "Adds a sphere at `center` now; returns its index.")
-      .def("remove_obstacle",
-           [](PySimulation& s, int i) {
-             s.CheckObstacle(i);
-             s.sim().world().Remove(i);
-           })
+          "Adds a sphere at `center` now; returns its stable id.")
+      .def(
+          "remove_obstacle",
+          [](PySimulation& s, pyb::handle obstacle) { s.sim().world().Remove(s.Index(obstacle)); },
+          pyb::arg("obstacle"), "Removes the obstacle (its id or name).")
       .def(
           "world_obstacles",
           [](const PySimulation& s) {

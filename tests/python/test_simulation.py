@@ -56,13 +56,17 @@ def test_target_obstacles_and_params_between_steps():
     goal = sim.tip + np.array([0.0, 0.0, -0.01])
     sim.set_target(goal)
     i = sim.add_sphere([0.2, 0.2, 0.2], 0.01)
-    assert i == 2 and sim.obstacles.shape == (3, 4)
+    assert i == 2 and sim.obstacles.shape == (3, 4) and sim.obstacle_ids == [0, 1, 2]
     sim.move_obstacle(0, [0.3, 0.3, 0.3])
     sim.set_obstacle_radius(1, 0.02)
     sim.move_obstacle(1, [0.3, -0.3, 0.3])
     sim.remove_obstacle(2)
-    with pytest.raises(IndexError, match="obstacle 5: the world has 2 obstacles"):
+    with pytest.raises(KeyError, match=r"no obstacle has id 5 \(the world's ids: 0, 1\)"):
         sim.move_obstacle(5, [0, 0, 0])
+    with pytest.raises(KeyError, match="no obstacle is named 'door'"):
+        sim.move_obstacle("door", [0, 0, 0])
+    with pytest.raises(TypeError, match="its id .int. or its name .str."):
+        sim.move_obstacle(0.5, [0, 0, 0])
     sim.set_param("rho0", 0.03)
     assert sim.param("rho0") == 0.03 and sim.params["rho0"] == 0.03
     with pytest.raises(ValueError, match="'k' must be > 0"):
@@ -75,6 +79,23 @@ def test_target_obstacles_and_params_between_steps():
     np.testing.assert_allclose(sim.obstacles[0, :3], [0.3, 0.3, 0.3] + 4.0 * np.array(
         [0.01, 0, 0]), atol=1e-9)
     assert sim.obstacles[1, 3] == 0.02
+
+
+def test_obstacles_are_addressed_by_id_not_by_list_position():
+    # Removing an earlier obstacle shifts the list, not the ids: the id still finds its obstacle.
+    sim = tendril.Simulation(tendril.Scenario.load("a1-moving-obstacles"))
+    sim.step(10)
+    before = sim.obstacles.copy()
+    sim.remove_obstacle(0)
+    assert sim.obstacle_ids == [1]
+    sim.move_obstacle(1, [0.3, 0.3, 0.3])
+    np.testing.assert_allclose(sim.obstacles[0, :3], [0.3, 0.3, 0.3])
+    assert sim.obstacles[0, 3] == before[1, 3]
+    j = sim.add_sphere([0.2, 0.2, 0.2], 0.01)
+    assert j == 2  # ids are never reused
+    sim.set_obstacle_velocity(j, [0, 0, 0.01])
+    sim.step(1000)
+    np.testing.assert_allclose(sim.obstacles[1, :3], [0.2, 0.2, 0.21], atol=1e-9)
 
 
 def test_scenario_fields_and_yaml_round_trip(tmp_path):
