@@ -29,13 +29,22 @@ void TimePlots::Push(const Snapshot& s, double frame_ms) {
   }
   if (last_time_ >= 0 && s.time_s - last_time_ < kSamplePeriod) return;
   last_time_ = s.time_s;
-  if (clearance_.size() > s.obstacle_clearance.size())
-    clearance_.resize(s.obstacle_clearance.size());
+  // The clearance histories follow their obstacles by id (docs/ARCHITECTURE.md, The obstacle
+  // table): reordered to the snapshot's list, a new obstacle's started, a removed one's dropped.
+  std::vector<Series> by_id;
+  by_id.reserve(s.obstacle_clearance.size());
   for (size_t b = 0; b < s.obstacle_clearance.size(); ++b) {
     const int id = b < s.obstacles.size() ? s.obstacles[b].id : static_cast<int>(b);
-    Add(&clearance_, b, "obstacle " + std::to_string(id + 1) + " [mm]",
+    auto it = std::find_if(clearance_.begin(), clearance_.end(),
+                           [&](const Series& c) { return c.obstacle_id == id; });
+    by_id.push_back(it != clearance_.end() ? std::move(*it) : Series{});
+    by_id.back().obstacle_id = id;
+    const std::string& name = b < s.obstacles.size() ? s.obstacles[b].name : std::string();
+    Add(&by_id, b,
+        (name.empty() ? "obstacle " + std::to_string(id + 1) : "'" + name + "'") + " [mm]",
         static_cast<float>(s.obstacle_clearance[b] * 1e3));
   }
+  clearance_ = std::move(by_id);
   for (size_t seg = 0; seg * 3 < s.tendon_strain.size(); ++seg) {
     float m = 0;
     for (int j = 0; j < 3; ++j)

@@ -23,11 +23,21 @@ class TimePlots {
   void Push(const Snapshot& s, double frame_ms);
   void Draw() const;
 
- private:
   struct Series {
+    int obstacle_id = -1;  // clearance series: the obstacle's stable id
     std::string label;
     std::vector<float> values;  // ring buffer of kLength
   };
+  // Per obstacle, in the snapshot's order, each history kept with its obstacle's id (an obstacle
+  // removed takes its history with it; the others keep theirs).
+  const std::vector<Series>& clearance() const { return clearance_; }
+  // Sample k of the last `count` (0 the oldest) of a series.
+  float Sample(const Series& s, int k) const {
+    return s.values[((count_ < kLength ? 0 : head_) + k) % kLength];
+  }
+  int count() const { return count_; }
+
+ private:
   void Add(std::vector<Series>* set, size_t i, const std::string& label, float v);
 
   double last_time_ = -1;
