@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <utility>
 
 #include "core/base/overloaded.h"
 #include "core/world/obstacle_files.h"
@@ -179,6 +180,16 @@ std::vector<WorldObstacle> ParseObstacles(const YamlReader& r, const YAML::Node&
   for (const auto& o : obs) {
     if (!o.IsMap()) r.Fail(o, std::string("an obstacle must be a mapping, ") + kObstacleForms);
     if (o["center"]) {
+      // `center` makes a sphere; a box, capsule or point set given one too was meant to be
+      // placed, which their `pose` does (a sphere's drawing `mesh` goes with `center`).
+      const std::pair<const char*, const char*> placed[] = {
+          {"box", "box"}, {"capsule", "capsule"}, {"points", "point set"}};
+      for (const auto& [key, words] : placed) {
+        if (o[key]) {
+          r.Fail(o["center"], std::string("'center' places a sphere; a ") + words +
+                                  " is placed with 'pose: [x, y, z, roll, pitch, yaw]'");
+        }
+      }
       out.push_back(ParseSphere(r, o));
     } else if (o["box"]) {
       out.push_back(ParseBox(r, o));

@@ -116,6 +116,12 @@ TEST(ConfigErrors, AWrongShapeShowsTheExpectedForm) {
        "FILE:7: 'box' must be a mapping, {size: [x, y, z]}"},
       {"{center: [0.1, 0, 0.3], radius: 0.01}", "{capsule: 0.01}",
        "FILE:7: 'capsule' must be a mapping, {a: [x, y, z], b: [x, y, z], radius: r}"},
+      {"{center: [0.1, 0, 0.3], radius: 0.01}",
+       "{box: {size: [0.02, 0.02, 0.02]}, center: [0.1, 0, 0.3]}",
+       "FILE:7: 'center' places a sphere; a box is placed with 'pose: [x, y, z, roll, pitch, "
+       "yaw]'"},
+      {"{center: [0.1, 0, 0.3], radius: 0.01}", "{points: [[0, 0, 0]], center: [0.1, 0, 0.3]}",
+       "FILE:7: 'center' places a sphere; a point set is placed with 'pose: "},
       {"{center: [0.1, 0, 0.3], radius: 0.01}", "{center: 0.1, radius: 0.01}",
        "FILE:7: 'center' must be a list of 3 numbers, [x, y, z]"},
       {"{center: [0.1, 0, 0.3], radius: 0.01}", "0.01",
