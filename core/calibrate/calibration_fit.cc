@@ -236,20 +236,7 @@ ResidualStats EvaluateResiduals(const CalibrationParams& params, const RobotMode
 CalibrationResult FitCalibration(const RobotModel& start, const CalibrationData& data,
                                  const CalibrationOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
-  CalibrationResult res{CalibrationParams(start),
-                        CalibrationParams(start),
-                        {},
-                        {},
-                        0,
-                        0,
-                        {},
-                        0,
-                        0,
-                        "",
-                        false,
-                        {},
-                        {},
-                        start};
+  CalibrationResult res(start);
   res.train_start = EvaluateResiduals(res.start, start, data);
   CalibrationParams& p = res.fitted;
   RegisterRigidly(start, data, &p, res.train_start.rmse);

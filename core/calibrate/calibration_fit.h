@@ -50,6 +50,10 @@ struct ResidualStats {
 };
 
 struct CalibrationResult {
+  // Both parameter sets at `start`'s values, `model` start itself; the rest empty.
+  explicit CalibrationResult(const RobotModel& start_robot)
+      : start(start_robot), fitted(start_robot), model(start_robot) {}
+
   CalibrationParams start;
   CalibrationParams fitted;
   // Per parameter, from the data alone (the priors left out), scaled by the residuals'
