@@ -235,6 +235,11 @@ void BindSimulation(pyb::module_& m) {
           [](PySimulation& s, pyb::handle obstacle, double r) {
             const int i = s.Index(obstacle);
             if (!(r > 0) || !std::isfinite(r)) throw pyb::value_error("radius: must be > 0 [m]");
+            const WorldObstacle& o = s.sim().world().obstacles()[i];
+            if (!RadiusOf(o.shape)) {  // World::SetRadius would leave it as it is
+              throw pyb::value_error("radius: obstacle " + std::to_string(o.id) + " is a " +
+                                     ObstacleKindName(o.kind()) + ", which has no radius");
+            }
             s.sim().world().SetRadius(i, r);
           },
           pyb::arg("obstacle"), pyb::arg("radius"))

@@ -67,6 +67,11 @@ def test_target_obstacles_and_params_between_steps():
         sim.move_obstacle("door", [0, 0, 0])
     with pytest.raises(TypeError, match="its id .int. or its name .str."):
         sim.move_obstacle(0.5, [0, 0, 0])
+    box = tendril.Simulation(tendril.Scenario.from_yaml(
+        "name: b\nrobot: paper-sim\nsim: {duration: 1}\ntarget: {position: [0.05, 0, 0.33]}\n"
+        "obstacles:\n  - {box: {size: [0.02, 0.02, 0.02]}, pose: [0.1, 0, 0.3, 0, 0, 0]}\n"))
+    with pytest.raises(ValueError, match="obstacle 0 is a box, which has no radius"):
+        box.set_obstacle_radius(0, 0.02)
     sim.set_param("rho0", 0.03)
     assert sim.param("rho0") == 0.03 and sim.params["rho0"] == 0.03
     with pytest.raises(ValueError, match="'k' must be > 0"):
