@@ -15,6 +15,15 @@ option(TENDRIL_CORE_ONLY "Build only tendril_core and its tests (no GL needed)" 
 option(TENDRIL_BENCHMARKS "Build the Google Benchmark suite" ON)
 option(TENDRIL_PYTHON "Build the tendril Python module into <build>/python (docs/PYTHON.md)" ON)
 set(TENDRIL_SANITIZE "" CACHE STRING "Sanitizers: '', 'address,undefined' or 'thread'")
+# A sanitizer build's RelWithDebInfo compiles at -O1 with line tables only (-g1): stack traces
+# keep function, file and line, and the objects build in about 60 % of the CPU time of -O2 -g
+# (docs/ARCHITECTURE.md, Test stages). Set it to "-O2 -g" to debug a report with variables.
+set(TENDRIL_SANITIZE_OPT "-O1 -g1" CACHE STRING
+  "Optimisation and debug flags of a sanitizer build's RelWithDebInfo configuration")
+if(TENDRIL_SANITIZE)
+  set(CMAKE_C_FLAGS_RELWITHDEBINFO "${TENDRIL_SANITIZE_OPT} -DNDEBUG")
+  set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "${TENDRIL_SANITIZE_OPT} -DNDEBUG")
+endif()
 
 add_compile_options(-Wall -Wextra)
 if(TENDRIL_WERROR)
