@@ -8,9 +8,13 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
 seconds=${1:-20}
 mkdir -p build
+# -O2 -g, not the sanitizer builds' -O1 -g1: the runs are bounded in time, so the executions per
+# second are what the stage buys, and clang gains only about 15 % of compile time at -O1 -g1
+# (docs/ARCHITECTURE.md, Test stages).
 CC=clang CXX=clang++ cmake -S . -B build/fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DTENDRIL_FUZZ=ON -DTENDRIL_CORE_ONLY=ON -DTENDRIL_BENCHMARKS=OFF -DTENDRIL_PYTHON=OFF \
-  -DTENDRIL_SANITIZE=address,undefined >build/fuzz.configure.log 2>&1 || {
+  -DTENDRIL_SANITIZE=address,undefined -DTENDRIL_SANITIZE_OPT="-O2 -g" \
+  >build/fuzz.configure.log 2>&1 || {
   cat build/fuzz.configure.log >&2; exit 1; }
 targets="ndi msv2 robot_yaml interface_command scenario_yaml recording points mesh"
 cmake --build build/fuzz -j"$(nproc)" --target $(printf 'fuzz_%s ' $targets)

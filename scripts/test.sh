@@ -9,8 +9,20 @@ cd "$root"
 scripts/deps.sh
 mkdir -p build
 
-echo "== release build (-Werror)"
+# Each stage's header, and its wall time when the next begins; the list again at the end
+# (docs/ARCHITECTURE.md, Test stages).
+stage_name="" stage_start=$SECONDS stage_times=""
+stage() {
+  if [ -n "$stage_name" ]; then
+    stage_times+=$(printf '%6d s  %s' $((SECONDS - stage_start)) "$stage_name")$'\n'
+  fi
+  stage_name=$1 stage_start=$SECONDS
+  [ -z "$1" ] || echo "== $1"
+}
+
+stage "release build (-Werror)"
 scripts/build.sh build/release -DCMAKE_BUILD_TYPE=Release -DTENDRIL_WERROR=ON
+stage "release tests (ctest -LE python)"
 (cd build/release && ctest --output-on-failure -j2 --timeout 600 -LE python)
 
 # pytest on a folder with Debian's interpreter (the one python3-numpy, python3-zmq and pytest are
@@ -29,31 +41,37 @@ run_pytest() {
     *) echo "tendril: pytest failed in $1 (exit code $rc)" >&2; exit 1 ;;
   esac
 }
-echo "== Python module (pytest: tests/python)"
+stage "Python module (pytest: tests/python)"
 run_pytest tests/python
-echo "== Python client (pytest: clients/python/tests, against tendril serve on loopback)"
+stage "Python client (pytest: clients/python/tests, against tendril serve on loopback)"
 run_pytest clients/python/tests
 
-echo "== AddressSanitizer + UBSan"
-# Only what `ctest -L unit` runs: the unit-test executables and the tendril binary that the CLI
-# tests drive (not the GUI's Xvfb suite, which is not run under the sanitizers).
+stage "AddressSanitizer + UBSan: build"
+# Compiled at -O1 -g1 (TENDRIL_SANITIZE_OPT, docs/ARCHITECTURE.md, Test stages). Only what
+# `ctest -L unit` runs: the unit-test executables and the tendril binary that the CLI tests drive
+# (not the GUI's Xvfb suite, which is not run under the sanitizers).
 cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTENDRIL_WERROR=ON \
   -DTENDRIL_SANITIZE=address,undefined -DTENDRIL_BENCHMARKS=OFF -DTENDRIL_PYTHON=OFF \
   >build/asan.configure.log 2>&1 || { cat build/asan.configure.log >&2; exit 1; }
 cmake --build build/asan -j"$(nproc)" --target tendril tendril_core_tests tendril_calibrate_tests \
   tendril_devices_tests tendril_render_tests tendril_worker_tests tendril_app_tests tendril_cli_tests
+stage "AddressSanitizer + UBSan: ctest -L unit"
 (cd build/asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
   LSAN_OPTIONS=suppressions=$root/tests/lsan.supp \
   ctest --output-on-failure -j2 -L unit --timeout 900)
 
-echo "== ThreadSanitizer (threaded tests: planner worker, device links and emulators)"
+stage "ThreadSanitizer (threaded tests: planner worker, device links and emulators): build"
 cmake -S . -B build/tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTENDRIL_WERROR=ON \
   -DTENDRIL_SANITIZE=thread -DTENDRIL_BENCHMARKS=OFF -DTENDRIL_PYTHON=OFF >build/tsan.configure.log 2>&1 ||
   { cat build/tsan.configure.log >&2; exit 1; }
 cmake --build build/tsan -j"$(nproc)" --target tendril_devices_tests tendril_worker_tests
+stage "ThreadSanitizer: ctest -L threaded"
 (cd build/tsan && TSAN_OPTIONS=halt_on_error=1 ctest --output-on-failure -L threaded \
   --timeout 900)
 
-echo "== libFuzzer (bounded): NDI BX/TX, MSV2, robot YAML and interface command parsers"
+stage "libFuzzer (bounded): NDI BX/TX, MSV2, robot YAML and interface command parsers"
 scripts/fuzz.sh "${TENDRIL_FUZZ_SECONDS:-15}"
+stage ""
+echo "== stage times"
+printf '%s' "$stage_times"
 echo "== all tests passed"
