@@ -35,6 +35,8 @@ struct CalibrateOptions {
   bool json = false;
   bool no_slack = false;
   bool plan = false;
+  double tip_noise_mm = CalibrationOptions().tip_sigma_mm;
+  double axis_noise_deg = CalibrationOptions().axis_sigma_deg;
   double amplitude_mm = 12;
   double pattern_seconds = 6;
 };
@@ -195,8 +197,16 @@ int Calibrate(const CalibrateOptions& o) {
   if (!o.validate.empty() && validate.rows.empty()) {
     throw ConfigError("--validate: no usable rows");
   }
+  if (!(o.tip_noise_mm > 0 && o.tip_noise_mm <= 100)) {
+    throw ConfigError("--tip-noise must be in (0, 100] mm");
+  }
+  if (!(o.axis_noise_deg > 0 && o.axis_noise_deg <= 45)) {
+    throw ConfigError("--axis-noise must be in (0, 45] deg");
+  }
   CalibrationOptions co;
   co.fit_slack = !o.no_slack;
+  co.tip_sigma_mm = o.tip_noise_mm;
+  co.axis_sigma_deg = o.axis_noise_deg;
   CalibrationResult result = FitCalibration(start, train, co);
   result.model.name = start.name + "-calibrated";
   ResidualStats val_start, val;
@@ -248,6 +258,12 @@ void AddCalibrateCommand(CLI::App& app, int* exit_code) {
   c->add_option("--predict", o->predict, "Write the model's tip for each row of this CSV");
   c->add_option("--recording-period", o->recording_period,
                 "Rows from a recording: one per this much session time [s]")
+      ->capture_default_str();
+  c->add_option("--tip-noise", o->tip_noise_mm,
+                "Tracker noise on the tip, 1 sigma per axis [mm] (weighs the coil axis)")
+      ->capture_default_str();
+  c->add_option("--axis-noise", o->axis_noise_deg,
+                "Tracker noise on the coil axis (axis_x.. or q0.. columns), 1 sigma [deg]")
       ->capture_default_str();
   c->add_flag("--json", o->json, "Report as JSON");
   c->add_flag("--no-slack", o->no_slack, "Hold the tendons' slack at the start file's");

@@ -1,7 +1,5 @@
 #include "core/calibrate/calibration_data.h"
 
-#include "core/world/scenario.h"
-
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -11,6 +9,7 @@
 #include "core/model/kinematics.h"
 #include "core/model/tendon_routing.h"
 #include "core/record/recording.h"
+#include "core/world/scenario.h"
 
 namespace tendril {
 namespace {
@@ -67,6 +66,36 @@ void ReadCalibrationCsv(const std::string& path, const std::vector<std::string>&
   for (const std::string& c : columns) pull_col.push_back(find(c, true));
   const std::array<int, 3> tip_col = {find("tip_x", need_tip), find("tip_y", need_tip),
                                       find("tip_z", need_tip)};
+  // The coil's axis, optional: as a unit vector, or as the tracker's quaternion (the sensor's z).
+  const std::array<std::string, 3> axis_names = {"axis_x", "axis_y", "axis_z"};
+  const std::array<std::string, 4> quat_names = {"q0", "qx", "qy", "qz"};
+  auto group = [&](const auto& names, auto* cols) {
+    int present = 0;
+    std::string missing;
+    for (size_t k = 0; k < names.size(); ++k) {
+      (*cols)[k] = find(names[k], false);
+      if ((*cols)[k] >= 0) {
+        ++present;
+      } else {
+        missing += (missing.empty() ? "'" : ", '") + names[k] + "'";
+      }
+    }
+    if (present > 0 && present < static_cast<int>(names.size())) {
+      throw ConfigError(path + ":1: the coil's " +
+                        std::string(names.size() == 3 ? "axis" : "quaternion") + " lacks " +
+                        missing + " in the header");
+    }
+    return present > 0;
+  };
+  std::array<int, 3> axis_col{};
+  std::array<int, 4> quat_col{};
+  const bool has_axis = group(axis_names, &axis_col);
+  const bool has_quat = group(quat_names, &quat_col);
+  if (has_axis && has_quat) {
+    throw ConfigError(path +
+                      ":1: both axis_x..axis_z and q0..qz in the header: give the coil's axis "
+                      "one way");
+  }
   const int label_col = find("pattern_label", false);
   const int time_col = find("timestamp", false);
   data->files.push_back(path);
@@ -100,6 +129,33 @@ void ReadCalibrationCsv(const std::string& path, const std::vector<std::string>&
       ok = Cell(cells[tip_col[k]], &v, &why);
       if (!ok) why += " in column '" + header[tip_col[k]] + "'";
       row.tip[k] = v * 1e-3;
+    }
+    if (ok && (has_axis || has_quat)) {
+      double v[4] = {0, 0, 0, 0};
+      const int n = has_axis ? 3 : 4;
+      for (int k = 0; ok && k < n; ++k) {
+        const int col = has_axis ? axis_col[k] : quat_col[k];
+        ok = Cell(cells[col], &v[k], &why);
+        if (!ok) why += " in column '" + header[col] + "'";
+      }
+      if (ok && has_axis) {
+        row.axis = Vec3(v[0], v[1], v[2]);
+        // A unit vector to the tracker's precision; 10 % off is a wrong column, not noise.
+        if (std::abs(row.axis.norm() - 1) > 0.1) {
+          ok = false;
+          why = "axis_x..axis_z has length " + std::to_string(row.axis.norm()) + ", not 1";
+        }
+      } else if (ok) {
+        const double qn = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2] + v[3] * v[3]);
+        if (std::abs(qn - 1) > 0.01) {
+          ok = false;
+          why = "quaternion q0..qz has norm " + std::to_string(qn) + ", not 1";
+        } else {
+          row.axis = Eigen::Quaterniond(v[0], v[1], v[2], v[3]).normalized() * Vec3::UnitZ();
+        }
+      }
+      row.axis.normalize();
+      row.has_axis = ok;
     }
     if (!ok) {
       data->skipped_lines.push_back(lineno);

@@ -15,8 +15,12 @@ struct CalibrationRow {
   int line = 0;        // line in the CSV (1: the header), or the recorded cycle
   VecQ pulls;          // one per tendon, tendon order, positive shortens [m]
   Vec3 tip;            // tracked tip in the tracker's frame [m]
-  std::string label;   // pattern_label, or "" when the file has none
-  double time = 0;     // timestamp column, or the row's index
+  // The tracked coil's axis (unit, tracker frame) where the data has it: a 5- or 6-DOF sensor
+  // mounted along the tip's tangent (docs/CALIBRATION.md, Data).
+  bool has_axis = false;
+  Vec3 axis = Vec3::Zero();
+  std::string label;  // pattern_label, or "" when the file has none
+  double time = 0;    // timestamp column, or the row's index
 };
 
 struct CalibrationData {

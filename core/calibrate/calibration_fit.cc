@@ -30,6 +30,23 @@ struct TipCost {
   }
 };
 
+// One row's coil-axis residual (predicted - measured unit vectors, tracker frame) in the tip's
+// units: `mm_per_rad` turns an angle into the tip error it weighs as much as.
+struct AxisCost {
+  const CalibrationParams* layout;
+  const CalibrationRow* row;
+  std::array<double, 6> base;
+  double mm_per_rad;
+  template <typename T>
+  bool operator()(T const* const* p, T* r) const {
+    auto P = [&](int i) -> const T& { return p[i][0]; };
+    T tip[3], axis[3];
+    if (!PredictTrackerTipT<T>(*layout, P, row->pulls, base, tip, axis)) return false;
+    for (int k = 0; k < 3; ++k) r[k] = (axis[k] - row->axis[k]) * mm_per_rad;
+    return true;
+  }
+};
+
 struct PriorCost {
   double start, inv_sigma;
   template <typename T>
@@ -197,10 +214,16 @@ ResidualStats EvaluateResiduals(const CalibrationParams& params, const RobotMode
   std::map<std::string, std::pair<double, size_t>> by_label;
   Vec3 mean = Vec3::Zero();
   std::vector<double> norms;
-  double sum2 = 0;
+  double sum2 = 0, axis_sum2 = 0;
   for (const CalibrationRow& row : data.rows) {
-    Vec3 tip = Vec3::Constant(std::nan(""));
-    PredictTrackerTip(params, params.values(), row.pulls, robot.base_pose, &tip);
+    Vec3 tip = Vec3::Constant(std::nan("")), axis = tip;
+    PredictTrackerTip(params, params.values(), row.pulls, robot.base_pose, &tip, &axis);
+    if (row.has_axis) {
+      const double angle = std::atan2(axis.cross(row.axis).norm(), axis.dot(row.axis));
+      ++s.axis_rows;
+      axis_sum2 += angle * angle;
+      s.axis_max = std::max(s.axis_max, angle);
+    }
     const Vec3 r = row.tip - tip;
     s.predicted.push_back(tip);
     s.residual.push_back(r);
@@ -216,6 +239,7 @@ ResidualStats EvaluateResiduals(const CalibrationParams& params, const RobotMode
   const double n = static_cast<double>(s.rows);
   mean /= n;
   s.rmse = std::sqrt(sum2 / n);
+  if (s.axis_rows > 0) s.axis_rmse = std::sqrt(axis_sum2 / static_cast<double>(s.axis_rows));
   double centred = 0;
   for (const Vec3& r : s.residual) centred += (r - mean).squaredNorm();
   s.rmse_mean_removed = std::sqrt(centred / n);
@@ -249,6 +273,8 @@ CalibrationResult FitCalibration(const RobotModel& start, const CalibrationData&
     problem.AddParameterBlock(blocks.back(), 1);
   }
   std::vector<ceres::ResidualBlockId> data_blocks;
+  const double mm_per_rad = options.tip_sigma_mm / (options.axis_sigma_deg * M_PI / 180);
+  size_t axis_rows = 0;
   for (const CalibrationRow& row : data.rows) {
     auto* cost =
         new ceres::DynamicAutoDiffCostFunction<TipCost, 8>(new TipCost{&p, &row, start.base_pose});
@@ -256,6 +282,14 @@ CalibrationResult FitCalibration(const RobotModel& start, const CalibrationData&
     cost->SetNumResiduals(3);
     data_blocks.push_back(
         problem.AddResidualBlock(cost, new ceres::HuberLoss(options.huber_mm), blocks));
+    if (!row.has_axis) continue;
+    auto* axis_cost = new ceres::DynamicAutoDiffCostFunction<AxisCost, 8>(
+        new AxisCost{&p, &row, start.base_pose, mm_per_rad});
+    for (int i = 0; i < p.size(); ++i) axis_cost->AddParameterBlock(1);
+    axis_cost->SetNumResiduals(3);
+    data_blocks.push_back(
+        problem.AddResidualBlock(axis_cost, new ceres::HuberLoss(options.huber_mm), blocks));
+    ++axis_rows;
   }
   std::vector<bool> held(p.size(), false);
   // The gauge: turning every tendon about the backbone is turning the arm in the registration,
@@ -318,7 +352,9 @@ CalibrationResult FitCalibration(const RobotModel& start, const CalibrationData&
   // variance. A parameter is identified when three of them are within the target.
   res.train = EvaluateResiduals(p, start, data);
   const int free = static_cast<int>(std::count(held.begin(), held.end(), false));
-  const double dof = 3.0 * static_cast<double>(data.rows.size()) - free;
+  // A unit vector's residual has two degrees of freedom (across itself).
+  const double dof =
+      3.0 * static_cast<double>(data.rows.size()) + 2.0 * static_cast<double>(axis_rows) - free;
   res.stddev.assign(p.size(), std::nan(""));
   res.identified.assign(p.size(), false);
   res.identified_length = options.identified_length;
@@ -326,6 +362,13 @@ CalibrationResult FitCalibration(const RobotModel& start, const CalibrationData&
   if (dof > 0) {
     double sum2 = 0;
     for (const Vec3& r : res.train.residual) sum2 += r.squaredNorm() * 1e6;
+    for (const CalibrationRow& row : data.rows) {
+      if (!row.has_axis) continue;
+      Vec3 tip, axis;
+      if (PredictTrackerTip(p, p.values(), row.pulls, start.base_pose, &tip, &axis)) {
+        sum2 += (axis - row.axis).squaredNorm() * mm_per_rad * mm_per_rad;
+      }
+    }
     res.stddev = DataStddev(DataJacobian(&problem, data_blocks, blocks), held, sum2 / dof);
     for (int i = 0; i < p.size(); ++i) {
       const double target =

@@ -14,7 +14,13 @@
 namespace tendril {
 
 struct CalibrationOptions {
-  double huber_mm = 1.0;     // Huber loss scale on each tip residual component [mm]
+  double huber_mm = 1.0;  // Huber loss scale on a row's tip residual (and axis residual) [mm]
+  // The tracker's noise, 1 sigma per component: the tip [mm] and the coil's axis across itself
+  // [deg]. Their ratio weighs a row's axis residual against its tip residual (an axis off by
+  // axis_sigma_deg counts as much as a tip off by tip_sigma_mm); the defaults are about the
+  // Aurora's (docs/CALIBRATION.md, The solver).
+  double tip_sigma_mm = 0.3;
+  double axis_sigma_deg = 0.2;
   int max_iterations = 200;  // Levenberg-Marquardt iterations
   // A parameter whose Jacobian column, normalised, lies within this distance of the span of the
   // columns kept before it is held at its start (not identifiable from this data).
@@ -47,6 +53,9 @@ struct ResidualStats {
   std::vector<Pattern> worst;   // patterns by label, worst first (at most 5)
   std::vector<Vec3> residual;   // measured - predicted per row, tracker frame [m]
   std::vector<Vec3> predicted;  // model tip per row, tracker frame [m]
+  // The coil's axis, over the rows that have it: the angle between measured and predicted.
+  size_t axis_rows = 0;
+  double axis_rmse = 0, axis_max = 0;  // [rad]
 };
 
 struct CalibrationResult {

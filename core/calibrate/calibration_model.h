@@ -43,11 +43,12 @@ void ArcFactors(const T& th2, T* f1, T* f2) {
 }  // namespace calibration_detail
 
 // Tip marker in the tracker frame [m] for actuator pulls `pulls` [m]; `P(i)` gives parameter i of
-// `layout`. `base` is the robot's fixed base pose [x, y, z, roll, pitch, yaw]. Returns false when
-// a segment's tendons do not span its shape.
+// `layout`. `base` is the robot's fixed base pose [x, y, z, roll, pitch, yaw]. With `axis`, also
+// the tip's tangent (the tracker coil's axis, unit) in the tracker frame. Returns false when a
+// segment's tendons do not span its shape.
 template <typename T, typename Params, typename Pulls>
 bool PredictTrackerTipT(const CalibrationParams& layout, const Params& P, const Pulls& pulls,
-                        const std::array<double, 6>& base, T tip[3]) {
+                        const std::array<double, 6>& base, T tip[3], T* axis = nullptr) {
   using calibration_detail::ArcFactors;
   using calibration_detail::DeadBand;
   using std::cos;
@@ -129,16 +130,22 @@ bool PredictTrackerTipT(const CalibrationParams& layout, const Params& P, const 
   }
   const T minus_rv[3] = {-P(layout.rotation(0)), -P(layout.rotation(1)), -P(layout.rotation(2))};
   ceres::AngleAxisRotatePoint(minus_rv, world, tip);
+  if (axis != nullptr) {
+    const T tangent[3] = {R[0][2], R[1][2], R[2][2]};
+    ceres::AngleAxisRotatePoint(minus_rv, tangent, axis);
+  }
   return true;
 }
 
 // The same for plain values (prediction and the report).
 inline bool PredictTrackerTip(const CalibrationParams& layout, const std::vector<double>& values,
-                              const VecQ& pulls, const std::array<double, 6>& base, Vec3* tip) {
-  double out[3];
+                              const VecQ& pulls, const std::array<double, 6>& base, Vec3* tip,
+                              Vec3* axis = nullptr) {
+  double out[3], ax[3];
   auto P = [&](int i) -> const double& { return values[i]; };
-  if (!PredictTrackerTipT<double>(layout, P, pulls, base, out)) return false;
+  if (!PredictTrackerTipT<double>(layout, P, pulls, base, out, axis ? ax : nullptr)) return false;
   *tip = Vec3(out[0], out[1], out[2]);
+  if (axis != nullptr) *axis = Vec3(ax[0], ax[1], ax[2]);
   return true;
 }
 

@@ -34,7 +34,14 @@ void StatsText(const char* what, const ResidualStats& start, const ResidualStats
       << Fmt("%.3f", fit.rmse_mean_removed * 1e3) << " mm (start "
       << Fmt("%.3f", start.rmse_mean_removed * 1e3) << "); |r| p50 " << Fmt("%.3f", fit.p50 * 1e3)
       << ", p95 " << Fmt("%.3f", fit.p95 * 1e3) << ", max " << Fmt("%.3f", fit.max * 1e3)
-      << " mm\n  worst patterns:";
+      << " mm\n";
+  if (fit.axis_rows > 0) {
+    out << "  coil axis (" << fit.axis_rows << " rows): RMSE "
+        << Fmt("%.3f", fit.axis_rmse * 180 / M_PI) << " deg (start "
+        << Fmt("%.3f", start.axis_rmse * 180 / M_PI) << "), max "
+        << Fmt("%.3f", fit.axis_max * 180 / M_PI) << " deg\n";
+  }
+  out << "  worst patterns:";
   for (const auto& w : fit.worst) {
     out << " " << (w.label.empty() ? "(unlabelled)" : w.label) << " " << Fmt("%.3f", w.rmse * 1e3)
         << " mm (" << w.rows << " rows);";
@@ -47,6 +54,11 @@ void StatsJson(const ResidualStats& s, JsonWriter* w) {
   w->Field("rows", s.rows).Field("rmse_mm", s.rmse * 1e3);
   w->Field("rmse_mean_removed_mm", s.rmse_mean_removed * 1e3);
   w->Field("p50_mm", s.p50 * 1e3).Field("p95_mm", s.p95 * 1e3).Field("max_mm", s.max * 1e3);
+  w->Field("axis_rows", s.axis_rows);
+  if (s.axis_rows > 0) {
+    w->Field("axis_rmse_deg", s.axis_rmse * 180 / M_PI)
+        .Field("axis_max_deg", s.axis_max * 180 / M_PI);
+  }
   w->Key("worst_patterns").BeginArray();
   for (const auto& p : s.worst) {
     w->BeginObject().Field("label", p.label).Field("rows", p.rows).Field("rmse_mm", p.rmse * 1e3);
@@ -152,7 +164,12 @@ std::string CalibrationYamlBlock(const CalibrationReportInput& in) {
     y << "  " << key << ": {rows: " << s.rows << ", rmse_mm: " << Fmt("%.4f", s.rmse * 1e3)
       << ", rmse_mean_removed_mm: " << Fmt("%.4f", s.rmse_mean_removed * 1e3)
       << ", p50_mm: " << Fmt("%.4f", s.p50 * 1e3) << ", p95_mm: " << Fmt("%.4f", s.p95 * 1e3)
-      << ", max_mm: " << Fmt("%.4f", s.max * 1e3) << "}\n";
+      << ", max_mm: " << Fmt("%.4f", s.max * 1e3);
+    if (s.axis_rows > 0) {
+      y << ", axis_rows: " << s.axis_rows
+        << ", axis_rmse_deg: " << Fmt("%.4f", s.axis_rmse * 180 / M_PI);
+    }
+    y << "}\n";
   };
   stats("train", r.train);
   if (in.validate) stats("validate", *in.validate);

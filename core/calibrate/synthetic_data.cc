@@ -53,6 +53,14 @@ CalibrationData GenerateCalibrationData(const RobotModel& robot, const Synthetic
           plant.body().tip() + robot.tracker.tip_marker_offset * plant.body().tip_axis();
       row.tip = to_tracker * marker;
       for (int a = 0; a < 3; ++a) row.tip[a] += o.noise * noise(rng);
+      if (o.axis) {
+        const Vec3 axis = to_tracker.linear() * plant.body().tip_axis();
+        const Vec3 across = axis.unitOrthogonal();
+        row.axis = (axis + o.axis_noise * noise(rng) * across +
+                    o.axis_noise * noise(rng) * axis.cross(across))
+                       .normalized();
+        row.has_axis = true;
+      }
       row.label = p.label;
       row.time = time;
       data.rows.push_back(std::move(row));
@@ -67,7 +75,8 @@ void WriteCalibrationCsv(const CalibrationData& data, const std::string& path) {
   const int n = data.rows.empty() ? 0 : static_cast<int>(data.rows[0].pulls.size());
   out << "timestamp,pattern_label";
   for (int t = 0; t < n; ++t) out << ",a" << t + 1;
-  out << ",tip_x,tip_y,tip_z\n";
+  const bool axis = !data.rows.empty() && data.rows[0].has_axis;
+  out << ",tip_x,tip_y,tip_z" << (axis ? ",axis_x,axis_y,axis_z" : "") << "\n";
   char buf[64];
   for (const CalibrationRow& r : data.rows) {
     std::snprintf(buf, sizeof(buf), "%.4f", r.time);
@@ -78,6 +87,10 @@ void WriteCalibrationCsv(const CalibrationData& data, const std::string& path) {
     }
     for (int a = 0; a < 3; ++a) {
       std::snprintf(buf, sizeof(buf), ",%.6f", r.tip[a] * 1e3);
+      out << buf;
+    }
+    for (int a = 0; axis && a < 3; ++a) {
+      std::snprintf(buf, sizeof(buf), ",%.7f", r.axis[a]);
       out << buf;
     }
     out << "\n";

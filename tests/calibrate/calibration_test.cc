@@ -244,6 +244,7 @@ TEST(Calibration, NoiseFreeDataRecoversEveryParameterExactly) {
   const RobotModel truth = TruthArm();
   SyntheticOptions so;
   so.noise = 0;
+  so.axis_noise = 0;
   so.amplitude = 0.012;
   so.sample_period = 0.2;
   const CalibrationData train = GenerateCalibrationData(truth, so);
@@ -262,8 +263,8 @@ TEST(Calibration, NoiseFreeDataRecoversEveryParameterExactly) {
 }
 
 TEST(Calibration, RecoversTheRealisticPlantsParametersThatTheDataIdentifies) {
-  // 0.3 mm of tracker noise per axis, the 21 train patterns at 18 mm (docs/CALIBRATION.md,
-  // What it achieves), validated on 6 held-out random mixtures.
+  // 0.3 mm of tracker noise per axis and 0.2 deg on the coil's axis, the 21 train patterns at
+  // 18 mm (docs/CALIBRATION.md, What it achieves), validated on 6 held-out random mixtures.
   const RobotModel truth = TruthArm();
   SyntheticOptions so;
   so.noise = 0.0003;
@@ -311,6 +312,38 @@ TEST(Calibration, RecoversTheRealisticPlantsParametersThatTheDataIdentifies) {
   // Held-out patterns: the residual is the tracker's noise (sqrt(3) sigma for |r|).
   EXPECT_LT(val.rmse, 1.15 * std::sqrt(3.0) * so.noise);
   EXPECT_GT(val0.rmse, 20 * val.rmse);
+
+  // The coil's axis: at the fit its residual is the tracker's (sqrt(2) sigma across the axis),
+  // and it tells the tendons apart better than the tip alone (docs/CALIBRATION.md, What it
+  // achieves): the same rows without it leave every angle and distance less certain.
+  EXPECT_EQ(r.train.axis_rows, train.rows.size());
+  EXPECT_NEAR(r.train.axis_rmse, std::sqrt(2.0) * so.axis_noise, 0.1 * so.axis_noise);
+  CalibrationData positions = train;
+  for (CalibrationRow& row : positions.rows) row.has_axis = false;
+  const CalibrationResult rp = FitCalibration(start, positions);
+  EXPECT_EQ(rp.train.axis_rows, 0u);
+  double sd_angle = 0, sd_angle_p = 0, sd_length = 0, sd_length_p = 0;
+  int identified_p = 0;
+  for (int i = 0; i < want.size(); ++i) {
+    identified_p += rp.identified[i];
+    const ParamKind k = want.info()[i].kind;
+    if (!std::isfinite(r.stddev[i]) || (k != ParamKind::kAngle && k != ParamKind::kDistance)) {
+      continue;
+    }
+    EXPECT_LT(r.stddev[i], rp.stddev[i]) << want.info()[i].name;
+    if (k == ParamKind::kAngle) {
+      sd_angle = std::max(sd_angle, r.stddev[i]);
+      sd_angle_p = std::max(sd_angle_p, rp.stddev[i]);
+    } else {
+      sd_length = std::max(sd_length, r.stddev[i]);
+      sd_length_p = std::max(sd_length_p, rp.stddev[i]);
+    }
+  }
+  std::cout << "largest standard deviations with the coil axis " << sd_angle / kDeg << " deg, "
+            << sd_length * 1e3 << " mm (" << identified << " identified); tip alone "
+            << sd_angle_p / kDeg << " deg, " << sd_length_p * 1e3 << " mm (" << identified_p
+            << ")\n";
+  EXPECT_GT(identified, identified_p);
 }
 
 TEST(Calibration, WithTheUnmodelledCompliancePlayAndSagTheFitStillTakesOffMostOfTheError) {
@@ -382,6 +415,61 @@ TEST(CalibrationData, BadRowsAreReportedWithTheirLineAndSkipped) {
   }
   EXPECT_THROW(ReadCalibrationCsv(path, {"a1", "a2", "a9"}, &d), ConfigError);
   EXPECT_THROW(ReadCalibrationCsv(path + ".none", {"a1"}, &d), ConfigError);
+}
+
+TEST(CalibrationData, TheCoilAxisIsReadAsAUnitVectorOrAsTheTrackersQuaternion) {
+  const std::string dir = TempDir();
+  // The Aurora's quaternion q0 qx qy qz: 90 degrees about x turns the sensor's z to -y.
+  const double h = std::sqrt(0.5);
+  std::ofstream(dir + "/q.csv") << "a1,a2,a3,tip_x,tip_y,tip_z,q0,qx,qy,qz\n"
+                                << "1,0,0,1,2,120," << h << "," << h << ",0,0\n"
+                                << "1,0,0,1,2,120,1.5,0,0,0\n"
+                                << "1,0,0,1,2,120,1,0,0,\n";
+  CalibrationData d;
+  ReadCalibrationCsv(dir + "/q.csv", {"a1", "a2", "a3"}, &d);
+  ASSERT_EQ(d.rows.size(), 1u);
+  EXPECT_TRUE(d.rows[0].has_axis);
+  EXPECT_LT((d.rows[0].axis - Vec3(0, -1, 0)).norm(), 1e-12);
+  ASSERT_EQ(d.skipped.size(), 2u);
+  EXPECT_NE(d.skipped[0].find("q.csv:3: quaternion q0..qz has norm 1.5"), std::string::npos)
+      << d.skipped[0];
+  EXPECT_NE(d.skipped[1].find("q.csv:4: missing value in column 'qz'"), std::string::npos)
+      << d.skipped[1];
+  // As a unit vector; one that is far from unit is a wrong column, not noise.
+  std::ofstream(dir + "/a.csv") << "a1,a2,a3,tip_x,tip_y,tip_z,axis_x,axis_y,axis_z\n"
+                                   "1,0,0,1,2,120,0,0.6,0.8\n"
+                                   "1,0,0,1,2,120,0,0,2\n";
+  CalibrationData a;
+  ReadCalibrationCsv(dir + "/a.csv", {"a1", "a2", "a3"}, &a);
+  ASSERT_EQ(a.rows.size(), 1u);
+  EXPECT_LT((a.rows[0].axis - Vec3(0, 0.6, 0.8)).norm(), 1e-15);
+  ASSERT_EQ(a.skipped.size(), 1u);
+  EXPECT_NE(a.skipped[0].find("a.csv:3: axis_x..axis_z has length 2"), std::string::npos)
+      << a.skipped[0];
+  // Without either, the rows have no axis; half a group or both groups are refused.
+  CalibrationData none;
+  std::ofstream(dir + "/n.csv") << "a1,a2,a3,tip_x,tip_y,tip_z\n1,0,0,1,2,120\n";
+  ReadCalibrationCsv(dir + "/n.csv", {"a1", "a2", "a3"}, &none);
+  ASSERT_EQ(none.rows.size(), 1u);
+  EXPECT_FALSE(none.rows[0].has_axis);
+  auto refusal = [&](const std::string& header) {
+    std::ofstream(dir + "/r.csv") << header << "\n";
+    try {
+      CalibrationData r;
+      ReadCalibrationCsv(dir + "/r.csv", {"a1", "a2", "a3"}, &r);
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_NE(refusal("a1,a2,a3,tip_x,tip_y,tip_z,axis_x,axis_z")
+                .find("r.csv:1: the coil's axis lacks 'axis_y' in the header"),
+            std::string::npos);
+  EXPECT_NE(refusal("a1,a2,a3,tip_x,tip_y,tip_z,q0,qx").find("lacks 'qy', 'qz'"),
+            std::string::npos);
+  EXPECT_NE(refusal("a1,a2,a3,tip_x,tip_y,tip_z,axis_x,axis_y,axis_z,q0,qx,qy,qz")
+                .find("give the coil's axis one way"),
+            std::string::npos);
 }
 
 }  // namespace
