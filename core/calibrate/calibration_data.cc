@@ -196,10 +196,19 @@ void ReadCalibrationRecording(const std::string& path, const RobotModel& robot, 
     return script;
   };
   ActuatorScript script = script_of(0);
+  constexpr double kAxisAge = 0.05;  // two of the tracker's frames [s]
+  Vec3 axis = Vec3::UnitZ();
+  double axis_time = -1e300;
   for (size_t c = 0; c < rec.cycles.size(); ++c) {
     const RecordedCycle& cy = rec.cycles[c];
     while (part + 1 < rec.scenarios.size() && rec.scenarios[part + 1].first_cycle <= c) {
       script = script_of(++part);
+    }
+    // The tracker measures at its own rate (about 40 Hz, docs/DEVICES.md); a row takes the
+    // coil's axis of the latest frame, as the cycle's tip is.
+    if (cy.tip_axis_measured && cy.tip_axis.allFinite() && cy.tip_axis.norm() > 0.5) {
+      axis = cy.tip_axis.normalized();
+      axis_time = cy.time;
     }
     if (cy.time < next) continue;
     next = cy.time + period;
@@ -223,6 +232,10 @@ void ReadCalibrationRecording(const std::string& path, const RobotModel& robot, 
               PointFrame(ws, robot.num_segments() - 1, 1.0).linear().col(2);
     }
     row.tip = to_tracker * coil;
+    if (cy.time - axis_time <= kAxisAge) {
+      row.has_axis = true;
+      row.axis = (to_tracker.linear() * axis).normalized();
+    }
     row.label = part < rec.scenarios.size() ? rec.scenarios[part].name : "";
     if (!script.empty() && !script.LabelAt(cy.time - rec.scenarios[part].time).empty()) {
       row.label = script.LabelAt(cy.time - rec.scenarios[part].time);

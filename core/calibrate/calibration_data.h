@@ -32,15 +32,16 @@ struct CalibrationData {
 
 // Appends the rows of a CSV with a header line: `columns` name the actuator columns in tendon
 // order (mm), `tip_x, tip_y, tip_z` the tracked tip (mm); `pattern_label` and `timestamp` are
-// kept if present. A row with a missing, unreadable or non-finite value is skipped and listed in
-// `skipped`. Throws ConfigError "file:line: what" for a missing file, header or column. Without
-// `need_tip` the tip columns may be absent (prediction); the rows' tips are then zero.
+// kept if present, and the coil's axis as `axis_x, axis_y, axis_z` or `q0, qx, qy, qz`
+// (docs/CALIBRATION.md, Data). A row with a missing, unreadable or non-finite value is skipped and
+// listed in `skipped`. Throws ConfigError "file:line: what" for a missing file, header or column.
+// Without `need_tip` the tip columns may be absent (prediction); the rows' tips are then zero.
 void ReadCalibrationCsv(const std::string& path, const std::vector<std::string>& columns,
                         CalibrationData* data, bool need_tip = true);
 
 // Appends a recording of a prototype or emulated session: the encoders' q as pulls through the
-// recording robot's routing, the measured tip back in the tracker frame, one row per `period` of
-// session time (labels: the scenario part's name). `robot` is the model the session ran with.
+// recording robot's routing, the measured tip (and coil axis, record type 12) back in the tracker
+// frame, one row per `period` of session time (labels: the scenario part's name). `robot` is the model the session ran with.
 // Throws ConfigError when the file cannot be read or does not match `robot`.
 void ReadCalibrationRecording(const std::string& path, const RobotModel& robot, double period,
                               CalibrationData* data);

@@ -196,6 +196,13 @@ void EstimateFields(Io& io, E& e) {
   io.Fields(e.time, e.q, e.innovation, e.disagreement, e.sigma, e.mismatch);
 }
 
+// Record type 12, the coil's axis the tracker measured in the cycle before it (world frame,
+// unit). A has `time` and a Vec3 `axis`.
+template <typename Io, typename A>
+void TipAxisFields(Io& io, A& a) {
+  io.Fields(a.time, a.axis);
+}
+
 // Record type 10, the carrot of the cycle before it. C has `time` and a GuideCarrot `carrot`:
 // its actuator count comes before the tip, its values after.
 template <typename Io, typename C>

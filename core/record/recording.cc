@@ -26,6 +26,7 @@ constexpr unsigned char kEstimateRecord = 8;   // version 2, runs with an estima
 constexpr unsigned char kGuidePathRecord = 9;  // version 2, guided runs only
 constexpr unsigned char kCarrotRecord = 10;    // version 2, guided runs only
 constexpr unsigned char kTableRecord = 11;     // version 2, worlds not of spheres in order only
+constexpr unsigned char kTipAxisRecord = 12;   // version 2, plants that measure the coil's axis
 constexpr unsigned kMaxRecordBytes = 1u << 24;
 
 template <typename T>
@@ -325,6 +326,7 @@ void RecordingWriter::WriteCycle(const Simulation& sim) {
   record::PayloadOut payload(&buf_);
   record::CycleFields(payload, cycle);
   WriteRecord(kCycleRecord);
+  WriteTipAxis(sim);
   WriteEstimate(sim);
   WriteCarrot(sim);
   if (++cycles_ % 100 == 0 && ring_.empty()) Flush();  // else the drain thread flushes
@@ -367,6 +369,19 @@ void RecordingWriter::WriteObstacleTable(const Simulation& sim) {
   table_written_.assign(buf_.begin() + head, buf_.end());  // grows only with the world
   table_due_ = false;
   WriteRecord(kTableRecord);
+}
+
+void RecordingWriter::WriteTipAxis(const Simulation& sim) {
+  const PlantReading& r = sim.reading();
+  if (!r.tip_axis_measured) return;
+  struct {
+    double time;
+    Vec3 axis;
+  } a{r.time_s, r.tip_axis};
+  buf_.clear();
+  record::PayloadOut payload(&buf_);
+  record::TipAxisFields(payload, a);
+  WriteRecord(kTipAxisRecord);
 }
 
 void RecordingWriter::WriteEstimate(const Simulation& sim) {
@@ -790,6 +805,20 @@ bool ReadCarrot(Cursor* c, Recording* rec) {
   return true;
 }
 
+bool ReadTipAxis(Cursor* c, Recording* rec) {
+  if (rec->cycles.empty()) return false;
+  struct {
+    double time = 0;
+    Vec3 axis = Vec3::UnitZ();
+  } a;
+  record::PayloadIn in = c->Fields();
+  record::TipAxisFields(in, a);
+  if (!in.done()) return false;
+  rec->cycles.back().tip_axis_measured = true;
+  rec->cycles.back().tip_axis = a.axis;
+  return true;
+}
+
 // One record's payload by its type; false if malformed or of a type this version lacks.
 bool ReadRecord(unsigned char type, Cursor* c, const RecordPlace& at, Recording* rec) {
   const bool v2 = rec->header.version >= 2;
@@ -802,6 +831,7 @@ bool ReadRecord(unsigned char type, Cursor* c, const RecordPlace& at, Recording*
   if (type == kGuidePathRecord && v2) return ReadGuidePath(c, rec);
   if (type == kCarrotRecord && v2) return ReadCarrot(c, rec);
   if (type == kTableRecord && v2) return ReadTable(c, rec);
+  if (type == kTipAxisRecord && v2) return ReadTipAxis(c, rec);
   return false;
 }
 

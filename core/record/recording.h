@@ -23,6 +23,9 @@
 // [f64 time][u16 n][n obstacles, record_fields.h ObstacleFields], the world as the planner saw
 // it, written before the cycle it is first true for whenever it changed, and again after a
 // reset; the cycle's spheres are its sphere-kind obstacles in order.
+// 12 tip axis (only cycles whose plant measured the tracker coil's axis: device plants, the
+// realistic plant): [f64 time][3 f64 the axis, world frame], right after its cycle; the cycle's
+// tip is the backbone's end as ever (docs/CALIBRATION.md, Data).
 // Version 1 files have the same layout without scenario and parameter records. Version 3 (the
 // default) has the same records in zstd blocks after the header (core/record/block_codec.h):
 // a file cut anywhere reads back to its last whole block.
@@ -70,6 +73,9 @@ struct RecordedCycle {
   double min_rho = 0;
   int active_repulsions = 0;
   bool hold = false;
+  // The tracker coil's axis measured in this cycle (record type 12; world frame, unit).
+  bool tip_axis_measured = false;
+  Vec3 tip_axis = Vec3::UnitZ();
 };
 
 struct RecordedEvent {
@@ -236,6 +242,7 @@ class RecordingWriter {
   void WriteRecord(unsigned char type);
   void WriteFaults(const Simulation& sim);    // those of `sim` not written yet, as events
   void WriteEstimate(const Simulation& sim);  // the cycle's estimate, if an estimator ran
+  void WriteTipAxis(const Simulation& sim);   // the cycle's measured coil axis, if any
   // The guide's path in effect when it differs from the last written (record type 9), and the
   // carrot of the cycle (type 10); unguided runs write neither.
   void WriteGuidePath(const Simulation& sim);

@@ -560,6 +560,43 @@ TEST(Recording, DeviceLinkCountsReadBackAfterTheirCycle) {
   EXPECT_TRUE(LoadRecording(Record(0.05, TempPath("nolink.trec"))).links.empty());
 }
 
+TEST(Recording, TheMeasuredCoilAxisReadsBackWithItsCycle) {
+  // The realistic plant's tracker measures the coil's axis at its own rate (record type 12);
+  // the kinematic plant of the paper's scenarios measures none and writes none.
+  Scenario sc = LoadScenario("a1-moving-obstacles");
+  sc.robot = LoadRobotModel("paper-sim-realistic");
+  sc.sim.duration = 0.2;
+  Simulation sim(sc);
+  ASSERT_TRUE(sim.Start(nullptr));
+  const std::string path = TempPath("axis.trec");
+  RecordingWriter w;
+  std::string error;
+  ASSERT_TRUE(w.Open(path, sim, &error)) << error;
+  std::vector<Vec3> written;
+  std::vector<bool> measured;
+  for (long long c = 0; c < sim.TotalCycles(); ++c) {
+    sim.Step();
+    w.WriteCycle(sim);
+    measured.push_back(sim.reading().tip_axis_measured);
+    written.push_back(sim.reading().tip_axis);
+  }
+  w.Close();
+  const Recording rec = LoadRecording(path);
+  ASSERT_EQ(rec.cycles.size(), measured.size());
+  size_t with_axis = 0;
+  for (size_t c = 0; c < rec.cycles.size(); ++c) {
+    EXPECT_EQ(rec.cycles[c].tip_axis_measured, measured[c]) << c;
+    if (!measured[c]) continue;
+    ++with_axis;
+    EXPECT_EQ(rec.cycles[c].tip_axis, written[c]) << c;
+    EXPECT_NEAR(rec.cycles[c].tip_axis.norm(), 1, 1e-9);
+  }
+  EXPECT_GT(with_axis, 5u);
+  for (const RecordedCycle& c : LoadRecording(Record(0.05, TempPath("noaxis.trec"))).cycles) {
+    EXPECT_FALSE(c.tip_axis_measured);
+  }
+}
+
 TEST(Recording, LinkRecordsWithMoreValuesLoadAndBrokenOnesAreRefused) {
   const std::string base = Slurp(Record(0.02, TempPath("linkx.trec")));
   // A later build's record with two values more: the known ones are read, the rest skipped.

@@ -211,6 +211,12 @@ TEST(CalibrateCli, ARecordingOfAnEmulatedSessionIsCalibrated) {
   const double train = JsonNumber(r.out, "train", "rmse_mm");
   const double start = JsonNumber(r.out, "train_start", "rmse_mm");
   EXPECT_LT(train, start) << r.out;
+  // The emulated Aurora's coil axis comes with the recording (record type 12) into every row.
+  EXPECT_EQ(JsonNumber(r.out, "train", "axis_rows"), JsonNumber(r.out, "train", "rows")) << r.out;
+  EXPECT_GT(JsonNumber(r.out, "train", "rows"), 150) << r.out;
+  EXPECT_LT(JsonNumber(r.out, "train", "axis_rmse_deg"),
+            JsonNumber(r.out, "train_start", "axis_rmse_deg"))
+      << r.out;
   EXPECT_TRUE(Has(r.out, "session.trec")) << r.out;
   EXPECT_EQ(Tendril("fk --robot " + dir + "/cal.yaml").code, 0);
 }
