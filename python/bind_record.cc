@@ -32,6 +32,7 @@ pyb::dict Cycles(const Recording& rec) {
   auto t = Filled({n}, 0), w = Filled({n}, 0), rho = Filled({n}, 0);
   auto q = Filled({n, dof}, NAN), qdot = Filled({n, dof}, NAN);
   auto tip = Filled({n, 3}, 0), target = Filled({n, 3}, 0), obs = Filled({n, k, 4}, NAN);
+  auto axis = Filled({n, 3}, NAN);
   pyb::array_t<int> active(n), nobs(n), part(n), ids({n, k});
   pyb::array_t<bool> hold(n);
   double *pt = t.mutable_data(), *pw = w.mutable_data(), *prho = rho.mutable_data();
@@ -48,6 +49,7 @@ pyb::dict Cycles(const Recording& rec) {
     std::memcpy(pqd + i * dof, c.qdot.data(), sizeof(double) * c.qdot.size());
     std::memcpy(ptip + 3 * i, c.tip.data(), 24);
     std::memcpy(ptg + 3 * i, c.target.data(), 24);
+    if (c.tip_axis_measured) std::memcpy(axis.mutable_data() + 3 * i, c.tip_axis.data(), 24);
     for (size_t j = 0; j < c.obstacles.size(); ++j) {
       double* o = pob + (i * k + j) * 4;
       std::memcpy(o, c.obstacles[j].center.data(), 24);
@@ -80,6 +82,8 @@ pyb::dict Cycles(const Recording& rec) {
   d["q"] = q;
   d["qdot"] = qdot;
   d["tip"] = tip;
+  // The tracker coil's axis in the cycles that measured one (record type 12), else NaN.
+  d["tip_axis"] = axis;
   d["target"] = target;
   d["tip_error"] = pyb::module_::import("numpy").attr("linalg").attr("norm")(
       tip.attr("__sub__")(target), pyb::arg("axis") = 1);

@@ -37,11 +37,26 @@ def test_cycles_and_values_equal_the_run(recorded):
     np.testing.assert_allclose(r["tip"], csv_tip, rtol=1e-8, atol=1e-12)
     np.testing.assert_allclose(r["w"], csv_w, rtol=1e-8, atol=1e-12)
     np.testing.assert_allclose(r["t"], [float(row["time"]) for row in rows], atol=1e-6)
+    # the paper's kinematic plant measures no coil axis
+    assert r["tip_axis"].shape == (n, 3) and np.isnan(r["tip_axis"]).all()
     robot = tendril.Robot.load(r["header"]["robot"])
     np.testing.assert_allclose(tendril.fk_many(robot, r["q"]), r["tip"], atol=1e-12)
     # the recorded scenario loads back
     sc = tendril.Scenario.from_yaml(r["header"]["scenario_yaml"], "recording", recorded=True)
     assert sc.name == "a1-moving-obstacles"
+
+
+def test_the_realistic_plants_coil_axis_is_read_with_its_cycles(cli, tmp_path):
+    rec = tmp_path / "realistic.tendrilrec"
+    cli("run", "--scenario", "a1-moving-obstacles", "--robot", "paper-sim-realistic",
+        "--duration", "0.5", "--record", str(rec), json_out=True)
+    r = tendril.read_recording(str(rec))
+    axis = r["tip_axis"]
+    measured = ~np.isnan(axis).any(axis=1)
+    # the simulated tracker measures every cycle; each a unit vector near the tip's tangent (+z)
+    assert measured.all()
+    np.testing.assert_allclose(np.linalg.norm(axis[measured], axis=1), 1, atol=1e-9)
+    assert (axis[measured][:, 2] > 0.5).all()
 
 
 def test_a_file_cut_short_reads_to_its_last_whole_cycle(recorded, tmp_path):
