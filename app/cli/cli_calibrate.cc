@@ -1,6 +1,6 @@
 // `tendril calibrate`: fits the robot model (tendon routing, zero offsets, slack, registration,
-// tip marker) to tracked data and writes a robot file; `--predict` writes the model's tip for each
-// row of a data file (docs/CALIBRATION.md).
+// tip marker) to tracked data and writes a robot file; `--predict` writes the model's tip and
+// coil axis for each row of a data file (docs/CALIBRATION.md).
 #include <limits.h>
 #include <stdlib.h>
 
@@ -115,23 +115,26 @@ int Predict(const CalibrateOptions& o) {
   const CalibrationParams params(m);
   std::ofstream out(o.out);
   if (!out) throw ConfigError(o.out + ": cannot write");
-  out << "tip_x,tip_y,tip_z\n";
+  // The tip in mm and the coil's axis (unit), both in the tracker frame.
+  out << "tip_x,tip_y,tip_z,axis_x,axis_y,axis_z\n";
+  const char* const kNanRow = "nan,nan,nan,nan,nan,nan\n";
   size_t next_skip = 0;
   auto nan_rows_before = [&](int line) {
     while (next_skip < data.skipped_lines.size() && data.skipped_lines[next_skip] < line) {
-      out << "nan,nan,nan\n";
+      out << kNanRow;
       ++next_skip;
     }
   };
-  char buf[96];
+  char buf[160];
   for (const CalibrationRow& row : data.rows) {
     nan_rows_before(row.line);
-    Vec3 tip;
-    if (!PredictTrackerTip(params, params.values(), row.pulls, m.base_pose, &tip)) {
-      out << "nan,nan,nan\n";
+    Vec3 tip, axis;
+    if (!PredictTrackerTip(params, params.values(), row.pulls, m.base_pose, &tip, &axis)) {
+      out << kNanRow;
       continue;
     }
-    std::snprintf(buf, sizeof(buf), "%.6f,%.6f,%.6f\n", tip[0] * 1e3, tip[1] * 1e3, tip[2] * 1e3);
+    std::snprintf(buf, sizeof(buf), "%.6f,%.6f,%.6f,%.7f,%.7f,%.7f\n", tip[0] * 1e3, tip[1] * 1e3,
+                  tip[2] * 1e3, axis[0], axis[1], axis[2]);
     out << buf;
   }
   nan_rows_before(1 << 30);

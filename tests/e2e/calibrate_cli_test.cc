@@ -122,17 +122,21 @@ TEST(CalibrateCli, FitWritesARobotFileThatEveryCommandLoads) {
   std::ifstream p(pred);
   std::string line;
   std::getline(p, line);
-  EXPECT_EQ(line, "tip_x,tip_y,tip_z");
-  double sum2 = 0;
+  EXPECT_EQ(line, "tip_x,tip_y,tip_z,axis_x,axis_y,axis_z");
+  double sum2 = 0, axis2 = 0;
   size_t rows = 0;
   while (std::getline(p, line) && rows < val.rows.size()) {
-    double x = 0, y = 0, z = 0;
-    ASSERT_EQ(std::sscanf(line.c_str(), "%lf,%lf,%lf", &x, &y, &z), 3) << line;
+    double x = 0, y = 0, z = 0, ax = 0, ay = 0, az = 0;
+    ASSERT_EQ(std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf", &x, &y, &z, &ax, &ay, &az), 6)
+        << line;
     sum2 += (Vec3(x, y, z) * 1e-3 - val.rows[rows].tip).squaredNorm();
+    axis2 += (Vec3(ax, ay, az) - val.rows[rows].axis).squaredNorm();
     ++rows;
   }
   EXPECT_EQ(rows, val.rows.size());
   EXPECT_LT(std::sqrt(sum2 / static_cast<double>(rows)) * 1e3, 0.65);
+  // The measured axes carry 0.2 degree of noise about each of two directions.
+  EXPECT_LT(std::sqrt(axis2 / static_cast<double>(rows)) * 180 / M_PI, 0.4);
 
   // plot --calibration: the tips and the residuals per pattern as two PNGs.
   r = Tendril("plot --calibration " + cal + " --data " + dir + "/val.csv --columns " + kColumns +
@@ -155,7 +159,7 @@ TEST(CalibrateCli, BadDataIsReportedOrRefusedWithTheReason) {
     std::ofstream out(dir + "/bad.csv");
     std::string line;
     for (int n = 1; std::getline(in, line); ++n) {
-      if (n == 5) line = "0.2,tendon-1,nan,0,0,0,0,0,0,0,0,1,2,360";
+      if (n == 5) line = "0.2,tendon-1,nan,0,0,0,0,0,0,0,0,1,2,360,0,0,1";
       out << line << "\n";
     }
   }
