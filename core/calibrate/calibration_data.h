@@ -41,8 +41,9 @@ void ReadCalibrationCsv(const std::string& path, const std::vector<std::string>&
 
 // Appends a recording of a prototype or emulated session: the encoders' q as pulls through the
 // recording robot's routing, the measured tip (and coil axis, record type 12) back in the tracker
-// frame, one row per `period` of session time (labels: the scenario part's name). `robot` is the model the session ran with.
-// Throws ConfigError when the file cannot be read or does not match `robot`.
+// frame, one row per `period` of session time (labels: the scenario part's name). `robot` is the
+// model the session ran with. Throws ConfigError when the file cannot be read or does not match
+// `robot`.
 void ReadCalibrationRecording(const std::string& path, const RobotModel& robot, double period,
                               CalibrationData* data);
 

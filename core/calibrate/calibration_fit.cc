@@ -15,34 +15,37 @@
 namespace tendril {
 namespace {
 
-// One row's tip residual (predicted - measured, tracker frame, mm) over every scalar parameter.
+// One row's tip residual (predicted - measured, tracker frame) over every scalar parameter, in
+// standard deviations of the tracker's noise (`per_m`: 1 / sigma [1/m]), so that the data and
+// the priors are weighed against each other as their uncertainties say.
 struct TipCost {
   const CalibrationParams* layout;
   const CalibrationRow* row;
   std::array<double, 6> base;
+  double per_m;
   template <typename T>
   bool operator()(T const* const* p, T* r) const {
     auto P = [&](int i) -> const T& { return p[i][0]; };
     T tip[3];
     if (!PredictTrackerTipT<T>(*layout, P, row->pulls, base, tip)) return false;
-    for (int k = 0; k < 3; ++k) r[k] = (tip[k] - row->tip[k]) * 1000.0;
+    for (int k = 0; k < 3; ++k) r[k] = (tip[k] - row->tip[k]) * per_m;
     return true;
   }
 };
 
-// One row's coil-axis residual (predicted - measured unit vectors, tracker frame) in the tip's
-// units: `mm_per_rad` turns an angle into the tip error it weighs as much as.
+// One row's coil-axis residual (predicted - measured unit vectors, tracker frame) in standard
+// deviations of the tracker's axis noise (`per_rad`: 1 / sigma [1/rad]).
 struct AxisCost {
   const CalibrationParams* layout;
   const CalibrationRow* row;
   std::array<double, 6> base;
-  double mm_per_rad;
+  double per_rad;
   template <typename T>
   bool operator()(T const* const* p, T* r) const {
     auto P = [&](int i) -> const T& { return p[i][0]; };
     T tip[3], axis[3];
     if (!PredictTrackerTipT<T>(*layout, P, row->pulls, base, tip, axis)) return false;
-    for (int k = 0; k < 3; ++k) r[k] = (axis[k] - row->axis[k]) * mm_per_rad;
+    for (int k = 0; k < 3; ++k) r[k] = (axis[k] - row->axis[k]) * per_rad;
     return true;
   }
 };
@@ -119,8 +122,8 @@ int Priority(ParamKind k) {
   return 7;
 }
 
-// The tip residuals' Jacobian [mm per SI unit] over every parameter at their current values, the
-// data alone (no priors, no robust loss).
+// The data residuals' Jacobian [sigma per SI unit] over every parameter at their current values,
+// the data alone (no priors, no robust loss).
 Eigen::MatrixXd DataJacobian(ceres::Problem* problem,
                              const std::vector<ceres::ResidualBlockId>& data_blocks,
                              const std::vector<double*>& blocks) {
@@ -273,22 +276,23 @@ CalibrationResult FitCalibration(const RobotModel& start, const CalibrationData&
     problem.AddParameterBlock(blocks.back(), 1);
   }
   std::vector<ceres::ResidualBlockId> data_blocks;
-  const double mm_per_rad = options.tip_sigma_mm / (options.axis_sigma_deg * M_PI / 180);
+  const double per_m = 1e3 / options.tip_sigma_mm;
+  const double per_rad = 180 / (M_PI * options.axis_sigma_deg);
+  // The Huber loss's corner, from mm into the residuals' standard deviations.
+  const double huber = options.huber_mm / options.tip_sigma_mm;
   size_t axis_rows = 0;
   for (const CalibrationRow& row : data.rows) {
-    auto* cost =
-        new ceres::DynamicAutoDiffCostFunction<TipCost, 8>(new TipCost{&p, &row, start.base_pose});
+    auto* cost = new ceres::DynamicAutoDiffCostFunction<TipCost, 8>(
+        new TipCost{&p, &row, start.base_pose, per_m});
     for (int i = 0; i < p.size(); ++i) cost->AddParameterBlock(1);
     cost->SetNumResiduals(3);
-    data_blocks.push_back(
-        problem.AddResidualBlock(cost, new ceres::HuberLoss(options.huber_mm), blocks));
+    data_blocks.push_back(problem.AddResidualBlock(cost, new ceres::HuberLoss(huber), blocks));
     if (!row.has_axis) continue;
     auto* axis_cost = new ceres::DynamicAutoDiffCostFunction<AxisCost, 8>(
-        new AxisCost{&p, &row, start.base_pose, mm_per_rad});
+        new AxisCost{&p, &row, start.base_pose, per_rad});
     for (int i = 0; i < p.size(); ++i) axis_cost->AddParameterBlock(1);
     axis_cost->SetNumResiduals(3);
-    data_blocks.push_back(
-        problem.AddResidualBlock(axis_cost, new ceres::HuberLoss(options.huber_mm), blocks));
+    data_blocks.push_back(problem.AddResidualBlock(axis_cost, new ceres::HuberLoss(huber), blocks));
     ++axis_rows;
   }
   std::vector<bool> held(p.size(), false);
@@ -351,25 +355,31 @@ CalibrationResult FitCalibration(const RobotModel& start, const CalibrationData&
   // what the data does not see from wandering; they are no evidence), scaled by the residuals'
   // variance. A parameter is identified when three of them are within the target.
   res.train = EvaluateResiduals(p, start, data);
+  // The data's degrees of freedom (a unit vector's residual has two, across itself).
   const int free = static_cast<int>(std::count(held.begin(), held.end(), false));
-  // A unit vector's residual has two degrees of freedom (across itself).
   const double dof =
       3.0 * static_cast<double>(data.rows.size()) + 2.0 * static_cast<double>(axis_rows) - free;
   res.stddev.assign(p.size(), std::nan(""));
   res.identified.assign(p.size(), false);
   res.identified_length = options.identified_length;
   res.identified_angle = options.identified_angle;
+  res.tip_sigma_mm = options.tip_sigma_mm;
+  res.axis_sigma_deg = options.axis_sigma_deg;
   if (dof > 0) {
+    // The squared residuals in the tracker's standard deviations.
     double sum2 = 0;
-    for (const Vec3& r : res.train.residual) sum2 += r.squaredNorm() * 1e6;
-    for (const CalibrationRow& row : data.rows) {
-      if (!row.has_axis) continue;
+    for (size_t k = 0; k < data.rows.size(); ++k) {
+      const CalibrationRow& row = data.rows[k];
+      sum2 += res.train.residual[k].squaredNorm() * per_m * per_m;
       Vec3 tip, axis;
-      if (PredictTrackerTip(p, p.values(), row.pulls, start.base_pose, &tip, &axis)) {
-        sum2 += (axis - row.axis).squaredNorm() * mm_per_rad * mm_per_rad;
+      if (row.has_axis &&
+          PredictTrackerTip(p, p.values(), row.pulls, start.base_pose, &tip, &axis)) {
+        sum2 += (axis - row.axis).squaredNorm() * per_rad * per_rad;
       }
     }
-    res.stddev = DataStddev(DataJacobian(&problem, data_blocks, blocks), held, sum2 / dof);
+    const double s2 = sum2 / dof;
+    res.residual_spread = std::sqrt(s2);
+    res.stddev = DataStddev(DataJacobian(&problem, data_blocks, blocks), held, s2);
     for (int i = 0; i < p.size(); ++i) {
       const double target =
           p.info()[i].angular() ? options.identified_angle : options.identified_length;

@@ -71,6 +71,11 @@ struct CalibrationResult {
   std::vector<bool> identified;  // fitted, and 3 stddev within the options' target
   double identified_length = 0, identified_angle = 0;  // that target [m, rad]
   std::vector<HeldParam> held;
+  // The fitted residuals' spread in the tracker's noise (--tip-noise, --axis-noise): about 1
+  // when the model explains the data; well above, it misses more than the noise (compliance,
+  // sag, a wrong noise figure). The standard deviations are scaled by it.
+  double residual_spread = 0;
+  double tip_sigma_mm = 0, axis_sigma_deg = 0;  // the noise figures the fit was weighed by
   int iterations = 0;
   double fit_seconds = 0;
   std::string solver_report;  // Ceres' one-line summary

@@ -78,6 +78,12 @@ void WriteCalibrationText(const CalibrationReportInput& in, std::ostream& out) {
       << Fmt("%g", r.identified_angle * 180 / M_PI) << " deg (3 std dev); " << r.iterations
       << " iterations in " << Fmt("%.2f", r.fit_seconds) << " s"
       << (r.converged ? "" : " (NOT converged)") << "\n";
+  out << "residuals " << Fmt("%.2f", r.residual_spread) << " x the tracker's noise ("
+      << Fmt("%g", r.tip_sigma_mm) << " mm, " << Fmt("%g", r.axis_sigma_deg) << " deg)"
+      << (r.residual_spread > 2 ? ": the model misses more than noise (docs/CALIBRATION.md, "
+                                  "Reading the report)"
+                                : "")
+      << "\n";
   if (in.skipped_rows > 0) out << "skipped rows: " << in.skipped_rows << " (listed above)\n";
   StatsText("train", r.train_start, r.train, out);
   if (in.validate) StatsText("validate", *in.validate_start, *in.validate, out);
@@ -106,6 +112,8 @@ void WriteCalibrationJson(const CalibrationReportInput& in, std::ostream& out) {
   w.BeginObject();
   w.Field("date", in.date).Field("fit_seconds", r.fit_seconds).Field("iterations", r.iterations);
   w.Field("converged", r.converged).Field("skipped_rows", in.skipped_rows);
+  w.Field("residual_spread", r.residual_spread).Field("tip_noise_mm", r.tip_sigma_mm);
+  w.Field("axis_noise_deg", r.axis_sigma_deg);
   w.Key("train_files").BeginArray();
   for (const auto& f : in.train_files) w.Value(f);
   w.EndArray();
@@ -160,6 +168,8 @@ std::string CalibrationYamlBlock(const CalibrationReportInput& in) {
   y << "\n  validate_data: ";
   list(in.validate_files);
   y << "\n  fit_seconds: " << Fmt("%.3f", r.fit_seconds) << "\n";
+  y << "  residual_spread: " << Fmt("%.3f", r.residual_spread) << "  # x the tracker's noise ("
+    << Fmt("%g", r.tip_sigma_mm) << " mm, " << Fmt("%g", r.axis_sigma_deg) << " deg)\n";
   auto stats = [&](const char* key, const ResidualStats& s) {
     y << "  " << key << ": {rows: " << s.rows << ", rmse_mm: " << Fmt("%.4f", s.rmse * 1e3)
       << ", rmse_mean_removed_mm: " << Fmt("%.4f", s.rmse_mean_removed * 1e3)

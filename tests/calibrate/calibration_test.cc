@@ -274,7 +274,11 @@ TEST(Calibration, RecoversTheRealisticPlantsParametersThatTheDataIdentifies) {
   so.seed = 2;
   const CalibrationData validate = GenerateCalibrationData(truth, so);
   const RobotModel start = HandStart();
-  const CalibrationResult r = FitCalibration(start, train);
+  // The fit told the tracker's noise (as --tip-noise and --axis-noise).
+  CalibrationOptions co;
+  co.tip_sigma_mm = so.noise * 1e3;
+  co.axis_sigma_deg = so.axis_noise / kDeg;
+  const CalibrationResult r = FitCalibration(start, train, co);
   const ResidualStats val = EvaluateResiduals(r.fitted, start, validate);
   const ResidualStats val0 = EvaluateResiduals(r.start, start, validate);
   EXPECT_TRUE(r.converged) << r.solver_report;
@@ -309,6 +313,8 @@ TEST(Calibration, RecoversTheRealisticPlantsParametersThatTheDataIdentifies) {
     EXPECT_TRUE(r.identified[want.slack(t)]) << "t" << t + 1 << " slack";
   }
   EXPECT_TRUE(r.identified[want.rotation(0)] && r.identified[want.rotation(1)]);
+  // The fit's residuals are the tracker's noise as the fit was told it.
+  EXPECT_NEAR(r.residual_spread, 1, 0.1);
   // Held-out patterns: the residual is the tracker's noise (sqrt(3) sigma for |r|).
   EXPECT_LT(val.rmse, 1.15 * std::sqrt(3.0) * so.noise);
   EXPECT_GT(val0.rmse, 20 * val.rmse);
@@ -320,7 +326,7 @@ TEST(Calibration, RecoversTheRealisticPlantsParametersThatTheDataIdentifies) {
   EXPECT_NEAR(r.train.axis_rmse, std::sqrt(2.0) * so.axis_noise, 0.1 * so.axis_noise);
   CalibrationData positions = train;
   for (CalibrationRow& row : positions.rows) row.has_axis = false;
-  const CalibrationResult rp = FitCalibration(start, positions);
+  const CalibrationResult rp = FitCalibration(start, positions, co);
   EXPECT_EQ(rp.train.axis_rows, 0u);
   double sd_angle = 0, sd_angle_p = 0, sd_length = 0, sd_length_p = 0;
   int identified_p = 0;
@@ -346,6 +352,46 @@ TEST(Calibration, RecoversTheRealisticPlantsParametersThatTheDataIdentifies) {
   EXPECT_GT(identified, identified_p);
 }
 
+TEST(Calibration, WithAPreciseTrackerEveryParameterIsRecoveredWithinTheTarget) {
+  // 0.05 mm and 0.05 degree (an optical tracker's noise): the data now identifies every free
+  // parameter, and each comes back within 0.1 mm / 0.5 degree and within 4 of its standard
+  // deviation. The priors, weighed against the data in the tracker's noise, pull nothing off
+  // the truth (weighed as if the noise were 1 mm they held the weakest 0.46 degree off, more
+  // than four standard deviations).
+  const RobotModel truth = TruthArm();
+  SyntheticOptions so;
+  so.noise = 0.00005;
+  so.axis_noise = 0.05 * kDeg;
+  so.amplitude = 0.018;
+  const CalibrationData train = GenerateCalibrationData(truth, so);
+  const RobotModel start = HandStart();
+  CalibrationOptions co;
+  co.tip_sigma_mm = so.noise * 1e3;
+  co.axis_sigma_deg = so.axis_noise / kDeg;
+  const CalibrationResult r = FitCalibration(start, train, co);
+  EXPECT_TRUE(r.converged) << r.solver_report;
+  EXPECT_NEAR(r.residual_spread, 1, 0.1);
+  const CalibrationParams want = TrueParams(truth, start);
+  int fitted = 0, identified = 0;
+  double worst_angle = 0, worst_length = 0;
+  for (int i = 0; i < want.size(); ++i) {
+    if (!std::isfinite(r.stddev[i])) continue;  // held
+    const ParamInfo& info = want.info()[i];
+    const double err = std::abs(r.fitted.values()[i] - want.values()[i]);
+    ++fitted;
+    identified += r.identified[i];
+    (info.angular() ? worst_angle : worst_length) =
+        std::max(info.angular() ? worst_angle : worst_length, err);
+    EXPECT_LT(err, info.angular() ? 0.5 * kDeg : 0.0001) << info.name;
+    EXPECT_LT(err, 4 * r.stddev[i]) << info.name << ": sd " << r.stddev[i];
+  }
+  std::cout << "precise tracker: " << identified << " of " << fitted
+            << " fitted parameters identified, largest errors " << worst_angle / kDeg << " deg and "
+            << worst_length * 1e3 << " mm, fit " << r.fit_seconds << " s\n";
+  EXPECT_EQ(identified, fitted);
+  EXPECT_EQ(fitted, want.size() - 4);  // all but the gauge angle and the three lengths
+}
+
 TEST(Calibration, WithTheUnmodelledCompliancePlayAndSagTheFitStillTakesOffMostOfTheError) {
   // The whole paper-sim-realistic plant: EA 10 kN at 5 N, 0.15 mm play, EI 0.05 N m^2 sagging
   // under 0.03 kg/m, none of which the calibration models (docs/CALIBRATION.md).
@@ -369,6 +415,8 @@ TEST(Calibration, WithTheUnmodelledCompliancePlayAndSagTheFitStillTakesOffMostOf
   // Six times better than the drawing; with the constant offset forgiven, the sag of the
   // leaning patterns is what stays (docs/CALIBRATION.md, What it achieves).
   EXPECT_LT(val.rmse, 0.2 * val0.rmse);
+  // The report says the model misses more than the tracker's noise.
+  EXPECT_GT(r.residual_spread, 3);
   EXPECT_LT(val.rmse_mean_removed, 0.6 * val0.rmse_mean_removed);
 }
 
