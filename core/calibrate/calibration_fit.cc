@@ -15,37 +15,24 @@
 namespace tendril {
 namespace {
 
-// One row's tip residual (predicted - measured, tracker frame) over every scalar parameter, in
-// standard deviations of the tracker's noise (`per_m`: 1 / sigma [1/m]), so that the data and
-// the priors are weighed against each other as their uncertainties say.
-struct TipCost {
+// One row's residual over every scalar parameter, predicted - measured in the tracker frame:
+// its tip, or (`axis`) its coil's axis, in standard deviations of the tracker's noise (`per`:
+// 1 / sigma [1/m or 1/rad]), so that the data and the priors are weighed against each other as
+// their uncertainties say.
+struct RowCost {
   const CalibrationParams* layout;
   const CalibrationRow* row;
   std::array<double, 6> base;
-  double per_m;
+  bool axis;
+  double per;
   template <typename T>
   bool operator()(T const* const* p, T* r) const {
     auto P = [&](int i) -> const T& { return p[i][0]; };
-    T tip[3];
-    if (!PredictTrackerTipT<T>(*layout, P, row->pulls, base, tip)) return false;
-    for (int k = 0; k < 3; ++k) r[k] = (tip[k] - row->tip[k]) * per_m;
-    return true;
-  }
-};
-
-// One row's coil-axis residual (predicted - measured unit vectors, tracker frame) in standard
-// deviations of the tracker's axis noise (`per_rad`: 1 / sigma [1/rad]).
-struct AxisCost {
-  const CalibrationParams* layout;
-  const CalibrationRow* row;
-  std::array<double, 6> base;
-  double per_rad;
-  template <typename T>
-  bool operator()(T const* const* p, T* r) const {
-    auto P = [&](int i) -> const T& { return p[i][0]; };
-    T tip[3], axis[3];
-    if (!PredictTrackerTipT<T>(*layout, P, row->pulls, base, tip, axis)) return false;
-    for (int k = 0; k < 3; ++k) r[k] = (axis[k] - row->axis[k]) * per_rad;
+    T tip[3], tangent[3];
+    if (!PredictTrackerTipT<T>(*layout, P, row->pulls, base, tip, tangent)) return false;
+    const T* got = axis ? tangent : tip;
+    const Vec3& want = axis ? row->axis : row->tip;
+    for (int k = 0; k < 3; ++k) r[k] = (got[k] - want[k]) * per;
     return true;
   }
 };
@@ -281,18 +268,17 @@ CalibrationResult FitCalibration(const RobotModel& start, const CalibrationData&
   // The Huber loss's corner, from mm into the residuals' standard deviations.
   const double huber = options.huber_mm / options.tip_sigma_mm;
   size_t axis_rows = 0;
-  for (const CalibrationRow& row : data.rows) {
-    auto* cost = new ceres::DynamicAutoDiffCostFunction<TipCost, 8>(
-        new TipCost{&p, &row, start.base_pose, per_m});
+  auto add_row = [&](const CalibrationRow& row, bool axis) {
+    auto* cost = new ceres::DynamicAutoDiffCostFunction<RowCost, 8>(
+        new RowCost{&p, &row, start.base_pose, axis, axis ? per_rad : per_m});
     for (int i = 0; i < p.size(); ++i) cost->AddParameterBlock(1);
     cost->SetNumResiduals(3);
     data_blocks.push_back(problem.AddResidualBlock(cost, new ceres::HuberLoss(huber), blocks));
+  };
+  for (const CalibrationRow& row : data.rows) {
+    add_row(row, false);
     if (!row.has_axis) continue;
-    auto* axis_cost = new ceres::DynamicAutoDiffCostFunction<AxisCost, 8>(
-        new AxisCost{&p, &row, start.base_pose, per_rad});
-    for (int i = 0; i < p.size(); ++i) axis_cost->AddParameterBlock(1);
-    axis_cost->SetNumResiduals(3);
-    data_blocks.push_back(problem.AddResidualBlock(axis_cost, new ceres::HuberLoss(huber), blocks));
+    add_row(row, true);
     ++axis_rows;
   }
   std::vector<bool> held(p.size(), false);

@@ -238,6 +238,14 @@ CalibrationParams TrueParams(const RobotModel& truth, const RobotModel& start) {
   return CalibrationParams(m);
 }
 
+// The fit told the synthetic tracker's noise (as --tip-noise and --axis-noise).
+CalibrationOptions ToldTheNoise(const SyntheticOptions& so) {
+  CalibrationOptions co;
+  co.tip_sigma_mm = so.noise * 1e3;
+  co.axis_sigma_deg = so.axis_noise / kDeg;
+  return co;
+}
+
 TEST(Calibration, NoiseFreeDataRecoversEveryParameterExactly) {
   // The calibration's model is the plant's (compliance, play and sag off): without noise and
   // without the priors' pull toward the start, every fitted parameter comes back.
@@ -274,10 +282,7 @@ TEST(Calibration, RecoversTheRealisticPlantsParametersThatTheDataIdentifies) {
   so.seed = 2;
   const CalibrationData validate = GenerateCalibrationData(truth, so);
   const RobotModel start = HandStart();
-  // The fit told the tracker's noise (as --tip-noise and --axis-noise).
-  CalibrationOptions co;
-  co.tip_sigma_mm = so.noise * 1e3;
-  co.axis_sigma_deg = so.axis_noise / kDeg;
+  const CalibrationOptions co = ToldTheNoise(so);
   const CalibrationResult r = FitCalibration(start, train, co);
   const ResidualStats val = EvaluateResiduals(r.fitted, start, validate);
   const ResidualStats val0 = EvaluateResiduals(r.start, start, validate);
@@ -365,10 +370,7 @@ TEST(Calibration, WithAPreciseTrackerEveryParameterIsRecoveredWithinTheTarget) {
   so.amplitude = 0.018;
   const CalibrationData train = GenerateCalibrationData(truth, so);
   const RobotModel start = HandStart();
-  CalibrationOptions co;
-  co.tip_sigma_mm = so.noise * 1e3;
-  co.axis_sigma_deg = so.axis_noise / kDeg;
-  const CalibrationResult r = FitCalibration(start, train, co);
+  const CalibrationResult r = FitCalibration(start, train, ToldTheNoise(so));
   EXPECT_TRUE(r.converged) << r.solver_report;
   EXPECT_NEAR(r.residual_spread, 1, 0.1);
   const CalibrationParams want = TrueParams(truth, start);
