@@ -196,51 +196,64 @@ void ReadCalibrationRecording(const std::string& path, const RobotModel& robot, 
     return script;
   };
   ActuatorScript script = script_of(0);
-  constexpr double kAxisAge = 0.05;  // two of the tracker's frames [s]
-  Vec3 axis = Vec3::UnitZ();
-  double axis_time = -1e300;
+  // A recording with the tracker coil's axis (record type 12) gives each cycle's tracker frame
+  // time: a row is taken at each new frame (device plants: about 40 Hz, docs/DEVICES.md), its
+  // tip and axis with the encoders of the cycle nearest the frame, so that all are of one
+  // instant, not a tip up to a frame old.
+  bool frames = false;
+  for (const RecordedCycle& cy : rec.cycles) frames = frames || cy.tip_axis_measured;
+  double last_frame = -1e300;
   for (size_t c = 0; c < rec.cycles.size(); ++c) {
     const RecordedCycle& cy = rec.cycles[c];
     while (part + 1 < rec.scenarios.size() && rec.scenarios[part + 1].first_cycle <= c) {
       script = script_of(++part);
     }
-    // The tracker measures at its own rate (about 40 Hz, docs/DEVICES.md); a row takes the
-    // coil's axis of the latest frame, as the cycle's tip is.
-    if (cy.tip_axis_measured && cy.tip_axis.allFinite() && cy.tip_axis.norm() > 0.5) {
-      axis = cy.tip_axis.normalized();
-      axis_time = cy.time;
+    size_t at = c;  // the cycle whose encoders go with this tip
+    if (frames) {
+      if (!cy.tip_axis_measured || !(cy.tip_frame_time > last_frame)) continue;
+      last_frame = cy.tip_frame_time;
+      while (at > 0 && rec.cycles[at - 1].time >= cy.tip_frame_time) --at;
+      if (at > 0 &&
+          cy.tip_frame_time - rec.cycles[at - 1].time < rec.cycles[at].time - cy.tip_frame_time) {
+        --at;
+      }
     }
-    if (cy.time < next) continue;
-    next = cy.time + period;
+    const RecordedCycle& enc = rec.cycles[at];
+    if (enc.time < next) continue;
+    next = enc.time + period;
     const std::string where = path + ": cycle " + std::to_string(c);
-    if (!cy.q.allFinite() || !cy.tip.allFinite()) {
+    const bool axis = cy.tip_axis_measured && std::abs(cy.tip_axis.norm() - 1) < 0.1;
+    if (!enc.q.allFinite() || !cy.tip.allFinite() || (cy.tip_axis_measured && !axis)) {
       data->skipped_lines.push_back(static_cast<int>(c));
-      data->skipped.push_back(where + ": non-finite encoder or tip value");
+      data->skipped.push_back(where + ": non-finite encoder, tip or coil axis value");
       continue;
     }
     CalibrationRow row;
     row.origin = where;
     row.line = static_cast<int>(c);
-    PullsFromLengths(robot, robot.routing, cy.q, &row.pulls);
+    PullsFromLengths(robot, robot.routing, enc.q, &row.pulls);
     // A device plant records the backbone's end (the coil less `tip_marker_offset` along the
-    // tangent); the coil is put back along the model's tangent at the recorded q.
+    // measured axis); the coil is put back along that axis, or without one along the model's
+    // tangent at the recorded q.
     Vec3 coil = cy.tip;
-    if (robot.tracker.tip_marker_offset != 0) {
+    if (axis) {
+      coil += robot.tracker.tip_marker_offset * cy.tip_axis;
+    } else if (robot.tracker.tip_marker_offset != 0) {
       KinematicsWorkspace ws;
-      UpdateKinematics(robot, cy.q, &ws);
+      UpdateKinematics(robot, enc.q, &ws);
       coil += robot.tracker.tip_marker_offset *
               PointFrame(ws, robot.num_segments() - 1, 1.0).linear().col(2);
     }
     row.tip = to_tracker * coil;
-    if (cy.time - axis_time <= kAxisAge) {
+    if (axis) {
       row.has_axis = true;
-      row.axis = (to_tracker.linear() * axis).normalized();
+      row.axis = (to_tracker.linear() * cy.tip_axis).normalized();
     }
     row.label = part < rec.scenarios.size() ? rec.scenarios[part].name : "";
-    if (!script.empty() && !script.LabelAt(cy.time - rec.scenarios[part].time).empty()) {
-      row.label = script.LabelAt(cy.time - rec.scenarios[part].time);
+    if (!script.empty() && !script.LabelAt(enc.time - rec.scenarios[part].time).empty()) {
+      row.label = script.LabelAt(enc.time - rec.scenarios[part].time);
     }
-    row.time = cy.time;
+    row.time = enc.time;
     data->rows.push_back(std::move(row));
   }
 }

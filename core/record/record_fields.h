@@ -196,11 +196,11 @@ void EstimateFields(Io& io, E& e) {
   io.Fields(e.time, e.q, e.innovation, e.disagreement, e.sigma, e.mismatch);
 }
 
-// Record type 12, the coil's axis the tracker measured in the cycle before it (world frame,
-// unit). A has `time` and a Vec3 `axis`.
+// Record type 12, the tracker frame the cycle before it used: the coil's axis (world frame,
+// unit) and the frame's time. A has `time`, a Vec3 `axis` and `frame_time`.
 template <typename Io, typename A>
 void TipAxisFields(Io& io, A& a) {
-  io.Fields(a.time, a.axis);
+  io.Fields(a.time, a.axis, a.frame_time);
 }
 
 // Record type 10, the carrot of the cycle before it. C has `time` and a GuideCarrot `carrot`:

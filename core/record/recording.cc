@@ -377,7 +377,8 @@ void RecordingWriter::WriteTipAxis(const Simulation& sim) {
   struct {
     double time;
     Vec3 axis;
-  } a{r.time_s, r.tip_axis};
+    double frame_time;
+  } a{r.time_s, r.tip_axis, r.tip_time_s};
   buf_.clear();
   record::PayloadOut payload(&buf_);
   record::TipAxisFields(payload, a);
@@ -810,12 +811,14 @@ bool ReadTipAxis(Cursor* c, Recording* rec) {
   struct {
     double time = 0;
     Vec3 axis = Vec3::UnitZ();
+    double frame_time = -1;
   } a;
   record::PayloadIn in = c->Fields();
   record::TipAxisFields(in, a);
   if (!in.done()) return false;
   rec->cycles.back().tip_axis_measured = true;
   rec->cycles.back().tip_axis = a.axis;
+  rec->cycles.back().tip_frame_time = a.frame_time;
   return true;
 }
 

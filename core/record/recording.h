@@ -24,8 +24,9 @@
 // it, written before the cycle it is first true for whenever it changed, and again after a
 // reset; the cycle's spheres are its sphere-kind obstacles in order.
 // 12 tip axis (only cycles whose plant measured the tracker coil's axis: device plants, the
-// realistic plant): [f64 time][3 f64 the axis, world frame], right after its cycle; the cycle's
-// tip is the backbone's end as ever (docs/CALIBRATION.md, Data).
+// realistic plant): [f64 time][3 f64 the axis, world frame][f64 the tracker frame's time],
+// right after its cycle; the cycle's tip is the backbone's end as ever (docs/CALIBRATION.md,
+// Data).
 // Version 1 files have the same layout without scenario and parameter records. Version 3 (the
 // default) has the same records in zstd blocks after the header (core/record/block_codec.h):
 // a file cut anywhere reads back to its last whole block.
@@ -73,9 +74,11 @@ struct RecordedCycle {
   double min_rho = 0;
   int active_repulsions = 0;
   bool hold = false;
-  // The tracker coil's axis measured in this cycle (record type 12; world frame, unit).
+  // The tracker coil's axis measured in this cycle (record type 12; world frame, unit), and the
+  // time of the tracker frame the cycle's tip and axis are from.
   bool tip_axis_measured = false;
   Vec3 tip_axis = Vec3::UnitZ();
+  double tip_frame_time = -1;
 };
 
 struct RecordedEvent {

@@ -561,7 +561,8 @@ TEST(Recording, DeviceLinkCountsReadBackAfterTheirCycle) {
 }
 
 TEST(Recording, TheMeasuredCoilAxisReadsBackWithItsCycle) {
-  // The realistic plant's tracker measures the coil's axis at its own rate (record type 12);
+  // The realistic plant's tracker measures the coil's axis (record type 12, with the frame's
+  // time);
   // the kinematic plant of the paper's scenarios measures none and writes none.
   Scenario sc = LoadScenario("a1-moving-obstacles");
   sc.robot = LoadRobotModel("paper-sim-realistic");
@@ -573,12 +574,14 @@ TEST(Recording, TheMeasuredCoilAxisReadsBackWithItsCycle) {
   std::string error;
   ASSERT_TRUE(w.Open(path, sim, &error)) << error;
   std::vector<Vec3> written;
+  std::vector<double> frame_time;
   std::vector<bool> measured;
   for (long long c = 0; c < sim.TotalCycles(); ++c) {
     sim.Step();
     w.WriteCycle(sim);
     measured.push_back(sim.reading().tip_axis_measured);
     written.push_back(sim.reading().tip_axis);
+    frame_time.push_back(sim.reading().tip_time_s);
   }
   w.Close();
   const Recording rec = LoadRecording(path);
@@ -589,6 +592,7 @@ TEST(Recording, TheMeasuredCoilAxisReadsBackWithItsCycle) {
     if (!measured[c]) continue;
     ++with_axis;
     EXPECT_EQ(rec.cycles[c].tip_axis, written[c]) << c;
+    EXPECT_EQ(rec.cycles[c].tip_frame_time, frame_time[c]) << c;
     EXPECT_NEAR(rec.cycles[c].tip_axis.norm(), 1, 1e-9);
   }
   EXPECT_GT(with_axis, 5u);
