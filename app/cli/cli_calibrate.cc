@@ -1,6 +1,6 @@
 // `tendril calibrate`: fits the robot model (tendon routing, zero offsets, slack, registration,
-// tip marker) to tracked data and writes a robot file; `--predict` writes the model's tip for each
-// row of a data file (docs/CALIBRATION.md).
+// tip marker) to tracked data and writes a robot file; `--predict` writes the model's tip and
+// coil axis for each row of a data file (docs/CALIBRATION.md).
 #include <limits.h>
 #include <stdlib.h>
 
@@ -35,6 +35,8 @@ struct CalibrateOptions {
   bool json = false;
   bool no_slack = false;
   bool plan = false;
+  double tip_noise_mm = CalibrationOptions().tip_sigma_mm;
+  double axis_noise_deg = CalibrationOptions().axis_sigma_deg;
   double amplitude_mm = 12;
   double pattern_seconds = 6;
 };
@@ -113,23 +115,26 @@ int Predict(const CalibrateOptions& o) {
   const CalibrationParams params(m);
   std::ofstream out(o.out);
   if (!out) throw ConfigError(o.out + ": cannot write");
-  out << "tip_x,tip_y,tip_z\n";
+  // The tip in mm and the coil's axis (unit), both in the tracker frame.
+  out << "tip_x,tip_y,tip_z,axis_x,axis_y,axis_z\n";
+  const char* const kNanRow = "nan,nan,nan,nan,nan,nan\n";
   size_t next_skip = 0;
   auto nan_rows_before = [&](int line) {
     while (next_skip < data.skipped_lines.size() && data.skipped_lines[next_skip] < line) {
-      out << "nan,nan,nan\n";
+      out << kNanRow;
       ++next_skip;
     }
   };
-  char buf[96];
+  char buf[160];
   for (const CalibrationRow& row : data.rows) {
     nan_rows_before(row.line);
-    Vec3 tip;
-    if (!PredictTrackerTip(params, params.values(), row.pulls, m.base_pose, &tip)) {
-      out << "nan,nan,nan\n";
+    Vec3 tip, axis;
+    if (!PredictTrackerTip(params, params.values(), row.pulls, m.base_pose, &tip, &axis)) {
+      out << kNanRow;
       continue;
     }
-    std::snprintf(buf, sizeof(buf), "%.6f,%.6f,%.6f\n", tip[0] * 1e3, tip[1] * 1e3, tip[2] * 1e3);
+    std::snprintf(buf, sizeof(buf), "%.6f,%.6f,%.6f,%.7f,%.7f,%.7f\n", tip[0] * 1e3, tip[1] * 1e3,
+                  tip[2] * 1e3, axis[0], axis[1], axis[2]);
     out << buf;
   }
   nan_rows_before(1 << 30);
@@ -195,8 +200,16 @@ int Calibrate(const CalibrateOptions& o) {
   if (!o.validate.empty() && validate.rows.empty()) {
     throw ConfigError("--validate: no usable rows");
   }
+  if (!(o.tip_noise_mm > 0 && o.tip_noise_mm <= 100)) {
+    throw ConfigError("--tip-noise must be in (0, 100] mm");
+  }
+  if (!(o.axis_noise_deg > 0 && o.axis_noise_deg <= 45)) {
+    throw ConfigError("--axis-noise must be in (0, 45] deg");
+  }
   CalibrationOptions co;
   co.fit_slack = !o.no_slack;
+  co.tip_sigma_mm = o.tip_noise_mm;
+  co.axis_sigma_deg = o.axis_noise_deg;
   CalibrationResult result = FitCalibration(start, train, co);
   result.model.name = start.name + "-calibrated";
   ResidualStats val_start, val;
@@ -248,6 +261,12 @@ void AddCalibrateCommand(CLI::App& app, int* exit_code) {
   c->add_option("--predict", o->predict, "Write the model's tip for each row of this CSV");
   c->add_option("--recording-period", o->recording_period,
                 "Rows from a recording: one per this much session time [s]")
+      ->capture_default_str();
+  c->add_option("--tip-noise", o->tip_noise_mm,
+                "Tracker noise on the tip, 1 sigma per axis [mm] (weighs the coil axis)")
+      ->capture_default_str();
+  c->add_option("--axis-noise", o->axis_noise_deg,
+                "Tracker noise on the coil axis (axis_x.. or q0.. columns), 1 sigma [deg]")
       ->capture_default_str();
   c->add_flag("--json", o->json, "Report as JSON");
   c->add_flag("--no-slack", o->no_slack, "Hold the tendons' slack at the start file's");

@@ -15,8 +15,12 @@ struct CalibrationRow {
   int line = 0;        // line in the CSV (1: the header), or the recorded cycle
   VecQ pulls;          // one per tendon, tendon order, positive shortens [m]
   Vec3 tip;            // tracked tip in the tracker's frame [m]
-  std::string label;   // pattern_label, or "" when the file has none
-  double time = 0;     // timestamp column, or the row's index
+  // The tracked coil's axis (unit, tracker frame) where the data has it: a 5- or 6-DOF sensor
+  // mounted along the tip's tangent (docs/CALIBRATION.md, Data).
+  bool has_axis = false;
+  Vec3 axis = Vec3::Zero();
+  std::string label;  // pattern_label, or "" when the file has none
+  double time = 0;    // timestamp column, or the row's index
 };
 
 struct CalibrationData {
@@ -28,16 +32,18 @@ struct CalibrationData {
 
 // Appends the rows of a CSV with a header line: `columns` name the actuator columns in tendon
 // order (mm), `tip_x, tip_y, tip_z` the tracked tip (mm); `pattern_label` and `timestamp` are
-// kept if present. A row with a missing, unreadable or non-finite value is skipped and listed in
-// `skipped`. Throws ConfigError "file:line: what" for a missing file, header or column. Without
-// `need_tip` the tip columns may be absent (prediction); the rows' tips are then zero.
+// kept if present, and the coil's axis as `axis_x, axis_y, axis_z` or `q0, qx, qy, qz`
+// (docs/CALIBRATION.md, Data). A row with a missing, unreadable or non-finite value is skipped and
+// listed in `skipped`. Throws ConfigError "file:line: what" for a missing file, header or column.
+// Without `need_tip` the tip columns may be absent (prediction); the rows' tips are then zero.
 void ReadCalibrationCsv(const std::string& path, const std::vector<std::string>& columns,
                         CalibrationData* data, bool need_tip = true);
 
 // Appends a recording of a prototype or emulated session: the encoders' q as pulls through the
-// recording robot's routing, the measured tip back in the tracker frame, one row per `period` of
-// session time (labels: the scenario part's name). `robot` is the model the session ran with.
-// Throws ConfigError when the file cannot be read or does not match `robot`.
+// recording robot's routing, the measured tip (and coil axis, record type 12) back in the tracker
+// frame, one row per `period` of session time (labels: the scenario part's name). `robot` is the
+// model the session ran with. Throws ConfigError when the file cannot be read or does not match
+// `robot`.
 void ReadCalibrationRecording(const std::string& path, const RobotModel& robot, double period,
                               CalibrationData* data);
 

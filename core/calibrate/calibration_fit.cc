@@ -15,17 +15,24 @@
 namespace tendril {
 namespace {
 
-// One row's tip residual (predicted - measured, tracker frame, mm) over every scalar parameter.
-struct TipCost {
+// One row's residual over every scalar parameter, predicted - measured in the tracker frame:
+// its tip, or (`axis`) its coil's axis, in standard deviations of the tracker's noise (`per`:
+// 1 / sigma [1/m or 1/rad]), so that the data and the priors are weighed against each other as
+// their uncertainties say.
+struct RowCost {
   const CalibrationParams* layout;
   const CalibrationRow* row;
   std::array<double, 6> base;
+  bool axis;
+  double per;
   template <typename T>
   bool operator()(T const* const* p, T* r) const {
     auto P = [&](int i) -> const T& { return p[i][0]; };
-    T tip[3];
-    if (!PredictTrackerTipT<T>(*layout, P, row->pulls, base, tip)) return false;
-    for (int k = 0; k < 3; ++k) r[k] = (tip[k] - row->tip[k]) * 1000.0;
+    T tip[3], tangent[3];
+    if (!PredictTrackerTipT<T>(*layout, P, row->pulls, base, tip, tangent)) return false;
+    const T* got = axis ? tangent : tip;
+    const Vec3& want = axis ? row->axis : row->tip;
+    for (int k = 0; k < 3; ++k) r[k] = (got[k] - want[k]) * per;
     return true;
   }
 };
@@ -102,8 +109,8 @@ int Priority(ParamKind k) {
   return 7;
 }
 
-// The tip residuals' Jacobian [mm per SI unit] over every parameter at their current values, the
-// data alone (no priors, no robust loss).
+// The data residuals' Jacobian [sigma per SI unit] over every parameter at their current values,
+// the data alone (no priors, no robust loss).
 Eigen::MatrixXd DataJacobian(ceres::Problem* problem,
                              const std::vector<ceres::ResidualBlockId>& data_blocks,
                              const std::vector<double*>& blocks) {
@@ -197,10 +204,16 @@ ResidualStats EvaluateResiduals(const CalibrationParams& params, const RobotMode
   std::map<std::string, std::pair<double, size_t>> by_label;
   Vec3 mean = Vec3::Zero();
   std::vector<double> norms;
-  double sum2 = 0;
+  double sum2 = 0, axis_sum2 = 0;
   for (const CalibrationRow& row : data.rows) {
-    Vec3 tip = Vec3::Constant(std::nan(""));
-    PredictTrackerTip(params, params.values(), row.pulls, robot.base_pose, &tip);
+    Vec3 tip = Vec3::Constant(std::nan("")), axis = tip;
+    PredictTrackerTip(params, params.values(), row.pulls, robot.base_pose, &tip, &axis);
+    if (row.has_axis) {
+      const double angle = std::atan2(axis.cross(row.axis).norm(), axis.dot(row.axis));
+      ++s.axis_rows;
+      axis_sum2 += angle * angle;
+      s.axis_max = std::max(s.axis_max, angle);
+    }
     const Vec3 r = row.tip - tip;
     s.predicted.push_back(tip);
     s.residual.push_back(r);
@@ -216,6 +229,7 @@ ResidualStats EvaluateResiduals(const CalibrationParams& params, const RobotMode
   const double n = static_cast<double>(s.rows);
   mean /= n;
   s.rmse = std::sqrt(sum2 / n);
+  if (s.axis_rows > 0) s.axis_rmse = std::sqrt(axis_sum2 / static_cast<double>(s.axis_rows));
   double centred = 0;
   for (const Vec3& r : s.residual) centred += (r - mean).squaredNorm();
   s.rmse_mean_removed = std::sqrt(centred / n);
@@ -249,13 +263,23 @@ CalibrationResult FitCalibration(const RobotModel& start, const CalibrationData&
     problem.AddParameterBlock(blocks.back(), 1);
   }
   std::vector<ceres::ResidualBlockId> data_blocks;
-  for (const CalibrationRow& row : data.rows) {
-    auto* cost =
-        new ceres::DynamicAutoDiffCostFunction<TipCost, 8>(new TipCost{&p, &row, start.base_pose});
+  const double per_m = 1e3 / options.tip_sigma_mm;
+  const double per_rad = 180 / (M_PI * options.axis_sigma_deg);
+  // The Huber loss's corner, from mm into the residuals' standard deviations.
+  const double huber = options.huber_mm / options.tip_sigma_mm;
+  size_t axis_rows = 0;
+  auto add_row = [&](const CalibrationRow& row, bool axis) {
+    auto* cost = new ceres::DynamicAutoDiffCostFunction<RowCost, 8>(
+        new RowCost{&p, &row, start.base_pose, axis, axis ? per_rad : per_m});
     for (int i = 0; i < p.size(); ++i) cost->AddParameterBlock(1);
     cost->SetNumResiduals(3);
-    data_blocks.push_back(
-        problem.AddResidualBlock(cost, new ceres::HuberLoss(options.huber_mm), blocks));
+    data_blocks.push_back(problem.AddResidualBlock(cost, new ceres::HuberLoss(huber), blocks));
+  };
+  for (const CalibrationRow& row : data.rows) {
+    add_row(row, false);
+    if (!row.has_axis) continue;
+    add_row(row, true);
+    ++axis_rows;
   }
   std::vector<bool> held(p.size(), false);
   // The gauge: turning every tendon about the backbone is turning the arm in the registration,
@@ -317,16 +341,31 @@ CalibrationResult FitCalibration(const RobotModel& start, const CalibrationData&
   // what the data does not see from wandering; they are no evidence), scaled by the residuals'
   // variance. A parameter is identified when three of them are within the target.
   res.train = EvaluateResiduals(p, start, data);
+  // The data's degrees of freedom (a unit vector's residual has two, across itself).
   const int free = static_cast<int>(std::count(held.begin(), held.end(), false));
-  const double dof = 3.0 * static_cast<double>(data.rows.size()) - free;
+  const double dof =
+      3.0 * static_cast<double>(data.rows.size()) + 2.0 * static_cast<double>(axis_rows) - free;
   res.stddev.assign(p.size(), std::nan(""));
   res.identified.assign(p.size(), false);
   res.identified_length = options.identified_length;
   res.identified_angle = options.identified_angle;
+  res.tip_sigma_mm = options.tip_sigma_mm;
+  res.axis_sigma_deg = options.axis_sigma_deg;
   if (dof > 0) {
+    // The squared residuals in the tracker's standard deviations.
     double sum2 = 0;
-    for (const Vec3& r : res.train.residual) sum2 += r.squaredNorm() * 1e6;
-    res.stddev = DataStddev(DataJacobian(&problem, data_blocks, blocks), held, sum2 / dof);
+    for (size_t k = 0; k < data.rows.size(); ++k) {
+      const CalibrationRow& row = data.rows[k];
+      sum2 += res.train.residual[k].squaredNorm() * per_m * per_m;
+      Vec3 tip, axis;
+      if (row.has_axis &&
+          PredictTrackerTip(p, p.values(), row.pulls, start.base_pose, &tip, &axis)) {
+        sum2 += (axis - row.axis).squaredNorm() * per_rad * per_rad;
+      }
+    }
+    const double s2 = sum2 / dof;
+    res.residual_spread = std::sqrt(s2);
+    res.stddev = DataStddev(DataJacobian(&problem, data_blocks, blocks), held, s2);
     for (int i = 0; i < p.size(); ++i) {
       const double target =
           p.info()[i].angular() ? options.identified_angle : options.identified_length;

@@ -238,12 +238,21 @@ CalibrationParams TrueParams(const RobotModel& truth, const RobotModel& start) {
   return CalibrationParams(m);
 }
 
+// The fit told the synthetic tracker's noise (as --tip-noise and --axis-noise).
+CalibrationOptions ToldTheNoise(const SyntheticOptions& so) {
+  CalibrationOptions co;
+  co.tip_sigma_mm = so.noise * 1e3;
+  co.axis_sigma_deg = so.axis_noise / kDeg;
+  return co;
+}
+
 TEST(Calibration, NoiseFreeDataRecoversEveryParameterExactly) {
   // The calibration's model is the plant's (compliance, play and sag off): without noise and
   // without the priors' pull toward the start, every fitted parameter comes back.
   const RobotModel truth = TruthArm();
   SyntheticOptions so;
   so.noise = 0;
+  so.axis_noise = 0;
   so.amplitude = 0.012;
   so.sample_period = 0.2;
   const CalibrationData train = GenerateCalibrationData(truth, so);
@@ -262,8 +271,8 @@ TEST(Calibration, NoiseFreeDataRecoversEveryParameterExactly) {
 }
 
 TEST(Calibration, RecoversTheRealisticPlantsParametersThatTheDataIdentifies) {
-  // 0.3 mm of tracker noise per axis, the 21 train patterns at 18 mm (docs/CALIBRATION.md,
-  // What it achieves), validated on 6 held-out random mixtures.
+  // 0.3 mm of tracker noise per axis and 0.2 deg on the coil's axis, the 21 train patterns at
+  // 18 mm (docs/CALIBRATION.md, What it achieves), validated on 6 held-out random mixtures.
   const RobotModel truth = TruthArm();
   SyntheticOptions so;
   so.noise = 0.0003;
@@ -273,7 +282,8 @@ TEST(Calibration, RecoversTheRealisticPlantsParametersThatTheDataIdentifies) {
   so.seed = 2;
   const CalibrationData validate = GenerateCalibrationData(truth, so);
   const RobotModel start = HandStart();
-  const CalibrationResult r = FitCalibration(start, train);
+  const CalibrationOptions co = ToldTheNoise(so);
+  const CalibrationResult r = FitCalibration(start, train, co);
   const ResidualStats val = EvaluateResiduals(r.fitted, start, validate);
   const ResidualStats val0 = EvaluateResiduals(r.start, start, validate);
   EXPECT_TRUE(r.converged) << r.solver_report;
@@ -308,9 +318,80 @@ TEST(Calibration, RecoversTheRealisticPlantsParametersThatTheDataIdentifies) {
     EXPECT_TRUE(r.identified[want.slack(t)]) << "t" << t + 1 << " slack";
   }
   EXPECT_TRUE(r.identified[want.rotation(0)] && r.identified[want.rotation(1)]);
+  // The fit's residuals are the tracker's noise as the fit was told it.
+  EXPECT_NEAR(r.residual_spread, 1, 0.1);
   // Held-out patterns: the residual is the tracker's noise (sqrt(3) sigma for |r|).
   EXPECT_LT(val.rmse, 1.15 * std::sqrt(3.0) * so.noise);
   EXPECT_GT(val0.rmse, 20 * val.rmse);
+
+  // The coil's axis: at the fit its residual is the tracker's (sqrt(2) sigma across the axis),
+  // and it tells the tendons apart better than the tip alone (docs/CALIBRATION.md, What it
+  // achieves): the same rows without it leave every angle and distance less certain.
+  EXPECT_EQ(r.train.axis_rows, train.rows.size());
+  EXPECT_NEAR(r.train.axis_rmse, std::sqrt(2.0) * so.axis_noise, 0.1 * so.axis_noise);
+  CalibrationData positions = train;
+  for (CalibrationRow& row : positions.rows) row.has_axis = false;
+  const CalibrationResult rp = FitCalibration(start, positions, co);
+  EXPECT_EQ(rp.train.axis_rows, 0u);
+  double sd_angle = 0, sd_angle_p = 0, sd_length = 0, sd_length_p = 0;
+  int identified_p = 0;
+  for (int i = 0; i < want.size(); ++i) {
+    identified_p += rp.identified[i];
+    const ParamKind k = want.info()[i].kind;
+    if (!std::isfinite(r.stddev[i]) || (k != ParamKind::kAngle && k != ParamKind::kDistance)) {
+      continue;
+    }
+    EXPECT_LT(r.stddev[i], rp.stddev[i]) << want.info()[i].name;
+    if (k == ParamKind::kAngle) {
+      sd_angle = std::max(sd_angle, r.stddev[i]);
+      sd_angle_p = std::max(sd_angle_p, rp.stddev[i]);
+    } else {
+      sd_length = std::max(sd_length, r.stddev[i]);
+      sd_length_p = std::max(sd_length_p, rp.stddev[i]);
+    }
+  }
+  std::cout << "largest standard deviations with the coil axis " << sd_angle / kDeg << " deg, "
+            << sd_length * 1e3 << " mm (" << identified << " identified); tip alone "
+            << sd_angle_p / kDeg << " deg, " << sd_length_p * 1e3 << " mm (" << identified_p
+            << ")\n";
+  EXPECT_GT(identified, identified_p);
+}
+
+TEST(Calibration, WithAPreciseTrackerEveryParameterIsRecoveredWithinTheTarget) {
+  // 0.05 mm and 0.05 degree (an optical tracker's noise): the data now identifies every free
+  // parameter, and each comes back within 0.1 mm / 0.5 degree and within 4 of its standard
+  // deviation. The priors, weighed against the data in the tracker's noise, pull nothing off
+  // the truth (weighed as if the noise were 1 mm they held the weakest 0.46 degree off, more
+  // than four standard deviations).
+  const RobotModel truth = TruthArm();
+  SyntheticOptions so;
+  so.noise = 0.00005;
+  so.axis_noise = 0.05 * kDeg;
+  so.amplitude = 0.018;
+  const CalibrationData train = GenerateCalibrationData(truth, so);
+  const RobotModel start = HandStart();
+  const CalibrationResult r = FitCalibration(start, train, ToldTheNoise(so));
+  EXPECT_TRUE(r.converged) << r.solver_report;
+  EXPECT_NEAR(r.residual_spread, 1, 0.1);
+  const CalibrationParams want = TrueParams(truth, start);
+  int fitted = 0, identified = 0;
+  double worst_angle = 0, worst_length = 0;
+  for (int i = 0; i < want.size(); ++i) {
+    if (!std::isfinite(r.stddev[i])) continue;  // held
+    const ParamInfo& info = want.info()[i];
+    const double err = std::abs(r.fitted.values()[i] - want.values()[i]);
+    ++fitted;
+    identified += r.identified[i];
+    (info.angular() ? worst_angle : worst_length) =
+        std::max(info.angular() ? worst_angle : worst_length, err);
+    EXPECT_LT(err, info.angular() ? 0.5 * kDeg : 0.0001) << info.name;
+    EXPECT_LT(err, 4 * r.stddev[i]) << info.name << ": sd " << r.stddev[i];
+  }
+  std::cout << "precise tracker: " << identified << " of " << fitted
+            << " fitted parameters identified, largest errors " << worst_angle / kDeg << " deg and "
+            << worst_length * 1e3 << " mm, fit " << r.fit_seconds << " s\n";
+  EXPECT_EQ(identified, fitted);
+  EXPECT_EQ(fitted, want.size() - 4);  // all but the gauge angle and the three lengths
 }
 
 TEST(Calibration, WithTheUnmodelledCompliancePlayAndSagTheFitStillTakesOffMostOfTheError) {
@@ -336,6 +417,8 @@ TEST(Calibration, WithTheUnmodelledCompliancePlayAndSagTheFitStillTakesOffMostOf
   // Six times better than the drawing; with the constant offset forgiven, the sag of the
   // leaning patterns is what stays (docs/CALIBRATION.md, What it achieves).
   EXPECT_LT(val.rmse, 0.2 * val0.rmse);
+  // The report says the model misses more than the tracker's noise.
+  EXPECT_GT(r.residual_spread, 3);
   EXPECT_LT(val.rmse_mean_removed, 0.6 * val0.rmse_mean_removed);
 }
 
@@ -382,6 +465,61 @@ TEST(CalibrationData, BadRowsAreReportedWithTheirLineAndSkipped) {
   }
   EXPECT_THROW(ReadCalibrationCsv(path, {"a1", "a2", "a9"}, &d), ConfigError);
   EXPECT_THROW(ReadCalibrationCsv(path + ".none", {"a1"}, &d), ConfigError);
+}
+
+TEST(CalibrationData, TheCoilAxisIsReadAsAUnitVectorOrAsTheTrackersQuaternion) {
+  const std::string dir = TempDir();
+  // The Aurora's quaternion q0 qx qy qz: 90 degrees about x turns the sensor's z to -y.
+  const double h = std::sqrt(0.5);
+  std::ofstream(dir + "/q.csv") << "a1,a2,a3,tip_x,tip_y,tip_z,q0,qx,qy,qz\n"
+                                << "1,0,0,1,2,120," << h << "," << h << ",0,0\n"
+                                << "1,0,0,1,2,120,1.5,0,0,0\n"
+                                << "1,0,0,1,2,120,1,0,0,\n";
+  CalibrationData d;
+  ReadCalibrationCsv(dir + "/q.csv", {"a1", "a2", "a3"}, &d);
+  ASSERT_EQ(d.rows.size(), 1u);
+  EXPECT_TRUE(d.rows[0].has_axis);
+  EXPECT_LT((d.rows[0].axis - Vec3(0, -1, 0)).norm(), 1e-12);
+  ASSERT_EQ(d.skipped.size(), 2u);
+  EXPECT_NE(d.skipped[0].find("q.csv:3: quaternion q0..qz has norm 1.5"), std::string::npos)
+      << d.skipped[0];
+  EXPECT_NE(d.skipped[1].find("q.csv:4: missing value in column 'qz'"), std::string::npos)
+      << d.skipped[1];
+  // As a unit vector; one that is far from unit is a wrong column, not noise.
+  std::ofstream(dir + "/a.csv") << "a1,a2,a3,tip_x,tip_y,tip_z,axis_x,axis_y,axis_z\n"
+                                   "1,0,0,1,2,120,0,0.6,0.8\n"
+                                   "1,0,0,1,2,120,0,0,2\n";
+  CalibrationData a;
+  ReadCalibrationCsv(dir + "/a.csv", {"a1", "a2", "a3"}, &a);
+  ASSERT_EQ(a.rows.size(), 1u);
+  EXPECT_LT((a.rows[0].axis - Vec3(0, 0.6, 0.8)).norm(), 1e-15);
+  ASSERT_EQ(a.skipped.size(), 1u);
+  EXPECT_NE(a.skipped[0].find("a.csv:3: axis_x..axis_z has length 2"), std::string::npos)
+      << a.skipped[0];
+  // Without either, the rows have no axis; half a group or both groups are refused.
+  CalibrationData none;
+  std::ofstream(dir + "/n.csv") << "a1,a2,a3,tip_x,tip_y,tip_z\n1,0,0,1,2,120\n";
+  ReadCalibrationCsv(dir + "/n.csv", {"a1", "a2", "a3"}, &none);
+  ASSERT_EQ(none.rows.size(), 1u);
+  EXPECT_FALSE(none.rows[0].has_axis);
+  auto refusal = [&](const std::string& header) {
+    std::ofstream(dir + "/r.csv") << header << "\n";
+    try {
+      CalibrationData r;
+      ReadCalibrationCsv(dir + "/r.csv", {"a1", "a2", "a3"}, &r);
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_NE(refusal("a1,a2,a3,tip_x,tip_y,tip_z,axis_x,axis_z")
+                .find("r.csv:1: the coil's axis lacks 'axis_y' in the header"),
+            std::string::npos);
+  EXPECT_NE(refusal("a1,a2,a3,tip_x,tip_y,tip_z,q0,qx").find("lacks 'qy', 'qz'"),
+            std::string::npos);
+  EXPECT_NE(refusal("a1,a2,a3,tip_x,tip_y,tip_z,axis_x,axis_y,axis_z,q0,qx,qy,qz")
+                .find("give the coil's axis one way"),
+            std::string::npos);
 }
 
 }  // namespace
