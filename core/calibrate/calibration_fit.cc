@@ -16,23 +16,25 @@ namespace tendril {
 namespace {
 
 // One row's residual over every scalar parameter, predicted - measured in the tracker frame:
-// its tip, or (`axis`) its coil's axis, in standard deviations of the tracker's noise (`per`:
-// 1 / sigma [1/m or 1/rad]), so that the data and the priors are weighed against each other as
-// their uncertainties say.
+// its tip, then (rows with the coil's axis) its axis, each in standard deviations of the
+// tracker's noise (`per_m`, `per_rad`: 1 / sigma), so that the data and the priors are weighed
+// against each other as their uncertainties say. One evaluation of the model gives both.
 struct RowCost {
   const CalibrationParams* layout;
   const CalibrationRow* row;
   std::array<double, 6> base;
-  bool axis;
-  double per;
+  double per_m, per_rad;
   template <typename T>
   bool operator()(T const* const* p, T* r) const {
     auto P = [&](int i) -> const T& { return p[i][0]; };
-    T tip[3], tangent[3];
-    if (!PredictTrackerTipT<T>(*layout, P, row->pulls, base, tip, tangent)) return false;
-    const T* got = axis ? tangent : tip;
-    const Vec3& want = axis ? row->axis : row->tip;
-    for (int k = 0; k < 3; ++k) r[k] = (got[k] - want[k]) * per;
+    T tip[3], axis[3];
+    if (!PredictTrackerTipT<T>(*layout, P, row->pulls, base, tip, row->has_axis ? axis : nullptr)) {
+      return false;
+    }
+    for (int k = 0; k < 3; ++k) r[k] = (tip[k] - row->tip[k]) * per_m;
+    if (row->has_axis) {
+      for (int k = 0; k < 3; ++k) r[3 + k] = (axis[k] - row->axis[k]) * per_rad;
+    }
     return true;
   }
 };
@@ -268,18 +270,13 @@ CalibrationResult FitCalibration(const RobotModel& start, const CalibrationData&
   // The Huber loss's corner, from mm into the residuals' standard deviations.
   const double huber = options.huber_mm / options.tip_sigma_mm;
   size_t axis_rows = 0;
-  auto add_row = [&](const CalibrationRow& row, bool axis) {
-    auto* cost = new ceres::DynamicAutoDiffCostFunction<RowCost, 8>(
-        new RowCost{&p, &row, start.base_pose, axis, axis ? per_rad : per_m});
-    for (int i = 0; i < p.size(); ++i) cost->AddParameterBlock(1);
-    cost->SetNumResiduals(3);
-    data_blocks.push_back(problem.AddResidualBlock(cost, new ceres::HuberLoss(huber), blocks));
-  };
   for (const CalibrationRow& row : data.rows) {
-    add_row(row, false);
-    if (!row.has_axis) continue;
-    add_row(row, true);
-    ++axis_rows;
+    auto* cost = new ceres::DynamicAutoDiffCostFunction<RowCost, 8>(
+        new RowCost{&p, &row, start.base_pose, per_m, per_rad});
+    for (int i = 0; i < p.size(); ++i) cost->AddParameterBlock(1);
+    cost->SetNumResiduals(row.has_axis ? 6 : 3);
+    data_blocks.push_back(problem.AddResidualBlock(cost, new ceres::HuberLoss(huber), blocks));
+    axis_rows += row.has_axis;
   }
   std::vector<bool> held(p.size(), false);
   // The gauge: turning every tendon about the backbone is turning the arm in the registration,
@@ -328,7 +325,11 @@ CalibrationResult FitCalibration(const RobotModel& start, const CalibrationData&
   so.linear_solver_type = ceres::DENSE_QR;
   so.max_num_iterations = options.max_iterations;
   so.num_threads = 1;
-  so.function_tolerance = 1e-10;
+  // A relative decrease of the cost below 1e-6 per iteration: on data the model does not
+  // explain to the noise the last tens of iterations gain nothing in the figures (measured on
+  // the excitation plan's recording, docs/CALIBRATION.md); the parameter tolerance stays tight
+  // for data it explains.
+  so.function_tolerance = 1e-6;
   so.parameter_tolerance = 1e-10;
   so.logging_type = ceres::SILENT;
   ceres::Solver::Summary summary;
