@@ -32,6 +32,13 @@ int PlotCalibration(const CalibrationPlotOptions& o) {
   RobotModel robot;
   CalibrationData data;
   try {
+    const std::string& d = o.data;
+    if (d.size() < 4 || d.compare(d.size() - 4, 4, ".csv") != 0) {
+      // A recording's rows are pulls through the routing it ran with, not the calibrated one.
+      throw ConfigError("--data " + d +
+                        ": --calibration plots a CSV (with --columns); for a recording, give it "
+                        "to tendril calibrate as --validate, whose report has its residuals");
+    }
     robot = LoadRobotModel(o.robot);
     std::vector<std::string> columns;
     std::string error;

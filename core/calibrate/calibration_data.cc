@@ -212,8 +212,10 @@ void ReadCalibrationRecording(const std::string& path, const RobotModel& robot, 
     if (frames) {
       if (!cy.tip_axis_measured || !(cy.tip_frame_time > last_frame)) continue;
       last_frame = cy.tip_frame_time;
-      while (at > 0 && rec.cycles[at - 1].time >= cy.tip_frame_time) --at;
-      if (at > 0 &&
+      // Within the cycle's part: another scenario's encoders never go with this tip.
+      const size_t first = part < rec.scenarios.size() ? rec.scenarios[part].first_cycle : 0;
+      while (at > first && rec.cycles[at - 1].time >= cy.tip_frame_time) --at;
+      if (at > first &&
           cy.tip_frame_time - rec.cycles[at - 1].time < rec.cycles[at].time - cy.tip_frame_time) {
         --at;
       }

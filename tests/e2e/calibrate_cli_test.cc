@@ -223,6 +223,10 @@ TEST(CalibrateCli, ARecordingOfAnEmulatedSessionIsCalibrated) {
       << r.out;
   EXPECT_TRUE(Has(r.out, "session.trec")) << r.out;
   EXPECT_EQ(Tendril("fk --robot " + dir + "/cal.yaml").code, 0);
+  // The plot reads CSV files; a recording is refused with where its residuals are.
+  r = Tendril("plot --calibration " + dir + "/cal.yaml --data " + rec + " --out " + dir + "/p.png");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_TRUE(Has(r.out, "--calibration plots a CSV (with --columns)")) << r.out;
 }
 
 // The excitation plan on an arm off its drawing: `calibrate --plan` writes the scenario, `run`
