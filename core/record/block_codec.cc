@@ -8,20 +8,21 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "core/record/record_format.h"
 #include "core/record/recording.h"
 
 namespace tendril::record {
 namespace {
 
-constexpr unsigned char kCycleType = 1;
-constexpr unsigned char kEstimateType = 8;
-constexpr unsigned char kCarrotType = 10;
-constexpr unsigned char kTableType = 11;
+using record_format::kCarrotRecord;
+using record_format::kCycleRecord;
+using record_format::kEstimateRecord;
+using record_format::kTableRecord;
 // The record types whose payloads go column by column: those that may come every cycle
 // (cycles; estimates and carrots in runs with an estimator or the guide; obstacle tables while
 // an obstacle other than a sphere moves).
-constexpr unsigned char kMatrixTypes[kMatrices] = {kCycleType, kTableType, kCarrotType,
-                                                   kEstimateType};
+constexpr unsigned char kMatrixTypes[kMatrices] = {kCycleRecord, kTableRecord, kCarrotRecord,
+                                                   kEstimateRecord};
 constexpr size_t kFraming = 1 + 4 + 4;  // type, length, CRC around each payload
 // Before the rearranged records: per matrix u32 k, u32 L (its records and their payload
 // length), then f64 dt (the step of the cycles' q prediction; 0: none).
@@ -63,7 +64,7 @@ bool LayoutOf(unsigned char type, const unsigned char* p, size_t len, std::vecto
   if (len < 10) return false;
   const size_t n = Le16(p + 8);
   words->push_back(0);  // time
-  if (type == kCycleType) {
+  if (type == kCycleRecord) {
     const size_t at_m = 10 + 16 * n + 48;
     if (at_m + 2 > len) return false;
     const size_t m = Le16(p + at_m);
@@ -73,12 +74,12 @@ bool LayoutOf(unsigned char type, const unsigned char* p, size_t len, std::vecto
     *q_count = n;
     return true;
   }
-  if (type == kEstimateType) {  // n q, innovation, disagreement, sigma, u8 mismatch
+  if (type == kEstimateRecord) {  // n q, innovation, disagreement, sigma, u8 mismatch
     if (len != 10 + 8 * n + 40 + 1) return false;
     for (size_t i = 0; i < n + 5; ++i) words->push_back(10 + 8 * i);
     return true;
   }
-  if (type == kCarrotType) {  // tip, n q, u8 at the end, the goal's tip
+  if (type == kCarrotRecord) {  // tip, n q, u8 at the end, the goal's tip
     if (len != 10 + 24 + 8 * n + 1 + 24) return false;
     for (size_t i = 0; i < 3 + n; ++i) words->push_back(10 + 8 * i);
     for (size_t i = 0; i < 3; ++i) words->push_back(10 + 24 + 8 * n + 1 + 8 * i);
