@@ -210,6 +210,7 @@ ResidualStats EvaluateResiduals(const CalibrationParams& params, const RobotMode
   for (const CalibrationRow& row : data.rows) {
     Vec3 tip = Vec3::Constant(std::nan("")), axis = tip;
     PredictTrackerTip(params, params.values(), row.pulls, robot.base_pose, &tip, &axis);
+    s.axis_residual.push_back(row.has_axis ? Vec3(row.axis - axis) : Vec3::Zero());
     if (row.has_axis) {
       const double angle = std::atan2(axis.cross(row.axis).norm(), axis.dot(row.axis));
       ++s.axis_rows;
@@ -356,13 +357,8 @@ CalibrationResult FitCalibration(const RobotModel& start, const CalibrationData&
     // The squared residuals in the tracker's standard deviations.
     double sum2 = 0;
     for (size_t k = 0; k < data.rows.size(); ++k) {
-      const CalibrationRow& row = data.rows[k];
-      sum2 += res.train.residual[k].squaredNorm() * per_m * per_m;
-      Vec3 tip, axis;
-      if (row.has_axis &&
-          PredictTrackerTip(p, p.values(), row.pulls, start.base_pose, &tip, &axis)) {
-        sum2 += (axis - row.axis).squaredNorm() * per_rad * per_rad;
-      }
+      sum2 += res.train.residual[k].squaredNorm() * per_m * per_m +
+              res.train.axis_residual[k].squaredNorm() * per_rad * per_rad;
     }
     const double s2 = sum2 / dof;
     res.residual_spread = std::sqrt(s2);

@@ -53,6 +53,8 @@ struct ResidualStats {
   std::vector<Pattern> worst;   // patterns by label, worst first (at most 5)
   std::vector<Vec3> residual;   // measured - predicted per row, tracker frame [m]
   std::vector<Vec3> predicted;  // model tip per row, tracker frame [m]
+  // measured - predicted coil axis per row (unit vectors, tracker frame); zero without one
+  std::vector<Vec3> axis_residual;
   // The coil's axis, over the rows that have it: the angle between measured and predicted.
   size_t axis_rows = 0;
   double axis_rmse = 0, axis_max = 0;  // [rad]
