@@ -8,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <memory>
 
@@ -503,17 +504,31 @@ void Append(std::string* s, T v) {
   s->append(reinterpret_cast<const char*>(&v), sizeof v);
 }
 
+// Runs `sc` to its end, recording every cycle into `path` (version 3) and calling
+// `after(sim, writer, cycle)` after each; returns the cycles run.
+long long RecordRun(
+    const Scenario& sc, const std::string& path,
+    const std::function<void(const Simulation&, RecordingWriter*, long long)>& after) {
+  Simulation sim(sc);
+  EXPECT_TRUE(sim.Start(nullptr));
+  RecordingWriter w;
+  std::string error;
+  EXPECT_TRUE(w.Open(path, sim, &error)) << error;
+  for (long long c = 0; c < sim.TotalCycles(); ++c) {
+    sim.Step();
+    w.WriteCycle(sim);
+    after(sim, &w, c);
+  }
+  w.Close();
+  return sim.TotalCycles();
+}
+
 // Device link counts (docs/DEVICES.md, Timing) read back with the cycles they follow; files
 // without them (every simulated run) load with none.
 TEST(Recording, DeviceLinkCountsReadBackAfterTheirCycle) {
   Scenario sc = LoadScenario("e-prototype-line");
   sc.sim.duration = 0.05;
-  Simulation sim(sc);
-  ASSERT_TRUE(sim.Start(nullptr));
   const std::string path = TempPath("link.trec");
-  RecordingWriter w;
-  std::string error;
-  ASSERT_TRUE(w.Open(path, sim, &error)) << error;
   RecordedLink link;
   link.stats.drive_late_replies = 107;
   link.stats.drive_lost_replies = 1;
@@ -528,15 +543,12 @@ TEST(Recording, DeviceLinkCountsReadBackAfterTheirCycle) {
   link.stats.tracker_age_ms = -1;
   link.stats.drive_host_stalls = 2;
   link.stats.tracker_host_stalls = 1;
-  for (long long c = 0; c < sim.TotalCycles(); ++c) {
-    sim.Step();
-    w.WriteCycle(sim);
-    if (c == 19) {
-      link.time = sim.time();
-      w.WriteLink(link);
-    }
-  }
-  w.Close();
+  const long long cycles =
+      RecordRun(sc, path, [&](const Simulation& sim, RecordingWriter* w, long long c) {
+        if (c != 19) return;
+        link.time = sim.time();
+        w->WriteLink(link);
+      });
   const Recording rec = LoadRecording(path);
   ASSERT_EQ(rec.links.size(), 1u);
   const RecordedLink& got = rec.links[0];
@@ -555,35 +567,26 @@ TEST(Recording, DeviceLinkCountsReadBackAfterTheirCycle) {
   EXPECT_DOUBLE_EQ(got.stats.tracker_age_ms, -1);
   EXPECT_EQ(got.stats.drive_host_stalls, 2u);
   EXPECT_EQ(got.stats.tracker_host_stalls, 1u);
-  EXPECT_EQ(rec.cycles.size(), static_cast<size_t>(sim.TotalCycles()));
+  EXPECT_EQ(rec.cycles.size(), static_cast<size_t>(cycles));
 
   EXPECT_TRUE(LoadRecording(Record(0.05, TempPath("nolink.trec"))).links.empty());
 }
 
 TEST(Recording, TheMeasuredCoilAxisReadsBackWithItsCycle) {
   // The realistic plant's tracker measures the coil's axis (record type 12, with the frame's
-  // time);
-  // the kinematic plant of the paper's scenarios measures none and writes none.
+  // time); the kinematic plant of the paper's scenarios measures none and writes none.
   Scenario sc = LoadScenario("a1-moving-obstacles");
   sc.robot = LoadRobotModel("paper-sim-realistic");
   sc.sim.duration = 0.2;
-  Simulation sim(sc);
-  ASSERT_TRUE(sim.Start(nullptr));
   const std::string path = TempPath("axis.trec");
-  RecordingWriter w;
-  std::string error;
-  ASSERT_TRUE(w.Open(path, sim, &error)) << error;
   std::vector<Vec3> written;
   std::vector<double> frame_time;
   std::vector<bool> measured;
-  for (long long c = 0; c < sim.TotalCycles(); ++c) {
-    sim.Step();
-    w.WriteCycle(sim);
+  RecordRun(sc, path, [&](const Simulation& sim, RecordingWriter*, long long) {
     measured.push_back(sim.reading().tip_axis_measured);
     written.push_back(sim.reading().tip_axis);
     frame_time.push_back(sim.reading().tip_time_s);
-  }
-  w.Close();
+  });
   const Recording rec = LoadRecording(path);
   ASSERT_EQ(rec.cycles.size(), measured.size());
   size_t with_axis = 0;
