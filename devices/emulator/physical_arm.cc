@@ -119,11 +119,13 @@ void PhysicalArm::AddMarkerOffset(ArmTruth* t) const {
   }
 }
 
-void PhysicalArm::SetMotorSetpoint(int i, double rpm, double ramp_rpm_s) {
+double PhysicalArm::SetMotorSetpoint(int i, double rpm, double ramp_rpm_s) {
   std::lock_guard<std::mutex> lock(mu_);
-  AdvanceLocked(Clock::now());
+  const auto now = Clock::now();
+  AdvanceLocked(now);
   setpoint_[i] = rpm;
   ramp_[i] = std::max(0.0, ramp_rpm_s);
+  return std::chrono::duration<double>(now - t0_).count();
 }
 
 void PhysicalArm::SetObstacle(const Vec3& world, const Vec3& velocity) {

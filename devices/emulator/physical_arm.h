@@ -38,8 +38,9 @@ class PhysicalArm {
   // Motor speed setpoint [rpm]; i in 0..2. As an EPOS4 in profile velocity mode does, the
   // drive's demand speed moves to it at `ramp_rpm_s` (its profile acceleration when speeding
   // up, its deceleration when slowing down; 0: at once), and the velocity loop tracks the
-  // demand (first order, motor_tau_s) (docs/DEVICES.md, Timing: the profile ramp).
-  void SetMotorSetpoint(int i, double rpm, double ramp_rpm_s = 0);
+  // demand (first order, motor_tau_s) (docs/DEVICES.md, Timing: the profile ramp). Returns the
+  // time [s, as Now()] at which the new setpoint took effect.
+  double SetMotorSetpoint(int i, double rpm, double ramp_rpm_s = 0);
   void SetObstacle(const Vec3& world, const Vec3& velocity = Vec3::Zero());
   double Now() const;
   const RobotModel& model() const { return model_; }

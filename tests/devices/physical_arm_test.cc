@@ -24,16 +24,16 @@ double TurnsToStop(double rpm, double ramp, double* speed_before) {
   arm.SetMotorSetpoint(0, rpm);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));  // 20 tau: steady to 2e-9
   const emulator::ArmTruth before = arm.Sample();
-  const double t1 = arm.Now();
-  arm.SetMotorSetpoint(0, 0, ramp);
-  const double t2 = arm.Now();
+  const double t_set = arm.SetMotorSetpoint(0, 0, ramp);
   *speed_before = before.velocity_rpm[0];
   std::this_thread::sleep_for(std::chrono::milliseconds(
       static_cast<int>(1000 * (ramp > 0 ? rpm / ramp : 0) + 400)));  // the ramp, then 25 tau
   const emulator::ArmTruth after = arm.Sample();
   EXPECT_NEAR(after.velocity_rpm[0], 0.0, 1e-3 * rpm);
-  // Less the turns at full speed between the sample and the set (its kinematics take a while).
-  const double until_set = *speed_before / 60 * (0.5 * (t1 + t2) - before.time_s);
+  // Less the turns at full speed between the sample and the set (its kinematics take a while,
+  // and a loaded machine may pause the thread between them): the arm says when the set took
+  // effect, so the correction is exact.
+  const double until_set = *speed_before / 60 * (t_set - before.time_s);
   return (after.counts[0] - before.counts[0]) / model.drives.counts_per_turn - until_set;
 }
 
