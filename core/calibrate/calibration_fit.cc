@@ -10,34 +10,11 @@
 #include <map>
 #include <memory>
 
+#include "core/calibrate/calibration_cost.h"
 #include "core/calibrate/calibration_model.h"
 
 namespace tendril {
 namespace {
-
-// One row's residual over every scalar parameter, predicted - measured in the tracker frame:
-// its tip, then (rows with the coil's axis) its axis, each in standard deviations of the
-// tracker's noise (`per_m`, `per_rad`: 1 / sigma), so that the data and the priors are weighed
-// against each other as their uncertainties say. One evaluation of the model gives both.
-struct RowCost {
-  const CalibrationParams* layout;
-  const CalibrationRow* row;
-  std::array<double, 6> base;
-  double per_m, per_rad;
-  template <typename T>
-  bool operator()(T const* const* p, T* r) const {
-    auto P = [&](int i) -> const T& { return p[i][0]; };
-    T tip[3], axis[3];
-    if (!PredictTrackerTipT<T>(*layout, P, row->pulls, base, tip, row->has_axis ? axis : nullptr)) {
-      return false;
-    }
-    for (int k = 0; k < 3; ++k) r[k] = (tip[k] - row->tip[k]) * per_m;
-    if (row->has_axis) {
-      for (int k = 0; k < 3; ++k) r[3 + k] = (axis[k] - row->axis[k]) * per_rad;
-    }
-    return true;
-  }
-};
 
 struct PriorCost {
   double start, inv_sigma;
@@ -272,10 +249,7 @@ CalibrationResult FitCalibration(const RobotModel& start, const CalibrationData&
   const double huber = options.huber_mm / options.tip_sigma_mm;
   size_t axis_rows = 0;
   for (const CalibrationRow& row : data.rows) {
-    auto* cost = new ceres::DynamicAutoDiffCostFunction<RowCost, 8>(
-        new RowCost{&p, &row, start.base_pose, per_m, per_rad});
-    for (int i = 0; i < p.size(); ++i) cost->AddParameterBlock(1);
-    cost->SetNumResiduals(row.has_axis ? 6 : 3);
+    ceres::CostFunction* cost = MakeRowCost(&p, &row, start.base_pose, per_m, per_rad);
     data_blocks.push_back(problem.AddResidualBlock(cost, new ceres::HuberLoss(huber), blocks));
     axis_rows += row.has_axis;
   }

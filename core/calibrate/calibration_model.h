@@ -8,6 +8,7 @@
 
 #include <ceres/rotation.h>
 
+#include <array>
 #include <cmath>
 
 #include "core/calibrate/calibration_params.h"
@@ -42,19 +43,17 @@ void ArcFactors(const T& th2, T* f1, T* f2) {
 
 }  // namespace calibration_detail
 
-// Tip marker in the tracker frame [m] for actuator pulls `pulls` [m]; `P(i)` gives parameter i of
-// `layout`. `base` is the robot's fixed base pose [x, y, z, roll, pitch, yaw]. With `axis`, also
-// the tip's tangent (the tracker coil's axis, unit) in the tracker frame. Returns false when a
-// segment's tendons do not span its shape.
+// The first stage: per segment its arc-length change `ds`, bend vector (`wx`, `wy`) from
+// actuator pulls `pulls` [m]; `P(i)` gives parameter i of `layout`. Segment by segment from the
+// base, its three tendons' routed lengths (less their passes through the segments below) give a
+// 3 x 3 linear system. Returns false when a segment's tendons do not span its shape.
 template <typename T, typename Params, typename Pulls>
-bool PredictTrackerTipT(const CalibrationParams& layout, const Params& P, const Pulls& pulls,
-                        const std::array<double, 6>& base, T tip[3], T* axis = nullptr) {
-  using calibration_detail::ArcFactors;
+bool ShapesFromPullsT(const CalibrationParams& layout, const Params& P, const Pulls& pulls, T* ds,
+                      T* wx, T* wy) {
   using calibration_detail::DeadBand;
   using std::cos;
   using std::sin;
   const int n = layout.num_segments();
-  std::array<T, kMaxSegments> ds, wx, wy;
   for (int i = 0; i < n; ++i) {
     T M[3][3], rhs[3];
     for (int j = 0; j < 3; ++j) {
@@ -89,6 +88,19 @@ bool PredictTrackerTipT(const CalibrationParams& layout, const Params& P, const 
     wx[i] = x[1];
     wy[i] = x[2];
   }
+  return true;
+}
+
+// The second stage: the constant-curvature chain of `n` segments of arc lengths `s` and bend
+// vectors (`wx`, `wy`) from the base pose `base` [x, y, z, roll, pitch, yaw], the tip marker
+// `marker` [m] beyond its end along the tangent, and world -> tracker through the registration
+// (rotation vector `rv`, translation `tr`): the marker in the tracker frame [m] and, with `axis`,
+// the tip's tangent there (unit).
+template <typename T>
+void TrackerTipFromShapesT(int n, const T* s, const T* wx, const T* wy, const T& marker,
+                           const T rv[3], const T tr[3], const std::array<double, 6>& base,
+                           T tip[3], T* axis = nullptr) {
+  using calibration_detail::ArcFactors;
   // The chain: frame k's rotation R (row-major) and origin o, from the base pose.
   const Mat3 RB = BaseRotation(base[3], base[4], base[5]);
   T R[3][3], o[3];
@@ -97,12 +109,11 @@ bool PredictTrackerTipT(const CalibrationParams& layout, const Params& P, const 
     for (int c = 0; c < 3; ++c) R[r][c] = T(RB(r, c));
   }
   for (int i = 0; i < n; ++i) {
-    const T s = P(layout.length(i)) + ds[i];
     T f1, f2;
     ArcFactors(wx[i] * wx[i] + wy[i] * wy[i], &f1, &f2);
     // Arc end p = s (wx f2, wy f2, f1); rotation exp([v]) with v = (-wy, wx, 0):
     // I + f1 [v] + f2 [v]^2 (docs/CONVENTIONS.md, Kinematics: segment transform).
-    const T p[3] = {s * wx[i] * f2, s * wy[i] * f2, s * f1};
+    const T p[3] = {s[i] * wx[i] * f2, s[i] * wy[i] * f2, s[i] * f1};
     const T v[3] = {-wy[i], wx[i], T(0)};
     const T K[3][3] = {{T(0), -v[2], v[1]}, {v[2], T(0), -v[0]}, {-v[1], v[0], T(0)}};
     T A[3][3];
@@ -125,15 +136,30 @@ bool PredictTrackerTipT(const CalibrationParams& layout, const Params& P, const 
   }
   // Marker along the tip tangent, then world -> tracker: x_tr = R_reg^T (x_w - t_reg).
   T world[3];
-  for (int r = 0; r < 3; ++r) {
-    world[r] = o[r] + P(layout.marker()) * R[r][2] - P(layout.translation(r));
-  }
-  const T minus_rv[3] = {-P(layout.rotation(0)), -P(layout.rotation(1)), -P(layout.rotation(2))};
+  for (int r = 0; r < 3; ++r) world[r] = o[r] + marker * R[r][2] - tr[r];
+  const T minus_rv[3] = {-rv[0], -rv[1], -rv[2]};
   ceres::AngleAxisRotatePoint(minus_rv, world, tip);
   if (axis != nullptr) {
     const T tangent[3] = {R[0][2], R[1][2], R[2][2]};
     ceres::AngleAxisRotatePoint(minus_rv, tangent, axis);
   }
+}
+
+// Tip marker in the tracker frame [m] for actuator pulls `pulls` [m]: both stages. `P(i)` gives
+// parameter i of `layout`; `base` is the robot's fixed base pose. With `axis`, also the tip's
+// tangent (the tracker coil's axis, unit) in the tracker frame. Returns false when a segment's
+// tendons do not span its shape.
+template <typename T, typename Params, typename Pulls>
+bool PredictTrackerTipT(const CalibrationParams& layout, const Params& P, const Pulls& pulls,
+                        const std::array<double, 6>& base, T tip[3], T* axis = nullptr) {
+  const int n = layout.num_segments();
+  std::array<T, kMaxSegments> ds, wx, wy, s;
+  if (!ShapesFromPullsT<T>(layout, P, pulls, ds.data(), wx.data(), wy.data())) return false;
+  for (int i = 0; i < n; ++i) s[i] = P(layout.length(i)) + ds[i];
+  const T rv[3] = {P(layout.rotation(0)), P(layout.rotation(1)), P(layout.rotation(2))};
+  const T tr[3] = {P(layout.translation(0)), P(layout.translation(1)), P(layout.translation(2))};
+  TrackerTipFromShapesT<T>(n, s.data(), wx.data(), wy.data(), P(layout.marker()), rv, tr, base, tip,
+                           axis);
   return true;
 }
 
