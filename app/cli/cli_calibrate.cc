@@ -31,7 +31,7 @@ struct CalibrateOptions {
   double body_radius = 0;
   std::string out;
   std::string predict;
-  double recording_period = 0.02;
+  double recording_period = kRecordingRowPeriod;
   bool json = false;
   bool no_slack = false;
   bool plan = false;

@@ -232,7 +232,7 @@ void AddPlotCommand(CLI::App& app, int* exit_code) {
   plot->add_option("--size", p->size, "Image size WxH")->capture_default_str();
   plot->add_option("--calibration", p->calibration,
                    "Calibrated robot file: its tip against --data's (docs/CALIBRATION.md)");
-  plot->add_option("--data", p->data, "With --calibration: a calibration CSV");
+  plot->add_option("--data", p->data, "With --calibration: a calibration CSV or a recording");
   plot->add_option("--columns", p->columns, "With --calibration: the CSV's actuator columns");
   plot->callback([p, exit_code] { *exit_code = Plot(*p); });
 }

@@ -4,6 +4,7 @@
 #include <map>
 
 #include "app/cli/cli_parse.h"
+#include "app/cli/recording_load.h"
 #include "app/headless/plot_render.h"
 #include "core/base/config_error.h"
 #include "core/base/exit_codes.h"
@@ -26,24 +27,36 @@ std::string ResidualsPath(const std::string& out) {
 
 int PlotCalibration(const CalibrationPlotOptions& o) {
   if (o.data.empty() || o.out.empty()) {
-    std::cerr << "tendril plot: --calibration needs --data DATA.csv and --out F.png\n";
+    std::cerr
+        << "tendril plot: --calibration needs --data DATA.csv (or a recording) and --out F.png\n";
     return kExitUsage;
   }
   RobotModel robot;
   CalibrationData data;
   try {
     const std::string& d = o.data;
-    if (d.size() < 4 || d.compare(d.size() - 4, 4, ".csv") != 0) {
-      // A recording's rows are pulls through the routing it ran with, not the calibrated one.
-      throw ConfigError("--data " + d +
-                        ": --calibration plots a CSV (with --columns); for a recording, give it "
-                        "to tendril calibrate as --validate, whose report has its residuals");
-    }
     robot = LoadRobotModel(o.robot);
-    std::vector<std::string> columns;
-    std::string error;
-    if (!ParseTendonColumns(robot, o.columns, &columns, &error)) throw ConfigError(error);
-    ReadCalibrationCsv(o.data, columns, &data);
+    if (d.size() < 4 || d.compare(d.size() - 4, 4, ".csv") != 0) {
+      // A recording: its encoders are pulls through the routing of the robot the session ran
+      // with (its first part's scenario), not the calibrated one; read as `calibrate` reads it.
+      if (!o.columns.empty()) throw ConfigError("--columns: a recording names its actuators");
+      Recording rec;
+      std::vector<Scenario> scenarios;
+      if (!LoadRecordingForCommand("plot", d, &rec, &scenarios)) return kExitUsage;
+      const RobotModel& session = scenarios.front().robot;
+      if (session.num_segments() != robot.num_segments()) {
+        throw ConfigError("--data " + d + ": recorded with robot '" + session.name + "' (" +
+                          std::to_string(3 * session.num_segments()) +
+                          " tendons), the calibrated file has " +
+                          std::to_string(3 * robot.num_segments()));
+      }
+      ReadCalibrationRecording(d, session, kRecordingRowPeriod, &data);
+    } else {
+      std::vector<std::string> columns;
+      std::string error;
+      if (!ParseTendonColumns(robot, o.columns, &columns, &error)) throw ConfigError(error);
+      ReadCalibrationCsv(o.data, columns, &data);
+    }
   } catch (const ConfigError& e) {
     std::cerr << "tendril plot: " << e.what() << "\n";
     return kExitUsage;

@@ -44,6 +44,8 @@ void ReadCalibrationCsv(const std::string& path, const std::vector<std::string>&
 // frame, one row per `period` of session time (labels: the scenario part's name). `robot` is the
 // model the session ran with. Throws ConfigError when the file cannot be read or does not match
 // `robot`.
+// The default `period` (`tendril calibrate --recording-period`) [s].
+inline constexpr double kRecordingRowPeriod = 0.02;
 void ReadCalibrationRecording(const std::string& path, const RobotModel& robot, double period,
                               CalibrationData* data);
 

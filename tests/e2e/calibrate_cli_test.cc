@@ -223,10 +223,26 @@ TEST(CalibrateCli, ARecordingOfAnEmulatedSessionIsCalibrated) {
       << r.out;
   EXPECT_TRUE(Has(r.out, "session.trec")) << r.out;
   EXPECT_EQ(Tendril("fk --robot " + dir + "/cal.yaml").code, 0);
-  // The plot reads CSV files; a recording is refused with where its residuals are.
-  r = Tendril("plot --calibration " + dir + "/cal.yaml --data " + rec + " --out " + dir + "/p.png");
-  EXPECT_EQ(r.code, 2) << r.out;
-  EXPECT_TRUE(Has(r.out, "--calibration plots a CSV (with --columns)")) << r.out;
+  // The plot reads the recording as the fit did (through the robot the session ran with): the
+  // same rows, and the calibrated model's RMSE on them is the fit's.
+  Result p = Tendril("plot --calibration " + dir + "/cal.yaml --data " + rec +
+                     " --size 400x300 --out " + dir + "/p.png");
+  ASSERT_EQ(p.code, 0) << p.out;
+  EXPECT_EQ(JsonNumber(p.out, "figure", "rows"), JsonNumber(r.out, "train", "rows")) << p.out;
+  EXPECT_NEAR(JsonNumber(p.out, "figure", "rmse_mm"), train, 1e-3 * train) << p.out;
+  for (const char* f : {"/p.png", "/p-residuals.png"}) {
+    std::ifstream png(dir + f, std::ios::binary | std::ios::ate);
+    EXPECT_GT(static_cast<long>(png.tellg()), 1000L) << f;
+  }
+  p = Tendril("plot --calibration " + dir + "/cal.yaml --data " + rec + " --columns m1,m2,m3" +
+              " --out " + dir + "/p2.png");
+  EXPECT_EQ(p.code, 2) << p.out;
+  EXPECT_TRUE(Has(p.out, "--columns: a recording names its actuators")) << p.out;
+  // A recording of another arm: refused with both tendon counts.
+  p = Tendril("plot --calibration paper-sim --data " + rec + " --out " + dir + "/p3.png");
+  EXPECT_EQ(p.code, 2) << p.out;
+  EXPECT_TRUE(Has(p.out, "recorded with robot 'prototype' (3 tendons), the calibrated file has 9"))
+      << p.out;
 }
 
 // The excitation plan on an arm off its drawing: `calibrate --plan` writes the scenario, `run`
