@@ -19,8 +19,9 @@ json Vec(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
 // A number, or null when not finite (JSON has no NaN or infinity).
 json Num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
-// The obstacle nearest the body and the direction toward it from the nearest backbone sample
-// (unit, world frame), or null when there is none.
+// The obstacle nearest the body and the direction toward its nearest surface point from the
+// nearest backbone point (unit, world frame), or null when there is none. A sphere's is toward
+// its centre from the nearest backbone sample; every other kind's is the exact closest pair's.
 json Nearest(const Snapshot& s) {
   int best = -1;
   for (size_t i = 0; i < s.obstacle_clearance.size(); ++i) {
@@ -38,7 +39,11 @@ json Nearest(const Snapshot& s) {
       from = p;
     }
   }
-  const Vec3 dir = (c - from).norm() > 0 ? Vec3((c - from).normalized()) : Vec3::Zero();
+  Vec3 dir = (c - from).norm() > 0 ? Vec3((c - from).normalized()) : Vec3::Zero();
+  if (static_cast<size_t>(best) < s.obstacle_direction.size() &&
+      s.obstacle_direction[best].squaredNorm() > 0) {
+    dir = s.obstacle_direction[best];
+  }
   return json{{"obstacle_id", s.obstacles[best].id},
               {"name", ObstacleDisplayName(s.obstacles[best], best)},
               {"distance_m", s.obstacle_clearance[best]},

@@ -49,6 +49,7 @@ bool ClearanceThread::TryTakeResult(ClearanceResult* out) {
   out->seq = result_.seq;
   out->layout = result_.layout;
   out->clearance.swap(result_.clearance);
+  out->direction.swap(result_.direction);
   posted_ = false;
   return true;
 }
@@ -82,6 +83,7 @@ void ClearanceThread::Run() {
     result_.seq = own.measured.seq;
     result_.layout = own.measured.layout;
     result_.clearance = own.measured.clearance;
+    result_.direction = own.measured.direction;
     posted_ = true;
   }
 }
@@ -93,6 +95,7 @@ void ClearanceThread::Measure() {
   own.measured.seq = r.seq;
   own.measured.layout = r.layout;
   own.measured.clearance.assign(n, std::nan(""));
+  own.measured.direction.assign(n, Vec3::Zero());
   if (!r.scenario || static_cast<int>(r.scenario->obstacles.size()) != n) return;
   if (!own.world || own.layout != r.layout) {  // obstacles added, deleted or reshaped
     own.world = std::make_unique<World>(*r.scenario);
@@ -111,8 +114,12 @@ void ClearanceThread::Measure() {
   UpdateKinematics(robot, r.q, &own.kin);
   if (static_cast<int>(own.memo.size()) != scene->size()) own.memo.resize(scene->size());
   for (int id = 0; id < scene->size(); ++id) {
-    own.measured.clearance[world.SceneObstacle(id)] =
-        ExactBodyClearanceCoherent(robot, own.kin, *scene, id, own.scratch.get(), &own.memo[id]);
+    const int b = world.SceneObstacle(id);
+    GeometryHit pair;
+    own.measured.clearance[b] = ExactBodyClearanceCoherent(
+        robot, own.kin, *scene, id, own.scratch.get(), &own.memo[id], nullptr, &pair);
+    // The pair's normal points from the obstacle toward the backbone, also in contact.
+    if (std::isfinite(own.measured.clearance[b])) own.measured.direction[b] = -pair.normal;
   }
 }
 

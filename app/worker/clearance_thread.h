@@ -37,6 +37,9 @@ struct ClearanceResult {
   // Per world obstacle: the exact clearance for the scene kinds (+infinity beyond
   // kClearanceFar), NaN for spheres (the worker measures those itself) [m].
   std::vector<double> clearance;
+  // Per world obstacle: unit, world, from the body's nearest backbone point toward the
+  // obstacle's nearest surface point (the closest pair's), zero where not measured.
+  std::vector<Vec3> direction;
 };
 
 class ClearanceThread {

@@ -93,6 +93,7 @@ void PlannerWorker::FillWorld(Snapshot* s) {
   s->min_clearance = RunMetrics::kNotMeasured;
   s->obstacles.resize(n);
   s->obstacle_clearance.resize(n);
+  s->obstacle_direction.assign(n, Vec3::Zero());  // within the capacity but after an add
   // The planner's spheres are the sphere-kind obstacles in order (World::spheres): obstacle b
   // is sphere `sphere` of them, and only the first `tracked` spheres are measured (the one rule,
   // World::Advance's).
@@ -133,6 +134,9 @@ void PlannerWorker::FillSceneClearance(Snapshot* s) {
   for (int id = 0; scene && id < scene->size(); ++id) {
     const int b = world.SceneObstacle(id);
     double c = current ? scene_clearance_.clearance[b] : std::nan("");
+    if (current && static_cast<size_t>(b) < scene_clearance_.direction.size()) {
+      s->obstacle_direction[b] = scene_clearance_.direction[b];
+    }
     if (std::isinf(c)) {  // farther than kClearanceFar: the ball around it says enough
       c = BodyObstacleDistance(sim_->robot(), snapshot_kin_,
                                s->obstacles[b].PlanningSphere(s->time_s))

@@ -157,6 +157,10 @@ struct Snapshot {
   // other kind exactly, measured off the cycle in the state of snapshot `clearance_seq` (a few
   // milliseconds earlier; NaN until its first measurement after an add or delete).
   std::vector<double> obstacle_clearance;
+  // Per obstacle, with its clearance: unit, world, from the body's nearest backbone point toward
+  // the obstacle's nearest surface point; zero for spheres (toward the centre is that) and where
+  // not measured.
+  std::vector<Vec3> obstacle_direction;
   uint64_t clearance_seq = 0;
   std::vector<double> tendon_strain;  // signed (l - L) / (zeta L), 3 per segment; |.| > 1 violates
 

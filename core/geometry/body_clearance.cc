@@ -16,9 +16,10 @@ bool SamePlacement(const ObstaclePlacement& a, const ObstaclePlacement& b) {
 }
 
 // The nearest of the segments' distances below `cutoff`, segment `first` first (its value then
-// prunes the others); false when none is below it.
+// prunes the others), and its pair in *nearest; false when none is below it.
 bool NearestBelow(const Arc* arcs, int num_segments, int first, const GeometryScene& scene, int id,
-                  double cutoff, GeometryScratch* scratch, double* value, int* segment) {
+                  double cutoff, GeometryScratch* scratch, double* value, int* segment,
+                  GeometryHit* nearest) {
   double best = cutoff;
   bool found = false;
   for (int k = 0; k < num_segments; ++k) {
@@ -27,6 +28,7 @@ bool NearestBelow(const Arc* arcs, int num_segments, int first, const GeometrySc
     if (scene.ArcObstacleDistance(arcs[seg], id, best, scratch, &hit)) {
       best = hit.distance;
       *segment = seg;
+      *nearest = hit;
       found = true;
     }
   }
@@ -43,18 +45,25 @@ void BodyArcs(const RobotModel& robot, const KinematicsWorkspace& kin, Arc* arcs
 }  // namespace
 
 double ExactBodyClearance(const RobotModel& robot, const KinematicsWorkspace& kin,
-                          const GeometryScene& scene, int id, GeometryScratch* scratch) {
+                          const GeometryScene& scene, int id, GeometryScratch* scratch,
+                          GeometryHit* nearest) {
   Arc arcs[kMaxSegments];
   BodyArcs(robot, kin, arcs);
   double value = std::numeric_limits<double>::infinity();
   int segment = 0;
-  NearestBelow(arcs, robot.num_segments(), 0, scene, id, kClearanceFar, scratch, &value, &segment);
+  GeometryHit hit;
+  if (NearestBelow(arcs, robot.num_segments(), 0, scene, id, kClearanceFar, scratch, &value,
+                   &segment, &hit) &&
+      nearest) {
+    *nearest = hit;
+  }
   return value;
 }
 
 double ExactBodyClearanceCoherent(const RobotModel& robot, const KinematicsWorkspace& kin,
                                   const GeometryScene& scene, int id, GeometryScratch* scratch,
-                                  BodyClearanceMemo* memo, ClearanceSearch* how) {
+                                  BodyClearanceMemo* memo, ClearanceSearch* how,
+                                  GeometryHit* nearest) {
   const int n = robot.num_segments();
   Arc arcs[kMaxSegments];
   BodyArcs(robot, kin, arcs);
@@ -64,6 +73,7 @@ double ExactBodyClearanceCoherent(const RobotModel& robot, const KinematicsWorks
   ClearanceSearch search = ClearanceSearch::kFull;
   double value = std::numeric_limits<double>::infinity();
   int segment = 0;
+  GeometryHit hit;
   if (known) {
     // The new distance is at most the old one plus how far any point of the body and of the
     // obstacle can have moved (both are 1-Lipschitz in the points): a pair within that exists.
@@ -80,23 +90,25 @@ double ExactBodyClearanceCoherent(const RobotModel& robot, const KinematicsWorks
       search = ClearanceSearch::kReused;
       value = memo->value;
       segment = memo->nearest_segment;
+      hit = memo->nearest;
     } else {
       const double cutoff = memo->value + body + obstacle + kClearanceMargin;
       if (cutoff < kClearanceFar && NearestBelow(arcs, n, memo->nearest_segment, scene, id, cutoff,
-                                                 scratch, &value, &segment)) {
+                                                 scratch, &value, &segment, &hit)) {
         search = ClearanceSearch::kBounded;
       }
     }
   }
   if (search == ClearanceSearch::kFull) {
     NearestBelow(arcs, n, known ? memo->nearest_segment : 0, scene, id, kClearanceFar, scratch,
-                 &value, &segment);
+                 &value, &segment, &hit);
   }
   if (search != ClearanceSearch::kReused) {
     memo->layout = scene.layout();
     memo->num_segments = n;
     memo->value = value;
     memo->nearest_segment = segment;
+    memo->nearest = hit;
     memo->placement = placement;
     for (int seg = 0; seg < n; ++seg) {
       memo->arcs[seg] = arcs[seg];
@@ -104,6 +116,7 @@ double ExactBodyClearanceCoherent(const RobotModel& robot, const KinematicsWorks
     }
   }
   if (how) *how = search;
+  if (nearest && value < kClearanceFar) *nearest = hit;
   return value;
 }
 

@@ -24,6 +24,7 @@ struct BodyClearanceMemo {
   int num_segments = 0;
   double value = std::numeric_limits<double>::infinity();  // the clearance found [m]
   int nearest_segment = 0;                                 // the segment that had it
+  GeometryHit nearest;                                     // the closest pair found
   ObstaclePlacement placement;                             // where the obstacle was
   Arc arcs[kMaxSegments];                                  // where the body was
   ArcMemo body[kMaxSegments];                              // the same as samples (MemoDisplacement)
@@ -37,15 +38,19 @@ enum class ClearanceSearch {
 };
 
 // The signed surface distance of the body of `kin` to scene obstacle `id` (docs/ARCHITECTURE.md,
-// Distances), within kArcTolerance of the exact minimum; +infinity beyond kClearanceFar.
+// Distances), within kArcTolerance of the exact minimum; +infinity beyond kClearanceFar. With
+// `nearest`, also the closest pair (unchanged when beyond kClearanceFar).
 double ExactBodyClearance(const RobotModel& robot, const KinematicsWorkspace& kin,
-                          const GeometryScene& scene, int id, GeometryScratch* scratch);
+                          const GeometryScene& scene, int id, GeometryScratch* scratch,
+                          GeometryHit* nearest = nullptr);
 
 // The same value (within kArcTolerance of the exact minimum), searched only up to memo->value +
 // the body's and the obstacle's displacement since + kClearanceMargin, the last nearest segment
-// first; the memo's value when neither moved. Renews *memo. No allocation.
+// first; the memo's value (and pair) when neither moved. Renews *memo. With `nearest`, also the
+// closest pair (unchanged when beyond kClearanceFar). No allocation.
 double ExactBodyClearanceCoherent(const RobotModel& robot, const KinematicsWorkspace& kin,
                                   const GeometryScene& scene, int id, GeometryScratch* scratch,
-                                  BodyClearanceMemo* memo, ClearanceSearch* how = nullptr);
+                                  BodyClearanceMemo* memo, ClearanceSearch* how = nullptr,
+                                  GeometryHit* nearest = nullptr);
 
 }  // namespace tendril

@@ -135,14 +135,21 @@ TEST(BodyClearance, CoherentEqualsThePlainSearchAlongAWanderingArm) {
     }
     UpdateKinematics(robot, q, &kin);
     for (int id = 0; id < scene.size(); ++id) {
-      const double plain = ExactBodyClearance(robot, kin, scene, id, scratch.get());
+      GeometryHit plain_pair, pair;
+      const double plain = ExactBodyClearance(robot, kin, scene, id, scratch.get(), &plain_pair);
       ClearanceSearch how = ClearanceSearch::kFull;
       const long long before = ThreadAllocationCount();
       const double coherent =
-          ExactBodyClearanceCoherent(robot, kin, scene, id, scratch.get(), &memo[id], &how);
+          ExactBodyClearanceCoherent(robot, kin, scene, id, scratch.get(), &memo[id], &how, &pair);
       allocations += ThreadAllocationCount() - before;
       ASSERT_TRUE(std::isfinite(plain)) << id;
       EXPECT_NEAR(coherent, plain, 2 * kArcTolerance) << "cycle " << c << " obstacle " << id;
+      // The closest pair comes with the value: its points are that far apart, along its normal.
+      EXPECT_EQ(pair.distance, coherent);
+      EXPECT_EQ(plain_pair.distance, plain);
+      EXPECT_NEAR((pair.obstacle_point - pair.body_point).norm(), std::abs(coherent), 1e-9);
+      EXPECT_NEAR(pair.normal.norm(), 1.0, 1e-9);
+      EXPECT_NEAR((pair.body_point - pair.obstacle_point).dot(pair.normal), coherent, 1e-9);
       if (c == 0 || id == points) {
         EXPECT_EQ(how, ClearanceSearch::kFull) << c << " " << id;
       } else if (still) {
@@ -180,10 +187,16 @@ TEST(BodyClearance, AMemoOfAnotherSceneIsNotUsed) {
   BodyClearanceMemo memo;
   const double a = ExactBodyClearanceCoherent(robot, kin, near, 0, scratch.get(), &memo);
   ClearanceSearch how = ClearanceSearch::kReused;
-  const double b = ExactBodyClearanceCoherent(robot, kin, far, 0, scratch.get(), &memo, &how);
+  GeometryHit pair;
+  const double b =
+      ExactBodyClearanceCoherent(robot, kin, far, 0, scratch.get(), &memo, &how, &pair);
   EXPECT_EQ(how, ClearanceSearch::kFull);
   EXPECT_NEAR(a, 0.05 - 0.01 - 0.0134, 1e-9);
   EXPECT_NEAR(b, 0.25 - 0.01 - 0.0134, 1e-9);
+  // The pair is the new box's: its face toward the straight arm, the normal back along -x.
+  EXPECT_NEAR(pair.obstacle_point.x(), 0.24, 1e-9);
+  EXPECT_NEAR(pair.body_point.x(), 0.0134, 1e-9);
+  EXPECT_NEAR(pair.normal.x(), -1.0, 1e-9);
 }
 
 }  // namespace

@@ -307,6 +307,35 @@ TEST(Serve, ObstaclesAreAddressedByTheirNames) {
   EXPECT_EQ(a["obstacle_ids"], json::array({0, 1, 2}));
 }
 
+TEST(Serve, TheNearestDirectionPointsToTheNearestSurfaceOfABox) {
+  // A wall beside the straight arm (its face 30 mm from the backbone, its centre far above and
+  // to the side): the feedback's direction is the wall's normal, not toward its centre.
+  const std::string scenario = TempDir() + "/wall.yaml";
+  {
+    std::ofstream f(scenario);
+    f << "name: wall\nrobot: paper-sim\nsim: {dt: 0.001, duration: 60}\n"
+         "target: {at_tip: true}\nobstacles:\n"
+         "  - {box: {size: [0.01, 0.3, 0.3]}, pose: [0.035, 0.12, 0.3, 0, 0, 0]}\n";
+  }
+  Served served("--scenario " + scenario);
+  ASSERT_GT(served.port(), 0);
+  Client c(served.port());
+  json s;
+  for (int k = 0; k < 200; ++k) {  // the clearance thread measures it within a few states
+    s = c.State(5000);
+    ASSERT_TRUE(s.is_object());
+    if (s["nearest"].is_object()) break;
+  }
+  ASSERT_TRUE(s["nearest"].is_object()) << s.dump();
+  const json& n = s["nearest"];
+  EXPECT_EQ(n["name"], "box-0");
+  EXPECT_NEAR(n["distance_m"].get<double>(), 0.03 - 0.0134, 2e-3) << n.dump();
+  const std::vector<double> d = n["direction"].get<std::vector<double>>();
+  ASSERT_EQ(d.size(), 3u);
+  EXPECT_GT(d[0], 0.999) << n.dump();  // toward the centre it would be (0.28, 0.96, 0)
+  EXPECT_NEAR(std::hypot(d[0], std::hypot(d[1], d[2])), 1.0, 1e-9);
+}
+
 TEST(Serve, SigintHoldsClosesTheRecordingAndItVerifies) {
   const std::string rec = TempDir() + "/session.trec";
   std::string rest;
