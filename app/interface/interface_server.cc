@@ -362,6 +362,9 @@ std::string InterfaceServer::Execute(const ParsedCommand& c, uint64_t* seq) {
       m.mode = TargetMode::kVelocity;
       m.position = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
       m.velocity = c.linear;
+      // The worker stops it after ttl of run time by itself, should this thread's watchdog be
+      // late (a loaded machine); the watchdog then fixes the target where it stopped.
+      m.duration = c.ttl;
       twist_deadline_ = WallSeconds() + c.ttl;
       *seq = Submit([&](WorkerCommand* w) {
         w->target = m;

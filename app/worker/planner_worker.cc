@@ -103,7 +103,7 @@ Vec3 TargetMotion::At(double t) const {
       return position + radius * (std::cos(a) * e1 + std::sin(a) * e2);
     }
     case TargetMode::kVelocity:
-      return position + std::max(0.0, t) * velocity;
+      return position + std::clamp(t, 0.0, duration) * velocity;
     case TargetMode::kScenario:
     case TargetMode::kStatic:
     case TargetMode::kCount:

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -41,6 +42,9 @@ struct TargetMotion {
   double radius = 0.03;
   double speed = 0.01;
   Vec3 velocity = Vec3::Zero();
+  // kVelocity: the motion stops after this long [s of run time], however late the sender's
+  // stop comes (an interface twist's ttl: the deadman held by the worker itself).
+  double duration = std::numeric_limits<double>::infinity();
   // Target position `t` seconds after the motion started.
   Vec3 At(double t) const;
 };

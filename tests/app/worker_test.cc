@@ -58,6 +58,19 @@ TEST(TargetMotionTest, LineGoesBackAndForth) {
   EXPECT_NEAR((m.At(4.0) - m.position).norm(), 0, 1e-12);
 }
 
+TEST(TargetMotionTest, AVelocityStopsAfterItsDuration) {
+  TargetMotion m;
+  m.mode = TargetMode::kVelocity;
+  m.position = Vec3(0, 0, 0.3);
+  m.velocity = Vec3(0.002, 0, 0);
+  EXPECT_NEAR((m.At(10.0) - Vec3(0.02, 0, 0.3)).norm(), 0, 1e-12);  // none: on and on
+  m.duration = 0.1;                                                 // an interface twist's ttl
+  EXPECT_NEAR((m.At(0.05) - Vec3(0.0001, 0, 0.3)).norm(), 0, 1e-12);
+  for (double t : {0.1, 0.35, 10.0}) {
+    EXPECT_NEAR((m.At(t) - Vec3(0.0002, 0, 0.3)).norm(), 0, 1e-12) << t;
+  }
+}
+
 TEST(TargetMotionTest, CircleKeepsRadiusInPlane) {
   TargetMotion m;
   m.mode = TargetMode::kCircle;
