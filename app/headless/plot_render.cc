@@ -65,6 +65,7 @@ constexpr ImU32 kGrey = IM_COL32(225, 225, 225, 255);
 struct PlotFrame {
   double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
   float left = 0, right = 0, top = 0, bottom = 0;
+  bool legend_outside = false;  // many series: the legend right of the axes, not over the data
   float X(double x) const {
     return static_cast<float>(left + (x - x0) / (x1 - x0) * (right - left));
   }
@@ -92,6 +93,19 @@ PlotFrame FitFrame(const PlotSpec& p, int w, int h) {
   f.y0 -= ym, f.y1 += ym;
 
   f.left = 0.12f * w, f.right = w - 0.04f * w, f.top = 0.11f * h, f.bottom = h - 0.13f * h;
+  // A legend taller than a third of the axes would hide the data (a calibration's 21 patterns):
+  // it goes beside them, the axes narrower by its width.
+  int entries = 0;
+  float lw = 0;
+  for (const PlotSeries& s : p.series) {
+    if (s.label.empty()) continue;
+    ++entries;
+    lw = std::max(lw, ImGui::CalcTextSize(s.label.c_str()).x);
+  }
+  if (entries * (ImGui::GetFontSize() + 6) > (f.bottom - f.top) / 3) {
+    f.legend_outside = true;
+    f.right = std::max(f.left + 0.3f * w, w - lw - 80.0f);
+  }
   if (p.equal_aspect) {
     const double sx = (f.x1 - f.x0) / (f.right - f.left), sy = (f.y1 - f.y0) / (f.bottom - f.top);
     if (sx > sy) {
@@ -151,16 +165,18 @@ void DrawSeries(ImDrawList* dl, const PlotSpec& p, const PlotFrame& f) {
   dl->AddRect(ImVec2(f.left, f.top), ImVec2(f.right, f.bottom), kBlack, 0, 0, 1.5f);
 }
 
-// Legend, top right inside the axes: a sample of each labelled series' line and its label.
+// Legend, top right inside the axes (beside them when FitFrame put it there): a sample of each
+// labelled series' line and its label.
 void DrawLegend(ImDrawList* dl, const PlotSpec& p, const PlotFrame& f) {
-  float ly = f.top + 10;
+  float ly = f.legend_outside ? f.top : f.top + 10;
   float lw = 0;
   for (const PlotSeries& s : p.series) lw = std::max(lw, ImGui::CalcTextSize(s.label.c_str()).x);
-  const float lx = f.right - lw - 60;
+  const float lx = f.legend_outside ? f.right + 16 : f.right - lw - 60;
+  const float box_right = f.legend_outside ? lx + lw + 52 : f.right - 8;
   int entries = 0;
   for (const PlotSeries& s : p.series) entries += !s.label.empty();
   if (entries) {
-    const ImVec2 a(lx - 8, ly - 4), b(f.right - 8, ly + entries * (ImGui::GetFontSize() + 6) + 2);
+    const ImVec2 a(lx - 8, ly - 4), b(box_right, ly + entries * (ImGui::GetFontSize() + 6) + 2);
     dl->AddRectFilled(a, b, IM_COL32(255, 255, 255, 230));
     dl->AddRect(a, b, kGrey);
   }
@@ -179,8 +195,8 @@ void DrawLegend(ImDrawList* dl, const PlotSpec& p, const PlotFrame& f) {
 
 void DrawPlot(const PlotSpec& p, const Fonts& fonts, int w, int h) {
   ImDrawList* dl = ImGui::GetBackgroundDrawList();
+  ImGui::PushFont(fonts.label);  // FitFrame measures the legend in it
   const PlotFrame f = FitFrame(p, w, h);
-  ImGui::PushFont(fonts.label);
   DrawGrid(dl, f);
   DrawReferences(dl, p, f);
   DrawSeries(dl, p, f);
