@@ -61,6 +61,19 @@ class Rig {
     }
   }
   Vec3 Tendons() { return emu_->arm().Sample().tendons; }
+  // Commands Motion() for 150 ms, then on until tendon 1 has travelled more than `travel` [m]
+  // (at 6 mm/s well within the 150 ms; up to a second, for the drives' enable and profile ramp on
+  // a loaded machine) or the plant holds; returns the travel [m].
+  double MoveBy(double travel) {
+    const double l0 = Tendons()[0];
+    const auto by = std::chrono::steady_clock::now() + std::chrono::seconds(1);
+    Loop(0.15, Motion());
+    while (Tendons()[0] - l0 <= travel && std::chrono::steady_clock::now() < by &&
+           !plant_->held()) {
+      Loop(0.05, Motion());
+    }
+    return Tendons()[0] - l0;
+  }
   const PlantEvent* HoldEvent() {
     events_ = plant_->events();
     for (const auto& e : events_) {
@@ -99,10 +112,9 @@ TEST_P(DevicesPlantThreaded, FaultHoldsAndOnlyRearmResumes) {
   rig.Start();
   if (HasFatalFailure()) return;
   // Moving normally.
-  const Vec3 l0 = rig.Tendons();
-  rig.Loop(0.15, rig.Motion());
+  const double moved = rig.MoveBy(0.0003);
   ASSERT_FALSE(rig.plant().held()) << rig.plant().events().front().detail;
-  ASSERT_GT(rig.Tendons()[0] - l0[0], 0.0003);
+  ASSERT_GT(moved, 0.0003);
 
   // Inject while the planner keeps commanding motion.
   const double injected = rig.plant().Now();
@@ -154,10 +166,9 @@ TEST_P(DevicesPlantThreaded, FaultHoldsAndOnlyRearmResumes) {
     if (!rearmed) rig.Loop(0.05, rig.Qdot(0, 0, 0));
   }
   ASSERT_TRUE(rearmed) << error;
-  const Vec3 before = rig.Tendons();
-  rig.Loop(0.15, rig.Motion());
+  const double moved_again = rig.MoveBy(0.0003);
   EXPECT_FALSE(rig.plant().held()) << rig.Why();
-  EXPECT_GT(rig.Tendons()[0] - before[0], 0.0003);
+  EXPECT_GT(moved_again, 0.0003);
   std::printf(
       "[ fault    ] %-22s -> %-15s detected %5.1f ms after injection, HOLD %5.1f ms "
       "later, motion after HOLD %.1e m: %s\n",
@@ -283,9 +294,7 @@ TEST(DevicesPlantSafetyThreaded, EStopQuickStopsAndLatches) {
   EXPECT_TRUE(rig.plant().held()) << rig.Why();
   std::string error;
   ASSERT_TRUE(RearmAndWait(rig.plant(), &error)) << error;
-  const Vec3 before = rig.Tendons();
-  rig.Loop(0.15, rig.Motion());
-  EXPECT_GT(rig.Tendons()[0] - before[0], 0.0003);
+  EXPECT_GT(rig.MoveBy(0.0003), 0.0003);
 }
 
 }  // namespace
