@@ -121,15 +121,24 @@ TEST(DevicesLinkThreaded, Epos4EnableVelocityModeMovesTheMotor) {
   uint16_t sw = 0;
   ASSERT_TRUE(bus.Statusword(2, &sw, &error)) << error;
   EXPECT_TRUE(devices::StatusEnabled(sw));
-  // 5 mm/s on tendon 1 for 0.2 s: about 1 mm of tendon, read back through the encoder.
+  // 5 mm/s on tendon 1 for about 0.2 s: about 1 mm of tendon, read back through the encoder,
+  // against the time between the two writes as this thread saw it (a loaded machine oversleeps).
   const int32_t rpm = devices::TendonSpeedToRpm(model.drives, 0.005);
+  using Clock = std::chrono::steady_clock;
+  const auto start_sent = Clock::now();
   ASSERT_TRUE(bus.Write(1, devices::kTargetVelocity, 0, static_cast<uint32_t>(rpm), &error));
+  const auto start_acked = Clock::now();
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  const auto stop_sent = Clock::now();
   ASSERT_TRUE(bus.Write(1, devices::kTargetVelocity, 0, 0, &error));
+  const auto stop_acked = Clock::now();
   uint32_t counts = 0;
   ASSERT_TRUE(bus.Read(1, devices::kPositionActual, 0, &counts, &error)) << error;
   const double moved = static_cast<int32_t>(counts) * devices::TendonMetersPerCount(model.drives);
-  EXPECT_NEAR(moved, 0.001, 0.0003);
+  const double seconds =
+      std::chrono::duration<double>((stop_sent - start_sent) + (stop_acked - start_acked)).count() /
+      2;
+  EXPECT_NEAR(moved, 0.005 * seconds, 0.0003) << "in " << seconds << " s";
   // Unknown object: abort code named in the error.
   uint32_t v = 0;
   EXPECT_FALSE(bus.Read(1, 0x2222, 0, &v, &error));
