@@ -51,14 +51,17 @@ class Rig {
   }
   VecQ Motion() const { return Qdot(0.006, -0.003, -0.003); }
   // A naive 1 kHz loop that keeps commanding `qdot` whatever the plant says.
-  void Loop(double seconds, const VecQ& qdot) {
-    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  // Returns the seconds it took (at least `seconds`; more when the machine is loaded).
+  double Loop(double seconds, const VecQ& qdot) {
+    const auto start = std::chrono::steady_clock::now();
+    const auto until = start + std::chrono::duration<double>(seconds);
     PlantReading r;
     while (std::chrono::steady_clock::now() < until) {
       plant_->Read(&r);
       plant_->Command(qdot, 0.001);
       std::this_thread::sleep_for(std::chrono::microseconds(1000));
     }
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
   Vec3 Tendons() { return emu_->arm().Sample().tendons; }
   // Commands Motion() for 150 ms, then on until tendon 1 has travelled more than `travel` [m]
@@ -230,14 +233,14 @@ TEST(DevicesPlantSafetyThreaded, TenfoldVelocityIsClampedAndSlewLimited) {
   const double vmax = devices::WindowSpeedCap(rig.model(), {});
   EXPECT_LT(vmax, rig.model().limits.tendon_speed);
   const Vec3 l0 = rig.Tendons();
-  rig.Loop(0.02, rig.Qdot(10 * vmax, 0, 0));
-  // After 20 ms the slew limit (0.2 m/s^2) allows at most 4 mm/s.
+  const double t1 = rig.Loop(0.02, rig.Qdot(10 * vmax, 0, 0));
+  // After 20 ms the slew limit (0.2 m/s^2) allows at most 4 mm/s: 0.04 mm (twice, for margin).
   const Vec3 l1 = rig.Tendons();
-  rig.Loop(0.3, rig.Qdot(10 * vmax, 0, 0));
+  const double t2 = rig.Loop(0.3, rig.Qdot(10 * vmax, 0, 0));
   const Vec3 l2 = rig.Tendons();
-  EXPECT_LT(l1[0] - l0[0], 0.2 * 0.02 * 0.02);
-  EXPECT_LE((l2[0] - l1[0]) / 0.3, vmax * 1.05);
-  EXPECT_GT((l2[0] - l1[0]) / 0.3, vmax * 0.6);
+  EXPECT_LT(l1[0] - l0[0], 0.2 * t1 * t1);
+  EXPECT_LE((l2[0] - l1[0]) / t2, vmax * 1.05);
+  EXPECT_GT((l2[0] - l1[0]) / t2, vmax * 0.6);
   EXPECT_FALSE(rig.plant().held()) << rig.Why();
 }
 
