@@ -1,6 +1,5 @@
 #include "app/cli/cli_plot_calibration.h"
 
-#include <cmath>
 #include <iostream>
 #include <map>
 
@@ -15,43 +14,6 @@
 
 namespace tendril::app {
 namespace {
-
-constexpr unsigned kPalette[] = {0xFFB07A1F, 0xFF0E7FFF, 0xFF2CA02C, 0xFF2827D6, 0xFFBD6794,
-                                 0xFF4B568C, 0xFFC277E3, 0xFF7F7F7F, 0xFF22BDBC, 0xFFCFBE17};
-
-// Series i's colour (0xAABBGGRR): the palette's ten, then hues a golden angle apart at lower
-// brightness, so that a plan's 21 patterns do not share colours.
-unsigned SeriesColor(size_t i) {
-  if (i < 10) return kPalette[i];
-  const double hue = std::fmod(static_cast<double>(i - 10) * 0.618034, 1.0) * 6;
-  const int sector = static_cast<int>(hue);
-  const double f = hue - sector, v = 0.62, lo = 0.15 * v;
-  const double rise = lo + (v - lo) * f, fall = v - (v - lo) * f;
-  double rgb[3];
-  switch (sector) {
-    case 0:
-      rgb[0] = v, rgb[1] = rise, rgb[2] = lo;
-      break;
-    case 1:
-      rgb[0] = fall, rgb[1] = v, rgb[2] = lo;
-      break;
-    case 2:
-      rgb[0] = lo, rgb[1] = v, rgb[2] = rise;
-      break;
-    case 3:
-      rgb[0] = lo, rgb[1] = fall, rgb[2] = v;
-      break;
-    case 4:
-      rgb[0] = rise, rgb[1] = lo, rgb[2] = v;
-      break;
-    default:
-      rgb[0] = v, rgb[1] = lo, rgb[2] = fall;
-      break;
-  }
-  unsigned c = 0xFF000000u;
-  for (int k = 0; k < 3; ++k) c |= static_cast<unsigned>(std::lround(rgb[k] * 255)) << (8 * k);
-  return c;
-}
 
 std::string ResidualsPath(const std::string& out) {
   const size_t dot = out.rfind(".png");
@@ -110,8 +72,8 @@ int PlotCalibration(const CalibrationPlotOptions& o) {
   tips.y_label = "tip [mm]";
   const char* axes[] = {"x", "y", "z"};
   for (int a = 0; a < 3; ++a) {
-    PlotSeries measured{std::string("measured ") + axes[a], {}, {}, kPalette[a], false};
-    PlotSeries model{std::string("model ") + axes[a], {}, {}, kPalette[a], true};
+    PlotSeries measured{std::string("measured ") + axes[a], {}, {}, PlotColor(a), false};
+    PlotSeries model{std::string("model ") + axes[a], {}, {}, PlotColor(a), true};
     for (size_t i = 0; i < data.rows.size(); ++i) {
       measured.x.push_back(static_cast<double>(i));
       measured.y.push_back(data.rows[i].tip[a] * 1e3);
@@ -131,7 +93,7 @@ int PlotCalibration(const CalibrationPlotOptions& o) {
     auto it = series_of.find(label);
     if (it == series_of.end()) {
       it = series_of.emplace(label, res.series.size()).first;
-      res.series.push_back({label, {}, {}, SeriesColor(res.series.size()), false});
+      res.series.push_back({label, {}, {}, PlotColor(res.series.size()), false});
     }
     res.series[it->second].x.push_back(static_cast<double>(i));
     res.series[it->second].y.push_back(stats.residual[i].norm() * 1e3);

@@ -14,6 +14,25 @@ namespace {
 constexpr unsigned kPalette[] = {0xFF2828D6, 0xFFB4771F, 0xFF2CA02C, 0xFF0E7FFF, 0xFFBD6794,
                                  0xFF4B568C, 0xFFC27FE3, 0xFF7F7F7F, 0xFF22BDBC};
 
+}  // namespace
+
+unsigned PlotColor(size_t i) {
+  constexpr size_t n = sizeof(kPalette) / sizeof(kPalette[0]);
+  if (i < n) return kPalette[i];
+  // HSV (value 0.62, saturation 0.85) to RGB: channel k from (k + 6 h) mod 6.
+  const double h = std::fmod(static_cast<double>(i - n) * 0.618034, 1.0) * 6;
+  const double v = 0.62, s = 0.85;
+  unsigned c = 0xFF000000u;
+  for (int ch = 0; ch < 3; ++ch) {  // R, G, B: offsets 5, 3, 1
+    const double k = std::fmod(5 - 2 * ch + h, 6.0);
+    const double x = v - v * s * std::max(0.0, std::min({k, 4 - k, 1.0}));
+    c |= static_cast<unsigned>(std::lround(x * 255)) << (8 * ch);
+  }
+  return c;
+}
+
+namespace {
+
 size_t Stride(size_t n, int max_points) {
   return std::max<size_t>(1, (n + max_points - 1) / std::max(1, max_points));
 }
@@ -64,8 +83,8 @@ PlotSpec DistancesFigure(const Recording& rec, const RobotModel& robot, size_t s
   const size_t nobs = ids.size();
   for (size_t b = 0; b < nobs; ++b) {
     const std::string tag = nobs > 1 ? " " + std::to_string(ids[b] + 1) : "";
-    PlotSeries body{"obstacle" + tag + " to body", {}, {}, kPalette[(2 * b) % 9], false};
-    PlotSeries target{"obstacle" + tag + " to target", {}, {}, kPalette[(2 * b + 1) % 9], true};
+    PlotSeries body{"obstacle" + tag + " to body", {}, {}, PlotColor(2 * b), false};
+    PlotSeries target{"obstacle" + tag + " to target", {}, {}, PlotColor(2 * b + 1), true};
     for (size_t i = 0, k = 0; i < n; i += stride, ++k) {
       const RecordedCycle& c = rec.cycles[i];
       const auto o = std::find_if(sampled[k].begin(), sampled[k].end(),
@@ -97,7 +116,7 @@ PlotSpec StrainsFigure(const Recording& rec, const RobotModel& robot, size_t str
       PlotSeries ser{"l" + std::to_string(s + 1) + std::to_string(j + 1),
                      {},
                      {},
-                     kPalette[(3 * s + j) % 9],
+                     PlotColor(3 * s + j),
                      j == 2};
       for (size_t i = 0; i < n; i += stride) {
         const RecordedCycle& c = rec.cycles[i];

@@ -20,6 +20,10 @@ struct PlotSeries {
   bool dashed = false;
 };
 
+// Series i's colour (ImGui ABGR): nine of a palette, then hues a golden angle apart, so that
+// many series (a calibration plan's patterns, many obstacles) do not share colours.
+unsigned PlotColor(size_t i);
+
 struct PlotReference {  // a horizontal line (limit, influence distance)
   double y = 0;
   std::string label;
