@@ -88,27 +88,29 @@ const RecordedCarrot* Recording::CarrotAt(size_t cycle) const {
   return it != carrots.end() && it->cycle == cycle ? &*it : nullptr;
 }
 
+namespace {
+
+// The newest of `records` (by first_cycle) in effect at `cycle`, if it is of that cycle's scenario
+// part: a record of an earlier part is not this part's (a part that needs one writes its own).
+template <class Record>
+const Record* LatestOfPart(const Recording& rec, const std::vector<Record>& records, size_t cycle) {
+  const auto after = std::upper_bound(records.begin(), records.end(), cycle,
+                                      [](size_t c, const Record& r) { return c < r.first_cycle; });
+  if (after == records.begin()) return nullptr;
+  const size_t part_first =
+      rec.scenarios.empty() ? 0 : rec.scenarios[rec.ScenarioIndexOf(cycle)].first_cycle;
+  return (after - 1)->first_cycle < part_first ? nullptr : &*(after - 1);
+}
+
+}  // namespace
+
 const RecordedGuidePath* Recording::GuidePathAt(size_t cycle) const {
-  const auto after =
-      std::upper_bound(guide_paths.begin(), guide_paths.end(), cycle,
-                       [](size_t c, const RecordedGuidePath& p) { return c < p.first_cycle; });
-  if (after == guide_paths.begin()) return nullptr;
-  const RecordedGuidePath& latest = *(after - 1);
-  // A path of an earlier part is not this part's (its first cycle writes its own).
-  const size_t part_first = scenarios.empty() ? 0 : scenarios[ScenarioIndexOf(cycle)].first_cycle;
-  if (latest.first_cycle < part_first || latest.waypoints.empty()) return nullptr;
-  return &latest;
+  const RecordedGuidePath* latest = LatestOfPart(*this, guide_paths, cycle);
+  return latest && !latest->waypoints.empty() ? latest : nullptr;
 }
 
 const RecordedObstacleTable* Recording::TableAt(size_t cycle) const {
-  const auto after =
-      std::upper_bound(tables.begin(), tables.end(), cycle,
-                       [](size_t c, const RecordedObstacleTable& t) { return c < t.first_cycle; });
-  if (after == tables.begin()) return nullptr;
-  const RecordedObstacleTable& latest = *(after - 1);
-  // A table of an earlier part is not this part's (a part that needs one writes its own).
-  const size_t part_first = scenarios.empty() ? 0 : scenarios[ScenarioIndexOf(cycle)].first_cycle;
-  return latest.first_cycle < part_first ? nullptr : &latest;
+  return LatestOfPart(*this, tables, cycle);
 }
 
 std::vector<WorldObstacle> Recording::ObstaclesAt(size_t cycle) const {
