@@ -30,19 +30,21 @@ json Nearest(const Snapshot& s) {
     if (best < 0 || c < s.obstacle_clearance[best]) best = static_cast<int>(i);
   }
   if (best < 0 || best >= static_cast<int>(s.obstacles.size())) return nullptr;
-  const Vec3 c = s.obstacles[best].PlanningSphere(s.time_s).center;
-  Vec3 from = s.tip;
-  double d2 = std::numeric_limits<double>::infinity();
-  for (const Vec3& p : s.backbone) {
-    if ((p - c).squaredNorm() < d2) {
-      d2 = (p - c).squaredNorm();
-      from = p;
+  // The exact pair's direction where the clearance thread measured one; a sphere's (and a far
+  // obstacle's) toward its centre from the nearest backbone sample.
+  Vec3 dir = static_cast<size_t>(best) < s.obstacle_direction.size() ? s.obstacle_direction[best]
+                                                                     : Vec3::Zero();
+  if (dir.squaredNorm() == 0) {
+    const Vec3 c = s.obstacles[best].PlanningSphere(s.time_s).center;
+    Vec3 from = s.tip;
+    double d2 = std::numeric_limits<double>::infinity();
+    for (const Vec3& p : s.backbone) {
+      if ((p - c).squaredNorm() < d2) {
+        d2 = (p - c).squaredNorm();
+        from = p;
+      }
     }
-  }
-  Vec3 dir = (c - from).norm() > 0 ? Vec3((c - from).normalized()) : Vec3::Zero();
-  if (static_cast<size_t>(best) < s.obstacle_direction.size() &&
-      s.obstacle_direction[best].squaredNorm() > 0) {
-    dir = s.obstacle_direction[best];
+    if ((c - from).norm() > 0) dir = (c - from).normalized();
   }
   return json{{"obstacle_id", s.obstacles[best].id},
               {"name", ObstacleDisplayName(s.obstacles[best], best)},
